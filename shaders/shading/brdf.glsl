@@ -307,6 +307,13 @@ SL_INLINE vec3 evalReflection(SL_IN(SurfaceMaterial) m, vec3 n, vec3 t, vec3 b, 
   return c;
 }
 
+// Whether evalReflection reads the tangent frame (t, b): the anisotropic models only, so a
+// caller may skip building the frame for the others.
+SL_INLINE bool usesTangentFrame(SL_IN(SurfaceMaterial) m) {
+  return m.model == MODEL_WARD || m.model == MODEL_ASHIKHMIN_SHIRLEY || m.model == MODEL_KAJIYA_KAY ||
+         (m.model == MODEL_COOK_TORRANCE && m.anisotropy != 0.0f);
+}
+
 // What ambient light reflects: base_color for cook-torrance (glTF), the ambient colour for
 // every other model.
 SL_INLINE vec3 ambientReflectance(SL_IN(SurfaceMaterial) m) {

@@ -92,9 +92,16 @@ void flushFragments(const FrameContext& frame, TileBuffer& tile) {
     for (int k = 0; k < kLaneValues; ++k) tile.lanes.values[k][l] = tile.lanes.values[k][tile.laneCount - 1];
   if (frame.shadows) shadowLanes(frame, tile.lanes, tile.laneCount, true);
   shadeLanes(frame.view, tile.laneStep->constants, tile.lanes, true);
-  for (int l = 0; l < tile.laneCount; ++l)
-    writeFragment(frame, *tile.laneStep, tile, tile.lanePixel[std::size_t(l)], tile.laneMask[std::size_t(l)],
-                  glm::vec3(tile.lanes.color[0][l], tile.lanes.color[1][l], tile.lanes.color[2][l]));
+  const ShadeLanes& s = tile.lanes;
+  if (tile.samples == 1 && !tile.laneStep->blend && !frame.countWrites) {  // writeFragment's common case
+    for (int l = 0; l < tile.laneCount; ++l)
+      tile.color[tile.lanePixel[std::size_t(l)]] = glm::vec4(s.color[0][l], s.color[1][l], s.color[2][l], 1.0f);
+    tile.fragments += std::uint64_t(tile.laneCount);
+  } else {
+    for (int l = 0; l < tile.laneCount; ++l)
+      writeFragment(frame, *tile.laneStep, tile, tile.lanePixel[std::size_t(l)], tile.laneMask[std::size_t(l)],
+                    glm::vec3(s.color[0][l], s.color[1][l], s.color[2][l]));
+  }
   tile.laneCount = 0;
 }
 
@@ -163,7 +170,7 @@ void emitFragments(const FrameContext& frame, const TriangleSource& source, cons
     flushFragments(frame, tile);
     tile.laneStep = &step;
   }
-  const AttributePlanes planes = attributePlanes(tri, v, kVaryingPosition, kLaneValues, frame.perspective);
+  const AttributePlanes planes = attributePlanes(tri, v, kVaryingPosition, phongValueCount(step), frame.perspective);
   const glm::vec3 ng = frame.shadows ? faceNormal(v) : glm::vec3(0.0f);
   for (int first = 0; first < n;) {
     const int count = std::min(kLanes - tile.laneCount, n - first);

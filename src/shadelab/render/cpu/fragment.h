@@ -126,6 +126,11 @@ inline bool defersDepth(const FrameContext& frame, const StepShading& step) {
   return step.blend ||
          (step.textures && !frame.depthLight && step.textures->alphaMode == scene::AlphaMode::Mask);
 }
+// How many of ShadeLanes::values a step's phong fragments interpolate: the tangent only
+// for a model that reads it.
+inline int phongValueCount(const StepShading& step) {
+  return shading::usesTangentFrame(step.constants.surface) ? kLaneValues : kLaneValuesUntangented;
+}
 // One phong fragment with its interpolated values (rows of ShadeLanes::values) and its
 // triangle's face normal (faceNormal; used with shadows).
 void pushPhongFragment(const FrameContext& frame, const StepShading& step, TileBuffer& tile, std::uint16_t pixel,

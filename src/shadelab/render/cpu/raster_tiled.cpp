@@ -47,8 +47,12 @@ void rasterizeTiled(const FrameContext& frame, const TriangleSource& source, con
     const bool directFlat = direct && frame.shading == scene::Shading::Flat;
     const bool directGouraud = direct && frame.shading == scene::Shading::Gouraud;
     const bool directDepth = frame.depthLight != nullptr;  // the shadow pass: never blended
-    AttributePlanes planes;  // gouraud: colours; shadow pass: world positions
+    // Opaque phong fragments go from the depth test straight into the tile's lanes (what
+    // emitFragments does with the fragment list).
+    const bool directPhong = direct && !directDepth && frame.shading == scene::Shading::Phong;
+    AttributePlanes planes;  // gouraud: colours; phong: position, normal (tangent); shadow pass: world positions
     bool planesReady = false;
+    glm::vec3 geometricNormal(0.0f);  // phong with shadows
     const glm::vec4 flatColor = directFlat ? glm::vec4(source.flatColor(), 1.0f) : glm::vec4(0.0f);
     // E_i(c) = E_i(c0) + a_i 256 (c - c0) >= thr_i at the pixel centres of row r.
     const std::int64_t X0 = std::int64_t(c0) * kSubpixelOne + kHalfPixel;
@@ -134,6 +138,44 @@ void rasterizeTiled(const FrameContext& frame, const TriangleSource& source, con
               ++tile.fragments;
             }
           }
+        }
+        continue;
+      }
+      if (directPhong) {
+        if (!planesReady) {
+          const std::array<Varyings, 3> v = source.varyings(tri);
+          planes = attributePlanes(tri, v, kVaryingPosition, phongValueCount(*source.step), frame.perspective);
+          if (frame.shadows) geometricNormal = faceNormal(v);
+          if (tile.laneStep != source.step) {
+            flushFragments(frame, tile);
+            tile.laneStep = source.step;
+          }
+          planesReady = true;
+        }
+        std::int32_t dX[kTileSize];
+        std::uint16_t pixel[kTileSize];
+        int passed = 0;
+        for (int i = 0; i < count; ++i) {
+          float& d = depth[first + i - tile.x0];
+          if (z[i] < d) {  // GL_LESS
+            d = z[i];
+            dX[passed] = dX0 + i * kSubpixelOne;
+            pixel[passed] = std::uint16_t(tile.index(first + i - tile.x0, r - tile.y0));
+            ++passed;
+          }
+        }
+        std::int32_t dYs[kTileSize];
+        std::fill_n(dYs, passed, std::int32_t(Y - tri.y[0]));
+        for (int j = 0; j < passed;) {
+          const int l = tile.laneCount, n = std::min(kLanes - l, passed - j);
+          interpolateLanes(planes, dX + j, dYs + j, n, &tile.lanes.values[0][l]);
+          std::copy_n(pixel + j, n, &tile.lanePixel[std::size_t(l)]);
+          std::fill_n(&tile.laneMask[std::size_t(l)], n, std::uint8_t(1));
+          if (frame.shadows)
+            for (int k = 0; k < 3; ++k) std::fill_n(&tile.lanes.geometricNormal[k][l], n, geometricNormal[k]);
+          tile.laneCount += n;
+          j += n;
+          if (tile.laneCount == kLanes) flushFragments(frame, tile);
         }
         continue;
       }

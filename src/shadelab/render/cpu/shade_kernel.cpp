@@ -17,6 +17,7 @@
 // variants does, by an ulp here and there (the agreement with GL is unaffected).
 #pragma GCC optimize("no-trapping-math")
 
+#include <array>
 #include <cmath>
 
 #if defined(__x86_64__) && defined(__GLIBC__)
@@ -37,6 +38,13 @@ namespace {
 
 using shading::PunctualLight;
 using shading::SurfaceMaterial;
+
+// The visibility row of an unshadowed light.
+alignas(64) const std::array<float, kLanes> kUnshadowed = [] {
+  std::array<float, kLanes> a{};
+  a.fill(1.0f);
+  return a;
+}();
 
 // Each instruction set's kernels, in a namespace of their own.
 #define SHADELAB_TARGET

@@ -15,13 +15,19 @@
 
 namespace shadelab::render::cpu {
 
-inline constexpr int kLanes = 16;
+// 64 lanes = four AVX-512 (eight AVX2) vectors per loop: the lighting is chains of square
+// roots and divisions, and one vector per loop (16 lanes) left the core waiting on each
+// chain's latency; four independent chains overlap.
+inline constexpr int kLanes = 64;
 
 // Rows of ShadeLanes::values: world position, normal, tangent (xyz, handedness w).
 inline constexpr int kLaneP = 0;
 inline constexpr int kLaneN = 3;
 inline constexpr int kLaneT = 6;
 inline constexpr int kLaneValues = 10;
+// Position and normal only: what a model that reads no tangent frame needs
+// (shading::usesTangentFrame); the tangent rows are then left as they are.
+inline constexpr int kLaneValuesUntangented = 6;
 // Rows of ShadeLanes::visibility: one per shadow-casting light.
 inline constexpr int kShadowRows = scene::kMaxShadowLights;
 
@@ -68,7 +74,7 @@ void shadeLanes(const ShadeFrameConstants& frame, const ShadeConstants& material
 // divided by it (the perspective-correct rule of the GL spec, section 14.6.1, eq. 14.9).
 inline constexpr int kMaxPlanes = kLaneValues + 1;
 struct AttributePlanes {
-  int count = 0;  // values written: 10 (phong) or 3 (gouraud colour)
+  int count = 0;  // values written: kLaneValues or kLaneValuesUntangented (phong), or 3 (a colour, a position)
   bool perspective = true;
   double q0[kMaxPlanes] = {};
   double dqdX[kMaxPlanes] = {};

@@ -41,8 +41,9 @@ SHADELAB_TARGET void lightLanesByType(const SurfaceMaterial& m, const PunctualLi
   }
 }
 
-// The frame of shaders/gl/lighting.glsl's shadeAll for every lane.
-template <bool Normalize, bool Orthographic>
+// The frame of shaders/gl/lighting.glsl's shadeAll for every lane; without `TangentFrame`
+// (a model that reads only n: shading::usesTangentFrame) t is left as it is and b zero.
+template <bool Normalize, bool Orthographic, bool TangentFrame>
 SHADELAB_KERNEL void frameLanes(const ShadeFrameConstants& f, const ShadeConstants& k, ShadeLanes& __restrict s,
                                 float (*__restrict b)[kLanes], float (*__restrict v)[kLanes]) {
   // Copied out of the structures so that the stores below cannot alias them.
@@ -52,19 +53,23 @@ SHADELAB_KERNEL void frameLanes(const ShadeFrameConstants& f, const ShadeConstan
     glm::vec3 n(s.values[kLaneN][i], s.values[kLaneN + 1][i], s.values[kLaneN + 2][i]);
     // Re-normalized: interpolation shortens the normal (the thesis listing's slip).
     if constexpr (Normalize) n = glm::normalize(n);
-    const glm::vec3 t(s.values[kLaneT][i], s.values[kLaneT + 1][i], s.values[kLaneT + 2][i]);
     const glm::vec3 p(s.values[kLaneP][i], s.values[kLaneP + 1][i], s.values[kLaneP + 2][i]);
-    const shading::ShadingFrame fr = shading::makeShadingFrame(n, t, s.values[kLaneT + 3][i], cosRotation, sinRotation);
     const glm::vec3 vv = shading::viewVector(p, eye, towardCamera, Orthographic);
-    s.values[kLaneN][i] = fr.n.x;
-    s.values[kLaneN + 1][i] = fr.n.y;
-    s.values[kLaneN + 2][i] = fr.n.z;
-    s.values[kLaneT][i] = fr.t.x;
-    s.values[kLaneT + 1][i] = fr.t.y;
-    s.values[kLaneT + 2][i] = fr.t.z;
-    b[0][i] = fr.b.x;
-    b[1][i] = fr.b.y;
-    b[2][i] = fr.b.z;
+    s.values[kLaneN][i] = n.x;
+    s.values[kLaneN + 1][i] = n.y;
+    s.values[kLaneN + 2][i] = n.z;
+    if constexpr (TangentFrame) {
+      const glm::vec3 t(s.values[kLaneT][i], s.values[kLaneT + 1][i], s.values[kLaneT + 2][i]);
+      const shading::ShadingFrame fr = shading::makeShadingFrame(n, t, s.values[kLaneT + 3][i], cosRotation, sinRotation);
+      s.values[kLaneT][i] = fr.t.x;
+      s.values[kLaneT + 1][i] = fr.t.y;
+      s.values[kLaneT + 2][i] = fr.t.z;
+      b[0][i] = fr.b.x;
+      b[1][i] = fr.b.y;
+      b[2][i] = fr.b.z;
+    } else {
+      b[0][i] = b[1][i] = b[2][i] = 0.0f;
+    }
     v[0][i] = vv.x;
     v[1][i] = vv.y;
     v[2][i] = vv.z;
@@ -78,12 +83,17 @@ SHADELAB_TARGET void shadeLanesBody(const ShadeFrameConstants& f, const ShadeCon
                                            bool normalizeNormal) {
   float b[3][kLanes];
   float v[3][kLanes];
-  if (normalizeNormal) {
-    if (f.orthographic) frameLanes<true, true>(f, k, s, b, v);
-    else frameLanes<true, false>(f, k, s, b, v);
-  } else {
-    if (f.orthographic) frameLanes<false, true>(f, k, s, b, v);
-    else frameLanes<false, false>(f, k, s, b, v);
+  const bool tangentFrame = shading::usesTangentFrame(k.surface);
+  const int variant = (normalizeNormal ? 4 : 0) | (f.orthographic ? 2 : 0) | (tangentFrame ? 1 : 0);
+  switch (variant) {
+    case 0: frameLanes<false, false, false>(f, k, s, b, v); break;
+    case 1: frameLanes<false, false, true>(f, k, s, b, v); break;
+    case 2: frameLanes<false, true, false>(f, k, s, b, v); break;
+    case 3: frameLanes<false, true, true>(f, k, s, b, v); break;
+    case 4: frameLanes<true, false, false>(f, k, s, b, v); break;
+    case 5: frameLanes<true, false, true>(f, k, s, b, v); break;
+    case 6: frameLanes<true, true, false>(f, k, s, b, v); break;
+    default: frameLanes<true, true, true>(f, k, s, b, v); break;
   }
   float compensation[kLanes];
   for (int i = 0; i < kLanes; ++i) compensation[i] = 0.0f;
@@ -95,12 +105,10 @@ SHADELAB_TARGET void shadeLanesBody(const ShadeFrameConstants& f, const ShadeCon
     }
   }
   const SurfaceMaterial& m = k.surface;
-  alignas(64) static const float kUnshadowed[kLanes] = {1.0f, 1.0f, 1.0f, 1.0f, 1.0f, 1.0f, 1.0f, 1.0f,
-                                                        1.0f, 1.0f, 1.0f, 1.0f, 1.0f, 1.0f, 1.0f, 1.0f};
   for (int l = 0; l < f.lightCount; ++l) {
     const PunctualLight& light = f.lights[l];
     const int row = f.lightShadow ? f.lightShadow[l] : -1;
-    const float* vis = row >= 0 ? s.visibility[row] : kUnshadowed;
+    const float* vis = row >= 0 ? s.visibility[row] : kUnshadowed.data();
     switch (m.model) {
       case shading::MODEL_LAMBERT: lightLanesByType<shading::MODEL_LAMBERT>(m, light, s, compensation, b, v, vis); break;
       case shading::MODEL_PHONG: lightLanesByType<shading::MODEL_PHONG>(m, light, s, compensation, b, v, vis); break;
@@ -140,11 +148,18 @@ SHADELAB_KERNEL void interpolateBody(const AttributePlanes& a, const std::int32_
 
 SHADELAB_TARGET void interpolateDispatch(const AttributePlanes& a, const std::int32_t* dX,
                                                 const std::int32_t* dY, int n, float* out) {
-  if (a.count == kLaneValues) {
-    if (a.perspective) interpolateBody<kLaneValues, true>(a, dX, dY, n, out);
-    else interpolateBody<kLaneValues, false>(a, dX, dY, n, out);
-  } else {
-    if (a.perspective) interpolateBody<3, true>(a, dX, dY, n, out);
-    else interpolateBody<3, false>(a, dX, dY, n, out);
+  switch (a.count) {
+    case kLaneValues:
+      if (a.perspective) interpolateBody<kLaneValues, true>(a, dX, dY, n, out);
+      else interpolateBody<kLaneValues, false>(a, dX, dY, n, out);
+      break;
+    case kLaneValuesUntangented:
+      if (a.perspective) interpolateBody<kLaneValuesUntangented, true>(a, dX, dY, n, out);
+      else interpolateBody<kLaneValuesUntangented, false>(a, dX, dY, n, out);
+      break;
+    default:  // 3: a colour or a position
+      if (a.perspective) interpolateBody<3, true>(a, dX, dY, n, out);
+      else interpolateBody<3, false>(a, dX, dY, n, out);
+      break;
   }
 }
