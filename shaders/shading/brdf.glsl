@@ -159,10 +159,14 @@ SL_INLINE float V_SmithGGXCorrelated_Anisotropic(float at, float ab, float ToV, 
 
 // ---- Reflection models ----------------------------------------------------------------
 
-// x^n for x >= 0, 0 at x = 0: GLSL leaves pow(0, n) undefined for n <= 0, so both
-// backends take 0 there.
+// x^n for x > 0 as GLSL defines pow, exp2(n log2 x) (GLSL 4.50 section 8.2; llvmpipe
+// computes it so), and 0 for x <= 0 (GLSL leaves pow(0, n) undefined for n <= 0, so both
+// backends take 0 there). log2 never sees x <= 0: the CPU backend's kernel computes every
+// lane, and a vectorized log2 takes a slow path there. exp2 and log2 vectorize far cheaper
+// than glibc's correctly rounded powf; the result differs from it by about n |log2 x| ulp.
 SL_INLINE float sl_powPositive(float x, float n) {
-  return x > 0.0f ? pow(x, n) : 0.0f;
+  float p = exp2(n * log2(x > 0.0f ? x : 1.0f));
+  return x > 0.0f ? p : 0.0f;
 }
 
 // Phong 1975, thesis eqs. 4-13..4-16: S = max(R.V, 0)^n with R = reflect(-L, N).
@@ -251,7 +255,7 @@ SL_INLINE vec3 evalAshikhminShirley(SL_IN(SurfaceMaterial) m, vec3 n, vec3 t, ve
   float exponent = sin2 > 0.0f ? (nu * ToH * ToH + nv * BoH * BoH) / sin2 : 0.5f * (nu + nv);
   vec3 F = F_Schlick(m.specular, VoH);
   float specNorm = sqrt((nu + 1.0f) * (nv + 1.0f)) / (8.0f * SL_PI);
-  vec3 spec = F * (specNorm * pow(NoH, exponent) / max(VoH * max(NoL, NoV), 1e-6f));
+  vec3 spec = F * (specNorm * sl_powPositive(NoH, exponent) / max(VoH * max(NoL, NoV), 1e-6f));
   vec3 diff = (28.0f / (23.0f * SL_PI)) * m.diffuse * (vec3(1.0f) - m.specular) *
               (1.0f - sl_pow5(1.0f - 0.5f * NoL)) * (1.0f - sl_pow5(1.0f - 0.5f * NoV));
   return (diff + spec) * NoL;

@@ -6,7 +6,7 @@
 //   of the lane loop by instantiating it per (model, light type): the loop's copy of the
 //   material and light gets the constant model/type, so only that path is compiled; the
 //   data-dependent branches that remain (n.l <= 0, x > 0 ? pow : 0, ...) are if-converted;
-// - pow and exp call glibc's vector math library (libmvec, declared below as
+// - pow, exp, exp2 and log2 call glibc's vector math library (libmvec, declared below as
 //   bits/math-vector.h declares them under -ffast-math), which the linker's libm.so
 //   script pulls in as needed;
 // - sqrt and the libmvec calls are vectorizable only when the compiler may assume that
@@ -24,6 +24,8 @@
 extern "C" {
 __attribute__((simd("notinbranch"))) float powf(float, float) noexcept;
 __attribute__((simd("notinbranch"))) float expf(float) noexcept;
+__attribute__((simd("notinbranch"))) float exp2f(float) noexcept;
+__attribute__((simd("notinbranch"))) float log2f(float) noexcept;
 }
 #endif
 
