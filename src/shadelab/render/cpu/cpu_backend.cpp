@@ -165,6 +165,12 @@ void rasterizeTiles(const FrameContext& f, std::vector<TileBuffer>& buffers, con
   const std::size_t tileCount = std::size_t(f.tilesX) * std::size_t(f.tilesY);
   fragments.assign(tileCount, 0);
   const auto raster = f.strategy == RasterStrategy::Scanline ? rasterizeScanline : rasterizeTiled;
+  // With one sample and every step opaque, a pixel's colour was written iff its depth is
+  // below the cleared 1 (GL_LESS), so the resolve picks colour or background by depth and
+  // the tile's colours need no clearing. Blending (and deferred depth) reads or leaves them.
+  const bool colorByDepth =
+      !target.texels && samples == 1 && !f.countWrites &&
+      std::none_of(f.steps.begin(), f.steps.end(), [&](const StepShading& st) { return defersDepth(f, st); });
   tbb::parallel_for(tbb::blocked_range<std::size_t>(0, tileCount, 1), [&](const tbb::blocked_range<std::size_t>& range) {
     TileBuffer& tile = buffers[std::size_t(tbb::this_task_arena::current_thread_index())];
     for (std::size_t ti = range.begin(); ti != range.end(); ++ti) {
@@ -185,7 +191,7 @@ void rasterizeTiles(const FrameContext& f, std::vector<TileBuffer>& buffers, con
           const std::size_t row = tile.index(0, y) * std::size_t(samples);
           const std::size_t n = std::size_t(tile.w) * std::size_t(samples);
           std::fill_n(tile.depth.begin() + std::ptrdiff_t(row), n, 1.0f);
-          std::fill_n(tile.color.begin() + std::ptrdiff_t(row), n, background);
+          if (!colorByDepth) std::fill_n(tile.color.begin() + std::ptrdiff_t(row), n, background);
           if (f.countWrites) std::fill_n(tile.writes.begin() + std::ptrdiff_t(row), n, std::uint16_t(0));
         }
       }
@@ -210,12 +216,22 @@ void rasterizeTiles(const FrameContext& f, std::vector<TileBuffer>& buffers, con
         glm::vec4* out = &target.image->at(tile.x0, imageRow);
         if (samples == 1) {
           const glm::vec4* in = &tile.color[tile.index(0, y)];
+          const float* depth = &tile.depth[tile.index(0, y)];
+          const int w = tile.w;
 #if defined(__SSE2__)
           // Streaming stores: the image is not read back here, so writing around the caches
           // saves reading every line of it into them first.
-          for (int x = 0; x < tile.w; ++x) _mm_stream_ps(&out[x].x, _mm_load_ps(&in[x].x));
+          if (colorByDepth) {
+            const __m128 bg = _mm_loadu_ps(&background.x);
+            for (int x = 0; x < w; ++x) {
+              const __m128 written = _mm_castsi128_ps(_mm_set1_epi32(depth[x] < 1.0f ? -1 : 0));
+              _mm_stream_ps(&out[x].x, _mm_or_ps(_mm_and_ps(written, _mm_load_ps(&in[x].x)), _mm_andnot_ps(written, bg)));
+            }
+          } else {
+            for (int x = 0; x < w; ++x) _mm_stream_ps(&out[x].x, _mm_load_ps(&in[x].x));
+          }
 #else
-          std::copy_n(in, tile.w, out);
+          for (int x = 0; x < w; ++x) out[x] = colorByDepth && !(depth[x] < 1.0f) ? background : in[x];
 #endif
         } else {
           for (int x = 0; x < tile.w; ++x) {

@@ -154,14 +154,26 @@ void rasterizeTiled(const FrameContext& frame, const TriangleSource& source, con
         }
         std::int32_t dX[kTileSize];
         std::uint16_t pixel[kTileSize];
+        float* spanDepth = depth + (first - tile.x0);
+        const std::uint16_t firstPixel = std::uint16_t(tile.index(first - tile.x0, r - tile.y0));
+        bool allPass = true;  // the common case (nearest surface, or first drawn): no compaction
+        for (int i = 0; i < count; ++i) allPass &= z[i] < spanDepth[i];
         int passed = 0;
-        for (int i = 0; i < count; ++i) {
-          float& d = depth[first + i - tile.x0];
-          if (z[i] < d) {  // GL_LESS
-            d = z[i];
-            dX[passed] = dX0 + i * kSubpixelOne;
-            pixel[passed] = std::uint16_t(tile.index(first + i - tile.x0, r - tile.y0));
-            ++passed;
+        if (allPass) {
+          for (int i = 0; i < count; ++i) {
+            spanDepth[i] = z[i];
+            dX[i] = dX0 + i * kSubpixelOne;
+            pixel[i] = std::uint16_t(firstPixel + i);
+          }
+          passed = count;
+        } else {
+          for (int i = 0; i < count; ++i) {
+            if (z[i] < spanDepth[i]) {  // GL_LESS
+              spanDepth[i] = z[i];
+              dX[passed] = dX0 + i * kSubpixelOne;
+              pixel[passed] = std::uint16_t(firstPixel + i);
+              ++passed;
+            }
           }
         }
         std::int32_t dYs[kTileSize];
