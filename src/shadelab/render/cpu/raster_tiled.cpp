@@ -72,9 +72,7 @@ void rasterizeTiled(const FrameContext& frame, const TriangleSource& source, con
       float z[kTileSize];
       const int first = int(lo), count = int(hi - lo) + 1;
       const std::int32_t dX0 = std::int32_t(std::int64_t(first) * kSubpixelOne + kHalfPixel - zPlane.x0);
-      const double dY = double(Y - zPlane.y0);
-      for (int i = 0; i < count; ++i)
-        z[i] = float(zPlane.z0 + zPlane.dzdX * double(dX0 + i * kSubpixelOne) + zPlane.dzdY * dY);
+      spanDepths(zPlane.z0, zPlane.dzdX, zPlane.dzdY * double(Y - zPlane.y0), dX0, count, z);
       if (directFlat) {
         glm::vec4* color = &tile.color[tile.index(0, r - tile.y0)];
         for (int i = 0; i < count; ++i) {
@@ -156,10 +154,10 @@ void rasterizeTiled(const FrameContext& frame, const TriangleSource& source, con
         std::uint16_t pixel[kTileSize];
         float* spanDepth = depth + (first - tile.x0);
         const std::uint16_t firstPixel = std::uint16_t(tile.index(first - tile.x0, r - tile.y0));
-        bool allPass = true;  // the common case (nearest surface, or first drawn): no compaction
-        for (int i = 0; i < count; ++i) allPass &= z[i] < spanDepth[i];
+        int failed = 0;  // none, the common case (nearest surface, or drawn first): no compaction
+        for (int i = 0; i < count; ++i) failed += z[i] < spanDepth[i] ? 0 : 1;
         int passed = 0;
-        if (allPass) {
+        if (failed == 0) {
           for (int i = 0; i < count; ++i) {
             spanDepth[i] = z[i];
             dX[i] = dX0 + i * kSubpixelOne;

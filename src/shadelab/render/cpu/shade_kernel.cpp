@@ -31,6 +31,7 @@ __attribute__((simd("notinbranch"))) float log2f(float) noexcept;
 
 #include <shadelab/render/cpu/shade_kernel.h>
 
+#include <shadelab/render/cpu/sample_pattern.h>
 #include <shadelab/shading/energy.h>
 #include <shadelab/shading/frame.h>
 
@@ -77,10 +78,12 @@ namespace avx512 {
 
 using ShadeFn = void (*)(const ShadeFrameConstants&, const ShadeConstants&, ShadeLanes&, bool);
 using InterpolateFn = void (*)(const AttributePlanes&, const std::int32_t*, const std::int32_t*, int, float*);
+using SpanDepthsFn = void (*)(double, double, double, std::int32_t, int, float*);
 
 struct Kernels {
   ShadeFn shade = baseline::shadeLanesBody;
   InterpolateFn interpolate = baseline::interpolateDispatch;
+  SpanDepthsFn spanDepths = baseline::spanDepthsBody;
   const char* isa = "x86-64";
 };
 
@@ -91,9 +94,9 @@ const Kernels& kernels() {
     __builtin_cpu_init();
     if (__builtin_cpu_supports("avx512f") && __builtin_cpu_supports("avx512vl") &&
         __builtin_cpu_supports("avx512bw") && __builtin_cpu_supports("avx512dq")) {
-      r = {avx512::shadeLanesBody, avx512::interpolateDispatch, "avx512"};
+      r = {avx512::shadeLanesBody, avx512::interpolateDispatch, avx512::spanDepthsBody, "avx512"};
     } else if (__builtin_cpu_supports("avx2") && __builtin_cpu_supports("fma")) {
-      r = {avx2::shadeLanesBody, avx2::interpolateDispatch, "avx2"};
+      r = {avx2::shadeLanesBody, avx2::interpolateDispatch, avx2::spanDepthsBody, "avx2"};
     }
 #endif
     return r;
@@ -111,6 +114,10 @@ void shadeLanes(const ShadeFrameConstants& frame, const ShadeConstants& material
 void interpolateLanes(const AttributePlanes& planes, const std::int32_t* dX, const std::int32_t* dY, int n,
                       float* out) {
   kernels().interpolate(planes, dX, dY, n, out);
+}
+
+void spanDepths(double z0, double dzdX, double zY, std::int32_t dX0, int count, float* z) {
+  kernels().spanDepths(z0, dzdX, zY, dX0, count, z);
 }
 
 const char* shadeKernelIsa() { return kernels().isa; }
