@@ -92,15 +92,12 @@ void rasterizeTiled(const FrameContext& frame, const TriangleSource& source, con
           planesReady = true;
         }
         float* texels = tile.texels + std::size_t(r - tile.y0) * tile.texelStride;
-        std::int32_t dX[kLanes], dYs[kLanes];
+        std::int32_t dX[kLanes];
         float p[3][kLanes];
         for (int i0 = 0; i0 < count; i0 += kLanes) {
           const int lanes = std::min(kLanes, count - i0);
-          for (int j = 0; j < lanes; ++j) {
-            dX[j] = dX0 + (i0 + j) * kSubpixelOne;
-            dYs[j] = std::int32_t(Y - tri.y[0]);
-          }
-          interpolateLanes(planes, dX, dYs, lanes, &p[0][0]);
+          for (int j = 0; j < lanes; ++j) dX[j] = dX0 + (i0 + j) * kSubpixelOne;
+          interpolateRow(planes, dX, std::int32_t(Y - tri.y[0]), lanes, &p[0][0]);
           for (int j = 0; j < lanes; ++j) {
             float& d = depth[first + i0 + j - tile.x0];
             if (z[i0 + j] < d) {  // GL_LESS
@@ -119,15 +116,12 @@ void rasterizeTiled(const FrameContext& frame, const TriangleSource& source, con
           planesReady = true;
         }
         glm::vec4* color = &tile.color[tile.index(0, r - tile.y0)];
-        std::int32_t dX[kLanes], dYs[kLanes];
+        std::int32_t dX[kLanes];
         float rgb[3][kLanes];
         for (int i0 = 0; i0 < count; i0 += kLanes) {
           const int lanes = std::min(kLanes, count - i0);
-          for (int j = 0; j < lanes; ++j) {
-            dX[j] = dX0 + (i0 + j) * kSubpixelOne;
-            dYs[j] = std::int32_t(Y - tri.y[0]);
-          }
-          interpolateLanes(planes, dX, dYs, lanes, &rgb[0][0]);
+          for (int j = 0; j < lanes; ++j) dX[j] = dX0 + (i0 + j) * kSubpixelOne;
+          interpolateRow(planes, dX, std::int32_t(Y - tri.y[0]), lanes, &rgb[0][0]);
           for (int j = 0; j < lanes; ++j) {
             float& d = depth[first + i0 + j - tile.x0];
             if (z[i0 + j] < d) {  // GL_LESS
@@ -174,11 +168,9 @@ void rasterizeTiled(const FrameContext& frame, const TriangleSource& source, con
             }
           }
         }
-        std::int32_t dYs[kTileSize];
-        std::fill_n(dYs, passed, std::int32_t(Y - tri.y[0]));
         for (int j = 0; j < passed;) {
           const int l = tile.laneCount, n = std::min(kLanes - l, passed - j);
-          interpolateLanes(planes, dX + j, dYs + j, n, &tile.lanes.values[0][l]);
+          interpolateRow(planes, dX + j, std::int32_t(Y - tri.y[0]), n, &tile.lanes.values[0][l]);
           std::copy_n(pixel + j, n, &tile.lanePixel[std::size_t(l)]);
           std::fill_n(&tile.laneMask[std::size_t(l)], n, std::uint8_t(1));
           if (frame.shadows)

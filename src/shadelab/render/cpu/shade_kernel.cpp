@@ -78,11 +78,13 @@ namespace avx512 {
 
 using ShadeFn = void (*)(const ShadeFrameConstants&, const ShadeConstants&, ShadeLanes&, bool);
 using InterpolateFn = void (*)(const AttributePlanes&, const std::int32_t*, const std::int32_t*, int, float*);
+using InterpolateRowFn = void (*)(const AttributePlanes&, const std::int32_t*, std::int32_t, int, float*);
 using SpanDepthsFn = void (*)(double, double, double, std::int32_t, int, float*);
 
 struct Kernels {
   ShadeFn shade = baseline::shadeLanesBody;
   InterpolateFn interpolate = baseline::interpolateDispatch;
+  InterpolateRowFn interpolateRow = baseline::interpolateRowDispatch;
   SpanDepthsFn spanDepths = baseline::spanDepthsBody;
   const char* isa = "x86-64";
 };
@@ -94,9 +96,9 @@ const Kernels& kernels() {
     __builtin_cpu_init();
     if (__builtin_cpu_supports("avx512f") && __builtin_cpu_supports("avx512vl") &&
         __builtin_cpu_supports("avx512bw") && __builtin_cpu_supports("avx512dq")) {
-      r = {avx512::shadeLanesBody, avx512::interpolateDispatch, avx512::spanDepthsBody, "avx512"};
+      r = {avx512::shadeLanesBody, avx512::interpolateDispatch, avx512::interpolateRowDispatch, avx512::spanDepthsBody, "avx512"};
     } else if (__builtin_cpu_supports("avx2") && __builtin_cpu_supports("fma")) {
-      r = {avx2::shadeLanesBody, avx2::interpolateDispatch, avx2::spanDepthsBody, "avx2"};
+      r = {avx2::shadeLanesBody, avx2::interpolateDispatch, avx2::interpolateRowDispatch, avx2::spanDepthsBody, "avx2"};
     }
 #endif
     return r;
@@ -114,6 +116,10 @@ void shadeLanes(const ShadeFrameConstants& frame, const ShadeConstants& material
 void interpolateLanes(const AttributePlanes& planes, const std::int32_t* dX, const std::int32_t* dY, int n,
                       float* out) {
   kernels().interpolate(planes, dX, dY, n, out);
+}
+
+void interpolateRow(const AttributePlanes& planes, const std::int32_t* dX, std::int32_t dY, int n, float* out) {
+  kernels().interpolateRow(planes, dX, dY, n, out);
 }
 
 void spanDepths(double z0, double dzdX, double zY, std::int32_t dX0, int count, float* z) {

@@ -86,6 +86,10 @@ struct AttributePlanes {
 void interpolateLanes(const AttributePlanes& planes, const std::int32_t* dX, const std::int32_t* dY, int n,
                       float* out);
 
+// interpolateLanes for fragments of one row (every dY the same), in fewer operations; the
+// values differ from interpolateLanes' by the rounding of a double.
+void interpolateRow(const AttributePlanes& planes, const std::int32_t* dX, std::int32_t dY, int n, float* out);
+
 // z[i] = float(z0 + dzdX (dX0 + 256 i) + zY) for i < count: a row of a depth plane
 // (fragment.h's DepthPlane, zY its dzdY term), rounded exactly as DepthPlane::at rounds.
 void spanDepths(double z0, double dzdX, double zY, std::int32_t dX0, int count, float* z);

@@ -146,6 +146,41 @@ SHADELAB_KERNEL void interpolateBody(const AttributePlanes& a, const std::int32_
   }
 }
 
+// interpolateBody along a row (one dY): the dY terms once, then one FMA per value.
+template <int Count, bool Perspective>
+SHADELAB_KERNEL void interpolateRowBody(const AttributePlanes& a, const std::int32_t* dX, std::int32_t dY, int n,
+                                        float* out) {
+  double row[kMaxPlanes];
+  for (int k = 0; k <= Count; ++k) row[k] = a.q0[k] + a.dqdY[k] * double(dY);
+  for (int i = 0; i < n; ++i) {
+    const double x = double(dX[i]);
+    if constexpr (Perspective) {
+      const double inv = 1.0 / (row[Count] + a.dqdX[Count] * x);
+      for (int k = 0; k < Count; ++k) out[k * kLanes + i] = float((row[k] + a.dqdX[k] * x) * inv);
+    } else {
+      for (int k = 0; k < Count; ++k) out[k * kLanes + i] = float(row[k] + a.dqdX[k] * x);
+    }
+  }
+}
+
+SHADELAB_TARGET void interpolateRowDispatch(const AttributePlanes& a, const std::int32_t* dX, std::int32_t dY, int n,
+                                            float* out) {
+  switch (a.count) {
+    case kLaneValues:
+      if (a.perspective) interpolateRowBody<kLaneValues, true>(a, dX, dY, n, out);
+      else interpolateRowBody<kLaneValues, false>(a, dX, dY, n, out);
+      break;
+    case kLaneValuesUntangented:
+      if (a.perspective) interpolateRowBody<kLaneValuesUntangented, true>(a, dX, dY, n, out);
+      else interpolateRowBody<kLaneValuesUntangented, false>(a, dX, dY, n, out);
+      break;
+    default:
+      if (a.perspective) interpolateRowBody<3, true>(a, dX, dY, n, out);
+      else interpolateRowBody<3, false>(a, dX, dY, n, out);
+      break;
+  }
+}
+
 SHADELAB_TARGET void interpolateDispatch(const AttributePlanes& a, const std::int32_t* dX,
                                                 const std::int32_t* dY, int n, float* out) {
   switch (a.count) {
