@@ -99,7 +99,7 @@ SL_INLINE LightSample sampleLight(SL_IN(PunctualLight) light, vec3 p) {
   }
   vec3 toLight = light.position - p;
   float d = length(toLight);
-  s.l = d > 0.0f ? toLight / d : vec3(0.0f, 1.0f, 0.0f);
+  s.l = d > 0.0f ? toLight * (1.0f / d) : vec3(0.0f, 1.0f, 0.0f);  // one division, not three
   s.distance = d;
   float k = distanceAttenuation(light.attenuation, d);
   if (light.type == LIGHT_SPOT) k *= spotFactor(dot(light.direction, -s.l), light.cosInner, light.cosOuter);
@@ -180,7 +180,7 @@ SL_INLINE float specularBlinnPhong(vec3 n, vec3 l, vec3 v, float shininess) {
   vec3 lv = l + v;
   float len = length(lv);
   if (len <= 0.0f) return 0.0f;
-  return sl_powPositive(max(dot(n, lv / len), 0.0f), shininess);
+  return sl_powPositive(max(dot(n, lv) / len, 0.0f), shininess);  // N.H, one division
 }
 
 // glTF 2.0 Appendix B metallic-roughness BRDF (times n.l), with optional multiple-scattering
