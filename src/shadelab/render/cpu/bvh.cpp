@@ -188,6 +188,8 @@ Bvh::Bvh(const std::vector<glm::vec3>& vertices) {
   }
 }
 
+float Bvh::extent() const { return m_nodes.empty() ? 0.0f : glm::length(m_nodes[0].hi - m_nodes[0].lo); }
+
 Bvh Bvh::fromScene(const scene::PreparedScene& scene) {
   std::vector<glm::vec3> vertices;
   vertices.reserve(scene.triangleCount() * 3);

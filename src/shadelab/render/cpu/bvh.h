@@ -51,6 +51,8 @@ class Bvh {
   std::optional<BvhHit> intersect(glm::vec3 origin, glm::vec3 dir, float tMax) const;
 
   std::size_t triangleCount() const { return m_triangles.size(); }
+  // The diagonal of the box around every triangle (0 when empty).
+  float extent() const;
   std::size_t nodeCount() const { return m_nodes.size(); }
   // Corner k (0..2) of triangle `triangle` (input order).
   glm::vec3 vertex(std::uint32_t triangle, int k) const;

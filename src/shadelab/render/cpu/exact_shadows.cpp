@@ -1,5 +1,7 @@
 #include <shadelab/render/cpu/exact_shadows.h>
 
+#include <glm/geometric.hpp>
+
 #include <bit>
 #include <cmath>
 #include <cstdint>
@@ -21,11 +23,12 @@ glm::vec3 offsetRayOrigin(glm::vec3 p, glm::vec3 n) {
   return out;
 }
 
-ExactShadows::ExactShadows(const scene::PreparedScene& scene) : m_bvh(Bvh::fromScene(scene)) {}
+ExactShadows::ExactShadows(const scene::PreparedScene& scene)
+    : m_bvh(Bvh::fromScene(scene)), m_lift(kFacetLift * m_bvh.extent()) {}
 
 float ExactShadows::visibility(const shading::PunctualLight& light, glm::vec3 p, glm::vec3 ng) const {
   if (light.type == shading::LIGHT_AMBIENT) return 1.0f;
-  const glm::vec3 origin = offsetRayOrigin(p, ng);
+  const glm::vec3 origin = offsetRayOrigin(p + m_lift * ng, ng);
   if (light.type == shading::LIGHT_DIRECTIONAL)
     return m_bvh.occluded(origin, -light.direction, std::numeric_limits<float>::infinity()) ? 0.0f : 1.0f;
   return m_bvh.occluded(origin, light.position - origin, 1.0f) ? 0.0f : 1.0f;
