@@ -34,6 +34,16 @@ ImageDiff compareImages(const Image& a, const Image& b, double tolerance) {
   return d;
 }
 
+double intersectionOverUnion(const std::vector<bool>& a, const std::vector<bool>& b, const std::vector<bool>& domain) {
+  std::size_t both = 0, either = 0;
+  for (std::size_t i = 0; i < a.size(); ++i) {
+    if (!domain[i]) continue;
+    both += a[i] && b[i] ? 1 : 0;
+    either += a[i] || b[i] ? 1 : 0;
+  }
+  return either == 0 ? 1.0 : double(both) / double(either);
+}
+
 TempDir::TempDir() {
   std::random_device rd;
   m_path = std::filesystem::temp_directory_path() /

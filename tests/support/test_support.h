@@ -1,10 +1,14 @@
 // Shared helpers for tests: image statistics, temporary folders, running the binary.
 #pragma once
 
+#include <shadelab/core/error.h>
 #include <shadelab/core/image.h>
+
+#include <gtest/gtest.h>
 
 #include <filesystem>
 #include <string>
+#include <vector>
 
 namespace shadelab::test {
 
@@ -15,6 +19,23 @@ struct ImageDiff {
 };
 // Compares RGB of two images of equal size; `tolerance` is in the images' units.
 ImageDiff compareImages(const Image& a, const Image& b, double tolerance);
+
+// |a and b| / |a or b| over the elements of two masks where `domain` holds; 1 when both
+// are empty there.
+double intersectionOverUnion(const std::vector<bool>& a, const std::vector<bool>& b, const std::vector<bool>& domain);
+
+// The message of the Error(BadInput) that `f` throws; fails the test when it throws none.
+template <class F>
+std::string badInputMessage(F&& f) {
+  try {
+    f();
+  } catch (const Error& e) {
+    EXPECT_EQ(e.exitCode(), ExitCode::BadInput);
+    return e.what();
+  }
+  ADD_FAILURE() << "no Error thrown";
+  return {};
+}
 
 // A fresh empty folder under the system temp dir, removed at destruction.
 class TempDir {

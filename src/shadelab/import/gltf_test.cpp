@@ -26,19 +26,8 @@ namespace {
 
 namespace fs = std::filesystem;
 using json = nlohmann::json;
+using test::badInputMessage;
 using test::TempDir;
-
-template <class F>
-std::string errorOf(F&& f) {
-  try {
-    f();
-  } catch (const Error& e) {
-    EXPECT_EQ(e.exitCode(), ExitCode::BadInput);
-    return e.what();
-  }
-  ADD_FAILURE() << "no Error thrown";
-  return {};
-}
 
 void writeBytes(const fs::path& path, const void* data, std::size_t size) {
   std::ofstream out(path, std::ios::binary);
@@ -423,7 +412,7 @@ TEST(GltfImport, InstancedMeshesAreCopiedPerNode) {
   EXPECT_EQ(m.meshes[0].worldFromObject[3], glm::vec4(5, 0, 0, 1));
   ImportOptions options;
   options.limits.maxTriangles = 1;
-  EXPECT_EQ(errorOf([&] { loadModel(dir / "m.gltf", options); }),
+  EXPECT_EQ(badInputMessage([&] { loadModel(dir / "m.gltf", options); }),
             (dir / "m.gltf").string() + ": nodes[1].mesh: 2 triangles; the limit is 1 (raise it with --max-triangles)");
 }
 
@@ -443,7 +432,7 @@ TEST_P(GltfErrors, NameTheJsonPath) {
   Builder b = triangleModel();
   GetParam().breakIt(b);
   const fs::path file = b.writeGltf(dir);
-  EXPECT_EQ(errorOf([&] { loadModel(file, {}); }), file.string() + ": " + GetParam().message);
+  EXPECT_EQ(badInputMessage([&] { loadModel(file, {}); }), file.string() + ": " + GetParam().message);
 }
 
 INSTANTIATE_TEST_SUITE_P(
@@ -537,10 +526,10 @@ TEST(GltfImport, BuffersMustHoldTheirByteLength) {
   Builder b = triangleModel();
   const fs::path file = b.writeGltf(dir);
   fs::resize_file(dir / "m.bin", 20);
-  EXPECT_EQ(errorOf([&] { loadModel(file, {}); }),
+  EXPECT_EQ(badInputMessage([&] { loadModel(file, {}); }),
             file.string() + ": buffers[0].byteLength: is 36 but the data holds only 20 bytes (truncated?)");
   fs::remove(dir / "m.bin");
-  EXPECT_EQ(errorOf([&] { loadModel(file, {}); }), file.string() + ": buffers[0].uri: 'm.bin' not found in the model's folder");
+  EXPECT_EQ(badInputMessage([&] { loadModel(file, {}); }), file.string() + ": buffers[0].uri: 'm.bin' not found in the model's folder");
 }
 
 TEST(GltfImport, BufferSymlinkOutOfTheFolderIsRefused) {
@@ -551,7 +540,7 @@ TEST(GltfImport, BufferSymlinkOutOfTheFolderIsRefused) {
   b.finishBuffer("link.bin");
   test::writeTextFile(dir / "model" / "m.gltf", b.doc.dump());
   fs::create_symlink(dir / "outside.bin", dir / "model" / "link.bin");
-  const std::string msg = errorOf([&] { loadModel(dir / "model" / "m.gltf", {}); });
+  const std::string msg = badInputMessage([&] { loadModel(dir / "model" / "m.gltf", {}); });
   EXPECT_NE(msg.find("buffers[0].uri: 'link.bin' resolves to " + fs::weakly_canonical(dir / "outside.bin").string() +
                      ", outside the model's folder (a symbolic link?); refused"),
             std::string::npos)
@@ -564,28 +553,28 @@ TEST(GltfImport, TruncatedGlbIsAnError) {
   std::vector<unsigned char> bytes = b.glbBytes();
   const fs::path file = dir / "t.glb";
   writeBytes(file, bytes.data(), bytes.size() - 8);
-  EXPECT_EQ(errorOf([&] { loadModel(file, {}); }),
+  EXPECT_EQ(badInputMessage([&] { loadModel(file, {}); }),
             file.string() + ": truncated .glb: the header says " + std::to_string(bytes.size()) + " bytes, the file has " +
                 std::to_string(bytes.size() - 8));
   writeBytes(file, bytes.data(), 10);
-  EXPECT_EQ(errorOf([&] { loadModel(file, {}); }), file.string() + ": truncated .glb: 10 bytes, the header alone is 12");
+  EXPECT_EQ(badInputMessage([&] { loadModel(file, {}); }), file.string() + ": truncated .glb: 10 bytes, the header alone is 12");
   // A chunk length past the end, with a consistent header.
   bytes[12] = 0xff;
   bytes[13] = 0xff;
   writeBytes(file, bytes.data(), bytes.size());
-  EXPECT_NE(errorOf([&] { loadModel(file, {}); }).find("truncated .glb: chunk 0 claims"), std::string::npos);
+  EXPECT_NE(badInputMessage([&] { loadModel(file, {}); }).find("truncated .glb: chunk 0 claims"), std::string::npos);
 }
 
 TEST(GltfImport, RootMustBeAnObject) {
   TempDir dir;
   test::writeTextFile(dir / "m.gltf", "[1, 2]");
-  EXPECT_EQ(errorOf([&] { loadModel(dir / "m.gltf", {}); }), (dir / "m.gltf").string() + ": (root): expected a JSON object, got an array");
+  EXPECT_EQ(badInputMessage([&] { loadModel(dir / "m.gltf", {}); }), (dir / "m.gltf").string() + ": (root): expected a JSON object, got an array");
 }
 
 TEST(GltfImport, InvalidJsonNamesTheLine) {
   TempDir dir;
   test::writeTextFile(dir / "m.gltf", "{\n  \"asset\": {\"version\": \"2.0\"},\n  \"nodes\": [,]\n}");
-  const std::string msg = errorOf([&] { loadModel(dir / "m.gltf", {}); });
+  const std::string msg = badInputMessage([&] { loadModel(dir / "m.gltf", {}); });
   EXPECT_EQ(msg.rfind((dir / "m.gltf").string() + ": invalid JSON: parse error at line 3, column 13", 0), 0u) << msg;
 }
 
@@ -624,7 +613,7 @@ TEST(GltfImport, ByteLimitRefusesBigAccessorsBeforeAllocating) {
   b.doc["accessors"].push_back({{"componentType", 5126}, {"type", "VEC3"}, {"count", 1ll << 40}});
   b.doc["meshes"][0]["primitives"][0]["attributes"]["NORMAL"] = 1;
   const fs::path file = b.writeGltf(dir);
-  const std::string msg = errorOf([&] { loadModel(file, {}); });
+  const std::string msg = badInputMessage([&] { loadModel(file, {}); });
   EXPECT_EQ(msg.rfind(file.string() + ": accessors[1]: needs 13.2 TB more", 0), 0u) << msg;
 }
 

@@ -15,21 +15,10 @@ namespace shadelab::import {
 namespace {
 
 namespace fs = std::filesystem;
+using test::badInputMessage;
 using test::TempDir;
 using test::writeTextFile;
 
-// The message of the Error(BadInput) that `f` throws; fails the test when it throws none.
-template <class F>
-std::string errorOf(F&& f) {
-  try {
-    f();
-  } catch (const Error& e) {
-    EXPECT_EQ(e.exitCode(), ExitCode::BadInput);
-    return e.what();
-  }
-  ADD_FAILURE() << "no Error thrown";
-  return {};
-}
 
 ImportedModel loadText(const TempDir& dir, const std::string& obj, const ImportOptions& options = {}) {
   writeTextFile(dir / "m.obj", obj);
@@ -211,7 +200,7 @@ class ObjErrors : public ::testing::TestWithParam<BadObj> {};
 
 TEST_P(ObjErrors, NameTheFileAndLine) {
   TempDir dir;
-  const std::string msg = errorOf([&] { loadText(dir, GetParam().text); });
+  const std::string msg = badInputMessage([&] { loadText(dir, GetParam().text); });
   EXPECT_EQ(msg, (dir / "m.obj").string() + ":" + GetParam().message);
 }
 
@@ -242,16 +231,16 @@ TEST(ObjImport, TruncatedFileIsAnErrorAtItsLastLine) {
   const std::string full = "v 0 0 0\nv 1 0 0\nv 0 1 0\nf 1/1 2/2 3/3\n";
   // Cut inside the last vertex: "v 0 1" has no z.
   const std::string cut = full.substr(0, full.find("v 0 1 0") + 5);
-  EXPECT_EQ(errorOf([&] { loadText(dir, cut); }), (dir / "m.obj").string() + ":3: expected z, got the end of the line");
+  EXPECT_EQ(badInputMessage([&] { loadText(dir, cut); }), (dir / "m.obj").string() + ":3: expected z, got the end of the line");
 }
 
 TEST(ObjImport, MtlErrorsNameTheMtlFileAndLine) {
   TempDir dir;
   writeTextFile(dir / "a.mtl", "newmtl x\nKd 1 0 0\nNs -3\n");
-  EXPECT_EQ(errorOf([&] { loadText(dir, "mtllib a.mtl\nv 0 0 0\nv 1 0 0\nv 0 1 0\nf 1 2 3\n"); }),
+  EXPECT_EQ(badInputMessage([&] { loadText(dir, "mtllib a.mtl\nv 0 0 0\nv 1 0 0\nv 0 1 0\nf 1 2 3\n"); }),
             fs::weakly_canonical(dir / "a.mtl").string() + ":3: Ns is -3.000000; expected a shininess >= 0");
   writeTextFile(dir / "a.mtl", "newmtl x\nillum 2.5\n");
-  EXPECT_EQ(errorOf([&] { loadText(dir, "mtllib a.mtl\nv 0 0 0\nv 1 0 0\nv 0 1 0\nf 1 2 3\n"); }),
+  EXPECT_EQ(badInputMessage([&] { loadText(dir, "mtllib a.mtl\nv 0 0 0\nv 1 0 0\nv 0 1 0\nf 1 2 3\n"); }),
             fs::weakly_canonical(dir / "a.mtl").string() + ":2: illum must be an integer in [0, 10]");
 }
 
@@ -300,20 +289,20 @@ TEST(ObjImport, ReferencesThatEscapeTheModelFolderAreRefused) {
     writeTextFile(obj, text);
     return loadModel(obj, {});
   };
-  EXPECT_EQ(errorOf([&] { load("mtllib ../outside.mtl\n" + tri); }),
+  EXPECT_EQ(badInputMessage([&] { load("mtllib ../outside.mtl\n" + tri); }),
             obj.string() + ":1: mtllib: '../outside.mtl' leaves the model's folder; refused");
-  EXPECT_EQ(errorOf([&] { load("mtllib /etc/passwd\n" + tri); }),
+  EXPECT_EQ(badInputMessage([&] { load("mtllib /etc/passwd\n" + tri); }),
             obj.string() + ":1: mtllib: '/etc/passwd' is an absolute path; only files inside the model's folder are read");
-  EXPECT_EQ(errorOf([&] { load("mtllib C:\\x.mtl\n" + tri); }),
+  EXPECT_EQ(badInputMessage([&] { load("mtllib C:\\x.mtl\n" + tri); }),
             obj.string() + ":1: mtllib: 'C:/x.mtl' is a URL or drive path; only relative files inside the model's folder are read");
   fs::create_symlink(dir / "outside.mtl", dir / "model" / "link.mtl");
-  const std::string linkMsg = errorOf([&] { load("mtllib link.mtl\n" + tri); });
+  const std::string linkMsg = badInputMessage([&] { load("mtllib link.mtl\n" + tri); });
   EXPECT_NE(linkMsg.find("'link.mtl' resolves to " + fs::weakly_canonical(dir / "outside.mtl").string() +
                          ", outside the model's folder (a symbolic link?); refused"),
             std::string::npos)
       << linkMsg;
   writeTextFile(dir / "model" / "in.mtl", "newmtl x\nmap_Kd ../outside.png\n");
-  EXPECT_NE(errorOf([&] { load("mtllib in.mtl\n" + tri); }).find(":2: map_Kd: '../outside.png' leaves the model's folder"),
+  EXPECT_NE(badInputMessage([&] { load("mtllib in.mtl\n" + tri); }).find(":2: map_Kd: '../outside.png' leaves the model's folder"),
             std::string::npos);
 }
 
@@ -323,14 +312,14 @@ TEST(ObjImport, LimitsRefuseLargeModelsAndNameTheFlag) {
   options.limits.maxTriangles = 2;
   const std::string quad = "v 0 0 0\nv 1 0 0\nv 1 1 0\nv 0 1 0\nf 1 2 3 4\n";
   EXPECT_EQ(loadText(dir, quad, options).triangleCount(), 2u);
-  EXPECT_EQ(errorOf([&] { loadText(dir, quad + "f 1 2 3\n", options); }),
+  EXPECT_EQ(badInputMessage([&] { loadText(dir, quad + "f 1 2 3\n", options); }),
             (dir / "m.obj").string() + ": f: 3 triangles; the limit is 2 (raise it with --max-triangles)");
   options = {};
   options.limits.maxBytes = 200;
-  const std::string msg = errorOf([&] { loadText(dir, quad + quad + quad, options); });
+  const std::string msg = badInputMessage([&] { loadText(dir, quad + quad + quad, options); });
   EXPECT_NE(msg.find("the limit is 200 B (raise it with --max-bytes)"), std::string::npos) << msg;
   options.limits.maxBytes = 10;
-  EXPECT_EQ(errorOf([&] { loadText(dir, quad, options); }),
+  EXPECT_EQ(badInputMessage([&] { loadText(dir, quad, options); }),
             (dir / "m.obj").string() + ": is " + std::to_string(quad.size()) + " bytes; the limit is 10 (raise it with --max-bytes)");
 }
 
@@ -348,9 +337,9 @@ TEST(ObjImport, IgnoredStatementsWarnOnce) {
 TEST(ObjImport, UnknownExtensionIsAnError) {
   TempDir dir;
   writeTextFile(dir / "m.ply", "ply\n");
-  EXPECT_EQ(errorOf([&] { loadModel(dir / "m.ply", {}); }),
+  EXPECT_EQ(badInputMessage([&] { loadModel(dir / "m.ply", {}); }),
             (dir / "m.ply").string() + ": unknown model format '.ply'; expected .obj, .gltf or .glb");
-  EXPECT_EQ(errorOf([&] { loadModel(dir / "none.obj", {}); }).rfind((dir / "none.obj").string() + ": cannot open", 0), 0u);
+  EXPECT_EQ(badInputMessage([&] { loadModel(dir / "none.obj", {}); }).rfind((dir / "none.obj").string() + ": cannot open", 0), 0u);
 }
 
 }  // namespace
