@@ -2,6 +2,8 @@
 // lobe, highlight size against roughness, and the direction of anisotropy.
 #include <shadelab/shading/shading.h>
 
+#include "support/shading_reference.h"
+
 #include <gtest/gtest.h>
 
 #include <cmath>
@@ -10,15 +12,13 @@
 namespace shadelab::shading {
 namespace {
 
-constexpr double kPi = 3.14159265358979323846;
-const vec3 kN(0.0f, 0.0f, 1.0f);
-const vec3 kT(1.0f, 0.0f, 0.0f);
-const vec3 kB(0.0f, 1.0f, 0.0f);
-
-vec3 inXz(double deg) {
-  const double r = deg * kPi / 180.0;
-  return vec3(float(std::sin(r)), 0.0f, float(std::cos(r)));
-}
+using test::ggxD;
+using test::inXz;
+using test::kB;
+using test::kN;
+using test::kPi;
+using test::kT;
+using test::smithV;
 
 // A direction in the upper hemisphere with n.l >= 0.05, from a seeded generator.
 vec3 randomUpper(std::mt19937& rng) {
@@ -96,16 +96,6 @@ TEST(Fresnel, SchlickGoesToOneAtGrazingAndF0AtNormal) {
     EXPECT_FLOAT_EQ(F_Schlick(vec3(f0), 1.0f).x, f0);
     EXPECT_NEAR(F_Schlick(vec3(f0), 0.5f).x, f0 + (1.0f - f0) / 32.0f, 1e-6f);
   }
-}
-
-double ggxD(double NoH, double alpha) {
-  const double a2 = alpha * alpha;
-  const double d = NoH * NoH * (a2 - 1.0) + 1.0;
-  return a2 / (kPi * d * d);
-}
-double smithV(double NoL, double NoV, double alpha) {
-  const double a2 = alpha * alpha;
-  return 0.5 / (NoL * std::sqrt(NoV * NoV * (1.0 - a2) + a2) + NoV * std::sqrt(NoL * NoL * (1.0 - a2) + a2));
 }
 
 TEST(CookTorrance, MetalsArePurelyTheSpecularLobe) {

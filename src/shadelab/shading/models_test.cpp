@@ -2,6 +2,8 @@
 // against expectations written from each model's closed form (not by calling brdf.glsl).
 #include <shadelab/shading/shading.h>
 
+#include "support/shading_reference.h"
+
 #include <gtest/gtest.h>
 
 #include <cmath>
@@ -9,14 +11,15 @@
 namespace shadelab::shading {
 namespace {
 
-constexpr double kPi = 3.14159265358979323846;
-const vec3 kN(0.0f, 0.0f, 1.0f);
-const vec3 kT(1.0f, 0.0f, 0.0f);
-const vec3 kB(0.0f, 1.0f, 0.0f);
+using test::ggxD;
+using test::inXz;
+using test::kB;
+using test::kN;
+using test::kPi;
+using test::kT;
+using test::rad;
+using test::smithV;
 
-double rad(double deg) { return deg * kPi / 180.0; }
-// The unit vector at `deg` from +Z in the xz-plane (positive toward +X).
-vec3 inXz(double deg) { return vec3(float(std::sin(rad(deg))), 0.0f, float(std::cos(rad(deg)))); }
 vec3 inYz(double deg) { return vec3(0.0f, float(std::sin(rad(deg))), float(std::cos(rad(deg)))); }
 
 SurfaceMaterial material(int model) {
@@ -201,17 +204,6 @@ TEST(Lights, ShadeLightMultipliesReflectionRadianceAndVisibility) {
 }
 
 // ---- Physically based models -----------------------------------------------------------
-
-// glTF 2.0 Appendix B, written out in double precision.
-double ggxD(double NoH, double alpha) {
-  const double a2 = alpha * alpha;
-  const double d = NoH * NoH * (a2 - 1.0) + 1.0;
-  return a2 / (kPi * d * d);
-}
-double smithV(double NoL, double NoV, double alpha) {
-  const double a2 = alpha * alpha;
-  return 0.5 / (NoL * std::sqrt(NoV * NoV * (1.0 - a2) + a2) + NoV * std::sqrt(NoL * NoL * (1.0 - a2) + a2));
-}
 
 TEST(CookTorrance, MatchesGltfAppendixBAtAnOffSpecularConfiguration) {
   SurfaceMaterial m = material(MODEL_COOK_TORRANCE);
