@@ -3,7 +3,8 @@
 # backends. Labels: `cpu` (no OpenGL), `gl` (needs EGL; llvmpipe is enough), `cli`.
 # A GL test without a context fails; set SHADELAB_SKIP_GL=1 to opt out explicitly.
 
-# Two support libraries so that layers below render test without linking it.
+# Support libraries by layer, so that layers below render test without linking it: helpers
+# for all (test_support), scene builders (test_scenes, tests/support/scenes.h), rendering.
 add_library(shadelab_test_support STATIC support/test_support.cpp)
 target_include_directories(shadelab_test_support PUBLIC ${PROJECT_SOURCE_DIR}/src ${PROJECT_SOURCE_DIR}/tests)
 target_link_libraries(shadelab_test_support PUBLIC shadelab_core GTest::gtest shadelab_options
@@ -15,6 +16,10 @@ target_compile_definitions(shadelab_test_support PUBLIC
   SHADELAB_TEST_DATA_DIR="${PROJECT_SOURCE_DIR}/tests/data"
   SHADELAB_BINARY_PATH="$<TARGET_FILE:shadelab>"
   SHADELAB_SCENES_DIR="${PROJECT_SOURCE_DIR}/scenes")
+# Scene builders shared by tests of several layers (tests/support/scenes.h): the scene layer.
+add_library(shadelab_test_scenes STATIC support/scenes.cpp)
+target_link_libraries(shadelab_test_scenes PUBLIC shadelab_test_support shadelab_scene
+  PRIVATE shadelab_warnings)
 
 function(shadelab_test_binary name label)
   cmake_parse_arguments(ARG "" "" "GLOBS;LIBS" ${ARGN})
@@ -36,13 +41,14 @@ endfunction()
 set(src ${PROJECT_SOURCE_DIR}/src/shadelab)
 # Binaries of the render layer and above also get the rendering helpers.
 set(render_support shadelab_test_render_support)
+set(scenes shadelab_test_scenes)
 shadelab_test_binary(core_tests cpu GLOBS ${src}/core/*_test.cpp LIBS shadelab_core)
 shadelab_test_binary(geometry_tests cpu GLOBS ${src}/geometry/*_test.cpp LIBS shadelab_geometry)
 shadelab_test_binary(shading_tests cpu GLOBS ${src}/shading/*_test.cpp LIBS shadelab_shading)
 shadelab_test_binary(scene_tests cpu GLOBS ${src}/scene/*_test.cpp LIBS shadelab_scene)
 shadelab_test_binary(import_tests cpu GLOBS ${src}/import/*_test.cpp LIBS shadelab_import shadelab_render_cpu)
-shadelab_test_binary(render_cpu_tests cpu GLOBS ${src}/render/cpu/*_test.cpp LIBS shadelab_render_cpu ${render_support})
-shadelab_test_binary(render_gl_tests gl GLOBS ${src}/render/gl/*_test.cpp LIBS shadelab_render_gl ${render_support})
+shadelab_test_binary(render_cpu_tests cpu GLOBS ${src}/render/cpu/*_test.cpp LIBS shadelab_render_cpu ${render_support} ${scenes})
+shadelab_test_binary(render_gl_tests gl GLOBS ${src}/render/gl/*_test.cpp LIBS shadelab_render_gl ${render_support} ${scenes})
 shadelab_test_binary(render_tests gl GLOBS ${src}/render/*_test.cpp LIBS shadelab_render ${render_support})
 shadelab_test_binary(lab_tests cpu GLOBS ${src}/lab/*_test.cpp LIBS shadelab_lab ${render_support})
 if(SHADELAB_BUILD_VIEWER)
@@ -53,7 +59,7 @@ if(SHADELAB_BUILD_VIEWER)
 endif()
 shadelab_test_binary(app_tests cpu GLOBS ${src}/app/*_test.cpp LIBS shadelab_app ${render_support})
 shadelab_test_binary(integration_tests gl GLOBS ${CMAKE_CURRENT_SOURCE_DIR}/integration/*_test.cpp
-  LIBS shadelab_lab ${render_support})
+  LIBS shadelab_lab ${render_support} ${scenes})
 shadelab_test_binary(cli_tests cli GLOBS ${CMAKE_CURRENT_SOURCE_DIR}/cli/*_test.cpp LIBS shadelab_core)
 if(TARGET cli_tests)
   add_dependencies(cli_tests shadelab)

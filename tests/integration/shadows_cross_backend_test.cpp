@@ -3,11 +3,11 @@
 // 3 (tests/integration/cross_backend_test.cpp): mean absolute difference of the encoded
 // images <= 0.5/255, >= 99.5% of the pixels within 2/255. Small images and maps.
 #include "support/render_support.h"
+#include "support/scenes.h"
 
 #include <shadelab/core/color.h>
 #include <shadelab/render/cpu/cpu_backend.h>
 #include <shadelab/scene/prepared_scene.h>
-#include <shadelab/scene/scene_json.h>
 
 #include <glm/common.hpp>
 #include <glm/geometric.hpp>
@@ -23,42 +23,16 @@ namespace {
 
 using render::BackendKind;
 using scene::ShadowFilter;
-
-constexpr double kMeanTolerance = 0.5 / 255.0;
-constexpr double kPixelTolerance = 2.0 / 255.0;
-constexpr double kFractionWithin = 0.995;
-
-// One Renderer for both backends and the GL maps.
-render::Renderer& renderer() {
-  static render::Renderer r;
-  return r;
-}
+using test::primitiveObject;
+using test::sharedRenderer;
+using test::shadowSettings;
 
 Image encoded(const scene::Scene& s, BackendKind backend) {
   render::RenderOptions o;
   o.backend = backend;
-  Image img = renderer().render(scene::prepareScene(s), o).image;
+  Image img = sharedRenderer().render(scene::prepareScene(s), o).image;
   applyOutputTransform(img, s.render.toneMap, s.render.exposure, s.render.encoding);
   return img;
-}
-
-scene::Object primitive(const char* name, glm::vec3 translate, float size = 1.0f) {
-  scene::Object o;
-  scene::PrimitiveSpec p;
-  p.primitive = name;
-  p.size = size;
-  p.radius = size;
-  o.mesh = p;
-  o.material = "m";
-  o.transform.translate = translate;
-  return o;
-}
-
-scene::ShadowSettings settings(ShadowFilter filter, int mapSize) {
-  scene::ShadowSettings s;
-  s.filter = filter;
-  s.mapSize = mapSize;
-  return s;
 }
 
 scene::Scene baseScene(int size) {
@@ -82,29 +56,17 @@ scene::Scene baseScene(int size) {
 // The scenes of src/shadelab/render/gl/shadows_test.cpp, seen in perspective.
 scene::Scene cubeOnAFloor(ShadowFilter filter) {
   scene::Scene s = baseScene(128);
-  s.objects = {primitive("plane", {0.0f, 0.0f, 0.0f}, 6.0f), primitive("cube", {0.0f, 0.5f, 0.0f}, 1.0f)};
-  scene::Light sun;
-  sun.type = shading::LIGHT_DIRECTIONAL;
-  sun.direction = glm::normalize(glm::vec3(1.0f, -1.5f, 0.6f));
-  sun.shadows = settings(filter, 1024);
-  sun.shadows->lightSize = 0.1f;
-  s.lights.push_back(sun);
+  s.objects = test::cubeOnAFloorObjects("m");
+  scene::ShadowSettings shadows = shadowSettings(filter, 1024);
+  shadows.lightSize = 0.1f;
+  s.lights.push_back(test::directionalLight(test::kCubeShadowSunDirection, shadows));
   return s;
 }
 
 scene::Scene spotOverASphere(ShadowFilter filter) {
   scene::Scene s = baseScene(128);
-  s.objects = {primitive("plane", {0.0f, 0.0f, 0.0f}, 8.0f), primitive("icosphere", {0.9f, 0.8f, 0.0f}, 0.4f)};
-  std::get<scene::PrimitiveSpec>(s.objects[1].mesh).subdivisions = 3;
-  scene::Light spot;
-  spot.type = shading::LIGHT_SPOT;
-  spot.position = {0.0f, 3.0f, 0.0f};
-  spot.direction = {0.0f, -1.0f, 0.0f};
-  spot.innerCone = 20.0f;
-  spot.outerCone = 25.0f;
-  spot.intensity = 6.0f;
-  spot.shadows = settings(filter, 1024);
-  s.lights.push_back(spot);
+  test::addSpotOverASphere(s, "m", 3, shadowSettings(filter, 1024));
+  s.lights.back().intensity = 6.0f;
   return s;
 }
 
@@ -113,22 +75,15 @@ scene::Scene spotOverASphere(ShadowFilter filter) {
 scene::Scene pointInABox(ShadowFilter filter) {
   scene::Scene s = baseScene(128);
   s.render.cull = scene::CullMode::None;
-  const glm::vec3 axes[5] = {{1, 0, 0}, {-1, 0, 0}, {0, 1, 0}, {0, -1, 0}, {0, 0, -1}};
-  const glm::vec3 rotations[5] = {{0, 0, 90}, {0, 0, -90}, {180, 0, 0}, {0, 0, 0}, {90, 0, 0}};
   const glm::vec3 light(0.1f, 0.2f, -0.1f);
-  for (int k = 0; k < 5; ++k) {
-    scene::Object wall = primitive("plane", 2.0f * axes[k], 4.0f);
-    wall.transform.rotate = rotations[k];
-    s.objects.push_back(wall);
-    const glm::vec3 a = axes[k];
-    s.objects.push_back(primitive("cube", light + 1.1f * a + 0.15f * glm::vec3(a.y + a.z, a.x + a.z, a.x), 0.4f));
-  }
-  s.objects.push_back(primitive("cube", light + glm::vec3(0.2f, -0.1f, 1.0f), 0.3f));  // toward the camera
+  for (const test::BoxWall& wall : test::kBoxWalls)
+    if (wall.axis.z <= 0.0f) test::addWallAndItsCaster(s, wall, light, "m");  // open toward +z, the camera
+  s.objects.push_back(primitiveObject("cube", light + glm::vec3(0.2f, -0.1f, 1.0f), 0.3f, "m"));  // toward the camera
   scene::Light bulb;
   bulb.type = shading::LIGHT_POINT;
   bulb.position = light;
   bulb.intensity = 3.0f;
-  bulb.shadows = settings(filter, 256);
+  bulb.shadows = shadowSettings(filter, 256);
   bulb.shadows->lightSize = 0.1f;
   s.lights.push_back(bulb);
   s.camera.position = {0.3f, 0.4f, 5.5f};
@@ -139,10 +94,7 @@ scene::Scene pointInABox(ShadowFilter filter) {
 
 // scenes/shadows.json at 160 x 120, one sample, every light's filter set to `filter`.
 scene::Scene shadowsScene(ShadowFilter filter) {
-  scene::Scene s = scene::loadSceneFile(SHADELAB_SCENES_DIR "/shadows.json");
-  s.render.width = 160;
-  s.render.height = 120;
-  s.render.samples = 1;
+  scene::Scene s = test::shippedShadowsScene(160, 120);
   for (scene::Light& l : s.lights)
     if (l.shadows) l.shadows->filter = filter;
   return s;
@@ -151,12 +103,12 @@ scene::Scene shadowsScene(ShadowFilter filter) {
 void expectAgreement(const scene::Scene& s, const std::string& name) {
   const Image gl = encoded(s, BackendKind::Gl);
   const Image cpu = encoded(s, BackendKind::Cpu);
-  const test::ImageDiff d = test::compareImages(gl, cpu, kPixelTolerance);
+  const test::ImageDiff d = test::compareImages(gl, cpu, test::kCrossBackendPixelTolerance);
   std::ostringstream trace;
   trace << name << " shading=" << scene::toString(s.render.shading) << " samples=" << s.render.samples;
   SCOPED_TRACE(trace.str());
-  EXPECT_LE(d.meanAbs, kMeanTolerance);
-  EXPECT_GE(d.fractionWithin, kFractionWithin);
+  EXPECT_LE(d.meanAbs, test::kCrossBackendMeanTolerance);
+  EXPECT_GE(d.fractionWithin, test::kCrossBackendFractionWithin);
 }
 
 // Not vacuous: the shadows darken a good part of the image.
@@ -223,7 +175,7 @@ TEST_F(ShadowsCrossBackend, BothBackendsRenderTheSameMaps) {
     for (scene::Light& l : s.lights)
       if (l.shadows) l.shadows->mapSize = std::min(l.shadows->mapSize, 512);  // images of 16 B a texel
     const scene::PreparedScene prepared = scene::prepareScene(s);
-    const std::vector<Image> gl = renderer().shadowMapImages(prepared);
+    const std::vector<Image> gl = sharedRenderer().shadowMapImages(prepared);
     render::cpu::CpuRenderer cpu;
     const std::vector<Image> mine = cpu.shadowMapImages(prepared);
     ASSERT_EQ(gl.size(), mine.size());

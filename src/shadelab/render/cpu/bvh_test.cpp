@@ -4,6 +4,8 @@
 
 #include <shadelab/scene/prepared_scene.h>
 
+#include "support/scenes.h"
+
 #include <glm/geometric.hpp>
 #include <gtest/gtest.h>
 
@@ -98,20 +100,11 @@ TEST(Bvh, KeepsInputOrderAndHandlesCoincidentAndEmptyInput) {
   EXPECT_FALSE(empty.intersect({0, 0, 0}, {0, 0, 1}, kInf));
 }
 
-scene::Object primitiveObject(const char* name, float size, glm::vec3 translate) {
-  scene::Object o;
-  scene::PrimitiveSpec p;
-  p.primitive = name;
-  p.size = size;
-  o.mesh = p;
-  o.transform.translate = translate;
-  return o;
-}
-
-// A unit cube resting on a floor (its base [-0.5, 0.5]^2 at y = 0).
+// A unit cube resting on an 8 x 8 floor (its base [-0.5, 0.5]^2 at y = 0), no materials.
 scene::Scene cubeOnAFloor() {
   scene::Scene s;
-  s.objects = {primitiveObject("plane", 8.0f, {0.0f, 0.0f, 0.0f}), primitiveObject("cube", 1.0f, {0.0f, 0.5f, 0.0f})};
+  s.objects = {test::primitiveObject("plane", {0.0f, 0.0f, 0.0f}, 8.0f, ""),
+               test::primitiveObject("cube", {0.0f, 0.5f, 0.0f}, 1.0f, "")};
   return s;
 }
 
@@ -132,26 +125,12 @@ TEST(Bvh, FromSceneHoldsTheWorldSpaceTriangles) {
 // Whether the segment from q toward the light (to `to`, or along `dir` forever) crosses the
 // box [-0.5, 0.5] x [0, 1] x [-0.5, 0.5]: slabs, analytically.
 bool segmentHitsUnitCube(glm::vec3 q, glm::vec3 dir, float tMax) {
-  float t0 = 0.0f, t1 = tMax;
-  const glm::vec3 lo(-0.5f, 0.0f, -0.5f), hi(0.5f, 1.0f, 0.5f);
-  for (int a = 0; a < 3; ++a) {
-    if (dir[a] == 0.0f) {
-      if (q[a] < lo[a] || q[a] > hi[a]) return false;
-      continue;
-    }
-    float ta = (lo[a] - q[a]) / dir[a], tb = (hi[a] - q[a]) / dir[a];
-    if (ta > tb) std::swap(ta, tb);
-    t0 = std::max(t0, ta);
-    t1 = std::min(t1, tb);
-  }
-  return t0 <= t1;
+  return test::rayHitsBox(q, dir, tMax, test::kFloorCubeMin, test::kFloorCubeMax);
 }
 
 TEST(ExactShadows, FloorShadowOfACubeIsItsAnalyticShadowVolume) {
   scene::Scene s = cubeOnAFloor();
-  scene::Light sun;
-  sun.type = shading::LIGHT_DIRECTIONAL;
-  sun.direction = glm::normalize(glm::vec3(1.0f, -1.5f, 0.6f));
+  const scene::Light sun = test::directionalLight(test::kCubeShadowSunDirection, std::nullopt);
   scene::Light bulb;
   bulb.type = shading::LIGHT_POINT;
   bulb.position = {-1.0f, 2.5f, 0.7f};

@@ -5,25 +5,31 @@
 #include <shadelab/render/cpu/cpu_backend.h>
 #include <shadelab/render/cpu/exact_shadows.h>
 
+#include "support/render_support.h"
+#include "support/scenes.h"
+
 #include <shadelab/core/error.h>
 #include <shadelab/scene/prepared_scene.h>
 #include <shadelab/scene/scene_json.h>
 #include <shadelab/scene/shadow_setup.h>
 
 #include <glm/geometric.hpp>
-#include <glm/matrix.hpp>
 #include <gmock/gmock.h>
 #include <gtest/gtest.h>
 
 #include <cmath>
 #include <cstring>
 #include <limits>
-#include <set>
 
 namespace shadelab::render::cpu {
 namespace {
 
 using scene::ShadowFilter;
+using test::cubeOnAFloorFromAbove;
+using test::intersectionOverUnion;
+using test::kCubeShadowSunDirection;
+using test::shadowSettings;
+using test::topDownFloorPoint;
 
 RenderOptions cpuOptions(int threads = 2, RasterStrategy strategy = RasterStrategy::Tiled) {
   RenderOptions o;
@@ -42,120 +48,30 @@ bool identical(const Image& a, const Image& b) {
          std::memcmp(a.pixels().data(), b.pixels().data(), a.pixels().size() * sizeof(glm::vec4)) == 0;
 }
 
-scene::Object primitive(const char* name, glm::vec3 translate, float size = 1.0f) {
-  scene::Object o;
-  scene::PrimitiveSpec p;
-  p.primitive = name;
-  p.size = size;
-  p.radius = size;
-  o.mesh = p;
-  o.material = "white";
-  o.transform.translate = translate;
-  return o;
-}
-
-scene::ShadowSettings settings(ShadowFilter filter, int mapSize) {
-  scene::ShadowSettings s;
-  s.filter = filter;
-  s.mapSize = mapSize;
-  return s;
-}
-
-// Lambert, white, no ambient term: a lit surface shows exactly n.l times the radiance.
-scene::Scene baseScene(int size) {
-  scene::Scene s;
-  scene::Material white;
-  white.model = shading::MODEL_LAMBERT;
-  white.diffuse = glm::vec3(1.0f);
-  white.ambient = glm::vec3(0.0f);
-  s.materials["white"] = white;
-  s.render.width = size;
-  s.render.height = size;
-  s.render.toneMap = ToneMap::Clamp;
-  return s;
-}
-
-// An orthographic camera looking down at (cx, 0, cz), `extent` world units across; image
-// up is -z, right is +x.
-void topDownCamera(scene::Scene& s, float cx, float cz, float extent) {
-  s.camera.projection = scene::Projection::Orthographic;
-  s.camera.position = {cx, 5.0f, cz};
-  s.camera.target = {cx, 0.0f, cz};
-  s.camera.up = {0.0f, 0.0f, -1.0f};
-  s.camera.height = extent;
-}
-
-// The point of the plane y = 0 that pixel (x, y)'s centre sees (topDownCamera).
-glm::vec3 floorPoint(const scene::Scene& s, int x, int y) {
-  const float h = s.camera.height, w = h * float(s.render.width) / float(s.render.height);
-  return {s.camera.target.x + ((float(x) + 0.5f) / float(s.render.width) - 0.5f) * w, 0.0f,
-          s.camera.target.z + ((float(y) + 0.5f) / float(s.render.height) - 0.5f) * h};
-}
-
-// Whether the ray q + t dir, t > 0, crosses the box [lo, hi] (slabs).
-bool rayHitsBox(glm::vec3 q, glm::vec3 dir, glm::vec3 lo, glm::vec3 hi) {
-  float t0 = 0.0f, t1 = std::numeric_limits<float>::infinity();
-  for (int a = 0; a < 3; ++a) {
-    if (dir[a] == 0.0f) {
-      if (q[a] < lo[a] || q[a] > hi[a]) return false;
-      continue;
-    }
-    float ta = (lo[a] - q[a]) / dir[a], tb = (hi[a] - q[a]) / dir[a];
-    if (ta > tb) std::swap(ta, tb);
-    t0 = std::max(t0, ta);
-    t1 = std::min(t1, tb);
-  }
-  return t0 <= t1;
-}
-
-double iou(const std::vector<bool>& a, const std::vector<bool>& b, const std::vector<bool>& domain) {
-  std::size_t both = 0, either = 0;
-  for (std::size_t i = 0; i < a.size(); ++i) {
-    if (!domain[i]) continue;
-    both += a[i] && b[i] ? 1 : 0;
-    either += a[i] || b[i] ? 1 : 0;
-  }
-  return either == 0 ? 1.0 : double(both) / double(either);
-}
-
-const glm::vec3 kSunDirection = glm::normalize(glm::vec3(1.0f, -1.5f, 0.6f));
-
-// A unit cube on a floor under a directional light, seen from above.
-scene::Scene cubeOnAFloor(const std::optional<scene::ShadowSettings>& shadows, int size = 256) {
-  scene::Scene s = baseScene(size);
-  s.objects = {primitive("plane", {0.0f, 0.0f, 0.0f}, 6.0f), primitive("cube", {0.0f, 0.5f, 0.0f}, 1.0f)};
-  scene::Light sun;
-  sun.type = shading::LIGHT_DIRECTIONAL;
-  sun.direction = kSunDirection;
-  sun.shadows = shadows;
-  s.lights = {sun};
-  topDownCamera(s, 0.5f, 0.3f, 3.2f);  // the cube's shadow reaches (1.17, 0.9)
-  return s;
-}
-
 // The floor's shadow (under half its lit value) against the cube's analytic shadow, pixels
 // within 1.5 pixels of the cube's footprint left out (its top hides them).
 double cubeShadowIou(const scene::Scene& s, const Image& img) {
   const int n = s.render.width;
   const float pixel = s.camera.height / float(n);
-  const float lit = glm::dot(glm::vec3(0.0f, 1.0f, 0.0f), -kSunDirection);
+  const float lit = glm::dot(glm::vec3(0.0f, 1.0f, 0.0f), -kCubeShadowSunDirection);
   std::vector<bool> rendered, analytic, domain;
   std::size_t shadowPixels = 0;
   for (int y = 0; y < n; ++y)
     for (int x = 0; x < n; ++x) {
-      const glm::vec3 q = floorPoint(s, x, y);
+      const glm::vec3 q = topDownFloorPoint(s, x, y);
       domain.push_back(std::abs(q.x) > 0.5f + 1.5f * pixel || std::abs(q.z) > 0.5f + 1.5f * pixel);
       rendered.push_back(img.at(x, y).x < 0.5f * lit);
-      analytic.push_back(rayHitsBox(q, -kSunDirection, {-0.5f, 0.0f, -0.5f}, {0.5f, 1.0f, 0.5f}));
+      analytic.push_back(test::rayHitsBox(q, -kCubeShadowSunDirection, std::numeric_limits<float>::infinity(),
+                                         test::kFloorCubeMin, test::kFloorCubeMax));
       shadowPixels += domain.back() && analytic.back() ? 1 : 0;
     }
   EXPECT_GT(shadowPixels, 4000u);
-  return iou(rendered, analytic, domain);
+  return intersectionOverUnion(rendered, analytic, domain);
 }
 
 TEST(CpuShadows, CubeShadowMatchesItsAnalyticProjection) {
   for (ShadowFilter filter : {ShadowFilter::Hard, ShadowFilter::Exact}) {
-    const scene::Scene s = cubeOnAFloor(settings(filter, 1024));
+    const scene::Scene s = cubeOnAFloorFromAbove(shadowSettings(filter, 1024));
     const Image img = render(s);
     // Exact: one ray per pixel against the very box; the map: within its texels.
     EXPECT_GE(cubeShadowIou(s, img), filter == ShadowFilter::Exact ? 0.995 : 0.97) << scene::toString(filter);
@@ -164,11 +80,11 @@ TEST(CpuShadows, CubeShadowMatchesItsAnalyticProjection) {
     const int n = s.render.width;
     int rows = 0;
     for (int y = 0; y < n; ++y) {
-      if (std::abs(floorPoint(s, 0, y).z) >= 0.45f) continue;
+      if (std::abs(topDownFloorPoint(s, 0, y).z) >= 0.45f) continue;
       int x = 0;
-      while (floorPoint(s, x, y).x <= 0.5f) ++x;
+      while (topDownFloorPoint(s, x, y).x <= 0.5f) ++x;
       int gap = 0;
-      const float lit = -kSunDirection.y;
+      const float lit = -kCubeShadowSunDirection.y;
       while (x < n && img.at(x, y).x >= 0.5f * lit) ++gap, ++x;
       EXPECT_LE(gap, 1) << "row " << y;
       ++rows;
@@ -182,33 +98,12 @@ TEST(CpuShadows, CubeShadowMatchesItsAnalyticProjection) {
 // the surfaces that face the light (ng.l > 0.1: at the terminator of a smooth-shaded mesh a
 // ray shadows facets that the map's bias keeps lit, docs/shadows.md).
 TEST(CpuShadows, ExactShadowsAgreeWithShadowMapsOnTheShadowsScene) {
-  scene::Scene file = scene::loadSceneFile(SHADELAB_SCENES_DIR "/shadows.json");
-  file.render.width = 200;
-  file.render.height = 150;
-  file.render.samples = 1;
+  scene::Scene file = test::shippedShadowsScene(200, 150);
   file.render.toneMap = ToneMap::Clamp;
   const scene::PreparedScene prepared = scene::prepareScene(file);
   const ExactShadows exact(prepared);
-  const glm::mat4 worldFromClip = glm::inverse(prepared.clipFromWorld);
   const int w = file.render.width, h = file.render.height;
-  // What each pixel's centre sees: the point and its geometric normal (toward the camera).
-  std::vector<std::optional<std::pair<glm::vec3, glm::vec3>>> seen;
-  for (int y = 0; y < h; ++y)
-    for (int x = 0; x < w; ++x) {
-      const glm::vec2 ndc((float(x) + 0.5f) / float(w) * 2.0f - 1.0f, 1.0f - (float(y) + 0.5f) / float(h) * 2.0f);
-      const glm::vec4 a = worldFromClip * glm::vec4(ndc, -1.0f, 1.0f), b = worldFromClip * glm::vec4(ndc, 1.0f, 1.0f);
-      const glm::vec3 o = glm::vec3(a) / a.w, dir = glm::vec3(b) / b.w - o;
-      const std::optional<BvhHit> hit = exact.bvh().intersect(o, dir, 1.0f);
-      if (!hit) {
-        seen.emplace_back();
-        continue;
-      }
-      const glm::vec3 v0 = exact.bvh().vertex(hit->triangle, 0);
-      glm::vec3 ng = glm::normalize(
-          glm::cross(exact.bvh().vertex(hit->triangle, 1) - v0, exact.bvh().vertex(hit->triangle, 2) - v0));
-      if (glm::dot(ng, dir) > 0.0f) ng = -ng;
-      seen.emplace_back(std::make_pair(o + hit->t * dir, ng));
-    }
+  const std::vector<std::optional<test::SurfaceHit>> seen = test::surfaceSeenByEachPixel(prepared, exact.bvh());
   int casters = 0;
   for (std::size_t light = 0; light < file.lights.size(); ++light) {
     if (!file.lights[light].shadows) continue;
@@ -233,7 +128,7 @@ TEST(CpuShadows, ExactShadowsAgreeWithShadowMapsOnTheShadowsScene) {
       for (int x = 0; x < w; ++x) {
         const auto& s = seen[std::size_t(y * w + x)];
         const glm::vec4 u = unshadowed.at(x, y);
-        domain.push_back(s && glm::dot(s->second, shading::sampleLight(resolved, s->first).l) > 0.1f &&
+        domain.push_back(s && glm::dot(s->normal, shading::sampleLight(resolved, s->point).l) > 0.1f &&
                          u.x + u.y + u.z > 0.01f);
       }
     one.lights[0].shadows->filter = ShadowFilter::Exact;
@@ -243,7 +138,7 @@ TEST(CpuShadows, ExactShadowsAgreeWithShadowMapsOnTheShadowsScene) {
     EXPECT_GT(shadowPixels, 500u) << "lights[" << light << "]";
     for (ShadowFilter filter : {ShadowFilter::Hard, ShadowFilter::Pcf}) {
       one.lights[0].shadows->filter = filter;
-      EXPECT_GE(iou(mask(render(one)), reference, domain), 0.97)
+      EXPECT_GE(intersectionOverUnion(mask(render(one)), reference, domain), 0.97)
           << "lights[" << light << "], " << scene::toString(filter);
     }
   }
@@ -254,11 +149,11 @@ TEST(CpuShadows, ExactShadowsAgreeWithShadowMapsOnTheShadowsScene) {
 // The -y face sees the cube's top (distance 2 at its centre) over exactly the texels whose
 // centres' directions cross it, the floor (distance >= 3) around it; the +y face nothing.
 TEST(CpuShadows, ShadowMapsHoldTheNearestSurfacesLightDepth) {
-  scene::Scene s = cubeOnAFloor(settings(ShadowFilter::Pcf, 128));
+  scene::Scene s = cubeOnAFloorFromAbove(shadowSettings(ShadowFilter::Pcf, 128));
   scene::Light bulb;
   bulb.type = shading::LIGHT_POINT;
   bulb.position = {0.0f, 3.0f, 0.0f};
-  bulb.shadows = settings(ShadowFilter::Hard, 64);
+  bulb.shadows = shadowSettings(ShadowFilter::Hard, 64);
   s.lights.push_back(bulb);
   const scene::PreparedScene p = scene::prepareScene(s);
   CpuRenderer renderer;
@@ -309,7 +204,7 @@ TEST(CpuShadows, SameImageForBothStrategiesAndAnyThreadCount) {
   exactSun.type = shading::LIGHT_DIRECTIONAL;
   exactSun.direction = {0.5f, -1.0f, -0.4f};
   exactSun.intensity = 0.3f;
-  exactSun.shadows = settings(ShadowFilter::Exact, 256);
+  exactSun.shadows = shadowSettings(ShadowFilter::Exact, 256);
   s.lights.push_back(exactSun);
   for (scene::Shading shading : {scene::Shading::Flat, scene::Shading::Gouraud, scene::Shading::Phong}) {
     for (int samples : {1, 4}) {
@@ -331,37 +226,26 @@ TEST(CpuShadows, SameImageForBothStrategiesAndAnyThreadCount) {
 // Phong shows the cube's shadow, also with filter exact.
 TEST(CpuShadows, ShadowsAreEvaluatedWhereTheLightingIs) {
   for (ShadowFilter filter : {ShadowFilter::Hard, ShadowFilter::Exact}) {
-    scene::Scene s = cubeOnAFloor(settings(filter, 1024), 96);
-    auto floorValues = [&](const Image& img) {
-      std::set<float> values;
-      for (int y = 0; y < 96; ++y)
-        for (int x = 0; x < 96; ++x) {
-          const glm::vec3 q = floorPoint(s, x, y);
-          if (std::abs(q.x) > 0.55f || std::abs(q.z) > 0.55f) values.insert(img.at(x, y).x);
-        }
-      return values;
-    };
+    scene::Scene s = cubeOnAFloorFromAbove(shadowSettings(filter, 1024), 96);
     s.render.shading = scene::Shading::Phong;
-    EXPECT_GT(floorValues(render(s)).size(), 1u);
+    EXPECT_GT(test::floorValuesAroundTheCube(s, render(s)).size(), 1u);
     s.render.shading = scene::Shading::Flat;
-    EXPECT_LE(floorValues(render(s)).size(), 2u);
+    EXPECT_LE(test::floorValuesAroundTheCube(s, render(s)).size(), 2u);
     s.render.shading = scene::Shading::Gouraud;
-    EXPECT_EQ(floorValues(render(s)).size(), 1u);
+    EXPECT_EQ(test::floorValuesAroundTheCube(s, render(s)).size(), 1u);
   }
 }
 
 // A surface nothing shadows looks the same with shadows on, bit for bit, for every filter.
 TEST(CpuShadows, ShadowsOnAnUnshadowedSurfaceChangeNothing) {
-  scene::Scene s = baseScene(64);
-  s.objects = {primitive("plane", {0.0f, 0.0f, 0.0f}, 2.0f)};
-  topDownCamera(s, 0.0f, 0.0f, 1.8f);
+  scene::Scene s = test::whitePlaneFromAbove(64);
   scene::Light sun;
   sun.type = shading::LIGHT_DIRECTIONAL;
   sun.direction = {0.3f, -1.0f, 0.2f};
   s.lights = {sun};
   const Image plain = render(s);
   for (ShadowFilter filter : {ShadowFilter::Hard, ShadowFilter::Pcf, ShadowFilter::Pcss, ShadowFilter::Exact}) {
-    s.lights[0].shadows = settings(filter, 512);
+    s.lights[0].shadows = shadowSettings(filter, 512);
     EXPECT_TRUE(identical(render(s), plain)) << scene::toString(filter);
   }
 }
@@ -369,7 +253,7 @@ TEST(CpuShadows, ShadowsOnAnUnshadowedSurfaceChangeNothing) {
 // One renderer across frames keeps the exact filter's BVH while the geometry is unchanged,
 // and rebuilds it when an object moves: its images are those of fresh renderers.
 TEST(CpuShadows, ExactShadowsFollowTheSceneAcrossFrames) {
-  scene::Scene s = cubeOnAFloor(settings(ShadowFilter::Exact, 256), 64);
+  scene::Scene s = cubeOnAFloorFromAbove(shadowSettings(ShadowFilter::Exact, 256), 64);
   scene::Scene moved = s;
   moved.objects[1].transform.translate = {0.4f, 0.5f, -0.3f};
   const scene::PreparedScene a = scene::prepareScene(s), b = scene::prepareScene(moved);
@@ -384,9 +268,9 @@ TEST(CpuShadows, ExactShadowsFollowTheSceneAcrossFrames) {
 
 // The statistics count the shadow pass's work too, as GL's queries do.
 TEST(CpuShadows, StatisticsIncludeTheShadowPass) {
-  scene::Scene s = cubeOnAFloor(std::nullopt, 64);
+  scene::Scene s = cubeOnAFloorFromAbove(std::nullopt, 64);
   const RenderResult plain = renderCPU(scene::prepareScene(s), cpuOptions());
-  s.lights[0].shadows = settings(ShadowFilter::Pcf, 128);
+  s.lights[0].shadows = shadowSettings(ShadowFilter::Pcf, 128);
   const RenderResult shadowed = renderCPU(scene::prepareScene(s), cpuOptions());
   EXPECT_EQ(shadowed.stats.vertexInvocations, 2 * plain.stats.vertexInvocations);  // every vertex, once more
   // Half the map's texels at least (the floor's projection) are written.
@@ -394,7 +278,7 @@ TEST(CpuShadows, StatisticsIncludeTheShadowPass) {
 }
 
 TEST(CpuShadows, AtMostEightLightsCastShadows) {
-  scene::Scene s = cubeOnAFloor(settings(ShadowFilter::Hard, 64), 32);
+  scene::Scene s = cubeOnAFloorFromAbove(shadowSettings(ShadowFilter::Hard, 64), 32);
   s.lights.assign(9, s.lights[0]);
   EXPECT_THAT([&] { render(s); }, ::testing::ThrowsMessage<Error>(::testing::HasSubstr("lights[8].shadows: at most 8")));
 }

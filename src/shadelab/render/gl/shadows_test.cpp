@@ -1,18 +1,17 @@
 // Shadow maps on the OpenGL backend (llvmpipe), asserted against analytic shadows and the
 // exact ray-cast ones (render/cpu/exact_shadows.h): issue 5's tests. Small images; each
 // needs an EGL context and fails without one, unless SHADELAB_SKIP_GL=1 opts out.
-#include "support/test_support.h"
+#include "support/render_support.h"
+#include "support/scenes.h"
 
 #include <shadelab/core/error.h>
 #include <shadelab/render/cpu/exact_shadows.h>
 #include <shadelab/render/gl/context_egl.h>
 #include <shadelab/render/gl/gl_renderer.h>
 #include <shadelab/scene/prepared_scene.h>
-#include <shadelab/scene/scene_json.h>
 #include <shadelab/scene/shadow_setup.h>
 
 #include <glm/geometric.hpp>
-#include <glm/matrix.hpp>
 #include <glm/trigonometric.hpp>
 #include <gmock/gmock.h>
 #include <gtest/gtest.h>
@@ -27,6 +26,15 @@ namespace shadelab {
 namespace {
 
 using scene::ShadowFilter;
+using test::cubeOnAFloorFromAbove;
+using test::directionalLight;
+using test::intersectionOverUnion;
+using test::kCubeShadowSunDirection;
+using test::primitiveObject;
+using test::shadowSettings;
+using test::topDownCamera;
+using test::whiteLambertScene;
+using test::whitePlaneFromAbove;
 
 class GlShadows : public ::testing::Test {
  protected:
@@ -61,57 +69,6 @@ class GlShadows : public ::testing::Test {
 std::unique_ptr<render::gl::HeadlessContext> GlShadows::s_context;
 std::unique_ptr<render::gl::GlRenderer> GlShadows::s_renderer;
 
-scene::Object primitive(const char* name, glm::vec3 translate, float size = 1.0f) {
-  scene::Object o;
-  scene::PrimitiveSpec p;
-  p.primitive = name;
-  p.size = size;
-  p.radius = size;
-  o.mesh = p;
-  o.material = "white";
-  o.transform.translate = translate;
-  return o;
-}
-
-scene::ShadowSettings settings(ShadowFilter filter, int mapSize) {
-  scene::ShadowSettings s;
-  s.filter = filter;
-  s.mapSize = mapSize;
-  return s;
-}
-
-scene::Light directional(glm::vec3 dir, std::optional<scene::ShadowSettings> shadows) {
-  scene::Light l;
-  l.type = shading::LIGHT_DIRECTIONAL;
-  l.direction = glm::normalize(dir);
-  l.shadows = shadows;
-  return l;
-}
-
-// Lambert, white, no ambient term: a lit surface shows exactly n.l times the radiance.
-scene::Scene baseScene(int size) {
-  scene::Scene s;
-  scene::Material white;
-  white.model = shading::MODEL_LAMBERT;
-  white.diffuse = glm::vec3(1.0f);
-  white.ambient = glm::vec3(0.0f);
-  s.materials["white"] = white;
-  s.render.width = size;
-  s.render.height = size;
-  s.render.toneMap = ToneMap::Clamp;
-  return s;
-}
-
-// An orthographic camera looking down at (cx, 0, cz), `extent` world units across; image
-// up is -z, right is +x.
-void topDownCamera(scene::Scene& s, float cx, float cz, float extent) {
-  s.camera.projection = scene::Projection::Orthographic;
-  s.camera.position = {cx, 5.0f, cz};
-  s.camera.target = {cx, 0.0f, cz};
-  s.camera.up = {0.0f, 0.0f, -1.0f};
-  s.camera.height = extent;
-}
-
 // The world point that pixel (x, y)'s centre sees on the plane through the camera target
 // perpendicular to the view (orthographic cameras).
 glm::vec3 orthoPixelPoint(const scene::Scene& s, int x, int y) {
@@ -124,50 +81,14 @@ glm::vec3 orthoPixelPoint(const scene::Scene& s, int x, int y) {
   return s.camera.target + right * sx + up * sy;
 }
 
-// Whether the ray q + t dir, 0 < t < tMax, crosses the box [lo, hi] (slabs, analytically).
-bool rayHitsBox(glm::vec3 q, glm::vec3 dir, float tMax, glm::vec3 lo, glm::vec3 hi) {
-  float t0 = 0.0f, t1 = tMax;
-  for (int a = 0; a < 3; ++a) {
-    if (dir[a] == 0.0f) {
-      if (q[a] < lo[a] || q[a] > hi[a]) return false;
-      continue;
-    }
-    float ta = (lo[a] - q[a]) / dir[a], tb = (hi[a] - q[a]) / dir[a];
-    if (ta > tb) std::swap(ta, tb);
-    t0 = std::max(t0, ta);
-    t1 = std::min(t1, tb);
-  }
-  return t0 <= t1;
-}
-
-double iou(const std::vector<bool>& a, const std::vector<bool>& b, const std::vector<bool>& domain) {
-  std::size_t both = 0, either = 0;
-  for (std::size_t i = 0; i < a.size(); ++i) {
-    if (!domain[i]) continue;
-    both += a[i] && b[i] ? 1 : 0;
-    either += a[i] || b[i] ? 1 : 0;
-  }
-  return either == 0 ? 1.0 : double(both) / double(either);
-}
-
 // --- A unit cube on a floor under a directional light --------------------------------------
 
-const glm::vec3 kSunDirection = glm::normalize(glm::vec3(1.0f, -1.5f, 0.6f));
-
-scene::Scene cubeOnAFloor(const std::optional<scene::ShadowSettings>& shadows, int size = 256) {
-  scene::Scene s = baseScene(size);
-  s.objects = {primitive("plane", {0.0f, 0.0f, 0.0f}, 6.0f), primitive("cube", {0.0f, 0.5f, 0.0f}, 1.0f)};
-  s.lights = {directional(kSunDirection, shadows)};
-  topDownCamera(s, 0.5f, 0.3f, 3.2f);  // the cube's shadow reaches (1.17, 0.9)
-  return s;
-}
-
 TEST_F(GlShadows, CubeShadowMatchesItsAnalyticProjectionAndTouchesTheCube) {
-  const scene::Scene s = cubeOnAFloor(settings(ShadowFilter::Hard, 1024));
+  const scene::Scene s = cubeOnAFloorFromAbove(shadowSettings(ShadowFilter::Hard, 1024));
   const Image img = render(s);
   const int n = s.render.width;
   const float pixel = s.camera.height / float(n);
-  const float lit = glm::dot(glm::vec3(0.0f, 1.0f, 0.0f), -kSunDirection);
+  const float lit = glm::dot(glm::vec3(0.0f, 1.0f, 0.0f), -kCubeShadowSunDirection);
   std::vector<bool> rendered(std::size_t(n * n)), analytic(std::size_t(n * n)), domain(std::size_t(n * n));
   for (int y = 0; y < n; ++y) {
     for (int x = 0; x < n; ++x) {
@@ -176,14 +97,14 @@ TEST_F(GlShadows, CubeShadowMatchesItsAnalyticProjectionAndTouchesTheCube) {
       // The cube's top hides its footprint; pixels within 1.5 of it are left out.
       domain[i] = std::abs(q.x) > 0.5f + 1.5f * pixel || std::abs(q.z) > 0.5f + 1.5f * pixel;
       rendered[i] = img.at(x, y).x < 0.5f * lit;
-      analytic[i] = rayHitsBox(q, -kSunDirection, std::numeric_limits<float>::infinity(), {-0.5f, 0.0f, -0.5f},
-                               {0.5f, 1.0f, 0.5f});
+      analytic[i] = test::rayHitsBox(q, -kCubeShadowSunDirection, std::numeric_limits<float>::infinity(),
+                                     test::kFloorCubeMin, test::kFloorCubeMax);
     }
   }
   std::size_t shadowPixels = 0;
   for (std::size_t i = 0; i < analytic.size(); ++i) shadowPixels += domain[i] && analytic[i] ? 1 : 0;
   ASSERT_GT(shadowPixels, 4000u);
-  EXPECT_GE(iou(rendered, analytic, domain), 0.97);
+  EXPECT_GE(intersectionOverUnion(rendered, analytic, domain), 0.97);
 
   // No peter-panning: across the footprint's edges on the shadow side (+x, +z), at most one
   // lit pixel between the cube and its shadow.
@@ -233,9 +154,7 @@ TEST_F(GlShadows, APlaneFacingTheLightDoesNotShadowItself) {
     const float a = glm::radians(degrees);
     const glm::vec3 toLight(std::sin(a), std::cos(a), 0.3f * std::sin(a));
     for (int kind : {shading::LIGHT_DIRECTIONAL, shading::LIGHT_SPOT, shading::LIGHT_POINT}) {
-      scene::Scene s = baseScene(128);
-      s.objects = {primitive("plane", {0.0f, 0.0f, 0.0f}, 2.0f)};
-      topDownCamera(s, 0.0f, 0.0f, 1.8f);
+      scene::Scene s = whitePlaneFromAbove(128);
       scene::Light l;
       l.type = kind;
       l.direction = glm::normalize(-toLight);
@@ -246,7 +165,7 @@ TEST_F(GlShadows, APlaneFacingTheLightDoesNotShadowItself) {
       const Image unshadowed = render(s);
       for (int mapSize : {512, 2048}) {
         for (ShadowFilter filter : {ShadowFilter::Hard, ShadowFilter::Pcf, ShadowFilter::Pcss}) {
-          s.lights[0].shadows = settings(filter, mapSize);
+          s.lights[0].shadows = shadowSettings(filter, mapSize);
           EXPECT_LT(falselyShadowed(render(s), unshadowed), 0.001)
               << degrees << " degrees, " << scene::lightTypeName(kind) << ", map " << mapSize << ", "
               << scene::toString(filter);
@@ -263,38 +182,24 @@ TEST_F(GlShadows, APlaneFacingTheLightDoesNotShadowItself) {
 // projects it, and is lit elsewhere. Each wall is viewed from outside, through its back
 // face (Lambert does not depend on the view).
 TEST_F(GlShadows, APointLightInABoxShadowsEachOfTheSixWalls) {
-  struct Wall {
-    glm::vec3 axis;    // outward
-    glm::vec3 rotate;  // turns the plane's +y normal to -axis (inward)
-    glm::vec3 up;      // camera up
-  };
-  const Wall walls[6] = {{{1, 0, 0}, {0, 0, 90}, {0, 1, 0}},   {{-1, 0, 0}, {0, 0, -90}, {0, 1, 0}},
-                         {{0, 1, 0}, {180, 0, 0}, {0, 0, -1}}, {{0, -1, 0}, {0, 0, 0}, {0, 0, -1}},
-                         {{0, 0, 1}, {-90, 0, 0}, {0, 1, 0}},  {{0, 0, -1}, {90, 0, 0}, {0, 1, 0}}};
+  // The camera's up for each of test::kBoxWalls.
+  const glm::vec3 ups[6] = {{0, 1, 0}, {0, 1, 0}, {0, 0, -1}, {0, 0, -1}, {0, 1, 0}, {0, 1, 0}};
   const glm::vec3 light(0.1f, 0.2f, -0.1f);
-  scene::Scene s = baseScene(96);
+  scene::Scene s = whiteLambertScene(96);
   s.render.cull = scene::CullMode::None;
   std::vector<glm::vec3> casters;
-  for (const Wall& w : walls) {
-    scene::Object o = primitive("plane", 2.0f * w.axis, 4.0f);
-    o.transform.rotate = w.rotate;
-    s.objects.push_back(o);
-    // Off the axis, so that each shadow sits off the wall's centre.
-    const glm::vec3 c = light + 1.1f * w.axis + 0.15f * glm::vec3(w.axis.y + w.axis.z, w.axis.x + w.axis.z, w.axis.x);
-    s.objects.push_back(primitive("cube", c, 0.4f));
-    casters.push_back(c);
-  }
+  for (const test::BoxWall& w : test::kBoxWalls) casters.push_back(test::addWallAndItsCaster(s, w, light, "white"));
   scene::Light bulb;
   bulb.type = shading::LIGHT_POINT;
   bulb.position = light;
-  bulb.shadows = settings(ShadowFilter::Pcf, 256);
+  bulb.shadows = shadowSettings(ShadowFilter::Pcf, 256);
   s.lights = {bulb};
   for (int k = 0; k < 6; ++k) {
-    const Wall& w = walls[k];
+    const test::BoxWall& w = test::kBoxWalls[k];
     s.camera.projection = scene::Projection::Orthographic;
     s.camera.position = 6.0f * w.axis;
     s.camera.target = 2.0f * w.axis;
-    s.camera.up = w.up;
+    s.camera.up = ups[k];
     s.camera.height = 3.9f;  // just inside the wall
     const Image img = render(s);
     scene::Scene open = s;
@@ -324,18 +229,10 @@ TEST_F(GlShadows, APointLightInABoxShadowsEachOfTheSixWalls) {
 // A sphere in a downward spot whose shadow would reach beyond the outer cone: the shadow
 // lies inside the cone, and matches the analytic one there.
 TEST_F(GlShadows, ASpotLightsShadowLiesInsideItsCone) {
-  scene::Scene s = baseScene(160);
-  s.objects = {primitive("plane", {0.0f, 0.0f, 0.0f}, 8.0f), primitive("icosphere", {0.9f, 0.8f, 0.0f}, 0.4f)};
-  std::get<scene::PrimitiveSpec>(s.objects[1].mesh).subdivisions = 4;
+  scene::Scene s = whiteLambertScene(160);
+  test::addSpotOverASphere(s, "white", 4, shadowSettings(ShadowFilter::Hard, 1024));
   topDownCamera(s, 0.6f, 0.0f, 3.2f);
-  scene::Light spot;
-  spot.type = shading::LIGHT_SPOT;
-  spot.position = {0.0f, 3.0f, 0.0f};
-  spot.direction = {0.0f, -1.0f, 0.0f};
-  spot.innerCone = 20.0f;
-  spot.outerCone = 25.0f;
-  spot.shadows = settings(ShadowFilter::Hard, 1024);
-  s.lights = {spot};
+  const scene::Light spot = s.lights[0];
   const Image img = render(s);
   scene::Scene open = s;
   open.lights[0].shadows.reset();
@@ -347,13 +244,14 @@ TEST_F(GlShadows, ASpotLightsShadowLiesInsideItsCone) {
     for (int x = 0; x < 160; ++x) {
       const glm::vec3 q = orthoPixelPoint(s, x, y);
       const bool dark = img.at(x, y).x < 0.5f * unshadowed.at(x, y).x;
-      const float angle = glm::degrees(std::atan2(std::hypot(q.x, q.z), 3.0f));
+      const float angle = glm::degrees(std::atan2(std::hypot(q.x, q.z), spot.position.y));
       // Beyond the cone plus a pixel, nothing is shadowed (nothing is lit).
       if (dark && angle > 25.0f + glm::degrees(pixel / 3.0f)) ++outside;
-      const glm::vec3 toLight = spot.position - q, toCentre = glm::vec3(0.9f, 0.8f, 0.0f) - q;
+      const glm::vec3 toLight = spot.position - q, toCentre = test::kSpotSphereCentre - q;
       const float along = glm::dot(toCentre, glm::normalize(toLight));
-      const bool blocked = along > 0.0f && glm::length(toCentre - along * glm::normalize(toLight)) < 0.4f;
-      const bool onSphere = std::hypot(q.x - 0.9f, q.z) < 0.4f + pixel;
+      const float r = test::kSpotSphereRadius;
+      const bool blocked = along > 0.0f && glm::length(toCentre - along * glm::normalize(toLight)) < r;
+      const bool onSphere = std::hypot(q.x - test::kSpotSphereCentre.x, q.z - test::kSpotSphereCentre.z) < r + pixel;
       domain.push_back(!onSphere && unshadowed.at(x, y).x > 0.01f);
       rendered.push_back(dark);
       analytic.push_back(blocked);
@@ -362,7 +260,7 @@ TEST_F(GlShadows, ASpotLightsShadowLiesInsideItsCone) {
   std::size_t shadowPixels = 0;
   for (std::size_t i = 0; i < analytic.size(); ++i) shadowPixels += domain[i] && analytic[i] ? 1 : 0;
   EXPECT_GT(shadowPixels, 300u);
-  EXPECT_GE(iou(rendered, analytic, domain), 0.9);  // a faceted sphere against the exact one
+  EXPECT_GE(intersectionOverUnion(rendered, analytic, domain), 0.9);  // a faceted sphere against the exact one
 }
 
 // --- Filters ------------------------------------------------------------------------------
@@ -371,16 +269,17 @@ TEST_F(GlShadows, ASpotLightsShadowLiesInsideItsCone) {
 // hard shadows jump from 0 to lit, PCF and PCSS ramp up monotonically (PCSS within 1%)
 // through several levels.
 TEST_F(GlShadows, PcfAndPcssEdgesAreGradedHardEdgesAreNot) {
-  scene::Scene s = baseScene(96);
-  s.objects = {primitive("plane", {0.0f, 0.0f, 0.0f}, 6.0f), primitive("plane", {0.0f, 1.0f, 0.0f}, 2.0f)};
+  scene::Scene s = whiteLambertScene(96);
+  s.objects = {primitiveObject("plane", {0.0f, 0.0f, 0.0f}, 6.0f, "white"),
+               primitiveObject("plane", {0.0f, 1.0f, 0.0f}, 2.0f, "white")};
   const glm::vec3 dir = glm::normalize(glm::vec3(0.3f, -1.0f, 0.1f));
   topDownCamera(s, 1.3f, 0.0f, 0.5f);  // the edge x = 1 falls at x = 1.3 on the floor
   const float lit = -dir.y;
   for (ShadowFilter filter : {ShadowFilter::Hard, ShadowFilter::Pcf, ShadowFilter::Pcss}) {
-    scene::ShadowSettings ss = settings(filter, 256);
+    scene::ShadowSettings ss = shadowSettings(filter, 256);
     ss.pcfSize = 5;
     ss.lightSize = 0.1f;
-    s.lights = {directional(dir, ss)};
+    s.lights = {directionalLight(dir, ss)};
     const Image img = render(s);
     int rampRows = 0;
     for (int y = 8; y < 88; y += 8) {
@@ -414,22 +313,13 @@ TEST_F(GlShadows, PcfAndPcssEdgesAreGradedHardEdgesAreNot) {
 // takes at most two values) and Gouraud once per vertex (its corners are all lit, so none);
 // Phong shows the cube's shadow.
 TEST_F(GlShadows, ShadowsAreEvaluatedWhereTheLightingIs) {
-  scene::Scene s = cubeOnAFloor(settings(ShadowFilter::Hard, 1024), 96);
-  auto floorValues = [&](const Image& img) {
-    std::set<float> values;
-    for (int y = 0; y < 96; ++y)
-      for (int x = 0; x < 96; ++x) {
-        const glm::vec3 q = orthoPixelPoint(s, x, y);
-        if (std::abs(q.x) > 0.55f || std::abs(q.z) > 0.55f) values.insert(img.at(x, y).x);
-      }
-    return values;
-  };
+  scene::Scene s = cubeOnAFloorFromAbove(shadowSettings(ShadowFilter::Hard, 1024), 96);
   s.render.shading = scene::Shading::Phong;
-  EXPECT_GT(floorValues(render(s)).size(), 1u);
+  EXPECT_GT(test::floorValuesAroundTheCube(s, render(s)).size(), 1u);
   s.render.shading = scene::Shading::Flat;
-  EXPECT_LE(floorValues(render(s)).size(), 2u);
+  EXPECT_LE(test::floorValuesAroundTheCube(s, render(s)).size(), 2u);
   s.render.shading = scene::Shading::Gouraud;
-  EXPECT_EQ(floorValues(render(s)).size(), 1u);
+  EXPECT_EQ(test::floorValuesAroundTheCube(s, render(s)).size(), 1u);
 }
 
 // --- Against exact shadows ----------------------------------------------------------------
@@ -437,10 +327,7 @@ TEST_F(GlShadows, ShadowsAreEvaluatedWhereTheLightingIs) {
 // scenes/shadows.json, one light at a time: the shadow mask of the map's hard and PCF shadows
 // against that of a shadow ray from the point each pixel's centre sees (the BVH), IoU >= 0.97.
 TEST_F(GlShadows, ShadowMapsAgreeWithExactShadowsOnTheShadowsScene) {
-  scene::Scene file = scene::loadSceneFile(SHADELAB_SCENES_DIR "/shadows.json");
-  file.render.width = 200;
-  file.render.height = 150;
-  file.render.samples = 1;
+  scene::Scene file = test::shippedShadowsScene(200, 150);
   file.render.toneMap = ToneMap::Clamp;
   std::vector<std::size_t> casters;
   for (std::size_t i = 0; i < file.lights.size(); ++i)
@@ -448,26 +335,8 @@ TEST_F(GlShadows, ShadowMapsAgreeWithExactShadowsOnTheShadowsScene) {
   ASSERT_EQ(casters.size(), 3u);  // one light of each kind
   const scene::PreparedScene prepared = scene::prepareScene(file);
   const render::cpu::ExactShadows exact(prepared);
-  const glm::mat4 worldFromClip = glm::inverse(prepared.clipFromWorld);
   const int w = file.render.width, h = file.render.height;
-  // What each pixel's centre sees: hit point and geometric normal (toward the camera).
-  std::vector<std::optional<std::pair<glm::vec3, glm::vec3>>> seen;
-  for (int y = 0; y < h; ++y)
-    for (int x = 0; x < w; ++x) {
-      const glm::vec2 ndc((float(x) + 0.5f) / float(w) * 2.0f - 1.0f, 1.0f - (float(y) + 0.5f) / float(h) * 2.0f);
-      const glm::vec4 a = worldFromClip * glm::vec4(ndc, -1.0f, 1.0f), b = worldFromClip * glm::vec4(ndc, 1.0f, 1.0f);
-      const glm::vec3 o = glm::vec3(a) / a.w, dir = glm::vec3(b) / b.w - o;
-      const std::optional<render::cpu::BvhHit> hit = exact.bvh().intersect(o, dir, 1.0f);
-      if (!hit) {
-        seen.emplace_back();
-        continue;
-      }
-      const glm::vec3 v0 = exact.bvh().vertex(hit->triangle, 0);
-      glm::vec3 ng = glm::normalize(glm::cross(exact.bvh().vertex(hit->triangle, 1) - v0,
-                                               exact.bvh().vertex(hit->triangle, 2) - v0));
-      if (glm::dot(ng, dir) > 0.0f) ng = -ng;
-      seen.emplace_back(std::make_pair(o + hit->t * dir, ng));
-    }
+  const std::vector<std::optional<test::SurfaceHit>> seen = test::surfaceSeenByEachPixel(prepared, exact.bvh());
   for (std::size_t light : casters) {
     scene::Scene one = file;
     one.lights = {file.lights[light]};
@@ -481,10 +350,10 @@ TEST_F(GlShadows, ShadowMapsAgreeWithExactShadowsOnTheShadowsScene) {
         const auto& s = seen[std::size_t(y * w + x)];
         // Cast shadows only: the terminator, where the smooth shading normal is lit and the
         // facet faces away (ng.l <= 0.1), is dark for a ray and lit for the map's bias.
-        const glm::vec3 l = s ? shading::sampleLight(resolved, s->first).l : glm::vec3(0.0f);
-        domain.push_back(s.has_value() && glm::dot(s->second, l) > 0.1f &&
+        const glm::vec3 l = s ? shading::sampleLight(resolved, s->point).l : glm::vec3(0.0f);
+        domain.push_back(s.has_value() && glm::dot(s->normal, l) > 0.1f &&
                          unshadowed.at(x, y).x + unshadowed.at(x, y).y + unshadowed.at(x, y).z > 0.01f);
-        reference.push_back(s && exact.visibility(resolved, s->first, s->second) == 0.0f);
+        reference.push_back(s && exact.visibility(resolved, s->point, s->normal) == 0.0f);
       }
     for (ShadowFilter filter : {ShadowFilter::Hard, ShadowFilter::Pcf}) {
       one.lights[0].shadows->filter = filter;
@@ -498,7 +367,7 @@ TEST_F(GlShadows, ShadowMapsAgreeWithExactShadowsOnTheShadowsScene) {
       std::size_t shadowPixels = 0;
       for (std::size_t i = 0; i < reference.size(); ++i) shadowPixels += domain[i] && reference[i] ? 1 : 0;
       EXPECT_GT(shadowPixels, 500u) << "lights[" << light << "]";
-      EXPECT_GE(iou(mapped, reference, domain), 0.97) << "lights[" << light << "], " << scene::toString(filter);
+      EXPECT_GE(intersectionOverUnion(mapped, reference, domain), 0.97) << "lights[" << light << "], " << scene::toString(filter);
     }
   }
 }
@@ -506,11 +375,11 @@ TEST_F(GlShadows, ShadowMapsAgreeWithExactShadowsOnTheShadowsScene) {
 // --- Maps, limits, errors -----------------------------------------------------------------
 
 TEST_F(GlShadows, ShadowMapImagesHoldEachLayersDepths) {
-  scene::Scene s = cubeOnAFloor(settings(ShadowFilter::Pcf, 128));
+  scene::Scene s = cubeOnAFloorFromAbove(shadowSettings(ShadowFilter::Pcf, 128));
   scene::Light bulb;
   bulb.type = shading::LIGHT_POINT;
   bulb.position = {0.0f, 3.0f, 0.0f};
-  bulb.shadows = settings(ShadowFilter::Hard, 64);
+  bulb.shadows = shadowSettings(ShadowFilter::Hard, 64);
   s.lights.push_back(bulb);
   const std::vector<Image> maps = shadowMaps(s);
   ASSERT_EQ(maps.size(), 7u);
@@ -538,7 +407,7 @@ TEST_F(GlShadows, ShadowMapImagesHoldEachLayersDepths) {
 }
 
 TEST_F(GlShadows, ExactFilterNeedsTheCpuBackend) {
-  scene::Scene s = cubeOnAFloor(settings(ShadowFilter::Exact, 256), 32);
+  scene::Scene s = cubeOnAFloorFromAbove(shadowSettings(ShadowFilter::Exact, 256), 32);
   try {
     render(s);
     FAIL() << "expected an error";
@@ -552,12 +421,10 @@ TEST_F(GlShadows, ExactFilterNeedsTheCpuBackend) {
 // Without shadows the program is the one of old; with them on a surface that nothing shades,
 // the image is the same.
 TEST_F(GlShadows, ShadowsOnAnUnshadowedSurfaceChangeNothing) {
-  scene::Scene s = baseScene(64);
-  s.objects = {primitive("plane", {0.0f, 0.0f, 0.0f}, 2.0f)};
-  topDownCamera(s, 0.0f, 0.0f, 1.8f);
-  s.lights = {directional({0.3f, -1.0f, 0.2f}, std::nullopt)};
+  scene::Scene s = whitePlaneFromAbove(64);
+  s.lights = {directionalLight({0.3f, -1.0f, 0.2f}, std::nullopt)};
   const Image plain = render(s);
-  s.lights[0].shadows = settings(ShadowFilter::Pcf, 512);
+  s.lights[0].shadows = shadowSettings(ShadowFilter::Pcf, 512);
   EXPECT_LE(test::compareImages(render(s), plain, 0.0).maxAbs, 1e-6);
 }
 
