@@ -4,11 +4,11 @@
 // at most 0.5/255 and at least 99.5% of the pixels are within 2/255. Differences are allowed
 // only where coverage rules differ (silhouettes) and float rounding flips a pixel.
 #include "support/render_support.h"
+#include "support/scenes.h"
 
 #include <shadelab/scene/default_scene.h>
 #include <shadelab/shading/shading.h>
 
-#include <glm/geometric.hpp>
 #include <gtest/gtest.h>
 
 #include <cmath>
@@ -19,9 +19,7 @@ namespace {
 
 using render::BackendKind;
 
-constexpr double kMeanTolerance = 0.5 / 255.0;
-constexpr double kPixelTolerance = 2.0 / 255.0;
-constexpr double kFractionWithin = 0.995;
+using test::light;
 
 scene::Material materialFor(int model) {
   scene::Material m;
@@ -47,17 +45,6 @@ scene::Object object(const std::string& primitive, glm::vec3 at = glm::vec3(0.0f
   o.material = "m";
   o.transform.translate = at;
   return o;
-}
-
-scene::Light light(int type, glm::vec3 pos, glm::vec3 dir, float intensity = 1.0f) {
-  scene::Light l;
-  l.type = type;
-  l.position = pos;
-  l.direction = glm::normalize(dir);
-  l.intensity = intensity;
-  l.innerCone = 15.0f;
-  l.outerCone = 35.0f;
-  return l;
 }
 
 struct SuiteScene {
@@ -187,7 +174,7 @@ TEST_P(CrossBackend, CpuMatchesGl) {
           }
           const test::Rendered gl = test::renderScene(s, BackendKind::Gl);
           const test::Rendered cpu = test::renderScene(s, BackendKind::Cpu);
-          const test::ImageDiff d = test::compareImages(gl.encoded, cpu.encoded, kPixelTolerance);
+          const test::ImageDiff d = test::compareImages(gl.encoded, cpu.encoded, test::kCrossBackendPixelTolerance);
           std::ostringstream trace;  // (operator+ chains trip GCC 12's -Wrestrict false positive)
           trace << sc.name << " samples=" << samples << " shading=" << scene::toString(shading)
                 << " model=" << shading::modelName(model) << " interpolation=" << scene::toString(interp);
@@ -196,8 +183,8 @@ TEST_P(CrossBackend, CpuMatchesGl) {
           std::size_t covered = 0;
           for (const glm::vec4& p : gl.linear.pixels()) covered += p.w > 0.0f ? 1 : 0;
           EXPECT_GT(double(covered) / double(gl.linear.pixelCount()), 0.05);
-          EXPECT_LE(d.meanAbs, kMeanTolerance);
-          EXPECT_GE(d.fractionWithin, kFractionWithin);
+          EXPECT_LE(d.meanAbs, test::kCrossBackendMeanTolerance);
+          EXPECT_GE(d.fractionWithin, test::kCrossBackendFractionWithin);
         }
 }
 

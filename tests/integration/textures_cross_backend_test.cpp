@@ -5,6 +5,7 @@
 // plane, every map at once, a MASK cut-out over an opaque sphere, and a base-colour-textured
 // glTF cube loaded through the import layer.
 #include "support/render_support.h"
+#include "support/scenes.h"
 
 #include <shadelab/core/color.h>
 #include <shadelab/core/texture.h>
@@ -28,22 +29,16 @@ namespace shadelab {
 namespace {
 
 using render::BackendKind;
-
-constexpr double kMeanTolerance = 0.5 / 255.0;
-constexpr double kPixelTolerance = 2.0 / 255.0;
-constexpr double kFractionWithin = 0.995;
-
-render::Renderer& renderer() {
-  static render::Renderer r;
-  return r;
-}
+using test::light;
+using test::quadrantNormalMap;
+using test::textureOf;
 
 Image renderEncoded(const scene::PreparedScene& p, BackendKind backend,
                     render::RasterStrategy strategy = render::RasterStrategy::Tiled) {
   render::RenderOptions o;
   o.backend = backend;
   o.strategy = strategy;
-  Image img = renderer().render(p, o).image;
+  Image img = test::sharedRenderer().render(p, o).image;
   applyOutputTransform(img, p.render.toneMap, p.render.exposure, p.render.encoding);
   return img;
 }
@@ -57,35 +52,24 @@ void expectAgreement(const scene::PreparedScene& p, const std::string& name,
   SCOPED_TRACE(name);
   const Image gl = renderEncoded(p, BackendKind::Gl);
   const Image cpu = renderEncoded(p, BackendKind::Cpu);
-  const test::ImageDiff d = test::compareImages(gl, cpu, kPixelTolerance);
+  const test::ImageDiff d = test::compareImages(gl, cpu, test::kCrossBackendPixelTolerance);
   const test::ImageDiff scan =
-      test::compareImages(gl, renderEncoded(p, BackendKind::Cpu, render::RasterStrategy::Scanline), kPixelTolerance);
-  EXPECT_LE(scan.meanAbs, kMeanTolerance) << "scanline";
-  EXPECT_GE(scan.fractionWithin, kFractionWithin) << "scanline";
+      test::compareImages(gl, renderEncoded(p, BackendKind::Cpu, render::RasterStrategy::Scanline), test::kCrossBackendPixelTolerance);
+  EXPECT_LE(scan.meanAbs, test::kCrossBackendMeanTolerance) << "scanline";
+  EXPECT_GE(scan.fractionWithin, test::kCrossBackendFractionWithin) << "scanline";
   std::size_t covered = 0;
   for (const glm::vec4& px : gl.pixels()) covered += px.w > 0.0f ? 1 : 0;
   EXPECT_GT(double(covered) / double(gl.pixelCount()), 0.05);
-  EXPECT_LE(d.meanAbs, kMeanTolerance);
-  EXPECT_GE(d.fractionWithin, kFractionWithin);
+  EXPECT_LE(d.meanAbs, test::kCrossBackendMeanTolerance);
+  EXPECT_GE(d.fractionWithin, test::kCrossBackendFractionWithin);
   if (reference) {
-    const test::ImageDiff r = test::compareImages(gl, renderEncoded(*reference, BackendKind::Gl), kPixelTolerance);
+    const test::ImageDiff r = test::compareImages(gl, renderEncoded(*reference, BackendKind::Gl), test::kCrossBackendPixelTolerance);
     EXPECT_GT(r.meanAbs, 0.01) << "the textures change the image";
   }
   std::printf("[ measured ] %-30s tiled: mean %.3f/255, max %.1f/255, %.3f%% within 2/255; scanline: mean %.3f/255, "
               "%.3f%% within\n",
               name.c_str(), d.meanAbs * 255.0, d.maxAbs * 255.0, 100.0 * d.fractionWithin, scan.meanAbs * 255.0,
               100.0 * scan.fractionWithin);
-}
-
-scene::Light light(int type, glm::vec3 pos, glm::vec3 dir, float intensity = 1.0f) {
-  scene::Light l;
-  l.type = type;
-  l.position = pos;
-  l.direction = glm::normalize(dir);
-  l.intensity = intensity;
-  l.innerCone = 15.0f;
-  l.outerCone = 35.0f;
-  return l;
 }
 
 scene::Material blinnPhong() {
@@ -123,13 +107,6 @@ scene::Scene tiltedPlane(const scene::Material& m) {
   s.render.height = 80;
   s.render.cull = scene::CullMode::None;
   return s;
-}
-
-std::shared_ptr<const Texture> textureOf(MipLevel base, bool mipmaps = true) {
-  auto t = std::make_shared<Texture>();
-  if (mipmaps) t->levels = buildMipChain(std::move(base));
-  else t->levels.push_back(std::move(base));
-  return t;
 }
 
 scene::TextureBinding binding(std::shared_ptr<const Texture> t, Wrap wrap = Wrap::Repeat,
@@ -215,20 +192,6 @@ TEST(TexturesCrossBackend, MinifiedCheckerAtAGrazingAngle) {
   }
 }
 
-// textures_test.cpp's normal map: four quadrants tilted 30 degrees toward +t, -t, +b, -b.
-std::shared_ptr<const Texture> quadrantNormalMap() {
-  const float s = 0.5f, c = std::sqrt(0.75f);
-  MipLevel l;
-  l.width = l.height = 16;
-  for (int y = 0; y < 16; ++y)
-    for (int x = 0; x < 16; ++x) {
-      glm::vec3 n = x < 8 ? (y < 8 ? glm::vec3(s, 0, c) : glm::vec3(-s, 0, c))
-                          : (y < 8 ? glm::vec3(0, s, c) : glm::vec3(0, -s, c));
-      l.texels.push_back(glm::vec4(n * 0.5f + 0.5f, 1.0f));
-    }
-  return textureOf(std::move(l));
-}
-
 TEST(TexturesCrossBackend, NormalMappedPlane) {
   if (test::glTestsSkipped()) GTEST_SKIP() << "SHADELAB_SKIP_GL=1";
   for (scene::Interpolation interp : {scene::Interpolation::Perspective, scene::Interpolation::Screen}) {
@@ -237,7 +200,7 @@ TEST(TexturesCrossBackend, NormalMappedPlane) {
     const scene::PreparedScene plain = scene::prepareScene(s);
     scene::PreparedScene p = plain;
     auto t = std::make_shared<scene::MaterialTextures>();
-    t->normal = binding(quadrantNormalMap());
+    t->normal = binding(textureOf(quadrantNormalMap()));
     t->normal->scale = 0.8f;
     p.items[0].textures = t;
     expectAgreement(p, "normal map " + std::string(scene::toString(interp)), &plain);
@@ -268,7 +231,7 @@ TEST(TexturesCrossBackend, EveryMapOnCookTorrance) {
   auto t = std::make_shared<scene::MaterialTextures>();
   t->baseColor = binding(textureOf(srgbChecker(16, 4)));
   t->metallicRoughness = binding(textureOf(std::move(mr)), Wrap::ClampToEdge);
-  t->normal = binding(quadrantNormalMap(), Wrap::MirroredRepeat);
+  t->normal = binding(textureOf(quadrantNormalMap()), Wrap::MirroredRepeat);
   t->occlusion = binding(textureOf(std::move(occlusion)));
   t->occlusion->texCoord = 1;
   t->occlusion->scale = 0.9f;

@@ -4,6 +4,7 @@
 // files written here, rendered through the `shadelab` command. Every test needs an EGL
 // context: without one it fails, unless SHADELAB_SKIP_GL=1 opts out.
 #include "support/render_support.h"
+#include "support/scenes.h"
 
 #include <shadelab/core/color.h>
 #include <shadelab/core/image_io.h>
@@ -35,6 +36,11 @@ namespace {
 #define SKIP_WITHOUT_GL_OPT_OUT() \
   if (test::glTestsSkipped()) GTEST_SKIP() << "SHADELAB_SKIP_GL=1"
 
+using test::textureOf;
+
+// Not test::sharedRenderer(): run as one process, this binary's GlShadows tests tear down
+// their own context before these run, and that terminates the EGL display (context_egl.cpp)
+// under any renderer made before them.
 render::Renderer& renderer() {
   static render::Renderer r;
   return r;
@@ -89,13 +95,6 @@ scene::Material unlitWhite() {
   m.ambient = glm::vec3(1.0f);
   m.diffuse = glm::vec3(0.0f);
   return m;
-}
-
-std::shared_ptr<const Texture> textureOf(MipLevel base, bool mipmaps = true) {
-  auto t = std::make_shared<Texture>();
-  if (mipmaps) t->levels = buildMipChain(std::move(base));
-  else t->levels.push_back(std::move(base));
-  return t;
 }
 
 std::shared_ptr<scene::MaterialTextures> withBaseColor(std::shared_ptr<const Texture> t, Wrap wrap = Wrap::Repeat,
@@ -299,21 +298,6 @@ TEST(GlTextures, MinifiedCheckerAtAGrazingAngleFiltersLikeTheCpuSampler) {
               double(lodMax));
 }
 
-// A tangent-space normal map in four quadrants, each tilted 30 degrees: left half toward
-// +t (x), -t, top right +b, bottom right -b. Texels hold (n + 1) / 2 as stored by tools.
-std::shared_ptr<const Texture> quadrantNormalMap() {
-  const float s = 0.5f, c = std::sqrt(0.75f);
-  MipLevel l;
-  l.width = l.height = 16;
-  for (int y = 0; y < 16; ++y)
-    for (int x = 0; x < 16; ++x) {
-      glm::vec3 n = x < 8 ? (y < 8 ? glm::vec3(s, 0, c) : glm::vec3(-s, 0, c))
-                          : (y < 8 ? glm::vec3(0, s, c) : glm::vec3(0, -s, c));
-      l.texels.push_back(glm::vec4(n * 0.5f + 0.5f, 1.0f));
-    }
-  return textureOf(std::move(l), false);
-}
-
 TEST(GlTextures, NormalMapTiltsTheShadingNormalInTangentSpace) {
   SKIP_WITHOUT_GL_OPT_OUT();
   scene::Material lambert;
@@ -335,7 +319,7 @@ TEST(GlTextures, NormalMapTiltsTheShadingNormalInTangentSpace) {
     scene::PreparedScene p = scene::prepareScene(sc);
     auto t = std::make_shared<scene::MaterialTextures>();
     scene::TextureBinding b;
-    b.texture = quadrantNormalMap();
+    b.texture = textureOf(test::quadrantNormalMap(), false);  // level 0 only
     t->normal = b;
     p.items[0].textures = t;
     const Image img = renderGl(p);
