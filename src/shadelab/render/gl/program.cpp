@@ -46,6 +46,17 @@ std::string annotateShaderLog(const std::string& log, const std::vector<std::str
 
 namespace {
 
+// The info log of a shader or a program, up to its terminating NUL: `getIv` and `getLog` are
+// glGetShaderiv and glGetShaderInfoLog, or glGetProgramiv and glGetProgramInfoLog.
+template <class GetIv, class GetLog>
+std::string infoLog(GLuint object, GetIv getIv, GetLog getLog) {
+  GLint len = 0;
+  getIv(object, GL_INFO_LOG_LENGTH, &len);
+  std::string log(std::size_t(len > 0 ? len : 1), '\0');
+  getLog(object, GLsizei(log.size()), nullptr, log.data());
+  return std::string(log.c_str());
+}
+
 GLuint compileStage(const std::string& programName, const StageSource& src,
                     const std::vector<std::string>& defines) {
   std::string text = "#version 330 core\n";
@@ -63,13 +74,10 @@ GLuint compileStage(const std::string& programName, const StageSource& src,
   GLint ok = 0;
   glGetShaderiv(shader, GL_COMPILE_STATUS, &ok);
   if (!ok) {
-    GLint len = 0;
-    glGetShaderiv(shader, GL_INFO_LOG_LENGTH, &len);
-    std::string log(std::size_t(len > 0 ? len : 1), '\0');
-    glGetShaderInfoLog(shader, GLsizei(log.size()), nullptr, log.data());
+    const std::string log = infoLog(shader, glGetShaderiv, glGetShaderInfoLog);
     glDeleteShader(shader);
     throw Error("shader compile error in program '" + programName + "' (" + src.files.back() +
-                    "):\n" + annotateShaderLog(log.c_str(), src.files),
+                    "):\n" + annotateShaderLog(log, src.files),
                 ErrorKind::Internal);
   }
   return shader;
@@ -101,14 +109,10 @@ Program::Program(const std::string& name, const std::vector<StageSource>& stages
   GLint ok = 0;
   glGetProgramiv(m_id, GL_LINK_STATUS, &ok);
   if (!ok) {
-    GLint len = 0;
-    glGetProgramiv(m_id, GL_INFO_LOG_LENGTH, &len);
-    std::string log(std::size_t(len > 0 ? len : 1), '\0');
-    glGetProgramInfoLog(m_id, GLsizei(log.size()), nullptr, log.data());
+    const std::string log = infoLog(m_id, glGetProgramiv, glGetProgramInfoLog);
     glDeleteProgram(m_id);
     m_id = 0;
-    throw Error("shader link error in program '" + name + "':\n" + std::string(log.c_str()),
-                ErrorKind::Internal);
+    throw Error("shader link error in program '" + name + "':\n" + log, ErrorKind::Internal);
   }
 }
 
