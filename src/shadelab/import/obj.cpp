@@ -82,10 +82,13 @@ std::string_view skipBom(std::string_view text, const std::string& file) {
   return text;
 }
 
-// The base class of both parsers: line-numbered errors and number parsing.
+// The base class of both parsers: line-numbered errors, warnings once per kind, and number
+// parsing.
 class TextParser {
  public:
-  explicit TextParser(std::string file) : m_file(std::move(file)) {}
+  // Warnings go to `warnings` (the model being read; only stored here, as the OBJ parser's
+  // own member is constructed after its base).
+  TextParser(std::string file, ImportedModel& warnings) : m_file(std::move(file)), m_warnings(warnings) {}
 
  protected:
   [[noreturn]] void fail(const std::string& message) const {
@@ -108,8 +111,17 @@ class TextParser {
     return v;
   }
 
+  // Adds `message` to the model's warnings the first time `key` comes up in this file.
+  void warnOnce(const std::string& key, const std::string& message) {
+    if (m_warned.insert(key).second) addWarning(m_warnings, message);
+  }
+
   std::string m_file;
   int m_line = 0;
+
+ private:
+  ImportedModel& m_warnings;
+  std::set<std::string> m_warned;
 };
 
 // ---- MTL -----------------------------------------------------------------------------------
@@ -142,7 +154,7 @@ scene::Material toMaterial(const MtlValues& v) {
 class MtlParser : TextParser {
  public:
   MtlParser(const fs::path& file, const fs::path& root, ImportedModel& model, Budget& budget)
-      : TextParser(file.string()), m_fileFolder(file.parent_path()), m_root(root), m_model(model),
+      : TextParser(file.string(), model), m_fileFolder(file.parent_path()), m_root(root), m_model(model),
         m_budget(budget) {}
 
   void parse(std::string_view text) {
@@ -173,10 +185,6 @@ class MtlParser : TextParser {
       c = glm::max(c, glm::vec3(0.0f));
     }
     return c;
-  }
-
-  void warnOnce(const std::string& key, const std::string& message) {
-    if (m_warned.insert(key).second) addWarning(m_model, message);
   }
 
   void statement(std::string_view line) {
@@ -334,7 +342,6 @@ class MtlParser : TextParser {
   int m_currentLine = 0;
   MtlValues m_values;
   std::optional<TextureRef> m_texture;
-  std::set<std::string> m_warned;
 };
 
 // ---- OBJ -----------------------------------------------------------------------------------
@@ -398,7 +405,7 @@ struct MeshBuilder {
 class ObjParser : TextParser {
  public:
   ObjParser(const fs::path& file, const ImportOptions& options)
-      : TextParser(file.string()), m_options(options), m_root(file.parent_path()),
+      : TextParser(file.string(), m_model), m_options(options), m_root(file.parent_path()),
         m_budget(options.limits, file.string()) {}
 
   ImportedModel parse(std::string_view text) {
@@ -414,10 +421,6 @@ class ObjParser : TextParser {
   }
 
  private:
-  void warnOnce(const std::string& key, const std::string& message) {
-    if (m_warned.insert(key).second) addWarning(m_model, message);
-  }
-
   void statement(std::string_view line) {
     std::string_view rest = line;
     const std::string_view key = nextToken(rest);
@@ -655,7 +658,6 @@ class ObjParser : TextParser {
   MeshBuilder* m_builder = nullptr;
   std::string m_group = "default";
   int m_material = -1;
-  std::set<std::string> m_warned;
   std::set<std::string> m_loadedLibraries;
 };
 
