@@ -12,13 +12,7 @@
 namespace shadelab::shading {
 namespace {
 
-using test::ggxD;
-using test::inXz;
-using test::kB;
-using test::kN;
-using test::kPi;
-using test::kT;
-using test::smithV;
+using namespace test;  // shading_reference.h: the frame, angles, the GGX terms
 
 // A direction in the upper hemisphere with n.l >= 0.05, from a seeded generator.
 vec3 randomUpper(std::mt19937& rng) {

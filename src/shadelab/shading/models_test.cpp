@@ -11,14 +11,7 @@
 namespace shadelab::shading {
 namespace {
 
-using test::ggxD;
-using test::inXz;
-using test::kB;
-using test::kN;
-using test::kPi;
-using test::kT;
-using test::rad;
-using test::smithV;
+using namespace test;  // shading_reference.h: the frame, angles, the GGX terms
 
 vec3 inYz(double deg) { return vec3(0.0f, float(std::sin(rad(deg))), float(std::cos(rad(deg)))); }
 
