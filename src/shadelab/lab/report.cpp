@@ -463,6 +463,27 @@ void writeText(const fs::path& path, const std::string& text) {
 
 const CellResult* highest(const Line& l) { return l.cells.empty() ? nullptr : l.cells.back(); }
 
+// A row of the summaries (text and HTML): a line of the subject on the backend its errors are
+// shown for, the triangles it needs to reach kPsnrTarget (all pixels, interior) and its cells
+// at the fewest and the most triangles.
+struct SummaryRow {
+  const Line* line;
+  std::optional<double> reach, reachInside;
+  const CellResult* fewest;
+  const CellResult* most;
+};
+
+std::vector<SummaryRow> summaryRows(const std::vector<Line>& lines, const std::string& subject,
+                                    render::BackendKind errorBackend) {
+  std::vector<SummaryRow> rows;
+  for (const Line& l : lines) {
+    if (l.subject != subject || l.backend != errorBackend) continue;
+    rows.push_back({&l, trianglesToReach(curve(l, psnrAll), kPsnrTarget),
+                    trianglesToReach(curve(l, psnrInterior), kPsnrTarget), l.cells.front(), highest(l)});
+  }
+  return rows;
+}
+
 // The line of the same algorithm on another backend.
 const Line* onBackend(const std::vector<Line>& lines, const Line& l, render::BackendKind b) {
   for (const Line& o : lines)
@@ -506,20 +527,15 @@ std::string summaryTable(const SweepConfig& config, const std::vector<CellResult
       o << buf;
     }
     o << "\n";
-    for (const Line& l : lines) {
-      if (l.subject != subject || l.backend != *eb) continue;
-      const std::optional<double> reach = trianglesToReach(curve(l, psnrAll), kPsnrTarget);
-      const std::optional<double> reachInside = trianglesToReach(curve(l, psnrInterior), kPsnrTarget);
-      const CellResult* lo = l.cells.front();
-      const CellResult* hi = highest(l);
-      std::snprintf(buf, sizeof buf, "  %-34s %10s %10s %9s %9s %9s %8s", l.label.c_str(),
-                    reach ? humanCount(*reach).c_str() : "never", reachInside ? humanCount(*reachInside).c_str() : "never",
-                    dbText(lo->metrics.all.psnr).c_str(),
-                    dbText(hi->metrics.all.psnr).c_str(), dbText(hi->metrics.interior.psnr).c_str(),
-                    dbText(hi->metrics.silhouette.psnr).c_str());
+    for (const SummaryRow& r : summaryRows(lines, subject, *eb)) {
+      std::snprintf(buf, sizeof buf, "  %-34s %10s %10s %9s %9s %9s %8s", r.line->label.c_str(),
+                    r.reach ? humanCount(*r.reach).c_str() : "never",
+                    r.reachInside ? humanCount(*r.reachInside).c_str() : "never",
+                    dbText(r.fewest->metrics.all.psnr).c_str(), dbText(r.most->metrics.all.psnr).c_str(),
+                    dbText(r.most->metrics.interior.psnr).c_str(), dbText(r.most->metrics.silhouette.psnr).c_str());
       o << buf;
       for (render::BackendKind b : config.backends) {
-        const Line* other = onBackend(lines, l, b);
+        const Line* other = onBackend(lines, *r.line, b);
         const CellResult* c = other ? highest(*other) : nullptr;
         o << "  " << (c ? fmt("%8.2f", c->milliseconds) + "/" + fmt("%-8.2f", c->wallMilliseconds) : std::string(17, '-'));
       }
@@ -567,21 +583,17 @@ void writeReport(const fs::path& dir, const SweepConfig& config, const std::vect
     for (render::BackendKind b : config.backends)
       h << "<th>" << render::toString(b) << " ms (frame / wall)</th>";
     h << "</tr>\n";
-    for (const Line& l : lines) {
-      if (l.subject != subject || l.backend != *eb) continue;
-      const std::optional<double> reach = trianglesToReach(curve(l, psnrAll), kPsnrTarget);
-      const std::optional<double> reachInside = trianglesToReach(curve(l, psnrInterior), kPsnrTarget);
-      const CellResult* lo = l.cells.front();
-      const CellResult* hi = highest(l);
-      h << "<tr><td>" << escapeHtml(l.label) << "</td><td class=\"n\">" << (reach ? humanCount(*reach) : "never")
-        << "</td><td class=\"n\">" << (reachInside ? humanCount(*reachInside) : "never") << "</td><td class=\"n\">"
-        << dbText(lo->metrics.all.psnr) << "</td><td class=\"n\">" << dbText(hi->metrics.all.psnr)
-        << "</td><td class=\"n\">" << dbText(hi->metrics.interior.psnr) << "</td><td class=\"n\">"
-        << dbText(hi->metrics.silhouette.psnr) << "</td><td class=\"n\">" << fmt("%.4f", hi->metrics.all.ssim)
-        << "</td><td class=\"n\">" << fmt("%+.1f%%", 100.0 * hi->metrics.interior.peakError) << "</td><td class=\"n\">"
-        << fmt("%.1f", hi->metrics.interior.peakShift) << "</td>";
+    for (const SummaryRow& r : summaryRows(lines, subject, *eb)) {
+      const Comparison& most = r.most->metrics;
+      h << "<tr><td>" << escapeHtml(r.line->label) << "</td><td class=\"n\">" << (r.reach ? humanCount(*r.reach) : "never")
+        << "</td><td class=\"n\">" << (r.reachInside ? humanCount(*r.reachInside) : "never") << "</td><td class=\"n\">"
+        << dbText(r.fewest->metrics.all.psnr) << "</td><td class=\"n\">" << dbText(most.all.psnr)
+        << "</td><td class=\"n\">" << dbText(most.interior.psnr) << "</td><td class=\"n\">"
+        << dbText(most.silhouette.psnr) << "</td><td class=\"n\">" << fmt("%.4f", most.all.ssim)
+        << "</td><td class=\"n\">" << fmt("%+.1f%%", 100.0 * most.interior.peakError) << "</td><td class=\"n\">"
+        << fmt("%.1f", most.interior.peakShift) << "</td>";
       for (render::BackendKind b : config.backends) {
-        const Line* other = onBackend(lines, l, b);
+        const Line* other = onBackend(lines, *r.line, b);
         const CellResult* c = other ? highest(*other) : nullptr;
         h << "<td class=\"n\">" << (c ? fmt("%.2f", c->milliseconds) + " / " + fmt("%.2f", c->wallMilliseconds) : "-")
           << "</td>";
