@@ -17,7 +17,7 @@
 
 namespace shadelab::test {
 
-// --- Parts ----------------------------------------------------------------------------------
+// --- Parts ---------------------------------------------------------------------------------
 
 // A primitive of `material` at `translate` whose one dimension is `size`: the side of a plane
 // or a cube, the radius of a sphere (both fields get it).
@@ -49,7 +49,7 @@ scene::Scene whitePlaneFromAbove(int size);
 // Whether the ray q + t dir, 0 < t < tMax, crosses the box [lo, hi] (slabs, analytically).
 bool rayHitsBox(glm::vec3 q, glm::vec3 dir, float tMax, glm::vec3 lo, glm::vec3 hi);
 
-// --- A unit cube on a floor under the sun -----------------------------------------------------
+// --- A unit cube on a floor under the sun --------------------------------------------------
 
 // The cube [-0.5, 0.5] x [0, 1] x [-0.5, 0.5] on a 6 x 6 floor at y = 0, both of `material`.
 std::vector<scene::Object> cubeOnAFloorObjects(const std::string& material);
@@ -65,7 +65,7 @@ scene::Scene cubeOnAFloorFromAbove(const std::optional<scene::ShadowSettings>& s
 // away from the cube (|x| or |z| > 0.55): how often the shadow was evaluated there.
 std::set<float> floorValuesAroundTheCube(const scene::Scene& s, const Image& img);
 
-// --- A sphere in a downward spot --------------------------------------------------------------
+// --- A sphere in a downward spot -----------------------------------------------------------
 
 inline const glm::vec3 kSpotSphereCentre{0.9f, 0.8f, 0.0f};
 constexpr float kSpotSphereRadius = 0.4f;
@@ -76,7 +76,7 @@ constexpr float kSpotSphereRadius = 0.4f;
 void addSpotOverASphere(scene::Scene& s, const std::string& material, int subdivisions,
                         const scene::ShadowSettings& shadows);
 
-// --- A point light in a box -------------------------------------------------------------------
+// --- A point light in a box ----------------------------------------------------------------
 
 // A wall of the box [-2, 2]^3: a 4 x 4 plane at 2 * axis (outward), turned by `rotate` so
 // that its +y normal points inward.
@@ -91,10 +91,12 @@ extern const BoxWall kBoxWalls[6];
 // Returns the cube's centre.
 glm::vec3 addWallAndItsCaster(scene::Scene& s, const BoxWall& wall, glm::vec3 light, const std::string& material);
 
+// --- The shipped shadow scene --------------------------------------------------------------
+
 // scenes/shadows.json (one light of each kind casting shadows) at width x height, one sample.
 scene::Scene shippedShadowsScene(int width, int height);
 
-// --- Textures ---------------------------------------------------------------------------------
+// --- Textures ------------------------------------------------------------------------------
 
 // A texture of `base` and, with `mipmaps`, its whole mip chain.
 std::shared_ptr<const Texture> textureOf(MipLevel base, bool mipmaps = true);
