@@ -7,6 +7,8 @@
 
 #include <cstdio>
 #include <cstring>
+#include <map>
+#include <mutex>
 #include <vector>
 
 namespace shadelab::render::gl {
@@ -96,6 +98,22 @@ std::vector<Attempt> candidateDisplays(const std::string& platform, std::string&
   return out;
 }
 
+// EGL hands every caller in the process the same display for a platform and device, and
+// eglTerminate on it destroys every context on it, another renderer's too. So the display is
+// terminated only when the last of this process's contexts on it goes.
+std::mutex& displayMutex() {
+  static std::mutex m;
+  return m;
+}
+std::map<EGLDisplay, int>& liveContexts() {
+  static std::map<EGLDisplay, int> m;
+  return m;
+}
+void terminateIfUnused(EGLDisplay display) {
+  const std::lock_guard<std::mutex> lock(displayMutex());
+  if (liveContexts().count(display) == 0) eglTerminate(display);
+}
+
 std::string glString(GLenum name) {
   const GLubyte* s = glGetString(name);
   return s ? reinterpret_cast<const char*>(s) : "";
@@ -122,7 +140,7 @@ std::unique_ptr<HeadlessContext> HeadlessContext::tryCreate(const std::string& p
     }
     if (!eglBindAPI(EGL_OPENGL_API)) {
       log += "  " + a.label + ": eglBindAPI(EGL_OPENGL_API) failed: " + eglErrorString(eglGetError()) + "\n";
-      eglTerminate(a.display);
+      terminateIfUnused(a.display);
       continue;
     }
     const EGLint configAttribs[] = {EGL_SURFACE_TYPE, EGL_PBUFFER_BIT, EGL_RENDERABLE_TYPE,
@@ -140,14 +158,18 @@ std::unique_ptr<HeadlessContext> HeadlessContext::tryCreate(const std::string& p
     EGLContext ctx = eglCreateContext(a.display, config, EGL_NO_CONTEXT, contextAttribs);
     if (ctx == EGL_NO_CONTEXT) {
       log += "  " + a.label + ": eglCreateContext(OpenGL 3.3 core) failed: " + eglErrorString(eglGetError()) + "\n";
-      eglTerminate(a.display);
+      terminateIfUnused(a.display);
       continue;
     }
     if (!eglMakeCurrent(a.display, EGL_NO_SURFACE, EGL_NO_SURFACE, ctx)) {
       log += "  " + a.label + ": eglMakeCurrent without a surface failed: " + eglErrorString(eglGetError()) + "\n";
       eglDestroyContext(a.display, ctx);
-      eglTerminate(a.display);
+      terminateIfUnused(a.display);
       continue;
+    }
+    {
+      const std::lock_guard<std::mutex> lock(displayMutex());
+      ++liveContexts()[a.display];
     }
     std::unique_ptr<HeadlessContext> c(new HeadlessContext());
     c->m_display = a.display;
@@ -185,7 +207,12 @@ HeadlessContext::~HeadlessContext() {
   if (m_display) {
     eglMakeCurrent(m_display, EGL_NO_SURFACE, EGL_NO_SURFACE, EGL_NO_CONTEXT);
     if (m_context) eglDestroyContext(m_display, m_context);
-    eglTerminate(m_display);
+    const std::lock_guard<std::mutex> lock(displayMutex());
+    auto live = liveContexts().find(m_display);
+    if (live != liveContexts().end() && --live->second == 0) {
+      liveContexts().erase(live);
+      eglTerminate(m_display);
+    }
   }
 }
 

@@ -38,15 +38,7 @@ namespace {
 
 using test::textureOf;
 
-// Not test::sharedRenderer(): run as one process, this binary's GlShadows tests tear down
-// their own context before these run, and that terminates the EGL display (context_egl.cpp)
-// under any renderer made before them.
-render::Renderer& renderer() {
-  static render::Renderer r;
-  return r;
-}
-
-Image renderGl(const scene::PreparedScene& s) { return renderer().render(s).image; }
+Image renderGl(const scene::PreparedScene& s) { return test::sharedRenderer().render(s).image; }
 
 scene::Light ambientLight(float intensity) {
   scene::Light l;
