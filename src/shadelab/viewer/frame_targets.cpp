@@ -137,12 +137,13 @@ void FrameTargets::present(float exposure) {
   glBindFramebuffer(GL_FRAMEBUFFER, 0);
 }
 
-Image readWindowPixels(int width, int height) {
+Image readWindowPixels(const ViewRect& rect) {
+  const int width = rect.width, height = rect.height;
   glBindFramebuffer(GL_READ_FRAMEBUFFER, 0);
   glReadBuffer(GL_BACK);
   glPixelStorei(GL_PACK_ALIGNMENT, 1);
   std::vector<std::uint8_t> bytes(std::size_t(width) * std::size_t(height) * 4);
-  glReadPixels(0, 0, width, height, GL_RGBA, GL_UNSIGNED_BYTE, bytes.data());
+  glReadPixels(rect.x, rect.y, width, height, GL_RGBA, GL_UNSIGNED_BYTE, bytes.data());
   Image image(width, height);
   for (int y = 0; y < height; ++y)
     for (int x = 0; x < width; ++x) {

@@ -7,6 +7,7 @@
 #pragma once
 
 #include <shadelab/core/image.h>
+#include <shadelab/viewer/layout.h>
 
 #include <epoxy/gl.h>
 
@@ -49,8 +50,9 @@ class FrameTargets {
   std::unique_ptr<render::gl::Program> m_present;
 };
 
-// The window's back buffer as shown (scene and UI), as an Image with row 0 at the top and
-// the already display-encoded bytes / 255 in RGB (alpha 1), ready for writePng.
-Image readWindowPixels(int width, int height);
+// The window's back buffer as shown (scene and UI) inside `rect` (framebuffer pixels, GL
+// origin), as an Image with row 0 at the top and the already display-encoded bytes / 255 in
+// RGB (alpha 1), ready for writePng.
+Image readWindowPixels(const ViewRect& rect);
 
 }  // namespace shadelab::viewer

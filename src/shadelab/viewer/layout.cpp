@@ -30,6 +30,35 @@ std::vector<ViewRect> layoutViewports(int count, int width, int height) {
   return out;
 }
 
+double WindowGeometry::scaleX() const {
+  return windowWidth > 0 && framebufferWidth > 0 ? double(framebufferWidth) / double(windowWidth) : 1.0;
+}
+
+double WindowGeometry::scaleY() const {
+  return windowHeight > 0 && framebufferHeight > 0 ? double(framebufferHeight) / double(windowHeight) : 1.0;
+}
+
+int WindowGeometry::viewportAt(int count, double windowX, double windowY) const {
+  if (!drawable() || windowWidth <= 0 || windowHeight <= 0) return -1;
+  const double px = windowX * scaleX(), py = windowY * scaleY();
+  const std::vector<ViewRect> rects = viewports(count);
+  for (std::size_t i = 0; i < rects.size(); ++i)
+    if (rects[i].containsTopLeft(px, py, framebufferHeight)) return int(i);
+  return -1;
+}
+
+WindowRect WindowGeometry::toWindow(const ViewRect& r) const {
+  const double sx = scaleX(), sy = scaleY();
+  return {float(double(r.x) / sx), float(double(framebufferHeight - r.y - r.height) / sy),
+          float(double(r.x + r.width) / sx), float(double(framebufferHeight - r.y) / sy)};
+}
+
+float WindowGeometry::heightInWindowUnits(const ViewRect& r) const { return float(double(r.height) / scaleY()); }
+
+float WindowGeometry::uiScale(float contentScale) const {
+  return contentScale > 0.0f ? contentScale / float(scaleY()) : 1.0f;
+}
+
 std::string ViewportSettings::label() const {
   std::string s(scene::toString(shading));
   if (model) s += " / " + std::string(shading::modelName(*model));

@@ -58,13 +58,8 @@ void ViewerWindow::drawPanel() {
   bool changed = false;
 
   ImGui::TextUnformatted(m_file.empty() ? "default scene" : m_file.filename().c_str());
-  const double meanMs = m_frameHistory.empty()
-                            ? 0.0
-                            : std::accumulate(m_frameHistory.begin(), m_frameHistory.end(), 0.0) /
-                                  double(m_frameHistory.size());
-  ImGui::Text("frame %.2f ms (%.0f fps)  ui %.2f ms", m_lastTiming.total, meanMs > 0.0 ? 1000.0 / meanMs : 0.0,
-              m_lastTiming.ui);
-  ImGui::Text("GL timer %.2f ms (the renderer's timer queries)", m_lastTiming.gpu);
+  ImGui::Text("frame %.2f ms (%.0f fps)  ui %.2f ms", m_shownTiming.total, m_shownFps, m_shownTiming.ui);
+  ImGui::Text("GL timer %.2f ms (the renderer's timer queries)", m_shownTiming.gpu);
   ImGui::Text("%zu triangles x %zu viewport(s)", m_triangles, m_viewports.size());
 
   if (ImGui::CollapsingHeader("View", ImGuiTreeNodeFlags_DefaultOpen)) {
@@ -76,7 +71,7 @@ void ViewerWindow::drawPanel() {
     changed |= ImGui::RadioButton("orthographic (O)", &projection, 1);
     m_camera.setProjection(projection ? scene::Projection::Orthographic : scene::Projection::Perspective);
     if (ImGui::Button("frame all (F)")) {
-      m_camera.frame(m_bounds, layoutViewports(int(m_viewports.size()), m_fbW, m_fbH).front().aspect());
+      m_camera.frame(m_bounds, viewportRects().front().aspect());
       changed = true;
     }
     std::vector<std::string> sampleNames;

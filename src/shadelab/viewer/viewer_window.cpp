@@ -96,16 +96,22 @@ ViewerWindow::ViewerWindow(const ViewerOptions& options) : m_options(options) {
   glfwSetScrollCallback(m_window, [](GLFWwindow* w, double, double dy) { self(w).onScroll(dy); });
   glfwSetDropCallback(m_window, [](GLFWwindow* w, int count, const char** paths) { self(w).onDrop(count, paths); });
   // Sizes are cached from these callbacks: asking GLFW on X11 is a round trip to the server.
-  glfwGetFramebufferSize(m_window, &m_fbW, &m_fbH);
-  glfwGetWindowSize(m_window, &m_winW, &m_winH);
+  glfwGetFramebufferSize(m_window, &m_geometry.framebufferWidth, &m_geometry.framebufferHeight);
+  glfwGetWindowSize(m_window, &m_geometry.windowWidth, &m_geometry.windowHeight);
   glfwSetFramebufferSizeCallback(m_window, [](GLFWwindow* w, int width, int height) {
-    self(w).m_fbW = width;
-    self(w).m_fbH = height;
+    self(w).m_geometry.framebufferWidth = width;
+    self(w).m_geometry.framebufferHeight = height;
     self(w).m_pendingFrames = 2;
   });
   glfwSetWindowSizeCallback(m_window, [](GLFWwindow* w, int width, int height) {
-    self(w).m_winW = width;
-    self(w).m_winH = height;
+    self(w).m_geometry.windowWidth = width;
+    self(w).m_geometry.windowHeight = height;
+    self(w).m_pendingFrames = 2;
+  });
+  // Moved to a monitor of another pixel density: the UI follows.
+  glfwSetWindowContentScaleCallback(m_window, [](GLFWwindow* w, float, float scaleY) {
+    self(w).applyUiScale(scaleY);
+    self(w).m_pendingFrames = 2;
   });
   glfwSetWindowRefreshCallback(m_window, [](GLFWwindow* w) { self(w).m_pendingFrames = 2; });
   glfwSetCharCallback(m_window, [](GLFWwindow* w, unsigned int) { self(w).m_pendingFrames = 2; });
@@ -116,9 +122,7 @@ ViewerWindow::ViewerWindow(const ViewerOptions& options) : m_options(options) {
   io.IniFilename = nullptr;  // no imgui.ini in the user's folder; every start looks the same
   float scaleX = 1.0f, scaleY = 1.0f;
   glfwGetWindowContentScale(m_window, &scaleX, &scaleY);
-  ImGui::StyleColorsDark();
-  ImGui::GetStyle().ScaleAllSizes(scaleY);
-  io.FontGlobalScale = scaleY;
+  applyUiScale(scaleY);
   ImGui_ImplGlfw_InitForOpenGL(m_window, true);
   ImGui_ImplOpenGL3_Init("#version 330 core");
   m_imguiReady = true;
@@ -129,6 +133,7 @@ ViewerWindow::ViewerWindow(const ViewerOptions& options) : m_options(options) {
   try {
     m_overlayRenderer = std::make_unique<OverlayRenderer>();
     m_targets = std::make_unique<FrameTargets>();
+    m_uiLayer = std::make_unique<UiLayer>();
   } catch (const Error& e) {
     // A broken viewer shader (SHADELAB_SHADER_DIR) cannot show anything: say so and stop.
     throw Error(std::string("viewer: ") + e.what(), ErrorKind::Internal);
@@ -147,6 +152,7 @@ ViewerWindow::ViewerWindow(const ViewerOptions& options) : m_options(options) {
 ViewerWindow::~ViewerWindow() {
   // GL objects go while the context is still current.
   glDeleteTextures(GLsizei(m_shadowMapTextures.size()), m_shadowMapTextures.data());
+  m_uiLayer.reset();
   m_targets.reset();
   m_overlayRenderer.reset();
   m_renderer.reset();
@@ -157,6 +163,18 @@ ViewerWindow::~ViewerWindow() {
   }
   if (m_window) glfwDestroyWindow(m_window);
   glfwTerminate();
+}
+
+void ViewerWindow::applyUiScale(float contentScale) {
+  const float scale = m_geometry.uiScale(contentScale);
+  if (scale == m_uiScale) return;
+  m_uiScale = scale;
+  // ScaleAllSizes multiplies what is there: start from the unscaled style each time.
+  ImGuiStyle style;
+  ImGui::StyleColorsDark(&style);
+  style.ScaleAllSizes(scale);
+  ImGui::GetStyle() = style;
+  ImGui::GetIO().FontGlobalScale = scale;
 }
 
 void ViewerWindow::reportError(const std::string& message) {
@@ -266,14 +284,14 @@ scene::PreparedScene ViewerWindow::viewScene(const ViewportSettings& settings, f
 
 void ViewerWindow::drawViewports(FrameTiming& timing) {
   try {
-    m_targets->ensure(m_fbW, m_fbH, m_samples);
+    m_targets->ensure(m_geometry.framebufferWidth, m_geometry.framebufferHeight, m_samples);
   } catch (const Error& e) {
     reportError(std::string(e.what()) + "; MSAA turned off");
     m_samples = 1;
-    m_targets->ensure(m_fbW, m_fbH, 1);
+    m_targets->ensure(m_geometry.framebufferWidth, m_geometry.framebufferHeight, 1);
   }
   m_targets->bindScene();
-  const std::vector<ViewRect> rects = layoutViewports(int(m_viewports.size()), m_fbW, m_fbH);
+  const std::vector<ViewRect> rects = viewportRects();
   for (std::size_t i = 0; i < rects.size(); ++i) {
     const ViewRect& r = rects[i];
     if (r.width <= 0 || r.height <= 0) continue;
@@ -298,12 +316,12 @@ void ViewerWindow::drawViewports(FrameTiming& timing) {
     }
   }
   m_targets->present(m_exposure);
-  glViewport(0, 0, m_fbW, m_fbH);
+  glViewport(0, 0, m_geometry.framebufferWidth, m_geometry.framebufferHeight);
 }
 
 FrameTiming ViewerWindow::frame(bool finish) {
   FrameTiming timing;
-  if (m_fbW <= 0 || m_fbH <= 0) return timing;  // minimized: nothing to draw into
+  if (!m_geometry.drawable()) return timing;  // minimized: nothing to draw into
   const Clock::time_point start = Clock::now();
   if (m_shadowMapLight >= 0 && m_shadowMapDirty) updateShadowMapOverlay();
   drawViewports(timing);
@@ -317,7 +335,7 @@ FrameTiming ViewerWindow::frame(bool finish) {
 
   Image shot;
   if (m_screenshotRequested) {
-    shot = readWindowPixels(m_fbW, m_fbH);
+    shot = readWindowPixels(m_geometry.framebufferRect());
   }
   glfwSwapBuffers(m_window);
   timing.total = millisecondsSince(start);
@@ -326,10 +344,16 @@ FrameTiming ViewerWindow::frame(bool finish) {
     m_screenshotRequested = false;
     writeScreenshot(shot);
   }
-  m_lastTiming = timing;
   // The first frames compile the shaders: they say nothing about the frame rate.
   if (++m_framesDrawn > 2) m_frameHistory.push_back(timing.total);
   if (m_frameHistory.size() > 60) m_frameHistory.pop_front();
+  const double now = glfwGetTime();
+  if (m_shownAt < 0.0 || now - m_shownAt >= 0.25) {
+    m_shownAt = now;
+    m_shownTiming = timing;
+    const double meanMs = m_frameHistory.empty() ? 0.0 : mean({m_frameHistory.begin(), m_frameHistory.end()});
+    m_shownFps = meanMs > 0.0 ? 1000.0 / meanMs : 0.0;
+  }
   return timing;
 }
 
@@ -344,18 +368,18 @@ void ViewerWindow::drawUi(FrameTiming& timing) {
   drawErrors();
   ImGui::Render();
   timing.uiBuild = millisecondsSince(start);
-  ImGui_ImplOpenGL3_RenderDrawData(ImGui::GetDrawData());
+  if (m_uiDirect)
+    m_uiLayer->drawDirect(*ImGui::GetDrawData());
+  else
+    timing.uiRedrawn = m_uiLayer->draw(*ImGui::GetDrawData());
 }
 
 void ViewerWindow::drawLabels() {
-  if (m_fbW <= 0 || m_fbH <= 0) return;
-  const float sx = float(m_winW) / float(m_fbW), sy = float(m_winH) / float(m_fbH);
+  if (!m_geometry.drawable()) return;
   ImDrawList* list = ImGui::GetForegroundDrawList();
-  const std::vector<ViewRect> rects = layoutViewports(int(m_viewports.size()), m_fbW, m_fbH);
+  const std::vector<ViewRect> rects = viewportRects();
   for (std::size_t i = 0; i < rects.size(); ++i) {
-    const ViewRect& r = rects[i];
-    const float left = float(r.x) * sx, top = float(m_fbH - r.y - r.height) * sy;
-    const float right = float(r.x + r.width) * sx, bottom = float(m_fbH - r.y) * sy;
+    const auto [left, top, right, bottom] = m_geometry.toWindow(rects[i]);
     const std::string text = m_viewports[i].label();
     const ImVec2 size = ImGui::CalcTextSize(text.c_str());
     const float pad = 6.0f * ImGui::GetIO().FontGlobalScale;
@@ -373,6 +397,7 @@ void ViewerWindow::updateShadowMapOverlay() {
   m_shadowMapNote.clear();
   glDeleteTextures(GLsizei(m_shadowMapTextures.size()), m_shadowMapTextures.data());
   m_shadowMapTextures.clear();
+  m_uiLayer->invalidate();  // new textures may get the old names
   const std::string light = "light " + std::to_string(m_shadowMapLight + 1);
   try {
     const scene::ShadowSetup setup = scene::computeShadowSetup(m_prepared);
@@ -469,17 +494,8 @@ void ViewerWindow::writeScreenshot(const Image& image) {
   }
 }
 
-float ViewerWindow::framebufferScaleY() const {
-  return m_winH > 0 ? float(m_fbH) / float(m_winH) : 1.0f;
-}
-
 int ViewerWindow::viewportAt(double windowX, double windowY) const {
-  if (m_winW <= 0 || m_winH <= 0) return -1;
-  const double px = windowX * double(m_fbW) / double(m_winW), py = windowY * double(m_fbH) / double(m_winH);
-  const std::vector<ViewRect> rects = layoutViewports(int(m_viewports.size()), m_fbW, m_fbH);
-  for (std::size_t i = 0; i < rects.size(); ++i)
-    if (rects[i].containsTopLeft(px, py, m_fbH)) return int(i);
-  return -1;
+  return m_geometry.viewportAt(int(m_viewports.size()), windowX, windowY);
 }
 
 std::vector<int> ViewerWindow::keyTargets() const {
@@ -512,8 +528,7 @@ void ViewerWindow::onKey(int key, int mods) {
     }
     case GLFW_KEY_H: m_showPanel = !m_showPanel; break;
     case GLFW_KEY_F: {
-      const std::vector<ViewRect> rects = layoutViewports(int(m_viewports.size()), m_fbW, m_fbH);
-      m_camera.frame(m_bounds, rects.front().aspect());
+      m_camera.frame(m_bounds, viewportRects().front().aspect());
       break;
     }
     case GLFW_KEY_O:
@@ -552,9 +567,9 @@ void ViewerWindow::onCursor(double x, double y) {
     if (m_showPanel) m_pendingFrames = 2;  // hover highlights in the panel
     return;
   }
-  const std::vector<ViewRect> rects = layoutViewports(int(m_viewports.size()), m_fbW, m_fbH);
+  const std::vector<ViewRect> rects = viewportRects();
   // The drag is measured in window coordinates, so is the viewport's height.
-  const float height = float(rects[std::size_t(m_dragViewport) % rects.size()].height) / framebufferScaleY();
+  const float height = m_geometry.heightInWindowUnits(rects[std::size_t(m_dragViewport) % rects.size()]);
   if (m_dragPans)
     m_camera.pan(float(dx), float(dy), height);
   else
@@ -591,36 +606,63 @@ void ViewerWindow::run() {
 }
 
 void ViewerWindow::runBenchmark(int frames) {
-  constexpr int kWarmUp = 5;
-  std::vector<double> with, without, uiShare, scene, ui, uiBuild, rest;
-  for (bool panel : {true, false}) {
-    m_showPanel = panel;
-    std::vector<double>& out = panel ? with : without;
-    for (int i = 0; i < kWarmUp + frames; ++i) {
-      glfwPollEvents();
-      if (glfwWindowShouldClose(m_window)) return;
-      const FrameTiming t = frame(true);
-      if (i < kWarmUp) continue;
-      out.push_back(t.total);
-      if (!panel) continue;
-      uiShare.push_back(t.ui / t.total);
-      scene.push_back(t.scene);
-      ui.push_back(t.ui);
-      uiBuild.push_back(t.uiBuild);
-      rest.push_back(t.total - t.scene - t.ui);
+  // Three ways in alternating blocks, so that all of them see the same load on a shared
+  // machine: the panel through the UI layer (as the viewer draws it), the panel drawn by
+  // ImGui's backend straight into the window (without the layer), and no panel. The first
+  // frames of each block are not counted: ImGui sizes a window that appears over two
+  // frames, and the layer is then drawn anew.
+  constexpr int kWarmUp = 5, kBlock = 10, kSettle = 3;
+  enum Mode { Layer, Direct, None };
+  struct Samples {
+    std::vector<double> total, scene, ui, uiBuild, uiShare;
+    int redrawn = 0;
+  };
+  Samples s[3];
+  std::size_t rects = 0, pixels = 0;
+  for (int i = 0; i < kWarmUp; ++i) frame(true);
+  while (int(s[None].total.size()) < frames) {
+    for (Mode mode : {Layer, Direct, None}) {
+      m_showPanel = mode != None;
+      m_uiDirect = mode == Direct;
+      Samples& out = s[mode];
+      for (int i = 0; i < kSettle + kBlock && int(out.total.size()) < frames; ++i) {
+        glfwPollEvents();
+        if (glfwWindowShouldClose(m_window)) return;
+        const FrameTiming t = frame(true);
+        if (i < kSettle) continue;
+        out.total.push_back(t.total);
+        out.scene.push_back(t.scene);
+        out.ui.push_back(t.ui);
+        out.uiBuild.push_back(t.uiBuild);
+        out.uiShare.push_back(t.ui / t.total);
+        out.redrawn += t.uiRedrawn;
+        if (mode == Layer) {
+          rects = m_uiLayer->compositeRects().size();
+          pixels = 0;
+          for (const ViewRect& r : m_uiLayer->compositeRects()) pixels += std::size_t(r.width) * std::size_t(r.height);
+        }
+      }
     }
   }
+  m_uiDirect = false;
   std::printf("viewer benchmark: %d frames each, %dx%d framebuffer, %zu viewport(s), %zu triangles per viewport, "
               "%d sample(s), %s\n",
-              frames, m_fbW, m_fbH, m_viewports.size(), m_triangles, m_samples, m_glRenderer.c_str());
-  std::printf("frame with panel:    mean %.2f ms, median %.2f ms (%.1f fps)\n", mean(with), median(with),
-              1000.0 / median(with));
-  std::printf("frame without panel: mean %.2f ms, median %.2f ms (%.1f fps)\n", mean(without), median(without),
-              1000.0 / median(without));
-  std::printf("with panel, median parts: scene %.2f ms, UI %.2f ms (building %.2f ms), swap %.2f ms\n",
-              median(scene), median(ui), median(uiBuild), median(rest));
-  std::printf("UI share: %.1f%% (timed UI pass, median), %.1f%% (median frame with panel vs without)\n",
-              100.0 * median(uiShare), 100.0 * (median(with) - median(without)) / median(with));
+              frames, m_geometry.framebufferWidth, m_geometry.framebufferHeight, m_viewports.size(), m_triangles,
+              m_samples, m_glRenderer.c_str());
+  const char* names[3] = {"panel (UI layer)", "panel (direct)  ", "no panel        "};
+  for (Mode mode : {Layer, Direct, None}) {
+    const Samples& x = s[mode];
+    std::printf("%s: frame mean %.2f ms, median %.2f ms (%.1f fps); median scene %.2f ms, UI %.2f ms (building %.2f ms), "
+                "UI share %.1f%%\n",
+                names[mode], mean(x.total), median(x.total), 1000.0 / median(x.total), median(x.scene), median(x.ui),
+                median(x.uiBuild), 100.0 * median(x.uiShare));
+  }
+  for (Mode mode : {Layer, Direct})
+    std::printf("%s vs no panel: %+.1f%% of the frame (medians)\n", names[mode],
+                100.0 * (median(s[mode].total) - median(s[None].total)) / median(s[mode].total));
+  std::printf("UI layer redrawn in %d of %d frames, composited in %zu rectangle(s), %.1f%% of the framebuffer\n",
+              s[Layer].redrawn, frames, rects,
+              100.0 * double(pixels) / (double(m_geometry.framebufferWidth) * double(m_geometry.framebufferHeight)));
 }
 
 void runViewer(const ViewerOptions& options) {

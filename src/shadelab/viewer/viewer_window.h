@@ -10,6 +10,7 @@
 #include <shadelab/viewer/orbit_camera.h>
 #include <shadelab/viewer/overlays.h>
 #include <shadelab/viewer/scene_source.h>
+#include <shadelab/viewer/ui_layer.h>
 #include <shadelab/viewer/viewer.h>
 
 #include <epoxy/gl.h>
@@ -35,6 +36,7 @@ struct FrameTiming {
   double ui = 0.0;     // building and drawing the panel, labels and errors
   double uiBuild = 0.0;  // of which building (ImGui's CPU side, before drawing)
   double gpu = 0.0;    // the renderer's GL time over all viewports
+  bool uiRedrawn = false;  // the UI's cached layer was drawn anew (ui_layer.h)
 };
 
 class ViewerWindow {
@@ -76,7 +78,8 @@ class ViewerWindow {
   void onDrop(int count, const char** paths);
   int viewportAt(double windowX, double windowY) const;
   std::vector<int> keyTargets() const;  // the viewports a shading/model key changes
-  float framebufferScaleY() const;
+  std::vector<ViewRect> viewportRects() const { return m_geometry.viewports(int(m_viewports.size())); }
+  void applyUiScale(float contentScale);
 
   ViewerOptions m_options;
   GLFWwindow* m_window = nullptr;
@@ -84,8 +87,11 @@ class ViewerWindow {
   std::unique_ptr<render::gl::GlRenderer> m_renderer;
   std::unique_ptr<OverlayRenderer> m_overlayRenderer;
   std::unique_ptr<FrameTargets> m_targets;
-  int m_fbW = 0, m_fbH = 0;    // framebuffer pixels
-  int m_winW = 0, m_winH = 0;  // screen coordinates (cursor positions)
+  std::unique_ptr<UiLayer> m_uiLayer;
+  // Framebuffer pixels and screen coordinates, cached from GLFW's callbacks (asking GLFW on
+  // X11 is a round trip to the server).
+  WindowGeometry m_geometry;
+  float m_uiScale = 0.0f;  // the ImGui style and font scale applied
   int m_maxSamples = 1;
   std::string m_glRenderer;
 
@@ -110,6 +116,7 @@ class ViewerWindow {
   int m_samples = 1;
   float m_exposure = 1.0f;
   bool m_showPanel = true;
+  bool m_uiDirect = false;  // the benchmark's comparison: ImGui drawn without the cached layer
   int m_newLightType = 2;  // shading::LIGHT_POINT
 
   std::vector<std::string> m_errors;
@@ -123,9 +130,13 @@ class ViewerWindow {
   int m_pendingFrames = 2;  // frames still to draw (the UI settles over two)
   bool m_screenshotRequested = false;
   int m_screenshotCounter = 0;
-  FrameTiming m_lastTiming;
   int m_framesDrawn = 0;
   std::deque<double> m_frameHistory;  // the last frames' totals, for the FPS shown
+  // The times the panel shows, renewed four times a second: readable, and a panel that does
+  // not change every frame lets the UI layer's cache hit.
+  FrameTiming m_shownTiming;
+  double m_shownFps = 0.0;
+  double m_shownAt = -1.0;  // glfwGetTime() of the last renewal
   std::size_t m_triangles = 0;
 };
 
