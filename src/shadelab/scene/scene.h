@@ -46,6 +46,7 @@ struct ShadowSettings {
   float slopeBias = 2.0f;      // times the depth slope (as glPolygonOffset's factor)
   float normalOffset = 1.5f;   // texels of the shadow map, along the surface normal
   float lightSize = 0.05f;     // pcss: the light's radius in world units
+  bool operator==(const ShadowSettings&) const = default;
 };
 
 struct Light {

@@ -130,6 +130,7 @@ ViewerWindow::ViewerWindow(const ViewerOptions& options) : m_options(options) {
   glGetIntegerv(GL_MAX_SAMPLES, &m_maxSamples);
   m_glRenderer = reinterpret_cast<const char*>(glGetString(GL_RENDERER));
   m_renderer = std::make_unique<render::gl::GlRenderer>(m_maxSamples);
+  m_renderer->setReuseShadowMaps(true);  // a camera move does not change them
   try {
     m_overlayRenderer = std::make_unique<OverlayRenderer>();
     m_targets = std::make_unique<FrameTargets>();
@@ -301,15 +302,7 @@ void ViewerWindow::drawViewports(FrameTiming& timing) {
       m_overlayRenderer->draw(view, m_overlays, m_center, m_radius);
     } catch (const Error& e) {
       reportError(e.what());
-      // draw() may have thrown between beginning and ending its queries (a shader that
-      // fails to compile on first use): end them, or every later frame fails too.
-      for (GLenum target : {GLenum(GL_TIME_ELAPSED), GLenum(GL_VERTEX_SHADER_INVOCATIONS_ARB),
-                            GLenum(GL_FRAGMENT_SHADER_INVOCATIONS_ARB), GLenum(GL_CLIPPING_OUTPUT_PRIMITIVES_ARB)}) {
-        if (target != GL_TIME_ELAPSED && !epoxy_has_gl_extension("GL_ARB_pipeline_statistics_query")) continue;
-        GLint active = 0;
-        glGetQueryiv(target, GL_CURRENT_QUERY, &active);
-        if (active) glEndQuery(target);
-      }
+      // draw() ends its queries on every path; what remains is a failed call's error flag.
       while (glGetError() != GL_NO_ERROR) {
       }
       m_targets->bindScene();

@@ -74,6 +74,38 @@ void setShadowLight(Program& p, const std::string& base, const shading::ShadowLi
   glUniform1f(p.uniform(base + "nearDepth"), s.nearDepth);
 }
 
+// The frame's timer query (and pipeline statistics), begun on construction and ended on
+// every way out of the scope: an exception between the two (a shadow map that cannot be
+// rendered) must not leave them active, or every later draw fails to begin them.
+class FrameQueries {
+ public:
+  FrameQueries(const GLuint (&ids)[4], bool statistics) : m_statistics(statistics) {
+    glBeginQuery(GL_TIME_ELAPSED, ids[0]);
+    if (m_statistics) {
+      glBeginQuery(GL_VERTEX_SHADER_INVOCATIONS_ARB, ids[1]);
+      glBeginQuery(GL_FRAGMENT_SHADER_INVOCATIONS_ARB, ids[2]);
+      glBeginQuery(GL_CLIPPING_OUTPUT_PRIMITIVES_ARB, ids[3]);
+    }
+  }
+  ~FrameQueries() { end(); }
+  FrameQueries(const FrameQueries&) = delete;
+  FrameQueries& operator=(const FrameQueries&) = delete;
+  void end() {
+    if (m_ended) return;
+    m_ended = true;
+    glEndQuery(GL_TIME_ELAPSED);
+    if (m_statistics) {
+      glEndQuery(GL_VERTEX_SHADER_INVOCATIONS_ARB);
+      glEndQuery(GL_FRAGMENT_SHADER_INVOCATIONS_ARB);
+      glEndQuery(GL_CLIPPING_OUTPUT_PRIMITIVES_ARB);
+    }
+  }
+
+ private:
+  bool m_statistics;
+  bool m_ended = false;
+};
+
 std::string filePrefix(const scene::PreparedScene& scene) {
   return scene.sourceFile.empty() ? std::string() : scene.sourceFile.string() + ": ";
 }
@@ -336,6 +368,7 @@ void GlRenderer::ensureTarget(int width, int height, int samples) {
 }
 
 void GlRenderer::destroyShadowMaps() {
+  m_shadowMapsCurrent = false;
   glDeleteTextures(1, &m_shadowMaps.texture);
   glDeleteFramebuffers(1, &m_shadowMaps.fbo);
   glDeleteRenderbuffers(1, &m_shadowMaps.depth);
@@ -384,8 +417,26 @@ void GlRenderer::ensureShadowMaps(int size, int layers) {
   glGenFramebuffers(1, &m.fbo);
 }
 
-scene::ShadowSetup GlRenderer::shadowSetupFor(const scene::PreparedScene& scene) const {
-  scene::ShadowSetup setup = scene::computeShadowSetup(scene);
+const scene::ShadowSetup& GlRenderer::cachedShadowSetup(const scene::PreparedScene& scene) {
+  ShadowKey key;
+  key.geometry.reserve(scene.items.size());
+  for (const scene::DrawItem& item : scene.items) key.geometry.emplace_back(item.mesh, item.worldFromObject);
+  key.lights.reserve(scene.lights.size());
+  for (std::size_t i = 0; i < scene.lights.size(); ++i) {
+    const scene::Light& l = scene.lights[i];
+    const shading::PunctualLight& resolved = scene.shadingLights.at(i);
+    key.lights.push_back({l.type, l.outerCone, l.shadows, resolved.position, resolved.direction});
+  }
+  if (m_shadowKey && *m_shadowKey == key) return m_shadowSetup;
+  m_shadowKey.reset();  // computeShadowSetup may throw: no stale setup under a new key
+  m_shadowMapsCurrent = false;
+  m_shadowSetup = scene::computeShadowSetup(scene);
+  m_shadowKey = std::move(key);
+  return m_shadowSetup;
+}
+
+const scene::ShadowSetup& GlRenderer::shadowSetupFor(const scene::PreparedScene& scene) {
+  const scene::ShadowSetup& setup = cachedShadowSetup(scene);
   for (const scene::LightShadow& ls : setup.lights)
     if (ls.settings.filter == scene::ShadowFilter::Exact)
       throw Error(filePrefix(scene) + "lights[" + std::to_string(ls.light) +
@@ -396,6 +447,7 @@ scene::ShadowSetup GlRenderer::shadowSetupFor(const scene::PreparedScene& scene)
 }
 
 void GlRenderer::renderShadowMaps(const scene::PreparedScene& scene, const scene::ShadowSetup& setup) {
+  m_shadowMapsCurrent = false;  // until every layer is drawn
   GLint drawFbo = 0, readFbo = 0;
   glGetIntegerv(GL_DRAW_FRAMEBUFFER_BINDING, &drawFbo);
   glGetIntegerv(GL_READ_FRAMEBUFFER_BINDING, &readFbo);
@@ -443,6 +495,7 @@ void GlRenderer::renderShadowMaps(const scene::PreparedScene& scene, const scene
   glBindVertexArray(0);
   glBindFramebuffer(GL_DRAW_FRAMEBUFFER, GLuint(drawFbo));
   glBindFramebuffer(GL_READ_FRAMEBUFFER, GLuint(readFbo));
+  m_shadowMapsCurrent = true;  // setup is m_shadowSetup (every caller passes the cached one)
 }
 
 void GlRenderer::setShadowUniforms(Program& p, const scene::ShadowSetup& setup) {
@@ -458,9 +511,9 @@ void GlRenderer::setShadowUniforms(Program& p, const scene::ShadowSetup& setup) 
 }
 
 std::vector<Image> GlRenderer::shadowMapImages(const scene::PreparedScene& scene) {
-  const scene::ShadowSetup setup = scene::computeShadowSetup(scene);  // exact lights have no map
+  const scene::ShadowSetup& setup = cachedShadowSetup(scene);  // exact lights have no map
   if (!setup.hasMaps()) return {};
-  renderShadowMaps(scene, setup);
+  if (!(m_reuseShadowMaps && m_shadowMapsCurrent)) renderShadowMaps(scene, setup);
   GLint readFbo = 0;
   glGetIntegerv(GL_READ_FRAMEBUFFER_BINDING, &readFbo);
   glBindFramebuffer(GL_READ_FRAMEBUFFER, m_shadowMaps.fbo);
@@ -569,7 +622,14 @@ RenderResult GlRenderer::render(const scene::PreparedScene& scene) {
 RenderStats GlRenderer::draw(const scene::PreparedScene& scene, int x, int y, int w, int h) {
   const scene::RenderSettings& rs = scene.render;
   const auto wallStart = std::chrono::steady_clock::now();
-  const scene::ShadowSetup shadows = shadowSetupFor(scene);
+  const scene::ShadowSetup& shadows = shadowSetupFor(scene);
+  // Compiled (on first use) before the queries begin; a compile error throws from here.
+  const bool anyTextured = std::any_of(scene.items.begin(), scene.items.end(),
+                                       [](const scene::DrawItem& item) { return item.textures != nullptr; });
+  const bool anyUntextured = std::any_of(scene.items.begin(), scene.items.end(),
+                                         [](const scene::DrawItem& item) { return item.textures == nullptr; });
+  if (anyUntextured) program(rs.shading, rs.interpolation, shadows.hasMaps(), false);
+  if (anyTextured) program(rs.shading, rs.interpolation, shadows.hasMaps(), true);
   glViewport(x, y, w, h);
   glEnable(GL_SCISSOR_TEST);
   glScissor(x, y, w, h);
@@ -584,14 +644,8 @@ RenderStats GlRenderer::draw(const scene::PreparedScene& scene, int x, int y, in
   glClear(GL_COLOR_BUFFER_BIT | GL_DEPTH_BUFFER_BIT);
   glDisable(GL_SCISSOR_TEST);
 
-  glBeginQuery(GL_TIME_ELAPSED, m_queries[0]);
-  if (m_hasPipelineStatistics) {
-    glBeginQuery(GL_VERTEX_SHADER_INVOCATIONS_ARB, m_queries[1]);
-    glBeginQuery(GL_FRAGMENT_SHADER_INVOCATIONS_ARB, m_queries[2]);
-    glBeginQuery(GL_CLIPPING_OUTPUT_PRIMITIVES_ARB, m_queries[3]);
-  }
-
-  if (shadows.hasMaps()) {
+  FrameQueries queries(m_queries, m_hasPipelineStatistics);
+  if (shadows.hasMaps() && !(m_reuseShadowMaps && m_shadowMapsCurrent)) {
     renderShadowMaps(scene, shadows);  // restores the framebuffer binding
     glViewport(x, y, w, h);
   }
@@ -646,12 +700,7 @@ RenderStats GlRenderer::draw(const scene::PreparedScene& scene, int x, int y, in
   for (int unit = kFirstMaterialUnit; unit < kFirstMaterialUnit + int(std::size(kTextureSlots)); ++unit)
     glBindSampler(GLuint(unit), 0);
 
-  glEndQuery(GL_TIME_ELAPSED);
-  if (m_hasPipelineStatistics) {
-    glEndQuery(GL_VERTEX_SHADER_INVOCATIONS_ARB);
-    glEndQuery(GL_FRAGMENT_SHADER_INVOCATIONS_ARB);
-    glEndQuery(GL_CLIPPING_OUTPUT_PRIMITIVES_ARB);
-  }
+  queries.end();
 
   RenderStats stats;
   GLuint64 ns = 0;

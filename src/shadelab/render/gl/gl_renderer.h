@@ -14,6 +14,7 @@
 
 #include <map>
 #include <memory>
+#include <optional>
 #include <string>
 #include <utility>
 #include <vector>
@@ -56,6 +57,12 @@ class GlRenderer {
   // Drops uploaded meshes and textures that no scene references any more.
   void releaseUnusedMeshes();
 
+  // Off (the default): every draw renders the shadow maps, so each draw's GL time and
+  // statistics are the whole frame's (`shadelab render`, the lab's sweeps). On (the viewer):
+  // the maps are rendered again only when what they depend on changed (the shadow setup's
+  // key, below), as a camera move does not change them.
+  void setReuseShadowMaps(bool reuse) { m_reuseShadowMaps = reuse; }
+
   // How many textures are uploaded (for tests of the cache).
   std::size_t uploadedTextureCount() const { return m_textures.size(); }
 
@@ -85,8 +92,26 @@ class GlRenderer {
   void destroyTarget();
   void setFrameUniforms(Program& p, const scene::PreparedScene& scene);
   void setMaterialUniforms(Program& p, const scene::Material& material);
-  // The shadow setup of a scene about to be drawn; throws for filter "exact".
-  scene::ShadowSetup shadowSetupFor(const scene::PreparedScene& scene) const;
+  // What scene::computeShadowSetup reads that can change between frames: each item's mesh
+  // (held, so the key stays alive; meshes are immutable) and placement, and each light's
+  // type, outer cone, shadow settings and resolved position and direction.
+  struct ShadowLightKey {
+    int type = 0;
+    float outerCone = 0.0f;
+    std::optional<scene::ShadowSettings> shadows;
+    glm::vec3 position{0.0f}, direction{0.0f};
+    bool operator==(const ShadowLightKey&) const = default;
+  };
+  struct ShadowKey {
+    std::vector<std::pair<std::shared_ptr<const geometry::Mesh>, glm::mat4>> geometry;
+    std::vector<ShadowLightKey> lights;
+    bool operator==(const ShadowKey&) const = default;
+  };
+  // The scene's shadow setup, computed again only when its key changed (a walk over every
+  // caster's vertices, which the viewer would otherwise pay each frame on large meshes).
+  const scene::ShadowSetup& cachedShadowSetup(const scene::PreparedScene& scene);
+  // The same for a scene about to be drawn; throws for filter "exact".
+  const scene::ShadowSetup& shadowSetupFor(const scene::PreparedScene& scene);
   void ensureShadowMaps(int size, int layers);
   void destroyShadowMaps();
   // Renders every layer; restores the draw framebuffer binding it found.
@@ -105,6 +130,10 @@ class GlRenderer {
     GLuint fbo = 0, depth = 0;
   };
   ShadowMaps m_shadowMaps;
+  std::optional<ShadowKey> m_shadowKey;  // of m_shadowSetup
+  scene::ShadowSetup m_shadowSetup;
+  bool m_shadowMapsCurrent = false;  // m_shadowMaps hold the maps of m_shadowSetup
+  bool m_reuseShadowMaps = false;
   std::unique_ptr<Program> m_shadowDepthProgram;
   GLuint m_ggxAlbedoTexture = 0;
   GLuint m_queries[4] = {0, 0, 0, 0};
