@@ -199,16 +199,20 @@ bool UiLayer::draw(ImDrawData& data) {
   ensureTarget(width, height);
   const bool redraw = m_snapshot.changed(data);
   if (redraw) {
+    m_rects = coverageOf(data).rects();
     GLint drawFbo = 0;
     glGetIntegerv(GL_DRAW_FRAMEBUFFER_BINDING, &drawFbo);
     glBindFramebuffer(GL_DRAW_FRAMEBUFFER, m_fbo);
-    glDisable(GL_SCISSOR_TEST);
+    // Only the texels the composite reads are cleared: those of the covered rectangles.
+    glEnable(GL_SCISSOR_TEST);
     glClearColor(0.0f, 0.0f, 0.0f, 0.0f);
-    glClear(GL_COLOR_BUFFER_BIT);
+    for (const ViewRect& r : m_rects) {
+      glScissor(r.x, r.y, r.width, r.height);
+      glClear(GL_COLOR_BUFFER_BIT);
+    }
+    glDisable(GL_SCISSOR_TEST);
     ImGui_ImplOpenGL3_RenderDrawData(&data);
     glBindFramebuffer(GL_DRAW_FRAMEBUFFER, GLuint(drawFbo));
-
-    m_rects = coverageOf(data).rects();
     std::vector<float> corners;
     corners.reserve(m_rects.size() * 12);
     for (const ViewRect& r : m_rects) {
