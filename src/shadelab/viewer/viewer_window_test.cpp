@@ -370,6 +370,27 @@ TEST(Viewer, ResizeKeepsTheAspectRatio) {
   EXPECT_NEAR(f.centroidY, 200.0, 2.0);
 }
 
+// H shows the panel (drawn through the cached UI layer, ui_layer.h): it covers the top left,
+// over the scene, and every pixel right of it is the frame without the panel, to the byte.
+TEST(Viewer, ThePanelCoversOnlyItsCorner) {
+  test::TempDir dir;
+  Viewer v({"--width", "768", "--height", "512"}, writeScene(dir, scene::sphereScene()));
+  const Image without = v.screenshot();
+  const Image with = v.screenshot("h");
+  ASSERT_EQ(with.width(), 768);
+  int panelPixels = 0, titleBar = 0, rightmostChanged = -1, elsewhere = 0;
+  for (int y = 0; y < with.height(); ++y)
+    for (int x = 0; x < with.width(); ++x) {
+      if (with.rgb(x, y) == without.rgb(x, y)) continue;
+      if (x < 360 + 8) ++panelPixels; else ++elsewhere;  // 360: the panel's width; 8: a tile
+      titleBar += x < 360 && y < 15;
+      rightmostChanged = std::max(rightmostChanged, x);
+    }
+  EXPECT_GT(panelPixels, 360 * 100) << "no panel at the top left";
+  EXPECT_GT(titleBar, 360 * 15 * 9 / 10) << "the panel's title bar is not at the top";
+  EXPECT_EQ(elsewhere, 0) << "rightmost changed pixel at x = " << rightmostChanged;
+}
+
 // --split 3: three labelled viewports with linked cameras, flat, Gouraud and Phong, each
 // what `shadelab render` makes of the scene at the viewport's size.
 TEST(Viewer, SplitViewShowsLabelledPanels) {

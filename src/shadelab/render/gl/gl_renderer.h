@@ -1,7 +1,9 @@
 // The OpenGL 3.3 core backend: draws a PreparedScene into an offscreen framebuffer (MSAA
 // resolved) and reads it back as linear float RGBA. Needs a current context; creates none.
 // Lights with shadows get shadow maps (scene/shadow_setup.h, docs/shadows.md), rendered
-// before each frame into one R32F texture array and sampled by shaders/shading/shadow.glsl.
+// before each draw (the viewer: only when their setup changed, setReuseShadowMaps) into one
+// R32F texture array and sampled by shaders/shading/shadow.glsl. The setup itself is
+// computed again only when the casters or lights changed.
 // Items with MaterialTextures draw with a TEXTURES program: each texture's mip chain is
 // uploaded as given (RGBA32F, top row first) and sampled with GL_LINEAR_MIPMAP_LINEAR at the
 // level of detail of shaders/shading/texture.glsl (docs/import.md, "Rendering textures").
