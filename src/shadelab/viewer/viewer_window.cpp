@@ -101,16 +101,20 @@ ViewerWindow::ViewerWindow(const ViewerOptions& options) : m_options(options) {
   glfwSetFramebufferSizeCallback(m_window, [](GLFWwindow* w, int width, int height) {
     self(w).m_geometry.framebufferWidth = width;
     self(w).m_geometry.framebufferHeight = height;
+    self(w).applyUiScale();  // the framebuffer scale is part of it
     self(w).m_pendingFrames = 2;
   });
   glfwSetWindowSizeCallback(m_window, [](GLFWwindow* w, int width, int height) {
     self(w).m_geometry.windowWidth = width;
     self(w).m_geometry.windowHeight = height;
+    self(w).applyUiScale();
     self(w).m_pendingFrames = 2;
   });
-  // Moved to a monitor of another pixel density: the UI follows.
+  // Moved to a monitor of another pixel density: the UI follows (whichever of this and the
+  // size callbacks comes first).
   glfwSetWindowContentScaleCallback(m_window, [](GLFWwindow* w, float, float scaleY) {
-    self(w).applyUiScale(scaleY);
+    self(w).m_contentScale = scaleY;
+    self(w).applyUiScale();
     self(w).m_pendingFrames = 2;
   });
   glfwSetWindowRefreshCallback(m_window, [](GLFWwindow* w) { self(w).m_pendingFrames = 2; });
@@ -120,9 +124,9 @@ ViewerWindow::ViewerWindow(const ViewerOptions& options) : m_options(options) {
   ImGui::CreateContext();
   ImGuiIO& io = ImGui::GetIO();
   io.IniFilename = nullptr;  // no imgui.ini in the user's folder; every start looks the same
-  float scaleX = 1.0f, scaleY = 1.0f;
-  glfwGetWindowContentScale(m_window, &scaleX, &scaleY);
-  applyUiScale(scaleY);
+  float scaleX = 1.0f;
+  glfwGetWindowContentScale(m_window, &scaleX, &m_contentScale);
+  applyUiScale();
   ImGui_ImplGlfw_InitForOpenGL(m_window, true);
   ImGui_ImplOpenGL3_Init("#version 330 core");
   m_imguiReady = true;
@@ -166,8 +170,9 @@ ViewerWindow::~ViewerWindow() {
   glfwTerminate();
 }
 
-void ViewerWindow::applyUiScale(float contentScale) {
-  const float scale = m_geometry.uiScale(contentScale);
+void ViewerWindow::applyUiScale() {
+  if (!ImGui::GetCurrentContext() || !m_geometry.drawable()) return;  // before ImGui; minimized
+  const float scale = m_geometry.uiScale(m_contentScale);
   if (scale == m_uiScale) return;
   m_uiScale = scale;
   // ScaleAllSizes multiplies what is there: start from the unscaled style each time.

@@ -79,7 +79,8 @@ class ViewerWindow {
   int viewportAt(double windowX, double windowY) const;
   std::vector<int> keyTargets() const;  // the viewports a shading/model key changes
   std::vector<ViewRect> viewportRects() const { return m_geometry.viewports(int(m_viewports.size())); }
-  void applyUiScale(float contentScale);
+  // ImGui's style and font scale from the content scale and the framebuffer scale.
+  void applyUiScale();
 
   ViewerOptions m_options;
   GLFWwindow* m_window = nullptr;
@@ -91,7 +92,8 @@ class ViewerWindow {
   // Framebuffer pixels and screen coordinates, cached from GLFW's callbacks (asking GLFW on
   // X11 is a round trip to the server).
   WindowGeometry m_geometry;
-  float m_uiScale = 0.0f;  // the ImGui style and font scale applied
+  float m_contentScale = 1.0f;  // GLFW's, of the window's monitor
+  float m_uiScale = 0.0f;       // the ImGui style and font scale applied
   int m_maxSamples = 1;
   std::string m_glRenderer;
 
