@@ -346,9 +346,10 @@ FrameTiming ViewerWindow::frame(bool finish) {
   if (++m_framesDrawn > 2) m_frameHistory.push_back(timing.total);
   if (m_frameHistory.size() > 60) m_frameHistory.pop_front();
   const double now = glfwGetTime();
-  if (m_shownAt < 0.0 || (now - m_shownAt >= 0.25 && m_framesDrawn - m_shownFrame >= 4)) {
+  // Every quarter second, or every four frames' time when the frames are slower; on demand,
+  // the first frame after a pause renews them.
+  if (m_shownAt < 0.0 || now - m_shownAt >= std::max(0.25, 4.0e-3 * timing.total)) {
     m_shownAt = now;
-    m_shownFrame = m_framesDrawn;
     m_shownTiming = timing;
     const double meanMs = m_frameHistory.empty() ? 0.0 : mean({m_frameHistory.begin(), m_frameHistory.end()});
     m_shownFps = meanMs > 0.0 ? 1000.0 / meanMs : 0.0;

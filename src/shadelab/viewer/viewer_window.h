@@ -134,13 +134,12 @@ class ViewerWindow {
   int m_screenshotCounter = 0;
   int m_framesDrawn = 0;
   std::deque<double> m_frameHistory;  // the last frames' totals, for the FPS shown
-  // The times the panel shows, renewed four times a second, or every fourth frame when the
-  // frames are slower: readable, and a panel that does not change every frame lets the UI
-  // layer's cache hit.
+  // The times the panel shows, renewed four times a second, or every four frames' time when
+  // the frames are slower: readable, and a panel that does not change every frame lets the
+  // UI layer's cache hit.
   FrameTiming m_shownTiming;
   double m_shownFps = 0.0;
   double m_shownAt = -1.0;  // glfwGetTime() of the last renewal
-  int m_shownFrame = 0;     // m_framesDrawn then
   std::size_t m_triangles = 0;
 };
 
