@@ -101,13 +101,15 @@ std::vector<Attempt> candidateDisplays(const std::string& platform, std::string&
 // EGL hands every caller in the process the same display for a platform and device, and
 // eglTerminate on it destroys every context on it, another renderer's too. So the display is
 // terminated only when the last of this process's contexts on it goes.
+// Never destroyed: a context held by a static (a test's shared renderer) closes during
+// static destruction, possibly after these would have been.
 std::mutex& displayMutex() {
-  static std::mutex m;
-  return m;
+  static std::mutex* m = new std::mutex;
+  return *m;
 }
 std::map<EGLDisplay, int>& liveContexts() {
-  static std::map<EGLDisplay, int> m;
-  return m;
+  static auto* m = new std::map<EGLDisplay, int>;
+  return *m;
 }
 void terminateIfUnused(EGLDisplay display) {
   const std::lock_guard<std::mutex> lock(displayMutex());
