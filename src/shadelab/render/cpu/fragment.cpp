@@ -32,7 +32,7 @@ SetupTriangle TriangleSource::setup() const {
   const std::uint32_t base = std::uint32_t(step->vertexBase);
   const std::array<std::uint32_t, 3> v = {base + indices[3 * tri], base + indices[3 * tri + 1], base + indices[3 * tri + 2]};
   SetupTriangle t;
-  const bool kept = setupTriangle(*frame, {frame->window[v[0]], frame->window[v[1]], frame->window[v[2]]}, v, step->cull, t);
+  const bool kept = setupTriangle(*frame, {frame->window[v[0]], frame->window[v[1]], frame->window[v[2]]}, v, step->cull, t, false);
   SHADELAB_ASSERT(kept, "render::cpu::TriangleSource::setup(): a binned triangle no longer sets up");
   return t;
 }

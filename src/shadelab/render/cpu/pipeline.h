@@ -160,7 +160,8 @@ struct FrameContext {
   std::vector<std::size_t> itemVertexBase;  // per item: first vertex in `window` (SIZE_MAX: not drawn)
   std::vector<std::size_t> itemStep;        // per drawn item: its first step
   std::vector<WindowVertex> window;
-  std::vector<glm::vec3> vertexColors;      // gouraud
+  std::vector<glm::vec3> vertexColors;      // gouraud: lit after setup, for the vertices in vertexUsed
+  std::vector<std::uint8_t> vertexUsed;     // gouraud: 1 for the vertices of surviving unclipped triangles
   std::vector<Chunk> chunks;
   std::size_t chunkCount = 0;               // chunks in use this frame (the vector only grows)
 };
@@ -179,16 +180,25 @@ glm::vec4 vertexClip(const FrameContext& frame, const StepShading& step, std::ui
 // count - 1. Points outside a spot's cone get 1 (their light is 0 there anyway).
 void shadowLanes(const FrameContext& frame, ShadeLanes& lanes, int count, bool phong);
 
+// Gouraud: the colours of `count` (<= kLanes) vertices of a step, lit together.
+void lightVertices(const FrameContext& frame, const StepShading& step, const std::uint32_t* vertices, int count,
+                   glm::vec3* colors);
+
 // Stages, in order.
 void runVertexStage(FrameContext& frame);
-void runSetupStage(FrameContext& frame);  // fills chunks (survivors and bins)
+// Fills chunks (survivors and bins); for gouraud then lights the vertices the survivors use
+// (lightUsedVertices).
+void runSetupStage(FrameContext& frame);
+void lightUsedVertices(FrameContext& frame);
 
 // Triangle setup from three window vertices, shared by the setup stage (which keeps the
 // triangle) and the rasterizer (which rebuilds it from the survivor's index rather than
 // storing it). Returns false for triangles that are culled, have zero area or cover no
-// pixel's samples. `indices` are the vertices' frame indices (reordered with them).
+// pixel's samples. `indices` are the vertices' frame indices (reordered with them). Without
+// `testSamples` a small triangle's candidate samples are not tested (the rasterizer, rebuilding
+// a triangle the setup stage kept, knows that one is covered).
 bool setupTriangle(const FrameContext& frame, std::array<WindowVertex, 3> w, std::array<std::uint32_t, 3> indices,
-                   CullFace cull, SetupTriangle& out);
+                   CullFace cull, SetupTriangle& out, bool testSamples = true);
 
 // Floor and ceiling of a / b for b > 0, exact for negative a.
 inline std::int64_t floorDiv(std::int64_t a, std::int64_t b) {

@@ -145,6 +145,25 @@ void rasterizeTiled(const FrameContext& frame, const TriangleSource& source, con
         }
       }
     }
+  } else if (samples == 1) {
+    // A small box with one sample per pixel (most triangles of a dense mesh): the three edge
+    // functions at the pixel's sample, stepped from column to column.
+    const std::int64_t sampleX = pattern.fixed[0].x, sampleY = pattern.fixed[0].y;
+    const std::array<std::int64_t, 3> stepX = {e.a[0] * kSubpixelOne, e.a[1] * kSubpixelOne, e.a[2] * kSubpixelOne};
+    const std::int64_t X0 = std::int64_t(c0) * kSubpixelOne + sampleX;
+    for (int r = r0; r <= r1; ++r) {
+      const std::int64_t Y = std::int64_t(r) * kSubpixelOne + sampleY;
+      std::int64_t e0 = e.at(0, X0, Y), e1 = e.at(1, X0, Y), e2 = e.at(2, X0, Y);
+      float* depth = &tile.depth[tile.index(0, r - tile.y0)] - tile.x0;
+      for (int c = c0; c <= c1; ++c, e0 += stepX[0], e1 += stepX[1], e2 += stepX[2]) {
+        if (e0 < thr[0] || e1 < thr[1] || e2 < thr[2]) continue;
+        const float z = zPlane.at(std::int64_t(c) * kSubpixelOne + sampleX, Y);
+        if (z < depth[c]) {  // GL_LESS
+          if (!deferDepth) depth[c] = z;
+          record(c, r, 1u);
+        }
+      }
+    }
   } else {
     // Edge function offsets from the pixel's corner to each sample.
     std::array<std::array<std::int64_t, 3>, kMaxSamples> sampleOffset{};

@@ -9,6 +9,7 @@
 #include <tbb/parallel_for.h>
 
 #include <algorithm>
+#include <atomic>
 #include <cmath>
 
 namespace shadelab::render::cpu {
@@ -16,6 +17,7 @@ namespace shadelab::render::cpu {
 namespace {
 
 // setupTriangle's body, inlined into the setup loop (2M calls a frame for a 2M-triangle mesh).
+template <bool TestSamples>
 __attribute__((always_inline)) inline bool setupTriangleInline(const FrameContext& frame, std::array<WindowVertex, 3> w,
                                                                std::array<std::uint32_t, 3> indices, CullFace cull,
                                                                SetupTriangle& t) {
@@ -55,7 +57,7 @@ __attribute__((always_inline)) inline bool setupTriangleInline(const FrameContex
   // Small triangles (most of a dense mesh): test their few candidate samples here, so that
   // one covering none is neither binned nor rebuilt by the rasterizer.
   const SamplePattern& pattern = *frame.samples;
-  if (std::int64_t(t.colMax - t.colMin + 1) * (t.rowMax - t.rowMin + 1) * pattern.count <= 8) {
+  if (TestSamples && std::int64_t(t.colMax - t.colMin + 1) * (t.rowMax - t.rowMin + 1) * pattern.count <= 8) {
     for (std::int32_t r = t.rowMin; r <= t.rowMax; ++r)
       for (std::int32_t c = t.colMin; c <= t.colMax; ++c)
         for (int s = 0; s < pattern.count; ++s) {
@@ -77,8 +79,9 @@ __attribute__((always_inline)) inline bool setupTriangleInline(const FrameContex
 }  // namespace
 
 bool setupTriangle(const FrameContext& frame, std::array<WindowVertex, 3> w, std::array<std::uint32_t, 3> indices,
-                   CullFace cull, SetupTriangle& t) {
-  return setupTriangleInline(frame, w, indices, cull, t);
+                   CullFace cull, SetupTriangle& t, bool testSamples) {
+  return testSamples ? setupTriangleInline<true>(frame, w, indices, cull, t)
+                     : setupTriangleInline<false>(frame, w, indices, cull, t);
 }
 
 namespace {
@@ -144,7 +147,8 @@ int clipPolygon(const std::array<ClipVertex, kMaxPolygon>& in, int count, int pl
 
 class ChunkBuilder {
  public:
-  ChunkBuilder(const FrameContext& frame, Chunk& chunk) : m_frame(frame), m_chunk(chunk), m_step(frame.steps[chunk.step]) {
+  ChunkBuilder(FrameContext& frame, Chunk& chunk) : m_frame(frame), m_chunk(chunk), m_step(frame.steps[chunk.step]) {
+    if (frame.shading == scene::Shading::Gouraud && !frame.vertexUsed.empty()) m_vertexUsed = frame.vertexUsed.data();
     m_gx = 1.0f + 2.0f * kGuardBandPixels / float(frame.width);
     m_gy = 1.0f + 2.0f * kGuardBandPixels / float(frame.height);
   }
@@ -164,7 +168,12 @@ class ChunkBuilder {
                                               base + indices[3 * tri + 2]};
       const std::array<WindowVertex, 3> w = {window[v[0]], window[v[1]], window[v[2]]};
       if (w[0].x != kOutsideWindow && w[1].x != kOutsideWindow && w[2].x != kOutsideWindow) {
-        if (setupTriangleInline(m_frame, w, v, m_step.cull, t)) keep(std::uint32_t(tri - m_chunk.firstTriangle), t);
+        if (setupTriangleInline<true>(m_frame, w, v, m_step.cull, t)) {
+          keep(std::uint32_t(tri - m_chunk.firstTriangle), t);
+          // Concurrent chunks may mark a shared vertex: relaxed atomic stores of the same value.
+          if (m_vertexUsed)
+            for (std::uint32_t k : v) std::atomic_ref<std::uint8_t>(m_vertexUsed[k]).store(1, std::memory_order_relaxed);
+        }
       } else {
         clip(std::uint32_t(tri), v);
       }
@@ -182,13 +191,13 @@ class ChunkBuilder {
 
   void clip(std::uint32_t triangle, const std::array<std::uint32_t, 3>& v) {
     std::array<ClipVertex, kMaxPolygon> poly{}, tmp{};
+    std::array<glm::vec3, 3> colors{};  // gouraud: lit here (the vertex stage's colours come after setup)
+    if (m_frame.shading == scene::Shading::Gouraud) lightVertices(m_frame, m_step, v.data(), 3, colors.data());
     for (std::size_t k = 0; k < 3; ++k) {
       poly[k].clip = vertexClip(m_frame, m_step, v[k]);
       poly[k].varyings = vertexVaryings(m_frame, m_step, v[k]);
-      if (m_frame.shading == scene::Shading::Gouraud) {
-        const glm::vec3 c = m_frame.vertexColors[v[k]];
-        for (int i = 0; i < 3; ++i) poly[k].varyings[std::size_t(kVaryingColor + i)] = c[i];
-      }
+      if (m_frame.shading == scene::Shading::Gouraud)
+        for (int i = 0; i < 3; ++i) poly[k].varyings[std::size_t(kVaryingColor + i)] = colors[k][i];
     }
     // Trivially outside one plane: nothing to draw.
     for (int plane = 0; plane < 5; ++plane) {
@@ -289,6 +298,7 @@ class ChunkBuilder {
   const FrameContext& m_frame;
   Chunk& m_chunk;
   const StepShading& m_step;
+  std::uint8_t* m_vertexUsed = nullptr;  // gouraud
   float m_gx = 1.0f, m_gy = 1.0f;
 };
 
@@ -299,6 +309,7 @@ void runSetupStage(FrameContext& frame) {
                     [&](const tbb::blocked_range<std::size_t>& range) {
     for (std::size_t c = range.begin(); c != range.end(); ++c) ChunkBuilder(frame, frame.chunks[c]).build();
   });
+  if (frame.shading == scene::Shading::Gouraud && !frame.depthLight) lightUsedVertices(frame);
 }
 
 }  // namespace shadelab::render::cpu

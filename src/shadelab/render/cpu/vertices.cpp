@@ -1,6 +1,8 @@
-// The vertex stage: transform and viewport into 16-byte window positions, and for gouraud
-// the lighting of every vertex (batched through shade_kernel.h), shadows included. The other varyings are not
-// stored: vertexVaryings recomputes them from the mesh for the triangles that produce
+// The vertex stage: transform and viewport into 16-byte window positions. For gouraud the
+// lighting of the vertices (batched through shade_kernel.h, shadows included) runs after
+// setup, for the vertices of surviving triangles only (lightUsedVertices): the back half of
+// a closed mesh and the triangles that cover no sample are never lit. The other varyings are
+// not stored: vertexVaryings recomputes them from the mesh for the triangles that produce
 // fragments, which moves less memory than writing and re-reading 52 bytes per vertex.
 #include <shadelab/core/error.h>
 #include <shadelab/render/cpu/pipeline.h>
@@ -11,25 +13,39 @@
 #include <tbb/blocked_range.h>
 #include <tbb/parallel_for.h>
 
+#include <algorithm>
+#include <array>
 #include <cmath>
 
 namespace shadelab::render::cpu {
 
+namespace {
+
+// As shaders/gl/scene.vert: world position, normal and tangent of vertex i of the item.
+struct VertexAttributes {
+  glm::vec3 position, normal;
+  glm::vec4 tangent;
+};
+inline VertexAttributes vertexAttributes(const scene::DrawItem& d, std::size_t i) {
+  const geometry::Mesh& mesh = *d.mesh;
+  const glm::vec4 world = d.worldFromObject * glm::vec4(mesh.positions[i], 1.0f);
+  return {glm::vec3(world), glm::normalize(d.normalFromObject * mesh.normals[i]),
+          glm::vec4(glm::mat3(d.worldFromObject) * glm::vec3(mesh.tangents[i]), mesh.tangents[i].w)};
+}
+
+}  // namespace
+
 Varyings vertexVaryings(const FrameContext& frame, const StepShading& step, std::uint32_t vertex) {
-  // As shaders/gl/scene.vert.
   const scene::DrawItem& d = frame.scene->items[step.item];
   const geometry::Mesh& mesh = *d.mesh;
   const std::size_t i = vertex - step.vertexBase;
-  const glm::vec4 world = d.worldFromObject * glm::vec4(mesh.positions[i], 1.0f);
-  const glm::vec3 n = glm::normalize(d.normalFromObject * mesh.normals[i]);
-  const glm::vec3 t = glm::mat3(d.worldFromObject) * glm::vec3(mesh.tangents[i]);
+  const VertexAttributes a = vertexAttributes(d, i);
   Varyings v{};
   for (int k = 0; k < 3; ++k) {
-    v[std::size_t(kVaryingPosition + k)] = world[k];
-    v[std::size_t(kVaryingNormal + k)] = n[k];
-    v[std::size_t(kVaryingTangent + k)] = t[k];
+    v[std::size_t(kVaryingPosition + k)] = a.position[k];
+    v[std::size_t(kVaryingNormal + k)] = a.normal[k];
   }
-  v[kVaryingTangent + 3] = mesh.tangents[i].w;
+  for (int k = 0; k < 4; ++k) v[std::size_t(kVaryingTangent + k)] = a.tangent[k];
   if (step.textures) {
     if (!mesh.uvs.empty()) {
       v[kVaryingUv] = mesh.uvs[i].x;
@@ -41,6 +57,48 @@ Varyings vertexVaryings(const FrameContext& frame, const StepShading& step, std:
     }
   }
   return v;
+}
+
+void lightVertices(const FrameContext& frame, const StepShading& step, const std::uint32_t* vertices, int count,
+                   glm::vec3* colors) {
+  const scene::DrawItem& d = frame.scene->items[step.item];
+  ShadeLanes lanes;
+  for (int l = 0; l < kLanes; ++l) {
+    const VertexAttributes a = vertexAttributes(d, vertices[std::min(l, count - 1)] - step.vertexBase);
+    for (int k = 0; k < 3; ++k) {
+      lanes.values[kLaneP + k][l] = a.position[k];
+      lanes.values[kLaneN + k][l] = a.normal[k];
+    }
+    for (int k = 0; k < 4; ++k) lanes.values[kLaneT + k][l] = a.tangent[k];
+  }
+  if (frame.shadows) shadowLanes(frame, lanes, count, false);  // per vertex, ng = n
+  shadeLanes(frame.view, step.constants, lanes, false);
+  for (int l = 0; l < count; ++l) colors[l] = glm::vec3(lanes.color[0][l], lanes.color[1][l], lanes.color[2][l]);
+}
+
+void lightUsedVertices(FrameContext& frame) {
+  for (std::size_t item = 0; item < frame.scene->items.size(); ++item) {
+    if (frame.itemVertexBase[item] == SIZE_MAX) continue;  // not drawn
+    const std::size_t base = frame.itemVertexBase[item];
+    const StepShading& step = frame.steps[frame.itemStep[item]];
+    tbb::parallel_for(tbb::blocked_range<std::size_t>(base, base + frame.scene->items[item].mesh->vertexCount(), 4096),
+                      [&](const tbb::blocked_range<std::size_t>& range) {
+      std::array<std::uint32_t, kLanes> batch{};
+      std::array<glm::vec3, kLanes> colors{};
+      int n = 0;
+      const auto light = [&] {
+        lightVertices(frame, step, batch.data(), n, colors.data());
+        for (int l = 0; l < n; ++l) frame.vertexColors[batch[std::size_t(l)]] = colors[std::size_t(l)];
+        n = 0;
+      };
+      for (std::size_t v = range.begin(); v != range.end(); ++v) {
+        if (!frame.vertexUsed[v]) continue;
+        batch[std::size_t(n++)] = std::uint32_t(v);
+        if (n == kLanes) light();
+      }
+      if (n > 0) light();
+    });
+  }
 }
 
 glm::vec4 vertexClip(const FrameContext& frame, const StepShading& step, std::uint32_t vertex) {
@@ -56,6 +114,7 @@ void runVertexStage(FrameContext& frame) {
   const float guard = kGuardBandPixels;
   const float maxX = float(frame.width) + guard, maxY = float(frame.height) + guard;
   const bool gouraud = frame.shading == scene::Shading::Gouraud;
+  frame.vertexUsed.resize(gouraud ? frame.window.size() : 0);
   for (std::size_t item = 0; item < scene.items.size(); ++item) {
     if (frame.itemVertexBase[item] == SIZE_MAX) continue;  // not drawn
     const scene::DrawItem& d = scene.items[item];
@@ -63,7 +122,6 @@ void runVertexStage(FrameContext& frame) {
     SHADELAB_ASSERT(mesh.normals.size() == mesh.positions.size() && mesh.tangents.size() == mesh.positions.size(),
                     "render::cpu::renderCPU(): a draw item's mesh lacks normals or tangents");
     const std::size_t base = frame.itemVertexBase[item];
-    const StepShading& step = frame.steps[frame.itemStep[item]];
     const glm::mat4 worldFromObject = d.worldFromObject, clipFromWorld = frame.clipFromWorld;
     tbb::parallel_for(tbb::blocked_range<std::size_t>(0, mesh.positions.size(), 4096),
                       [&](const tbb::blocked_range<std::size_t>& range) {
@@ -84,20 +142,8 @@ void runVertexStage(FrameContext& frame) {
         }
         frame.window[base + i] = w;
       }
-      if (!gouraud) return;
-      // Per-vertex lighting, kLanes vertices at a time (the last batch padded with copies).
-      ShadeLanes lanes;
-      for (std::size_t first = range.begin(); first < range.end(); first += kLanes) {
-        const int count = int(std::min<std::size_t>(kLanes, range.end() - first));
-        for (int l = 0; l < kLanes; ++l) {
-          const Varyings v = vertexVaryings(frame, step, std::uint32_t(base + first + std::size_t(std::min(l, count - 1))));
-          for (int k = 0; k < kLaneValues; ++k) lanes.values[k][l] = v[std::size_t(k)];
-        }
-        if (frame.shadows) shadowLanes(frame, lanes, count, false);  // per vertex, ng = n
-        shadeLanes(frame.view, step.constants, lanes, false);
-        for (int l = 0; l < count; ++l)
-          frame.vertexColors[base + first + std::size_t(l)] = glm::vec3(lanes.color[0][l], lanes.color[1][l], lanes.color[2][l]);
-      }
+      if (gouraud) std::fill(frame.vertexUsed.begin() + std::ptrdiff_t(base + range.begin()),
+                             frame.vertexUsed.begin() + std::ptrdiff_t(base + range.end()), std::uint8_t(0));
     });
   }
 }
