@@ -41,6 +41,11 @@ std::array<Varyings, 3> TriangleSource::varyings(const SetupTriangle& tri) const
   const std::uint32_t s = chunk->survivors[survivor];
   if (s & kClippedBit) return chunk->clipped[s & ~kClippedBit].varyings;
   std::array<Varyings, 3> v{};
+  if (!step->textures && usedVertexData(*frame, *step) == UsedVertexData::Values) {
+    for (std::size_t i = 0; i < 3; ++i)
+      std::copy_n(frame->vertexValues[tri.vertex[i]].begin(), kLaneValues, v[i].begin());
+    return v;
+  }
   const bool gouraud = frame->shading == scene::Shading::Gouraud;
   for (std::size_t i = 0; i < 3; ++i) {
     if (gouraud) {

@@ -57,6 +57,9 @@ inline constexpr int kVaryingColor = 10;
 inline constexpr int kVaryingUv = 13;
 inline constexpr int kVaryingCount = 17;
 using Varyings = std::array<float, kVaryingCount>;
+// A vertex's varyings up to the colour (position, normal, tangent): the rows of ShadeLanes::values.
+using VertexValues = std::array<float, kLaneValues>;
+static_assert(kVaryingColor == kLaneValues);
 
 // A vertex's window position: snapped x, y (1/256 pixel, y up), z_w and 1/w_clip. x is
 // kOutsideWindow when the vertex lies behind the near plane or outside the guard band: its
@@ -160,8 +163,11 @@ struct FrameContext {
   std::vector<std::size_t> itemVertexBase;  // per item: first vertex in `window` (SIZE_MAX: not drawn)
   std::vector<std::size_t> itemStep;        // per drawn item: its first step
   std::vector<WindowVertex> window;
-  std::vector<glm::vec3> vertexColors;      // gouraud: lit after setup, for the vertices in vertexUsed
-  std::vector<std::uint8_t> vertexUsed;     // gouraud: 1 for the vertices of surviving unclipped triangles
+  // The vertices of surviving unclipped triangles (1), marked by the setup stage where
+  // usedVertexData says so; then shadeUsedVertices computes their data.
+  std::vector<std::uint8_t> vertexUsed;
+  std::vector<glm::vec3> vertexColors;      // gouraud
+  std::vector<VertexValues> vertexValues;   // flat; phong's untextured steps
   std::vector<Chunk> chunks;
   std::size_t chunkCount = 0;               // chunks in use this frame (the vector only grows)
 };
@@ -184,12 +190,25 @@ void shadowLanes(const FrameContext& frame, ShadeLanes& lanes, int count, bool p
 void lightVertices(const FrameContext& frame, const StepShading& step, const std::uint32_t* vertices, int count,
                    glm::vec3* colors);
 
+// What the vertex pass after setup computes for the vertices that surviving triangles use:
+// gouraud's colours (every step: textured ones too), the values of flat (for its per-triangle
+// lighting, every step) and of untextured phong. Textured phong and the shadow pass recompute
+// vertexVaryings per triangle.
+enum class UsedVertexData { None, Colors, Values };
+inline UsedVertexData usedVertexData(const FrameContext& frame, const StepShading& step) {
+  if (frame.depthLight) return UsedVertexData::None;
+  if (frame.shading == scene::Shading::Gouraud) return UsedVertexData::Colors;
+  if (frame.shading == scene::Shading::Flat || (frame.shading == scene::Shading::Phong && !step.textures))
+    return UsedVertexData::Values;
+  return UsedVertexData::None;
+}
+
 // Stages, in order.
 void runVertexStage(FrameContext& frame);
-// Fills chunks (survivors and bins); for gouraud then lights the vertices the survivors use
-// (lightUsedVertices).
+// Fills chunks (survivors and bins), marking the vertices that need usedVertexData; then
+// computes it (shadeUsedVertices) and, for flat, the survivors' colours.
 void runSetupStage(FrameContext& frame);
-void lightUsedVertices(FrameContext& frame);
+void shadeUsedVertices(FrameContext& frame);
 
 // Triangle setup from three window vertices, shared by the setup stage (which keeps the
 // triangle) and the rasterizer (which rebuilds it from the survivor's index rather than

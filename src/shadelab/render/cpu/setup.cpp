@@ -148,7 +148,7 @@ int clipPolygon(const std::array<ClipVertex, kMaxPolygon>& in, int count, int pl
 class ChunkBuilder {
  public:
   ChunkBuilder(FrameContext& frame, Chunk& chunk) : m_frame(frame), m_chunk(chunk), m_step(frame.steps[chunk.step]) {
-    if (frame.shading == scene::Shading::Gouraud && !frame.vertexUsed.empty()) m_vertexUsed = frame.vertexUsed.data();
+    if (usedVertexData(frame, m_step) != UsedVertexData::None) m_vertexUsed = frame.vertexUsed.data();
     m_gx = 1.0f + 2.0f * kGuardBandPixels / float(frame.width);
     m_gy = 1.0f + 2.0f * kGuardBandPixels / float(frame.height);
   }
@@ -178,7 +178,6 @@ class ChunkBuilder {
         clip(std::uint32_t(tri), v);
       }
     }
-    if (m_frame.shading == scene::Shading::Flat) shadeFlat(indices, base);
     bin();
   }
 
@@ -234,44 +233,9 @@ class ChunkBuilder {
       ct.original = triangle;
       keep(kClippedBit | std::uint32_t(m_chunk.clipped.size()), ct.setup);
       m_chunk.clipped.push_back(ct);
-    }
-  }
-
-  // Flat shading as shaders/gl/flat.geom, once per surviving triangle (clipped pieces of one
-  // triangle get its colour): at the centroid, with the face normal (thesis eq. 4-4) and the
-  // summed tangent with the first vertex's handedness, shadows too; kLanes triangles at a time.
-  void shadeFlat(const std::vector<std::uint32_t>& indices, std::uint32_t base) {
-    const std::size_t n = m_chunk.survivors.size();
-    m_chunk.flatColors.resize(n);
-    ShadeLanes lanes;
-    for (std::size_t first = 0; first < n; first += kLanes) {
-      const int count = int(std::min<std::size_t>(kLanes, n - first));
-      for (int l = 0; l < kLanes; ++l) {
-        const std::uint32_t s = m_chunk.survivors[first + std::size_t(std::min(l, count - 1))];
-        const std::size_t tri = (s & kClippedBit) ? m_chunk.clipped[s & ~kClippedBit].original
-                                                  : m_chunk.firstTriangle + s;
-        std::array<glm::vec3, 3> p{};
-        glm::vec3 tangent(0.0f);
-        float handedness = 1.0f;
-        for (std::size_t k = 0; k < 3; ++k) {
-          const Varyings a = vertexVaryings(m_frame, m_step, base + indices[3 * tri + k]);
-          p[k] = glm::vec3(a[kVaryingPosition], a[kVaryingPosition + 1], a[kVaryingPosition + 2]);
-          tangent += glm::vec3(a[kVaryingTangent], a[kVaryingTangent + 1], a[kVaryingTangent + 2]);
-          if (k == 0) handedness = a[kVaryingTangent + 3];
-        }
-        const glm::vec3 normal = shading::triangleFaceNormal(p[0], p[1], p[2]);
-        const glm::vec3 centroid = (p[0] + p[1] + p[2]) * (1.0f / 3.0f);
-        for (int k = 0; k < 3; ++k) {
-          lanes.values[kLaneP + k][l] = centroid[k];
-          lanes.values[kLaneN + k][l] = normal[k];
-          lanes.values[kLaneT + k][l] = tangent[k];
-        }
-        lanes.values[kLaneT + 3][l] = handedness;
-      }
-      if (m_frame.shadows) shadowLanes(m_frame, lanes, count, false);  // at the centroid, ng = the face normal
-      shadeLanes(m_frame.view, m_step.constants, lanes, false);
-      for (int l = 0; l < count; ++l)
-        m_chunk.flatColors[first + std::size_t(l)] = glm::vec3(lanes.color[0][l], lanes.color[1][l], lanes.color[2][l]);
+      // Flat shading reads the original triangle's vertices (the others, harmlessly, shade them too).
+      if (m_vertexUsed)
+        for (std::uint32_t i : v) std::atomic_ref<std::uint8_t>(m_vertexUsed[i]).store(1, std::memory_order_relaxed);
     }
   }
 
@@ -302,6 +266,47 @@ class ChunkBuilder {
   float m_gx = 1.0f, m_gy = 1.0f;
 };
 
+// Flat shading as shaders/gl/flat.geom, once per surviving triangle (clipped pieces of one
+// triangle get its colour): at the centroid, with the face normal (thesis eq. 4-4) and the
+// summed tangent with the first vertex's handedness, shadows too; kLanes triangles at a time.
+// The vertices' world positions and tangents are shadeUsedVertices's.
+void shadeFlat(const FrameContext& frame, Chunk& chunk) {
+  const StepShading& step = frame.steps[chunk.step];
+  const std::vector<std::uint32_t>& indices = frame.scene->items[step.item].mesh->indices;
+  const std::size_t base = step.vertexBase;
+  const std::size_t n = chunk.survivors.size();
+  chunk.flatColors.resize(n);
+  ShadeLanes lanes;
+  for (std::size_t first = 0; first < n; first += kLanes) {
+    const int count = int(std::min<std::size_t>(kLanes, n - first));
+    for (int l = 0; l < kLanes; ++l) {
+      const std::uint32_t s = chunk.survivors[first + std::size_t(std::min(l, count - 1))];
+      const std::size_t tri = (s & kClippedBit) ? chunk.clipped[s & ~kClippedBit].original : chunk.firstTriangle + s;
+      std::array<glm::vec3, 3> p{};
+      glm::vec3 tangent(0.0f);
+      float handedness = 1.0f;
+      for (std::size_t k = 0; k < 3; ++k) {
+        const VertexValues& a = frame.vertexValues[base + indices[3 * tri + k]];
+        p[k] = glm::vec3(a[kVaryingPosition], a[kVaryingPosition + 1], a[kVaryingPosition + 2]);
+        tangent += glm::vec3(a[kVaryingTangent], a[kVaryingTangent + 1], a[kVaryingTangent + 2]);
+        if (k == 0) handedness = a[kVaryingTangent + 3];
+      }
+      const glm::vec3 normal = shading::triangleFaceNormal(p[0], p[1], p[2]);
+      const glm::vec3 centroid = (p[0] + p[1] + p[2]) * (1.0f / 3.0f);
+      for (int k = 0; k < 3; ++k) {
+        lanes.values[kLaneP + k][l] = centroid[k];
+        lanes.values[kLaneN + k][l] = normal[k];
+        lanes.values[kLaneT + k][l] = tangent[k];
+      }
+      lanes.values[kLaneT + 3][l] = handedness;
+    }
+    if (frame.shadows) shadowLanes(frame, lanes, count, false);  // at the centroid, ng = the face normal
+    shadeLanes(frame.view, step.constants, lanes, false);
+    for (int l = 0; l < count; ++l)
+      chunk.flatColors[first + std::size_t(l)] = glm::vec3(lanes.color[0][l], lanes.color[1][l], lanes.color[2][l]);
+  }
+}
+
 }  // namespace
 
 void runSetupStage(FrameContext& frame) {
@@ -309,7 +314,13 @@ void runSetupStage(FrameContext& frame) {
                     [&](const tbb::blocked_range<std::size_t>& range) {
     for (std::size_t c = range.begin(); c != range.end(); ++c) ChunkBuilder(frame, frame.chunks[c]).build();
   });
-  if (frame.shading == scene::Shading::Gouraud && !frame.depthLight) lightUsedVertices(frame);
+  if (frame.vertexUsed.empty()) return;
+  shadeUsedVertices(frame);
+  if (frame.shading == scene::Shading::Flat)
+    tbb::parallel_for(tbb::blocked_range<std::size_t>(0, frame.chunkCount, 1),
+                      [&](const tbb::blocked_range<std::size_t>& range) {
+      for (std::size_t c = range.begin(); c != range.end(); ++c) shadeFlat(frame, frame.chunks[c]);
+    });
 }
 
 }  // namespace shadelab::render::cpu

@@ -1,9 +1,10 @@
-// The vertex stage: transform and viewport into 16-byte window positions. For gouraud the
-// lighting of the vertices (batched through shade_kernel.h, shadows included) runs after
-// setup, for the vertices of surviving triangles only (lightUsedVertices): the back half of
-// a closed mesh and the triangles that cover no sample are never lit. The other varyings are
-// not stored: vertexVaryings recomputes them from the mesh for the triangles that produce
-// fragments, which moves less memory than writing and re-reading 52 bytes per vertex.
+// The vertex stage: transform and viewport into 16-byte window positions. What the fragments
+// need of a vertex (gouraud: its colour, lit through shade_kernel.h with shadows; flat and
+// phong: its world position, normal and tangent) is computed after setup, once per vertex and only for
+// the vertices of surviving triangles (shadeUsedVertices): the back half of a closed mesh and
+// the triangles that cover no sample cost nothing there, and the ~6 triangles sharing a
+// vertex read it instead of recomputing it. vertexVaryings recomputes a vertex's varyings
+// where they are not stored (textured phong, clipping, the shadow pass).
 #include <shadelab/core/error.h>
 #include <shadelab/render/cpu/pipeline.h>
 
@@ -76,13 +77,29 @@ void lightVertices(const FrameContext& frame, const StepShading& step, const std
   for (int l = 0; l < count; ++l) colors[l] = glm::vec3(lanes.color[0][l], lanes.color[1][l], lanes.color[2][l]);
 }
 
-void lightUsedVertices(FrameContext& frame) {
+void shadeUsedVertices(FrameContext& frame) {
   for (std::size_t item = 0; item < frame.scene->items.size(); ++item) {
     if (frame.itemVertexBase[item] == SIZE_MAX) continue;  // not drawn
     const std::size_t base = frame.itemVertexBase[item];
     const StepShading& step = frame.steps[frame.itemStep[item]];
-    tbb::parallel_for(tbb::blocked_range<std::size_t>(base, base + frame.scene->items[item].mesh->vertexCount(), 4096),
+    const UsedVertexData data = usedVertexData(frame, step);
+    if (data == UsedVertexData::None) continue;
+    const scene::DrawItem& d = frame.scene->items[item];
+    tbb::parallel_for(tbb::blocked_range<std::size_t>(base, base + d.mesh->vertexCount(), 4096),
                       [&](const tbb::blocked_range<std::size_t>& range) {
+      if (data == UsedVertexData::Values) {
+        for (std::size_t v = range.begin(); v != range.end(); ++v) {
+          if (!frame.vertexUsed[v]) continue;
+          const VertexAttributes a = vertexAttributes(d, v - base);
+          VertexValues& out = frame.vertexValues[v];
+          for (int k = 0; k < 3; ++k) {
+            out[std::size_t(kVaryingPosition + k)] = a.position[k];
+            out[std::size_t(kVaryingNormal + k)] = a.normal[k];
+          }
+          for (int k = 0; k < 4; ++k) out[std::size_t(kVaryingTangent + k)] = a.tangent[k];
+        }
+        return;
+      }
       std::array<std::uint32_t, kLanes> batch{};
       std::array<glm::vec3, kLanes> colors{};
       int n = 0;
@@ -113,8 +130,11 @@ void runVertexStage(FrameContext& frame) {
   const float sx = 0.5f * float(frame.width), sy = 0.5f * float(frame.height);
   const float guard = kGuardBandPixels;
   const float maxX = float(frame.width) + guard, maxY = float(frame.height) + guard;
-  const bool gouraud = frame.shading == scene::Shading::Gouraud;
-  frame.vertexUsed.resize(gouraud ? frame.window.size() : 0);
+  bool marks = false;  // whether any step's setup marks its used vertices
+  for (const StepShading& step : frame.steps) marks |= usedVertexData(frame, step) != UsedVertexData::None;
+  frame.vertexUsed.resize(marks ? frame.window.size() : 0);
+  frame.vertexColors.resize(frame.shading == scene::Shading::Gouraud && marks ? frame.window.size() : 0);
+  frame.vertexValues.resize(frame.shading != scene::Shading::Gouraud && marks ? frame.window.size() : 0);
   for (std::size_t item = 0; item < scene.items.size(); ++item) {
     if (frame.itemVertexBase[item] == SIZE_MAX) continue;  // not drawn
     const scene::DrawItem& d = scene.items[item];
@@ -142,7 +162,7 @@ void runVertexStage(FrameContext& frame) {
         }
         frame.window[base + i] = w;
       }
-      if (gouraud) std::fill(frame.vertexUsed.begin() + std::ptrdiff_t(base + range.begin()),
+      if (marks) std::fill(frame.vertexUsed.begin() + std::ptrdiff_t(base + range.begin()),
                              frame.vertexUsed.begin() + std::ptrdiff_t(base + range.end()), std::uint8_t(0));
     });
   }
