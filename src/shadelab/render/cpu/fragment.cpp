@@ -61,6 +61,12 @@ std::array<Varyings, 3> TriangleSource::varyings(const SetupTriangle& tri) const
 
 AttributePlanes attributePlanes(const SetupTriangle& t, const std::array<Varyings, 3>& v, int offset, int count,
                                 bool perspective) {
+  return attributePlanes(t, {&v[0][std::size_t(offset)], &v[1][std::size_t(offset)], &v[2][std::size_t(offset)]}, count,
+                         perspective);
+}
+
+AttributePlanes attributePlanes(const SetupTriangle& t, const std::array<const float*, 3>& v, int count,
+                                bool perspective) {
   AttributePlanes p;
   p.count = count;
   p.perspective = perspective;
@@ -72,7 +78,7 @@ AttributePlanes attributePlanes(const SetupTriangle& t, const std::array<Varying
     std::array<double, 3> q{};
     for (std::size_t i = 0; i < 3; ++i) {
       const double w = perspective ? double(t.invW[i]) : 1.0;
-      q[i] = k < count ? double(v[i][std::size_t(offset + k)]) * w : w;
+      q[i] = k < count ? double(v[i][k]) * w : w;
     }
     p.q0[k] = q[0];
     p.dqdX[k] = ((q[1] - q[0]) * dy2 - (q[2] - q[0]) * dy1) * invArea;
@@ -107,7 +113,11 @@ glm::vec3 faceNormal(const std::array<Varyings, 3>& v) {
   const auto position = [&](std::size_t i) {
     return glm::vec3(v[i][kVaryingPosition], v[i][kVaryingPosition + 1], v[i][kVaryingPosition + 2]);
   };
-  const glm::vec3 n = glm::cross(position(1) - position(0), position(2) - position(0));
+  return faceNormal(position(0), position(1), position(2));
+}
+
+glm::vec3 faceNormal(glm::vec3 p0, glm::vec3 p1, glm::vec3 p2) {
+  const glm::vec3 n = glm::cross(p1 - p0, p2 - p0);
   const float len = glm::length(n);
   return len > 0.0f ? n / len : glm::vec3(0.0f);
 }

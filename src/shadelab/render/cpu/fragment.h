@@ -61,11 +61,15 @@ struct TriangleSource {
   // The varyings of the setup triangle's vertices, in its order (gouraud colour included).
   std::array<Varyings, 3> varyings(const SetupTriangle& tri) const;
   glm::vec3 flatColor() const { return chunk->flatColors[survivor]; }
+  bool clipped() const { return (chunk->survivors[survivor] & kClippedBit) != 0; }
 };
 
 // Planes over the window offset from vertex 0 (1/256 pixel) of `count` varyings from
 // `offset` (times 1/w_clip, plus 1/w_clip itself, when `perspective`).
 AttributePlanes attributePlanes(const SetupTriangle& tri, const std::array<Varyings, 3>& v, int offset, int count,
+                                bool perspective);
+// The same from `count` consecutive floats of each vertex (the setup triangle's order).
+AttributePlanes attributePlanes(const SetupTriangle& tri, const std::array<const float*, 3>& v, int count,
                                 bool perspective);
 
 // z_w at window position (X, Y) (1/256 pixel), linear in screen space.
@@ -133,6 +137,7 @@ void pushPhongFragment(const FrameContext& frame, const StepShading& step, TileB
 // The unit normal of the plane through the varyings' world positions, zero when they are
 // collinear: phong's geometric normal for the shadow lookup (GL: from dFdx, dFdy).
 glm::vec3 faceNormal(const std::array<Varyings, 3>& v);
+glm::vec3 faceNormal(glm::vec3 p0, glm::vec3 p1, glm::vec3 p2);  // the same from the positions
 // Lights and writes the waiting phong fragments.
 void flushFragments(const FrameContext& frame, TileBuffer& tile);
 

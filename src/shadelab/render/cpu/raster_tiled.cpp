@@ -15,6 +15,58 @@ namespace {
 
 inline constexpr int kSpanMinPixels = 32;  // smaller boxes: per-pixel tests
 
+// The fragments of an opaque, untextured, unclipped triangle in the main pass (one sample,
+// no write counts): what emitFragments does, with the attribute planes made straight from the
+// vertices' stored colours (gouraud) or values (phong; FrameContext::vertexValues) instead of
+// from gathered varyings. Most triangles of a dense mesh come here with a fragment or two.
+void emitStoredFragments(const FrameContext& frame, const TriangleSource& source, const SetupTriangle& tri,
+                         TileBuffer& tile, int n) {
+  const StepShading& step = *source.step;
+  if (frame.shading == scene::Shading::Flat) {
+    const glm::vec3 c = source.flatColor();
+    for (int i = 0; i < n; ++i) writeFragment(frame, step, tile, tile.fragPixel[std::size_t(i)], 1u, c);
+    return;
+  }
+  if (frame.shading == scene::Shading::Gouraud) {
+    const std::array<const float*, 3> v = {&frame.vertexColors[tri.vertex[0]].x, &frame.vertexColors[tri.vertex[1]].x,
+                                           &frame.vertexColors[tri.vertex[2]].x};
+    const AttributePlanes planes = attributePlanes(tri, v, 3, frame.perspective);
+    float colors[3][kLanes];
+    for (int first = 0; first < n; first += kLanes) {
+      const int count = std::min(kLanes, n - first);
+      interpolateLanes(planes, &tile.fragDX[std::size_t(first)], &tile.fragDY[std::size_t(first)], count, &colors[0][0]);
+      for (int i = 0; i < count; ++i)
+        writeFragment(frame, step, tile, tile.fragPixel[std::size_t(first + i)], 1u,
+                      glm::vec3(colors[0][i], colors[1][i], colors[2][i]));
+    }
+    return;
+  }
+  // Phong: into the lanes waiting to be lit, as emitFragments feeds them.
+  if (tile.laneStep != &step) {
+    flushFragments(frame, tile);
+    tile.laneStep = &step;
+  }
+  const std::array<const float*, 3> v = {frame.vertexValues[tri.vertex[0]].data(), frame.vertexValues[tri.vertex[1]].data(),
+                                         frame.vertexValues[tri.vertex[2]].data()};
+  const AttributePlanes planes = attributePlanes(tri, v, kLaneValues, frame.perspective);
+  const auto position = [&](std::size_t i) { return glm::vec3(v[i][0], v[i][1], v[i][2]); };
+  const glm::vec3 ng = frame.shadows ? faceNormal(position(0), position(1), position(2)) : glm::vec3(0.0f);
+  for (int first = 0; first < n;) {
+    const int count = std::min(kLanes - tile.laneCount, n - first);
+    interpolateLanes(planes, &tile.fragDX[std::size_t(first)], &tile.fragDY[std::size_t(first)], count,
+                     &tile.lanes.values[0][tile.laneCount]);
+    for (int i = 0; i < count; ++i) {
+      tile.lanePixel[std::size_t(tile.laneCount + i)] = tile.fragPixel[std::size_t(first + i)];
+      tile.laneMask[std::size_t(tile.laneCount + i)] = 1u;
+    }
+    if (frame.shadows)
+      for (int k = 0; k < 3; ++k) std::fill_n(&tile.lanes.geometricNormal[k][tile.laneCount], count, ng[k]);
+    tile.laneCount += count;
+    first += count;
+    if (tile.laneCount == kLanes) flushFragments(frame, tile);
+  }
+}
+
 }  // namespace
 
 void rasterizeTiled(const FrameContext& frame, const TriangleSource& source, const SetupTriangle& tri,
@@ -163,6 +215,12 @@ void rasterizeTiled(const FrameContext& frame, const TriangleSource& source, con
           record(c, r, 1u);
         }
       }
+    }
+    const bool stored = !blend && !frame.countWrites && !textured && !frame.depthLight && !source.clipped() &&
+                        (frame.shading != scene::Shading::Phong || !frame.vertexValues.empty());
+    if (n > 0 && stored) {
+      emitStoredFragments(frame, source, tri, tile, n);
+      return;
     }
   } else {
     // Edge function offsets from the pixel's corner to each sample.
