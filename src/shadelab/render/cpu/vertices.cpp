@@ -145,22 +145,45 @@ void runVertexStage(FrameContext& frame) {
     const glm::mat4 worldFromObject = d.worldFromObject, clipFromWorld = frame.clipFromWorld;
     tbb::parallel_for(tbb::blocked_range<std::size_t>(0, mesh.positions.size(), 4096),
                       [&](const tbb::blocked_range<std::size_t>& range) {
-      for (std::size_t i = range.begin(); i != range.end(); ++i) {
-        const glm::vec4 clip = clipFromWorld * (worldFromObject * glm::vec4(mesh.positions[i], 1.0f));
-        WindowVertex w;
-        w.x = kOutsideWindow;
-        if (clip.z >= -clip.w && clip.w > 0.0f) {
-          const float invW = 1.0f / clip.w;
-          const float xw = clip.x * invW * sx + sx;
-          const float yw = clip.y * invW * sy + sy;
-          if (xw >= -guard && xw <= maxX && yw >= -guard && yw <= maxY) {
-            w.x = std::int32_t(std::lrint(xw * float(kSubpixelOne)));
-            w.y = std::int32_t(std::lrint(yw * float(kSubpixelOne)));
-            w.z = clip.z * invW * 0.5f + 0.5f;
-            w.invW = invW;
-          }
+      // kBatch vertices at a time in structure-of-arrays form, so that the compiler vectorizes
+      // the transforms: the same operations in the same order as vertexClip's glm code (m[0] x +
+      // m[1] y) + (m[2] z + m[3] w), so a clipped triangle's re-projected vertices snap exactly
+      // where these do.
+      constexpr int kBatch = 16;
+      const glm::mat4& m = worldFromObject;
+      const glm::mat4& c = clipFromWorld;
+      for (std::size_t first = range.begin(); first < range.end(); first += kBatch) {
+        const int count = int(std::min<std::size_t>(kBatch, range.end() - first));
+        alignas(64) float px[kBatch], py[kBatch], pz[kBatch];
+        for (int l = 0; l < kBatch; ++l) {
+          const glm::vec3& p = mesh.positions[first + std::size_t(std::min(l, count - 1))];
+          px[l] = p.x;
+          py[l] = p.y;
+          pz[l] = p.z;
         }
-        frame.window[base + i] = w;
+        alignas(64) float cz[kBatch], cw[kBatch], invW[kBatch], xw[kBatch], yw[kBatch];
+        for (int l = 0; l < kBatch; ++l) {
+          float world[4], clip[4];
+          for (int r = 0; r < 4; ++r) world[r] = (m[0][r] * px[l] + m[1][r] * py[l]) + (m[2][r] * pz[l] + m[3][r] * 1.0f);
+          for (int r = 0; r < 4; ++r)
+            clip[r] = (c[0][r] * world[0] + c[1][r] * world[1]) + (c[2][r] * world[2] + c[3][r] * world[3]);
+          cz[l] = clip[2];
+          cw[l] = clip[3];
+          invW[l] = 1.0f / clip[3];
+          xw[l] = clip[0] * invW[l] * sx + sx;
+          yw[l] = clip[1] * invW[l] * sy + sy;
+        }
+        for (int l = 0; l < count; ++l) {
+          WindowVertex w;
+          w.x = kOutsideWindow;
+          if (cz[l] >= -cw[l] && cw[l] > 0.0f && xw[l] >= -guard && xw[l] <= maxX && yw[l] >= -guard && yw[l] <= maxY) {
+            w.x = std::int32_t(std::lrint(xw[l] * float(kSubpixelOne)));
+            w.y = std::int32_t(std::lrint(yw[l] * float(kSubpixelOne)));
+            w.z = cz[l] * invW[l] * 0.5f + 0.5f;
+            w.invW = invW[l];
+          }
+          frame.window[base + first + std::size_t(l)] = w;
+        }
       }
       if (marks) std::fill(frame.vertexUsed.begin() + std::ptrdiff_t(base + range.begin()),
                              frame.vertexUsed.begin() + std::ptrdiff_t(base + range.end()), std::uint8_t(0));
