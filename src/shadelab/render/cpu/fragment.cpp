@@ -65,24 +65,42 @@ AttributePlanes attributePlanes(const SetupTriangle& t, const std::array<Varying
                          perspective);
 }
 
+namespace {
+
+// attributePlanes for a count known at compile time: loops over the planes that the compiler
+// vectorizes (each plane's operations are independent and keep their order).
+template <int Count>
+void planesBody(const SetupTriangle& t, const std::array<const float*, 3>& v, bool perspective, AttributePlanes& p) {
+  const double dx1 = double(t.x[1] - t.x[0]), dy1 = double(t.y[1] - t.y[0]);
+  const double dx2 = double(t.x[2] - t.x[0]), dy2 = double(t.y[2] - t.y[0]);
+  const double invArea = 1.0 / double(t.area2);
+  constexpr int kPlanes = Count + 1;
+  double q[3][kPlanes];
+  for (std::size_t i = 0; i < 3; ++i) {
+    const double w = perspective ? double(t.invW[i]) : 1.0;
+    for (int k = 0; k < Count; ++k) q[i][k] = double(v[i][k]) * w;
+    q[i][Count] = w;  // used with perspective only
+  }
+  for (int k = 0; k < kPlanes; ++k) {
+    const double d1 = q[1][k] - q[0][k], d2 = q[2][k] - q[0][k];
+    p.q0[k] = q[0][k];
+    p.dqdX[k] = (d1 * dy2 - d2 * dy1) * invArea;
+    p.dqdY[k] = (d2 * dx1 - d1 * dx2) * invArea;
+  }
+}
+
+}  // namespace
+
 AttributePlanes attributePlanes(const SetupTriangle& t, const std::array<const float*, 3>& v, int count,
                                 bool perspective) {
   AttributePlanes p;
   p.count = count;
   p.perspective = perspective;
-  const double dx1 = double(t.x[1] - t.x[0]), dy1 = double(t.y[1] - t.y[0]);
-  const double dx2 = double(t.x[2] - t.x[0]), dy2 = double(t.y[2] - t.y[0]);
-  const double invArea = 1.0 / double(t.area2);
-  const int planes = count + (perspective ? 1 : 0);
-  for (int k = 0; k < planes; ++k) {
-    std::array<double, 3> q{};
-    for (std::size_t i = 0; i < 3; ++i) {
-      const double w = perspective ? double(t.invW[i]) : 1.0;
-      q[i] = k < count ? double(v[i][k]) * w : w;
-    }
-    p.q0[k] = q[0];
-    p.dqdX[k] = ((q[1] - q[0]) * dy2 - (q[2] - q[0]) * dy1) * invArea;
-    p.dqdY[k] = ((q[2] - q[0]) * dx1 - (q[1] - q[0]) * dx2) * invArea;
+  switch (count) {
+    case 3: planesBody<3>(t, v, perspective, p); break;
+    case 4: planesBody<4>(t, v, perspective, p); break;
+    case kLaneValues: planesBody<kLaneValues>(t, v, perspective, p); break;
+    default: SHADELAB_ASSERT(false, "render::cpu::attributePlanes(): 3, 4 or 10 values");
   }
   return p;
 }

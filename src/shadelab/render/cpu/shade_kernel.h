@@ -70,9 +70,11 @@ inline constexpr int kMaxPlanes = kLaneValues + 1;
 struct AttributePlanes {
   int count = 0;  // values written: 10 (phong) or 3 (gouraud colour)
   bool perspective = true;
-  double q0[kMaxPlanes] = {};
-  double dqdX[kMaxPlanes] = {};
-  double dqdY[kMaxPlanes] = {};
+  // Not initialized (attributePlanes writes the planes in use): a triangle's planes are made
+  // once per triangle, where zeroing all of them cost as much as computing them.
+  double q0[kMaxPlanes];
+  double dqdX[kMaxPlanes];
+  double dqdY[kMaxPlanes];
 };
 
 // Writes value k of fragment i (offsets dX[i], dY[i]) to out[k * kLanes + i], rounded to
