@@ -27,9 +27,14 @@
 
 #include <array>
 #include <climits>
+#include <cmath>
 #include <cstdint>
 #include <memory>
 #include <vector>
+
+#if defined(__SSE2__)
+#include <immintrin.h>
+#endif
 
 namespace shadelab::render::cpu {
 
@@ -218,6 +223,17 @@ void shadeUsedVertices(FrameContext& frame);
 // a triangle the setup stage kept, knows that one is covered).
 bool setupTriangle(const FrameContext& frame, std::array<WindowVertex, 3> w, std::array<std::uint32_t, 3> indices,
                    CullFace cull, SetupTriangle& out, bool testSamples = true);
+
+// A window coordinate (pixels) snapped to the subpixel grid, rounded to nearest even as
+// lrint does in the default rounding mode; inlined (lrintf is a libm call unless math
+// functions may skip errno).
+inline std::int32_t snapToSubpixel(float pixels) {
+#if defined(__SSE2__)
+  return _mm_cvtss_si32(_mm_set_ss(pixels * float(kSubpixelOne)));
+#else
+  return std::int32_t(std::lrint(pixels * float(kSubpixelOne)));
+#endif
+}
 
 // Floor and ceiling of a / b for b > 0, exact for negative a.
 inline std::int64_t floorDiv(std::int64_t a, std::int64_t b) {

@@ -221,8 +221,7 @@ class ChunkBuilder {
       const float invW = 1.0f / c.w;
       const float xw = c.x * invW * sx + sx;
       const float yw = c.y * invW * sy + sy;
-      w[std::size_t(k)] = {std::int32_t(std::lrint(xw * float(kSubpixelOne))),
-                           std::int32_t(std::lrint(yw * float(kSubpixelOne))), c.z * invW * 0.5f + 0.5f, invW};
+      w[std::size_t(k)] = {snapToSubpixel(xw), snapToSubpixel(yw), c.z * invW * 0.5f + 0.5f, invW};
     }
     // The fan's vertices are numbered by their polygon index; setupTriangle reorders them.
     for (int k = 1; k + 1 < count; ++k) {

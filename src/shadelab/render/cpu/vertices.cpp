@@ -177,8 +177,8 @@ void runVertexStage(FrameContext& frame) {
           WindowVertex w;
           w.x = kOutsideWindow;
           if (cz[l] >= -cw[l] && cw[l] > 0.0f && xw[l] >= -guard && xw[l] <= maxX && yw[l] >= -guard && yw[l] <= maxY) {
-            w.x = std::int32_t(std::lrint(xw[l] * float(kSubpixelOne)));
-            w.y = std::int32_t(std::lrint(yw[l] * float(kSubpixelOne)));
+            w.x = snapToSubpixel(xw[l]);
+            w.y = snapToSubpixel(yw[l]);
             w.z = cz[l] * invW[l] * 0.5f + 0.5f;
             w.invW = invW[l];
           }
