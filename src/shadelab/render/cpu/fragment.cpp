@@ -24,19 +24,6 @@ void TileBuffer::allocate(int sampleCount, bool countWrites) {
   laneStep = nullptr;
 }
 
-SetupTriangle TriangleSource::setup() const {
-  const std::uint32_t s = chunk->survivors[survivor];
-  if (s & kClippedBit) return chunk->clipped[s & ~kClippedBit].setup;
-  const std::vector<std::uint32_t>& indices = frame->scene->items[step->item].mesh->indices;
-  const std::size_t tri = chunk->firstTriangle + s;
-  const std::uint32_t base = std::uint32_t(step->vertexBase);
-  const std::array<std::uint32_t, 3> v = {base + indices[3 * tri], base + indices[3 * tri + 1], base + indices[3 * tri + 2]};
-  SetupTriangle t;
-  const bool kept = setupTriangle(*frame, {frame->window[v[0]], frame->window[v[1]], frame->window[v[2]]}, v, step->cull, t, false);
-  SHADELAB_ASSERT(kept, "render::cpu::TriangleSource::setup(): a binned triangle no longer sets up");
-  return t;
-}
-
 std::array<Varyings, 3> TriangleSource::varyings(const SetupTriangle& tri) const {
   const std::uint32_t s = chunk->survivors[survivor];
   if (s & kClippedBit) return chunk->clipped[s & ~kClippedBit].varyings;

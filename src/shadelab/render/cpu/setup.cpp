@@ -2,7 +2,7 @@
 // divide and viewport for clipped vertices, culling, triangle setup, the rejection of
 // triangles that cover no sample, flat shading, and binning into tiles.
 #include <shadelab/core/error.h>
-#include <shadelab/render/cpu/pipeline.h>
+#include <shadelab/render/cpu/fragment.h>
 #include <shadelab/shading/frame.h>
 
 #include <tbb/blocked_range.h>
@@ -40,10 +40,12 @@ __attribute__((always_inline)) inline bool setupTriangleInline(const FrameContex
   }
   const std::int32_t xmin = std::min({t.x[0], t.x[1], t.x[2]}), xmax = std::max({t.x[0], t.x[1], t.x[2]});
   const std::int32_t ymin = std::min({t.y[0], t.y[1], t.y[2]}), ymax = std::max({t.y[0], t.y[1], t.y[2]});
-  t.colMin = std::int32_t(std::max<std::int64_t>(0, ceilDiv(xmin - frame.sampleMaxX, kSubpixelOne)));
-  t.colMax = std::int32_t(std::min<std::int64_t>(frame.width - 1, floorDiv(xmax - frame.sampleMinX, kSubpixelOne)));
-  t.rowMin = std::int32_t(std::max<std::int64_t>(0, ceilDiv(ymin - frame.sampleMaxY, kSubpixelOne)));
-  t.rowMax = std::int32_t(std::min<std::int64_t>(frame.height - 1, floorDiv(ymax - frame.sampleMinY, kSubpixelOne)));
+  // Floor and ceiling divisions by the power of two kSubpixelOne as arithmetic shifts (the
+  // coordinates and sample offsets stay far below 2^31).
+  t.colMin = std::max(0, (xmin - frame.sampleMaxX + kSubpixelOne - 1) >> kSubpixelBits);
+  t.colMax = std::min(frame.width - 1, (xmax - frame.sampleMinX) >> kSubpixelBits);
+  t.rowMin = std::max(0, (ymin - frame.sampleMaxY + kSubpixelOne - 1) >> kSubpixelBits);
+  t.rowMax = std::min(frame.height - 1, (ymax - frame.sampleMinY) >> kSubpixelBits);
   if (t.colMin > t.colMax || t.rowMin > t.rowMax) return false;
   // Top-left rule in GL window coordinates (y up), counter-clockwise: a left edge runs
   // downward (dy < 0), a top edge is horizontal with the interior below (dx < 0). Samples
@@ -82,6 +84,20 @@ bool setupTriangle(const FrameContext& frame, std::array<WindowVertex, 3> w, std
                    CullFace cull, SetupTriangle& t, bool testSamples) {
   return testSamples ? setupTriangleInline<true>(frame, w, indices, cull, t)
                      : setupTriangleInline<false>(frame, w, indices, cull, t);
+}
+
+SetupTriangle TriangleSource::setup() const {
+  const std::uint32_t s = chunk->survivors[survivor];
+  if (s & kClippedBit) return chunk->clipped[s & ~kClippedBit].setup;
+  const std::vector<std::uint32_t>& indices = frame->scene->items[step->item].mesh->indices;
+  const std::size_t tri = chunk->firstTriangle + s;
+  const std::uint32_t base = std::uint32_t(step->vertexBase);
+  const std::array<std::uint32_t, 3> v = {base + indices[3 * tri], base + indices[3 * tri + 1], base + indices[3 * tri + 2]};
+  SetupTriangle t;
+  const bool kept =
+      setupTriangleInline<false>(*frame, {frame->window[v[0]], frame->window[v[1]], frame->window[v[2]]}, v, step->cull, t);
+  SHADELAB_ASSERT(kept, "render::cpu::TriangleSource::setup(): a binned triangle no longer sets up");
+  return t;
 }
 
 namespace {
