@@ -200,8 +200,8 @@ class ChunkBuilder {
  private:
   void keep(std::uint32_t survivor, const SetupTriangle& t) {
     m_chunk.survivors.push_back(survivor);
-    m_chunk.tileRects.push_back(std::uint32_t(t.colMin / kTileSize) | std::uint32_t(t.colMax / kTileSize) << 8 |
-                                std::uint32_t(t.rowMin / kTileSize) << 16 | std::uint32_t(t.rowMax / kTileSize) << 24);
+    const auto tile = [](std::int32_t pixel) { return std::uint32_t(pixel) / std::uint32_t(kTileSize); };  // pixel >= 0
+    m_chunk.tileRects.push_back(tile(t.colMin) | tile(t.colMax) << 8 | tile(t.rowMin) << 16 | tile(t.rowMax) << 24);
   }
 
   void clip(std::uint32_t triangle, const std::array<std::uint32_t, 3>& v) {
@@ -261,6 +261,10 @@ class ChunkBuilder {
     offsets.assign(tileCount + 1, 0);
     const auto forTiles = [&](std::uint32_t rect, auto&& fn) {
       const std::uint32_t tx0 = rect & 0xff, tx1 = (rect >> 8) & 0xff, ty0 = (rect >> 16) & 0xff, ty1 = rect >> 24;
+      if (tx0 == tx1 && ty0 == ty1) {  // within one tile: most triangles of a dense mesh
+        fn(std::size_t(ty0) * std::size_t(m_frame.tilesX) + tx0);
+        return;
+      }
       for (std::uint32_t ty = ty0; ty <= ty1; ++ty)
         for (std::uint32_t tx = tx0; tx <= tx1; ++tx) fn(std::size_t(ty) * std::size_t(m_frame.tilesX) + tx);
     };
