@@ -15,6 +15,30 @@ namespace {
 
 inline constexpr int kSpanMinPixels = 32;  // smaller boxes: per-pixel tests
 
+// Below this many fragments a triangle's values come from interpolateFew rather than planes.
+inline constexpr int kFewFragments = 3;
+
+// The linear function the attribute planes describe, evaluated at one fragment (window offset
+// dX, dY from vertex 0) from its edge functions instead: value = sum_i E_i q_i / sum_i E_i w_i
+// (q_i the vertex value times w_i = 1/w_clip with perspective, else w_i = 1 and the sum of
+// E_i is area2). For a triangle with a fragment or two this is less work than making the
+// planes; it runs in double like them, so it rounds to the same floats (fragment.h).
+// Writes value k to out[k * kLanes].
+template <int Count>
+void interpolateFew(const SetupTriangle& t, const std::array<const float*, 3>& v, bool perspective, std::int32_t dX,
+                    std::int32_t dY, float* out) {
+  const std::int64_t X = std::int64_t(t.x[0]) + dX, Y = std::int64_t(t.y[0]) + dY;
+  double w[3];
+  for (std::size_t i = 0; i < 3; ++i) {
+    const std::size_t j = (i + 1) % 3, k = (i + 2) % 3;
+    const double e = double((std::int64_t(t.x[k]) - t.x[j]) * (Y - t.y[j]) - (std::int64_t(t.y[k]) - t.y[j]) * (X - t.x[j]));
+    w[i] = perspective ? e * double(t.invW[i]) : e;
+  }
+  const double inv = 1.0 / (perspective ? w[0] + w[1] + w[2] : double(t.area2));
+  for (int k = 0; k < Count; ++k)
+    out[k * kLanes] = float((double(v[0][k]) * w[0] + double(v[1][k]) * w[1] + double(v[2][k]) * w[2]) * inv);
+}
+
 // The fragments of an opaque, untextured, unclipped triangle in the main pass (one sample,
 // no write counts): what emitFragments does, with the attribute planes made straight from the
 // vertices' stored colours (gouraud) or values (phong; FrameContext::vertexValues) instead of
@@ -30,6 +54,14 @@ void emitStoredFragments(const FrameContext& frame, const TriangleSource& source
   if (frame.shading == scene::Shading::Gouraud) {
     const std::array<const float*, 3> v = {&frame.vertexColors[tri.vertex[0]].x, &frame.vertexColors[tri.vertex[1]].x,
                                            &frame.vertexColors[tri.vertex[2]].x};
+    if (n < kFewFragments) {
+      float rgb[3][kLanes];
+      for (int i = 0; i < n; ++i) {
+        interpolateFew<3>(tri, v, frame.perspective, tile.fragDX[std::size_t(i)], tile.fragDY[std::size_t(i)], &rgb[0][0]);
+        writeFragment(frame, step, tile, tile.fragPixel[std::size_t(i)], 1u, glm::vec3(rgb[0][0], rgb[1][0], rgb[2][0]));
+      }
+      return;
+    }
     const AttributePlanes planes = attributePlanes(tri, v, 3, frame.perspective);
     float colors[3][kLanes];
     for (int first = 0; first < n; first += kLanes) {
@@ -48,9 +80,22 @@ void emitStoredFragments(const FrameContext& frame, const TriangleSource& source
   }
   const std::array<const float*, 3> v = {frame.vertexValues[tri.vertex[0]].data(), frame.vertexValues[tri.vertex[1]].data(),
                                          frame.vertexValues[tri.vertex[2]].data()};
-  const AttributePlanes planes = attributePlanes(tri, v, kLaneValues, frame.perspective);
   const auto position = [&](std::size_t i) { return glm::vec3(v[i][0], v[i][1], v[i][2]); };
   const glm::vec3 ng = frame.shadows ? faceNormal(position(0), position(1), position(2)) : glm::vec3(0.0f);
+  if (n < kFewFragments) {
+    for (int i = 0; i < n; ++i) {
+      const int l = tile.laneCount;
+      interpolateFew<kLaneValues>(tri, v, frame.perspective, tile.fragDX[std::size_t(i)], tile.fragDY[std::size_t(i)],
+                                  &tile.lanes.values[0][l]);
+      tile.lanePixel[std::size_t(l)] = tile.fragPixel[std::size_t(i)];
+      tile.laneMask[std::size_t(l)] = 1u;
+      if (frame.shadows)
+        for (int k = 0; k < 3; ++k) tile.lanes.geometricNormal[k][l] = ng[k];
+      if (++tile.laneCount == kLanes) flushFragments(frame, tile);
+    }
+    return;
+  }
+  const AttributePlanes planes = attributePlanes(tri, v, kLaneValues, frame.perspective);
   for (int first = 0; first < n;) {
     const int count = std::min(kLanes - tile.laneCount, n - first);
     interpolateLanes(planes, &tile.fragDX[std::size_t(first)], &tile.fragDY[std::size_t(first)], count,
