@@ -6,9 +6,11 @@
 // frame; shadow_lookup.cpp feeds the maps' (or shadow rays') visibility to the kernel.
 // Internal: only src/shadelab/render/cpu includes it.
 //
-// Memory: a frame owns the output image, one tile of sample buffers per worker thread, 16
-// bytes of window position per vertex (+ 12 of colour for gouraud), and per setup chunk the
-// indices of the triangles that survive culling, binned by tile. Every buffer lives in a
+// Memory: a frame owns the output image, one tile of sample buffers per worker thread, per
+// vertex 16 bytes of window position, a byte saying whether a surviving triangle uses it and
+// what the fragments read of it (gouraud: 12 bytes of colour; flat, phong: 40 bytes of world
+// position, normal and tangent; computed after setup for the used vertices only), and per
+// setup chunk the indices of the triangles that survive culling, binned by tile. Every buffer lives in a
 // FrameContext that CpuRenderer keeps from frame to frame, so a steady stream of frames
 // allocates nothing; nothing is allocated per triangle or per pixel.
 #pragma once
