@@ -87,13 +87,18 @@ bool setupTriangle(const FrameContext& frame, std::array<WindowVertex, 3> w, std
 }
 
 SetupTriangle TriangleSource::setup() const {
+  // Every path returns `t`, so that it is built in the caller's object (a copy of it would
+  // read back the thresholds just stored one by one: a store-forwarding stall).
+  SetupTriangle t;
   const std::uint32_t s = chunk->survivors[survivor];
-  if (s & kClippedBit) return chunk->clipped[s & ~kClippedBit].setup;
+  if (s & kClippedBit) {
+    t = chunk->clipped[s & ~kClippedBit].setup;
+    return t;
+  }
   const std::vector<std::uint32_t>& indices = frame->scene->items[step->item].mesh->indices;
   const std::size_t tri = chunk->firstTriangle + s;
   const std::uint32_t base = std::uint32_t(step->vertexBase);
   const std::array<std::uint32_t, 3> v = {base + indices[3 * tri], base + indices[3 * tri + 1], base + indices[3 * tri + 2]};
-  SetupTriangle t;
   const bool kept =
       setupTriangleInline<false>(*frame, {frame->window[v[0]], frame->window[v[1]], frame->window[v[2]]}, v, step->cull, t);
   SHADELAB_ASSERT(kept, "render::cpu::TriangleSource::setup(): a binned triangle no longer sets up");
