@@ -24,23 +24,15 @@ void TileBuffer::allocate(int sampleCount, bool countWrites) {
   laneStep = nullptr;
 }
 
-SetupTriangle TriangleSource::setup() const {
-  const std::uint32_t s = chunk->survivors[survivor];
-  if (s & kClippedBit) return chunk->clipped[s & ~kClippedBit].setup;
-  const std::vector<std::uint32_t>& indices = frame->scene->items[step->item].mesh->indices;
-  const std::size_t tri = chunk->firstTriangle + s;
-  const std::uint32_t base = std::uint32_t(step->vertexBase);
-  const std::array<std::uint32_t, 3> v = {base + indices[3 * tri], base + indices[3 * tri + 1], base + indices[3 * tri + 2]};
-  SetupTriangle t;
-  const bool kept = setupTriangle(*frame, {frame->window[v[0]], frame->window[v[1]], frame->window[v[2]]}, v, step->cull, t);
-  SHADELAB_ASSERT(kept, "render::cpu::TriangleSource::setup(): a binned triangle no longer sets up");
-  return t;
-}
-
 std::array<Varyings, 3> TriangleSource::varyings(const SetupTriangle& tri) const {
   const std::uint32_t s = chunk->survivors[survivor];
   if (s & kClippedBit) return chunk->clipped[s & ~kClippedBit].varyings;
   std::array<Varyings, 3> v{};
+  if (!step->textures && usedVertexData(*frame, *step) == UsedVertexData::Values) {
+    for (std::size_t i = 0; i < 3; ++i)
+      std::copy_n(frame->vertexValues[tri.vertex[i]].begin(), kLaneValues, v[i].begin());
+    return v;
+  }
   const bool gouraud = frame->shading == scene::Shading::Gouraud;
   for (std::size_t i = 0; i < 3; ++i) {
     if (gouraud) {
@@ -56,22 +48,47 @@ std::array<Varyings, 3> TriangleSource::varyings(const SetupTriangle& tri) const
 
 AttributePlanes attributePlanes(const SetupTriangle& t, const std::array<Varyings, 3>& v, int offset, int count,
                                 bool perspective) {
-  AttributePlanes p;
-  p.count = count;
-  p.perspective = perspective;
+  return attributePlanes(t, {&v[0][std::size_t(offset)], &v[1][std::size_t(offset)], &v[2][std::size_t(offset)]}, count,
+                         perspective);
+}
+
+namespace {
+
+// attributePlanes for a count known at compile time: loops over the planes that the compiler
+// vectorizes (each plane's operations are independent and keep their order).
+template <int Count>
+void planesBody(const SetupTriangle& t, const std::array<const float*, 3>& v, bool perspective, AttributePlanes& p) {
   const double dx1 = double(t.x[1] - t.x[0]), dy1 = double(t.y[1] - t.y[0]);
   const double dx2 = double(t.x[2] - t.x[0]), dy2 = double(t.y[2] - t.y[0]);
   const double invArea = 1.0 / double(t.area2);
-  const int planes = count + (perspective ? 1 : 0);
-  for (int k = 0; k < planes; ++k) {
-    std::array<double, 3> q{};
-    for (std::size_t i = 0; i < 3; ++i) {
-      const double w = perspective ? double(t.invW[i]) : 1.0;
-      q[i] = k < count ? double(v[i][std::size_t(offset + k)]) * w : w;
-    }
-    p.q0[k] = q[0];
-    p.dqdX[k] = ((q[1] - q[0]) * dy2 - (q[2] - q[0]) * dy1) * invArea;
-    p.dqdY[k] = ((q[2] - q[0]) * dx1 - (q[1] - q[0]) * dx2) * invArea;
+  constexpr int kPlanes = Count + 1;
+  double q[3][kPlanes];
+  for (std::size_t i = 0; i < 3; ++i) {
+    const double w = perspective ? double(t.invW[i]) : 1.0;
+    for (int k = 0; k < Count; ++k) q[i][k] = double(v[i][k]) * w;
+    q[i][Count] = w;  // used with perspective only
+  }
+  for (int k = 0; k < kPlanes; ++k) {
+    const double d1 = q[1][k] - q[0][k], d2 = q[2][k] - q[0][k];
+    p.q0[k] = q[0][k];
+    p.dqdX[k] = (d1 * dy2 - d2 * dy1) * invArea;
+    p.dqdY[k] = (d2 * dx1 - d1 * dx2) * invArea;
+  }
+}
+
+}  // namespace
+
+AttributePlanes attributePlanes(const SetupTriangle& t, const std::array<const float*, 3>& v, int count,
+                                bool perspective) {
+  AttributePlanes p;
+  p.count = count;
+  p.perspective = perspective;
+  switch (count) {
+    case 3: planesBody<3>(t, v, perspective, p); break;
+    case 4: planesBody<4>(t, v, perspective, p); break;
+    case kLaneValuesUntangented: planesBody<kLaneValuesUntangented>(t, v, perspective, p); break;
+    case kLaneValues: planesBody<kLaneValues>(t, v, perspective, p); break;
+    default: SHADELAB_ASSERT(false, "render::cpu::attributePlanes(): 3, 4, 6 or 10 values");
   }
   return p;
 }
@@ -109,7 +126,11 @@ glm::vec3 faceNormal(const std::array<Varyings, 3>& v) {
   const auto position = [&](std::size_t i) {
     return glm::vec3(v[i][kVaryingPosition], v[i][kVaryingPosition + 1], v[i][kVaryingPosition + 2]);
   };
-  const glm::vec3 n = glm::cross(position(1) - position(0), position(2) - position(0));
+  return faceNormal(position(0), position(1), position(2));
+}
+
+glm::vec3 faceNormal(glm::vec3 p0, glm::vec3 p1, glm::vec3 p2) {
+  const glm::vec3 n = glm::cross(p1 - p0, p2 - p0);
   const float len = glm::length(n);
   return len > 0.0f ? n / len : glm::vec3(0.0f);
 }

@@ -6,9 +6,11 @@
 // frame; shadow_lookup.cpp feeds the maps' (or shadow rays') visibility to the kernel.
 // Internal: only src/shadelab/render/cpu includes it.
 //
-// Memory: a frame owns the output image, one tile of sample buffers per worker thread, 16
-// bytes of window position per vertex (+ 12 of colour for gouraud), and per setup chunk the
-// indices of the triangles that survive culling, binned by tile. Every buffer lives in a
+// Memory: a frame owns the output image, one tile of sample buffers per worker thread, per
+// vertex 16 bytes of window position, a byte saying whether a surviving triangle uses it and
+// what the fragments read of it (gouraud: 12 bytes of colour; flat, phong: 40 bytes of world
+// position, normal and tangent; computed after setup for the used vertices only), and per
+// setup chunk the indices of the triangles that survive culling, binned by tile. Every buffer lives in a
 // FrameContext that CpuRenderer keeps from frame to frame, so a steady stream of frames
 // allocates nothing; nothing is allocated per triangle or per pixel.
 #pragma once
@@ -27,9 +29,14 @@
 
 #include <array>
 #include <climits>
+#include <cmath>
 #include <cstdint>
 #include <memory>
 #include <vector>
+
+#if defined(__SSE2__)
+#include <immintrin.h>
+#endif
 
 namespace shadelab::render::cpu {
 
@@ -57,6 +64,9 @@ inline constexpr int kVaryingColor = 10;
 inline constexpr int kVaryingUv = 13;
 inline constexpr int kVaryingCount = 17;
 using Varyings = std::array<float, kVaryingCount>;
+// A vertex's varyings up to the colour (position, normal, tangent): the rows of ShadeLanes::values.
+using VertexValues = std::array<float, kLaneValues>;
+static_assert(kVaryingColor == kLaneValues);
 
 // A vertex's window position: snapped x, y (1/256 pixel, y up), z_w and 1/w_clip. x is
 // kOutsideWindow when the vertex lies behind the near plane or outside the guard band: its
@@ -160,7 +170,11 @@ struct FrameContext {
   std::vector<std::size_t> itemVertexBase;  // per item: first vertex in `window` (SIZE_MAX: not drawn)
   std::vector<std::size_t> itemStep;        // per drawn item: its first step
   std::vector<WindowVertex> window;
+  // The vertices of surviving unclipped triangles (1), marked by the setup stage where
+  // usedVertexData says so; then shadeUsedVertices computes their data.
+  std::vector<std::uint8_t> vertexUsed;
   std::vector<glm::vec3> vertexColors;      // gouraud
+  std::vector<VertexValues> vertexValues;   // flat; phong's untextured steps
   std::vector<Chunk> chunks;
   std::size_t chunkCount = 0;               // chunks in use this frame (the vector only grows)
 };
@@ -179,16 +193,49 @@ glm::vec4 vertexClip(const FrameContext& frame, const StepShading& step, std::ui
 // count - 1. Points outside a spot's cone get 1 (their light is 0 there anyway).
 void shadowLanes(const FrameContext& frame, ShadeLanes& lanes, int count, bool phong);
 
+// Gouraud: the colours of `count` (<= kLanes) vertices of a step, lit together.
+void lightVertices(const FrameContext& frame, const StepShading& step, const std::uint32_t* vertices, int count,
+                   glm::vec3* colors);
+
+// What the vertex pass after setup computes for the vertices that surviving triangles use:
+// gouraud's colours (every step: textured ones too), the values of flat (for its per-triangle
+// lighting, every step) and of untextured phong. Textured phong and the shadow pass recompute
+// vertexVaryings per triangle.
+enum class UsedVertexData { None, Colors, Values };
+inline UsedVertexData usedVertexData(const FrameContext& frame, const StepShading& step) {
+  if (frame.depthLight) return UsedVertexData::None;
+  if (frame.shading == scene::Shading::Gouraud) return UsedVertexData::Colors;
+  if (frame.shading == scene::Shading::Flat || (frame.shading == scene::Shading::Phong && !step.textures))
+    return UsedVertexData::Values;
+  return UsedVertexData::None;
+}
+
 // Stages, in order.
 void runVertexStage(FrameContext& frame);
-void runSetupStage(FrameContext& frame);  // fills chunks (survivors and bins)
+// Fills chunks (survivors and bins), marking the vertices that need usedVertexData; then
+// computes it (shadeUsedVertices) and, for flat, the survivors' colours.
+void runSetupStage(FrameContext& frame);
+void shadeUsedVertices(FrameContext& frame);
 
 // Triangle setup from three window vertices, shared by the setup stage (which keeps the
 // triangle) and the rasterizer (which rebuilds it from the survivor's index rather than
 // storing it). Returns false for triangles that are culled, have zero area or cover no
-// pixel's samples. `indices` are the vertices' frame indices (reordered with them).
+// pixel's samples. `indices` are the vertices' frame indices (reordered with them). Without
+// `testSamples` a small triangle's candidate samples are not tested (the rasterizer, rebuilding
+// a triangle the setup stage kept, knows that one is covered).
 bool setupTriangle(const FrameContext& frame, std::array<WindowVertex, 3> w, std::array<std::uint32_t, 3> indices,
-                   CullFace cull, SetupTriangle& out);
+                   CullFace cull, SetupTriangle& out, bool testSamples = true);
+
+// A window coordinate (pixels) snapped to the subpixel grid, rounded to nearest even as
+// lrint does in the default rounding mode; inlined (lrintf is a libm call unless math
+// functions may skip errno).
+inline std::int32_t snapToSubpixel(float pixels) {
+#if defined(__SSE2__)
+  return _mm_cvtss_si32(_mm_set_ss(pixels * float(kSubpixelOne)));
+#else
+  return std::int32_t(std::lrint(pixels * float(kSubpixelOne)));
+#endif
+}
 
 // Floor and ceiling of a / b for b > 0, exact for negative a.
 inline std::int64_t floorDiv(std::int64_t a, std::int64_t b) {

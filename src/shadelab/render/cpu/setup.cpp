@@ -2,13 +2,14 @@
 // divide and viewport for clipped vertices, culling, triangle setup, the rejection of
 // triangles that cover no sample, flat shading, and binning into tiles.
 #include <shadelab/core/error.h>
-#include <shadelab/render/cpu/pipeline.h>
+#include <shadelab/render/cpu/fragment.h>
 #include <shadelab/shading/frame.h>
 
 #include <tbb/blocked_range.h>
 #include <tbb/parallel_for.h>
 
 #include <algorithm>
+#include <atomic>
 #include <cmath>
 
 namespace shadelab::render::cpu {
@@ -16,6 +17,7 @@ namespace shadelab::render::cpu {
 namespace {
 
 // setupTriangle's body, inlined into the setup loop (2M calls a frame for a 2M-triangle mesh).
+template <bool TestSamples>
 __attribute__((always_inline)) inline bool setupTriangleInline(const FrameContext& frame, std::array<WindowVertex, 3> w,
                                                                std::array<std::uint32_t, 3> indices, CullFace cull,
                                                                SetupTriangle& t) {
@@ -38,10 +40,12 @@ __attribute__((always_inline)) inline bool setupTriangleInline(const FrameContex
   }
   const std::int32_t xmin = std::min({t.x[0], t.x[1], t.x[2]}), xmax = std::max({t.x[0], t.x[1], t.x[2]});
   const std::int32_t ymin = std::min({t.y[0], t.y[1], t.y[2]}), ymax = std::max({t.y[0], t.y[1], t.y[2]});
-  t.colMin = std::int32_t(std::max<std::int64_t>(0, ceilDiv(xmin - frame.sampleMaxX, kSubpixelOne)));
-  t.colMax = std::int32_t(std::min<std::int64_t>(frame.width - 1, floorDiv(xmax - frame.sampleMinX, kSubpixelOne)));
-  t.rowMin = std::int32_t(std::max<std::int64_t>(0, ceilDiv(ymin - frame.sampleMaxY, kSubpixelOne)));
-  t.rowMax = std::int32_t(std::min<std::int64_t>(frame.height - 1, floorDiv(ymax - frame.sampleMinY, kSubpixelOne)));
+  // Floor and ceiling divisions by the power of two kSubpixelOne as arithmetic shifts (the
+  // coordinates and sample offsets stay far below 2^31).
+  t.colMin = std::max(0, (xmin - frame.sampleMaxX + kSubpixelOne - 1) >> kSubpixelBits);
+  t.colMax = std::min(frame.width - 1, (xmax - frame.sampleMinX) >> kSubpixelBits);
+  t.rowMin = std::max(0, (ymin - frame.sampleMaxY + kSubpixelOne - 1) >> kSubpixelBits);
+  t.rowMax = std::min(frame.height - 1, (ymax - frame.sampleMinY) >> kSubpixelBits);
   if (t.colMin > t.colMax || t.rowMin > t.rowMax) return false;
   // Top-left rule in GL window coordinates (y up), counter-clockwise: a left edge runs
   // downward (dy < 0), a top edge is horizontal with the interior below (dx < 0). Samples
@@ -55,7 +59,7 @@ __attribute__((always_inline)) inline bool setupTriangleInline(const FrameContex
   // Small triangles (most of a dense mesh): test their few candidate samples here, so that
   // one covering none is neither binned nor rebuilt by the rasterizer.
   const SamplePattern& pattern = *frame.samples;
-  if (std::int64_t(t.colMax - t.colMin + 1) * (t.rowMax - t.rowMin + 1) * pattern.count <= 8) {
+  if (TestSamples && std::int64_t(t.colMax - t.colMin + 1) * (t.rowMax - t.rowMin + 1) * pattern.count <= 8) {
     for (std::int32_t r = t.rowMin; r <= t.rowMax; ++r)
       for (std::int32_t c = t.colMin; c <= t.colMax; ++c)
         for (int s = 0; s < pattern.count; ++s) {
@@ -77,8 +81,28 @@ __attribute__((always_inline)) inline bool setupTriangleInline(const FrameContex
 }  // namespace
 
 bool setupTriangle(const FrameContext& frame, std::array<WindowVertex, 3> w, std::array<std::uint32_t, 3> indices,
-                   CullFace cull, SetupTriangle& t) {
-  return setupTriangleInline(frame, w, indices, cull, t);
+                   CullFace cull, SetupTriangle& t, bool testSamples) {
+  return testSamples ? setupTriangleInline<true>(frame, w, indices, cull, t)
+                     : setupTriangleInline<false>(frame, w, indices, cull, t);
+}
+
+SetupTriangle TriangleSource::setup() const {
+  // Every path returns `t`, so that it is built in the caller's object (a copy of it would
+  // read back the thresholds just stored one by one: a store-forwarding stall).
+  SetupTriangle t;
+  const std::uint32_t s = chunk->survivors[survivor];
+  if (s & kClippedBit) {
+    t = chunk->clipped[s & ~kClippedBit].setup;
+    return t;
+  }
+  const std::vector<std::uint32_t>& indices = frame->scene->items[step->item].mesh->indices;
+  const std::size_t tri = chunk->firstTriangle + s;
+  const std::uint32_t base = std::uint32_t(step->vertexBase);
+  const std::array<std::uint32_t, 3> v = {base + indices[3 * tri], base + indices[3 * tri + 1], base + indices[3 * tri + 2]};
+  const bool kept =
+      setupTriangleInline<false>(*frame, {frame->window[v[0]], frame->window[v[1]], frame->window[v[2]]}, v, step->cull, t);
+  SHADELAB_ASSERT(kept, "render::cpu::TriangleSource::setup(): a binned triangle no longer sets up");
+  return t;
 }
 
 namespace {
@@ -144,7 +168,8 @@ int clipPolygon(const std::array<ClipVertex, kMaxPolygon>& in, int count, int pl
 
 class ChunkBuilder {
  public:
-  ChunkBuilder(const FrameContext& frame, Chunk& chunk) : m_frame(frame), m_chunk(chunk), m_step(frame.steps[chunk.step]) {
+  ChunkBuilder(FrameContext& frame, Chunk& chunk) : m_frame(frame), m_chunk(chunk), m_step(frame.steps[chunk.step]) {
+    if (usedVertexData(frame, m_step) != UsedVertexData::None) m_vertexUsed = frame.vertexUsed.data();
     m_gx = 1.0f + 2.0f * kGuardBandPixels / float(frame.width);
     m_gy = 1.0f + 2.0f * kGuardBandPixels / float(frame.height);
   }
@@ -164,31 +189,35 @@ class ChunkBuilder {
                                               base + indices[3 * tri + 2]};
       const std::array<WindowVertex, 3> w = {window[v[0]], window[v[1]], window[v[2]]};
       if (w[0].x != kOutsideWindow && w[1].x != kOutsideWindow && w[2].x != kOutsideWindow) {
-        if (setupTriangleInline(m_frame, w, v, m_step.cull, t)) keep(std::uint32_t(tri - m_chunk.firstTriangle), t);
+        if (setupTriangleInline<true>(m_frame, w, v, m_step.cull, t)) {
+          keep(std::uint32_t(tri - m_chunk.firstTriangle), t);
+          // Concurrent chunks may mark a shared vertex: relaxed atomic stores of the same value.
+          if (m_vertexUsed)
+            for (std::uint32_t k : v) std::atomic_ref<std::uint8_t>(m_vertexUsed[k]).store(1, std::memory_order_relaxed);
+        }
       } else {
         clip(std::uint32_t(tri), v);
       }
     }
-    if (m_frame.shading == scene::Shading::Flat) shadeFlat(indices, base);
     bin();
   }
 
  private:
   void keep(std::uint32_t survivor, const SetupTriangle& t) {
     m_chunk.survivors.push_back(survivor);
-    m_chunk.tileRects.push_back(std::uint32_t(t.colMin / kTileSize) | std::uint32_t(t.colMax / kTileSize) << 8 |
-                                std::uint32_t(t.rowMin / kTileSize) << 16 | std::uint32_t(t.rowMax / kTileSize) << 24);
+    const auto tile = [](std::int32_t pixel) { return std::uint32_t(pixel) / std::uint32_t(kTileSize); };  // pixel >= 0
+    m_chunk.tileRects.push_back(tile(t.colMin) | tile(t.colMax) << 8 | tile(t.rowMin) << 16 | tile(t.rowMax) << 24);
   }
 
   void clip(std::uint32_t triangle, const std::array<std::uint32_t, 3>& v) {
     std::array<ClipVertex, kMaxPolygon> poly{}, tmp{};
+    std::array<glm::vec3, 3> colors{};  // gouraud: lit here (the vertex stage's colours come after setup)
+    if (m_frame.shading == scene::Shading::Gouraud) lightVertices(m_frame, m_step, v.data(), 3, colors.data());
     for (std::size_t k = 0; k < 3; ++k) {
       poly[k].clip = vertexClip(m_frame, m_step, v[k]);
       poly[k].varyings = vertexVaryings(m_frame, m_step, v[k]);
-      if (m_frame.shading == scene::Shading::Gouraud) {
-        const glm::vec3 c = m_frame.vertexColors[v[k]];
-        for (int i = 0; i < 3; ++i) poly[k].varyings[std::size_t(kVaryingColor + i)] = c[i];
-      }
+      if (m_frame.shading == scene::Shading::Gouraud)
+        for (int i = 0; i < 3; ++i) poly[k].varyings[std::size_t(kVaryingColor + i)] = colors[k][i];
     }
     // Trivially outside one plane: nothing to draw.
     for (int plane = 0; plane < 5; ++plane) {
@@ -213,8 +242,7 @@ class ChunkBuilder {
       const float invW = 1.0f / c.w;
       const float xw = c.x * invW * sx + sx;
       const float yw = c.y * invW * sy + sy;
-      w[std::size_t(k)] = {std::int32_t(std::lrint(xw * float(kSubpixelOne))),
-                           std::int32_t(std::lrint(yw * float(kSubpixelOne))), c.z * invW * 0.5f + 0.5f, invW};
+      w[std::size_t(k)] = {snapToSubpixel(xw), snapToSubpixel(yw), c.z * invW * 0.5f + 0.5f, invW};
     }
     // The fan's vertices are numbered by their polygon index; setupTriangle reorders them.
     for (int k = 1; k + 1 < count; ++k) {
@@ -225,44 +253,9 @@ class ChunkBuilder {
       ct.original = triangle;
       keep(kClippedBit | std::uint32_t(m_chunk.clipped.size()), ct.setup);
       m_chunk.clipped.push_back(ct);
-    }
-  }
-
-  // Flat shading as shaders/gl/flat.geom, once per surviving triangle (clipped pieces of one
-  // triangle get its colour): at the centroid, with the face normal (thesis eq. 4-4) and the
-  // summed tangent with the first vertex's handedness, shadows too; kLanes triangles at a time.
-  void shadeFlat(const std::vector<std::uint32_t>& indices, std::uint32_t base) {
-    const std::size_t n = m_chunk.survivors.size();
-    m_chunk.flatColors.resize(n);
-    ShadeLanes lanes;
-    for (std::size_t first = 0; first < n; first += kLanes) {
-      const int count = int(std::min<std::size_t>(kLanes, n - first));
-      for (int l = 0; l < kLanes; ++l) {
-        const std::uint32_t s = m_chunk.survivors[first + std::size_t(std::min(l, count - 1))];
-        const std::size_t tri = (s & kClippedBit) ? m_chunk.clipped[s & ~kClippedBit].original
-                                                  : m_chunk.firstTriangle + s;
-        std::array<glm::vec3, 3> p{};
-        glm::vec3 tangent(0.0f);
-        float handedness = 1.0f;
-        for (std::size_t k = 0; k < 3; ++k) {
-          const Varyings a = vertexVaryings(m_frame, m_step, base + indices[3 * tri + k]);
-          p[k] = glm::vec3(a[kVaryingPosition], a[kVaryingPosition + 1], a[kVaryingPosition + 2]);
-          tangent += glm::vec3(a[kVaryingTangent], a[kVaryingTangent + 1], a[kVaryingTangent + 2]);
-          if (k == 0) handedness = a[kVaryingTangent + 3];
-        }
-        const glm::vec3 normal = shading::triangleFaceNormal(p[0], p[1], p[2]);
-        const glm::vec3 centroid = (p[0] + p[1] + p[2]) * (1.0f / 3.0f);
-        for (int k = 0; k < 3; ++k) {
-          lanes.values[kLaneP + k][l] = centroid[k];
-          lanes.values[kLaneN + k][l] = normal[k];
-          lanes.values[kLaneT + k][l] = tangent[k];
-        }
-        lanes.values[kLaneT + 3][l] = handedness;
-      }
-      if (m_frame.shadows) shadowLanes(m_frame, lanes, count, false);  // at the centroid, ng = the face normal
-      shadeLanes(m_frame.view, m_step.constants, lanes, false);
-      for (int l = 0; l < count; ++l)
-        m_chunk.flatColors[first + std::size_t(l)] = glm::vec3(lanes.color[0][l], lanes.color[1][l], lanes.color[2][l]);
+      // Flat shading reads the original triangle's vertices (the others, harmlessly, shade them too).
+      if (m_vertexUsed)
+        for (std::uint32_t i : v) std::atomic_ref<std::uint8_t>(m_vertexUsed[i]).store(1, std::memory_order_relaxed);
     }
   }
 
@@ -273,6 +266,10 @@ class ChunkBuilder {
     offsets.assign(tileCount + 1, 0);
     const auto forTiles = [&](std::uint32_t rect, auto&& fn) {
       const std::uint32_t tx0 = rect & 0xff, tx1 = (rect >> 8) & 0xff, ty0 = (rect >> 16) & 0xff, ty1 = rect >> 24;
+      if (tx0 == tx1 && ty0 == ty1) {  // within one tile: most triangles of a dense mesh
+        fn(std::size_t(ty0) * std::size_t(m_frame.tilesX) + tx0);
+        return;
+      }
       for (std::uint32_t ty = ty0; ty <= ty1; ++ty)
         for (std::uint32_t tx = tx0; tx <= tx1; ++tx) fn(std::size_t(ty) * std::size_t(m_frame.tilesX) + tx);
     };
@@ -289,8 +286,50 @@ class ChunkBuilder {
   const FrameContext& m_frame;
   Chunk& m_chunk;
   const StepShading& m_step;
+  std::uint8_t* m_vertexUsed = nullptr;  // gouraud
   float m_gx = 1.0f, m_gy = 1.0f;
 };
+
+// Flat shading as shaders/gl/flat.geom, once per surviving triangle (clipped pieces of one
+// triangle get its colour): at the centroid, with the face normal (thesis eq. 4-4) and the
+// summed tangent with the first vertex's handedness, shadows too; kLanes triangles at a time.
+// The vertices' world positions and tangents are shadeUsedVertices's.
+void shadeFlat(const FrameContext& frame, Chunk& chunk) {
+  const StepShading& step = frame.steps[chunk.step];
+  const std::vector<std::uint32_t>& indices = frame.scene->items[step.item].mesh->indices;
+  const std::size_t base = step.vertexBase;
+  const std::size_t n = chunk.survivors.size();
+  chunk.flatColors.resize(n);
+  ShadeLanes lanes;
+  for (std::size_t first = 0; first < n; first += kLanes) {
+    const int count = int(std::min<std::size_t>(kLanes, n - first));
+    for (int l = 0; l < kLanes; ++l) {
+      const std::uint32_t s = chunk.survivors[first + std::size_t(std::min(l, count - 1))];
+      const std::size_t tri = (s & kClippedBit) ? chunk.clipped[s & ~kClippedBit].original : chunk.firstTriangle + s;
+      std::array<glm::vec3, 3> p{};
+      glm::vec3 tangent(0.0f);
+      float handedness = 1.0f;
+      for (std::size_t k = 0; k < 3; ++k) {
+        const VertexValues& a = frame.vertexValues[base + indices[3 * tri + k]];
+        p[k] = glm::vec3(a[kVaryingPosition], a[kVaryingPosition + 1], a[kVaryingPosition + 2]);
+        tangent += glm::vec3(a[kVaryingTangent], a[kVaryingTangent + 1], a[kVaryingTangent + 2]);
+        if (k == 0) handedness = a[kVaryingTangent + 3];
+      }
+      const glm::vec3 normal = shading::triangleFaceNormal(p[0], p[1], p[2]);
+      const glm::vec3 centroid = (p[0] + p[1] + p[2]) * (1.0f / 3.0f);
+      for (int k = 0; k < 3; ++k) {
+        lanes.values[kLaneP + k][l] = centroid[k];
+        lanes.values[kLaneN + k][l] = normal[k];
+        lanes.values[kLaneT + k][l] = tangent[k];
+      }
+      lanes.values[kLaneT + 3][l] = handedness;
+    }
+    if (frame.shadows) shadowLanes(frame, lanes, count, false);  // at the centroid, ng = the face normal
+    shadeLanes(frame.view, step.constants, lanes, false);
+    for (int l = 0; l < count; ++l)
+      chunk.flatColors[first + std::size_t(l)] = glm::vec3(lanes.color[0][l], lanes.color[1][l], lanes.color[2][l]);
+  }
+}
 
 }  // namespace
 
@@ -299,6 +338,13 @@ void runSetupStage(FrameContext& frame) {
                     [&](const tbb::blocked_range<std::size_t>& range) {
     for (std::size_t c = range.begin(); c != range.end(); ++c) ChunkBuilder(frame, frame.chunks[c]).build();
   });
+  if (frame.vertexUsed.empty()) return;
+  shadeUsedVertices(frame);
+  if (frame.shading == scene::Shading::Flat)
+    tbb::parallel_for(tbb::blocked_range<std::size_t>(0, frame.chunkCount, 1),
+                      [&](const tbb::blocked_range<std::size_t>& range) {
+      for (std::size_t c = range.begin(); c != range.end(); ++c) shadeFlat(frame, frame.chunks[c]);
+    });
 }
 
 }  // namespace shadelab::render::cpu
