@@ -11,6 +11,11 @@ Image::Image(int width, int height, glm::vec4 fill) : m_width(width), m_height(h
   m_pixels.assign(std::size_t(width) * std::size_t(height), fill);
 }
 
+Image::Image(int width, int height, Uninitialized) : m_width(width), m_height(height) {
+  SHADELAB_ASSERT(width >= 0 && height >= 0, "Image::Image(): negative size");
+  m_pixels.resize(std::size_t(width) * std::size_t(height));
+}
+
 void Image::blit(const Image& src, int x, int y) {
   for (int sy = 0; sy < src.height(); ++sy) {
     const int dy = y + sy;

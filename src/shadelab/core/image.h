@@ -6,14 +6,44 @@
 #include <glm/vec3.hpp>
 
 #include <cstddef>
+#include <memory>
+#include <new>
+#include <type_traits>
+#include <utility>
 #include <vector>
 
 namespace shadelab {
 
+// std::allocator that default-initializes what vector::resize adds: for a trivial type such
+// as glm::vec4, no writes, so an image that a renderer overwrites whole costs no fill pass.
+template <class T>
+struct DefaultInitAllocator : std::allocator<T> {
+  template <class U>
+  struct rebind {
+    using other = DefaultInitAllocator<U>;
+  };
+  using std::allocator<T>::allocator;
+  template <class U>
+  void construct(U* p) noexcept(std::is_nothrow_default_constructible_v<U>) {
+    ::new (static_cast<void*>(p)) U;
+  }
+  template <class U, class... Args>
+  void construct(U* p, Args&&... args) {
+    ::new (static_cast<void*>(p)) U(std::forward<Args>(args)...);
+  }
+};
+
 class Image {
  public:
+  using Pixels = std::vector<glm::vec4, DefaultInitAllocator<glm::vec4>>;
+  // What Image(width, height, kUninitialized) leaves in its pixels: whatever the memory held.
+  struct Uninitialized {};
+  static constexpr Uninitialized kUninitialized{};
+
   Image() = default;
   Image(int width, int height, glm::vec4 fill = glm::vec4(0.0f));
+  // For a producer that writes every pixel (a renderer's output).
+  Image(int width, int height, Uninitialized);
 
   int width() const { return m_width; }
   int height() const { return m_height; }
@@ -26,8 +56,8 @@ class Image {
   }
   glm::vec3 rgb(int x, int y) const { return glm::vec3(at(x, y)); }
 
-  std::vector<glm::vec4>& pixels() { return m_pixels; }
-  const std::vector<glm::vec4>& pixels() const { return m_pixels; }
+  Pixels& pixels() { return m_pixels; }
+  const Pixels& pixels() const { return m_pixels; }
 
   // Copies `src` into this image with its top-left corner at (x, y), clipped.
   void blit(const Image& src, int x, int y);
@@ -39,7 +69,7 @@ class Image {
  private:
   int m_width = 0;
   int m_height = 0;
-  std::vector<glm::vec4> m_pixels;
+  Pixels m_pixels;
 };
 
 }  // namespace shadelab

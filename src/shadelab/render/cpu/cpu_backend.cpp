@@ -347,7 +347,9 @@ void CpuRenderer::render(const scene::PreparedScene& scene, const RenderOptions&
   FrameContext& f = st.frame;
   prepareFrame(scene, options, f);
 
-  if (result.image.width() != f.width || result.image.height() != f.height) result.image = Image(f.width, f.height);
+  // Every pixel is resolved from a tile (rasterizeTiles), so the image needs no clearing.
+  if (result.image.width() != f.width || result.image.height() != f.height)
+    result.image = Image(f.width, f.height, Image::kUninitialized);
   if (options.countWrites) {
     if (result.writeCounts.width() != f.width || result.writeCounts.height() != f.height)
       result.writeCounts = Image(f.width, f.height);
