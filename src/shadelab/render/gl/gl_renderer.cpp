@@ -608,7 +608,7 @@ RenderResult GlRenderer::render(const scene::PreparedScene& scene) {
     glBlitFramebuffer(0, 0, rs.width, rs.height, 0, 0, rs.width, rs.height, GL_COLOR_BUFFER_BIT, GL_NEAREST);
   }
   glBindFramebuffer(GL_READ_FRAMEBUFFER, m_target.fbo);
-  result.image = Image(rs.width, rs.height);
+  result.image = Image(rs.width, rs.height, Image::kUninitialized);  // glReadPixels writes every pixel
   glPixelStorei(GL_PACK_ALIGNMENT, 4);
   glReadPixels(0, 0, rs.width, rs.height, GL_RGBA, GL_FLOAT, result.image.pixels().data());
   result.image.flipVertically();  // GL reads the bottom row first
