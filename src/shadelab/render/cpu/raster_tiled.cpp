@@ -209,7 +209,15 @@ void rasterizeTiled(const FrameContext& frame, const TriangleSource& source, con
       }
       if (directGouraud) {
         if (!planesReady) {
-          planes = attributePlanes(tri, source.varyings(tri), kVaryingColor, 3, frame.perspective);
+          // Unclipped: straight from the stored vertex colours (the same floats varyings() copies).
+          if (source.clipped()) {
+            planes = attributePlanes(tri, source.varyings(tri), kVaryingColor, 3, frame.perspective);
+          } else {
+            const std::array<const float*, 3> v = {&frame.vertexColors[tri.vertex[0]].x,
+                                                   &frame.vertexColors[tri.vertex[1]].x,
+                                                   &frame.vertexColors[tri.vertex[2]].x};
+            planes = attributePlanes(tri, v, 3, frame.perspective);
+          }
           planesReady = true;
         }
         glm::vec4* color = &tile.color[tile.index(0, r - tile.y0)];
