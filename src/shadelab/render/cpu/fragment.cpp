@@ -81,6 +81,12 @@ void planesBody(const SetupTriangle& t, const std::array<const float*, 3>& v, bo
 AttributePlanes attributePlanes(const SetupTriangle& t, const std::array<const float*, 3>& v, int count,
                                 bool perspective) {
   AttributePlanes p;
+  attributePlanesInto(t, v, count, perspective, p);
+  return p;
+}
+
+void attributePlanesInto(const SetupTriangle& t, const std::array<const float*, 3>& v, int count, bool perspective,
+                         AttributePlanes& p) {
   p.count = count;
   p.perspective = perspective;
   switch (count) {
@@ -90,7 +96,6 @@ AttributePlanes attributePlanes(const SetupTriangle& t, const std::array<const f
     case kLaneValues: planesBody<kLaneValues>(t, v, perspective, p); break;
     default: SHADELAB_ASSERT(false, "render::cpu::attributePlanes(): 3, 4, 6 or 10 values");
   }
-  return p;
 }
 
 DepthPlane::DepthPlane(const SetupTriangle& t) : z0(t.z[0]), x0(t.x[0]), y0(t.y[0]) {

@@ -71,6 +71,10 @@ AttributePlanes attributePlanes(const SetupTriangle& tri, const std::array<Varyi
 // The same from `count` consecutive floats of each vertex (the setup triangle's order).
 AttributePlanes attributePlanes(const SetupTriangle& tri, const std::array<const float*, 3>& v, int count,
                                 bool perspective);
+// The same into an existing object (the rasterizer's planes, made at the first covered row:
+// assigning a returned one would copy all of its planes).
+void attributePlanesInto(const SetupTriangle& tri, const std::array<const float*, 3>& v, int count, bool perspective,
+                         AttributePlanes& out);
 
 // z_w at window position (X, Y) (1/256 pixel), linear in screen space.
 struct DepthPlane {

@@ -14,6 +14,7 @@ namespace shadelab::render::cpu {
 namespace {
 
 inline constexpr int kSpanMinPixels = 32;  // smaller boxes: per-pixel tests
+static_assert(kSpanMinPixels <= 64, "a small box's row is a 64-bit coverage mask");
 
 // Below this many fragments a triangle's values come from interpolateFew rather than planes.
 inline constexpr int kFewFragments = 3;
@@ -185,7 +186,9 @@ void rasterizeTiled(const FrameContext& frame, const TriangleSource& source, con
       if (directDepth) {
         // As emitFragments: world positions (perspective-correct) to shading::shadowDepth.
         if (!planesReady) {
-          planes = attributePlanes(tri, source.varyings(tri), kVaryingPosition, 3, true);
+          const std::array<Varyings, 3> v = source.varyings(tri);
+          attributePlanesInto(tri, {&v[0][kVaryingPosition], &v[1][kVaryingPosition], &v[2][kVaryingPosition]}, 3, true,
+                              planes);
           planesReady = true;
         }
         float* texels = tile.texels + std::size_t(r - tile.y0) * tile.texelStride;
@@ -211,12 +214,14 @@ void rasterizeTiled(const FrameContext& frame, const TriangleSource& source, con
         if (!planesReady) {
           // Unclipped: straight from the stored vertex colours (the same floats varyings() copies).
           if (source.clipped()) {
-            planes = attributePlanes(tri, source.varyings(tri), kVaryingColor, 3, frame.perspective);
+            const std::array<Varyings, 3> v = source.varyings(tri);
+            attributePlanesInto(tri, {&v[0][kVaryingColor], &v[1][kVaryingColor], &v[2][kVaryingColor]}, 3,
+                                frame.perspective, planes);
           } else {
             const std::array<const float*, 3> v = {&frame.vertexColors[tri.vertex[0]].x,
                                                    &frame.vertexColors[tri.vertex[1]].x,
                                                    &frame.vertexColors[tri.vertex[2]].x};
-            planes = attributePlanes(tri, v, 3, frame.perspective);
+            attributePlanesInto(tri, v, 3, frame.perspective, planes);
           }
           planesReady = true;
         }
@@ -241,7 +246,8 @@ void rasterizeTiled(const FrameContext& frame, const TriangleSource& source, con
       if (directPhong) {
         if (!planesReady) {
           const std::array<Varyings, 3> v = source.varyings(tri);
-          planes = attributePlanes(tri, v, kVaryingPosition, phongValueCount(*source.step), frame.perspective);
+          attributePlanesInto(tri, {&v[0][kVaryingPosition], &v[1][kVaryingPosition], &v[2][kVaryingPosition]},
+                              phongValueCount(*source.step), frame.perspective, planes);
           if (frame.shadows) geometricNormal = faceNormal(v);
           if (tile.laneStep != source.step) {
             flushFragments(frame, tile);
@@ -304,8 +310,13 @@ void rasterizeTiled(const FrameContext& frame, const TriangleSource& source, con
       const std::int64_t Y = std::int64_t(r) * kSubpixelOne + sampleY;
       std::int64_t e0 = e.at(0, X0, Y), e1 = e.at(1, X0, Y), e2 = e.at(2, X0, Y);
       float* depth = &tile.depth[tile.index(0, r - tile.y0)] - tile.x0;
-      for (int c = c0; c <= c1; ++c, e0 += stepX[0], e1 += stepX[1], e2 += stepX[2]) {
-        if (e0 < thr[0] || e1 < thr[1] || e2 < thr[2]) continue;
+      // The row's coverage as a bit mask first (no branch per pixel: whether a pixel of a
+      // tiny triangle is covered is unpredictable), then its covered pixels in order.
+      std::uint64_t covered = 0;  // the box has at most kSpanMinPixels columns
+      for (int k = 0; k <= c1 - c0; ++k, e0 += stepX[0], e1 += stepX[1], e2 += stepX[2])
+        covered |= std::uint64_t((e0 >= thr[0]) & (e1 >= thr[1]) & (e2 >= thr[2])) << k;
+      for (; covered != 0; covered &= covered - 1) {
+        const int c = c0 + __builtin_ctzll(covered);
         const float z = zPlane.at(std::int64_t(c) * kSubpixelOne + sampleX, Y);
         if (z < depth[c]) {  // GL_LESS
           if (!deferDepth) depth[c] = z;
