@@ -197,17 +197,21 @@ void emitFragments(const FrameContext& frame, const TriangleSource& source, cons
     tile.laneStep = &step;
   }
   const AttributePlanes planes = attributePlanes(tri, v, kVaryingPosition, phongValueCount(step), frame.perspective);
-  const glm::vec3 ng = frame.shadows ? faceNormal(v) : glm::vec3(0.0f);
+  pushPhongFragmentList(frame, tile, planes, n, tile.fragMask.data(), frame.shadows ? faceNormal(v) : glm::vec3(0.0f));
+}
+
+void pushPhongFragmentList(const FrameContext& frame, TileBuffer& tile, const AttributePlanes& planes, int n,
+                           const std::uint8_t* masks, glm::vec3 faceNormal) {
   for (int first = 0; first < n;) {
     const int count = std::min(kLanes - tile.laneCount, n - first);
     interpolateLanes(planes, &tile.fragDX[std::size_t(first)], &tile.fragDY[std::size_t(first)], count,
                      &tile.lanes.values[0][tile.laneCount]);
     for (int i = 0; i < count; ++i) {
       tile.lanePixel[std::size_t(tile.laneCount + i)] = tile.fragPixel[std::size_t(first + i)];
-      tile.laneMask[std::size_t(tile.laneCount + i)] = tile.fragMask[std::size_t(first + i)];
+      tile.laneMask[std::size_t(tile.laneCount + i)] = masks ? masks[first + i] : std::uint8_t(1);
     }
     if (frame.shadows)
-      for (int k = 0; k < 3; ++k) std::fill_n(&tile.lanes.geometricNormal[k][tile.laneCount], count, ng[k]);
+      for (int k = 0; k < 3; ++k) std::fill_n(&tile.lanes.geometricNormal[k][tile.laneCount], count, faceNormal[k]);
     tile.laneCount += count;
     first += count;
     if (tile.laneCount == kLanes) flushFragments(frame, tile);

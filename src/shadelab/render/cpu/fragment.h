@@ -139,6 +139,11 @@ inline bool defersDepth(const FrameContext& frame, const StepShading& step) {
 inline int phongValueCount(const StepShading& step) {
   return shading::usesTangentFrame(step.constants.surface) ? kLaneValues : kLaneValuesUntangented;
 }
+// The phong fragments of the fragment list (tile.frag*, n of them, from a triangle whose
+// planes are `planes`), into the lanes: covered samples from `masks` (null: one sample).
+// The caller has set tile.laneStep to the fragments' step.
+void pushPhongFragmentList(const FrameContext& frame, TileBuffer& tile, const AttributePlanes& planes, int n,
+                           const std::uint8_t* masks, glm::vec3 faceNormal);
 // One phong fragment with its interpolated values (rows of ShadeLanes::values) and its
 // triangle's face normal (faceNormal; used with shadows).
 void pushPhongFragment(const FrameContext& frame, const StepShading& step, TileBuffer& tile, std::uint16_t pixel,

@@ -96,21 +96,7 @@ void emitStoredFragments(const FrameContext& frame, const TriangleSource& source
     }
     return;
   }
-  const AttributePlanes planes = attributePlanes(tri, v, phongValueCount(step), frame.perspective);
-  for (int first = 0; first < n;) {
-    const int count = std::min(kLanes - tile.laneCount, n - first);
-    interpolateLanes(planes, &tile.fragDX[std::size_t(first)], &tile.fragDY[std::size_t(first)], count,
-                     &tile.lanes.values[0][tile.laneCount]);
-    for (int i = 0; i < count; ++i) {
-      tile.lanePixel[std::size_t(tile.laneCount + i)] = tile.fragPixel[std::size_t(first + i)];
-      tile.laneMask[std::size_t(tile.laneCount + i)] = 1u;
-    }
-    if (frame.shadows)
-      for (int k = 0; k < 3; ++k) std::fill_n(&tile.lanes.geometricNormal[k][tile.laneCount], count, ng[k]);
-    tile.laneCount += count;
-    first += count;
-    if (tile.laneCount == kLanes) flushFragments(frame, tile);
-  }
+  pushPhongFragmentList(frame, tile, attributePlanes(tri, v, phongValueCount(step), frame.perspective), n, nullptr, ng);
 }
 
 }  // namespace
