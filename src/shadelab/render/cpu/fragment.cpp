@@ -46,6 +46,26 @@ std::array<Varyings, 3> TriangleSource::varyings(const SetupTriangle& tri) const
   return v;
 }
 
+std::array<const float*, 3> TriangleSource::vertexData(const SetupTriangle& tri, int offset,
+                                                      std::array<Varyings, 3>& scratch) const {
+  const auto at = [offset](const std::array<Varyings, 3>& v) {
+    return std::array<const float*, 3>{&v[0][std::size_t(offset)], &v[1][std::size_t(offset)], &v[2][std::size_t(offset)]};
+  };
+  const std::uint32_t s = chunk->survivors[survivor];
+  if (s & kClippedBit) return at(chunk->clipped[s & ~kClippedBit].varyings);
+  if (!step->textures) {
+    const UsedVertexData used = usedVertexData(*frame, *step);
+    if (used == UsedVertexData::Colors && offset == kVaryingColor)
+      return {&frame->vertexColors[tri.vertex[0]].x, &frame->vertexColors[tri.vertex[1]].x,
+              &frame->vertexColors[tri.vertex[2]].x};
+    if (used == UsedVertexData::Values && offset < kLaneValues)
+      return {frame->vertexValues[tri.vertex[0]].data() + offset, frame->vertexValues[tri.vertex[1]].data() + offset,
+              frame->vertexValues[tri.vertex[2]].data() + offset};
+  }
+  scratch = varyings(tri);
+  return at(scratch);
+}
+
 AttributePlanes attributePlanes(const SetupTriangle& t, const std::array<Varyings, 3>& v, int offset, int count,
                                 bool perspective) {
   return attributePlanes(t, {&v[0][std::size_t(offset)], &v[1][std::size_t(offset)], &v[2][std::size_t(offset)]}, count,
@@ -128,9 +148,11 @@ void flushFragments(const FrameContext& frame, TileBuffer& tile) {
 }
 
 glm::vec3 faceNormal(const std::array<Varyings, 3>& v) {
-  const auto position = [&](std::size_t i) {
-    return glm::vec3(v[i][kVaryingPosition], v[i][kVaryingPosition + 1], v[i][kVaryingPosition + 2]);
-  };
+  return faceNormal({&v[0][kVaryingPosition], &v[1][kVaryingPosition], &v[2][kVaryingPosition]});
+}
+
+glm::vec3 faceNormal(const std::array<const float*, 3>& positions) {
+  const auto position = [&](std::size_t i) { return glm::vec3(positions[i][0], positions[i][1], positions[i][2]); };
   return faceNormal(position(0), position(1), position(2));
 }
 
@@ -179,9 +201,9 @@ void emitFragments(const FrameContext& frame, const TriangleSource& source, cons
     for (int i = 0; i < n; ++i) writeFragment(frame, step, tile, tile.fragPixel[std::size_t(i)], tile.fragMask[std::size_t(i)], c);
     return;
   }
-  const std::array<Varyings, 3> v = source.varyings(tri);
+  std::array<Varyings, 3> scratch;
   if (frame.shading == scene::Shading::Gouraud) {
-    const AttributePlanes planes = attributePlanes(tri, v, kVaryingColor, 3, frame.perspective);
+    const AttributePlanes planes = attributePlanes(tri, source.vertexData(tri, kVaryingColor, scratch), 3, frame.perspective);
     float colors[3][kLanes];
     for (int first = 0; first < n; first += kLanes) {
       const int count = std::min(kLanes, n - first);
@@ -196,8 +218,9 @@ void emitFragments(const FrameContext& frame, const TriangleSource& source, cons
     flushFragments(frame, tile);
     tile.laneStep = &step;
   }
-  const AttributePlanes planes = attributePlanes(tri, v, kVaryingPosition, phongValueCount(step), frame.perspective);
-  pushPhongFragmentList(frame, tile, planes, n, tile.fragMask.data(), frame.shadows ? faceNormal(v) : glm::vec3(0.0f));
+  const std::array<const float*, 3> v = source.vertexData(tri, kVaryingPosition, scratch);
+  pushPhongFragmentList(frame, tile, attributePlanes(tri, v, phongValueCount(step), frame.perspective), n,
+                        tile.fragMask.data(), frame.shadows ? faceNormal(v) : glm::vec3(0.0f));
 }
 
 void pushPhongFragmentList(const FrameContext& frame, TileBuffer& tile, const AttributePlanes& planes, int n,

@@ -60,6 +60,11 @@ struct TriangleSource {
   SetupTriangle setup() const;
   // The varyings of the setup triangle's vertices, in its order (gouraud colour included).
   std::array<Varyings, 3> varyings(const SetupTriangle& tri) const;
+  // Where the values from varying `offset` on of the setup triangle's vertices are (its
+  // order): in the frame's per-vertex data where the setup stage stored them
+  // (FrameContext::vertexColors, vertexValues), in a clipped triangle's own varyings, or
+  // else in `scratch`, which varyings() fills.
+  std::array<const float*, 3> vertexData(const SetupTriangle& tri, int offset, std::array<Varyings, 3>& scratch) const;
   glm::vec3 flatColor() const { return chunk->flatColors[survivor]; }
   bool clipped() const { return (chunk->survivors[survivor] & kClippedBit) != 0; }
 };
@@ -152,6 +157,7 @@ void pushPhongFragment(const FrameContext& frame, const StepShading& step, TileB
 // collinear: phong's geometric normal for the shadow lookup (GL: from dFdx, dFdy).
 glm::vec3 faceNormal(const std::array<Varyings, 3>& v);
 glm::vec3 faceNormal(glm::vec3 p0, glm::vec3 p1, glm::vec3 p2);  // the same from the positions
+glm::vec3 faceNormal(const std::array<const float*, 3>& positions);  // from TriangleSource::vertexData
 // Lights and writes the waiting phong fragments.
 void flushFragments(const FrameContext& frame, TileBuffer& tile);
 

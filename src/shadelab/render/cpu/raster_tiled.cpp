@@ -40,37 +40,24 @@ void interpolateFew(const SetupTriangle& t, const std::array<const float*, 3>& v
     out[k * kLanes] = float((double(v[0][k]) * w[0] + double(v[1][k]) * w[1] + double(v[2][k]) * w[2]) * inv);
 }
 
-// The fragments of an opaque, untextured, unclipped triangle in the main pass (one sample,
-// no write counts): what emitFragments does, with the attribute planes made straight from the
-// vertices' stored colours (gouraud) or values (phong; FrameContext::vertexValues) instead of
-// from gathered varyings. Most triangles of a dense mesh come here with a fragment or two.
-void emitStoredFragments(const FrameContext& frame, const TriangleSource& source, const SetupTriangle& tri,
-                         TileBuffer& tile, int n) {
+// The fragments of an opaque, untextured, unclipped triangle's small box in the main pass
+// (one sample, no write counts; most triangles of a dense mesh, with a fragment or two):
+// below kFewFragments their values come from interpolateFew and the vertices' stored data
+// (TriangleSource::vertexData), else as emitFragments makes them.
+void emitFewFragments(const FrameContext& frame, const TriangleSource& source, const SetupTriangle& tri,
+                      TileBuffer& tile, int n) {
   const StepShading& step = *source.step;
-  if (frame.shading == scene::Shading::Flat) {
-    const glm::vec3 c = source.flatColor();
-    for (int i = 0; i < n; ++i) writeFragment(frame, step, tile, tile.fragPixel[std::size_t(i)], 1u, c);
+  if (n >= kFewFragments || frame.shading == scene::Shading::Flat) {
+    emitFragments(frame, source, tri, tile, n);
     return;
   }
+  std::array<Varyings, 3> scratch;
   if (frame.shading == scene::Shading::Gouraud) {
-    const std::array<const float*, 3> v = {&frame.vertexColors[tri.vertex[0]].x, &frame.vertexColors[tri.vertex[1]].x,
-                                           &frame.vertexColors[tri.vertex[2]].x};
-    if (n < kFewFragments) {
-      float rgb[3][kLanes];
-      for (int i = 0; i < n; ++i) {
-        interpolateFew<3>(tri, v, frame.perspective, tile.fragDX[std::size_t(i)], tile.fragDY[std::size_t(i)], &rgb[0][0]);
-        writeFragment(frame, step, tile, tile.fragPixel[std::size_t(i)], 1u, glm::vec3(rgb[0][0], rgb[1][0], rgb[2][0]));
-      }
-      return;
-    }
-    const AttributePlanes planes = attributePlanes(tri, v, 3, frame.perspective);
-    float colors[3][kLanes];
-    for (int first = 0; first < n; first += kLanes) {
-      const int count = std::min(kLanes, n - first);
-      interpolateLanes(planes, &tile.fragDX[std::size_t(first)], &tile.fragDY[std::size_t(first)], count, &colors[0][0]);
-      for (int i = 0; i < count; ++i)
-        writeFragment(frame, step, tile, tile.fragPixel[std::size_t(first + i)], 1u,
-                      glm::vec3(colors[0][i], colors[1][i], colors[2][i]));
+    const std::array<const float*, 3> v = source.vertexData(tri, kVaryingColor, scratch);
+    float rgb[3][kLanes];
+    for (int i = 0; i < n; ++i) {
+      interpolateFew<3>(tri, v, frame.perspective, tile.fragDX[std::size_t(i)], tile.fragDY[std::size_t(i)], &rgb[0][0]);
+      writeFragment(frame, step, tile, tile.fragPixel[std::size_t(i)], 1u, glm::vec3(rgb[0][0], rgb[1][0], rgb[2][0]));
     }
     return;
   }
@@ -79,24 +66,18 @@ void emitStoredFragments(const FrameContext& frame, const TriangleSource& source
     flushFragments(frame, tile);
     tile.laneStep = &step;
   }
-  const std::array<const float*, 3> v = {frame.vertexValues[tri.vertex[0]].data(), frame.vertexValues[tri.vertex[1]].data(),
-                                         frame.vertexValues[tri.vertex[2]].data()};
-  const auto position = [&](std::size_t i) { return glm::vec3(v[i][0], v[i][1], v[i][2]); };
-  const glm::vec3 ng = frame.shadows ? faceNormal(position(0), position(1), position(2)) : glm::vec3(0.0f);
-  if (n < kFewFragments) {
-    for (int i = 0; i < n; ++i) {
-      const int l = tile.laneCount;
-      interpolateFew<kLaneValues>(tri, v, frame.perspective, tile.fragDX[std::size_t(i)], tile.fragDY[std::size_t(i)],
-                                  &tile.lanes.values[0][l]);
-      tile.lanePixel[std::size_t(l)] = tile.fragPixel[std::size_t(i)];
-      tile.laneMask[std::size_t(l)] = 1u;
-      if (frame.shadows)
-        for (int k = 0; k < 3; ++k) tile.lanes.geometricNormal[k][l] = ng[k];
-      if (++tile.laneCount == kLanes) flushFragments(frame, tile);
-    }
-    return;
+  const std::array<const float*, 3> v = source.vertexData(tri, kVaryingPosition, scratch);
+  const glm::vec3 ng = frame.shadows ? faceNormal(v) : glm::vec3(0.0f);
+  for (int i = 0; i < n; ++i) {
+    const int l = tile.laneCount;
+    interpolateFew<kLaneValues>(tri, v, frame.perspective, tile.fragDX[std::size_t(i)], tile.fragDY[std::size_t(i)],
+                                &tile.lanes.values[0][l]);
+    tile.lanePixel[std::size_t(l)] = tile.fragPixel[std::size_t(i)];
+    tile.laneMask[std::size_t(l)] = 1u;
+    if (frame.shadows)
+      for (int k = 0; k < 3; ++k) tile.lanes.geometricNormal[k][l] = ng[k];
+    if (++tile.laneCount == kLanes) flushFragments(frame, tile);
   }
-  pushPhongFragmentList(frame, tile, attributePlanes(tri, v, phongValueCount(step), frame.perspective), n, nullptr, ng);
 }
 
 }  // namespace
@@ -172,9 +153,8 @@ void rasterizeTiled(const FrameContext& frame, const TriangleSource& source, con
       if (directDepth) {
         // As emitFragments: world positions (perspective-correct) to shading::shadowDepth.
         if (!planesReady) {
-          const std::array<Varyings, 3> v = source.varyings(tri);
-          attributePlanesInto(tri, {&v[0][kVaryingPosition], &v[1][kVaryingPosition], &v[2][kVaryingPosition]}, 3, true,
-                              planes);
+          std::array<Varyings, 3> scratch;
+          attributePlanesInto(tri, source.vertexData(tri, kVaryingPosition, scratch), 3, true, planes);
           planesReady = true;
         }
         float* texels = tile.texels + std::size_t(r - tile.y0) * tile.texelStride;
@@ -198,17 +178,8 @@ void rasterizeTiled(const FrameContext& frame, const TriangleSource& source, con
       }
       if (directGouraud) {
         if (!planesReady) {
-          // Unclipped: straight from the stored vertex colours (the same floats varyings() copies).
-          if (source.clipped()) {
-            const std::array<Varyings, 3> v = source.varyings(tri);
-            attributePlanesInto(tri, {&v[0][kVaryingColor], &v[1][kVaryingColor], &v[2][kVaryingColor]}, 3,
-                                frame.perspective, planes);
-          } else {
-            const std::array<const float*, 3> v = {&frame.vertexColors[tri.vertex[0]].x,
-                                                   &frame.vertexColors[tri.vertex[1]].x,
-                                                   &frame.vertexColors[tri.vertex[2]].x};
-            attributePlanesInto(tri, v, 3, frame.perspective, planes);
-          }
+          std::array<Varyings, 3> scratch;
+          attributePlanesInto(tri, source.vertexData(tri, kVaryingColor, scratch), 3, frame.perspective, planes);
           planesReady = true;
         }
         glm::vec4* color = &tile.color[tile.index(0, r - tile.y0)];
@@ -231,9 +202,9 @@ void rasterizeTiled(const FrameContext& frame, const TriangleSource& source, con
       }
       if (directPhong) {
         if (!planesReady) {
-          const std::array<Varyings, 3> v = source.varyings(tri);
-          attributePlanesInto(tri, {&v[0][kVaryingPosition], &v[1][kVaryingPosition], &v[2][kVaryingPosition]},
-                              phongValueCount(*source.step), frame.perspective, planes);
+          std::array<Varyings, 3> scratch;
+          const std::array<const float*, 3> v = source.vertexData(tri, kVaryingPosition, scratch);
+          attributePlanesInto(tri, v, phongValueCount(*source.step), frame.perspective, planes);
           if (frame.shadows) geometricNormal = faceNormal(v);
           if (tile.laneStep != source.step) {
             flushFragments(frame, tile);
@@ -310,10 +281,8 @@ void rasterizeTiled(const FrameContext& frame, const TriangleSource& source, con
         }
       }
     }
-    const bool stored = !blend && !frame.countWrites && !textured && !frame.depthLight && !source.clipped() &&
-                        (frame.shading != scene::Shading::Phong || !frame.vertexValues.empty());
-    if (n > 0 && stored) {
-      emitStoredFragments(frame, source, tri, tile, n);
+    if (n > 0 && !blend && !frame.countWrites && !textured && !frame.depthLight && !source.clipped()) {
+      emitFewFragments(frame, source, tri, tile, n);
       return;
     }
   } else {
