@@ -224,22 +224,20 @@ void rasterizeTiles(const FrameContext& f, std::vector<TileBuffer>& buffers, con
           if (colorByDepth) {
             const __m128 bg = _mm_loadu_ps(&background.x);
             const __m128 cleared = _mm_set1_ps(1.0f);
+            // Pixel x's colour where `written` (all ones) is set, else the background.
+            const auto resolve = [&](int x, __m128i written) {
+              const __m128 m = _mm_castsi128_ps(written);
+              _mm_stream_ps(&out[x].x, _mm_or_ps(_mm_and_ps(m, _mm_load_ps(&in[x].x)), _mm_andnot_ps(m, bg)));
+            };
             int x = 0;
             for (; x + 4 <= w; x += 4) {  // four depth tests at once, each spread over its pixel
               const __m128i written = _mm_castps_si128(_mm_cmplt_ps(_mm_loadu_ps(depth + x), cleared));
-              const auto resolve = [&](int i, __m128i lane) {
-                const __m128 m = _mm_castsi128_ps(lane);
-                _mm_stream_ps(&out[x + i].x, _mm_or_ps(_mm_and_ps(m, _mm_load_ps(&in[x + i].x)), _mm_andnot_ps(m, bg)));
-              };
-              resolve(0, _mm_shuffle_epi32(written, 0x00));
-              resolve(1, _mm_shuffle_epi32(written, 0x55));
-              resolve(2, _mm_shuffle_epi32(written, 0xaa));
-              resolve(3, _mm_shuffle_epi32(written, 0xff));
+              resolve(x, _mm_shuffle_epi32(written, 0x00));
+              resolve(x + 1, _mm_shuffle_epi32(written, 0x55));
+              resolve(x + 2, _mm_shuffle_epi32(written, 0xaa));
+              resolve(x + 3, _mm_shuffle_epi32(written, 0xff));
             }
-            for (; x < w; ++x) {
-              const __m128 written = _mm_castsi128_ps(_mm_set1_epi32(depth[x] < 1.0f ? -1 : 0));
-              _mm_stream_ps(&out[x].x, _mm_or_ps(_mm_and_ps(written, _mm_load_ps(&in[x].x)), _mm_andnot_ps(written, bg)));
-            }
+            for (; x < w; ++x) resolve(x, _mm_set1_epi32(depth[x] < 1.0f ? -1 : 0));
           } else {
             for (int x = 0; x < w; ++x) _mm_stream_ps(&out[x].x, _mm_load_ps(&in[x].x));
           }

@@ -33,6 +33,14 @@ inline VertexAttributes vertexAttributes(const scene::DrawItem& d, std::size_t i
   return {glm::vec3(world), glm::normalize(d.normalFromObject * mesh.normals[i]),
           glm::vec4(glm::mat3(d.worldFromObject) * glm::vec3(mesh.tangents[i]), mesh.tangents[i].w)};
 }
+// Into the varyings' layout (the first kLaneValues floats of a Varyings or a VertexValues).
+inline void storeAttributes(const VertexAttributes& a, float* out) {
+  for (int k = 0; k < 3; ++k) {
+    out[kVaryingPosition + k] = a.position[k];
+    out[kVaryingNormal + k] = a.normal[k];
+  }
+  for (int k = 0; k < 4; ++k) out[kVaryingTangent + k] = a.tangent[k];
+}
 
 }  // namespace
 
@@ -40,13 +48,8 @@ Varyings vertexVaryings(const FrameContext& frame, const StepShading& step, std:
   const scene::DrawItem& d = frame.scene->items[step.item];
   const geometry::Mesh& mesh = *d.mesh;
   const std::size_t i = vertex - step.vertexBase;
-  const VertexAttributes a = vertexAttributes(d, i);
   Varyings v{};
-  for (int k = 0; k < 3; ++k) {
-    v[std::size_t(kVaryingPosition + k)] = a.position[k];
-    v[std::size_t(kVaryingNormal + k)] = a.normal[k];
-  }
-  for (int k = 0; k < 4; ++k) v[std::size_t(kVaryingTangent + k)] = a.tangent[k];
+  storeAttributes(vertexAttributes(d, i), v.data());
   if (step.textures) {
     if (!mesh.uvs.empty()) {
       v[kVaryingUv] = mesh.uvs[i].x;
@@ -90,13 +93,7 @@ void shadeUsedVertices(FrameContext& frame) {
       if (data == UsedVertexData::Values) {
         for (std::size_t v = range.begin(); v != range.end(); ++v) {
           if (!frame.vertexUsed[v]) continue;
-          const VertexAttributes a = vertexAttributes(d, v - base);
-          VertexValues& out = frame.vertexValues[v];
-          for (int k = 0; k < 3; ++k) {
-            out[std::size_t(kVaryingPosition + k)] = a.position[k];
-            out[std::size_t(kVaryingNormal + k)] = a.normal[k];
-          }
-          for (int k = 0; k < 4; ++k) out[std::size_t(kVaryingTangent + k)] = a.tangent[k];
+          storeAttributes(vertexAttributes(d, v - base), frame.vertexValues[v].data());
         }
         return;
       }
