@@ -14,15 +14,14 @@ namespace shadelab::viewer {
 
 namespace {
 
-template <typename T>
-void append(std::vector<std::uint8_t>& out, const T& value) {
-  const auto* p = reinterpret_cast<const std::uint8_t*>(&value);
-  out.insert(out.end(), p, p + sizeof(T));
-}
-
 void appendBytes(std::vector<std::uint8_t>& out, const void* data, std::size_t size) {
   const auto* p = static_cast<const std::uint8_t*>(data);
   out.insert(out.end(), p, p + size);
+}
+
+template <typename T>
+void append(std::vector<std::uint8_t>& out, const T& value) {
+  appendBytes(out, &value, sizeof(T));
 }
 
 }  // namespace
