@@ -16,6 +16,8 @@ namespace shadelab {
 
 // std::allocator that default-initializes what vector::resize adds: for a trivial type such
 // as glm::vec4, no writes, so an image that a renderer overwrites whole costs no fill pass.
+// Its memory starts on a 64-byte cache line, so that rows of a width divisible by four
+// start on one too (the CPU backend streams four pixels per store there).
 template <class T>
 struct DefaultInitAllocator : std::allocator<T> {
   template <class U>
@@ -23,6 +25,9 @@ struct DefaultInitAllocator : std::allocator<T> {
     using other = DefaultInitAllocator<U>;
   };
   using std::allocator<T>::allocator;
+  static constexpr std::align_val_t kAlignment{64};
+  T* allocate(std::size_t n) { return static_cast<T*>(::operator new(n * sizeof(T), kAlignment)); }
+  void deallocate(T* p, std::size_t) noexcept { ::operator delete(p, kAlignment); }
   template <class U>
   void construct(U* p) noexcept(std::is_nothrow_default_constructible_v<U>) {
     ::new (static_cast<void*>(p)) U;

@@ -215,35 +215,8 @@ void rasterizeTiles(const FrameContext& f, std::vector<TileBuffer>& buffers, con
         const int imageRow = f.height - 1 - (tile.y0 + y);
         glm::vec4* out = &target.image->at(tile.x0, imageRow);
         if (samples == 1) {
-          const glm::vec4* in = &tile.color[tile.index(0, y)];
-          const float* depth = &tile.depth[tile.index(0, y)];
-          const int w = tile.w;
-#if defined(__SSE2__)
-          // Streaming stores: the image is not read back here, so writing around the caches
-          // saves reading every line of it into them first.
-          if (colorByDepth) {
-            const __m128 bg = _mm_loadu_ps(&background.x);
-            const __m128 cleared = _mm_set1_ps(1.0f);
-            // Pixel x's colour where `written` (all ones) is set, else the background.
-            const auto resolve = [&](int x, __m128i written) {
-              const __m128 m = _mm_castsi128_ps(written);
-              _mm_stream_ps(&out[x].x, _mm_or_ps(_mm_and_ps(m, _mm_load_ps(&in[x].x)), _mm_andnot_ps(m, bg)));
-            };
-            int x = 0;
-            for (; x + 4 <= w; x += 4) {  // four depth tests at once, each spread over its pixel
-              const __m128i written = _mm_castps_si128(_mm_cmplt_ps(_mm_loadu_ps(depth + x), cleared));
-              resolve(x, _mm_shuffle_epi32(written, 0x00));
-              resolve(x + 1, _mm_shuffle_epi32(written, 0x55));
-              resolve(x + 2, _mm_shuffle_epi32(written, 0xaa));
-              resolve(x + 3, _mm_shuffle_epi32(written, 0xff));
-            }
-            for (; x < w; ++x) resolve(x, _mm_set1_epi32(depth[x] < 1.0f ? -1 : 0));
-          } else {
-            for (int x = 0; x < w; ++x) _mm_stream_ps(&out[x].x, _mm_load_ps(&in[x].x));
-          }
-#else
-          for (int x = 0; x < w; ++x) out[x] = colorByDepth && !(depth[x] < 1.0f) ? background : in[x];
-#endif
+          resolveRow(&tile.color[tile.index(0, y)], colorByDepth ? &tile.depth[tile.index(0, y)] : nullptr, tile.w,
+                     background, out);
         } else {
           for (int x = 0; x < tile.w; ++x) {
             const std::size_t base = tile.index(x, y) * std::size_t(samples);
@@ -261,11 +234,13 @@ void rasterizeTiles(const FrameContext& f, std::vector<TileBuffer>& buffers, con
           }
         }
       }
-#if defined(__SSE2__)
-      _mm_sfence();  // the streaming stores are visible before the tile counts as done
-#endif
       fragments[ti] = tile.fragments;
     }
+#if defined(__SSE2__)
+    // The streaming stores are visible before these tiles count as done (once per range:
+    // a fence per tile waited for each tile's stores to drain).
+    _mm_sfence();
+#endif
   });
 }
 

@@ -3,6 +3,7 @@
 #include <shadelab/core/color.h>
 #include <shadelab/core/error.h>
 #include <shadelab/geometry/primitives.h>
+#include <shadelab/render/cpu/shade_kernel.h>
 #include <shadelab/render/draw_order.h>
 #include <shadelab/shading/frame.h>
 
@@ -12,8 +13,10 @@
 #include <glm/gtc/matrix_transform.hpp>
 
 #include <cmath>
+#include <cstdio>
 #include <cstring>
 #include <set>
+#include <string>
 
 namespace shadelab::render::cpu {
 namespace {
@@ -312,6 +315,39 @@ TEST(CpuBackend, ScanlineAndTiledBitIdentical) {
       }
     }
   }
+}
+
+// The kernels compiled for each instruction set this CPU has compute the same image, up to
+// the rounding of FMA contraction and of each set's libmvec (measured at most 3.4e-6, the
+// baseline's phong; 2e-5 allows for other CPUs' libmvec paths, and a wrong kernel is off by
+// far more), and the background exactly. An odd width puts rows off the 64-byte boundaries the resolve streams on.
+TEST(CpuBackend, EveryKernelInstructionSetRendersTheSameImage) {
+  const std::string native = cpuKernelIsa();
+  int others = 0;
+  for (Shading shading : {Shading::Gouraud, Shading::Phong}) {
+    scene::PreparedScene s = litScene(shading, Interpolation::Perspective, 1);
+    s.render.width = 97;
+    const RenderResult reference = render(s);
+    for (const char* isa : {"x86-64", "avx2", "avx512"}) {
+      if (isa == native || !selectShadeKernels(isa)) continue;
+      ++others;
+      const RenderResult r = render(s);
+      float maxDiff = 0.0f;
+      for (std::size_t i = 0; i < r.image.pixels().size(); ++i) {
+        const glm::vec4 a = reference.image.pixels()[i], b = r.image.pixels()[i];
+        if (a.w == 0.0f) {
+          ASSERT_EQ(a, b) << isa << " background, pixel " << i;
+        }
+        for (int k = 0; k < 4; ++k) maxDiff = std::max(maxDiff, std::abs(a[k] - b[k]));
+      }
+      EXPECT_LE(maxDiff, 2e-5f) << isa << " " << scene::toString(shading);
+      std::printf("[ measured ] %s against %s, %s: max abs difference %.3g\n", isa, native.c_str(),
+                  std::string(scene::toString(shading)).c_str(), double(maxDiff));
+      EXPECT_EQ(r.stats.fragmentInvocations, reference.stats.fragmentInvocations) << isa;
+    }
+    ASSERT_TRUE(selectShadeKernels(native));
+  }
+  EXPECT_GE(others, 2);  // at least the baseline set besides the native one, for both shadings
 }
 
 TEST(CpuBackend, SameImageForAnyThreadCount) {

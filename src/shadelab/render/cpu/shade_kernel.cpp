@@ -19,6 +19,12 @@
 
 #include <array>
 #include <cmath>
+#include <cstdint>
+#include <string_view>
+
+#if defined(__SSE2__)
+#include <immintrin.h>
+#endif
 
 #if defined(__x86_64__) && defined(__GLIBC__)
 extern "C" {
@@ -52,27 +58,33 @@ alignas(64) const std::array<float, kLanes> kUnshadowed = [] {
 // Each instruction set's kernels, in a namespace of their own.
 #define SHADELAB_TARGET
 #define SHADELAB_KERNEL __attribute__((flatten, noinline))
+#define SHADELAB_STREAM_BYTES 16
 namespace baseline {
 #include "shade_kernel_body.inc"
 }  // namespace baseline
 #undef SHADELAB_TARGET
 #undef SHADELAB_KERNEL
+#undef SHADELAB_STREAM_BYTES
 #if defined(__x86_64__)
 #define SHADELAB_TARGET __attribute__((target("avx2,fma")))
 #define SHADELAB_KERNEL __attribute__((flatten, noinline, target("avx2,fma")))
+#define SHADELAB_STREAM_BYTES 32
 namespace avx2 {
 #include "shade_kernel_body.inc"
 }  // namespace avx2
 #undef SHADELAB_TARGET
 #undef SHADELAB_KERNEL
+#undef SHADELAB_STREAM_BYTES
 #define SHADELAB_AVX512 "avx512f,avx512vl,avx512bw,avx512dq,avx2,fma,prefer-vector-width=512"
 #define SHADELAB_TARGET __attribute__((target(SHADELAB_AVX512)))
 #define SHADELAB_KERNEL __attribute__((flatten, noinline, target(SHADELAB_AVX512)))
+#define SHADELAB_STREAM_BYTES 64
 namespace avx512 {
 #include "shade_kernel_body.inc"
 }  // namespace avx512
 #undef SHADELAB_TARGET
 #undef SHADELAB_KERNEL
+#undef SHADELAB_STREAM_BYTES
 #undef SHADELAB_AVX512
 #endif
 
@@ -80,27 +92,46 @@ using ShadeFn = void (*)(const ShadeFrameConstants&, const ShadeConstants&, Shad
 using InterpolateFn = void (*)(const AttributePlanes&, const std::int32_t*, const std::int32_t*, int, float*);
 using InterpolateRowFn = void (*)(const AttributePlanes&, const std::int32_t*, std::int32_t, int, float*);
 using SpanDepthsFn = void (*)(double, double, double, std::int32_t, int, float*);
+using ResolveRowFn = void (*)(const glm::vec4*, const float*, int, glm::vec4, glm::vec4*);
 
 struct Kernels {
   ShadeFn shade = baseline::shadeLanesBody;
   InterpolateFn interpolate = baseline::interpolateDispatch;
   InterpolateRowFn interpolateRow = baseline::interpolateRowDispatch;
   SpanDepthsFn spanDepths = baseline::spanDepthsBody;
+  ResolveRowFn resolveRow = baseline::resolveRowBody;
   const char* isa = "x86-64";
 };
 
-const Kernels& kernels() {
-  static const Kernels k = [] {
-    Kernels r;
+// The kernels of instruction set `isa` ("avx512", "avx2", "x86-64"), if this CPU has it.
+bool kernelsFor(std::string_view isa, Kernels& out) {
+  if (isa == "x86-64") {
+    out = Kernels{};
+    return true;
+  }
 #if defined(__x86_64__)
-    __builtin_cpu_init();
-    if (__builtin_cpu_supports("avx512f") && __builtin_cpu_supports("avx512vl") &&
-        __builtin_cpu_supports("avx512bw") && __builtin_cpu_supports("avx512dq")) {
-      r = {avx512::shadeLanesBody, avx512::interpolateDispatch, avx512::interpolateRowDispatch, avx512::spanDepthsBody, "avx512"};
-    } else if (__builtin_cpu_supports("avx2") && __builtin_cpu_supports("fma")) {
-      r = {avx2::shadeLanesBody, avx2::interpolateDispatch, avx2::interpolateRowDispatch, avx2::spanDepthsBody, "avx2"};
-    }
+  __builtin_cpu_init();
+  if (isa == "avx512" && __builtin_cpu_supports("avx512f") && __builtin_cpu_supports("avx512vl") &&
+      __builtin_cpu_supports("avx512bw") && __builtin_cpu_supports("avx512dq")) {
+    out = {avx512::shadeLanesBody, avx512::interpolateDispatch, avx512::interpolateRowDispatch, avx512::spanDepthsBody,
+           avx512::resolveRowBody, "avx512"};
+    return true;
+  }
+  if (isa == "avx2" && __builtin_cpu_supports("avx2") && __builtin_cpu_supports("fma")) {
+    out = {avx2::shadeLanesBody, avx2::interpolateDispatch, avx2::interpolateRowDispatch, avx2::spanDepthsBody,
+           avx2::resolveRowBody, "avx2"};
+    return true;
+  }
 #endif
+  return false;
+}
+
+// The widest set this CPU has, unless selectShadeKernels chose another.
+Kernels& kernels() {
+  static Kernels k = [] {
+    Kernels r;
+    for (const char* isa : {"avx512", "avx2"})
+      if (kernelsFor(isa, r)) break;
     return r;
   }();
   return k;
@@ -126,6 +157,12 @@ void spanDepths(double z0, double dzdX, double zY, std::int32_t dX0, int count, 
   kernels().spanDepths(z0, dzdX, zY, dX0, count, z);
 }
 
+void resolveRow(const glm::vec4* colors, const float* depths, int w, glm::vec4 background, glm::vec4* out) {
+  kernels().resolveRow(colors, depths, w, background, out);
+}
+
 const char* shadeKernelIsa() { return kernels().isa; }
+
+bool selectShadeKernels(std::string_view isa) { return kernelsFor(isa, kernels()); }
 
 }  // namespace shadelab::render::cpu

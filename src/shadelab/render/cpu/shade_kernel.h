@@ -10,8 +10,10 @@
 #include <shadelab/shading/shading.h>
 
 #include <glm/vec3.hpp>
+#include <glm/vec4.hpp>
 
 #include <cstdint>
+#include <string_view>
 
 namespace shadelab::render::cpu {
 
@@ -96,7 +98,19 @@ void interpolateRow(const AttributePlanes& planes, const std::int32_t* dX, std::
 // (fragment.h's DepthPlane, zY its dzdY term), rounded exactly as DepthPlane::at rounds.
 void spanDepths(double z0, double dzdX, double zY, std::int32_t dX0, int count, float* z);
 
+// One row of a one-sample tile into the image with streaming stores (the image is not read
+// back here; writing around the caches saves reading its lines in first): pixel x is
+// colors[x] where depths[x] < 1 (a fragment was written over the cleared depth), else
+// `background`; every colors[x] when depths is null. `out` is 16-byte aligned; 64-byte
+// aligned rows take one store per four pixels. Callers issue _mm_sfence before the pixels
+// are read on another thread.
+void resolveRow(const glm::vec4* colors, const float* depths, int w, glm::vec4 background, glm::vec4* out);
+
 // The instruction set the kernels run with on this CPU: "avx512", "avx2" or "x86-64".
 const char* shadeKernelIsa();
+
+// For tests of each set: runs the kernels of `isa` from now on, if this CPU has it (false,
+// and no change, if not). Not thread-safe: call with no frame in flight.
+bool selectShadeKernels(std::string_view isa);
 
 }  // namespace shadelab::render::cpu

@@ -205,3 +205,53 @@ __attribute__((optimize("fp-contract=off"))) SHADELAB_KERNEL void spanDepthsBody
                                                                                std::int32_t dX0, int count, float* z) {
   for (int i = 0; i < count; ++i) z[i] = float(z0 + dzdX * double(dX0 + i * kSubpixelOne) + zY);
 }
+
+// resolveRow: four pixels (64 bytes) per step as one AVX-512 store, two AVX2 or four SSE
+// ones (SHADELAB_STREAM_BYTES); single pixels up to the first 64-byte boundary and after the
+// last.
+SHADELAB_KERNEL void resolveRowBody(const glm::vec4* colors, const float* depths, int w, glm::vec4 background,
+                                    glm::vec4* out) {
+#if !defined(__SSE2__)
+  for (int x = 0; x < w; ++x) out[x] = depths && !(depths[x] < 1.0f) ? background : colors[x];
+#else
+  const __m128 bg = _mm_loadu_ps(&background.x);
+  const auto pixel = [&](int x) {
+    _mm_stream_ps(&out[x].x, depths && !(depths[x] < 1.0f) ? bg : _mm_loadu_ps(&colors[x].x));
+  };
+#if SHADELAB_STREAM_BYTES == 64
+  const __m512 bg4 = _mm512_setr4_ps(background.x, background.y, background.z, background.w);
+#endif
+  int x = 0;
+  for (; x < w && (reinterpret_cast<std::uintptr_t>(out + x) & 63) != 0; ++x) pixel(x);
+  for (; x + 4 <= w; x += 4) {
+    // Per pixel, all ones where its colour was written.
+    const __m128i written =
+        depths ? _mm_castps_si128(_mm_cmplt_ps(_mm_loadu_ps(depths + x), _mm_set1_ps(1.0f))) : _mm_set1_epi32(-1);
+#if SHADELAB_STREAM_BYTES == 64
+    // The written pixels' four floats loaded over the background (bit i of the movemask
+    // spread to bits 4i..4i+3).
+    static constexpr std::uint16_t kSpread[16] = {0x0000, 0x000f, 0x00f0, 0x00ff, 0x0f00, 0x0f0f, 0x0ff0, 0x0fff,
+                                                  0xf000, 0xf00f, 0xf0f0, 0xf0ff, 0xff00, 0xff0f, 0xfff0, 0xffff};
+    const __mmask16 m = kSpread[_mm_movemask_ps(_mm_castsi128_ps(written))];
+    _mm512_stream_ps(&out[x].x, _mm512_mask_loadu_ps(bg4, m, &colors[x].x));
+#else
+    const auto select = [&](int i, __m128i mask) {
+      const __m128 m = _mm_castsi128_ps(mask);
+      return _mm_or_ps(_mm_and_ps(m, _mm_loadu_ps(&colors[x + i].x)), _mm_andnot_ps(m, bg));
+    };
+    const __m128 p0 = select(0, _mm_shuffle_epi32(written, 0x00)), p1 = select(1, _mm_shuffle_epi32(written, 0x55));
+    const __m128 p2 = select(2, _mm_shuffle_epi32(written, 0xaa)), p3 = select(3, _mm_shuffle_epi32(written, 0xff));
+#if SHADELAB_STREAM_BYTES == 32
+    _mm256_stream_ps(&out[x].x, _mm256_setr_m128(p0, p1));
+    _mm256_stream_ps(&out[x + 2].x, _mm256_setr_m128(p2, p3));
+#else
+    _mm_stream_ps(&out[x].x, p0);
+    _mm_stream_ps(&out[x + 1].x, p1);
+    _mm_stream_ps(&out[x + 2].x, p2);
+    _mm_stream_ps(&out[x + 3].x, p3);
+#endif
+#endif
+  }
+  for (; x < w; ++x) pixel(x);
+#endif
+}
