@@ -136,8 +136,7 @@ void flushFragments(const FrameContext& frame, TileBuffer& tile) {
   shadeLanes(frame.view, tile.laneStep->constants, tile.lanes, true);
   const ShadeLanes& s = tile.lanes;
   if (tile.samples == 1 && !tile.laneStep->blend && !frame.countWrites) {  // writeFragment's common case
-    for (int l = 0; l < tile.laneCount; ++l)
-      tile.color[tile.lanePixel[std::size_t(l)]] = glm::vec4(s.color[0][l], s.color[1][l], s.color[2][l], 1.0f);
+    storeLaneColors(s.color, tile.lanePixel.data(), tile.laneCount, tile.color.data());
     tile.fragments += std::uint64_t(tile.laneCount);
   } else {
     for (int l = 0; l < tile.laneCount; ++l)

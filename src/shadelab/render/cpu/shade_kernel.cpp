@@ -93,6 +93,7 @@ using InterpolateFn = void (*)(const AttributePlanes&, const std::int32_t*, cons
 using InterpolateRowFn = void (*)(const AttributePlanes&, const std::int32_t*, std::int32_t, int, float*);
 using SpanDepthsFn = void (*)(double, double, double, std::int32_t, int, float*);
 using ResolveRowFn = void (*)(const glm::vec4*, const float*, int, glm::vec4, glm::vec4*);
+using StoreLaneColorsFn = void (*)(const float (*)[kLanes], const std::uint16_t*, int, glm::vec4*);
 
 struct Kernels {
   ShadeFn shade = baseline::shadeLanesBody;
@@ -100,6 +101,7 @@ struct Kernels {
   InterpolateRowFn interpolateRow = baseline::interpolateRowDispatch;
   SpanDepthsFn spanDepths = baseline::spanDepthsBody;
   ResolveRowFn resolveRow = baseline::resolveRowBody;
+  StoreLaneColorsFn storeLaneColors = baseline::storeLaneColorsBody;
   const char* isa = "x86-64";
 };
 
@@ -114,12 +116,12 @@ bool kernelsFor(std::string_view isa, Kernels& out) {
   if (isa == "avx512" && __builtin_cpu_supports("avx512f") && __builtin_cpu_supports("avx512vl") &&
       __builtin_cpu_supports("avx512bw") && __builtin_cpu_supports("avx512dq")) {
     out = {avx512::shadeLanesBody, avx512::interpolateDispatch, avx512::interpolateRowDispatch, avx512::spanDepthsBody,
-           avx512::resolveRowBody, "avx512"};
+           avx512::resolveRowBody, avx512::storeLaneColorsBody, "avx512"};
     return true;
   }
   if (isa == "avx2" && __builtin_cpu_supports("avx2") && __builtin_cpu_supports("fma")) {
     out = {avx2::shadeLanesBody, avx2::interpolateDispatch, avx2::interpolateRowDispatch, avx2::spanDepthsBody,
-           avx2::resolveRowBody, "avx2"};
+           avx2::resolveRowBody, avx2::storeLaneColorsBody, "avx2"};
     return true;
   }
 #endif
@@ -159,6 +161,10 @@ void spanDepths(double z0, double dzdX, double zY, std::int32_t dX0, int count, 
 
 void resolveRow(const glm::vec4* colors, const float* depths, int w, glm::vec4 background, glm::vec4* out) {
   kernels().resolveRow(colors, depths, w, background, out);
+}
+
+void storeLaneColors(const float (*color)[kLanes], const std::uint16_t* pixels, int n, glm::vec4* out) {
+  kernels().storeLaneColors(color, pixels, n, out);
 }
 
 const char* shadeKernelIsa() { return kernels().isa; }

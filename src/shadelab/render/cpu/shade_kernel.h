@@ -106,6 +106,10 @@ void spanDepths(double z0, double dzdX, double zY, std::int32_t dX0, int count, 
 // are read on another thread.
 void resolveRow(const glm::vec4* colors, const float* depths, int w, glm::vec4 background, glm::vec4* out);
 
+// out[pixels[l]] = (color[0][l], color[1][l], color[2][l], 1) for l < n <= kLanes: the lit
+// lanes into a tile's colours, one 16-byte store per pixel.
+void storeLaneColors(const float (*color)[kLanes], const std::uint16_t* pixels, int n, glm::vec4* out);
+
 // The instruction set the kernels run with on this CPU: "avx512", "avx2" or "x86-64".
 const char* shadeKernelIsa();
 

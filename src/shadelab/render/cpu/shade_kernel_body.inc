@@ -255,3 +255,21 @@ SHADELAB_KERNEL void resolveRowBody(const glm::vec4* colors, const float* depths
   for (; x < w; ++x) pixel(x);
 #endif
 }
+
+// storeLaneColors: four lanes at a time transposed from rows of r, g, b (and 1) to pixels.
+SHADELAB_KERNEL void storeLaneColorsBody(const float (*color)[kLanes], const std::uint16_t* pixels, int n,
+                                         glm::vec4* out) {
+  int l = 0;
+#if defined(__SSE2__)
+  for (; l + 4 <= n; l += 4) {
+    __m128 r = _mm_loadu_ps(&color[0][l]), g = _mm_loadu_ps(&color[1][l]), b = _mm_loadu_ps(&color[2][l]);
+    __m128 a = _mm_set1_ps(1.0f);
+    _MM_TRANSPOSE4_PS(r, g, b, a);
+    _mm_storeu_ps(&out[pixels[l]].x, r);
+    _mm_storeu_ps(&out[pixels[l + 1]].x, g);
+    _mm_storeu_ps(&out[pixels[l + 2]].x, b);
+    _mm_storeu_ps(&out[pixels[l + 3]].x, a);
+  }
+#endif
+  for (; l < n; ++l) out[pixels[l]] = glm::vec4(color[0][l], color[1][l], color[2][l], 1.0f);
+}
