@@ -204,9 +204,15 @@ void emitFragments(const FrameContext& frame, const TriangleSource& source, cons
   if (frame.shading == scene::Shading::Gouraud) {
     const AttributePlanes planes = attributePlanes(tri, source.vertexData(tri, kVaryingColor, scratch), 3, frame.perspective);
     float colors[3][kLanes];
+    const bool direct = tile.samples == 1 && !step.blend && !frame.countWrites;  // writeFragment's common case
     for (int first = 0; first < n; first += kLanes) {
       const int count = std::min(kLanes, n - first);
       interpolateLanes(planes, &tile.fragDX[std::size_t(first)], &tile.fragDY[std::size_t(first)], count, &colors[0][0]);
+      if (direct) {
+        storeLaneColors(colors, &tile.fragPixel[std::size_t(first)], count, tile.color.data());
+        tile.fragments += std::uint64_t(count);
+        continue;
+      }
       for (int i = 0; i < count; ++i)
         writeFragment(frame, step, tile, tile.fragPixel[std::size_t(first + i)], tile.fragMask[std::size_t(first + i)],
                       glm::vec3(colors[0][i], colors[1][i], colors[2][i]));
