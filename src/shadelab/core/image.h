@@ -6,6 +6,8 @@
 #include <glm/vec3.hpp>
 
 #include <cstddef>
+#include <cstdint>
+#include <cstring>
 #include <memory>
 #include <new>
 #include <type_traits>
@@ -25,9 +27,24 @@ struct DefaultInitAllocator : std::allocator<T> {
     using other = DefaultInitAllocator<U>;
   };
   using std::allocator<T>::allocator;
-  static constexpr std::align_val_t kAlignment{64};
-  T* allocate(std::size_t n) { return static_cast<T*>(::operator new(n * sizeof(T), kAlignment)); }
-  void deallocate(T* p, std::size_t) noexcept { ::operator delete(p, kAlignment); }
+  // Over-allocated by a line with plain operator new, the block's start kept just before the
+  // aligned pointer: glibc reuses a freed block of up to 32 MiB for the next allocation (a
+  // 1080p float image is 31.6 MiB), where its aligned operator new returned fresh pages that
+  // cost 80 ms of page faults per image on the development machine.
+  static constexpr std::size_t kAlignment = 64;
+  T* allocate(std::size_t n) {
+    if (n > (SIZE_MAX - kAlignment - sizeof(void*)) / sizeof(T)) throw std::bad_array_new_length();
+    auto* block = static_cast<unsigned char*>(::operator new(n * sizeof(T) + kAlignment + sizeof(void*)));
+    const std::uintptr_t start = reinterpret_cast<std::uintptr_t>(block) + sizeof(void*);
+    auto* aligned = block + ((start + kAlignment - 1) & ~(kAlignment - 1)) - reinterpret_cast<std::uintptr_t>(block);
+    std::memcpy(aligned - sizeof(void*), &block, sizeof block);
+    return reinterpret_cast<T*>(aligned);
+  }
+  void deallocate(T* p, std::size_t) noexcept {
+    void* block;
+    std::memcpy(&block, reinterpret_cast<unsigned char*>(p) - sizeof(void*), sizeof block);
+    ::operator delete(block);
+  }
   template <class U>
   void construct(U* p) noexcept(std::is_nothrow_default_constructible_v<U>) {
     ::new (static_cast<void*>(p)) U;
