@@ -173,6 +173,7 @@ void rasterizeTiles(const FrameContext& f, std::vector<TileBuffer>& buffers, con
       std::none_of(f.steps.begin(), f.steps.end(), [&](const StepShading& st) { return defersDepth(f, st); });
   tbb::parallel_for(tbb::blocked_range<std::size_t>(0, tileCount, 1), [&](const tbb::blocked_range<std::size_t>& range) {
     TileBuffer& tile = buffers[std::size_t(tbb::this_task_arena::current_thread_index())];
+    tile.pending.rows = 0;  // every range resolves its last tile before it returns (a frame cut short by an error may not)
     for (std::size_t ti = range.begin(); ti != range.end(); ++ti) {
       tile.x0 = int(ti % std::size_t(f.tilesX)) * kTileSize;
       tile.y0 = int(ti / std::size_t(f.tilesX)) * kTileSize;
@@ -201,12 +202,27 @@ void rasterizeTiles(const FrameContext& f, std::vector<TileBuffer>& buffers, con
         for (std::uint32_t k = chunk.binOffsets[ti]; k < chunk.binOffsets[ti + 1]; ++k) {
           source.survivor = chunk.binTriangles[k];
           raster(f, source, source.setup(), tile);
+          if (k % 4 == 3) tile.resolvePending(1);  // a row of the previous tile per four triangles
         }
       }
       flushFragments(f, tile);
       tile.laneStep = nullptr;
-      if (target.texels) {  // written in place
-        fragments[ti] = tile.fragments;
+      fragments[ti] = tile.fragments;
+      if (target.texels) continue;  // written in place
+      if (samples == 1 && !writeCounts) {
+        // Resolved while the next tile is rasterized (TileBuffer::PendingResolve): first the
+        // rest of the previous one, then this one's buffers swapped out for the next.
+        tile.resolvePending(kTileSize);
+        std::swap(tile.depth, tile.pending.depth);
+        std::swap(tile.color, tile.pending.color);
+        TileBuffer::PendingResolve& p = tile.pending;
+        p.out = &target.image->at(tile.x0, f.height - 1 - tile.y0);
+        p.outStride = -std::ptrdiff_t(f.width);
+        p.w = tile.w;
+        p.rows = tile.h;
+        p.next = 0;
+        p.byDepth = colorByDepth;
+        p.background = background;
         continue;
       }
       // Resolve: the mean of the samples (linear, unclamped); alpha = coverage.
@@ -214,16 +230,15 @@ void rasterizeTiles(const FrameContext& f, std::vector<TileBuffer>& buffers, con
       for (int y = 0; y < tile.h; ++y) {
         const int imageRow = f.height - 1 - (tile.y0 + y);
         glm::vec4* out = &target.image->at(tile.x0, imageRow);
-        if (samples == 1) {
-          resolveRow(&tile.color[tile.index(0, y)], colorByDepth ? &tile.depth[tile.index(0, y)] : nullptr, tile.w,
-                     background, out);
-        } else {
+        if (samples > 1) {
           for (int x = 0; x < tile.w; ++x) {
             const std::size_t base = tile.index(x, y) * std::size_t(samples);
             glm::vec4 sum(0.0f);
             for (int s = 0; s < samples; ++s) sum += tile.color[base + std::size_t(s)];
             out[x] = sum * inv;
           }
+        } else {
+          for (int x = 0; x < tile.w; ++x) out[x] = tile.color[tile.index(x, y)];
         }
         if (writeCounts) {
           for (int x = 0; x < tile.w; ++x) {
@@ -234,8 +249,8 @@ void rasterizeTiles(const FrameContext& f, std::vector<TileBuffer>& buffers, con
           }
         }
       }
-      fragments[ti] = tile.fragments;
     }
+    tile.resolvePending(kTileSize);
 #if defined(__SSE2__)
     // The streaming stores are visible before these tiles count as done (once per range:
     // a fence per tile waited for each tile's stores to drain).

@@ -22,6 +22,17 @@ void TileBuffer::allocate(int sampleCount, bool countWrites) {
   fragDY.resize(n);
   laneCount = 0;
   laneStep = nullptr;
+  pending.depth.resize(n);
+  pending.color.resize(n);
+  pending.rows = pending.next = 0;
+}
+
+void TileBuffer::resolvePending(int rows) {
+  for (; rows > 0 && pending.next < pending.rows; --rows, ++pending.next) {
+    const std::size_t row = index(0, pending.next);
+    resolveRow(&pending.color[row], pending.byDepth ? &pending.depth[row] : nullptr, pending.w, pending.background,
+               pending.out + pending.outStride * pending.next);
+  }
 }
 
 std::array<Varyings, 3> TriangleSource::varyings(const SetupTriangle& tri) const {
@@ -138,6 +149,7 @@ void flushFragments(const FrameContext& frame, TileBuffer& tile) {
   if (tile.samples == 1 && !tile.laneStep->blend && !frame.countWrites) {  // writeFragment's common case
     storeLaneColors(s.color, tile.lanePixel.data(), tile.laneCount, tile.color.data());
     tile.fragments += std::uint64_t(tile.laneCount);
+    tile.resolvePending(1);  // a row of the previous tile per batch of lit lanes
   } else {
     for (int l = 0; l < tile.laneCount; ++l)
       writeFragment(frame, *tile.laneStep, tile, tile.lanePixel[std::size_t(l)], tile.laneMask[std::size_t(l)],

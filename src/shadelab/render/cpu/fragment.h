@@ -44,8 +44,22 @@ struct TileBuffer {
   // texels + y * texelStride (one sample; `color` is unused).
   float* texels = nullptr;
   std::size_t texelStride = 0;
+  // A finished one-sample tile (its depths and colours, swapped out of `depth` and `color`)
+  // whose resolve into the image is spread over the next tile's work (resolvePending), so
+  // that its streaming stores drain while that tile computes instead of stalling it.
+  struct PendingResolve {
+    std::vector<float> depth;
+    std::vector<glm::vec4> color;
+    glm::vec4* out = nullptr;       // the image row of tile row 0
+    std::ptrdiff_t outStride = 0;   // from one tile row's image row to the next, in pixels
+    int w = 0, rows = 0, next = 0;  // rows [next, rows) are still to be resolved
+    bool byDepth = false;           // colour where the depth is below the cleared 1, else background
+    glm::vec4 background{0.0f};
+  } pending;
 
   void allocate(int sampleCount, bool countWrites);
+  // Resolves up to `rows` more rows of `pending` (resolveRow; the caller fences).
+  void resolvePending(int rows);
   std::size_t index(int x, int y) const { return std::size_t(y) * kTileSize + std::size_t(x); }
 };
 
