@@ -188,11 +188,28 @@ void rasterizeTiled(const FrameContext& frame, const TriangleSource& source, con
         }
         glm::vec4* color = &tile.color[tile.index(0, r - tile.y0)];
         std::int32_t dX[kLanes];
+        std::uint16_t pixel[kLanes];
         float rgb[3][kLanes];
+        const std::uint16_t firstPixel = std::uint16_t(tile.index(first - tile.x0, r - tile.y0));
         for (int i0 = 0; i0 < count; i0 += kLanes) {
           const int lanes = std::min(kLanes, count - i0);
           for (int j = 0; j < lanes; ++j) dX[j] = dX0 + (i0 + j) * kSubpixelOne;
           interpolateRow(planes, dX, std::int32_t(Y - tri.y[0]), lanes, &rgb[0][0]);
+          float* spanDepth = depth + (first + i0 - tile.x0);
+          // A long span of which no pixel fails the depth test (the common case) stores its
+          // colours four at a time; short ones (a dense mesh's) are cheaper one by one.
+          int failed = 0;
+          if (lanes >= kSpanMinPixels)
+            for (int j = 0; j < lanes; ++j) failed += z[i0 + j] < spanDepth[j] ? 0 : 1;
+          if (lanes >= kSpanMinPixels && failed == 0) {
+            for (int j = 0; j < lanes; ++j) {
+              spanDepth[j] = z[i0 + j];
+              pixel[j] = std::uint16_t(firstPixel + i0 + j);
+            }
+            storeLaneColors(rgb, pixel, lanes, tile.color.data());
+            tile.fragments += std::uint64_t(lanes);
+            continue;
+          }
           for (int j = 0; j < lanes; ++j) {
             float& d = depth[first + i0 + j - tile.x0];
             if (z[i0 + j] < d) {  // GL_LESS
