@@ -13,8 +13,11 @@ namespace shadelab::render::cpu {
 
 namespace {
 
-inline constexpr int kSpanMinPixels = 32;  // smaller boxes: per-pixel tests
+inline constexpr int kSpanMinPixels = 64;  // smaller boxes: per-pixel tests
 static_assert(kSpanMinPixels <= 64, "a small box's row is a 64-bit coverage mask");
+// Gouraud spans of at least this many pixels that all pass the depth test store their
+// colours four at a time; shorter ones (a dense mesh's) are cheaper one by one.
+inline constexpr int kBatchedSpanMinPixels = 32;
 
 // Below this many fragments a triangle's values come from interpolateFew rather than planes.
 inline constexpr int kFewFragments = 3;
@@ -196,12 +199,10 @@ void rasterizeTiled(const FrameContext& frame, const TriangleSource& source, con
           for (int j = 0; j < lanes; ++j) dX[j] = dX0 + (i0 + j) * kSubpixelOne;
           interpolateRow(planes, dX, std::int32_t(Y - tri.y[0]), lanes, &rgb[0][0]);
           float* spanDepth = depth + (first + i0 - tile.x0);
-          // A long span of which no pixel fails the depth test (the common case) stores its
-          // colours four at a time; short ones (a dense mesh's) are cheaper one by one.
-          int failed = 0;
-          if (lanes >= kSpanMinPixels)
+          int failed = 0;  // none, the common case
+          if (lanes >= kBatchedSpanMinPixels)
             for (int j = 0; j < lanes; ++j) failed += z[i0 + j] < spanDepth[j] ? 0 : 1;
-          if (lanes >= kSpanMinPixels && failed == 0) {
+          if (lanes >= kBatchedSpanMinPixels && failed == 0) {
             for (int j = 0; j < lanes; ++j) {
               spanDepth[j] = z[i0 + j];
               pixel[j] = std::uint16_t(firstPixel + i0 + j);
