@@ -27,7 +27,7 @@ void TileBuffer::allocate(int sampleCount, bool countWrites) {
   pending.rows = pending.next = 0;
 }
 
-void TileBuffer::resolvePending(int rows) {
+void TileBuffer::resolvePendingRows(int rows) {
   for (; rows > 0 && pending.next < pending.rows; --rows, ++pending.next) {
     const std::size_t row = index(0, pending.next);
     resolveRow(&pending.color[row], pending.byDepth ? &pending.depth[row] : nullptr, pending.w, pending.background,
