@@ -83,12 +83,53 @@ void emitFewFragments(const FrameContext& frame, const TriangleSource& source, c
   }
 }
 
+// A phong span's depth test, and its passing fragments into the tile's lanes (what
+// emitFragments does with the fragment list): `count` pixels from window offset dX0 (from
+// vertex 0, 1/256 pixel) on row offset dY, depths z against spanDepth, tile pixel indices
+// from firstPixel. Compiled for x86-64-v4 (AVX-512), v3 (AVX2) and the baseline, the one
+// this CPU runs picked as the program loads: its loops vectorize wider (full-screen phong 6%
+// faster with AVX-512; the whole rasterizer compiled so made flat and dense meshes 2% slower).
+__attribute__((target_clones("arch=x86-64-v4", "arch=x86-64-v3", "default")))
+void pushPhongSpan(const FrameContext& frame, TileBuffer& tile, const AttributePlanes& planes, const float* z,
+                   float* spanDepth, int count, std::int32_t dX0, std::int32_t dY, std::uint16_t firstPixel,
+                   glm::vec3 geometricNormal) {
+  std::int32_t dX[kTileSize];
+  std::uint16_t pixel[kTileSize];
+  int failed = 0;  // none, the common case (nearest surface, or drawn first): no compaction
+  for (int i = 0; i < count; ++i) failed += z[i] < spanDepth[i] ? 0 : 1;
+  int passed = 0;
+  if (failed == 0) {
+    for (int i = 0; i < count; ++i) {
+      spanDepth[i] = z[i];
+      dX[i] = dX0 + i * kSubpixelOne;
+      pixel[i] = std::uint16_t(firstPixel + i);
+    }
+    passed = count;
+  } else {
+    for (int i = 0; i < count; ++i) {
+      if (z[i] < spanDepth[i]) {  // GL_LESS
+        spanDepth[i] = z[i];
+        dX[passed] = dX0 + i * kSubpixelOne;
+        pixel[passed] = std::uint16_t(firstPixel + i);
+        ++passed;
+      }
+    }
+  }
+  for (int j = 0; j < passed;) {
+    const int l = tile.laneCount, n = std::min(kLanes - l, passed - j);
+    interpolateRow(planes, dX + j, dY, n, &tile.lanes.values[0][l]);
+    std::copy_n(pixel + j, n, &tile.lanePixel[std::size_t(l)]);
+    std::fill_n(&tile.laneMask[std::size_t(l)], n, std::uint8_t(1));
+    if (frame.shadows)
+      for (int k = 0; k < 3; ++k) std::fill_n(&tile.lanes.geometricNormal[k][l], n, geometricNormal[k]);
+    tile.laneCount += n;
+    j += n;
+    if (tile.laneCount == kLanes) flushFragments(frame, tile);
+  }
+}
+
 }  // namespace
 
-// Compiled for x86-64-v4 (AVX-512), v3 (AVX2) and the baseline, the one this CPU runs
-// picked as the program loads: the span loops (depth test, lane bookkeeping) vectorize
-// wider (full-screen phong 4% faster with AVX-512).
-__attribute__((target_clones("arch=x86-64-v4", "arch=x86-64-v3", "default")))
 void rasterizeTiled(const FrameContext& frame, const TriangleSource& source, const SetupTriangle& tri,
                     TileBuffer& tile) {
   const int c0 = std::max(tri.colMin, tile.x0), c1 = std::min(tri.colMax, tile.x0 + tile.w - 1);
@@ -234,41 +275,8 @@ void rasterizeTiled(const FrameContext& frame, const TriangleSource& source, con
           }
           planesReady = true;
         }
-        std::int32_t dX[kTileSize];
-        std::uint16_t pixel[kTileSize];
-        float* spanDepth = depth + (first - tile.x0);
-        const std::uint16_t firstPixel = std::uint16_t(tile.index(first - tile.x0, r - tile.y0));
-        int failed = 0;  // none, the common case (nearest surface, or drawn first): no compaction
-        for (int i = 0; i < count; ++i) failed += z[i] < spanDepth[i] ? 0 : 1;
-        int passed = 0;
-        if (failed == 0) {
-          for (int i = 0; i < count; ++i) {
-            spanDepth[i] = z[i];
-            dX[i] = dX0 + i * kSubpixelOne;
-            pixel[i] = std::uint16_t(firstPixel + i);
-          }
-          passed = count;
-        } else {
-          for (int i = 0; i < count; ++i) {
-            if (z[i] < spanDepth[i]) {  // GL_LESS
-              spanDepth[i] = z[i];
-              dX[passed] = dX0 + i * kSubpixelOne;
-              pixel[passed] = std::uint16_t(firstPixel + i);
-              ++passed;
-            }
-          }
-        }
-        for (int j = 0; j < passed;) {
-          const int l = tile.laneCount, n = std::min(kLanes - l, passed - j);
-          interpolateRow(planes, dX + j, std::int32_t(Y - tri.y[0]), n, &tile.lanes.values[0][l]);
-          std::copy_n(pixel + j, n, &tile.lanePixel[std::size_t(l)]);
-          std::fill_n(&tile.laneMask[std::size_t(l)], n, std::uint8_t(1));
-          if (frame.shadows)
-            for (int k = 0; k < 3; ++k) std::fill_n(&tile.lanes.geometricNormal[k][l], n, geometricNormal[k]);
-          tile.laneCount += n;
-          j += n;
-          if (tile.laneCount == kLanes) flushFragments(frame, tile);
-        }
+        pushPhongSpan(frame, tile, planes, z, depth + (first - tile.x0), count, dX0, std::int32_t(Y - tri.y[0]),
+                      std::uint16_t(tile.index(first - tile.x0, r - tile.y0)), geometricNormal);
         continue;
       }
       for (int i = 0; i < count; ++i) {
