@@ -202,7 +202,6 @@ void rasterizeTiles(const FrameContext& f, std::vector<TileBuffer>& buffers, con
         for (std::uint32_t k = chunk.binOffsets[ti]; k < chunk.binOffsets[ti + 1]; ++k) {
           source.survivor = chunk.binTriangles[k];
           raster(f, source, source.setup(), tile);
-          if (k % 4 == 3) tile.resolvePending(1);  // a row of the previous tile per four triangles
         }
       }
       flushFragments(f, tile);
@@ -210,8 +209,8 @@ void rasterizeTiles(const FrameContext& f, std::vector<TileBuffer>& buffers, con
       fragments[ti] = tile.fragments;
       if (target.texels) continue;  // written in place
       if (samples == 1 && !writeCounts) {
-        // Resolved while the next tile is rasterized (TileBuffer::PendingResolve): first the
-        // rest of the previous one, then this one's buffers swapped out for the next.
+        // Resolved while the next tile is lit (TileBuffer::PendingResolve): first the rest of
+        // the previous one, then this one's buffers swapped out for the next.
         tile.resolvePending(kTileSize);
         std::swap(tile.depth, tile.pending.depth);
         std::swap(tile.color, tile.pending.color);

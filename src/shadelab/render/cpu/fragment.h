@@ -45,8 +45,10 @@ struct TileBuffer {
   float* texels = nullptr;
   std::size_t texelStride = 0;
   // A finished one-sample tile (its depths and colours, swapped out of `depth` and `color`)
-  // whose resolve into the image is spread over the next tile's work (resolvePending), so
-  // that its streaming stores drain while that tile computes instead of stalling it.
+  // whose resolve into the image is spread over the next tile's lighting (a row per batch
+  // of lit lanes, flushFragments), so that its streaming stores drain while the lanes are
+  // lit instead of stalling the thread; what is left goes when the next tile is done. (A
+  // row per few triangles for flat and gouraud measured no gain.)
   struct PendingResolve {
     std::vector<float> depth;
     std::vector<glm::vec4> color;
