@@ -173,7 +173,9 @@ void rasterizeTiles(const FrameContext& f, std::vector<TileBuffer>& buffers, con
       std::none_of(f.steps.begin(), f.steps.end(), [&](const StepShading& st) { return defersDepth(f, st); });
   tbb::parallel_for(tbb::blocked_range<std::size_t>(0, tileCount, 1), [&](const tbb::blocked_range<std::size_t>& range) {
     TileBuffer& tile = buffers[std::size_t(tbb::this_task_arena::current_thread_index())];
-    tile.pending.rows = 0;  // every range resolves its last tile before it returns (a frame cut short by an error may not)
+    // Nothing is pending between ranges: each resolves its last tile before it returns (a
+    // frame cut short by an error may not have).
+    tile.pending.rows = 0;
     for (std::size_t ti = range.begin(); ti != range.end(); ++ti) {
       tile.x0 = int(ti % std::size_t(f.tilesX)) * kTileSize;
       tile.y0 = int(ti / std::size_t(f.tilesX)) * kTileSize;

@@ -301,7 +301,7 @@ void rasterizeTiled(const FrameContext& frame, const TriangleSource& source, con
       // tiny triangle is covered is unpredictable), then its covered pixels in order.
       std::uint64_t covered = 0;  // the box has at most kSpanMinPixels columns
       for (int k = 0; k <= c1 - c0; ++k, e0 += stepX[0], e1 += stepX[1], e2 += stepX[2])
-        covered |= std::uint64_t((e0 >= thr[0]) & (e1 >= thr[1]) & (e2 >= thr[2])) << k;
+        covered |= std::uint64_t(int(e0 >= thr[0]) & int(e1 >= thr[1]) & int(e2 >= thr[2])) << k;
       for (; covered != 0; covered &= covered - 1) {
         const int c = c0 + __builtin_ctzll(covered);
         const float z = zPlane.at(std::int64_t(c) * kSubpixelOne + sampleX, Y);

@@ -55,6 +55,14 @@ alignas(64) const std::array<float, kLanes> kUnshadowed = [] {
   return a;
 }();
 
+// Without contraction into FMAs (spanDepthsBody): GCC's optimize attribute; clang ignores it
+// and takes a pragma in the function's body.
+#if defined(__clang__)
+#define SHADELAB_NO_CONTRACT
+#else
+#define SHADELAB_NO_CONTRACT __attribute__((optimize("fp-contract=off")))
+#endif
+
 // Each instruction set's kernels, in a namespace of their own.
 #define SHADELAB_TARGET
 #define SHADELAB_KERNEL __attribute__((flatten, noinline))
@@ -75,9 +83,15 @@ namespace avx2 {
 #undef SHADELAB_TARGET
 #undef SHADELAB_KERNEL
 #undef SHADELAB_STREAM_BYTES
-#define SHADELAB_AVX512 "avx512f,avx512vl,avx512bw,avx512dq,avx2,fma,prefer-vector-width=512"
-#define SHADELAB_TARGET __attribute__((target(SHADELAB_AVX512)))
-#define SHADELAB_KERNEL __attribute__((flatten, noinline, target(SHADELAB_AVX512)))
+// 512-bit vectors preferred: GCC's target option; clang (the sanitizer builds) ignores a
+// target attribute that names it and takes min_vector_width instead.
+#if defined(__clang__)
+#define SHADELAB_AVX512 target("avx512f,avx512vl,avx512bw,avx512dq,avx2,fma"), min_vector_width(512)
+#else
+#define SHADELAB_AVX512 target("avx512f,avx512vl,avx512bw,avx512dq,avx2,fma,prefer-vector-width=512")
+#endif
+#define SHADELAB_TARGET __attribute__((SHADELAB_AVX512))
+#define SHADELAB_KERNEL __attribute__((flatten, noinline, SHADELAB_AVX512))
 #define SHADELAB_STREAM_BYTES 64
 namespace avx512 {
 #include "shade_kernel_body.inc"

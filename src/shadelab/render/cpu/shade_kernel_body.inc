@@ -201,8 +201,11 @@ SHADELAB_TARGET void interpolateDispatch(const AttributePlanes& a, const std::in
 
 // DepthPlane::at along a row, in the same order of operations: contraction into FMAs would
 // round differently from the scanline strategy's DepthPlane::at.
-__attribute__((optimize("fp-contract=off"))) SHADELAB_KERNEL void spanDepthsBody(double z0, double dzdX, double zY,
-                                                                               std::int32_t dX0, int count, float* z) {
+SHADELAB_NO_CONTRACT SHADELAB_KERNEL void spanDepthsBody(double z0, double dzdX, double zY, std::int32_t dX0, int count,
+                                                         float* z) {
+#if defined(__clang__)
+#pragma clang fp contract(off)
+#endif
   for (int i = 0; i < count; ++i) z[i] = float(z0 + dzdX * double(dX0 + i * kSubpixelOne) + zY);
 }
 
