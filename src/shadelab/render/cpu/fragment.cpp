@@ -146,7 +146,7 @@ void flushFragments(const FrameContext& frame, TileBuffer& tile) {
   if (frame.shadows) shadowLanes(frame, tile.lanes, tile.laneCount, true);
   shadeLanes(frame.view, tile.laneStep->constants, tile.lanes, true);
   const ShadeLanes& s = tile.lanes;
-  if (tile.samples == 1 && !tile.laneStep->blend && !frame.countWrites) {  // writeFragment's common case
+  if (replacesColor(frame, *tile.laneStep, tile)) {
     storeLaneColors(s.color, tile.lanePixel.data(), tile.laneCount, tile.color.data());
     tile.fragments += std::uint64_t(tile.laneCount);
     tile.resolvePending(1);  // a row of the previous tile per batch of lit lanes
@@ -216,7 +216,7 @@ void emitFragments(const FrameContext& frame, const TriangleSource& source, cons
   if (frame.shading == scene::Shading::Gouraud) {
     const AttributePlanes planes = attributePlanes(tri, source.vertexData(tri, kVaryingColor, scratch), 3, frame.perspective);
     float colors[3][kLanes];
-    const bool direct = tile.samples == 1 && !step.blend && !frame.countWrites;  // writeFragment's common case
+    const bool direct = replacesColor(frame, step, tile);
     for (int first = 0; first < n; first += kLanes) {
       const int count = std::min(kLanes, n - first);
       interpolateLanes(planes, &tile.fragDX[std::size_t(first)], &tile.fragDY[std::size_t(first)], count, &colors[0][0]);

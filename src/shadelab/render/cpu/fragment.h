@@ -110,12 +110,17 @@ struct DepthPlane {
   }
 };
 
+// Whether a fragment of `step` just replaces its pixel's colour (one sample, opaque, no
+// write counts): writeFragment's common case, which the batched paths take directly.
+inline bool replacesColor(const FrameContext& frame, const StepShading& step, const TileBuffer& tile) {
+  return tile.samples == 1 && !step.blend && !frame.countWrites;
+}
 // Writes (or, for a blended step, blends) `color` into the samples of `pixel` in `mask`.
 // `alpha` is the source alpha a blended step blends with (untextured: the opacity).
 inline void writeFragment(const FrameContext& frame, const StepShading& step, TileBuffer& tile, std::uint16_t pixel,
                    unsigned mask, glm::vec3 color, float alpha) {
   ++tile.fragments;
-  if (tile.samples == 1 && !step.blend && !frame.countWrites) {  // the common case
+  if (replacesColor(frame, step, tile)) {  // the common case
     tile.color[pixel] = glm::vec4(color, 1.0f);
     return;
   }

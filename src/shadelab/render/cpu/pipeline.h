@@ -6,13 +6,15 @@
 // frame; shadow_lookup.cpp feeds the maps' (or shadow rays') visibility to the kernel.
 // Internal: only src/shadelab/render/cpu includes it.
 //
-// Memory: a frame owns the output image, one tile of sample buffers per worker thread, per
-// vertex 16 bytes of window position, a byte saying whether a surviving triangle uses it and
-// what the fragments read of it (gouraud: 12 bytes of colour; flat, phong: 40 bytes of world
-// position, normal and tangent; computed after setup for the used vertices only), and per
-// setup chunk the indices of the triangles that survive culling, binned by tile. Every buffer lives in a
-// FrameContext that CpuRenderer keeps from frame to frame, so a steady stream of frames
-// allocates nothing; nothing is allocated per triangle or per pixel.
+// Memory: a frame owns the output image; per worker thread a tile of sample buffers and, for
+// one sample, a second tile's depths and colours being resolved while the next is drawn;
+// per vertex 16 bytes of window position, a byte saying whether a surviving triangle uses it
+// and what the fragments read of it (gouraud: 12 bytes of colour; flat, phong: 40 bytes of
+// world position, normal and tangent; computed after setup for the used vertices only); and
+// per setup chunk the indices of the triangles that survive culling, binned by tile. Every
+// buffer lives in a FrameContext or TileBuffer that CpuRenderer keeps from frame to frame,
+// so a steady stream of frames allocates nothing; nothing is allocated per triangle or per
+// pixel.
 #pragma once
 
 #include <shadelab/render/backend.h>

@@ -136,7 +136,6 @@ void rasterizeTiled(const FrameContext& frame, const TriangleSource& source, con
   const int r0 = std::max(tri.rowMin, tile.y0), r1 = std::min(tri.rowMax, tile.y0 + tile.h - 1);
   if (c0 > c1 || r0 > r1) return;
 
-  const bool blend = source.step->blend;
   const bool deferDepth = defersDepth(frame, *source.step);
   const bool textured = source.step->textures != nullptr && !frame.depthLight;
   const EdgeEquations e(tri);
@@ -156,7 +155,7 @@ void rasterizeTiled(const FrameContext& frame, const TriangleSource& source, con
   if (samples == 1 && (c1 - c0 + 1) * (r1 - r0 + 1) > kSpanMinPixels) {
     // Opaque flat and gouraud triangles (and the shadow pass's) write their colours (depths)
     // as they go (what emitFragments and writeFragment would do, without the fragment list).
-    const bool direct = !blend && !frame.countWrites && !textured;
+    const bool direct = replacesColor(frame, *source.step, tile) && !textured;
     const bool directFlat = direct && frame.shading == scene::Shading::Flat;
     const bool directGouraud = direct && frame.shading == scene::Shading::Gouraud;
     const bool directDepth = frame.depthLight != nullptr;  // the shadow pass: never blended
@@ -311,7 +310,7 @@ void rasterizeTiled(const FrameContext& frame, const TriangleSource& source, con
         }
       }
     }
-    if (n > 0 && !blend && !frame.countWrites && !textured && !frame.depthLight && !source.clipped()) {
+    if (n > 0 && replacesColor(frame, *source.step, tile) && !textured && !frame.depthLight && !source.clipped()) {
       emitFewFragments(frame, source, tri, tile, n);
       return;
     }
