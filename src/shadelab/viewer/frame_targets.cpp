@@ -44,11 +44,7 @@ GLuint makeRenderbuffer(GLenum format, int samples, int width, int height) {
 }  // namespace
 
 FrameTargets::FrameTargets() {
-  m_present = std::make_unique<render::gl::Program>(
-      "viewer present",
-      std::vector<render::gl::StageSource>{{GL_VERTEX_SHADER, {"viewer/present.vert"}},
-                                           {GL_FRAGMENT_SHADER, {"viewer/present.frag"}}},
-      std::vector<std::string>{});
+  m_present = std::make_unique<render::gl::Program>("viewer present", "viewer/present.vert", "viewer/present.frag");
   glGenVertexArrays(1, &m_emptyVao);  // core profile draws need a bound VAO
 }
 

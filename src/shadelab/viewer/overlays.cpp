@@ -87,11 +87,7 @@ ColoredLines lightGizmos(const std::vector<scene::Light>& lights, glm::vec3 cent
 }
 
 OverlayRenderer::OverlayRenderer() {
-  m_program = std::make_unique<render::gl::Program>(
-      "viewer lines",
-      std::vector<render::gl::StageSource>{{GL_VERTEX_SHADER, {"viewer/lines.vert"}},
-                                           {GL_FRAGMENT_SHADER, {"viewer/lines.frag"}}},
-      std::vector<std::string>{});
+  m_program = std::make_unique<render::gl::Program>("viewer lines", "viewer/lines.vert", "viewer/lines.frag");
   m_offsetLocation = glGetAttribLocation(m_program->id(), "a_offset");
   m_colorLocation = glGetAttribLocation(m_program->id(), "a_color");
   glGenVertexArrays(1, &m_gizmoVao);

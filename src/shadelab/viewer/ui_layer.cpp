@@ -137,11 +137,7 @@ bool DrawDataSnapshot::changed(const ImDrawData& data) {
 }
 
 UiLayer::UiLayer() {
-  m_composite = std::make_unique<render::gl::Program>(
-      "viewer ui layer",
-      std::vector<render::gl::StageSource>{{GL_VERTEX_SHADER, {"viewer/ui_layer.vert"}},
-                                           {GL_FRAGMENT_SHADER, {"viewer/ui_layer.frag"}}},
-      std::vector<std::string>{});
+  m_composite = std::make_unique<render::gl::Program>("viewer ui layer", "viewer/ui_layer.vert", "viewer/ui_layer.frag");
   glGenVertexArrays(1, &m_vao);
   glGenBuffers(1, &m_vbo);
   glBindVertexArray(m_vao);

@@ -85,6 +85,9 @@ GLuint compileStage(const std::string& programName, const StageSource& src,
 
 }  // namespace
 
+Program::Program(const std::string& name, const std::string& vertexFile, const std::string& fragmentFile)
+    : Program(name, {{GL_VERTEX_SHADER, {vertexFile}}, {GL_FRAGMENT_SHADER, {fragmentFile}}}, {}) {}
+
 Program::Program(const std::string& name, const std::vector<StageSource>& stages,
                  const std::vector<std::string>& defines) {
   std::vector<GLuint> shaders;

@@ -25,6 +25,8 @@ class Program {
   // Throws Error with the file name, line and the driver's log on a compile or link error.
   Program(const std::string& name, const std::vector<StageSource>& stages,
           const std::vector<std::string>& defines);
+  // A program of one vertex and one fragment file, without defines.
+  Program(const std::string& name, const std::string& vertexFile, const std::string& fragmentFile);
   ~Program();
   Program(const Program&) = delete;
   Program& operator=(const Program&) = delete;
