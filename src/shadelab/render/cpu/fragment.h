@@ -75,8 +75,7 @@ struct TriangleSource {
   const StepShading* step = nullptr;
   std::uint32_t survivor = 0;  // index into chunk->survivors
 
-  // Rebuilds the setup triangle (unclipped: from the window positions, as setup did; setup.cpp).
-  SetupTriangle setup() const;
+  const SetupTriangle& setup() const { return chunk->setups[survivor]; }
   // The varyings of the setup triangle's vertices, in its order (gouraud colour included).
   std::array<Varyings, 3> varyings(const SetupTriangle& tri) const;
   // Where the values from varying `offset` on of the setup triangle's vertices are (its

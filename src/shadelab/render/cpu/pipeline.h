@@ -11,7 +11,8 @@
 // per vertex 16 bytes of window position, a byte saying whether a surviving triangle uses it
 // and what the fragments read of it (gouraud: 12 bytes of colour; flat, phong: 40 bytes of
 // world position, normal and tangent; computed after setup for the used vertices only); and
-// per setup chunk the indices of the triangles that survive culling, binned by tile. Every
+// per setup chunk the triangles that survive culling and the sample test (an index and a
+// 96-byte setup triangle each), binned by tile. Every
 // buffer lives in a FrameContext or TileBuffer that CpuRenderer keeps from frame to frame,
 // so a steady stream of frames allocates nothing; nothing is allocated per triangle or per
 // pixel.
@@ -110,22 +111,25 @@ struct StepShading {
   const scene::MaterialTextures* textures = nullptr;
 };
 
-// A triangle made by clipping: set up, with its vertices' varyings (gouraud colour included).
+// A triangle made by clipping: its vertices' varyings (gouraud colour included), in its setup
+// triangle's order.
 struct ClippedTriangle {
-  SetupTriangle setup;
   std::array<Varyings, 3> varyings{};
   std::uint32_t original = 0;  // the mesh's triangle index
 };
 
 // A setup chunk: up to kChunkTriangles consecutive triangles of one step. `survivors` are the
 // triangles that may cover a sample, in submission order: the mesh's triangle index, or
-// kClippedBit | index into `clipped`. `bins` lists, per tile, indices into `survivors`.
+// kClippedBit | index into `clipped`; `setups` their setup triangles, made once for every
+// tile that a survivor is binned to (rebuilding one per tile from its vertices cost a tenth
+// of a 200k-triangle frame). `bins` lists, per tile, indices into `survivors`.
 inline constexpr std::uint32_t kClippedBit = 0x80000000u;
 struct Chunk {
   std::uint32_t step = 0;
   std::size_t firstTriangle = 0;
   std::size_t triangleCount = 0;
   std::vector<std::uint32_t> survivors;
+  std::vector<SetupTriangle> setups;      // per survivor
   std::vector<glm::vec3> flatColors;      // flat: per survivor
   std::vector<ClippedTriangle> clipped;
   std::vector<std::uint32_t> tileRects;   // per survivor: tile rectangle, 4 x 8 bits
@@ -219,14 +223,11 @@ void runVertexStage(FrameContext& frame);
 void runSetupStage(FrameContext& frame);
 void shadeUsedVertices(FrameContext& frame);
 
-// Triangle setup from three window vertices, shared by the setup stage (which keeps the
-// triangle) and the rasterizer (which rebuilds it from the survivor's index rather than
-// storing it). Returns false for triangles that are culled, have zero area or cover no
-// pixel's samples. `indices` are the vertices' frame indices (reordered with them). Without
-// `testSamples` a small triangle's candidate samples are not tested (the rasterizer, rebuilding
-// a triangle the setup stage kept, knows that one is covered).
+// Triangle setup from three window vertices. Returns false for triangles that are culled,
+// have zero area or cover no pixel's samples. `indices` are the vertices' frame indices
+// (reordered with them).
 bool setupTriangle(const FrameContext& frame, std::array<WindowVertex, 3> w, std::array<std::uint32_t, 3> indices,
-                   CullFace cull, SetupTriangle& out, bool testSamples = true);
+                   CullFace cull, SetupTriangle& out);
 
 // A window coordinate (pixels) snapped to the subpixel grid, rounded to nearest even as
 // lrint does in the default rounding mode; inlined (lrintf is a libm call unless math

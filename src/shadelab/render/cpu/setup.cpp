@@ -17,7 +17,6 @@ namespace shadelab::render::cpu {
 namespace {
 
 // setupTriangle's body, inlined into the setup loop (2M calls a frame for a 2M-triangle mesh).
-template <bool TestSamples>
 __attribute__((always_inline)) inline bool setupTriangleInline(const FrameContext& frame, std::array<WindowVertex, 3> w,
                                                                std::array<std::uint32_t, 3> indices, CullFace cull,
                                                                SetupTriangle& t) {
@@ -59,7 +58,7 @@ __attribute__((always_inline)) inline bool setupTriangleInline(const FrameContex
   // Small triangles (most of a dense mesh): test their few candidate samples here, so that
   // one covering none is neither binned nor rebuilt by the rasterizer.
   const SamplePattern& pattern = *frame.samples;
-  if (TestSamples && std::int64_t(t.colMax - t.colMin + 1) * (t.rowMax - t.rowMin + 1) * pattern.count <= 8) {
+  if (std::int64_t(t.colMax - t.colMin + 1) * (t.rowMax - t.rowMin + 1) * pattern.count <= 8) {
     for (std::int32_t r = t.rowMin; r <= t.rowMax; ++r)
       for (std::int32_t c = t.colMin; c <= t.colMax; ++c)
         for (int s = 0; s < pattern.count; ++s) {
@@ -81,28 +80,8 @@ __attribute__((always_inline)) inline bool setupTriangleInline(const FrameContex
 }  // namespace
 
 bool setupTriangle(const FrameContext& frame, std::array<WindowVertex, 3> w, std::array<std::uint32_t, 3> indices,
-                   CullFace cull, SetupTriangle& t, bool testSamples) {
-  return testSamples ? setupTriangleInline<true>(frame, w, indices, cull, t)
-                     : setupTriangleInline<false>(frame, w, indices, cull, t);
-}
-
-SetupTriangle TriangleSource::setup() const {
-  // Every path returns `t`, so that it is built in the caller's object (a copy of it would
-  // read back the thresholds just stored one by one: a store-forwarding stall).
-  SetupTriangle t;
-  const std::uint32_t s = chunk->survivors[survivor];
-  if (s & kClippedBit) {
-    t = chunk->clipped[s & ~kClippedBit].setup;
-    return t;
-  }
-  const std::vector<std::uint32_t>& indices = frame->scene->items[step->item].mesh->indices;
-  const std::size_t tri = chunk->firstTriangle + s;
-  const std::uint32_t base = std::uint32_t(step->vertexBase);
-  const std::array<std::uint32_t, 3> v = {base + indices[3 * tri], base + indices[3 * tri + 1], base + indices[3 * tri + 2]};
-  const bool kept =
-      setupTriangleInline<false>(*frame, {frame->window[v[0]], frame->window[v[1]], frame->window[v[2]]}, v, step->cull, t);
-  SHADELAB_ASSERT(kept, "render::cpu::TriangleSource::setup(): a binned triangle no longer sets up");
-  return t;
+                   CullFace cull, SetupTriangle& t) {
+  return setupTriangleInline(frame, w, indices, cull, t);
 }
 
 namespace {
@@ -178,9 +157,11 @@ class ChunkBuilder {
     const std::vector<std::uint32_t>& indices = m_frame.scene->items[m_step.item].mesh->indices;
     const std::uint32_t base = std::uint32_t(m_step.vertexBase);
     m_chunk.survivors.clear();
+    m_chunk.setups.clear();
     m_chunk.tileRects.clear();
     m_chunk.clipped.clear();
     m_chunk.survivors.reserve(m_chunk.triangleCount);
+    m_chunk.setups.reserve(m_chunk.triangleCount);
     m_chunk.tileRects.reserve(m_chunk.triangleCount);
     const WindowVertex* window = m_frame.window.data();
     SetupTriangle t;
@@ -189,7 +170,7 @@ class ChunkBuilder {
                                               base + indices[3 * tri + 2]};
       const std::array<WindowVertex, 3> w = {window[v[0]], window[v[1]], window[v[2]]};
       if (w[0].x != kOutsideWindow && w[1].x != kOutsideWindow && w[2].x != kOutsideWindow) {
-        if (setupTriangleInline<true>(m_frame, w, v, m_step.cull, t)) {
+        if (setupTriangleInline(m_frame, w, v, m_step.cull, t)) {
           keep(std::uint32_t(tri - m_chunk.firstTriangle), t);
           // Concurrent chunks may mark a shared vertex: relaxed atomic stores of the same value.
           if (m_vertexUsed)
@@ -205,6 +186,7 @@ class ChunkBuilder {
  private:
   void keep(std::uint32_t survivor, const SetupTriangle& t) {
     m_chunk.survivors.push_back(survivor);
+    m_chunk.setups.push_back(t);
     const auto tile = [](std::int32_t pixel) { return std::uint32_t(pixel) / std::uint32_t(kTileSize); };  // pixel >= 0
     m_chunk.tileRects.push_back(tile(t.colMin) | tile(t.colMax) << 8 | tile(t.rowMin) << 16 | tile(t.rowMax) << 24);
   }
@@ -247,11 +229,12 @@ class ChunkBuilder {
     // The fan's vertices are numbered by their polygon index; setupTriangle reorders them.
     for (int k = 1; k + 1 < count; ++k) {
       ClippedTriangle ct;
+      SetupTriangle t;
       const std::array<std::uint32_t, 3> p = {0u, std::uint32_t(k), std::uint32_t(k + 1)};
-      if (!setupTriangle(m_frame, {w[0], w[std::size_t(k)], w[std::size_t(k + 1)]}, p, m_step.cull, ct.setup)) continue;
-      for (std::size_t i = 0; i < 3; ++i) ct.varyings[i] = poly[ct.setup.vertex[i]].varyings;
+      if (!setupTriangle(m_frame, {w[0], w[std::size_t(k)], w[std::size_t(k + 1)]}, p, m_step.cull, t)) continue;
+      for (std::size_t i = 0; i < 3; ++i) ct.varyings[i] = poly[t.vertex[i]].varyings;
       ct.original = triangle;
-      keep(kClippedBit | std::uint32_t(m_chunk.clipped.size()), ct.setup);
+      keep(kClippedBit | std::uint32_t(m_chunk.clipped.size()), t);
       m_chunk.clipped.push_back(ct);
       // Flat shading reads the original triangle's vertices (the others, harmlessly, shade them too).
       if (m_vertexUsed)
