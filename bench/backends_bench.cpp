@@ -182,14 +182,21 @@ int main(int argc, char** argv) {
         cpuReuse.push_back(cr);
         cpuCpu.push_back(c1 - c0);
       }
-      const double cpuMs = median(cpuWall);
+      // With --cpu-only the rates are the reused frame's and the GL columns are empty.
+      const double cpuMs = cpuOnly ? median(cpuReuse) : median(cpuWall);
       const double triangles = double(s.triangleCount());
-      const double fragments = double(cpuResult.stats.fragmentInvocations);
-      std::printf("| %s | %s | %.0f | %.0f | %.2f | %.2f | %.2f | %.2f | %.2f | %.2f | %.2fx | %.0f | %.1f | %.3g |\n",
-                  mc.name, std::string(scene::toString(shading)).c_str(), triangles, fragments, median(glWall),
-                  median(glQuery), median(glCpu), cpuMs, median(cpuReuse), median(cpuCpu), median(glWall) / cpuMs,
+      const double fragments = double(reused.stats.fragmentInvocations);
+      const auto gl = [&](const char* format, double value) {
+        char text[32] = "-";
+        if (!cpuOnly) std::snprintf(text, sizeof text, format, value);
+        return std::string(text);
+      };
+      std::printf("| %s | %s | %.0f | %.0f | %s | %s | %s | %s | %.2f | %.2f | %s | %.0f | %.1f | %s |\n", mc.name,
+                  std::string(scene::toString(shading)).c_str(), triangles, fragments, gl("%.2f", median(glWall)).c_str(),
+                  gl("%.2f", median(glQuery)).c_str(), gl("%.2f", median(glCpu)).c_str(), gl("%.2f", cpuMs).c_str(),
+                  median(cpuReuse), median(cpuCpu), gl("%.2fx", median(glWall) / cpuMs).c_str(),
                   fragments / cpuMs * 1e-3, triangles / cpuMs * 1e-3,
-                  cpuOnly ? 0.0 : maxDiff(glResult.image, cpuResult.image));
+                  gl("%.3g", cpuOnly ? 0.0 : maxDiff(glResult.image, cpuResult.image)).c_str());
       std::fflush(stdout);
     }
   }
