@@ -63,7 +63,11 @@ shadelab_layer(shadelab_render_cpu render/cpu)
 target_link_libraries(shadelab_render_cpu PUBLIC shadelab_scene PRIVATE TBB::tbb)
 # The lighting kernel vectorizes only if sqrt/pow/exp may be assumed not to set errno (no
 # pragma can say that); it is compiled per ISA and dispatched at run time (shade_kernel.cpp).
-set_source_files_properties(render/cpu/shade_kernel.cpp PROPERTIES COMPILE_OPTIONS -fno-math-errno)
+# Its functions start on a cache line and its loops on 32 bytes: with GCC's default 16 the
+# kernels' speed moved by up to 4% when unrelated code before them changed size.
+set_source_files_properties(render/cpu/shade_kernel.cpp PROPERTIES COMPILE_OPTIONS
+                            "-fno-math-errno;-falign-functions=64;-falign-loops=32")
+set_source_files_properties(render/cpu/raster_tiled.cpp PROPERTIES COMPILE_OPTIONS "-falign-functions=64;-falign-loops=32")
 
 shadelab_layer(shadelab_render_gl render/gl)
 target_link_libraries(shadelab_render_gl PUBLIC shadelab_scene PkgConfig::EPOXY PkgConfig::EGL)
