@@ -114,6 +114,7 @@ void prepareFrame(const scene::PreparedScene& scene, const RenderOptions& option
   f.perspective = rs.interpolation == scene::Interpolation::Perspective;
   f.strategy = options.strategy;
   f.countWrites = options.countWrites;
+  f.avx512 = std::string_view(shadeKernelIsa()) == "avx512";
   f.view.eye = scene.eye;
   f.view.towardCamera = scene.towardCamera;
   f.view.orthographic = scene.orthographic;
@@ -137,6 +138,7 @@ void prepareShadowFrame(const scene::PreparedScene& scene, const RenderOptions& 
   f.perspective = true;
   f.strategy = options.strategy;
   f.countWrites = false;
+  f.avx512 = std::string_view(shadeKernelIsa()) == "avx512";
   f.view = ShadeFrameConstants{};
   f.clearColor = glm::vec4(1.0f);
   f.shadows = nullptr;
