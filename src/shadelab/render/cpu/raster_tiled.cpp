@@ -238,7 +238,16 @@ void rasterizeTiled(const FrameContext& frame, const TriangleSource& source, con
     ++n;
   };
 
-  if (samples == 1 && (c1 - c0 + 1) * (r1 - r0 + 1) > kSpanMinPixels) {
+#if defined(SHADELAB_SMALL_BOX_AVX512)
+  const auto extent = [](const std::array<std::int32_t, 3>& v) {
+    return std::max({v[0], v[1], v[2]}) - std::min({v[0], v[1], v[2]});
+  };
+  const bool vectorBox = frame.avx512 && samples == 1 && c1 - c0 < 16 && extent(tri.x) < 64 * kSubpixelOne &&
+                         extent(tri.y) < 64 * kSubpixelOne;
+#else
+  constexpr bool vectorBox = false;
+#endif
+  if (samples == 1 && (c1 - c0 + 1) * (r1 - r0 + 1) > kSpanMinPixels && !vectorBox) {
     // Opaque flat and gouraud triangles (and the shadow pass's) write their colours (depths)
     // as they go (what emitFragments and writeFragment would do, without the fragment list).
     const bool direct = replacesColor(frame, *source.step, tile) && !textured;
@@ -377,10 +386,7 @@ void rasterizeTiled(const FrameContext& frame, const TriangleSource& source, con
     // functions at the pixel's sample, stepped from column to column.
     const std::int64_t sampleX = pattern.fixed[0].x, sampleY = pattern.fixed[0].y;
 #if defined(SHADELAB_SMALL_BOX_AVX512)
-    const auto span = [](const std::array<std::int32_t, 3>& v) {
-      return std::max({v[0], v[1], v[2]}) - std::min({v[0], v[1], v[2]});
-    };
-    if (frame.avx512 && c1 - c0 < 16 && span(tri.x) < 64 * kSubpixelOne && span(tri.y) < 64 * kSubpixelOne) {
+    if (vectorBox) {
       n = smallBoxFragments(tri, e, zPlane, sampleX, sampleY, c0, c1, r0, r1, !deferDepth, tile);
     } else
 #endif
