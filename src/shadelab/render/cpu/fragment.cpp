@@ -16,10 +16,11 @@ void TileBuffer::allocate(int sampleCount, bool countWrites) {
   color.resize(n * std::size_t(sampleCount));
   writes.resize(countWrites ? n * std::size_t(sampleCount) : 0);
   mask.assign(n, 0);
-  fragPixel.resize(n);
-  fragMask.resize(n);
-  fragDX.resize(n);
-  fragDY.resize(n);
+  // (16 more: the vector rasterizer stores 16 entries at a time past the list's end.)
+  fragPixel.resize(n + 16);
+  fragMask.resize(n + 16);
+  fragDX.resize(n + 16);
+  fragDY.resize(n + 16);
   laneCount = 0;
   laneStep = nullptr;
   pending.depth.resize(n);

@@ -1,9 +1,12 @@
 // The `tiled` strategy: integer edge functions (Pineda 1988, "A Parallel Algorithm for
 // Polygon Rasterization") over the triangle's bounding box within the tile, attributes from
-// plane equations. With one sample per pixel and a box of more than a few pixels, each row's
-// covered span is solved from the three edge functions exactly (one integer division per
-// edge and row) instead of testing every pixel: the pixel-bound case then costs a depth test
-// per pixel.
+// plane equations. With one sample per pixel:
+// - a triangle spanning under 64 pixels is tested a row of up to 64 pixels at a time in
+//   AVX-512 vectors where the CPU has them (boxFragments);
+// - else, in a box of more than 64 pixels, each row's covered span is solved from the three
+//   edge functions exactly (one integer division per edge and row) instead of testing every
+//   pixel: the pixel-bound case then costs a depth test per pixel;
+// - smaller boxes test each pixel, a row's coverage as a bit mask.
 #include <shadelab/render/cpu/fragment.h>
 #include <shadelab/shading/shadow.h>
 
@@ -129,86 +132,108 @@ void pushPhongSpan(const FrameContext& frame, TileBuffer& tile, const AttributeP
 }
 
 #if defined(__x86_64__) && defined(__GNUC__)
-#define SHADELAB_SMALL_BOX_AVX512 1
-// The small-box loop below for a box of at most 16 columns, a row per 16-lane vector with
-// AVX-512: coverage from the three edge functions, the depth test against the tile row, and
-// the passing pixels appended to the fragment list in order, without a branch per column or
-// per covered pixel (whose counts a tiny triangle makes unpredictable: 200k-triangle frames
-// 17% faster). The edge functions are stepped in 32-bit lanes: exact while the triangle's
-// vertices span under 64 pixels, since then |E| = |dx (Y - y_j) - dy (X - x_j)| < 2 * 2^14 *
-// (2^14 + 17 * 256) < 2^30 at every lane's sample. Depths are rounded as DepthPlane::at
-// rounds them (no contraction into FMAs). Returns the fragment count.
+#define SHADELAB_VECTOR_BOXES 1
+// The fragments of a one-sample box of at most 64 columns, a row as one, two or four 16-lane
+// AVX-512 vectors: coverage from the three edge functions, the depth test against the tile
+// row, and the passing pixels appended to the fragment list in order, without a branch per
+// column or per covered pixel (whose counts a small triangle makes unpredictable) and without
+// the span path's divisions. The edge functions are stepped in 32-bit lanes: exact while the
+// triangle's vertices span under 64 pixels (2^14 subpixels), since then at every lane's
+// sample |E| = |dx (Y - y_j) - dy (X - x_j)| < 2^14 (2^14 + 2^8) + 2^14 (2^15 + 2^8) < 2^30.
+// Depths are rounded as DepthPlane::at rounds them (no contraction into FMAs): the image is
+// the scalar loops' bit for bit. Returns the fragment count.
 #if defined(__clang__)
-#define SHADELAB_SMALL_BOX_TARGET target("avx512f,avx512vl,avx512bw,avx512dq"), min_vector_width(512)
+#define SHADELAB_VECTOR_BOX_TARGET target("avx512f,avx512vl,avx512bw,avx512dq"), min_vector_width(512)
 #else
-#define SHADELAB_SMALL_BOX_TARGET target("avx512f,avx512vl,avx512bw,avx512dq"), optimize("fp-contract=off")
+#define SHADELAB_VECTOR_BOX_TARGET target("avx512f,avx512vl,avx512bw,avx512dq"), optimize("fp-contract=off")
 // GCC 12's AVX-512 headers give the unmasked builtins an undefined vector as their unused
 // source, which these warnings report at every use.
 #pragma GCC diagnostic push
 #pragma GCC diagnostic ignored "-Wuninitialized"
 #pragma GCC diagnostic ignored "-Wmaybe-uninitialized"
 #endif
-__attribute__((SHADELAB_SMALL_BOX_TARGET)) int smallBoxFragments(const SetupTriangle& tri, const EdgeEquations& e,
-                                                                 const DepthPlane& zPlane, std::int64_t sampleX,
-                                                                 std::int64_t sampleY, int c0, int c1, int r0, int r1,
-                                                                 bool writeDepth, TileBuffer& tile) {
+template <int Vectors>
+__attribute__((SHADELAB_VECTOR_BOX_TARGET)) int boxRowsFragments(const SetupTriangle& tri, const EdgeEquations& e,
+                                                                const DepthPlane& zPlane, std::int64_t sampleX,
+                                                                std::int64_t sampleY, int c0, int c1, int r0, int r1,
+                                                                bool writeDepth, TileBuffer& tile) {
 #if defined(__clang__)
 #pragma clang fp contract(off)
 #endif
   const __m512i lane = _mm512_setr_epi32(0, 1, 2, 3, 4, 5, 6, 7, 8, 9, 10, 11, 12, 13, 14, 15);
-  const __mmask16 columns = __mmask16((1u << (c1 - c0 + 1)) - 1);
   const std::int64_t X0 = std::int64_t(c0) * kSubpixelOne + sampleX;
-  // E_i at column c0 + lane of row r0, and per row.
-  __m512i edge[3], threshold[3];
-  std::int32_t rowStep[3];
-  for (int i = 0; i < 3; ++i) {
-    const std::int32_t first = std::int32_t(e.at(std::size_t(i), X0, std::int64_t(r0) * kSubpixelOne + sampleY));
-    edge[i] = _mm512_add_epi32(_mm512_set1_epi32(first),
-                               _mm512_mullo_epi32(lane, _mm512_set1_epi32(std::int32_t(e.a[i] * kSubpixelOne))));
-    threshold[i] = _mm512_set1_epi32(tri.threshold[std::size_t(i)]);
-    rowStep[i] = std::int32_t(e.b[i] * kSubpixelOne);
-  }
-  // Depth: z0 + dzdX (X - x0) + dzdY (Y - y0) in double, eight lanes a half.
-  const __m512i sampleDX = _mm512_add_epi32(_mm512_set1_epi32(std::int32_t(X0 - zPlane.x0)),
-                                            _mm512_slli_epi32(lane, kSubpixelBits));
+  // Per vector v (columns c0 + 16 v + lane): the columns in the box, E_i at row r0 (stepped
+  // per row), the depth's dzdX term, the fragment list's pixel index and centre offset.
+  __mmask16 columns[Vectors];
+  __m512i edge[Vectors][3], pixel0[Vectors], centreDX[Vectors];
+  __m512d zX[Vectors][2];
+  __m512i threshold[3], rowStep[3];
   const __m512d z0 = _mm512_set1_pd(zPlane.z0), dzdX = _mm512_set1_pd(zPlane.dzdX);
-  const __m512d zX[2] = {_mm512_add_pd(z0, _mm512_mul_pd(dzdX, _mm512_cvtepi32_pd(_mm512_castsi512_si256(sampleDX)))),
-                         _mm512_add_pd(z0, _mm512_mul_pd(dzdX, _mm512_cvtepi32_pd(_mm512_extracti64x4_epi64(sampleDX, 1))))};
-  // The fragment list's values: pixel index and the centre's offset from vertex 0.
-  const __m512i pixel0 = _mm512_add_epi32(_mm512_set1_epi32(c0 - tile.x0), lane);
-  const __m512i centreDX = _mm512_add_epi32(
-      _mm512_set1_epi32(std::int32_t(std::int64_t(c0) * kSubpixelOne + kHalfPixel - tri.x[0])), _mm512_slli_epi32(lane, kSubpixelBits));
+  for (int i = 0; i < 3; ++i) {
+    threshold[i] = _mm512_set1_epi32(tri.threshold[std::size_t(i)]);
+    rowStep[i] = _mm512_set1_epi32(std::int32_t(e.b[i] * kSubpixelOne));
+  }
+  for (int v = 0; v < Vectors; ++v) {
+    const int width = std::clamp(c1 - c0 + 1 - 16 * v, 0, 16);
+    columns[v] = __mmask16((1u << width) - 1);
+    const __m512i column = _mm512_add_epi32(lane, _mm512_set1_epi32(16 * v));  // from c0
+    for (int i = 0; i < 3; ++i) {
+      const std::int32_t first = std::int32_t(e.at(std::size_t(i), X0, std::int64_t(r0) * kSubpixelOne + sampleY));
+      edge[v][i] = _mm512_add_epi32(_mm512_set1_epi32(first),
+                                    _mm512_mullo_epi32(column, _mm512_set1_epi32(std::int32_t(e.a[i] * kSubpixelOne))));
+    }
+    const __m512i sampleDX = _mm512_add_epi32(_mm512_set1_epi32(std::int32_t(X0 - zPlane.x0)),
+                                              _mm512_slli_epi32(column, kSubpixelBits));
+    zX[v][0] = _mm512_add_pd(z0, _mm512_mul_pd(dzdX, _mm512_cvtepi32_pd(_mm512_castsi512_si256(sampleDX))));
+    zX[v][1] = _mm512_add_pd(z0, _mm512_mul_pd(dzdX, _mm512_cvtepi32_pd(_mm512_extracti64x4_epi64(sampleDX, 1))));
+    pixel0[v] = _mm512_add_epi32(_mm512_set1_epi32(c0 - tile.x0), column);
+    centreDX[v] = _mm512_add_epi32(_mm512_set1_epi32(std::int32_t(std::int64_t(c0) * kSubpixelOne + kHalfPixel - tri.x[0])),
+                                   _mm512_slli_epi32(column, kSubpixelBits));
+  }
   const __m128i ones = _mm_set1_epi8(1);
   int n = 0;
   for (int r = r0; r <= r1; ++r) {
-    __mmask16 covered = columns;
-    for (int i = 0; i < 3; ++i) {
-      covered = _mm512_mask_cmpge_epi32_mask(covered, edge[i], threshold[i]);
-      edge[i] = _mm512_add_epi32(edge[i], _mm512_set1_epi32(rowStep[i]));
-    }
-    if (covered == 0) continue;
     const std::int64_t Y = std::int64_t(r) * kSubpixelOne + sampleY;
     const __m512d zY = _mm512_set1_pd(zPlane.dzdY * double(Y - zPlane.y0));
-    const __m256 zLo = _mm512_cvtpd_ps(_mm512_add_pd(zX[0], zY)), zHi = _mm512_cvtpd_ps(_mm512_add_pd(zX[1], zY));
-    const __m512 z = _mm512_insertf32x8(_mm512_castps256_ps512(zLo), zHi, 1);
-    float* depth = &tile.depth[tile.index(c0 - tile.x0, r - tile.y0)];
-    const __m512 d = _mm512_maskz_loadu_ps(covered, depth);
-    const __mmask16 pass = _mm512_mask_cmp_ps_mask(covered, z, d, _CMP_LT_OQ);  // GL_LESS
-    if (pass == 0) continue;
-    if (writeDepth) _mm512_mask_storeu_ps(depth, pass, z);
-    // Appended in column order (compressed in registers, stored whole: the list has room).
-    const __m512i pixel = _mm512_add_epi32(pixel0, _mm512_set1_epi32((r - tile.y0) * kTileSize));
-    _mm256_storeu_si256(reinterpret_cast<__m256i*>(&tile.fragPixel[std::size_t(n)]),
-                        _mm512_cvtepi32_epi16(_mm512_maskz_compress_epi32(pass, pixel)));
-    _mm512_storeu_si512(&tile.fragDX[std::size_t(n)], _mm512_maskz_compress_epi32(pass, centreDX));
-    _mm512_storeu_si512(&tile.fragDY[std::size_t(n)],
-                        _mm512_set1_epi32(std::int32_t(std::int64_t(r) * kSubpixelOne + kHalfPixel - tri.y[0])));
-    _mm_storeu_si128(reinterpret_cast<__m128i*>(&tile.fragMask[std::size_t(n)]), ones);
-    n += __builtin_popcount(pass);
+    const __m512i dY = _mm512_set1_epi32(std::int32_t(std::int64_t(r) * kSubpixelOne + kHalfPixel - tri.y[0]));
+    const int row = (r - tile.y0) * kTileSize;
+    for (int v = 0; v < Vectors; ++v) {
+      __mmask16 covered = columns[v];
+      for (int i = 0; i < 3; ++i) {
+        covered = _mm512_mask_cmpge_epi32_mask(covered, edge[v][i], threshold[i]);
+        edge[v][i] = _mm512_add_epi32(edge[v][i], rowStep[i]);
+      }
+      if (covered == 0) continue;
+      const __m256 zLo = _mm512_cvtpd_ps(_mm512_add_pd(zX[v][0], zY)), zHi = _mm512_cvtpd_ps(_mm512_add_pd(zX[v][1], zY));
+      const __m512 z = _mm512_insertf32x8(_mm512_castps256_ps512(zLo), zHi, 1);
+      float* depth = &tile.depth[std::size_t(row + c0 - tile.x0 + 16 * v)];
+      const __mmask16 pass = _mm512_mask_cmp_ps_mask(covered, z, _mm512_maskz_loadu_ps(covered, depth), _CMP_LT_OQ);
+      if (pass == 0) continue;
+      if (writeDepth) _mm512_mask_storeu_ps(depth, pass, z);
+      // Appended in column order (compressed in registers, stored whole: the lists have room).
+      _mm256_storeu_si256(reinterpret_cast<__m256i*>(&tile.fragPixel[std::size_t(n)]),
+                          _mm512_cvtepi32_epi16(_mm512_maskz_compress_epi32(
+                              pass, _mm512_add_epi32(pixel0[v], _mm512_set1_epi32(row)))));
+      _mm512_storeu_si512(&tile.fragDX[std::size_t(n)], _mm512_maskz_compress_epi32(pass, centreDX[v]));
+      _mm512_storeu_si512(&tile.fragDY[std::size_t(n)], dY);
+      _mm_storeu_si128(reinterpret_cast<__m128i*>(&tile.fragMask[std::size_t(n)]), ones);
+      n += __builtin_popcount(pass);
+    }
   }
   return n;
 }
-#undef SHADELAB_SMALL_BOX_TARGET
+
+// boxRowsFragments for a box of at most 64 columns.
+__attribute__((SHADELAB_VECTOR_BOX_TARGET)) int boxFragments(const SetupTriangle& tri, const EdgeEquations& e,
+                                                            const DepthPlane& zPlane, std::int64_t sampleX,
+                                                            std::int64_t sampleY, int c0, int c1, int r0, int r1,
+                                                            bool writeDepth, TileBuffer& tile) {
+  const int width = c1 - c0 + 1;
+  if (width <= 16) return boxRowsFragments<1>(tri, e, zPlane, sampleX, sampleY, c0, c1, r0, r1, writeDepth, tile);
+  if (width <= 32) return boxRowsFragments<2>(tri, e, zPlane, sampleX, sampleY, c0, c1, r0, r1, writeDepth, tile);
+  return boxRowsFragments<4>(tri, e, zPlane, sampleX, sampleY, c0, c1, r0, r1, writeDepth, tile);
+}
+#undef SHADELAB_VECTOR_BOX_TARGET
 #if !defined(__clang__)
 #pragma GCC diagnostic pop
 #endif
@@ -238,11 +263,11 @@ void rasterizeTiled(const FrameContext& frame, const TriangleSource& source, con
     ++n;
   };
 
-#if defined(SHADELAB_SMALL_BOX_AVX512)
+#if defined(SHADELAB_VECTOR_BOXES)
   const auto extent = [](const std::array<std::int32_t, 3>& v) {
     return std::max({v[0], v[1], v[2]}) - std::min({v[0], v[1], v[2]});
   };
-  const bool vectorBox = frame.avx512 && samples == 1 && c1 - c0 < 16 && extent(tri.x) < 64 * kSubpixelOne &&
+  const bool vectorBox = frame.avx512 && samples == 1 && c1 - c0 < 64 && extent(tri.x) < 64 * kSubpixelOne &&
                          extent(tri.y) < 64 * kSubpixelOne;
 #else
   constexpr bool vectorBox = false;
@@ -385,9 +410,9 @@ void rasterizeTiled(const FrameContext& frame, const TriangleSource& source, con
     // A small box with one sample per pixel (most triangles of a dense mesh): the three edge
     // functions at the pixel's sample, stepped from column to column.
     const std::int64_t sampleX = pattern.fixed[0].x, sampleY = pattern.fixed[0].y;
-#if defined(SHADELAB_SMALL_BOX_AVX512)
+#if defined(SHADELAB_VECTOR_BOXES)
     if (vectorBox) {
-      n = smallBoxFragments(tri, e, zPlane, sampleX, sampleY, c0, c1, r0, r1, !deferDepth, tile);
+      n = boxFragments(tri, e, zPlane, sampleX, sampleY, c0, c1, r0, r1, !deferDepth, tile);
     } else
 #endif
     {
