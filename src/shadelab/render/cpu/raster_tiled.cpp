@@ -92,7 +92,7 @@ void emitFewFragments(const FrameContext& frame, const TriangleSource& source, c
 // from firstPixel. Compiled for x86-64-v4 (AVX-512), v3 (AVX2) and the baseline, the one
 // this CPU runs picked as the program loads: its loops vectorize wider (full-screen phong 6%
 // faster with AVX-512; the whole rasterizer compiled so made flat and dense meshes 2% slower).
-__attribute__((target_clones("arch=x86-64-v4", "arch=x86-64-v3", "default")))
+__attribute__((hot, target_clones("arch=x86-64-v4", "arch=x86-64-v3", "default")))
 void pushPhongSpan(const FrameContext& frame, TileBuffer& tile, const AttributePlanes& planes, const float* z,
                    float* spanDepth, int count, std::int32_t dX0, std::int32_t dY, std::uint16_t firstPixel,
                    glm::vec3 geometricNormal) {
@@ -153,7 +153,7 @@ void pushPhongSpan(const FrameContext& frame, TileBuffer& tile, const AttributeP
 #pragma GCC diagnostic ignored "-Wmaybe-uninitialized"
 #endif
 template <int Vectors>
-__attribute__((SHADELAB_VECTOR_BOX_TARGET)) int boxRowsFragments(const SetupTriangle& tri, const EdgeEquations& e,
+__attribute__((hot, SHADELAB_VECTOR_BOX_TARGET)) int boxRowsFragments(const SetupTriangle& tri, const EdgeEquations& e,
                                                                 const DepthPlane& zPlane, std::int64_t sampleX,
                                                                 std::int64_t sampleY, int c0, int c1, int r0, int r1,
                                                                 bool writeDepth, TileBuffer& tile) {
@@ -241,8 +241,8 @@ __attribute__((SHADELAB_VECTOR_BOX_TARGET)) int boxFragments(const SetupTriangle
 
 }  // namespace
 
-void rasterizeTiled(const FrameContext& frame, const TriangleSource& source, const SetupTriangle& tri,
-                    TileBuffer& tile) {
+__attribute__((hot)) void rasterizeTiled(const FrameContext& frame, const TriangleSource& source,
+                                         const SetupTriangle& tri, TileBuffer& tile) {
   const int c0 = std::max(tri.colMin, tile.x0), c1 = std::min(tri.colMax, tile.x0 + tile.w - 1);
   const int r0 = std::max(tri.rowMin, tile.y0), r1 = std::min(tri.rowMax, tile.y0 + tile.h - 1);
   if (c0 > c1 || r0 > r1) return;

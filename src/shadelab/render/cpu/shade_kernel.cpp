@@ -65,7 +65,7 @@ alignas(64) const std::array<float, kLanes> kUnshadowed = [] {
 
 // Each instruction set's kernels, in a namespace of their own.
 #define SHADELAB_TARGET
-#define SHADELAB_KERNEL __attribute__((flatten, noinline))
+#define SHADELAB_KERNEL __attribute__((flatten, noinline, hot))
 #define SHADELAB_STREAM_BYTES 16
 namespace baseline {
 #include "shade_kernel_body.inc"
@@ -75,7 +75,7 @@ namespace baseline {
 #undef SHADELAB_STREAM_BYTES
 #if defined(__x86_64__)
 #define SHADELAB_TARGET __attribute__((target("avx2,fma")))
-#define SHADELAB_KERNEL __attribute__((flatten, noinline, target("avx2,fma")))
+#define SHADELAB_KERNEL __attribute__((flatten, noinline, hot, target("avx2,fma")))
 #define SHADELAB_STREAM_BYTES 32
 namespace avx2 {
 #include "shade_kernel_body.inc"
@@ -91,7 +91,7 @@ namespace avx2 {
 #define SHADELAB_AVX512 target("avx512f,avx512vl,avx512bw,avx512dq,avx2,fma,prefer-vector-width=512")
 #endif
 #define SHADELAB_TARGET __attribute__((SHADELAB_AVX512))
-#define SHADELAB_KERNEL __attribute__((flatten, noinline, SHADELAB_AVX512))
+#define SHADELAB_KERNEL __attribute__((flatten, noinline, hot, SHADELAB_AVX512))
 #define SHADELAB_STREAM_BYTES 64
 namespace avx512 {
 #include "shade_kernel_body.inc"
