@@ -318,16 +318,20 @@ TEST(CpuBackend, ScanlineAndTiledBitIdentical) {
 }
 
 // Triangles of every width from 1 to 66 pixels, inside one tile (from its first column:
-// width 63.15 covers all 64 of them) and across a tile edge, sloped in depth and phong-lit by a near light (so that a wrong pixel, depth or centre
-// offset shows): the tiled strategy, whose rows of up to 64 columns run as AVX-512 vectors
-// on CPUs that have them (wider ones, and others, take the scalar paths), gives the scanline
-// strategy's image bit for bit. A triangle in front hides part of each, through the depth test.
+// width 63.15 covers all 64 of them) and across a tile edge, sloped in depth and lit by a
+// near light (phong, so that a wrong pixel, depth or centre offset shows; flat, whose colour
+// the rows write themselves; gouraud): the tiled strategy, whose rows of up to 64 columns run
+// as AVX-512 vectors on CPUs that have them (wider ones, and others, take the scalar paths),
+// gives the scanline strategy's image bit for bit. A triangle in front hides part of each,
+// through the depth test.
 TEST(CpuBackend, TiledMatchesScanlineForEveryBoxWidth) {
   for (int w = 1; w <= 66; ++w) {
     const float W = float(w) + 0.15f, bottom = 5.7f;
-    for (float left : {64.45f, 64.0f - 0.4f * W - 0.3f}) {
+    for (const auto& [left, shading] : {std::pair{64.45f, Shading::Phong}, std::pair{64.0f - 0.4f * W - 0.3f, Shading::Phong},
+                                        std::pair{64.45f, Shading::Flat}, std::pair{64.0f - 0.4f * W - 0.3f, Shading::Flat},
+                                        std::pair{64.45f, Shading::Gouraud}}) {
       scene::PreparedScene s = makeScene(128, 128, pixelCamera(128));
-      s.render.shading = Shading::Phong;
+      s.render.shading = shading;
       const auto at = [](float x, float y, float z) { return glm::vec3(x - 64.0f, y - 64.0f, z); };
       // A vertical right edge, so that the last column is covered on every row.
       addMesh(s, triangles({at(left + W - 0.05f, bottom + W, 30.0f), at(left, bottom + 0.3f * W, -20.0f),
@@ -339,8 +343,9 @@ TEST(CpuBackend, TiledMatchesScanlineForEveryBoxWidth) {
       s.shadingLights.push_back(pointLight(at(left + 0.5f * W, bottom + 0.5f * W, 40.0f)));
       const RenderResult tiled = render(s, RasterStrategy::Tiled);
       const RenderResult scan = render(s, RasterStrategy::Scanline);
-      EXPECT_TRUE(identical(tiled.image, scan.image)) << "width " << w << " at " << left;
-      EXPECT_EQ(tiled.stats.fragmentInvocations, scan.stats.fragmentInvocations) << "width " << w << " at " << left;
+      EXPECT_TRUE(identical(tiled.image, scan.image)) << scene::toString(shading) << " width " << w << " at " << left;
+      EXPECT_EQ(tiled.stats.fragmentInvocations, scan.stats.fragmentInvocations)
+          << scene::toString(shading) << " width " << w << " at " << left;
       EXPECT_GT(tiled.stats.fragmentInvocations, std::uint64_t(w / 3)) << "width " << w;
     }
   }

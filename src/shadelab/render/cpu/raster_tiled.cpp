@@ -141,7 +141,8 @@ void pushPhongSpan(const FrameContext& frame, TileBuffer& tile, const AttributeP
 // triangle's vertices span under 64 pixels (2^14 subpixels), since then at every lane's
 // sample |E| = |dx (Y - y_j) - dy (X - x_j)| < 2^14 (2^14 + 2^8) + 2^14 (2^15 + 2^8) < 2^30.
 // Depths are rounded as DepthPlane::at rounds them (no contraction into FMAs): the image is
-// the scalar loops' bit for bit. Returns the fragment count.
+// the scalar loops' bit for bit. Returns the fragment list's length (0 when the rows write
+// the colours).
 #if defined(__clang__)
 #define SHADELAB_VECTOR_BOX_TARGET target("avx512f,avx512vl,avx512bw,avx512dq"), min_vector_width(512)
 #else
@@ -152,11 +153,27 @@ void pushPhongSpan(const FrameContext& frame, TileBuffer& tile, const AttributeP
 #pragma GCC diagnostic ignored "-Wuninitialized"
 #pragma GCC diagnostic ignored "-Wmaybe-uninitialized"
 #endif
-template <int Vectors>
+// What the vector rows do with the pixels that pass: append them to the fragment list, or
+// write an opaque flat triangle's colour into the tile (what emitFragments would do with the
+// list). (Gouraud colours computed in the rows, all 16 lanes, measured slower than the
+// list's compacted lanes: 20k gouraud 9%.)
+enum class BoxOutput { FragmentList, FlatColor };
+
+// The colour store mask (four floats a pixel) of four pixels' bits.
+inline constexpr std::array<std::uint16_t, 16> kPixelLanes = [] {
+  std::array<std::uint16_t, 16> m{};
+  for (int b = 0; b < 16; ++b)
+    for (int i = 0; i < 4; ++i)
+      if (b & (1 << i)) m[std::size_t(b)] = std::uint16_t(m[std::size_t(b)] | (0xf << (4 * i)));
+  return m;
+}();
+
+template <int Vectors, BoxOutput Output>
 __attribute__((hot, SHADELAB_VECTOR_BOX_TARGET)) int boxRowsFragments(const SetupTriangle& tri, const EdgeEquations& e,
                                                                 const DepthPlane& zPlane, std::int64_t sampleX,
                                                                 std::int64_t sampleY, int c0, int c1, int r0, int r1,
-                                                                bool writeDepth, TileBuffer& tile) {
+                                                                bool writeDepth, glm::vec4 flatColor,
+                                                                TileBuffer& tile) {
 #if defined(__clang__)
 #pragma clang fp contract(off)
 #endif
@@ -191,6 +208,7 @@ __attribute__((hot, SHADELAB_VECTOR_BOX_TARGET)) int boxRowsFragments(const Setu
                                    _mm512_slli_epi32(column, kSubpixelBits));
   }
   const __m128i ones = _mm_set1_epi8(1);
+  const __m512 flat = _mm512_broadcast_f32x4(_mm_loadu_ps(&flatColor.x));  // four pixels
   int n = 0;
   for (int r = r0; r <= r1; ++r) {
     const std::int64_t Y = std::int64_t(r) * kSubpixelOne + sampleY;
@@ -210,6 +228,14 @@ __attribute__((hot, SHADELAB_VECTOR_BOX_TARGET)) int boxRowsFragments(const Setu
       const __mmask16 pass = _mm512_mask_cmp_ps_mask(covered, z, _mm512_maskz_loadu_ps(covered, depth), _CMP_LT_OQ);
       if (pass == 0) continue;
       if (writeDepth) _mm512_mask_storeu_ps(depth, pass, z);
+      if constexpr (Output == BoxOutput::FlatColor) {
+        glm::vec4* out = &tile.color[std::size_t(row + c0 - tile.x0 + 16 * v)];
+        for (int j = 0; j < 4; ++j)
+          if (const unsigned four = (pass >> (4 * j)) & 0xfu; four != 0)
+            _mm512_mask_storeu_ps(&out[4 * j].x, kPixelLanes[four], flat);
+        tile.fragments += std::uint64_t(__builtin_popcount(pass));
+        continue;
+      }
       // Appended in column order (compressed in registers, stored whole: the lists have room).
       _mm256_storeu_si256(reinterpret_cast<__m256i*>(&tile.fragPixel[std::size_t(n)]),
                           _mm512_cvtepi32_epi16(_mm512_maskz_compress_epi32(
@@ -224,14 +250,16 @@ __attribute__((hot, SHADELAB_VECTOR_BOX_TARGET)) int boxRowsFragments(const Setu
 }
 
 // boxRowsFragments for a box of at most 64 columns.
-__attribute__((SHADELAB_VECTOR_BOX_TARGET)) int boxFragments(const SetupTriangle& tri, const EdgeEquations& e,
-                                                            const DepthPlane& zPlane, std::int64_t sampleX,
-                                                            std::int64_t sampleY, int c0, int c1, int r0, int r1,
-                                                            bool writeDepth, TileBuffer& tile) {
+template <BoxOutput Output>
+int boxFragments(const SetupTriangle& tri, const EdgeEquations& e, const DepthPlane& zPlane, std::int64_t sampleX,
+                 std::int64_t sampleY, int c0, int c1, int r0, int r1, bool writeDepth, glm::vec4 flatColor,
+                 TileBuffer& tile) {
   const int width = c1 - c0 + 1;
-  if (width <= 16) return boxRowsFragments<1>(tri, e, zPlane, sampleX, sampleY, c0, c1, r0, r1, writeDepth, tile);
-  if (width <= 32) return boxRowsFragments<2>(tri, e, zPlane, sampleX, sampleY, c0, c1, r0, r1, writeDepth, tile);
-  return boxRowsFragments<4>(tri, e, zPlane, sampleX, sampleY, c0, c1, r0, r1, writeDepth, tile);
+  if (width <= 16)
+    return boxRowsFragments<1, Output>(tri, e, zPlane, sampleX, sampleY, c0, c1, r0, r1, writeDepth, flatColor, tile);
+  if (width <= 32)
+    return boxRowsFragments<2, Output>(tri, e, zPlane, sampleX, sampleY, c0, c1, r0, r1, writeDepth, flatColor, tile);
+  return boxRowsFragments<4, Output>(tri, e, zPlane, sampleX, sampleY, c0, c1, r0, r1, writeDepth, flatColor, tile);
 }
 #undef SHADELAB_VECTOR_BOX_TARGET
 #if !defined(__clang__)
@@ -412,7 +440,14 @@ __attribute__((hot)) void rasterizeTiled(const FrameContext& frame, const Triang
     const std::int64_t sampleX = pattern.fixed[0].x, sampleY = pattern.fixed[0].y;
 #if defined(SHADELAB_VECTOR_BOXES)
     if (vectorBox) {
-      n = boxFragments(tri, e, zPlane, sampleX, sampleY, c0, c1, r0, r1, !deferDepth, tile);
+      if (replacesColor(frame, *source.step, tile) && !textured && !frame.depthLight &&
+          frame.shading == scene::Shading::Flat) {
+        boxFragments<BoxOutput::FlatColor>(tri, e, zPlane, sampleX, sampleY, c0, c1, r0, r1, true,
+                                           glm::vec4(source.flatColor(), 1.0f), tile);
+        return;
+      }
+      n = boxFragments<BoxOutput::FragmentList>(tri, e, zPlane, sampleX, sampleY, c0, c1, r0, r1, !deferDepth,
+                                                glm::vec4(0.0f), tile);
     } else
 #endif
     {
