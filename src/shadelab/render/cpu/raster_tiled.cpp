@@ -92,7 +92,12 @@ void emitFewFragments(const FrameContext& frame, const TriangleSource& source, c
 // from firstPixel. Compiled for x86-64-v4 (AVX-512), v3 (AVX2) and the baseline, the one
 // this CPU runs picked as the program loads: its loops vectorize wider (full-screen phong 6%
 // faster with AVX-512; the whole rasterizer compiled so made flat and dense meshes 2% slower).
+// Hot (grouped with the other hot functions) where the compiler allows it with clones (GCC).
+#if defined(__clang__)
+__attribute__((target_clones("arch=x86-64-v4", "arch=x86-64-v3", "default")))
+#else
 __attribute__((hot, target_clones("arch=x86-64-v4", "arch=x86-64-v3", "default")))
+#endif
 void pushPhongSpan(const FrameContext& frame, TileBuffer& tile, const AttributePlanes& planes, const float* z,
                    float* spanDepth, int count, std::int32_t dX0, std::int32_t dY, std::uint16_t firstPixel,
                    glm::vec3 geometricNormal) {

@@ -56,7 +56,7 @@ __attribute__((always_inline)) inline bool setupTriangleInline(const FrameContex
   }
   t.area2 = area2;
   // Small triangles (most of a dense mesh): test their few candidate samples here, so that
-  // one covering none is neither binned nor rebuilt by the rasterizer.
+  // one covering none is neither binned nor rasterized.
   const SamplePattern& pattern = *frame.samples;
   if (std::int64_t(t.colMax - t.colMin + 1) * (t.rowMax - t.rowMin + 1) * pattern.count <= 8) {
     for (std::int32_t r = t.rowMin; r <= t.rowMax; ++r)
