@@ -16,11 +16,11 @@ void TileBuffer::allocate(int sampleCount, bool countWrites) {
   color.resize(n * std::size_t(sampleCount));
   writes.resize(countWrites ? n * std::size_t(sampleCount) : 0);
   mask.assign(n, 0);
-  // (16 more: the vector rasterizer stores 16 entries at a time past the list's end.)
-  fragPixel.resize(n + 16);
-  fragMask.resize(n + 16);
-  fragDX.resize(n + 16);
-  fragDY.resize(n + 16);
+  const std::size_t list = n + std::size_t(kFragmentListSlack);
+  fragPixel.resize(list);
+  fragMask.resize(list);
+  fragDX.resize(list);
+  fragDY.resize(list);
   laneCount = 0;
   laneStep = nullptr;
   pending.depth.resize(n);
@@ -220,11 +220,12 @@ void emitFragments(const FrameContext& frame, const TriangleSource& source, cons
     const bool direct = replacesColor(frame, step, tile);
     for (int first = 0; first < n; first += kLanes) {
       const int count = std::min(kLanes, n - first);
-      // Whole blocks of 16 fragments, the ones past `count` computed and not stored (the lists
-      // have 16 entries of room, `colors` kLanes): the kernels' remainder loop is one double
-      // division per fragment (200k gouraud 2% faster).
+      // Whole blocks of kFragmentListSlack fragments, the ones past `count` computed and not
+      // stored (`colors` has kLanes): the kernels' remainder loop is one double division per
+      // fragment (200k gouraud 2% faster).
+      constexpr int kBlock = kFragmentListSlack;
       interpolateLanes(planes, &tile.fragDX[std::size_t(first)], &tile.fragDY[std::size_t(first)],
-                       std::min(kLanes, (count + 15) / 16 * 16), &colors[0][0]);
+                       std::min(kLanes, (count + kBlock - 1) / kBlock * kBlock), &colors[0][0]);
       if (direct) {
         storeLaneColors(colors, &tile.fragPixel[std::size_t(first)], count, tile.color.data());
         tile.fragments += std::uint64_t(count);

@@ -18,6 +18,11 @@
 
 namespace shadelab::render::cpu {
 
+// Entries of room past kTilePixels in a tile's fragment lists (TileBuffer::frag*): the vector
+// rasterizer stores whole 16-entry blocks, and gouraud's lists are interpolated in whole
+// blocks of this many fragments.
+inline constexpr int kFragmentListSlack = 16;
+
 // One tile's sample buffers and fragment scratch, owned by a worker thread and reused from
 // tile to tile and frame to frame.
 struct TileBuffer {
@@ -30,7 +35,7 @@ struct TileBuffer {
   std::vector<std::uint8_t> mask;  // scanline: per pixel, samples covered by the current triangle
   std::uint64_t fragments = 0;
   // The current triangle's fragments (tiled): pixel, covered samples, and the pixel centre's
-  // offset from the triangle's vertex 0 in 1/256 pixel.
+  // offset from the triangle's vertex 0 in 1/256 pixel; kTilePixels + kFragmentListSlack each.
   std::vector<std::uint16_t> fragPixel;
   std::vector<std::uint8_t> fragMask;
   std::vector<std::int32_t> fragDX, fragDY;

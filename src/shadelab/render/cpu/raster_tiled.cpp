@@ -164,14 +164,7 @@ void pushPhongSpan(const FrameContext& frame, TileBuffer& tile, const AttributeP
 // list's compacted lanes: 20k gouraud 9%.)
 enum class BoxOutput { FragmentList, FlatColor };
 
-// The colour store mask (four floats a pixel) of four pixels' bits.
-inline constexpr std::array<std::uint16_t, 16> kPixelLanes = [] {
-  std::array<std::uint16_t, 16> m{};
-  for (int b = 0; b < 16; ++b)
-    for (int i = 0; i < 4; ++i)
-      if (b & (1 << i)) m[std::size_t(b)] = std::uint16_t(m[std::size_t(b)] | (0xf << (4 * i)));
-  return m;
-}();
+static_assert(kFragmentListSlack >= 16, "the vector rows store 16 fragment-list entries at a time");
 
 template <int Vectors, BoxOutput Output>
 __attribute__((hot, SHADELAB_VECTOR_BOX_TARGET)) int boxRowsFragments(const SetupTriangle& tri, const EdgeEquations& e,
@@ -237,7 +230,7 @@ __attribute__((hot, SHADELAB_VECTOR_BOX_TARGET)) int boxRowsFragments(const Setu
         glm::vec4* out = &tile.color[std::size_t(row + c0 - tile.x0 + 16 * v)];
         for (int j = 0; j < 4; ++j)
           if (const unsigned four = (pass >> (4 * j)) & 0xfu; four != 0)
-            _mm512_mask_storeu_ps(&out[4 * j].x, kPixelLanes[four], flat);
+            _mm512_mask_storeu_ps(&out[4 * j].x, kFourPixelMask[four], flat);
         tile.fragments += std::uint64_t(__builtin_popcount(pass));
         continue;
       }

@@ -12,6 +12,8 @@
 #include <glm/vec3.hpp>
 #include <glm/vec4.hpp>
 
+#include <array>
+#include <cstddef>
 #include <cstdint>
 #include <string_view>
 
@@ -105,6 +107,16 @@ void spanDepths(double z0, double dzdX, double zY, std::int32_t dX0, int count, 
 // aligned rows take one store per four pixels. Callers issue _mm_sfence before the pixels
 // are read on another thread.
 void resolveRow(const glm::vec4* colors, const float* depths, int w, glm::vec4 background, glm::vec4* out);
+
+// The 16-float store mask of four RGBA32F pixels from four pixels' bits (bit i spread to bits
+// 4i..4i+3): the resolve's and the vector rasterizer's masked stores of four pixels.
+inline constexpr std::array<std::uint16_t, 16> kFourPixelMask = [] {
+  std::array<std::uint16_t, 16> m{};
+  for (int b = 0; b < 16; ++b)
+    for (int i = 0; i < 4; ++i)
+      if (b & (1 << i)) m[std::size_t(b)] = std::uint16_t(m[std::size_t(b)] | (0xf << (4 * i)));
+  return m;
+}();
 
 // out[pixels[l]] = (color[0][l], color[1][l], color[2][l], 1) for l < n <= kLanes: the lit
 // lanes into a tile's colours, one 16-byte store per pixel.

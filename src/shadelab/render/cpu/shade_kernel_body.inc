@@ -231,11 +231,8 @@ SHADELAB_KERNEL void resolveRowBody(const glm::vec4* colors, const float* depths
     const __m128i written =
         depths ? _mm_castps_si128(_mm_cmplt_ps(_mm_loadu_ps(depths + x), _mm_set1_ps(1.0f))) : _mm_set1_epi32(-1);
 #if SHADELAB_STREAM_BYTES == 64
-    // The written pixels' four floats over the background (bit i of the movemask spread to
-    // bits 4i..4i+3).
-    static constexpr std::uint16_t kSpread[16] = {0x0000, 0x000f, 0x00f0, 0x00ff, 0x0f00, 0x0f0f, 0x0ff0, 0x0fff,
-                                                  0xf000, 0xf00f, 0xf0f0, 0xf0ff, 0xff00, 0xff0f, 0xfff0, 0xffff};
-    const __mmask16 m = kSpread[_mm_movemask_ps(_mm_castsi128_ps(written))];
+    // The written pixels' four floats over the background.
+    const __mmask16 m = kFourPixelMask[std::size_t(_mm_movemask_ps(_mm_castsi128_ps(written)))];
     _mm512_stream_ps(&out[x].x, _mm512_mask_blend_ps(m, bg4, _mm512_loadu_ps(&colors[x].x)));
 #else
     const auto select = [&](int i, __m128i mask) {
