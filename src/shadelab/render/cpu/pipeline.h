@@ -41,6 +41,33 @@
 #include <immintrin.h>
 #endif
 
+// Hand-written AVX-512 paths (the vertex stage's transform, the tiled rasterizer's vector
+// rows): compiled for AVX-512 whatever the build's baseline, and run only where
+// FrameContext::avx512 says the CPU has it. Never contracted into FMAs (GCC contracts
+// intrinsics too), so that they round as the scalar code they stand in for, bit for bit:
+// functions take SHADELAB_AVX512_EXACT among their attributes and open their body with
+// SHADELAB_AVX512_EXACT_BODY (clang's contraction is a pragma); their definitions sit between
+// SHADELAB_AVX512_BEGIN and SHADELAB_AVX512_END.
+#if defined(__x86_64__) && defined(__GNUC__)
+#define SHADELAB_AVX512_PATHS 1
+#if defined(__clang__)
+#define SHADELAB_AVX512_EXACT target("avx512f,avx512vl,avx512bw,avx512dq"), min_vector_width(512)
+#define SHADELAB_AVX512_EXACT_BODY _Pragma("clang fp contract(off)")
+#define SHADELAB_AVX512_BEGIN
+#define SHADELAB_AVX512_END
+#else
+#define SHADELAB_AVX512_EXACT target("avx512f,avx512vl,avx512bw,avx512dq"), optimize("fp-contract=off")
+#define SHADELAB_AVX512_EXACT_BODY
+// GCC 12's AVX-512 headers give the unmasked builtins an undefined vector as their unused
+// source, which these warnings report at every use.
+#define SHADELAB_AVX512_BEGIN                                   \
+  _Pragma("GCC diagnostic push")                                \
+  _Pragma("GCC diagnostic ignored \"-Wuninitialized\"")         \
+  _Pragma("GCC diagnostic ignored \"-Wmaybe-uninitialized\"")
+#define SHADELAB_AVX512_END _Pragma("GCC diagnostic pop")
+#endif
+#endif
+
 namespace shadelab::render::cpu {
 
 // The subpixel grid (sample_pattern.h: 1/256 pixel, llvmpipe's FIXED_ORDER 8 in

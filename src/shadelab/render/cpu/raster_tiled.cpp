@@ -136,8 +136,8 @@ void pushPhongSpan(const FrameContext& frame, TileBuffer& tile, const AttributeP
   }
 }
 
-#if defined(__x86_64__) && defined(__GNUC__)
-#define SHADELAB_VECTOR_BOXES 1
+#if defined(SHADELAB_AVX512_PATHS)
+SHADELAB_AVX512_BEGIN
 // The fragments of a one-sample box of at most 64 columns, a row as one, two or four 16-lane
 // AVX-512 vectors: coverage from the three edge functions, the depth test against the tile
 // row, and the passing pixels appended to the fragment list in order, without a branch per
@@ -148,16 +148,6 @@ void pushPhongSpan(const FrameContext& frame, TileBuffer& tile, const AttributeP
 // Depths are rounded as DepthPlane::at rounds them (no contraction into FMAs): the image is
 // the scalar loops' bit for bit. Returns the fragment list's length (0 when the rows write
 // the colours).
-#if defined(__clang__)
-#define SHADELAB_VECTOR_BOX_TARGET target("avx512f,avx512vl,avx512bw,avx512dq"), min_vector_width(512)
-#else
-#define SHADELAB_VECTOR_BOX_TARGET target("avx512f,avx512vl,avx512bw,avx512dq"), optimize("fp-contract=off")
-// GCC 12's AVX-512 headers give the unmasked builtins an undefined vector as their unused
-// source, which these warnings report at every use.
-#pragma GCC diagnostic push
-#pragma GCC diagnostic ignored "-Wuninitialized"
-#pragma GCC diagnostic ignored "-Wmaybe-uninitialized"
-#endif
 // What the vector rows do with the pixels that pass: append them to the fragment list, or
 // write an opaque flat triangle's colour into the tile (what emitFragments would do with the
 // list). (Gouraud colours computed in the rows, all 16 lanes, measured slower than the
@@ -167,14 +157,12 @@ enum class BoxOutput { FragmentList, FlatColor };
 static_assert(kFragmentListSlack >= 16, "the vector rows store 16 fragment-list entries at a time");
 
 template <int Vectors, BoxOutput Output>
-__attribute__((hot, SHADELAB_VECTOR_BOX_TARGET)) int boxRowsFragments(const SetupTriangle& tri, const EdgeEquations& e,
+__attribute__((hot, SHADELAB_AVX512_EXACT)) int boxRowsFragments(const SetupTriangle& tri, const EdgeEquations& e,
                                                                 const DepthPlane& zPlane, std::int64_t sampleX,
                                                                 std::int64_t sampleY, int c0, int c1, int r0, int r1,
                                                                 bool writeDepth, glm::vec4 flatColor,
                                                                 TileBuffer& tile) {
-#if defined(__clang__)
-#pragma clang fp contract(off)
-#endif
+  SHADELAB_AVX512_EXACT_BODY
   const __m512i lane = _mm512_setr_epi32(0, 1, 2, 3, 4, 5, 6, 7, 8, 9, 10, 11, 12, 13, 14, 15);
   const std::int64_t X0 = std::int64_t(c0) * kSubpixelOne + sampleX;
   // Per vector v (columns c0 + 16 v + lane): the columns in the box, E_i at row r0 (stepped
@@ -259,10 +247,7 @@ int boxFragments(const SetupTriangle& tri, const EdgeEquations& e, const DepthPl
     return boxRowsFragments<2, Output>(tri, e, zPlane, sampleX, sampleY, c0, c1, r0, r1, writeDepth, flatColor, tile);
   return boxRowsFragments<4, Output>(tri, e, zPlane, sampleX, sampleY, c0, c1, r0, r1, writeDepth, flatColor, tile);
 }
-#undef SHADELAB_VECTOR_BOX_TARGET
-#if !defined(__clang__)
-#pragma GCC diagnostic pop
-#endif
+SHADELAB_AVX512_END
 #endif
 
 }  // namespace
@@ -289,7 +274,7 @@ __attribute__((hot)) void rasterizeTiled(const FrameContext& frame, const Triang
     ++n;
   };
 
-#if defined(SHADELAB_VECTOR_BOXES)
+#if defined(SHADELAB_AVX512_PATHS)
   const auto extent = [](const std::array<std::int32_t, 3>& v) {
     return std::max({v[0], v[1], v[2]}) - std::min({v[0], v[1], v[2]});
   };
@@ -436,7 +421,7 @@ __attribute__((hot)) void rasterizeTiled(const FrameContext& frame, const Triang
     // A small box with one sample per pixel (most triangles of a dense mesh): the three edge
     // functions at the pixel's sample, stepped from column to column.
     const std::int64_t sampleX = pattern.fixed[0].x, sampleY = pattern.fixed[0].y;
-#if defined(SHADELAB_VECTOR_BOXES)
+#if defined(SHADELAB_AVX512_PATHS)
     if (vectorBox) {
       if (replacesColor(frame, *source.step, tile) && !textured && !frame.depthLight &&
           frame.shading == scene::Shading::Flat) {
