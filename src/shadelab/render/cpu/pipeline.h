@@ -114,9 +114,17 @@ inline constexpr std::int32_t kOutsideWindow = INT32_MIN;
 // Edge i is the one opposite vertex i, from v[i+1] to v[i+2]; its edge function
 // E_i(X, Y) = dx_i (Y - y_{i+1}) - dy_i (X - x_{i+1}) is > 0 inside, E_0 + E_1 + E_2 =
 // area2, and the barycentric coordinate of vertex i is E_i / area2.
+//
+// A tiny triangle (one sample per pixel, its vertices within 8 pixels of each other, a box of
+// at most 4 x 4 pixels: most triangles of a dense mesh) has its coverage found in setup:
+// bit 4 r + c of `coverage` is the pixel (colMin + c, rowMin + r), and the rasterizer tests
+// only the depths of those. Otherwise coverage is 0 and the rasterizer finds it.
+inline constexpr int kTinyBox = 4;                     // pixels per side of a tiny triangle's box at most
+inline constexpr std::int32_t kTinyExtent = 8 * 256;   // the most its vertices span, 1/256 pixel (exclusive)
 struct SetupTriangle {
   std::array<std::int32_t, 3> x{}, y{};      // snapped window coordinates (1/256 pixel, y up)
-  std::array<std::int32_t, 3> threshold{};   // covered iff E_i >= threshold_i: 0 on top/left edges, 1 otherwise
+  std::array<std::int8_t, 3> threshold{};    // covered iff E_i >= threshold_i: 0 on top/left edges, 1 otherwise
+  std::uint16_t coverage = 0;                // a tiny triangle's covered pixels (above)
   std::int64_t area2 = 0;
   std::int32_t colMin = 0, colMax = -1;      // pixels whose samples may be covered, inclusive
   std::int32_t rowMin = 0, rowMax = -1;      // GL rows (0 = bottom)
@@ -124,6 +132,7 @@ struct SetupTriangle {
   std::array<float, 3> invW{};               // 1 / w_clip
   std::array<std::uint32_t, 3> vertex{};     // unclipped: frame vertex indices, in this order
 };
+static_assert(sizeof(SetupTriangle) == 96, "a survivor's setup triangle is 96 bytes (the memory note above)");
 
 // Per draw step: what the step draws and the constants of the lighting sum.
 struct StepShading {

@@ -260,11 +260,9 @@ __attribute__((hot)) void rasterizeTiled(const FrameContext& frame, const Triang
 
   const bool deferDepth = defersDepth(frame, *source.step);
   const bool textured = source.step->textures != nullptr && !frame.depthLight;
-  const EdgeEquations e(tri);
   const DepthPlane zPlane(tri);
   const SamplePattern& pattern = *frame.samples;
   const int samples = pattern.count;
-  const std::array<std::int64_t, 3> thr = {tri.threshold[0], tri.threshold[1], tri.threshold[2]};
   int n = 0;
   const auto record = [&](int c, int r, unsigned mask) {
     tile.fragPixel[std::size_t(n)] = std::uint16_t(tile.index(c - tile.x0, r - tile.y0));
@@ -274,6 +272,34 @@ __attribute__((hot)) void rasterizeTiled(const FrameContext& frame, const Triang
     ++n;
   };
 
+  if (tri.coverage != 0) {
+    // A tiny triangle (SetupTriangle::coverage): only the depths of its covered pixels in
+    // this tile, in column order within each row as the loops below.
+    const std::int64_t sampleX = pattern.fixed[0].x, sampleY = pattern.fixed[0].y;
+    // The box's pixels in this tile: columns c0..c1, rows r0..r1 of the 4 x 4 grid.
+    const unsigned columns = ((1u << (c1 - c0 + 1)) - 1) << (c0 - tri.colMin);
+    unsigned inTile = 0;
+    for (int r = r0; r <= r1; ++r) inTile |= columns << (kTinyBox * (r - tri.rowMin));
+    for (unsigned bits = tri.coverage & inTile; bits != 0; bits &= bits - 1) {
+      const int k = __builtin_ctz(bits);
+      const int c = tri.colMin + k % kTinyBox, r = tri.rowMin + k / kTinyBox;
+      float& depth = tile.depth[tile.index(c - tile.x0, r - tile.y0)];
+      const float z = zPlane.at(std::int64_t(c) * kSubpixelOne + sampleX, std::int64_t(r) * kSubpixelOne + sampleY);
+      if (z < depth) {  // GL_LESS
+        if (!deferDepth) depth = z;
+        record(c, r, 1u);
+      }
+    }
+    if (n > 0 && replacesColor(frame, *source.step, tile) && !textured && !frame.depthLight && !source.clipped()) {
+      emitFewFragments(frame, source, tri, tile, n);
+      return;
+    }
+    if (n > 0) emitFragments(frame, source, tri, tile, n);
+    return;
+  }
+
+  const EdgeEquations e(tri);
+  const std::array<std::int64_t, 3> thr = {tri.threshold[0], tri.threshold[1], tri.threshold[2]};
 #if defined(SHADELAB_AVX512_PATHS)
   const auto extent = [](const std::array<std::int32_t, 3>& v) {
     return std::max({v[0], v[1], v[2]}) - std::min({v[0], v[1], v[2]});

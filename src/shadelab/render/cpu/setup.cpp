@@ -16,6 +16,55 @@ namespace shadelab::render::cpu {
 
 namespace {
 
+// SetupTriangle::coverage of a tiny triangle with its sample at (sampleX, sampleY) in the
+// pixel: the 4 x 4 pixels from (colMin, rowMin) tested at once, E_i stepped by adding a_i
+// and b_i (times 256) from the first; bits outside the box cleared. Exact in 32 bits: the
+// vertices span under 8 pixels and the samples lie within 4 pixels of them, so
+// |E_i| = |dx (Y - y_j) - dy (X - x_j)| < 2 * 2^11 * 2^12 = 2^24. No branch per pixel (which a
+// tiny triangle makes unpredictable), four pixels a vector with SSE2.
+inline std::uint16_t tinyCoverage(const SetupTriangle& t, std::int32_t sampleX, std::int32_t sampleY) {
+  const std::int32_t X0 = t.colMin * kSubpixelOne + sampleX, Y0 = t.rowMin * kSubpixelOne + sampleY;
+  std::int32_t e0[3], a[3], b[3];
+  for (std::size_t i = 0; i < 3; ++i) {
+    const std::size_t j = (i + 1) % 3, k = (i + 2) % 3;
+    const std::int32_t dx = t.x[k] - t.x[j], dy = t.y[k] - t.y[j];
+    e0[i] = dx * (Y0 - t.y[j]) - dy * (X0 - t.x[j]) - t.threshold[i];  // covered iff >= 0
+    a[i] = -dy * kSubpixelOne;
+    b[i] = dx * kSubpixelOne;
+  }
+  unsigned mask = 0;
+#if defined(__SSE2__)
+  const __m128i column = _mm_setr_epi32(0, 1, 2, 3);
+  __m128i row[3];
+  for (int i = 0; i < 3; ++i) {
+    // E_i at columns 0..3 of row 0: e0 + a * c, as adds (SSE2 has no 32-bit multiply).
+    const __m128i av = _mm_set1_epi32(a[i]);
+    const __m128i ac = _mm_add_epi32(_mm_and_si128(_mm_cmpgt_epi32(column, _mm_setzero_si128()), av),
+                                     _mm_add_epi32(_mm_and_si128(_mm_cmpgt_epi32(column, _mm_set1_epi32(1)), av),
+                                                   _mm_and_si128(_mm_cmpgt_epi32(column, _mm_set1_epi32(2)), av)));
+    row[i] = _mm_add_epi32(_mm_set1_epi32(e0[i]), ac);
+  }
+  const __m128i minusOne = _mm_set1_epi32(-1);
+  for (int r = 0; r < kTinyBox; ++r) {
+    const __m128i inside = _mm_and_si128(_mm_and_si128(_mm_cmpgt_epi32(row[0], minusOne), _mm_cmpgt_epi32(row[1], minusOne)),
+                                         _mm_cmpgt_epi32(row[2], minusOne));
+    mask |= unsigned(_mm_movemask_ps(_mm_castsi128_ps(inside))) << (4 * r);
+    for (int i = 0; i < 3; ++i) row[i] = _mm_add_epi32(row[i], _mm_set1_epi32(b[i]));
+  }
+#else
+  for (int r = 0; r < kTinyBox; ++r)
+    for (int c = 0; c < kTinyBox; ++c) {
+      bool inside = true;
+      for (int i = 0; i < 3; ++i) inside &= e0[i] + a[i] * c + b[i] * r >= 0;
+      mask |= unsigned(inside) << (4 * r + c);
+    }
+#endif
+  const int w = t.colMax - t.colMin + 1, h = t.rowMax - t.rowMin + 1;
+  const unsigned columns = (1u << w) - 1;
+  const unsigned box = columns * (0x1111u & ((1u << (4 * h)) - 1));  // the box's w columns in each of its h rows
+  return std::uint16_t(mask & box);
+}
+
 // setupTriangle's body, inlined into the setup loop (2M calls a frame for a 2M-triangle mesh).
 __attribute__((always_inline)) inline bool setupTriangleInline(const FrameContext& frame, std::array<WindowVertex, 3> w,
                                                                std::array<std::uint32_t, 3> indices, CullFace cull,
@@ -52,12 +101,18 @@ __attribute__((always_inline)) inline bool setupTriangleInline(const FrameContex
   for (std::size_t i = 0; i < 3; ++i) {
     const std::int32_t dx = t.x[(i + 2) % 3] - t.x[(i + 1) % 3];
     const std::int32_t dy = t.y[(i + 2) % 3] - t.y[(i + 1) % 3];
-    t.threshold[i] = (dy < 0 || (dy == 0 && dx < 0)) ? 0 : 1;
+    t.threshold[i] = std::int8_t((dy < 0 || (dy == 0 && dx < 0)) ? 0 : 1);
   }
   t.area2 = area2;
+  t.coverage = 0;
   // Small triangles (most of a dense mesh): test their few candidate samples here, so that
-  // one covering none is neither binned nor rasterized.
+  // one covering none is neither binned nor rasterized; a tiny one's mask is kept.
   const SamplePattern& pattern = *frame.samples;
+  if (pattern.count == 1 && t.colMax - t.colMin < kTinyBox && t.rowMax - t.rowMin < kTinyBox &&
+      xmax - xmin < kTinyExtent && ymax - ymin < kTinyExtent) {
+    t.coverage = tinyCoverage(t, pattern.fixed[0].x, pattern.fixed[0].y);
+    return t.coverage != 0;
+  }
   if (std::int64_t(t.colMax - t.colMin + 1) * (t.rowMax - t.rowMin + 1) * pattern.count <= 8) {
     for (std::int32_t r = t.rowMin; r <= t.rowMax; ++r)
       for (std::int32_t c = t.colMin; c <= t.colMax; ++c)
