@@ -1,8 +1,10 @@
 // The `tiled` strategy: integer edge functions (Pineda 1988, "A Parallel Algorithm for
 // Polygon Rasterization") over the triangle's bounding box within the tile, attributes from
 // plane equations. With one sample per pixel:
-// - a triangle spanning under 64 pixels is tested a row of up to 64 pixels at a time in
-//   AVX-512 vectors where the CPU has them (boxFragments);
+// - a tiny triangle's covered pixels come from setup (SetupTriangle::coverage): only their
+//   depths are tested here;
+// - a triangle spanning under 64 pixels is tested a row of up to 64 pixels (or two rows of up
+//   to 8, four of up to 4) at a time in AVX-512 vectors where the CPU has them (boxFragments);
 // - else, in a box of more than 64 pixels, each row's covered span is solved from the three
 //   edge functions exactly (one integer division per edge and row) instead of testing every
 //   pixel: the pixel-bound case then costs a depth test per pixel;
@@ -235,12 +237,122 @@ __attribute__((hot, SHADELAB_AVX512_EXACT)) int boxRowsFragments(const SetupTria
   return n;
 }
 
+// boxRowsFragments for a box of at most 16 / Rows columns: Rows consecutive rows a vector
+// (lane l is column l % W of row l / W, W = 16 / Rows), so that a narrow box takes a half or
+// a quarter of the row steps. The same tests, the same depths and the fragments in the
+// same order (row by row, in column order).
+template <int Rows, BoxOutput Output>
+__attribute__((hot, SHADELAB_AVX512_EXACT)) int boxStackedRowsFragments(const SetupTriangle& tri,
+                                                                      const EdgeEquations& e,
+                                                                      const DepthPlane& zPlane, std::int64_t sampleX,
+                                                                      std::int64_t sampleY, int c0, int c1, int r0,
+                                                                      int r1, bool writeDepth, glm::vec4 flatColor,
+                                                                      TileBuffer& tile) {
+  SHADELAB_AVX512_EXACT_BODY
+  static_assert(Rows == 2 || Rows == 4);
+  constexpr int W = 16 / Rows;
+  const __m512i lane = _mm512_setr_epi32(0, 1, 2, 3, 4, 5, 6, 7, 8, 9, 10, 11, 12, 13, 14, 15);
+  const __m512i column = _mm512_and_si512(lane, _mm512_set1_epi32(W - 1));           // from c0
+  const __m512i sub = _mm512_srli_epi32(lane, Rows == 2 ? 3 : 2);                     // row from r
+  const std::int64_t X0 = std::int64_t(c0) * kSubpixelOne + sampleX;
+  const std::int64_t Y0 = std::int64_t(r0) * kSubpixelOne + sampleY;
+  const __mmask16 columns = _mm512_cmplt_epi32_mask(column, _mm512_set1_epi32(c1 - c0 + 1));
+  __m512i edge[3], threshold[3], rowStep[3];
+  for (int i = 0; i < 3; ++i) {
+    threshold[i] = _mm512_set1_epi32(tri.threshold[std::size_t(i)]);
+    const std::int32_t a = std::int32_t(e.a[i] * kSubpixelOne), b = std::int32_t(e.b[i] * kSubpixelOne);
+    edge[i] = _mm512_add_epi32(_mm512_set1_epi32(std::int32_t(e.at(std::size_t(i), X0, Y0))),
+                               _mm512_add_epi32(_mm512_mullo_epi32(column, _mm512_set1_epi32(a)),
+                                                _mm512_mullo_epi32(sub, _mm512_set1_epi32(b))));
+    rowStep[i] = _mm512_set1_epi32(b * Rows);
+  }
+  const __m512d z0 = _mm512_set1_pd(zPlane.z0), dzdX = _mm512_set1_pd(zPlane.dzdX), dzdY = _mm512_set1_pd(zPlane.dzdY);
+  const __m512i sampleDX = _mm512_add_epi32(_mm512_set1_epi32(std::int32_t(X0 - zPlane.x0)),
+                                            _mm512_slli_epi32(column, kSubpixelBits));
+  const __m512i subY = _mm512_slli_epi32(sub, kSubpixelBits);  // the lane's row from r, 1/256 pixel
+  const __m512d zX[2] = {
+      _mm512_add_pd(z0, _mm512_mul_pd(dzdX, _mm512_cvtepi32_pd(_mm512_castsi512_si256(sampleDX)))),
+      _mm512_add_pd(z0, _mm512_mul_pd(dzdX, _mm512_cvtepi32_pd(_mm512_extracti64x4_epi64(sampleDX, 1))))};
+  const __m512d subYd[2] = {_mm512_cvtepi32_pd(_mm512_castsi512_si256(subY)),
+                            _mm512_cvtepi32_pd(_mm512_extracti64x4_epi64(subY, 1))};
+  const __m512i pixel0 = _mm512_add_epi32(_mm512_set1_epi32(c0 - tile.x0),
+                                          _mm512_add_epi32(column, _mm512_slli_epi32(sub, 6)));
+  static_assert(kTileSize == 64, "a lane's row offset in the tile is sub << 6");
+  const __m512i centreDX = _mm512_add_epi32(
+      _mm512_set1_epi32(std::int32_t(std::int64_t(c0) * kSubpixelOne + kHalfPixel - tri.x[0])),
+      _mm512_slli_epi32(column, kSubpixelBits));
+  const __m128i ones = _mm_set1_epi8(1);
+  const __m512 flat = _mm512_broadcast_f32x4(_mm_loadu_ps(&flatColor.x));  // four pixels
+  int n = 0;
+  for (int r = r0; r <= r1; r += Rows) {
+    const std::int64_t Y = std::int64_t(r) * kSubpixelOne + sampleY;
+    __mmask16 covered = columns & _mm512_cmplt_epi32_mask(sub, _mm512_set1_epi32(r1 - r + 1));
+    for (int i = 0; i < 3; ++i) {
+      covered = _mm512_mask_cmpge_epi32_mask(covered, edge[i], threshold[i]);
+      edge[i] = _mm512_add_epi32(edge[i], rowStep[i]);
+    }
+    if (covered == 0) continue;
+    // z as DepthPlane::at: (z0 + dzdX dX) + dzdY dY, dY = (Y - y0) + the lane's rows.
+    const __m512d dY = _mm512_set1_pd(double(Y - zPlane.y0));
+    const __m256 zLo = _mm512_cvtpd_ps(_mm512_add_pd(zX[0], _mm512_mul_pd(dzdY, _mm512_add_pd(dY, subYd[0]))));
+    const __m256 zHi = _mm512_cvtpd_ps(_mm512_add_pd(zX[1], _mm512_mul_pd(dzdY, _mm512_add_pd(dY, subYd[1]))));
+    const __m512 z = _mm512_insertf32x8(_mm512_castps256_ps512(zLo), zHi, 1);
+    const int row = (r - tile.y0) * kTileSize;
+    float* depth = &tile.depth[std::size_t(row + c0 - tile.x0)];
+    // The lanes' depths: W of each of the Rows rows, one tile row (64 floats) apart.
+    __m512 d;
+    if constexpr (Rows == 2) {
+      d = _mm512_insertf32x8(_mm512_castps256_ps512(_mm256_maskz_loadu_ps(__mmask8(covered), depth)),
+                             _mm256_maskz_loadu_ps(__mmask8(covered >> 8), depth + kTileSize), 1);
+    } else {
+      const __m512 lo = _mm512_insertf32x4(_mm512_castps128_ps512(_mm_maskz_loadu_ps(__mmask8(covered & 0xf), depth)),
+                                           _mm_maskz_loadu_ps(__mmask8((covered >> 4) & 0xf), depth + kTileSize), 1);
+      const __m512 mid = _mm512_insertf32x4(lo, _mm_maskz_loadu_ps(__mmask8((covered >> 8) & 0xf), depth + 2 * kTileSize), 2);
+      d = _mm512_insertf32x4(mid, _mm_maskz_loadu_ps(__mmask8(covered >> 12), depth + 3 * kTileSize), 3);
+    }
+    const __mmask16 pass = _mm512_mask_cmp_ps_mask(covered, z, d, _CMP_LT_OQ);
+    if (pass == 0) continue;
+    if (writeDepth) {
+      if constexpr (Rows == 2) {
+        _mm256_mask_storeu_ps(depth, __mmask8(pass), _mm512_castps512_ps256(z));
+        _mm256_mask_storeu_ps(depth + kTileSize, __mmask8(pass >> 8), _mm512_extractf32x8_ps(z, 1));
+      } else {
+        _mm_mask_storeu_ps(depth, __mmask8(pass & 0xf), _mm512_castps512_ps128(z));
+        _mm_mask_storeu_ps(depth + kTileSize, __mmask8((pass >> 4) & 0xf), _mm512_extractf32x4_ps(z, 1));
+        _mm_mask_storeu_ps(depth + 2 * kTileSize, __mmask8((pass >> 8) & 0xf), _mm512_extractf32x4_ps(z, 2));
+        _mm_mask_storeu_ps(depth + 3 * kTileSize, __mmask8(pass >> 12), _mm512_extractf32x4_ps(z, 3));
+      }
+    }
+    if constexpr (Output == BoxOutput::FlatColor) {
+      glm::vec4* out = &tile.color[std::size_t(row + c0 - tile.x0)];
+      for (int j = 0; j < 4; ++j)  // lanes 4j..4j+3: row 4j / W, columns 4j % W..
+        if (const unsigned four = (pass >> (4 * j)) & 0xfu; four != 0)
+          _mm512_mask_storeu_ps(&out[(4 * j / W) * kTileSize + 4 * j % W].x, kFourPixelMask[four], flat);
+      tile.fragments += std::uint64_t(__builtin_popcount(pass));
+      continue;
+    }
+    const __m512i dYCentre = _mm512_add_epi32(
+        _mm512_set1_epi32(std::int32_t(std::int64_t(r) * kSubpixelOne + kHalfPixel - tri.y[0])), subY);
+    _mm256_storeu_si256(reinterpret_cast<__m256i*>(&tile.fragPixel[std::size_t(n)]),
+                        _mm512_cvtepi32_epi16(_mm512_maskz_compress_epi32(pass, _mm512_add_epi32(pixel0, _mm512_set1_epi32(row)))));
+    _mm512_storeu_si512(&tile.fragDX[std::size_t(n)], _mm512_maskz_compress_epi32(pass, centreDX));
+    _mm512_storeu_si512(&tile.fragDY[std::size_t(n)], _mm512_maskz_compress_epi32(pass, dYCentre));
+    _mm_storeu_si128(reinterpret_cast<__m128i*>(&tile.fragMask[std::size_t(n)]), ones);
+    n += __builtin_popcount(pass);
+  }
+  return n;
+}
+
 // boxRowsFragments for a box of at most 64 columns.
 template <BoxOutput Output>
 int boxFragments(const SetupTriangle& tri, const EdgeEquations& e, const DepthPlane& zPlane, std::int64_t sampleX,
                  std::int64_t sampleY, int c0, int c1, int r0, int r1, bool writeDepth, glm::vec4 flatColor,
                  TileBuffer& tile) {
   const int width = c1 - c0 + 1;
+  if (width <= 4 && r1 - r0 >= 2)
+    return boxStackedRowsFragments<4, Output>(tri, e, zPlane, sampleX, sampleY, c0, c1, r0, r1, writeDepth, flatColor, tile);
+  if (width <= 8 && r1 > r0)
+    return boxStackedRowsFragments<2, Output>(tri, e, zPlane, sampleX, sampleY, c0, c1, r0, r1, writeDepth, flatColor, tile);
   if (width <= 16)
     return boxRowsFragments<1, Output>(tri, e, zPlane, sampleX, sampleY, c0, c1, r0, r1, writeDepth, flatColor, tile);
   if (width <= 32)
