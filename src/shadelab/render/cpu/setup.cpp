@@ -34,16 +34,8 @@ inline std::uint16_t tinyCoverage(const SetupTriangle& t, std::int32_t sampleX, 
   }
   unsigned mask = 0;
 #if defined(__SSE2__)
-  const __m128i column = _mm_setr_epi32(0, 1, 2, 3);
-  __m128i row[3];
-  for (int i = 0; i < 3; ++i) {
-    // E_i at columns 0..3 of row 0: e0 + a * c, as adds (SSE2 has no 32-bit multiply).
-    const __m128i av = _mm_set1_epi32(a[i]);
-    const __m128i ac = _mm_add_epi32(_mm_and_si128(_mm_cmpgt_epi32(column, _mm_setzero_si128()), av),
-                                     _mm_add_epi32(_mm_and_si128(_mm_cmpgt_epi32(column, _mm_set1_epi32(1)), av),
-                                                   _mm_and_si128(_mm_cmpgt_epi32(column, _mm_set1_epi32(2)), av)));
-    row[i] = _mm_add_epi32(_mm_set1_epi32(e0[i]), ac);
-  }
+  __m128i row[3];  // E_i at columns 0..3 of the row
+  for (int i = 0; i < 3; ++i) row[i] = _mm_setr_epi32(e0[i], e0[i] + a[i], e0[i] + 2 * a[i], e0[i] + 3 * a[i]);
   const __m128i minusOne = _mm_set1_epi32(-1);
   for (int r = 0; r < kTinyBox; ++r) {
     const __m128i inside = _mm_and_si128(_mm_and_si128(_mm_cmpgt_epi32(row[0], minusOne), _mm_cmpgt_epi32(row[1], minusOne)),
