@@ -18,6 +18,7 @@
 // pixel.
 #pragma once
 
+#include <shadelab/core/memory.h>
 #include <shadelab/render/backend.h>
 #include <shadelab/render/cpu/sample_pattern.h>
 #include <shadelab/render/cpu/shade_kernel.h>
@@ -212,12 +213,17 @@ struct FrameContext {
   std::vector<StepShading> steps;           // render::drawOrder's steps
   std::vector<std::size_t> itemVertexBase;  // per item: first vertex in `window` (SIZE_MAX: not drawn)
   std::vector<std::size_t> itemStep;        // per drawn item: its first step
-  std::vector<WindowVertex> window;
+  // Per vertex; written before they are read, so not zero-filled when they grow, and a large
+  // one on huge pages (core/memory.h): a new 2M-triangle mesh's first frame spent 2.6 ms per
+  // MB of them in page faults.
+  template <class T>
+  using VertexArray = std::vector<T, DefaultInitAllocator<T>>;
+  VertexArray<WindowVertex> window;
   // The vertices of surviving unclipped triangles (1), marked by the setup stage where
   // usedVertexData says so; then shadeUsedVertices computes their data.
-  std::vector<std::uint8_t> vertexUsed;
-  std::vector<glm::vec3> vertexColors;      // gouraud
-  std::vector<VertexValues> vertexValues;   // flat; phong's untextured steps
+  VertexArray<std::uint8_t> vertexUsed;
+  VertexArray<glm::vec3> vertexColors;      // gouraud
+  VertexArray<VertexValues> vertexValues;   // flat; phong's untextured steps
   std::vector<Chunk> chunks;
   std::size_t chunkCount = 0;               // chunks in use this frame (the vector only grows)
 };
