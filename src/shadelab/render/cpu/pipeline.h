@@ -11,11 +11,11 @@
 // per vertex 16 bytes of window position, a byte saying whether a surviving triangle uses it
 // and what the fragments read of it (gouraud: 12 bytes of colour; flat, phong: 40 bytes of
 // world position, normal and tangent; computed after setup for the used vertices only); and
-// per setup chunk the triangles that survive culling and the sample test (an index and a
-// 96-byte setup triangle each), binned by tile. Every
-// buffer lives in a FrameContext or TileBuffer that CpuRenderer keeps from frame to frame,
-// so a steady stream of frames allocates nothing; nothing is allocated per triangle or per
-// pixel.
+// per setup chunk the triangles that survive culling and the sample test (an index each,
+// binned by tile) and, in the arena of the thread that built the chunk, their 96-byte setup
+// triangles. Every buffer lives in a FrameContext or TileBuffer that CpuRenderer keeps from
+// frame to frame, so a steady stream of frames allocates nothing; nothing is allocated per
+// triangle or per pixel.
 #pragma once
 
 #include <shadelab/core/memory.h>
@@ -159,14 +159,17 @@ struct ClippedTriangle {
 // triangles that may cover a sample, in submission order: the mesh's triangle index, or
 // kClippedBit | index into `clipped`; `setups` their setup triangles, made once for every
 // tile that a survivor is binned to (rebuilding one per tile from its vertices cost a tenth
-// of a 200k-triangle frame). `bins` lists, per tile, indices into `survivors`.
+// of a 200k-triangle frame). They lie in the setup arena of the thread that built the chunk
+// (FrameContext::setupArenas, from setupOffset); `setups` points there once the setup stage
+// is done. `bins` lists, per tile, indices into `survivors`.
 inline constexpr std::uint32_t kClippedBit = 0x80000000u;
 struct Chunk {
   std::uint32_t step = 0;
   std::size_t firstTriangle = 0;
   std::size_t triangleCount = 0;
   std::vector<std::uint32_t> survivors;
-  std::vector<SetupTriangle> setups;      // per survivor
+  const SetupTriangle* setups = nullptr;  // per survivor
+  std::size_t setupArena = 0, setupOffset = 0;
   std::vector<glm::vec3> flatColors;      // flat: per survivor
   std::vector<ClippedTriangle> clipped;
   std::vector<std::uint32_t> tileRects;   // per survivor: tile rectangle, 4 x 8 bits
@@ -178,6 +181,21 @@ class ExactShadows;
 
 // A frame's shadows (docs/shadows.md): the maps the shadow pass rendered and what the
 // lookup reads. Built by CpuRenderer only when some light casts shadows.
+// A buffer written before it is read: not zero-filled when it grows, and a large one on huge
+// pages (core/memory.h: a new 2M-triangle mesh's first frame spent 2.6 ms per MB of the
+// per-vertex arrays in page faults).
+template <class T>
+using LargeArray = std::vector<T, DefaultInitAllocator<T>>;
+
+// The setup triangles of the chunks one thread built, one chunk's after another's: densely,
+// so that a large arena is on huge pages without committing memory that no survivor uses
+// (a block per chunk, 0.8 MB, faulted 4 KiB at a time: most of a new 2M mesh's first frame).
+// A cache line of its own: the threads' vectors grow at once, and sharing a line made two
+// threads 12-20% slower.
+struct alignas(64) SetupArena {
+  LargeArray<SetupTriangle> triangles;
+};
+
 struct FrameShadows {
   scene::ShadowSetup setup;
   // The map layers in shading::ShadowSampler's layout. Not initialized: the shadow pass
@@ -213,18 +231,15 @@ struct FrameContext {
   std::vector<StepShading> steps;           // render::drawOrder's steps
   std::vector<std::size_t> itemVertexBase;  // per item: first vertex in `window` (SIZE_MAX: not drawn)
   std::vector<std::size_t> itemStep;        // per drawn item: its first step
-  // Per vertex; written before they are read, so not zero-filled when they grow, and a large
-  // one on huge pages (core/memory.h): a new 2M-triangle mesh's first frame spent 2.6 ms per
-  // MB of them in page faults.
-  template <class T>
-  using VertexArray = std::vector<T, DefaultInitAllocator<T>>;
-  VertexArray<WindowVertex> window;
+  // Per vertex; written before they are read (LargeArray).
+  LargeArray<WindowVertex> window;
   // The vertices of surviving unclipped triangles (1), marked by the setup stage where
   // usedVertexData says so; then shadeUsedVertices computes their data.
-  VertexArray<std::uint8_t> vertexUsed;
-  VertexArray<glm::vec3> vertexColors;      // gouraud
-  VertexArray<VertexValues> vertexValues;   // flat; phong's untextured steps
+  LargeArray<std::uint8_t> vertexUsed;
+  LargeArray<glm::vec3> vertexColors;      // gouraud
+  LargeArray<VertexValues> vertexValues;   // flat; phong's untextured steps
   std::vector<Chunk> chunks;
+  std::vector<SetupArena> setupArenas;      // per worker thread (arena slot)
   std::size_t chunkCount = 0;               // chunks in use this frame (the vector only grows)
 };
 

@@ -7,6 +7,7 @@
 
 #include <tbb/blocked_range.h>
 #include <tbb/parallel_for.h>
+#include <tbb/task_arena.h>
 
 #include <algorithm>
 #include <atomic>
@@ -194,7 +195,10 @@ int clipPolygon(const std::array<ClipVertex, kMaxPolygon>& in, int count, int pl
 
 class ChunkBuilder {
  public:
-  ChunkBuilder(FrameContext& frame, Chunk& chunk) : m_frame(frame), m_chunk(chunk), m_step(frame.steps[chunk.step]) {
+  ChunkBuilder(FrameContext& frame, Chunk& chunk, std::size_t arena)
+      : m_frame(frame), m_chunk(chunk), m_step(frame.steps[chunk.step]), m_setups(frame.setupArenas[arena].triangles) {
+    m_chunk.setupArena = arena;
+    m_chunk.setupOffset = m_setups.size();
     if (usedVertexData(frame, m_step) != UsedVertexData::None) m_vertexUsed = frame.vertexUsed.data();
     m_gx = 1.0f + 2.0f * kGuardBandPixels / float(frame.width);
     m_gy = 1.0f + 2.0f * kGuardBandPixels / float(frame.height);
@@ -204,11 +208,9 @@ class ChunkBuilder {
     const std::vector<std::uint32_t>& indices = m_frame.scene->items[m_step.item].mesh->indices;
     const std::uint32_t base = std::uint32_t(m_step.vertexBase);
     m_chunk.survivors.clear();
-    m_chunk.setups.clear();
     m_chunk.tileRects.clear();
     m_chunk.clipped.clear();
     m_chunk.survivors.reserve(m_chunk.triangleCount);
-    m_chunk.setups.reserve(m_chunk.triangleCount);
     m_chunk.tileRects.reserve(m_chunk.triangleCount);
     const WindowVertex* window = m_frame.window.data();
     SetupTriangle t;
@@ -233,7 +235,7 @@ class ChunkBuilder {
  private:
   void keep(std::uint32_t survivor, const SetupTriangle& t) {
     m_chunk.survivors.push_back(survivor);
-    m_chunk.setups.push_back(t);
+    m_setups.push_back(t);
     const auto tile = [](std::int32_t pixel) { return std::uint32_t(pixel) / std::uint32_t(kTileSize); };  // pixel >= 0
     m_chunk.tileRects.push_back(tile(t.colMin) | tile(t.colMax) << 8 | tile(t.rowMin) << 16 | tile(t.rowMax) << 24);
   }
@@ -316,6 +318,7 @@ class ChunkBuilder {
   const FrameContext& m_frame;
   Chunk& m_chunk;
   const StepShading& m_step;
+  LargeArray<SetupTriangle>& m_setups;  // this thread's arena
   std::uint8_t* m_vertexUsed = nullptr;  // gouraud
   float m_gx = 1.0f, m_gy = 1.0f;
 };
@@ -364,10 +367,25 @@ void shadeFlat(const FrameContext& frame, Chunk& chunk) {
 }  // namespace
 
 void runSetupStage(FrameContext& frame) {
+  const std::size_t arenas = std::size_t(tbb::this_task_arena::max_concurrency());
+  if (frame.setupArenas.size() < arenas) frame.setupArenas.resize(arenas);
+  // Room for each thread's share of the triangles (the rest grows as needed): reserved, not
+  // touched, so it costs address space only.
+  std::size_t triangles = 0;
+  for (std::size_t c = 0; c < frame.chunkCount; ++c) triangles += frame.chunks[c].triangleCount;
+  for (SetupArena& a : frame.setupArenas) {
+    a.triangles.clear();
+    a.triangles.reserve(triangles / arenas);
+  }
   tbb::parallel_for(tbb::blocked_range<std::size_t>(0, frame.chunkCount, 1),
                     [&](const tbb::blocked_range<std::size_t>& range) {
-    for (std::size_t c = range.begin(); c != range.end(); ++c) ChunkBuilder(frame, frame.chunks[c]).build();
+    const std::size_t arena = std::size_t(tbb::this_task_arena::current_thread_index());
+    for (std::size_t c = range.begin(); c != range.end(); ++c) ChunkBuilder(frame, frame.chunks[c], arena).build();
   });
+  for (std::size_t c = 0; c < frame.chunkCount; ++c) {
+    Chunk& chunk = frame.chunks[c];
+    chunk.setups = frame.setupArenas[chunk.setupArena].triangles.data() + chunk.setupOffset;
+  }
   if (frame.vertexUsed.empty()) return;
   shadeUsedVertices(frame);
   if (frame.shading == scene::Shading::Flat)
