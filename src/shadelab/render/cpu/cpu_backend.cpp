@@ -39,6 +39,9 @@ struct CpuRenderer::State {
 
 namespace {
 
+// Whether the kernels picked for this CPU run AVX-512 (FrameContext::avx512).
+bool kernelsRunAvx512() { return std::string_view(shadeKernelIsa()) == "avx512"; }
+
 void setSamplePattern(FrameContext& f, int samples) {
   f.samples = &samplePattern(samples);
   f.sampleMinX = f.sampleMinY = kSubpixelOne;
@@ -114,7 +117,7 @@ void prepareFrame(const scene::PreparedScene& scene, const RenderOptions& option
   f.perspective = rs.interpolation == scene::Interpolation::Perspective;
   f.strategy = options.strategy;
   f.countWrites = options.countWrites;
-  f.avx512 = std::string_view(shadeKernelIsa()) == "avx512";
+  f.avx512 = kernelsRunAvx512();
   f.view.eye = scene.eye;
   f.view.towardCamera = scene.towardCamera;
   f.view.orthographic = scene.orthographic;
@@ -138,7 +141,7 @@ void prepareShadowFrame(const scene::PreparedScene& scene, const RenderOptions& 
   f.perspective = true;
   f.strategy = options.strategy;
   f.countWrites = false;
-  f.avx512 = std::string_view(shadeKernelIsa()) == "avx512";
+  f.avx512 = kernelsRunAvx512();
   f.view = ShadeFrameConstants{};
   f.clearColor = glm::vec4(1.0f);
   f.shadows = nullptr;

@@ -48,14 +48,15 @@ void interpolateFew(const SetupTriangle& t, const std::array<const float*, 3>& v
     out[k * kLanes] = float((double(v[0][k]) * w[0] + double(v[1][k]) * w[1] + double(v[2][k]) * w[2]) * inv);
 }
 
-// The fragments of an opaque, untextured, unclipped triangle's small box in the main pass
-// (one sample, no write counts; most triangles of a dense mesh, with a fragment or two):
-// below kFewFragments their values come from interpolateFew and the vertices' stored data
-// (TriangleSource::vertexData), else as emitFragments makes them.
+// The n > 0 fragments of a one-sample small box. Those of an opaque, untextured, unclipped
+// triangle in the main pass (no write counts; most triangles of a dense mesh, with a
+// fragment or two) below kFewFragments take their values from interpolateFew and the
+// vertices' stored data (TriangleSource::vertexData); the others go through emitFragments.
 void emitFewFragments(const FrameContext& frame, const TriangleSource& source, const SetupTriangle& tri,
                       TileBuffer& tile, int n) {
   const StepShading& step = *source.step;
-  if (n >= kFewFragments || frame.shading == scene::Shading::Flat) {
+  if (n >= kFewFragments || frame.shading == scene::Shading::Flat || !replacesColor(frame, step, tile) ||
+      step.textures || frame.depthLight || source.clipped()) {
     emitFragments(frame, source, tri, tile, n);
     return;
   }
@@ -140,6 +141,27 @@ void pushPhongSpan(const FrameContext& frame, TileBuffer& tile, const AttributeP
 
 #if defined(SHADELAB_AVX512_PATHS)
 SHADELAB_AVX512_BEGIN
+// What the vector rows do with the pixels that pass: append them to the fragment list, or
+// write an opaque flat triangle's colour into the tile (what emitFragments would do with the
+// list). (Gouraud colours computed in the rows, all 16 lanes, measured slower than the
+// list's compacted lanes: 20k gouraud 9%.)
+enum class BoxOutput { FragmentList, FlatColor };
+
+static_assert(kFragmentListSlack >= 16, "the vector rows store 16 fragment-list entries at a time");
+
+// Appends the lanes of `pass` (in lane order) to the fragment list from entry n: their tile
+// pixel indices, centre offsets from vertex 0 and one sample each; returns the new length.
+// The compressed vectors are stored whole: the lists have room past their last entry.
+__attribute__((always_inline, SHADELAB_AVX512_EXACT)) inline int appendFragments(TileBuffer& tile, int n, __mmask16 pass,
+                                                                                __m512i pixel, __m512i dX, __m512i dY) {
+  _mm256_storeu_si256(reinterpret_cast<__m256i*>(&tile.fragPixel[std::size_t(n)]),
+                      _mm512_cvtepi32_epi16(_mm512_maskz_compress_epi32(pass, pixel)));
+  _mm512_storeu_si512(&tile.fragDX[std::size_t(n)], _mm512_maskz_compress_epi32(pass, dX));
+  _mm512_storeu_si512(&tile.fragDY[std::size_t(n)], _mm512_maskz_compress_epi32(pass, dY));
+  _mm_storeu_si128(reinterpret_cast<__m128i*>(&tile.fragMask[std::size_t(n)]), _mm_set1_epi8(1));
+  return n + __builtin_popcount(pass);
+}
+
 // The fragments of a one-sample box of at most 64 columns, a row as one, two or four 16-lane
 // AVX-512 vectors: coverage from the three edge functions, the depth test against the tile
 // row, and the passing pixels appended to the fragment list in order, without a branch per
@@ -150,14 +172,6 @@ SHADELAB_AVX512_BEGIN
 // Depths are rounded as DepthPlane::at rounds them (no contraction into FMAs): the image is
 // the scalar loops' bit for bit. Returns the fragment list's length (0 when the rows write
 // the colours).
-// What the vector rows do with the pixels that pass: append them to the fragment list, or
-// write an opaque flat triangle's colour into the tile (what emitFragments would do with the
-// list). (Gouraud colours computed in the rows, all 16 lanes, measured slower than the
-// list's compacted lanes: 20k gouraud 9%.)
-enum class BoxOutput { FragmentList, FlatColor };
-
-static_assert(kFragmentListSlack >= 16, "the vector rows store 16 fragment-list entries at a time");
-
 template <int Vectors, BoxOutput Output>
 __attribute__((hot, SHADELAB_AVX512_EXACT)) int boxRowsFragments(const SetupTriangle& tri, const EdgeEquations& e,
                                                                 const DepthPlane& zPlane, std::int64_t sampleX,
@@ -195,7 +209,6 @@ __attribute__((hot, SHADELAB_AVX512_EXACT)) int boxRowsFragments(const SetupTria
     centreDX[v] = _mm512_add_epi32(_mm512_set1_epi32(std::int32_t(std::int64_t(c0) * kSubpixelOne + kHalfPixel - tri.x[0])),
                                    _mm512_slli_epi32(column, kSubpixelBits));
   }
-  const __m128i ones = _mm_set1_epi8(1);
   const __m512 flat = _mm512_broadcast_f32x4(_mm_loadu_ps(&flatColor.x));  // four pixels
   int n = 0;
   for (int r = r0; r <= r1; ++r) {
@@ -224,14 +237,7 @@ __attribute__((hot, SHADELAB_AVX512_EXACT)) int boxRowsFragments(const SetupTria
         tile.fragments += std::uint64_t(__builtin_popcount(pass));
         continue;
       }
-      // Appended in column order (compressed in registers, stored whole: the lists have room).
-      _mm256_storeu_si256(reinterpret_cast<__m256i*>(&tile.fragPixel[std::size_t(n)]),
-                          _mm512_cvtepi32_epi16(_mm512_maskz_compress_epi32(
-                              pass, _mm512_add_epi32(pixel0[v], _mm512_set1_epi32(row)))));
-      _mm512_storeu_si512(&tile.fragDX[std::size_t(n)], _mm512_maskz_compress_epi32(pass, centreDX[v]));
-      _mm512_storeu_si512(&tile.fragDY[std::size_t(n)], dY);
-      _mm_storeu_si128(reinterpret_cast<__m128i*>(&tile.fragMask[std::size_t(n)]), ones);
-      n += __builtin_popcount(pass);
+      n = appendFragments(tile, n, pass, _mm512_add_epi32(pixel0[v], _mm512_set1_epi32(row)), centreDX[v], dY);
     }
   }
   return n;
@@ -281,7 +287,6 @@ __attribute__((hot, SHADELAB_AVX512_EXACT)) int boxStackedRowsFragments(const Se
   const __m512i centreDX = _mm512_add_epi32(
       _mm512_set1_epi32(std::int32_t(std::int64_t(c0) * kSubpixelOne + kHalfPixel - tri.x[0])),
       _mm512_slli_epi32(column, kSubpixelBits));
-  const __m128i ones = _mm_set1_epi8(1);
   const __m512 flat = _mm512_broadcast_f32x4(_mm_loadu_ps(&flatColor.x));  // four pixels
   int n = 0;
   for (int r = r0; r <= r1; r += Rows) {
@@ -333,12 +338,7 @@ __attribute__((hot, SHADELAB_AVX512_EXACT)) int boxStackedRowsFragments(const Se
     }
     const __m512i dYCentre = _mm512_add_epi32(
         _mm512_set1_epi32(std::int32_t(std::int64_t(r) * kSubpixelOne + kHalfPixel - tri.y[0])), subY);
-    _mm256_storeu_si256(reinterpret_cast<__m256i*>(&tile.fragPixel[std::size_t(n)]),
-                        _mm512_cvtepi32_epi16(_mm512_maskz_compress_epi32(pass, _mm512_add_epi32(pixel0, _mm512_set1_epi32(row)))));
-    _mm512_storeu_si512(&tile.fragDX[std::size_t(n)], _mm512_maskz_compress_epi32(pass, centreDX));
-    _mm512_storeu_si512(&tile.fragDY[std::size_t(n)], _mm512_maskz_compress_epi32(pass, dYCentre));
-    _mm_storeu_si128(reinterpret_cast<__m128i*>(&tile.fragMask[std::size_t(n)]), ones);
-    n += __builtin_popcount(pass);
+    n = appendFragments(tile, n, pass, _mm512_add_epi32(pixel0, _mm512_set1_epi32(row)), centreDX, dYCentre);
   }
   return n;
 }
@@ -402,11 +402,7 @@ __attribute__((hot)) void rasterizeTiled(const FrameContext& frame, const Triang
         record(c, r, 1u);
       }
     }
-    if (n > 0 && replacesColor(frame, *source.step, tile) && !textured && !frame.depthLight && !source.clipped()) {
-      emitFewFragments(frame, source, tri, tile, n);
-      return;
-    }
-    if (n > 0) emitFragments(frame, source, tri, tile, n);
+    if (n > 0) emitFewFragments(frame, source, tri, tile, n);
     return;
   }
 
@@ -593,10 +589,8 @@ __attribute__((hot)) void rasterizeTiled(const FrameContext& frame, const Triang
         }
       }
     }
-    if (n > 0 && replacesColor(frame, *source.step, tile) && !textured && !frame.depthLight && !source.clipped()) {
-      emitFewFragments(frame, source, tri, tile, n);
-      return;
-    }
+    if (n > 0) emitFewFragments(frame, source, tri, tile, n);
+    return;
   } else {
     // Edge function offsets from the pixel's corner to each sample.
     std::array<std::array<std::int64_t, 3>, kMaxSamples> sampleOffset{};
