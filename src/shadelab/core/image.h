@@ -8,12 +8,6 @@
 #include <glm/vec3.hpp>
 
 #include <cstddef>
-#include <cstdint>
-#include <cstring>
-#include <memory>
-#include <new>
-#include <type_traits>
-#include <utility>
 #include <vector>
 
 namespace shadelab {

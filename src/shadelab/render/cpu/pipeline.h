@@ -219,7 +219,7 @@ struct FrameContext {
   bool perspective = true;  // interpolation
   RasterStrategy strategy = RasterStrategy::Tiled;
   bool countWrites = false;
-  bool avx512 = false;  // the kernels run AVX-512 (shadeKernelIsa): the tiled rasterizer's small boxes too
+  bool avx512 = false;  // the kernels run AVX-512 (shadeKernelIsa): so do the vertex stage and the vector rows
   ShadeFrameConstants view{};
   glm::mat4 clipFromWorld{1.0f};    // the camera's, or a shadow layer's
   glm::vec4 clearColor{0.0f};       // the background (alpha 0); shadow pass: depth 1
