@@ -384,6 +384,84 @@ TEST(CpuBackend, EveryKernelInstructionSetRendersTheSameImage) {
   EXPECT_GE(others, 2);  // at least the baseline set besides the native one, for both shadings
 }
 
+// The AVX-512 setup of 16 triangles at a time (setup.cpp, setupBlock16) makes the setup
+// triangles the scalar path makes: the same survivors in the same order (flat colours are
+// per survivor), write counts and fragments, and the same image up to the kernels' own
+// rounding (as above). Tiny and larger triangles of two interpenetrating spheres, triangles
+// whose area2 exceeds 32 bits, a floor through the near plane (clipped lanes inside the
+// blocks), a translucent sphere (front faces culled in its first step), both cull modes.
+TEST(CpuBackend, VectorSetupMakesTheScalarSetupsTriangles) {
+  const std::string native = cpuKernelIsa();
+  if (!selectShadeKernels("avx512")) GTEST_SKIP() << "this CPU has no AVX-512";
+  scene::Camera cam;
+  cam.position = glm::vec3(0.3f, 0.4f, 4.0f);
+  cam.fovY = 50.0f;
+  cam.near = 0.5f;
+  scene::PreparedScene s = makeScene(320, 240, cam);
+  s.render.background = glm::vec3(0.1f, 0.2f, 0.3f);
+  scene::Material m;
+  m.model = shading::MODEL_BLINN_PHONG;
+  addMesh(s, geometry::uvSphere(1.0f, 90, 180), m);  // mostly tiny triangles: 2-3 pixels a side
+  addMesh(s, geometry::uvSphere(0.8f, 30, 60), m, glm::translate(glm::mat4(1.0f), glm::vec3(0.9f, 0.3f, 0.2f)));
+  addMesh(s, geometry::plane(30.0f, 4), m,  // 32 triangles behind, each of area2 above 2^33
+          glm::translate(glm::mat4(1.0f), glm::vec3(0.0f, 0.0f, -3.0f)) *
+              glm::rotate(glm::mat4(1.0f), glm::radians(80.0f), glm::vec3(1.0f, 0.0f, 0.0f)));
+  addMesh(s, geometry::plane(40.0f, 12), m, glm::translate(glm::mat4(1.0f), glm::vec3(0.0f, -1.2f, 0.0f)));
+  scene::Material glass = m;
+  glass.opacity = 0.5f;
+  addMesh(s, geometry::uvSphere(0.5f, 40, 80), glass, glm::translate(glm::mat4(1.0f), glm::vec3(-1.2f, 0.2f, 1.0f)));
+  s.shadingLights.push_back(pointLight(glm::vec3(2.0f, 3.0f, 2.0f)));
+  for (Shading shading : {Shading::Flat, Shading::Gouraud}) {
+    for (scene::CullMode cull : {scene::CullMode::Back, scene::CullMode::None}) {
+      s.render.shading = shading;
+      s.render.cull = cull;
+      const std::string what = std::string(scene::toString(shading)) + ", cull " + std::string(scene::toString(cull));
+      ASSERT_TRUE(selectShadeKernels("avx512"));
+      const RenderResult vector = render(s, RasterStrategy::Tiled, 2, true);
+      ASSERT_TRUE(selectShadeKernels("x86-64"));
+      const RenderResult scalar = render(s, RasterStrategy::Tiled, 2, true);
+      EXPECT_TRUE(identical(vector.writeCounts, scalar.writeCounts)) << what;
+      EXPECT_EQ(vector.stats.trianglesDrawn, scalar.stats.trianglesDrawn) << what;
+      EXPECT_EQ(vector.stats.fragmentInvocations, scalar.stats.fragmentInvocations) << what;
+      EXPECT_GT(vector.stats.trianglesDrawn, 10000u) << what;
+      float maxDiff = 0.0f;
+      for (std::size_t i = 0; i < vector.image.pixels().size(); ++i)
+        for (int k = 0; k < 4; ++k)
+          maxDiff = std::max(maxDiff, std::abs(vector.image.pixels()[i][k] - scalar.image.pixels()[i][k]));
+      EXPECT_LE(maxDiff, 2e-5f) << what;
+    }
+  }
+  // Edges through pixel centres, where the top-left rule decides: a grid of squares with
+  // corners on pixel centres, split along alternating diagonals, 2 pixels (tiny triangles)
+  // and 10 pixels a side; every pixel of the grid written once.
+  for (float cell : {2.0f, 10.0f}) {
+    scene::PreparedScene grid = makeScene(64, 64, pixelCamera(64));
+    grid.render.shading = Shading::Flat;
+    grid.render.cull = scene::CullMode::None;
+    const int n = int(60.0f / cell);
+    std::vector<glm::vec3> p;
+    for (int j = 0; j < n; ++j)
+      for (int i = 0; i < n; ++i) {
+        const float x0 = 2.5f - 32.0f + cell * float(i), y0 = 2.5f - 32.0f + cell * float(j);
+        const glm::vec3 a(x0, y0, 0), b(x0 + cell, y0, 0), c(x0 + cell, y0 + cell, 0), d(x0, y0 + cell, 0);
+        if ((i + j) % 2 == 0) p.insert(p.end(), {a, b, c, a, c, d});
+        else p.insert(p.end(), {a, b, d, b, c, d});
+      }
+    addMesh(grid, triangles(p), emissiveMaterial(glm::vec3(1.0f)));
+    ASSERT_TRUE(selectShadeKernels("avx512"));
+    const RenderResult vector = render(grid, RasterStrategy::Tiled, 1, true);
+    ASSERT_TRUE(selectShadeKernels("x86-64"));
+    const RenderResult scalar = render(grid, RasterStrategy::Tiled, 1, true);
+    EXPECT_TRUE(identical(vector.writeCounts, scalar.writeCounts)) << cell;
+    const int side = int(cell) * n;
+    EXPECT_EQ(vector.stats.fragmentInvocations, std::uint64_t(side * side)) << cell;
+    float most = 0.0f;
+    for (const glm::vec4& w : vector.writeCounts.pixels()) most = std::max(most, w.x);
+    EXPECT_EQ(most, 1.0f) << cell;
+  }
+  ASSERT_TRUE(selectShadeKernels(native));
+}
+
 TEST(CpuBackend, SameImageForAnyThreadCount) {
   // renderCPU honours the requested count even beyond the hardware's.
   for (int samples : {1, 8}) {

@@ -36,6 +36,7 @@
 #include <cmath>
 #include <cstdint>
 #include <memory>
+#include <type_traits>
 #include <vector>
 
 #if defined(__SSE2__)
@@ -120,20 +121,24 @@ inline constexpr std::int32_t kOutsideWindow = INT32_MIN;
 // at most 4 x 4 pixels: most triangles of a dense mesh) has its coverage found in setup:
 // bit 4 r + c of `coverage` is the pixel (colMin + c, rowMin + r), and the rasterizer tests
 // only the depths of those. Otherwise coverage is 0 and the rasterizer finds it.
+//
+// Trivial (no member initializers): setup writes every member of a triangle it keeps, in
+// place in its arena, which then grows without a fill.
 inline constexpr int kTinyBox = 4;                     // pixels per side of a tiny triangle's box at most
 inline constexpr std::int32_t kTinyExtent = 8 * 256;   // the most its vertices span, 1/256 pixel (exclusive)
 struct SetupTriangle {
-  std::array<std::int32_t, 3> x{}, y{};      // snapped window coordinates (1/256 pixel, y up)
-  std::array<std::int8_t, 3> threshold{};    // covered iff E_i >= threshold_i: 0 on top/left edges, 1 otherwise
-  std::uint16_t coverage = 0;                // a tiny triangle's covered pixels (above)
-  std::int64_t area2 = 0;
-  std::int32_t colMin = 0, colMax = -1;      // pixels whose samples may be covered, inclusive
-  std::int32_t rowMin = 0, rowMax = -1;      // GL rows (0 = bottom)
-  std::array<float, 3> z{};                  // z_w
-  std::array<float, 3> invW{};               // 1 / w_clip
-  std::array<std::uint32_t, 3> vertex{};     // unclipped: frame vertex indices, in this order
+  std::array<std::int32_t, 3> x, y;      // snapped window coordinates (1/256 pixel, y up)
+  std::array<std::int8_t, 3> threshold;  // covered iff E_i >= threshold_i: 0 on top/left edges, 1 otherwise
+  std::uint16_t coverage;                // a tiny triangle's covered pixels (above)
+  std::int64_t area2;
+  std::int32_t colMin, colMax;           // pixels whose samples may be covered, inclusive
+  std::int32_t rowMin, rowMax;           // GL rows (0 = bottom)
+  std::array<float, 3> z;                // z_w
+  std::array<float, 3> invW;             // 1 / w_clip
+  std::array<std::uint32_t, 3> vertex;   // unclipped: frame vertex indices, in this order
 };
 static_assert(sizeof(SetupTriangle) == 96, "a survivor's setup triangle is 96 bytes (the memory note above)");
+static_assert(std::is_trivially_default_constructible_v<SetupTriangle>);
 
 // Per draw step: what the step draws and the constants of the lighting sum.
 struct StepShading {

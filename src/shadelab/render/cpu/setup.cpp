@@ -12,6 +12,8 @@
 #include <algorithm>
 #include <atomic>
 #include <cmath>
+#include <cstddef>
+#include <cstring>
 
 namespace shadelab::render::cpu {
 
@@ -125,6 +127,186 @@ __attribute__((always_inline)) inline bool setupTriangleInline(const FrameContex
   return true;
 }
 
+
+#if defined(SHADELAB_AVX512_PATHS)
+SHADELAB_AVX512_BEGIN
+// setupTriangleInline for 16 consecutive triangles at once where it is simple, which it is
+// for nearly every triangle of a mesh seen whole: one sample per pixel, the three vertices in
+// the window, a front face that the cull mode keeps (no swap), and either tiny (its coverage
+// found here, in 32-bit integers as tinyCoverage) or a box of more than 8 pixels (kept
+// without a sample test). Such a lane's setup triangle is made here, bit for bit the scalar
+// path's; a lane whose triangle is culled, has zero area or covers no sample is dropped; any
+// other lane is left to the scalar path. There is no branch per triangle: on a dense mesh,
+// whether a triangle faces the eye and covers a pixel's sample changes from one triangle to
+// the next (the scalar loop took 10 ns a triangle of the 2M-triangle sphere).
+struct SetupBlock {
+  // Lane l's setup triangle: its 32-bit words word[0..23][l] in SetupTriangle's layout, and
+  // its tile rectangle (ChunkBuilder::keepLast) in word[24][l].
+  alignas(64) std::uint32_t word[25][16];
+  std::uint32_t kept = 0;    // lanes set up here
+  std::uint32_t scalar = 0;  // lanes for the scalar path
+};
+// SetupTriangle's words, as SetupBlock holds them.
+static_assert(offsetof(SetupTriangle, x) == 0 && offsetof(SetupTriangle, y) == 12 &&
+              offsetof(SetupTriangle, threshold) == 24 && offsetof(SetupTriangle, coverage) == 28 &&
+              offsetof(SetupTriangle, area2) == 32 && offsetof(SetupTriangle, colMin) == 40 &&
+              offsetof(SetupTriangle, colMax) == 44 && offsetof(SetupTriangle, rowMin) == 48 &&
+              offsetof(SetupTriangle, rowMax) == 52 && offsetof(SetupTriangle, z) == 56 &&
+              offsetof(SetupTriangle, invW) == 68 && offsetof(SetupTriangle, vertex) == 80);
+
+__attribute__((SHADELAB_AVX512_EXACT)) void setupBlock16(const FrameContext& frame, const std::uint32_t* indices,
+                                                        std::uint32_t base, CullFace cull, SetupBlock& out) {
+  SHADELAB_AVX512_EXACT_BODY
+  const WindowVertex* window = frame.window.data();
+  const __m512i zero = _mm512_setzero_si512(), one = _mm512_set1_epi32(1);
+  // The three corners' frame indices: elements 3 l + k of the 48, as windowVertices16 deinterleaves.
+  const __m512i lane = _mm512_setr_epi32(0, 1, 2, 3, 4, 5, 6, 7, 8, 9, 10, 11, 12, 13, 14, 15);
+  const __m512i three = _mm512_mullo_epi32(lane, _mm512_set1_epi32(3));
+  const __m512i ia = _mm512_loadu_si512(indices), ib = _mm512_loadu_si512(indices + 16), ic = _mm512_loadu_si512(indices + 32);
+  __m512i vertex[3], x[3], y[3], z[3], invW[3];
+  __mmask16 outside = 0;
+  for (int k = 0; k < 3; ++k) {
+    const __m512i e = _mm512_add_epi32(three, _mm512_set1_epi32(k));
+    const __m512i ab = _mm512_permutex2var_epi32(ia, e, ib);
+    const __mmask16 fromC = _mm512_cmpge_epi32_mask(e, _mm512_set1_epi32(32));
+    vertex[k] = _mm512_add_epi32(_mm512_mask_permutexvar_epi32(ab, fromC, _mm512_sub_epi32(e, _mm512_set1_epi32(32)), ic),
+                                 _mm512_set1_epi32(std::int32_t(base)));
+    // The 16 window vertices, four to a vector (no gathers: they cost about 50 cycles each
+    // here): q[j] holds the vertex of triangle 4 L + j in its 128-bit lane L, so that the
+    // transpose below puts triangle l's in lane l.
+    __m512i q[4];
+    for (int j = 0; j < 4; ++j) {
+      const auto at = [&](int l) {
+        return _mm_loadu_si128(reinterpret_cast<const __m128i*>(&window[base + indices[3 * l + k]]));
+      };
+      q[j] = _mm512_castsi128_si512(at(j));
+      q[j] = _mm512_inserti32x4(q[j], at(4 + j), 1);
+      q[j] = _mm512_inserti32x4(q[j], at(8 + j), 2);
+      q[j] = _mm512_inserti32x4(q[j], at(12 + j), 3);
+    }
+    const __m512i t0 = _mm512_unpacklo_epi32(q[0], q[1]), t1 = _mm512_unpackhi_epi32(q[0], q[1]);
+    const __m512i t2 = _mm512_unpacklo_epi32(q[2], q[3]), t3 = _mm512_unpackhi_epi32(q[2], q[3]);
+    x[k] = _mm512_unpacklo_epi64(t0, t2);
+    y[k] = _mm512_unpackhi_epi64(t0, t2);
+    z[k] = _mm512_unpacklo_epi64(t1, t3);
+    invW[k] = _mm512_unpackhi_epi64(t1, t3);
+    outside |= _mm512_cmpeq_epi32_mask(x[k], _mm512_set1_epi32(kOutsideWindow));
+  }
+  // area2 = (x1 - x0)(y2 - y0) - (x2 - x0)(y1 - y0) in 64 bits (the guard band keeps the
+  // differences below 2^23): even lanes from the even words, odd from the odd ones; then its
+  // low and high words, lane by lane.
+  const __m512i ax = _mm512_sub_epi32(x[1], x[0]), ay = _mm512_sub_epi32(y[2], y[0]);
+  const __m512i bx = _mm512_sub_epi32(x[2], x[0]), by = _mm512_sub_epi32(y[1], y[0]);
+  const __m512i even = _mm512_sub_epi64(_mm512_mul_epi32(ax, ay), _mm512_mul_epi32(bx, by));
+  const __m512i odd = _mm512_sub_epi64(_mm512_mul_epi32(_mm512_srli_epi64(ax, 32), _mm512_srli_epi64(ay, 32)),
+                                       _mm512_mul_epi32(_mm512_srli_epi64(bx, 32), _mm512_srli_epi64(by, 32)));
+  const __m512i areaLo = _mm512_mask_blend_epi32(0xaaaa, even, _mm512_slli_epi64(odd, 32));
+  const __m512i areaHi = _mm512_mask_blend_epi32(0xaaaa, _mm512_srli_epi64(even, 32), odd);
+  const __mmask16 inside = ~outside;
+  const __mmask16 negative = _mm512_cmplt_epi32_mask(areaHi, zero);
+  const __mmask16 nonZero = _mm512_cmpneq_epi32_mask(_mm512_or_si512(areaLo, areaHi), zero);
+  const __mmask16 front = nonZero & ~negative, back = negative;
+  __mmask16 culled = inside & ~nonZero;
+  if (cull == CullFace::Back) culled |= inside & back;
+  if (cull == CullFace::Front) culled |= inside & front;
+  __mmask16 candidate = cull == CullFace::Front ? 0 : __mmask16(inside & front);
+  // The box of pixels whose sample may be covered.
+  const __m512i xmin = _mm512_min_epi32(_mm512_min_epi32(x[0], x[1]), x[2]);
+  const __m512i xmax = _mm512_max_epi32(_mm512_max_epi32(x[0], x[1]), x[2]);
+  const __m512i ymin = _mm512_min_epi32(_mm512_min_epi32(y[0], y[1]), y[2]);
+  const __m512i ymax = _mm512_max_epi32(_mm512_max_epi32(y[0], y[1]), y[2]);
+  const __m512i colMin = _mm512_max_epi32(
+      zero, _mm512_srai_epi32(_mm512_add_epi32(xmin, _mm512_set1_epi32(kSubpixelOne - 1 - frame.sampleMaxX)), kSubpixelBits));
+  const __m512i colMax = _mm512_min_epi32(_mm512_set1_epi32(frame.width - 1),
+                                          _mm512_srai_epi32(_mm512_sub_epi32(xmax, _mm512_set1_epi32(frame.sampleMinX)), kSubpixelBits));
+  const __m512i rowMin = _mm512_max_epi32(
+      zero, _mm512_srai_epi32(_mm512_add_epi32(ymin, _mm512_set1_epi32(kSubpixelOne - 1 - frame.sampleMaxY)), kSubpixelBits));
+  const __m512i rowMax = _mm512_min_epi32(_mm512_set1_epi32(frame.height - 1),
+                                          _mm512_srai_epi32(_mm512_sub_epi32(ymax, _mm512_set1_epi32(frame.sampleMinY)), kSubpixelBits));
+  const __mmask16 empty = _mm512_cmpgt_epi32_mask(colMin, colMax) | _mm512_cmpgt_epi32_mask(rowMin, rowMax);
+  culled |= candidate & empty;
+  candidate &= ~empty;
+  const __m512i columns = _mm512_sub_epi32(colMax, colMin), rows = _mm512_sub_epi32(rowMax, rowMin);  // less one
+  const __m512i extent = _mm512_set1_epi32(kTinyExtent), boxLimit = _mm512_set1_epi32(kTinyBox);
+  const __mmask16 tiny = candidate & _mm512_cmplt_epi32_mask(_mm512_sub_epi32(xmax, xmin), extent) &
+                         _mm512_cmplt_epi32_mask(_mm512_sub_epi32(ymax, ymin), extent) &
+                         _mm512_cmplt_epi32_mask(columns, boxLimit) & _mm512_cmplt_epi32_mask(rows, boxLimit);
+  const __m512i boxPixels = _mm512_mullo_epi32(_mm512_add_epi32(columns, one), _mm512_add_epi32(rows, one));
+  const __mmask16 large = candidate & ~tiny & _mm512_cmpgt_epi32_mask(boxPixels, _mm512_set1_epi32(8));
+  out.scalar = ~(tiny | large | culled) & 0xffffu;
+  out.kept = large;
+  if ((tiny | large) == 0) return;
+
+  // Top-left rule (setupTriangleInline): threshold 0 on left (dy < 0) and top (dy == 0,
+  // dx < 0) edges, else 1. Edge i runs from vertex i+1 to vertex i+2.
+  __m512i dx[3], dy[3], threshold[3];
+  for (int i = 0; i < 3; ++i) {
+    dx[i] = _mm512_sub_epi32(x[(i + 2) % 3], x[(i + 1) % 3]);
+    dy[i] = _mm512_sub_epi32(y[(i + 2) % 3], y[(i + 1) % 3]);
+    const __mmask16 topLeft = _mm512_cmplt_epi32_mask(dy[i], zero) |
+                              (_mm512_cmpeq_epi32_mask(dy[i], zero) & _mm512_cmplt_epi32_mask(dx[i], zero));
+    threshold[i] = _mm512_maskz_mov_epi32(~topLeft, one);
+  }
+  __m512i coverage = zero;
+  if (tiny != 0) {
+    // tinyCoverage, 16 triangles at a time: E_i at each of the 4 x 4 pixels from (colMin, rowMin).
+    const __m512i X0 = _mm512_add_epi32(_mm512_slli_epi32(colMin, kSubpixelBits), _mm512_set1_epi32(frame.sampleMinX));
+    const __m512i Y0 = _mm512_add_epi32(_mm512_slli_epi32(rowMin, kSubpixelBits), _mm512_set1_epi32(frame.sampleMinY));
+    __m512i rowE[3], a[3], b[3];
+    for (int i = 0; i < 3; ++i) {
+      const int j = (i + 1) % 3;
+      rowE[i] = _mm512_sub_epi32(_mm512_sub_epi32(_mm512_mullo_epi32(dx[i], _mm512_sub_epi32(Y0, y[j])),
+                                                  _mm512_mullo_epi32(dy[i], _mm512_sub_epi32(X0, x[j]))),
+                                 threshold[i]);  // covered iff >= 0
+      a[i] = _mm512_slli_epi32(_mm512_sub_epi32(zero, dy[i]), kSubpixelBits);
+      b[i] = _mm512_slli_epi32(dx[i], kSubpixelBits);
+    }
+    // The bits of pixels outside: where E_0 | E_1 | E_2 is negative.
+    __m512i outsideBits = zero;
+    for (int r = 0; r < kTinyBox; ++r) {
+      __m512i e[3] = {rowE[0], rowE[1], rowE[2]};
+      for (int c = 0; c < kTinyBox; ++c) {
+        const __mmask16 uncovered = _mm512_movepi32_mask(_mm512_ternarylogic_epi32(e[0], e[1], e[2], 0xfe));
+        outsideBits = _mm512_mask_or_epi32(outsideBits, uncovered, outsideBits, _mm512_set1_epi32(1 << (kTinyBox * r + c)));
+        for (int i = 0; i < 3; ++i) e[i] = _mm512_add_epi32(e[i], a[i]);
+      }
+      for (int i = 0; i < 3; ++i) rowE[i] = _mm512_add_epi32(rowE[i], b[i]);
+    }
+    // The box's columns in each of its rows: ((1 << w) - 1) * (0x1111 & ((1 << 4 h) - 1)).
+    const __m512i columnBits = _mm512_sub_epi32(_mm512_sllv_epi32(one, _mm512_add_epi32(columns, one)), one);
+    const __m512i rowBits = _mm512_and_si512(
+        _mm512_set1_epi32(0x1111), _mm512_sub_epi32(_mm512_sllv_epi32(one, _mm512_slli_epi32(_mm512_add_epi32(rows, one), 2)), one));
+    coverage = _mm512_maskz_andnot_epi32(tiny, outsideBits, _mm512_mullo_epi32(columnBits, rowBits));
+    out.kept |= tiny & _mm512_cmpneq_epi32_mask(coverage, zero);  // the others cover no sample: dropped
+  }
+  if (out.kept == 0) return;
+
+  for (int k = 0; k < 3; ++k) {
+    _mm512_store_si512(out.word[k], x[k]);
+    _mm512_store_si512(out.word[3 + k], y[k]);
+    _mm512_store_si512(out.word[14 + k], z[k]);
+    _mm512_store_si512(out.word[17 + k], invW[k]);
+    _mm512_store_si512(out.word[20 + k], vertex[k]);
+  }
+  _mm512_store_si512(out.word[6], _mm512_or_si512(_mm512_or_si512(threshold[0], _mm512_slli_epi32(threshold[1], 8)),
+                                                  _mm512_slli_epi32(threshold[2], 16)));
+  _mm512_store_si512(out.word[7], coverage);
+  _mm512_store_si512(out.word[8], areaLo);
+  _mm512_store_si512(out.word[9], areaHi);
+  _mm512_store_si512(out.word[10], colMin);
+  _mm512_store_si512(out.word[11], colMax);
+  _mm512_store_si512(out.word[12], rowMin);
+  _mm512_store_si512(out.word[13], rowMax);
+  _mm512_store_si512(out.word[23], zero);
+  static_assert(kTileSize == 64);
+  const __m512i tileColMin = _mm512_srli_epi32(colMin, 6), tileColMax = _mm512_srli_epi32(colMax, 6);  // pixels >= 0
+  const __m512i tileRowMin = _mm512_srli_epi32(rowMin, 6), tileRowMax = _mm512_srli_epi32(rowMax, 6);
+  _mm512_store_si512(out.word[24], _mm512_or_si512(_mm512_or_si512(tileColMin, _mm512_slli_epi32(tileColMax, 8)),
+                                                   _mm512_or_si512(_mm512_slli_epi32(tileRowMin, 16),
+                                                                   _mm512_slli_epi32(tileRowMax, 24))));
+}
+SHADELAB_AVX512_END
+#endif
 }  // namespace
 
 bool setupTriangle(const FrameContext& frame, std::array<WindowVertex, 3> w, std::array<std::uint32_t, 3> indices,
@@ -212,32 +394,68 @@ class ChunkBuilder {
     m_chunk.clipped.clear();
     m_chunk.survivors.reserve(m_chunk.triangleCount);
     m_chunk.tileRects.reserve(m_chunk.triangleCount);
-    const WindowVertex* window = m_frame.window.data();
-    SetupTriangle t;
-    for (std::size_t tri = m_chunk.firstTriangle; tri < m_chunk.firstTriangle + m_chunk.triangleCount; ++tri) {
-      const std::array<std::uint32_t, 3> v = {base + indices[3 * tri], base + indices[3 * tri + 1],
-                                              base + indices[3 * tri + 2]};
-      const std::array<WindowVertex, 3> w = {window[v[0]], window[v[1]], window[v[2]]};
-      if (w[0].x != kOutsideWindow && w[1].x != kOutsideWindow && w[2].x != kOutsideWindow) {
-        if (setupTriangleInline(m_frame, w, v, m_step.cull, t)) {
-          keep(std::uint32_t(tri - m_chunk.firstTriangle), t);
-          // Concurrent chunks may mark a shared vertex: relaxed atomic stores of the same value.
-          if (m_vertexUsed)
-            for (std::uint32_t k : v) std::atomic_ref<std::uint8_t>(m_vertexUsed[k]).store(1, std::memory_order_relaxed);
+    const std::size_t end = m_chunk.firstTriangle + m_chunk.triangleCount;
+    std::size_t tri = m_chunk.firstTriangle;
+#if defined(SHADELAB_AVX512_PATHS)
+    if (m_frame.avx512 && m_frame.samples->count == 1) {
+      SetupBlock block;
+      for (; tri + 16 <= end; tri += 16) {
+        setupBlock16(m_frame, &indices[3 * tri], base, m_step.cull, block);
+        // In submission order: the lanes set up there, and the scalar path's.
+        for (std::uint32_t lanes = block.kept | block.scalar; lanes != 0; lanes &= lanes - 1) {
+          const int l = __builtin_ctz(lanes);
+          if (block.scalar >> l & 1u) setupOne(indices, base, tri + std::size_t(l));
+          else keepBlockLane(block, l, std::uint32_t(tri + std::size_t(l) - m_chunk.firstTriangle));
         }
-      } else {
-        clip(std::uint32_t(tri), v);
       }
     }
+#endif
+    for (; tri < end; ++tri) setupOne(indices, base, tri);
     bin();
   }
 
  private:
-  void keep(std::uint32_t survivor, const SetupTriangle& t) {
+  void setupOne(const std::vector<std::uint32_t>& indices, std::uint32_t base, std::size_t tri) {
+    const WindowVertex* window = m_frame.window.data();
+    const std::array<std::uint32_t, 3> v = {base + indices[3 * tri], base + indices[3 * tri + 1], base + indices[3 * tri + 2]};
+    const std::array<WindowVertex, 3> w = {window[v[0]], window[v[1]], window[v[2]]};
+    if (w[0].x == kOutsideWindow || w[1].x == kOutsideWindow || w[2].x == kOutsideWindow) {
+      clip(std::uint32_t(tri), v);
+      return;
+    }
+    // Set up in place (a copy of a triangle just written is a store-forwarding stall).
+    SetupTriangle& t = m_setups.emplace_back();
+    if (!setupTriangleInline(m_frame, w, v, m_step.cull, t)) {
+      m_setups.pop_back();
+      return;
+    }
+    keepLast(std::uint32_t(tri - m_chunk.firstTriangle));
+    markUsed(v);
+  }
+
+#if defined(SHADELAB_AVX512_PATHS)
+  void keepBlockLane(const SetupBlock& block, int l, std::uint32_t survivor) {
+    auto* t = reinterpret_cast<unsigned char*>(&m_setups.emplace_back());
+#pragma GCC unroll 24
+    for (std::size_t k = 0; k < sizeof(SetupTriangle) / 4; ++k) std::memcpy(t + 4 * k, &block.word[k][l], 4);
     m_chunk.survivors.push_back(survivor);
-    m_setups.push_back(t);
+    m_chunk.tileRects.push_back(block.word[24][l]);
+    markUsed({block.word[20][l], block.word[21][l], block.word[22][l]});
+  }
+#endif
+
+  // Records a survivor whose setup triangle is the arena's last.
+  void keepLast(std::uint32_t survivor) {
+    const SetupTriangle& t = m_setups.back();
+    m_chunk.survivors.push_back(survivor);
     const auto tile = [](std::int32_t pixel) { return std::uint32_t(pixel) / std::uint32_t(kTileSize); };  // pixel >= 0
     m_chunk.tileRects.push_back(tile(t.colMin) | tile(t.colMax) << 8 | tile(t.rowMin) << 16 | tile(t.rowMax) << 24);
+  }
+
+  // Concurrent chunks may mark a shared vertex: relaxed atomic stores of the same value.
+  void markUsed(const std::array<std::uint32_t, 3>& v) {
+    if (std::uint8_t* used = m_vertexUsed)  // a copy: the byte stores could alias the member
+      for (std::uint32_t k : v) std::atomic_ref<std::uint8_t>(used[k]).store(1, std::memory_order_relaxed);
   }
 
   void clip(std::uint32_t triangle, const std::array<std::uint32_t, 3>& v) {
@@ -283,11 +501,11 @@ class ChunkBuilder {
       if (!setupTriangle(m_frame, {w[0], w[std::size_t(k)], w[std::size_t(k + 1)]}, p, m_step.cull, t)) continue;
       for (std::size_t i = 0; i < 3; ++i) ct.varyings[i] = poly[t.vertex[i]].varyings;
       ct.original = triangle;
-      keep(kClippedBit | std::uint32_t(m_chunk.clipped.size()), t);
+      m_setups.push_back(t);
+      keepLast(kClippedBit | std::uint32_t(m_chunk.clipped.size()));
       m_chunk.clipped.push_back(ct);
       // Flat shading reads the original triangle's vertices (the others, harmlessly, shade them too).
-      if (m_vertexUsed)
-        for (std::uint32_t i : v) std::atomic_ref<std::uint8_t>(m_vertexUsed[i]).store(1, std::memory_order_relaxed);
+      markUsed(v);
     }
   }
 
