@@ -160,6 +160,12 @@ struct ClippedTriangle {
   std::uint32_t original = 0;  // the mesh's triangle index
 };
 
+// A buffer written before it is read: not zero-filled when it grows, and a large one on huge
+// pages (core/memory.h: a new 2M-triangle mesh's first frame spent 2.6 ms per MB of the
+// per-vertex arrays in page faults).
+template <class T>
+using LargeArray = std::vector<T, DefaultInitAllocator<T>>;
+
 // A setup chunk: up to kChunkTriangles consecutive triangles of one step. `survivors` are the
 // triangles that may cover a sample, in submission order: the mesh's triangle index, or
 // kClippedBit | index into `clipped`; `setups` their setup triangles, made once for every
@@ -179,18 +185,10 @@ struct Chunk {
   std::vector<ClippedTriangle> clipped;
   std::vector<std::uint32_t> tileRects;   // per survivor: tile rectangle, 4 x 8 bits
   std::vector<std::uint32_t> binOffsets;  // per tile, into binTriangles; tileCount + 1 entries
-  std::vector<std::uint32_t> binTriangles;
+  LargeArray<std::uint32_t> binTriangles;  // written whole before it is read
 };
 
 class ExactShadows;
-
-// A frame's shadows (docs/shadows.md): the maps the shadow pass rendered and what the
-// lookup reads. Built by CpuRenderer only when some light casts shadows.
-// A buffer written before it is read: not zero-filled when it grows, and a large one on huge
-// pages (core/memory.h: a new 2M-triangle mesh's first frame spent 2.6 ms per MB of the
-// per-vertex arrays in page faults).
-template <class T>
-using LargeArray = std::vector<T, DefaultInitAllocator<T>>;
 
 // The setup triangles of the chunks one thread built, one chunk's after another's: densely,
 // so that a large arena is on huge pages without committing memory that no survivor uses
@@ -201,6 +199,8 @@ struct alignas(64) SetupArena {
   LargeArray<SetupTriangle> triangles;
 };
 
+// A frame's shadows (docs/shadows.md): the maps the shadow pass rendered and what the
+// lookup reads. Built by CpuRenderer only when some light casts shadows.
 struct FrameShadows {
   scene::ShadowSetup setup;
   // The map layers in shading::ShadowSampler's layout. Not initialized: the shadow pass
