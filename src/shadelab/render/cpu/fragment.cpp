@@ -86,26 +86,25 @@ AttributePlanes attributePlanes(const SetupTriangle& t, const std::array<Varying
 
 namespace {
 
-// attributePlanes for a count known at compile time: loops over the planes that the compiler
-// vectorizes (each plane's operations are independent and keep their order).
+// attributePlanes for a count known at compile time. Each plane straight from its three
+// values, in registers: through a stack array of the values, which the compiler wrote a
+// double at a time and read two at a time, every triangle paid store-forwarding stalls (the
+// planes were 7% of a 200k-triangle gouraud frame).
 template <int Count>
 void planesBody(const SetupTriangle& t, const std::array<const float*, 3>& v, bool perspective, AttributePlanes& p) {
   const double dx1 = double(t.x[1] - t.x[0]), dy1 = double(t.y[1] - t.y[0]);
   const double dx2 = double(t.x[2] - t.x[0]), dy2 = double(t.y[2] - t.y[0]);
   const double invArea = 1.0 / double(t.area2);
-  constexpr int kPlanes = Count + 1;
-  double q[3][kPlanes];
-  for (std::size_t i = 0; i < 3; ++i) {
-    const double w = perspective ? double(t.invW[i]) : 1.0;
-    for (int k = 0; k < Count; ++k) q[i][k] = double(v[i][k]) * w;
-    q[i][Count] = w;  // used with perspective only
-  }
-  for (int k = 0; k < kPlanes; ++k) {
-    const double d1 = q[1][k] - q[0][k], d2 = q[2][k] - q[0][k];
-    p.q0[k] = q[0][k];
+  const auto plane = [&](int k, double q0, double q1, double q2) {
+    const double d1 = q1 - q0, d2 = q2 - q0;
+    p.q0[k] = q0;
     p.dqdX[k] = (d1 * dy2 - d2 * dy1) * invArea;
     p.dqdY[k] = (d2 * dx1 - d1 * dx2) * invArea;
-  }
+  };
+  const double w0 = perspective ? double(t.invW[0]) : 1.0, w1 = perspective ? double(t.invW[1]) : 1.0,
+               w2 = perspective ? double(t.invW[2]) : 1.0;
+  for (int k = 0; k < Count; ++k) plane(k, double(v[0][k]) * w0, double(v[1][k]) * w1, double(v[2][k]) * w2);
+  plane(Count, w0, w1, w2);  // used with perspective only
 }
 
 }  // namespace
