@@ -140,9 +140,12 @@ SHADELAB_AVX512_BEGIN
 // whether a triangle faces the eye and covers a pixel's sample changes from one triangle to
 // the next (the scalar loop took 10 ns a triangle of the 2M-triangle sphere).
 struct SetupBlock {
-  // Lane l's setup triangle: its 32-bit words word[0..23][l] in SetupTriangle's layout, and
-  // its tile rectangle (ChunkBuilder::keepLast) in word[24][l].
-  alignas(64) std::uint32_t word[25][16];
+  // Lane l = 4 L + j's setup triangle in SetupTriangle's layout, 16 bytes at a time: its
+  // words 4 g .. 4 g + 3 are piece[g][j][4 L .. 4 L + 3] (a transpose of the lanes' words, so
+  // that a kept lane is copied in six 16-byte moves instead of 24 of 4 bytes).
+  alignas(64) std::uint32_t piece[6][4][16];
+  alignas(64) std::uint32_t vertex[3][16];  // its frame vertex indices
+  alignas(64) std::uint32_t tileRect[16];   // its tile rectangle (ChunkBuilder::keepLast)
   std::uint32_t kept = 0;    // lanes set up here
   std::uint32_t scalar = 0;  // lanes for the scalar path
 };
@@ -281,27 +284,27 @@ __attribute__((SHADELAB_AVX512_EXACT)) void setupBlock16(const FrameContext& fra
   }
   if (out.kept == 0) return;
 
-  for (int k = 0; k < 3; ++k) {
-    _mm512_store_si512(out.word[k], x[k]);
-    _mm512_store_si512(out.word[3 + k], y[k]);
-    _mm512_store_si512(out.word[14 + k], z[k]);
-    _mm512_store_si512(out.word[17 + k], invW[k]);
-    _mm512_store_si512(out.word[20 + k], vertex[k]);
+  const __m512i thresholds =
+      _mm512_or_si512(_mm512_or_si512(threshold[0], _mm512_slli_epi32(threshold[1], 8)), _mm512_slli_epi32(threshold[2], 16));
+  const __m512i word[24] = {x[0],     x[1],    x[2],    y[0],      y[1],   y[2],   thresholds, coverage,
+                            areaLo,   areaHi,  colMin,  colMax,    rowMin, rowMax, z[0],       z[1],
+                            z[2],     invW[0], invW[1], invW[2],   vertex[0], vertex[1], vertex[2], zero};
+  for (int g = 0; g < 6; ++g) {
+    // A 4 x 4 transpose in each 128-bit lane L: p[j] holds words 4 g .. 4 g + 3 of triangle 4 L + j.
+    const __m512i t0 = _mm512_unpacklo_epi32(word[4 * g], word[4 * g + 1]);
+    const __m512i t1 = _mm512_unpackhi_epi32(word[4 * g], word[4 * g + 1]);
+    const __m512i t2 = _mm512_unpacklo_epi32(word[4 * g + 2], word[4 * g + 3]);
+    const __m512i t3 = _mm512_unpackhi_epi32(word[4 * g + 2], word[4 * g + 3]);
+    _mm512_store_si512(out.piece[g][0], _mm512_unpacklo_epi64(t0, t2));
+    _mm512_store_si512(out.piece[g][1], _mm512_unpackhi_epi64(t0, t2));
+    _mm512_store_si512(out.piece[g][2], _mm512_unpacklo_epi64(t1, t3));
+    _mm512_store_si512(out.piece[g][3], _mm512_unpackhi_epi64(t1, t3));
   }
-  _mm512_store_si512(out.word[6], _mm512_or_si512(_mm512_or_si512(threshold[0], _mm512_slli_epi32(threshold[1], 8)),
-                                                  _mm512_slli_epi32(threshold[2], 16)));
-  _mm512_store_si512(out.word[7], coverage);
-  _mm512_store_si512(out.word[8], areaLo);
-  _mm512_store_si512(out.word[9], areaHi);
-  _mm512_store_si512(out.word[10], colMin);
-  _mm512_store_si512(out.word[11], colMax);
-  _mm512_store_si512(out.word[12], rowMin);
-  _mm512_store_si512(out.word[13], rowMax);
-  _mm512_store_si512(out.word[23], zero);
+  for (int k = 0; k < 3; ++k) _mm512_store_si512(out.vertex[k], vertex[k]);
   static_assert(kTileSize == 64);
   const __m512i tileColMin = _mm512_srli_epi32(colMin, 6), tileColMax = _mm512_srli_epi32(colMax, 6);  // pixels >= 0
   const __m512i tileRowMin = _mm512_srli_epi32(rowMin, 6), tileRowMax = _mm512_srli_epi32(rowMax, 6);
-  _mm512_store_si512(out.word[24], _mm512_or_si512(_mm512_or_si512(tileColMin, _mm512_slli_epi32(tileColMax, 8)),
+  _mm512_store_si512(out.tileRect, _mm512_or_si512(_mm512_or_si512(tileColMin, _mm512_slli_epi32(tileColMax, 8)),
                                                    _mm512_or_si512(_mm512_slli_epi32(tileRowMin, 16),
                                                                    _mm512_slli_epi32(tileRowMax, 24))));
 }
@@ -436,11 +439,11 @@ class ChunkBuilder {
 #if defined(SHADELAB_AVX512_PATHS)
   void keepBlockLane(const SetupBlock& block, int l, std::uint32_t survivor) {
     auto* t = reinterpret_cast<unsigned char*>(&m_setups.emplace_back());
-#pragma GCC unroll 24
-    for (std::size_t k = 0; k < sizeof(SetupTriangle) / 4; ++k) std::memcpy(t + 4 * k, &block.word[k][l], 4);
+    static_assert(sizeof(SetupTriangle) == 6 * 16);
+    for (int g = 0; g < 6; ++g) std::memcpy(t + 16 * g, &block.piece[g][l & 3][4 * (l >> 2)], 16);
     m_chunk.survivors.push_back(survivor);
-    m_chunk.tileRects.push_back(block.word[24][l]);
-    markUsed({block.word[20][l], block.word[21][l], block.word[22][l]});
+    m_chunk.tileRects.push_back(block.tileRect[l]);
+    markUsed({block.vertex[0][l], block.vertex[1][l], block.vertex[2][l]});
   }
 #endif
 
