@@ -223,13 +223,15 @@ void emitFragments(const FrameContext& frame, const TriangleSource& source, cons
       // stored (`colors` has kLanes): the kernels' remainder loop is one double division per
       // fragment (200k gouraud 2% faster).
       constexpr int kBlock = kFragmentListSlack;
-      interpolateLanes(planes, &tile.fragDX[std::size_t(first)], &tile.fragDY[std::size_t(first)],
-                       std::min(kLanes, (count + kBlock - 1) / kBlock * kBlock), &colors[0][0]);
+      const int computed = std::min(kLanes, (count + kBlock - 1) / kBlock * kBlock);
       if (direct) {
-        storeLaneColors(colors, &tile.fragPixel[std::size_t(first)], count, tile.color.data());
+        storeGouraudColors(planes, &tile.fragDX[std::size_t(first)], &tile.fragDY[std::size_t(first)], computed, count,
+                           &tile.fragPixel[std::size_t(first)], tile.color.data());
         tile.fragments += std::uint64_t(count);
         continue;
       }
+      interpolateLanes(planes, &tile.fragDX[std::size_t(first)], &tile.fragDY[std::size_t(first)], computed,
+                       &colors[0][0]);
       for (int i = 0; i < count; ++i)
         writeFragment(frame, step, tile, tile.fragPixel[std::size_t(first + i)], tile.fragMask[std::size_t(first + i)],
                       glm::vec3(colors[0][i], colors[1][i], colors[2][i]));

@@ -108,6 +108,8 @@ using InterpolateRowFn = void (*)(const AttributePlanes&, const std::int32_t*, s
 using SpanDepthsFn = void (*)(double, double, double, std::int32_t, int, float*);
 using ResolveRowFn = void (*)(const glm::vec4*, const float*, int, glm::vec4, glm::vec4*);
 using StoreLaneColorsFn = void (*)(const float (*)[kLanes], const std::uint16_t*, int, glm::vec4*);
+using StoreGouraudFn = void (*)(const AttributePlanes&, const std::int32_t*, const std::int32_t*, int, int,
+                               const std::uint16_t*, glm::vec4*);
 
 struct Kernels {
   ShadeFn shade = baseline::shadeLanesBody;
@@ -116,6 +118,7 @@ struct Kernels {
   SpanDepthsFn spanDepths = baseline::spanDepthsBody;
   ResolveRowFn resolveRow = baseline::resolveRowBody;
   StoreLaneColorsFn storeLaneColors = baseline::storeLaneColorsBody;
+  StoreGouraudFn storeGouraud = baseline::storeGouraudBody;
   const char* isa = "x86-64";
 };
 
@@ -130,12 +133,12 @@ bool kernelsFor(std::string_view isa, Kernels& out) {
   if (isa == "avx512" && __builtin_cpu_supports("avx512f") && __builtin_cpu_supports("avx512vl") &&
       __builtin_cpu_supports("avx512bw") && __builtin_cpu_supports("avx512dq")) {
     out = {avx512::shadeLanesBody, avx512::interpolateDispatch, avx512::interpolateRowDispatch, avx512::spanDepthsBody,
-           avx512::resolveRowBody, avx512::storeLaneColorsBody, "avx512"};
+           avx512::resolveRowBody, avx512::storeLaneColorsBody, avx512::storeGouraudBody, "avx512"};
     return true;
   }
   if (isa == "avx2" && __builtin_cpu_supports("avx2") && __builtin_cpu_supports("fma")) {
     out = {avx2::shadeLanesBody, avx2::interpolateDispatch, avx2::interpolateRowDispatch, avx2::spanDepthsBody,
-           avx2::resolveRowBody, avx2::storeLaneColorsBody, "avx2"};
+           avx2::resolveRowBody, avx2::storeLaneColorsBody, avx2::storeGouraudBody, "avx2"};
     return true;
   }
 #endif
@@ -179,6 +182,11 @@ void resolveRow(const glm::vec4* colors, const float* depths, int w, glm::vec4 b
 
 void storeLaneColors(const float (*color)[kLanes], const std::uint16_t* pixels, int n, glm::vec4* out) {
   kernels().storeLaneColors(color, pixels, n, out);
+}
+
+void storeGouraudColors(const AttributePlanes& planes, const std::int32_t* dX, const std::int32_t* dY, int computed,
+                        int n, const std::uint16_t* pixels, glm::vec4* out) {
+  kernels().storeGouraud(planes, dX, dY, computed, n, pixels, out);
 }
 
 const char* shadeKernelIsa() { return kernels().isa; }

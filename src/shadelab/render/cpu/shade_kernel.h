@@ -122,6 +122,12 @@ inline constexpr std::array<std::uint16_t, 16> kFourPixelMask = [] {
 // lanes into a tile's colours, one 16-byte store per pixel.
 void storeLaneColors(const float (*color)[kLanes], const std::uint16_t* pixels, int n, glm::vec4* out);
 
+// interpolateLanes of three colour planes for fragments [0, computed) (computed <= kLanes),
+// then storeLaneColors of the first n of them: gouraud's fragment list into a tile, in one
+// kernel call.
+void storeGouraudColors(const AttributePlanes& planes, const std::int32_t* dX, const std::int32_t* dY, int computed,
+                        int n, const std::uint16_t* pixels, glm::vec4* out);
+
 // The instruction set the kernels run with on this CPU: "avx512", "avx2" or "x86-64".
 const char* shadeKernelIsa();
 

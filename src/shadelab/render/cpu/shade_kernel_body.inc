@@ -132,9 +132,10 @@ SHADELAB_TARGET void shadeLanesBody(const ShadeFrameConstants& f, const ShadeCon
   }
 }
 
+// interpolateBody's loop, inlined into the kernels that call it (with their target).
 template <int Count, bool Perspective>
-SHADELAB_KERNEL void interpolateBody(const AttributePlanes& a, const std::int32_t* dX, const std::int32_t* dY,
-                                            int n, float* out) {
+inline void interpolateValues(const AttributePlanes& a, const std::int32_t* dX, const std::int32_t* dY, int n,
+                              float* out) {
   for (int i = 0; i < n; ++i) {
     const double x = double(dX[i]), y = double(dY[i]);
     if constexpr (Perspective) {
@@ -144,6 +145,12 @@ SHADELAB_KERNEL void interpolateBody(const AttributePlanes& a, const std::int32_
       for (int k = 0; k < Count; ++k) out[k * kLanes + i] = float(a.q0[k] + a.dqdX[k] * x + a.dqdY[k] * y);
     }
   }
+}
+
+template <int Count, bool Perspective>
+SHADELAB_KERNEL void interpolateBody(const AttributePlanes& a, const std::int32_t* dX, const std::int32_t* dY,
+                                            int n, float* out) {
+  interpolateValues<Count, Perspective>(a, dX, dY, n, out);
 }
 
 // interpolateBody along a row (one dY): the dY terms once, then one FMA per value.
@@ -257,8 +264,8 @@ SHADELAB_KERNEL void resolveRowBody(const glm::vec4* colors, const float* depths
 }
 
 // storeLaneColors: four lanes at a time transposed from rows of r, g, b (and 1) to pixels.
-SHADELAB_KERNEL void storeLaneColorsBody(const float (*color)[kLanes], const std::uint16_t* pixels, int n,
-                                         glm::vec4* out) {
+// storeLaneColorsBody's loop, inlined into the kernels that call it.
+inline void storeColors(const float (*color)[kLanes], const std::uint16_t* pixels, int n, glm::vec4* out) {
   int l = 0;
 #if defined(__SSE2__)
   for (; l + 4 <= n; l += 4) {
@@ -272,4 +279,20 @@ SHADELAB_KERNEL void storeLaneColorsBody(const float (*color)[kLanes], const std
   }
 #endif
   for (; l < n; ++l) out[pixels[l]] = glm::vec4(color[0][l], color[1][l], color[2][l], 1.0f);
+}
+
+SHADELAB_KERNEL void storeLaneColorsBody(const float (*color)[kLanes], const std::uint16_t* pixels, int n,
+                                         glm::vec4* out) {
+  storeColors(color, pixels, n, out);
+}
+
+// Gouraud's fragments straight into the tile: interpolateBody of the three colour planes over
+// `computed` fragments, then storeLaneColorsBody of the first n, in one call (one dispatch
+// instead of two, and the colours stay in this kernel).
+SHADELAB_KERNEL void storeGouraudBody(const AttributePlanes& a, const std::int32_t* dX, const std::int32_t* dY,
+                                      int computed, int n, const std::uint16_t* pixels, glm::vec4* out) {
+  alignas(64) float rgb[3][kLanes];
+  if (a.perspective) interpolateValues<3, true>(a, dX, dY, computed, &rgb[0][0]);
+  else interpolateValues<3, false>(a, dX, dY, computed, &rgb[0][0]);
+  storeColors(rgb, pixels, n, out);
 }
