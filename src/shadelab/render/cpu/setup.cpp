@@ -443,7 +443,7 @@ class ChunkBuilder {
     for (int g = 0; g < 6; ++g) std::memcpy(t + 16 * g, &block.piece[g][l & 3][4 * (l >> 2)], 16);
     m_chunk.survivors.push_back(survivor);
     m_chunk.tileRects.push_back(block.tileRect[l]);
-    markUsed({block.vertex[0][l], block.vertex[1][l], block.vertex[2][l]});
+    markUsed(block.vertex[0][l], block.vertex[1][l], block.vertex[2][l]);
   }
 #endif
 
@@ -456,10 +456,14 @@ class ChunkBuilder {
   }
 
   // Concurrent chunks may mark a shared vertex: relaxed atomic stores of the same value.
-  void markUsed(const std::array<std::uint32_t, 3>& v) {
-    if (std::uint8_t* used = m_vertexUsed)  // a copy: the byte stores could alias the member
-      for (std::uint32_t k : v) std::atomic_ref<std::uint8_t>(used[k]).store(1, std::memory_order_relaxed);
+  void markUsed(std::uint32_t a, std::uint32_t b, std::uint32_t c) {
+    if (std::uint8_t* used = m_vertexUsed) {  // a copy: the byte stores could alias the member
+      std::atomic_ref<std::uint8_t>(used[a]).store(1, std::memory_order_relaxed);
+      std::atomic_ref<std::uint8_t>(used[b]).store(1, std::memory_order_relaxed);
+      std::atomic_ref<std::uint8_t>(used[c]).store(1, std::memory_order_relaxed);
+    }
   }
+  void markUsed(const std::array<std::uint32_t, 3>& v) { markUsed(v[0], v[1], v[2]); }
 
   void clip(std::uint32_t triangle, const std::array<std::uint32_t, 3>& v) {
     std::array<ClipVertex, kMaxPolygon> poly{}, tmp{};
