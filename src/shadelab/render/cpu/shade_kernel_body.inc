@@ -289,10 +289,58 @@ SHADELAB_KERNEL void storeLaneColorsBody(const float (*color)[kLanes], const std
 // Gouraud's fragments straight into the tile: interpolateBody of the three colour planes over
 // `computed` fragments, then storeLaneColorsBody of the first n, in one call (one dispatch
 // instead of two, and the colours stay in this kernel).
+#if SHADELAB_STREAM_BYTES == 64 && !defined(__clang__)
+// GCC 12's AVX-512 headers give the unmasked builtins an undefined vector as their unused
+// source, which these warnings report at every use (pipeline.h's SHADELAB_AVX512_BEGIN).
+#pragma GCC diagnostic push
+#pragma GCC diagnostic ignored "-Wuninitialized"
+#pragma GCC diagnostic ignored "-Wmaybe-uninitialized"
+#endif
 SHADELAB_KERNEL void storeGouraudBody(const AttributePlanes& a, const std::int32_t* dX, const std::int32_t* dY,
                                       int computed, int n, const std::uint16_t* pixels, glm::vec4* out) {
+#if SHADELAB_STREAM_BYTES == 64
+  // AVX-512: eight fragments a vector of doubles, only as many vectors as there are
+  // fragments (a small triangle's list has a few: one division instead of the two of a
+  // 16-fragment block), each value fma(dqdY, y, fma(dqdX, x, q0)) as the loop contracts it.
+  (void)computed;
+  const __m128 one = _mm_set1_ps(1.0f);
+  for (int first = 0; first < n; first += 8) {
+    const int count = std::min(8, n - first);
+    const __mmask8 m = __mmask8((1u << count) - 1);
+    const __m512d x = _mm512_cvtepi32_pd(_mm256_maskz_loadu_epi32(m, dX + first));
+    const __m512d y = _mm512_cvtepi32_pd(_mm256_maskz_loadu_epi32(m, dY + first));
+    const auto plane = [&](int k) {
+      return _mm512_fmadd_pd(_mm512_set1_pd(a.dqdY[k]), y, _mm512_fmadd_pd(_mm512_set1_pd(a.dqdX[k]), x, _mm512_set1_pd(a.q0[k])));
+    };
+    __m256 rgb[3];
+    if (a.perspective) {
+      const __m512d inv = _mm512_div_pd(_mm512_set1_pd(1.0), plane(3));  // the unused lanes' x = y = 0: q0 = 1/w_0 > 0
+      for (int k = 0; k < 3; ++k) rgb[k] = _mm512_cvtpd_ps(_mm512_mul_pd(plane(k), inv));
+    } else {
+      for (int k = 0; k < 3; ++k) rgb[k] = _mm512_cvtpd_ps(plane(k));
+    }
+    // Four pixels at a time from rows of r, g, b (storeColors).
+    for (int half = 0; half < 2 && 4 * half < count; ++half) {
+      __m128 r = half ? _mm256_extractf128_ps(rgb[0], 1) : _mm256_castps256_ps128(rgb[0]);
+      __m128 g = half ? _mm256_extractf128_ps(rgb[1], 1) : _mm256_castps256_ps128(rgb[1]);
+      __m128 b = half ? _mm256_extractf128_ps(rgb[2], 1) : _mm256_castps256_ps128(rgb[2]);
+      __m128 w = one;
+      _MM_TRANSPOSE4_PS(r, g, b, w);
+      const std::uint16_t* p = pixels + first + 4 * half;
+      const int left = count - 4 * half;
+      _mm_storeu_ps(&out[p[0]].x, r);
+      if (left > 1) _mm_storeu_ps(&out[p[1]].x, g);
+      if (left > 2) _mm_storeu_ps(&out[p[2]].x, b);
+      if (left > 3) _mm_storeu_ps(&out[p[3]].x, w);
+    }
+  }
+#else
   alignas(64) float rgb[3][kLanes];
   if (a.perspective) interpolateValues<3, true>(a, dX, dY, computed, &rgb[0][0]);
   else interpolateValues<3, false>(a, dX, dY, computed, &rgb[0][0]);
   storeColors(rgb, pixels, n, out);
+#endif
 }
+#if SHADELAB_STREAM_BYTES == 64 && !defined(__clang__)
+#pragma GCC diagnostic pop
+#endif
