@@ -309,15 +309,17 @@ SHADELAB_KERNEL void storeGouraudBody(const AttributePlanes& a, const std::int32
     const __mmask8 m = __mmask8((1u << count) - 1);
     const __m512d x = _mm512_cvtepi32_pd(_mm256_maskz_loadu_epi32(m, dX + first));
     const __m512d y = _mm512_cvtepi32_pd(_mm256_maskz_loadu_epi32(m, dY + first));
-    const auto plane = [&](int k) {
-      return _mm512_fmadd_pd(_mm512_set1_pd(a.dqdY[k]), y, _mm512_fmadd_pd(_mm512_set1_pd(a.dqdX[k]), x, _mm512_set1_pd(a.q0[k])));
-    };
+    // (No lambda here: clang compiles one without the kernel's target.)
+    __m512d value[4];
+    for (int k = 0; k < (a.perspective ? 4 : 3); ++k)
+      value[k] = _mm512_fmadd_pd(_mm512_set1_pd(a.dqdY[k]), y,
+                                 _mm512_fmadd_pd(_mm512_set1_pd(a.dqdX[k]), x, _mm512_set1_pd(a.q0[k])));
     __m256 rgb[3];
     if (a.perspective) {
-      const __m512d inv = _mm512_div_pd(_mm512_set1_pd(1.0), plane(3));  // the unused lanes' x = y = 0: q0 = 1/w_0 > 0
-      for (int k = 0; k < 3; ++k) rgb[k] = _mm512_cvtpd_ps(_mm512_mul_pd(plane(k), inv));
+      const __m512d inv = _mm512_div_pd(_mm512_set1_pd(1.0), value[3]);  // the unused lanes' x = y = 0: q0 = 1/w_0 > 0
+      for (int k = 0; k < 3; ++k) rgb[k] = _mm512_cvtpd_ps(_mm512_mul_pd(value[k], inv));
     } else {
-      for (int k = 0; k < 3; ++k) rgb[k] = _mm512_cvtpd_ps(plane(k));
+      for (int k = 0; k < 3; ++k) rgb[k] = _mm512_cvtpd_ps(value[k]);
     }
     // Four pixels at a time from rows of r, g, b (storeColors).
     for (int half = 0; half < 2 && 4 * half < count; ++half) {
