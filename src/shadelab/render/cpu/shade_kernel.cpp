@@ -15,6 +15,8 @@
 //   -fno-trapping-math (speculating a division that a branch guards) is set below.
 // Neither option changes a result's value; the FMA contraction of the AVX2/AVX-512
 // variants does, by an ulp here and there (the agreement with GL is unaffected).
+// One kernel is written by hand where the compiler's loop does needless work: the AVX-512
+// storeGouraudBody, eight fragments a vector (shade_kernel_body.inc).
 #pragma GCC optimize("no-trapping-math")
 
 #include <array>

@@ -122,9 +122,10 @@ inline constexpr std::array<std::uint16_t, 16> kFourPixelMask = [] {
 // lanes into a tile's colours, one 16-byte store per pixel.
 void storeLaneColors(const float (*color)[kLanes], const std::uint16_t* pixels, int n, glm::vec4* out);
 
-// interpolateLanes of three colour planes for fragments [0, computed) (computed <= kLanes),
-// then storeLaneColors of the first n of them: gouraud's fragment list into a tile, in one
-// kernel call.
+// Gouraud's fragment list into a tile in one kernel call: interpolateLanes of three colour
+// planes, then storeLaneColors of fragments [0, n). A kernel may interpolate up to
+// `computed` fragments (n <= computed <= kLanes; dX and dY must be readable that far), so
+// that it can work in whole vectors; only the first n are stored.
 void storeGouraudColors(const AttributePlanes& planes, const std::int32_t* dX, const std::int32_t* dY, int computed,
                         int n, const std::uint16_t* pixels, glm::vec4* out);
 

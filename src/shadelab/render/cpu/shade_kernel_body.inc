@@ -286,9 +286,6 @@ SHADELAB_KERNEL void storeLaneColorsBody(const float (*color)[kLanes], const std
   storeColors(color, pixels, n, out);
 }
 
-// Gouraud's fragments straight into the tile: interpolateBody of the three colour planes over
-// `computed` fragments, then storeLaneColorsBody of the first n, in one call (one dispatch
-// instead of two, and the colours stay in this kernel).
 #if SHADELAB_STREAM_BYTES == 64 && !defined(__clang__)
 // GCC 12's AVX-512 headers give the unmasked builtins an undefined vector as their unused
 // source, which these warnings report at every use (pipeline.h's SHADELAB_AVX512_BEGIN).
@@ -296,6 +293,9 @@ SHADELAB_KERNEL void storeLaneColorsBody(const float (*color)[kLanes], const std
 #pragma GCC diagnostic ignored "-Wuninitialized"
 #pragma GCC diagnostic ignored "-Wmaybe-uninitialized"
 #endif
+// Gouraud's fragments straight into the tile (storeGouraudColors): interpolateBody of the
+// three colour planes, then storeLaneColorsBody of the first n, in one call (one dispatch
+// instead of two, and the colours stay in this kernel).
 SHADELAB_KERNEL void storeGouraudBody(const AttributePlanes& a, const std::int32_t* dX, const std::int32_t* dY,
                                       int computed, int n, const std::uint16_t* pixels, glm::vec4* out) {
 #if SHADELAB_STREAM_BYTES == 64
