@@ -11,11 +11,13 @@
 // of the previous frame reused.
 //
 // Usage: shadelab_backends_bench [--threads N] [--frames N] [--width W --height H] [--only TEXT]
-//        [--cpu-only]
+//        [--cpu-only] [--model NAME]
 // --threads sets the CPU backend's threads and llvmpipe's (LP_NUM_THREADS, read when the GL
 // context is created); 0 (default) is every hardware thread. --only runs the rows whose
 // "scene/shading" contains TEXT; --cpu-only skips GL and the CPU frames with a new image (for
-// profiling). Prints Markdown.
+// profiling). --model shades with another reflection model (a scene-format name such as
+// "cook-torrance"; default "blinn-phong") with the material's default parameters. Prints
+// Markdown.
 #include <shadelab/geometry/primitives.h>
 #include <shadelab/render/backend.h>
 #include <shadelab/render/cpu/cpu_backend.h>
@@ -49,7 +51,7 @@ const MeshCase kMeshes[] = {{"sphere 2k", 32}, {"sphere 20k", 100}, {"sphere 200
                             {"full-screen quad", 0}};
 const scene::Shading kShadings[] = {scene::Shading::Flat, scene::Shading::Gouraud, scene::Shading::Phong};
 
-scene::PreparedScene makeScene(const MeshCase& mc, scene::Shading shading, int width, int height) {
+scene::PreparedScene makeScene(const MeshCase& mc, scene::Shading shading, int model, int width, int height) {
   scene::PreparedScene s;
   s.render.width = width;
   s.render.height = height;
@@ -73,7 +75,7 @@ scene::PreparedScene makeScene(const MeshCase& mc, scene::Shading shading, int w
   }
   item.mesh = std::make_shared<const geometry::Mesh>(std::move(m));
   item.normalFromObject = glm::inverseTranspose(glm::mat3(item.worldFromObject));
-  item.material.model = shading::MODEL_BLINN_PHONG;
+  item.material.model = model;
   s.items.push_back(std::move(item));
   scene::Light light;
   light.type = shading::LIGHT_POINT;
@@ -119,6 +121,7 @@ int main(int argc, char** argv) {
   int threads = 0, frames = 7, width = 1920, height = 1080;
   std::string only;
   bool cpuOnly = false;
+  int model = shading::MODEL_BLINN_PHONG;
   for (int i = 1; i < argc; i += 2) {
     const std::string a = argv[i];
     if (a == "--cpu-only") {
@@ -129,12 +132,13 @@ int main(int argc, char** argv) {
     const bool hasValue = i + 1 < argc;
     const int v = hasValue ? std::atoi(argv[i + 1]) : 0;
     if (a == "--only" && hasValue) only = argv[i + 1];
+    else if (a == "--model" && hasValue && shading::parseModel(argv[i + 1])) model = *shading::parseModel(argv[i + 1]);
     else if (a == "--threads" && hasValue) threads = v;
     else if (a == "--frames" && hasValue) frames = std::max(1, v);
     else if (a == "--width" && hasValue) width = v;
     else if (a == "--height" && hasValue) height = v;
     else {
-      std::fprintf(stderr, "usage: %s [--threads N] [--frames N] [--width W --height H] [--only TEXT] [--cpu-only]\n",
+      std::fprintf(stderr, "usage: %s [--threads N] [--frames N] [--width W --height H] [--only TEXT] [--cpu-only] [--model NAME]\n",
                    argv[0]);
       return 2;
     }
@@ -163,7 +167,7 @@ int main(int argc, char** argv) {
     for (scene::Shading shading : kShadings) {
       const std::string label = std::string(mc.name) + "/" + std::string(scene::toString(shading));
       if (label.find(only) == std::string::npos) continue;
-      const scene::PreparedScene s = makeScene(mc, shading, width, height);
+      const scene::PreparedScene s = makeScene(mc, shading, model, width, height);
       std::vector<double> glWall, glQuery, glCpu, cpuWall, cpuReuse, cpuCpu;
       render::RenderResult glResult, cpuResult, reused;
       for (int f = 0; f < frames + 2; ++f) {
