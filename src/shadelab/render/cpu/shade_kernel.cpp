@@ -57,6 +57,18 @@ alignas(64) const std::array<float, kLanes> kUnshadowed = [] {
   return a;
 }();
 
+// One byte per lane, all ones, by which lightLanes multiplies each lane's visibility (v * 1
+// is v). GCC sizes a loop's vectors by its narrowest type: with a byte in it, the loop runs
+// 64 lanes an iteration, four AVX-512 vectors (eight AVX2) per operation side by side,
+// instead of 16. An iteration is a chain of square roots, divisions and libmvec calls that
+// waits on their latency; four such chains interleaved overlap (full-screen phong on one
+// thread 12-14% faster, cook-torrance 10%; frameLanes so widened measured 5% slower).
+alignas(64) const std::array<std::uint8_t, kLanes> kByteLaneOnes = [] {
+  std::array<std::uint8_t, kLanes> a{};
+  a.fill(1);
+  return a;
+}();
+
 // Without contraction into FMAs (spanDepthsBody): GCC's optimize attribute; clang ignores it
 // and takes a pragma in the function's body.
 #if defined(__clang__)

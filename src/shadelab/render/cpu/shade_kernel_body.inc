@@ -21,7 +21,7 @@ SHADELAB_KERNEL void lightLanes(const SurfaceMaterial& material, const PunctualL
     const glm::vec3 t(s.values[kLaneT][i], s.values[kLaneT + 1][i], s.values[kLaneT + 2][i]);
     const glm::vec3 bb(b[0][i], b[1][i], b[2][i]);
     const glm::vec3 vv(v[0][i], v[1][i], v[2][i]);
-    const glm::vec3 c = shading::shadeLight(m, l, p, n, t, bb, vv, visibility[i]);
+    const glm::vec3 c = shading::shadeLight(m, l, p, n, t, bb, vv, visibility[i] * float(kByteLaneOnes[i]));
     s.color[0][i] += c.x;
     s.color[1][i] += c.y;
     s.color[2][i] += c.z;
