@@ -263,10 +263,46 @@ SHADELAB_KERNEL void resolveRowBody(const glm::vec4* colors, const float* depths
 #endif
 }
 
-// storeLaneColors: four lanes at a time transposed from rows of r, g, b (and 1) to pixels.
+#if SHADELAB_STREAM_BYTES == 64 && !defined(__clang__)
+// GCC 12's AVX-512 headers give the unmasked builtins an undefined vector as their unused
+// source, which these warnings report at every use (pipeline.h's SHADELAB_AVX512_BEGIN).
+#pragma GCC diagnostic push
+#pragma GCC diagnostic ignored "-Wuninitialized"
+#pragma GCC diagnostic ignored "-Wmaybe-uninitialized"
+#endif
+// storeLaneColors: lanes transposed from rows of r, g, b (and 1) to pixels.
 // storeLaneColorsBody's loop, inlined into the kernels that call it.
-inline void storeColors(const float (*color)[kLanes], const std::uint16_t* pixels, int n, glm::vec4* out) {
+SHADELAB_TARGET inline void storeColors(const float (*color)[kLanes], const std::uint16_t* pixels, int n, glm::vec4* out) {
   int l = 0;
+#if SHADELAB_STREAM_BYTES == 64
+  // AVX-512: 16 lanes of consecutive pixels (a span's, the common case) in four 64-byte
+  // stores, transposed with 16 shuffles (the four-lane loop below takes 32 and 16 stores).
+  const __m256i step = _mm256_setr_epi16(0, 1, 2, 3, 4, 5, 6, 7, 8, 9, 10, 11, 12, 13, 14, 15);
+  for (; l + 16 <= n; l += 16) {
+    const __m256i p = _mm256_loadu_si256(reinterpret_cast<const __m256i*>(pixels + l));
+    const __m256i consecutive = _mm256_add_epi16(_mm256_set1_epi16(std::int16_t(pixels[l])), step);
+    if (_mm256_cmpeq_epi16_mask(p, consecutive) != 0xffff) break;  // the rest four at a time
+    const __m512 r = _mm512_loadu_ps(&color[0][l]), g = _mm512_loadu_ps(&color[1][l]);
+    const __m512 b = _mm512_loadu_ps(&color[2][l]), one = _mm512_set1_ps(1.0f);
+    // In each 128-bit lane k (lanes 4k..4k+3): pj holds pixel 4k + j as (r, g, b, 1).
+    const __m512 rg0 = _mm512_unpacklo_ps(r, g), rg1 = _mm512_unpackhi_ps(r, g);
+    const __m512 b0 = _mm512_unpacklo_ps(b, one), b1 = _mm512_unpackhi_ps(b, one);
+    const __m512 p0 = _mm512_shuffle_ps(rg0, b0, _MM_SHUFFLE(1, 0, 1, 0));
+    const __m512 p1 = _mm512_shuffle_ps(rg0, b0, _MM_SHUFFLE(3, 2, 3, 2));
+    const __m512 p2 = _mm512_shuffle_ps(rg1, b1, _MM_SHUFFLE(1, 0, 1, 0));
+    const __m512 p3 = _mm512_shuffle_ps(rg1, b1, _MM_SHUFFLE(3, 2, 3, 2));
+    // The 4x4 transpose of 128-bit lanes: output k holds lane k of p0..p3.
+    const __m512 t0 = _mm512_shuffle_f32x4(p0, p1, _MM_SHUFFLE(1, 0, 1, 0));
+    const __m512 t1 = _mm512_shuffle_f32x4(p2, p3, _MM_SHUFFLE(1, 0, 1, 0));
+    const __m512 t2 = _mm512_shuffle_f32x4(p0, p1, _MM_SHUFFLE(3, 2, 3, 2));
+    const __m512 t3 = _mm512_shuffle_f32x4(p2, p3, _MM_SHUFFLE(3, 2, 3, 2));
+    float* o = &out[pixels[l]].x;
+    _mm512_storeu_ps(o, _mm512_shuffle_f32x4(t0, t1, _MM_SHUFFLE(2, 0, 2, 0)));
+    _mm512_storeu_ps(o + 16, _mm512_shuffle_f32x4(t0, t1, _MM_SHUFFLE(3, 1, 3, 1)));
+    _mm512_storeu_ps(o + 32, _mm512_shuffle_f32x4(t2, t3, _MM_SHUFFLE(2, 0, 2, 0)));
+    _mm512_storeu_ps(o + 48, _mm512_shuffle_f32x4(t2, t3, _MM_SHUFFLE(3, 1, 3, 1)));
+  }
+#endif
 #if defined(__SSE2__)
   for (; l + 4 <= n; l += 4) {
     __m128 r = _mm_loadu_ps(&color[0][l]), g = _mm_loadu_ps(&color[1][l]), b = _mm_loadu_ps(&color[2][l]);
@@ -286,13 +322,6 @@ SHADELAB_KERNEL void storeLaneColorsBody(const float (*color)[kLanes], const std
   storeColors(color, pixels, n, out);
 }
 
-#if SHADELAB_STREAM_BYTES == 64 && !defined(__clang__)
-// GCC 12's AVX-512 headers give the unmasked builtins an undefined vector as their unused
-// source, which these warnings report at every use (pipeline.h's SHADELAB_AVX512_BEGIN).
-#pragma GCC diagnostic push
-#pragma GCC diagnostic ignored "-Wuninitialized"
-#pragma GCC diagnostic ignored "-Wmaybe-uninitialized"
-#endif
 // Gouraud's fragments straight into the tile (storeGouraudColors): interpolateBody of the
 // three colour planes, then storeLaneColorsBody of the first n, in one call (one dispatch
 // instead of two, and the colours stay in this kernel).

@@ -62,5 +62,48 @@ TEST(ShadeKernel, ResolveRowSelectsColourOrBackgroundByDepth) {
   EXPECT_EQ(shadeKernelIsa(), native);
 }
 
+// storeLaneColors writes lane l's colour, alpha 1, to out[pixels[l]] and nothing else, for
+// every count: runs of consecutive pixels (a span's, which the AVX-512 kernel stores 16 at
+// a time) that start anywhere in a tile row, and pixels that skip or go back (a fragment
+// list's, the four-lane path), alone and after a consecutive run.
+void expectStoreLaneColorsCases() {
+  float color[3][kLanes];
+  for (int l = 0; l < kLanes; ++l)
+    for (int c = 0; c < 3; ++c) color[c][l] = float(100 * c + l) + 0.25f;
+  const glm::vec4 untouched(-7.0f);
+  for (int pattern = 0; pattern < 4; ++pattern) {
+    for (int n = 0; n <= kLanes; ++n) {
+      std::vector<std::uint16_t> pixels(std::size_t(kLanes) + 16);  // readable past n
+      for (int l = 0; l < n; ++l) {
+        int p = 37 + l;                                      // 0: consecutive
+        if (pattern == 1) p = 37 + 2 * l;                    // every other pixel
+        if (pattern == 2) p = l < 20 ? 37 + l : 300 + 3 * l;  // a run, then a jump
+        if (pattern == 3) p = l % 16 == 15 ? 500 + l : 37 + l;  // each 16th lane breaks the run
+        pixels[std::size_t(l)] = std::uint16_t(p);
+      }
+      std::vector<glm::vec4> out(1024, untouched);
+      storeLaneColors(color, pixels.data(), n, out.data());
+      std::vector<glm::vec4> expected(1024, untouched);
+      for (int l = 0; l < n; ++l)
+        expected[pixels[std::size_t(l)]] = glm::vec4(color[0][l], color[1][l], color[2][l], 1.0f);
+      for (std::size_t i = 0; i < out.size(); ++i)
+        ASSERT_EQ(out[i], expected[i]) << "pattern " << pattern << " n " << n << " pixel " << i;
+    }
+  }
+}
+
+TEST(ShadeKernel, StoreLaneColorsWritesEachLanesPixel) {
+  const std::string native = shadeKernelIsa();
+  int sets = 0;
+  for (const char* isa : {"x86-64", "avx2", "avx512"}) {
+    if (!selectShadeKernels(isa)) continue;
+    ++sets;
+    SCOPED_TRACE(isa);
+    expectStoreLaneColorsCases();
+  }
+  ASSERT_TRUE(selectShadeKernels(native));
+  EXPECT_GE(sets, 1);
+}
+
 }  // namespace
 }  // namespace shadelab::render::cpu
