@@ -82,10 +82,14 @@ SL_INLINE float distanceAttenuation(vec3 k, float d) {
 
 // clamp((cos(theta) - cos(outer)) / (cos(inner) - cos(outer)), 0, 1), theta between the spot
 // direction and the ray from the light to the point; a hard edge when inner == outer.
+// Both cases computed and one selected, with no early return: a branch here kept the CPU
+// backend's lane loops of spot lights from vectorizing (the unused quotient of a hard edge
+// divides by zero or less and is discarded).
 SL_INLINE float spotFactor(float cosTheta, float cosInner, float cosOuter) {
   float range = cosInner - cosOuter;
-  if (range <= 0.0f) return cosTheta >= cosOuter ? 1.0f : 0.0f;
-  return sl_saturate((cosTheta - cosOuter) / range);
+  float hard = cosTheta >= cosOuter ? 1.0f : 0.0f;
+  float soft = sl_saturate((cosTheta - cosOuter) / range);
+  return range <= 0.0f ? hard : soft;
 }
 
 // Not for ambient lights.
