@@ -57,6 +57,16 @@ alignas(64) const std::array<float, kLanes> kUnshadowed = [] {
   return a;
 }();
 
+// Zero rows: b of the models without a tangent frame (frameLanes writes zeros there,
+// frameAndLightLanes nothing), and each lane's energy compensation where there is none.
+alignas(64) const float kZeroLanes[3][kLanes] = {};
+
+// Light `light`'s visibility row in `s` (all ones where it casts no shadow).
+inline const float* visibilityRow(const ShadeFrameConstants& f, const ShadeLanes& s, int light) {
+  const int row = f.lightShadow ? f.lightShadow[light] : -1;
+  return row >= 0 ? s.visibility[row] : kUnshadowed.data();
+}
+
 // One byte per lane, all ones, by which lightLanes multiplies each lane's visibility (v * 1
 // is v). GCC sizes a loop's vectors by its narrowest type: with a byte in it, the loop runs
 // 64 lanes an iteration, four AVX-512 vectors (eight AVX2) per operation side by side,

@@ -41,6 +41,76 @@ SHADELAB_TARGET void lightLanesByType(const SurfaceMaterial& m, const PunctualLi
   }
 }
 
+// frameLanes<true, false, false> and lightLanes of the first light in one loop, for a
+// perspective view and a model that reads no tangent frame, without energy compensation
+// (phong's common case): n and V stay in registers instead of going through memory between
+// the two loops, and the colour is written once; with `More` (lights after the first) n
+// and V are stored for them as frameLanes stores them. Each lane's result is the two
+// loops', bit for bit (the same operations on the same values; t and b, which these models
+// do not read, are zero). One light: full-screen phong 5% faster.
+template <int Model, int LightType, bool More>
+SHADELAB_KERNEL void frameAndLightLanes(const ShadeFrameConstants& f, const ShadeConstants& k, ShadeLanes& __restrict s,
+                                        float (*__restrict v)[kLanes], const float* __restrict visibility) {
+  // Copied out of the structures so that the stores below cannot alias them.
+  const glm::vec3 eye = f.eye, towardCamera = f.towardCamera, emissive = k.emissive;
+  const SurfaceMaterial material = k.surface;
+  const PunctualLight light = f.lights[0];
+  for (int i = 0; i < kLanes; ++i) {
+    SurfaceMaterial m = material;
+    m.model = Model;
+    if constexpr (Model == shading::MODEL_COOK_TORRANCE) m.anisotropy = 0.0f;
+    m.energyCompensation = 0.0f;
+    PunctualLight l = light;
+    l.type = LightType;
+    const glm::vec3 p(s.values[kLaneP][i], s.values[kLaneP + 1][i], s.values[kLaneP + 2][i]);
+    const glm::vec3 n =
+        glm::normalize(glm::vec3(s.values[kLaneN][i], s.values[kLaneN + 1][i], s.values[kLaneN + 2][i]));
+    const glm::vec3 vv = shading::viewVector(p, eye, towardCamera, false);
+    const glm::vec3 c = shading::shadeLight(m, l, p, n, glm::vec3(0.0f), glm::vec3(0.0f), vv,
+                                            visibility[i] * float(kByteLaneOnes[i]));
+    if constexpr (More) {
+      s.values[kLaneN][i] = n.x;
+      s.values[kLaneN + 1][i] = n.y;
+      s.values[kLaneN + 2][i] = n.z;
+      v[0][i] = vv.x;
+      v[1][i] = vv.y;
+      v[2][i] = vv.z;
+    }
+    s.color[0][i] = emissive.x + c.x;
+    s.color[1][i] = emissive.y + c.y;
+    s.color[2][i] = emissive.z + c.z;
+  }
+}
+
+template <int Model, bool More>
+SHADELAB_TARGET bool frameAndLightByType(const ShadeFrameConstants& f, const ShadeConstants& k, ShadeLanes& s,
+                                         float (*v)[kLanes], const float* vis) {
+  switch (f.lights[0].type) {
+    case shading::LIGHT_AMBIENT: frameAndLightLanes<Model, shading::LIGHT_AMBIENT, More>(f, k, s, v, vis); return true;
+    case shading::LIGHT_DIRECTIONAL: frameAndLightLanes<Model, shading::LIGHT_DIRECTIONAL, More>(f, k, s, v, vis); return true;
+    case shading::LIGHT_POINT: frameAndLightLanes<Model, shading::LIGHT_POINT, More>(f, k, s, v, vis); return true;
+    case shading::LIGHT_SPOT: frameAndLightLanes<Model, shading::LIGHT_SPOT, More>(f, k, s, v, vis); return true;
+    default: return false;
+  }
+}
+
+// frameAndLightLanes where it applies (the caller has checked the frame and compensation):
+// false, and nothing done, for another model or light type.
+template <bool More>
+SHADELAB_TARGET bool frameAndLightByModel(const ShadeFrameConstants& f, const ShadeConstants& k, ShadeLanes& s,
+                                          float (*v)[kLanes], const float* vis) {
+  switch (k.surface.model) {
+    case shading::MODEL_LAMBERT: return frameAndLightByType<shading::MODEL_LAMBERT, More>(f, k, s, v, vis);
+    case shading::MODEL_PHONG: return frameAndLightByType<shading::MODEL_PHONG, More>(f, k, s, v, vis);
+    case shading::MODEL_BLINN_PHONG: return frameAndLightByType<shading::MODEL_BLINN_PHONG, More>(f, k, s, v, vis);
+    case shading::MODEL_BLINN_PHONG_NORMALIZED:
+      return frameAndLightByType<shading::MODEL_BLINN_PHONG_NORMALIZED, More>(f, k, s, v, vis);
+    case shading::MODEL_COOK_TORRANCE: return frameAndLightByType<shading::MODEL_COOK_TORRANCE, More>(f, k, s, v, vis);
+    case shading::MODEL_OREN_NAYAR: return frameAndLightByType<shading::MODEL_OREN_NAYAR, More>(f, k, s, v, vis);
+    default: return false;
+  }
+}
+
 // The frame of shaders/gl/lighting.glsl's shadeAll for every lane; without `TangentFrame`
 // (a model that reads only n: shading::usesTangentFrame) t is left as it is and b zero.
 template <bool Normalize, bool Orthographic, bool TangentFrame>
@@ -81,34 +151,49 @@ SHADELAB_KERNEL void frameLanes(const ShadeFrameConstants& f, const ShadeConstan
 
 SHADELAB_TARGET void shadeLanesBody(const ShadeFrameConstants& f, const ShadeConstants& k, ShadeLanes& s,
                                            bool normalizeNormal) {
-  float b[3][kLanes];
+  float frameB[3][kLanes];
   float v[3][kLanes];
+  const float (*b)[kLanes] = frameB;
   const bool tangentFrame = shading::usesTangentFrame(k.surface);
-  const int variant = (normalizeNormal ? 4 : 0) | (f.orthographic ? 2 : 0) | (tangentFrame ? 1 : 0);
-  switch (variant) {
-    case 0: frameLanes<false, false, false>(f, k, s, b, v); break;
-    case 1: frameLanes<false, false, true>(f, k, s, b, v); break;
-    case 2: frameLanes<false, true, false>(f, k, s, b, v); break;
-    case 3: frameLanes<false, true, true>(f, k, s, b, v); break;
-    case 4: frameLanes<true, false, false>(f, k, s, b, v); break;
-    case 5: frameLanes<true, false, true>(f, k, s, b, v); break;
-    case 6: frameLanes<true, true, false>(f, k, s, b, v); break;
-    default: frameLanes<true, true, true>(f, k, s, b, v); break;
+  // The lights summed by frameAndLightLanes: 0 or the first.
+  int summed = 0;
+  // (Not for an orthographic view: GCC left a loop with the view's test in it scalar.)
+  if (normalizeNormal && !f.orthographic && !tangentFrame && !k.energyCompensation && f.lightCount > 0) {
+    const float* vis = visibilityRow(f, s, 0);
+    if (f.lightCount == 1) {
+      if (frameAndLightByModel<false>(f, k, s, v, vis)) return;
+    } else if (frameAndLightByModel<true>(f, k, s, v, vis)) {
+      summed = 1;
+      b = kZeroLanes;
+    }
   }
-  float compensation[kLanes];
-  for (int i = 0; i < kLanes; ++i) compensation[i] = 0.0f;
+  if (summed == 0) {
+    const int variant = (normalizeNormal ? 4 : 0) | (f.orthographic ? 2 : 0) | (tangentFrame ? 1 : 0);
+    switch (variant) {
+      case 0: frameLanes<false, false, false>(f, k, s, frameB, v); break;
+      case 1: frameLanes<false, false, true>(f, k, s, frameB, v); break;
+      case 2: frameLanes<false, true, false>(f, k, s, frameB, v); break;
+      case 3: frameLanes<false, true, true>(f, k, s, frameB, v); break;
+      case 4: frameLanes<true, false, false>(f, k, s, frameB, v); break;
+      case 5: frameLanes<true, false, true>(f, k, s, frameB, v); break;
+      case 6: frameLanes<true, true, false>(f, k, s, frameB, v); break;
+      default: frameLanes<true, true, true>(f, k, s, frameB, v); break;
+    }
+  }
+  float energy[kLanes];
+  const float* compensation = kZeroLanes[0];
   if (k.energyCompensation) {
     for (int i = 0; i < kLanes; ++i) {
       const glm::vec3 n(s.values[kLaneN][i], s.values[kLaneN + 1][i], s.values[kLaneN + 2][i]);
-      compensation[i] = shading::ggxEnergyCompensation(glm::dot(n, glm::vec3(v[0][i], v[1][i], v[2][i])),
-                                                       k.surface.roughness);
+      energy[i] = shading::ggxEnergyCompensation(glm::dot(n, glm::vec3(v[0][i], v[1][i], v[2][i])),
+                                                 k.surface.roughness);
     }
+    compensation = energy;
   }
   const SurfaceMaterial& m = k.surface;
-  for (int l = 0; l < f.lightCount; ++l) {
+  for (int l = summed; l < f.lightCount; ++l) {
     const PunctualLight& light = f.lights[l];
-    const int row = f.lightShadow ? f.lightShadow[l] : -1;
-    const float* vis = row >= 0 ? s.visibility[row] : kUnshadowed.data();
+    const float* vis = visibilityRow(f, s, l);
     switch (m.model) {
       case shading::MODEL_LAMBERT: lightLanesByType<shading::MODEL_LAMBERT>(m, light, s, compensation, b, v, vis); break;
       case shading::MODEL_PHONG: lightLanesByType<shading::MODEL_PHONG>(m, light, s, compensation, b, v, vis); break;

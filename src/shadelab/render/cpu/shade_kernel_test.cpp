@@ -1,7 +1,12 @@
 #include <shadelab/render/cpu/shade_kernel.h>
 
+#include <shadelab/shading/energy.h>
+#include <shadelab/shading/frame.h>
+
 #include <gtest/gtest.h>
 
+#include <algorithm>
+#include <cmath>
 #include <cstddef>
 #include <cstdint>
 #include <string>
@@ -9,6 +14,22 @@
 
 namespace shadelab::render::cpu {
 namespace {
+
+// Runs `cases` with the kernels of each instruction set this CPU has (at least one), then
+// returns to the native set.
+template <typename Cases>
+void forEachKernelIsa(Cases&& cases) {
+  const std::string native = shadeKernelIsa();
+  int sets = 0;
+  for (const char* isa : {"x86-64", "avx2", "avx512"}) {
+    if (!selectShadeKernels(isa)) continue;
+    ++sets;
+    SCOPED_TRACE(isa);
+    cases();
+  }
+  ASSERT_TRUE(selectShadeKernels(native));
+  EXPECT_GE(sets, 1);
+}
 
 // Every width, from every 16-byte offset into a cache line (the head, the four-pixel body
 // and the tail), with and without depths; each four-pixel group i of the line has the
@@ -49,15 +70,7 @@ void expectResolveRowCases() {
 // resolveRow, with the kernels of each instruction set this CPU has.
 TEST(ShadeKernel, ResolveRowSelectsColourOrBackgroundByDepth) {
   const std::string native = shadeKernelIsa();
-  int sets = 0;
-  for (const char* isa : {"x86-64", "avx2", "avx512"}) {
-    if (!selectShadeKernels(isa)) continue;
-    ++sets;
-    SCOPED_TRACE(isa);
-    expectResolveRowCases();
-  }
-  ASSERT_TRUE(selectShadeKernels(native));
-  EXPECT_GE(sets, 1);
+  forEachKernelIsa(expectResolveRowCases);
   EXPECT_FALSE(selectShadeKernels("sse9"));
   EXPECT_EQ(shadeKernelIsa(), native);
 }
@@ -92,18 +105,167 @@ void expectStoreLaneColorsCases() {
   }
 }
 
-TEST(ShadeKernel, StoreLaneColorsWritesEachLanesPixel) {
-  const std::string native = shadeKernelIsa();
-  int sets = 0;
-  for (const char* isa : {"x86-64", "avx2", "avx512"}) {
-    if (!selectShadeKernels(isa)) continue;
-    ++sets;
-    SCOPED_TRACE(isa);
-    expectStoreLaneColorsCases();
+TEST(ShadeKernel, StoreLaneColorsWritesEachLanesPixel) { forEachKernelIsa(expectStoreLaneColorsCases); }
+
+// shadeLanes' contract evaluated lane by lane with the scalar formulas: n re-normalized
+// when asked, V, the shading frame where the model reads one, the energy compensation,
+// then emissive + the sum of shadeLight over the lights with each one's visibility row.
+// Every model (cook-torrance isotropic and anisotropic), every light type first and after
+// another (the kernel fuses the frame with the first light in some cases), both
+// projections, shadowed and not. The lanes differ from the scalar sum only by rounding
+// (FMA contraction, libmvec's pow): 1e-4 relative, where a wrong term, a skipped
+// normalization or a light summed twice or not at all is off by far more.
+struct LaneInput {
+  glm::vec3 p, n, t;
+  float handedness;
+};
+
+std::vector<LaneInput> laneInputs() {
+  std::vector<LaneInput> in;
+  std::uint32_t state = 12345u;
+  const auto next = [&] {  // in [-1, 1)
+    state = state * 1664525u + 1013904223u;
+    return float(state >> 8) / float(1u << 23) - 1.0f;
+  };
+  for (int i = 0; i < kLanes; ++i) {
+    LaneInput l;
+    l.p = glm::vec3(next(), next(), next()) * 1.5f;
+    // Mostly facing the lights and the eye (+z), some away; lengths 0.5 to 2.5
+    // (interpolated normals are shorter or longer than 1 before normalization).
+    l.n = glm::normalize(glm::vec3(next(), next(), next() + (i % 5 == 0 ? -1.2f : 1.2f))) * (1.5f + next());
+    l.t = glm::vec3(next(), next(), next());
+    l.handedness = i % 3 == 0 ? -1.0f : 1.0f;
+    in.push_back(l);
   }
-  ASSERT_TRUE(selectShadeKernels(native));
-  EXPECT_GE(sets, 1);
+  return in;
 }
+
+shading::PunctualLight testLight(int type) {
+  shading::PunctualLight l{};
+  l.type = type;
+  l.radiance = glm::vec3(0.9f, 0.7f, 0.5f);
+  l.position = glm::vec3(1.0f, 2.0f, 3.0f);
+  l.direction = glm::normalize(glm::vec3(-1.0f, -2.0f, -3.0f));
+  l.attenuation = glm::vec3(0.5f, 0.1f, 0.05f);
+  l.cosInner = 0.97f;
+  l.cosOuter = type == shading::LIGHT_SPOT ? 0.9f : 0.97f;
+  return l;
+}
+
+ShadeConstants testMaterial(int model, float anisotropy, bool compensation) {
+  ShadeConstants k;
+  shading::SurfaceMaterial& m = k.surface;
+  m.model = model;
+  m.ambient = glm::vec3(0.2f, 0.1f, 0.05f);
+  m.diffuse = glm::vec3(0.6f, 0.3f, 0.2f);
+  m.specular = glm::vec3(0.5f, 0.45f, 0.4f);
+  m.shininess = 40.0f;
+  m.baseColor = glm::vec3(0.8f, 0.5f, 0.3f);
+  m.metallic = 0.3f;
+  m.roughness = 0.4f;
+  m.reflectance = 0.5f;
+  m.anisotropy = anisotropy;
+  m.alphaX = model == shading::MODEL_ASHIKHMIN_SHIRLEY ? 80.0f : 0.2f;
+  m.alphaY = model == shading::MODEL_ASHIKHMIN_SHIRLEY ? 20.0f : 0.4f;
+  m.energyCompensation = 0.0f;
+  k.emissive = glm::vec3(0.01f, 0.02f, 0.03f);
+  k.cosRotation = std::cos(0.3f);
+  k.sinRotation = std::sin(0.3f);
+  k.energyCompensation = compensation;
+  return k;
+}
+
+void expectShadeLanesCases() {
+  const std::vector<LaneInput> in = laneInputs();
+  const glm::vec3 eye(0.0f, 0.5f, 5.0f), towardCamera = glm::normalize(glm::vec3(0.0f, 0.1f, 1.0f));
+  struct ModelCase {
+    int model;
+    float anisotropy;
+    bool compensation;
+  };
+  const ModelCase models[] = {{shading::MODEL_LAMBERT, 0.0f, false},
+                              {shading::MODEL_PHONG, 0.0f, false},
+                              {shading::MODEL_BLINN_PHONG, 0.0f, false},
+                              {shading::MODEL_BLINN_PHONG_NORMALIZED, 0.0f, false},
+                              {shading::MODEL_COOK_TORRANCE, 0.0f, false},
+                              {shading::MODEL_COOK_TORRANCE, 0.0f, true},
+                              {shading::MODEL_COOK_TORRANCE, 0.6f, false},
+                              {shading::MODEL_WARD, 0.0f, false},
+                              {shading::MODEL_ASHIKHMIN_SHIRLEY, 0.0f, false},
+                              {shading::MODEL_KAJIYA_KAY, 0.0f, false},
+                              {shading::MODEL_OREN_NAYAR, 0.0f, false}};
+  const int types[] = {shading::LIGHT_AMBIENT, shading::LIGHT_DIRECTIONAL, shading::LIGHT_POINT, shading::LIGHT_SPOT};
+  int checked = 0;
+  for (const ModelCase& mc : models) {
+    const ShadeConstants k = testMaterial(mc.model, mc.anisotropy, mc.compensation);
+    for (const int first : types) {
+      // One light, or two: a spot with a hard edge after the first.
+      for (const int count : {1, 2}) {
+        shading::PunctualLight lights[2] = {testLight(first), testLight(shading::LIGHT_SPOT)};
+        lights[1].cosInner = lights[1].cosOuter = 0.95f;
+        lights[1].radiance = glm::vec3(0.3f, 0.6f, 0.9f);
+        for (const bool orthographic : {false, true}) {
+          for (const bool normalize : {true, false}) {
+            for (const bool shadowed : {false, true}) {
+              ShadeFrameConstants f;
+              f.eye = eye;
+              f.towardCamera = towardCamera;
+              f.orthographic = orthographic;
+              f.lights = lights;
+              f.lightCount = count;
+              const int shadowRows[2] = {1, 0};  // the first light reads row 1, the second row 0
+              f.lightShadow = shadowed ? shadowRows : nullptr;
+              ShadeLanes s;
+              for (int i = 0; i < kLanes; ++i) {
+                const LaneInput& l = in[std::size_t(i)];
+                // Without re-normalization the caller passes unit normals (vertex normals).
+                const glm::vec3 n = normalize ? l.n : glm::normalize(l.n);
+                for (int c = 0; c < 3; ++c) {
+                  s.values[kLaneP + c][i] = l.p[c];
+                  s.values[kLaneN + c][i] = n[c];
+                  s.values[kLaneT + c][i] = l.t[c];
+                }
+                s.values[kLaneT + 3][i] = l.handedness;
+                for (int row = 0; row < kShadowRows; ++row) s.visibility[row][i] = float((i + 3 * row) % 5) / 4.0f;
+              }
+              shadeLanes(f, k, s, normalize);
+              for (int i = 0; i < kLanes; ++i) {
+                const LaneInput& l = in[std::size_t(i)];
+                const glm::vec3 n = glm::normalize(l.n);
+                const glm::vec3 v = shading::viewVector(l.p, eye, towardCamera, orthographic);
+                glm::vec3 t(0.0f), b(0.0f);
+                if (shading::usesTangentFrame(k.surface)) {
+                  const shading::ShadingFrame fr =
+                      shading::makeShadingFrame(n, l.t, l.handedness, k.cosRotation, k.sinRotation);
+                  t = fr.t;
+                  b = fr.b;
+                }
+                shading::SurfaceMaterial m = k.surface;
+                if (k.energyCompensation) m.energyCompensation = shading::ggxEnergyCompensation(glm::dot(n, v), m.roughness);
+                glm::vec3 expected = k.emissive;
+                for (int light = 0; light < count; ++light) {
+                  const float visibility = shadowed ? s.visibility[shadowRows[light]][i] : 1.0f;
+                  expected += shading::shadeLight(m, lights[light], l.p, n, t, b, v, visibility);
+                }
+                for (int c = 0; c < 3; ++c) {
+                  ASSERT_NEAR(s.color[c][i], expected[c], 1e-4f * std::max(1.0f, std::abs(expected[c])))
+                      << "model " << mc.model << " anisotropy " << mc.anisotropy << " compensation "
+                      << mc.compensation << " first light " << first << " lights " << count << " orthographic "
+                      << orthographic << " normalize " << normalize << " shadowed " << shadowed << " lane " << i
+                      << " channel " << c;
+                }
+              }
+              ++checked;
+            }
+          }
+        }
+      }
+    }
+  }
+  EXPECT_EQ(checked, 11 * 4 * 2 * 2 * 2 * 2);
+}
+
+TEST(ShadeKernel, ShadeLanesIsEmissivePlusEachLightsShadeLight) { forEachKernelIsa(expectShadeLanesCases); }
 
 }  // namespace
 }  // namespace shadelab::render::cpu
