@@ -47,7 +47,7 @@ SHADELAB_TARGET void lightLanesByType(const SurfaceMaterial& m, const PunctualLi
 // the two loops, and the colour is written once; with `More` (lights after the first) n
 // and V are stored for them as frameLanes stores them. Each lane's result is the two
 // loops', bit for bit (the same operations on the same values; t and b, which these models
-// do not read, are zero). One light: full-screen phong 5% faster.
+// do not read, are zero). Full-screen phong 3-7% faster.
 template <int Model, int LightType, bool More>
 SHADELAB_KERNEL void frameAndLightLanes(const ShadeFrameConstants& f, const ShadeConstants& k, ShadeLanes& __restrict s,
                                         float (*__restrict v)[kLanes], const float* __restrict visibility) {
