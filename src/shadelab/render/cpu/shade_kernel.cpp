@@ -61,6 +61,19 @@ alignas(64) const std::array<float, kLanes> kUnshadowed = [] {
 // frameAndLightLanes nothing), and each lane's energy compensation where there is none.
 alignas(64) const float kZeroLanes[3][kLanes] = {};
 
+// Specializes a lane loop's copies of the material and the light to the model and light type
+// it is instantiated for (-1: as the data says): with them constant, GCC compiles only that
+// path of shadeLight. Cook-torrance without `Anisotropic` is the isotropic lobe. (In place,
+// and the loops' loads written out: returning the copies, or loading a lane's vectors
+// through a helper, made GCC leave the tangent-frame models' loops scalar.)
+template <int Model, bool Anisotropic, int LightType>
+inline void specializeLane(SurfaceMaterial& m, PunctualLight& l, float compensation) {
+  if constexpr (Model >= 0) m.model = Model;
+  if constexpr (Model == shading::MODEL_COOK_TORRANCE && !Anisotropic) m.anisotropy = 0.0f;
+  m.energyCompensation = compensation;
+  if constexpr (LightType >= 0) l.type = LightType;
+}
+
 // Light `light`'s visibility row in `s` (all ones where it casts no shadow).
 inline const float* visibilityRow(const ShadeFrameConstants& f, const ShadeLanes& s, int light) {
   const int row = f.lightShadow ? f.lightShadow[light] : -1;

@@ -11,11 +11,8 @@ SHADELAB_KERNEL void lightLanes(const SurfaceMaterial& material, const PunctualL
                                        const float (*v)[kLanes], const float* __restrict visibility) {
   for (int i = 0; i < kLanes; ++i) {
     SurfaceMaterial m = material;
-    if constexpr (Model >= 0) m.model = Model;
-    if constexpr (Model == shading::MODEL_COOK_TORRANCE && !Anisotropic) m.anisotropy = 0.0f;
-    m.energyCompensation = compensation[i];
     PunctualLight l = light;
-    if constexpr (LightType >= 0) l.type = LightType;
+    specializeLane<Model, Anisotropic, LightType>(m, l, compensation[i]);
     const glm::vec3 p(s.values[kLaneP][i], s.values[kLaneP + 1][i], s.values[kLaneP + 2][i]);
     const glm::vec3 n(s.values[kLaneN][i], s.values[kLaneN + 1][i], s.values[kLaneN + 2][i]);
     const glm::vec3 t(s.values[kLaneT][i], s.values[kLaneT + 1][i], s.values[kLaneT + 2][i]);
@@ -45,9 +42,10 @@ SHADELAB_TARGET void lightLanesByType(const SurfaceMaterial& m, const PunctualLi
 // perspective view and a model that reads no tangent frame, without energy compensation
 // (phong's common case): n and V stay in registers instead of going through memory between
 // the two loops, and the colour is written once; with `More` (lights after the first) n
-// and V are stored for them as frameLanes stores them. Each lane's result is the two
-// loops', bit for bit (the same operations on the same values; t and b, which these models
-// do not read, are zero). Full-screen phong 3-7% faster.
+// and V are stored for them as frameLanes stores them. The same operations on the same
+// values (t and b, which these models do not read, are zero), but GCC contracts the one
+// loop into FMAs not quite as the two: a lane may differ from theirs in the last bits (up
+// to 4.2e-6 in renders in [0, 1]). Full-screen phong 3-7% faster.
 template <int Model, int LightType, bool More>
 SHADELAB_KERNEL void frameAndLightLanes(const ShadeFrameConstants& f, const ShadeConstants& k, ShadeLanes& __restrict s,
                                         float (*__restrict v)[kLanes], const float* __restrict visibility) {
@@ -57,11 +55,8 @@ SHADELAB_KERNEL void frameAndLightLanes(const ShadeFrameConstants& f, const Shad
   const PunctualLight light = f.lights[0];
   for (int i = 0; i < kLanes; ++i) {
     SurfaceMaterial m = material;
-    m.model = Model;
-    if constexpr (Model == shading::MODEL_COOK_TORRANCE) m.anisotropy = 0.0f;
-    m.energyCompensation = 0.0f;
     PunctualLight l = light;
-    l.type = LightType;
+    specializeLane<Model, false, LightType>(m, l, 0.0f);
     const glm::vec3 p(s.values[kLaneP][i], s.values[kLaneP + 1][i], s.values[kLaneP + 2][i]);
     const glm::vec3 n =
         glm::normalize(glm::vec3(s.values[kLaneN][i], s.values[kLaneN + 1][i], s.values[kLaneN + 2][i]));
