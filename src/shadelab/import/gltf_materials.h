@@ -1,0 +1,47 @@
+// The material side of a glTF file (import/gltf.h): images (spec 3.8.3), textures and
+// samplers (3.8), materials (3.9) and the material extensions shadelab reads. Internal to
+// the import layer.
+#pragma once
+
+#include <shadelab/import/budget.h>
+#include <shadelab/import/gltf_buffers.h>
+#include <shadelab/import/gltf_document.h>
+#include <shadelab/import/model.h>
+
+#include <filesystem>
+#include <optional>
+#include <set>
+#include <string>
+#include <vector>
+
+namespace shadelab::import::gltf {
+
+class MaterialReader {
+ public:
+  // `ignoredExtensions` collects the extensions already warned about (shared with the rest
+  // of the parser, so that each is named once).
+  MaterialReader(const Document& doc, const Buffers& buffers, Budget& budget, std::filesystem::path root,
+                 ImportedModel& model, std::set<std::string>& ignoredExtensions)
+      : m_doc(doc), m_buffers(buffers), m_budget(budget), m_root(std::move(root)), m_model(model),
+        m_ignoredExtensions(ignoredExtensions) {}
+
+  // `images` into model.images; a missing external image is a warning and is left out (the
+  // materials using it render their flat factors).
+  void readImages();
+  // `materials` into model.materials, in file order.
+  void readMaterials();
+
+ private:
+  std::optional<TextureRef> textureInfo(const json& m, const char* key, const std::string& parent, ColorSpace space,
+                                        const char* scaleKey = nullptr);
+
+  const Document& m_doc;
+  const Buffers& m_buffers;
+  Budget& m_budget;
+  std::filesystem::path m_root;
+  ImportedModel& m_model;
+  std::set<std::string>& m_ignoredExtensions;
+  std::vector<int> m_imageMap;  // images[i] -> index into model.images; -1 when missing
+};
+
+}  // namespace shadelab::import::gltf
