@@ -187,8 +187,14 @@ SL_INLINE float specularBlinnPhong(vec3 n, vec3 l, vec3 v, float shininess) {
   return sl_powPositive(max(dot(n, lv) / len, 0.0f), shininess);  // N.H, one division
 }
 
-// glTF 2.0 Appendix B metallic-roughness BRDF (times n.l), with optional multiple-scattering
-// compensation: the specular lobe scaled by 1 + F0 (1/E_ss - 1), the form of Filament's
+// glTF 2.0 Appendix B.3.5 metallic-roughness BRDF (times n.l), as revised in 2024
+// (KhronosGroup/glTF PR 2392): mix(dielectric_brdf, metal_brdf, metallic), where
+// dielectric_brdf = fresnel_mix(diffuse, specular, F_Schlick(dielectric F0, v.h)) and
+// metal_brdf = F_Schlick(base colour, v.h) specular. The two specular lobes sum to
+// F_Schlick(mix(dielectric F0, base colour, metallic), v.h) specular; the diffuse is
+// (1 - metallic)(1 - F_Schlick(dielectric F0, v.h)) base / pi.
+// Optional multiple-scattering compensation scales the specular lobe by 1 + F0 (1/E_ss - 1)
+// (F0 the mixed one), the form of Filament's
 // "Physically Based Rendering in Filament", section "Energy loss in specular reflectance"
 // (its simplification of Kulla & Conty 2017, "Revisiting Physically Based Shading at
 // Imageworks", and Fdez-Aguera 2019, "A Multiple-Scattering Microfacet Model for Real-Time
@@ -205,8 +211,8 @@ SL_INLINE vec3 evalCookTorrance(SL_IN(SurfaceMaterial) m, vec3 n, vec3 t, vec3 b
   float alpha = ggxAlpha(m.roughness);
   float dielectricF0 = 0.16f * m.reflectance * m.reflectance;
   vec3 f0 = mix(vec3(dielectricF0), m.baseColor, m.metallic);
-  vec3 cDiff = m.baseColor * (1.0f - m.metallic);
   vec3 F = F_Schlick(f0, VoH);
+  float dielectricF = F_Schlick(vec3(dielectricF0), VoH).x;
   float DV;
   if (m.anisotropy == 0.0f) {
     DV = D_GGX(NoH, alpha) * V_SmithGGXCorrelated(NoV, NoL, alpha);
@@ -219,7 +225,7 @@ SL_INLINE vec3 evalCookTorrance(SL_IN(SurfaceMaterial) m, vec3 n, vec3 t, vec3 b
          V_SmithGGXCorrelated_Anisotropic(at, ab, dot(t, v), dot(b, v), dot(t, l), dot(b, l), NoV, NoL);
   }
   vec3 specular = F * DV * (vec3(1.0f) + f0 * m.energyCompensation);
-  vec3 diffuse = (vec3(1.0f) - F) * cDiff * (1.0f / SL_PI);
+  vec3 diffuse = m.baseColor * ((1.0f - m.metallic) * (1.0f - dielectricF) * (1.0f / SL_PI));
   return (diffuse + specular) * NoL;
 }
 

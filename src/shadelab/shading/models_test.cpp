@@ -7,6 +7,7 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <string>
 
 namespace shadelab::shading {
 namespace {
@@ -198,22 +199,58 @@ TEST(Lights, ShadeLightMultipliesReflectionRadianceAndVisibility) {
 
 // ---- Physically based models -----------------------------------------------------------
 
-TEST(CookTorrance, MatchesGltfAppendixBAtAnOffSpecularConfiguration) {
+TEST(CookTorrance, MatchesTheRevisedGltfAppendixBAtEveryMetallic) {
+  // glTF 2.0 Appendix B.3.5 as revised in 2024: mix(dielectric_brdf, metal_brdf, metallic),
+  // against shading_reference.h's double-precision composition of the specification's terms.
+  // Half-metallic surfaces are where the pre-2024 form (diffuse weighted by 1 - F with the
+  // metal-blended F0) differed most.
+  struct Directions {
+    vec3 l, v;
+  };
+  const Directions directions[] = {
+      {inXz(60.0), kN},           // h at 30 deg
+      {inXz(30.0), inXz(-45.0)},  // off the mirror direction
+      {inYz(70.0), inXz(20.0)},   // out of the plane
+      {inXz(80.0), inXz(-85.0)},  // grazing, near the mirror direction: v.h small
+  };
+  const glm::dvec3 bases[] = {{0.8, 0.2, 0.1}, {1.0, 0.766, 0.336}, {0.05, 0.5, 0.95}};
+  for (double metallic : {0.0, 0.3, 0.7, 1.0})
+    for (double roughness : {0.2, 0.5, 1.0})
+      for (const glm::dvec3& base : bases)
+        for (const Directions& d : directions) {
+          SurfaceMaterial m = material(MODEL_COOK_TORRANCE);
+          m.baseColor = vec3(base);
+          m.metallic = float(metallic);
+          m.roughness = float(roughness);
+          const glm::dvec3 n(kN), l(d.l), v(d.v);
+          const glm::dvec3 want = gltfMetallicRoughnessBrdf(base, metallic, roughness, n, l, v) * glm::dot(n, l);
+          SCOPED_TRACE("metallic " + std::to_string(metallic) + ", roughness " + std::to_string(roughness) +
+                       ", base (" + std::to_string(base.x) + ", " + std::to_string(base.y) + ", " +
+                       std::to_string(base.z) + "), l (" + std::to_string(l.x) + ", " + std::to_string(l.y) + ", " +
+                       std::to_string(l.z) + "), v (" + std::to_string(v.x) + ", " + std::to_string(v.y) + ", " +
+                       std::to_string(v.z) + ")");
+          expectVec(eval(m, d.l, d.v), want.x, want.y, want.z, 2e-5);
+        }
+}
+
+TEST(CookTorrance, HalfMetallicDiffuseIsWeightedByTheDielectricFresnel) {
+  // The revised BRDF is linear in the base colour (the pre-2024 one was not: its diffuse
+  // weight 1 - F used the base-coloured F0). Its slope at metallic 0.5, v = n, l at 60 deg,
+  // is the diffuse (1 - 0.5)(1 - F_Schlick(0.04, v.h)) / pi plus the metal lobe's
+  // 0.5 (1 - (1 - v.h)^5) D V, written out here by hand.
   SurfaceMaterial m = material(MODEL_COOK_TORRANCE);
-  m.baseColor = vec3(0.8f, 0.2f, 0.1f);
-  m.metallic = 0.3f;
+  m.metallic = 0.5f;
   m.roughness = 0.5f;
-  // l at 60 deg, v = n: h at 30 deg, n.h = v.h = cos 30, n.l = 1/2.
-  const double alpha = 0.25, NoH = std::cos(rad(30.0)), VoH = NoH, NoL = 0.5, NoV = 1.0;
-  const double DV = ggxD(NoH, alpha) * smithV(NoL, NoV, alpha);
-  const double base[3] = {0.8, 0.2, 0.1};
-  double expected[3];
-  for (int c = 0; c < 3; ++c) {
-    const double f0 = 0.04 * 0.7 + base[c] * 0.3;
-    const double F = f0 + (1.0 - f0) * std::pow(1.0 - VoH, 5.0);
-    expected[c] = ((1.0 - F) * base[c] * 0.7 / kPi + F * DV) * NoL;
-  }
-  expectVec(eval(m, inXz(60.0), kN), expected[0], expected[1], expected[2], 1e-5);
+  m.baseColor = vec3(0.5f);
+  const vec3 a = eval(m, inXz(60.0), kN);
+  m.baseColor = vec3(1.0f);
+  const vec3 b = eval(m, inXz(60.0), kN);
+  const double VoH = std::cos(rad(30.0)), NoL = 0.5;
+  const double schlick = std::pow(1.0 - VoH, 5.0);
+  const double DV = ggxD(VoH, 0.25) * smithV(NoL, 1.0, 0.25);
+  const double diffuseSlope = 0.5 * (1.0 - (0.04 + 0.96 * schlick)) / kPi;
+  const double slope = (diffuseSlope + 0.5 * (1.0 - schlick) * DV) * NoL;
+  EXPECT_NEAR((b.x - a.x) / 0.5, slope, 1e-5 * slope);
 }
 
 TEST(CookTorrance, ReflectanceSetsDielectricF0) {
