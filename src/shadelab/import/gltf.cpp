@@ -305,6 +305,7 @@ class GltfParser {
       return std::nullopt;
     }
     out.material = m_doc.index(prim, "material", path, "materials", false);
+    if (out.material < 0) out.material = m_materials.defaultMaterial();  // spec 3.9.6
     return out;
   }
 

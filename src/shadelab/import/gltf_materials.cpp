@@ -110,70 +110,83 @@ std::optional<TextureRef> MaterialReader::textureInfo(const json& m, const char*
 
 void MaterialReader::readMaterials() {
   const json& materials = m_doc.array("materials");
-  const std::string& file = m_doc.fileName();
   for (std::size_t i = 0; i < materials.size(); ++i) {
     const std::string path = element("materials", i);
     const json& m = m_doc.objectAt(materials, i, "materials");
-    ImportedMaterial out;
-    out.name = m_doc.string(m, "name", path, "material" + std::to_string(i));
-    scene::Material& mat = out.material;
-    mat.model = shading::MODEL_COOK_TORRANCE;
-    glm::vec4 base(1.0f);
-    float metallic = 1.0f, roughness = 1.0f;
-    if (const json* pbr = m_doc.findObject(m, "pbrMetallicRoughness", path)) {
-      const std::string pp = member(path, "pbrMetallicRoughness");
-      base = m_doc.numbers<4>(*pbr, "baseColorFactor", pp, glm::vec4(1.0f), 0.0f, 1.0f);
-      metallic = m_doc.number(*pbr, "metallicFactor", pp, 1.0f, 0.0f, 1.0f);
-      roughness = m_doc.number(*pbr, "roughnessFactor", pp, 1.0f, 0.0f, 1.0f);
-      out.baseColorTexture = textureInfo(*pbr, "baseColorTexture", pp, ColorSpace::Srgb);
-      out.metallicRoughnessTexture = textureInfo(*pbr, "metallicRoughnessTexture", pp, ColorSpace::Linear);
-    }
-    out.normalTexture = textureInfo(m, "normalTexture", path, ColorSpace::Linear, "scale");
-    out.occlusionTexture = textureInfo(m, "occlusionTexture", path, ColorSpace::Linear, "strength");
-    out.emissiveTexture = textureInfo(m, "emissiveTexture", path, ColorSpace::Srgb);
-    glm::vec3 emissive = m_doc.numbers<3>(m, "emissiveFactor", path, glm::vec3(0.0f), 0.0f, 1.0f);
-    const std::string alpha = m_doc.string(m, "alphaMode", path, "OPAQUE");
-    if (alpha == "OPAQUE") out.alphaMode = AlphaMode::Opaque;
-    else if (alpha == "MASK") out.alphaMode = AlphaMode::Mask;
-    else if (alpha == "BLEND") out.alphaMode = AlphaMode::Blend;
-    else m_doc.fail(member(path, "alphaMode"), "'" + alpha + "' is not OPAQUE, MASK or BLEND");
-    out.alphaCutoff = m_doc.number(m, "alphaCutoff", path, 0.5f, 0.0f);
-    out.doubleSided = m_doc.boolean(m, "doubleSided", path, false);
-    if (const json* ext = m_doc.findObject(m, "extensions", path)) {
-      const std::string ep = member(path, "extensions");
-      for (auto it = ext->begin(); it != ext->end(); ++it) {
-        const std::string& name = it.key();
-        if (name == "KHR_materials_anisotropy") {
-          const std::string ap = member(ep, "KHR_materials_anisotropy");
-          if (!it->is_object()) m_doc.fail(ap, "expected an object, got " + kindOf(*it));
-          mat.anisotropy = m_doc.number(*it, "anisotropyStrength", ap, 0.0f, 0.0f, 1.0f);
-          mat.anisotropyRotation = glm::degrees(m_doc.number(*it, "anisotropyRotation", ap, 0.0f));
-          out.anisotropyTexture = textureInfo(*it, "anisotropyTexture", ap, ColorSpace::Linear);
-        } else if (name == "KHR_materials_emissive_strength") {
-          const std::string sp = member(ep, "KHR_materials_emissive_strength");
-          if (!it->is_object()) m_doc.fail(sp, "expected an object, got " + kindOf(*it));
-          emissive *= m_doc.number(*it, "emissiveStrength", sp, 1.0f, 0.0f);
-        } else if (m_ignoredExtensions.insert(name).second) {
-          // Once per extension: extensionsUsed normally announced it already.
-          addWarning(m_model, file + ": " + member(ep, name.c_str()) + " is ignored");
-        }
+    m_model.materials.push_back(material(m, path, "material" + std::to_string(i)));
+  }
+}
+
+int MaterialReader::defaultMaterial() {
+  if (m_defaultMaterial < 0) {
+    // Spec 3.9.6: "a material with no properties specified"; every default applies.
+    m_defaultMaterial = int(m_model.materials.size());
+    m_model.materials.push_back(material(json::object(), "(default material)", "default"));
+  }
+  return m_defaultMaterial;
+}
+
+ImportedMaterial MaterialReader::material(const json& m, const std::string& path, const std::string& fallbackName) {
+  const std::string& file = m_doc.fileName();
+  ImportedMaterial out;
+  out.name = m_doc.string(m, "name", path, fallbackName);
+  scene::Material& mat = out.material;
+  mat.model = shading::MODEL_COOK_TORRANCE;
+  glm::vec4 base(1.0f);
+  float metallic = 1.0f, roughness = 1.0f;
+  if (const json* pbr = m_doc.findObject(m, "pbrMetallicRoughness", path)) {
+    const std::string pp = member(path, "pbrMetallicRoughness");
+    base = m_doc.numbers<4>(*pbr, "baseColorFactor", pp, glm::vec4(1.0f), 0.0f, 1.0f);
+    metallic = m_doc.number(*pbr, "metallicFactor", pp, 1.0f, 0.0f, 1.0f);
+    roughness = m_doc.number(*pbr, "roughnessFactor", pp, 1.0f, 0.0f, 1.0f);
+    out.baseColorTexture = textureInfo(*pbr, "baseColorTexture", pp, ColorSpace::Srgb);
+    out.metallicRoughnessTexture = textureInfo(*pbr, "metallicRoughnessTexture", pp, ColorSpace::Linear);
+  }
+  out.normalTexture = textureInfo(m, "normalTexture", path, ColorSpace::Linear, "scale");
+  out.occlusionTexture = textureInfo(m, "occlusionTexture", path, ColorSpace::Linear, "strength");
+  out.emissiveTexture = textureInfo(m, "emissiveTexture", path, ColorSpace::Srgb);
+  glm::vec3 emissive = m_doc.numbers<3>(m, "emissiveFactor", path, glm::vec3(0.0f), 0.0f, 1.0f);
+  const std::string alpha = m_doc.string(m, "alphaMode", path, "OPAQUE");
+  if (alpha == "OPAQUE") out.alphaMode = AlphaMode::Opaque;
+  else if (alpha == "MASK") out.alphaMode = AlphaMode::Mask;
+  else if (alpha == "BLEND") out.alphaMode = AlphaMode::Blend;
+  else m_doc.fail(member(path, "alphaMode"), "'" + alpha + "' is not OPAQUE, MASK or BLEND");
+  out.alphaCutoff = m_doc.number(m, "alphaCutoff", path, 0.5f, 0.0f);
+  out.doubleSided = m_doc.boolean(m, "doubleSided", path, false);
+  if (const json* ext = m_doc.findObject(m, "extensions", path)) {
+    const std::string ep = member(path, "extensions");
+    for (auto it = ext->begin(); it != ext->end(); ++it) {
+      const std::string& name = it.key();
+      if (name == "KHR_materials_anisotropy") {
+        const std::string ap = member(ep, "KHR_materials_anisotropy");
+        if (!it->is_object()) m_doc.fail(ap, "expected an object, got " + kindOf(*it));
+        mat.anisotropy = m_doc.number(*it, "anisotropyStrength", ap, 0.0f, 0.0f, 1.0f);
+        mat.anisotropyRotation = glm::degrees(m_doc.number(*it, "anisotropyRotation", ap, 0.0f));
+        out.anisotropyTexture = textureInfo(*it, "anisotropyTexture", ap, ColorSpace::Linear);
+      } else if (name == "KHR_materials_emissive_strength") {
+        const std::string sp = member(ep, "KHR_materials_emissive_strength");
+        if (!it->is_object()) m_doc.fail(sp, "expected an object, got " + kindOf(*it));
+        emissive *= m_doc.number(*it, "emissiveStrength", sp, 1.0f, 0.0f);
+      } else if (m_ignoredExtensions.insert(name).second) {
+        // Once per extension: extensionsUsed normally announced it already.
+        addWarning(m_model, file + ": " + member(ep, name.c_str()) + " is ignored");
       }
     }
-    mat.baseColor = glm::vec3(base);
-    mat.opacity = out.alphaMode == AlphaMode::Opaque ? 1.0f : base.w;
-    mat.metallic = metallic;
-    mat.roughness = roughness;
-    mat.emissive = emissive;
-    mat.reflectance = 0.5f;  // F0 = 0.04: the glTF dielectric (IOR 1.5)
-    // For the other reflection models: the same albedo, a Fresnel-at-normal specular colour
-    // and the equivalent Blinn-Phong exponent.
-    mat.diffuse = mat.baseColor * (1.0f - metallic);
-    mat.ambient = mat.baseColor;
-    mat.specular = glm::mix(glm::vec3(0.04f), mat.baseColor, metallic);
-    mat.shininess = shininessFromRoughness(roughness);
-    m_budget.chargeBytes(sizeof(ImportedMaterial), path);
-    m_model.materials.push_back(std::move(out));
   }
+  mat.baseColor = glm::vec3(base);
+  mat.opacity = out.alphaMode == AlphaMode::Opaque ? 1.0f : base.w;
+  mat.metallic = metallic;
+  mat.roughness = roughness;
+  mat.emissive = emissive;
+  mat.reflectance = 0.5f;  // F0 = 0.04: the glTF dielectric (IOR 1.5)
+  // For the other reflection models: the same albedo, a Fresnel-at-normal specular colour
+  // and the equivalent Blinn-Phong exponent.
+  mat.diffuse = mat.baseColor * (1.0f - metallic);
+  mat.ambient = mat.baseColor;
+  mat.specular = glm::mix(glm::vec3(0.04f), mat.baseColor, metallic);
+  mat.shininess = shininessFromRoughness(roughness);
+  m_budget.chargeBytes(sizeof(ImportedMaterial), path);
+  return out;
 }
 
 }  // namespace shadelab::import::gltf

@@ -30,8 +30,13 @@ class MaterialReader {
   void readImages();
   // `materials` into model.materials, in file order.
   void readMaterials();
+  // The index in model.materials of glTF's default material (spec 3.9.6: metallic-roughness
+  // with every default: base colour 1, metallic 1, roughness 1), appended at the first call;
+  // for primitives without a material.
+  int defaultMaterial();
 
  private:
+  ImportedMaterial material(const json& m, const std::string& path, const std::string& fallbackName);
   std::optional<TextureRef> textureInfo(const json& m, const char* key, const std::string& parent, ColorSpace space,
                                         const char* scaleKey = nullptr);
 
@@ -42,6 +47,7 @@ class MaterialReader {
   ImportedModel& m_model;
   std::set<std::string>& m_ignoredExtensions;
   std::vector<int> m_imageMap;  // images[i] -> index into model.images; -1 when missing
+  int m_defaultMaterial = -1;
 };
 
 }  // namespace shadelab::import::gltf

@@ -271,7 +271,7 @@ TEST(GltfImport, HierarchyTransformsAccessorTypesAndMaterialsAreExact) {
   }
   EXPECT_EQ(m.meshes[0].material, 0);
   EXPECT_EQ(m.meshes[1].material, 1);
-  EXPECT_EQ(m.meshes[2].material, -1);
+  EXPECT_EQ(m.meshes[2].material, 2);  // none in the file: glTF's default material, appended
 
   // The strip (0 1 2), (2 1 3) and the fan (1 2 0), (2 3 0); sparse moved vertex 3 to z = 0.
   const ImportedMesh& strip = m.meshes[3];
@@ -288,8 +288,11 @@ TEST(GltfImport, HierarchyTransformsAccessorTypesAndMaterialsAreExact) {
   EXPECT_EQ(fan.mesh.positions[2], glm::vec3(0, 0, 0));
   for (const glm::vec3& n : fan.mesh.normals) EXPECT_EQ(n, glm::vec3(0, 0, 1));
 
+  EXPECT_EQ(m.meshes[3].material, 2);  // the same default, once
+  EXPECT_EQ(m.meshes[4].material, 2);
+
   // Materials.
-  ASSERT_EQ(m.materials.size(), 2u);
+  ASSERT_EQ(m.materials.size(), 3u);
   const ImportedMaterial& gold = m.materials[0];
   EXPECT_EQ(gold.name, "gold");
   EXPECT_EQ(gold.material.model, shading::MODEL_COOK_TORRANCE);
@@ -350,6 +353,28 @@ TEST(GltfImport, HierarchyTransformsAccessorTypesAndMaterialsAreExact) {
   EXPECT_LT(glm::length(m.bounds.max - glm::vec3(11, 4, 3)), 1e-5f);
 }
 
+TEST(GltfImport, PrimitivesWithoutAMaterialGetTheSpecificationsDefault) {
+  // glTF 2.0 spec 3.9.6: a material with no properties, so every default applies:
+  // metallic-roughness, base colour 1, metallic 1, roughness 1, opaque, emissive 0.
+  TempDir dir;
+  const ImportedModel m = loadModel(triangleModel().writeGltf(dir), {});
+  ASSERT_EQ(m.meshes.size(), 1u);
+  ASSERT_EQ(m.materials.size(), 1u);
+  EXPECT_EQ(m.meshes[0].material, 0);
+  const ImportedMaterial& d = m.materials[0];
+  EXPECT_EQ(d.name, "default");
+  EXPECT_EQ(d.material.model, shading::MODEL_COOK_TORRANCE);
+  EXPECT_EQ(d.material.baseColor, glm::vec3(1.0f));
+  EXPECT_EQ(d.material.metallic, 1.0f);
+  EXPECT_EQ(d.material.roughness, 1.0f);
+  EXPECT_EQ(d.material.reflectance, 0.5f);
+  EXPECT_EQ(d.material.opacity, 1.0f);
+  EXPECT_EQ(d.material.emissive, glm::vec3(0.0f));
+  EXPECT_EQ(d.alphaMode, AlphaMode::Opaque);
+  EXPECT_FALSE(d.doubleSided);
+  EXPECT_FALSE(d.baseColorTexture);
+}
+
 TEST(GltfImport, GlbAndEmbeddedBuffersLoadTheSameModel) {
   TempDir dir;
   writeImage(dir / "tex" / "base color.png");
@@ -365,7 +390,7 @@ TEST(GltfImport, GlbAndEmbeddedBuffersLoadTheSameModel) {
       EXPECT_EQ(m->meshes[i].mesh.normals, external.meshes[i].mesh.normals);
       EXPECT_EQ(m->meshes[i].worldFromObject, external.meshes[i].worldFromObject);
     }
-    EXPECT_EQ(m->materials.size(), 2u);
+    EXPECT_EQ(m->materials.size(), 3u);  // the file's two and the default
     EXPECT_EQ(m->lights.size(), 1u);
   }
 }

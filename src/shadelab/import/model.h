@@ -96,7 +96,7 @@ struct ImportedMesh {
   std::string name;
   geometry::Mesh mesh;  // always has normals and tangents after loadModel()
   std::vector<glm::vec2> uvs1;  // a second UV set (glTF TEXCOORD_1); empty or one per position
-  int material = -1;            // index into ImportedModel::materials; -1 for the default
+  int material = -1;            // index into ImportedModel::materials; -1: none (OBJ faces before any usemtl)
   glm::mat4 worldFromObject{1.0f};
   bool hadNormals = false;   // the file gave normals for every vertex
   bool hadTangents = false;  // the file gave tangents for every vertex
