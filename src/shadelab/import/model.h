@@ -41,7 +41,7 @@ struct ImportOptions {
   // OBJ meshes get angle-weighted vertex normals split at `creaseAngle` and glTF primitives
   // flat normals (glTF 2.0 spec, 3.7.2.1). Face/Mean/Area/Angle: replace every normal.
   scene::NormalMode normals = scene::NormalMode::Analytic;
-  float creaseAngle = 60.0f;  // degrees
+  float creaseAngle = scene::kModelFileCreaseAngle;  // degrees
 };
 
 // KHR_texture_transform: uv' = T(offset) * R(rotation) * S(scale) * uv, the matrix the

@@ -111,11 +111,16 @@ struct Transform {
   glm::mat4 matrix() const;
 };
 
+// The crease angle of model files' generated normals (OBJ meshes without normals, and any
+// file with `mean`, `area` or `angle` normals) when the scene does not give one; the same
+// whether the file is rendered directly or named in a scene. Primitives default to 180.
+inline constexpr float kModelFileCreaseAngle = 60.0f;
+
 struct Object {
   std::string name;
   MeshSpec mesh;
   NormalMode normals = NormalMode::Analytic;
-  float creaseAngle = 180.0f;  // degrees; only for generated normals
+  float creaseAngle = 180.0f;  // degrees; only for generated normals (scene_json: 60 for files)
   std::string material;
   Transform transform;
 };

@@ -402,6 +402,7 @@ class Parser {
     if (const Json* m = find(j, "mesh")) o.mesh = mesh(*m, memberPath(path, "mesh"));
     read(j, path, "normals", o.normals, parseNormalMode, normalModeNames());
     read(j, path, "crease_angle", o.creaseAngle);
+    if (!find(j, "crease_angle") && std::holds_alternative<FileMeshSpec>(o.mesh)) o.creaseAngle = kModelFileCreaseAngle;
     read(j, path, "material", o.material);
     if (const Json* m = find(j, "material"); m && o.material.empty())
       fail(memberPath(path, "material"), "expected a material name, got \"\"");

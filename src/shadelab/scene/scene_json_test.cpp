@@ -371,6 +371,18 @@ TEST(SceneJson, LoadsAFileAndResolvesPathsAgainstItsFolder) {
   EXPECT_EQ(std::get<FileMeshSpec>(s.objects[1].mesh).file, std::filesystem::path("/abs/b.obj"));
 }
 
+TEST(SceneJson, ModelFilesDefaultToTheCreaseAngleOfADirectRender) {
+  // One default for model files whether rendered directly or named in a scene (60); 180 for
+  // primitives; a given crease_angle is kept.
+  const Scene s = parseSceneText(R"({"objects": [{"mesh": {"file": "a.obj"}},
+                                                 {"mesh": {"file": "b.obj"}, "crease_angle": 180},
+                                                 {"mesh": {"primitive": "cube"}, "normals": "mean"}]})");
+  EXPECT_EQ(s.objects[0].creaseAngle, kModelFileCreaseAngle);
+  EXPECT_EQ(kModelFileCreaseAngle, 60.0f);
+  EXPECT_EQ(s.objects[1].creaseAngle, 180.0f);
+  EXPECT_EQ(s.objects[2].creaseAngle, 180.0f);
+}
+
 TEST(SceneJson, MissingFileIsAnError) {
   try {
     loadSceneFile("/nonexistent/scene.json");
