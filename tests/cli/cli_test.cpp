@@ -171,6 +171,102 @@ TEST(Cli, DebugShadowMapWritesEachLayer) {
   }
 }
 
+// A unit cube of side 2 at the origin, as OBJ.
+constexpr const char* kCubeObj =
+    "v -1 -1 -1\nv 1 -1 -1\nv 1 1 -1\nv -1 1 -1\nv -1 -1 1\nv 1 -1 1\nv 1 1 1\nv -1 1 1\n"
+    "f 2 3 7 6\nf 1 5 8 4\nf 4 8 7 3\nf 1 2 6 5\nf 5 6 7 8\nf 1 4 3 2\n";
+
+// The rows and columns holding anything but the background.
+struct Extent {
+  int minX = 1 << 30, maxX = -1, minY = 1 << 30, maxY = -1;
+};
+Extent foreground(const Image& img) {
+  Extent e;
+  for (int y = 0; y < img.height(); ++y)
+    for (int x = 0; x < img.width(); ++x)
+      if (std::max({img.at(x, y).x, img.at(x, y).y, img.at(x, y).z}) > 0.0f) {  // background black
+        e.minX = std::min(e.minX, x);
+        e.maxX = std::max(e.maxX, x);
+        e.minY = std::min(e.minY, y);
+        e.maxY = std::max(e.maxY, y);
+      }
+  return e;
+}
+
+TEST(Cli, ModelsAreFramedFromTheFrontAndTheCameraFlagsMoveTheView) {
+  test::TempDir dir;
+  test::writeTextFile(dir / "cube.obj", kCubeObj);
+  const std::string cube = (dir / "cube.obj").string();
+  const auto r = test::runShadelab("render " + cube + " --backend cpu --width 160 --height 120 -o " + (dir / "a.pfm").string());
+  ASSERT_EQ(r.exitCode, 0) << r.output;
+  // The cube's projected box spans 90% of the image's height (its limiting axis): the cube
+  // itself, a little less (its box's near corners are its own).
+  const Extent e = foreground(readImage(dir / "a.pfm"));
+  EXPECT_GE(e.maxY - e.minY + 1, int(0.8 * 120));
+  EXPECT_GT(e.minY, 0);
+  EXPECT_LT(e.maxY, 119);
+  // --view top, --orbit and --camera-position give other images of it; all valid.
+  for (const std::string flags : {"--view top", "--orbit=-30,20", "--camera-position 0,0,6 --fov 30",
+                                  "--view iso --projection orthographic"}) {
+    const auto v = test::runShadelab("render " + cube + " --backend cpu --width 64 --height 48 " + flags + " -o " +
+                                     (dir / "v.pfm").string());
+    ASSERT_EQ(v.exitCode, 0) << flags << ": " << v.output;
+    const Extent f = foreground(readImage(dir / "v.pfm"));
+    EXPECT_GT(f.maxX - f.minX, 16) << flags;
+  }
+}
+
+TEST(Cli, TurntableWritesNumberedFramesAroundTheModel) {
+  test::TempDir dir;
+  test::writeTextFile(dir / "cube.obj", kCubeObj);
+  const auto r = test::runShadelab("render " + (dir / "cube.obj").string() +
+                                   " --backend cpu --width 48 --height 48 --turntable 4 -o " + (dir / "spin.png").string());
+  ASSERT_EQ(r.exitCode, 0) << r.output;
+  for (const char* name : {"spin-000.png", "spin-001.png", "spin-002.png", "spin-003.png"})
+    EXPECT_TRUE(fs::exists(dir / name)) << name;
+  EXPECT_FALSE(fs::exists(dir / "spin.png"));
+  EXPECT_FALSE(fs::exists(dir / "spin-004.png"));
+  EXPECT_THAT(r.output, HasSubstr("spin-003.png (48x48)"));
+}
+
+TEST(Cli, BadCameraFlagsAreUsageErrorsAndWriteNothing) {
+  test::TempDir dir;
+  test::writeTextFile(dir / "cube.obj", kCubeObj);
+  const std::string base = "render " + (dir / "cube.obj").string() + " --backend cpu -o " + (dir / "o.png").string() + " ";
+  const std::pair<const char*, const char*> cases[] = {
+      {"--camera main", "--camera: no camera 'main' in the file (it has none; or auto)"},
+      {"--orbit 10", "--orbit: expected AZIMUTH,ELEVATION in degrees (two numbers), got '10'"},
+      {"--orbit 0,95", "--orbit: the elevation"},
+      {"--view front --orbit 1,2", "--view and --orbit both set the view"},
+      {"--camera-position 1,2", "--camera-position: expected X,Y,Z (three numbers), got '1,2'"},
+      {"--camera-position 1,1,1 --camera-target 1,1,1", "the camera would stand on the point it looks at"},
+      {"--view sideways", "--view"},
+      {"--turntable 0", "--turntable"},
+      {"--projection orthographic --fov 20", "--fov: the camera is orthographic"},
+  };
+  for (const auto& [flags, message] : cases) {
+    const auto r = test::runShadelab(base + flags);
+    EXPECT_EQ(r.exitCode, 2) << flags << ": " << r.output;
+    EXPECT_THAT(r.output, HasSubstr(message)) << flags;
+    EXPECT_FALSE(fs::exists(dir / "o.png")) << flags;
+  }
+}
+
+TEST(Cli, CameraFlagsFrameSceneFilesToo) {
+  test::TempDir dir;
+  // The default scene's objects seen from above: something is drawn, and the camera moved.
+  const auto own = test::runShadelab("render --backend cpu --width 64 --height 48 -o " + (dir / "own.pfm").string());
+  const auto top = test::runShadelab("render --backend cpu --width 64 --height 48 --view top -o " + (dir / "top.pfm").string());
+  ASSERT_EQ(own.exitCode, 0) << own.output;
+  ASSERT_EQ(top.exitCode, 0) << top.output;
+  const test::ImageDiff d = test::compareImages(readImage(dir / "own.pfm"), readImage(dir / "top.pfm"), 0.0);
+  EXPECT_GT(d.maxAbs, 0.1);
+  EXPECT_GT(foreground(readImage(dir / "top.pfm")).maxX, 0);
+  const auto named = test::runShadelab("render --backend cpu -o " + (dir / "n.png").string() + " --camera main");
+  EXPECT_EQ(named.exitCode, 2);
+  EXPECT_THAT(named.output, HasSubstr("it has 0 'scene'; or auto"));
+}
+
 TEST(Cli, MissingSceneFileIsBadInput) {
   test::TempDir dir;
   const auto r = test::runShadelab("render " + (dir / "nope.json").string() + " -o " + (dir / "out.png").string());

@@ -1,5 +1,6 @@
 #include <shadelab/app/commands.h>
 
+#include <shadelab/app/camera_flags.h>
 #include <shadelab/app/compare_command.h>
 #include <shadelab/app/figure.h>
 #include <shadelab/app/scene_input.h>
@@ -75,12 +76,14 @@ void addRender(CLI::App& app) {
   auto ov = std::make_shared<SceneOverrides>();
   auto flags = std::make_shared<BackendFlags>();
   auto importFlags = std::make_shared<ImportFlags>();
+  auto cameraFlags = std::make_shared<CameraFlags>();
   auto stats = std::make_shared<bool>(false);
   cmd->add_option("scene", *input, "Scene file (.json) or model (.obj, .gltf, .glb); omitted: the default scene");
   cmd->add_option("-o,--output", *out, "Output image: .png (display-encoded, 8-bit) or .pfm (linear float RGB)")->required();
   ov->add(*cmd);
   flags->add(*cmd);
   importFlags->add(*cmd);
+  cameraFlags->add(*cmd);
   cmd->add_flag("--stats", *stats, "Print frame time and invocation counts");
   auto debug = std::make_shared<std::string>();
   cmd->add_option("--debug", *debug,
@@ -94,37 +97,43 @@ void addRender(CLI::App& app) {
     ov->apply(s);
     scene::PreparedScene prepared = models.prepare(s);
     ov->applyToMaterials(prepared);
+    const std::vector<Shot> shots = chooseShots(*cameraFlags, *ov, *input, models, prepared);
     render::Renderer renderer;
-    render::RenderResult r = renderer.render(prepared, flags->options());
-    Image image = std::move(r.image);
-    if (imageFormatFor(outPath) == ImageFormat::Pfm) {
-      // Linear float output: exposure applied, no tone mapping or encoding.
-      for (glm::vec4& p : image.pixels()) p = glm::vec4(glm::vec3(p) * s.render.exposure, p.w);
-      writePfm(outPath, image);
-    } else {
-      applyOutputTransform(image, s.render.toneMap, s.render.exposure, s.render.encoding);
-      writePng(outPath, image);
-    }
-    if (*debug == "shadow-map") {
-      const std::vector<Image> maps = renderer.shadowMapImages(prepared, flags->options());
-      const std::vector<std::string> names = scene::shadowLayerNames(scene::computeShadowSetup(prepared));
-      if (maps.empty()) std::fprintf(stderr, "shadelab: no light casts shadows: no shadow maps to write\n");
-      for (std::size_t i = 0; i < maps.size(); ++i) {
-        fs::path p = outPath;
-        p.replace_filename(outPath.stem().string() + "-" + (i < names.size() ? names[i] : std::to_string(i)) + ".png");
-        writePng(p, maps[i]);
-        std::fprintf(stderr, "shadelab: wrote %s (%dx%d)\n", p.c_str(), maps[i].width(), maps[i].height());
+    for (std::size_t shot = 0; shot < shots.size(); ++shot) {
+      applyShot(prepared, shots[shot]);
+      const fs::path shotOut = shotPath(outPath, shot, shots.size());
+      render::RenderResult r = renderer.render(prepared, flags->options());
+      Image image = std::move(r.image);
+      if (imageFormatFor(shotOut) == ImageFormat::Pfm) {
+        // Linear float output: exposure applied, no tone mapping or encoding.
+        for (glm::vec4& p : image.pixels()) p = glm::vec4(glm::vec3(p) * s.render.exposure, p.w);
+        writePfm(shotOut, image);
+      } else {
+        applyOutputTransform(image, s.render.toneMap, s.render.exposure, s.render.encoding);
+        writePng(shotOut, image);
       }
+      if (*debug == "shadow-map") {
+        const std::vector<Image> maps = renderer.shadowMapImages(prepared, flags->options());
+        const std::vector<std::string> names = scene::shadowLayerNames(scene::computeShadowSetup(prepared));
+        if (maps.empty()) std::fprintf(stderr, "shadelab: no light casts shadows: no shadow maps to write\n");
+        for (std::size_t i = 0; i < maps.size(); ++i) {
+          fs::path p = shotOut;
+          p.replace_filename(shotOut.stem().string() + "-" + (i < names.size() ? names[i] : std::to_string(i)) + ".png");
+          writePng(p, maps[i]);
+          std::fprintf(stderr, "shadelab: wrote %s (%dx%d)\n", p.c_str(), maps[i].width(), maps[i].height());
+        }
+      }
+      if (*stats) {
+        std::printf("frame: %.3f ms (%s)\n", r.stats.frameMilliseconds, flags->backend.c_str());
+        std::printf("triangles: %zu in scene, %llu drawn\n", prepared.triangleCount(),
+                    static_cast<unsigned long long>(r.stats.trianglesDrawn));
+        std::printf("vertex invocations: %llu\nfragment invocations: %llu\n",
+                    static_cast<unsigned long long>(r.stats.vertexInvocations),
+                    static_cast<unsigned long long>(r.stats.fragmentInvocations));
+      }
+      std::fprintf(stderr, "shadelab: wrote %s (%dx%d)\n", shotOut.c_str(), prepared.render.width,
+                   prepared.render.height);
     }
-    if (*stats) {
-      std::printf("frame: %.3f ms (%s)\n", r.stats.frameMilliseconds, flags->backend.c_str());
-      std::printf("triangles: %zu in scene, %llu drawn\n", prepared.triangleCount(),
-                  static_cast<unsigned long long>(r.stats.trianglesDrawn));
-      std::printf("vertex invocations: %llu\nfragment invocations: %llu\n",
-                  static_cast<unsigned long long>(r.stats.vertexInvocations),
-                  static_cast<unsigned long long>(r.stats.fragmentInvocations));
-    }
-    std::fprintf(stderr, "shadelab: wrote %s (%dx%d)\n", outPath.c_str(), s.render.width, s.render.height);
   });
 }
 

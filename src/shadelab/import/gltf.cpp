@@ -5,6 +5,7 @@
 #include <shadelab/import/gltf_buffers.h>
 #include <shadelab/import/gltf_document.h>
 #include <shadelab/import/gltf_materials.h>
+#include <shadelab/scene/framing.h>
 
 #include <glm/geometric.hpp>
 #include <glm/gtc/quaternion.hpp>
@@ -408,7 +409,7 @@ class GltfParser {
       const int m = m_doc.index(node, "mesh", path, "meshes", false);
       if (m >= 0) instantiate(m, inst.world, --uses[std::size_t(m)] == 0, path);
       const int cam = m_doc.index(node, "camera", path, "cameras", false);
-      if (cam >= 0 && !m_model.camera) m_model.camera = camera(cam, inst.world);
+      if (cam >= 0) m_model.cameras.push_back(camera(cam, node, inst.world, path));
       if (const json* ext = m_doc.findObject(node, "extensions", path))
         if (const json* lp = m_doc.findObject(*ext, "KHR_lights_punctual", member(path, "extensions"))) {
           const std::string lpath = member(member(path, "extensions"), "KHR_lights_punctual");
@@ -445,10 +446,15 @@ class GltfParser {
     if (last) prims.clear();
   }
 
-  scene::Camera camera(int idx, const glm::mat4& world) {
+  // A camera node (spec 3.10): the camera looks down its node's -z with +y up; the glTF
+  // angles in radians become degrees.
+  scene::FileCamera camera(int idx, const json& node, const glm::mat4& world, const std::string& nodePath) {
     const std::string path = element("cameras", std::size_t(idx));
     const json& c = m_doc.objectAt(m_doc.array("cameras"), std::size_t(idx), "cameras");
-    scene::Camera out;
+    scene::FileCamera named;
+    named.index = idx;
+    named.name = m_doc.string(c, "name", path, m_doc.string(node, "name", nodePath, "camera " + std::to_string(idx)));
+    scene::Camera& out = named.camera;
     const std::string type = m_doc.string(c, "type", path);
     const float big = std::numeric_limits<float>::max();
     if (type == "perspective") {
@@ -459,6 +465,10 @@ class GltfParser {
       const float yfov = m_doc.number(*p, "yfov", pp, -1.0f, 0.0f, kPi);
       if (!(yfov > 0.0f && yfov < kPi)) m_doc.fail(member(pp, "yfov"), "is required, in (0, pi) radians");
       out.fovY = glm::degrees(yfov);
+      if (m_doc.find(*p, "aspectRatio")) {
+        named.aspectRatio = m_doc.number(*p, "aspectRatio", pp, 0.0f, 0.0f, 1e4f);
+        if (!(*named.aspectRatio >= 1e-4f)) m_doc.fail(member(pp, "aspectRatio"), "must be > 0");
+      }
       out.near = m_doc.number(*p, "znear", pp, -1.0f, 0.0f, big);
       if (!(out.near > 0.0f)) m_doc.fail(member(pp, "znear"), "is required and must be > 0");
       // An infinite projection (no zfar) gets a far plane 10^4 near planes away.
@@ -468,10 +478,22 @@ class GltfParser {
       if (!o) m_doc.fail(path, "'orthographic' is required for type orthographic");
       const std::string op = member(path, "orthographic");
       out.projection = scene::Projection::Orthographic;
-      out.height = 2.0f * m_doc.number(*o, "ymag", op, 0.0f, 0.0f, big / 2.0f);
-      if (!(out.height > 0.0f)) m_doc.fail(member(op, "ymag"), "is required and must be > 0");
+      // xmag and ymag are half the view's width and height; they "SHOULD NOT be negative",
+      // so their magnitudes are used.
+      const float ymag = std::abs(m_doc.number(*o, "ymag", op, 0.0f, -big / 2.0f, big / 2.0f));
+      if (!(ymag > 0.0f)) m_doc.fail(member(op, "ymag"), "is required and must not be 0");
+      out.height = 2.0f * ymag;
+      if (m_doc.find(*o, "xmag")) {
+        const float xmag = std::abs(m_doc.number(*o, "xmag", op, 0.0f, -big / 2.0f, big / 2.0f));
+        if (!(xmag > 0.0f)) m_doc.fail(member(op, "xmag"), "must not be 0");
+        const float aspect = xmag / ymag;
+        if (!(aspect >= 1e-4f && aspect <= 1e4f)) m_doc.fail(member(op, "xmag"), "xmag / ymag is outside [1e-4, 1e4]");
+        named.aspectRatio = aspect;
+      }
       out.near = m_doc.number(*o, "znear", op, 0.0f, 0.0f, big);
       out.far = m_doc.number(*o, "zfar", op, 100.0f, 0.0f, big);
+      // A znear of 0 is valid for glTF's orthographic cameras, not for scene cameras.
+      if (out.near <= 0.0f) out.near = std::min(out.far * 1e-6f, 1e-6f);
     } else {
       m_doc.fail(member(path, "type"), "'" + type + "' is not perspective or orthographic");
     }
@@ -479,11 +501,14 @@ class GltfParser {
     out.position = glm::vec3(world[3]);
     const glm::vec3 forward = glm::mat3(world) * glm::vec3(0.0f, 0.0f, -1.0f);
     const glm::vec3 up = glm::mat3(world) * glm::vec3(0.0f, 1.0f, 0.0f);
-    if (!(glm::length(forward) > 0.0f) || !(glm::length(up) > 0.0f) || !std::isfinite(glm::length(forward)))
-      m_doc.fail(path, "its node's transform is degenerate (zero scale)");
+    if (!(glm::length(forward) > 0.0f) || !(glm::length(up) > 0.0f) || !std::isfinite(glm::length(forward)) ||
+        !std::isfinite(glm::length(up)) || !std::isfinite(out.position.x + out.position.y + out.position.z))
+      m_doc.fail(path, "its node's transform is degenerate (zero scale) or not finite");
     out.target = out.position + glm::normalize(forward);
     out.up = glm::normalize(up);
-    return out;
+    if (std::abs(glm::dot(glm::normalize(forward), out.up)) > 0.9999f)
+      m_doc.fail(path, "its node's transform makes the camera's up parallel to its view direction");
+    return named;
   }
 
   std::string m_file;

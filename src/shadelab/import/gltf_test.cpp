@@ -339,13 +339,17 @@ TEST(GltfImport, HierarchyTransformsAccessorTypesAndMaterialsAreExact) {
   EXPECT_LT(glm::length(l.direction - glm::vec3(0, -1, 0)), 1e-6f);
 
   // The camera on "hand": at hand's origin, looking along hand's -z.
-  ASSERT_TRUE(m.camera.has_value());
-  EXPECT_FLOAT_EQ(m.camera->fovY, 60.0f);
-  EXPECT_EQ(m.camera->near, 0.5f);
-  EXPECT_EQ(m.camera->far, 50.0f);
-  EXPECT_LT(glm::length(m.camera->position - glm::vec3(hand[3])), 1e-5f);
+  ASSERT_EQ(m.cameras.size(), 1u);
+  const scene::FileCamera& cam = m.cameras[0];
+  EXPECT_EQ(cam.name, "hand");  // the camera has no name: its node's
+  EXPECT_EQ(cam.index, 0);
+  EXPECT_FALSE(cam.aspectRatio);
+  EXPECT_FLOAT_EQ(cam.camera.fovY, 60.0f);
+  EXPECT_EQ(cam.camera.near, 0.5f);
+  EXPECT_EQ(cam.camera.far, 50.0f);
+  EXPECT_LT(glm::length(cam.camera.position - glm::vec3(hand[3])), 1e-5f);
   const glm::vec3 forward = glm::normalize(glm::vec3(hand * glm::vec4(0, 0, -1, 0)));
-  EXPECT_LT(glm::length((m.camera->target - m.camera->position) - forward), 1e-5f);
+  EXPECT_LT(glm::length((cam.camera.target - cam.camera.position) - forward), 1e-5f);
 
   // Bounds: arm maps the quads' (x, y, 0) to (1, 2 + 2y, 3 - 2x), hand the strips' to
   // (11, 2 + 2y, 3 - 2x).

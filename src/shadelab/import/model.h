@@ -11,6 +11,7 @@
 
 #include <shadelab/core/texture.h>
 #include <shadelab/geometry/mesh.h>
+#include <shadelab/scene/framing.h>
 #include <shadelab/scene/mesh_file.h>
 #include <shadelab/scene/scene.h>
 
@@ -107,7 +108,7 @@ struct ImportedModel {
   std::vector<ImportedMaterial> materials;
   std::vector<ImageSource> images;
   std::vector<scene::Light> lights;     // KHR_lights_punctual, in world space
-  std::optional<scene::Camera> camera;  // the first camera node met in the scene's hierarchy
+  std::vector<scene::FileCamera> cameras;  // every camera node, in depth-first order
   std::vector<std::string> warnings;    // each distinct warning once, in order
   geometry::Bounds bounds;              // world space, over every mesh's transformed positions
 

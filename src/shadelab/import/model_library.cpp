@@ -3,6 +3,7 @@
 #include <shadelab/core/error.h>
 #include <shadelab/import/model_scene.h>
 #include <shadelab/import/texture.h>
+#include <shadelab/scene/framing.h>
 
 #include <glm/gtc/matrix_inverse.hpp>
 
@@ -90,7 +91,7 @@ const LoadedModel& ModelLibrary::load(const fs::path& file, scene::NormalMode no
   LoadedModel out;
   out.bounds = model.bounds;
   out.lights = model.lights;
-  out.camera = model.camera;
+  out.cameras = model.cameras;
   out.warnings = model.warnings;
   TextureDecoder decoder(model, options.limits, out.warnings);
   std::vector<std::shared_ptr<const scene::MaterialTextures>> textures;
@@ -109,7 +110,8 @@ const LoadedModel& ModelLibrary::load(const fs::path& file, scene::NormalMode no
     out.parts.push_back(std::move(part));
   }
   if (m_warn)
-    for (const std::string& w : out.warnings) m_warn(file.string() + ": " + w);
+    for (const std::string& w : out.warnings)  // the parsers' warnings already name the file
+      m_warn(w.rfind(file.string(), 0) == 0 ? w : file.string() + ": " + w);
   return m_models.emplace(id, std::move(out)).first->second;
 }
 
@@ -122,12 +124,15 @@ scene::MeshFileLoader ModelLibrary::loader() {
 scene::Scene ModelLibrary::sceneFor(const fs::path& file, int width, int height) {
   const LoadedModel& model = load(file, m_options.normals, m_options.creaseAngle);
   scene::Scene s;
-  s.render.width = width;
-  s.render.height = height;
-  s.camera = frameBounds(model.bounds, 45.0f, float(width) / float(height));
-  s.lights = defaultLightRig(s.camera);
-  for (const scene::Light& l : model.lights)
-    if (s.lights.size() < std::size_t(scene::kMaxLights)) s.lights.push_back(l);
+  // The file's first camera (its aspect ratio shaping the image), else automatic framing.
+  scene::ImageSize size{width, height, false, false};
+  s.camera = scene::resolveCameras({}, model.bounds, model.cameras, size).front();
+  s.render.width = size.width;
+  s.render.height = size.height;
+  s.lights = modelLights(model.lights, s.camera);
+  if (model.lights.size() > std::size_t(scene::kMaxLights) && m_warn)
+    m_warn(file.string() + ": " + std::to_string(model.lights.size()) + " lights; the first " +
+           std::to_string(scene::kMaxLights) + " are used");
   scene::Object o;
   o.name = file.stem().string();
   o.mesh = scene::FileMeshSpec{file};

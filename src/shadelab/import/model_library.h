@@ -22,7 +22,7 @@ struct LoadedModel {
   std::vector<scene::MeshFilePart> parts;
   geometry::Bounds bounds;              // in the file's space
   std::vector<scene::Light> lights;     // KHR_lights_punctual
-  std::optional<scene::Camera> camera;  // the file's first camera
+  std::vector<scene::FileCamera> cameras;  // the file's camera nodes, in depth-first order
   std::vector<std::string> warnings;
 };
 
@@ -38,8 +38,10 @@ class ModelLibrary {
   // For scene::prepareScene.
   scene::MeshFileLoader loader();
 
-  // A scene that frames one model file: modelScene() in model_scene.h, with the object
-  // taking the file's own materials.
+  // A scene that shows one model file: seen through its first camera (the image shaped by
+  // that camera's aspect ratio), else framed automatically from the front, slightly above
+  // (scene::resolveCameras); lit by the file's own lights alone, or by defaultLightRig()
+  // when it has none; one object that keeps the file's materials.
   scene::Scene sceneFor(const std::filesystem::path& file, int width = 640, int height = 480);
 
   // prepareScene with this library's loader.

@@ -11,6 +11,7 @@
 
 #include <gtest/gtest.h>
 
+#include <cmath>
 #include <cstdint>
 #include <fstream>
 #include <string>
@@ -129,6 +130,90 @@ TEST(ModelLibrary, PrepareSceneKeepsTheFileMaterialsTexturesUnlessTheObjectNames
   const scene::PreparedScene named = lib.prepare(s);
   EXPECT_FALSE(named.items[0].textures);  // the named material has no textures
   EXPECT_TRUE(named.items[0].uvs1);       // the mesh's data stays
+}
+
+
+// The triangle of tri.bin with two camera nodes and a light:
+//   node 1 "front": perspective, yfov 0.8 rad, aspectRatio 2, at (1, 2, 10) looking down -z;
+//   node 2: orthographic "side", xmag 2, ymag 1, at (5, 0, 0) turned +90 deg about +y (looking
+//   down -x, its right along -z);
+//   node 3: a point light of 20 cd at (0, 3, 0).
+constexpr const char* kCameras = R"({"asset": {"version": "2.0"}, "scene": 0, "scenes": [{"nodes": [0, 1, 2, 3]}],
+  "nodes": [{"mesh": 0}, {"name": "front", "camera": 0, "translation": [1, 2, 10]},
+            {"camera": 1, "translation": [5, 0, 0], "rotation": [0, 0.70710678, 0, 0.70710678]},
+            {"translation": [0, 3, 0], "extensions": {"KHR_lights_punctual": {"light": 0}}}],
+  "cameras": [{"type": "perspective", "perspective": {"yfov": 0.8, "aspectRatio": 2.0, "znear": 0.1, "zfar": 100}},
+              {"name": "side", "type": "orthographic", "orthographic": {"xmag": 2, "ymag": 1, "znear": 0, "zfar": 50}}],
+  "extensionsUsed": ["KHR_lights_punctual"],
+  "extensions": {"KHR_lights_punctual": {"lights": [{"type": "point", "intensity": 20}]}},
+  "meshes": [{"primitives": [{"attributes": {"POSITION": 0}}]}],
+  "buffers": [{"uri": "tri.bin", "byteLength": 128}],
+  "bufferViews": [{"buffer": 0, "byteOffset": 0, "byteLength": 36}],
+  "accessors": [{"bufferView": 0, "componentType": 5126, "count": 3, "type": "VEC3"}]})";
+
+// Window coordinates (GL's: y up, pixel centres at half-integers) of a world point.
+glm::vec2 windowOf(const scene::PreparedScene& p, glm::vec3 world) {
+  const glm::vec4 clip = p.clipFromWorld * glm::vec4(world, 1.0f);
+  const glm::vec2 ndc = glm::vec2(clip) / clip.w;
+  return (ndc + 1.0f) * 0.5f * glm::vec2(float(p.render.width), float(p.render.height));
+}
+
+TEST(ModelLibrary, TheFilesFirstCameraReproducesItsProjection) {
+  test::TempDir dir;
+  writeTriangleBin(dir / "tri.bin");
+  test::writeTextFile(dir / "c.gltf", kCameras);
+  ModelLibrary lib;
+  const scene::PreparedScene p = lib.prepare(lib.sceneFor(dir / "c.gltf"));
+  // aspectRatio 2 shapes the image: the height kept, 2 x 480 wide.
+  ASSERT_EQ(p.render.width, 960);
+  ASSERT_EQ(p.render.height, 480);
+  // (2, 3, 0) is (1, 1, -10) in the camera's space: ndc = (1 / 10) / (tan(0.4) (2, 1)).
+  const double t = std::tan(0.4);
+  const glm::vec2 w = windowOf(p, glm::vec3(2, 3, 0));
+  EXPECT_NEAR(w.x, (0.1 / (2.0 * t) + 1.0) * 0.5 * 960.0, 1e-3);
+  EXPECT_NEAR(w.y, (0.1 / t + 1.0) * 0.5 * 480.0, 1e-3);
+}
+
+TEST(ModelLibrary, AnOrthographicFileCameraByNameReproducesItsProjection) {
+  test::TempDir dir;
+  writeTriangleBin(dir / "tri.bin");
+  test::writeTextFile(dir / "c.gltf", kCameras);
+  ModelLibrary lib;
+  scene::Scene s = lib.sceneFor(dir / "c.gltf");
+  const LoadedModel& m = lib.load(dir / "c.gltf", scene::NormalMode::Analytic, 60.0f);
+  ASSERT_EQ(m.cameras.size(), 2u);
+  EXPECT_EQ(m.cameras[0].name, "front");  // the camera is unnamed: its node's name
+  EXPECT_EQ(m.cameras[1].name, "side");
+  scene::CameraRequest r;
+  r.camera = "side";
+  scene::ImageSize size;
+  s.camera = scene::resolveCameras(r, m.bounds, m.cameras, size).front();
+  s.render.width = size.width;
+  s.render.height = size.height;
+  const scene::PreparedScene p = lib.prepare(s);
+  ASSERT_EQ(p.render.width, 960);  // xmag / ymag = 2
+  ASSERT_EQ(p.render.height, 480);
+  EXPECT_TRUE(p.orthographic);
+  // (0, 0.5, -1) is 1 along the camera's right (-z) and 0.5 up: ndc (1 / xmag, 0.5 / ymag).
+  const glm::vec2 w = windowOf(p, glm::vec3(0, 0.5f, -1));
+  EXPECT_NEAR(w.x, (0.5 + 1.0) * 0.5 * 960.0, 1e-3);
+  EXPECT_NEAR(w.y, (0.5 + 1.0) * 0.5 * 480.0, 1e-3);
+}
+
+TEST(ModelLibrary, AFileWithLightsIsLitByThemAlone) {
+  test::TempDir dir;
+  writeTriangleBin(dir / "tri.bin");
+  test::writeTextFile(dir / "c.gltf", kCameras);
+  test::writeTextFile(dir / "dark.gltf", kGltf);  // no lights
+  ModelLibrary lib;
+  const scene::Scene lit = lib.sceneFor(dir / "c.gltf");
+  ASSERT_EQ(lit.lights.size(), 1u);  // no rig added on top
+  EXPECT_EQ(lit.lights[0].type, shading::LIGHT_POINT);
+  EXPECT_EQ(lit.lights[0].intensity, 20.0f);
+  EXPECT_EQ(lit.lights[0].position, glm::vec3(0, 3, 0));
+  const scene::Scene dark = lib.sceneFor(dir / "dark.gltf");
+  ASSERT_EQ(dark.lights.size(), 4u);  // the default rig: ambient, key, fill, rim
+  EXPECT_EQ(dark.lights[0].type, shading::LIGHT_AMBIENT);
 }
 
 }  // namespace

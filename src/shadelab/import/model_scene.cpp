@@ -1,5 +1,7 @@
 #include <shadelab/import/model_scene.h>
 
+#include <shadelab/scene/framing.h>
+
 #include <glm/geometric.hpp>
 #include <glm/gtc/matrix_inverse.hpp>
 #include <glm/trigonometric.hpp>
@@ -8,28 +10,6 @@
 #include <cmath>
 
 namespace shadelab::import {
-
-scene::Camera frameBounds(const geometry::Bounds& bounds, float fovYDegrees, float aspect, glm::vec3 viewDir) {
-  glm::vec3 center(0.0f);
-  float radius = 0.5f * std::sqrt(3.0f);  // the unit cube's
-  if (!bounds.empty()) {
-    center = bounds.center();
-    const float r = 0.5f * glm::length(bounds.extent());
-    if (r > 0.0f && std::isfinite(r)) radius = r;
-  }
-  const float halfY = 0.5f * glm::radians(fovYDegrees);
-  const float halfX = std::atan(std::tan(halfY) * aspect);
-  const float distance = radius / std::sin(std::min(halfX, halfY));
-  scene::Camera c;
-  c.projection = scene::Projection::Perspective;
-  c.fovY = fovYDegrees;
-  c.target = center;
-  c.position = center - glm::normalize(viewDir) * distance;
-  c.up = glm::vec3(0.0f, 1.0f, 0.0f);
-  c.near = std::max(distance - 1.5f * radius, distance / 1000.0f);
-  c.far = distance + 1.5f * radius;
-  return c;
-}
 
 std::vector<scene::Light> defaultLightRig(const scene::Camera& camera) {
   // The camera's frame: forward (toward the target), right, up.
@@ -55,14 +35,19 @@ std::vector<scene::Light> defaultLightRig(const scene::Camera& camera) {
   return rig;
 }
 
+std::vector<scene::Light> modelLights(const std::vector<scene::Light>& fileLights, const scene::Camera& camera) {
+  if (fileLights.empty()) return defaultLightRig(camera);
+  return {fileLights.begin(), fileLights.begin() + std::ptrdiff_t(std::min(fileLights.size(), std::size_t(scene::kMaxLights)))};
+}
+
 scene::Scene modelScene(const ImportedModel& model, const std::filesystem::path& modelFile,
                         const ImportOptions& options, int width, int height) {
   scene::Scene s;
-  s.render.width = width;
-  s.render.height = height;
-  s.camera = frameBounds(model.bounds, 45.0f, float(width) / float(height));
-  s.lights = defaultLightRig(s.camera);
-  for (const scene::Light& l : model.lights) s.lights.push_back(l);
+  scene::ImageSize size{width, height, false, false};
+  s.camera = scene::resolveCameras({}, model.bounds, model.cameras, size).front();
+  s.render.width = size.width;
+  s.render.height = size.height;
+  s.lights = modelLights(model.lights, s.camera);
   const std::string stem = modelFile.stem().string();
   std::string first;
   for (std::size_t i = 0; i < model.materials.size(); ++i) {

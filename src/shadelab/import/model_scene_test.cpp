@@ -1,6 +1,7 @@
 #include <shadelab/import/model_scene.h>
 
 #include <shadelab/render/cpu/cpu_backend.h>
+#include <shadelab/scene/framing.h>
 #include <shadelab/scene/prepared_scene.h>
 #include <shadelab/scene/validate.h>
 
@@ -53,32 +54,6 @@ ImportedModel cube(const TempDir& dir) {
   return loadModel(dir / "c.obj", {});
 }
 
-TEST(ModelScene, FramingFitsEveryCornerOfTheBoundsInTheView) {
-  geometry::Bounds b;
-  b.extend(glm::vec3(-1, -2, -3));
-  b.extend(glm::vec3(4, 5, 6));
-  for (float aspect : {0.5f, 1.0f, 2.0f}) {
-    const scene::Camera c = frameBounds(b, 45.0f, aspect);
-    const glm::mat4 clipFromWorld = c.clipFromView(aspect) * c.viewFromWorld();
-    float maxNdc = 0.0f;
-    for (int i = 0; i < 8; ++i) {
-      const glm::vec3 p((i & 1) ? b.max.x : b.min.x, (i & 2) ? b.max.y : b.min.y, (i & 4) ? b.max.z : b.min.z);
-      const glm::vec4 clip = clipFromWorld * glm::vec4(p, 1.0f);
-      ASSERT_GT(clip.w, 0.0f);
-      const glm::vec3 ndc = glm::vec3(clip) / clip.w;
-      EXPECT_LE(std::abs(ndc.x), 1.0f);
-      EXPECT_LE(std::abs(ndc.y), 1.0f);
-      EXPECT_LE(std::abs(ndc.z), 1.0f);
-      maxNdc = std::max({maxNdc, std::abs(ndc.x), std::abs(ndc.y)});
-    }
-    // The bounding sphere just fits, so the box fills a good part of the view.
-    EXPECT_GT(maxNdc, 0.5f);
-    const float r = 0.5f * glm::length(b.extent());
-    const float halfFov = std::min(glm::radians(22.5f), std::atan(std::tan(glm::radians(22.5f)) * aspect));
-    EXPECT_NEAR(glm::length(c.position - b.center()), r / std::sin(halfFov), 1e-3f);
-  }
-}
-
 TEST(ModelScene, BuildsAValidSceneWithTheRigAndTheModelMaterials) {
   TempDir dir;
   const ImportedModel m = cube(dir);
@@ -93,7 +68,9 @@ TEST(ModelScene, BuildsAValidSceneWithTheRigAndTheModelMaterials) {
   ASSERT_EQ(s.objects.size(), 1u);
   EXPECT_EQ(s.objects[0].material, "c/px");
   EXPECT_EQ(std::get<scene::FileMeshSpec>(s.objects[0].mesh).file, dir / "c.obj");
-  EXPECT_EQ(s.camera.target, glm::vec3(0.0f));
+  // No camera in the file: framed automatically, from the front, slightly above.
+  EXPECT_LT(glm::length(glm::normalize(s.camera.position - s.camera.target) - scene::orbitDirection(scene::kDefaultOrbit)),
+            1e-5f);
 }
 
 // What prepareScene does for primitives, here for the imported items.

@@ -191,14 +191,19 @@ PreparedScene prepareScene(const Scene& scene, const MeshFileLoader& loader) {
     }
   }
 
-  const float aspect = float(scene.render.width) / float(scene.render.height);
-  out.viewFromWorld = scene.camera.viewFromWorld();
-  out.clipFromView = scene.camera.clipFromView(aspect);
-  out.clipFromWorld = out.clipFromView * out.viewFromWorld;
-  out.eye = scene.camera.position;
-  out.towardCamera = glm::normalize(scene.camera.position - scene.camera.target);
-  out.orthographic = scene.camera.projection == Projection::Orthographic;
+  setCamera(out, scene.camera);
   return out;
+}
+
+void setCamera(PreparedScene& prepared, const Camera& camera) {
+  const float aspect = float(prepared.render.width) / float(prepared.render.height);
+  prepared.camera = camera;
+  prepared.viewFromWorld = camera.viewFromWorld();
+  prepared.clipFromView = camera.clipFromView(aspect);
+  prepared.clipFromWorld = prepared.clipFromView * prepared.viewFromWorld;
+  prepared.eye = camera.position;
+  prepared.towardCamera = glm::normalize(camera.position - camera.target);
+  prepared.orthographic = camera.projection == Projection::Orthographic;
 }
 
 }  // namespace shadelab::scene

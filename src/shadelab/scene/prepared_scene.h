@@ -66,6 +66,11 @@ shading::PunctualLight resolveLight(const Light& light);
 // Mean/Area/Angle: generateVertexNormals with the object's crease angle, then generateTangents.
 PreparedScene prepareScene(const Scene& scene, const MeshFileLoader& loader = {});
 
+// Puts `camera` (already valid: validateScene's rules) in the prepared scene and derives its
+// matrices for the prepared image size, as prepareScene does: another view of the same
+// prepared meshes (a turntable's frames, a camera chosen after loading).
+void setCamera(PreparedScene& prepared, const Camera& camera);
+
 inline constexpr std::size_t kMaxTrianglesPerMesh = 50'000'000;
 
 // The number of triangles the primitive's mesh will have: the exact counts documented in

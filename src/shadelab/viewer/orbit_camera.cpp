@@ -105,18 +105,4 @@ scene::Camera OrbitCamera::camera() const {
   return c;
 }
 
-geometry::Bounds worldBounds(const scene::PreparedScene& scene) {
-  geometry::Bounds out;
-  for (const scene::DrawItem& item : scene.items) {
-    const geometry::Bounds b = geometry::computeBounds(*item.mesh);
-    if (b.empty()) continue;
-    for (int corner = 0; corner < 8; ++corner) {
-      const glm::vec3 p((corner & 1) ? b.max.x : b.min.x, (corner & 2) ? b.max.y : b.min.y,
-                        (corner & 4) ? b.max.z : b.min.z);
-      out.extend(glm::vec3(item.worldFromObject * glm::vec4(p, 1.0f)));
-    }
-  }
-  return out;
-}
-
 }  // namespace shadelab::viewer

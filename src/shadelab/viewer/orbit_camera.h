@@ -75,9 +75,4 @@ class OrbitCamera {
   float m_sceneRadius = 0.0f;
 };
 
-// The world-space bounds of every item of a prepared scene: each mesh's bounds' eight
-// corners through its worldFromObject (a box around the true bounds; exact for
-// translations and scales). Empty for a scene without items.
-geometry::Bounds worldBounds(const scene::PreparedScene& scene);
-
 }  // namespace shadelab::viewer

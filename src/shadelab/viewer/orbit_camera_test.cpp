@@ -134,21 +134,5 @@ TEST(OrbitCamera, ClipPlanesWidenForTheSceneSphere) {
   EXPECT_GT(o.camera().far, o.distance() + 2.0f);
 }
 
-TEST(WorldBounds, TransformsEveryItemsBox) {
-  scene::PreparedScene s;
-  auto mesh = std::make_shared<geometry::Mesh>();
-  mesh->positions = {{-1.0f, -1.0f, -1.0f}, {1.0f, 1.0f, 1.0f}};
-  scene::DrawItem a;
-  a.mesh = mesh;
-  a.worldFromObject = glm::mat4(1.0f);
-  a.worldFromObject[3] = glm::vec4(10.0f, 0.0f, 0.0f, 1.0f);
-  a.worldFromObject[0].x = 2.0f;  // x scaled by 2
-  s.items.push_back(a);
-  const geometry::Bounds b = worldBounds(s);
-  expectNear(b.min, {8.0f, -1.0f, -1.0f}, 1e-6f);
-  expectNear(b.max, {12.0f, 1.0f, 1.0f}, 1e-6f);
-  EXPECT_TRUE(worldBounds(scene::PreparedScene{}).empty());
-}
-
 }  // namespace
 }  // namespace shadelab::viewer

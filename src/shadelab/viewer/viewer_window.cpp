@@ -3,6 +3,7 @@
 #include <shadelab/core/error.h>
 #include <shadelab/core/image_io.h>
 #include <shadelab/render/gl/gl_renderer.h>
+#include <shadelab/scene/framing.h>
 #include <shadelab/scene/shadow_setup.h>
 #include <shadelab/shading/shading.h>
 
@@ -213,7 +214,7 @@ void ViewerWindow::load(const fs::path& path, bool keepCamera) {
   m_file = path;
   m_watch = FileWatch(path);
   m_triangles = m_prepared.triangleCount();
-  m_bounds = worldBounds(m_prepared);
+  m_bounds = scene::worldBounds(m_prepared);
   m_center = m_bounds.empty() ? glm::vec3(0.0f) : m_bounds.center();
   m_radius = m_bounds.empty() ? 1.0f : std::max(0.5f * glm::length(m_bounds.extent()), 1e-4f);
   if (!keepCamera) {

@@ -460,8 +460,12 @@ TEST(Viewer, DroppingAMissingFileShowsAnErrorAndLivesOn) {
     redLeft += glm::all(glm::lessThan(glm::abs(glm::vec3(p) * 255.0f - glm::vec3(140.0f, 20.0f, 20.0f)), glm::vec3(1.5f)));
   EXPECT_EQ(redLeft, 0);
   const Foreground tet = foreground(model);
-  EXPECT_GT(tet.count, 512 * 512 / 20);  // framed: the bounding sphere fills the view
-  EXPECT_NEAR(tet.centroidX, 256.0, 512 * 0.15);
+  EXPECT_GT(tet.count, 512 * 512 / 20);  // framed: the bounding box fills the view
+  // Its bounding box is framed (centred, 90% of the view): the tetrahedron inside spans most
+  // of the width and stays in the window.
+  EXPECT_GT(tet.maxX - tet.minX, 512 * 0.6);
+  EXPECT_GT(tet.minX, 0);
+  EXPECT_LT(tet.maxX, 511);
 }
 
 // Saving the scene file reloads it and keeps the camera.
