@@ -5,6 +5,7 @@
 #include <shadelab/core/image_io.h>
 #include <shadelab/import/model.h>
 
+#include "support/tangent_reference.h"
 #include "support/test_support.h"
 
 #include <gtest/gtest.h>
@@ -377,6 +378,62 @@ TEST(GltfImport, PrimitivesWithoutAMaterialGetTheSpecificationsDefault) {
   EXPECT_EQ(d.alphaMode, AlphaMode::Opaque);
   EXPECT_FALSE(d.doubleSided);
   EXPECT_FALSE(d.baseColorTexture);
+}
+
+TEST(GltfImport, GeneratedTangentsAreMikkTSpaceAsAFileWithThemSuppliesThem) {
+  // A pyramid on a 2 x 1 rectangle, apex off-centre, smooth normals, top-down UVs, written
+  // twice: with TANGENT values computed independently (tests/support/tangent_reference.h, in
+  // double precision, glTF's handedness) and without; the loader must generate the same.
+  const std::vector<glm::vec3> pos = {{-1, 0, -0.5f}, {1, 0, -0.5f}, {1, 0, 0.5f}, {-1, 0, 0.5f}, {0.3f, 1.2f, 0.1f}};
+  const std::vector<std::uint16_t> idx = {1, 0, 4, 2, 1, 4, 3, 2, 4, 0, 3, 4};
+  std::vector<glm::vec3> nrm(5, glm::vec3(0.0f));
+  std::vector<glm::vec2> uv;
+  for (const glm::vec3& p : pos) uv.push_back({0.5f * (p.x + 1.0f), 0.5f * (p.z + 1.0f)});
+  std::vector<test::ReferenceTriangle> tris;
+  for (std::size_t t = 0; t < 4; ++t) {
+    const glm::vec3 a = pos[idx[3 * t]], b = pos[idx[3 * t + 1]], c = pos[idx[3 * t + 2]];
+    test::ReferenceTriangle r;
+    for (int k = 0; k < 3; ++k) {
+      nrm[idx[3 * t + std::size_t(k)]] += glm::normalize(glm::cross(b - a, c - a));
+      r.p[k] = glm::dvec3(pos[idx[3 * t + std::size_t(k)]]);
+      r.uv[k] = glm::dvec2(uv[idx[3 * t + std::size_t(k)]]);
+    }
+    tris.push_back(r);
+  }
+  std::vector<float> flatPos, flatNrm, flatUv, flatTan;
+  for (std::size_t v = 0; v < 5; ++v) {
+    nrm[v] = glm::normalize(nrm[v]);
+    const glm::dvec4 t = test::mikkTSpaceTangentAt(tris, glm::dvec3(pos[v]), glm::dvec3(nrm[v]));
+    ASSERT_NE(t.w, 0.0);
+    flatPos.insert(flatPos.end(), {pos[v].x, pos[v].y, pos[v].z});
+    flatNrm.insert(flatNrm.end(), {nrm[v].x, nrm[v].y, nrm[v].z});
+    flatUv.insert(flatUv.end(), {uv[v].x, uv[v].y});
+    flatTan.insert(flatTan.end(), {float(t.x), float(t.y), float(t.z), float(t.w)});
+  }
+  auto build = [&](bool withTangents) {
+    Builder b;
+    json attrs = {{"POSITION", b.data(flatPos, 5126, "VEC3", 3)},
+                  {"NORMAL", b.data(flatNrm, 5126, "VEC3", 3)},
+                  {"TEXCOORD_0", b.data(flatUv, 5126, "VEC2", 2)}};
+    if (withTangents) attrs["TANGENT"] = b.data(flatTan, 5126, "VEC4", 4);
+    const int indices = b.data(idx, 5123, "SCALAR", 1);
+    b.doc["meshes"] = json::array({{{"primitives", json::array({{{"attributes", attrs}, {"indices", indices}}})}}});
+    b.doc["nodes"] = json::array({{{"mesh", 0}}});
+    return b;
+  };
+  TempDir dir;
+  const ImportedModel supplied = loadModel(build(true).writeGlb(dir), {});
+  const ImportedModel generated = loadModel(build(false).writeGltf(dir), {});
+  ASSERT_TRUE(supplied.meshes[0].hadTangents);
+  ASSERT_FALSE(generated.meshes[0].hadTangents);
+  const geometry::Mesh& a = supplied.meshes[0].mesh;
+  const geometry::Mesh& g = generated.meshes[0].mesh;
+  ASSERT_EQ(a.indices.size(), g.indices.size());
+  for (std::size_t c = 0; c < a.indices.size(); ++c) {
+    const glm::vec4 ta = a.tangents[a.indices[c]], tg = g.tangents[g.indices[c]];
+    EXPECT_LT(glm::length(glm::vec3(ta) - glm::vec3(tg)), 1e-3f) << "corner " << c;
+    EXPECT_EQ(ta.w, tg.w) << "corner " << c;
+  }
 }
 
 TEST(GltfImport, GlbAndEmbeddedBuffersLoadTheSameModel) {

@@ -2,6 +2,7 @@
 
 #include <shadelab/core/error.h>
 #include <shadelab/geometry/normals.h>
+#include <shadelab/geometry/mikktspace.h>
 #include <shadelab/geometry/tangents.h>
 #include <shadelab/import/budget.h>
 #include <shadelab/import/gltf.h>
@@ -113,6 +114,7 @@ void completeMesh(ImportedMesh& m, const ImportOptions& options, bool flatWhenMi
   NormalMode mode = options.normals;
   if (mode == NormalMode::Analytic && !haveNormals) mode = flatWhenMissing ? NormalMode::Face : NormalMode::Angle;
   const std::size_t before = m.mesh.byteSize() + m.uvs1.size() * sizeof(glm::vec2);
+  std::uint64_t charged = 0;  // bytes charged here beyond `before` already
   if (mode == NormalMode::Face) {
     // Charged before allocating: flat normals give every corner its own vertex.
     const std::uint64_t after = deindexedBytes(m);
@@ -125,16 +127,23 @@ void completeMesh(ImportedMesh& m, const ImportOptions& options, bool flatWhenMi
     vertexNormals(m, w, options.creaseAngle);
   }
   if (m.mesh.tangents.size() != m.mesh.positions.size()) {
-    if (tangentsFromUvs1 && m.uvs1.size() == m.mesh.positions.size()) {
-      m.mesh.uvs.swap(m.uvs1);
-      geometry::generateTangents(m.mesh);
-      m.mesh.uvs.swap(m.uvs1);
-    } else {
-      geometry::generateTangents(m.mesh);
-    }
+    // MikkTSpace (glTF 2.0 3.7.2.1) on the UV set the normal map uses; vertices whose corners
+    // get different tangents (mirrored UVs through shared vertices) are split, charged first.
+    const bool onUvs1 = tangentsFromUvs1 && m.uvs1.size() == m.mesh.positions.size();
+    const std::vector<glm::vec4> corners = geometry::mikkTSpaceCornerTangents(m.mesh, onUvs1 ? m.uvs1 : m.mesh.uvs);
+    const std::size_t perVertex = sizeof(glm::vec3) * 2 + sizeof(glm::vec4) + (m.mesh.uvs.empty() ? 0 : sizeof(glm::vec2)) +
+                                  (m.uvs1.empty() ? 0 : sizeof(glm::vec2));
+    const std::uint64_t split = std::uint64_t(geometry::extraVerticesFor(m.mesh, corners)) * perVertex;
+    budget.chargeBytes(split, where + ": tangents");
+    charged += split;
+    const std::size_t vertices = m.mesh.positions.size();
+    const std::vector<std::uint32_t> origin = geometry::applyCornerTangents(m.mesh, corners);
+    if (m.uvs1.size() == vertices)
+      for (std::size_t v = vertices; v < origin.size(); ++v) m.uvs1.push_back(m.uvs1[origin[v]]);
   }
   const std::size_t after = m.mesh.byteSize() + m.uvs1.size() * sizeof(glm::vec2);
-  if (mode != NormalMode::Face && after > before) budget.chargeBytes(after - before, where + ": normals and tangents");
+  if (mode != NormalMode::Face && after > before + charged)
+    budget.chargeBytes(after - before - charged, where + ": normals and tangents");
 }
 
 void finishModel(ImportedModel& model, const std::string& fileName) {
