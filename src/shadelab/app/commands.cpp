@@ -78,7 +78,7 @@ void addRender(CLI::App& app) {
   auto importFlags = std::make_shared<ImportFlags>();
   auto cameraFlags = std::make_shared<CameraFlags>();
   auto stats = std::make_shared<bool>(false);
-  cmd->add_option("scene", *input, "Scene file (.json) or model (.obj, .gltf, .glb); omitted: the default scene");
+  cmd->add_option("scene", *input, "Scene file (.json) or model (.obj, .gltf, .glb, .ply, .stl, .off); omitted: the default scene");
   cmd->add_option("-o,--output", *out, "Output image: .png (display-encoded, 8-bit) or .pfm (linear float RGB)")->required();
   ov->add(*cmd);
   flags->add(*cmd);

@@ -23,7 +23,7 @@ scene::Scene loadSceneInput(const std::string& path, import::ModelLibrary& model
   if (!fs::exists(path)) throw Error(path + ": no such file");
   if (ext == ".json") return scene::loadSceneFile(path);
   if (import::isModelFile(path)) return models.sceneFor(path);
-  throw Error(path + ": unknown input type '" + ext + "' (expected a .json scene, or an .obj, .gltf or .glb model)",
+  throw Error(path + ": unknown input type '" + ext + "' (expected a .json scene, or an .obj, .gltf, .glb, .ply, .stl or .off model)",
               ErrorKind::Usage);
 }
 

@@ -7,6 +7,9 @@
 #include <shadelab/import/budget.h>
 #include <shadelab/import/gltf.h>
 #include <shadelab/import/obj.h>
+#include <shadelab/import/off.h>
+#include <shadelab/import/ply.h>
+#include <shadelab/import/stl.h>
 #include <shadelab/import/paths.h>
 
 #include <algorithm>
@@ -161,10 +164,13 @@ void finishModel(ImportedModel& model, const std::string& fileName) {
 ImportedModel loadModel(const fs::path& file, const ImportOptions& options) {
   std::string ext = file.extension().string();
   std::transform(ext.begin(), ext.end(), ext.begin(), [](unsigned char c) { return char(std::tolower(c)); });
-  if (ext != ".obj" && ext != ".gltf" && ext != ".glb")
-    throw Error(file.string() + ": unknown model format '" + ext + "'; expected .obj, .gltf or .glb");
+  if (ext != ".obj" && ext != ".gltf" && ext != ".glb" && ext != ".ply" && ext != ".stl" && ext != ".off")
+    throw Error(file.string() + ": unknown model format '" + ext + "'; expected .obj, .gltf, .glb, .ply, .stl or .off");
   const std::string data = readFileLimited(file, options.limits.maxBytes);
   if (ext == ".obj") return parseObj(data, file, options);
+  if (ext == ".ply") return parsePly(data, file, options);
+  if (ext == ".stl") return parseStl(data, file, options);
+  if (ext == ".off") return parseOff(data, file, options);
   return parseGltf(std::as_bytes(std::span(data.data(), data.size())), file, options);
 }
 

@@ -116,7 +116,8 @@ struct ImportedModel {
   std::size_t byteSize() const;  // bytes held by the meshes' arrays
 };
 
-// Loads a model, dispatching on the extension (.obj, .gltf, .glb; case-insensitive),
+// Loads a model, dispatching on the extension (.obj, .gltf, .glb, .ply, .stl, .off;
+// case-insensitive),
 // completes normals and tangents per `options`, and computes the bounds. Throws
 // Error(BadInput) for an unknown extension, a file that cannot be read, malformed content,
 // a file with no triangles, or a limit exceeded.

@@ -148,7 +148,7 @@ scene::PreparedScene ModelLibrary::prepare(const scene::Scene& scene) { return s
 bool isModelFile(const fs::path& file) {
   std::string ext = file.extension().string();
   std::transform(ext.begin(), ext.end(), ext.begin(), [](unsigned char c) { return char(std::tolower(c)); });
-  return ext == ".obj" || ext == ".gltf" || ext == ".glb";
+  return ext == ".obj" || ext == ".gltf" || ext == ".glb" || ext == ".ply" || ext == ".stl" || ext == ".off";
 }
 
 }  // namespace shadelab::import

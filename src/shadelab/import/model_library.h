@@ -55,7 +55,7 @@ class ModelLibrary {
   std::map<std::tuple<std::string, int, float>, LoadedModel> m_models;
 };
 
-// True for the extensions loadModel reads (.obj, .gltf, .glb; case-insensitive).
+// True for the extensions loadModel reads (.obj, .gltf, .glb, .ply, .stl, .off; case-insensitive).
 bool isModelFile(const std::filesystem::path& file);
 
 }  // namespace shadelab::import

@@ -336,9 +336,9 @@ TEST(ObjImport, IgnoredStatementsWarnOnce) {
 
 TEST(ObjImport, UnknownExtensionIsAnError) {
   TempDir dir;
-  writeTextFile(dir / "m.ply", "ply\n");
-  EXPECT_EQ(badInputMessage([&] { loadModel(dir / "m.ply", {}); }),
-            (dir / "m.ply").string() + ": unknown model format '.ply'; expected .obj, .gltf or .glb");
+  writeTextFile(dir / "m.3ds", "3ds\n");
+  EXPECT_EQ(badInputMessage([&] { loadModel(dir / "m.3ds", {}); }),
+            (dir / "m.3ds").string() + ": unknown model format '.3ds'; expected .obj, .gltf, .glb, .ply, .stl or .off");
   EXPECT_EQ(badInputMessage([&] { loadModel(dir / "none.obj", {}); }).rfind((dir / "none.obj").string() + ": cannot open", 0), 0u);
 }
 

@@ -45,7 +45,7 @@ TEST(SceneSource, ErrorsNameTheFileAndTheProblem) {
   EXPECT_EQ(errorOf(dir / "missing.json"), (dir / "missing.json").string() + ": no such file");
   test::writeTextFile(dir / "notes.txt", "hello");
   EXPECT_EQ(errorOf(dir / "notes.txt"),
-            (dir / "notes.txt").string() + ": unknown file type '.txt' (expected .json, .obj, .gltf or .glb)");
+            (dir / "notes.txt").string() + ": unknown file type '.txt' (expected .json, .obj, .gltf, .glb, .ply, .stl or .off)");
   test::writeTextFile(dir / "bad.json", "{ \"camera\": 3 }");
   EXPECT_NE(errorOf(dir / "bad.json").find("bad.json"), std::string::npos);
   EXPECT_NE(errorOf(dir.path()).find("is a folder"), std::string::npos);

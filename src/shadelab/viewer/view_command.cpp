@@ -20,7 +20,7 @@ void addViewCommand(CLI::App& app) {
     bool hidePanel = false;
   };
   auto f = std::make_shared<Flags>();
-  cmd->add_option("file", f->file, "Scene (.json) or model (.obj, .gltf, .glb); omitted: the default scene");
+  cmd->add_option("file", f->file, "Scene (.json) or model (.obj, .gltf, .glb, .ply, .stl, .off); omitted: the default scene");
   cmd->add_option("--width", f->width, "Window width (screen coordinates)")->check(CLI::Range(64, 16384))->capture_default_str();
   cmd->add_option("--height", f->height, "Window height (screen coordinates)")->check(CLI::Range(64, 16384))->capture_default_str();
   cmd->add_option("--split", f->split, "Viewports side by side with linked cameras: 1 to 4 (flat, gouraud, phong, phong/screen)")
