@@ -112,8 +112,10 @@ class GltfParser {
       for (std::size_t i = 0; i < used->size(); ++i) {
         const json& e = (*used)[i];
         if (!e.is_string()) m_doc.fail(element("extensionsUsed", i), "expected a string, got " + kindOf(e));
-        if (!supportedExtensions().count(e.get<std::string>()) && m_ignoredExtensions.insert(e.get<std::string>()).second)
-          addWarning(m_model, m_file + ": extension '" + e.get<std::string>() + "' is ignored");
+        const std::string name = e.get<std::string>();
+        if (supportedExtensions().count(name) || !m_ignoredExtensions.insert(name).second) continue;
+        addWarning(m_model, gltf::isPendingMaterialExtension(name) ? gltf::pendingWarning(m_file, name)
+                                                                   : m_file + ": extension '" + name + "' is ignored");
       }
     }
     if (const json* skins = m_doc.findArray(m_doc.root(), "skins", ""); skins && !skins->empty())

@@ -167,12 +167,19 @@ ImportedMaterial MaterialReader::material(const json& m, const std::string& path
         const std::string sp = member(ep, "KHR_materials_emissive_strength");
         if (!it->is_object()) m_doc.fail(sp, "expected an object, got " + kindOf(*it));
         emissive *= m_doc.number(*it, "emissiveStrength", sp, 1.0f, 0.0f);
+      } else if (isPendingMaterialExtension(name)) {
+        readPending(out, name, *it, member(ep, name.c_str()));
+        if (m_ignoredExtensions.insert(name).second) addWarning(m_model, pendingWarning(file, name));
       } else if (m_ignoredExtensions.insert(name).second) {
         // Once per extension: extensionsUsed normally announced it already.
         addWarning(m_model, file + ": " + member(ep, name.c_str()) + " is ignored");
       }
     }
   }
+  if (out.doubleSided && m_doubleSidedWarned++ == 0)
+    addWarning(m_model, file + ": " + path + " ('" + out.name +
+                            "') is doubleSided, which is not rendered yet: its back faces are culled (with --cull none "
+                            "they show, lit as if seen from the front)");
   mat.baseColor = glm::vec3(base);
   mat.opacity = out.alphaMode == AlphaMode::Opaque ? 1.0f : base.w;
   mat.metallic = metallic;
@@ -187,6 +194,51 @@ ImportedMaterial MaterialReader::material(const json& m, const std::string& path
   mat.shininess = shininessFromRoughness(roughness);
   m_budget.chargeBytes(sizeof(ImportedMaterial), path);
   return out;
+}
+
+bool isPendingMaterialExtension(const std::string& name) {
+  return name == "KHR_materials_ior" || name == "KHR_materials_specular" || name == "KHR_materials_clearcoat" ||
+         name == "KHR_materials_sheen" || name == "KHR_materials_unlit";
+}
+
+std::string pendingWarning(const std::string& file, const std::string& name) {
+  return file + ": extension '" + name + "' is read but not rendered yet (its materials render without it)";
+}
+
+// The material extensions of PendingMaterialExtensions, with their specifications' ranges
+// and defaults.
+void MaterialReader::readPending(ImportedMaterial& out, const std::string& name, const json& e, const std::string& path) {
+  PendingMaterialExtensions& p = out.pending;
+  if (!e.is_object()) m_doc.fail(path, "expected an object, got " + kindOf(e));
+  if (name == "KHR_materials_ior") {
+    const float ior = m_doc.number(e, "ior", path, 1.5f, 0.0f);
+    if (ior != 0.0f && ior < 1.0f) m_doc.fail(member(path, "ior"), "is " + json(ior).dump() + "; expected 0 or at least 1");
+    p.ior = ior;
+  } else if (name == "KHR_materials_specular") {
+    PendingMaterialExtensions::Specular s;
+    s.factor = m_doc.number(e, "specularFactor", path, 1.0f, 0.0f, 1.0f);
+    s.colorFactor = m_doc.numbers<3>(e, "specularColorFactor", path, glm::vec3(1.0f), 0.0f);
+    s.texture = textureInfo(e, "specularTexture", path, ColorSpace::Linear);
+    s.colorTexture = textureInfo(e, "specularColorTexture", path, ColorSpace::Srgb);
+    p.specular = s;
+  } else if (name == "KHR_materials_clearcoat") {
+    PendingMaterialExtensions::Clearcoat c;
+    c.factor = m_doc.number(e, "clearcoatFactor", path, 0.0f, 0.0f, 1.0f);
+    c.roughnessFactor = m_doc.number(e, "clearcoatRoughnessFactor", path, 0.0f, 0.0f, 1.0f);
+    c.texture = textureInfo(e, "clearcoatTexture", path, ColorSpace::Linear);
+    c.roughnessTexture = textureInfo(e, "clearcoatRoughnessTexture", path, ColorSpace::Linear);
+    c.normalTexture = textureInfo(e, "clearcoatNormalTexture", path, ColorSpace::Linear, "scale");
+    p.clearcoat = c;
+  } else if (name == "KHR_materials_sheen") {
+    PendingMaterialExtensions::Sheen s;
+    s.colorFactor = m_doc.numbers<3>(e, "sheenColorFactor", path, glm::vec3(0.0f), 0.0f, 1.0f);
+    s.roughnessFactor = m_doc.number(e, "sheenRoughnessFactor", path, 0.0f, 0.0f, 1.0f);
+    s.colorTexture = textureInfo(e, "sheenColorTexture", path, ColorSpace::Srgb);
+    s.roughnessTexture = textureInfo(e, "sheenRoughnessTexture", path, ColorSpace::Linear);
+    p.sheen = s;
+  } else {
+    p.unlit = true;
+  }
 }
 
 }  // namespace shadelab::import::gltf

@@ -16,6 +16,11 @@
 
 namespace shadelab::import::gltf {
 
+// The material extensions read into ImportedMaterial::pending (validated, not rendered
+// yet), and the warning that names one.
+bool isPendingMaterialExtension(const std::string& name);
+std::string pendingWarning(const std::string& file, const std::string& name);
+
 class MaterialReader {
  public:
   // `ignoredExtensions` collects the extensions already warned about (shared with the rest
@@ -37,6 +42,7 @@ class MaterialReader {
 
  private:
   ImportedMaterial material(const json& m, const std::string& path, const std::string& fallbackName);
+  void readPending(ImportedMaterial& out, const std::string& name, const json& extension, const std::string& path);
   std::optional<TextureRef> textureInfo(const json& m, const char* key, const std::string& parent, ColorSpace space,
                                         const char* scaleKey = nullptr);
 
@@ -48,6 +54,7 @@ class MaterialReader {
   std::set<std::string>& m_ignoredExtensions;
   std::vector<int> m_imageMap;  // images[i] -> index into model.images; -1 when missing
   int m_defaultMaterial = -1;
+  int m_doubleSidedWarned = 0;  // the first doubleSided material is named, once a file
 };
 
 }  // namespace shadelab::import::gltf

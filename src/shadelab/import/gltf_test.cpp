@@ -436,6 +436,62 @@ TEST(GltfImport, GeneratedTangentsAreMikkTSpaceAsAFileWithThemSuppliesThem) {
   }
 }
 
+TEST(GltfImport, PendingMaterialExtensionsAreReadValidatedAndNamed) {
+  // KHR_materials_ior, _specular, _clearcoat, _sheen and _unlit are not rendered yet: their
+  // parameters are kept (with the specifications' defaults) and each is named in a warning,
+  // as is a doubleSided material.
+  TempDir dir;
+  writeImage(dir / "t.png");
+  Builder b = triangleModel();
+  b.doc["images"] = json::array({{{"uri", "t.png"}}});
+  b.doc["textures"] = json::array({{{"source", 0}}});
+  json m = {{"name", "coated"}, {"doubleSided", true}};
+  m["extensions"]["KHR_materials_ior"] = {{"ior", 1.33}};
+  m["extensions"]["KHR_materials_specular"] = {{"specularFactor", 0.5}, {"specularColorTexture", {{"index", 0}}}};
+  m["extensions"]["KHR_materials_clearcoat"] = {{"clearcoatFactor", 1.0},
+                                                {"clearcoatNormalTexture", {{"index", 0}, {"scale", 0.5}}}};
+  m["extensions"]["KHR_materials_sheen"] = {{"sheenColorFactor", {0.5, 0.25, 1.0}}, {"sheenRoughnessFactor", 0.3}};
+  m["extensions"]["KHR_materials_unlit"] = json::object();
+  b.doc["materials"] = json::array({m});
+  b.doc["meshes"][0]["primitives"][0]["material"] = 0;
+  b.doc["extensionsUsed"] = {"KHR_materials_ior", "KHR_materials_specular", "KHR_materials_clearcoat",
+                             "KHR_materials_sheen", "KHR_materials_unlit"};
+  const fs::path file = b.writeGltf(dir);
+  const ImportedModel model = loadModel(file, {});
+  const PendingMaterialExtensions& p = model.materials[0].pending;
+  EXPECT_FLOAT_EQ(*p.ior, 1.33f);
+  ASSERT_TRUE(p.specular);
+  EXPECT_EQ(p.specular->factor, 0.5f);
+  EXPECT_EQ(p.specular->colorFactor, glm::vec3(1.0f));  // the default
+  ASSERT_TRUE(p.specular->colorTexture);
+  EXPECT_EQ(p.specular->colorTexture->colorSpace, ColorSpace::Srgb);
+  ASSERT_TRUE(p.clearcoat);
+  EXPECT_EQ(p.clearcoat->factor, 1.0f);
+  EXPECT_EQ(p.clearcoat->roughnessFactor, 0.0f);
+  ASSERT_TRUE(p.clearcoat->normalTexture);
+  EXPECT_EQ(p.clearcoat->normalTexture->scale, 0.5f);
+  ASSERT_TRUE(p.sheen);
+  EXPECT_EQ(p.sheen->colorFactor, glm::vec3(0.5f, 0.25f, 1.0f));
+  EXPECT_FLOAT_EQ(p.sheen->roughnessFactor, 0.3f);
+  EXPECT_TRUE(p.unlit);
+  EXPECT_TRUE(model.materials[0].doubleSided);
+  const std::string f = file.string();
+  const std::vector<std::string> want = {
+      f + ": extension 'KHR_materials_ior' is read but not rendered yet (its materials render without it)",
+      f + ": extension 'KHR_materials_specular' is read but not rendered yet (its materials render without it)",
+      f + ": extension 'KHR_materials_clearcoat' is read but not rendered yet (its materials render without it)",
+      f + ": extension 'KHR_materials_sheen' is read but not rendered yet (its materials render without it)",
+      f + ": extension 'KHR_materials_unlit' is read but not rendered yet (its materials render without it)",
+      f + ": materials[0] ('coated') is doubleSided, which is not rendered yet: its back faces are culled (with "
+          "--cull none they show, lit as if seen from the front)"};
+  EXPECT_EQ(model.warnings, want);
+  // Out of range: the specification's limits, with the JSON path.
+  b.doc["materials"][0]["extensions"]["KHR_materials_ior"]["ior"] = 0.5;
+  const fs::path bad = b.writeGltf(dir, "bad");
+  EXPECT_EQ(badInputMessage([&] { loadModel(bad, {}); }),
+            bad.string() + ": materials[0].extensions.KHR_materials_ior.ior: is 0.5; expected 0 or at least 1");
+}
+
 TEST(GltfImport, GlbAndEmbeddedBuffersLoadTheSameModel) {
   TempDir dir;
   writeImage(dir / "tex" / "base color.png");
@@ -681,13 +737,13 @@ TEST(GltfImport, DeepHierarchiesDoNotOverflowTheStack) {
 TEST(GltfImport, UnknownExtensionsWarnAndLinesAreSkipped) {
   TempDir dir;
   Builder b = triangleModel();
-  b.doc["extensionsUsed"] = {"KHR_materials_clearcoat"};
+  b.doc["extensionsUsed"] = {"KHR_materials_transmission"};
   json line = {{"attributes", {{"POSITION", 0}}}, {"mode", 1}};
   b.doc["meshes"][0]["primitives"].push_back(line);
   const fs::path file = b.writeGltf(dir);
   const ImportedModel m = loadModel(file, {});
   ASSERT_EQ(m.warnings.size(), 2u);
-  EXPECT_EQ(m.warnings[0], file.string() + ": extension 'KHR_materials_clearcoat' is ignored");
+  EXPECT_EQ(m.warnings[0], file.string() + ": extension 'KHR_materials_transmission' is ignored");
   EXPECT_EQ(m.warnings[1], file.string() + ": meshes[0].primitives[1]: points and lines (mode 1) are not drawn; skipped");
   EXPECT_EQ(m.meshes.size(), 1u);
 }

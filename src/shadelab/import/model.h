@@ -79,6 +79,31 @@ struct TextureRef {
 
 using scene::AlphaMode;  // Opaque, Mask, Blend (scene/mesh_file.h)
 
+// glTF material extensions read and validated but not rendered yet (both backends and the
+// exact reference need them first; docs/import.md): their parameters with the specifications'
+// defaults, for the renderer to take up. Each present one is also named in a warning.
+struct PendingMaterialExtensions {
+  struct Specular {  // KHR_materials_specular
+    float factor = 1.0f;
+    glm::vec3 colorFactor{1.0f};
+    std::optional<TextureRef> texture, colorTexture;  // A channel / RGB (sRGB)
+  };
+  struct Clearcoat {  // KHR_materials_clearcoat
+    float factor = 0.0f, roughnessFactor = 0.0f;
+    std::optional<TextureRef> texture, roughnessTexture, normalTexture;  // R / G / tangent-space normal
+  };
+  struct Sheen {  // KHR_materials_sheen
+    glm::vec3 colorFactor{0.0f};
+    float roughnessFactor = 0.0f;
+    std::optional<TextureRef> colorTexture, roughnessTexture;  // RGB (sRGB) / A
+  };
+  std::optional<float> ior;  // KHR_materials_ior: 1.5 by default; 0 or >= 1
+  std::optional<Specular> specular;
+  std::optional<Clearcoat> clearcoat;
+  std::optional<Sheen> sheen;
+  bool unlit = false;  // KHR_materials_unlit
+};
+
 struct ImportedMaterial {
   std::string name;
   scene::Material material;
@@ -90,7 +115,8 @@ struct ImportedMaterial {
   std::optional<TextureRef> anisotropyTexture; // KHR_materials_anisotropy (linear)
   AlphaMode alphaMode = AlphaMode::Opaque;
   float alphaCutoff = 0.5f;
-  bool doubleSided = false;
+  bool doubleSided = false;  // read; not rendered yet (back faces stay culled), with a warning
+  PendingMaterialExtensions pending;
 };
 
 struct ImportedMesh {
