@@ -1,6 +1,7 @@
 #include <shadelab/geometry/mikktspace.h>
 
 #include <shadelab/core/error.h>
+#include <shadelab/geometry/exact_key.h>
 #include <shadelab/geometry/tangents.h>
 
 #include <glm/geometric.hpp>
@@ -30,25 +31,14 @@ glm::vec3 projected(glm::vec3 v, glm::vec3 n) { return normalizedIfNotZero(v - n
 // Step 1: one id per distinct (position, normal, uv) value. -0 and +0 compare equal, as
 // floats do in the reference's comparison.
 std::vector<std::uint32_t> weld(const Mesh& mesh, std::span<const glm::vec2> uvs) {
-  struct Key {
-    std::array<float, 8> v;
-    bool operator==(const Key& o) const { return v == o.v; }
-  };
-  struct Hash {
-    std::size_t operator()(const Key& k) const {
-      std::uint64_t h = 1469598103934665603ull;
-      for (float f : k.v) h = (h ^ std::bit_cast<std::uint32_t>(f)) * 1099511628211ull;
-      return std::size_t(h);
-    }
-  };
-  auto zeroed = [](float f) { return f == 0.0f ? 0.0f : f; };
-  std::unordered_map<Key, std::uint32_t, Hash> ids;
+  using Key = ExactKey<8>;
+  std::unordered_map<Key, std::uint32_t, Key::Hash> ids;
   ids.reserve(mesh.positions.size());
   std::vector<std::uint32_t> out(mesh.positions.size());
   for (std::size_t i = 0; i < mesh.positions.size(); ++i) {
     const glm::vec3 p = mesh.positions[i], n = mesh.normals[i];
     const glm::vec2 t = uvs[i];
-    const Key k{{zeroed(p.x), zeroed(p.y), zeroed(p.z), zeroed(n.x), zeroed(n.y), zeroed(n.z), zeroed(t.x), zeroed(t.y)}};
+    const Key k = Key::of({p.x, p.y, p.z, n.x, n.y, n.z, t.x, t.y});
     out[i] = ids.emplace(k, std::uint32_t(ids.size())).first->second;
   }
   return out;

@@ -79,15 +79,10 @@ scene::PreparedScene prepare(ImportedModel model, const scene::Camera& camera, c
   scene::PreparedScene p;
   p.render.width = size;
   p.render.height = size;
-  p.camera = camera;
   p.lights = lights;
   for (const scene::Light& l : lights) p.shadingLights.push_back(scene::resolveLight(l));
   p.items = toDrawItems(std::move(model), "cube", glm::mat4(1.0f), scene::Material{});
-  p.viewFromWorld = camera.viewFromWorld();
-  p.clipFromView = camera.clipFromView(1.0f);
-  p.clipFromWorld = p.clipFromView * p.viewFromWorld;
-  p.eye = camera.position;
-  p.towardCamera = glm::normalize(camera.position - camera.target);
+  scene::setCamera(p, camera);
   return p;
 }
 

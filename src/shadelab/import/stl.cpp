@@ -1,6 +1,7 @@
 #include <shadelab/import/stl.h>
 
 #include <shadelab/core/error.h>
+#include <shadelab/geometry/exact_key.h>
 #include <shadelab/import/budget.h>
 #include <shadelab/import/polygon_mesh.h>
 #include <shadelab/import/text_tokens.h>
@@ -21,27 +22,16 @@ class Welder {
  public:
   explicit Welder(geometry::Mesh& mesh) : m_mesh(mesh) {}
   std::uint32_t add(glm::vec3 p) {
-    const Key k{{p.x == 0.0f ? 0.0f : p.x, p.y == 0.0f ? 0.0f : p.y, p.z == 0.0f ? 0.0f : p.z}};
-    const auto [it, inserted] = m_ids.emplace(k, std::uint32_t(m_mesh.positions.size()));
+    const auto [it, inserted] = m_ids.emplace(Key::of({p.x, p.y, p.z}), std::uint32_t(m_mesh.positions.size()));
     if (inserted) m_mesh.positions.push_back(p);
     return it->second;
   }
   void reserve(std::size_t n) { m_ids.reserve(n); }
 
  private:
-  struct Key {
-    std::array<float, 3> v;
-    bool operator==(const Key& o) const { return v == o.v; }
-  };
-  struct Hash {
-    std::size_t operator()(const Key& k) const {
-      std::uint64_t h = 1469598103934665603ull;
-      for (float f : k.v) h = (h ^ std::bit_cast<std::uint32_t>(f)) * 1099511628211ull;
-      return std::size_t(h);
-    }
-  };
+  using Key = geometry::ExactKey<3>;
   geometry::Mesh& m_mesh;
-  std::unordered_map<Key, std::uint32_t, Hash> m_ids;
+  std::unordered_map<Key, std::uint32_t, Key::Hash> m_ids;
 };
 
 // Bytes a welded vertex and its hash entry may take, charged per corner before reading.

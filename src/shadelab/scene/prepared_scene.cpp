@@ -195,8 +195,8 @@ PreparedScene prepareScene(const Scene& scene, const MeshFileLoader& loader) {
   return out;
 }
 
-void setCamera(PreparedScene& prepared, const Camera& camera) {
-  const float aspect = float(prepared.render.width) / float(prepared.render.height);
+void setCamera(PreparedScene& prepared, const Camera& camera, float aspect) {
+  if (!(aspect > 0.0f)) aspect = float(prepared.render.width) / float(prepared.render.height);
   prepared.camera = camera;
   prepared.viewFromWorld = camera.viewFromWorld();
   prepared.clipFromView = camera.clipFromView(aspect);

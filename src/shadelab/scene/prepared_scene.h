@@ -67,9 +67,10 @@ shading::PunctualLight resolveLight(const Light& light);
 PreparedScene prepareScene(const Scene& scene, const MeshFileLoader& loader = {});
 
 // Puts `camera` (already valid: validateScene's rules) in the prepared scene and derives its
-// matrices for the prepared image size, as prepareScene does: another view of the same
-// prepared meshes (a turntable's frames, a camera chosen after loading).
-void setCamera(PreparedScene& prepared, const Camera& camera);
+// matrices for `aspect` (0: the prepared image's width / height), as prepareScene does:
+// another view of the same prepared meshes (a turntable's frames, a camera chosen after
+// loading, a viewer's viewport).
+void setCamera(PreparedScene& prepared, const Camera& camera, float aspect = 0.0f);
 
 inline constexpr std::size_t kMaxTrianglesPerMesh = 50'000'000;
 

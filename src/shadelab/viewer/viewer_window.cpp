@@ -278,14 +278,7 @@ scene::PreparedScene ViewerWindow::viewScene(const ViewportSettings& settings, f
   if (settings.model)
     for (scene::DrawItem& item : view.items) item.material.model = *settings.model;
   // The same matrices prepareScene() computes, from the orbit camera and this viewport.
-  const scene::Camera c = m_camera.camera();
-  view.camera = c;
-  view.viewFromWorld = c.viewFromWorld();
-  view.clipFromView = c.clipFromView(aspect);
-  view.clipFromWorld = view.clipFromView * view.viewFromWorld;
-  view.eye = c.position;
-  view.towardCamera = glm::normalize(c.position - c.target);
-  view.orthographic = c.projection == scene::Projection::Orthographic;
+  scene::setCamera(view, m_camera.camera(), aspect);
   return view;
 }
 
