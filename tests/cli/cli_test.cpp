@@ -267,6 +267,32 @@ TEST(Cli, CameraFlagsFrameSceneFilesToo) {
   EXPECT_THAT(named.output, HasSubstr("it has 0 'scene'; or auto"));
 }
 
+TEST(Cli, FigureComposesAContactSheetOfImages) {
+  test::TempDir dir;
+  // 64 x 32: left half red, right half blue; scaled into a 32 x 32 panel it becomes 32 x 16,
+  // each half keeping its colour (the box filter averages within a half).
+  Image src(64, 32, glm::vec4(1, 0, 0, 1));
+  for (int y = 0; y < 32; ++y)
+    for (int x = 32; x < 64; ++x) src.at(x, y) = glm::vec4(0, 0, 1, 1);
+  writePng(dir / "src.png", src);
+  const auto r = test::runShadelab("figure --image one=" + (dir / "src.png").string() + " --image empty= --columns 2 --panel-size 32 -o " +
+                                   (dir / "sheet.png").string());
+  ASSERT_EQ(r.exitCode, 0) << r.output;
+  const Image sheet = readImage(dir / "sheet.png");
+  // Two 32-pixel panels with 8-pixel margins; labels under them.
+  EXPECT_EQ(sheet.width(), 8 + 2 * (32 + 8));
+  int red = 0, blue = 0;
+  for (const glm::vec4& p : sheet.pixels()) {
+    red += p.x > 0.99f && p.y < 0.01f && p.z < 0.01f;
+    blue += p.z > 0.99f && p.x < 0.01f && p.y < 0.01f;
+  }
+  EXPECT_EQ(red, 16 * 16);
+  EXPECT_EQ(blue, 16 * 16);
+  const auto bad = test::runShadelab("figure --image nolabel -o " + (dir / "x.png").string());
+  EXPECT_EQ(bad.exitCode, 2);
+  EXPECT_THAT(bad.output, HasSubstr("--image: expected LABEL=FILE, got 'nolabel'"));
+}
+
 TEST(Cli, MissingSceneFileIsBadInput) {
   test::TempDir dir;
   const auto r = test::runShadelab("render " + (dir / "nope.json").string() + " -o " + (dir / "out.png").string());

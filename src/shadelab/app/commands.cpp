@@ -150,10 +150,47 @@ void addFigure(CLI::App& app) {
   cmd->add_flag("--shadows", *shadows, "Render the shadow filters side by side instead (hard, PCF, PCSS, exact; exact needs the CPU backend)");
   cmd->add_option("--panel-size", *panel, "Panel size in pixels")->check(CLI::Range(32, 4096))->capture_default_str();
   cmd->add_option("--samples", *samples, "MSAA samples per pixel")->check(CLI::IsMember({1, 2, 4, 8}))->capture_default_str();
+  auto images = std::make_shared<std::vector<std::string>>();
+  auto panelWidth = std::make_shared<int>(0);
+  auto columns = std::make_shared<int>(4);
+  auto title = std::make_shared<std::string>();
+  cmd->add_option("--image", *images,
+                  "A contact sheet of images instead: LABEL=FILE (PNG or JPEG; LABEL= for an empty panel), repeated, each "
+                  "scaled to fit its panel");
+  cmd->add_option("--panel-width", *panelWidth, "Contact sheet: panel width in pixels (default: --panel-size)")
+      ->check(CLI::Range(32, 4096));
+  cmd->add_option("--columns", *columns, "Contact sheet: panels per row")->check(CLI::Range(1, 64))->capture_default_str();
+  cmd->add_option("--title", *title, "Contact sheet: a title line");
   flags->add(*cmd);
   cmd->callback([=] {
     const fs::path outPath = *out;
     checkOutput(outPath);
+    if (!images->empty()) {
+      FigureLayout layout;
+      layout.panelSize = *panel;
+      layout.panelWidth = *panelWidth;
+      layout.columns = *columns;
+      layout.title = *title;
+      layout.textScale = 1;  // sample names are long
+      std::vector<LabelledImage> panels;
+      for (const std::string& item : *images) {
+        const std::size_t eq = item.find('=');
+        if (eq == std::string::npos)
+          throw Error("--image: expected LABEL=FILE, got '" + item + "'", ErrorKind::Usage);
+        const fs::path file = item.substr(eq + 1);
+        const int w = *panelWidth > 0 ? *panelWidth : *panel;
+        if (file.empty()) {  // LABEL= : a panel with its label only
+          panels.push_back({Image(1, 1, glm::vec4(1.0f)), item.substr(0, eq)});
+          continue;
+        }
+        if (!fs::exists(file)) throw Error("--image: '" + file.string() + "': no such file");
+        panels.push_back({fitImage(readImage(file), w, *panel), item.substr(0, eq)});
+      }
+      const Image sheet = composeFigure(layout, panels);
+      writeImage(outPath, sheet);
+      std::fprintf(stderr, "shadelab: wrote %s (%dx%d)\n", outPath.c_str(), sheet.width(), sheet.height());
+      return;
+    }
     render::Renderer renderer;
     const Image fig = *materials ? materialChart(renderer, flags->options(), std::min(*panel, 160), *samples)
                       : *shadows ? shadowFigure(renderer, flags->options(), *samples)

@@ -10,24 +10,23 @@
 #include <glm/geometric.hpp>
 
 #include <algorithm>
+#include <cmath>
 
 namespace shadelab::app {
 
 namespace {
 constexpr int kMargin = 8;
-constexpr int kTextScale = 2;
 const glm::vec4 kPaper{1.0f, 1.0f, 1.0f, 1.0f};
 const glm::vec4 kInk{0.08f, 0.08f, 0.08f, 1.0f};
 }  // namespace
 
-Image renderFigure(render::Renderer& renderer, const render::RenderOptions& options,
-                   const FigureLayout& layout, const std::vector<Panel>& panels) {
+Image composeFigure(const FigureLayout& layout, const std::vector<LabelledImage>& panels) {
   const int cols = layout.columns > 0 ? layout.columns : int(std::max<std::size_t>(layout.columnLabels.size(), 1));
   const int rows = int((panels.size() + std::size_t(cols) - 1) / std::size_t(cols));
-  SHADELAB_ASSERT(rows > 0, "app::renderFigure(): no panels");
-  const int lineH = textHeight(kTextScale) + kMargin;
+  SHADELAB_ASSERT(rows > 0, "app::composeFigure(): no panels");
+  const int lineH = textHeight(layout.textScale) + kMargin;
   int rowLabelW = 0;
-  for (const std::string& r : layout.rowLabels) rowLabelW = std::max(rowLabelW, textWidth(r, kTextScale));
+  for (const std::string& r : layout.rowLabels) rowLabelW = std::max(rowLabelW, textWidth(r, layout.textScale));
   if (rowLabelW > 0) rowLabelW += 2 * kMargin;
   const int titleH = layout.title.empty() ? 0 : lineH + kMargin;
   const int headerH = layout.columnLabels.empty() ? 0 : lineH;
@@ -38,36 +37,75 @@ Image renderFigure(render::Renderer& renderer, const render::RenderOptions& opti
   const int cellH = panelH + panelLabelH + kMargin;
   Image figure(kMargin + rowLabelW + cols * cellW, titleH + headerH + rows * cellH + kMargin, kPaper);
 
-  if (!layout.title.empty()) drawText(figure, kMargin, kMargin, layout.title, kTextScale, kInk);
+  if (!layout.title.empty()) drawText(figure, kMargin, kMargin, layout.title, layout.textScale, kInk);
   for (int c = 0; c < cols && c < int(layout.columnLabels.size()); ++c) {
     const std::string& label = layout.columnLabels[std::size_t(c)];
-    const int x = kMargin + rowLabelW + c * cellW + (panelW - textWidth(label, kTextScale)) / 2;
-    drawText(figure, x, titleH + kMargin / 2, label, kTextScale, kInk);
+    const int x = kMargin + rowLabelW + c * cellW + (panelW - textWidth(label, layout.textScale)) / 2;
+    drawText(figure, x, titleH + kMargin / 2, label, layout.textScale, kInk);
   }
   for (std::size_t i = 0; i < panels.size(); ++i) {
     const int r = int(i) / cols;
     const int c = int(i) % cols;
-    scene::Scene s = panels[i].scene;
+    const Image& img = panels[i].image;
+    // Centred in its cell (an image smaller than the panel keeps the paper around it).
+    const int x = kMargin + rowLabelW + c * cellW;
+    const int y = titleH + headerH + r * cellH;
+    figure.blit(img, x + std::max(0, (panelW - img.width()) / 2), y + std::max(0, (panelH - img.height()) / 2));
+    const std::string& label = panels[i].label;
+    drawText(figure, x + (panelW - textWidth(label, layout.textScale)) / 2, y + panelH + kMargin / 2, label,
+             layout.textScale, kInk);
+    if (c == 0 && r < int(layout.rowLabels.size()))
+      drawText(figure, kMargin, y + panelH / 2 - textHeight(layout.textScale) / 2,
+               layout.rowLabels[std::size_t(r)], layout.textScale, kInk);
+  }
+  return figure;
+}
+
+Image renderFigure(render::Renderer& renderer, const render::RenderOptions& options,
+                   const FigureLayout& layout, const std::vector<Panel>& panels) {
+  const int panelW = layout.panelWidth > 0 ? layout.panelWidth : layout.panelSize;
+  const int panelH = layout.panelSize;
+  std::vector<LabelledImage> images;
+  for (const Panel& panel : panels) {
+    scene::Scene s = panel.scene;
     s.render.width = panelW;
     s.render.height = panelH;
     const scene::PreparedScene prepared = scene::prepareScene(s);
     render::RenderOptions o = options;
-    if (panels[i].backend) o.backend = *panels[i].backend;
+    if (panel.backend) o.backend = *panel.backend;
     Image img = renderer.render(prepared, o).image;
     // Composite over the panel's background so transparent pixels show it, then encode.
     for (glm::vec4& p : img.pixels()) p = glm::vec4(glm::vec3(p), 1.0f);
     applyOutputTransform(img, s.render.toneMap, s.render.exposure, Encoding::Srgb);
-    const int x = kMargin + rowLabelW + c * cellW;
-    const int y = titleH + headerH + r * cellH;
-    figure.blit(img, x, y);
-    const std::string& label = panels[i].label;
-    drawText(figure, x + (panelW - textWidth(label, kTextScale)) / 2, y + panelH + kMargin / 2, label,
-             kTextScale, kInk);
-    if (c == 0 && r < int(layout.rowLabels.size()))
-      drawText(figure, kMargin, y + panelH / 2 - textHeight(kTextScale) / 2,
-               layout.rowLabels[std::size_t(r)], kTextScale, kInk);
+    images.push_back({std::move(img), panel.label});
   }
-  return figure;
+  return composeFigure(layout, images);
+}
+
+Image fitImage(const Image& image, int width, int height) {
+  // The largest scale that fits, each output pixel the mean of the source area it covers
+  // (a box filter; exact fractional coverage), on white where the image is transparent.
+  const double scale = std::min({double(width) / image.width(), double(height) / image.height(), 1.0});
+  const int w = std::max(1, int(std::lround(image.width() * scale))), h = std::max(1, int(std::lround(image.height() * scale)));
+  Image out(w, h, kPaper);
+  const double sx = double(image.width()) / w, sy = double(image.height()) / h;
+  for (int y = 0; y < h; ++y)
+    for (int x = 0; x < w; ++x) {
+      const double x0 = x * sx, x1 = (x + 1) * sx, y0 = y * sy, y1 = (y + 1) * sy;
+      glm::dvec4 sum(0.0);
+      double area = 0.0;
+      for (int j = int(y0); j < int(std::ceil(y1)) && j < image.height(); ++j)
+        for (int i = int(x0); i < int(std::ceil(x1)) && i < image.width(); ++i) {
+          const double a = (std::min(x1, double(i + 1)) - std::max(x0, double(i))) *
+                           (std::min(y1, double(j + 1)) - std::max(y0, double(j)));
+          sum += a * glm::dvec4(image.at(i, j));
+          area += a;
+        }
+      const glm::dvec4 mean = sum / area;
+      // Straight alpha over white paper.
+      out.at(x, y) = glm::vec4(glm::vec3(glm::dvec3(mean) * mean.w + (1.0 - mean.w)), 1.0f);
+    }
+  return out;
 }
 
 Image comparisonFigure(render::Renderer& renderer, const render::RenderOptions& options, int panelSize,

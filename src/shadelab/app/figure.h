@@ -26,7 +26,22 @@ struct FigureLayout {
   std::vector<std::string> rowLabels;
   int panelSize = 256;  // pixels, square panels
   int columns = 0;      // 0: one per column label
+  int textScale = 2;    // stb_easy_font pixel multiplier of every label
 };
+
+struct LabelledImage {
+  Image image;  // display-encoded, at most the panel's size
+  std::string label;
+};
+
+// Lays out images row-major (rows x columns = panels.size()) in one image with a title,
+// column headers, row labels and a label under each panel; an image smaller than the panel
+// is centred in it.
+Image composeFigure(const FigureLayout& layout, const std::vector<LabelledImage>& panels);
+
+// `image` (display-encoded, straight alpha) scaled down by a box filter to fit inside
+// width x height, keeping its aspect ratio, over white.
+Image fitImage(const Image& image, int width, int height);
 
 // Renders panels row-major (rows x columns = panels.size()) into one sRGB-encoded image
 // with a title, column headers and row labels; each scene's own tone mapping applies.
