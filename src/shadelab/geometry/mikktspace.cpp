@@ -189,17 +189,28 @@ std::vector<glm::vec4> mikkTSpaceCornerTangents(const Mesh& mesh, std::span<cons
   }
 
   // Step 5: each group's tangent space, per subgroup of triangles whose projected
-  // derivatives are not opposite (with the 180 degree threshold: nearly always all).
+  // derivatives are not opposite (with the 180 degree threshold: nearly always all, which
+  // is checked first so that the common case costs one evaluation a group).
   std::vector<TangentSpace> space(corners);
-  std::vector<std::uint32_t> sub;
-  std::vector<std::vector<std::uint32_t>> uniqueSubs;
-  std::vector<glm::vec3> uniqueTangents;
+  std::vector<std::uint32_t> sub, order;
+  std::vector<glm::vec3> os, ot;                  // the members' projected derivatives
+  std::vector<std::uint32_t> subStart, subSize;   // the group's distinct subgroups in subPool
+  std::vector<std::uint32_t> subPool;
+  std::vector<glm::vec3> subTangent;
   for (const Group& g : groups) {
     const std::uint32_t* m = members.data() + g.first;
     const glm::vec3 n = mesh.normals[mesh.indices[3 * m[0] + std::size_t(cornerOf(m[0], g.vertex))]];
-    auto evaluate = [&](const std::vector<std::uint32_t>& faces) {
+    os.resize(g.count);
+    ot.resize(g.count);
+    for (std::size_t a = 0; a < g.count; ++a) {
+      os[a] = projected(tris[m[a]].os, n);
+      ot[a] = projected(tris[m[a]].ot, n);
+    }
+    // The angle-weighted sum over `faces` (positions into m, in ascending triangle order).
+    auto evaluate = [&](const std::uint32_t* faces, std::size_t count) {
       glm::vec3 sum(0.0f);
-      for (std::uint32_t t : faces) {
+      for (std::size_t i = 0; i < count; ++i) {
+        const std::uint32_t t = m[faces[i]];
         if (tris[t].flags & kGroupWithAny) continue;  // only valid triangles contribute
         const int k = cornerOf(t, g.vertex);
         const std::uint32_t* idx = &mesh.indices[3 * t];
@@ -207,14 +218,24 @@ std::vector<glm::vec4> mikkTSpaceCornerTangents(const Mesh& mesh, std::span<cons
                         p2 = mesh.positions[idx[(k + 1) % 3]];
         const glm::vec3 v1 = projected(p0 - p1, n), v2 = projected(p2 - p1, n);
         const float angle = std::acos(std::clamp(glm::dot(v1, v2), -1.0f, 1.0f));
-        sum += angle * projected(tris[t].os, n);
+        sum += angle * os[faces[i]];
       }
       return normalizedIfNotZero(sum);
     };
-    if (g.count > kMaxPairwiseGroup) {
-      sub.assign(m, m + g.count);
-      std::sort(sub.begin(), sub.end());
-      const glm::vec3 tangent = evaluate(sub);
+    auto joins = [&](std::size_t a, std::size_t b) {
+      return a == b || ((tris[m[a]].flags | tris[m[b]].flags) & kGroupWithAny) != 0 ||
+             (glm::dot(os[a], os[b]) > -1.0f && glm::dot(ot[a], ot[b]) > -1.0f);
+    };
+    // The members in ascending triangle order (the reference sorts each subgroup).
+    order.resize(g.count);
+    for (std::size_t a = 0; a < g.count; ++a) order[a] = std::uint32_t(a);
+    std::sort(order.begin(), order.end(), [&](std::uint32_t x, std::uint32_t y) { return m[x] < m[y]; });
+    bool oneSubgroup = true;
+    if (g.count <= kMaxPairwiseGroup)
+      for (std::size_t a = 0; a < g.count && oneSubgroup; ++a)
+        for (std::size_t b = a + 1; b < g.count && oneSubgroup; ++b) oneSubgroup = joins(a, b);
+    if (oneSubgroup) {
+      const glm::vec3 tangent = evaluate(order.data(), g.count);
       for (std::size_t a = 0; a < g.count; ++a) {
         TangentSpace& s = space[3 * m[a] + std::size_t(cornerOf(m[a], g.vertex))];
         s.os = tangent;
@@ -222,30 +243,26 @@ std::vector<glm::vec4> mikkTSpaceCornerTangents(const Mesh& mesh, std::span<cons
       }
       continue;
     }
-    uniqueSubs.clear();
-    uniqueTangents.clear();
+    subStart.clear();
+    subSize.clear();
+    subPool.clear();
+    subTangent.clear();
     for (std::size_t a = 0; a < g.count; ++a) {
-      const std::uint32_t f = m[a];
       sub.clear();
-      {
-        const glm::vec3 osF = projected(tris[f].os, n), otF = projected(tris[f].ot, n);
-        for (std::size_t b = 0; b < g.count; ++b) {
-          const std::uint32_t t = m[b];
-          const bool any = ((tris[f].flags | tris[t].flags) & kGroupWithAny) != 0;
-          if (any || t == f ||
-              (glm::dot(osF, projected(tris[t].os, n)) > -1.0f && glm::dot(otF, projected(tris[t].ot, n)) > -1.0f))
-            sub.push_back(t);
-        }
-      }
-      std::sort(sub.begin(), sub.end());
+      for (std::uint32_t b : order)
+        if (joins(a, b)) sub.push_back(b);
       std::size_t u = 0;
-      while (u < uniqueSubs.size() && uniqueSubs[u] != sub) ++u;
-      if (u == uniqueSubs.size()) {
-        uniqueSubs.push_back(sub);
-        uniqueTangents.push_back(evaluate(sub));
+      while (u < subStart.size() &&
+             !(subSize[u] == sub.size() && std::equal(sub.begin(), sub.end(), subPool.begin() + subStart[u])))
+        ++u;
+      if (u == subStart.size()) {
+        subStart.push_back(std::uint32_t(subPool.size()));
+        subSize.push_back(std::uint32_t(sub.size()));
+        subPool.insert(subPool.end(), sub.begin(), sub.end());
+        subTangent.push_back(evaluate(sub.data(), sub.size()));
       }
-      TangentSpace& s = space[3 * f + std::size_t(cornerOf(f, g.vertex))];
-      s.os = uniqueTangents[u];
+      TangentSpace& s = space[3 * m[a] + std::size_t(cornerOf(m[a], g.vertex))];
+      s.os = subTangent[u];
       s.orientPreserving = g.orientPreserving;
     }
   }
