@@ -1,5 +1,6 @@
 #include <shadelab/app/commands.h>
 
+#include <shadelab/app/camera_flags.h>
 #include <shadelab/app/compare_command.h>
 #include <shadelab/app/figure.h>
 #include <shadelab/app/scene_input.h>
@@ -68,8 +69,9 @@ void addRender(CLI::App& app) {
   auto ov = std::make_shared<SceneOverrides>();
   auto flags = std::make_shared<BackendFlags>();
   auto importFlags = std::make_shared<ImportFlags>();
+  auto cameraFlags = std::make_shared<CameraFlags>();
   auto stats = std::make_shared<bool>(false);
-  cmd->add_option("scene", *input, "Scene file (.json) or model (.obj, .gltf, .glb); omitted: the default scene");
+  cmd->add_option("scene", *input, "Scene file (.json) or model (.obj, .gltf, .glb, .ply, .stl, .off); omitted: the default scene");
   cmd->add_option("-o,--output", *out,
                   "Output image: .png (display-encoded, 8-bit), .pfm (linear float RGB), .exr (linear RGBA OpenEXR) "
                   "or .hdr (linear Radiance RGBE)")
@@ -81,6 +83,7 @@ void addRender(CLI::App& app) {
   ov->add(*cmd);
   flags->add(*cmd);
   importFlags->add(*cmd);
+  cameraFlags->add(*cmd);
   cmd->add_flag("--stats", *stats, "Print frame time and invocation counts");
   auto debug = std::make_shared<std::string>();
   cmd->add_option("--debug", *debug,
@@ -94,31 +97,37 @@ void addRender(CLI::App& app) {
     ov->apply(s);
     scene::PreparedScene prepared = models.prepare(s);
     ov->applyToMaterials(prepared);
+    const std::vector<Shot> shots = chooseShots(*cameraFlags, *ov, *input, models, prepared);
     render::Renderer renderer;
-    render::RenderResult r = renderer.render(prepared, flags->options());
-    render::writeOutputImage(outPath, render::exposedImage(std::move(r.image), prepared.render), prepared.render,
-                             render::describeRender(prepared, flags->backend),
-                             *exrType == "float" ? ExrPixelType::Float : ExrPixelType::Half);
-    if (*debug == "shadow-map") {
-      const std::vector<Image> maps = renderer.shadowMapImages(prepared, flags->options());
-      const std::vector<std::string> names = scene::shadowLayerNames(scene::computeShadowSetup(prepared));
-      if (maps.empty()) std::fprintf(stderr, "shadelab: no light casts shadows: no shadow maps to write\n");
-      for (std::size_t i = 0; i < maps.size(); ++i) {
-        fs::path p = outPath;
-        p.replace_filename(outPath.stem().string() + "-" + (i < names.size() ? names[i] : std::to_string(i)) + ".png");
-        writePng(p, maps[i]);
-        std::fprintf(stderr, "shadelab: wrote %s (%dx%d)\n", p.c_str(), maps[i].width(), maps[i].height());
+    for (std::size_t shot = 0; shot < shots.size(); ++shot) {
+      applyShot(prepared, shots[shot]);
+      const fs::path shotOut = shotPath(outPath, shot, shots.size());
+      render::RenderResult r = renderer.render(prepared, flags->options());
+      render::writeOutputImage(shotOut, render::exposedImage(std::move(r.image), prepared.render), prepared.render,
+                               render::describeRender(prepared, flags->backend),
+                               *exrType == "float" ? ExrPixelType::Float : ExrPixelType::Half);
+      if (*debug == "shadow-map") {
+        const std::vector<Image> maps = renderer.shadowMapImages(prepared, flags->options());
+        const std::vector<std::string> names = scene::shadowLayerNames(scene::computeShadowSetup(prepared));
+        if (maps.empty()) std::fprintf(stderr, "shadelab: no light casts shadows: no shadow maps to write\n");
+        for (std::size_t i = 0; i < maps.size(); ++i) {
+          fs::path p = shotOut;
+          p.replace_filename(shotOut.stem().string() + "-" + (i < names.size() ? names[i] : std::to_string(i)) + ".png");
+          writePng(p, maps[i]);
+          std::fprintf(stderr, "shadelab: wrote %s (%dx%d)\n", p.c_str(), maps[i].width(), maps[i].height());
+        }
       }
+      if (*stats) {
+        std::printf("frame: %.3f ms (%s)\n", r.stats.frameMilliseconds, flags->backend.c_str());
+        std::printf("triangles: %zu in scene, %llu drawn\n", prepared.triangleCount(),
+                    static_cast<unsigned long long>(r.stats.trianglesDrawn));
+        std::printf("vertex invocations: %llu\nfragment invocations: %llu\n",
+                    static_cast<unsigned long long>(r.stats.vertexInvocations),
+                    static_cast<unsigned long long>(r.stats.fragmentInvocations));
+      }
+      std::fprintf(stderr, "shadelab: wrote %s (%dx%d)\n", shotOut.c_str(), prepared.render.width,
+                   prepared.render.height);
     }
-    if (*stats) {
-      std::printf("frame: %.3f ms (%s)\n", r.stats.frameMilliseconds, flags->backend.c_str());
-      std::printf("triangles: %zu in scene, %llu drawn\n", prepared.triangleCount(),
-                  static_cast<unsigned long long>(r.stats.trianglesDrawn));
-      std::printf("vertex invocations: %llu\nfragment invocations: %llu\n",
-                  static_cast<unsigned long long>(r.stats.vertexInvocations),
-                  static_cast<unsigned long long>(r.stats.fragmentInvocations));
-    }
-    std::fprintf(stderr, "shadelab: wrote %s (%dx%d)\n", outPath.c_str(), s.render.width, s.render.height);
   });
 }
 
@@ -135,10 +144,47 @@ void addFigure(CLI::App& app) {
   cmd->add_flag("--shadows", *shadows, "Render the shadow filters side by side instead (hard, PCF, PCSS, exact; exact needs the CPU backend)");
   cmd->add_option("--panel-size", *panel, "Panel size in pixels")->check(CLI::Range(32, 4096))->capture_default_str();
   cmd->add_option("--samples", *samples, "MSAA samples per pixel")->check(CLI::IsMember({1, 2, 4, 8}))->capture_default_str();
+  auto images = std::make_shared<std::vector<std::string>>();
+  auto panelWidth = std::make_shared<int>(0);
+  auto columns = std::make_shared<int>(4);
+  auto title = std::make_shared<std::string>();
+  cmd->add_option("--image", *images,
+                  "A contact sheet of images instead: LABEL=FILE (PNG or JPEG; LABEL= for an empty panel), repeated, each "
+                  "scaled to fit its panel");
+  cmd->add_option("--panel-width", *panelWidth, "Contact sheet: panel width in pixels (default: --panel-size)")
+      ->check(CLI::Range(32, 4096));
+  cmd->add_option("--columns", *columns, "Contact sheet: panels per row")->check(CLI::Range(1, 64))->capture_default_str();
+  cmd->add_option("--title", *title, "Contact sheet: a title line");
   flags->add(*cmd);
   cmd->callback([=] {
     const fs::path outPath = *out;
     render::checkOutputPath(outPath);
+    if (!images->empty()) {
+      FigureLayout layout;
+      layout.panelSize = *panel;
+      layout.panelWidth = *panelWidth;
+      layout.columns = *columns;
+      layout.title = *title;
+      layout.textScale = 1;  // sample names are long
+      std::vector<LabelledImage> panels;
+      for (const std::string& item : *images) {
+        const std::size_t eq = item.find('=');
+        if (eq == std::string::npos)
+          throw Error("--image: expected LABEL=FILE, got '" + item + "'", ErrorKind::Usage);
+        const fs::path file = item.substr(eq + 1);
+        const int w = *panelWidth > 0 ? *panelWidth : *panel;
+        if (file.empty()) {  // LABEL= : a panel with its label only
+          panels.push_back({Image(1, 1, glm::vec4(1.0f)), item.substr(0, eq)});
+          continue;
+        }
+        if (!fs::exists(file)) throw Error("--image: '" + file.string() + "': no such file");
+        panels.push_back({fitImage(readImage(file), w, *panel), item.substr(0, eq)});
+      }
+      const Image sheet = composeFigure(layout, panels);
+      writeImage(outPath, sheet);
+      std::fprintf(stderr, "shadelab: wrote %s (%dx%d)\n", outPath.c_str(), sheet.width(), sheet.height());
+      return;
+    }
     render::Renderer renderer;
     const Image fig = *materials ? materialChart(renderer, flags->options(), std::min(*panel, 160), *samples)
                       : *shadows ? shadowFigure(renderer, flags->options(), *samples)

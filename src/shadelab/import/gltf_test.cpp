@@ -5,6 +5,7 @@
 #include <shadelab/core/image_io.h>
 #include <shadelab/import/model.h>
 
+#include "support/tangent_reference.h"
 #include "support/test_support.h"
 
 #include <gtest/gtest.h>
@@ -271,7 +272,7 @@ TEST(GltfImport, HierarchyTransformsAccessorTypesAndMaterialsAreExact) {
   }
   EXPECT_EQ(m.meshes[0].material, 0);
   EXPECT_EQ(m.meshes[1].material, 1);
-  EXPECT_EQ(m.meshes[2].material, -1);
+  EXPECT_EQ(m.meshes[2].material, 2);  // none in the file: glTF's default material, appended
 
   // The strip (0 1 2), (2 1 3) and the fan (1 2 0), (2 3 0); sparse moved vertex 3 to z = 0.
   const ImportedMesh& strip = m.meshes[3];
@@ -288,8 +289,11 @@ TEST(GltfImport, HierarchyTransformsAccessorTypesAndMaterialsAreExact) {
   EXPECT_EQ(fan.mesh.positions[2], glm::vec3(0, 0, 0));
   for (const glm::vec3& n : fan.mesh.normals) EXPECT_EQ(n, glm::vec3(0, 0, 1));
 
+  EXPECT_EQ(m.meshes[3].material, 2);  // the same default, once
+  EXPECT_EQ(m.meshes[4].material, 2);
+
   // Materials.
-  ASSERT_EQ(m.materials.size(), 2u);
+  ASSERT_EQ(m.materials.size(), 3u);
   const ImportedMaterial& gold = m.materials[0];
   EXPECT_EQ(gold.name, "gold");
   EXPECT_EQ(gold.material.model, shading::MODEL_COOK_TORRANCE);
@@ -336,18 +340,156 @@ TEST(GltfImport, HierarchyTransformsAccessorTypesAndMaterialsAreExact) {
   EXPECT_LT(glm::length(l.direction - glm::vec3(0, -1, 0)), 1e-6f);
 
   // The camera on "hand": at hand's origin, looking along hand's -z.
-  ASSERT_TRUE(m.camera.has_value());
-  EXPECT_FLOAT_EQ(m.camera->fovY, 60.0f);
-  EXPECT_EQ(m.camera->near, 0.5f);
-  EXPECT_EQ(m.camera->far, 50.0f);
-  EXPECT_LT(glm::length(m.camera->position - glm::vec3(hand[3])), 1e-5f);
+  ASSERT_EQ(m.cameras.size(), 1u);
+  const scene::FileCamera& cam = m.cameras[0];
+  EXPECT_EQ(cam.name, "hand");  // the camera has no name: its node's
+  EXPECT_EQ(cam.index, 0);
+  EXPECT_FALSE(cam.aspectRatio);
+  EXPECT_FLOAT_EQ(cam.camera.fovY, 60.0f);
+  EXPECT_EQ(cam.camera.near, 0.5f);
+  EXPECT_EQ(cam.camera.far, 50.0f);
+  EXPECT_LT(glm::length(cam.camera.position - glm::vec3(hand[3])), 1e-5f);
   const glm::vec3 forward = glm::normalize(glm::vec3(hand * glm::vec4(0, 0, -1, 0)));
-  EXPECT_LT(glm::length((m.camera->target - m.camera->position) - forward), 1e-5f);
+  EXPECT_LT(glm::length((cam.camera.target - cam.camera.position) - forward), 1e-5f);
 
   // Bounds: arm maps the quads' (x, y, 0) to (1, 2 + 2y, 3 - 2x), hand the strips' to
   // (11, 2 + 2y, 3 - 2x).
   EXPECT_LT(glm::length(m.bounds.min - glm::vec3(1, 2, 1)), 1e-5f);
   EXPECT_LT(glm::length(m.bounds.max - glm::vec3(11, 4, 3)), 1e-5f);
+}
+
+TEST(GltfImport, PrimitivesWithoutAMaterialGetTheSpecificationsDefault) {
+  // glTF 2.0 spec 3.9.6: a material with no properties, so every default applies:
+  // metallic-roughness, base colour 1, metallic 1, roughness 1, opaque, emissive 0.
+  TempDir dir;
+  const ImportedModel m = loadModel(triangleModel().writeGltf(dir), {});
+  ASSERT_EQ(m.meshes.size(), 1u);
+  ASSERT_EQ(m.materials.size(), 1u);
+  EXPECT_EQ(m.meshes[0].material, 0);
+  const ImportedMaterial& d = m.materials[0];
+  EXPECT_EQ(d.name, "default");
+  EXPECT_EQ(d.material.model, shading::MODEL_COOK_TORRANCE);
+  EXPECT_EQ(d.material.baseColor, glm::vec3(1.0f));
+  EXPECT_EQ(d.material.metallic, 1.0f);
+  EXPECT_EQ(d.material.roughness, 1.0f);
+  EXPECT_EQ(d.material.reflectance, 0.5f);
+  EXPECT_EQ(d.material.opacity, 1.0f);
+  EXPECT_EQ(d.material.emissive, glm::vec3(0.0f));
+  EXPECT_EQ(d.alphaMode, AlphaMode::Opaque);
+  EXPECT_FALSE(d.doubleSided);
+  EXPECT_FALSE(d.baseColorTexture);
+}
+
+TEST(GltfImport, GeneratedTangentsAreMikkTSpaceAsAFileWithThemSuppliesThem) {
+  // A pyramid on a 2 x 1 rectangle, apex off-centre, smooth normals, top-down UVs, written
+  // twice: with TANGENT values computed independently (tests/support/tangent_reference.h, in
+  // double precision, glTF's handedness) and without; the loader must generate the same.
+  const std::vector<glm::vec3> pos = {{-1, 0, -0.5f}, {1, 0, -0.5f}, {1, 0, 0.5f}, {-1, 0, 0.5f}, {0.3f, 1.2f, 0.1f}};
+  const std::vector<std::uint16_t> idx = {1, 0, 4, 2, 1, 4, 3, 2, 4, 0, 3, 4};
+  std::vector<glm::vec3> nrm(5, glm::vec3(0.0f));
+  std::vector<glm::vec2> uv;
+  for (const glm::vec3& p : pos) uv.push_back({0.5f * (p.x + 1.0f), 0.5f * (p.z + 1.0f)});
+  std::vector<test::ReferenceTriangle> tris;
+  for (std::size_t t = 0; t < 4; ++t) {
+    const glm::vec3 a = pos[idx[3 * t]], b = pos[idx[3 * t + 1]], c = pos[idx[3 * t + 2]];
+    test::ReferenceTriangle r;
+    for (int k = 0; k < 3; ++k) {
+      nrm[idx[3 * t + std::size_t(k)]] += glm::normalize(glm::cross(b - a, c - a));
+      r.p[k] = glm::dvec3(pos[idx[3 * t + std::size_t(k)]]);
+      r.uv[k] = glm::dvec2(uv[idx[3 * t + std::size_t(k)]]);
+    }
+    tris.push_back(r);
+  }
+  std::vector<float> flatPos, flatNrm, flatUv, flatTan;
+  for (std::size_t v = 0; v < 5; ++v) {
+    nrm[v] = glm::normalize(nrm[v]);
+    const glm::dvec4 t = test::mikkTSpaceTangentAt(tris, glm::dvec3(pos[v]), glm::dvec3(nrm[v]));
+    ASSERT_NE(t.w, 0.0);
+    flatPos.insert(flatPos.end(), {pos[v].x, pos[v].y, pos[v].z});
+    flatNrm.insert(flatNrm.end(), {nrm[v].x, nrm[v].y, nrm[v].z});
+    flatUv.insert(flatUv.end(), {uv[v].x, uv[v].y});
+    flatTan.insert(flatTan.end(), {float(t.x), float(t.y), float(t.z), float(t.w)});
+  }
+  auto build = [&](bool withTangents) {
+    Builder b;
+    json attrs = {{"POSITION", b.data(flatPos, 5126, "VEC3", 3)},
+                  {"NORMAL", b.data(flatNrm, 5126, "VEC3", 3)},
+                  {"TEXCOORD_0", b.data(flatUv, 5126, "VEC2", 2)}};
+    if (withTangents) attrs["TANGENT"] = b.data(flatTan, 5126, "VEC4", 4);
+    const int indices = b.data(idx, 5123, "SCALAR", 1);
+    b.doc["meshes"] = json::array({{{"primitives", json::array({{{"attributes", attrs}, {"indices", indices}}})}}});
+    b.doc["nodes"] = json::array({{{"mesh", 0}}});
+    return b;
+  };
+  TempDir dir;
+  const ImportedModel supplied = loadModel(build(true).writeGlb(dir), {});
+  const ImportedModel generated = loadModel(build(false).writeGltf(dir), {});
+  ASSERT_TRUE(supplied.meshes[0].hadTangents);
+  ASSERT_FALSE(generated.meshes[0].hadTangents);
+  const geometry::Mesh& a = supplied.meshes[0].mesh;
+  const geometry::Mesh& g = generated.meshes[0].mesh;
+  ASSERT_EQ(a.indices.size(), g.indices.size());
+  for (std::size_t c = 0; c < a.indices.size(); ++c) {
+    const glm::vec4 ta = a.tangents[a.indices[c]], tg = g.tangents[g.indices[c]];
+    EXPECT_LT(glm::length(glm::vec3(ta) - glm::vec3(tg)), 1e-3f) << "corner " << c;
+    EXPECT_EQ(ta.w, tg.w) << "corner " << c;
+  }
+}
+
+TEST(GltfImport, PendingMaterialExtensionsAreReadValidatedAndNamed) {
+  // KHR_materials_ior, _specular, _clearcoat, _sheen and _unlit are not rendered yet: their
+  // parameters are kept (with the specifications' defaults) and each is named in a warning,
+  // as is a doubleSided material.
+  TempDir dir;
+  writeImage(dir / "t.png");
+  Builder b = triangleModel();
+  b.doc["images"] = json::array({{{"uri", "t.png"}}});
+  b.doc["textures"] = json::array({{{"source", 0}}});
+  json m = {{"name", "coated"}, {"doubleSided", true}};
+  m["extensions"]["KHR_materials_ior"] = {{"ior", 1.33}};
+  m["extensions"]["KHR_materials_specular"] = {{"specularFactor", 0.5}, {"specularColorTexture", {{"index", 0}}}};
+  m["extensions"]["KHR_materials_clearcoat"] = {{"clearcoatFactor", 1.0},
+                                                {"clearcoatNormalTexture", {{"index", 0}, {"scale", 0.5}}}};
+  m["extensions"]["KHR_materials_sheen"] = {{"sheenColorFactor", {0.5, 0.25, 1.0}}, {"sheenRoughnessFactor", 0.3}};
+  m["extensions"]["KHR_materials_unlit"] = json::object();
+  b.doc["materials"] = json::array({m});
+  b.doc["meshes"][0]["primitives"][0]["material"] = 0;
+  b.doc["extensionsUsed"] = {"KHR_materials_ior", "KHR_materials_specular", "KHR_materials_clearcoat",
+                             "KHR_materials_sheen", "KHR_materials_unlit"};
+  const fs::path file = b.writeGltf(dir);
+  const ImportedModel model = loadModel(file, {});
+  const PendingMaterialExtensions& p = model.materials[0].pending;
+  EXPECT_FLOAT_EQ(*p.ior, 1.33f);
+  ASSERT_TRUE(p.specular);
+  EXPECT_EQ(p.specular->factor, 0.5f);
+  EXPECT_EQ(p.specular->colorFactor, glm::vec3(1.0f));  // the default
+  ASSERT_TRUE(p.specular->colorTexture);
+  EXPECT_EQ(p.specular->colorTexture->colorSpace, ColorSpace::Srgb);
+  ASSERT_TRUE(p.clearcoat);
+  EXPECT_EQ(p.clearcoat->factor, 1.0f);
+  EXPECT_EQ(p.clearcoat->roughnessFactor, 0.0f);
+  ASSERT_TRUE(p.clearcoat->normalTexture);
+  EXPECT_EQ(p.clearcoat->normalTexture->scale, 0.5f);
+  ASSERT_TRUE(p.sheen);
+  EXPECT_EQ(p.sheen->colorFactor, glm::vec3(0.5f, 0.25f, 1.0f));
+  EXPECT_FLOAT_EQ(p.sheen->roughnessFactor, 0.3f);
+  EXPECT_TRUE(p.unlit);
+  EXPECT_TRUE(model.materials[0].doubleSided);
+  const std::string f = file.string();
+  const std::vector<std::string> want = {
+      f + ": extension 'KHR_materials_ior' is read but not rendered yet (its materials render without it)",
+      f + ": extension 'KHR_materials_specular' is read but not rendered yet (its materials render without it)",
+      f + ": extension 'KHR_materials_clearcoat' is read but not rendered yet (its materials render without it)",
+      f + ": extension 'KHR_materials_sheen' is read but not rendered yet (its materials render without it)",
+      f + ": extension 'KHR_materials_unlit' is read but not rendered yet (its materials render without it)",
+      f + ": materials[0] ('coated') is doubleSided, which is not rendered yet: its back faces are culled (with "
+          "--cull none they show, lit as if seen from the front)"};
+  EXPECT_EQ(model.warnings, want);
+  // Out of range: the specification's limits, with the JSON path.
+  b.doc["materials"][0]["extensions"]["KHR_materials_ior"]["ior"] = 0.5;
+  const fs::path bad = b.writeGltf(dir, "bad");
+  EXPECT_EQ(badInputMessage([&] { loadModel(bad, {}); }),
+            bad.string() + ": materials[0].extensions.KHR_materials_ior.ior: is 0.5; expected 0 or at least 1");
 }
 
 TEST(GltfImport, GlbAndEmbeddedBuffersLoadTheSameModel) {
@@ -365,7 +507,7 @@ TEST(GltfImport, GlbAndEmbeddedBuffersLoadTheSameModel) {
       EXPECT_EQ(m->meshes[i].mesh.normals, external.meshes[i].mesh.normals);
       EXPECT_EQ(m->meshes[i].worldFromObject, external.meshes[i].worldFromObject);
     }
-    EXPECT_EQ(m->materials.size(), 2u);
+    EXPECT_EQ(m->materials.size(), 3u);  // the file's two and the default
     EXPECT_EQ(m->lights.size(), 1u);
   }
 }
@@ -595,13 +737,13 @@ TEST(GltfImport, DeepHierarchiesDoNotOverflowTheStack) {
 TEST(GltfImport, UnknownExtensionsWarnAndLinesAreSkipped) {
   TempDir dir;
   Builder b = triangleModel();
-  b.doc["extensionsUsed"] = {"KHR_materials_clearcoat"};
+  b.doc["extensionsUsed"] = {"KHR_materials_transmission"};
   json line = {{"attributes", {{"POSITION", 0}}}, {"mode", 1}};
   b.doc["meshes"][0]["primitives"].push_back(line);
   const fs::path file = b.writeGltf(dir);
   const ImportedModel m = loadModel(file, {});
   ASSERT_EQ(m.warnings.size(), 2u);
-  EXPECT_EQ(m.warnings[0], file.string() + ": extension 'KHR_materials_clearcoat' is ignored");
+  EXPECT_EQ(m.warnings[0], file.string() + ": extension 'KHR_materials_transmission' is ignored");
   EXPECT_EQ(m.warnings[1], file.string() + ": meshes[0].primitives[1]: points and lines (mode 1) are not drawn; skipped");
   EXPECT_EQ(m.meshes.size(), 1u);
 }

@@ -11,6 +11,7 @@
 
 #include <shadelab/core/texture.h>
 #include <shadelab/geometry/mesh.h>
+#include <shadelab/scene/framing.h>
 #include <shadelab/scene/mesh_file.h>
 #include <shadelab/scene/scene.h>
 
@@ -41,7 +42,7 @@ struct ImportOptions {
   // OBJ meshes get angle-weighted vertex normals split at `creaseAngle` and glTF primitives
   // flat normals (glTF 2.0 spec, 3.7.2.1). Face/Mean/Area/Angle: replace every normal.
   scene::NormalMode normals = scene::NormalMode::Analytic;
-  float creaseAngle = 60.0f;  // degrees
+  float creaseAngle = scene::kModelFileCreaseAngle;  // degrees
 };
 
 // KHR_texture_transform: uv' = T(offset) * R(rotation) * S(scale) * uv, the matrix the
@@ -78,6 +79,31 @@ struct TextureRef {
 
 using scene::AlphaMode;  // Opaque, Mask, Blend (scene/mesh_file.h)
 
+// glTF material extensions read and validated but not rendered yet (both backends and the
+// exact reference need them first; docs/import.md): their parameters with the specifications'
+// defaults, for the renderer to take up. Each present one is also named in a warning.
+struct PendingMaterialExtensions {
+  struct Specular {  // KHR_materials_specular
+    float factor = 1.0f;
+    glm::vec3 colorFactor{1.0f};
+    std::optional<TextureRef> texture, colorTexture;  // A channel / RGB (sRGB)
+  };
+  struct Clearcoat {  // KHR_materials_clearcoat
+    float factor = 0.0f, roughnessFactor = 0.0f;
+    std::optional<TextureRef> texture, roughnessTexture, normalTexture;  // R / G / tangent-space normal
+  };
+  struct Sheen {  // KHR_materials_sheen
+    glm::vec3 colorFactor{0.0f};
+    float roughnessFactor = 0.0f;
+    std::optional<TextureRef> colorTexture, roughnessTexture;  // RGB (sRGB) / A
+  };
+  std::optional<float> ior;  // KHR_materials_ior: 1.5 by default; 0 or >= 1
+  std::optional<Specular> specular;
+  std::optional<Clearcoat> clearcoat;
+  std::optional<Sheen> sheen;
+  bool unlit = false;  // KHR_materials_unlit
+};
+
 struct ImportedMaterial {
   std::string name;
   scene::Material material;
@@ -89,14 +115,15 @@ struct ImportedMaterial {
   std::optional<TextureRef> anisotropyTexture; // KHR_materials_anisotropy (linear)
   AlphaMode alphaMode = AlphaMode::Opaque;
   float alphaCutoff = 0.5f;
-  bool doubleSided = false;
+  bool doubleSided = false;  // read; not rendered yet (back faces stay culled), with a warning
+  PendingMaterialExtensions pending;
 };
 
 struct ImportedMesh {
   std::string name;
   geometry::Mesh mesh;  // always has normals and tangents after loadModel()
   std::vector<glm::vec2> uvs1;  // a second UV set (glTF TEXCOORD_1); empty or one per position
-  int material = -1;            // index into ImportedModel::materials; -1 for the default
+  int material = -1;            // index into ImportedModel::materials; -1: none (OBJ faces before any usemtl)
   glm::mat4 worldFromObject{1.0f};
   bool hadNormals = false;   // the file gave normals for every vertex
   bool hadTangents = false;  // the file gave tangents for every vertex
@@ -107,7 +134,7 @@ struct ImportedModel {
   std::vector<ImportedMaterial> materials;
   std::vector<ImageSource> images;
   std::vector<scene::Light> lights;     // KHR_lights_punctual, in world space
-  std::optional<scene::Camera> camera;  // the first camera node met in the scene's hierarchy
+  std::vector<scene::FileCamera> cameras;  // every camera node, in depth-first order
   std::vector<std::string> warnings;    // each distinct warning once, in order
   geometry::Bounds bounds;              // world space, over every mesh's transformed positions
 
@@ -115,7 +142,8 @@ struct ImportedModel {
   std::size_t byteSize() const;  // bytes held by the meshes' arrays
 };
 
-// Loads a model, dispatching on the extension (.obj, .gltf, .glb; case-insensitive),
+// Loads a model, dispatching on the extension (.obj, .gltf, .glb, .ply, .stl, .off;
+// case-insensitive),
 // completes normals and tangents per `options`, and computes the bounds. Throws
 // Error(BadInput) for an unknown extension, a file that cannot be read, malformed content,
 // a file with no triangles, or a limit exceeded.

@@ -3,6 +3,7 @@
 #include <shadelab/core/error.h>
 #include <shadelab/core/image_io.h>
 #include <shadelab/render/gl/gl_renderer.h>
+#include <shadelab/scene/framing.h>
 #include <shadelab/scene/shadow_setup.h>
 #include <shadelab/shading/shading.h>
 
@@ -213,7 +214,7 @@ void ViewerWindow::load(const fs::path& path, bool keepCamera) {
   m_file = path;
   m_watch = FileWatch(path);
   m_triangles = m_prepared.triangleCount();
-  m_bounds = worldBounds(m_prepared);
+  m_bounds = scene::worldBounds(m_prepared);
   m_center = m_bounds.empty() ? glm::vec3(0.0f) : m_bounds.center();
   m_radius = m_bounds.empty() ? 1.0f : std::max(0.5f * glm::length(m_bounds.extent()), 1e-4f);
   if (!keepCamera) {
@@ -277,14 +278,7 @@ scene::PreparedScene ViewerWindow::viewScene(const ViewportSettings& settings, f
   if (settings.model)
     for (scene::DrawItem& item : view.items) item.material.model = *settings.model;
   // The same matrices prepareScene() computes, from the orbit camera and this viewport.
-  const scene::Camera c = m_camera.camera();
-  view.camera = c;
-  view.viewFromWorld = c.viewFromWorld();
-  view.clipFromView = c.clipFromView(aspect);
-  view.clipFromWorld = view.clipFromView * view.viewFromWorld;
-  view.eye = c.position;
-  view.towardCamera = glm::normalize(c.position - c.target);
-  view.orthographic = c.projection == scene::Projection::Orthographic;
+  scene::setCamera(view, m_camera.camera(), aspect);
   return view;
 }
 
