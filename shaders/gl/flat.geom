@@ -4,16 +4,20 @@
 layout(triangles) in;
 layout(triangle_strip, max_vertices = 3) out;
 
-INTERP in vec3 v_worldPos[];
-INTERP in vec3 v_normal[];
-INTERP in vec4 v_tangent[];
+in vec3 v_worldPos[];
+in vec3 v_normal[];
+in vec4 v_tangent[];
 
 flat out vec3 g_color;
 
 #if defined(TEXTURES)
 // Passed through per vertex: the base colour texture modulates the face colour per pixel.
-INTERP in vec4 v_uvs[];
-INTERP out vec4 g_uvs;
+// Screen-space interpolation is carried as uv * w with w (scene.vert says why).
+in vec4 v_uvs[];
+out vec4 g_uvs;
+#if defined(INTERP_SCREEN)
+out float g_clipW;
+#endif
 #endif
 
 void main() {
@@ -27,7 +31,10 @@ void main() {
   for (int i = 0; i < 3; ++i) {
     gl_Position = gl_in[i].gl_Position;
     g_color = color;
-#if defined(TEXTURES)
+#if defined(TEXTURES) && defined(INTERP_SCREEN)
+    g_uvs = v_uvs[i] * gl_in[i].gl_Position.w;
+    g_clipW = gl_in[i].gl_Position.w;
+#elif defined(TEXTURES)
     g_uvs = v_uvs[i];
 #endif
     EmitVertex();

@@ -3,21 +3,35 @@
 #if defined(SHADING_FLAT)
 flat in vec3 g_color;
 #elif defined(SHADING_GOURAUD)
-INTERP in vec3 v_color;
+in vec3 v_color;
 #else
-INTERP in vec3 v_worldPos;
-INTERP in vec3 v_normal;
-INTERP in vec4 v_tangent;
+in vec3 v_worldPos;
+in vec3 v_normal;
+in vec4 v_tangent;
 #endif
 
 #if defined(TEXTURES)
 #if defined(SHADING_FLAT)
-INTERP in vec4 g_uvs;
+in vec4 g_uvs;
 #define FRAG_UVS g_uvs
 #else
-INTERP in vec4 v_uvs;
+in vec4 v_uvs;
 #define FRAG_UVS v_uvs
 #endif
+#endif
+
+// Screen-space interpolation arrives as a * w and w, both perspective-correct (scene.vert
+// says why); AT_PIXEL(a) is a's value at this pixel either way.
+#if defined(INTERP_SCREEN) && defined(SHADING_FLAT)
+#if defined(TEXTURES)
+in float g_clipW;
+#endif
+#define AT_PIXEL(a) ((a) / g_clipW)
+#elif defined(INTERP_SCREEN)
+in float v_clipW;
+#define AT_PIXEL(a) ((a) / v_clipW)
+#else
+#define AT_PIXEL(a) (a)
 #endif
 
 uniform float u_opacity;
@@ -25,9 +39,13 @@ uniform float u_opacity;
 out vec4 o_color;
 
 void main() {
+#if !defined(SHADING_FLAT) && !defined(SHADING_GOURAUD)
+  vec3 worldPos = AT_PIXEL(v_worldPos);
+  vec4 tangent = AT_PIXEL(v_tangent);
+#endif
 #if defined(TEXTURES)
 #if defined(INTERP_SCREEN)
-  UvFootprint footprint = uvFootprint(FRAG_UVS, 1.0f);  // affine UVs: r = 1
+  UvFootprint footprint = uvFootprint(AT_PIXEL(FRAG_UVS), 1.0f);  // affine UVs: r = 1
 #else
   UvFootprint footprint = uvFootprint(FRAG_UVS, gl_FragCoord.w);  // r = 1 / clip w
 #endif
@@ -39,14 +57,14 @@ void main() {
 #if defined(SHADING_FLAT)
   vec3 color = g_color;
 #elif defined(SHADING_GOURAUD)
-  vec3 color = v_color;
+  vec3 color = AT_PIXEL(v_color);
 #else
   // Re-normalize: interpolation shortens the normal (the thesis listing's slip).
-  vec3 n = normalize(v_normal);
+  vec3 n = normalize(AT_PIXEL(v_normal));
 #if defined(SHADOWS)
   // The triangle's geometric normal from the world position's screen derivatives (taken in
   // uniform control flow), on the shading normal's side.
-  vec3 ng = cross(dFdx(v_worldPos), dFdy(v_worldPos));
+  vec3 ng = cross(dFdx(worldPos), dFdy(worldPos));
   float len = length(ng);
   ng = len > 0.0f ? ng / len : n;
   if (dot(ng, n) < 0.0f) ng = -ng;
@@ -57,13 +75,13 @@ void main() {
   // Every map per pixel: the material, the normal, occlusion (ambient only), emission.
   vec4 mrTexel = sampleSlot(u_metallicRoughnessMap, u_metallicRoughnessSlot, footprint);
   if (u_normalSlot.uvSet >= 0)
-    n = perturbNormal(n, v_tangent.xyz, v_tangent.w, sampleSlot(u_normalMap, u_normalSlot, footprint), u_normalScale);
+    n = perturbNormal(n, tangent.xyz, tangent.w, sampleSlot(u_normalMap, u_normalSlot, footprint), u_normalScale);
   float occlusionR = sampleSlot(u_occlusionMap, u_occlusionSlot, footprint).x;
   vec3 emissiveTexel = sampleSlot(u_emissiveMap, u_emissiveSlot, footprint).xyz;
   vec3 color = shadeAllWith(texturedMaterial(u_material, baseTexel, mrTexel), u_emissive * emissiveTexel, occlusionR,
-                            u_occlusionSlot.uvSet >= 0 ? u_occlusionStrength : 0.0f, v_worldPos, n, v_tangent, ng);
+                            u_occlusionSlot.uvSet >= 0 ? u_occlusionStrength : 0.0f, worldPos, n, tangent, ng);
 #else
-  vec3 color = shadeAll(v_worldPos, n, v_tangent, ng);
+  vec3 color = shadeAll(worldPos, n, tangent, ng);
 #endif
 #endif
 #if defined(TEXTURES) && !defined(SHADING_PHONG)

@@ -51,9 +51,6 @@ struct SuiteScene {
   std::string name;
   scene::Scene scene;
   bool msaa;  // also compare with 4 samples
-  // Screen-space interpolation of triangles clipped by the near plane has no GL reference:
-  // llvmpipe (Mesa 22.3) returns NaN for noperspective varyings of such triangles.
-  bool screen = true;
   // This object gets the material "glass": the model's material at opacity 0.5.
   int transparent = -1;
 };
@@ -94,9 +91,7 @@ std::vector<SuiteScene> suite() {
   }
   for (bool large : {false, true}) {
     // Grazing views of a plane: wholly on screen, and so large that llvmpipe clips it at the
-    // sides of its guard band (then only perspective interpolation is compared: llvmpipe's
-    // side clipping re-derives noperspective varyings with a different rounding, up to
-    // 4/255 off on ~1% of the pixels).
+    // sides of its guard band.
     scene::Scene s = base();
     s.camera.position = {0.0f, 0.35f, 3.0f};
     s.camera.target = {0.0f, 0.0f, -3.0f};
@@ -106,7 +101,7 @@ std::vector<SuiteScene> suite() {
     std::get<scene::PrimitiveSpec>(o.mesh).subdivisions = 3;
     o.transform.translate = {0.0f, 0.0f, large ? -3.5f : -1.5f};  // wholly in front of the eye
     s.objects = {o};
-    out.push_back({large ? "grazingPlaneLarge" : "grazingPlane", s, false, !large});
+    out.push_back({large ? "grazingPlaneLarge" : "grazingPlane", s, false});
   }
   {
     // A floor that runs behind the eye and a sphere cut by the near plane.
@@ -119,7 +114,7 @@ std::vector<SuiteScene> suite() {
     scene::Object ball = object("uv-sphere", {0.2f, 0.5f, -0.6f});
     s.objects = {floor, ball};
     s.render.cull = scene::CullMode::None;
-    out.push_back({"nearPlane", s, false, false});
+    out.push_back({"nearPlane", s, false});
   }
   {
     scene::Scene s = base();
@@ -144,7 +139,7 @@ std::vector<SuiteScene> suite() {
     std::get<scene::PrimitiveSpec>(ball.mesh).slices = 48;
     ball.transform.scale = glm::vec3(0.8f);
     s.objects = {cube, ball};
-    out.push_back({"transparentSphereOverCube", s, true, true, 1});
+    out.push_back({"transparentSphereOverCube", s, true, 1});
   }
   return out;
 }
@@ -160,7 +155,6 @@ TEST_P(CrossBackend, CpuMatchesGl) {
     for (scene::Shading shading : {scene::Shading::Flat, scene::Shading::Gouraud, scene::Shading::Phong})
       for (int model = 0; model < shading::kModelCount; ++model)
         for (scene::Interpolation interp : {scene::Interpolation::Perspective, scene::Interpolation::Screen}) {
-          if (interp == scene::Interpolation::Screen && !sc.screen) continue;
           scene::Scene s = sc.scene;
           s.render.samples = samples;
           s.render.shading = shading;

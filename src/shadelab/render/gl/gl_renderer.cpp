@@ -150,7 +150,6 @@ Program& GlRenderer::program(scene::Shading shading, scene::Interpolation interp
   auto it = m_programs.find(key);
   if (it != m_programs.end()) return *it->second;
   std::vector<std::string> defines;
-  defines.push_back(interpolation == scene::Interpolation::Screen ? "INTERP noperspective" : "INTERP smooth");
   switch (shading) {
     case scene::Shading::Flat: defines.push_back("SHADING_FLAT"); break;
     case scene::Shading::Gouraud: defines.push_back("SHADING_GOURAUD"); break;
