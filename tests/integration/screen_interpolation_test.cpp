@@ -200,8 +200,9 @@ TEST_P(ClippedScreenInterpolation, IsFiniteAndTheBackendsAgree) {
               hi = std::max(hi, gl.encoded.at(x, y).y);
             }
           EXPECT_GT(double(covered) / double(gl.linear.pixelCount()), 0.4);
-          if (shading != scene::Shading::Flat && (textured || model == shading::MODEL_LAMBERT))
+          if (shading != scene::Shading::Flat && (textured || model == shading::MODEL_LAMBERT)) {
             EXPECT_GT(hi - lo, 0.02f);
+          }
           // Flat shading without textures interpolates nothing, so it agrees even there.
           if (GetParam().cpuGuardBandGap && (textured || shading != scene::Shading::Flat)) continue;
           const test::ImageDiff d = test::compareImages(gl.encoded, cpu.encoded, test::kCrossBackendPixelTolerance);

@@ -34,7 +34,14 @@ struct RenderOptions {
 
 // Counted by both backends where available (GL: pipeline statistics queries).
 struct RenderStats {
-  double frameMilliseconds = 0.0;       // GPU time (GL timer query) or CPU wall time
+  // Wall time of the frame from its first command to the finished image (GL: until glFinish
+  // returns, before the readback, programs compiled on first use not counted; GlRenderer::draw
+  // alone: until the commands are submitted): what a frame costs on any driver.
+  double frameMilliseconds = 0.0;
+  // The GL timer query's GPU time, only where the driver's query measures the GPU's work;
+  // absent on software rasterizers (llvmpipe's measures command recording: it reads 0.00 ms)
+  // and on the CPU backend.
+  std::optional<double> gpuMilliseconds;
   std::uint64_t vertexInvocations = 0;  // shading computations per vertex (gouraud) / vertices transformed
   std::uint64_t fragmentInvocations = 0;
   std::uint64_t trianglesDrawn = 0;     // after culling and clipping

@@ -129,6 +129,10 @@ GlRenderer::GlRenderer(int maxSamples) : m_maxSamples(maxSamples) {
 
   glGenQueries(4, m_queries);
   m_hasPipelineStatistics = epoxy_has_gl_extension("GL_ARB_pipeline_statistics_query");
+  // Software rasterizers draw when the commands are flushed, after the query has ended.
+  const std::string renderer = reinterpret_cast<const char*>(glGetString(GL_RENDERER));
+  m_timerMeasuresGpu = renderer.find("llvmpipe") == std::string::npos && renderer.find("softpipe") == std::string::npos &&
+                       renderer.find("SwiftShader") == std::string::npos;
 }
 
 GlRenderer::~GlRenderer() {
@@ -593,13 +597,18 @@ void GlRenderer::setMaterialUniforms(Program& p, const scene::Material& material
 RenderResult GlRenderer::render(const scene::PreparedScene& scene) {
   const scene::RenderSettings& rs = scene.render;
   if (rs.samples > m_maxSamples)
-    throw Error("render.samples: " + std::to_string(rs.samples) + " samples requested; this OpenGL implementation supports at most " +
+    throw Error(filePrefix(scene) + "render.samples: " + std::to_string(rs.samples) +
+                " samples requested; this OpenGL implementation supports at most " +
                 std::to_string(m_maxSamples) + " (the CPU backend supports 8: --backend cpu)");
   ensureTarget(rs.width, rs.height, rs.samples);
   glBindFramebuffer(GL_FRAMEBUFFER, rs.samples > 1 ? m_target.msFbo : m_target.fbo);
   if (rs.samples > 1) glEnable(GL_MULTISAMPLE); else glDisable(GL_MULTISAMPLE);
   RenderResult result;
   result.stats = draw(scene, 0, 0, rs.width, rs.height);
+  const auto finishStart = std::chrono::steady_clock::now();
+  glFinish();  // the frame is done when the pixels are
+  result.stats.frameMilliseconds +=
+      std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - finishStart).count();
 
   if (rs.samples > 1) {
     glBindFramebuffer(GL_READ_FRAMEBUFFER, m_target.msFbo);
@@ -620,7 +629,6 @@ RenderResult GlRenderer::render(const scene::PreparedScene& scene) {
 
 RenderStats GlRenderer::draw(const scene::PreparedScene& scene, int x, int y, int w, int h) {
   const scene::RenderSettings& rs = scene.render;
-  const auto wallStart = std::chrono::steady_clock::now();
   const scene::ShadowSetup& shadows = shadowSetupFor(scene);
   // Compiled (on first use) before the queries begin; a compile error throws from here.
   const bool anyTextured = std::any_of(scene.items.begin(), scene.items.end(),
@@ -643,6 +651,7 @@ RenderStats GlRenderer::draw(const scene::PreparedScene& scene, int x, int y, in
   glClear(GL_COLOR_BUFFER_BIT | GL_DEPTH_BUFFER_BIT);
   glDisable(GL_SCISSOR_TEST);
 
+  const auto wallStart = std::chrono::steady_clock::now();  // the frame, without compiling programs
   FrameQueries queries(m_queries, m_hasPipelineStatistics);
   if (shadows.hasMaps() && !(m_reuseShadowMaps && m_shadowMapsCurrent)) {
     renderShadowMaps(scene, shadows);  // restores the framebuffer binding
@@ -704,10 +713,7 @@ RenderStats GlRenderer::draw(const scene::PreparedScene& scene, int x, int y, in
   RenderStats stats;
   GLuint64 ns = 0;
   glGetQueryObjectui64v(m_queries[0], GL_QUERY_RESULT, &ns);
-  stats.frameMilliseconds = double(ns) * 1e-6;
-  if (ns == 0)  // some drivers report no time; fall back to wall time
-    stats.frameMilliseconds =
-        std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - wallStart).count();
+  if (m_timerMeasuresGpu && ns > 0) stats.gpuMilliseconds = double(ns) * 1e-6;
   if (m_hasPipelineStatistics) {
     GLuint64 v = 0;
     glGetQueryObjectui64v(m_queries[1], GL_QUERY_RESULT, &v);
@@ -718,6 +724,8 @@ RenderStats GlRenderer::draw(const scene::PreparedScene& scene, int x, int y, in
     stats.trianglesDrawn = v;
     stats.hasPipelineStatistics = true;
   }
+  stats.frameMilliseconds =
+      std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - wallStart).count();
   return stats;
 }
 

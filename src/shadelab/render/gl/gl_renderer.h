@@ -140,6 +140,7 @@ class GlRenderer {
   GLuint m_ggxAlbedoTexture = 0;
   GLuint m_queries[4] = {0, 0, 0, 0};
   bool m_hasPipelineStatistics = false;
+  bool m_timerMeasuresGpu = false;  // a hardware GPU: the timer query is the frame's GPU time
 };
 
 }  // namespace shadelab::render::gl
