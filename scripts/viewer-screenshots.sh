@@ -10,12 +10,8 @@ build=$(cd "${1:-$root/build/release}" && pwd)
 out="$root/docs/images"
 mkdir -p "$out"
 
-# `shadelab view` once it is registered; until then the viewer tests' child mode, which runs
-# the same entry point (src/shadelab/viewer/view_entry_test.cpp).
 if [[ -x "$build/shadelab" ]] && "$build/shadelab" view --help >/dev/null 2>&1; then
   viewer=("$build/shadelab" view)
-elif [[ -x "$build/tests/viewer_tests" ]]; then
-  viewer=(env SHADELAB_VIEWER_TEST_CHILD=1 "$build/tests/viewer_tests" view)
 else
   echo "viewer-screenshots: no viewer in $build (configure with -DSHADELAB_BUILD_VIEWER=ON)" >&2
   exit 1

@@ -96,7 +96,7 @@ if(SHADELAB_BUILD_VIEWER)
   endif()
   shadelab_layer(shadelab_viewer viewer)
   target_link_libraries(shadelab_viewer PUBLIC shadelab_render shadelab_import shadelab_imgui_backends glfw
-    PRIVATE CLI11::CLI11)
+    PRIVATE TBB::tbb)
 endif()
 
 shadelab_layer(shadelab_app app)

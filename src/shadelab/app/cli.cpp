@@ -1,6 +1,7 @@
 #include <shadelab/app/cli.h>
 
 #include <shadelab/app/commands.h>
+#include <shadelab/app/flags.h>
 #include <shadelab/core/error.h>
 
 #include <CLI/CLI.hpp>
@@ -20,6 +21,7 @@ int runCli(int argc, char** argv) {
              "Run `shadelab COMMAND --help` for a command's options.");
   registerCommands(app);
   try {
+    checkCommand(app, argc, argv);
     app.parse(argc, argv);
   } catch (const CLI::CallForHelp& e) {
     return app.exit(e);
@@ -28,7 +30,10 @@ int runCli(int argc, char** argv) {
   } catch (const CLI::CallForVersion& e) {
     return app.exit(e);
   } catch (const CLI::ParseError& e) {
-    app.exit(e);
+    // In the voice of every other error, with the command's help to turn to.
+    const std::vector<CLI::App*> parsed = app.get_subcommands();
+    std::fprintf(stderr, "shadelab: %s\nRun `shadelab%s --help` for the options.\n", parseErrorMessage(app, e).c_str(),
+                 parsed.empty() ? "" : (" " + parsed.back()->get_name()).c_str());
     return int(ExitCode::Usage);
   } catch (const Error& e) {
     std::fprintf(stderr, "shadelab: %s\n", e.what());

@@ -2,20 +2,23 @@
 
 #include <shadelab/app/compare_command.h>
 #include <shadelab/app/figure.h>
+#include <shadelab/app/flags.h>
 #include <shadelab/app/scene_input.h>
 #include <shadelab/core/color.h>
 #include <shadelab/core/error.h>
 #include <shadelab/core/image_io.h>
 #include <shadelab/import/model_library.h>
+#include <shadelab/lab/exact.h>
 #include <shadelab/render/backend.h>
 #include <shadelab/render/gl/context_egl.h>
 #include <shadelab/scene/default_scene.h>
+#include <shadelab/scene/messages.h>
 #include <shadelab/scene/presets.h>
 #include <shadelab/scene/shadow_setup.h>
 #include <shadelab/scene/scene_json.h>
 
 #if SHADELAB_HAVE_VIEWER
-#include <shadelab/viewer/view_command.h>
+#include <shadelab/app/view_command.h>
 #endif
 
 #include <CLI/CLI.hpp>
@@ -41,14 +44,14 @@ struct BackendFlags {
 
   void add(CLI::App& cmd) {
     cmd.add_option("--backend", backend, "Renderer: gl (OpenGL 3.3 core, headless EGL) or cpu (reference rasterizer)")
-        ->check(CLI::IsMember({"gl", "cpu"}))
+        ->check(choice({"gl", "cpu"}))
         ->capture_default_str();
     cmd.add_option("--threads", threads, "CPU backend threads (0: all)")->check(CLI::NonNegativeNumber);
     cmd.add_option("--strategy", strategy, "CPU backend rasterization: tiled (edge functions) or scanline (the thesis's DDA)")
-        ->check(CLI::IsMember({"tiled", "scanline"}))
+        ->check(choice({"tiled", "scanline"}))
         ->capture_default_str();
     cmd.add_option("--egl-platform", eglPlatform, "EGL platform: auto, device (GPU) or surfaceless (Mesa)")
-        ->check(CLI::IsMember({"auto", "device", "surfaceless"}))
+        ->check(choice({"auto", "device", "surfaceless"}))
         ->capture_default_str();
   }
   render::RenderOptions options() const {
@@ -85,7 +88,7 @@ void addRender(CLI::App& app) {
   auto debug = std::make_shared<std::string>();
   cmd->add_option("--debug", *debug,
                   "shadow-map: also write each shadow map layer as OUT-<light>.png (grey = stored depth)")
-      ->check(CLI::IsMember({"shadow-map"}));
+      ->check(choice({"shadow-map"}));
   cmd->callback([=] {
     const fs::path outPath = *out;
     checkOutput(outPath);
@@ -95,7 +98,17 @@ void addRender(CLI::App& app) {
     scene::PreparedScene prepared = models.prepare(s);
     ov->applyToMaterials(prepared);
     render::Renderer renderer;
-    render::RenderResult r = renderer.render(prepared, flags->options());
+    const bool exact = prepared.render.shading == scene::Shading::Exact;
+    if (exact) lab::checkExactSupported(prepared);  // before any output
+    if (!exact && ov->samples && flags->options().backend == render::BackendKind::Gl) {
+      const render::gl::ContextInfo& gl = renderer.glContext(flags->eglPlatform).info();
+      if (*ov->samples > gl.maxSamples)
+        throw Error("--samples " + std::to_string(*ov->samples) + ": " + gl.glRenderer + " supports at most " +
+                        std::to_string(gl.maxSamples) + " samples per pixel; the CPU backend supports 1, 2, 4 and 8 "
+                        "(add --backend cpu)",
+                    ErrorKind::Usage);
+    }
+    render::RenderResult r = exact ? lab::renderExact(prepared, flags->threads) : renderer.render(prepared, flags->options());
     Image image = std::move(r.image);
     if (imageFormatFor(outPath) == ImageFormat::Pfm) {
       // Linear float output: exposure applied, no tone mapping or encoding.
@@ -117,56 +130,98 @@ void addRender(CLI::App& app) {
       }
     }
     if (*stats) {
-      std::printf("frame: %.3f ms (%s)\n", r.stats.frameMilliseconds, flags->backend.c_str());
-      std::printf("triangles: %zu in scene, %llu drawn\n", prepared.triangleCount(),
-                  static_cast<unsigned long long>(r.stats.trianglesDrawn));
-      std::printf("vertex invocations: %llu\nfragment invocations: %llu\n",
-                  static_cast<unsigned long long>(r.stats.vertexInvocations),
-                  static_cast<unsigned long long>(r.stats.fragmentInvocations));
+      std::printf("frame: %.3f ms wall (%s)", r.stats.frameMilliseconds,
+                  exact ? "exact: ray cast on the CPU" : (flags->backend + " backend").c_str());
+      if (r.stats.gpuMilliseconds) std::printf(", GPU %.3f ms (timer query)", *r.stats.gpuMilliseconds);
+      else if (!exact && flags->options().backend == render::BackendKind::Gl)
+        std::printf(", no GPU time (a software rasterizer: its timer query does not measure the drawing)");
+      std::printf("\n");
+      if (exact) {
+        std::printf("shaded samples: %llu (rays to the exact surfaces)\n",
+                    static_cast<unsigned long long>(r.stats.fragmentInvocations));
+      } else {
+        std::printf("triangles: %zu in scene, %llu drawn\n", prepared.triangleCount(),
+                    static_cast<unsigned long long>(r.stats.trianglesDrawn));
+        std::printf("vertex invocations: %llu\nfragment invocations: %llu\n",
+                    static_cast<unsigned long long>(r.stats.vertexInvocations),
+                    static_cast<unsigned long long>(r.stats.fragmentInvocations));
+      }
     }
     std::fprintf(stderr, "shadelab: wrote %s (%dx%d)\n", outPath.c_str(), s.render.width, s.render.height);
   });
 }
 
 void addFigure(CLI::App& app) {
-  auto* cmd = app.add_subcommand("figure", "Render the comparison figure: rows sphere and cube, columns flat, Gouraud, Phong");
+  auto* cmd = app.add_subcommand("figure",
+                                 "Render the comparison figure: columns flat, Gouraud, Phong; rows sphere and cube, "
+                                 "or your scene or model");
+  auto input = std::make_shared<std::string>();
+  auto importFlags = std::make_shared<ImportFlags>();
   auto out = std::make_shared<std::string>();
   auto flags = std::make_shared<BackendFlags>();
   auto panel = std::make_shared<int>(256);
   auto samples = std::make_shared<int>(4);
   auto materials = std::make_shared<bool>(false);
   auto shadows = std::make_shared<bool>(false);
+  cmd->add_option("scene", *input,
+                  "Scene file (.json) or model (.obj, .gltf, .glb) to show in flat, Gouraud and Phong shading; "
+                  "omitted: the sphere and the cube");
   cmd->add_option("-o,--output", *out, "Output PNG")->required();
   cmd->add_flag("--materials", *materials, "Render the material chart instead (roughness x metallic, anisotropy, surfaces, metals)");
   cmd->add_flag("--shadows", *shadows, "Render the shadow filters side by side instead (hard, PCF, PCSS, exact; exact needs the CPU backend)");
   cmd->add_option("--panel-size", *panel, "Panel size in pixels")->check(CLI::Range(32, 4096))->capture_default_str();
-  cmd->add_option("--samples", *samples, "MSAA samples per pixel")->check(CLI::IsMember({1, 2, 4, 8}))->capture_default_str();
+  cmd->add_option("--samples", *samples, "MSAA samples per pixel")->check(choice({"1", "2", "4", "8"}))->capture_default_str();
   flags->add(*cmd);
+  importFlags->add(*cmd);
   cmd->callback([=] {
     const fs::path outPath = *out;
     checkOutput(outPath);
+    if (!input->empty() && (*materials || *shadows))
+      throw Error(std::string(*materials ? "--materials" : "--shadows") + " draws built-in scenes; give it no scene file",
+                  ErrorKind::Usage);
     render::Renderer renderer;
+    import::ModelLibrary models = importFlags->library();
     const Image fig = *materials ? materialChart(renderer, flags->options(), std::min(*panel, 160), *samples)
                       : *shadows ? shadowFigure(renderer, flags->options(), *samples)
-                                 : comparisonFigure(renderer, flags->options(), *panel, *samples);
+                      : !input->empty()
+                          ? sceneFigure(renderer, flags->options(), loadSceneInput(*input, models),
+                                        fs::path(*input).filename().string(), models.loader(), *panel, *samples)
+                          : comparisonFigure(renderer, flags->options(), *panel, *samples);
     writeImage(outPath, fig);
     std::fprintf(stderr, "shadelab: wrote %s (%dx%d)\n", outPath.c_str(), fig.width(), fig.height());
   });
 }
 
 void addScene(CLI::App& app) {
-  auto* cmd = app.add_subcommand("scene", "Print a built-in scene as JSON, a starting point for your own");
+  auto* cmd = app.add_subcommand(
+      "scene", "Print a built-in scene, or the scene shadelab builds for a model file, as JSON: a starting point for your own");
   auto name = std::make_shared<std::string>("default");
+  auto importFlags = std::make_shared<ImportFlags>();
   std::vector<std::string> names = {"default", "sphere", "cube"};
   for (const std::string& n : scene::shippedSceneNames()) names.push_back(n);
   std::string list;
   for (const std::string& n : names) list += (list.empty() ? "" : ", ") + n;
-  cmd->add_option("name", *name, list)->check(CLI::IsMember(names))->capture_default_str();
+  cmd->add_option("name", *name, "A built-in scene (" + list + ") or a model (.obj, .gltf, .glb) or scene (.json) file")
+      ->capture_default_str();
+  importFlags->add(*cmd);
   cmd->callback([=] {
-    const scene::Scene s = *name == "default" ? scene::defaultScene()
-                           : *name == "sphere" ? scene::sphereScene()
-                           : *name == "cube"   ? scene::cubeScene()
-                                               : *scene::shippedScene(*name);
+    scene::Scene s;
+    if (std::find(names.begin(), names.end(), *name) != names.end()) {
+      s = *name == "default" ? scene::defaultScene()
+          : *name == "sphere" ? scene::sphereScene()
+          : *name == "cube"   ? scene::cubeScene()
+                              : *scene::shippedScene(*name);
+    } else if (fs::exists(*name)) {
+      import::ModelLibrary models = importFlags->library();
+      s = loadSceneInput(*name, models);
+      models.prepare(s);  // every file it names loads (and warns) now, not when it is rendered
+      s.sourceFile.clear();  // "file" paths as given: relative to where the command runs
+    } else {
+      const std::string guess = scene::closestName(*name, {names.begin(), names.end()});
+      throw Error("scene '" + *name + "': no such built-in scene or file" +
+                      (guess.empty() ? "" : "; did you mean '" + guess + "'?") + " (built-in: " + list + ")",
+                  ErrorKind::Usage);
+    }
     std::cout << scene::sceneToJsonText(s) << "\n";
   });
   auto* presets = app.add_subcommand("presets", "List the material presets");
@@ -179,7 +234,7 @@ void addInfo(CLI::App& app) {
   auto* cmd = app.add_subcommand("info", "Print the EGL platform and the OpenGL vendor, renderer and version");
   auto platform = std::make_shared<std::string>("auto");
   cmd->add_option("--egl-platform", *platform, "EGL platform: auto, device or surfaceless")
-      ->check(CLI::IsMember({"auto", "device", "surfaceless"}));
+      ->check(choice({"auto", "device", "surfaceless"}));
   cmd->callback([=] {
     auto ctx = render::gl::HeadlessContext::create(*platform);
     const render::gl::ContextInfo& i = ctx->info();
@@ -202,7 +257,7 @@ void registerCommands(CLI::App& app) {
   addScene(app);
   addCompareCommand(app);
 #if SHADELAB_HAVE_VIEWER
-  viewer::addViewCommand(app);
+  addViewCommand(app);
 #endif
   addInfo(app);
 }

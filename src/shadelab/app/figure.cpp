@@ -10,6 +10,7 @@
 #include <glm/geometric.hpp>
 
 #include <algorithm>
+#include <cmath>
 
 namespace shadelab::app {
 
@@ -21,7 +22,7 @@ const glm::vec4 kInk{0.08f, 0.08f, 0.08f, 1.0f};
 }  // namespace
 
 Image renderFigure(render::Renderer& renderer, const render::RenderOptions& options,
-                   const FigureLayout& layout, const std::vector<Panel>& panels) {
+                   const FigureLayout& layout, const std::vector<Panel>& panels, const scene::MeshFileLoader& loader) {
   const int cols = layout.columns > 0 ? layout.columns : int(std::max<std::size_t>(layout.columnLabels.size(), 1));
   const int rows = int((panels.size() + std::size_t(cols) - 1) / std::size_t(cols));
   SHADELAB_ASSERT(rows > 0, "app::renderFigure(): no panels");
@@ -50,7 +51,7 @@ Image renderFigure(render::Renderer& renderer, const render::RenderOptions& opti
     scene::Scene s = panels[i].scene;
     s.render.width = panelW;
     s.render.height = panelH;
-    const scene::PreparedScene prepared = scene::prepareScene(s);
+    const scene::PreparedScene prepared = scene::prepareScene(s, loader);
     render::RenderOptions o = options;
     if (panels[i].backend) o.backend = *panels[i].backend;
     Image img = renderer.render(prepared, o).image;
@@ -93,6 +94,24 @@ Image comparisonFigure(render::Renderer& renderer, const render::RenderOptions& 
     }
   }
   return renderFigure(renderer, options, layout, panels);
+}
+
+Image sceneFigure(render::Renderer& renderer, const render::RenderOptions& options, const scene::Scene& scene,
+                  const std::string& name, const scene::MeshFileLoader& loader, int panelSize, int samples) {
+  FigureLayout layout;
+  layout.title = name + ": shading frequency, " + std::string(render::toString(options.backend)) + " backend";
+  layout.columnLabels = {"flat", "Gouraud", "Phong"};
+  layout.panelSize = panelSize;
+  layout.panelWidth = std::max(1, int(std::lround(double(panelSize) * scene.render.width / scene.render.height)));
+  const std::size_t triangles = scene::prepareScene(scene, loader).triangleCount();
+  std::vector<Panel> panels;
+  for (scene::Shading sh : {scene::Shading::Flat, scene::Shading::Gouraud, scene::Shading::Phong}) {
+    scene::Scene s = scene;
+    s.render.shading = sh;
+    s.render.samples = samples;
+    panels.push_back({s, std::to_string(triangles) + " triangles", std::nullopt});
+  }
+  return renderFigure(renderer, options, layout, panels, loader);
 }
 
 namespace {

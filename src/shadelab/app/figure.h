@@ -4,6 +4,7 @@
 
 #include <shadelab/core/image.h>
 #include <shadelab/render/backend.h>
+#include <shadelab/scene/mesh_file.h>
 #include <shadelab/scene/scene.h>
 
 #include <functional>
@@ -30,12 +31,20 @@ struct FigureLayout {
 
 // Renders panels row-major (rows x columns = panels.size()) into one sRGB-encoded image
 // with a title, column headers and row labels; each scene's own tone mapping applies.
+// `loader` loads the model files the scenes name.
 Image renderFigure(render::Renderer& renderer, const render::RenderOptions& options,
-                   const FigureLayout& layout, const std::vector<Panel>& panels);
+                   const FigureLayout& layout, const std::vector<Panel>& panels,
+                   const scene::MeshFileLoader& loader = {});
 
 // The default comparison figure: rows sphere and cube, columns flat, Gouraud, Phong.
 Image comparisonFigure(render::Renderer& renderer, const render::RenderOptions& options,
                        int panelSize = 256, int samples = 4);
+
+// The same comparison for a user's scene or model (`name` in the title): one row, columns
+// flat, Gouraud and Phong, each with the scene's own camera, lights and materials, panels
+// panelSize pixels high and as wide as the scene's aspect.
+Image sceneFigure(render::Renderer& renderer, const render::RenderOptions& options, const scene::Scene& scene,
+                  const std::string& name, const scene::MeshFileLoader& loader, int panelSize = 256, int samples = 4);
 
 // The material chart: roughness x metallic sweeps, anisotropy strengths and rotations, the
 // thesis's three surfaces and other models, and the measured metals; spheres under a key

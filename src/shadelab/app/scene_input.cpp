@@ -1,8 +1,10 @@
 #include <shadelab/app/scene_input.h>
 
+#include <shadelab/app/flags.h>
 #include <shadelab/core/error.h>
 #include <shadelab/import/model_library.h>
 #include <shadelab/scene/default_scene.h>
+#include <shadelab/scene/messages.h>
 #include <shadelab/scene/presets.h>
 #include <shadelab/scene/scene_json.h>
 
@@ -48,26 +50,27 @@ import::ModelLibrary ImportFlags::library() const {
 }
 
 void SceneOverrides::add(CLI::App& cmd) {
-  cmd.add_option("--shading", shading, "Shading frequency: flat, gouraud or phong")
-      ->check(CLI::IsMember({"flat", "gouraud", "phong"}));
+  cmd.add_option("--shading", shading,
+                 "Shading frequency: flat, gouraud, phong, or exact (the lab's ray-cast ground truth, primitives only)")
+      ->check(choice({"flat", "gouraud", "phong", "exact"}));
   cmd.add_option("--model", model,
                  "Reflection model for every material: lambert, phong, blinn-phong, blinn-phong-normalized, "
                  "cook-torrance, ward, ashikhmin-shirley, kajiya-kay, oren-nayar")
-      ->check(CLI::IsMember({"lambert", "phong", "blinn-phong", "blinn-phong-normalized", "cook-torrance", "ward",
+      ->check(choice({"lambert", "phong", "blinn-phong", "blinn-phong-normalized", "cook-torrance", "ward",
                              "ashikhmin-shirley", "kajiya-kay", "oren-nayar"}));
   cmd.add_option("--interpolation", interpolation, "perspective (perspective-correct) or screen (affine, the thesis's scanline)")
-      ->check(CLI::IsMember({"perspective", "screen"}));
+      ->check(choice({"perspective", "screen"}));
   cmd.add_option("--material", material, "Material preset for every object (see `shadelab presets`)");
   cmd.add_option("--width", width, "Image width in pixels")->check(CLI::Range(1, 16384));
   cmd.add_option("--height", height, "Image height in pixels")->check(CLI::Range(1, 16384));
-  cmd.add_option("--samples", samples, "MSAA samples per pixel: 1, 2, 4 or 8")->check(CLI::IsMember({1, 2, 4, 8}));
+  cmd.add_option("--samples", samples, "MSAA samples per pixel: 1, 2, 4 or 8")->check(choice({"1", "2", "4", "8"}));
   cmd.add_option("--projection", projection, "perspective or orthographic")
-      ->check(CLI::IsMember({"perspective", "orthographic"}));
+      ->check(choice({"perspective", "orthographic"}));
   cmd.add_option("--tone-map", toneMap, "clamp, reinhard, aces or pbr-neutral")
-      ->check(CLI::IsMember({"clamp", "reinhard", "aces", "pbr-neutral"}));
+      ->check(choice({"clamp", "reinhard", "aces", "pbr-neutral"}));
   cmd.add_option("--exposure", exposure, "Linear exposure multiplier")->check(CLI::PositiveNumber);
-  cmd.add_option("--encoding", encoding, "srgb or linear (PNG only)")->check(CLI::IsMember({"srgb", "linear"}));
-  cmd.add_option("--cull", cull, "back or none")->check(CLI::IsMember({"back", "none"}));
+  cmd.add_option("--encoding", encoding, "srgb or linear (PNG only)")->check(choice({"srgb", "linear"}));
+  cmd.add_option("--cull", cull, "back or none")->check(choice({"back", "none"}));
   cmd.add_flag("--energy-compensation", energyCompensation,
                "Multiple-scattering energy compensation on every cook-torrance material");
 }
@@ -92,9 +95,11 @@ void SceneOverrides::applyToMaterials(scene::PreparedScene& prepared) const {
   if (!material.empty()) {
     preset = scene::materialPreset(material);
     if (!preset) {
-      std::string list;
-      for (const std::string& n : scene::presetNames()) list += (list.empty() ? "" : ", ") + n;
-      throw Error("--material: unknown preset '" + material + "' (expected one of: " + list + ")", ErrorKind::Usage);
+      const std::vector<std::string> names = scene::presetNames();
+      const std::string guess = scene::closestName(material, {names.begin(), names.end()});
+      throw Error("--material: unknown preset '" + material + "'" +
+                      (guess.empty() ? "" : "; did you mean '" + guess + "'?") + " (`shadelab presets` lists them)",
+                  ErrorKind::Usage);
     }
   }
   for (scene::DrawItem& item : prepared.items) {

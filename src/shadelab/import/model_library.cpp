@@ -108,8 +108,9 @@ const LoadedModel& ModelLibrary::load(const fs::path& file, scene::NormalMode no
     part.mesh = std::make_shared<const geometry::Mesh>(std::move(m.mesh));
     out.parts.push_back(std::move(part));
   }
+  // Named once: the loaders' warnings mostly begin with the file (and line) already.
   if (m_warn)
-    for (const std::string& w : out.warnings) m_warn(file.string() + ": " + w);
+    for (const std::string& w : out.warnings) m_warn(w.rfind(file.string() + ":", 0) == 0 ? w : file.string() + ": " + w);
   return m_models.emplace(id, std::move(out)).first->second;
 }
 

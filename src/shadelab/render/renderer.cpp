@@ -30,7 +30,8 @@ gl::HeadlessContext& Renderer::glContext(const std::string& eglPlatform) {
 
 RenderResult Renderer::render(const scene::PreparedScene& scene, const RenderOptions& options) {
   if (scene.render.shading == scene::Shading::Exact)
-    throw Error("shading 'exact' (the ray-cast ground truth) is rendered by `shadelab compare`, not by a rasterizing backend",
+    throw Error("shading 'exact' (the ray-cast ground truth) is rendered by the lab (lab::renderExact: `shadelab render` "
+                "and `shadelab compare`), not by a rasterizing backend",
                 ErrorKind::Usage);
   if (options.backend == BackendKind::Cpu) return cpuRenderer().render(scene, options);
   return glRenderer(options).render(scene);

@@ -52,6 +52,13 @@ std::string quotedList(const std::vector<std::string_view>& names) {
   return out;
 }
 
+std::string choiceError(std::string_view value, const std::vector<std::string_view>& names) {
+  if (std::find(names.begin(), names.end(), value) != names.end()) return {};
+  const std::string guess = closestName(value, names);
+  return "expected one of " + quotedList(names) + ", got '" + std::string(value) + "'" +
+         (guess.empty() ? "" : "; did you mean '" + guess + "'?");
+}
+
 std::string memberPath(std::string_view parent, std::string_view key) {
   bool plain = !key.empty();
   for (char c : key)

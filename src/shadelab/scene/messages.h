@@ -20,6 +20,11 @@ std::string closestName(std::string_view word, const std::vector<std::string_vie
 // "'a', 'b', 'c'": for "expected one of ..." messages.
 std::string quotedList(const std::vector<std::string_view>& names);
 
+// Empty when `value` is one of `names`; otherwise "expected one of 'a', 'b', got 'x'", with
+// "; did you mean 'a'?" when one is close (closestName). For names given by the user on a
+// command line as well as in files.
+std::string choiceError(std::string_view value, const std::vector<std::string_view>& names);
+
 // The JSON path of member `key` of the value at `parent`: "camera.fov_y", "fov_y" at the
 // root, materials["black plastic"] for a key that is not a plain word ([A-Za-z0-9_-]).
 std::string memberPath(std::string_view parent, std::string_view key);

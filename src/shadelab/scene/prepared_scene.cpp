@@ -170,8 +170,18 @@ PreparedScene prepareScene(const Scene& scene, const MeshFileLoader& loader) {
     if (!loader)
       throw Error((scene.sourceFile.empty() ? std::string("scene") : scene.sourceFile.string()) + ": " + path +
                   ".mesh.file: '" + file.file.string() + "': this program reads no model files");
+    std::vector<MeshFilePart> parts;
+    try {
+      parts = loader(file.file, object.normals, object.creaseAngle);
+    } catch (const Error& e) {
+      // Which scene and which object asked for the file, then the loader's message (which
+      // names the file and line).
+      throw Error((scene.sourceFile.empty() ? std::string("scene") : scene.sourceFile.string()) + ": " + path +
+                      ".mesh.file: " + e.what(),
+                  e.kind());
+    }
     std::size_t triangles = 0;
-    for (MeshFilePart& part : loader(file.file, object.normals, object.creaseAngle)) {
+    for (MeshFilePart& part : parts) {
       SHADELAB_ASSERT(part.mesh && part.mesh->normals.size() == part.mesh->positions.size() &&
                           part.mesh->tangents.size() == part.mesh->positions.size(),
                       "scene::prepareScene(): a loaded mesh lacks normals or tangents");

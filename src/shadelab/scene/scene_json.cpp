@@ -223,9 +223,7 @@ class Parser {
                 const Keys& names) const {
     const std::string s = string(j, path);
     if (std::optional<T> v = parse(s)) return *v;
-    const std::string guess = closestName(s, names);
-    fail(path, "expected one of " + quotedList(names) + ", got '" + s + "'" +
-                   (guess.empty() ? "" : "; did you mean '" + guess + "'?"));
+    fail(path, choiceError(s, names));
   }
 
   // Reads j[key] into `out` when present.

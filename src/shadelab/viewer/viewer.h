@@ -1,9 +1,11 @@
 // `shadelab view`: the interactive viewer. A GLFW window with an OpenGL 3.3 core context,
-// the scene drawn by render/gl's GlRenderer into one to four linked viewports, a Dear ImGui
-// panel to switch everything live, overlays, screenshots and a file watch. docs/viewer.md
+// the scene drawn into one to four linked viewports by render/gl's GlRenderer or by the CPU
+// backend (its frames shown through a texture), a Dear ImGui panel to switch everything
+// live, overlays, screenshots, a file watch and saving the edited scene. docs/viewer.md
 // describes its controls.
 #pragma once
 
+#include <shadelab/render/backend.h>
 #include <shadelab/scene/scene.h>
 
 #include <filesystem>
@@ -16,6 +18,8 @@ struct ViewerOptions {
   int width = 1280;            // window size in screen coordinates
   int height = 720;
   int split = 1;               // viewports, 1..4
+  render::BackendKind backend = render::BackendKind::Gl;  // what draws the viewports
+  int threads = 0;             // the CPU backend's (0: all hardware threads)
   std::filesystem::path screenshotDir = ".";
   std::optional<scene::Shading> shading;  // the single view's (default: the scene's)
   std::optional<int> model;               // one reflection model for every material

@@ -81,14 +81,12 @@ pid_t spawn(const std::vector<std::string>& args, const std::vector<std::string>
   return pid;
 }
 
-// This environment without the display variables (and the child switch).
+// This environment without the display variables.
 std::vector<std::string> baseEnvironment() {
   std::vector<std::string> out;
   for (char** e = environ; *e; ++e) {
     const std::string s = *e;
-    if (s.rfind("DISPLAY=", 0) == 0 || s.rfind("WAYLAND_DISPLAY=", 0) == 0 ||
-        s.rfind("SHADELAB_VIEWER_TEST_CHILD=", 0) == 0)
-      continue;
+    if (s.rfind("DISPLAY=", 0) == 0 || s.rfind("WAYLAND_DISPLAY=", 0) == 0) continue;
     out.push_back(s);
   }
   return out;
@@ -146,13 +144,7 @@ std::string xdotool(const std::string& args) {
   return r.output;
 }
 
-// Until the lead registers `view` in app/commands.cpp, the viewer runs as this test binary
-// in its child mode (view_entry_test.cpp); afterwards as the shadelab binary.
-std::vector<std::string> viewerCommand() {
-  static const bool binaryHasView = test::runShadelab("view --help >/dev/null").exitCode == 0;
-  if (binaryHasView) return {SHADELAB_BINARY_PATH, "view"};
-  return {fs::read_symlink("/proc/self/exe").string(), "view"};
-}
+std::vector<std::string> viewerCommand() { return {SHADELAB_BINARY_PATH, "view"}; }
 
 class Viewer {
  public:
@@ -163,7 +155,6 @@ class Viewer {
     if (!scene.empty()) argv.push_back(scene.string());
     std::vector<std::string> env = baseEnvironment();
     env.push_back("DISPLAY=" + XServer::shared().display());
-    env.push_back("SHADELAB_VIEWER_TEST_CHILD=1");
     m_pid = spawn(argv, env, m_dir / "viewer.log");
     const test::CommandResult found = test::runShell("DISPLAY=" + XServer::shared().display() +
                                                      " timeout 20 xdotool search --sync --onlyvisible --name '^shadelab view$'");
@@ -280,7 +271,7 @@ Image renderEncoded(scene::Scene s, scene::Shading shading) {
 
 TEST(Viewer, WithoutADisplayPointsToRender) {
   std::vector<std::string> cmd = viewerCommand();
-  std::string line = "env -u DISPLAY -u WAYLAND_DISPLAY SHADELAB_VIEWER_TEST_CHILD=1";
+  std::string line = "env -u DISPLAY -u WAYLAND_DISPLAY";
   for (const std::string& a : cmd) line += " '" + a + "'";
   const test::CommandResult r = test::runShell(line);
   EXPECT_EQ(r.exitCode, 4) << r.output;  // ExitCode::NoOpenGL
