@@ -158,6 +158,7 @@ PreparedScene prepareScene(const Scene& scene, const MeshFileLoader& loader) {
       applyNormals(mesh, object);
       DrawItem item;
       item.name = name;
+      item.object = i;
       item.material = *fallback;
       item.primitive = *p;
       item.mesh = std::make_shared<const geometry::Mesh>(std::move(mesh));
@@ -191,6 +192,7 @@ PreparedScene prepareScene(const Scene& scene, const MeshFileLoader& loader) {
                     humanCount(double(kMaxTrianglesPerMesh)));
       DrawItem item;
       item.name = name + "/" + part.name;
+      item.object = i;
       item.material = named ? *named : part.material ? *part.material : *fallback;
       if (!named) item.textures = std::move(part.textures);  // the file's material's
       item.uvs1 = std::move(part.uvs1);

@@ -33,6 +33,7 @@ struct DrawItem {
   std::shared_ptr<const std::vector<glm::vec2>> uvs1;
   // The primitive it was built from, for exact ray casting in the lab; empty for files.
   std::optional<PrimitiveSpec> primitive;
+  std::size_t object = 0;  // index of the scene object it was made from (Scene::objects)
 };
 
 struct PreparedScene {

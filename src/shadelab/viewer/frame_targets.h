@@ -11,7 +11,9 @@
 
 #include <epoxy/gl.h>
 
+#include <cstdint>
 #include <memory>
+#include <vector>
 
 namespace shadelab::render::gl {
 class Program;
@@ -31,6 +33,16 @@ class FrameTargets {
   void ensure(int width, int height, int samples);
   // Binds the linear target that viewports draw into.
   void bindScene();
+  // The CPU backend's way: writes its frame (linear RGBA, row 0 at the top, the viewport's
+  // size) at `viewport` as present() would encode it (exposure, clamp, sRGB bytes), encoded
+  // on the CPU straight into the output target, which skips the upload of floats and the
+  // present pass; clears the depth there and leaves the output target bound with
+  // GL_FRAMEBUFFER_SRGB on, for the overlays (OverlayRenderer::drawDepth, then draw with
+  // their colours times the exposure). Needs a single-sampled target.
+  void writeEncodedViewport(const Image& image, const ViewRect& viewport, float exposure);
+  // Copies the output target into the window's back buffer (bound afterwards as the draw
+  // framebuffer): after writeEncodedViewport, instead of present().
+  void presentEncoded();
   // Resolves, encodes with `exposure`, and copies into the window's back buffer (bound
   // afterwards as the draw framebuffer).
   void present(float exposure);
@@ -48,6 +60,7 @@ class FrameTargets {
   GLuint m_outputFbo = 0, m_outputColor = 0;  // sRGB-encoded bytes
   GLuint m_emptyVao = 0;
   std::unique_ptr<render::gl::Program> m_present;
+  std::vector<std::uint8_t> m_encoded;  // writeEncodedViewport's bytes, bottom row first
 };
 
 // The window's back buffer as shown (scene and UI) inside `rect` (framebuffer pixels, GL

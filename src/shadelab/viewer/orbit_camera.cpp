@@ -105,6 +105,19 @@ scene::Camera OrbitCamera::camera() const {
   return c;
 }
 
+scene::Camera fitToAspect(scene::Camera camera, float framedAspect, float aspect) {
+  if (!(aspect > 0.0f) || !(aspect < framedAspect)) return camera;
+  const float widen = framedAspect / aspect;
+  if (camera.projection == scene::Projection::Orthographic) {
+    camera.height *= widen;
+  } else {
+    // tan(fovY / 2) * aspect is the horizontal half extent at unit distance.
+    const float half = std::atan(std::tan(glm::radians(camera.fovY) * 0.5f) * widen);
+    camera.fovY = std::min(glm::degrees(2.0f * half), 179.0f);
+  }
+  return camera;
+}
+
 geometry::Bounds worldBounds(const scene::PreparedScene& scene) {
   geometry::Bounds out;
   for (const scene::DrawItem& item : scene.items) {

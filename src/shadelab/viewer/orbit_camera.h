@@ -75,6 +75,13 @@ class OrbitCamera {
   float m_sceneRadius = 0.0f;
 };
 
+// The camera for a viewport of `aspect` (width / height) whose view was framed for
+// `framedAspect` (the scene's render width / height): a narrower viewport widens the vertical
+// field of view (orthographic: the height) so that the horizontal one stays and nothing the
+// framing showed at the sides is cut off (the split view's tall columns); a viewport at
+// least as wide keeps the camera as it is.
+scene::Camera fitToAspect(scene::Camera camera, float framedAspect, float aspect);
+
 // The world-space bounds of every item of a prepared scene: each mesh's bounds' eight
 // corners through its worldFromObject (a box around the true bounds; exact for
 // translations and scales). Empty for a scene without items.

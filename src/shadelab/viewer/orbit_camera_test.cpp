@@ -150,5 +150,24 @@ TEST(WorldBounds, TransformsEveryItemsBox) {
   EXPECT_TRUE(worldBounds(scene::PreparedScene{}).empty());
 }
 
+// A viewport narrower than the framing keeps its horizontal extent: the half width at unit
+// distance, tan(fovY / 2) * aspect, is the framing's; a wider one keeps the camera.
+TEST(FitToAspect, ANarrowViewportKeepsTheFramedWidth) {
+  scene::Camera c = frontCamera();
+  c.fovY = 45.0f;
+  const float framed = 4.0f / 3.0f, narrow = 426.0f / 720.0f;
+  const scene::Camera fit = fitToAspect(c, framed, narrow);
+  EXPECT_NEAR(std::tan(glm::radians(fit.fovY) / 2.0f) * narrow, std::tan(glm::radians(45.0f) / 2.0f) * framed, 1e-6f);
+  EXPECT_GT(fit.fovY, 45.0f);
+  EXPECT_EQ(fitToAspect(c, framed, 16.0f / 9.0f).fovY, 45.0f);
+  EXPECT_EQ(fitToAspect(c, framed, framed).fovY, 45.0f);
+  c.projection = scene::Projection::Orthographic;
+  c.height = 3.0f;
+  const scene::Camera ortho = fitToAspect(c, framed, narrow);
+  EXPECT_NEAR(ortho.height * narrow, 3.0f * framed, 1e-5f);
+  EXPECT_EQ(fitToAspect(c, framed, 2.0f).height, 3.0f);
+  EXPECT_EQ(ortho.position, c.position);  // only the field of view changes
+}
+
 }  // namespace
 }  // namespace shadelab::viewer

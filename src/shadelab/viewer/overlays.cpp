@@ -185,10 +185,39 @@ void OverlayRenderer::setConstantAttributes(glm::vec3 color, float offset) {
   glVertexAttrib1f(GLuint(m_offsetLocation), offset);
 }
 
-void OverlayRenderer::draw(const scene::PreparedScene& scene, const OverlaySettings& s, glm::vec3 sceneCenter,
-                           float sceneRadius) {
+void OverlayRenderer::drawDepth(const scene::PreparedScene& scene) {
   render::gl::Program& p = *m_program;
   p.use();
+  glUniformMatrix4fv(p.uniform("u_clipFromWorld"), 1, GL_FALSE, glm::value_ptr(scene.clipFromWorld));
+  glUniform1f(p.uniform("u_normalLength"), 0.0f);
+  glDisable(GL_BLEND);
+  if (scene.render.cull == scene::CullMode::Back) {
+    glEnable(GL_CULL_FACE);
+    glCullFace(GL_BACK);
+  }
+  glEnable(GL_DEPTH_TEST);
+  glDepthFunc(GL_LESS);
+  glDepthMask(GL_TRUE);
+  glColorMask(GL_FALSE, GL_FALSE, GL_FALSE, GL_FALSE);
+  setConstantAttributes(glm::vec3(0.0f), 0.0f);
+  for (const scene::DrawItem& item : scene.items) {
+    if (item.material.opacity < 1.0f) continue;  // blended items write no depth
+    MeshLines& m = lines(item.mesh);
+    glUniformMatrix4fv(p.uniform("u_worldFromObject"), 1, GL_FALSE, glm::value_ptr(item.worldFromObject));
+    glUniformMatrix3fv(p.uniform("u_normalFromObject"), 1, GL_FALSE, glm::value_ptr(item.normalFromObject));
+    glBindVertexArray(m.wireVao);
+    glDrawElements(GL_TRIANGLES, m.wireIndexCount, GL_UNSIGNED_INT, nullptr);
+  }
+  glBindVertexArray(0);
+  glColorMask(GL_TRUE, GL_TRUE, GL_TRUE, GL_TRUE);
+  glDisable(GL_CULL_FACE);
+}
+
+void OverlayRenderer::draw(const scene::PreparedScene& scene, const OverlaySettings& s, glm::vec3 sceneCenter,
+                           float sceneRadius, float colorScale) {
+  render::gl::Program& p = *m_program;
+  p.use();
+  glUniform1f(p.uniform("u_colorScale"), colorScale);
   glUniformMatrix4fv(p.uniform("u_clipFromWorld"), 1, GL_FALSE, glm::value_ptr(scene.clipFromWorld));
   glUniform1f(p.uniform("u_normalLength"), s.normalLength * sceneRadius);
   glDisable(GL_BLEND);

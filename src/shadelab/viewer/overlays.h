@@ -24,7 +24,7 @@ struct OverlaySettings {
   bool wireframe = false;
   bool faceNormals = false;
   bool vertexNormals = false;
-  bool lightGizmos = true;
+  bool lightGizmos = false;  // on in the panel's Overlays
   float normalLength = 0.1f;  // times the scene's radius
   glm::vec3 wireColor{0.02f, 0.02f, 0.02f};
   glm::vec3 faceNormalColor{1.0f, 0.8f, 0.0f};
@@ -53,10 +53,15 @@ class OverlayRenderer {
   OverlayRenderer& operator=(const OverlayRenderer&) = delete;
 
   // Draws into the bound framebuffer and the current viewport with the scene's matrices;
-  // `sceneCenter` and `sceneRadius` size the normals and gizmos. Leaves depth test on,
+  // `sceneCenter` and `sceneRadius` size the normals and gizmos; the colours are multiplied
+  // by `colorScale` (the exposure, where it is not applied afterwards). Leaves depth test on,
   // polygon mode filled, no blending.
   void draw(const scene::PreparedScene& scene, const OverlaySettings& settings, glm::vec3 sceneCenter,
-            float sceneRadius);
+            float sceneRadius, float colorScale = 1.0f);
+  // Writes the scene's depth (no colour) into the bound framebuffer and the current
+  // viewport, for overlays over a frame the CPU backend drew: the same transform and depth
+  // test as the GL renderer, so the wireframe and normals are hidden where it hides them.
+  void drawDepth(const scene::PreparedScene& scene);
   // Drops the buffers of meshes that no prepared scene references any more.
   void releaseUnusedMeshes();
 

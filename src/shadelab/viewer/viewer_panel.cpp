@@ -58,11 +58,24 @@ void ViewerWindow::drawPanel() {
   bool changed = false;
 
   ImGui::TextUnformatted(m_file.empty() ? "default scene" : m_file.filename().c_str());
-  ImGui::Text("frame %.2f ms (%.0f fps)  ui %.2f ms", m_shownTiming.total, m_shownFps, m_shownTiming.ui);
-  ImGui::Text("GL timer %.2f ms (the renderer's timer queries)", m_shownTiming.gpu);
+  // Wall time, each part finished: what a frame costs on any driver. The GPU's own time only
+  // where the timer query measures it (llvmpipe's reads 0.00 ms: it times command recording).
+  ImGui::Text("frame %.2f ms (%.0f fps), wall time", m_shownTiming.total, m_shownFps);
+  ImGui::Text("scene %.2f ms, ui %.2f ms", m_shownTiming.scene, m_shownTiming.ui);
+  if (m_shownTiming.gpu)
+    ImGui::Text("GPU %.2f ms (timer query)", *m_shownTiming.gpu);
+  else if (m_backend == render::BackendKind::Gl)
+    ImGui::TextDisabled("no GPU time (%s: a software rasterizer)", m_glRenderer.substr(0, m_glRenderer.find(' ')).c_str());
   ImGui::Text("%zu triangles x %zu viewport(s)", m_triangles, m_viewports.size());
 
   if (ImGui::CollapsingHeader("View", ImGuiTreeNodeFlags_DefaultOpen)) {
+    int backend = m_backend == render::BackendKind::Cpu ? 1 : 0;
+    ImGui::TextUnformatted("renderer");
+    ImGui::SameLine();
+    bool switched = ImGui::RadioButton("OpenGL", &backend, 0);
+    ImGui::SameLine();
+    switched |= ImGui::RadioButton("CPU backend", &backend, 1);
+    if (switched) setBackend(backend ? render::BackendKind::Cpu : render::BackendKind::Gl);
     int split = int(m_viewports.size());
     if (ImGui::SliderInt("split view", &split, 1, kMaxViewports)) setSplit(split);
     int projection = m_camera.projection() == scene::Projection::Orthographic ? 1 : 0;
@@ -75,7 +88,7 @@ void ViewerWindow::drawPanel() {
       changed = true;
     }
     std::vector<std::string> sampleNames;
-    for (int s = 1; s <= m_maxSamples; s *= 2) sampleNames.push_back(std::to_string(s) + (s == 1 ? " (off)" : "x"));
+    for (int s = 1; s <= maxSamples(); s *= 2) sampleNames.push_back(std::to_string(s) + (s == 1 ? " (off)" : "x"));
     int sampleIndex = 0;
     while ((1 << (sampleIndex + 1)) <= m_samples) ++sampleIndex;
     if (ImGui::Combo("MSAA", &sampleIndex, comboItems(sampleNames).c_str())) {

@@ -3,8 +3,10 @@
 #include <shadelab/core/error.h>
 #include <shadelab/core/image_io.h>
 #include <shadelab/render/gl/gl_renderer.h>
+#include <shadelab/scene/scene_json.h>
 #include <shadelab/scene/shadow_setup.h>
 #include <shadelab/shading/shading.h>
+#include <shadelab/viewer/scene_edits.h>
 
 #include <imgui.h>
 #include <imgui_impl_glfw.h>
@@ -17,6 +19,7 @@
 #include <cstdint>
 #include <cstdio>
 #include <cstdlib>
+#include <fstream>
 #include <numeric>
 
 namespace shadelab::viewer {
@@ -131,9 +134,11 @@ ViewerWindow::ViewerWindow(const ViewerOptions& options) : m_options(options) {
   ImGui_ImplOpenGL3_Init("#version 330 core");
   m_imguiReady = true;
 
-  glGetIntegerv(GL_MAX_SAMPLES, &m_maxSamples);
+  glGetIntegerv(GL_MAX_SAMPLES, &m_glMaxSamples);
   m_glRenderer = reinterpret_cast<const char*>(glGetString(GL_RENDERER));
-  m_renderer = std::make_unique<render::gl::GlRenderer>(m_maxSamples);
+  m_renderer = std::make_unique<render::gl::GlRenderer>(m_glMaxSamples);
+  m_cpu = std::make_unique<render::Renderer>();
+  m_backend = options.backend;
   m_renderer->setReuseShadowMaps(true);  // a camera move does not change them
   try {
     m_overlayRenderer = std::make_unique<OverlayRenderer>();
@@ -149,7 +154,13 @@ ViewerWindow::ViewerWindow(const ViewerOptions& options) : m_options(options) {
   if (options.shading) m_singleSettings.shading = *options.shading;
   m_singleSettings.model = options.model;
   load(options.file, false);
-  if (options.samples) m_samples = std::min(*options.samples, m_maxSamples);
+  if (options.samples) {
+    if (*options.samples > maxSamples())
+      reportError("--samples " + std::to_string(*options.samples) + ": this OpenGL implementation (" + m_glRenderer +
+                  ") supports at most " + std::to_string(m_glMaxSamples) +
+                  "; showing " + std::to_string(m_glMaxSamples) + " (the CPU backend supports 8: --backend cpu)");
+    m_samples = std::min(*options.samples, maxSamples());
+  }
   setSplit(options.split);
   for (ViewportSettings& v : m_viewports) v.model = options.model;
 }
@@ -158,6 +169,7 @@ ViewerWindow::~ViewerWindow() {
   // GL objects go while the context is still current.
   glDeleteTextures(GLsizei(m_shadowMapTextures.size()), m_shadowMapTextures.data());
   m_uiLayer.reset();
+  m_cpu.reset();
   m_targets.reset();
   m_overlayRenderer.reset();
   m_renderer.reset();
@@ -191,14 +203,19 @@ void ViewerWindow::reportError(const std::string& message) {
 
 void ViewerWindow::load(const fs::path& path, bool keepCamera) {
   const bool first = m_viewports.empty();
+  std::vector<std::string> warnings;
   try {
     // A new library each time: a reload must read the model file again, not its cache.
-    import::ModelLibrary library({}, [](const std::string& w) { std::fprintf(stderr, "shadelab: warning: %s\n", w.c_str()); });
+    import::ModelLibrary library({}, [&](const std::string& w) {
+      std::fprintf(stderr, "shadelab: warning: %s\n", w.c_str());
+      warnings.push_back(w);
+    });
     scene::Scene s = loadViewerScene(path, library);
     scene::PreparedScene p = library.prepare(s);
     m_scene = std::move(s);
     m_prepared = std::move(p);
     m_errors.clear();
+    m_warnings = std::move(warnings);
     std::fprintf(stderr, "shadelab: view: opened %s (%zu triangles)\n",
                  path.empty() ? "the default scene" : path.c_str(), m_prepared.triangleCount());
   } catch (const Error& e) {
@@ -209,7 +226,10 @@ void ViewerWindow::load(const fs::path& path, bool keepCamera) {
     m_scene = scene::Scene{};
     m_scene.sourceFile = path;
     m_prepared = scene::prepareScene(m_scene);
+    m_warnings.clear();
   }
+  m_loadedMaterials.clear();
+  for (const scene::DrawItem& item : m_prepared.items) m_loadedMaterials.push_back(item.material);
   m_file = path;
   m_watch = FileWatch(path);
   m_triangles = m_prepared.triangleCount();
@@ -217,7 +237,7 @@ void ViewerWindow::load(const fs::path& path, bool keepCamera) {
   m_center = m_bounds.empty() ? glm::vec3(0.0f) : m_bounds.center();
   m_radius = m_bounds.empty() ? 1.0f : std::max(0.5f * glm::length(m_bounds.extent()), 1e-4f);
   if (!keepCamera) {
-    m_samples = std::clamp(m_scene.render.samples, 1, m_maxSamples);
+    m_samples = std::clamp(m_scene.render.samples, 1, maxSamples());
     m_exposure = m_scene.render.exposure;
     m_camera = OrbitCamera(m_scene.camera);
     m_camera.setSceneRadius(m_radius);
@@ -276,8 +296,10 @@ scene::PreparedScene ViewerWindow::viewScene(const ViewportSettings& settings, f
   view.render.interpolation = settings.interpolation;
   if (settings.model)
     for (scene::DrawItem& item : view.items) item.material.model = *settings.model;
-  // The same matrices prepareScene() computes, from the orbit camera and this viewport.
-  const scene::Camera c = m_camera.camera();
+  // The same matrices prepareScene() computes, from the orbit camera and this viewport, which
+  // shows at least the width the scene was framed for.
+  const float framedAspect = float(m_scene.render.width) / float(m_scene.render.height);
+  const scene::Camera c = fitToAspect(m_camera.camera(), framedAspect, aspect);
   view.camera = c;
   view.viewFromWorld = c.viewFromWorld();
   view.clipFromView = c.clipFromView(aspect);
@@ -289,22 +311,41 @@ scene::PreparedScene ViewerWindow::viewScene(const ViewportSettings& settings, f
 }
 
 void ViewerWindow::drawViewports(FrameTiming& timing) {
+  // The CPU backend resolves its own samples: its frames go into a single-sampled target.
+  const bool cpu = m_backend == render::BackendKind::Cpu;
   try {
-    m_targets->ensure(m_geometry.framebufferWidth, m_geometry.framebufferHeight, m_samples);
+    m_targets->ensure(m_geometry.framebufferWidth, m_geometry.framebufferHeight, cpu ? 1 : m_samples);
   } catch (const Error& e) {
     reportError(std::string(e.what()) + "; MSAA turned off");
     m_samples = 1;
     m_targets->ensure(m_geometry.framebufferWidth, m_geometry.framebufferHeight, 1);
   }
   m_targets->bindScene();
+  const bool overlaysNeedDepth = m_overlays.wireframe || m_overlays.faceNormals || m_overlays.vertexNormals;
   const std::vector<ViewRect> rects = viewportRects();
   for (std::size_t i = 0; i < rects.size(); ++i) {
     const ViewRect& r = rects[i];
     if (r.width <= 0 || r.height <= 0) continue;
-    const scene::PreparedScene view = viewScene(m_viewports[i], r.aspect());
+    scene::PreparedScene view = viewScene(m_viewports[i], r.aspect());
     try {
-      timing.gpu += m_renderer->draw(view, r.x, r.y, r.width, r.height).frameMilliseconds;
-      m_overlayRenderer->draw(view, m_overlays, m_center, m_radius);
+      if (cpu) {
+        view.render.width = r.width;
+        view.render.height = r.height;
+        view.render.samples = m_samples;
+        render::RenderOptions options;
+        options.backend = render::BackendKind::Cpu;
+        options.threads = m_options.threads;
+        const Clock::time_point renderStart = Clock::now();
+        const render::RenderResult frame = m_cpu->render(view, options);
+        timing.cpuRender += millisecondsSince(renderStart);
+        m_targets->writeEncodedViewport(frame.image, r, m_exposure);
+        if (overlaysNeedDepth) m_overlayRenderer->drawDepth(view);
+        m_overlayRenderer->draw(view, m_overlays, m_center, m_radius, m_exposure);
+      } else {
+        const render::RenderStats stats = m_renderer->draw(view, r.x, r.y, r.width, r.height);
+        if (stats.gpuMilliseconds) timing.gpu = timing.gpu.value_or(0.0) + *stats.gpuMilliseconds;
+        m_overlayRenderer->draw(view, m_overlays, m_center, m_radius);
+      }
     } catch (const Error& e) {
       reportError(e.what());
       // draw() ends its queries on every path; what remains is a failed call's error flag.
@@ -313,8 +354,67 @@ void ViewerWindow::drawViewports(FrameTiming& timing) {
       m_targets->bindScene();
     }
   }
-  m_targets->present(m_exposure);
+  if (cpu)
+    m_targets->presentEncoded();
+  else
+    m_targets->present(m_exposure);
   glViewport(0, 0, m_geometry.framebufferWidth, m_geometry.framebufferHeight);
+}
+
+void ViewerWindow::setBackend(render::BackendKind backend) {
+  m_backend = backend;
+  m_samples = std::min(m_samples, maxSamples());
+  m_pendingFrames = 2;
+}
+
+void ViewerWindow::saveScene() {
+  ViewState view;
+  view.camera = m_camera.camera();
+  view.background = m_prepared.render.background;
+  view.exposure = m_exposure;
+  view.samples = m_samples;
+  view.shading = m_viewports.size() == 1 ? m_viewports[0].shading : m_singleSettings.shading;
+  view.interpolation = m_viewports.size() == 1 ? m_viewports[0].interpolation : m_singleSettings.interpolation;
+  SceneToSave out = sceneWithEdits(m_scene, m_loadedMaterials, m_prepared, view);
+  std::string ext = m_file.extension().string();
+  std::transform(ext.begin(), ext.end(), ext.begin(), [](unsigned char c) { return char(std::tolower(c)); });
+  const fs::path target = ext == ".json" ? m_file
+                          : m_file.empty() ? m_options.screenshotDir / "shadelab-scene.json"
+                                           : m_file.parent_path() / (m_file.stem().string() + ".scene.json");
+  out.scene.sourceFile = target;  // "file" paths are written relative to its folder
+  const std::string text = scene::sceneToJsonText(out.scene) + "\n";
+  const fs::path temporary = target.string() + ".tmp";
+  {
+    std::ofstream f(temporary, std::ios::binary | std::ios::trunc);
+    f << text;
+    f.close();
+    std::error_code ec;
+    if (!f) {
+      fs::remove(temporary, ec);
+      reportError("could not save " + target.string() + ": writing " + temporary.string() + " failed");
+      return;
+    }
+    fs::rename(temporary, target, ec);
+    if (ec) {
+      fs::remove(temporary, ec);
+      reportError("could not save " + target.string() + ": " + ec.message());
+      return;
+    }
+  }
+  std::fprintf(stderr, "shadelab: view: saved %s\n", target.c_str());
+  // The saved file is what is shown now: later saves and the watch go to it, and the edits
+  // are what was loaded.
+  m_scene = std::move(out.scene);
+  m_file = target;
+  m_watch = FileWatch(target);
+  m_loadedMaterials.clear();
+  for (const scene::DrawItem& item : m_prepared.items) m_loadedMaterials.push_back(item.material);
+  m_notices = {"saved " + target.string()};
+  for (const std::string& u : out.unsaved) {
+    m_notices.push_back("not saved: " + u);
+    std::fprintf(stderr, "shadelab: view: not saved: %s\n", u.c_str());
+  }
+  m_pendingFrames = 2;
 }
 
 FrameTiming ViewerWindow::frame(bool finish) {
@@ -365,7 +465,7 @@ void ViewerWindow::drawUi(FrameTiming& timing) {
   if (m_viewports.size() > 1) drawLabels();
   if (m_showPanel) drawPanel();
   if (m_shadowMapLight >= 0) drawShadowMapOverlay();
-  drawErrors();
+  drawMessages();
   ImGui::Render();
   timing.uiBuild = millisecondsSince(start);
   if (m_uiDirect)
@@ -459,20 +559,28 @@ void ViewerWindow::drawShadowMapOverlay() {
   ImGui::End();
 }
 
-void ViewerWindow::drawErrors() {
-  if (m_errors.empty()) return;
+void ViewerWindow::drawMessages() {
+  if (m_errors.empty() && m_warnings.empty() && m_notices.empty()) return;
   const ImGuiIO& io = ImGui::GetIO();
   ImGui::SetNextWindowPos(ImVec2(0.5f * io.DisplaySize.x, io.DisplaySize.y - 10.0f), ImGuiCond_Always,
                           ImVec2(0.5f, 1.0f));
   ImGui::SetNextWindowSizeConstraints(ImVec2(0, 0), ImVec2(io.DisplaySize.x * 0.9f, io.DisplaySize.y * 0.5f));
-  ImGui::PushStyleColor(ImGuiCol_WindowBg, ImVec4(0.55f, 0.08f, 0.08f, 1.0f));
-  ImGui::Begin("errors", nullptr,
+  // Red while there are errors; the loader's warnings and notices alone on dark amber.
+  ImGui::PushStyleColor(ImGuiCol_WindowBg, m_errors.empty() ? ImVec4(0.35f, 0.25f, 0.05f, 1.0f)
+                                                            : ImVec4(0.55f, 0.08f, 0.08f, 1.0f));
+  ImGui::Begin("messages", nullptr,
                ImGuiWindowFlags_NoDecoration | ImGuiWindowFlags_AlwaysAutoResize | ImGuiWindowFlags_NoMove |
                    ImGuiWindowFlags_NoSavedSettings | ImGuiWindowFlags_NoFocusOnAppearing);
   ImGui::PushTextWrapPos(io.DisplaySize.x * 0.85f);
   for (const std::string& e : m_errors) ImGui::TextUnformatted(e.c_str());
+  for (const std::string& w : m_warnings) ImGui::Text("warning: %s", w.c_str());
+  for (const std::string& n : m_notices) ImGui::TextUnformatted(n.c_str());
   ImGui::PopTextWrapPos();
-  if (ImGui::Button("Dismiss")) m_errors.clear();
+  if (ImGui::Button("Dismiss")) {
+    m_errors.clear();
+    m_warnings.clear();
+    m_notices.clear();
+  }
   ImGui::End();
   ImGui::PopStyleColor();
 }
@@ -507,7 +615,10 @@ std::vector<int> ViewerWindow::keyTargets() const {
 }
 
 void ViewerWindow::onKey(int key, int mods) {
-  if (m_imguiReady && ImGui::GetIO().WantCaptureKeyboard) return;
+  // Keys go to the panel only while one of its text fields is being typed in: ImGui (without
+  // keyboard navigation) uses no other keys, and WantCaptureKeyboard, computed a frame ago,
+  // would swallow a key pressed just after a drag in the panel ended.
+  if (m_imguiReady && ImGui::GetIO().WantTextInput) return;
   auto setShading = [&](scene::Shading s) {
     for (int i : keyTargets()) m_viewports[std::size_t(i)].shading = s;
   };
@@ -538,6 +649,9 @@ void ViewerWindow::onKey(int key, int mods) {
     case GLFW_KEY_W: m_overlays.wireframe = !m_overlays.wireframe; break;
     case GLFW_KEY_N: m_overlays.vertexNormals = !m_overlays.vertexNormals; break;
     case GLFW_KEY_P: m_screenshotRequested = true; break;
+    case GLFW_KEY_S:
+      if (mods & GLFW_MOD_CONTROL) saveScene();
+      break;
     case GLFW_KEY_ESCAPE: glfwSetWindowShouldClose(m_window, GLFW_TRUE); break;
     default: break;
   }
@@ -598,10 +712,19 @@ void ViewerWindow::run() {
       glfwWaitEventsTimeout(0.25);
     checkFileWatch();
     if (m_pendingFrames <= 0 && !m_screenshotRequested) continue;
+    if (m_pendingFrames >= 2) m_settleFrames = 0;  // an event asked for them
     --m_pendingFrames;
     // Finished between the parts, so the panel's scene and UI times are each their own (the
     // GPU would otherwise bill the scene's last work to the UI's first wait).
-    frame(true);
+    const FrameTiming t = frame(true);
+    // Until the UI has settled: a frame whose draw data differ from the last one's asks for
+    // the next (an opened section or a new text resizes the panel over several frames).
+    if (t.uiRedrawn && m_pendingFrames <= 0 && m_settleFrames < kMaxSettleFrames) {
+      m_pendingFrames = 1;
+      ++m_settleFrames;
+    } else if (!t.uiRedrawn) {
+      m_settleFrames = 0;
+    }
   }
 }
 
@@ -614,7 +737,7 @@ void ViewerWindow::runBenchmark(int frames) {
   constexpr int kWarmUp = 5, kBlock = 10, kSettle = 3;
   enum Mode { Layer, Direct, None };
   struct Samples {
-    std::vector<double> total, scene, ui, uiBuild, uiShare;
+    std::vector<double> total, scene, cpuRender, ui, uiBuild, uiShare;
     int redrawn = 0;
   };
   Samples s[3];
@@ -632,6 +755,7 @@ void ViewerWindow::runBenchmark(int frames) {
         if (i < kSettle) continue;
         out.total.push_back(t.total);
         out.scene.push_back(t.scene);
+        out.cpuRender.push_back(t.cpuRender);
         out.ui.push_back(t.ui);
         out.uiBuild.push_back(t.uiBuild);
         out.uiShare.push_back(t.ui / t.total);
@@ -645,10 +769,11 @@ void ViewerWindow::runBenchmark(int frames) {
     }
   }
   m_uiDirect = false;
+  const bool cpu = m_backend == render::BackendKind::Cpu;
   std::printf("viewer benchmark: %d frames each, %dx%d framebuffer, %zu viewport(s), %zu triangles per viewport, "
-              "%d sample(s), %s\n",
+              "%d sample(s), %s%s\n",
               frames, m_geometry.framebufferWidth, m_geometry.framebufferHeight, m_viewports.size(), m_triangles,
-              m_samples, m_glRenderer.c_str());
+              m_samples, cpu ? "CPU backend, shown through " : "", m_glRenderer.c_str());
   const char* names[3] = {"panel (UI layer)", "panel (direct)  ", "no panel        "};
   for (Mode mode : {Layer, Direct, None}) {
     const Samples& x = s[mode];
@@ -656,6 +781,7 @@ void ViewerWindow::runBenchmark(int frames) {
                 "UI share %.1f%%\n",
                 names[mode], mean(x.total), median(x.total), 1000.0 / median(x.total), median(x.scene), median(x.ui),
                 median(x.uiBuild), 100.0 * median(x.uiShare));
+    if (cpu) std::printf("                  of the scene: the CPU backend's rendering %.2f ms (median)\n", median(x.cpuRender));
   }
   for (Mode mode : {Layer, Direct})
     std::printf("%s vs no panel: %+.1f%% of the frame (medians)\n", names[mode],

@@ -20,6 +20,7 @@
 #include <deque>
 #include <filesystem>
 #include <memory>
+#include <optional>
 #include <string>
 #include <vector>
 
@@ -29,13 +30,17 @@ class GlRenderer;
 
 namespace shadelab::viewer {
 
-// How long one frame took, split into its parts (milliseconds, CPU wall time).
+// How long one frame took, split into its parts (milliseconds, wall time, each part
+// finished with glFinish).
 struct FrameTiming {
   double total = 0.0;  // input to swap
-  double scene = 0.0;  // viewports and overlays, finished (the renderer waits for its timer query)
+  double scene = 0.0;  // viewports and overlays (the CPU backend: rendering and the upload)
+  double cpuRender = 0.0;  // of which the CPU backend's rendering (Renderer::render)
   double ui = 0.0;     // building and drawing the panel, labels and errors
   double uiBuild = 0.0;  // of which building (ImGui's CPU side, before drawing)
-  double gpu = 0.0;    // the renderer's GL time over all viewports
+  // The GL renderer's GPU time over all viewports, where the driver's timer query measures
+  // the GPU (render::RenderStats::gpuMilliseconds; not on llvmpipe, not for the CPU backend).
+  std::optional<double> gpu;
   bool uiRedrawn = false;  // the UI's cached layer was drawn anew (ui_layer.h)
 };
 
@@ -54,6 +59,12 @@ class ViewerWindow {
   void load(const std::filesystem::path& path, bool keepCamera);
   void checkFileWatch();
   void reportError(const std::string& message);
+  // Ctrl+S: the scene with the edits (scene_edits.h) into the opened .json, or for a model or
+  // the default scene a new one (MODEL.scene.json beside the model, shadelab-scene.json in
+  // the screenshot folder), which is then the viewer's file.
+  void saveScene();
+  int maxSamples() const { return m_backend == render::BackendKind::Cpu ? 8 : m_glMaxSamples; }
+  void setBackend(render::BackendKind backend);
   void refreshLights();
   void setSplit(int count);
 
@@ -67,7 +78,7 @@ class ViewerWindow {
   void drawLabels();
   void updateShadowMapOverlay();
   void drawShadowMapOverlay();
-  void drawErrors();
+  void drawMessages();  // errors, the loader's warnings and notices, at the bottom
   void writeScreenshot(const Image& image);
 
   // Input, from GLFW's callbacks.
@@ -86,6 +97,8 @@ class ViewerWindow {
   GLFWwindow* m_window = nullptr;
   bool m_imguiReady = false;
   std::unique_ptr<render::gl::GlRenderer> m_renderer;
+  render::BackendKind m_backend = render::BackendKind::Gl;
+  std::unique_ptr<render::Renderer> m_cpu;  // the CPU backend's frame buffers, kept between frames
   std::unique_ptr<OverlayRenderer> m_overlayRenderer;
   std::unique_ptr<FrameTargets> m_targets;
   std::unique_ptr<UiLayer> m_uiLayer;
@@ -94,12 +107,14 @@ class ViewerWindow {
   WindowGeometry m_geometry;
   float m_contentScale = 1.0f;  // GLFW's, of the window's monitor
   float m_uiScale = 0.0f;       // the ImGui style and font scale applied
-  int m_maxSamples = 1;
+  int m_glMaxSamples = 1;
   std::string m_glRenderer;
 
-  // The scene as loaded and as drawn (edits go to m_prepared directly).
+  // The scene as loaded and as drawn (edits go to m_prepared directly), and its items'
+  // materials as loaded (what Ctrl+S compares the edits with).
   scene::Scene m_scene;
   scene::PreparedScene m_prepared;
+  std::vector<scene::Material> m_loadedMaterials;
   std::filesystem::path m_file;
   FileWatch m_watch;
   double m_lastWatchCheck = 0.0;
@@ -122,6 +137,8 @@ class ViewerWindow {
   int m_newLightType = 2;  // shading::LIGHT_POINT
 
   std::vector<std::string> m_errors;
+  std::vector<std::string> m_warnings;  // the loader's, for the file shown
+  std::vector<std::string> m_notices;   // what Ctrl+S did
 
   // Drag state; positions in window (screen) coordinates.
   int m_dragButton = -1;
@@ -129,7 +146,12 @@ class ViewerWindow {
   int m_dragViewport = 0;
   double m_cursorX = -1.0, m_cursorY = -1.0;
 
-  int m_pendingFrames = 2;  // frames still to draw (the UI settles over two)
+  // Frames still to draw after an event; then more while the UI's draw data still change
+  // from one frame to the next (an opened section resizes the panel over a few frames), at
+  // most kMaxSettleFrames in a row.
+  static constexpr int kMaxSettleFrames = 30;
+  int m_pendingFrames = 2;
+  int m_settleFrames = 0;
   bool m_screenshotRequested = false;
   int m_screenshotCounter = 0;
   int m_framesDrawn = 0;

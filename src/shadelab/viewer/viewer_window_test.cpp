@@ -9,6 +9,8 @@
 #include <shadelab/scene/prepared_scene.h>
 #include <shadelab/scene/default_scene.h>
 #include <shadelab/scene/scene_json.h>
+#include <shadelab/viewer/layout.h>
+#include <shadelab/viewer/orbit_camera.h>
 
 #include "support/test_support.h"
 
@@ -205,6 +207,31 @@ class Viewer {
   int m_shots = 0, m_xShots = 0;
 };
 
+// A left drag for the panel (ImGui), in steps a frame apart: ImGui reads the button once
+// per frame, so a press, the motion and a release arriving together would be one click.
+void slowDrag(int x0, int y0, int x1, int y1) {
+  auto at = [](int x, int y) { return " mousemove --sync " + std::to_string(x) + " " + std::to_string(y); };
+  xdotool(at(x0 - 2, y0) + at(x0, y0));
+  std::this_thread::sleep_for(std::chrono::milliseconds(150));
+  xdotool("mousedown 1");
+  for (int i = 1; i <= 10; ++i) {
+    std::this_thread::sleep_for(std::chrono::milliseconds(60));
+    xdotool(at(x0 + (x1 - x0) * i / 10, y0 + (y1 - y0) * i / 10));
+  }
+  std::this_thread::sleep_for(std::chrono::milliseconds(150));
+  xdotool("mouseup 1");
+}
+
+// A click for the panel, the button held for a few frames (as slowDrag).
+void slowClick(int x, int y) {
+  xdotool("mousemove --sync " + std::to_string(x - 2) + " " + std::to_string(y) + " mousemove --sync " +
+          std::to_string(x) + " " + std::to_string(y));
+  std::this_thread::sleep_for(std::chrono::milliseconds(150));
+  xdotool("mousedown 1");
+  std::this_thread::sleep_for(std::chrono::milliseconds(150));
+  xdotool("mouseup 1");
+}
+
 // A left drag from (x0, y0) to (x1, y1), window coordinates. The pointer first moves next
 // to the start so that the viewer sees a motion event there whatever came before.
 void drag(int x0, int y0, int x1, int y1) {
@@ -261,10 +288,12 @@ Image crop(const Image& img, int x0, int y0, int w, int h) {
 
 // What `shadelab render` writes for `s` with `shading` (headless EGL, this process), encoded
 // for display but not yet quantized to 8 bits.
-Image renderEncoded(scene::Scene s, scene::Shading shading) {
+Image renderEncoded(scene::Scene s, scene::Shading shading, render::BackendKind backend = render::BackendKind::Gl) {
   static render::Renderer renderer;
   s.render.shading = shading;
-  Image image = renderer.render(scene::prepareScene(s)).image;
+  render::RenderOptions options;
+  options.backend = backend;
+  Image image = renderer.render(scene::prepareScene(s), options).image;
   applyOutputTransform(image, s.render.toneMap, s.render.exposure, s.render.encoding);
   return image;
 }
@@ -534,6 +563,243 @@ TEST(Viewer, ShowsTheShadowMapOfALight) {
     }
   EXPECT_GT(grey, 5000) << v.log();
   EXPECT_GT(levels.size(), 20u);  // depth varies over the sphere and the floor
+}
+
+// --backend cpu: the CPU backend's frames through a texture, MSAA 8x (which llvmpipe does not
+// offer), as `shadelab render --backend cpu` makes them; the window shows the same bytes.
+// The scene has a point light in view: light gizmos are off by default, so nothing is drawn
+// over the render.
+TEST(Viewer, CpuBackendShowsTheCpuRenderersFrames) {
+  test::TempDir dir;
+  scene::Scene s = scene::sphereScene();
+  scene::Light inView;
+  inView.type = shading::LIGHT_POINT;
+  inView.position = {0.9f, 0.9f, 1.2f};
+  inView.intensity = 0.3f;
+  s.lights.push_back(inView);
+  s.render.samples = 8;
+  Viewer v({"--width", "512", "--height", "512", "--backend", "cpu", "--samples", "8"}, writeScene(dir, s));
+  const char* keys[] = {"1", "3"};
+  const scene::Shading shadings[] = {scene::Shading::Flat, scene::Shading::Phong};
+  for (int i = 0; i < 2; ++i) {
+    const Image shot = v.screenshot(keys[i]);
+    ASSERT_EQ(shot.width(), 512);
+    EXPECT_EQ(test::compareImages(v.xScreenshot(), shot, 0.5 / 255.0).fractionWithin, 1.0) << keys[i];
+    const Image ref = renderEncoded(s, shadings[i], render::BackendKind::Cpu);
+    const test::ImageDiff d = test::compareImages(shot, ref, 1.5 / 255.0);
+    EXPECT_GT(d.fractionWithin, 0.999) << keys[i] << "; the viewer said: " << v.log();
+    EXPECT_LT(d.meanAbs, 0.5 / 255.0) << keys[i];
+    // Not vacuous: eight samples are not one (the silhouette's pixels differ).
+    scene::Scene one = s;
+    one.render.samples = 1;
+    EXPECT_LT(test::compareImages(shot, renderEncoded(one, shadings[i], render::BackendKind::Cpu), 1.5 / 255.0).fractionWithin,
+              0.999);
+  }
+  EXPECT_EQ(v.log().find("samples"), std::string::npos) << v.log();  // 8 is allowed: no message
+}
+
+// The wireframe over the CPU backend's frames is hidden where the surface hides it, as over
+// GL's: the overlay draws the scene's depth first (OverlayRenderer::drawDepth). The wire's
+// pixels on both backends are nearly the same set; without the depth, the sphere's back
+// edges would show through and double it.
+TEST(Viewer, CpuBackendWireframeIsHiddenLikeGls) {
+  test::TempDir dir;
+  const fs::path file = writeScene(dir, scene::sphereScene());
+  std::vector<bool> masks[2];
+  int counts[2] = {0, 0};
+  for (int b = 0; b < 2; ++b) {
+    Viewer v({"--width", "512", "--height", "512", "--samples", "1", "--backend", b == 0 ? "gl" : "cpu"}, file);
+    const Image plain = v.screenshot();
+    const Image wired = v.screenshot("w");
+    for (int y = 0; y < 512; ++y)
+      for (int x = 0; x < 512; ++x) {
+        const bool wire = glm::length(wired.rgb(x, y) - plain.rgb(x, y)) > 0.05f;
+        masks[b].push_back(wire);
+        counts[b] += wire;
+      }
+  }
+  int both = 0, either = 0;
+  for (std::size_t i = 0; i < masks[0].size(); ++i) {
+    both += masks[0][i] && masks[1][i];
+    either += masks[0][i] || masks[1][i];
+  }
+  std::printf("wire pixels: gl %d, cpu %d, intersection over union %.4f\n", counts[0], counts[1], double(both) / either);
+  EXPECT_GT(counts[0], 2000);
+  EXPECT_GT(double(both) / double(either), 0.95);
+}
+
+// The viewer draws until the UI has settled: a section opened with one click (and the mouse
+// left where it is) is shown whole, as it is after moving the mouse draws more frames.
+TEST(Viewer, RedrawsUntilTheUiHasSettled) {
+  test::TempDir dir;
+  Viewer v({"--width", "800", "--height", "600"}, writeScene(dir, scene::Scene{}));  // nothing: a black window
+  v.screenshot("h");
+  std::this_thread::sleep_for(std::chrono::milliseconds(1000));  // settled
+  const Image before = v.xScreenshot();
+  // The panel's column at x = 340: its background is not black, its section headers blue.
+  auto panelBottom = [](const Image& img) {
+    int bottom = -1;
+    for (int y = 0; y < img.height(); ++y)
+      if (std::max({img.rgb(340, y).x, img.rgb(340, y).y, img.rgb(340, y).z}) > 2.0f / 255.0f) bottom = y;
+    return bottom;
+  };
+  std::vector<std::pair<int, int>> headers;  // first and last row of each
+  for (int y = 0; y < before.height(); ++y) {
+    const glm::vec3 c = before.rgb(340, y);
+    if (c.z <= c.x + 20.0f / 255.0f) continue;
+    if (!headers.empty() && headers.back().second == y - 1) headers.back().second = y;
+    else headers.push_back({y, y});
+  }
+  ASSERT_GE(headers.size(), 5u) << "the panel's section headers";
+  // View, the single view's shading, then Overlays (collapsed): open it with one click.
+  if (headers.front().first == 0) headers.erase(headers.begin());  // the title bar
+  const int overlays = (headers[2].first + headers[2].second) / 2;
+  // A quick click (press and release in one batch of events), as a mouse gives.
+  xdotool("mousemove --sync 100 " + std::to_string(overlays) + " click 1");
+  std::this_thread::sleep_for(std::chrono::milliseconds(1500));
+  const Image opened = v.xScreenshot();
+  // Frames drawn for a motion that ends where the pointer was (the header stays hovered).
+  xdotool("mousemove --sync 101 " + std::to_string(overlays) + " mousemove --sync 100 " + std::to_string(overlays));
+  std::this_thread::sleep_for(std::chrono::milliseconds(1500));
+  const Image moved = v.xScreenshot();
+  EXPECT_GT(panelBottom(opened), panelBottom(before) + 60) << "the section did not open";
+  EXPECT_EQ(panelBottom(opened), panelBottom(moved));
+  // Below the frame times (which change from frame to frame), the same pixels.
+  const test::ImageDiff d = test::compareImages(crop(opened, 0, 100, 360, 500), crop(moved, 0, 100, 360, 500), 0.5 / 255.0);
+  EXPECT_EQ(d.fractionWithin, 1.0);
+}
+
+// The panel moves with its title bar and collapses to it with the arrow, as ImGui windows do.
+TEST(Viewer, ThePanelMovesAndCollapses) {
+  test::TempDir dir;
+  scene::Scene grey;  // nothing but the background, which the panel differs from everywhere
+  grey.render.background = glm::vec3(0.3f);
+  Viewer v({"--width", "800", "--height", "600"}, writeScene(dir, grey));
+  v.screenshot("h");
+  std::this_thread::sleep_for(std::chrono::milliseconds(1000));  // ImGui shows a new window a frame late
+  const Image start = v.xScreenshot();
+  const glm::vec3 background = start.rgb(790, 590);
+  auto shown = [&](const Image& img, int x, int y) { return glm::length(img.rgb(x, y) - background) > 2.0f / 255.0f; };
+  EXPECT_TRUE(shown(start, 200, 100));
+  EXPECT_FALSE(shown(start, 500, 300));
+  slowDrag(150, 8, 450, 208);  // by the title bar: 300 right, 200 down
+  const Image moved = v.screenshot();
+  EXPECT_FALSE(shown(moved, 200, 100)) << "the panel stayed";
+  EXPECT_TRUE(shown(moved, 500, 300)) << "the panel is not where it was dragged";
+  // The collapse arrow at the title bar's left end.
+  slowClick(310, 208);
+  const Image collapsed = v.screenshot();
+  EXPECT_TRUE(shown(collapsed, 400, 208)) << "the title bar stays";
+  EXPECT_FALSE(shown(collapsed, 500, 300)) << "the panel did not collapse";
+}
+
+// At 1280 x 720 with three views each column is 426 or 427 pixels wide, far narrower than
+// the 4:3 the default scene is framed for: each view widens its field of view to keep the
+// framed width (fitToAspect), so both objects are whole, and each is the headless render
+// with that camera at its size.
+TEST(Viewer, TheSplitViewFitsTheDefaultWindow) {
+  test::TempDir dir;
+  const scene::Scene s = scene::defaultScene();
+  Viewer v({"--width", "1280", "--height", "720", "--split", "3"}, writeScene(dir, s));
+  const Image shot = v.screenshot();
+  ASSERT_EQ(shot.width(), 1280);
+  // The viewer's camera: the orbit camera of the scene's, knowing the scene's radius.
+  const scene::PreparedScene prepared = scene::prepareScene(s);
+  const geometry::Bounds bounds = worldBounds(prepared);
+  OrbitCamera orbit(s.camera);
+  orbit.setSceneRadius(std::max(0.5f * glm::length(bounds.extent()), 1e-4f));
+  const scene::Shading shadings[] = {scene::Shading::Flat, scene::Shading::Gouraud, scene::Shading::Phong};
+  const std::vector<ViewRect> rects = layoutViewports(3, 1280, 720);
+  for (int i = 0; i < 3; ++i) {
+    const ViewRect& r = rects[std::size_t(i)];
+    const Image column = crop(shot, r.x, 0, r.width, 720);
+    // Nothing lit at the sides (inside the frame lines; the labels sit at the bottom).
+    const Foreground f = foreground(column, 4, 4, r.width - 4, 720 - 60);
+    EXPECT_GT(f.minX, 10) << "viewport " << i;
+    EXPECT_LT(f.maxX, r.width - 10) << "viewport " << i;
+    scene::Scene fitted = s;
+    fitted.camera = fitToAspect(orbit.camera(), 640.0f / 480.0f, r.aspect());
+    fitted.render.width = r.width;
+    fitted.render.height = 720;
+    const Image ref = renderEncoded(fitted, shadings[i]);
+    const test::ImageDiff d = test::compareImages(crop(column, 2, 2, r.width - 4, 650), crop(ref, 2, 2, r.width - 4, 650), 1.5 / 255.0);
+    EXPECT_GT(d.fractionWithin, 0.999) << "viewport " << i;
+    // Not vacuous: the scene's own camera at this aspect cuts the objects at the sides.
+    scene::Scene unfitted = fitted;
+    unfitted.camera = orbit.camera();
+    const Foreground cut = foreground(renderEncoded(unfitted, shadings[i]), 0, 0, r.width, 720);
+    EXPECT_TRUE(cut.minX == 0 || cut.maxX == r.width - 1) << "viewport " << i;
+  }
+}
+
+// Ctrl+S writes the edited scene over the opened file: the orbit and the shading key are in
+// it, and a viewer opened on the saved file shows the same picture, to the byte.
+TEST(Viewer, CtrlSSavesTheSceneAndItReloadsEqual) {
+  test::TempDir dir;
+  const scene::Scene s = scene::defaultScene();
+  const fs::path file = writeScene(dir, s);
+  Image edited;
+  {
+    Viewer v({"--width", "640", "--height", "480"}, file);
+    drag(320, 240, 380, 240);  // an eighth of the height: 45 degrees
+    edited = v.screenshot("1");
+    xdotool("key ctrl+s");
+    ASSERT_TRUE(waitFor([&] { return v.log().find("saved " + file.string()) != std::string::npos; }, 10.0)) << v.log();
+  }
+  const scene::Scene saved = scene::loadSceneFile(file);
+  EXPECT_EQ(saved.render.shading, scene::Shading::Flat);
+  OrbitCamera orbit(s.camera);
+  const geometry::Bounds bounds = worldBounds(scene::prepareScene(s));
+  orbit.setSceneRadius(std::max(0.5f * glm::length(bounds.extent()), 1e-4f));
+  orbit.orbit(60.0f, 0.0f, 480.0f);
+  EXPECT_LT(glm::length(saved.camera.position - orbit.camera().position), 1e-4f);
+  EXPECT_GT(glm::length(saved.camera.position - s.camera.position), 1.0f);  // it moved
+  {
+    Viewer again({"--width", "640", "--height", "480"}, file);  // (one viewer window at a time)
+    EXPECT_EQ(test::compareImages(again.screenshot(), edited, 0.5 / 255.0).fractionWithin, 1.0);
+  }
+  // A model is saved beside it as MODEL.scene.json, which is then the viewer's file.
+  test::writeTextFile(dir / "tet.obj", "v 0 0 0\nv 1 0 0\nv 0 1 0\nv 0 0 1\nf 1 3 2\nf 1 2 4\nf 1 4 3\nf 2 3 4\n");
+  Viewer model({"--width", "320", "--height", "240"}, dir / "tet.obj");
+  model.screenshot();
+  xdotool("key ctrl+s");
+  const fs::path next = dir / "tet.scene.json";
+  ASSERT_TRUE(waitFor([&] { return model.log().find("saved " + next.string()) != std::string::npos; }, 10.0))
+      << model.log();
+  const test::CommandResult r = test::runShadelab("render " + next.string() + " --width 32 --height 24 -o " +
+                                                  (dir / "tet.png").string());
+  EXPECT_EQ(r.exitCode, 0) << r.output;
+}
+
+// The loader's warnings (an OBJ whose material library is missing) are shown in the window,
+// on the messages area's amber, and printed once.
+TEST(Viewer, LoaderWarningsShowInTheWindow) {
+  test::TempDir dir;
+  test::writeTextFile(dir / "tet.obj",
+                      "mtllib gone.mtl\nv 0 0 0\nv 1 0 0\nv 0 1 0\nv 0 0 1\nf 1 3 2\nf 1 2 4\nf 1 4 3\nf 2 3 4\n");
+  Viewer v({"--width", "640", "--height", "480"}, dir / "tet.obj");
+  const Image shot = v.screenshot();
+  int amber = 0;  // ImVec4(0.35, 0.25, 0.05) as ImGui rounds it
+  for (const glm::vec4& p : shot.pixels())
+    amber += glm::all(glm::lessThan(glm::abs(glm::vec3(p) * 255.0f - glm::vec3(89.0f, 64.0f, 13.0f)), glm::vec3(1.5f)));
+  EXPECT_GT(amber, 2000);
+  const std::string warning = "material library 'gone.mtl' not found";
+  const std::string log = v.log();
+  ASSERT_NE(log.find(warning), std::string::npos) << log;
+  EXPECT_EQ(log.find(warning, log.find(warning) + 1), std::string::npos) << "printed twice: " << log;
+}
+
+// More samples than the driver allows: the window says what it allows and names the CPU
+// backend, and shows what it can.
+TEST(Viewer, TooManySamplesSaysWhatTheDriverAllows) {
+  test::TempDir dir;
+  const test::CommandResult info = test::runShadelab("info");
+  if (info.output.find("max MSAA:       8") != std::string::npos || info.output.find("max MSAA:       16") != std::string::npos)
+    GTEST_SKIP() << "this driver allows 8 samples";
+  Viewer v({"--width", "320", "--height", "240", "--samples", "8"}, writeScene(dir, scene::sphereScene()));
+  v.screenshot();
+  EXPECT_NE(v.log().find("--samples 8: this OpenGL implementation"), std::string::npos) << v.log();
+  EXPECT_NE(v.log().find("--backend cpu"), std::string::npos) << v.log();
 }
 
 }  // namespace
