@@ -94,7 +94,7 @@ struct Cell {
 struct CellResult {
   Cell cell;
   std::size_t meshBytes = 0;        // positions, normals, tangents, uvs and indices
-  double milliseconds = 0.0;        // median frame time the backend reports (GL timer query; CPU wall clock)
+  double milliseconds = 0.0;        // median frame time the backend reports (RenderStats::frameMilliseconds)
   double wallMilliseconds = 0.0;    // median wall clock of a whole Renderer::render() call (GL: with readback)
   std::uint64_t vertexInvocations = 0;
   std::uint64_t fragmentInvocations = 0;
