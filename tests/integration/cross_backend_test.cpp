@@ -21,22 +21,6 @@ using render::BackendKind;
 
 using test::light;
 
-scene::Material materialFor(int model) {
-  scene::Material m;
-  m.model = model;
-  m.ambient = {0.05f, 0.05f, 0.06f};
-  m.diffuse = {0.6f, 0.45f, 0.3f};
-  m.specular = {0.4f, 0.4f, 0.4f};
-  m.shininess = 24.0f;
-  m.baseColor = {0.8f, 0.5f, 0.3f};
-  m.metallic = model == shading::MODEL_COOK_TORRANCE ? 0.5f : 0.0f;
-  m.roughness = 0.35f;
-  m.alphaX = model == shading::MODEL_ASHIKHMIN_SHIRLEY ? 40.0f : 0.15f;
-  m.alphaY = model == shading::MODEL_ASHIKHMIN_SHIRLEY ? 400.0f : 0.4f;
-  m.anisotropy = 0.0f;
-  return m;
-}
-
 scene::Object object(const std::string& primitive, glm::vec3 at = glm::vec3(0.0f)) {
   scene::Object o;
   scene::PrimitiveSpec p;
@@ -159,8 +143,8 @@ TEST_P(CrossBackend, CpuMatchesGl) {
           s.render.samples = samples;
           s.render.shading = shading;
           s.render.interpolation = interp;
-          s.materials["m"] = materialFor(model);
-          s.materials["glass"] = materialFor(model);
+          s.materials["m"] = test::suiteMaterial(model);
+          s.materials["glass"] = test::suiteMaterial(model);
           s.materials["glass"].opacity = 0.5f;
           for (std::size_t i = 0; i < s.objects.size(); ++i) {
             if (int(i) == sc.transparent) s.objects[i].material.assign("glass");

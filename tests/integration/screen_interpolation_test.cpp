@@ -43,29 +43,9 @@ struct ClippedCase {
 
 void PrintTo(const ClippedCase& c, std::ostream* os) { *os << c.name; }
 
-scene::Material plainMaterial(int model) {
-  scene::Material m;
-  m.model = model;
-  m.ambient = {0.05f, 0.05f, 0.06f};
-  m.diffuse = {0.6f, 0.45f, 0.3f};
-  m.specular = {0.4f, 0.4f, 0.4f};
-  m.shininess = 24.0f;
-  m.baseColor = {0.8f, 0.5f, 0.3f};
-  m.roughness = 0.35f;
-  m.alphaX = model == shading::MODEL_ASHIKHMIN_SHIRLEY ? 40.0f : 0.15f;
-  m.alphaY = model == shading::MODEL_ASHIKHMIN_SHIRLEY ? 400.0f : 0.4f;
-  return m;
-}
-
+// The plane primitive, two triangles: each one crosses the clipping planes.
 scene::Object planeObject(float size, glm::vec3 at, glm::vec3 rotate) {
-  scene::Object o;
-  scene::PrimitiveSpec p;
-  p.primitive = "plane";
-  p.size = size;
-  p.subdivisions = 0;  // two triangles: each one crosses the planes
-  o.mesh = p;
-  o.material.assign(1, 'm');  // (GCC 12 -Wrestrict false positive on = "m")
-  o.transform.translate = at;
+  scene::Object o = test::primitiveObject("plane", at, size, "m");
   o.transform.rotate = rotate;
   return o;
 }
@@ -78,7 +58,7 @@ scene::Scene baseScene() {
   s.render.height = 96;
   s.render.cull = scene::CullMode::None;
   s.render.interpolation = scene::Interpolation::Screen;
-  s.materials["m"] = plainMaterial(shading::MODEL_BLINN_PHONG);
+  s.materials["m"] = test::suiteMaterial(shading::MODEL_BLINN_PHONG);
   return s;
 }
 
@@ -176,7 +156,7 @@ TEST_P(ClippedScreenInterpolation, IsFiniteAndTheBackendsAgree) {
           scene::PreparedScene p = base;
           p.render.shading = shading;
           p.render.samples = samples;
-          p.items[0].material = plainMaterial(model);
+          p.items[0].material = test::suiteMaterial(model);
           if (textured) p.items[0].textures = checker;
           std::ostringstream trace;
           trace << GetParam().name << (textured ? " textured" : "") << " shading=" << scene::toString(shading)

@@ -41,6 +41,22 @@ scene::Light light(int type, glm::vec3 position, glm::vec3 direction, float inte
   return l;
 }
 
+scene::Material suiteMaterial(int model) {
+  scene::Material m;
+  m.model = model;
+  m.ambient = {0.05f, 0.05f, 0.06f};
+  m.diffuse = {0.6f, 0.45f, 0.3f};
+  m.specular = {0.4f, 0.4f, 0.4f};
+  m.shininess = 24.0f;
+  m.baseColor = {0.8f, 0.5f, 0.3f};
+  m.metallic = model == shading::MODEL_COOK_TORRANCE ? 0.5f : 0.0f;
+  m.roughness = 0.35f;
+  m.alphaX = model == shading::MODEL_ASHIKHMIN_SHIRLEY ? 40.0f : 0.15f;
+  m.alphaY = model == shading::MODEL_ASHIKHMIN_SHIRLEY ? 400.0f : 0.4f;
+  m.anisotropy = 0.0f;
+  return m;
+}
+
 scene::Light directionalLight(glm::vec3 direction, std::optional<scene::ShadowSettings> shadows) {
   scene::Light l;
   l.type = shading::LIGHT_DIRECTIONAL;

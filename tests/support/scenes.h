@@ -32,6 +32,11 @@ scene::Light light(int type, glm::vec3 position, glm::vec3 direction, float inte
 
 scene::Light directionalLight(glm::vec3 direction, std::optional<scene::ShadowSettings> shadows);
 
+// The cross-backend scenes' material for reflection model `model` (shading::MODEL_*): every
+// model's parameters set to moderate values (cook-torrance half metallic, ashikhmin-shirley
+// with its exponents).
+scene::Material suiteMaterial(int model);
+
 // An empty size x size scene with one material, "white": Lambert, white, no ambient term, so
 // a lit surface shows exactly n.l times the radiance; tone map clamp.
 scene::Scene whiteLambertScene(int size);
