@@ -44,9 +44,9 @@ shoot() {
   id=$(timeout 20 xdotool search --sync --onlyvisible --name '^shadelab view$' | head -n1)
   xdotool windowfocus "$id"
   xdotool mousemove --sync 900 400
-  # A dozen frames first (each cursor move redraws), so that the panel's frame time is not
+  # Thirty frames first (each cursor move redraws), so that the panel's frame time is not
   # the first frames' (shader compilation).
-  for i in $(seq 12); do
+  for i in $(seq 30); do
     xdotool mousemove --sync 900 $((400 + i))
     sleep 0.1
   done

@@ -60,7 +60,10 @@ void ViewerWindow::drawPanel() {
   ImGui::TextUnformatted(m_file.empty() ? "default scene" : m_file.filename().c_str());
   // Wall time, each part finished: what a frame costs on any driver. The GPU's own time only
   // where the timer query measures it (llvmpipe's reads 0.00 ms: it times command recording).
-  ImGui::Text("frame %.2f ms (%.0f fps), wall time", m_shownTiming.total, m_shownFps);
+  if (m_shownFps > 0.0)
+    ImGui::Text("frame %.2f ms (%.0f fps), wall time", m_shownTiming.total, m_shownFps);
+  else  // the first frames (shader compilation) are not counted
+    ImGui::Text("frame %.2f ms, wall time", m_shownTiming.total);
   ImGui::Text("scene %.2f ms, ui %.2f ms", m_shownTiming.scene, m_shownTiming.ui);
   if (m_shownTiming.gpu)
     ImGui::Text("GPU %.2f ms (timer query)", *m_shownTiming.gpu);
