@@ -216,10 +216,12 @@ void ViewerWindow::load(const fs::path& path, bool keepCamera) {
     m_prepared = std::move(p);
     m_errors.clear();
     m_warnings = std::move(warnings);
+    m_fileLoaded = true;
     std::fprintf(stderr, "shadelab: view: opened %s (%zu triangles)\n",
                  path.empty() ? "the default scene" : path.c_str(), m_prepared.triangleCount());
   } catch (const Error& e) {
     reportError(e.what());
+    m_fileLoaded = false;
     if (!first) return;  // keep showing (and watching) what was there
     // Nothing shown yet: an empty scene, so the window opens and the file is watched until
     // it can be loaded.
@@ -368,6 +370,12 @@ void ViewerWindow::setBackend(render::BackendKind backend) {
 }
 
 void ViewerWindow::saveScene() {
+  if (!m_fileLoaded) {
+    // What is shown is not the file on disk (it changed and does not load, or never did):
+    // writing over it would lose the user's own edits there.
+    reportError("not saved: " + m_file.string() + " does not load (see above); fix it there, or open another file");
+    return;
+  }
   ViewState view;
   view.camera = m_camera.camera();
   view.background = m_prepared.render.background;

@@ -116,6 +116,7 @@ class ViewerWindow {
   scene::PreparedScene m_prepared;
   std::vector<scene::Material> m_loadedMaterials;
   std::filesystem::path m_file;
+  bool m_fileLoaded = true;  // the file's last (re)load worked: Ctrl+S may write over it
   FileWatch m_watch;
   double m_lastWatchCheck = 0.0;
   geometry::Bounds m_bounds;

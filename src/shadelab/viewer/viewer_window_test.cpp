@@ -757,6 +757,15 @@ TEST(Viewer, CtrlSSavesTheSceneAndItReloadsEqual) {
   {
     Viewer again({"--width", "640", "--height", "480"}, file);  // (one viewer window at a time)
     EXPECT_EQ(test::compareImages(again.screenshot(), edited, 0.5 / 255.0).fractionWithin, 1.0);
+    // A file being edited elsewhere that does not load is not written over.
+    test::writeTextFile(file, "{ \"camera\": ");
+    ASSERT_TRUE(waitFor([&] { return again.log().find("reloading") != std::string::npos; }, 10.0)) << again.log();
+    again.screenshot();
+    xdotool("key ctrl+s");
+    ASSERT_TRUE(waitFor([&] { return again.log().find("not saved: " + file.string()) != std::string::npos; }, 10.0))
+        << again.log();
+    std::ifstream in(file);
+    EXPECT_EQ(std::string((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>()), "{ \"camera\": ");
   }
   // A model is saved beside it as MODEL.scene.json, which is then the viewer's file.
   test::writeTextFile(dir / "tet.obj", "v 0 0 0\nv 1 0 0\nv 0 1 0\nv 0 0 1\nf 1 3 2\nf 1 2 4\nf 1 4 3\nf 2 3 4\n");
