@@ -21,22 +21,6 @@ using render::BackendKind;
 
 using test::light;
 
-scene::Material materialFor(int model) {
-  scene::Material m;
-  m.model = model;
-  m.ambient = {0.05f, 0.05f, 0.06f};
-  m.diffuse = {0.6f, 0.45f, 0.3f};
-  m.specular = {0.4f, 0.4f, 0.4f};
-  m.shininess = 24.0f;
-  m.baseColor = {0.8f, 0.5f, 0.3f};
-  m.metallic = model == shading::MODEL_COOK_TORRANCE ? 0.5f : 0.0f;
-  m.roughness = 0.35f;
-  m.alphaX = model == shading::MODEL_ASHIKHMIN_SHIRLEY ? 40.0f : 0.15f;
-  m.alphaY = model == shading::MODEL_ASHIKHMIN_SHIRLEY ? 400.0f : 0.4f;
-  m.anisotropy = 0.0f;
-  return m;
-}
-
 scene::Object object(const std::string& primitive, glm::vec3 at = glm::vec3(0.0f)) {
   scene::Object o;
   scene::PrimitiveSpec p;
@@ -51,9 +35,6 @@ struct SuiteScene {
   std::string name;
   scene::Scene scene;
   bool msaa;  // also compare with 4 samples
-  // Screen-space interpolation of triangles clipped by the near plane has no GL reference:
-  // llvmpipe (Mesa 22.3) returns NaN for noperspective varyings of such triangles.
-  bool screen = true;
   // This object gets the material "glass": the model's material at opacity 0.5.
   int transparent = -1;
 };
@@ -94,9 +75,7 @@ std::vector<SuiteScene> suite() {
   }
   for (bool large : {false, true}) {
     // Grazing views of a plane: wholly on screen, and so large that llvmpipe clips it at the
-    // sides of its guard band (then only perspective interpolation is compared: llvmpipe's
-    // side clipping re-derives noperspective varyings with a different rounding, up to
-    // 4/255 off on ~1% of the pixels).
+    // sides of its guard band.
     scene::Scene s = base();
     s.camera.position = {0.0f, 0.35f, 3.0f};
     s.camera.target = {0.0f, 0.0f, -3.0f};
@@ -106,7 +85,7 @@ std::vector<SuiteScene> suite() {
     std::get<scene::PrimitiveSpec>(o.mesh).subdivisions = 3;
     o.transform.translate = {0.0f, 0.0f, large ? -3.5f : -1.5f};  // wholly in front of the eye
     s.objects = {o};
-    out.push_back({large ? "grazingPlaneLarge" : "grazingPlane", s, false, !large});
+    out.push_back({large ? "grazingPlaneLarge" : "grazingPlane", s, false});
   }
   {
     // A floor that runs behind the eye and a sphere cut by the near plane.
@@ -119,7 +98,7 @@ std::vector<SuiteScene> suite() {
     scene::Object ball = object("uv-sphere", {0.2f, 0.5f, -0.6f});
     s.objects = {floor, ball};
     s.render.cull = scene::CullMode::None;
-    out.push_back({"nearPlane", s, false, false});
+    out.push_back({"nearPlane", s, false});
   }
   {
     scene::Scene s = base();
@@ -144,7 +123,7 @@ std::vector<SuiteScene> suite() {
     std::get<scene::PrimitiveSpec>(ball.mesh).slices = 48;
     ball.transform.scale = glm::vec3(0.8f);
     s.objects = {cube, ball};
-    out.push_back({"transparentSphereOverCube", s, true, true, 1});
+    out.push_back({"transparentSphereOverCube", s, true, 1});
   }
   return out;
 }
@@ -160,13 +139,12 @@ TEST_P(CrossBackend, CpuMatchesGl) {
     for (scene::Shading shading : {scene::Shading::Flat, scene::Shading::Gouraud, scene::Shading::Phong})
       for (int model = 0; model < shading::kModelCount; ++model)
         for (scene::Interpolation interp : {scene::Interpolation::Perspective, scene::Interpolation::Screen}) {
-          if (interp == scene::Interpolation::Screen && !sc.screen) continue;
           scene::Scene s = sc.scene;
           s.render.samples = samples;
           s.render.shading = shading;
           s.render.interpolation = interp;
-          s.materials["m"] = materialFor(model);
-          s.materials["glass"] = materialFor(model);
+          s.materials["m"] = test::suiteMaterial(model);
+          s.materials["glass"] = test::suiteMaterial(model);
           s.materials["glass"].opacity = 0.5f;
           for (std::size_t i = 0; i < s.objects.size(); ++i) {
             if (int(i) == sc.transparent) s.objects[i].material.assign("glass");

@@ -62,7 +62,7 @@ Image composeFigure(const FigureLayout& layout, const std::vector<LabelledImage>
 }
 
 Image renderFigure(render::Renderer& renderer, const render::RenderOptions& options,
-                   const FigureLayout& layout, const std::vector<Panel>& panels) {
+                   const FigureLayout& layout, const std::vector<Panel>& panels, const scene::MeshFileLoader& loader) {
   const int panelW = layout.panelWidth > 0 ? layout.panelWidth : layout.panelSize;
   const int panelH = layout.panelSize;
   std::vector<LabelledImage> images;
@@ -70,7 +70,7 @@ Image renderFigure(render::Renderer& renderer, const render::RenderOptions& opti
     scene::Scene s = panel.scene;
     s.render.width = panelW;
     s.render.height = panelH;
-    const scene::PreparedScene prepared = scene::prepareScene(s);
+    const scene::PreparedScene prepared = scene::prepareScene(s, loader);
     render::RenderOptions o = options;
     if (panel.backend) o.backend = *panel.backend;
     Image img = renderer.render(prepared, o).image;
@@ -131,6 +131,24 @@ Image comparisonFigure(render::Renderer& renderer, const render::RenderOptions& 
     }
   }
   return renderFigure(renderer, options, layout, panels);
+}
+
+Image sceneFigure(render::Renderer& renderer, const render::RenderOptions& options, const scene::Scene& scene,
+                  const std::string& name, const scene::MeshFileLoader& loader, int panelSize, int samples) {
+  FigureLayout layout;
+  layout.title = name + ": shading frequency, " + std::string(render::toString(options.backend)) + " backend";
+  layout.columnLabels = {"flat", "Gouraud", "Phong"};
+  layout.panelSize = panelSize;
+  layout.panelWidth = std::max(1, int(std::lround(double(panelSize) * scene.render.width / scene.render.height)));
+  const std::size_t triangles = scene::prepareScene(scene, loader).triangleCount();
+  std::vector<Panel> panels;
+  for (scene::Shading sh : {scene::Shading::Flat, scene::Shading::Gouraud, scene::Shading::Phong}) {
+    scene::Scene s = scene;
+    s.render.shading = sh;
+    s.render.samples = samples;
+    panels.push_back({s, std::to_string(triangles) + " triangles", std::nullopt});
+  }
+  return renderFigure(renderer, options, layout, panels, loader);
 }
 
 namespace {

@@ -159,6 +159,7 @@ PreparedScene prepareScene(const Scene& scene, const MeshFileLoader& loader) {
       applyNormals(mesh, object);
       DrawItem item;
       item.name = name;
+      item.object = i;
       item.material = *fallback;
       item.primitive = *p;
       item.mesh = std::make_shared<const geometry::Mesh>(std::move(mesh));
@@ -171,8 +172,18 @@ PreparedScene prepareScene(const Scene& scene, const MeshFileLoader& loader) {
     if (!loader)
       throw Error((scene.sourceFile.empty() ? std::string("scene") : scene.sourceFile.string()) + ": " + path +
                   ".mesh.file: '" + file.file.string() + "': this program reads no model files");
+    std::vector<MeshFilePart> parts;
+    try {
+      parts = loader(file.file, object.normals, object.creaseAngle);
+    } catch (const Error& e) {
+      // Which scene and which object asked for the file, then the loader's message (which
+      // names the file and line).
+      throw Error((scene.sourceFile.empty() ? std::string("scene") : scene.sourceFile.string()) + ": " + path +
+                      ".mesh.file: " + e.what(),
+                  e.kind());
+    }
     std::size_t triangles = 0;
-    for (MeshFilePart& part : loader(file.file, object.normals, object.creaseAngle)) {
+    for (MeshFilePart& part : parts) {
       SHADELAB_ASSERT(part.mesh && part.mesh->normals.size() == part.mesh->positions.size() &&
                           part.mesh->tangents.size() == part.mesh->positions.size(),
                       "scene::prepareScene(): a loaded mesh lacks normals or tangents");
@@ -182,6 +193,7 @@ PreparedScene prepareScene(const Scene& scene, const MeshFileLoader& loader) {
                     humanCount(double(kMaxTrianglesPerMesh)));
       DrawItem item;
       item.name = name + "/" + part.name;
+      item.object = i;
       item.material = named ? *named : part.material ? *part.material : *fallback;
       if (!named) item.textures = std::move(part.textures);  // the file's material's
       item.uvs1 = std::move(part.uvs1);

@@ -11,7 +11,7 @@ namespace shadelab::viewer {
 
 namespace fs = std::filesystem;
 
-scene::Scene loadViewerScene(const fs::path& path, import::ModelLibrary& library) {
+scene::Scene loadViewerScene(const fs::path& path, import::ModelLibrary& library, int width, int height) {
   if (path.empty()) return scene::defaultScene();
   std::string ext = path.extension().string();
   std::transform(ext.begin(), ext.end(), ext.begin(), [](unsigned char c) { return char(std::tolower(c)); });
@@ -19,7 +19,7 @@ scene::Scene loadViewerScene(const fs::path& path, import::ModelLibrary& library
   if (!fs::exists(path, ec)) throw Error(path.string() + ": no such file");
   if (fs::is_directory(path, ec)) throw Error(path.string() + ": is a folder, expected a .json, .obj or .gltf file");
   if (ext == ".json") return scene::loadSceneFile(path);
-  if (import::isModelFile(path)) return library.sceneFor(path);
+  if (import::isModelFile(path)) return library.sceneFor(path, width, height);
   throw Error(path.string() + ": unknown file type '" + ext + "' (expected .json, .obj, .gltf, .glb, .ply, .stl or .off)");
 }
 

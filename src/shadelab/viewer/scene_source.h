@@ -10,11 +10,13 @@
 
 namespace shadelab::viewer {
 
-// Empty path: scene::defaultScene(). *.json: a scene file. *.obj, *.gltf, *.glb: a model,
-// loaded through `library` into a scene framed around it (import::ModelLibrary::sceneFor).
+// Empty path: scene::defaultScene(). *.json: a scene file. A model file: loaded through
+// `library` into a scene framed around it for a view of width x height pixels
+// (import::ModelLibrary::sceneFor).
 // Throws Error(BadInput) naming the file: a missing file, an unknown extension, a file that
 // does not parse.
-scene::Scene loadViewerScene(const std::filesystem::path& path, import::ModelLibrary& library);
+scene::Scene loadViewerScene(const std::filesystem::path& path, import::ModelLibrary& library, int width = 640,
+                             int height = 480);
 
 // Remembers a file's modification time and size; changed() is true once per change (and
 // when the file reappears after being missing). Polling, not inotify: a stat per call is
