@@ -8,6 +8,7 @@
 #include <fstream>
 #include <random>
 #include <stdexcept>
+#include <sys/mount.h>
 #include <sys/wait.h>
 
 namespace shadelab::test {
@@ -54,6 +55,15 @@ TempDir::TempDir() {
 TempDir::~TempDir() {
   std::error_code ec;
   std::filesystem::remove_all(m_path, ec);
+}
+
+SmallTmpfs::SmallTmpfs(std::size_t bytes) {
+  const std::string options = "size=" + std::to_string(bytes);
+  m_mounted = ::mount("tmpfs", m_dir.path().c_str(), "tmpfs", MS_NOSUID | MS_NODEV, options.c_str()) == 0;
+}
+
+SmallTmpfs::~SmallTmpfs() {
+  if (m_mounted) ::umount2(m_dir.path().c_str(), MNT_DETACH);
 }
 
 CommandResult runShadelab(const std::string& args) {

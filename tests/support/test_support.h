@@ -51,6 +51,24 @@ class TempDir {
   std::filesystem::path m_path;
 };
 
+// A tmpfs of `bytes` mounted on a fresh folder (a full disk for tests of write failures),
+// unmounted at destruction. mounted() is false where the process may not mount one (not
+// root, or no CAP_SYS_ADMIN in a container): the test then skips.
+class SmallTmpfs {
+ public:
+  explicit SmallTmpfs(std::size_t bytes);
+  ~SmallTmpfs();
+  SmallTmpfs(const SmallTmpfs&) = delete;
+  SmallTmpfs& operator=(const SmallTmpfs&) = delete;
+  bool mounted() const { return m_mounted; }
+  const std::filesystem::path& path() const { return m_dir.path(); }
+  std::filesystem::path operator/(const std::string& name) const { return m_dir / name; }
+
+ private:
+  TempDir m_dir;
+  bool m_mounted = false;
+};
+
 struct CommandResult {
   int exitCode = -1;
   std::string output;  // stdout and stderr together

@@ -3,6 +3,8 @@
 #include <shadelab/core/error.h>
 
 #include <algorithm>
+#include <cmath>
+#include <cstdio>
 
 namespace shadelab {
 
@@ -42,6 +44,27 @@ void Image::flipVertically() {
     std::swap_ranges(m_pixels.begin() + std::ptrdiff_t(y) * m_width,
                      m_pixels.begin() + std::ptrdiff_t(y + 1) * m_width,
                      m_pixels.begin() + std::ptrdiff_t(m_height - 1 - y) * m_width);
+}
+
+void requireFinite(const Image& image, const std::string& what) {
+  std::size_t bad = 0, first = 0;
+  const Image::Pixels& px = image.pixels();
+  for (std::size_t i = 0; i < px.size(); ++i) {
+    const glm::vec4& p = px[i];
+    // One test per pixel: a sum is finite only when every term is (inf - inf is NaN).
+    if (std::isfinite(p.x + p.y + p.z + p.w) || (std::isfinite(p.x) && std::isfinite(p.y) &&
+                                                  std::isfinite(p.z) && std::isfinite(p.w)))
+      continue;
+    if (bad++ == 0) first = i;
+  }
+  if (bad == 0) return;
+  const glm::vec4 p = px[first];
+  char buf[160];
+  std::snprintf(buf, sizeof buf, " (the first at (%zu, %zu): (%g, %g, %g, %g))", first % std::size_t(image.width()),
+                first / std::size_t(image.width()), double(p.x), double(p.y), double(p.z), double(p.w));
+  throw Error(what + ": " + std::to_string(bad) + (bad == 1 ? " pixel holds" : " pixels hold") +
+                  " NaN or infinite values" + buf,
+              ErrorKind::Internal);
 }
 
 }  // namespace shadelab

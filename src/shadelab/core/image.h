@@ -8,6 +8,7 @@
 #include <glm/vec3.hpp>
 
 #include <cstddef>
+#include <string>
 #include <vector>
 
 namespace shadelab {
@@ -50,5 +51,10 @@ class Image {
   int m_height = 0;
   Pixels m_pixels;
 };
+
+// Throws Error(Internal) "<what>: N pixels hold NaN or infinite values (the first at (x, y):
+// (r, g, b, a))" unless every channel of every pixel is finite. Outputs are checked with it:
+// a NaN reaching an output is a bug, whichever backend made it.
+void requireFinite(const Image& image, const std::string& what);
 
 }  // namespace shadelab

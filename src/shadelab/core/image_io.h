@@ -1,13 +1,21 @@
 // Image files. PNG (8-bit, the values already encoded for display) through stb, and the
 // Portable Float Map (PFM, linear float RGB, bottom row first as the format requires) for
-// exact comparisons. Writers write to a temporary file beside the target and rename it, so
-// a failed run never leaves a partial file.
+// exact comparisons.
+//
+// Every output file is written to a temporary file beside the target ("<name>.tmp.<pid>")
+// through an OutputFile, which checks every write and the close, and then renamed onto the
+// target; so a failed run never leaves a partial file. The temporary file is removed on any
+// failure, and also when SIGINT or SIGTERM ends the process while it exists. A failure
+// throws Error(BadInput) "cannot write '<target>': <reason>" with the system's reason ("No
+// space left on device", "Is a directory", "Permission denied").
 #pragma once
 
 #include <shadelab/core/image.h>
 
+#include <cstdio>
 #include <filesystem>
 #include <functional>
+#include <string_view>
 
 namespace shadelab {
 
@@ -21,12 +29,40 @@ void writePng(const std::filesystem::path& path, const Image& image, bool withAl
 // PFM: little-endian float RGB ("PF", scale -1).
 void writePfm(const std::filesystem::path& path, const Image& image);
 void writeImage(const std::filesystem::path& path, const Image& image);
+// Writers refuse an image with a NaN or infinite channel: Error(Internal) naming the target
+// and the first such pixel (requireFinite, core/image.h). No renderer may produce one.
 
 // Reads PNG (values/255, no decoding) or PFM; throws Error(BadInput) naming the file.
 Image readImage(const std::filesystem::path& path);
 
-// Runs `write(tmp)` then renames tmp onto `path`; removes tmp on any exception.
+// Runs `write(tmp)` then renames tmp onto `path`; removes tmp on any exception, and when
+// SIGINT or SIGTERM ends the process meanwhile (a handler of the program's own for the
+// signal runs first; the file is removed only when the signal goes on to end the process).
 void writeFileAtomically(const std::filesystem::path& path,
                          const std::function<void(const std::filesystem::path& tmp)>& write);
+
+// `bytes` as the whole content of `path`, atomically (text files: reports, CSV, JSON).
+void writeFile(const std::filesystem::path& path, std::string_view bytes);
+
+// A file opened for writing whose every write and whose close are checked: each failure
+// throws Error(BadInput) "cannot write '<shown>': <reason>". For the `write` callbacks of
+// writeFileAtomically (`shown` is then the target, not the temporary file).
+class OutputFile {
+ public:
+  OutputFile(const std::filesystem::path& path, const std::filesystem::path& shown);
+  ~OutputFile();  // closes (unchecked) if close() was not reached
+  OutputFile(const OutputFile&) = delete;
+  OutputFile& operator=(const OutputFile&) = delete;
+
+  void write(const void* data, std::size_t size);
+  void write(std::string_view text) { write(text.data(), text.size()); }
+  // Flushes and closes; throws when either fails (a full disk may show only here).
+  void close();
+
+ private:
+  [[noreturn]] void fail(int error) const;
+  std::FILE* m_file = nullptr;
+  std::filesystem::path m_shown;
+};
 
 }  // namespace shadelab

@@ -453,14 +453,6 @@ Image gridImage(const fs::path& dir, const SweepConfig& config, const std::vecto
   return out;
 }
 
-void writeText(const fs::path& path, const std::string& text) {
-  writeFileAtomically(path, [&](const fs::path& tmp) {
-    std::ofstream out(tmp, std::ios::binary);
-    out << text;
-    if (!out.flush()) throw Error("cannot write '" + tmp.string() + "'");
-  });
-}
-
 const CellResult* highest(const Line& l) { return l.cells.empty() ? nullptr : l.cells.back(); }
 
 // A row of the summaries (text and HTML): a line of the subject on the backend its errors are
@@ -502,7 +494,7 @@ std::vector<std::string> writeFigures(const fs::path& dir, const SweepConfig& co
   for (const std::string& subject : subjectsOf(results)) {
     for (const NamedPlot& p : plotsFor(config, lines, subject)) {
       const std::string name = "figures/" + subject + "-" + p.name + ".svg";
-      writeText(dir / name, "<?xml version=\"1.0\" encoding=\"UTF-8\"?>\n" + svgPlot(p.plot));
+      writeFile(dir / name, "<?xml version=\"1.0\" encoding=\"UTF-8\"?>\n" + svgPlot(p.plot));
       written.push_back(name);
     }
     const std::string grid = "figures/" + subject + "-grid.png";
@@ -687,7 +679,7 @@ void writeReport(const fs::path& dir, const SweepConfig& config, const std::vect
        "  e.setAttribute('data-plots', drawn + '/' + plots.length);\n"
        "  e.textContent = 'self-check: ' + loaded + ' of ' + images.length + ' images loaded, ' + drawn + ' of ' +\n"
        "      plots.length + ' plots drawn';\n});\n</script>\n</body>\n</html>\n";
-  writeText(dir / "index.html", h.str());
+  writeFile(dir / "index.html", h.str());
 }
 
 }  // namespace shadelab::lab

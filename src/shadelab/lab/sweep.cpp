@@ -462,14 +462,6 @@ std::string csvLine(const CellResult& r) {
   return s.str();
 }
 
-void writeText(const fs::path& path, const std::string& text) {
-  writeFileAtomically(path, [&](const fs::path& tmp) {
-    std::ofstream out(tmp, std::ios::binary);
-    out << text;
-    if (!out.flush()) throw Error("cannot write '" + tmp.string() + "'");
-  });
-}
-
 // The record of a sweep folder: results.json (the truth, rewritten atomically after every
 // cell) and results.csv (appended; rebuilt from the JSON when a run starts).
 class ResultsStore {
@@ -499,7 +491,7 @@ class ResultsStore {
     }
     std::string csv = csvHeader();
     for (const CellResult& r : m_cells) csv += csvLine(r);
-    writeText(dir / "results.csv", csv);
+    writeFile(dir / "results.csv", csv);
   }
 
   const CellResult* find(const std::string& key) const {
@@ -512,10 +504,11 @@ class ResultsStore {
     m_cells.push_back(r);
     json cells = json::array();
     for (const CellResult& c : m_cells) cells.push_back(cellJson(c));
-    writeText(m_dir / "results.json", json{{"format", kFormat}, {"settings", m_settings}, {"cells", cells}}.dump(1) + "\n");
+    writeFile(m_dir / "results.json", json{{"format", kFormat}, {"settings", m_settings}, {"cells", cells}}.dump(1) + "\n");
     std::ofstream csv(m_dir / "results.csv", std::ios::app | std::ios::binary);
     csv << csvLine(r);
-    if (!csv.flush()) throw Error("cannot append to '" + (m_dir / "results.csv").string() + "'");
+    csv.close();  // flushes; a full disk shows here
+    if (!csv) throw Error("cannot append to '" + (m_dir / "results.csv").string() + "'");
   }
 
  private:
