@@ -1,19 +1,21 @@
 #include <shadelab/scene/scene_json.h>
 
 #include <shadelab/core/error.h>
+#include <shadelab/core/work_count.h>
 #include <shadelab/scene/messages.h>
 #include <shadelab/scene/presets.h>
 #include <shadelab/scene/validate.h>
 
 #include <nlohmann/json.hpp>
 
+#include <algorithm>
 #include <charconv>
 #include <cmath>
+#include <cstdint>
 #include <cstdio>
 #include <fstream>
 #include <limits>
 #include <sstream>
-#include <unordered_set>
 
 namespace shadelab::scene {
 
@@ -69,59 +71,167 @@ std::string indexPath(const std::string& parent, std::size_t i) {
   return parent + "[" + std::to_string(i) + "]";
 }
 
-// What was found, for messages: the JSON text, shortened.
-std::string found(const Json& j) {
-  std::string s = j.dump();
-  if (s.size() > 40) s = s.substr(0, 37) + "...";
-  return s;
+// What was found, for messages: the JSON text of `j`, at most kMaxQuoted characters. An
+// array or object is written only as far as that, so nothing deep or long is visited.
+void appendText(const Json& j, std::string& out, std::size_t max) {
+  if (out.size() > max) return;
+  if (j.is_structured()) {
+    out += j.is_array() ? "[" : "{";
+    bool first = true;
+    for (auto it = j.begin(); it != j.end() && out.size() <= max; ++it) {
+      if (!first) out += ",";
+      first = false;
+      if (j.is_object()) {
+        out += Json(excerpt(it.key(), max)).dump(-1, ' ', false, Json::error_handler_t::replace);
+        out += ":";
+      }
+      appendText(*it, out, max);
+    }
+    if (out.size() <= max) out += j.is_array() ? "]" : "}";
+  } else if (j.is_string()) {
+    out += Json(excerpt(j.get_ref<const std::string&>(), max)).dump(-1, ' ', false, Json::error_handler_t::replace);
+  } else {
+    out += j.dump();
+  }
 }
 
-// Rejects a key that appears twice in one object (nlohmann would keep the last silently).
-class DuplicateKeyCheck {
- public:
-  explicit DuplicateKeyCheck(std::string prefix) : m_prefix(std::move(prefix)) {}
+std::string found(const Json& j) {
+  std::string s;
+  appendText(j, s, kMaxQuoted);
+  return excerpt(s);
+}
 
-  bool operator()(int /*depth*/, Json::parse_event_t event, Json& parsed) {
-    using E = Json::parse_event_t;
-    switch (event) {
-      case E::object_start: elementBegins(); m_stack.push_back({true, {}, -1, {}}); break;
-      case E::array_start: elementBegins(); m_stack.push_back({false, {}, -1, {}}); break;
-      case E::value: elementBegins(); break;
-      case E::object_end:
-      case E::array_end: m_stack.pop_back(); break;
-      case E::key: {
-        Frame& top = m_stack.back();
-        std::string key = parsed.get<std::string>();
-        if (!top.keys.insert(key).second) throw Error(m_prefix + memberPath(parentPath(), key) + ": duplicate key");
-        top.key = std::move(key);
-        break;
-      }
-    }
+// "'<text>'" for messages, the text shortened by excerpt().
+std::string quotedText(std::string_view text) { return "'" + excerpt(text) + "'"; }
+
+// Builds the document from nlohmann's SAX events (its parser keeps its own stack, so
+// nothing recurses over the input's nesting), with the scene format's rules on the way:
+// nesting deeper than kMaxJsonDepth stops the parse, and a key that appears twice in one
+// object is an error (nlohmann would keep the last silently). Each event costs O(1)
+// amortized (a member is appended without nlohmann's linear search for an existing key;
+// each object's keys are sorted once at its end to find duplicates), so a document of n
+// values costs O(n log k) for objects of at most k keys. nlohmann's own callback parser
+// rescans the parent container at every object's end: quadratic in an array of objects.
+class DocumentBuilder {
+ public:
+  explicit DocumentBuilder(std::string prefix) : m_prefix(std::move(prefix)) {}
+
+  Json& root() { return m_root; }
+  // The parser's message when the text is not JSON; empty otherwise.
+  const std::string& syntaxError() const { return m_syntaxError; }
+  // Throws the rule broken (depth, duplicate key) when the parse stopped for one.
+  void throwIfRuleBroken() const {
+    if (!m_ruleError.empty()) throw Error(m_ruleError);
+  }
+
+  bool null() { return add(Json(nullptr)); }
+  bool boolean(bool v) { return add(Json(v)); }
+  bool number_integer(Json::number_integer_t v) { return add(Json(v)); }
+  bool number_unsigned(Json::number_unsigned_t v) { return add(Json(v)); }
+  bool number_float(Json::number_float_t v, const Json::string_t& /*text*/) { return add(Json(v)); }
+  bool string(Json::string_t& v) { return add(Json(std::move(v))); }
+  bool binary(Json::binary_t& v) { return add(Json(std::move(v))); }
+  bool start_object(std::size_t /*size*/) { return open(Json::object()); }
+  bool start_array(std::size_t /*size*/) { return open(Json::array()); }
+  bool key(Json::string_t& k) {
+    m_stack.back().key = std::move(k);
     return true;
+  }
+  bool end_object() { return close(); }
+  bool end_array() { return close(); }
+  bool parse_error(std::size_t /*position*/, const std::string& /*token*/, const Json::exception& e) {
+    m_syntaxError = e.what();
+    return false;
   }
 
  private:
   struct Frame {
-    bool object;
+    Json* value;
     std::string key;  // objects: the member being read
-    int index;        // arrays: the element being read
-    std::unordered_set<std::string> keys;
+    std::size_t index = 0;  // arrays: the number of elements so far
   };
 
-  void elementBegins() {
-    if (!m_stack.empty() && !m_stack.back().object) ++m_stack.back().index;
+  bool add(Json v) { return insert(std::move(v)) != nullptr; }
+
+  Json* insert(Json v) {
+    work::add(1);
+    if (m_stack.empty()) {
+      m_root = std::move(v);
+      return &m_root;
+    }
+    Frame& top = m_stack.back();
+    if (top.value->is_array()) {
+      ++top.index;
+      top.value->get_ref<Json::array_t&>().push_back(std::move(v));
+      return &top.value->get_ref<Json::array_t&>().back();
+    }
+    // Appended to the member list itself: ordered_map's emplace searches it first.
+    auto& members = static_cast<Json::object_t::Container&>(top.value->get_ref<Json::object_t&>());
+    members.emplace_back(top.key, std::move(v));
+    return &members.back().second;
   }
 
-  // The path of the innermost container.
-  std::string parentPath() const {
+  bool open(Json container) {
+    if (m_stack.size() >= std::size_t(kMaxJsonDepth)) {
+      m_ruleError = m_prefix + pathOfNextValue() + ": nested deeper than " + std::to_string(kMaxJsonDepth) +
+                    " levels (the scene format needs at most 5)";
+      return false;
+    }
+    Json* v = insert(std::move(container));
+    m_stack.push_back({v, {}, 0});
+    return true;
+  }
+
+  bool close() {
+    const Frame& top = m_stack.back();
+    if (top.value->is_object()) {
+      const auto& members =
+          static_cast<const Json::object_t::Container&>(top.value->get_ref<const Json::object_t&>());
+      if (members.size() > 1) {
+        // Sorted by key, then position: of the keys that repeat, report the one whose
+        // second occurrence comes first in the file.
+        std::vector<std::uint32_t> order(members.size());
+        for (std::size_t i = 0; i < order.size(); ++i) order[i] = std::uint32_t(i);
+        std::sort(order.begin(), order.end(), [&](std::uint32_t a, std::uint32_t b) {
+          work::add(1);
+          const int c = members[a].first.compare(members[b].first);
+          return c != 0 ? c < 0 : a < b;
+        });
+        std::size_t repeat = members.size();
+        for (std::size_t i = 1; i < order.size(); ++i)
+          if (members[order[i]].first == members[order[i - 1]].first) repeat = std::min<std::size_t>(repeat, order[i]);
+        if (repeat < members.size()) {
+          m_ruleError = m_prefix + memberPath(pathOf(m_stack.size() - 1), members[repeat].first) + ": duplicate key";
+          return false;
+        }
+      }
+    }
+    m_stack.pop_back();
+    return true;
+  }
+
+  // The JSON path of the container at m_stack[depth] (the root: "").
+  std::string pathOf(std::size_t depth) const {
     std::string path;
-    for (std::size_t i = 0; i + 1 < m_stack.size(); ++i)
-      path = m_stack[i].object ? memberPath(path, m_stack[i].key) : indexPath(path, std::size_t(m_stack[i].index));
+    for (std::size_t i = 0; i < depth; ++i)
+      path = m_stack[i].value->is_object() ? memberPath(path, m_stack[i].key)
+                                           : indexPath(path, m_stack[i].index - 1);
     return path;
   }
 
+  // The path the value about to be added will have.
+  std::string pathOfNextValue() const {
+    const std::string parent = pathOf(m_stack.size() - 1);
+    const Frame& top = m_stack.back();
+    const std::string path =
+        top.value->is_object() ? memberPath(parent, top.key) : indexPath(parent, top.index);
+    return path.empty() ? "(root)" : path;
+  }
+
   std::string m_prefix;
+  Json m_root;
   std::vector<Frame> m_stack;
+  std::string m_syntaxError, m_ruleError;
 };
 
 class Parser {
@@ -154,9 +264,14 @@ class Parser {
     throw Error(m_prefix + path + ": " + message);
   }
 
+  // A linear scan of the object's members (as ordered_map's find): objects the parser looks
+  // into hold at most the keys checkKeys allows, so the scans stay bounded per value.
   static const Json* find(const Json& j, std::string_view key) {
-    const auto it = j.find(key);
-    return it == j.end() ? nullptr : &*it;
+    const auto& members = static_cast<const Json::object_t::Container&>(j.get_ref<const Json::object_t&>());
+    work::add(members.size());
+    for (const auto& [k, v] : members)
+      if (k == key) return &v;
+    return nullptr;
   }
 
   void object(const Json& j, const std::string& path) const {
@@ -224,7 +339,7 @@ class Parser {
     const std::string s = string(j, path);
     if (std::optional<T> v = parse(s)) return *v;
     const std::string guess = closestName(s, names);
-    fail(path, "expected one of " + quotedList(names) + ", got '" + s + "'" +
+    fail(path, "expected one of " + quotedList(names) + ", got " + quotedText(s) +
                    (guess.empty() ? "" : "; did you mean '" + guess + "'?"));
   }
 
@@ -314,7 +429,7 @@ class Parser {
       if (!preset) {
         const std::vector<std::string> names = presetNames();
         const std::string guess = closestName(name, Keys(names.begin(), names.end()));
-        fail(ppath, "unknown preset '" + name + "'" +
+        fail(ppath, "unknown preset " + quotedText(name) +
                         (guess.empty() ? "; the presets are listed in docs/scene-format.md"
                                        : "; did you mean '" + guess + "'?"));
       }
@@ -357,8 +472,8 @@ class Parser {
     const Keys names = primitiveNames();
     if (!contains(names, p.primitive)) {
       const std::string guess = closestName(p.primitive, names);
-      fail(memberPath(path, "primitive"), "expected one of " + quotedList(names) + " (or a 'file' key), got '" +
-                                              p.primitive + "'" +
+      fail(memberPath(path, "primitive"), "expected one of " + quotedList(names) + " (or a 'file' key), got " +
+                                              quotedText(p.primitive) +
                                               (guess.empty() ? "" : "; did you mean '" + guess + "'?"));
     }
     const Keys valid = primitiveKeys(p.primitive);
@@ -619,16 +734,14 @@ std::string syntaxMessage(const std::string& file, std::string_view text, const 
 Scene parseSceneText(std::string_view text, const std::filesystem::path& sourceFile) {
   const std::string file = sourceFile.empty() ? "<scene>" : sourceFile.string();
   const std::string prefix = sourceFile.empty() ? "" : file + ": ";
-  Json root;
-  try {
-    root = Json::parse(text, DuplicateKeyCheck(prefix), /*allow_exceptions=*/true,
-                       /*ignore_comments=*/true);
-  } catch (const Json::exception& e) {
-    throw Error(syntaxMessage(file, text, e.what()));
+  DocumentBuilder document(prefix);
+  if (!Json::sax_parse(text, &document, Json::input_format_t::json, /*strict=*/true, /*ignore_comments=*/true)) {
+    document.throwIfRuleBroken();
+    throw Error(syntaxMessage(file, text, document.syntaxError()));
   }
   Scene scene;
   scene.sourceFile = sourceFile;
-  Parser(prefix, sourceFile.parent_path()).scene(root, scene);
+  Parser(prefix, sourceFile.parent_path()).scene(document.root(), scene);
   validateScene(scene);
   return scene;
 }

@@ -10,11 +10,17 @@
 
 namespace shadelab::scene {
 
+// The deepest nesting of arrays and objects a scene file may have (the format itself needs
+// 5); deeper input is refused while parsing, before anything recurses over it.
+inline constexpr int kMaxJsonDepth = 32;
+
 // Parses and validates a scene. `sourceFile` names the input in messages and is the base
 // of relative "file" paths (resolved against its folder); it may be empty. // and /* */
 // comments are allowed. Throws Error(BadInput) with "<file>: <json.path>: <expected>, got
 // <found>", or "<file>:<line>:<column>: ..." for JSON syntax errors; duplicate keys, unknown
-// keys (with a suggestion) and out-of-range values are errors. Ends with validateScene().
+// keys (with a suggestion), nesting deeper than kMaxJsonDepth and out-of-range values are
+// errors; messages quote at most kMaxQuoted characters of a bad value. Linear in the text
+// (n log n in the keys of one object). Ends with validateScene().
 Scene parseSceneText(std::string_view text, const std::filesystem::path& sourceFile = {});
 
 // Reads and parses the file `path`.

@@ -1,7 +1,9 @@
 #include <shadelab/scene/scene_json.h>
 
 #include <shadelab/core/error.h>
+#include <shadelab/core/work_count.h>
 #include <shadelab/scene/default_scene.h>
+#include <shadelab/scene/messages.h>
 #include <shadelab/scene/presets.h>
 
 #include "support/test_support.h"
@@ -406,6 +408,116 @@ TEST(SceneJson, DuplicateKeysAreErrors) {
   EXPECT_EQ(errorOf(R"({"render": {}, "render": {}})"), "s.json: render: duplicate key");
   EXPECT_EQ(errorOf(R"({"materials": {"a b": {"diffuse": [1,1,1], "diffuse": [1,1,1]}}})"),
             "s.json: materials[\"a b\"].diffuse: duplicate key");
+}
+
+// 100,000 levels of arrays (a 200 kB file): refused while parsing, with the path of the
+// value that went one level too deep; nothing recurses over the nesting (dumping the value
+// for the message used to overflow the stack).
+TEST(SceneJson, NestingIsBoundedWhileParsing) {
+  const int deep = 100000;
+  const std::string text = "{\"camera\": " + std::string(deep, '[') + std::string(deep, ']') + "}";
+  const std::string m = errorOf(text);
+  std::string path = "camera";
+  for (int i = 1; i < kMaxJsonDepth; ++i) path += "[0]";
+  EXPECT_EQ(m, "s.json: " + path + ": nested deeper than 32 levels (the scene format needs at most 5)");
+  // Objects count alike; at the limit itself the parse goes on to the format's own checks.
+  std::string objects;
+  for (int i = 0; i < 40; ++i) objects += "{\"a\": ";
+  objects += "1" + std::string(40, '}');
+  EXPECT_THAT(errorOf(objects), HasSubstr("nested deeper than 32 levels"));
+  const std::string atLimit =
+      "{\"camera\": " + std::string(kMaxJsonDepth - 1, '[') + std::string(kMaxJsonDepth - 1, ']') + "}";
+  EXPECT_EQ(errorOf(atLimit), "s.json: camera: expected an object, got " + std::string(kMaxJsonDepth - 1, '[') +
+                                 std::string(kMaxQuoted - 3 - (kMaxJsonDepth - 1), ']') + "...");
+}
+
+// Messages quote at most 40 characters of what they found, however large it is.
+TEST(SceneJson, MessagesQuoteAShortExcerpt) {
+  const std::string longName(100000, 'x');
+  EXPECT_EQ(errorOf(R"({"camera": [)" + std::string("1,", 0) + "\"" + longName + "\"]}"),
+            "s.json: camera: expected an object, got [\"" + std::string(kMaxQuoted - 5, 'x') + "...");
+  EXPECT_EQ(errorOf(R"({"render": {"shading": ")" + longName + R"("}})"),
+            "s.json: render.shading: expected one of 'flat', 'gouraud', 'phong', 'exact', got '" +
+                excerpt(longName) + "'");
+  EXPECT_EQ(errorOf("{\"" + longName + "\": 1}"),
+            "s.json: [\"" + excerpt(longName) + "\"]: unknown key; expected one of 'camera', 'lights', "
+            "'materials', 'objects', 'render'");
+  EXPECT_EQ(errorOf(R"({"objects": [{"material": ")" + longName + R"("}]})"),
+            "s.json: objects[0].material: unknown material '" + excerpt(longName) +
+                "'; expected a name from 'materials' or a preset");
+  EXPECT_EQ(excerpt(longName).size(), kMaxQuoted);
+  // An excerpt ends on a character boundary: "é" is two bytes in UTF-8.
+  std::string accents;
+  for (int i = 0; i < 30; ++i) accents += "\xC3\xA9";
+  EXPECT_EQ(excerpt(accents), accents.substr(0, 36) + "...");
+}
+
+// The work of parsing (values built, members scanned, keys sorted, names compared), counted:
+// linear in the input. An array of n empty objects cost quadratic time (nlohmann's callback
+// parser rescans the parent array at every object's end): 6.7 s for 200,000.
+std::uint64_t parseWork(const std::string& text) {
+  work::reset();
+  errorOf(text);
+  return work::count();
+}
+
+TEST(SceneJson, ParsingCostsLinearWork) {
+  auto objects = [](int n) {
+    std::string t = R"({"objects": [)";
+    for (int i = 0; i < n; ++i) t += i ? ",{}" : "{}";
+    return t + "]}";
+  };
+  const double small = double(parseWork(objects(2000))), large = double(parseWork(objects(16000)));
+  EXPECT_GT(small, 2000.0);
+  EXPECT_NEAR(large / small, 8.0, 0.1);
+  // Lights with every key (each object's keys sorted for duplicates, scanned by the parser).
+  auto lights = [](int n) {
+    std::string t = R"({"lights": [)";
+    for (int i = 0; i < n; ++i)
+      t += std::string(i ? "," : "") +
+           R"({"type": "spot", "position": [0, 1, 0], "direction": [0, -1, 0], "color": [1, 1, 1],
+               "intensity": 1, "attenuation": [1, 0, 0], "inner_cone": 10, "outer_cone": 20})";
+    return t + "]}";
+  };
+  const double l1 = double(parseWork(lights(500))), l8 = double(parseWork(lights(4000)));
+  EXPECT_NEAR(l8 / l1, 8.0, 0.1);
+  // A did-you-mean over 100,000 characters cost 44 s: no suggestion is looked for past
+  // kMaxSuggestedWord, and the candidates cost the same at any length.
+  auto unknownKey = [](std::size_t length) { return "{\"" + std::string(length, 'r') + "ender\": {}}"; };
+  EXPECT_LE(parseWork(unknownKey(100000)), parseWork(unknownKey(10)) + 100);
+  // Many materials, and an object naming one that does not exist: each candidate name is
+  // compared in O(length of the name asked for).
+  auto materials = [](int n) {
+    std::string t = R"({"materials": {)";
+    char name[32];
+    for (int i = 0; i < n; ++i) {
+      std::snprintf(name, sizeof name, "%s\"m-%06d\": {}", i ? "," : "", i);
+      t += name;
+    }
+    return t + R"(}, "objects": [{"material": "m-00007x"}]})";
+  };
+  EXPECT_THAT(errorOf(materials(100)), HasSubstr("did you mean 'm-000070'?"));
+  const double m1 = double(parseWork(materials(1000))), m8 = double(parseWork(materials(8000)));
+  // The one object of n keys sorts them once: n log n comparisons beside the linear rest.
+  EXPECT_GT(m8 / m1, 7.5);
+  EXPECT_LT(m8 / m1, 8.0 * 1.35);
+}
+
+TEST(Messages, EditDistanceWithinABandIsExactUpToItsLimit) {
+  const char* words[] = {"", "a", "ab", "color", "colour", "COLOR", "tone_map", "tonemap", "kitten", "sitting",
+                         "flaw", "lawn", "intention", "execution"};
+  for (const char* a : words)
+    for (const char* b : words)
+      for (std::size_t limit : {0u, 1u, 2u, 3u, 5u}) {
+        const std::size_t d = editDistance(a, b);
+        EXPECT_EQ(editDistanceWithin(a, b, limit), std::min(d, limit + 1)) << a << " / " << b << " " << limit;
+      }
+  EXPECT_EQ(editDistance("kitten", "sitting"), 3u);  // Levenshtein's classic example
+  EXPECT_EQ(editDistance("intention", "execution"), 5u);
+  // Cost O(limit * length): a band of 5 cells per row.
+  work::reset();
+  EXPECT_EQ(editDistanceWithin(std::string(10000, 'a'), std::string(10000, 'a'), 2), 0u);
+  EXPECT_LE(work::count(), 5u * 10000u);
 }
 
 TEST(SceneJson, UnknownKeysSuggestTheClosest) {

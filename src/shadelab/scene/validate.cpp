@@ -174,7 +174,7 @@ class Validator {
     bool known = false;
     for (std::string_view name : primitiveNames()) known = known || name == k;
     if (!known)
-      fail(path + ".primitive", "expected one of " + quotedList(primitiveNames()) + ", got '" + k + "'");
+      fail(path + ".primitive", "expected one of " + quotedList(primitiveNames()) + ", got '" + excerpt(k) + "'");
     if (k == "cube" || k == "plane") positive(path + ".size", p.size);
     else positive(path + ".radius", p.radius);
     if (k == "pyramid" || k == "cone" || k == "cylinder") positive(path + ".height", p.height);
@@ -213,7 +213,7 @@ class Validator {
       for (const std::string& n : presets) names.push_back(n);
       const std::string guess = closestName(o.material, names);
       fail(path + ".material",
-           "unknown material '" + o.material + "'" +
+           "unknown material '" + excerpt(o.material) + "'" +
                (guess.empty() ? "; expected a name from 'materials' or a preset"
                               : "; did you mean '" + guess + "'?"));
     }

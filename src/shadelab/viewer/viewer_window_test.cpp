@@ -487,6 +487,26 @@ TEST(Viewer, ReloadsTheSceneFileAndKeepsTheCamera) {
   EXPECT_GT(old.x, old.z);
 }
 
+// The watched file becomes 100,000 levels of nested arrays (a 200 kB file; the message
+// used to dump the value and overflow the stack): the error shows, the viewer lives on with
+// the scene it had, and loads the file again once it is fixed.
+TEST(Viewer, AWatchedFileNestedTooDeeplyIsAnErrorNotACrash) {
+  test::TempDir dir;
+  const fs::path file = writeScene(dir, scene::sphereScene());
+  Viewer v({"--width", "512", "--height", "512"}, file);
+  const int sphereTop = foreground(v.screenshot(), 0, 0, 512, 380).count;  // above the error area
+  test::writeTextFile(file, "{\"camera\": " + std::string(100000, '[') + std::string(100000, ']') + "}");
+  ASSERT_TRUE(waitFor([&] { return v.log().find("nested deeper than 32 levels") != std::string::npos; }, 10.0))
+      << v.log();
+  EXPECT_LT(v.log().size(), 4000u) << "the message quotes a short excerpt";
+  EXPECT_TRUE(v.alive());
+  EXPECT_GT(sphereTop, 1000);
+  EXPECT_EQ(foreground(v.screenshot(), 0, 0, 512, 380).count, sphereTop) << "the scene it had stays";
+  writeScene(dir, scene::cubeScene());
+  ASSERT_TRUE(waitFor([&] { return v.log().find("(12 triangles)") != std::string::npos; }, 10.0)) << v.log();
+  EXPECT_TRUE(v.alive());
+}
+
 }  // namespace
 }  // namespace shadelab::viewer
 
