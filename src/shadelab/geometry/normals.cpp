@@ -1,14 +1,17 @@
 #include <shadelab/geometry/normals.h>
 
 #include <shadelab/core/error.h>
+#include <shadelab/core/work_count.h>
 #include <shadelab/geometry/tangents.h>
 
 #include <glm/common.hpp>
 #include <glm/geometric.hpp>
 
 #include <algorithm>
+#include <array>
 #include <cmath>
 #include <cstdint>
+#include <cstring>
 #include <limits>
 #include <numbers>
 #include <numeric>
@@ -158,6 +161,201 @@ void reorthonormalizeTangents(Mesh& mesh) {
   }
 }
 
+// A map from (id, normal) to a 32-bit value by open addressing with linear probing: the
+// dedupe steps of the crease below in expected linear time. -0 and +0 are one key, as they
+// compare equal.
+class NormalKeyMap {
+ public:
+  explicit NormalKeyMap(std::size_t entries) {
+    std::size_t capacity = 16;
+    while (capacity < 2 * entries) capacity *= 2;
+    m_slots.resize(capacity);
+  }
+
+  // The value of (id, n), `value` stored first when the key is new; second: it was new.
+  std::pair<std::uint32_t, bool> insert(std::uint32_t id, glm::vec3 n, std::uint32_t value) {
+    const std::array<std::uint32_t, 4> key = {id, bits(n.x), bits(n.y), bits(n.z)};
+    std::uint64_t h = mix((std::uint64_t(key[0]) << 32 | key[1]) ^ mix(std::uint64_t(key[2]) << 32 | key[3]));
+    const std::size_t mask = m_slots.size() - 1;
+    for (std::size_t i = std::size_t(h) & mask;; i = (i + 1) & mask) {
+      Slot& s = m_slots[i];
+      if (!s.used) {
+        s = {key, value, true};
+        return {value, true};
+      }
+      if (s.key == key) return {s.value, false};
+    }
+  }
+
+ private:
+  struct Slot {
+    std::array<std::uint32_t, 4> key{};
+    std::uint32_t value = 0;
+    bool used = false;
+  };
+  static std::uint32_t bits(float x) {
+    std::uint32_t b;
+    const float canonical = x + 0.0f;  // -0 + 0 = +0
+    std::memcpy(&b, &canonical, sizeof b);
+    return b;
+  }
+  static std::uint64_t mix(std::uint64_t x) {  // splitmix64's finalizer
+    x ^= x >> 30;
+    x *= 0xbf58476d1ce4e5b9ull;
+    x ^= x >> 27;
+    x *= 0x94d049bb133111ebull;
+    return x ^ (x >> 31);
+  }
+  std::vector<Slot> m_slots;
+};
+
+// Weight sums in fixed point: integer addition is associative, so a sum over a set of faces
+// is bit-identical however it is grouped (a tree node's subtotal or face by face), and
+// corners whose contributing faces are the same set get the same normal exactly.
+struct FixedSum {
+  std::int64_t v[3] = {0, 0, 0};
+  FixedSum& operator+=(const FixedSum& o) {
+    for (int i = 0; i < 3; ++i) v[i] += o.v[i];
+    return *this;
+  }
+};
+
+// The creased sums of one welded position: for each of its distinct face normals a, the
+// sum of the weights of the distinct normals b with dot(a, b) >= cosCrease (the very test
+// of every corner against every other, made once per distinct normal). Up to kBruteForce
+// normals pair by pair; above, through a k-d tree whose nodes hold their subtotal: a node
+// that lies inside the crease cone (or outside it) by a margin is added (or skipped) whole,
+// and only the normals near the cone's boundary are tested one by one. The normals around
+// a vertex of a mesh form a closed curve on the sphere, which the boundary crosses a few
+// times: O(log d) nodes per query instead of d.
+class CreaseCone {
+ public:
+  static constexpr std::size_t kBruteForce = 16;
+  static constexpr std::size_t kLeafSize = 8;
+  static constexpr float kMargin = 1e-5f;  // well above the float error of the bounds' dots
+
+  CreaseCone(const glm::vec3* normals, const FixedSum* weights, std::size_t count, float cosCrease)
+      : m_normals(normals), m_weights(weights), m_count(count), m_cos(cosCrease) {
+    if (count > kBruteForce) {
+      m_order.resize(count);
+      std::iota(m_order.begin(), m_order.end(), 0u);
+      m_nodes.resize(1);
+      build(0, 0, std::uint32_t(count));
+    }
+  }
+
+  std::uint64_t buildWork() const { return m_buildWork; }
+
+  FixedSum sumAround(glm::vec3 a, std::uint64_t& workUnits) const {
+    FixedSum sum;
+    if (m_count <= kBruteForce) {
+      workUnits += m_count;
+      for (std::size_t b = 0; b < m_count; ++b)
+        if (glm::dot(a, m_normals[b]) >= m_cos) sum += m_weights[b];
+      return sum;
+    }
+    std::uint32_t stack[64];
+    int top = 0;
+    stack[top++] = 0;
+    while (top > 0) {
+      const Node& node = m_nodes[stack[--top]];
+      ++workUnits;
+      float lo = 0.0f, hi = 0.0f;  // the range of dot(a, x) over the node's box
+      for (int i = 0; i < 3; ++i) {
+        const float p = a[i] * node.lo[i], q = a[i] * node.hi[i];
+        lo += std::min(p, q);
+        hi += std::max(p, q);
+      }
+      if (hi + kMargin < m_cos) continue;
+      if (lo - kMargin >= m_cos) {
+        sum += node.sum;
+        continue;
+      }
+      if (node.left == 0) {
+        workUnits += node.end - node.begin;
+        for (std::uint32_t i = node.begin; i < node.end; ++i) {
+          const std::uint32_t b = m_order[i];
+          if (glm::dot(a, m_normals[b]) >= m_cos) sum += m_weights[b];
+        }
+        continue;
+      }
+      stack[top++] = node.left;
+      stack[top++] = node.left + 1;
+    }
+    return sum;
+  }
+
+ private:
+  struct Node {
+    glm::vec3 lo, hi;
+    FixedSum sum;
+    std::uint32_t begin = 0, end = 0;
+    std::uint32_t left = 0;  // children at left and left + 1; 0: a leaf
+  };
+
+  // Fills node `index` with m_order[begin, end), split at the median of its box's longest
+  // axis into two adjacent children down to kLeafSize; the depth is at most
+  // log2(count / kLeafSize) + 1, well inside the query's stack.
+  void build(std::uint32_t index, std::uint32_t begin, std::uint32_t end) {
+    Node node;
+    node.begin = begin;
+    node.end = end;
+    m_buildWork += end - begin;
+    node.lo = node.hi = m_normals[m_order[begin]];
+    for (std::uint32_t i = begin; i < end; ++i) {
+      const glm::vec3 n = m_normals[m_order[i]];
+      node.lo = glm::min(node.lo, n);
+      node.hi = glm::max(node.hi, n);
+      node.sum += m_weights[m_order[i]];
+    }
+    if (end - begin > kLeafSize) {
+      const glm::vec3 extent = node.hi - node.lo;
+      const int axis = extent.x >= extent.y && extent.x >= extent.z ? 0 : extent.y >= extent.z ? 1 : 2;
+      const std::uint32_t mid = begin + (end - begin) / 2;
+      std::nth_element(m_order.begin() + begin, m_order.begin() + mid, m_order.begin() + end,
+                       [&](std::uint32_t p, std::uint32_t q) { return m_normals[p][axis] < m_normals[q][axis]; });
+      node.left = std::uint32_t(m_nodes.size());
+      m_nodes.resize(m_nodes.size() + 2);
+      m_nodes[index] = node;
+      build(node.left, begin, mid);
+      build(node.left + 1, mid, end);
+      return;
+    }
+    m_nodes[index] = node;
+  }
+
+  const glm::vec3* m_normals;
+  const FixedSum* m_weights;
+  std::size_t m_count;
+  float m_cos;
+  std::vector<std::uint32_t> m_order;
+  std::vector<Node> m_nodes;
+  std::uint64_t m_buildWork = 0;
+};
+
+// Above this many distinct face normals at one position, the exact cone is given
+// kWorkPerNormal units of work per normal before the octahedral cells take over.
+constexpr std::uint32_t kExactFan = 4096;
+constexpr std::uint64_t kWorkPerNormal = 128;
+constexpr std::uint32_t kOctahedralCells = 64;  // per side: 4096 directions, about 2.8 degrees apart
+
+// The cell of unit vector n in the octahedral map (Meyer et al. 2010, "On Floating-Point
+// Normal Vectors"): the octahedron |x| + |y| + |z| = 1 unfolded onto a square.
+std::uint32_t octahedralCell(glm::vec3 n) {
+  const float l1 = std::abs(n.x) + std::abs(n.y) + std::abs(n.z);
+  float u = n.x / l1, v = n.y / l1;
+  if (n.z < 0.0f) {
+    const float fu = (1.0f - std::abs(v)) * (u >= 0.0f ? 1.0f : -1.0f);
+    const float fv = (1.0f - std::abs(u)) * (v >= 0.0f ? 1.0f : -1.0f);
+    u = fu;
+    v = fv;
+  }
+  const auto cell = [](float x) {
+    return std::min(kOctahedralCells - 1, std::uint32_t(std::max(0.0f, (x + 1.0f) * 0.5f * float(kOctahedralCells))));
+  };
+  return cell(u) * kOctahedralCells + cell(v);
+}
+
 }  // namespace
 
 float cornerAngle(glm::vec3 p, glm::vec3 q, glm::vec3 r) {
@@ -237,58 +435,124 @@ void generateVertexNormals(Mesh& mesh, NormalWeighting weighting, float creaseAn
   }
 
   // Creased: each corner sums only the faces around its position that lie within the crease
-  // angle of its own face. Summing in the same (group) order for every corner makes corners
-  // with the same set of contributing faces bit-identical, so equal normals are recognized
-  // exactly below and a vertex is split only where the normals really differ.
+  // angle of its own face. Corners are first merged per (position, face normal): the faces
+  // a corner takes depend only on its face's normal, so each distinct normal around a
+  // position asks once (a vertex shared by 20,000 copies of one quad has one or two, where
+  // every corner used to test every other: quadratic in the fan). Sums are exact in fixed
+  // point (FixedSum), so corners taking the same set of faces get bit-identical normals and
+  // a vertex is split below only where the normals really differ.
   const float cosCrease = std::cos(creaseAngleDegrees * std::numbers::pi_v<float> / 180.0f);
   const CornerLists byGroup = cornerLists(weld.count, cornerCount, groupOfCorner);
-  std::vector<glm::vec3> cornerNormal(cornerCount);
-  for (std::size_t c = 0; c < cornerCount; ++c) {
-    const glm::vec3 own = faces.normal[c / 3];
-    if (own == glm::vec3(0.0f)) continue;  // degenerate: its corners take any normal, below
-    const std::uint32_t g = groupOfCorner(c);
-    glm::vec3 sum(0.0f);
-    for (std::uint32_t i = byGroup.start[g]; i < byGroup.start[g + 1]; ++i) {
-      const std::uint32_t other = byGroup.corners[i];
-      if (glm::dot(own, faces.normal[other / 3]) >= cosCrease) sum += faces.corner[other];
+  std::vector<std::uint32_t> cornerClass(cornerCount, 0);  // index into the distinct normals
+  std::vector<glm::vec3> classNormal;
+  std::vector<FixedSum> classWeight;
+  std::vector<std::uint32_t> groupFirstClass(weld.count + 1, 0);
+  std::vector<double> classScale;  // per group: fixed-point units per weight unit
+  std::uint64_t workUnits = 0;
+  {
+    NormalKeyMap classes(cornerCount);
+    for (std::uint32_t g = 0; g < weld.count; ++g) {
+      groupFirstClass[g] = std::uint32_t(classNormal.size());
+      // The scale that keeps every sum of this position's weights below 2^62 in magnitude.
+      double total = 0.0;
+      for (std::uint32_t i = byGroup.start[g]; i < byGroup.start[g + 1]; ++i) {
+        const glm::vec3 w = faces.corner[byGroup.corners[i]];
+        total = std::max({total, std::abs(double(w.x)), std::abs(double(w.y)), std::abs(double(w.z))});
+      }
+      total *= double(byGroup.start[g + 1] - byGroup.start[g]);
+      const double scale = total > 0.0 ? std::ldexp(1.0, 62 - std::max(std::ilogb(total) + 1, -900)) : 1.0;
+      classScale.push_back(scale);
+      for (std::uint32_t i = byGroup.start[g]; i < byGroup.start[g + 1]; ++i) {
+        const std::uint32_t c = byGroup.corners[i];
+        const glm::vec3 n = faces.normal[c / 3];
+        if (n == glm::vec3(0.0f)) continue;  // degenerate: its corners take any normal, below
+        const auto [k, added] = classes.insert(g, n, std::uint32_t(classNormal.size()));
+        if (added) {
+          classNormal.push_back(n);
+          classWeight.emplace_back();
+        }
+        cornerClass[c] = k;
+        const glm::vec3 w = faces.corner[c];
+        for (int j = 0; j < 3; ++j) classWeight[k].v[j] += std::llround(double(w[j]) * scale);
+      }
     }
-    cornerNormal[c] = normalizeOrFallback(sum);
+    groupFirstClass[weld.count] = std::uint32_t(classNormal.size());
+    workUnits += cornerCount;
+  }
+  std::vector<glm::vec3> classResult(classNormal.size());
+  const auto toNormal = [](const FixedSum& sum, double unit) {
+    return normalizeOrFallback(
+        glm::vec3(float(double(sum.v[0]) * unit), float(double(sum.v[1]) * unit), float(double(sum.v[2]) * unit)));
+  };
+  for (std::uint32_t g = 0; g < weld.count; ++g) {
+    const std::uint32_t first = groupFirstClass[g], count = groupFirstClass[g + 1] - first;
+    if (count == 0) continue;
+    const double unit = 1.0 / classScale[g];
+    const CreaseCone cone(classNormal.data() + first, classWeight.data() + first, count, cosCrease);
+    std::uint64_t groupWork = cone.buildWork();
+    const std::uint64_t limit = count > kExactFan ? std::uint64_t(kWorkPerNormal) * count : ~std::uint64_t(0);
+    std::uint32_t k = first;
+    for (; k < first + count && groupWork <= limit; ++k) classResult[k] = toNormal(cone.sumAround(classNormal[k], groupWork), unit);
+    workUnits += groupWork;
+    if (k == first + count) continue;
+    // Thousands of face directions in no coherent order around one position (hostile input;
+    // a mesh's fan traces a curve): each normal asks a cone over the at most
+    // kOctahedralCells^2 cells of the octahedral map instead, the faces of a cell summed and
+    // tested as one at their mean direction, so the work stays bounded per corner. Faces
+    // within about a cell (2.8 degrees) of the crease angle may then be taken or left
+    // otherwise than the exact test would.
+    std::vector<std::int32_t> cellOf(std::size_t(kOctahedralCells) * kOctahedralCells, -1);
+    std::vector<glm::vec3> cellNormal;
+    std::vector<FixedSum> cellWeight;
+    for (std::uint32_t i = 0; i < count; ++i) {
+      const std::uint32_t cell = octahedralCell(classNormal[first + i]);
+      if (cellOf[cell] < 0) {
+        cellOf[cell] = std::int32_t(cellNormal.size());
+        cellNormal.emplace_back(0.0f);
+        cellWeight.emplace_back();
+      }
+      cellNormal[std::size_t(cellOf[cell])] += classNormal[first + i];
+      cellWeight[std::size_t(cellOf[cell])] += classWeight[first + i];
+    }
+    for (glm::vec3& n : cellNormal) n = normalizeOrFallback(n);
+    const CreaseCone cells(cellNormal.data(), cellWeight.data(), cellNormal.size(), cosCrease);
+    std::uint64_t cellWork = cells.buildWork() + count;
+    for (std::uint32_t i = 0; i < count; ++i)
+      classResult[first + i] = toNormal(cells.sumAround(classNormal[first + i], cellWork), unit);
+    workUnits += cellWork;
   }
 
   // Split: a vertex keeps its index for the normal of its first non-degenerate corner; each
-  // further distinct normal gets a copy of the vertex appended at the end. Corners of
+  // further distinct normal gets a copy of the vertex appended at the end (found through a
+  // map from (vertex, normal), not by comparing with each copy so far). Corners of
   // degenerate triangles cover no pixels, so they stay on the vertex and never split it;
   // a vertex with no other corner takes the uncreased normal of its position.
   const CornerLists byVertex =
       cornerLists(vertexCount, cornerCount, [&](std::size_t c) { return mesh.indices[c]; });
-  std::vector<std::uint32_t> copies;  // indices of v and its copies, reused per vertex
+  NormalKeyMap copies(cornerCount);
   for (std::size_t v = 0; v < vertexCount; ++v) {
-    copies.clear();
+    bool placed = false;
     for (std::uint32_t i = byVertex.start[v]; i < byVertex.start[v + 1]; ++i) {
       const std::uint32_t c = byVertex.corners[i];
       if (faces.normal[c / 3] == glm::vec3(0.0f)) continue;
-      const glm::vec3 n = cornerNormal[c];
-      if (copies.empty()) {
+      const glm::vec3 n = classResult[cornerClass[c]];
+      const auto next = static_cast<std::uint32_t>(placed ? mesh.positions.size() : v);
+      const auto [k, added] = copies.insert(static_cast<std::uint32_t>(v), n, next);
+      mesh.indices[c] = k;
+      if (!added) continue;
+      if (!placed) {
         mesh.normals[v] = n;
-        copies.push_back(static_cast<std::uint32_t>(v));
+        placed = true;
         continue;
       }
-      const auto same = std::find_if(copies.begin(), copies.end(),
-                                     [&](std::uint32_t k) { return mesh.normals[k] == n; });
-      if (same != copies.end()) {
-        mesh.indices[c] = *same;
-        continue;
-      }
-      const auto copy = static_cast<std::uint32_t>(mesh.positions.size());
       mesh.positions.push_back(mesh.positions[v]);
       mesh.normals.push_back(n);
       if (!mesh.uvs.empty()) mesh.uvs.push_back(mesh.uvs[v]);
       if (!mesh.tangents.empty()) mesh.tangents.push_back(mesh.tangents[v]);
-      mesh.indices[c] = copy;
-      copies.push_back(copy);
     }
-    if (copies.empty()) mesh.normals[v] = groupNormal[weld.group[v]];
+    if (!placed) mesh.normals[v] = groupNormal[weld.group[v]];
   }
+  work::add(workUnits + cornerCount);
   reorthonormalizeTangents(mesh);
 }
 

@@ -1,5 +1,6 @@
 #include <shadelab/geometry/normals.h>
 
+#include <shadelab/core/work_count.h>
 #include <shadelab/geometry/primitives.h>
 
 #include <gtest/gtest.h>
@@ -10,6 +11,8 @@
 #include <cmath>
 #include <map>
 #include <numbers>
+#include <random>
+#include <set>
 #include <tuple>
 
 namespace shadelab::geometry {
@@ -261,6 +264,139 @@ TEST(GenerateVertexNormals, CreaseSplitsTheWeldedCubeInto24Vertices) {
     generateVertexNormals(smooth, w);
     EXPECT_EQ(smooth.vertexCount(), 8u);
   }
+}
+
+// The creased normal of every corner the direct way, in double precision: the weights of
+// all corners at the same position whose face normal is within the crease angle of this
+// corner's (the test in float, as the generator makes it), normalized.
+// (Only every `stride`-th corner is computed; the others stay zero.)
+std::vector<glm::dvec3> creasedReference(const Mesh& mesh, NormalWeighting w, float crease, std::size_t stride = 1) {
+  const float cosCrease = std::cos(crease * std::numbers::pi_v<float> / 180.0f);
+  std::vector<glm::vec3> normal(mesh.indices.size());
+  std::vector<glm::dvec3> weight(mesh.indices.size());
+  for (std::size_t c = 0; c < mesh.indices.size(); ++c) {
+    const std::size_t t = c / 3, k = c % 3;
+    const glm::vec3 p[3] = {mesh.positions[mesh.indices[3 * t]], mesh.positions[mesh.indices[3 * t + 1]],
+                            mesh.positions[mesh.indices[3 * t + 2]]};
+    normal[c] = faceNormal(p[0], p[1], p[2]);
+    const glm::vec3 cr = glm::cross(p[1] - p[0], p[2] - p[0]);
+    weight[c] = w == NormalWeighting::Mean   ? glm::dvec3(normal[c])
+                : w == NormalWeighting::Area ? glm::dvec3(cr)
+                                             : double(cornerAngle(p[k], p[(k + 1) % 3], p[(k + 2) % 3])) *
+                                                   glm::dvec3(normal[c]);
+  }
+  std::vector<glm::dvec3> out(mesh.indices.size());
+  for (std::size_t c = 0; c < mesh.indices.size(); c += stride) {
+    glm::dvec3 sum(0.0);
+    for (std::size_t o = 0; o < mesh.indices.size(); ++o)
+      if (mesh.positions[mesh.indices[o]] == mesh.positions[mesh.indices[c]] &&
+          glm::dot(normal[c], normal[o]) >= cosCrease)
+        sum += weight[o];
+    out[c] = glm::normalize(sum);
+  }
+  return out;
+}
+
+// A fan of n triangles around one apex vertex, the rim wobbling up and down so that every
+// face has its own normal (the apex sees n distinct normals: the k-d tree path).
+Mesh wobblyFan(int n, unsigned seed) {
+  std::mt19937 rng(seed);
+  std::uniform_real_distribution<float> height(-0.6f, 0.6f);
+  Mesh m;
+  m.positions.push_back({0.0f, 1.0f, 0.0f});
+  for (int i = 0; i < n; ++i) {
+    const float a = 2.0f * std::numbers::pi_v<float> * float(i) / float(n);
+    m.positions.push_back({std::cos(a), height(rng), -std::sin(a)});
+  }
+  for (int i = 0; i < n; ++i) {
+    m.indices.insert(m.indices.end(), {0u, std::uint32_t(1 + i), std::uint32_t(1 + (i + 1) % n)});
+  }
+  return m;
+}
+
+TEST(GenerateVertexNormals, CreasedNormalsMatchTheDirectSumOnLargeFans) {
+  for (NormalWeighting w : kWeightings) {
+    for (float crease : {10.0f, 45.0f, 120.0f}) {
+      SCOPED_TRACE(std::to_string(static_cast<int>(w)) + " crease " + std::to_string(crease));
+      const Mesh fan = wobblyFan(300, 7);
+      Mesh m = fan;
+      generateVertexNormals(m, w, crease);
+      const std::vector<glm::dvec3> expected = creasedReference(fan, w, crease);
+      double worst = 0.0;
+      for (std::size_t c = 0; c < fan.indices.size(); ++c) {
+        ASSERT_EQ(m.positions[m.indices[c]], fan.positions[fan.indices[c]]);
+        worst = std::max(worst, angleDeg(m.normals[m.indices[c]], glm::vec3(expected[c])));
+      }
+      EXPECT_LT(worst, 1e-3);
+      // Corners with the same set of faces share one vertex: the apex is split into as many
+      // copies as there are distinct reference normals there, no more.
+      std::vector<glm::dvec3> apex;
+      for (std::size_t c = 0; c < fan.indices.size(); c += 3)
+        if (std::none_of(apex.begin(), apex.end(), [&](glm::dvec3 a) { return glm::length(a - expected[c]) < 1e-9; }))
+          apex.push_back(expected[c]);
+      std::set<std::uint32_t> apexCopies;
+      for (std::size_t c = 0; c < fan.indices.size(); c += 3) apexCopies.insert(m.indices[c]);
+      EXPECT_EQ(apexCopies.size(), apex.size());
+    }
+  }
+}
+
+// Thousands of normals in no order around one position: face normals are rounded to the
+// octahedral map's 4096 directions for the crease test, so faces near the crease angle may
+// be taken or left; the normals stay close to the exact ones.
+TEST(GenerateVertexNormals, ScatteredFansStayCloseToTheDirectSum) {
+  const Mesh fan = wobblyFan(6000, 3);
+  Mesh m = fan;
+  generateVertexNormals(m, NormalWeighting::Angle, 45.0f);
+  const std::vector<glm::dvec3> expected = creasedReference(fan, NormalWeighting::Angle, 45.0f, 3);
+  std::vector<double> errors;
+  for (std::size_t c = 0; c < fan.indices.size(); c += 3)  // the apex corners
+    errors.push_back(angleDeg(m.normals[m.indices[c]], glm::vec3(expected[c])));
+  std::sort(errors.begin(), errors.end());
+  EXPECT_LT(errors[errors.size() / 2], 1.0);  // measured: median 0.53, largest 2.7 degrees
+  EXPECT_LT(errors.back(), 3.0);
+}
+
+// The work of creased normals, counted (core/work_count.h): linear in the corners. Four
+// vertices and n copies of one quad (OBJ's "f 1 2 3 4" n times) took 5.4 s for n = 20,000
+// and 150 s for 100,000: every corner of a vertex tested every other.
+std::uint64_t creaseWork(const Mesh& mesh) {
+  Mesh m = mesh;
+  work::reset();
+  generateVertexNormals(m, NormalWeighting::Angle, 60.0f);
+  return work::count();
+}
+
+TEST(GenerateVertexNormals, CreasesCostLinearWork) {
+  auto repeatedQuad = [](int n) {
+    Mesh m;
+    m.positions = {{0, 0, 0}, {1, 0, 0}, {1, 1, 0}, {0, 1, 0}};
+    for (int i = 0; i < n; ++i) m.indices.insert(m.indices.end(), {0u, 1u, 2u, 0u, 2u, 3u});
+    return m;
+  };
+  const double q1 = double(creaseWork(repeatedQuad(2500))), q8 = double(creaseWork(repeatedQuad(20000)));
+  EXPECT_GT(q1, 2500.0 * 6);
+  EXPECT_NEAR(q8 / q1, 8.0, 0.05);
+  Mesh quads = repeatedQuad(3);
+  generateVertexNormals(quads, NormalWeighting::Angle, 60.0f);
+  EXPECT_EQ(quads.vertexCount(), 4u);  // one plane: nothing to split
+  for (const glm::vec3& n : quads.normals) EXPECT_EQ(n, glm::vec3(0, 0, 1));
+  // One apex with n distinct face normals along a curve, as around a cone's apex (the k-d
+  // tree): n log n to build, about log n per corner to query; far from the 64x of pairwise
+  // tests.
+  auto coneApex = [](int n) {
+    Mesh m = cone(1.0f, 2.0f, n);
+    for (glm::vec3& p : m.positions) p.y = p.y > 0.0f ? 1.0f : p.y;  // one apex position
+    return m;
+  };
+  const double c1 = double(creaseWork(coneApex(4000))), c8 = double(creaseWork(coneApex(32000)));
+  EXPECT_LT(c8 / c1, 8.0 * 1.35) << c8 / c1;
+  EXPECT_GT(c8 / c1, 7.0);
+  // Normals scattered at random around one apex (hostile): bounded work per corner.
+  const double f1 = double(creaseWork(wobblyFan(8000, 1))), f8 = double(creaseWork(wobblyFan(64000, 1)));
+  EXPECT_LT(f8 / f1, 8.0 * 1.1) << f8 / f1;
+  EXPECT_GT(f8 / f1, 6.0);
+  EXPECT_LT(f8 / (64000 * 3), 400.0);
 }
 
 TEST(GenerateVertexNormals, CylinderCreaseSeparatesCapsFromTheSide) {

@@ -1,6 +1,7 @@
 #include <shadelab/import/obj.h>
 
 #include <shadelab/core/error.h>
+#include <shadelab/core/work_count.h>
 #include <shadelab/import/model.h>
 
 #include "support/test_support.h"
@@ -197,6 +198,25 @@ struct BadObj {
 };
 
 class ObjErrors : public ::testing::TestWithParam<BadObj> {};
+
+// Four vertices and n faces "f 1 2 3 4", no normals: angle-weighted normals split at the
+// default 60-degree crease. 20,000 faces took 5.4 s and 100,000 took 150 s (each corner of
+// a vertex tested every other); the work, counted, is now linear in the faces.
+TEST(ObjImport, CreasedNormalsOfARepeatedQuadCostLinearWork) {
+  TempDir dir;
+  auto work = [&](int faces) {
+    std::string obj = "v 0 0 0\nv 1 0 0\nv 1 1 0\nv 0 1 0\n";
+    for (int i = 0; i < faces; ++i) obj += "f 1 2 3 4\n";
+    work::reset();
+    const ImportedModel m = loadText(dir, obj);
+    EXPECT_EQ(m.meshes.at(0).mesh.triangleCount(), std::size_t(2 * faces));
+    EXPECT_EQ(m.meshes.at(0).mesh.vertexCount(), 4u);
+    return double(work::count());
+  };
+  const double w1 = work(2500), w8 = work(20000);
+  EXPECT_GT(w1, 2500.0 * 6);
+  EXPECT_NEAR(w8 / w1, 8.0, 0.1);
+}
 
 TEST_P(ObjErrors, NameTheFileAndLine) {
   TempDir dir;
