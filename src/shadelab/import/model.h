@@ -25,6 +25,10 @@
 #include <string>
 #include <vector>
 
+namespace shadelab::scene {
+class RenderBudget;
+}
+
 namespace shadelab::import {
 
 // What a model file may make shadelab allocate; raised with `--max-triangles`/`--max-bytes`
@@ -33,6 +37,9 @@ struct ImportLimits {
   std::size_t maxTriangles = 50'000'000;  // over all meshes, instances counted separately
   std::size_t maxBytes = 4ull << 30;      // files read, buffers, mesh arrays, decoded texels
   int maxTextureSize = 16384;             // texels per side of one image
+  // The render this load is part of (import/budget.h): when set, charges go to it and its
+  // limits (the same flags) apply to the scene's running total instead of this file's.
+  scene::RenderBudget* render = nullptr;
 };
 
 struct ImportOptions {

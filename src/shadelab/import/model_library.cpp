@@ -3,11 +3,14 @@
 #include <shadelab/core/error.h>
 #include <shadelab/import/model_scene.h>
 #include <shadelab/import/texture.h>
+#include <shadelab/scene/budget.h>
 
 #include <glm/gtc/matrix_inverse.hpp>
 
 #include <algorithm>
 #include <cctype>
+#include <cstdint>
+#include <set>
 
 namespace shadelab::import {
 
@@ -15,28 +18,47 @@ namespace fs = std::filesystem;
 
 namespace {
 
-// Decodes the images a model's materials use, each (image, colour space, mipmaps) once; a
-// decode failure becomes a warning and the slot is left out (the flat factor renders).
+// Decodes the images a model's materials use, each (image, colour space, mipmaps) once per
+// library (an image file shared by several materials or models is decoded once: K
+// references to one 6000x6000 PNG cost one decode); a decode failure becomes a warning and
+// the slot is left out (the flat factor renders). Within a render each texture's bytes are
+// charged to its budget once; a budget exceeded is an error, not a warning.
 class TextureDecoder {
  public:
-  TextureDecoder(const ImportedModel& model, const ImportLimits& limits, std::vector<std::string>& warnings)
-      : m_model(model), m_limits(limits), m_warnings(warnings) {}
+  using Cache = std::map<std::tuple<std::string, bool, bool>, std::shared_ptr<const Texture>>;
+
+  TextureDecoder(const ImportedModel& model, const std::string& modelKey, const ImportLimits& limits, Cache& cache,
+                 std::vector<std::string>& warnings)
+      : m_model(model), m_modelKey(modelKey), m_limits(limits), m_cache(cache), m_warnings(warnings) {}
 
   std::optional<scene::TextureBinding> bind(const std::optional<TextureRef>& ref, const std::string& material,
                                             const char* slot) {
     if (!ref || ref->image < 0 || std::size_t(ref->image) >= m_model.images.size()) return std::nullopt;
-    const auto key = std::make_tuple(ref->image, ref->colorSpace == ColorSpace::Srgb, ref->mipmaps);
-    auto it = m_decoded.find(key);
-    if (it == m_decoded.end()) {
+    const ImageSource& image = m_model.images[std::size_t(ref->image)];
+    std::string source;  // what identifies the image: its file, or its place in this model
+    if (!image.file.empty()) {
+      std::error_code ec;
+      const fs::path canonical = fs::weakly_canonical(image.file, ec);
+      source = (ec ? image.file : canonical).string();
+    } else {
+      source = m_modelKey + "#image" + std::to_string(ref->image);
+    }
+    const auto key = std::make_tuple(source, ref->colorSpace == ColorSpace::Srgb, ref->mipmaps);
+    auto it = m_cache.find(key);
+    if (it == m_cache.end()) {
       std::shared_ptr<const Texture> decoded;
       try {
-        decoded = std::make_shared<const Texture>(
-            loadTexture(m_model.images[std::size_t(ref->image)], ref->colorSpace, m_limits, ref->mipmaps));
+        decoded = std::make_shared<const Texture>(loadTexture(image, ref->colorSpace, m_limits, ref->mipmaps));
+        if (m_limits.render) m_limits.render->markCharged(decoded.get());  // charged while decoding
+      } catch (const scene::BudgetExceeded&) {
+        throw;
       } catch (const Error& e) {
         m_warnings.push_back(std::string(e.what()) + "; material '" + material + "' renders its " + slot +
                              " with the flat factor");
       }
-      it = m_decoded.emplace(key, std::move(decoded)).first;
+      it = m_cache.emplace(key, std::move(decoded)).first;
+    } else if (it->second && m_limits.render) {
+      m_limits.render->chargeBytesOnce(it->second.get(), it->second->byteSize(), source);
     }
     if (!it->second) return std::nullopt;
     scene::TextureBinding b;
@@ -65,57 +87,102 @@ class TextureDecoder {
 
  private:
   const ImportedModel& m_model;
+  const std::string& m_modelKey;
   const ImportLimits& m_limits;
+  Cache& m_cache;
   std::vector<std::string>& m_warnings;
-  std::map<std::tuple<int, bool, bool>, std::shared_ptr<const Texture>> m_decoded;
 };
+
+// What a loaded model holds: its meshes' bytes (each mesh once) and triangles (each part).
+void measure(LoadedModel& model) {
+  std::set<const void*> seen;
+  for (const scene::MeshFilePart& p : model.parts) {
+    model.triangles += p.mesh->triangleCount();
+    if (seen.insert(p.mesh.get()).second) model.meshBytes += p.mesh->byteSize();
+    if (p.uvs1 && seen.insert(p.uvs1.get()).second) model.meshBytes += p.uvs1->size() * sizeof(glm::vec2);
+  }
+}
+
+// A model loaded before (for this render or an earlier one) costs this render its triangles
+// again and its meshes' and textures' bytes once.
+void chargeCached(const LoadedModel& model, scene::RenderBudget& render, const std::string& file) {
+  render.chargeTriangles(model.triangles, file + ": the model");
+  render.chargeBytesOnce(&model, model.meshBytes, file + ": the model's meshes");
+  for (const scene::MeshFilePart& p : model.parts) {
+    if (!p.textures) continue;
+    for (const auto* slot : {&p.textures->baseColor, &p.textures->metallicRoughness, &p.textures->normal,
+                             &p.textures->occlusion, &p.textures->emissive})
+      if (*slot) render.chargeBytesOnce((*slot)->texture.get(), (*slot)->texture->byteSize(), file + ": a texture");
+  }
+}
 
 }  // namespace
 
 ModelLibrary::ModelLibrary(ImportOptions options, std::function<void(const std::string&)> warn)
     : m_options(std::move(options)), m_warn(std::move(warn)) {}
 
-const LoadedModel& ModelLibrary::load(const fs::path& file, scene::NormalMode normals, float creaseAngle) {
+const LoadedModel& ModelLibrary::load(const fs::path& file, scene::NormalMode normals, float creaseAngle,
+                                      scene::RenderBudget* render) {
   std::error_code ec;
   fs::path key = fs::weakly_canonical(file, ec);
   if (ec) key = file;
   const auto id = std::make_tuple(key.string(), int(normals), creaseAngle);
   auto it = m_models.find(id);
-  if (it != m_models.end()) return it->second;
+  if (it != m_models.end()) {
+    if (render) chargeCached(it->second, *render, file.string());
+    return it->second;
+  }
 
   ImportOptions options = m_options;
   options.normals = normals;
   options.creaseAngle = creaseAngle;
+  options.limits.render = render;
+  const std::uint64_t before = render ? render->bytes() : 0;
   ImportedModel model = loadModel(file, options);
   LoadedModel out;
   out.bounds = model.bounds;
   out.lights = model.lights;
   out.camera = model.camera;
   out.warnings = model.warnings;
-  TextureDecoder decoder(model, options.limits, out.warnings);
-  std::vector<std::shared_ptr<const scene::MaterialTextures>> textures;
-  for (const ImportedMaterial& m : model.materials) textures.push_back(decoder.textures(m));
-  for (ImportedMesh& m : model.meshes) {
+  // The file's text and the loader's scratch are freed: the render keeps paying only for
+  // the meshes (measured below); the textures are charged as they are decoded.
+  std::vector<ImportedMesh> meshes = std::move(model.meshes);
+  for (ImportedMesh& m : meshes) {
     scene::MeshFilePart part;
     part.name = m.name;
     part.objectFromPart = m.worldFromObject;
-    if (m.material >= 0 && std::size_t(m.material) < model.materials.size()) {
-      part.material = model.materials[std::size_t(m.material)].material;
-      part.textures = textures[std::size_t(m.material)];
-    }
     if (m.uvs1.size() == m.mesh.positions.size())
       part.uvs1 = std::make_shared<const std::vector<glm::vec2>>(std::move(m.uvs1));
     part.mesh = std::make_shared<const geometry::Mesh>(std::move(m.mesh));
     out.parts.push_back(std::move(part));
   }
+  measure(out);
+  if (render) {
+    const std::uint64_t charged = render->bytes() - before;
+    if (charged > out.meshBytes) render->refundBytes(charged - out.meshBytes);
+    else render->chargeBytes(out.meshBytes - charged, file.string() + ": the model's meshes");
+  }
+  const std::string modelKey = key.string();
+  TextureDecoder decoder(model, modelKey, options.limits, m_textures, out.warnings);
+  std::vector<std::shared_ptr<const scene::MaterialTextures>> textures;
+  for (const ImportedMaterial& m : model.materials) textures.push_back(decoder.textures(m));
+  for (std::size_t i = 0; i < meshes.size(); ++i) {
+    const int material = meshes[i].material;
+    if (material >= 0 && std::size_t(material) < model.materials.size()) {
+      out.parts[i].material = model.materials[std::size_t(material)].material;
+      out.parts[i].textures = textures[std::size_t(material)];
+    }
+  }
   if (m_warn)
     for (const std::string& w : out.warnings) m_warn(file.string() + ": " + w);
-  return m_models.emplace(id, std::move(out)).first->second;
+  LoadedModel& stored = m_models.emplace(id, std::move(out)).first->second;
+  if (render) render->markCharged(&stored);
+  return stored;
 }
 
 scene::MeshFileLoader ModelLibrary::loader() {
-  return [this](const fs::path& file, scene::NormalMode normals, float crease) {
-    return load(file, normals, crease).parts;
+  return [this](const fs::path& file, scene::NormalMode normals, float crease, scene::RenderBudget& render) {
+    return load(file, normals, crease, &render).parts;
   };
 }
 
@@ -138,7 +205,9 @@ scene::Scene ModelLibrary::sceneFor(const fs::path& file, int width, int height)
   return s;
 }
 
-scene::PreparedScene ModelLibrary::prepare(const scene::Scene& scene) { return scene::prepareScene(scene, loader()); }
+scene::PreparedScene ModelLibrary::prepare(const scene::Scene& scene) {
+  return scene::prepareScene(scene, loader(), scene::RenderLimits{m_options.limits.maxTriangles, m_options.limits.maxBytes});
+}
 
 bool isModelFile(const fs::path& file) {
   std::string ext = file.extension().string();

@@ -9,6 +9,7 @@
 #include <shadelab/scene/prepared_scene.h>
 #include <shadelab/scene/scene.h>
 
+#include <cstdint>
 #include <filesystem>
 #include <functional>
 #include <map>
@@ -20,6 +21,8 @@ namespace shadelab::import {
 
 struct LoadedModel {
   std::vector<scene::MeshFilePart> parts;
+  std::uint64_t triangles = 0;  // over the parts (instances counted)
+  std::uint64_t meshBytes = 0;  // the parts' meshes and second UV sets, each once
   geometry::Bounds bounds;              // in the file's space
   std::vector<scene::Light> lights;     // KHR_lights_punctual
   std::optional<scene::Camera> camera;  // the file's first camera
@@ -32,8 +35,12 @@ class ModelLibrary {
   // "shadelab: warning: ..."); empty: warnings are kept in LoadedModel only.
   explicit ModelLibrary(ImportOptions options = {}, std::function<void(const std::string&)> warn = {});
 
-  // Loads (or returns the cached) model; throws Error(BadInput) as loadModel does.
-  const LoadedModel& load(const std::filesystem::path& file, scene::NormalMode normals, float creaseAngle);
+  // Loads (or returns the cached) model; throws Error(BadInput) as loadModel does. With
+  // `render`, the model draws from that render's budget: loading charges what it reads and
+  // builds (the file's text refunded once parsed), a cached model its triangles again and
+  // its meshes' and textures' bytes once per render.
+  const LoadedModel& load(const std::filesystem::path& file, scene::NormalMode normals, float creaseAngle,
+                          scene::RenderBudget* render = nullptr);
 
   // For scene::prepareScene.
   scene::MeshFileLoader loader();
@@ -42,7 +49,8 @@ class ModelLibrary {
   // taking the file's own materials.
   scene::Scene sceneFor(const std::filesystem::path& file, int width = 640, int height = 480);
 
-  // prepareScene with this library's loader.
+  // prepareScene with this library's loader, under one budget of the library's limits
+  // (--max-triangles, --max-bytes) for the whole scene.
   scene::PreparedScene prepare(const scene::Scene& scene);
 
   const ImportOptions& options() const { return m_options; }
@@ -51,6 +59,9 @@ class ModelLibrary {
   ImportOptions m_options;
   std::function<void(const std::string&)> m_warn;
   std::map<std::tuple<std::string, int, float>, LoadedModel> m_models;
+  // Decoded textures by (image file or model and image index, sRGB, mipmaps): an image
+  // several materials or models use is decoded once.
+  std::map<std::tuple<std::string, bool, bool>, std::shared_ptr<const Texture>> m_textures;
 };
 
 // True for the extensions loadModel reads (.obj, .gltf, .glb; case-insensitive).

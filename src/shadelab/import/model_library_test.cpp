@@ -131,5 +131,80 @@ TEST(ModelLibrary, PrepareSceneKeepsTheFileMaterialsTexturesUnlessTheObjectNames
   EXPECT_TRUE(named.items[0].uvs1);       // the mesh's data stays
 }
 
+// An OBJ quad per material, each material's map_Kd one of `images`.
+void writeTexturedObj(const test::TempDir& dir, const std::vector<std::string>& images) {
+  std::string mtl, obj = "mtllib m.mtl\nv 0 0 0\nv 1 0 0\nv 1 1 0\nv 0 1 0\nvt 0 0\nvt 1 0\nvt 1 1\nvt 0 1\n";
+  for (std::size_t i = 0; i < images.size(); ++i) {
+    mtl += "newmtl m" + std::to_string(i) + "\nKd 1 1 1\nmap_Kd " + images[i] + "\n";
+    obj += "usemtl m" + std::to_string(i) + "\nf 1/1 2/2 3/3 4/4\n";
+  }
+  test::writeTextFile(dir / "m.mtl", mtl);
+  test::writeTextFile(dir / "m.obj", obj);
+}
+
+void writeNoisePng(const std::filesystem::path& p, int size, unsigned seed) {
+  std::vector<unsigned char> px(std::size_t(size) * std::size_t(size) * 4);
+  for (unsigned char& c : px) c = static_cast<unsigned char>((seed = seed * 1664525u + 1013904223u) >> 24);
+  ASSERT_NE(stbi_write_png(p.c_str(), size, size, 4, px.data(), size * 4), 0);
+}
+
+scene::Scene sceneOf(const std::filesystem::path& model, const std::filesystem::path& sceneFile, int objects = 1) {
+  scene::Scene s;
+  s.sourceFile = sceneFile;
+  for (int i = 0; i < objects; ++i) {
+    scene::Object o;
+    o.mesh = scene::FileMeshSpec{model};
+    o.creaseAngle = 10.0f * float(i);  // another cache entry of the same file each
+    s.objects.push_back(o);
+  }
+  return s;
+}
+
+// K references to one image (here 8 materials, in 3 loads of the model with different
+// crease angles) decode it once and cost the render's budget once: they took K decodes, a
+// 6000x6000 PNG of 35 kB costing 0.76 GB each.
+TEST(ModelLibrary, AnImageUsedManyTimesIsDecodedAndChargedOnce) {
+  test::TempDir dir;
+  writeNoisePng(dir / "tex.png", 64, 1);
+  writeTexturedObj(dir, std::vector<std::string>(8, "tex.png"));
+  const std::uint64_t textureBytes = 16 * (64 * 64 + 32 * 32 + 16 * 16 + 8 * 8 + 4 * 4 + 2 * 2 + 1);
+  ImportOptions o;
+  o.limits.maxBytes = 3 * textureBytes;  // one decode (two at once while it is made), never 8
+  ModelLibrary lib(o);
+  const scene::PreparedScene p = lib.prepare(sceneOf(dir / "m.obj", dir / "scene.json", 3));
+  ASSERT_EQ(p.items.size(), 24u);
+  for (const scene::DrawItem& item : p.items) {
+    ASSERT_TRUE(item.textures && item.textures->baseColor);
+    EXPECT_EQ(item.textures->baseColor->texture, p.items[0].textures->baseColor->texture);
+  }
+  EXPECT_EQ(p.items[0].textures->baseColor->texture->byteSize(), textureBytes);
+  // The next render charges it again, once.
+  EXPECT_EQ(lib.prepare(sceneOf(dir / "m.obj", dir / "scene.json", 3)).items.size(), 24u);
+}
+
+// Distinct images add up over the whole render, across model files: the budget error
+// names the scene file, the object's JSON path and the image.
+TEST(ModelLibrary, TexturesOfAllModelsShareTheRendersBudget) {
+  test::TempDir dir;
+  writeNoisePng(dir / "a.png", 64, 1);
+  writeNoisePng(dir / "b.png", 64, 2);
+  writeTexturedObj(dir, {"a.png", "b.png"});
+  const std::uint64_t textureBytes = 16 * (64 * 64 + 32 * 32 + 16 * 16 + 8 * 8 + 4 * 4 + 2 * 2 + 1);
+  ImportOptions o;
+  o.limits.maxBytes = 2 * textureBytes;  // room for one decoded image and the other's decoding, not both
+  ModelLibrary lib(o);
+  const std::string msg = test::badInputMessage([&] { lib.prepare(sceneOf(dir / "m.obj", dir / "scene.json")); });
+  EXPECT_EQ(msg.rfind((dir / "scene.json").string() + ": objects[0].mesh.file: " + (dir / "b.png").string() +
+                          ": decoding the 64x64 image: needs ",
+                      0),
+            0u)
+      << msg;
+  EXPECT_NE(msg.find("(raise it with --max-bytes)"), std::string::npos) << msg;
+  // Alone, each fits.
+  ModelLibrary roomy(o);
+  writeTexturedObj(dir, {"a.png", "a.png"});
+  EXPECT_EQ(roomy.prepare(sceneOf(dir / "m.obj", dir / "scene.json")).items.size(), 2u);
+}
+
 }  // namespace
 }  // namespace shadelab::import

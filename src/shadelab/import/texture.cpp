@@ -4,10 +4,12 @@
 #include <shadelab/core/error.h>
 #include <shadelab/import/budget.h>
 #include <shadelab/import/paths.h>
+#include <shadelab/scene/budget.h>
 
 #include <stb/stb_image.h>
 
 #include <array>
+#include <cstdint>
 #include <limits>
 #include <memory>
 
@@ -41,6 +43,20 @@ Texture decodeTexture(std::span<const unsigned char> encoded, ColorSpace colorSp
     throw Error(name + ": decoding the " + std::to_string(w) + "x" + std::to_string(h) + " image needs " +
                 humanBytes(bytes) + "; the limit is " + humanBytes(double(limits.maxBytes)) +
                 " (raise it with --max-bytes)");
+  // Within a render the decoded image counts against the scene's budget (refunded if the
+  // decode fails, which leaves only a warning; the 8/16-bit copy is refunded once freed).
+  struct RenderCharge {
+    scene::RenderBudget* render;
+    std::uint64_t bytes;
+    ~RenderCharge() {
+      if (render) render->refundBytes(bytes);
+    }
+  } charge{limits.render, 0};
+  if (limits.render) {
+    limits.render->chargeBytes(std::uint64_t(bytes), name + ": decoding the " + std::to_string(w) + "x" +
+                                                         std::to_string(h) + " image");
+    charge.bytes = std::uint64_t(bytes);
+  }
   MipLevel base;
   base.width = w;
   base.height = h;
@@ -76,6 +92,11 @@ Texture decodeTexture(std::span<const unsigned char> encoded, ColorSpace colorSp
   Texture out;
   if (mipmaps) out.levels = buildMipChain(std::move(base));
   else out.levels.push_back(std::move(base));
+  if (limits.render) {
+    limits.render->refundBytes(charge.bytes);
+    charge.bytes = 0;
+    limits.render->chargeBytes(out.byteSize(), name + ": the decoded image");
+  }
   return out;
 }
 

@@ -18,8 +18,9 @@ namespace shadelab::import {
 // Decodes an encoded image. `colorSpace` Srgb decodes 8- and 16-bit RGB through the sRGB
 // curve; HDR (Radiance .hdr) images are linear already. Refuses, with Error(BadInput)
 // "<name>: ...", an image stb_image cannot read, one wider or taller than
-// limits.maxTextureSize, or one whose mip chain would exceed limits.maxBytes. `mipmaps`
-// false keeps only level 0.
+// limits.maxTextureSize, or one whose mip chain would exceed limits.maxBytes. With
+// limits.render set, the decoded texels are charged to that render's budget first (a
+// scene::BudgetExceeded when they do not fit). `mipmaps` false keeps only level 0.
 Texture decodeTexture(std::span<const unsigned char> encoded, ColorSpace colorSpace,
                       const ImportLimits& limits, const std::string& name, bool mipmaps = true);
 

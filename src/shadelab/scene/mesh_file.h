@@ -66,8 +66,12 @@ struct MeshFilePart {
   std::shared_ptr<const std::vector<glm::vec2>> uvs1 = nullptr;
 };
 
-// path (resolved against the scene file's folder), normals setting, crease angle (degrees).
+class RenderBudget;
+
+// path (resolved against the scene file's folder), normals setting, crease angle (degrees),
+// and the render's budget (scene/budget.h), which the loader charges the file's triangles
+// (each time) and bytes (once per render) to.
 using MeshFileLoader =
-    std::function<std::vector<MeshFilePart>(const std::filesystem::path&, NormalMode, float)>;
+    std::function<std::vector<MeshFilePart>(const std::filesystem::path&, NormalMode, float, RenderBudget&)>;
 
 }  // namespace shadelab::scene

@@ -21,20 +21,6 @@ namespace {
 
 constexpr std::uint64_t kSaturated = std::uint64_t(1) << 62;
 
-// "25.6M", "50M", "830k", "12"; "8e+18" past a million million.
-std::string humanCount(double n) {
-  char buf[32];
-  if (n >= 1e12)
-    std::snprintf(buf, sizeof buf, "%.3g", n);
-  else if (n >= 1'000'000)
-    std::snprintf(buf, sizeof buf, "%.3gM", n / 1e6);
-  else if (n >= 10'000)
-    std::snprintf(buf, sizeof buf, "%.3gk", n / 1e3);
-  else
-    std::snprintf(buf, sizeof buf, "%.0f", n);
-  return buf;
-}
-
 geometry::Mesh buildPrimitive(const PrimitiveSpec& p) {
   namespace g = geometry;
   const std::string& k = p.primitive;
@@ -134,7 +120,21 @@ std::size_t PreparedScene::triangleCount() const {
   return n;
 }
 
-PreparedScene prepareScene(const Scene& scene, const MeshFileLoader& loader) {
+namespace {
+
+// An upper bound of what building the primitive (its normals included) will hold: at most
+// three vertices per triangle where normals are generated (faces unwelded or split at
+// creases), at most two plus a few otherwise (every primitive of geometry/primitives.h).
+std::uint64_t primitiveByteBound(const PrimitiveSpec& p, NormalMode normals) {
+  const std::uint64_t t = primitiveTriangleCount(p);
+  const std::uint64_t vertices = normals == NormalMode::Analytic ? 2 * t + 64 : 3 * t;
+  constexpr std::uint64_t kVertexBytes = sizeof(glm::vec3) * 2 + sizeof(glm::vec4) + sizeof(glm::vec2);
+  return vertices * kVertexBytes + t * 3 * sizeof(std::uint32_t);
+}
+
+}  // namespace
+
+PreparedScene prepareScene(const Scene& scene, const MeshFileLoader& loader, RenderLimits limits) {
   PreparedScene out;
   out.render = scene.render;
   out.camera = scene.camera;
@@ -143,9 +143,16 @@ PreparedScene prepareScene(const Scene& scene, const MeshFileLoader& loader) {
   validateScene(scene);  // also checks every primitive's triangle count before building it
   for (const Light& light : scene.lights) out.shadingLights.push_back(resolveLight(light));
 
+  const std::string prefix = scene.sourceFile.empty() ? std::string() : scene.sourceFile.string() + ": ";
+  auto objectPath = [](std::size_t i) { return "objects[" + std::to_string(i) + "]"; };
+  RenderBudget budget(limits);
+  for (std::size_t i = 0; i < scene.objects.size(); ++i)
+    if (const auto* p = std::get_if<PrimitiveSpec>(&scene.objects[i].mesh))
+      budget.chargeTriangles(primitiveTriangleCount(*p), prefix + objectPath(i) + ".mesh");
+
   for (std::size_t i = 0; i < scene.objects.size(); ++i) {
     const Object& object = scene.objects[i];
-    const std::string path = "objects[" + std::to_string(i) + "]";
+    const std::string path = objectPath(i);
     const std::string name = object.name.empty() ? path : object.name;
     const std::optional<Material> named =
         object.material.empty() ? std::nullopt : lookUpMaterial(scene, object.material);
@@ -154,8 +161,10 @@ PreparedScene prepareScene(const Scene& scene, const MeshFileLoader& loader) {
     const glm::mat4 worldFromObject = object.transform.matrix();
 
     if (const auto* p = std::get_if<PrimitiveSpec>(&object.mesh)) {
+      budget.requireBytes(primitiveByteBound(*p, object.normals), prefix + path + ".mesh");
       geometry::Mesh mesh = buildPrimitive(*p);
       applyNormals(mesh, object);
+      budget.chargeBytes(mesh.byteSize(), prefix + path + ".mesh");
       DrawItem item;
       item.name = name;
       item.material = *fallback;
@@ -167,18 +176,20 @@ PreparedScene prepareScene(const Scene& scene, const MeshFileLoader& loader) {
       continue;
     }
     const auto& file = std::get<FileMeshSpec>(object.mesh);
-    if (!loader)
-      throw Error((scene.sourceFile.empty() ? std::string("scene") : scene.sourceFile.string()) + ": " + path +
-                  ".mesh.file: '" + file.file.string() + "': this program reads no model files");
-    std::size_t triangles = 0;
-    for (MeshFilePart& part : loader(file.file, object.normals, object.creaseAngle)) {
+    const std::string where = (prefix.empty() ? std::string("scene: ") : prefix) + path + ".mesh.file: ";
+    if (!loader) throw Error(where + "'" + file.file.string() + "': this program reads no model files");
+    std::vector<MeshFilePart> parts;
+    try {
+      parts = loader(file.file, object.normals, object.creaseAngle, budget);
+    } catch (const Error& e) {
+      // The loader names the model file (and its line or JSON path); the scene file and the
+      // object say where it was asked for.
+      throw Error(where + e.what(), e.kind());
+    }
+    for (MeshFilePart& part : parts) {
       SHADELAB_ASSERT(part.mesh && part.mesh->normals.size() == part.mesh->positions.size() &&
                           part.mesh->tangents.size() == part.mesh->positions.size(),
                       "scene::prepareScene(): a loaded mesh lacks normals or tangents");
-      triangles += part.mesh->triangleCount();
-      if (triangles > kMaxTrianglesPerMesh)
-        throw Error(file.file.string() + ": " + humanCount(double(triangles)) + " triangles; the limit is " +
-                    humanCount(double(kMaxTrianglesPerMesh)));
       DrawItem item;
       item.name = name + "/" + part.name;
       item.material = named ? *named : part.material ? *part.material : *fallback;

@@ -4,6 +4,7 @@
 #pragma once
 
 #include <shadelab/geometry/mesh.h>
+#include <shadelab/scene/budget.h>
 #include <shadelab/scene/mesh_file.h>
 #include <shadelab/scene/scene.h>
 
@@ -60,11 +61,16 @@ shading::PunctualLight resolveLight(const Light& light);
 // rules), then builds every mesh with the requested normals and tangents: primitives here,
 // model files through `loader` (one DrawItem per part, worldFromObject = transform *
 // objectFromPart; the loader applies the normals setting with each format's rules).
-// Throws Error(BadInput) for an invalid scene, a mesh that would exceed kMaxTrianglesPerMesh
-// (checked before building it), a file when no loader is given, or one that cannot load.
+// One RenderBudget of `limits` covers it all: every primitive's triangles are charged
+// before anything is built (20 icospheres of 5.2M triangles each fail at once), each
+// primitive's bytes are checked against an upper bound before it is built and charged
+// exactly after, and model files charge theirs (textures included) while they load.
+// Throws Error(BadInput) for an invalid scene, a mesh that would exceed kMaxTrianglesPerMesh,
+// a budget exceeded ("<scene>: objects[3].mesh: ..."), a file when no loader is given, or
+// one that cannot load: "<scene>: objects[3].mesh.file: <the loader's message>".
 // Normals of primitives: Analytic keeps the primitive's; Face: geometry::generateFaceNormals;
 // Mean/Area/Angle: generateVertexNormals with the object's crease angle, then generateTangents.
-PreparedScene prepareScene(const Scene& scene, const MeshFileLoader& loader = {});
+PreparedScene prepareScene(const Scene& scene, const MeshFileLoader& loader = {}, RenderLimits limits = {});
 
 inline constexpr std::size_t kMaxTrianglesPerMesh = 50'000'000;
 

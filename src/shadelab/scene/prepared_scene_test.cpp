@@ -216,6 +216,90 @@ TEST(PrepareScene, RejectsHugeMeshesBeforeBuildingThem) {
   EXPECT_EQ(primitiveTriangleCount(p), 2ull * 1280 * 199999);
 }
 
+// The message of the Error prepareScene throws, or "" if it succeeds.
+std::string prepareError(const Scene& s, const MeshFileLoader& loader = {}, RenderLimits limits = {}) {
+  try {
+    prepareScene(s, loader, limits);
+  } catch (const Error& e) {
+    EXPECT_EQ(e.exitCode(), ExitCode::BadInput);
+    return e.what();
+  }
+  return "";
+}
+
+// One budget for the render: a 1.1 kB scene of 20 icospheres at subdivision 9 (5.24M
+// triangles each) ran the machine out of memory. Every primitive's triangles are charged
+// before anything is built: the file object listed first is never loaded.
+TEST(PrepareScene, OneTriangleBudgetCoversEveryPrimitiveBeforeAnythingIsBuilt) {
+  Scene s;
+  s.sourceFile = "spheres.json";
+  Object file;
+  file.mesh = FileMeshSpec{"first.obj"};
+  s.objects.push_back(file);
+  PrimitiveSpec ico = primitive("icosphere");
+  ico.subdivisions = 9;
+  for (int i = 0; i < 20; ++i) s.objects.push_back(oneObject(ico).objects[0]);
+  bool loaded = false;
+  const MeshFileLoader loader = [&](const std::filesystem::path&, NormalMode, float, RenderBudget&) {
+    loaded = true;
+    return std::vector<MeshFilePart>{};
+  };
+  EXPECT_EQ(prepareError(s, loader),
+            "spheres.json: objects[10].mesh: 5.24M triangles and 47.2M elsewhere in the scene; the limit is 50M "
+            "(raise it with --max-triangles)");
+  EXPECT_FALSE(loaded);
+  // The limit is the caller's (--max-triangles): three cubes of 12 triangles.
+  Scene cubes;
+  for (int i = 0; i < 3; ++i) cubes.objects.push_back(oneObject(primitive("cube")).objects[0]);
+  EXPECT_EQ(prepareError(cubes, {}, RenderLimits{35, 1ull << 30}),
+            "objects[2].mesh: 12 triangles and 24 elsewhere in the scene; the limit is 35 (raise it with --max-triangles)");
+  EXPECT_EQ(prepareError(cubes, {}, RenderLimits{36, 1ull << 30}), "");
+}
+
+TEST(PrepareScene, OneByteBudgetCoversPrimitivesAndFiles) {
+  PrimitiveSpec sphere = primitive("uv-sphere");  // 32 slices x 16 stacks: 960 triangles, 559 vertices
+  Scene s = oneObject(sphere);
+  s.sourceFile = "s.json";
+  const std::uint64_t held = prepareScene(s).items[0].mesh->byteSize();
+  EXPECT_EQ(held, 559u * 48u + 960u * 12u);
+  // Checked before building against an upper bound (2 vertices per triangle + 64 with the
+  // analytic normals), charged exactly once built.
+  const std::uint64_t bound = (2 * 960 + 64) * 48 + 960 * 12;
+  EXPECT_EQ(prepareError(s, {}, RenderLimits{1000000, bound - 1}),
+            "s.json: objects[0].mesh: needs " + humanBytes(double(bound)) + " more (0 B already); the limit is " +
+                humanBytes(double(bound - 1)) + " (raise it with --max-bytes)");
+  EXPECT_EQ(prepareError(s, {}, RenderLimits{1000000, bound}), "");
+  // A model file draws from the same budget: what the sphere holds is already spent.
+  Object file;
+  file.mesh = FileMeshSpec{"model.obj"};
+  s.objects.push_back(file);
+  std::uint64_t before = 0;
+  const MeshFileLoader loader = [&](const std::filesystem::path&, NormalMode, float, RenderBudget& budget) {
+    before = budget.bytes();
+    budget.chargeBytes(bound - before + 1, "model.obj: f");
+    return std::vector<MeshFilePart>{};
+  };
+  EXPECT_EQ(prepareError(s, loader, RenderLimits{1000000, bound}),
+            "s.json: objects[1].mesh.file: model.obj: f: needs " + humanBytes(double(bound - held + 1)) + " more (" +
+                humanBytes(double(held)) +
+                " already); the limit is " + humanBytes(double(bound)) + " (raise it with --max-bytes)");
+  EXPECT_EQ(before, held);
+}
+
+// A file that cannot load: the loader's message (the model file and its line) after the
+// scene file and the JSON path of the object that names it.
+TEST(PrepareScene, LoaderErrorsNameTheSceneFileAndTheObject) {
+  Scene s = oneObject(primitive("cube"));
+  s.sourceFile = "dir/scene.json";
+  Object file;
+  file.mesh = FileMeshSpec{"dir/missing.obj"};
+  s.objects.push_back(file);
+  const MeshFileLoader loader = [&](const std::filesystem::path& p, NormalMode, float, RenderBudget&)
+      -> std::vector<MeshFilePart> { throw Error(p.string() + ": cannot open the file: No such file or directory"); };
+  EXPECT_EQ(prepareError(s, loader),
+            "dir/scene.json: objects[1].mesh.file: dir/missing.obj: cannot open the file: No such file or directory");
+}
+
 TEST(PrepareScene, MeshFilesNeedALoader) {
   Scene s;
   Object o;
@@ -237,7 +321,7 @@ TEST(PrepareScene, FilePartsBecomeDrawItemsUnderTheObjectTransform) {
   o.transform.translate = {1.0f, 0.0f, 0.0f};
   s.objects.push_back(o);
   std::filesystem::path asked;
-  const MeshFileLoader loader = [&](const std::filesystem::path& p, NormalMode, float) {
+  const MeshFileLoader loader = [&](const std::filesystem::path& p, NormalMode, float, RenderBudget&) {
     asked = p;
     geometry::Mesh cube = geometry::cube(1.0f);
     auto mesh = std::make_shared<const geometry::Mesh>(std::move(cube));
