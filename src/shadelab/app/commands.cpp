@@ -43,7 +43,8 @@ struct BackendFlags {
     cmd.add_option("--backend", backend, "Renderer: gl (OpenGL 3.3 core, headless EGL) or cpu (reference rasterizer)")
         ->check(CLI::IsMember({"gl", "cpu"}))
         ->capture_default_str();
-    cmd.add_option("--threads", threads, "CPU backend threads (0: all)")->check(CLI::NonNegativeNumber);
+    cmd.add_option("--threads", threads, "CPU backend threads (0: all; at most 256)")
+        ->check(CLI::Range(0, render::kMaxThreads));
     cmd.add_option("--strategy", strategy, "CPU backend rasterization: tiled (edge functions) or scanline (the thesis's DDA)")
         ->check(CLI::IsMember({"tiled", "scanline"}))
         ->capture_default_str();

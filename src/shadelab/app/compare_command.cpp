@@ -197,7 +197,8 @@ void addCompareCommand(CLI::App& app) {
   cmd->add_option("--size", f->size, "Longer image side in pixels")->capture_default_str();
   cmd->add_option("--samples", f->samples, "MSAA samples per pixel (1, 2, 4, 8), also of the reference")->capture_default_str();
   cmd->add_option("--repeats", f->repeats, "Timed frames per cell after the first (median reported)")->capture_default_str();
-  cmd->add_option("--threads", f->threads, "CPU backend and exact renderer threads (0: all)")->check(CLI::NonNegativeNumber);
+  cmd->add_option("--threads", f->threads, "CPU backend and exact renderer threads (0: all; at most 256)")
+      ->check(CLI::Range(0, render::kMaxThreads));
   cmd->add_option("--egl-platform", f->eglPlatform, "EGL platform: auto, device or surfaceless")
       ->check(CLI::IsMember({"auto", "device", "surfaceless"}))
       ->capture_default_str();

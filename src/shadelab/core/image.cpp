@@ -62,7 +62,7 @@ void requireFinite(const Image& image, const std::string& what) {
   char buf[160];
   std::snprintf(buf, sizeof buf, " (the first at (%zu, %zu): (%g, %g, %g, %g))", first % std::size_t(image.width()),
                 first / std::size_t(image.width()), double(p.x), double(p.y), double(p.z), double(p.w));
-  throw Error(what + ": " + std::to_string(bad) + (bad == 1 ? " pixel holds" : " pixels hold") +
+  throw Error("internal error: " + what + ": " + std::to_string(bad) + (bad == 1 ? " pixel holds" : " pixels hold") +
                   " NaN or infinite values" + buf,
               ErrorKind::Internal);
 }

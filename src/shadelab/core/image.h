@@ -52,8 +52,8 @@ class Image {
   Pixels m_pixels;
 };
 
-// Throws Error(Internal) "<what>: N pixels hold NaN or infinite values (the first at (x, y):
-// (r, g, b, a))" unless every channel of every pixel is finite. Outputs are checked with it:
+// Throws Error(Internal) "internal error: <what>: N pixels hold NaN or infinite values (the
+// first at (x, y): (r, g, b, a))" unless every channel of every pixel is finite. Outputs are checked with it:
 // a NaN reaching an output is a bug, whichever backend made it.
 void requireFinite(const Image& image, const std::string& what);
 

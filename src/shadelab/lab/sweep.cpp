@@ -44,6 +44,8 @@ void validateSweep(const SweepConfig& c) {
   if (c.size < 16 || c.size > 4096) usage("--size: expected 16 to 4096 pixels");
   if (c.samples != 1 && c.samples != 2 && c.samples != 4 && c.samples != 8) usage("--samples: expected 1, 2, 4 or 8");
   if (c.timingRepeats < 0) usage("--repeats: expected 0 or more");
+  if (c.threads < 0 || c.threads > render::kMaxThreads)
+    usage("--threads: expected 0 (all hardware threads) to " + std::to_string(render::kMaxThreads));
   std::set<std::string> names;
   for (const Subject& s : c.subjects)
     if (!names.insert(s.name).second) usage("two scenes are called '" + s.name + "'");

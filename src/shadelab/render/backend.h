@@ -22,10 +22,14 @@ std::string_view toString(BackendKind kind);
 
 enum class RasterStrategy { Tiled, Scanline };
 
+// The most CPU threads a render may ask for (--threads): thread creation aborts the process
+// somewhere above, and no machine shadelab runs on has more cores.
+inline constexpr int kMaxThreads = 256;
+
 struct RenderOptions {
   BackendKind backend = BackendKind::Gl;
   // cpu backend
-  int threads = 0;  // 0: all hardware threads
+  int threads = 0;  // 0: all hardware threads; at most kMaxThreads
   RasterStrategy strategy = RasterStrategy::Tiled;
   bool countWrites = false;  // debug: record how many times each sample is written
   // gl backend
@@ -66,6 +70,8 @@ class Renderer {
   Renderer(const Renderer&) = delete;
   Renderer& operator=(const Renderer&) = delete;
 
+  // Throws Error(Usage) for threads outside [0, kMaxThreads]; Error(Internal) when the
+  // backend's image holds a NaN or infinite value (requireFinite): a bug, never an output.
   RenderResult render(const scene::PreparedScene& scene, const RenderOptions& options = {});
   // The shadow maps a render of `scene` uses, one grey image per layer (depth 0 black, 1
   // white), rendered by options.backend; names from scene::shadowLayerNames.

@@ -28,12 +28,31 @@ gl::HeadlessContext& Renderer::glContext(const std::string& eglPlatform) {
   return *m_context;
 }
 
+namespace {
+
+void checkOptions(const RenderOptions& options) {
+  if (options.threads < 0 || options.threads > kMaxThreads)
+    throw Error("--threads: expected 0 (all hardware threads) to " + std::to_string(kMaxThreads) + ", got " +
+                    std::to_string(options.threads),
+                ErrorKind::Usage);
+}
+
+// What the check of an output names: the backend and the scene.
+std::string outputName(const scene::PreparedScene& scene, const RenderOptions& options, const char* what) {
+  return "the " + std::string(toString(options.backend)) + " backend's " + what +
+         (scene.sourceFile.empty() ? std::string() : " of " + scene.sourceFile.string());
+}
+
+}  // namespace
+
 RenderResult Renderer::render(const scene::PreparedScene& scene, const RenderOptions& options) {
+  checkOptions(options);
   if (scene.render.shading == scene::Shading::Exact)
     throw Error("shading 'exact' (the ray-cast ground truth) is rendered by `shadelab compare`, not by a rasterizing backend",
                 ErrorKind::Usage);
-  if (options.backend == BackendKind::Cpu) return cpuRenderer().render(scene, options);
-  return glRenderer(options).render(scene);
+  RenderResult r = options.backend == BackendKind::Cpu ? cpuRenderer().render(scene, options) : glRenderer(options).render(scene);
+  requireFinite(r.image, outputName(scene, options, "image"));
+  return r;
 }
 
 gl::GlRenderer& Renderer::glRenderer(const RenderOptions& options) {
@@ -49,8 +68,11 @@ cpu::CpuRenderer& Renderer::cpuRenderer() {
 }
 
 std::vector<Image> Renderer::shadowMapImages(const scene::PreparedScene& scene, const RenderOptions& options) {
-  if (options.backend == BackendKind::Cpu) return cpuRenderer().shadowMapImages(scene, options);
-  return glRenderer(options).shadowMapImages(scene);
+  checkOptions(options);
+  std::vector<Image> maps = options.backend == BackendKind::Cpu ? cpuRenderer().shadowMapImages(scene, options)
+                                                                : glRenderer(options).shadowMapImages(scene);
+  for (const Image& m : maps) requireFinite(m, outputName(scene, options, "shadow map"));
+  return maps;
 }
 
 }  // namespace shadelab::render

@@ -1,6 +1,7 @@
 #include <shadelab/viewer/frame_targets.h>
 
 #include <shadelab/core/error.h>
+#include <shadelab/render/gl/gl_status.h>
 #include <shadelab/render/gl/program.h>
 
 #include <cstdint>
@@ -15,8 +16,8 @@ void checkComplete(const char* what, int width, int height, int samples) {
   const GLenum status = glCheckFramebufferStatus(GL_FRAMEBUFFER);
   if (status != GL_FRAMEBUFFER_COMPLETE)
     throw Error(std::string("viewer: the ") + what + " framebuffer " + std::to_string(width) + "x" +
-                    std::to_string(height) + " with " + std::to_string(samples) + " samples is incomplete (status 0x" +
-                    std::to_string(status) + ")",
+                    std::to_string(height) + " with " + std::to_string(samples) + " samples is incomplete (status " +
+                    render::gl::glCodeText(status) + ")",
                 ErrorKind::Internal);
 }
 

@@ -1,6 +1,7 @@
 #include <shadelab/viewer/ui_layer.h>
 
 #include <shadelab/core/error.h>
+#include <shadelab/render/gl/gl_status.h>
 #include <shadelab/render/gl/program.h>
 
 #include <imgui_impl_opengl3.h>
@@ -174,7 +175,7 @@ void UiLayer::ensureTarget(int width, int height) {
   glBindFramebuffer(GL_DRAW_FRAMEBUFFER, GLuint(drawFbo));
   if (status != GL_FRAMEBUFFER_COMPLETE)
     throw Error("viewer: the UI layer's framebuffer " + std::to_string(width) + "x" + std::to_string(height) +
-                    " is incomplete (status 0x" + std::to_string(status) + ")",
+                    " is incomplete (status " + render::gl::glCodeText(status) + ")",
                 ErrorKind::Internal);
   m_width = width;
   m_height = height;

@@ -61,7 +61,9 @@ double mean(const std::vector<double>& v) {
 ViewerWindow::ViewerWindow(const ViewerOptions& options) : m_options(options) {
   if (!hasDisplay()) throw Error(kNoDisplayMessage, ErrorKind::NoOpenGL);
   glfwSetErrorCallback([](int code, const char* description) {
-    lastGlfwError() = std::string(description) + " (GLFW error 0x" + std::to_string(code) + ")";
+    char hex[16];
+    std::snprintf(hex, sizeof hex, "0x%08X", unsigned(code));
+    lastGlfwError() = std::string(description) + " (GLFW error " + hex + ")";
   });
   if (!glfwInit()) throw Error(std::string(kNoDisplayMessage) + " (" + lastGlfwError() + ")", ErrorKind::NoOpenGL);
   glfwWindowHint(GLFW_CONTEXT_VERSION_MAJOR, 3);

@@ -216,7 +216,11 @@ scene::Scene planeFacing(bool grazing, scene::Interpolation interpolation) {
   s.lights = {point};
   s.materials["m"] = phongMaterial();
   scene::Object plane = primitiveObject("plane", "m");
-  spec(plane).size = 8.0f;
+  // All in front of the camera: llvmpipe returns NaN for noperspective varyings of
+  // triangles it clips at the near plane (docs/ARCHITECTURE.md), which the render's
+  // output check refuses.
+  spec(plane).size = 4.0f;
+  plane.transform.translate = {0.0f, 0.0f, -0.5f};
   s.objects = {plane};
   s.render.width = s.render.height = 96;
   s.render.interpolation = interpolation;

@@ -2,7 +2,9 @@
 
 #include <shadelab/core/error.h>
 #include <shadelab/render/draw_order.h>
+#include <shadelab/render/gl/gl_status.h>
 #include <shadelab/render/gl/program.h>
+#include <shadelab/scene/budget.h>
 #include <shadelab/shading/energy.h>
 
 #include <glm/gtc/type_ptr.hpp>
@@ -341,6 +343,25 @@ void GlRenderer::destroyTarget() {
 void GlRenderer::ensureTarget(int width, int height, int samples) {
   if (m_target.width == width && m_target.height == height && m_target.samples == samples) return;
   destroyTarget();
+  // What the driver says it can do, checked before asking; what it then cannot allocate
+  // (llvmpipe refuses a render target above its memory limit with an incomplete status)
+  // is refused alike: an input the OpenGL implementation cannot render, with advice.
+  GLint maxRenderbuffer = 0, maxViewport[2] = {0, 0};
+  glGetIntegerv(GL_MAX_RENDERBUFFER_SIZE, &maxRenderbuffer);
+  glGetIntegerv(GL_MAX_VIEWPORT_DIMS, maxViewport);
+  const int maxWidth = std::min(maxRenderbuffer, maxViewport[0]), maxHeight = std::min(maxRenderbuffer, maxViewport[1]);
+  const double bytes = double(width) * double(height) * (samples > 1 ? 20.0 * samples + 20.0 : 20.0);
+  const std::string what = std::to_string(width) + "x" + std::to_string(height) + " image with " +
+                           std::to_string(samples) + (samples == 1 ? " sample" : " samples");
+  const std::string advice = "; use a smaller render.width/height (--width, --height)" +
+                             std::string(samples > 1 ? " or fewer samples" : "") +
+                             ", or --backend cpu (up to 16384x16384)";
+  if (width > maxWidth || height > maxHeight)
+    throw Error("render: a " + what + " exceeds this OpenGL implementation's limit of " + std::to_string(maxWidth) +
+                    "x" + std::to_string(maxHeight) + " (GL_MAX_RENDERBUFFER_SIZE, GL_MAX_VIEWPORT_DIMS)" + advice,
+                ErrorKind::BadInput);
+  for (int i = 0; i < 16 && glGetError() != GL_NO_ERROR; ++i) {
+  }  // drain earlier errors, so that the checks below see only the allocation's
   Target& t = m_target;
   t.width = width;
   t.height = height;
@@ -357,14 +378,30 @@ void GlRenderer::ensureTarget(int width, int height, int samples) {
     glBindRenderbuffer(GL_RENDERBUFFER, depth);
     glRenderbufferStorageMultisample(GL_RENDERBUFFER, s, GL_DEPTH_COMPONENT32F, width, height);
     glFramebufferRenderbuffer(GL_FRAMEBUFFER, GL_DEPTH_ATTACHMENT, GL_RENDERBUFFER, depth);
+    const GLenum error = glGetError();
     const GLenum status = glCheckFramebufferStatus(GL_FRAMEBUFFER);
-    if (status != GL_FRAMEBUFFER_COMPLETE)
-      throw Error("OpenGL framebuffer " + std::to_string(width) + "x" + std::to_string(height) + " with " +
-                      std::to_string(s) + " samples is incomplete (status 0x" + std::to_string(status) + ")",
-                  ErrorKind::Internal);
+    if (error == GL_NO_ERROR && status == GL_FRAMEBUFFER_COMPLETE) return;
+    glBindFramebuffer(GL_FRAMEBUFFER, 0);
+    destroyTarget();
+    throw Error("render: this OpenGL implementation could not allocate the framebuffers of a " + what + " (" +
+                    scene::humanBytes(bytes) + " of RGBA32F colour and 32-bit depth; " +
+                    (error != GL_NO_ERROR ? glCodeText(error) : "status " + glCodeText(status)) + ")" + advice,
+                ErrorKind::BadInput);
   };
   if (samples > 1) makeFbo(t.msFbo, t.msColor, t.msDepth, samples);
   makeFbo(t.fbo, t.color, t.depth, 0);
+}
+
+void GlRenderer::readPixels(int width, int height, GLenum format, int channels, float* out) const {
+  // In bands of rows: one glReadPixels of 2^31 bytes or more crashes in drivers that count
+  // bytes in an int (llvmpipe, 16384x8192 RGBA32F).
+  const std::size_t rowBytes = std::size_t(width) * std::size_t(channels) * sizeof(float);
+  const int bandRows = int(std::clamp<std::size_t>(m_readbackBandBytes / rowBytes, 1, std::size_t(height)));
+  glPixelStorei(GL_PACK_ALIGNMENT, 4);
+  for (int y = 0; y < height; y += bandRows) {
+    const int rows = std::min(bandRows, height - y);
+    glReadPixels(0, y, width, rows, format, GL_FLOAT, out + std::size_t(y) * std::size_t(width) * std::size_t(channels));
+  }
 }
 
 void GlRenderer::destroyShadowMaps() {
@@ -412,7 +449,7 @@ void GlRenderer::ensureShadowMaps(int size, int layers) {
     destroyShadowMaps();
     throw Error("shadows: " + std::to_string(layers) + " shadow map layers of " + std::to_string(size) + "x" +
                 std::to_string(size) + " (" + std::to_string(int(megabytes)) +
-                " MiB) could not be allocated (OpenGL error " + std::to_string(err) + "); use a smaller map_size");
+                " MiB) could not be allocated (OpenGL error " + glCodeText(err) + "); use a smaller map_size");
   }
   glGenFramebuffers(1, &m.fbo);
 }
@@ -479,7 +516,7 @@ void GlRenderer::renderShadowMaps(const scene::PreparedScene& scene, const scene
       glFramebufferTextureLayer(GL_FRAMEBUFFER, GL_COLOR_ATTACHMENT0, m_shadowMaps.texture, 0, ls.params.layer + i);
       const GLenum status = glCheckFramebufferStatus(GL_FRAMEBUFFER);
       if (status != GL_FRAMEBUFFER_COMPLETE)
-        throw Error("OpenGL shadow map framebuffer is incomplete (status " + std::to_string(status) + ")",
+        throw Error("OpenGL shadow map framebuffer is incomplete (status " + glCodeText(status) + ")",
                     ErrorKind::Internal);
       glClear(GL_COLOR_BUFFER_BIT | GL_DEPTH_BUFFER_BIT);
       glUniformMatrix4fv(p.uniform("u_layerClipFromWorld"), 1, GL_FALSE,
@@ -518,7 +555,6 @@ std::vector<Image> GlRenderer::shadowMapImages(const scene::PreparedScene& scene
   glGetIntegerv(GL_READ_FRAMEBUFFER_BINDING, &readFbo);
   glBindFramebuffer(GL_READ_FRAMEBUFFER, m_shadowMaps.fbo);
   glReadBuffer(GL_COLOR_ATTACHMENT0);
-  glPixelStorei(GL_PACK_ALIGNMENT, 4);
   std::vector<Image> images(std::size_t(setup.layerCount));
   std::vector<float> texels;
   for (const scene::LightShadow& ls : setup.lights) {
@@ -526,7 +562,7 @@ std::vector<Image> GlRenderer::shadowMapImages(const scene::PreparedScene& scene
     texels.resize(std::size_t(n) * std::size_t(n));
     for (int i = 0; i < ls.layerCount; ++i) {
       glFramebufferTextureLayer(GL_READ_FRAMEBUFFER, GL_COLOR_ATTACHMENT0, m_shadowMaps.texture, 0, ls.params.layer + i);
-      glReadPixels(0, 0, n, n, GL_RED, GL_FLOAT, texels.data());
+      readPixels(n, n, GL_RED, 1, texels.data());
       Image& img = images[std::size_t(ls.params.layer + i)];
       img = Image(n, n);
       for (int y = 0; y < n; ++y)
@@ -539,7 +575,7 @@ std::vector<Image> GlRenderer::shadowMapImages(const scene::PreparedScene& scene
   glBindFramebuffer(GL_READ_FRAMEBUFFER, GLuint(readFbo));
   const GLenum err = glGetError();
   if (err != GL_NO_ERROR)
-    throw Error("OpenGL error " + std::to_string(err) + " while reading shadow maps", ErrorKind::Internal);
+    throw Error("OpenGL error " + glCodeText(err) + " while reading shadow maps", ErrorKind::Internal);
   return images;
 }
 
@@ -609,12 +645,10 @@ RenderResult GlRenderer::render(const scene::PreparedScene& scene) {
   }
   glBindFramebuffer(GL_READ_FRAMEBUFFER, m_target.fbo);
   result.image = Image(rs.width, rs.height, Image::kUninitialized);  // glReadPixels writes every pixel
-  glPixelStorei(GL_PACK_ALIGNMENT, 4);
-  glReadPixels(0, 0, rs.width, rs.height, GL_RGBA, GL_FLOAT, result.image.pixels().data());
+  readPixels(rs.width, rs.height, GL_RGBA, 4, &result.image.pixels().data()->x);
   result.image.flipVertically();  // GL reads the bottom row first
   const GLenum err = glGetError();
-  if (err != GL_NO_ERROR)
-    throw Error("OpenGL error 0x" + std::to_string(err) + " while rendering", ErrorKind::Internal);
+  if (err != GL_NO_ERROR) throw Error("OpenGL error " + glCodeText(err) + " while rendering", ErrorKind::Internal);
   glBindFramebuffer(GL_FRAMEBUFFER, 0);
   return result;
 }

@@ -68,6 +68,10 @@ class GlRenderer {
   // How many textures are uploaded (for tests of the cache).
   std::size_t uploadedTextureCount() const { return m_textures.size(); }
 
+  // Images are read back in bands of at most this many bytes (at least one row each); for
+  // tests of the banding.
+  void setReadbackBandBytes(std::size_t bytes) { m_readbackBandBytes = bytes; }
+
  private:
   struct GpuMesh {
     std::shared_ptr<const geometry::Mesh> mesh;         // keeps the key alive
@@ -90,7 +94,11 @@ class GlRenderer {
   GLuint uploadTexture(const std::shared_ptr<const Texture>& texture);
   GLuint sampler(Wrap wrapS, Wrap wrapT);
   void setTextureUniforms(Program& p, const scene::MaterialTextures& textures);
+  // Throws Error(BadInput) with advice when the size exceeds the driver's reported limits
+  // or the driver cannot allocate it.
   void ensureTarget(int width, int height, int samples);
+  // glReadPixels of the bound read framebuffer's (0, 0, width, height), in bands.
+  void readPixels(int width, int height, GLenum format, int channels, float* out) const;
   void destroyTarget();
   void setFrameUniforms(Program& p, const scene::PreparedScene& scene);
   void setMaterialUniforms(Program& p, const scene::Material& material);
@@ -140,6 +148,7 @@ class GlRenderer {
   GLuint m_ggxAlbedoTexture = 0;
   GLuint m_queries[4] = {0, 0, 0, 0};
   bool m_hasPipelineStatistics = false;
+  std::size_t m_readbackBandBytes = std::size_t(64) << 20;
 };
 
 }  // namespace shadelab::render::gl
