@@ -17,6 +17,12 @@
 
 const float SL_PI = 3.14159265358979f;
 
+// The most one light may add to a point, either sign: with the scene format's ranges
+// (scene/validate.h) each reflection model and the incident radiance are finite, but their
+// product may overflow; clamped here, the sum of 32 lights times the largest exposure stays
+// finite, and a shadowed point's 0 visibility cannot meet an infinity (inf * 0 = NaN).
+const float SL_MAX_LIGHT_CONTRIBUTION = 1e29f;
+
 const int MODEL_LAMBERT = 0;
 const int MODEL_PHONG = 1;
 const int MODEL_BLINN_PHONG = 2;
@@ -236,7 +242,8 @@ SL_INLINE vec3 evalWard(SL_IN(SurfaceMaterial) m, vec3 n, vec3 t, vec3 b, vec3 l
   float hy = dot(h, b) / m.alphaY;
   // tan^2(theta_h) (cos^2 phi / ax^2 + sin^2 phi / ay^2) = ((h.t/ax)^2 + (h.b/ay)^2) / (n.h)^2
   float e = (hx * hx + hy * hy) / max(NoH * NoH, 1e-12f);
-  float spec = exp(-e) / (4.0f * SL_PI * m.alphaX * m.alphaY * sqrt(NoL * NoV));
+  // (n.l)(n.v) floored: the product of two tiny positive cosines underflows to 0.
+  float spec = exp(-e) / (4.0f * SL_PI * m.alphaX * m.alphaY * sqrt(max(NoL * NoV, 1e-20f)));
   return (m.diffuse * (1.0f / SL_PI) + m.specular * spec) * NoL;
 }
 
@@ -334,5 +341,7 @@ SL_INLINE vec3 shadeLight(SL_IN(SurfaceMaterial) m, SL_IN(PunctualLight) light, 
                           vec3 t, vec3 b, vec3 v, float visibility) {
   if (light.type == LIGHT_AMBIENT) return ambientReflectance(m) * light.radiance;
   LightSample s = sampleLight(light, p);
-  return evalReflection(m, n, t, b, s.l, v) * s.radiance * visibility;
+  vec3 c = clamp(evalReflection(m, n, t, b, s.l, v) * s.radiance, vec3(-SL_MAX_LIGHT_CONTRIBUTION),
+                 vec3(SL_MAX_LIGHT_CONTRIBUTION));
+  return c * visibility;
 }

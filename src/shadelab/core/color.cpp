@@ -61,7 +61,9 @@ glm::vec3 pbrNeutral(glm::vec3 color) {
 }  // namespace
 
 glm::vec3 toneMap(glm::vec3 c, ToneMap op, float exposure) {
-  c = glm::max(c * exposure, glm::vec3(0.0f));
+  // Capped where every operator gives 1 already: ACES squares its input, which overflows
+  // (inf / inf) above about 1.8e19.
+  c = glm::clamp(c * exposure, glm::vec3(0.0f), glm::vec3(1e18f));
   switch (op) {
     case ToneMap::Clamp: break;
     case ToneMap::Reinhard: c = c / (glm::vec3(1.0f) + c); break;

@@ -84,16 +84,22 @@ class Validator {
     for (int i = 0; i < 3; ++i) finite(path + "[" + std::to_string(i) + "]", v[i]);
   }
   void color(const std::string& path, glm::vec3 c) const {
-    for (int i = 0; i < 3; ++i) nonNegative(path + "[" + std::to_string(i) + "]", c[i]);
+    for (int i = 0; i < 3; ++i) inRange(path + "[" + std::to_string(i) + "]", c[i], 0.0f, kMaxColor);
   }
+  // A point: each coordinate within +-kMaxCoordinate.
+  void point(const std::string& path, glm::vec3 v) const {
+    for (int i = 0; i < 3; ++i)
+      inRange(path + "[" + std::to_string(i) + "]", v[i], -kMaxCoordinate, kMaxCoordinate);
+  }
+  void length(const std::string& path, float x) const { inRange(path, x, kMinLength, kMaxLength); }
   void direction(const std::string& path, glm::vec3 d) const {
-    finite(path, d);
+    point(path, d);
     if (!(glm::length(d) > 0.0f)) fail(path, "expected a non-zero vector, got " + vecText(d));
   }
 
   void camera(const Camera& c) const {
-    finite("camera.position", c.position);
-    finite("camera.target", c.target);
+    point("camera.position", c.position);
+    point("camera.target", c.target);
     direction("camera.up", c.up);
     const glm::vec3 view = c.target - c.position;
     if (!(glm::length(view) > 0.0f))
@@ -102,10 +108,10 @@ class Validator {
     if (!(s > 1e-4f))
       fail("camera.up", "expected a vector not parallel to the view direction target - position = " +
                             vecText(view) + ", got " + vecText(c.up));
-    inRange("camera.fov_y", c.fovY, 0.0f, 180.0f, true, true);
-    positive("camera.height", c.height);
-    positive("camera.near", c.near);
-    finite("camera.far", c.far);
+    inRange("camera.fov_y", c.fovY, kMinFieldOfView, 180.0f, false, true);
+    length("camera.height", c.height);
+    length("camera.near", c.near);
+    length("camera.far", c.far);
     if (!(c.far > c.near))
       fail("camera.far", "expected a number greater than camera.near (" + formatNumber(c.near) +
                              "), got " + formatNumber(c.far));
@@ -115,15 +121,16 @@ class Validator {
     const std::string_view type = lightTypeName(l.type);
     if (!parseLightType(type)) fail(path + ".type", "unknown light type " + std::to_string(l.type));
     color(path + ".color", l.color);
-    nonNegative(path + ".intensity", l.intensity);
+    inRange(path + ".intensity", l.intensity, 0.0f, kMaxColor);
     if (l.type == shading::LIGHT_AMBIENT) {
       if (l.shadows) fail(path + ".shadows", "an ambient light casts no shadows");
       return;
     }
     if (l.type != shading::LIGHT_POINT) direction(path + ".direction", l.direction);
     if (l.type != shading::LIGHT_DIRECTIONAL) {
-      finite(path + ".position", l.position);
-      for (int i = 0; i < 3; ++i) nonNegative(path + ".attenuation[" + std::to_string(i) + "]", l.attenuation[i]);
+      point(path + ".position", l.position);
+      for (int i = 0; i < 3; ++i)
+        inRange(path + ".attenuation[" + std::to_string(i) + "]", l.attenuation[i], 0.0f, kMaxColor);
       if (!(l.attenuation.x > 0.0f || l.attenuation.y > 0.0f || l.attenuation.z > 0.0f))
         fail(path + ".attenuation", "expected at least one positive coefficient, got " +
                                         vecText(l.attenuation));
@@ -140,10 +147,10 @@ class Validator {
       const std::string p = path + ".shadows";
       integer(p + ".map_size", s.mapSize, 16, 16384);
       integer(p + ".pcf_size", s.pcfSize, 1, 15);
-      nonNegative(p + ".bias", s.bias);
-      nonNegative(p + ".slope_bias", s.slopeBias);
-      nonNegative(p + ".normal_offset", s.normalOffset);
-      positive(p + ".light_size", s.lightSize);
+      inRange(p + ".bias", s.bias, 0.0f, kMaxExponent);
+      inRange(p + ".slope_bias", s.slopeBias, 0.0f, kMaxExponent);
+      inRange(p + ".normal_offset", s.normalOffset, 0.0f, kMaxExponent);
+      length(p + ".light_size", s.lightSize);
     }
   }
 
@@ -153,7 +160,7 @@ class Validator {
     color(path + ".ambient", m.ambient);
     color(path + ".diffuse", m.diffuse);
     color(path + ".specular", m.specular);
-    nonNegative(path + ".shininess", m.shininess);
+    inRange(path + ".shininess", m.shininess, 0.0f, kMaxExponent);
     for (int i = 0; i < 3; ++i)
       inRange(path + ".base_color[" + std::to_string(i) + "]", m.baseColor[i], 0.0f, 1.0f);
     inRange(path + ".metallic", m.metallic, 0.0f, 1.0f);
@@ -163,8 +170,10 @@ class Validator {
     inRange(path + ".reflectance", m.reflectance, 0.0f, 1.0f);
     inRange(path + ".anisotropy", m.anisotropy, -1.0f, 1.0f);
     finite(path + ".anisotropy_rotation", m.anisotropyRotation);
-    positive(path + ".alpha_x", m.alphaX);
-    positive(path + ".alpha_y", m.alphaY);
+    // Whatever the model (--model may switch it later): Ward's slopes and Ashikhmin-Shirley's
+    // exponents share the keys.
+    inRange(path + ".alpha_x", m.alphaX, kMinWardAlpha, kMaxExponent);
+    inRange(path + ".alpha_y", m.alphaY, kMinWardAlpha, kMaxExponent);
     inRange(path + ".opacity", m.opacity, 0.0f, 1.0f);
     color(path + ".emissive", m.emissive);
   }
@@ -175,9 +184,9 @@ class Validator {
     for (std::string_view name : primitiveNames()) known = known || name == k;
     if (!known)
       fail(path + ".primitive", "expected one of " + quotedList(primitiveNames()) + ", got '" + excerpt(k) + "'");
-    if (k == "cube" || k == "plane") positive(path + ".size", p.size);
-    else positive(path + ".radius", p.radius);
-    if (k == "pyramid" || k == "cone" || k == "cylinder") positive(path + ".height", p.height);
+    if (k == "cube" || k == "plane") length(path + ".size", p.size);
+    else length(path + ".radius", p.radius);
+    if (k == "pyramid" || k == "cone" || k == "cylinder") length(path + ".height", p.height);
     if (k == "uv-sphere") {
       atLeast(path + ".stacks", p.stacks, 2);
       atLeast(path + ".slices", p.slices, 3);
@@ -190,8 +199,8 @@ class Validator {
     } else if (k == "plane") {
       atLeast(path + ".subdivisions", p.subdivisions, 0);
     } else if (k == "torus") {
-      if (!(std::isfinite(p.minorRadius) && p.minorRadius > 0.0f && p.minorRadius < p.radius))
-        fail(path + ".minor_radius", "expected a positive number less than radius (" +
+      if (!(std::isfinite(p.minorRadius) && p.minorRadius >= kMinLength && p.minorRadius < p.radius))
+        fail(path + ".minor_radius", "expected a number in [" + formatNumber(kMinLength) + ", radius = " +
                                          formatNumber(p.radius) + "), got " + formatNumber(p.minorRadius));
       atLeast(path + ".slices", p.slices, 3);
       atLeast(path + ".stacks", p.stacks, 3);
@@ -217,13 +226,13 @@ class Validator {
                (guess.empty() ? "; expected a name from 'materials' or a preset"
                               : "; did you mean '" + guess + "'?"));
     }
-    finite(path + ".transform.translate", o.transform.translate);
+    point(path + ".transform.translate", o.transform.translate);
     finite(path + ".transform.rotate", o.transform.rotate);
     const glm::vec3 s = o.transform.scale;
     if (s.x == s.y && s.y == s.z)  // written as one number, or may as well have been
-      positive(path + ".transform.scale", s.x);
+      length(path + ".transform.scale", s.x);
     for (int i = 0; i < 3; ++i)
-      positive(path + ".transform.scale[" + std::to_string(i) + "]", s[i]);
+      length(path + ".transform.scale[" + std::to_string(i) + "]", s[i]);
   }
 
   void render(const RenderSettings& r) const {
@@ -232,7 +241,7 @@ class Validator {
     if (r.samples != 1 && r.samples != 2 && r.samples != 4 && r.samples != 8)
       fail("render.samples", "expected one of 1, 2, 4, 8, got " + std::to_string(r.samples));
     color("render.background", r.background);
-    positive("render.exposure", r.exposure);
+    inRange("render.exposure", r.exposure, 0.0f, kMaxExposure, true);
   }
 
   const Scene& m_scene;
