@@ -64,6 +64,9 @@ struct BackendFlags {
 
 void checkOutput(const fs::path& out) {
   imageFormatFor(out);  // throws Usage for an unknown extension
+  std::error_code ec;
+  if (fs::is_directory(out, ec))
+    throw Error("output '" + out.string() + "' is a folder; expected the path of an image file", ErrorKind::Usage);
   const fs::path dir = out.has_parent_path() ? out.parent_path() : fs::path(".");
   if (!fs::is_directory(dir))
     throw Error("output '" + out.string() + "': folder '" + dir.string() + "' does not exist", ErrorKind::Usage);

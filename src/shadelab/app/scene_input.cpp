@@ -4,11 +4,14 @@
 #include <shadelab/import/model_library.h>
 #include <shadelab/scene/default_scene.h>
 #include <shadelab/scene/presets.h>
+#include <shadelab/scene/messages.h>
 #include <shadelab/scene/scene_json.h>
+#include <shadelab/scene/validate.h>
 
 #include <CLI/CLI.hpp>
 
 #include <algorithm>
+#include <cstdlib>
 #include <cstdio>
 #include <filesystem>
 
@@ -65,7 +68,20 @@ void SceneOverrides::add(CLI::App& cmd) {
       ->check(CLI::IsMember({"perspective", "orthographic"}));
   cmd.add_option("--tone-map", toneMap, "clamp, reinhard, aces or pbr-neutral")
       ->check(CLI::IsMember({"clamp", "reinhard", "aces", "pbr-neutral"}));
-  cmd.add_option("--exposure", exposure, "Linear exposure multiplier")->check(CLI::PositiveNumber);
+  // Checked here, so that a bad value blames the flag (NaN passes CLI::PositiveNumber: it
+  // compares false with 0, and validateScene would then blame render.exposure).
+  const CLI::Validator exposureRange(
+      [](std::string& text) -> std::string {
+        float x = 0.0f;
+        const char* end = text.c_str() + text.size();
+        char* stop = nullptr;
+        x = std::strtof(text.c_str(), &stop);
+        if (stop != end || !(x > 0.0f && x <= scene::kMaxExposure))
+          return "expected a number in (0, " + scene::formatNumber(scene::kMaxExposure) + "], got " + text;
+        return {};
+      },
+      "(0, 1e6]");
+  cmd.add_option("--exposure", exposure, "Linear exposure multiplier, in (0, 1e6]")->check(exposureRange);
   cmd.add_option("--encoding", encoding, "srgb or linear (PNG only)")->check(CLI::IsMember({"srgb", "linear"}));
   cmd.add_option("--cull", cull, "back or none")->check(CLI::IsMember({"back", "none"}));
   cmd.add_flag("--energy-compensation", energyCompensation,
