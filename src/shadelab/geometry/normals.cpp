@@ -161,15 +161,20 @@ void reorthonormalizeTangents(Mesh& mesh) {
   }
 }
 
-// A map from (id, normal) to a 32-bit value by open addressing with linear probing: the
-// dedupe steps of the crease below in expected linear time. -0 and +0 are one key, as they
-// compare equal.
+// The distinct normals of one fan (a welded position's faces, a vertex's corners) and a
+// 32-bit value for each. A fan of at most kLinearFan corners is searched by comparison
+// (the common case: a handful of faces per vertex); a larger one through this map, open
+// addressing with linear probing sized to the fan (reset() per fan, O(fan)), so a fan of k
+// corners costs O(k) either way and the memory stays that of the largest fan. -0 and +0 are
+// one key, as they compare equal.
+constexpr std::size_t kLinearFan = 16;
+
 class NormalKeyMap {
  public:
-  explicit NormalKeyMap(std::size_t entries) {
+  void reset(std::size_t entries) {
     std::size_t capacity = 16;
     while (capacity < 2 * entries) capacity *= 2;
-    m_slots.resize(capacity);
+    m_slots.assign(capacity, Slot{});
   }
 
   // The value of (id, n), `value` stored first when the key is new; second: it was new.
@@ -435,91 +440,112 @@ void generateVertexNormals(Mesh& mesh, NormalWeighting weighting, float creaseAn
   }
 
   // Creased: each corner sums only the faces around its position that lie within the crease
-  // angle of its own face. Corners are first merged per (position, face normal): the faces
-  // a corner takes depend only on its face's normal, so each distinct normal around a
-  // position asks once (a vertex shared by 20,000 copies of one quad has one or two, where
-  // every corner used to test every other: quadratic in the fan). Sums are exact in fixed
-  // point (FixedSum), so corners taking the same set of faces get bit-identical normals and
-  // a vertex is split below only where the normals really differ.
+  // angle of its own face. Summing in the same order for every corner of a position makes
+  // corners with the same set of contributing faces bit-identical, so equal normals are
+  // recognized exactly below and a vertex is split only where the normals really differ.
+  //
+  // A position of at most kLinearFan corners (every ordinary mesh) tests each corner against
+  // each other, summing in group order. A larger one (a vertex shared by 20,000 copies of
+  // one quad, OBJ "f 1 2 3 4", cost every corner a test of every other: 5.4 s, quadratic)
+  // first merges its corners per distinct face normal, since the faces a corner takes
+  // depend only on its face's normal: each distinct normal asks once, through CreaseCone,
+  // with the sums in fixed point (FixedSum) so that equal sets still give equal normals.
   const float cosCrease = std::cos(creaseAngleDegrees * std::numbers::pi_v<float> / 180.0f);
   const CornerLists byGroup = cornerLists(weld.count, cornerCount, groupOfCorner);
-  std::vector<std::uint32_t> cornerClass(cornerCount, 0);  // index into the distinct normals
-  std::vector<glm::vec3> classNormal;
-  std::vector<FixedSum> classWeight;
-  std::vector<std::uint32_t> groupFirstClass(weld.count + 1, 0);
-  std::vector<double> classScale;  // per group: fixed-point units per weight unit
+  std::vector<glm::vec3> cornerNormal(cornerCount);
   std::uint64_t workUnits = 0;
-  {
-    NormalKeyMap classes(cornerCount);
-    for (std::uint32_t g = 0; g < weld.count; ++g) {
-      groupFirstClass[g] = std::uint32_t(classNormal.size());
-      // The scale that keeps every sum of this position's weights below 2^62 in magnitude.
-      double total = 0.0;
-      for (std::uint32_t i = byGroup.start[g]; i < byGroup.start[g + 1]; ++i) {
-        const glm::vec3 w = faces.corner[byGroup.corners[i]];
-        total = std::max({total, std::abs(double(w.x)), std::abs(double(w.y)), std::abs(double(w.z))});
-      }
-      total *= double(byGroup.start[g + 1] - byGroup.start[g]);
-      const double scale = total > 0.0 ? std::ldexp(1.0, 62 - std::max(std::ilogb(total) + 1, -900)) : 1.0;
-      classScale.push_back(scale);
-      for (std::uint32_t i = byGroup.start[g]; i < byGroup.start[g + 1]; ++i) {
-        const std::uint32_t c = byGroup.corners[i];
-        const glm::vec3 n = faces.normal[c / 3];
-        if (n == glm::vec3(0.0f)) continue;  // degenerate: its corners take any normal, below
-        const auto [k, added] = classes.insert(g, n, std::uint32_t(classNormal.size()));
-        if (added) {
-          classNormal.push_back(n);
-          classWeight.emplace_back();
-        }
-        cornerClass[c] = k;
-        const glm::vec3 w = faces.corner[c];
-        for (int j = 0; j < 3; ++j) classWeight[k].v[j] += std::llround(double(w[j]) * scale);
-      }
-    }
-    groupFirstClass[weld.count] = std::uint32_t(classNormal.size());
-    workUnits += cornerCount;
-  }
-  std::vector<glm::vec3> classResult(classNormal.size());
+  NormalKeyMap classes;
+  std::vector<glm::vec3> classNormal;  // of the current large fan
+  std::vector<FixedSum> classWeight;
+  std::vector<std::uint32_t> cornerClass;
+  std::vector<glm::vec3> classResult;
   const auto toNormal = [](const FixedSum& sum, double unit) {
     return normalizeOrFallback(
         glm::vec3(float(double(sum.v[0]) * unit), float(double(sum.v[1]) * unit), float(double(sum.v[2]) * unit)));
   };
   for (std::uint32_t g = 0; g < weld.count; ++g) {
-    const std::uint32_t first = groupFirstClass[g], count = groupFirstClass[g + 1] - first;
-    if (count == 0) continue;
-    const double unit = 1.0 / classScale[g];
-    const CreaseCone cone(classNormal.data() + first, classWeight.data() + first, count, cosCrease);
-    std::uint64_t groupWork = cone.buildWork();
-    const std::uint64_t limit = count > kExactFan ? std::uint64_t(kWorkPerNormal) * count : ~std::uint64_t(0);
-    std::uint32_t k = first;
-    for (; k < first + count && groupWork <= limit; ++k) classResult[k] = toNormal(cone.sumAround(classNormal[k], groupWork), unit);
-    workUnits += groupWork;
-    if (k == first + count) continue;
-    // Thousands of face directions in no coherent order around one position (hostile input;
-    // a mesh's fan traces a curve): each normal asks a cone over the at most
-    // kOctahedralCells^2 cells of the octahedral map instead, the faces of a cell summed and
-    // tested as one at their mean direction, so the work stays bounded per corner. Faces
-    // within about a cell (2.8 degrees) of the crease angle may then be taken or left
-    // otherwise than the exact test would.
-    std::vector<std::int32_t> cellOf(std::size_t(kOctahedralCells) * kOctahedralCells, -1);
-    std::vector<glm::vec3> cellNormal;
-    std::vector<FixedSum> cellWeight;
-    for (std::uint32_t i = 0; i < count; ++i) {
-      const std::uint32_t cell = octahedralCell(classNormal[first + i]);
-      if (cellOf[cell] < 0) {
-        cellOf[cell] = std::int32_t(cellNormal.size());
-        cellNormal.emplace_back(0.0f);
-        cellWeight.emplace_back();
+    const std::uint32_t begin = byGroup.start[g], end = byGroup.start[g + 1];
+    const std::size_t fan = end - begin;
+    if (fan <= kLinearFan) {
+      workUnits += fan * fan;
+      for (std::uint32_t i = begin; i < end; ++i) {
+        const std::uint32_t c = byGroup.corners[i];
+        const glm::vec3 own = faces.normal[c / 3];
+        if (own == glm::vec3(0.0f)) continue;  // degenerate: its corners take any normal, below
+        glm::vec3 sum(0.0f);
+        for (std::uint32_t j = begin; j < end; ++j) {
+          const std::uint32_t other = byGroup.corners[j];
+          if (glm::dot(own, faces.normal[other / 3]) >= cosCrease) sum += faces.corner[other];
+        }
+        cornerNormal[c] = normalizeOrFallback(sum);
       }
-      cellNormal[std::size_t(cellOf[cell])] += classNormal[first + i];
-      cellWeight[std::size_t(cellOf[cell])] += classWeight[first + i];
+      continue;
     }
-    for (glm::vec3& n : cellNormal) n = normalizeOrFallback(n);
-    const CreaseCone cells(cellNormal.data(), cellWeight.data(), cellNormal.size(), cosCrease);
-    std::uint64_t cellWork = cells.buildWork() + count;
-    for (std::uint32_t i = 0; i < count; ++i)
-      classResult[first + i] = toNormal(cells.sumAround(classNormal[first + i], cellWork), unit);
-    workUnits += cellWork;
+    // The scale that keeps every sum of this position's weights below 2^62 in magnitude.
+    double total = 0.0;
+    for (std::uint32_t i = begin; i < end; ++i) {
+      const glm::vec3 w = faces.corner[byGroup.corners[i]];
+      total = std::max({total, std::abs(double(w.x)), std::abs(double(w.y)), std::abs(double(w.z))});
+    }
+    total *= double(fan);
+    const double scale = total > 0.0 ? std::ldexp(1.0, 62 - std::max(std::ilogb(total) + 1, -900)) : 1.0;
+    const double unit = 1.0 / scale;
+    classes.reset(fan);
+    classNormal.clear();
+    classWeight.clear();
+    cornerClass.assign(fan, 0);
+    for (std::uint32_t i = begin; i < end; ++i) {
+      const std::uint32_t c = byGroup.corners[i];
+      const glm::vec3 n = faces.normal[c / 3];
+      if (n == glm::vec3(0.0f)) continue;
+      const auto [k, added] = classes.insert(g, n, std::uint32_t(classNormal.size()));
+      if (added) {
+        classNormal.push_back(n);
+        classWeight.emplace_back();
+      }
+      cornerClass[i - begin] = k;
+      const glm::vec3 w = faces.corner[c];
+      for (int j = 0; j < 3; ++j) classWeight[k].v[j] += std::llround(double(w[j]) * scale);
+    }
+    workUnits += fan;
+    const std::uint32_t count = std::uint32_t(classNormal.size());
+    classResult.assign(count, glm::vec3(0.0f));
+    const CreaseCone cone(classNormal.data(), classWeight.data(), count, cosCrease);
+    std::uint64_t fanWork = cone.buildWork();
+    const std::uint64_t limit = count > kExactFan ? std::uint64_t(kWorkPerNormal) * count : ~std::uint64_t(0);
+    std::uint32_t k = 0;
+    for (; k < count && fanWork <= limit; ++k) classResult[k] = toNormal(cone.sumAround(classNormal[k], fanWork), unit);
+    workUnits += fanWork;
+    if (k < count) {
+      // Thousands of face directions in no coherent order around one position (hostile
+      // input; a mesh's fan traces a curve): each normal asks a cone over the at most
+      // kOctahedralCells^2 cells of the octahedral map instead, the faces of a cell summed
+      // and tested as one at their mean direction, so the work stays bounded per corner.
+      // Faces within about a cell (2.8 degrees) of the crease angle may then be taken or
+      // left otherwise than the exact test would.
+      std::vector<std::int32_t> cellOf(std::size_t(kOctahedralCells) * kOctahedralCells, -1);
+      std::vector<glm::vec3> cellNormal;
+      std::vector<FixedSum> cellWeight;
+      for (std::uint32_t i = 0; i < count; ++i) {
+        const std::uint32_t cell = octahedralCell(classNormal[i]);
+        if (cellOf[cell] < 0) {
+          cellOf[cell] = std::int32_t(cellNormal.size());
+          cellNormal.emplace_back(0.0f);
+          cellWeight.emplace_back();
+        }
+        cellNormal[std::size_t(cellOf[cell])] += classNormal[i];
+        cellWeight[std::size_t(cellOf[cell])] += classWeight[i];
+      }
+      for (glm::vec3& n : cellNormal) n = normalizeOrFallback(n);
+      const CreaseCone cells(cellNormal.data(), cellWeight.data(), cellNormal.size(), cosCrease);
+      std::uint64_t cellWork = cells.buildWork() + count;
+      for (std::uint32_t i = 0; i < count; ++i) classResult[i] = toNormal(cells.sumAround(classNormal[i], cellWork), unit);
+      workUnits += cellWork;
+    }
+    for (std::uint32_t i = begin; i < end; ++i) {
+      const std::uint32_t c = byGroup.corners[i];
+      if (faces.normal[c / 3] != glm::vec3(0.0f)) cornerNormal[c] = classResult[cornerClass[i - begin]];
+    }
   }
 
   // Split: a vertex keeps its index for the normal of its first non-degenerate corner; each
@@ -529,15 +555,28 @@ void generateVertexNormals(Mesh& mesh, NormalWeighting weighting, float creaseAn
   // a vertex with no other corner takes the uncreased normal of its position.
   const CornerLists byVertex =
       cornerLists(vertexCount, cornerCount, [&](std::size_t c) { return mesh.indices[c]; });
-  NormalKeyMap copies(cornerCount);
+  NormalKeyMap copyMap;
+  std::vector<std::uint32_t> copies;  // v and its copies so far (small fans)
   for (std::size_t v = 0; v < vertexCount; ++v) {
     bool placed = false;
+    const std::size_t fan = byVertex.start[v + 1] - byVertex.start[v];
+    if (fan > kLinearFan) copyMap.reset(fan);
+    copies.clear();
     for (std::uint32_t i = byVertex.start[v]; i < byVertex.start[v + 1]; ++i) {
       const std::uint32_t c = byVertex.corners[i];
       if (faces.normal[c / 3] == glm::vec3(0.0f)) continue;
-      const glm::vec3 n = classResult[cornerClass[c]];
+      const glm::vec3 n = cornerNormal[c];
       const auto next = static_cast<std::uint32_t>(placed ? mesh.positions.size() : v);
-      const auto [k, added] = copies.insert(static_cast<std::uint32_t>(v), n, next);
+      std::pair<std::uint32_t, bool> found{next, true};
+      if (fan > kLinearFan) {
+        found = copyMap.insert(static_cast<std::uint32_t>(v), n, next);
+      } else {
+        for (std::uint32_t k : copies)
+          if (mesh.normals[k] == n) found = {k, false};
+        workUnits += copies.size();
+        if (found.second) copies.push_back(next);
+      }
+      const auto [k, added] = found;
       mesh.indices[c] = k;
       if (!added) continue;
       if (!placed) {
