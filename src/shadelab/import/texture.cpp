@@ -9,9 +9,12 @@
 #include <stb/stb_image.h>
 
 #include <array>
+#include <cstdlib>
 #include <cstdint>
 #include <limits>
 #include <memory>
+#include <string>
+#include <string_view>
 
 namespace shadelab::import {
 
@@ -20,6 +23,53 @@ namespace {
 struct StbFree {
   void operator()(void* p) const { stbi_image_free(p); }
 };
+
+// Whether stb 2.27's Radiance decoder finishes on `data`: it loops forever on a run-length
+// scanline whose count byte is 0, which its reader also returns past the end of the data
+// (texture_fuzz's second finding). The scan follows stbi__hdr_load step by step: lines up
+// to an empty one, the resolution line, then per scanline the (2, 2, width) marker and four
+// channels of runs (count > 128: count - 128 copies of one byte) and dumps (count bytes).
+bool radianceDecoderTerminates(std::span<const unsigned char> data) {
+  std::size_t pos = 0;
+  const auto next = [&]() -> int { return pos < data.size() ? data[pos++] : 0; };
+  const auto line = [&] {
+    std::string l;
+    while (pos < data.size() && data[pos] != '\n') l += char(data[pos++]);
+    if (pos < data.size()) ++pos;
+    return l;
+  };
+  line();  // #?RADIANCE
+  while (!line().empty() && pos < data.size()) {
+  }
+  const std::string resolution = line();
+  if (resolution.rfind("-Y ", 0) != 0) return true;  // stb refuses it
+  char* at = nullptr;
+  const long height = std::strtol(resolution.c_str() + 3, &at, 10);
+  while (*at == ' ') ++at;
+  if (std::string_view(at).rfind("+X ", 0) != 0) return true;
+  const long width = std::strtol(at + 3, nullptr, 10);
+  if (width < 8 || width >= 32768) return true;  // flat data: no runs
+  for (long y = 0; y < height; ++y) {
+    const int c1 = next(), c2 = next(), hi = next();
+    if (c1 != 2 || c2 != 2 || (hi & 0x80)) return true;  // flat from here on
+    if (((hi << 8) | next()) != width) return true;       // stb refuses it
+    for (int channel = 0; channel < 4; ++channel)
+      for (long i = 0; i < width;) {
+        const int count = next();
+        if (count == 0) return false;
+        if (count > 128) {
+          if (count - 128 > width - i) return true;  // stb refuses it
+          next();
+          i += count - 128;
+        } else {
+          if (count > width - i) return true;
+          pos += std::size_t(count);
+          i += count;
+        }
+      }
+  }
+  return true;
+}
 
 }  // namespace
 
@@ -64,16 +114,28 @@ Texture decodeTexture(std::span<const unsigned char> encoded, ColorSpace colorSp
   const std::size_t count = base.texels.size();
   int dw = 0, dh = 0, dn = 0;
   if (stbi_is_hdr_from_memory(data, size)) {
+    if (!radianceDecoderTerminates(encoded))
+      throw Error(name + ": cannot decode the image: corrupt run-length data in the Radiance HDR image");
     std::unique_ptr<float, StbFree> px(stbi_loadf_from_memory(data, size, &dw, &dh, &dn, 4));
     if (!px || dw != w || dh != h) throw Error(name + ": cannot decode the image: " + stbi_failure_reason());
     for (std::size_t i = 0; i < count; ++i)
       base.texels[i] = glm::vec4(px.get()[4 * i], px.get()[4 * i + 1], px.get()[4 * i + 2], px.get()[4 * i + 3]);
   } else if (stbi_is_16_bit_from_memory(data, size)) {
-    std::unique_ptr<stbi_us, StbFree> px(stbi_load_16_from_memory(data, size, &dw, &dh, &dn, 4));
-    if (!px || dw != w || dh != h) throw Error(name + ": cannot decode the image: " + stbi_failure_reason());
+    // The file's own channel count, expanded here: stb 2.27 converts a 16-bit PNM to the
+    // requested count as if it had 8 bits, returning a buffer half the size it reports
+    // (found by texture_fuzz: a heap overflow reading it).
+    std::unique_ptr<stbi_us, StbFree> px(stbi_load_16_from_memory(data, size, &dw, &dh, &dn, 0));
+    if (!px || dw != w || dh != h || dn < 1 || dn > 4)
+      throw Error(name + ": cannot decode the image: " + (px ? "unexpected channel count" : stbi_failure_reason()));
+    const std::size_t n = std::size_t(dn);
     for (std::size_t i = 0; i < count; ++i) {
-      glm::vec4 c;
-      for (int k = 0; k < 4; ++k) c[k] = float(px.get()[4 * i + std::size_t(k)]) / 65535.0f;
+      const stbi_us* p = px.get() + n * i;
+      const auto at = [&](std::size_t k) { return float(p[k]) / 65535.0f; };
+      // grey, grey + alpha, RGB, RGBA
+      glm::vec4 c = n == 1 ? glm::vec4(glm::vec3(at(0)), 1.0f)
+                  : n == 2 ? glm::vec4(glm::vec3(at(0)), at(1))
+                  : n == 3 ? glm::vec4(at(0), at(1), at(2), 1.0f)
+                           : glm::vec4(at(0), at(1), at(2), at(3));
       if (colorSpace == ColorSpace::Srgb) c = glm::vec4(srgbDecode(glm::vec3(c)), c.w);
       base.texels[i] = c;
     }
