@@ -749,6 +749,9 @@ Scene parseSceneText(std::string_view text, const std::filesystem::path& sourceF
 Scene loadSceneFile(const std::filesystem::path& path) {
   std::error_code ec;
   if (std::filesystem::is_directory(path, ec)) throw Error(path.string() + ": is a folder, expected a scene file");
+  if (const std::uintmax_t size = std::filesystem::file_size(path, ec); !ec && size > kMaxSceneFileBytes)
+    throw Error(path.string() + ": is " + std::to_string(size) + " bytes; the limit for a scene file is " +
+                std::to_string(kMaxSceneFileBytes >> 20) + " MiB");
   std::ifstream in(path, std::ios::binary);
   if (!in) throw Error(path.string() + ": cannot open the scene file");
   std::ostringstream text;

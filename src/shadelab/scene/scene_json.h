@@ -4,6 +4,7 @@
 
 #include <shadelab/scene/scene.h>
 
+#include <cstdint>
 #include <filesystem>
 #include <string>
 #include <string_view>
@@ -23,7 +24,11 @@ inline constexpr int kMaxJsonDepth = 32;
 // (n log n in the keys of one object). Ends with validateScene().
 Scene parseSceneText(std::string_view text, const std::filesystem::path& sourceFile = {});
 
-// Reads and parses the file `path`.
+// The largest scene file read (a scene names its meshes; 16 MiB hold a million objects):
+// bounds what parsing may allocate before anything is checked.
+inline constexpr std::uintmax_t kMaxSceneFileBytes = 16u << 20;
+
+// Reads and parses the file `path`; a file over kMaxSceneFileBytes is refused unread.
 Scene loadSceneFile(const std::filesystem::path& path);
 
 // The scene as pretty JSON (2-space indent), every key written, so that

@@ -393,6 +393,23 @@ std::string errorOf(const std::string& text) {
   return "";
 }
 
+TEST(SceneJson, AFileOverTheSizeLimitIsRefusedUnread) {
+  test::TempDir dir;
+  {
+    std::ofstream out(dir / "big.json", std::ios::binary);
+    out << "{}";
+    out.seekp(std::streamoff(kMaxSceneFileBytes));
+    out << ' ';
+  }
+  try {
+    loadSceneFile(dir / "big.json");
+    FAIL() << "no error";
+  } catch (const Error& e) {
+    EXPECT_EQ(std::string(e.what()), (dir / "big.json").string() + ": is " + std::to_string(kMaxSceneFileBytes + 1) +
+                                         " bytes; the limit for a scene file is 16 MiB");
+  }
+}
+
 TEST(SceneJson, SyntaxErrorsGiveLineAndColumn) {
   const std::string m = errorOf("{\n  \"camera\": {\n    \"fov_y\": 45,\n  }\n}");
   EXPECT_THAT(m, HasSubstr("s.json:4:3: invalid JSON: "));
