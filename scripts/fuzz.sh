@@ -1,12 +1,15 @@
 #!/usr/bin/env bash
-# Runs every model-import libFuzzer target (src/shadelab/import/*_fuzz.cpp) for a bounded
-# time over its crash-free corpus (tests/fuzz_corpus/<loader>/) with AddressSanitizer and
-# UndefinedBehaviorSanitizer, and exits non-zero if any target crashes, leaks, times out or
-# trips a sanitizer. New inputs go to a scratch folder, so the corpus in the repository only
-# changes with --merge (which minimizes them into it).
+# Runs every libFuzzer target (src/shadelab/{scene,import}/*_fuzz.cpp: the scene parser, the
+# model loaders, texture decoding) for a bounded time over its crash-free corpus
+# (tests/fuzz_corpus/<target>/) with AddressSanitizer and UndefinedBehaviorSanitizer, and
+# exits non-zero if any target crashes, leaks, times out or trips a sanitizer. The scene
+# target is also seeded, at every run, with the shipped scenes (scenes/*.json) and the JSON
+# examples of README.md and docs/*.md, so it starts from what users start from. New inputs
+# go to a scratch folder, so the corpus in the repository only changes with --merge (which
+# minimizes them, and the seeds, into it).
 #
 #   scripts/fuzz.sh [--seconds N] [--build-dir DIR] [--merge] [target...]
-#   targets: obj mtl gltf glb (default: all)
+#   targets: obj mtl gltf glb scene texture (default: all)
 #
 # The build uses the "fuzz" CMake preset's settings (clang-14, SHADELAB_FUZZ=ON).
 set -euo pipefail
@@ -21,11 +24,11 @@ while [[ $# -gt 0 ]]; do
     --seconds) seconds="$2"; shift 2 ;;
     --build-dir) build="$2"; shift 2 ;;
     --merge) merge=1; shift ;;
-    -h|--help) sed -n '2,12p' "$0"; exit 0 ;;
+    -h|--help) sed -n '2,15p' "$0"; exit 0 ;;
     *) targets+=("$1"); shift ;;
   esac
 done
-[[ ${#targets[@]} -eq 0 ]] && targets=(obj mtl gltf glb)
+[[ ${#targets[@]} -eq 0 ]] && targets=(obj mtl gltf glb scene texture)
 
 if [[ ! -f "$build/CMakeCache.txt" ]]; then
   cmake -S "$root" -B "$build" -G Ninja -DCMAKE_BUILD_TYPE=RelWithDebInfo \
@@ -38,14 +41,30 @@ cmake --build "$build" --target "${targets[@]/%/_fuzz}"
 scratch="$(mktemp -d)"
 trap 'rm -rf "$scratch"' EXIT
 failed=()
+# The scene target's seeds: each shipped scene, and each ```json block of the docs.
+seeds() {
+  local out="$1"
+  mkdir -p "$out"
+  [[ "$2" == scene ]] || return 0
+  cp "$root"/scenes/*.json "$out/"
+  local doc
+  for doc in "$root"/README.md "$root"/docs/*.md; do
+    awk -v out="$out/$(basename "$doc" .md)" '
+      /^```json/ { inside = 1; n++; file = out "-" n ".json"; next }
+      /^```/     { inside = 0; next }
+      inside     { print > file }' "$doc"
+  done
+}
+
 for t in "${targets[@]}"; do
   corpus="$root/tests/fuzz_corpus/$t"
-  mkdir -p "$scratch/$t/new" "$scratch/$t/artifacts"
+  mkdir -p "$scratch/$t/new" "$scratch/$t/artifacts" "$corpus"
+  seeds "$scratch/$t/seeds" "$t"
   echo "== ${t}_fuzz: ${seconds} s over $corpus"
   # -error_exitcode/-timeout_exitcode: any finding is a failure; inputs up to 64 kB.
   if ! "$build/fuzz/${t}_fuzz" -max_total_time="$seconds" -timeout=10 -rss_limit_mb=2048 \
       -max_len=65536 -error_exitcode=77 -timeout_exitcode=78 -print_final_stats=1 \
-      -artifact_prefix="$scratch/$t/artifacts/" "$scratch/$t/new" "$corpus" \
+      -artifact_prefix="$scratch/$t/artifacts/" "$scratch/$t/new" "$corpus" "$scratch/$t/seeds" \
       >"$scratch/$t/log" 2>&1; then
     failed+=("$t")
     tail -n 60 "$scratch/$t/log"
@@ -56,7 +75,7 @@ for t in "${targets[@]}"; do
   fi
   grep -E "^stat::number_of_executed_units|^stat::average_exec_per_sec|^stat::peak_rss_mb" "$scratch/$t/log" || true
   if [[ $merge -eq 1 ]]; then
-    "$build/fuzz/${t}_fuzz" -merge=1 -max_len=65536 "$corpus" "$scratch/$t/new" >/dev/null 2>&1
+    "$build/fuzz/${t}_fuzz" -merge=1 -max_len=65536 "$corpus" "$scratch/$t/new" "$scratch/$t/seeds" >/dev/null 2>&1
     echo "   merged: $(ls "$corpus" | wc -l) files, $(du -sh "$corpus" | cut -f1)"
   fi
 done

@@ -44,11 +44,15 @@ target_link_libraries(shadelab_scene PUBLIC shadelab_geometry shadelab_shading
 shadelab_layer(shadelab_import import)
 target_link_libraries(shadelab_import PUBLIC shadelab_geometry shadelab_scene
   PRIVATE PkgConfig::STB nlohmann_json::nlohmann_json)
-# One libFuzzer binary per src/shadelab/import/*_fuzz.cpp (clang only); the loaders are
-# compiled with coverage instrumentation so the fuzzer sees inside them.
+# One libFuzzer binary per src/shadelab/{scene,import}/*_fuzz.cpp (clang only); what they
+# parse (the scene format, the loaders, texture decoding, the geometry they build) is
+# compiled with coverage instrumentation so the fuzzer sees inside it.
 if(SHADELAB_FUZZ)
-  target_compile_options(shadelab_import PRIVATE -fsanitize=fuzzer-no-link)
-  file(GLOB fuzz_srcs CONFIGURE_DEPENDS "${CMAKE_CURRENT_SOURCE_DIR}/import/*_fuzz.cpp")
+  foreach(instrumented shadelab_core shadelab_geometry shadelab_scene shadelab_import)
+    target_compile_options(${instrumented} PRIVATE -fsanitize=fuzzer-no-link)
+  endforeach()
+  file(GLOB fuzz_srcs CONFIGURE_DEPENDS "${CMAKE_CURRENT_SOURCE_DIR}/scene/*_fuzz.cpp"
+       "${CMAKE_CURRENT_SOURCE_DIR}/import/*_fuzz.cpp")
   foreach(f IN LISTS fuzz_srcs)
     get_filename_component(fuzz_name "${f}" NAME_WE)
     add_executable(${fuzz_name} "${f}")
