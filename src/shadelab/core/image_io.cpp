@@ -171,8 +171,8 @@ void OutputFile::close() {
 void writeFileAtomically(const fs::path& path, const std::function<void(const fs::path&)>& write) {
   fs::path tmp = path;
   tmp += ".tmp." + std::to_string(::getpid());
+  const PendingFileGuard pending(tmp);  // listed until it is renamed or removed below
   try {
-    PendingFileGuard pending(tmp);
     write(tmp);
     std::error_code ec;
     fs::rename(tmp, path, ec);
