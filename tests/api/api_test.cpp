@@ -72,7 +72,7 @@ TEST(Api, ABadSceneCarriesTheCommandLinesMessageAndItsJsonPath) {
   EXPECT_EQ("shadelab: " + std::string(e.what()) + "\n", cli.output);
   // From text: the same message without a file name.
   const api::Error t = errorOf([&] { api::Scene::fromJson(json); });
-  EXPECT_EQ(std::string(t.what()), "objects[0].mesh.radius: expected a positive number, got -1");
+  EXPECT_EQ(std::string(t.what()), "objects[0].mesh.radius: expected a number in [1e-06, 1e+06], got -1");
   // A syntax error names the line and column and no path.
   const api::Error syntax = errorOf([] { api::Scene::fromJson("{\n  \"render\": {,}\n}"); });
   EXPECT_THAT(syntax.what(), HasSubstr("2:14"));

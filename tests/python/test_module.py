@@ -144,7 +144,7 @@ class Errors(unittest.TestCase):
     def test_a_dict_names_no_file(self):
         with self.assertRaises(shadelab.BadInputError) as raised:
             shadelab.render(self.BAD, backend="cpu")
-        self.assertEqual(str(raised.exception), "objects[0].mesh.radius: expected a positive number, got -1")
+        self.assertEqual(str(raised.exception), "objects[0].mesh.radius: expected a number in [1e-06, 1e+06], got -1")
 
     def test_a_bad_override_names_its_path(self):
         with self.assertRaises(shadelab.BadInputError) as raised:

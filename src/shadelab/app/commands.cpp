@@ -47,7 +47,8 @@ struct BackendFlags {
     cmd.add_option("--backend", backend, "Renderer: gl (OpenGL 3.3 core, headless EGL) or cpu (reference rasterizer)")
         ->check(choice({"gl", "cpu"}))
         ->capture_default_str();
-    cmd.add_option("--threads", threads, "CPU backend threads (0: all)")->check(CLI::NonNegativeNumber);
+    cmd.add_option("--threads", threads, "CPU backend threads (0: all; at most 256)")
+        ->check(CLI::Range(0, render::kMaxThreads));
     cmd.add_option("--strategy", strategy, "CPU backend rasterization: tiled (edge functions) or scanline (the thesis's DDA)")
         ->check(choice({"tiled", "scanline"}))
         ->capture_default_str();

@@ -111,6 +111,7 @@ void addAttribute(Imf::Header& header, const ExrAttribute& a) {
 void writeExr(const fs::path& path, const Image& image, const ExrOptions& options) {
   const int w = image.width(), h = image.height();
   SHADELAB_ASSERT(w > 0 && h > 0, "core::writeExr(): empty image");
+  requireFinite(image, "writing '" + path.string() + "'");
   Imf::Header header(w, h);  // display and data window [0, w-1] x [0, h-1], y down: row 0 on top
   header.compression() = Imf::ZIP_COMPRESSION;
   header.lineOrder() = Imf::INCREASING_Y;
@@ -156,6 +157,7 @@ void writeExr(const fs::path& path, const Image& image, const ExrOptions& option
 void writeHdr(const fs::path& path, const Image& image) {
   const int w = image.width(), h = image.height();
   SHADELAB_ASSERT(w > 0 && h > 0, "core::writeHdr(): empty image");
+  requireFinite(image, "writing '" + path.string() + "'");
   // RGBE holds non-negative values below 2^127 (an exponent byte of at most 255); stb
   // converts to unsigned char without a check, so anything else is made representable.
   constexpr float kLargest = 1e38f;
@@ -163,7 +165,7 @@ void writeHdr(const fs::path& path, const Image& image) {
   for (std::size_t i = 0; i < image.pixelCount(); ++i)
     for (int c = 0; c < 3; ++c) {
       const float v = image.pixels()[i][c];
-      rgb[3 * i + std::size_t(c)] = v > 0.0f ? std::min(v, kLargest) : 0.0f;  // NaN fails v > 0
+      rgb[3 * i + std::size_t(c)] = v > 0.0f ? std::min(v, kLargest) : 0.0f;
     }
   writeFileAtomically(path, [&](const fs::path& tmp) {
     CheckedFile file(tmp, path);

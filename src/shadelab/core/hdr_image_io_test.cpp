@@ -164,7 +164,7 @@ TEST(Exr, AMissingFolderIsAnError) {
 TEST(Hdr, RoundTripsToRgbePrecision) {
   test::TempDir dir;
   Image image = hdrRamp(40, 25);  // RLE rows: widths from 8 to 32767 are run-length encoded
-  image.at(3, 0) = glm::vec4(-1.0f, std::nanf(""), 2.0f, 1.0f);
+  image.at(3, 0) = glm::vec4(-1.0f, -0.5f, 2.0f, 1.0f);
   writeHdr(dir / "a.hdr", image);
   std::ifstream in(dir / "a.hdr", std::ios::binary);
   std::string magic;
@@ -178,7 +178,7 @@ TEST(Hdr, RoundTripsToRgbePrecision) {
   for (int y = 0; y < h; ++y)
     for (int x = 0; x < w; ++x) {
       glm::vec3 v = glm::max(glm::vec3(image.at(x, y)), glm::vec3(0.0f));
-      if (x == 3 && y == 0) v = glm::vec3(0.0f, 0.0f, 2.0f);  // negative and NaN are written as 0
+      if (x == 3 && y == 0) v = glm::vec3(0.0f, 0.0f, 2.0f);  // negative values are written as 0
       int e = 0;
       std::frexp(std::max({v.x, v.y, v.z}), &e);
       const double step = std::ldexp(1.0, e - 8);

@@ -44,6 +44,8 @@ void validateSweep(const SweepConfig& c) {
   if (c.size < 16 || c.size > 4096) usage("--size: expected 16 to 4096 pixels");
   if (c.samples != 1 && c.samples != 2 && c.samples != 4 && c.samples != 8) usage("--samples: expected 1, 2, 4 or 8");
   if (c.timingRepeats < 0) usage("--repeats: expected 0 or more");
+  if (c.threads < 0 || c.threads > render::kMaxThreads)
+    usage("--threads: expected 0 (all hardware threads) to " + std::to_string(render::kMaxThreads));
   std::set<std::string> names;
   for (const Subject& s : c.subjects)
     if (!names.insert(s.name).second) usage("two scenes are called '" + s.name + "'");
@@ -548,14 +550,6 @@ std::string csvLine(const CellResult& r) {
   return s.str();
 }
 
-void writeText(const fs::path& path, const std::string& text) {
-  writeFileAtomically(path, [&](const fs::path& tmp) {
-    std::ofstream out(tmp, std::ios::binary);
-    out << text;
-    if (!out.flush()) throw Error("cannot write '" + tmp.string() + "'");
-  });
-}
-
 // The record of a sweep folder: results.json (the truth, rewritten atomically after every
 // cell) and results.csv (appended; rebuilt from the JSON when a run starts).
 class ResultsStore {
@@ -590,7 +584,7 @@ class ResultsStore {
     }
     std::string csv = csvHeader();
     for (const CellResult& r : m_cells) csv += csvLine(r);
-    writeText(dir / "results.csv", csv);
+    writeFile(dir / "results.csv", csv);
   }
 
   const CellResult* find(const std::string& key) const {
@@ -604,7 +598,8 @@ class ResultsStore {
     writeJson();
     std::ofstream csv(m_dir / "results.csv", std::ios::app | std::ios::binary);
     csv << csvLine(r);
-    if (!csv.flush()) throw Error("cannot append to '" + (m_dir / "results.csv").string() + "'");
+    csv.close();  // flushes; a full disk shows here
+    if (!csv) throw Error("cannot append to '" + (m_dir / "results.csv").string() + "'");
   }
 
   // Sets every cell of `results` (replacing cells of the same key), then writes both files once.
@@ -617,14 +612,14 @@ class ResultsStore {
     writeJson();
     std::string csv = csvHeader();
     for (const CellResult& r : m_cells) csv += csvLine(r);
-    writeText(m_dir / "results.csv", csv);
+    writeFile(m_dir / "results.csv", csv);
   }
 
  private:
   void writeJson() const {
     json cells = json::array();
     for (const CellResult& c : m_cells) cells.push_back(cellJson(c));
-    writeText(m_dir / "results.json",
+    writeFile(m_dir / "results.json",
               json{{"format", kFormat}, {"settings", m_settings}, {"sweep", m_sweep}, {"cells", cells}}.dump(1) + "\n");
   }
 

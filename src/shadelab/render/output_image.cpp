@@ -10,6 +10,9 @@ namespace shadelab::render {
 
 void checkOutputPath(const std::filesystem::path& path) {
   imageFormatFor(path);  // throws Usage for an unknown extension
+  std::error_code ec;
+  if (std::filesystem::is_directory(path, ec))
+    throw Error("output '" + path.string() + "' is a folder; expected the path of an image file", ErrorKind::Usage);
   const std::filesystem::path dir = path.has_parent_path() ? path.parent_path() : std::filesystem::path(".");
   if (!std::filesystem::is_directory(dir))
     throw Error("output '" + path.string() + "': folder '" + dir.string() + "' does not exist", ErrorKind::Usage);

@@ -1,7 +1,9 @@
 #include <shadelab/scene/scene_json.h>
 
 #include <shadelab/core/error.h>
+#include <shadelab/core/work_count.h>
 #include <shadelab/scene/default_scene.h>
+#include <shadelab/scene/messages.h>
 #include <shadelab/scene/presets.h>
 
 #include "support/test_support.h"
@@ -414,6 +416,23 @@ std::string errorOf(const std::string& text) {
   return "";
 }
 
+TEST(SceneJson, AFileOverTheSizeLimitIsRefusedUnread) {
+  test::TempDir dir;
+  {
+    std::ofstream out(dir / "big.json", std::ios::binary);
+    out << "{}";
+    out.seekp(std::streamoff(kMaxSceneFileBytes));
+    out << ' ';
+  }
+  try {
+    loadSceneFile(dir / "big.json");
+    FAIL() << "no error";
+  } catch (const Error& e) {
+    EXPECT_EQ(std::string(e.what()), (dir / "big.json").string() + ": is " + std::to_string(kMaxSceneFileBytes + 1) +
+                                         " bytes; the limit for a scene file is 16 MiB");
+  }
+}
+
 TEST(SceneJson, SyntaxErrorsGiveLineAndColumn) {
   const std::string m = errorOf("{\n  \"camera\": {\n    \"fov_y\": 45,\n  }\n}");
   EXPECT_THAT(m, HasSubstr("s.json:4:3: invalid JSON: "));
@@ -429,6 +448,116 @@ TEST(SceneJson, DuplicateKeysAreErrors) {
   EXPECT_EQ(errorOf(R"({"render": {}, "render": {}})"), "s.json: render: duplicate key");
   EXPECT_EQ(errorOf(R"({"materials": {"a b": {"diffuse": [1,1,1], "diffuse": [1,1,1]}}})"),
             "s.json: materials[\"a b\"].diffuse: duplicate key");
+}
+
+// 100,000 levels of arrays (a 200 kB file): refused while parsing, with the path of the
+// value that went one level too deep; nothing recurses over the nesting (dumping the value
+// for the message used to overflow the stack).
+TEST(SceneJson, NestingIsBoundedWhileParsing) {
+  const int deep = 100000;
+  const std::string text = "{\"camera\": " + std::string(deep, '[') + std::string(deep, ']') + "}";
+  const std::string m = errorOf(text);
+  std::string path = "camera";
+  for (int i = 1; i < kMaxJsonDepth; ++i) path += "[0]";
+  EXPECT_EQ(m, "s.json: " + path + ": nested deeper than 32 levels (the scene format needs at most 5)");
+  // Objects count alike; at the limit itself the parse goes on to the format's own checks.
+  std::string objects;
+  for (int i = 0; i < 40; ++i) objects += "{\"a\": ";
+  objects += "1" + std::string(40, '}');
+  EXPECT_THAT(errorOf(objects), HasSubstr("nested deeper than 32 levels"));
+  const std::string atLimit =
+      "{\"camera\": " + std::string(kMaxJsonDepth - 1, '[') + std::string(kMaxJsonDepth - 1, ']') + "}";
+  EXPECT_EQ(errorOf(atLimit), "s.json: camera: expected an object, got " + std::string(kMaxJsonDepth - 1, '[') +
+                                 std::string(kMaxQuoted - 3 - (kMaxJsonDepth - 1), ']') + "...");
+}
+
+// Messages quote at most 40 characters of what they found, however large it is.
+TEST(SceneJson, MessagesQuoteAShortExcerpt) {
+  const std::string longName(100000, 'x');
+  EXPECT_EQ(errorOf(R"({"camera": [)" + std::string("1,", 0) + "\"" + longName + "\"]}"),
+            "s.json: camera: expected an object, got [\"" + std::string(kMaxQuoted - 5, 'x') + "...");
+  EXPECT_EQ(errorOf(R"({"render": {"shading": ")" + longName + R"("}})"),
+            "s.json: render.shading: expected one of 'flat', 'gouraud', 'phong', 'exact', got '" +
+                excerpt(longName) + "'");
+  EXPECT_EQ(errorOf("{\"" + longName + "\": 1}"),
+            "s.json: [\"" + excerpt(longName) + "\"]: unknown key; expected one of 'camera', 'lights', "
+            "'materials', 'objects', 'render'");
+  EXPECT_EQ(errorOf(R"({"objects": [{"material": ")" + longName + R"("}]})"),
+            "s.json: objects[0].material: unknown material '" + excerpt(longName) +
+                "'; expected a name from 'materials' or a preset");
+  EXPECT_EQ(excerpt(longName).size(), kMaxQuoted);
+  // An excerpt ends on a character boundary: "é" is two bytes in UTF-8.
+  std::string accents;
+  for (int i = 0; i < 30; ++i) accents += "\xC3\xA9";
+  EXPECT_EQ(excerpt(accents), accents.substr(0, 36) + "...");
+}
+
+// The work of parsing (values built, members scanned, keys sorted, names compared), counted:
+// linear in the input. An array of n empty objects cost quadratic time (nlohmann's callback
+// parser rescans the parent array at every object's end): 6.7 s for 200,000.
+std::uint64_t parseWork(const std::string& text) {
+  work::reset();
+  errorOf(text);
+  return work::count();
+}
+
+TEST(SceneJson, ParsingCostsLinearWork) {
+  auto objects = [](int n) {
+    std::string t = R"({"objects": [)";
+    for (int i = 0; i < n; ++i) t += i ? ",{}" : "{}";
+    return t + "]}";
+  };
+  const double small = double(parseWork(objects(2000))), large = double(parseWork(objects(16000)));
+  EXPECT_GT(small, 2000.0);
+  EXPECT_NEAR(large / small, 8.0, 0.1);
+  // Lights with every key (each object's keys sorted for duplicates, scanned by the parser).
+  auto lights = [](int n) {
+    std::string t = R"({"lights": [)";
+    for (int i = 0; i < n; ++i)
+      t += std::string(i ? "," : "") +
+           R"({"type": "spot", "position": [0, 1, 0], "direction": [0, -1, 0], "color": [1, 1, 1],
+               "intensity": 1, "attenuation": [1, 0, 0], "inner_cone": 10, "outer_cone": 20})";
+    return t + "]}";
+  };
+  const double l1 = double(parseWork(lights(500))), l8 = double(parseWork(lights(4000)));
+  EXPECT_NEAR(l8 / l1, 8.0, 0.1);
+  // A did-you-mean over 100,000 characters cost 44 s: no suggestion is looked for past
+  // kMaxSuggestedWord, and the candidates cost the same at any length.
+  auto unknownKey = [](std::size_t length) { return "{\"" + std::string(length, 'r') + "ender\": {}}"; };
+  EXPECT_LE(parseWork(unknownKey(100000)), parseWork(unknownKey(10)) + 100);
+  // Many materials, and an object naming one that does not exist: each candidate name is
+  // compared in O(length of the name asked for).
+  auto materials = [](int n) {
+    std::string t = R"({"materials": {)";
+    char name[32];
+    for (int i = 0; i < n; ++i) {
+      std::snprintf(name, sizeof name, "%s\"m-%06d\": {}", i ? "," : "", i);
+      t += name;
+    }
+    return t + R"(}, "objects": [{"material": "m-00007x"}]})";
+  };
+  EXPECT_THAT(errorOf(materials(100)), HasSubstr("did you mean 'm-000070'?"));
+  const double m1 = double(parseWork(materials(1000))), m8 = double(parseWork(materials(8000)));
+  // The one object of n keys sorts them once: n log n comparisons beside the linear rest.
+  EXPECT_GT(m8 / m1, 7.5);
+  EXPECT_LT(m8 / m1, 8.0 * 1.35);
+}
+
+TEST(Messages, EditDistanceWithinABandIsExactUpToItsLimit) {
+  const char* words[] = {"", "a", "ab", "color", "colour", "COLOR", "tone_map", "tonemap", "kitten", "sitting",
+                         "flaw", "lawn", "intention", "execution"};
+  for (const char* a : words)
+    for (const char* b : words)
+      for (std::size_t limit : {0u, 1u, 2u, 3u, 5u}) {
+        const std::size_t d = editDistance(a, b);
+        EXPECT_EQ(editDistanceWithin(a, b, limit), std::min(d, limit + 1)) << a << " / " << b << " " << limit;
+      }
+  EXPECT_EQ(editDistance("kitten", "sitting"), 3u);  // Levenshtein's classic example
+  EXPECT_EQ(editDistance("intention", "execution"), 5u);
+  // Cost O(limit * length): a band of 5 cells per row.
+  work::reset();
+  EXPECT_EQ(editDistanceWithin(std::string(10000, 'a'), std::string(10000, 'a'), 2), 0u);
+  EXPECT_LE(work::count(), 5u * 10000u);
 }
 
 TEST(SceneJson, UnknownKeysSuggestTheClosest) {
@@ -518,60 +647,60 @@ const Rejected kRejected[] = {
     {R"({"objects": [{"name": 3}]})", "objects[0].name: expected a string, got 3"},
     {R"({"objects": [{"transform": {"scale": "big"}}]})", "objects[0].transform.scale: expected a number or an array of 3 numbers, got \"big\""},
     // camera
-    {R"({"camera": {"near": 0}})", "camera.near: expected a positive number, got 0"},
-    {R"({"camera": {"near": -1}})", "camera.near: expected a positive number, got -1"},
+    {R"({"camera": {"near": 0}})", "camera.near: expected a number in [1e-06, 1e+06], got 0"},
+    {R"({"camera": {"near": -1}})", "camera.near: expected a number in [1e-06, 1e+06], got -1"},
     {R"({"camera": {"near": 5, "far": 5}})", "camera.far: expected a number greater than camera.near (5), got 5"},
-    {R"({"camera": {"fov_y": 180}})", "camera.fov_y: expected a number in (0, 180), got 180"},
-    {R"({"camera": {"fov_y": 0}})", "camera.fov_y: expected a number in (0, 180), got 0"},
-    {R"({"camera": {"height": 0}})", "camera.height: expected a positive number, got 0"},
+    {R"({"camera": {"fov_y": 180}})", "camera.fov_y: expected a number in [0.001, 180), got 180"},
+    {R"({"camera": {"fov_y": 0}})", "camera.fov_y: expected a number in [0.001, 180), got 0"},
+    {R"({"camera": {"height": 0}})", "camera.height: expected a number in [1e-06, 1e+06], got 0"},
     {R"({"camera": {"up": [0, 0, 0]}})", "camera.up: expected a non-zero vector, got [0, 0, 0]"},
     {R"({"camera": {"position": [0, 5, 0], "target": [0, 0, 0]}})",
      "camera.up: expected a vector not parallel to the view direction target - position = [0, -5, 0], got [0, 1, 0]"},
     {R"({"camera": {"position": [1, 1, 1], "target": [1, 1, 1]}})",
      "camera.target: expected a point other than camera.position, got [1, 1, 1]"},
     // lights
-    {R"({"lights": [{"color": [1, -0.5, 0]}]})", "lights[0].color[1]: expected a non-negative number, got -0.5"},
-    {R"({"lights": [{"intensity": -2}]})", "lights[0].intensity: expected a non-negative number, got -2"},
+    {R"({"lights": [{"color": [1, -0.5, 0]}]})", "lights[0].color[1]: expected a number in [0, 1e+06], got -0.5"},
+    {R"({"lights": [{"intensity": -2}]})", "lights[0].intensity: expected a number in [0, 1e+06], got -2"},
     {R"({"lights": [{"type": "directional", "direction": [0, 0, 0]}]})", "lights[0].direction: expected a non-zero vector, got [0, 0, 0]"},
     {R"({"lights": [{"attenuation": [0, 0, 0]}]})", "lights[0].attenuation: expected at least one positive coefficient, got [0, 0, 0]"},
-    {R"({"lights": [{"attenuation": [1, -1, 0]}]})", "lights[0].attenuation[1]: expected a non-negative number, got -1"},
+    {R"({"lights": [{"attenuation": [1, -1, 0]}]})", "lights[0].attenuation[1]: expected a number in [0, 1e+06], got -1"},
     {R"({"lights": [{"type": "spot", "inner_cone": 40, "outer_cone": 30}]})", "lights[0].inner_cone: expected at most outer_cone (30), got 40"},
     {R"({"lights": [{"type": "spot", "outer_cone": 90}]})", "lights[0].outer_cone: expected a number in [0, 90), got 90"},
     {R"({"lights": [{"type": "spot", "inner_cone": -5}]})", "lights[0].inner_cone: expected a number in [0, 90), got -5"},
     {R"({"lights": [{"type": "ambient", "shadows": true}]})", "lights[0].shadows: not used by an ambient light (its keys: 'type', 'color', 'intensity')"},
     {R"({"lights": [{"shadows": {"map_size": 8}}]})", "lights[0].shadows.map_size: expected an integer in [16, 16384], got 8"},
     {R"({"lights": [{"shadows": {"pcf_size": 0}}]})", "lights[0].shadows.pcf_size: expected an integer in [1, 15], got 0"},
-    {R"({"lights": [{"shadows": {"bias": -0.1}}]})", "lights[0].shadows.bias: expected a non-negative number, got -0.1"},
-    {R"({"lights": [{"shadows": {"light_size": 0}}]})", "lights[0].shadows.light_size: expected a positive number, got 0"},
+    {R"({"lights": [{"shadows": {"bias": -0.1}}]})", "lights[0].shadows.bias: expected a number in [0, 1e+06], got -0.1"},
+    {R"({"lights": [{"shadows": {"light_size": 0}}]})", "lights[0].shadows.light_size: expected a number in [1e-06, 1e+06], got 0"},
     {R"({"lights": [{"shadows": {"filter": "soft"}}]})", "lights[0].shadows.filter: expected one of 'hard', 'pcf', 'pcss', 'exact', got 'soft'"},
     // materials
-    {R"({"materials": {"m": {"diffuse": [0.5, 0.5, -0.1]}}})", "materials.m.diffuse[2]: expected a non-negative number, got -0.1"},
+    {R"({"materials": {"m": {"diffuse": [0.5, 0.5, -0.1]}}})", "materials.m.diffuse[2]: expected a number in [0, 1e+06], got -0.1"},
     {R"({"materials": {"m": {"base_color": [1.2, 0.5, 0.5]}}})", "materials.m.base_color[0]: expected a number in [0, 1], got 1.2"},
     {R"({"materials": {"m": {"roughness": 1.5}}})", "materials.m.roughness: expected a number in [0, 1], got 1.5"},
     {R"({"materials": {"m": {"model": "oren-nayar", "roughness": 2}}})", "materials.m.roughness: expected a number in [0, 1.5707964], got 2"},
     {R"({"materials": {"m": {"metallic": -0.1}}})", "materials.m.metallic: expected a number in [0, 1], got -0.1"},
     {R"({"materials": {"m": {"anisotropy": 1.1}}})", "materials.m.anisotropy: expected a number in [-1, 1], got 1.1"},
-    {R"({"materials": {"m": {"shininess": -1}}})", "materials.m.shininess: expected a non-negative number, got -1"},
-    {R"({"materials": {"m": {"alpha_x": 0}}})", "materials.m.alpha_x: expected a positive number, got 0"},
+    {R"({"materials": {"m": {"shininess": -1}}})", "materials.m.shininess: expected a number in [0, 1e+06], got -1"},
+    {R"({"materials": {"m": {"alpha_x": 0}}})", "materials.m.alpha_x: expected a number in [0.001, 1e+06], got 0"},
     {R"({"materials": {"m": {"opacity": 2}}})", "materials.m.opacity: expected a number in [0, 1], got 2"},
     {R"({"materials": {"": {}}})", "materials: expected non-empty material names, got \"\""},
     // objects
-    {R"({"objects": [{}, {}, {"mesh": {"radius": -1}}]})", "objects[2].mesh.radius: expected a positive number, got -1"},
-    {R"({"objects": [{"mesh": {"primitive": "cube", "size": 0}}]})", "objects[0].mesh.size: expected a positive number, got 0"},
+    {R"({"objects": [{}, {}, {"mesh": {"radius": -1}}]})", "objects[2].mesh.radius: expected a number in [1e-06, 1e+06], got -1"},
+    {R"({"objects": [{"mesh": {"primitive": "cube", "size": 0}}]})", "objects[0].mesh.size: expected a number in [1e-06, 1e+06], got 0"},
     {R"({"objects": [{"mesh": {"stacks": 1}}]})", "objects[0].mesh.stacks: expected an integer >= 2, got 1"},
     {R"({"objects": [{"mesh": {"slices": 0}}]})", "objects[0].mesh.slices: expected an integer >= 3, got 0"},
     {R"({"objects": [{"mesh": {"primitive": "icosphere", "subdivisions": 10}}]})", "objects[0].mesh.subdivisions: expected an integer in [0, 9], got 10"},
     {R"({"objects": [{"mesh": {"primitive": "pyramid", "sides": 2}}]})", "objects[0].mesh.sides: expected an integer >= 3, got 2"},
-    {R"({"objects": [{"mesh": {"primitive": "cone", "height": -1}}]})", "objects[0].mesh.height: expected a positive number, got -1"},
+    {R"({"objects": [{"mesh": {"primitive": "cone", "height": -1}}]})", "objects[0].mesh.height: expected a number in [1e-06, 1e+06], got -1"},
     {R"({"objects": [{"mesh": {"primitive": "plane", "subdivisions": -1}}]})", "objects[0].mesh.subdivisions: expected an integer >= 0, got -1"},
-    {R"({"objects": [{"mesh": {"primitive": "torus", "radius": 1, "minor_radius": 1}}]})", "objects[0].mesh.minor_radius: expected a positive number less than radius (1), got 1"},
+    {R"({"objects": [{"mesh": {"primitive": "torus", "radius": 1, "minor_radius": 1}}]})", "objects[0].mesh.minor_radius: expected a number in [1e-06, radius = 1), got 1"},
     {R"({"objects": [{"mesh": {"primitive": "cube", "file": "a.obj"}}]})", "objects[0].mesh: expected either 'primitive' or 'file', got both"},
     {R"({"objects": [{"mesh": {"file": ""}}]})", "objects[0].mesh.file: expected a file path, got \"\""},
     {R"({"objects": [{"crease_angle": 200}]})", "objects[0].crease_angle: expected a number in [0, 180], got 200"},
     {R"({"objects": [{"material": ""}]})", "objects[0].material: expected a material name, got \"\""},
     {R"({"objects": [{"normals": "smooth"}]})", "objects[0].normals: expected one of 'analytic', 'face', 'mean', 'area', 'angle', got 'smooth'"},
-    {R"({"objects": [{"transform": {"scale": 0}}]})", "objects[0].transform.scale: expected a positive number, got 0"},
-    {R"({"objects": [{"transform": {"scale": [1, -1, 1]}}]})", "objects[0].transform.scale[1]: expected a positive number, got -1"},
+    {R"({"objects": [{"transform": {"scale": 0}}]})", "objects[0].transform.scale: expected a number in [1e-06, 1e+06], got 0"},
+    {R"({"objects": [{"transform": {"scale": [1, -1, 1]}}]})", "objects[0].transform.scale[1]: expected a number in [1e-06, 1e+06], got -1"},
     // triangle budget, checked before anything is built
     {R"({"objects": [{}, {}, {"mesh": {"stacks": 200000, "slices": 200}}]})",
      "objects[2].mesh.stacks: 200000 stacks x 200 slices would make 80M triangles; the limit is 50M"},
@@ -583,9 +712,9 @@ const Rejected kRejected[] = {
     {R"({"render": {"width": 0}})", "render.width: expected an integer in [1, 16384], got 0"},
     {R"({"render": {"height": 16385}})", "render.height: expected an integer in [1, 16384], got 16385"},
     {R"({"render": {"samples": 3}})", "render.samples: expected one of 1, 2, 4, 8, got 3"},
-    {R"({"render": {"background": [0, -1, 0]}})", "render.background[1]: expected a non-negative number, got -1"},
+    {R"({"render": {"background": [0, -1, 0]}})", "render.background[1]: expected a number in [0, 1e+06], got -1"},
     {R"({"render": {"background": "white"}})", "render.background: expected an array of 3 numbers or \"none\", got \"white\""},
-    {R"({"render": {"exposure": 0}})", "render.exposure: expected a positive number, got 0"},
+    {R"({"render": {"exposure": 0}})", "render.exposure: expected a number in (0, 1e+06], got 0"},
     {R"({"render": {"cull": "front"}})", "render.cull: expected one of 'back', 'none', got 'front'"},
     {R"({"render": {"encoding": "gamma"}})", "render.encoding: expected one of 'srgb', 'linear', got 'gamma'"},
     {R"({"render": {"interpolation": "affine"}})", "render.interpolation: expected one of 'perspective', 'screen', got 'affine'"},
