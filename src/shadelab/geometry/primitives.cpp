@@ -249,8 +249,9 @@ Mesh icosphere(float radius, int subdivisions) {
   return b.take();
 }
 
-Mesh cube(float size) {
+Mesh cube(float size, int subdivisions) {
   SHADELAB_ASSERT(positiveFinite(size), "geometry::cube(): size must be finite and > 0");
+  SHADELAB_ASSERT(subdivisions >= 0, "geometry::cube(): subdivisions must be >= 0");
   const float h = 0.5f * size;
   struct Face {
     glm::vec3 n, t;
@@ -262,16 +263,39 @@ Mesh cube(float size) {
                                           {{0, -1, 0}, {1, 0, 0}},
                                           {{0, 0, 1}, {1, 0, 0}},
                                           {{0, 0, -1}, {-1, 0, 0}}}};
-  const std::array<glm::vec2, 4> corners = {{{-1, -1}, {1, -1}, {1, 1}, {-1, 1}}};
-  MeshBuilder b(24, 12);
+  if (subdivisions == 0) {
+    const std::array<glm::vec2, 4> corners = {{{-1, -1}, {1, -1}, {1, 1}, {-1, 1}}};
+    MeshBuilder b(24, 12);
+    for (const Face& f : faces) {
+      const glm::vec3 bt = glm::cross(f.n, f.t);
+      const std::uint32_t first = b.nextIndex();
+      for (const glm::vec2 c : corners) {
+        b.vertex(h * (f.n + c.x * f.t + c.y * bt), f.n, f.t, 0.5f * (c + 1.0f));
+      }
+      b.triangle(first, first + 1, first + 2);
+      b.triangle(first, first + 2, first + 3);
+    }
+    return b.take();
+  }
+  const auto cells = static_cast<std::uint32_t>(subdivisions) + 1;
+  const std::uint32_t side = cells + 1;
+  MeshBuilder b(6 * std::size_t{side} * side, 12 * std::size_t{cells} * cells);
   for (const Face& f : faces) {
     const glm::vec3 bt = glm::cross(f.n, f.t);
     const std::uint32_t first = b.nextIndex();
-    for (const glm::vec2 c : corners) {
-      b.vertex(h * (f.n + c.x * f.t + c.y * bt), f.n, f.t, 0.5f * (c + 1.0f));
-    }
-    b.triangle(first, first + 1, first + 2);
-    b.triangle(first, first + 2, first + 3);
+    for (std::uint32_t row = 0; row < side; ++row)
+      for (std::uint32_t col = 0; col < side; ++col) {
+        const glm::vec2 uv(static_cast<float>(col) / static_cast<float>(cells),
+                           static_cast<float>(row) / static_cast<float>(cells));
+        const glm::vec2 c = 2.0f * uv - 1.0f;
+        b.vertex(h * (f.n + c.x * f.t + c.y * bt), f.n, f.t, uv);
+      }
+    for (std::uint32_t row = 0; row < cells; ++row)
+      for (std::uint32_t col = 0; col < cells; ++col) {
+        const std::uint32_t c0 = first + row * side + col, c1 = c0 + 1, c2 = c1 + side, c3 = c0 + side;
+        b.triangle(c0, c1, c2);
+        b.triangle(c0, c2, c3);
+      }
   }
   return b.take();
 }

@@ -45,7 +45,10 @@ Mesh icosphere(float radius, int subdivisions);
 // Axis-aligned cube of side `size`: 24 vertices (4 per face, hard edges), 12 triangles.
 // Each face is the quad c0 c1 c2 c3 = (-t-b, +t-b, +t+b, -t+b) (t = tangent, b = cross(n, t))
 // at UV (0,0) (1,0) (1,1) (0,1), split into (c0, c1, c2) and (c0, c2, c3): corners c0 and c2
-// touch two triangles of the face, c1 and c3 one. Face tangents: +X face -Z, -X face +Z,
+// touch two triangles of the face, c1 and c3 one. With `subdivisions` = s > 0 each face is a
+// grid of (s + 1)^2 such quads (same orientation and split; UVs across the face, vertices
+// of a face shared within it): 6 (s + 2)^2 vertices, 12 (s + 1)^2 triangles; the surface and
+// its normals are the same, only lighting evaluated per vertex or per triangle sees more of it. Face tangents: +X face -Z, -X face +Z,
 // +Z face +X, -Z face -X (u to the right seen from outside with y up), +Y and -Y faces +X.
 //
 //        +Y (t +X, v to -Z)
@@ -56,7 +59,7 @@ Mesh icosphere(float radius, int subdivisions);
 //  -X   | +Z  | /
 //       |_____|/
 //        -Y (t +X, v to +Z)
-Mesh cube(float size);
+Mesh cube(float size, int subdivisions = 0);
 
 // Pyramid with a regular `sides`-gon base (sides >= 3; many sides approximate a cone with
 // facets), axis +Y: base corners at distance `radius` from the axis at phi_j = 2 pi j / sides

@@ -211,6 +211,29 @@ TEST(Cube, HardEdgesCountsAndBounds) {
   }
 }
 
+TEST(Cube, SubdividedFacesKeepTheSurfaceNormalsAndTangents) {
+  const Mesh plain = cube(2.0f);
+  const Mesh m = cube(2.0f, 3);  // 4 x 4 quads per face
+  EXPECT_EQ(m.vertexCount(), 6u * 5u * 5u);
+  EXPECT_EQ(m.triangleCount(), 12u * 16u);
+  expectValidPrimitive(m, origin);
+  EXPECT_FLOAT_EQ(area(m), 24.0f);
+  const Bounds b = computeBounds(m);
+  EXPECT_EQ(b.min, glm::vec3(-1.0f));
+  EXPECT_EQ(b.max, glm::vec3(1.0f));
+  for (std::size_t t = 0; t < m.triangleCount(); ++t) {
+    const std::uint32_t* idx = &m.indices[3 * t];
+    const glm::vec3 n = faceNormal(m.positions[idx[0]], m.positions[idx[1]], m.positions[idx[2]]);
+    EXPECT_NEAR(glm::length(n - m.normals[idx[0]]), 0.0f, 1e-6f) << t;
+    EXPECT_NEAR(glm::dot(n, m.positions[idx[0]]), 1.0f, 1e-6f);
+    // The face's tangent is the unsubdivided cube's (one face of 25 vertices after another).
+    EXPECT_EQ(glm::vec3(m.tangents[idx[0]]), glm::vec3(plain.tangents[4 * (idx[0] / 25)]));
+  }
+  // The UVs run across each face: its corners carry the unsubdivided corners' UVs.
+  EXPECT_EQ(m.uvs[0], plain.uvs[0]);
+  EXPECT_EQ(m.uvs[24], plain.uvs[2]);
+}
+
 TEST(Pyramid, FacetsApexAndBase) {
   const float r = 1.0f, h = 2.0f;
   const int sides = 6;

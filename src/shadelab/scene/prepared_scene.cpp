@@ -40,7 +40,7 @@ geometry::Mesh buildPrimitive(const PrimitiveSpec& p) {
   const std::string& k = p.primitive;
   if (k == "uv-sphere") return g::uvSphere(p.radius, p.stacks, p.slices);
   if (k == "icosphere") return g::icosphere(p.radius, p.subdivisions);
-  if (k == "cube") return g::cube(p.size);
+  if (k == "cube") return g::cube(p.size, p.subdivisions);
   if (k == "pyramid") return g::pyramid(p.radius, p.height, p.sides);
   if (k == "cone") return g::cone(p.radius, p.height, p.slices);
   if (k == "cylinder") return g::cylinder(p.radius, p.height, p.slices);
@@ -78,7 +78,7 @@ double triangleEstimate(const PrimitiveSpec& p) {
   auto n = [](int x) { return double(std::max(x, 0)); };
   if (k == "uv-sphere") return 2.0 * n(p.slices) * n(p.stacks - 1);
   if (k == "icosphere") return 20.0 * std::pow(4.0, n(p.subdivisions));
-  if (k == "cube") return 12.0;
+  if (k == "cube") return 12.0 * (n(p.subdivisions) + 1.0) * (n(p.subdivisions) + 1.0);
   if (k == "pyramid") return 2.0 * n(p.sides);
   if (k == "cone") return 2.0 * n(p.slices);
   if (k == "cylinder") return 4.0 * n(p.slices);
@@ -108,7 +108,7 @@ void checkTriangleBudget(const PrimitiveSpec& p, const std::string& context) {
     counts = std::to_string(na) + " " + a;
   };
   if (k == "uv-sphere" || k == "torus") two("stacks", p.stacks, "slices", p.slices);
-  else if (k == "icosphere" || k == "plane") one("subdivisions", p.subdivisions);
+  else if (k == "icosphere" || k == "plane" || k == "cube") one("subdivisions", p.subdivisions);
   else if (k == "pyramid") one("sides", p.sides);
   else one("slices", p.slices);
   throw Error(context + "." + key + ": " + counts + " would make " + humanCount(n) +

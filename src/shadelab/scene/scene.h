@@ -91,7 +91,7 @@ struct PrimitiveSpec {
   float minorRadius = 0.25f; // torus tube radius (radius is the major radius)
   int stacks = 16;
   int slices = 32;
-  int subdivisions = 0;      // icosphere, plane
+  int subdivisions = 0;      // icosphere, plane, cube
   int sides = 4;             // pyramid
 };
 

@@ -52,7 +52,7 @@ Keys lightKeys(int type) {
 Keys primitiveKeys(std::string_view primitive) {
   if (primitive == "uv-sphere") return {"primitive", "radius", "stacks", "slices"};
   if (primitive == "icosphere") return {"primitive", "radius", "subdivisions"};
-  if (primitive == "cube") return {"primitive", "size"};
+  if (primitive == "cube") return {"primitive", "size", "subdivisions"};
   if (primitive == "pyramid") return {"primitive", "radius", "height", "sides"};
   if (primitive == "cone" || primitive == "cylinder") return {"primitive", "radius", "height", "slices"};
   if (primitive == "plane") return {"primitive", "size", "subdivisions"};

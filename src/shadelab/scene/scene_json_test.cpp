@@ -422,7 +422,7 @@ TEST(SceneJson, UnknownKeysSuggestTheClosest) {
                         "'type', 'direction'"));
   EXPECT_THAT(errorOf(R"({"objects": [{"mesh": {"primitive": "cube", "radius": 1}}]})"),
               HasSubstr("s.json: objects[0].mesh.radius: not a parameter of 'cube' (its keys: "
-                        "'primitive', 'size')"));
+                        "'primitive', 'size', 'subdivisions')"));
   EXPECT_THAT(errorOf(R"({"objects": [{"mesh": {"primitive": "torus", "minor_radus": 1}}]})"),
               HasSubstr("did you mean 'minor_radius'?"));
 }

@@ -187,7 +187,7 @@ class Validator {
       atLeast(path + ".sides", p.sides, 3);
     } else if (k == "cone" || k == "cylinder") {
       atLeast(path + ".slices", p.slices, 3);
-    } else if (k == "plane") {
+    } else if (k == "plane" || k == "cube") {
       atLeast(path + ".subdivisions", p.subdivisions, 0);
     } else if (k == "torus") {
       if (!(std::isfinite(p.minorRadius) && p.minorRadius > 0.0f && p.minorRadius < p.radius))
