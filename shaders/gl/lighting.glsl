@@ -1,7 +1,7 @@
 // Uniforms and the per-light loop shared by the stages that light (vertex for gouraud,
 // geometry for flat, fragment for phong). The formulas themselves are in shading/*.glsl.
 
-const int MAX_LIGHTS = 32;  // scene::kMaxLights
+const int MAX_LIGHTS = 64;  // scene::kMaxLights
 uniform PunctualLight u_lights[MAX_LIGHTS];
 uniform int u_lightCount;
 uniform SurfaceMaterial u_material;

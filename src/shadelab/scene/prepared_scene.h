@@ -18,7 +18,7 @@
 
 namespace shadelab::scene {
 
-inline constexpr int kMaxLights = 32;
+inline constexpr int kMaxLights = 64;
 
 // Objects are split per material; imported models may yield several items per object.
 struct DrawItem {

@@ -558,11 +558,11 @@ INSTANTIATE_TEST_SUITE_P(Rules, SceneJsonRejects, ::testing::ValuesIn(kRejected)
 
 TEST(SceneJson, TooManyLights) {
   std::string text = R"({"lights": [)";
-  for (int i = 0; i < 33; ++i) text += std::string(i ? "," : "") + "{}";
+  for (int i = 0; i < 65; ++i) text += std::string(i ? "," : "") + "{}";
   text += "]}";
-  EXPECT_EQ(errorOf(text), "s.json: lights: expected at most 32 lights, got 33");
+  EXPECT_EQ(errorOf(text), "s.json: lights: expected at most 64 lights, got 65");
   text = R"({"lights": [{})";
-  for (int i = 1; i < 32; ++i) text += ",{}";
+  for (int i = 1; i < 64; ++i) text += ",{}";
   text += "]}";
   EXPECT_EQ(errorOf(text), "");
 }
