@@ -35,6 +35,12 @@ struct RenderOptions {
 // Counted by both backends where available (GL: pipeline statistics queries).
 struct RenderStats {
   double frameMilliseconds = 0.0;       // GPU time (GL timer query) or CPU wall time
+  // Renderer::render() as a whole (GL: with the read-back, so the frame is finished): the
+  // wall clock, and the CPU time of every thread of the process (CLOCK_PROCESS_CPUTIME_ID:
+  // the CPU backend's workers, a software GL's rasterizer threads). Where a GPU timer does
+  // not time the work (llvmpipe's measures command recording), these two do.
+  double wallMilliseconds = 0.0;
+  double cpuMilliseconds = 0.0;
   std::uint64_t vertexInvocations = 0;  // shading computations per vertex (gouraud) / vertices transformed
   std::uint64_t fragmentInvocations = 0;
   std::uint64_t trianglesDrawn = 0;     // after culling and clipping

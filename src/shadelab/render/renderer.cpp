@@ -5,6 +5,9 @@
 #include <shadelab/render/gl/context_egl.h>
 #include <shadelab/render/gl/gl_renderer.h>
 
+#include <chrono>
+#include <ctime>
+
 namespace shadelab::render {
 
 std::optional<BackendKind> parseBackend(std::string_view name) {
@@ -32,8 +35,17 @@ RenderResult Renderer::render(const scene::PreparedScene& scene, const RenderOpt
   if (scene.render.shading == scene::Shading::Exact)
     throw Error("shading 'exact' (the ray-cast ground truth) is rendered by `shadelab compare`, not by a rasterizing backend",
                 ErrorKind::Usage);
-  if (options.backend == BackendKind::Cpu) return cpuRenderer().render(scene, options);
-  return glRenderer(options).render(scene);
+  const auto cpuNow = [] {
+    timespec t{};
+    clock_gettime(CLOCK_PROCESS_CPUTIME_ID, &t);
+    return double(t.tv_sec) * 1e3 + double(t.tv_nsec) * 1e-6;
+  };
+  const double cpu0 = cpuNow();
+  const auto wall0 = std::chrono::steady_clock::now();
+  RenderResult r = options.backend == BackendKind::Cpu ? cpuRenderer().render(scene, options) : glRenderer(options).render(scene);
+  r.stats.wallMilliseconds = std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - wall0).count();
+  r.stats.cpuMilliseconds = cpuNow() - cpu0;
+  return r;
 }
 
 gl::GlRenderer& Renderer::glRenderer(const RenderOptions& options) {
