@@ -2,6 +2,7 @@
 
 #include <shadelab/core/color.h>
 #include <shadelab/core/error.h>
+#include <shadelab/lab/flip.h>
 
 #include <glm/common.hpp>
 
@@ -176,7 +177,7 @@ std::vector<float> ssimMap(const Image& a, const Image& b) {
 
 namespace {
 
-double meanOver(const std::vector<float>& map, const Mask& mask) {
+double meanOver(const std::vector<float>& map, const Mask& mask, double empty = 1.0) {
   double s = 0.0;
   std::size_t count = 0;
   for (std::size_t i = 0; i < map.size(); ++i)
@@ -184,7 +185,7 @@ double meanOver(const std::vector<float>& map, const Mask& mask) {
       s += double(map[i]);
       ++count;
     }
-  return count == 0 ? 1.0 : s / double(count);
+  return count == 0 ? empty : s / double(count);
 }
 
 }  // namespace
@@ -224,13 +225,15 @@ Highlight findHighlight(const Image& linear, const Mask& mask) {
 namespace {
 
 RegionMetrics regionMetrics(const Image& refLinear, const Image& testLinear, const Image& refDisplay,
-                            const Image& testDisplay, const std::vector<float>& ssim, const Mask& mask) {
+                            const Image& testDisplay, const std::vector<float>& ssim, const std::vector<float>& flip,
+                            const Mask& mask) {
   RegionMetrics r;
   for (std::size_t i = 0; i < refLinear.pixelCount(); ++i) r.pixels += selected(mask, i) ? 1 : 0;
   r.rmse = rootMeanSquaredError(refDisplay, testDisplay, mask);
   r.psnr = peakSignalToNoise(refDisplay, testDisplay, mask);
   r.maxError = maxAbsError(refDisplay, testDisplay, mask);
   r.ssim = meanOver(ssim, mask);
+  r.flip = meanOver(flip, mask, 0.0);
   const Highlight a = findHighlight(refLinear, mask);
   const Highlight b = findHighlight(testLinear, mask);
   r.peakReference = a.peak;
@@ -251,10 +254,11 @@ Comparison compareImages(const Image& referenceLinear, const Image& testLinear, 
   const Image refDisplay = displayEncoded(referenceLinear, settings);
   const Image testDisplay = displayEncoded(testLinear, settings);
   const std::vector<float> ssim = ssimMap(refDisplay, testDisplay);
+  const std::vector<float> flip = flipMap(refDisplay, testDisplay);
   Comparison c;
-  c.all = regionMetrics(referenceLinear, testLinear, refDisplay, testDisplay, ssim, {});
-  c.interior = regionMetrics(referenceLinear, testLinear, refDisplay, testDisplay, ssim, regions.interior);
-  c.silhouette = regionMetrics(referenceLinear, testLinear, refDisplay, testDisplay, ssim, regions.silhouette);
+  c.all = regionMetrics(referenceLinear, testLinear, refDisplay, testDisplay, ssim, flip, {});
+  c.interior = regionMetrics(referenceLinear, testLinear, refDisplay, testDisplay, ssim, flip, regions.interior);
+  c.silhouette = regionMetrics(referenceLinear, testLinear, refDisplay, testDisplay, ssim, flip, regions.silhouette);
   return c;
 }
 

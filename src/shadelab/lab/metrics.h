@@ -1,4 +1,4 @@
-// Image metrics of a render against its reference: RMSE, PSNR, maximum error, SSIM, the
+// Image metrics of a render against its reference: RMSE, PSNR, maximum error, SSIM, FLIP, the
 // highlight's peak value and position, each over the whole image, the interior and the
 // silhouette band; and the error heat map.
 //
@@ -88,6 +88,7 @@ struct RegionMetrics {
   double psnr = 0.0;       // dB; +infinity when the region matches exactly
   double maxError = 0.0;
   double ssim = 1.0;
+  double flip = 0.0;       // mean LDR-FLIP (flip.h); NaN where unknown (results of older versions)
   double peakReference = 0.0;  // linear luminance
   double peakTest = 0.0;
   double peakError = 0.0;      // (test - reference) / reference; 0 without a highlight
@@ -101,6 +102,7 @@ struct Comparison {
 };
 
 // Every metric of `test` against `reference` (both linear, as the renderers return them).
+// FLIP reads the display-encoded images as sRGB.
 Comparison compareImages(const Image& referenceLinear, const Image& testLinear, const Regions& regions,
                          const scene::RenderSettings& settings);
 

@@ -3,6 +3,7 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <random>
 
 namespace shadelab::lab {
 namespace {
@@ -88,6 +89,50 @@ TEST(Metrics, ShiftedEdgeErrorsLieInTheSilhouetteBand) {
   EXPECT_NEAR(structuralSimilarity(ref, test, far), 1.0, 1e-9);
   EXPECT_LT(structuralSimilarity(ref, test), 1.0);
   EXPECT_EQ(structuralSimilarity(ref, test, Mask(std::size_t(n * n), 0)), 1.0);  // empty region
+}
+
+// SSIM map against a direct evaluation of Wang et al.'s eq. 13 at every pixel: the 11x11
+// Gaussian window (sigma 1.5) summed over the pixels inside the image and renormalized,
+// means, variances and covariance in double precision, luma with Rec. 709 weights.
+TEST(Metrics, SsimMapMatchesADirectEvaluationOfTheDefinition) {
+  const int w = 23, h = 17;
+  Image a(w, h), b(w, h);
+  std::mt19937 rng(11);
+  std::uniform_real_distribution<float> u(0.0f, 1.0f);
+  for (std::size_t i = 0; i < a.pixelCount(); ++i) {
+    a.pixels()[i] = glm::vec4(u(rng), u(rng), u(rng), 1.0f);
+    b.pixels()[i] = glm::vec4(glm::clamp(glm::vec3(a.pixels()[i]) + 0.2f * (u(rng) - 0.5f), 0.0f, 1.0f), 1.0f);
+  }
+  const auto luma = [](const Image& img, int x, int y) {
+    const glm::vec4 p = img.at(x, y);
+    return 0.2126 * p.x + 0.7152 * p.y + 0.0722 * p.z;
+  };
+  const std::vector<float> map = ssimMap(a, b);
+  double meanDirect = 0.0;
+  for (int y = 0; y < h; ++y)
+    for (int x = 0; x < w; ++x) {
+      double sw = 0, mx = 0, my = 0, xx = 0, yy = 0, xy = 0;
+      for (int j = -5; j <= 5; ++j)
+        for (int i = -5; i <= 5; ++i) {
+          if (x + i < 0 || y + j < 0 || x + i >= w || y + j >= h) continue;
+          const double g = std::exp(-(i * i + j * j) / (2.0 * 1.5 * 1.5));
+          const double p = luma(a, x + i, y + j), q = luma(b, x + i, y + j);
+          sw += g;
+          mx += g * p;
+          my += g * q;
+          xx += g * p * p;
+          yy += g * q * q;
+          xy += g * p * q;
+        }
+      mx /= sw, my /= sw, xx /= sw, yy /= sw, xy /= sw;
+      const double c1 = 1e-4, c2 = 9e-4;
+      const double s = (2 * mx * my + c1) * (2 * (xy - mx * my) + c2) /
+                       ((mx * mx + my * my + c1) * ((xx - mx * mx) + (yy - my * my) + c2));
+      EXPECT_NEAR(map[std::size_t(y * w + x)], s, 2e-6) << x << "," << y;
+      meanDirect += s;
+    }
+  EXPECT_NEAR(structuralSimilarity(a, b), meanDirect / double(w * h), 1e-6);
+  EXPECT_LT(structuralSimilarity(a, b), 0.99);  // visibly below 1 for noise of this size
 }
 
 TEST(Metrics, BandRadiusIsEuclideanAndMixedPixelsAreEdges) {
