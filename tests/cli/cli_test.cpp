@@ -195,3 +195,27 @@ TEST(Cli, NoOpenGLExitsFourAndSaysWhatWasTried) {
 
 }  // namespace
 }  // namespace shadelab
+
+namespace shadelab {
+namespace {
+
+TEST(Cli, CompareSweepsSayWhatTheyNeed) {
+  test::TempDir dir;
+  const std::string out = (dir / "report").string();
+  const auto environment = test::runShadelab("compare --sweep environment -o '" + out + "'");
+  EXPECT_EQ(environment.exitCode, 2);
+  EXPECT_THAT(environment.output, HasSubstr("--sweep environment: needs environment (image-based) lighting"));
+  const auto lights = test::runShadelab("compare --lights 4 -o '" + out + "'");
+  EXPECT_EQ(lights.exitCode, 2);
+  EXPECT_THAT(lights.output, HasSubstr("--lights: only for --sweep lights"));
+  const auto mesh = test::runShadelab("compare '" + std::string(SHADELAB_TEST_DATA_DIR) + "/meshes/ellipsoid.obj' -o '" + out + "'");
+  EXPECT_EQ(mesh.exitCode, 2);
+  EXPECT_THAT(mesh.output, HasSubstr("only --sweep normals measures meshes"));
+  const auto filter = test::runShadelab("compare --sweep shadows --filters pcf4 -o '" + out + "'");
+  EXPECT_EQ(filter.exitCode, 2);
+  EXPECT_THAT(filter.output, HasSubstr("--filters: unknown 'pcf4'"));
+  EXPECT_FALSE(fs::exists(out));
+}
+
+}  // namespace
+}  // namespace shadelab

@@ -2,6 +2,8 @@
 
 #include <shadelab/app/scene_input.h>
 #include <shadelab/core/error.h>
+#include <shadelab/import/model_library.h>
+#include <shadelab/lab/normal_sweep.h>
 #include <shadelab/lab/report.h>
 #include <shadelab/lab/sweep.h>
 #include <shadelab/render/gl/context_egl.h>
@@ -16,8 +18,11 @@
 #include <cstdlib>
 #include <ctime>
 #include <filesystem>
+#include <fstream>
+#include <map>
 #include <memory>
 #include <sstream>
+#include <thread>
 
 namespace shadelab::app {
 
@@ -26,28 +31,37 @@ namespace fs = std::filesystem;
 namespace {
 
 struct CompareFlags {
-  std::string scene;
+  std::string sweep = "shading";
+  std::vector<std::string> scenes;
   std::string output;
-  std::vector<std::string> shadings{"flat", "gouraud", "phong"};
-  std::vector<std::string> models{"phong", "blinn-phong"};
-  std::vector<std::string> materials;
-  std::vector<std::string> interpolations{"perspective"};
-  std::vector<std::string> backends{"gl", "cpu"};
-  std::vector<std::string> normals{"analytic"};
-  int tessellation = 8;
-  std::uint64_t minTriangles = 20;
-  std::uint64_t maxTriangles = 2'000'000;
+  std::vector<std::string> shadings, models, materials, interpolations, backends, normals;
+  int tessellation = 0;
+  std::uint64_t minTriangles = 0, maxTriangles = 0;
+  std::vector<std::string> filters, biases;
+  std::vector<int> mapSizes, lights;
+  std::vector<float> creases;
+  int lightSamples = 16;
   int size = 256;
   int samples = 1;
   int repeats = 3;
   int threads = 0;
   std::string eglPlatform = "auto";
+  // The options whose defaults depend on the sweep, to tell given from default.
+  std::map<std::string, CLI::Option*> options;
+  bool given(const std::string& name) const { return options.at(name)->count() > 0; }
 };
 
 std::string joined(const std::vector<std::string>& v) {
   std::string s;
   for (const std::string& x : v) s += (s.empty() ? "" : ",") + x;
   return s;
+}
+
+template <typename T>
+std::string joinedNumbers(const std::vector<T>& v) {
+  std::ostringstream s;
+  for (std::size_t i = 0; i < v.size(); ++i) s << (i ? "," : "") << v[i];
+  return s.str();
 }
 
 template <typename T, typename Parse>
@@ -62,33 +76,71 @@ std::vector<T> parseList(const std::vector<std::string>& values, const char* fla
 }
 
 lab::SweepConfig configFrom(const CompareFlags& f) {
-  lab::SweepConfig c;
-  if (f.scene.empty()) {
-    c.subjects = lab::defaultSubjects();
-  } else {
-    std::string name = fs::path(f.scene).stem().string();
-    c.subjects = {{name.empty() ? "scene" : name, loadSceneInput(f.scene)}};
+  const auto kind = lab::parseSweepKind(f.sweep);
+  if (!kind) throw Error("--sweep: unknown '" + f.sweep + "'; expected shading, shadows, lights, normals or environment", ErrorKind::Usage);
+  lab::SweepConfig c = lab::defaultSweep(*kind);
+  const auto only = [&](const char* flag, lab::SweepKind k) {
+    if (f.given(flag) && c.kind != k)
+      throw Error(std::string(flag) + ": only for --sweep " + std::string(lab::toString(k)), ErrorKind::Usage);
+  };
+  only("--filters", lab::SweepKind::Shadows);
+  only("--map-sizes", lab::SweepKind::Shadows);
+  only("--biases", lab::SweepKind::Shadows);
+  only("--light-samples", lab::SweepKind::Shadows);
+  only("--lights", lab::SweepKind::Lights);
+  only("--crease", lab::SweepKind::Normals);
+  if (!f.scenes.empty()) {
+    const std::vector<lab::Subject> builtIn = c.subjects;
+    c.subjects.clear();
+    for (const std::string& path : f.scenes) {
+      // A built-in subject of the sweep by its name ("sphere", "cube", ...).
+      const auto named = std::find_if(builtIn.begin(), builtIn.end(), [&](const lab::Subject& s) { return s.name == path; });
+      if (named != builtIn.end() && !fs::exists(path)) {
+        c.subjects.push_back(*named);
+        continue;
+      }
+      if (import::isModelFile(path)) {
+        if (c.kind != lab::SweepKind::Normals)
+          throw Error("'" + path + "': a mesh file has no exact surface to compare with; only --sweep normals measures "
+                      "meshes (against their finest tessellation)", ErrorKind::Usage);
+        c.subjects.push_back(lab::meshSubject(path));
+        continue;
+      }
+      const std::string name = fs::path(path).stem().string();
+      c.subjects.push_back({name.empty() ? "scene" : name, loadSceneInput(path), {}, nullptr});
+    }
   }
-  c.shadings = parseList<scene::Shading>(f.shadings, "--shading", [](const std::string& s) {
-    const auto v = scene::parseShading(s);
-    return v && *v != scene::Shading::Exact ? v : std::nullopt;
-  }, "flat, gouraud or phong");
-  c.models = parseList<int>(f.models, "--models", [](const std::string& s) { return shading::parseModel(s); },
-                            "lambert, phong, blinn-phong, blinn-phong-normalized, cook-torrance, ward, "
-                            "ashikhmin-shirley, kajiya-kay or oren-nayar");
-  c.materials = f.materials;
-  c.interpolations = parseList<scene::Interpolation>(f.interpolations, "--interpolation",
-                                                     [](const std::string& s) { return scene::parseInterpolation(s); },
-                                                     "perspective or screen");
-  c.backends = parseList<render::BackendKind>(f.backends, "--backends",
-                                              [](const std::string& s) { return render::parseBackend(s); }, "gl or cpu");
-  c.normals = parseList<scene::NormalMode>(f.normals, "--normals", [](const std::string& s) {
-    const auto v = scene::parseNormalMode(s);
-    return v && *v != scene::NormalMode::Face ? v : std::nullopt;
-  }, "analytic, mean, area or angle");
-  c.tessellationLevels = f.tessellation;
-  c.minTriangles = f.minTriangles;
-  c.maxTriangles = f.maxTriangles;
+  if (f.given("--shading"))
+    c.shadings = parseList<scene::Shading>(f.shadings, "--shading", [](const std::string& s) {
+      const auto v = scene::parseShading(s);
+      return v && *v != scene::Shading::Exact ? v : std::nullopt;
+    }, "flat, gouraud or phong");
+  if (f.given("--models"))
+    c.models = parseList<int>(f.models, "--models", [](const std::string& s) { return shading::parseModel(s); },
+                              "lambert, phong, blinn-phong, blinn-phong-normalized, cook-torrance, ward, "
+                              "ashikhmin-shirley, kajiya-kay or oren-nayar");
+  if (f.given("--materials")) c.materials = f.materials;
+  if (f.given("--interpolation"))
+    c.interpolations = parseList<scene::Interpolation>(f.interpolations, "--interpolation",
+                                                       [](const std::string& s) { return scene::parseInterpolation(s); },
+                                                       "perspective or screen");
+  if (f.given("--backends"))
+    c.backends = parseList<render::BackendKind>(f.backends, "--backends",
+                                                [](const std::string& s) { return render::parseBackend(s); }, "gl or cpu");
+  if (f.given("--normals"))
+    c.normals = parseList<scene::NormalMode>(f.normals, "--normals", [](const std::string& s) {
+      const auto v = scene::parseNormalMode(s);
+      return v && *v != scene::NormalMode::Face ? v : std::nullopt;
+    }, "analytic, mean, area or angle");
+  if (f.given("--tessellation")) c.tessellationLevels = f.tessellation;
+  if (f.given("--min-triangles")) c.minTriangles = f.minTriangles;
+  if (f.given("--max-triangles")) c.maxTriangles = f.maxTriangles;
+  if (f.given("--filters")) c.shadowFilters = f.filters;
+  if (f.given("--map-sizes")) c.shadowMapSizes = f.mapSizes;
+  if (f.given("--biases")) c.shadowBiases = f.biases;
+  if (f.given("--light-samples")) c.shadowLightSamples = f.lightSamples;
+  if (f.given("--lights")) c.lightCounts = f.lights;
+  if (f.given("--crease")) c.creaseAngles = f.creases;
   c.size = f.size;
   c.samples = f.samples;
   c.timingRepeats = f.repeats;
@@ -98,17 +150,44 @@ lab::SweepConfig configFrom(const CompareFlags& f) {
   return c;
 }
 
-std::string commandLine(const CompareFlags& f) {
+// The command with every setting the sweep used.
+std::string commandLine(const CompareFlags& f, const lab::SweepConfig& c) {
   std::ostringstream s;
-  s << "shadelab compare";
-  if (!f.scene.empty()) s << " " << f.scene;
-  s << " -o " << f.output << " --shading " << joined(f.shadings) << " --models " << joined(f.models);
-  if (!f.materials.empty()) s << " --materials " << joined(f.materials);
-  s << " --interpolation " << joined(f.interpolations) << " --normals " << joined(f.normals) << " --backends "
-    << joined(f.backends) << " --tessellation " << f.tessellation << " --min-triangles " << f.minTriangles
-    << " --max-triangles " << f.maxTriangles << " --size " << f.size << " --samples " << f.samples << " --repeats "
-    << f.repeats;
+  s << "shadelab compare --sweep " << lab::toString(c.kind);
+  for (const std::string& scene : f.scenes) s << " " << scene;
+  std::vector<std::string> shadings, models, interpolations, normals, backends;
+  for (scene::Shading x : c.shadings) shadings.emplace_back(scene::toString(x));
+  for (int x : c.models) models.emplace_back(shading::modelName(x));
+  for (scene::Interpolation x : c.interpolations) interpolations.emplace_back(scene::toString(x));
+  for (scene::NormalMode x : c.normals) normals.emplace_back(scene::toString(x));
+  for (render::BackendKind x : c.backends) backends.emplace_back(render::toString(x));
+  s << " -o " << f.output << " --shading " << joined(shadings);
+  if (!models.empty()) s << " --models " << joined(models);
+  if (!c.materials.empty()) s << " --materials " << joined(c.materials);
+  s << " --interpolation " << joined(interpolations) << " --normals " << joined(normals) << " --backends " << joined(backends)
+    << " --tessellation " << c.tessellationLevels << " --min-triangles " << c.minTriangles << " --max-triangles "
+    << c.maxTriangles;
+  if (c.kind == lab::SweepKind::Shadows)
+    s << " --filters " << joined(c.shadowFilters) << " --map-sizes " << joinedNumbers(c.shadowMapSizes) << " --biases "
+      << joined(c.shadowBiases) << " --light-samples " << c.shadowLightSamples;
+  if (c.kind == lab::SweepKind::Lights) s << " --lights " << joinedNumbers(c.lightCounts);
+  if (c.kind == lab::SweepKind::Normals) s << " --crease " << joinedNumbers(c.creaseAngles);
+  s << " --size " << c.size << " --samples " << c.samples << " --repeats " << c.timingRepeats;
   return s.str();
+}
+
+// "Intel(R) Xeon(R) ... , 2 threads": the CPU model from /proc/cpuinfo where there is one.
+std::string machineDescription() {
+  std::ifstream in("/proc/cpuinfo");
+  std::string model;
+  for (std::string line; std::getline(in, line);)
+    if (line.rfind("model name", 0) == 0) {
+      const std::size_t colon = line.find(':');
+      if (colon != std::string::npos) model = line.substr(colon + 2);
+      break;
+    }
+  const unsigned threads = std::thread::hardware_concurrency();
+  return (model.empty() ? "unknown CPU" : model) + ", " + std::to_string(threads) + " hardware thread" + (threads == 1 ? "" : "s");
 }
 
 std::string duration(double seconds) {
@@ -178,22 +257,37 @@ std::string utcNow() {
 void addCompareCommand(CLI::App& app) {
   auto* cmd = app.add_subcommand(
       "compare",
-      "Sweep shading x model x tessellation x material x interpolation x normals x backend against the exact "
-      "ray-cast ground truth; write a report folder (index.html, results.csv, results.json)");
+      "Measure real-time approximations against their exact references (--sweep shading, shadows, lights or "
+      "normals); write a report folder (index.html, report.md, results.csv, results.json)");
   auto f = std::make_shared<CompareFlags>();
-  cmd->add_option("scene", f->scene,
-                  "Scene file (.json) of analytic primitives; omitted: the thesis's sphere and cube, swept apart");
+  cmd->add_option("--sweep", f->sweep, "What to sweep: shading (flat/gouraud/phong x models x tessellation, the default), "
+                                       "shadows (filters x map sizes x bias), lights (1 to 64 lights), normals (weighting x "
+                                       "crease angle, also on meshes from files), environment (needs image-based lighting)")
+      ->check(CLI::IsMember({"shading", "shadows", "lights", "normals", "environment"}))
+      ->capture_default_str();
+  cmd->add_option("scenes", f->scenes,
+                  "Scene files (.json) of analytic primitives; for --sweep normals also mesh files (.obj, .gltf, .glb); "
+                  "or the names of the sweep's own subjects (sphere, cube; normals: cylinder too). Omitted: the "
+                  "sweep's own subjects (docs/lab.md)");
   cmd->add_option("-o,--output", f->output, "Report folder (created; a rerun into it resumes)")->required();
-  cmd->add_option("--shading", f->shadings, "Shading frequencies: flat, gouraud, phong")->delimiter(',')->capture_default_str();
-  cmd->add_option("--models", f->models, "Reflection models (see `shadelab render --help`)")->delimiter(',')->capture_default_str();
-  cmd->add_option("--materials", f->materials, "Materials (scene materials or presets); default: each object's own")
-      ->delimiter(',');
-  cmd->add_option("--interpolation", f->interpolations, "perspective, screen")->delimiter(',')->capture_default_str();
-  cmd->add_option("--normals", f->normals, "Vertex normals: analytic, mean, area, angle")->delimiter(',')->capture_default_str();
-  cmd->add_option("--backends", f->backends, "gl, cpu")->delimiter(',')->capture_default_str();
-  cmd->add_option("--tessellation", f->tessellation, "Tessellation levels, geometrically spaced")->capture_default_str();
-  cmd->add_option("--min-triangles", f->minTriangles, "Triangles at the coarsest level")->capture_default_str();
-  cmd->add_option("--max-triangles", f->maxTriangles, "Triangles at the finest level")->capture_default_str();
+  const auto sweepDefault = [&](const std::string& name, CLI::Option* o) { f->options[name] = o; };
+  sweepDefault("--shading", cmd->add_option("--shading", f->shadings, "Shading frequencies: flat, gouraud, phong (default: per sweep)")->delimiter(','));
+  sweepDefault("--models", cmd->add_option("--models", f->models, "Reflection models (see `shadelab render --help`; default: per sweep)")->delimiter(','));
+  sweepDefault("--materials", cmd->add_option("--materials", f->materials, "Materials (scene materials or presets); default: each object's own")
+      ->delimiter(','));
+  sweepDefault("--interpolation", cmd->add_option("--interpolation", f->interpolations, "perspective, screen (default perspective)")->delimiter(','));
+  sweepDefault("--normals", cmd->add_option("--normals", f->normals, "Vertex normals: analytic, mean, area, angle (default: per sweep)")->delimiter(','));
+  sweepDefault("--backends", cmd->add_option("--backends", f->backends, "gl, cpu (default: both; normals: cpu)")->delimiter(','));
+  sweepDefault("--tessellation", cmd->add_option("--tessellation", f->tessellation, "Tessellation levels, geometrically spaced (default: per sweep)"));
+  sweepDefault("--min-triangles", cmd->add_option("--min-triangles", f->minTriangles, "Triangles at the coarsest level (default: per sweep)"));
+  sweepDefault("--max-triangles", cmd->add_option("--max-triangles", f->maxTriangles, "Triangles at the finest level (default: per sweep)"));
+  sweepDefault("--filters", cmd->add_option("--filters", f->filters, "shadows: hard, pcf<N> (N odd), pcss (default hard,pcf3,pcf7,pcss)")->delimiter(','));
+  sweepDefault("--map-sizes", cmd->add_option("--map-sizes", f->mapSizes, "shadows: texels per side (default 256,512,1024,2048)")->delimiter(','));
+  sweepDefault("--biases", cmd->add_option("--biases", f->biases, "shadows: none, constant, default, large (default: all four)")->delimiter(','));
+  sweepDefault("--light-samples", cmd->add_option("--light-samples", f->lightSamples, "shadows: the exact shadow casts this squared rays to the area light")
+      ->capture_default_str());
+  sweepDefault("--lights", cmd->add_option("--lights", f->lights, "lights: light counts (default 1,2,4,8,16,32,64)")->delimiter(','));
+  sweepDefault("--crease", cmd->add_option("--crease", f->creases, "normals: crease angles in degrees (default 180,60,30)")->delimiter(','));
   cmd->add_option("--size", f->size, "Longer image side in pixels")->capture_default_str();
   cmd->add_option("--samples", f->samples, "MSAA samples per pixel (1, 2, 4, 8), also of the reference")->capture_default_str();
   cmd->add_option("--repeats", f->repeats, "Timed frames per cell after the first (median reported)")->capture_default_str();
@@ -205,7 +299,8 @@ void addCompareCommand(CLI::App& app) {
     const lab::SweepConfig config = configFrom(*f);
     const fs::path dir = f->output;
     lab::ReportInfo info;
-    info.commandLine = commandLine(*f);
+    info.commandLine = commandLine(*f, config);
+    info.machine = machineDescription();
     if (std::find(config.backends.begin(), config.backends.end(), render::BackendKind::Gl) != config.backends.end())
       info.glRenderer = render::gl::HeadlessContext::create(config.eglPlatform)->info().glRenderer;  // fails early without GL
     lab::SweepOutcome outcome;
@@ -221,7 +316,7 @@ void addCompareCommand(CLI::App& app) {
     info.complete = !outcome.interrupted;
     if (!outcome.results.empty()) {
       lab::writeReport(dir, config, outcome.results, info);
-      std::fputs(lab::summaryTable(config, outcome.results).c_str(), stdout);
+      std::fputs(lab::summaryTable(config, outcome.results, info).c_str(), stdout);
     }
     std::fflush(stdout);
     if (outcome.interrupted) {

@@ -401,3 +401,16 @@ render::RenderResult renderExact(const scene::PreparedScene& scene, int threads)
 }
 
 }  // namespace shadelab::lab
+
+namespace shadelab::lab {
+
+std::optional<SurfaceHit> primaryHit(const scene::PreparedScene& scene, double xWindow, double yWindow) {
+  const glm::dmat4 worldFromClip = glm::inverse(glm::dmat4(scene.clipFromWorld));
+  const double xn = 2.0 * xWindow / double(scene.render.width) - 1.0;
+  const double yn = 2.0 * yWindow / double(scene.render.height) - 1.0;
+  const glm::dvec4 n = worldFromClip * glm::dvec4(xn, yn, -1.0, 1.0), f = worldFromClip * glm::dvec4(xn, yn, 1.0, 1.0);
+  const glm::dvec3 nearPoint = glm::dvec3(n) / n.w, farPoint = glm::dvec3(f) / f.w;
+  return intersectScene(scene, nearPoint, farPoint - nearPoint, 0.0, 1.0);
+}
+
+}  // namespace shadelab::lab

@@ -69,3 +69,12 @@ render::RenderResult renderExact(const scene::PreparedScene& scene, int threads)
 void checkExactSupported(const scene::PreparedScene& scene);
 
 }  // namespace shadelab::lab
+
+namespace shadelab::lab {
+
+// The surface the camera sees through GL window point (xWindow, yWindow) (pixel (x, r) of
+// the image, row 0 at the top, has its centre at (x + 0.5, H - 0.5 - r)): the ray and the
+// culling renderExact uses; nullopt where it sees the background.
+std::optional<SurfaceHit> primaryHit(const scene::PreparedScene& scene, double xWindow, double yWindow);
+
+}  // namespace shadelab::lab

@@ -2,21 +2,21 @@
 
 #include <shadelab/core/error.h>
 #include <shadelab/core/image_io.h>
-#include <shadelab/lab/exact.h>
+#include <shadelab/lab/shadow_sweep.h>
+#include <shadelab/lab/sweep_plan.h>
 #include <shadelab/scene/default_scene.h>
 #include <shadelab/scene/prepared_scene.h>
-#include <shadelab/scene/presets.h>
 #include <shadelab/scene/scene_json.h>
 
 #include <nlohmann/json.hpp>
 
 #include <algorithm>
-#include <cctype>
 #include <chrono>
 #include <cmath>
 #include <csignal>
 #include <cstdio>
 #include <fstream>
+#include <limits>
 #include <map>
 #include <set>
 #include <sstream>
@@ -26,12 +26,115 @@ namespace shadelab::lab {
 namespace fs = std::filesystem;
 using nlohmann::json;
 
-// ---- configuration ---------------------------------------------------------------------
+// ---- kinds and configuration -----------------------------------------------------------
 
-std::vector<Subject> defaultSubjects() { return {{"sphere", scene::sphereScene()}, {"cube", scene::cubeScene()}}; }
+namespace {
+
+constexpr std::string_view kKindNames[] = {"shading", "shadows", "lights", "normals", "environment"};
+
+[[noreturn]] void usage(const std::string& what) { throw Error("compare: " + what, ErrorKind::Usage); }
+
+[[noreturn]] void noEnvironment() {
+  usage("--sweep environment: needs environment (image-based) lighting, which this version of shadelab does not "
+        "have; the sweeps it has are shading, shadows, lights and normals");
+}
+
+}  // namespace
+
+std::optional<SweepKind> parseSweepKind(std::string_view name) {
+  for (std::size_t i = 0; i < std::size(kKindNames); ++i)
+    if (name == kKindNames[i]) return SweepKind(i);
+  return std::nullopt;
+}
+
+std::string_view toString(SweepKind kind) { return kKindNames[std::size_t(kind)]; }
+
+std::vector<std::string_view> sweepKindNames() { return {std::begin(kKindNames), std::end(kKindNames)}; }
+
+namespace {
+
+// The cube's scene with a cylinder in its place: hard rims beside a smooth side, for crease angles.
+Subject cylinderSubject() {
+  scene::Scene s = scene::cubeScene();
+  scene::PrimitiveSpec p;
+  p.primitive = "cylinder";
+  p.radius = 0.8f;
+  p.height = 1.6f;
+  s.objects.at(0).name = "cylinder";
+  s.objects.at(0).mesh = p;
+  return {"cylinder", s, {}, nullptr};
+}
+
+}  // namespace
+
+std::vector<Subject> defaultSubjects() { return {{"sphere", scene::sphereScene(), {}, nullptr}, {"cube", scene::cubeScene(), {}, nullptr}}; }
+
+bool isShadowFilterName(std::string_view name) {
+  if (name == "hard" || name == "pcss") return true;
+  if (name.size() < 4 || name.substr(0, 3) != "pcf") return false;
+  const std::string digits(name.substr(3));
+  if (digits.empty() || digits.size() > 2 || !std::all_of(digits.begin(), digits.end(), ::isdigit)) return false;
+  const int n = std::stoi(digits);
+  return n >= 1 && n <= 15 && n % 2 == 1;
+}
+
+bool isShadowBiasName(std::string_view name) {
+  return name == "none" || name == "constant" || name == "default" || name == "large";
+}
+
+void applyShadowVariant(scene::ShadowSettings& s, std::string_view filter, int mapSize, std::string_view bias) {
+  SHADELAB_ASSERT(isShadowFilterName(filter) && isShadowBiasName(bias), "lab::applyShadowVariant(): unknown name");
+  const scene::ShadowSettings defaults;
+  if (filter == "hard") s.filter = scene::ShadowFilter::Hard;
+  else if (filter == "pcss") s.filter = scene::ShadowFilter::Pcss;
+  else {
+    s.filter = scene::ShadowFilter::Pcf;
+    s.pcfSize = std::stoi(std::string(filter.substr(3)));
+  }
+  s.mapSize = mapSize;
+  s.bias = bias == "none" ? 0.0f : bias == "large" ? 10.0f * defaults.bias : defaults.bias;
+  s.slopeBias = bias == "none" || bias == "constant" ? 0.0f : bias == "large" ? 2.0f * defaults.slopeBias : defaults.slopeBias;
+  s.normalOffset =
+      bias == "none" || bias == "constant" ? 0.0f : bias == "large" ? 2.0f * defaults.normalOffset : defaults.normalOffset;
+}
+
+SweepConfig defaultSweep(SweepKind kind) {
+  SweepConfig c;
+  c.kind = kind;
+  switch (kind) {
+    case SweepKind::Shading: c.subjects = defaultSubjects(); break;
+    case SweepKind::Shadows:
+      c.subjects = shadowSubjects();
+      c.shadings = {scene::Shading::Phong};
+      c.models = {};
+      c.tessellationLevels = 1;
+      c.minTriangles = c.maxTriangles = 20'000;
+      break;
+    case SweepKind::Lights:
+      c.subjects = {defaultSubjects()[0]};
+      c.models = {shading::MODEL_BLINN_PHONG};
+      c.tessellationLevels = 3;
+      c.minTriangles = 500;
+      c.maxTriangles = 100'000;
+      break;
+    case SweepKind::Normals:
+      c.subjects = defaultSubjects();
+      c.subjects.push_back(cylinderSubject());
+      c.shadings = {scene::Shading::Gouraud, scene::Shading::Phong};
+      c.models = {shading::MODEL_BLINN_PHONG};
+      c.normals = {scene::NormalMode::Analytic, scene::NormalMode::Mean, scene::NormalMode::Area, scene::NormalMode::Angle};
+      c.backends = {render::BackendKind::Cpu};
+      c.tessellationLevels = 6;
+      c.minTriangles = 20;
+      c.maxTriangles = 100'000;
+      break;
+    case SweepKind::Environment: noEnvironment();
+  }
+  return c;
+}
 
 void validateSweep(const SweepConfig& c) {
-  const auto usage = [](const std::string& what) { throw Error("compare: " + what, ErrorKind::Usage); };
+  if (c.kind == SweepKind::Environment) noEnvironment();
   if (c.subjects.empty()) usage("no scene to sweep");
   if (c.shadings.empty() || c.interpolations.empty() || c.normals.empty() || c.backends.empty())
     usage("--shading, --interpolation, --normals and --backends each need at least one value");
@@ -47,6 +150,35 @@ void validateSweep(const SweepConfig& c) {
   std::set<std::string> names;
   for (const Subject& s : c.subjects)
     if (!names.insert(s.name).second) usage("two scenes are called '" + s.name + "'");
+  for (const Subject& s : c.subjects)
+    if (!s.meshFile.empty() && c.kind != SweepKind::Normals)
+      usage("'" + s.meshFile.string() + "': a mesh file has no exact surface; only --sweep normals measures meshes "
+            "(against their finest tessellation)");
+  if (c.kind == SweepKind::Shadows) {
+    if (c.shadowFilters.empty() || c.shadowMapSizes.empty() || c.shadowBiases.empty())
+      usage("--filters, --map-sizes and --biases each need at least one value");
+    for (const std::string& f : c.shadowFilters)
+      if (!isShadowFilterName(f)) usage("--filters: unknown '" + f + "'; expected hard, pcf<N> (N odd, 1 to 15) or pcss");
+    for (const std::string& b : c.shadowBiases)
+      if (!isShadowBiasName(b)) usage("--biases: unknown '" + b + "'; expected none, constant, default or large");
+    for (int m : c.shadowMapSizes)
+      if (m < 16 || m > 8192) usage("--map-sizes: expected 16 to 8192 texels, got " + std::to_string(m));
+    if (c.samples != 1) usage("--sweep shadows: measures visibility per pixel centre; use --samples 1");
+    if (c.shadowLightSamples < 1 || c.shadowLightSamples > 64) usage("--light-samples: expected 1 to 64");
+  }
+  if (c.kind == SweepKind::Lights) {
+    if (c.lightCounts.empty()) usage("--lights: expected at least one count");
+    for (int n : c.lightCounts)
+      if (n < 1 || n > scene::kMaxLights)
+        usage("--lights: expected 1 to " + std::to_string(scene::kMaxLights) + " lights, got " + std::to_string(n));
+  }
+  if (c.kind == SweepKind::Normals) {
+    if (c.creaseAngles.empty()) usage("--crease: expected at least one angle");
+    for (float a : c.creaseAngles)
+      if (!(a >= 0.0f && a <= 180.0f)) usage("--crease: expected angles from 0 to 180 degrees");
+    for (scene::NormalMode n : c.normals)
+      if (n == scene::NormalMode::Face) usage("--normals: 'face' is flat shading's; expected analytic, mean, area or angle");
+  }
 }
 
 // ---- tessellation ----------------------------------------------------------------------
@@ -55,7 +187,7 @@ namespace {
 
 bool tessellable(const scene::PrimitiveSpec& p) {
   return p.primitive == "uv-sphere" || p.primitive == "icosphere" || p.primitive == "cylinder" ||
-         p.primitive == "cone" || p.primitive == "torus" || p.primitive == "plane";
+         p.primitive == "cone" || p.primitive == "torus" || p.primitive == "plane" || p.primitive == "cube";
 }
 
 // The candidate whose count is closest to `target` in ratio.
@@ -94,8 +226,15 @@ void retessellate(scene::PrimitiveSpec& p, double target) {
     p.slices = int(2 * m);  // major segments
   } else if (p.primitive == "plane") {
     p.subdivisions = int(std::max<long long>(0, around(std::sqrt(target / 2.0)) - 1));
+  } else if (p.primitive == "cube") {
+    // 12 (s + 1)^2 triangles.
+    const long long s0 = std::max<long long>(0, around(std::sqrt(target / 12.0)) - 1);
+    p.subdivisions = int(closestInRatio(std::max<long long>(0, s0 - 1), s0 + 1, target,
+                                        [](long long k) { return 12 * (k + 1) * (k + 1); }));
   }
 }
+
+}  // namespace
 
 std::uint64_t sceneTriangles(const scene::Scene& s) {
   std::uint64_t n = 0;
@@ -103,8 +242,6 @@ std::uint64_t sceneTriangles(const scene::Scene& s) {
     if (const auto* p = std::get_if<scene::PrimitiveSpec>(&o.mesh)) n += scene::primitiveTriangleCount(*p);
   return n;
 }
-
-}  // namespace
 
 std::vector<std::uint64_t> tessellationTargets(std::uint64_t minTriangles, std::uint64_t maxTriangles, int levels) {
   SHADELAB_ASSERT(levels >= 1 && minTriangles >= 1 && minTriangles <= maxTriangles,
@@ -148,7 +285,7 @@ std::string tessellationLabel(const scene::Scene& scene) {
     const std::string& k = p->primitive;
     if (k == "uv-sphere") first = k + " " + std::to_string(p->stacks) + "x" + std::to_string(p->slices);
     else if (k == "torus") first = k + " " + std::to_string(p->slices) + "x" + std::to_string(p->stacks);
-    else if (k == "icosphere" || k == "plane") first = k + " " + std::to_string(p->subdivisions);
+    else if (k == "icosphere" || k == "plane" || k == "cube") first = k + " " + std::to_string(p->subdivisions);
     else first = k + " " + std::to_string(p->slices);
   }
   if (first.empty()) return "exact";
@@ -157,28 +294,42 @@ std::string tessellationLabel(const scene::Scene& scene) {
 
 // ---- cells -----------------------------------------------------------------------------
 
-namespace {
-
-std::string modelText(std::optional<int> m) { return m ? std::string(shading::modelName(*m)) : "own"; }
-std::string materialText(const std::string& m) { return m.empty() ? "own" : m; }
-
-std::string stemOf(std::string key) {
-  for (char& ch : key)
-    if (ch == '/') ch = '_';
-    else if (!(std::isalnum(static_cast<unsigned char>(ch)) || ch == '-' || ch == '.' || ch == '_')) ch = '-';
-  return key;
-}
-
-}  // namespace
-
 std::string Cell::key() const {
-  return subject + "/" + std::string(scene::toString(shading)) + "/" + modelText(model) + "/" + materialText(material) +
-         "/" + (interpolation ? std::string(scene::toString(*interpolation)) : "-") + "/" +
-         (normals ? std::string(scene::toString(*normals)) : "-") + "/" + std::string(render::toString(backend)) + "/" +
-         std::to_string(triangles);
+  std::string k = subject + "/" + std::string(scene::toString(shading)) + "/" + modelText(model) + "/" + materialText(material) +
+                  "/" + (interpolation ? std::string(scene::toString(*interpolation)) : "-") + "/" +
+                  (normals ? std::string(scene::toString(*normals)) : "-") + "/" + std::string(render::toString(backend)) +
+                  "/" + std::to_string(triangles);
+  for (const auto& [axis, value] : variant) k += "/" + value;
+  return k;
 }
 
 std::string Cell::fileStem() const { return stemOf(key()); }
+
+std::string Cell::variantValue(std::string_view name) const {
+  for (const auto& [axis, value] : variant)
+    if (axis == name) return value;
+  return "";
+}
+
+std::vector<std::string> sweepVariantAxes(SweepKind kind) {
+  switch (kind) {
+    case SweepKind::Shadows: return {"filter", "map", "bias"};
+    case SweepKind::Lights: return {"lights"};
+    case SweepKind::Normals: return {"crease"};
+    default: return {};
+  }
+}
+
+std::vector<std::string> sweepMeasureNames(SweepKind kind) {
+  if (kind == SweepKind::Shadows) return shadowMeasureNames();
+  return {};
+}
+
+double CellResult::measure(std::string_view name) const {
+  for (const auto& [n, v] : measures)
+    if (n == name) return v;
+  return std::numeric_limits<double>::quiet_NaN();
+}
 
 std::string referenceStem(const std::string& subject, std::optional<int> model, const std::string& material) {
   return stemOf("ref/" + subject + "/" + modelText(model) + "/" + materialText(material));
@@ -190,107 +341,22 @@ std::string algorithmLabel(const Cell& cell, const SweepConfig& config) {
   if (config.materials.size() > 1) s += " " + materialText(cell.material);
   if (cell.interpolation && config.interpolations.size() > 1) s += " " + std::string(scene::toString(*cell.interpolation));
   if (cell.normals && config.normals.size() > 1) s += " " + std::string(scene::toString(*cell.normals));
+  const auto several = [&](const std::string& axis) {
+    if (axis == "filter") return config.shadowFilters.size() > 1;
+    if (axis == "map") return config.shadowMapSizes.size() > 1;
+    if (axis == "bias") return config.shadowBiases.size() > 1;
+    if (axis == "crease") return config.creaseAngles.size() > 1;
+    return false;  // lights: the x axis of its plots
+  };
+  for (const auto& [axis, value] : cell.variant)
+    if (value != "-" && several(axis)) s += " " + (axis == "crease" ? "crease " + value : value);
   return s;
 }
-
-namespace {
-
-// A subject at the sweep's image size and samples: the longer side `size`, aspect kept.
-scene::Scene sized(const Subject& subject, const SweepConfig& config) {
-  scene::Scene s = subject.scene;
-  const int w = s.render.width, h = s.render.height;
-  if (w >= h) {
-    s.render.width = config.size;
-    s.render.height = std::max(1, int(std::lround(double(config.size) * double(h) / double(w))));
-  } else {
-    s.render.height = config.size;
-    s.render.width = std::max(1, int(std::lround(double(config.size) * double(w) / double(h))));
-  }
-  s.render.samples = config.samples;
-  return s;
-}
-
-// The scenes of a subject's levels, distinct triangle counts only.
-std::vector<scene::Scene> levelScenes(const Subject& subject, const SweepConfig& config) {
-  const scene::Scene base = sized(subject, config);
-  for (const scene::Object& o : base.objects)
-    if (!std::holds_alternative<scene::PrimitiveSpec>(o.mesh))
-      throw Error("compare: scene '" + subject.name + "': object '" + o.name +
-                  "' is a mesh file; the exact ground truth needs analytic primitives");
-  if (!isTessellable(base)) return {base};
-  std::vector<scene::Scene> out;
-  std::set<std::uint64_t> seen;
-  for (std::uint64_t t : tessellationTargets(config.minTriangles, config.maxTriangles, config.tessellationLevels)) {
-    scene::Scene s = tessellate(base, t);
-    if (seen.insert(sceneTriangles(s)).second) out.push_back(std::move(s));
-  }
-  return out;
-}
-
-std::vector<std::optional<int>> modelAxis(const SweepConfig& c) {
-  std::vector<std::optional<int>> m;
-  for (int v : c.models) m.emplace_back(v);
-  if (m.empty()) m.emplace_back(std::nullopt);
-  return m;
-}
-
-std::vector<std::string> materialAxis(const SweepConfig& c) {
-  return c.materials.empty() ? std::vector<std::string>{""} : c.materials;
-}
-
-// One prepared scene's worth of cells: a subject at one level with one normal mode.
-struct Group {
-  const Subject* subject = nullptr;
-  scene::Scene scene;
-  scene::NormalMode normals = scene::NormalMode::Analytic;
-  std::vector<Cell> cells;
-};
-
-std::vector<Group> enumerateGroups(const SweepConfig& config) {
-  std::vector<Group> groups;
-  for (const Subject& subject : config.subjects) {
-    const std::vector<scene::Scene> levels = levelScenes(subject, config);
-    for (std::size_t ni = 0; ni < config.normals.size(); ++ni)
-      for (const scene::Scene& level : levels) {
-        Group g;
-        g.subject = &subject;
-        g.scene = level;
-        g.normals = config.normals[ni];
-        for (scene::Object& o : g.scene.objects) o.normals = g.normals;
-        for (render::BackendKind backend : config.backends)
-          for (scene::Shading shading : config.shadings) {
-            const bool flat = shading == scene::Shading::Flat;
-            if (flat && ni > 0) continue;  // flat ignores vertex normals: rendered with the first group
-            for (std::size_t ii = 0; ii < (flat ? 1 : config.interpolations.size()); ++ii)
-              for (std::optional<int> model : modelAxis(config))
-                for (const std::string& material : materialAxis(config)) {
-                  Cell c;
-                  c.subject = subject.name;
-                  c.shading = shading;
-                  c.model = model;
-                  c.material = material;
-                  if (!flat) {
-                    c.interpolation = config.interpolations[ii];
-                    c.normals = g.normals;
-                  }
-                  c.backend = backend;
-                  c.triangles = sceneTriangles(level);
-                  c.tessellation = tessellationLabel(level);
-                  g.cells.push_back(c);
-                }
-          }
-        groups.push_back(std::move(g));
-      }
-  }
-  return groups;
-}
-
-}  // namespace
 
 std::vector<Cell> enumerateCells(const SweepConfig& config) {
   validateSweep(config);
   std::vector<Cell> cells;
-  for (Group& g : enumerateGroups(config))
+  for (CellGroup& g : makePlan(config, {})->groups())
     for (Cell& c : g.cells) cells.push_back(std::move(c));
   return cells;
 }
@@ -299,7 +365,8 @@ std::vector<Cell> enumerateCells(const SweepConfig& config) {
 
 namespace {
 
-constexpr const char* kFormat = "shadelab-compare-1";
+constexpr const char* kFormat = "shadelab-compare-2";
+constexpr const char* kFormatBefore = "shadelab-compare-1";  // shading sweeps before FLIP and CPU time
 
 // FNV-1a, 64 bit (Fowler, Noll, Vo): a stable fingerprint of a scene's JSON text.
 std::string fingerprint(const std::string& text) {
@@ -315,19 +382,29 @@ std::string fingerprint(const std::string& text) {
 
 json settingsJson(const SweepConfig& config) {
   json subjects = json::object();
-  for (const Subject& s : config.subjects) subjects[s.name] = fingerprint(scene::sceneToJsonText(s.scene));
-  return {{"size", config.size}, {"samples", config.samples}, {"scenes", subjects}};
+  for (const Subject& s : config.subjects) {
+    std::string text = scene::sceneToJsonText(s.scene);
+    if (!s.meshFile.empty()) text += "\n" + s.meshFile.string();
+    subjects[s.name] = fingerprint(text);
+  }
+  json settings = {{"sweep", std::string(toString(config.kind))},
+                   {"size", config.size},
+                   {"samples", config.samples},
+                   {"scenes", subjects}};
+  if (config.kind == SweepKind::Shadows) settings["light_samples"] = config.shadowLightSamples;
+  return settings;
 }
 
 json finiteOrNull(double v) { return std::isfinite(v) ? json(v) : json(nullptr); }
 double numberOr(const json& j, double fallback) { return j.is_number() ? j.get<double>() : fallback; }
+constexpr double kNaN = std::numeric_limits<double>::quiet_NaN();
 
 json regionJson(const RegionMetrics& r) {
   return {{"pixels", r.pixels},          {"rmse", r.rmse},
           {"psnr", finiteOrNull(r.psnr)}, {"max_error", r.maxError},
-          {"ssim", r.ssim},              {"peak_reference", r.peakReference},
-          {"peak_test", r.peakTest},     {"peak_error", r.peakError},
-          {"peak_shift", r.peakShift}};
+          {"ssim", r.ssim},              {"flip", finiteOrNull(r.flip)},
+          {"peak_reference", r.peakReference}, {"peak_test", r.peakTest},
+          {"peak_error", r.peakError},   {"peak_shift", r.peakShift}};
 }
 
 RegionMetrics regionFromJson(const json& j) {
@@ -337,6 +414,7 @@ RegionMetrics regionFromJson(const json& j) {
   r.psnr = numberOr(j.at("psnr"), std::numeric_limits<double>::infinity());
   r.maxError = j.at("max_error").get<double>();
   r.ssim = j.at("ssim").get<double>();
+  r.flip = j.contains("flip") ? numberOr(j.at("flip"), kNaN) : kNaN;
   r.peakReference = j.at("peak_reference").get<double>();
   r.peakTest = j.at("peak_test").get<double>();
   r.peakError = j.at("peak_error").get<double>();
@@ -346,6 +424,9 @@ RegionMetrics regionFromJson(const json& j) {
 
 json cellJson(const CellResult& r) {
   const Cell& c = r.cell;
+  json variant = json::object(), measures = json::object();
+  for (const auto& [axis, value] : c.variant) variant[axis] = value;
+  for (const auto& [name, value] : r.measures) measures[name] = finiteOrNull(value);
   return {{"key", c.key()},
           {"subject", c.subject},
           {"shading", scene::toString(c.shading)},
@@ -356,22 +437,25 @@ json cellJson(const CellResult& r) {
           {"backend", render::toString(c.backend)},
           {"triangles", c.triangles},
           {"tessellation", c.tessellation},
+          {"variant", variant},
           {"mesh_bytes", r.meshBytes},
           {"ms", r.milliseconds},
           {"wall_ms", r.wallMilliseconds},
+          {"cpu_ms", r.cpuMilliseconds},
           {"vertex_invocations", r.vertexInvocations},
           {"fragment_invocations", r.fragmentInvocations},
           {"triangles_drawn", r.trianglesDrawn},
           {"pipeline_statistics", r.hasPipelineStatistics},
           {"image", r.image},
           {"error_image", r.errorImage},
+          {"measures", measures},
           {"metrics",
            {{"all", regionJson(r.metrics.all)},
             {"interior", regionJson(r.metrics.interior)},
             {"silhouette", regionJson(r.metrics.silhouette)}}}};
 }
 
-CellResult cellFromJson(const json& j, const fs::path& file) {
+CellResult cellFromJson(const json& j, const fs::path& file, SweepKind kind) {
   const auto bad = [&](const std::string& what) {
     return Error(file.string() + ": cells[]: " + what + " (delete the folder to start over)");
   };
@@ -396,15 +480,24 @@ CellResult cellFromJson(const json& j, const fs::path& file) {
   c.backend = *backend;
   c.triangles = j.at("triangles").get<std::uint64_t>();
   c.tessellation = j.at("tessellation").get<std::string>();
+  for (const std::string& axis : sweepVariantAxes(kind)) {
+    if (!j.contains("variant") || !j.at("variant").contains(axis)) throw bad("no '" + axis + "' in variant");
+    c.variant.emplace_back(axis, j.at("variant").at(axis).get<std::string>());
+  }
   r.meshBytes = j.at("mesh_bytes").get<std::size_t>();
   r.milliseconds = j.at("ms").get<double>();
   r.wallMilliseconds = j.at("wall_ms").get<double>();
+  r.cpuMilliseconds = j.contains("cpu_ms") ? j.at("cpu_ms").get<double>() : kNaN;
   r.vertexInvocations = j.at("vertex_invocations").get<std::uint64_t>();
   r.fragmentInvocations = j.at("fragment_invocations").get<std::uint64_t>();
   r.trianglesDrawn = j.at("triangles_drawn").get<std::uint64_t>();
   r.hasPipelineStatistics = j.at("pipeline_statistics").get<bool>();
   r.image = j.at("image").get<std::string>();
   r.errorImage = j.at("error_image").get<std::string>();
+  for (const std::string& name : sweepMeasureNames(kind))
+    r.measures.emplace_back(name, j.contains("measures") && j.at("measures").contains(name)
+                                      ? numberOr(j.at("measures").at(name), kNaN)
+                                      : kNaN);
   const json& m = j.at("metrics");
   r.metrics.all = regionFromJson(m.at("all"));
   r.metrics.interior = regionFromJson(m.at("interior"));
@@ -418,7 +511,9 @@ json readResultsJson(const fs::path& file) {
   if (!in) throw Error("cannot read '" + file.string() + "'");
   try {
     json j = json::parse(in);
-    if (j.value("format", "") != kFormat) throw Error(file.string() + ": format: expected \"" + kFormat + "\"");
+    const std::string format = j.value("format", "");
+    if (format != kFormat && format != kFormatBefore)
+      throw Error(file.string() + ": format: expected \"" + kFormat + "\"");
     return j;
   } catch (const json::exception& e) {
     throw Error(file.string() + ": not a results file of `shadelab compare` (" + e.what() +
@@ -426,22 +521,33 @@ json readResultsJson(const fs::path& file) {
   }
 }
 
+SweepKind kindOf(const json& results, const fs::path& file) {
+  const std::string name = results.at("settings").value("sweep", "shading");
+  const auto kind = parseSweepKind(name);
+  if (!kind) throw Error(file.string() + ": settings.sweep: unknown sweep '" + name + "'");
+  return *kind;
+}
+
 const char* kCsvHeader =
-    "key,subject,shading,model,material,interpolation,normals,backend,triangles,tessellation,mesh_bytes,ms,wall_ms,"
-    "vertex_invocations,fragment_invocations,triangles_drawn,pipeline_statistics";
+    "key,subject,shading,model,material,interpolation,normals,backend,triangles,tessellation";
+const char* kCsvCost = "mesh_bytes,ms,wall_ms,cpu_ms,vertex_invocations,fragment_invocations,triangles_drawn,pipeline_statistics";
 const char* kRegionNames[] = {"all", "interior", "silhouette"};
 
 std::string csvNumber(double v) {
-  if (!std::isfinite(v)) return v > 0 ? "inf" : "nan";
+  if (!std::isfinite(v)) return std::isnan(v) ? "nan" : v > 0 ? "inf" : "-inf";
   char buf[32];
   std::snprintf(buf, sizeof buf, "%.6g", v);
   return buf;
 }
 
-std::string csvHeader() {
+std::string csvHeader(SweepKind kind) {
   std::string h = kCsvHeader;
+  for (const std::string& a : sweepVariantAxes(kind)) h += "," + a;
+  h += std::string(",") + kCsvCost;
+  for (const std::string& m : sweepMeasureNames(kind)) h += "," + m;
   for (const char* r : kRegionNames)
-    for (const char* m : {"pixels", "rmse", "psnr", "max_error", "ssim", "peak_reference", "peak_test", "peak_error", "peak_shift"})
+    for (const char* m : {"pixels", "rmse", "psnr", "max_error", "ssim", "flip", "peak_reference", "peak_test", "peak_error",
+                          "peak_shift"})
       h += std::string(",") + r + "_" + m;
   return h + ",image,error_image\n";
 }
@@ -452,12 +558,16 @@ std::string csvLine(const CellResult& r) {
   s << c.key() << ',' << c.subject << ',' << scene::toString(c.shading) << ',' << modelText(c.model) << ','
     << materialText(c.material) << ',' << (c.interpolation ? scene::toString(*c.interpolation) : "-") << ','
     << (c.normals ? scene::toString(*c.normals) : "-") << ',' << render::toString(c.backend) << ',' << c.triangles << ','
-    << c.tessellation << ',' << r.meshBytes << ',' << csvNumber(r.milliseconds) << ',' << csvNumber(r.wallMilliseconds) << ',' << r.vertexInvocations << ','
-    << r.fragmentInvocations << ',' << r.trianglesDrawn << ',' << (r.hasPipelineStatistics ? 1 : 0);
+    << c.tessellation;
+  for (const auto& [axis, value] : c.variant) s << ',' << value;
+  s << ',' << r.meshBytes << ',' << csvNumber(r.milliseconds) << ',' << csvNumber(r.wallMilliseconds) << ','
+    << csvNumber(r.cpuMilliseconds) << ',' << r.vertexInvocations << ',' << r.fragmentInvocations << ',' << r.trianglesDrawn
+    << ',' << (r.hasPipelineStatistics ? 1 : 0);
+  for (const auto& [name, value] : r.measures) s << ',' << csvNumber(value);
   for (const RegionMetrics* m : {&r.metrics.all, &r.metrics.interior, &r.metrics.silhouette})
     s << ',' << m->pixels << ',' << csvNumber(m->rmse) << ',' << csvNumber(m->psnr) << ',' << csvNumber(m->maxError) << ','
-      << csvNumber(m->ssim) << ',' << csvNumber(m->peakReference) << ',' << csvNumber(m->peakTest) << ','
-      << csvNumber(m->peakError) << ',' << csvNumber(m->peakShift);
+      << csvNumber(m->ssim) << ',' << csvNumber(m->flip) << ',' << csvNumber(m->peakReference) << ','
+      << csvNumber(m->peakTest) << ',' << csvNumber(m->peakError) << ',' << csvNumber(m->peakShift);
   s << ',' << r.image << ',' << r.errorImage << '\n';
   return s.str();
 }
@@ -479,7 +589,13 @@ class ResultsStore {
     if (fs::exists(file)) {
       const json j = readResultsJson(file);
       const json& old = j.at("settings");
-      if (old.at("size") != m_settings.at("size") || old.at("samples") != m_settings.at("samples"))
+      const SweepKind kind = kindOf(j, file);
+      if (kind != config.kind)
+        throw Error(file.string() + ": holds a " + std::string(toString(kind)) + " sweep (this one: " +
+                        std::string(toString(config.kind)) + "); use another folder or delete it",
+                    ErrorKind::Usage);
+      if (old.at("size") != m_settings.at("size") || old.at("samples") != m_settings.at("samples") ||
+          old.value("light_samples", json()) != m_settings.value("light_samples", json()))
         throw Error(file.string() + ": holds a sweep at size " + old.at("size").dump() + ", samples " +
                         old.at("samples").dump() + " (this one: size " + std::to_string(config.size) + ", samples " +
                         std::to_string(config.samples) + "); use another folder or delete it",
@@ -492,12 +608,12 @@ class ResultsStore {
         if (!m_settings["scenes"].contains(name)) m_settings["scenes"][name] = hash;
       }
       for (const json& c : j.at("cells")) {
-        CellResult r = cellFromJson(c, file);
+        CellResult r = cellFromJson(c, file, kind);
         const std::string key = r.cell.key();
         if (m_byKey.emplace(key, m_cells.size()).second) m_cells.push_back(std::move(r));
       }
     }
-    std::string csv = csvHeader();
+    std::string csv = csvHeader(config.kind);
     for (const CellResult& r : m_cells) csv += csvLine(r);
     writeText(dir / "results.csv", csv);
   }
@@ -525,6 +641,11 @@ class ResultsStore {
   std::map<std::string, std::size_t> m_byKey;
 };
 
+// The relative cost of a cell for the ETA: its triangles plus its samples.
+double cellCost(const Cell& c, const SweepConfig& config) {
+  return double(c.triangles) + double(config.size) * double(config.size) * double(config.samples);
+}
+
 }  // namespace
 
 std::vector<CellResult> readResults(const fs::path& dir) {
@@ -532,53 +653,17 @@ std::vector<CellResult> readResults(const fs::path& dir) {
   if (!fs::exists(file)) return {};
   std::vector<CellResult> out;
   const json j = readResultsJson(file);
-  for (const json& c : j.at("cells")) out.push_back(cellFromJson(c, file));
+  const SweepKind kind = kindOf(j, file);
+  for (const json& c : j.at("cells")) out.push_back(cellFromJson(c, file, kind));
   return out;
 }
 
 // ---- running ---------------------------------------------------------------------------
 
-namespace {
-
-// Sets the cell's model and material on every item, from the originals.
-void applyMaterial(scene::PreparedScene& prepared, const std::vector<scene::Material>& original,
-                   const scene::Scene& scene, const std::optional<int>& model, const std::string& material) {
-  std::optional<scene::Material> chosen;
-  if (!material.empty()) {
-    chosen = scene::lookUpMaterial(scene, material);
-    if (!chosen)
-      throw Error("compare: --materials: '" + material + "' is neither a material of the scene nor a preset "
-                  "(`shadelab presets` lists them)", ErrorKind::Usage);
-  }
-  for (std::size_t i = 0; i < prepared.items.size(); ++i) {
-    prepared.items[i].material = chosen ? *chosen : original[i];
-    if (model) prepared.items[i].material.model = *model;
-  }
-}
-
-std::size_t meshBytes(const scene::PreparedScene& s) {
-  std::set<const geometry::Mesh*> seen;
-  std::size_t n = 0;
-  for (const scene::DrawItem& d : s.items)
-    if (d.mesh && seen.insert(d.mesh.get()).second) n += d.mesh->byteSize();
-  return n;
-}
-
-// The relative cost of a cell for the ETA: its triangles plus its samples.
-double cellCost(const Cell& c, const SweepConfig& config) {
-  return double(c.triangles) + double(config.size) * double(config.size) * double(config.samples);
-}
-
-struct Reference {
-  Image linear;
-  Regions regions;
-};
-
-}  // namespace
-
 SweepOutcome runSweep(const SweepConfig& config, const fs::path& dir, const SweepCallbacks& callbacks) {
   validateSweep(config);
-  std::vector<Group> groups = enumerateGroups(config);
+  std::unique_ptr<SweepPlan> plan = makePlan(config, dir);
+  const std::vector<CellGroup> groups = plan->groups();
   std::error_code ec;
   fs::create_directories(dir / "images", ec);
   if (ec) throw Error("cannot create '" + (dir / "images").string() + "': " + ec.message(), ErrorKind::Usage);
@@ -586,7 +671,7 @@ SweepOutcome runSweep(const SweepConfig& config, const fs::path& dir, const Swee
 
   SweepOutcome outcome;
   double remainingCost = 0.0;
-  for (const Group& g : groups)
+  for (const CellGroup& g : groups)
     for (const Cell& c : g.cells) {
       ++outcome.total;
       if (store.find(c.key())) ++outcome.skipped;
@@ -600,75 +685,19 @@ SweepOutcome runSweep(const SweepConfig& config, const fs::path& dir, const Swee
   if (callbacks.progress) callbacks.progress(progress);
   const auto stop = [&] { return callbacks.stopRequested && callbacks.stopRequested(); };
 
-  std::map<std::string, Reference> references;
-  for (const Group& g : groups) {
+  for (const CellGroup& g : groups) {
     if (outcome.interrupted) break;
     const bool pending = std::any_of(g.cells.begin(), g.cells.end(), [&](const Cell& c) { return !store.find(c.key()); });
     if (!pending) continue;
-    scene::PreparedScene prepared = scene::prepareScene(g.scene);
-    checkExactSupported(prepared);
-    std::vector<scene::Material> original;
-    for (const scene::DrawItem& d : prepared.items) original.push_back(d.material);
-    // A renderer per group: its GL caches hold this group's meshes only.
-    render::Renderer renderer;
+    plan->beginGroup(g);
     for (const Cell& cell : g.cells) {
       if (store.find(cell.key())) continue;
       if (stop()) {
         outcome.interrupted = true;
         break;
       }
-      applyMaterial(prepared, original, g.scene, cell.model, cell.material);
-      const std::string refStem = referenceStem(cell.subject, cell.model, cell.material);
-      auto ref = references.find(refStem);
-      if (ref == references.end()) {
-        ExactRender exact = renderExactWithCoverage(prepared, config.threads);
-        writePng(dir / "images" / (refStem + ".png"), displayEncoded(exact.result.image, prepared.render));
-        ref = references.emplace(refStem, Reference{std::move(exact.result.image), makeRegions(exact.coverage)}).first;
-      }
-      prepared.render.shading = cell.shading;
-      prepared.render.interpolation = cell.interpolation.value_or(scene::Interpolation::Perspective);
-      render::RenderOptions options;
-      options.backend = cell.backend;
-      options.threads = config.threads;
-      options.eglPlatform = config.eglPlatform;
-      const auto timed = [&] {
-        const auto t0 = std::chrono::steady_clock::now();
-        render::RenderResult result = renderer.render(prepared, options);
-        return std::make_pair(std::move(result),
-                              std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t0).count());
-      };
-      const auto [first, firstWall] = timed();
-      std::vector<double> times, walls;
-      for (int i = 0; i < config.timingRepeats; ++i) {
-        const auto [again, wall] = timed();
-        times.push_back(again.stats.frameMilliseconds);
-        walls.push_back(wall);
-      }
-      if (times.empty()) {
-        times.push_back(first.stats.frameMilliseconds);
-        walls.push_back(firstWall);
-      }
-      std::sort(times.begin(), times.end());
-      std::sort(walls.begin(), walls.end());
-
-      CellResult r;
-      r.cell = cell;
-      r.meshBytes = meshBytes(prepared);
-      r.milliseconds = times[times.size() / 2];
-      r.wallMilliseconds = walls[walls.size() / 2];
-      r.vertexInvocations = first.stats.vertexInvocations;
-      r.fragmentInvocations = first.stats.fragmentInvocations;
-      r.trianglesDrawn = first.stats.trianglesDrawn;
-      r.hasPipelineStatistics = first.stats.hasPipelineStatistics;
-      r.metrics = compareImages(ref->second.linear, first.image, ref->second.regions, prepared.render);
-      r.image = "images/" + cell.fileStem() + ".png";
-      r.errorImage = "images/" + cell.fileStem() + "-error.png";
-      const Image display = displayEncoded(first.image, prepared.render);
-      writePng(dir / r.image, display);
-      writePng(dir / r.errorImage, errorHeatMap(displayEncoded(ref->second.linear, prepared.render), display));
-      store.add(r);
+      store.add(plan->runCell(cell));
       ++outcome.computed;
-
       doneCost += cellCost(cell, config);
       progress.done = outcome.skipped + outcome.computed;
       progress.elapsedSeconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
@@ -677,7 +706,7 @@ SweepOutcome runSweep(const SweepConfig& config, const fs::path& dir, const Swee
       if (callbacks.progress) callbacks.progress(progress);
     }
   }
-  for (const Group& g : groups)
+  for (const CellGroup& g : groups)
     for (const Cell& c : g.cells)
       if (const CellResult* r = store.find(c.key())) outcome.results.push_back(*r);
   return outcome;

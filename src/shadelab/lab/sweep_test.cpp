@@ -20,7 +20,7 @@ namespace fs = std::filesystem;
 using scene::Shading;
 
 // The CI sweep: the default subjects (sphere, cube), CPU backend only, 64 px, 4 levels from
-// 20 to 5000 triangles, flat/gouraud/phong x blinn-phong: 3 x 4 sphere cells + 3 cube cells.
+// 20 to 5000 triangles, flat/gouraud/phong x blinn-phong: 3 x 4 sphere cells + 3 x 4 cube cells.
 SweepConfig tinySweep() {
   SweepConfig c;
   c.subjects = defaultSubjects();
@@ -57,17 +57,28 @@ TEST(Tessellation, TargetsAreGeometricAndSphereCountsComeClose) {
     EXPECT_NEAR(double(t[i + 1]) / double(t[i]) / std::pow(1e5, 1.0 / 7.0), 1.0, 0.01);  // up to rounding
 
   scene::Scene s = defaultSubjects()[0].scene;
-  const auto sphere = [](const scene::Scene& sc) { return std::get<scene::PrimitiveSpec>(sc.objects[0].mesh); };
+  const auto primitiveOf = [](const scene::Scene& sc) { return std::get<scene::PrimitiveSpec>(sc.objects[0].mesh); };
   // 2 slices (stacks - 1) with slices = 2 stacks: 20 -> 3 stacks (24), 2M -> 708 (2002224).
-  EXPECT_EQ(sphere(tessellate(s, 20)).stacks, 3);
-  EXPECT_EQ(scene::primitiveTriangleCount(sphere(tessellate(s, 20))), 24u);
-  EXPECT_EQ(sphere(tessellate(s, 2'000'000)).stacks, 708);
-  EXPECT_EQ(sphere(tessellate(s, 2'000'000)).slices, 1416);
-  EXPECT_EQ(scene::primitiveTriangleCount(sphere(tessellate(s, 2'000'000))), 2'002'224u);
+  EXPECT_EQ(primitiveOf(tessellate(s, 20)).stacks, 3);
+  EXPECT_EQ(scene::primitiveTriangleCount(primitiveOf(tessellate(s, 20))), 24u);
+  EXPECT_EQ(primitiveOf(tessellate(s, 2'000'000)).stacks, 708);
+  EXPECT_EQ(primitiveOf(tessellate(s, 2'000'000)).slices, 1416);
+  EXPECT_EQ(scene::primitiveTriangleCount(primitiveOf(tessellate(s, 2'000'000))), 2'002'224u);
   EXPECT_EQ(tessellationLabel(tessellate(s, 20)), "uv-sphere 3x6");
-  // The cube is exact as it is: one level.
-  EXPECT_FALSE(isTessellable(defaultSubjects()[1].scene));
-  EXPECT_EQ(tessellationLabel(defaultSubjects()[1].scene), "exact");
+  // The cube's faces are subdivided: 12 (s + 1)^2 triangles, the closest in ratio.
+  const scene::Scene cube = defaultSubjects()[1].scene;
+  EXPECT_TRUE(isTessellable(cube));
+  EXPECT_EQ(primitiveOf(tessellate(cube, 20)).subdivisions, 0);    // 12 (48 is farther in ratio)
+  EXPECT_EQ(primitiveOf(tessellate(cube, 126)).subdivisions, 2);   // 108
+  EXPECT_EQ(primitiveOf(tessellate(cube, 5000)).subdivisions, 19);  // 4800
+  EXPECT_EQ(tessellationLabel(tessellate(cube, 5000)), "cube 19");
+  // A pyramid is exact as it is: one level.
+  scene::Scene pyramid = cube;
+  scene::PrimitiveSpec pp;
+  pp.primitive = "pyramid";
+  pyramid.objects[0].mesh = pp;
+  EXPECT_FALSE(isTessellable(pyramid));
+  EXPECT_EQ(tessellationLabel(pyramid), "exact");
   // Other primitives, each within its rounding of the target.
   for (const char* name : {"cylinder", "cone", "torus", "plane", "icosphere"}) {
     scene::Scene one = s;
@@ -84,9 +95,8 @@ TEST(Sweep, CellsAndKeys) {
   c.interpolations = {scene::Interpolation::Perspective, scene::Interpolation::Screen};
   c.normals = {scene::NormalMode::Analytic, scene::NormalMode::Mean};
   const std::vector<Cell> cells = enumerateCells(c);
-  // Sphere: 4 levels x (flat once + gouraud, phong x 2 interpolations x 2 normals) = 4 x 9;
-  // cube: 1 level x 9.
-  EXPECT_EQ(cells.size(), 45u);
+  // Sphere and cube: 4 levels x (flat once + gouraud, phong x 2 interpolations x 2 normals).
+  EXPECT_EQ(cells.size(), 72u);
   std::set<std::string> keys;
   for (const Cell& cell : cells) EXPECT_TRUE(keys.insert(cell.key()).second) << cell.key();
   EXPECT_EQ(cells.front().key(), "sphere/flat/blinn-phong/own/-/-/cpu/24");
@@ -95,7 +105,7 @@ TEST(Sweep, CellsAndKeys) {
   EXPECT_EQ(algorithmLabel(cells[1], c), "gouraud perspective analytic");
   EXPECT_EQ(algorithmLabel(cells.front(), c), "flat");
   EXPECT_EQ(cells.back().subject, "cube");
-  EXPECT_EQ(cells.back().triangles, 12u);
+  EXPECT_EQ(cells.back().triangles, 4800u);
 
   SweepConfig bad = tinySweep();
   bad.shadings = {Shading::Exact};
@@ -113,24 +123,24 @@ TEST(Sweep, TinySweepWritesEverythingAndBehavesAsTheorySays) {
   SweepCallbacks cb;
   cb.progress = [&](const SweepProgress& p) {
     ++progressCalls;
-    EXPECT_EQ(p.total, 15u);
+    EXPECT_EQ(p.total, 24u);
     if (p.last) {
       EXPECT_GE(p.etaSeconds, 0.0);
     }
   };
   const SweepOutcome out = runSweep(config, dir.path(), cb);
   EXPECT_FALSE(out.interrupted);
-  EXPECT_EQ(out.total, 15u);
-  EXPECT_EQ(out.computed, 15u);
+  EXPECT_EQ(out.total, 24u);
+  EXPECT_EQ(out.computed, 24u);
   EXPECT_EQ(out.skipped, 0u);
-  EXPECT_EQ(progressCalls, 16u);  // start + one per cell
-  ASSERT_EQ(out.results.size(), 15u);
+  EXPECT_EQ(progressCalls, 25u);  // start + one per cell
+  ASSERT_EQ(out.results.size(), 24u);
 
   // Files: JSON round trip, one CSV line per cell with the header's column count, images.
   const std::vector<CellResult> back = readResults(dir.path());
-  ASSERT_EQ(back.size(), 15u);
+  ASSERT_EQ(back.size(), 24u);
   const std::vector<std::string> csv = lines(dir / "results.csv");
-  ASSERT_EQ(csv.size(), 16u);
+  ASSERT_EQ(csv.size(), 25u);
   const auto columns = [](const std::string& l) { return std::count(l.begin(), l.end(), ',') + 1; };
   for (const std::string& l : csv) EXPECT_EQ(columns(l), columns(csv[0])) << l;
   for (const CellResult& r : out.results) {
@@ -141,6 +151,11 @@ TEST(Sweep, TinySweepWritesEverythingAndBehavesAsTheorySays) {
     EXPECT_GT(r.meshBytes, 0u);
     EXPECT_GT(r.fragmentInvocations, 0u);
     EXPECT_TRUE(r.hasPipelineStatistics);
+    EXPECT_GT(r.wallMilliseconds, 0.0);
+    EXPECT_GT(r.cpuMilliseconds, 0.0);
+    EXPECT_GE(r.metrics.interior.flip, 0.0);
+    EXPECT_LE(r.metrics.interior.flip, 1.0);
+    EXPECT_EQ(byKey(back).at(r.cell.key()).metrics.interior.flip, r.metrics.interior.flip);
   }
   EXPECT_TRUE(fs::exists(dir.path() / "images" / (referenceStem("sphere", shading::MODEL_BLINN_PHONG, "") + ".png")));
 
@@ -166,11 +181,16 @@ TEST(Sweep, TinySweepWritesEverythingAndBehavesAsTheorySays) {
     EXPECT_GT(phong[i]->meshBytes, phong[i - 1]->meshBytes);
   }
   EXPECT_GT(phong.back()->metrics.interior.psnr, 40.0);  // 5040 triangles at 64 px: converged
-  // The cube's faces are exact: Phong shading of 12 triangles matches its exact render inside.
+  // The cube's faces are exact: Phong shading of 12 triangles matches its exact render inside;
+  // lighting per vertex and per triangle sees more of its faces with every level.
+  std::map<Shading, std::vector<const CellResult*>> cube;
   for (const CellResult& r : out.results)
-    if (r.cell.subject == "cube" && r.cell.shading == Shading::Phong) {
-      EXPECT_GT(r.metrics.interior.psnr, 45.0);
-    }
+    if (r.cell.subject == "cube") cube[r.cell.shading].push_back(&r);
+  for (const CellResult* r : cube[Shading::Phong]) EXPECT_GT(r->metrics.interior.psnr, 45.0);
+  for (Shading sh : {Shading::Flat, Shading::Gouraud}) {
+    ASSERT_EQ(cube[sh].size(), 4u);
+    for (std::size_t i = 1; i < 4; ++i) EXPECT_GT(cube[sh][i]->metrics.interior.psnr, cube[sh][i - 1]->metrics.interior.psnr + 3.0);
+  }
 }
 
 TEST(Sweep, InterruptedSweepResumesWhereItStopped) {
@@ -192,7 +212,7 @@ TEST(Sweep, InterruptedSweepResumesWhereItStopped) {
   const SweepOutcome second = runSweep(config, resumed.path());
   EXPECT_FALSE(second.interrupted);
   EXPECT_EQ(second.skipped, 5u);
-  EXPECT_EQ(second.computed, 10u);
+  EXPECT_EQ(second.computed, 19u);
   ASSERT_EQ(second.results.size(), reference.results.size());
   const auto a = byKey(reference.results), b = byKey(second.results);
   for (const auto& [key, r] : a) {
@@ -200,7 +220,7 @@ TEST(Sweep, InterruptedSweepResumesWhereItStopped) {
     EXPECT_EQ(b.at(key).metrics.all.rmse, r.metrics.all.rmse) << key;  // deterministic renders
     EXPECT_EQ(b.at(key).metrics.silhouette.ssim, r.metrics.silhouette.ssim) << key;
   }
-  EXPECT_EQ(lines(resumed / "results.csv").size(), 16u);
+  EXPECT_EQ(lines(resumed / "results.csv").size(), 25u);
 
   // A third run finds nothing to do; a run with other settings refuses the folder.
   EXPECT_EQ(runSweep(config, resumed.path()).computed, 0u);
@@ -218,7 +238,8 @@ TEST(Sweep, InterruptedSweepResumesWhereItStopped) {
 TEST(Sweep, MaterialsAndModelsAreApplied) {
   test::TempDir dir;
   SweepConfig c = tinySweep();
-  c.subjects = {defaultSubjects()[1]};  // cube: one level
+  c.subjects = {defaultSubjects()[1]};  // cube
+  c.tessellationLevels = 1;
   c.shadings = {Shading::Phong};
   c.models = {shading::MODEL_LAMBERT, shading::MODEL_BLINN_PHONG};
   c.materials = {"default", "no-such-material"};
@@ -228,7 +249,67 @@ TEST(Sweep, MaterialsAndModelsAreApplied) {
   ASSERT_EQ(out.results.size(), 2u);
   // Lambert has no highlight: its peak is the brightest diffuse point, below Blinn-Phong's.
   EXPECT_LT(out.results[0].metrics.all.peakReference, out.results[1].metrics.all.peakReference);
-  EXPECT_EQ(out.results[0].cell.key(), "cube/phong/lambert/default/perspective/analytic/cpu/12");
+  EXPECT_EQ(out.results[0].cell.key(), "cube/phong/lambert/default/perspective/analytic/cpu/4800");
+}
+
+TEST(Sweep, KindsParseAndTheEnvironmentSweepSaysWhatItNeeds) {
+  for (std::string_view name : sweepKindNames()) EXPECT_EQ(toString(*parseSweepKind(name)), name);
+  EXPECT_FALSE(parseSweepKind("shadow").has_value());
+  for (SweepKind k : {SweepKind::Shading, SweepKind::Shadows, SweepKind::Lights, SweepKind::Normals})
+    EXPECT_NO_THROW(validateSweep(defaultSweep(k))) << toString(k);
+  try {
+    defaultSweep(SweepKind::Environment);
+    FAIL() << "no error";
+  } catch (const Error& e) {
+    EXPECT_EQ(e.kind(), ErrorKind::Usage);
+    EXPECT_NE(std::string(e.what()).find("needs environment (image-based) lighting"), std::string::npos) << e.what();
+  }
+  SweepConfig c = tinySweep();
+  c.kind = SweepKind::Environment;
+  EXPECT_THROW(enumerateCells(c), Error);
+}
+
+TEST(Sweep, AFolderOfAnotherKindIsRefused) {
+  test::TempDir dir;
+  SweepConfig shading = tinySweep();
+  shading.subjects = {defaultSubjects()[0]};
+  shading.tessellationLevels = 1;
+  shading.shadings = {Shading::Phong};
+  runSweep(shading, dir.path());
+  SweepConfig lights = shading;
+  lights.kind = SweepKind::Lights;
+  lights.lightCounts = {1};
+  try {
+    runSweep(lights, dir.path());
+    FAIL() << "no error";
+  } catch (const Error& e) {
+    EXPECT_EQ(e.kind(), ErrorKind::Usage);
+    EXPECT_NE(std::string(e.what()).find("holds a shading sweep (this one: lights)"), std::string::npos) << e.what();
+  }
+}
+
+TEST(Sweep, BadAxisValuesAreUsageErrors) {
+  const auto message = [](const SweepConfig& c) {
+    try {
+      validateSweep(c);
+    } catch (const Error& e) {
+      EXPECT_EQ(e.kind(), ErrorKind::Usage);
+      return std::string(e.what());
+    }
+    return std::string();
+  };
+  SweepConfig s = defaultSweep(SweepKind::Shadows);
+  s.shadowFilters = {"pcf4"};
+  EXPECT_NE(message(s).find("--filters: unknown 'pcf4'"), std::string::npos);
+  s = defaultSweep(SweepKind::Shadows);
+  s.shadowBiases = {"tiny"};
+  EXPECT_NE(message(s).find("--biases: unknown 'tiny'"), std::string::npos);
+  SweepConfig l = defaultSweep(SweepKind::Lights);
+  l.lightCounts = {65};
+  EXPECT_NE(message(l).find("--lights: expected 1 to 64 lights, got 65"), std::string::npos);
+  SweepConfig n = defaultSweep(SweepKind::Normals);
+  n.creaseAngles = {200.0f};
+  EXPECT_NE(message(n).find("--crease"), std::string::npos);
 }
 
 }  // namespace
