@@ -287,8 +287,16 @@ Mesh cube(float size, int subdivisions) {
       for (std::uint32_t col = 0; col < side; ++col) {
         const glm::vec2 uv(static_cast<float>(col) / static_cast<float>(cells),
                            static_cast<float>(row) / static_cast<float>(cells));
-        const glm::vec2 c = 2.0f * uv - 1.0f;
-        b.vertex(h * (f.n + c.x * f.t + c.y * bt), f.n, f.t, uv);
+        // Each coordinate from its integer lattice index, the same expression on every face,
+        // so that the faces' shared edge vertices are bit-for-bit equal (no cracks).
+        glm::vec3 p;
+        for (int a = 0; a < 3; ++a) {
+          const float lattice = f.n[a] != 0.0f ? (f.n[a] > 0.0f ? float(cells) : 0.0f)
+                                : f.t[a] != 0.0f ? (f.t[a] > 0.0f ? float(col) : float(cells - col))
+                                                 : (bt[a] > 0.0f ? float(row) : float(cells - row));
+          p[a] = h * (2.0f * lattice / float(cells) - 1.0f);
+        }
+        b.vertex(p, f.n, f.t, uv);
       }
     for (std::uint32_t row = 0; row < cells; ++row)
       for (std::uint32_t col = 0; col < cells; ++col) {

@@ -6,9 +6,11 @@
 #include <gtest/gtest.h>
 #include <glm/geometric.hpp>
 
+#include <array>
 #include <cmath>
 #include <cstring>
 #include <functional>
+#include <set>
 #include <numbers>
 #include <string>
 
@@ -228,6 +230,14 @@ TEST(Cube, SubdividedFacesKeepTheSurfaceNormalsAndTangents) {
     EXPECT_NEAR(glm::dot(n, m.positions[idx[0]]), 1.0f, 1e-6f);
     // The face's tangent is the unsubdivided cube's (one face of 25 vertices after another).
     EXPECT_EQ(glm::vec3(m.tangents[idx[0]]), glm::vec3(plain.tangents[4 * (idx[0] / 25)]));
+  }
+  // Adjacent faces share their edge vertices bit for bit (no cracks between them): welded,
+  // the cube has the (s + 2)^3 - s^3 points of the lattice's surface.
+  for (int s = 1; s <= 40; ++s) {
+    std::set<std::array<float, 3>> points;
+    for (const glm::vec3& p : cube(1.6f, s).positions) points.insert({p.x, p.y, p.z});
+    const std::size_t n = std::size_t(s + 2);
+    EXPECT_EQ(points.size(), n * n * n - std::size_t(s * s * s)) << s;
   }
   // The UVs run across each face: its corners carry the unsubdivided corners' UVs.
   EXPECT_EQ(m.uvs[0], plain.uvs[0]);
