@@ -31,7 +31,15 @@ run() {  # name, then the compare arguments
   local t0=$SECONDS
   "$bin" compare "$@" -o "$work/$name" --repeats 5 > "$work/$name.txt" 2> "$work/$name.log" ||
     { tail -5 "$work/$name.log" >&2; exit 1; }
-  seconds[$name]=$((SECONDS - t0))
+  # A rerun that found every cell done keeps the time of the run that computed them.
+  if grep -q ', 0 computed now)' "$work/$name.log" && [[ -f "$work/$name.seconds" ]]; then
+    seconds[$name]=$(cat "$work/$name.seconds")
+  else
+    seconds[$name]=$((SECONDS - t0))
+    echo "${seconds[$name]}" > "$work/$name.seconds"
+    date -u '+%Y-%m-%d %H:%M UTC' > "$work/$name.date"
+    cut -d' ' -f1-3 /proc/loadavg > "$work/$name.load"
+  fi
   echo "lab-findings: $name done in ${seconds[$name]} s"
 }
 run shading --sweep shading
@@ -55,11 +63,11 @@ claims() {
 
 block="$work/lab.md.block"
 {
-  echo "Run of $started on $machine (load average $load at the start), shadelab $commit,"
+  echo "Reports written $started on $machine (load average $load), shadelab $commit,"
   echo "OpenGL renderer: $("$bin" info 2>/dev/null | grep -m1 -i 'renderer' | cut -d: -f2- | sed 's/^ //')."
   echo
   for name in shading shadows lights normals; do
-    echo "### $name ($(grep -c '' "$work/$name/results.csv" | awk '{print $1 - 1}') cells, ${seconds[$name]} s)"
+    echo "### $name ($(grep -c '' "$work/$name/results.csv" | awk '{print $1 - 1}') cells, ${seconds[$name]} s, finished $(cat "$work/$name.date"), load average $(cat "$work/$name.load"))"
     echo
     echo '```sh'
     grep -o 'Command: `[^`]*`' "$work/$name/report.md" | sed 's/Command: `//; s/`$//'

@@ -57,7 +57,9 @@ TEST(LightSweep, CiSizedSweepTimesEveryCountAgainstItsOwnReference) {
     EXPECT_GT(r.metrics.interior.psnr, 20.0) << r.cell.key();
     EXPECT_TRUE(std::filesystem::exists(dir.path() / ("images/" + referenceStem("sphere", r.cell.model, r.cell.material) + "_" +
                                         r.cell.variantValue("lights") + "-lights.png")));
-    if (r.cell.shading == scene::Shading::Phong) EXPECT_GT(r.metrics.interior.psnr, 35.0) << r.cell.key();
+    if (r.cell.shading == scene::Shading::Phong) {
+      EXPECT_GT(r.metrics.interior.psnr, 35.0) << r.cell.key();
+    }
   }
   EXPECT_EQ(out.results.back().cell.key(), "sphere/phong/blinn-phong/own/perspective/analytic/cpu/2024/64");
 }

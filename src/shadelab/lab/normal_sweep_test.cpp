@@ -54,7 +54,9 @@ TEST(NormalSweep, CiSizedSweepOnAMeshAndAnAnalyticShape) {
   for (const char* w : {"mean", "angle"}) {
     const CellResult* coarse = at(std::string("ellipsoid/phong/blinn-phong/own/perspective/") + w + "/cpu/80/180");
     const CellResult* fine = at(std::string("ellipsoid/phong/blinn-phong/own/perspective/") + w + "/cpu/320/180");
-    if (coarse && fine) EXPECT_GT(fine->metrics.interior.psnr, coarse->metrics.interior.psnr + 3.0) << w;
+    if (coarse && fine) {
+      EXPECT_GT(fine->metrics.interior.psnr, coarse->metrics.interior.psnr + 3.0) << w;
+    }
   }
   // The cube's faces meet at 90 degrees: generated normals smooth across them unless split,
   // and split at 60 degrees they are the analytic ones.
@@ -62,7 +64,7 @@ TEST(NormalSweep, CiSizedSweepOnAMeshAndAnAnalyticShape) {
   const CellResult* split = at("cube/gouraud/blinn-phong/own/perspective/angle/cpu/432/60");
   const CellResult* analytic = at("cube/gouraud/blinn-phong/own/perspective/analytic/cpu/432/-");
   ASSERT_TRUE(smooth && split && analytic);
-  EXPECT_LT(smooth->metrics.interior.psnr, 25.0);
+  EXPECT_LT(smooth->metrics.interior.psnr, analytic->metrics.interior.psnr - 20.0);
   EXPECT_NEAR(split->metrics.interior.psnr, analytic->metrics.interior.psnr, 0.5);
 
   // The report says what the mesh's reference is.

@@ -38,12 +38,15 @@ const CellResult* firstReaching(const Line& l, double (*psnr)(const CellResult&)
 }
 
 // The order p of error ~ h^p, h ~ triangles^-1/2: the slope of log RMSE against log h over
-// the levels not yet at float rounding (interior PSNR below 90 dB).
+// the levels not yet at float rounding (interior PSNR below 90 dB); NaN unless there are
+// three such levels and the error falls at each (an order means nothing otherwise).
 double convergenceOrder(const Line& l) {
   std::vector<glm::dvec2> p;
   for (const CellResult* c : l.cells)
     if (c->metrics.interior.psnr < 90.0 && c->metrics.interior.rmse > 0.0)
       p.emplace_back(-0.5 * std::log10(double(c->cell.triangles)), std::log10(c->metrics.interior.rmse));
+  for (std::size_t i = 1; i < p.size(); ++i)
+    if (!(p[i].y < p[i - 1].y)) return kNaN;
   return p.size() >= 3 ? fitLine(p).first : kNaN;
 }
 
@@ -96,7 +99,9 @@ ReportContent shadingReport(const SweepConfig& config, const std::vector<CellRes
       "encoding; PSNR peak 1). SSIM: Wang et al. 2004 on luma, 11x11 Gaussian window (sigma 1.5), K1 = 0.01, "
       "K2 = 0.03, shown with as many digits as it takes to tell values apart. FLIP: LDR-FLIP (Andersson et al. "
       "2020) at 67 pixels per degree, the mean of its per-pixel map, 0 for identical images. The silhouette band: "
-      "pixels within 2 px of a coverage edge of the exact image; the interior: covered pixels outside it. "
+      "pixels within 2 px of a coverage edge of the exact image or of a crease of its surface (its normal turning by "
+      "over 30 degrees between neighbouring pixels: the cube's edges, where a pixel centre may go to either face); "
+      "the interior: covered pixels outside it. "
       "Highlight: the peak linear luminance (before tone mapping) and the centroid of the pixels within 1% of it.",
       "Cost: wall clock and CPU time (all threads of the process) of a whole render call, medians of " +
           std::to_string(std::max(1, config.timingRepeats)) +

@@ -390,7 +390,8 @@ ReportContent lightReport(const SweepConfig& config, const std::vector<CellResul
                                      if (std::isfinite(c->metrics.interior.psnr)) p.emplace_back(std::log2(lightsOf(*c)), c->metrics.interior.psnr);
                                    return p;
                                  }()).first;
-      out.findings.push_back({subject + ": " + l->label + " at " + humanCount(double(a.cell.triangles)) + " triangles: interior PSNR " +
+      out.findings.push_back({subject + ": " + l->label + (severalLevels ? "" : " at " + humanCount(double(a.cell.triangles)) + " triangles") +
+                                  ": interior PSNR " +
                                   dbText(a.metrics.interior.psnr) + " dB with " + fmt("%.0f", lightsOf(a)) + " light(s), " +
                                   dbText(b.metrics.interior.psnr) + " dB with " + fmt("%.0f", lightsOf(b)) + " (" +
                                   fmt("%+.2f", perDoubling) + " dB per doubling).",
@@ -433,7 +434,8 @@ ReportContent lightReport(const SweepConfig& config, const std::vector<CellResul
   out.claims.push_back(verdict("vertex-scales", "Per-vertex (Gouraud) lighting costs less per added light than per-pixel (Phong) lighting",
                                tallies, "needs gouraud and phong"));
   out.claims.push_back(verdict("gouraud-grows",
-                               "Gouraud shading's error grows with the number of lights (over 1 dB lost inside from the fewest to the most)",
+                               "Gouraud shading's error grows with the number of lights (the total light held constant; over 1 dB lost inside "
+                               "from the fewest to the most)",
                                tallies, "needs gouraud"));
   return out;
 }

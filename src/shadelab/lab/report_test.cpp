@@ -276,7 +276,9 @@ TEST(Report, FindingsAreConsistentWithTheReportsOwnTables) {
         if (std::stod(r.at("cpu-ms")) < bestMs) bestMs = std::stod(r.at("cpu-ms")), best = r.at("algorithm");
       }
       EXPECT_EQ(f.at("algorithm"), best.empty() ? "none" : best) << subject;
-      if (!best.empty()) EXPECT_DOUBLE_EQ(std::stod(f.at("cpu-ms")), bestMs);
+      if (!best.empty()) {
+        EXPECT_DOUBLE_EQ(std::stod(f.at("cpu-ms")), bestMs);
+      }
     } else if (f.at("finding") == "crossover") {
       std::vector<std::pair<double, double>> ratios;
       for (const auto& r : rows(html, subject, "cost-ratio"))
@@ -290,8 +292,12 @@ TEST(Report, FindingsAreConsistentWithTheReportsOwnTables) {
       } else {
         const double at = std::stod(x);
         for (const auto& [t, ratio] : ratios)
-          if (t > at) EXPECT_LE(ratio, 1.0) << t;  // cheaper from the crossover on
-        if (at > 0.0) EXPECT_TRUE(std::any_of(ratios.begin(), ratios.end(), [&](auto q) { return q.first < at && q.second > 1.0; }));
+          if (t > at) {
+            EXPECT_LE(ratio, 1.0) << t;  // cheaper from the crossover on
+          }
+        if (at > 0.0) {
+          EXPECT_TRUE(std::any_of(ratios.begin(), ratios.end(), [&](auto q) { return q.first < at && q.second > 1.0; }));
+        }
       }
     } else if (f.at("finding") == "error-origin") {
       // Each share quoted is the error-origin table's at that level.
@@ -325,9 +331,15 @@ TEST(Report, FindingsAreConsistentWithTheReportsOwnTables) {
   }
   for (const auto& [at, psnr] : flatPsnr) facets = facets && psnr < smoothPsnr.at(at);
   for (const auto& claim : claims) {
-    if (claim.at("claim") == "phong-highlight") EXPECT_EQ(claim.at("verdict"), right ? "confirmed" : "partly");
-    if (claim.at("claim") == "facets") EXPECT_EQ(claim.at("verdict"), facets ? "confirmed" : "partly");
-    if (claim.at("claim") == "screen") EXPECT_EQ(claim.at("verdict"), "not measured");
+    if (claim.at("claim") == "phong-highlight") {
+      EXPECT_EQ(claim.at("verdict"), right ? "confirmed" : "partly");
+    }
+    if (claim.at("claim") == "facets") {
+      EXPECT_EQ(claim.at("verdict"), facets ? "confirmed" : "partly");
+    }
+    if (claim.at("claim") == "screen") {
+      EXPECT_EQ(claim.at("verdict"), "not measured");
+    }
   }
   // The summary row's 40 dB counts are the CSV's, interpolated here.
   for (const std::string subject : {"sphere", "cube"})
@@ -344,8 +356,11 @@ TEST(Report, FindingsAreConsistentWithTheReportsOwnTables) {
                       ? curve[i].x
                       : std::exp(std::log(curve[i - 1].x) + (40.0 - curve[i - 1].y) / (curve[i].y - curve[i - 1].y) *
                                                                (std::log(curve[i].x) - std::log(curve[i - 1].x)));
-      if (!reach) EXPECT_EQ(r.at("reach-interior"), "never");
-      else EXPECT_NEAR(std::stod(r.at("reach-interior")), *reach, 1e-4 * *reach) << subject << " " << r.at("algorithm");
+      if (!reach) {
+        EXPECT_EQ(r.at("reach-interior"), "never");
+      } else {
+        EXPECT_NEAR(std::stod(r.at("reach-interior")), *reach, 1e-4 * *reach) << subject << " " << r.at("algorithm");
+      }
     }
 }
 

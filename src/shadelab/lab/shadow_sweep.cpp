@@ -265,7 +265,9 @@ class ShadowPlan final : public PreparedScenePlan {
     m_light = shadowedLight(m_prepared);
     m_shadowSettings = *m_prepared.lights[m_light].shadows;
     m_exact = exactShadow(m_prepared, m_config.shadowLightSamples, m_config.threads);
-    m_regions = makeRegions(m_exact.coverage);
+    Coverage coverage = m_exact.coverage;
+    markCreases(m_prepared, coverage);
+    m_regions = makeRegions(coverage);
     m_unshadowed.clear();
   }
 

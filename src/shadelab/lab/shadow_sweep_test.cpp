@@ -141,8 +141,12 @@ TEST(ExactShadow, AnAreaLightHasAPenumbraAroundTheSameOutline) {
       if (!hit || hit->item != 0) continue;
       const float v = e.visibility[std::size_t(r * e.width + x)];
       const double d = std::hypot(double(hit->position.x), double(hit->position.z));
-      if (std::abs(d - radius) < 0.05) EXPECT_NEAR(v, 0.5, 0.2) << d;
-      if (d > radius + 0.45) EXPECT_EQ(v, 1.0f) << d;
+      if (std::abs(d - radius) < 0.05) {
+        EXPECT_NEAR(v, 0.5, 0.2) << d;
+      }
+      if (d > radius + 0.45) {
+        EXPECT_EQ(v, 1.0f) << d;
+      }
       partial += v > 0.0f && v < 1.0f ? 1 : 0;
     }
   EXPECT_GT(partial, 50);

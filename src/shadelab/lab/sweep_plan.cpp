@@ -5,7 +5,11 @@
 #include <shadelab/lab/exact.h>
 #include <shadelab/scene/presets.h>
 
+#include <glm/geometric.hpp>
+#include <glm/trigonometric.hpp>
+
 #include <algorithm>
+#include <cmath>
 #include <cctype>
 #include <set>
 
@@ -231,9 +235,32 @@ CellResult measuredCell(const Cell& cell, const TimedRender& timed, const Refere
   return r;
 }
 
+void markCreases(const scene::PreparedScene& scene, Coverage& coverage) {
+  const int w = coverage.width, h = coverage.height;
+  std::vector<glm::vec3> normal(std::size_t(w) * std::size_t(h), glm::vec3(0.0f));
+  for (int r = 0; r < h; ++r)
+    for (int x = 0; x < w; ++x)
+      if (const auto hit = primaryHit(scene, double(x) + 0.5, double(h - r) - 0.5))
+        normal[std::size_t(r) * std::size_t(w) + std::size_t(x)] = hit->normal;
+  const float cosCrease = std::cos(glm::radians(kCreaseDegrees));
+  const auto at = [w](int x, int y) { return std::size_t(y) * std::size_t(w) + std::size_t(x); };
+  for (int y = 0; y < h; ++y)
+    for (int x = 0; x < w; ++x) {
+      const std::size_t i = at(x, y);
+      if (coverage.label[i] < 0) continue;
+      for (const auto& [dx, dy] : {std::pair{1, 0}, std::pair{-1, 0}, std::pair{0, 1}, std::pair{0, -1}}) {
+        const int xx = x + dx, yy = y + dy;
+        if (xx < 0 || yy < 0 || xx >= w || yy >= h) continue;
+        const std::size_t j = at(xx, yy);
+        if (coverage.label[j] == coverage.label[i] && glm::dot(normal[i], normal[j]) < cosCrease) coverage.mixed[i] = 1;
+      }
+    }
+}
+
 Reference exactReference(const scene::PreparedScene& prepared, const SweepConfig& config, const fs::path& dir,
                          const std::string& stem) {
   ExactRender exact = renderExactWithCoverage(prepared, config.threads);
+  markCreases(prepared, exact.coverage);
   writePng(dir / "images" / (stem + ".png"), displayEncoded(exact.result.image, prepared.render));
   return Reference{std::move(exact.result.image), makeRegions(exact.coverage)};
 }

@@ -118,7 +118,15 @@ render::RenderOptions renderOptions(const SweepConfig& config, render::BackendKi
 CellResult measuredCell(const Cell& cell, const TimedRender& timed, const Reference& reference,
                         const scene::PreparedScene& prepared, const std::filesystem::path& dir);
 
-// The exact reference of a prepared scene (lab/exact.h), written as dir/images/<stem>.png.
+// Marks as edges (Coverage::mixed) the pixels beside a crease of the true surface: where its
+// normal at this pixel's centre and at a 4-neighbour's, on the same item, differ by more than
+// kCreaseDegrees. So the band around edges holds the cube's edges between its faces too,
+// where a pixel centre on the edge may go to either face, and the interior is the faces'.
+inline constexpr float kCreaseDegrees = 30.0f;
+void markCreases(const scene::PreparedScene& scene, Coverage& coverage);
+
+// The exact reference of a prepared scene (lab/exact.h) with its creases marked, written as
+// dir/images/<stem>.png.
 Reference exactReference(const scene::PreparedScene& prepared, const SweepConfig& config,
                          const std::filesystem::path& dir, const std::string& stem);
 
