@@ -22,7 +22,8 @@ mkdir -p "$work" docs/images
 machine="$(grep -m1 'model name' /proc/cpuinfo | cut -d: -f2- | sed 's/^ //'), $(nproc) threads, $(free -g | awk '/Mem:/ {print $2}') GiB"
 started="$(date -u '+%Y-%m-%d %H:%M UTC')"
 load="$(cut -d' ' -f1-3 /proc/loadavg)"
-commit="$(git rev-parse --short HEAD 2>/dev/null || echo unknown)$(git diff --quiet 2>/dev/null || echo '+changes')"
+# The code's commit (the files this script writes do not count as changes).
+commit="$(git rev-parse --short HEAD 2>/dev/null || echo unknown)$(git diff --quiet HEAD -- . ':!docs' ':!README.md' 2>/dev/null || echo '+changes')"
 
 declare -A seconds
 run() {  # name, then the compare arguments
@@ -64,7 +65,7 @@ claims() {
 block="$work/lab.md.block"
 {
   echo "Reports written $started on $machine (load average $load), shadelab $commit,"
-  echo "OpenGL renderer: $("$bin" info 2>/dev/null | grep -m1 -i 'renderer' | cut -d: -f2- | sed 's/^ //')."
+  echo "OpenGL renderer: $("$bin" info 2>/dev/null | grep -m1 -i 'renderer' | cut -d: -f2- | sed 's/^ *//')."
   echo
   for name in shading shadows lights normals; do
     echo "### $name ($(grep -c '' "$work/$name/results.csv" | awk '{print $1 - 1}') cells, ${seconds[$name]} s, finished $(cat "$work/$name.date"), load average $(cat "$work/$name.load"))"
