@@ -350,6 +350,9 @@ std::string algorithmLabel(const Cell& cell, const SweepConfig& config) {
   };
   for (const auto& [axis, value] : cell.variant)
     if (value != "-" && several(axis)) s += " " + (axis == "crease" ? "crease " + value : value);
+  // One shading for the whole sweep says nothing: the other axes name the algorithm.
+  const std::string shading(scene::toString(cell.shading));
+  if (config.shadings.size() == 1 && s.size() > shading.size()) s.erase(0, shading.size() + 1);
   return s;
 }
 

@@ -176,7 +176,8 @@ struct CellResult {
 // The label of a cell's algorithm in plots and tables: the shading, then the axes that have
 // more than one value in `config` (model, material, interpolation, normals, then the kind's
 // variant axes except those a kind plots along x: lights' count), e.g. "phong blinn-phong",
-// "gouraud screen mean", "pcf7 1024 default". Backends are not part of it.
+// "gouraud screen mean", "pcf7 1024 default" (the shading left out where the sweep has one
+// and other axes name the algorithm). Backends are not part of it.
 std::string algorithmLabel(const Cell& cell, const SweepConfig& config);
 std::string referenceStem(const std::string& subject, std::optional<int> model, const std::string& material);
 
