@@ -1,5 +1,5 @@
-// `shadelab compare --shard K/N` and `--merge OUT DIR...`: a sweep run as three shards and
-// merged is the sweep run in one go, file for file, timings aside.
+// `shadelab compare --shard K/N` and `--merge OUT DIR...`: a sweep of any kind run as shards
+// and merged is the sweep run in one go, file for file, timings aside.
 #include "support/test_support.h"
 
 #include <gmock/gmock.h>
@@ -17,8 +17,8 @@ using nlohmann::json;
 using testing::HasSubstr;
 namespace fs = std::filesystem;
 
-// The default subjects on the CPU backend, small: a sphere at 3 levels and the exact cube,
-// 3 shadings: 12 cells.
+// The default subjects on the CPU backend, small: the sphere and the cube at 3 levels each,
+// 3 shadings: 18 cells.
 const std::string kSweep = " --backends cpu --tessellation 3 --size 32 --repeats 0 --models blinn-phong";
 
 std::string readFile(const fs::path& p) {
@@ -30,28 +30,35 @@ std::string readFile(const fs::path& p) {
 
 json readJson(const fs::path& p) { return json::parse(readFile(p)); }
 
+const std::set<std::string> kTimings{"ms", "wall_ms", "cpu_ms"};
+
 // The cells without what a rerun changes: the timings.
 json withoutTimings(json cells) {
-  for (json& c : cells) {
-    c.erase("ms");
-    c.erase("wall_ms");
-  }
+  for (json& c : cells)
+    for (const std::string& t : kTimings) c.erase(t);
   return cells;
 }
 
-// results.csv with the ms and wall_ms columns dropped.
+std::vector<std::string> csvFields(const std::string& line) {
+  std::vector<std::string> fields;
+  std::stringstream f(line);
+  std::string field;
+  while (std::getline(f, field, ',')) fields.push_back(field);
+  return fields;
+}
+
+// results.csv with the timing columns (named by its header) dropped.
 std::vector<std::string> csvWithoutTimings(const fs::path& p) {
   std::vector<std::string> lines;
   std::istringstream in(readFile(p));
   std::string line;
+  std::vector<std::string> header;
   while (std::getline(in, line)) {
-    std::vector<std::string> fields;
-    std::stringstream f(line);
-    std::string field;
-    while (std::getline(f, field, ',')) fields.push_back(field);
+    const std::vector<std::string> fields = csvFields(line);
+    if (header.empty()) header = fields;
     std::string kept;
     for (std::size_t i = 0; i < fields.size(); ++i)
-      if (i != 11 && i != 12) kept += fields[i] + ",";  // key..mesh_bytes, ms, wall_ms, ...
+      if (i >= header.size() || !kTimings.count(header[i])) kept += fields[i] + ",";
     lines.push_back(kept);
   }
   return lines;
@@ -68,6 +75,20 @@ void run(const std::string& args) {
   ASSERT_EQ(r.exitCode, 0) << args << "\n" << r.output;
 }
 
+// The merged folder holds what the unsharded one does: results.json and results.csv field
+// for field but the timings, every image byte for byte, and a report.
+void expectSameSweep(const fs::path& merged, const fs::path& full) {
+  const json m = readJson(merged / "results.json"), f = readJson(full / "results.json");
+  EXPECT_EQ(withoutTimings(m.at("cells")), withoutTimings(f.at("cells")));
+  EXPECT_EQ(m.at("settings"), f.at("settings"));
+  EXPECT_EQ(m.at("sweep"), f.at("sweep"));  // kind, axes, command, renderer and machine (one here)
+  EXPECT_EQ(csvWithoutTimings(merged / "results.csv"), csvWithoutTimings(full / "results.csv"));
+  ASSERT_EQ(filesIn(merged / "images"), filesIn(full / "images"));
+  for (const std::string& name : filesIn(full / "images"))
+    EXPECT_EQ(readFile(merged / "images" / name), readFile(full / "images" / name)) << name;
+  EXPECT_TRUE(fs::exists(merged / "index.html"));
+}
+
 TEST(CompareShards, MergedShardsAreTheUnshardedSweep) {
   test::TempDir dir;
   run("compare -o " + (dir / "full").string() + kSweep);
@@ -77,28 +98,19 @@ TEST(CompareShards, MergedShardsAreTheUnshardedSweep) {
   const auto merge = test::runShadelab("compare --merge " + (dir / "merged").string() + " " + (dir / "s3").string() +
                                        " " + (dir / "s1").string() + " " + (dir / "s2").string());
   ASSERT_EQ(merge.exitCode, 0) << merge.output;
-  EXPECT_THAT(merge.output, HasSubstr("12 cells from 3 shards"));
+  EXPECT_THAT(merge.output, HasSubstr("18 cells from 3 shards"));
 
   const json full = readJson(dir / "full" / "results.json");
-  const json merged = readJson(dir / "merged" / "results.json");
-  ASSERT_EQ(full.at("cells").size(), 12u);
-  EXPECT_EQ(withoutTimings(merged.at("cells")), withoutTimings(full.at("cells")));
-  EXPECT_EQ(merged.at("settings"), full.at("settings"));
-  EXPECT_EQ(merged.at("sweep"), full.at("sweep"));
-  EXPECT_EQ(csvWithoutTimings(dir / "merged" / "results.csv"), csvWithoutTimings(dir / "full" / "results.csv"));
-  // Every image, byte for byte (renders, heat maps and the references).
-  ASSERT_EQ(filesIn(dir / "merged" / "images"), filesIn(dir / "full" / "images"));
-  for (const std::string& name : filesIn(dir / "full" / "images"))
-    EXPECT_EQ(readFile(dir / "merged" / "images" / name), readFile(dir / "full" / "images" / name)) << name;
-  EXPECT_TRUE(fs::exists(dir / "merged" / "index.html"));
+  ASSERT_EQ(full.at("cells").size(), 18u);
+  expectSameSweep(dir / "merged", dir / "full");
   // Each shard did a third: every third cell in the unsharded order.
   const json s2 = readJson(dir / "s2" / "results.json").at("cells");
-  ASSERT_EQ(s2.size(), 4u);
-  for (std::size_t i = 0; i < 4; ++i) EXPECT_EQ(s2[i].at("key"), full.at("cells")[1 + 3 * i].at("key"));
+  ASSERT_EQ(s2.size(), 6u);
+  for (std::size_t i = 0; i < 6; ++i) EXPECT_EQ(s2[i].at("key"), full.at("cells")[1 + 3 * i].at("key"));
   // The merged folder is a finished unsharded sweep: the unsharded command resumes it.
   const auto resume = test::runShadelab("compare -o " + (dir / "merged").string() + kSweep);
   ASSERT_EQ(resume.exitCode, 0) << resume.output;
-  EXPECT_THAT(resume.output, HasSubstr("12 cells, 0 computed now"));
+  EXPECT_THAT(resume.output, HasSubstr("18 cells, 0 computed now"));
 }
 
 TEST(CompareShards, TheMergeRefusesWhatIsNotOneCompleteSweep) {
@@ -128,7 +140,7 @@ TEST(CompareShards, TheMergeRefusesWhatIsNotOneCompleteSweep) {
   test::writeTextFile(dir / "s2" / "results.json", j.dump());
   const auto incomplete = merge(out + " " + s1 + " " + s2);
   EXPECT_EQ(incomplete.exitCode, 2);
-  EXPECT_THAT(incomplete.output, HasSubstr("shard 2/2 in '" + s2 + "' is incomplete (5 of 6 cells)"));
+  EXPECT_THAT(incomplete.output, HasSubstr("shard 2/2 in '" + s2 + "' is incomplete (8 of 9 cells)"));
   EXPECT_THAT(incomplete.output, HasSubstr("-o " + s2 + " --shard 2/2` again"));
   EXPECT_FALSE(fs::exists(dir / "out" / "results.json"));
 
@@ -140,6 +152,115 @@ TEST(CompareShards, TheMergeRefusesWhatIsNotOneCompleteSweep) {
   for (const char* bad : {"0/2", "3/2", "1/0", "x", "1/2/3"})
     EXPECT_EQ(test::runShadelab("compare -o " + (dir / "z").string() + kSweep + " --shard " + bad).exitCode, 2) << bad;
   EXPECT_EQ(test::runShadelab("compare" + kSweep).exitCode, 2);  // neither -o nor --merge
+}
+
+// The lights sweep, small: the sphere at 2 levels (528, 2024 triangles), flat/gouraud/phong
+// x 1, 2 and 8 lights on the CPU: 18 cells, the light count innermost.
+const std::string kLights =
+    " --sweep lights --backends cpu --tessellation 2 --max-triangles 2000 --lights 1,2,8 --size 32 --repeats 0";
+
+TEST(CompareShards, ALightsSweepShardedAndMergedIsTheUnshardedOne) {
+  test::TempDir dir;
+  run("compare -o " + (dir / "full").string() + kLights);
+  for (int k = 1; k <= 2; ++k)
+    run("compare -o " + (dir / ("s" + std::to_string(k))).string() + kLights + " --shard " + std::to_string(k) + "/2");
+  const auto merge = test::runShadelab("compare --merge " + (dir / "merged").string() + " " + (dir / "s2").string() +
+                                       " " + (dir / "s1").string());
+  ASSERT_EQ(merge.exitCode, 0) << merge.output;
+  EXPECT_THAT(merge.output, HasSubstr("18 cells from 2 shards"));
+
+  const json full = readJson(dir / "full" / "results.json");
+  ASSERT_EQ(full.at("cells").size(), 18u);
+  EXPECT_EQ(full.at("sweep").at("kind"), "lights");
+  EXPECT_EQ(full.at("sweep").at("light_counts"), json::array({1, 2, 8}));
+  expectSameSweep(dir / "merged", dir / "full");
+  // Shard 1 has cells 0, 2, 4, ... of the plan's order, where the light count is innermost:
+  // 1 and 8 lights of the first shading, then 2 lights of the next.
+  const json s1 = readJson(dir / "s1" / "results.json").at("cells");
+  ASSERT_EQ(s1.size(), 9u);
+  for (std::size_t i = 0; i < 9; ++i) EXPECT_EQ(s1[i].at("key"), full.at("cells")[2 * i].at("key"));
+  EXPECT_EQ(s1[0].at("variant").at("lights"), "1");
+  EXPECT_EQ(s1[1].at("variant").at("lights"), "8");
+  EXPECT_EQ(s1[2].at("variant").at("lights"), "2");
+  const auto resume = test::runShadelab("compare -o " + (dir / "merged").string() + kLights);
+  ASSERT_EQ(resume.exitCode, 0) << resume.output;
+  EXPECT_THAT(resume.output, HasSubstr("18 cells, 0 computed now"));
+}
+
+// A normals sweep of a mesh file: the merge reads the file again to list the cells, and
+// refuses it when it no longer is the file the shards measured.
+TEST(CompareShards, ANormalsSweepOfAMeshFileMergesWhileTheFileStaysTheSame) {
+  test::TempDir dir;
+  const fs::path mesh = dir / "ellipsoid.obj";
+  const std::string original = readFile(fs::path(SHADELAB_TEST_DATA_DIR) / "meshes" / "ellipsoid.obj");
+  test::writeTextFile(mesh, original);
+  // Loop levels 0 and 1 (80, 320 triangles) x gouraud, phong x mean normals: 4 cells.
+  const std::string sweep = " --sweep normals " + mesh.string() +
+                            " --normals mean --crease 180 --tessellation 2 --max-triangles 400 --size 32 --repeats 0";
+  run("compare -o " + (dir / "full").string() + sweep);
+  for (int k = 1; k <= 2; ++k)
+    run("compare -o " + (dir / ("s" + std::to_string(k))).string() + sweep + " --shard " + std::to_string(k) + "/2");
+  const std::string shards = " " + (dir / "s1").string() + " " + (dir / "s2").string();
+  run("compare --merge " + (dir / "merged").string() + shards);
+  ASSERT_EQ(readJson(dir / "full" / "results.json").at("cells").size(), 4u);
+  expectSameSweep(dir / "merged", dir / "full");
+
+  std::string moved = original;
+  moved.replace(moved.find("v -0.630877 0.680521"), 20, "v -0.630877 1.680521");
+  test::writeTextFile(mesh, moved);
+  const auto changed = test::runShadelab("compare --merge " + (dir / "again").string() + shards);
+  EXPECT_EQ(changed.exitCode, 2);
+  EXPECT_THAT(changed.output, HasSubstr("the mesh file '" + mesh.string() + "' has changed since this shard ran"));
+  EXPECT_FALSE(fs::exists(dir / "again" / "results.json"));
+}
+
+TEST(CompareShards, ShardsOfAnotherKindOrOtherAxesDoNotMerge) {
+  test::TempDir dir;
+  // The sphere at 528 triangles, phong, 16 px: one cell per light count.
+  const std::string lights =
+      " --sweep lights --backends cpu --tessellation 1 --min-triangles 500 --max-triangles 500 --shading phong "
+      "--size 16 --repeats 0";
+  // The cube on its floor, one cell per map size.
+  const std::string shadows =
+      " --sweep shadows cube --backends cpu --filters pcf3 --biases default --light-samples 2 --size 16 --repeats 0";
+  for (int k = 1; k <= 2; ++k)
+    run("compare -o " + (dir / ("shading" + std::to_string(k))).string() + kSweep + " --shard " + std::to_string(k) + "/2");
+  for (int k = 1; k <= 3; ++k)  // 2 cells in 3 shards: the third has none
+    run("compare -o " + (dir / ("lights" + std::to_string(k))).string() + lights + " --lights 1,2 --shard " +
+        std::to_string(k) + "/3");
+  run("compare -o " + (dir / "lights2b").string() + lights + " --lights 1,4 --shard 2/3");
+  run("compare -o " + (dir / "shadows1").string() + shadows + " --map-sizes 256,512 --shard 1/2");
+  run("compare -o " + (dir / "shadows2").string() + shadows + " --map-sizes 256,1024 --shard 2/2");
+  const auto merge = [&](const std::vector<std::string>& names) {
+    std::string args = "compare --merge " + (dir / "out").string();
+    for (const std::string& n : names) args += " " + (dir / n).string();
+    return test::runShadelab(args);
+  };
+
+  const auto kinds = merge({"shading1", "lights2"});
+  EXPECT_EQ(kinds.exitCode, 2);
+  EXPECT_THAT(kinds.output, HasSubstr("'" + (dir / "lights2").string() + "' holds a shard of a lights sweep, '" +
+                                      (dir / "shading1").string() + "' one of a shading sweep"));
+  const auto counts = merge({"lights1", "lights2b", "lights3"});
+  EXPECT_EQ(counts.exitCode, 2);
+  EXPECT_THAT(counts.output, HasSubstr("holds a shard of another sweep than '" + (dir / "lights1").string() +
+                                       "' (light_counts: [1,4], not [1,2])"));
+  const auto maps = merge({"shadows1", "shadows2"});
+  EXPECT_EQ(maps.exitCode, 2);
+  EXPECT_THAT(maps.output, HasSubstr("(shadow_map_sizes: [256,1024], not [256,512])"));
+  EXPECT_FALSE(fs::exists(dir / "out" / "results.json"));
+
+  // The shards that belong together merge, the empty one too.
+  EXPECT_EQ(readJson(dir / "lights3" / "results.json").at("cells").size(), 0u);
+  run("compare --merge " + (dir / "out").string() + " " + (dir / "lights1").string() + " " + (dir / "lights2").string() +
+      " " + (dir / "lights3").string());
+  const json merged = readJson(dir / "out" / "results.json");
+  EXPECT_EQ(merged.at("settings").at("sweep"), "lights");
+  EXPECT_EQ(merged.at("cells").size(), 2u);
+  // The merged lights folder takes no shading sweep.
+  const auto into = merge({"shading1", "shading2"});
+  EXPECT_EQ(into.exitCode, 2);
+  EXPECT_THAT(into.output, HasSubstr("holds a lights sweep (this one: shading)"));
 }
 
 }  // namespace
