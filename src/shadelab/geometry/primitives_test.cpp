@@ -6,9 +6,11 @@
 #include <gtest/gtest.h>
 #include <glm/geometric.hpp>
 
+#include <array>
 #include <cmath>
 #include <cstring>
 #include <functional>
+#include <set>
 #include <numbers>
 #include <string>
 
@@ -209,6 +211,37 @@ TEST(Cube, HardEdgesCountsAndBounds) {
     EXPECT_EQ(faceNormal(m.positions[idx[0]], m.positions[idx[1]], m.positions[idx[2]]),
               m.normals[idx[0]]);
   }
+}
+
+TEST(Cube, SubdividedFacesKeepTheSurfaceNormalsAndTangents) {
+  const Mesh plain = cube(2.0f);
+  const Mesh m = cube(2.0f, 3);  // 4 x 4 quads per face
+  EXPECT_EQ(m.vertexCount(), 6u * 5u * 5u);
+  EXPECT_EQ(m.triangleCount(), 12u * 16u);
+  expectValidPrimitive(m, origin);
+  EXPECT_FLOAT_EQ(area(m), 24.0f);
+  const Bounds b = computeBounds(m);
+  EXPECT_EQ(b.min, glm::vec3(-1.0f));
+  EXPECT_EQ(b.max, glm::vec3(1.0f));
+  for (std::size_t t = 0; t < m.triangleCount(); ++t) {
+    const std::uint32_t* idx = &m.indices[3 * t];
+    const glm::vec3 n = faceNormal(m.positions[idx[0]], m.positions[idx[1]], m.positions[idx[2]]);
+    EXPECT_NEAR(glm::length(n - m.normals[idx[0]]), 0.0f, 1e-6f) << t;
+    EXPECT_NEAR(glm::dot(n, m.positions[idx[0]]), 1.0f, 1e-6f);
+    // The face's tangent is the unsubdivided cube's (one face of 25 vertices after another).
+    EXPECT_EQ(glm::vec3(m.tangents[idx[0]]), glm::vec3(plain.tangents[4 * (idx[0] / 25)]));
+  }
+  // Adjacent faces share their edge vertices bit for bit (no cracks between them): welded,
+  // the cube has the (s + 2)^3 - s^3 points of the lattice's surface.
+  for (int s = 1; s <= 40; ++s) {
+    std::set<std::array<float, 3>> points;
+    for (const glm::vec3& p : cube(1.6f, s).positions) points.insert({p.x, p.y, p.z});
+    const std::size_t n = std::size_t(s + 2);
+    EXPECT_EQ(points.size(), n * n * n - std::size_t(s * s * s)) << s;
+  }
+  // The UVs run across each face: its corners carry the unsubdivided corners' UVs.
+  EXPECT_EQ(m.uvs[0], plain.uvs[0]);
+  EXPECT_EQ(m.uvs[24], plain.uvs[2]);
 }
 
 TEST(Pyramid, FacetsApexAndBase) {
