@@ -21,6 +21,7 @@
 #include <shadelab/geometry/primitives.h>
 #include <shadelab/render/backend.h>
 #include <shadelab/render/cpu/cpu_backend.h>
+#include <shadelab/render/cpu/isa.h>
 #include <shadelab/render/gl/context_egl.h>
 
 #include <glm/gtc/matrix_inverse.hpp>
@@ -157,7 +158,7 @@ int main(int argc, char** argv) {
 
   std::printf("GL: %s | %s; CPU kernels: %s; %d thread(s) each (LP_NUM_THREADS=%d); %dx%d, 1 sample; median of %d "
               "frames, alternating GL and CPU, after 2 warm-up frames each.\n\n",
-              info.glRenderer.c_str(), info.glVersion.c_str(), render::cpu::cpuKernelIsa(), cpuThreads, cpuThreads,
+              info.glRenderer.c_str(), info.glVersion.c_str(), std::string(render::toString(render::cpu::widestIsa())).c_str(), cpuThreads, cpuThreads,
               width, height, frames);
   std::printf("| scene | shading | triangles | fragments | GL wall ms | GL query ms | GL CPU-time ms | CPU ms | "
               "CPU ms (image reused) | CPU CPU-time ms (reused) | GL wall / CPU | Mpixel/s CPU | Mtri/s CPU | "

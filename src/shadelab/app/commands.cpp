@@ -37,6 +37,7 @@ struct BackendFlags {
   std::string backend = "gl";
   int threads = 0;
   std::string strategy = "tiled";
+  std::string isa = "auto";
   std::string eglPlatform = "auto";
 
   void add(CLI::App& cmd) {
@@ -47,6 +48,10 @@ struct BackendFlags {
     cmd.add_option("--strategy", strategy, "CPU backend rasterization: tiled (edge functions) or scanline (the thesis's DDA)")
         ->check(CLI::IsMember({"tiled", "scanline"}))
         ->capture_default_str();
+    cmd.add_option("--isa", isa,
+                   "CPU backend instruction set: auto (the widest this CPU has), x86-64, avx2 or avx512")
+        ->check(CLI::IsMember({"auto", "x86-64", "avx2", "avx512"}))
+        ->capture_default_str();
     cmd.add_option("--egl-platform", eglPlatform, "EGL platform: auto, device (GPU) or surfaceless (Mesa)")
         ->check(CLI::IsMember({"auto", "device", "surfaceless"}))
         ->capture_default_str();
@@ -56,6 +61,7 @@ struct BackendFlags {
     o.backend = *render::parseBackend(backend);
     o.threads = threads;
     o.strategy = strategy == "scanline" ? render::RasterStrategy::Scanline : render::RasterStrategy::Tiled;
+    o.isa = *render::parseCpuIsa(isa);
     o.eglPlatform = eglPlatform;
     return o;
   }

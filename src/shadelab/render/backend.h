@@ -22,11 +22,30 @@ std::string_view toString(BackendKind kind);
 
 enum class RasterStrategy { Tiled, Scanline };
 
+// The instruction set the CPU backend's kernels run: Auto, the widest this CPU has, or one
+// named: the baseline x86-64 (SSE2), AVX2 with FMA, AVX-512 (F, VL, BW, DQ). Names as the
+// command line spells them: "auto", "x86-64", "avx2", "avx512".
+enum class CpuIsa { Auto, X86_64, Avx2, Avx512 };
+inline std::string_view toString(CpuIsa isa) {
+  switch (isa) {
+    case CpuIsa::X86_64: return "x86-64";
+    case CpuIsa::Avx2: return "avx2";
+    case CpuIsa::Avx512: return "avx512";
+    default: return "auto";
+  }
+}
+inline std::optional<CpuIsa> parseCpuIsa(std::string_view name) {
+  for (CpuIsa isa : {CpuIsa::Auto, CpuIsa::X86_64, CpuIsa::Avx2, CpuIsa::Avx512})
+    if (name == toString(isa)) return isa;
+  return std::nullopt;
+}
+
 struct RenderOptions {
   BackendKind backend = BackendKind::Gl;
   // cpu backend
   int threads = 0;  // 0: all hardware threads
   RasterStrategy strategy = RasterStrategy::Tiled;
+  CpuIsa isa = CpuIsa::Auto;  // one that this CPU lacks is a usage error
   bool countWrites = false;  // debug: record how many times each sample is written
   // gl backend
   std::string eglPlatform = "auto";  // auto | surfaceless | device

@@ -3,6 +3,7 @@
 #include <shadelab/core/error.h>
 #include <shadelab/render/cpu/exact_shadows.h>
 #include <shadelab/render/cpu/fragment.h>
+#include <shadelab/render/cpu/isa.h>
 
 #include <glm/trigonometric.hpp>
 
@@ -38,9 +39,6 @@ struct CpuRenderer::State {
 };
 
 namespace {
-
-// Whether the kernels picked for this CPU run AVX-512 (FrameContext::avx512).
-bool kernelsRunAvx512() { return std::string_view(shadeKernelIsa()) == "avx512"; }
 
 void setSamplePattern(FrameContext& f, int samples) {
   f.samples = &samplePattern(samples);
@@ -117,7 +115,8 @@ void prepareFrame(const scene::PreparedScene& scene, const RenderOptions& option
   f.perspective = rs.interpolation == scene::Interpolation::Perspective;
   f.strategy = options.strategy;
   f.countWrites = options.countWrites;
-  f.avx512 = kernelsRunAvx512();
+  f.isa = resolveIsa(options.isa);
+  f.kernels = &shadeKernels(f.isa);
   f.view.eye = scene.eye;
   f.view.towardCamera = scene.towardCamera;
   f.view.orthographic = scene.orthographic;
@@ -141,7 +140,8 @@ void prepareShadowFrame(const scene::PreparedScene& scene, const RenderOptions& 
   f.perspective = true;
   f.strategy = options.strategy;
   f.countWrites = false;
-  f.avx512 = kernelsRunAvx512();
+  f.isa = resolveIsa(options.isa);
+  f.kernels = &shadeKernels(f.isa);
   f.view = ShadeFrameConstants{};
   f.clearColor = glm::vec4(1.0f);
   f.shadows = nullptr;
@@ -218,7 +218,7 @@ void rasterizeTiles(const FrameContext& f, std::vector<TileBuffer>& buffers, con
       if (samples == 1 && !writeCounts) {
         // Resolved while the next tile is lit (TileBuffer::PendingResolve): first the rest of
         // the previous one, then this one's buffers swapped out for the next.
-        tile.resolvePending(kTileSize);
+        tile.resolvePending(*f.kernels, kTileSize);
         std::swap(tile.depth, tile.pending.depth);
         std::swap(tile.color, tile.pending.color);
         TileBuffer::PendingResolve& p = tile.pending;
@@ -256,7 +256,7 @@ void rasterizeTiles(const FrameContext& f, std::vector<TileBuffer>& buffers, con
         }
       }
     }
-    tile.resolvePending(kTileSize);
+    tile.resolvePending(*f.kernels, kTileSize);
 #if defined(__SSE2__)
     // The streaming stores are visible before these tiles count as done (once per range:
     // a fence per tile waited for each tile's stores to drain).
@@ -434,7 +434,5 @@ RenderResult renderCPU(const scene::PreparedScene& scene, const RenderOptions& o
   CpuRenderer renderer;
   return renderer.render(scene, options);
 }
-
-const char* cpuKernelIsa() { return shadeKernelIsa(); }
 
 }  // namespace shadelab::render::cpu

@@ -63,7 +63,4 @@ class CpuRenderer {
 // One frame with a renderer of its own (CpuRenderer::render; buffers are not kept).
 RenderResult renderCPU(const scene::PreparedScene& scene, const RenderOptions& options);
 
-// The instruction set the shading kernels use on this CPU: "avx512", "avx2" or "x86-64".
-const char* cpuKernelIsa();
-
 }  // namespace shadelab::render::cpu

@@ -3,7 +3,7 @@
 #include <shadelab/core/color.h>
 #include <shadelab/core/error.h>
 #include <shadelab/geometry/primitives.h>
-#include <shadelab/render/cpu/shade_kernel.h>
+#include <shadelab/render/cpu/isa.h>
 #include <shadelab/render/draw_order.h>
 #include <shadelab/shading/frame.h>
 
@@ -97,12 +97,13 @@ shading::PunctualLight pointLight(glm::vec3 position) {
 }
 
 RenderResult render(const scene::PreparedScene& s, RasterStrategy strategy = RasterStrategy::Tiled,
-                    int threads = 2, bool countWrites = false) {
+                    int threads = 2, bool countWrites = false, CpuIsa isa = CpuIsa::Auto) {
   RenderOptions o;
   o.backend = BackendKind::Cpu;
   o.strategy = strategy;
   o.threads = threads;
   o.countWrites = countWrites;
+  o.isa = isa;
   return renderCPU(s, o);
 }
 
@@ -356,32 +357,50 @@ TEST(CpuBackend, TiledMatchesScanlineForEveryBoxWidth) {
 // baseline's phong; 2e-5 allows for other CPUs' libmvec paths, and a wrong kernel is off by
 // far more), and the background exactly. An odd width puts rows off the 64-byte boundaries the resolve streams on.
 TEST(CpuBackend, EveryKernelInstructionSetRendersTheSameImage) {
-  const std::string native = cpuKernelIsa();
+  const CpuIsa native = widestIsa();
   int others = 0;
   for (Shading shading : {Shading::Gouraud, Shading::Phong}) {
     scene::PreparedScene s = litScene(shading, Interpolation::Perspective, 1);
     s.render.width = 97;
     const RenderResult reference = render(s);
-    for (const char* isa : {"x86-64", "avx2", "avx512"}) {
-      if (isa == native || !selectShadeKernels(isa)) continue;
+    for (CpuIsa isa : {CpuIsa::X86_64, CpuIsa::Avx2, CpuIsa::Avx512}) {
+      if (isa == native || !cpuHas(isa)) continue;
       ++others;
-      const RenderResult r = render(s);
+      const RenderResult r = render(s, RasterStrategy::Tiled, 2, false, isa);
       float maxDiff = 0.0f;
       for (std::size_t i = 0; i < r.image.pixels().size(); ++i) {
         const glm::vec4 a = reference.image.pixels()[i], b = r.image.pixels()[i];
         if (a.w == 0.0f) {
-          ASSERT_EQ(a, b) << isa << " background, pixel " << i;
+          ASSERT_EQ(a, b) << toString(isa) << " background, pixel " << i;
         }
         for (int k = 0; k < 4; ++k) maxDiff = std::max(maxDiff, std::abs(a[k] - b[k]));
       }
-      EXPECT_LE(maxDiff, 2e-5f) << isa << " " << scene::toString(shading);
-      std::printf("[ measured ] %s against %s, %s: max abs difference %.3g\n", isa, native.c_str(),
-                  std::string(scene::toString(shading)).c_str(), double(maxDiff));
-      EXPECT_EQ(r.stats.fragmentInvocations, reference.stats.fragmentInvocations) << isa;
+      EXPECT_LE(maxDiff, 2e-5f) << toString(isa) << " " << scene::toString(shading);
+      std::printf("[ measured ] %s against %s, %s: max abs difference %.3g\n", std::string(toString(isa)).c_str(),
+                  std::string(toString(native)).c_str(), std::string(scene::toString(shading)).c_str(), double(maxDiff));
+      EXPECT_EQ(r.stats.fragmentInvocations, reference.stats.fragmentInvocations) << toString(isa);
     }
-    ASSERT_TRUE(selectShadeKernels(native));
   }
-  EXPECT_GE(others, 2);  // at least the baseline set besides the native one, for both shadings
+  if (native != CpuIsa::X86_64) {
+    EXPECT_GE(others, 2);  // at least the baseline set besides the native one, for both shadings
+  }
+}
+
+TEST(CpuBackend, AnInstructionSetTheCpuLacksIsAUsageError) {
+  const scene::PreparedScene s = litScene(Shading::Phong, Interpolation::Perspective, 1);
+  for (CpuIsa isa : {CpuIsa::X86_64, CpuIsa::Avx2, CpuIsa::Avx512}) {
+    if (cpuHas(isa)) {
+      EXPECT_GT(render(s, RasterStrategy::Tiled, 1, false, isa).stats.fragmentInvocations, 2000u) << toString(isa);
+      continue;
+    }
+    try {
+      render(s, RasterStrategy::Tiled, 1, false, isa);
+      ADD_FAILURE() << toString(isa) << " rendered on a CPU without it";
+    } catch (const Error& e) {
+      EXPECT_EQ(e.kind(), ErrorKind::Usage);
+      EXPECT_NE(std::string(e.what()).find(std::string(toString(isa))), std::string::npos) << e.what();
+    }
+  }
 }
 
 // The AVX-512 setup of 16 triangles at a time (setup.cpp, setupBlock16) makes the setup
@@ -391,8 +410,7 @@ TEST(CpuBackend, EveryKernelInstructionSetRendersTheSameImage) {
 // whose area2 exceeds 32 bits, a floor through the near plane (clipped lanes inside the
 // blocks), a translucent sphere (front faces culled in its first step), both cull modes.
 TEST(CpuBackend, VectorSetupMakesTheScalarSetupsTriangles) {
-  const std::string native = cpuKernelIsa();
-  if (!selectShadeKernels("avx512")) GTEST_SKIP() << "this CPU has no AVX-512";
+  if (!cpuHas(CpuIsa::Avx512)) GTEST_SKIP() << "this CPU has no AVX-512";
   scene::Camera cam;
   cam.position = glm::vec3(0.3f, 0.4f, 4.0f);
   cam.fovY = 50.0f;
@@ -416,10 +434,8 @@ TEST(CpuBackend, VectorSetupMakesTheScalarSetupsTriangles) {
       s.render.shading = shading;
       s.render.cull = cull;
       const std::string what = std::string(scene::toString(shading)) + ", cull " + std::string(scene::toString(cull));
-      ASSERT_TRUE(selectShadeKernels("avx512"));
-      const RenderResult vector = render(s, RasterStrategy::Tiled, 2, true);
-      ASSERT_TRUE(selectShadeKernels("x86-64"));
-      const RenderResult scalar = render(s, RasterStrategy::Tiled, 2, true);
+      const RenderResult vector = render(s, RasterStrategy::Tiled, 2, true, CpuIsa::Avx512);
+      const RenderResult scalar = render(s, RasterStrategy::Tiled, 2, true, CpuIsa::X86_64);
       EXPECT_TRUE(identical(vector.writeCounts, scalar.writeCounts)) << what;
       EXPECT_EQ(vector.stats.trianglesDrawn, scalar.stats.trianglesDrawn) << what;
       EXPECT_EQ(vector.stats.fragmentInvocations, scalar.stats.fragmentInvocations) << what;
@@ -448,10 +464,8 @@ TEST(CpuBackend, VectorSetupMakesTheScalarSetupsTriangles) {
         else p.insert(p.end(), {a, b, d, b, c, d});
       }
     addMesh(grid, triangles(p), emissiveMaterial(glm::vec3(1.0f)));
-    ASSERT_TRUE(selectShadeKernels("avx512"));
-    const RenderResult vector = render(grid, RasterStrategy::Tiled, 1, true);
-    ASSERT_TRUE(selectShadeKernels("x86-64"));
-    const RenderResult scalar = render(grid, RasterStrategy::Tiled, 1, true);
+    const RenderResult vector = render(grid, RasterStrategy::Tiled, 1, true, CpuIsa::Avx512);
+    const RenderResult scalar = render(grid, RasterStrategy::Tiled, 1, true, CpuIsa::X86_64);
     EXPECT_TRUE(identical(vector.writeCounts, scalar.writeCounts)) << cell;
     const int side = int(cell) * n;
     EXPECT_EQ(vector.stats.fragmentInvocations, std::uint64_t(side * side)) << cell;
@@ -459,7 +473,6 @@ TEST(CpuBackend, VectorSetupMakesTheScalarSetupsTriangles) {
     for (const glm::vec4& w : vector.writeCounts.pixels()) most = std::max(most, w.x);
     EXPECT_EQ(most, 1.0f) << cell;
   }
-  ASSERT_TRUE(selectShadeKernels(native));
 }
 
 TEST(CpuBackend, SameImageForAnyThreadCount) {

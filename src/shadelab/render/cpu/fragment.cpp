@@ -28,10 +28,10 @@ void TileBuffer::allocate(int sampleCount, bool countWrites) {
   pending.rows = pending.next = 0;
 }
 
-void TileBuffer::resolvePendingRows(int rows) {
+void TileBuffer::resolvePendingRows(const ShadeKernels& kernels, int rows) {
   for (; rows > 0 && pending.next < pending.rows; --rows, ++pending.next) {
     const std::size_t row = index(0, pending.next);
-    resolveRow(&pending.color[row], pending.byDepth ? &pending.depth[row] : nullptr, pending.w, pending.background,
+    kernels.resolveRow(&pending.color[row], pending.byDepth ? &pending.depth[row] : nullptr, pending.w, pending.background,
                pending.out + pending.outStride * pending.next);
   }
 }
@@ -144,12 +144,12 @@ void flushFragments(const FrameContext& frame, TileBuffer& tile) {
   for (int l = tile.laneCount; l < kLanes; ++l)
     for (int k = 0; k < kLaneValues; ++k) tile.lanes.values[k][l] = tile.lanes.values[k][tile.laneCount - 1];
   if (frame.shadows) shadowLanes(frame, tile.lanes, tile.laneCount, true);
-  shadeLanes(frame.view, tile.laneStep->constants, tile.lanes, true);
+  frame.kernels->shade(frame.view, tile.laneStep->constants, tile.lanes, true);
   const ShadeLanes& s = tile.lanes;
   if (replacesColor(frame, *tile.laneStep, tile)) {
-    storeLaneColors(s.color, tile.lanePixel.data(), tile.laneCount, tile.color.data());
+    frame.kernels->storeLaneColors(s.color, tile.lanePixel.data(), tile.laneCount, tile.color.data());
     tile.fragments += std::uint64_t(tile.laneCount);
-    tile.resolvePending(1);  // a row of the previous tile per batch of lit lanes
+    tile.resolvePending(*frame.kernels, 1);  // a row of the previous tile per batch of lit lanes
   } else {
     for (int l = 0; l < tile.laneCount; ++l)
       writeFragment(frame, *tile.laneStep, tile, tile.lanePixel[std::size_t(l)], tile.laneMask[std::size_t(l)],
@@ -196,7 +196,7 @@ void emitFragments(const FrameContext& frame, const TriangleSource& source, cons
     float p[3][kLanes];
     for (int first = 0; first < n; first += kLanes) {
       const int count = std::min(kLanes, n - first);
-      interpolateLanes(planes, &tile.fragDX[std::size_t(first)], &tile.fragDY[std::size_t(first)], count, &p[0][0]);
+      frame.kernels->interpolate(planes, &tile.fragDX[std::size_t(first)], &tile.fragDY[std::size_t(first)], count, &p[0][0]);
       for (int i = 0; i < count; ++i)
         writeDepthTexel(tile, tile.fragPixel[std::size_t(first + i)],
                         shading::shadowDepth(*frame.depthLight, glm::vec3(p[0][i], p[1][i], p[2][i])));
@@ -225,12 +225,12 @@ void emitFragments(const FrameContext& frame, const TriangleSource& source, cons
       constexpr int kBlock = kFragmentListSlack;
       const int computed = std::min(kLanes, (count + kBlock - 1) / kBlock * kBlock);
       if (direct) {
-        storeGouraudColors(planes, &tile.fragDX[std::size_t(first)], &tile.fragDY[std::size_t(first)], computed, count,
+        frame.kernels->storeGouraudColors(planes, &tile.fragDX[std::size_t(first)], &tile.fragDY[std::size_t(first)], computed, count,
                            &tile.fragPixel[std::size_t(first)], tile.color.data());
         tile.fragments += std::uint64_t(count);
         continue;
       }
-      interpolateLanes(planes, &tile.fragDX[std::size_t(first)], &tile.fragDY[std::size_t(first)], computed,
+      frame.kernels->interpolate(planes, &tile.fragDX[std::size_t(first)], &tile.fragDY[std::size_t(first)], computed,
                        &colors[0][0]);
       for (int i = 0; i < count; ++i)
         writeFragment(frame, step, tile, tile.fragPixel[std::size_t(first + i)], tile.fragMask[std::size_t(first + i)],
@@ -251,7 +251,7 @@ void pushPhongFragmentList(const FrameContext& frame, TileBuffer& tile, const At
                            const std::uint8_t* masks, glm::vec3 faceNormal) {
   for (int first = 0; first < n;) {
     const int count = std::min(kLanes - tile.laneCount, n - first);
-    interpolateLanes(planes, &tile.fragDX[std::size_t(first)], &tile.fragDY[std::size_t(first)], count,
+    frame.kernels->interpolate(planes, &tile.fragDX[std::size_t(first)], &tile.fragDY[std::size_t(first)], count,
                      &tile.lanes.values[0][tile.laneCount]);
     for (int i = 0; i < count; ++i) {
       tile.lanePixel[std::size_t(tile.laneCount + i)] = tile.fragPixel[std::size_t(first + i)];

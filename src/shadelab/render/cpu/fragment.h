@@ -66,10 +66,10 @@ struct TileBuffer {
 
   void allocate(int sampleCount, bool countWrites);
   // Resolves up to `rows` more rows of `pending` (resolveRow; the caller fences).
-  void resolvePending(int rows) {
-    if (pending.next < pending.rows) resolvePendingRows(rows);
+  void resolvePending(const ShadeKernels& kernels, int rows) {
+    if (pending.next < pending.rows) resolvePendingRows(kernels, rows);
   }
-  void resolvePendingRows(int rows);
+  void resolvePendingRows(const ShadeKernels& kernels, int rows);
   std::size_t index(int x, int y) const { return std::size_t(y) * kTileSize + std::size_t(x); }
 };
 

@@ -45,7 +45,7 @@
 
 // Hand-written AVX-512 paths (the vertex stage's transform, the tiled rasterizer's vector
 // rows): compiled for AVX-512 whatever the build's baseline, and run only where
-// FrameContext::avx512 says the CPU has it. Never contracted into FMAs (GCC contracts
+// FrameContext::isa is Avx512. Never contracted into FMAs (GCC contracts
 // intrinsics too), so that they round as the scalar code they stand in for, bit for bit:
 // functions take SHADELAB_AVX512_EXACT among their attributes and open their body with
 // SHADELAB_AVX512_EXACT_BODY (clang's contraction is a pragma); their definitions sit between
@@ -224,7 +224,8 @@ struct FrameContext {
   bool perspective = true;  // interpolation
   RasterStrategy strategy = RasterStrategy::Tiled;
   bool countWrites = false;
-  bool avx512 = false;  // the kernels run AVX-512 (shadeKernelIsa): so do the vertex stage and the vector rows
+  CpuIsa isa = CpuIsa::X86_64;            // every stage's instruction set (isa.h; never Auto)
+  const ShadeKernels* kernels = nullptr;  // shadeKernels(isa)
   ShadeFrameConstants view{};
   glm::mat4 clipFromWorld{1.0f};    // the camera's, or a shadow layer's
   glm::vec4 clearColor{0.0f};       // the background (alpha 0); shadow pass: depth 1

@@ -92,43 +92,16 @@ void emitFewFragments(const FrameContext& frame, const TriangleSource& source, c
 // A phong span's depth test, and its passing fragments into the tile's lanes (what
 // emitFragments does with the fragment list): `count` pixels from window offset dX0 (from
 // vertex 0, 1/256 pixel) on row offset dY, depths z against spanDepth, tile pixel indices
-// from firstPixel. Compiled for x86-64-v4 (AVX-512), v3 (AVX2) and the baseline, the one
-// this CPU runs picked as the program loads: its loops vectorize wider (full-screen phong 6%
-// faster with AVX-512; the whole rasterizer compiled so made flat and dense meshes 2% slower).
-// Hot (grouped with the other hot functions) where the compiler allows it with clones (GCC).
-#if defined(__clang__)
-__attribute__((target_clones("arch=x86-64-v4", "arch=x86-64-v3", "default")))
-#else
-__attribute__((hot, target_clones("arch=x86-64-v4", "arch=x86-64-v3", "default")))
-#endif
+// from firstPixel.
 void pushPhongSpan(const FrameContext& frame, TileBuffer& tile, const AttributePlanes& planes, const float* z,
                    float* spanDepth, int count, std::int32_t dX0, std::int32_t dY, std::uint16_t firstPixel,
                    glm::vec3 geometricNormal) {
   std::int32_t dX[kTileSize];
   std::uint16_t pixel[kTileSize];
-  int failed = 0;  // none, the common case (nearest surface, or drawn first): no compaction
-  for (int i = 0; i < count; ++i) failed += z[i] < spanDepth[i] ? 0 : 1;
-  int passed = 0;
-  if (failed == 0) {
-    for (int i = 0; i < count; ++i) {
-      spanDepth[i] = z[i];
-      dX[i] = dX0 + i * kSubpixelOne;
-      pixel[i] = std::uint16_t(firstPixel + i);
-    }
-    passed = count;
-  } else {
-    for (int i = 0; i < count; ++i) {
-      if (z[i] < spanDepth[i]) {  // GL_LESS
-        spanDepth[i] = z[i];
-        dX[passed] = dX0 + i * kSubpixelOne;
-        pixel[passed] = std::uint16_t(firstPixel + i);
-        ++passed;
-      }
-    }
-  }
+  const int passed = frame.kernels->depthTestSpan(z, spanDepth, count, dX0, firstPixel, dX, pixel);
   for (int j = 0; j < passed;) {
     const int l = tile.laneCount, n = std::min(kLanes - l, passed - j);
-    interpolateRow(planes, dX + j, dY, n, &tile.lanes.values[0][l]);
+    frame.kernels->interpolateRow(planes, dX + j, dY, n, &tile.lanes.values[0][l]);
     std::copy_n(pixel + j, n, &tile.lanePixel[std::size_t(l)]);
     std::fill_n(&tile.laneMask[std::size_t(l)], n, std::uint8_t(1));
     if (frame.shadows)
@@ -412,7 +385,7 @@ __attribute__((hot)) void rasterizeTiled(const FrameContext& frame, const Triang
   const auto extent = [](const std::array<std::int32_t, 3>& v) {
     return std::max({v[0], v[1], v[2]}) - std::min({v[0], v[1], v[2]});
   };
-  const bool vectorBox = frame.avx512 && samples == 1 && c1 - c0 < 64 && extent(tri.x) < 64 * kSubpixelOne &&
+  const bool vectorBox = frame.isa == CpuIsa::Avx512 && samples == 1 && c1 - c0 < 64 && extent(tri.x) < 64 * kSubpixelOne &&
                          extent(tri.y) < 64 * kSubpixelOne;
 #else
   constexpr bool vectorBox = false;
@@ -449,7 +422,7 @@ __attribute__((hot)) void rasterizeTiled(const FrameContext& frame, const Triang
       float z[kTileSize];
       const int first = int(lo), count = int(hi - lo) + 1;
       const std::int32_t dX0 = std::int32_t(std::int64_t(first) * kSubpixelOne + kHalfPixel - zPlane.x0);
-      spanDepths(zPlane.z0, zPlane.dzdX, zPlane.dzdY * double(Y - zPlane.y0), dX0, count, z);
+      frame.kernels->spanDepths(zPlane.z0, zPlane.dzdX, zPlane.dzdY * double(Y - zPlane.y0), dX0, count, z);
       if (directFlat) {
         glm::vec4* color = &tile.color[tile.index(0, r - tile.y0)];
         for (int i = 0; i < count; ++i) {
@@ -475,7 +448,7 @@ __attribute__((hot)) void rasterizeTiled(const FrameContext& frame, const Triang
         for (int i0 = 0; i0 < count; i0 += kLanes) {
           const int lanes = std::min(kLanes, count - i0);
           for (int j = 0; j < lanes; ++j) dX[j] = dX0 + (i0 + j) * kSubpixelOne;
-          interpolateRow(planes, dX, std::int32_t(Y - tri.y[0]), lanes, &p[0][0]);
+          frame.kernels->interpolateRow(planes, dX, std::int32_t(Y - tri.y[0]), lanes, &p[0][0]);
           for (int j = 0; j < lanes; ++j) {
             float& d = depth[first + i0 + j - tile.x0];
             if (z[i0 + j] < d) {  // GL_LESS
@@ -502,7 +475,7 @@ __attribute__((hot)) void rasterizeTiled(const FrameContext& frame, const Triang
         for (int i0 = 0; i0 < count; i0 += kLanes) {
           const int lanes = std::min(kLanes, count - i0);
           for (int j = 0; j < lanes; ++j) dX[j] = dX0 + (i0 + j) * kSubpixelOne;
-          interpolateRow(planes, dX, std::int32_t(Y - tri.y[0]), lanes, &rgb[0][0]);
+          frame.kernels->interpolateRow(planes, dX, std::int32_t(Y - tri.y[0]), lanes, &rgb[0][0]);
           float* spanDepth = depth + (first + i0 - tile.x0);
           int failed = 0;  // none, the common case
           if (lanes >= kBatchedSpanMinPixels)
@@ -512,7 +485,7 @@ __attribute__((hot)) void rasterizeTiled(const FrameContext& frame, const Triang
               spanDepth[j] = z[i0 + j];
               pixel[j] = std::uint16_t(firstPixel + i0 + j);
             }
-            storeLaneColors(rgb, pixel, lanes, tile.color.data());
+            frame.kernels->storeLaneColors(rgb, pixel, lanes, tile.color.data());
             tile.fragments += std::uint64_t(lanes);
             continue;
           }

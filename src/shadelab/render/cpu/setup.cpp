@@ -400,7 +400,7 @@ class ChunkBuilder {
     const std::size_t end = m_chunk.firstTriangle + m_chunk.triangleCount;
     std::size_t tri = m_chunk.firstTriangle;
 #if defined(SHADELAB_AVX512_PATHS)
-    if (m_frame.avx512 && m_frame.samples->count == 1) {
+    if (m_frame.isa == CpuIsa::Avx512 && m_frame.samples->count == 1) {
       SetupBlock block;
       for (; tri + 16 <= end; tri += 16) {
         setupBlock16(m_frame, &indices[3 * tri], base, m_step.cull, block);
@@ -583,7 +583,7 @@ void shadeFlat(const FrameContext& frame, Chunk& chunk) {
       lanes.values[kLaneT + 3][l] = handedness;
     }
     if (frame.shadows) shadowLanes(frame, lanes, count, false);  // at the centroid, ng = the face normal
-    shadeLanes(frame.view, step.constants, lanes, false);
+    frame.kernels->shade(frame.view, step.constants, lanes, false);
     for (int l = 0; l < count; ++l)
       chunk.flatColors[first + std::size_t(l)] = glm::vec3(lanes.color[0][l], lanes.color[1][l], lanes.color[2][l]);
   }

@@ -22,7 +22,6 @@
 #include <array>
 #include <cmath>
 #include <cstdint>
-#include <string_view>
 
 #if defined(__SSE2__)
 #include <immintrin.h>
@@ -39,6 +38,7 @@ __attribute__((simd("notinbranch"))) float log2f(float) noexcept;
 
 #include <shadelab/render/cpu/shade_kernel.h>
 
+#include <shadelab/core/error.h>
 #include <shadelab/render/cpu/sample_pattern.h>
 #include <shadelab/shading/energy.h>
 #include <shadelab/shading/frame.h>
@@ -139,95 +139,27 @@ namespace avx512 {
 #undef SHADELAB_AVX512
 #endif
 
-using ShadeFn = void (*)(const ShadeFrameConstants&, const ShadeConstants&, ShadeLanes&, bool);
-using InterpolateFn = void (*)(const AttributePlanes&, const std::int32_t*, const std::int32_t*, int, float*);
-using InterpolateRowFn = void (*)(const AttributePlanes&, const std::int32_t*, std::int32_t, int, float*);
-using SpanDepthsFn = void (*)(double, double, double, std::int32_t, int, float*);
-using ResolveRowFn = void (*)(const glm::vec4*, const float*, int, glm::vec4, glm::vec4*);
-using StoreLaneColorsFn = void (*)(const float (*)[kLanes], const std::uint16_t*, int, glm::vec4*);
-using StoreGouraudFn = void (*)(const AttributePlanes&, const std::int32_t*, const std::int32_t*, int, int,
-                               const std::uint16_t*, glm::vec4*);
-
-struct Kernels {
-  ShadeFn shade = baseline::shadeLanesBody;
-  InterpolateFn interpolate = baseline::interpolateDispatch;
-  InterpolateRowFn interpolateRow = baseline::interpolateRowDispatch;
-  SpanDepthsFn spanDepths = baseline::spanDepthsBody;
-  ResolveRowFn resolveRow = baseline::resolveRowBody;
-  StoreLaneColorsFn storeLaneColors = baseline::storeLaneColorsBody;
-  StoreGouraudFn storeGouraud = baseline::storeGouraudBody;
-  const char* isa = "x86-64";
-};
-
-// The kernels of instruction set `isa` ("avx512", "avx2", "x86-64"), if this CPU has it.
-bool kernelsFor(std::string_view isa, Kernels& out) {
-  if (isa == "x86-64") {
-    out = Kernels{};
-    return true;
-  }
-#if defined(__x86_64__)
-  __builtin_cpu_init();
-  if (isa == "avx512" && __builtin_cpu_supports("avx512f") && __builtin_cpu_supports("avx512vl") &&
-      __builtin_cpu_supports("avx512bw") && __builtin_cpu_supports("avx512dq")) {
-    out = {avx512::shadeLanesBody, avx512::interpolateDispatch, avx512::interpolateRowDispatch, avx512::spanDepthsBody,
-           avx512::resolveRowBody, avx512::storeLaneColorsBody, avx512::storeGouraudBody, "avx512"};
-    return true;
-  }
-  if (isa == "avx2" && __builtin_cpu_supports("avx2") && __builtin_cpu_supports("fma")) {
-    out = {avx2::shadeLanesBody, avx2::interpolateDispatch, avx2::interpolateRowDispatch, avx2::spanDepthsBody,
-           avx2::resolveRowBody, avx2::storeLaneColorsBody, avx2::storeGouraudBody, "avx2"};
-    return true;
-  }
-#endif
-  return false;
-}
-
-// The widest set this CPU has, unless selectShadeKernels chose another.
-Kernels& kernels() {
-  static Kernels k = [] {
-    Kernels r;
-    for (const char* isa : {"avx512", "avx2"})
-      if (kernelsFor(isa, r)) break;
-    return r;
-  }();
-  return k;
-}
-
 }  // namespace
 
-void shadeLanes(const ShadeFrameConstants& frame, const ShadeConstants& material, ShadeLanes& lanes,
-                bool normalizeNormal) {
-  kernels().shade(frame, material, lanes, normalizeNormal);
+const ShadeKernels& shadeKernels(CpuIsa isa) {
+  static const ShadeKernels baselineKernels = {
+      baseline::shadeLanesBody,  baseline::interpolateDispatch, baseline::interpolateRowDispatch,
+      baseline::spanDepthsBody,  baseline::depthTestSpanBody,   baseline::resolveRowBody,
+      baseline::storeLaneColorsBody, baseline::storeGouraudBody};
+#if defined(__x86_64__)
+  static const ShadeKernels avx2Kernels = {
+      avx2::shadeLanesBody,  avx2::interpolateDispatch, avx2::interpolateRowDispatch,
+      avx2::spanDepthsBody,  avx2::depthTestSpanBody,   avx2::resolveRowBody,
+      avx2::storeLaneColorsBody, avx2::storeGouraudBody};
+  static const ShadeKernels avx512Kernels = {
+      avx512::shadeLanesBody,  avx512::interpolateDispatch, avx512::interpolateRowDispatch,
+      avx512::spanDepthsBody,  avx512::depthTestSpanBody,   avx512::resolveRowBody,
+      avx512::storeLaneColorsBody, avx512::storeGouraudBody};
+  if (isa == CpuIsa::Avx512) return avx512Kernels;
+  if (isa == CpuIsa::Avx2) return avx2Kernels;
+#endif
+  SHADELAB_ASSERT(isa == CpuIsa::X86_64, "render::cpu::shadeKernels(): resolve Auto first (resolveIsa)");
+  return baselineKernels;
 }
-
-void interpolateLanes(const AttributePlanes& planes, const std::int32_t* dX, const std::int32_t* dY, int n,
-                      float* out) {
-  kernels().interpolate(planes, dX, dY, n, out);
-}
-
-void interpolateRow(const AttributePlanes& planes, const std::int32_t* dX, std::int32_t dY, int n, float* out) {
-  kernels().interpolateRow(planes, dX, dY, n, out);
-}
-
-void spanDepths(double z0, double dzdX, double zY, std::int32_t dX0, int count, float* z) {
-  kernels().spanDepths(z0, dzdX, zY, dX0, count, z);
-}
-
-void resolveRow(const glm::vec4* colors, const float* depths, int w, glm::vec4 background, glm::vec4* out) {
-  kernels().resolveRow(colors, depths, w, background, out);
-}
-
-void storeLaneColors(const float (*color)[kLanes], const std::uint16_t* pixels, int n, glm::vec4* out) {
-  kernels().storeLaneColors(color, pixels, n, out);
-}
-
-void storeGouraudColors(const AttributePlanes& planes, const std::int32_t* dX, const std::int32_t* dY, int computed,
-                        int n, const std::uint16_t* pixels, glm::vec4* out) {
-  kernels().storeGouraud(planes, dX, dY, computed, n, pixels, out);
-}
-
-const char* shadeKernelIsa() { return kernels().isa; }
-
-bool selectShadeKernels(std::string_view isa) { return kernelsFor(isa, kernels()); }
 
 }  // namespace shadelab::render::cpu

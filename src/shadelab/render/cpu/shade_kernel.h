@@ -2,10 +2,12 @@
 // time in structure-of-arrays form: attribute interpolation from plane equations, and the
 // lighting sum emissive + sum of shading::shadeLight (shaders/shading/brdf.glsl, the one
 // definition of the formulas, inlined here and vectorized by the compiler across lanes).
-// shade_kernel.cpp compiles both for AVX-512, AVX2+FMA and baseline x86-64 and picks one at
-// run time (__builtin_cpu_supports), so the binary runs on any x86-64 CPU. Internal.
+// shade_kernel.cpp compiles them for AVX-512, AVX2+FMA and baseline x86-64, one table of
+// kernels per instruction set (ShadeKernels); a renderer runs the table of its CpuIsa (isa.h),
+// so the binary runs on any x86-64 CPU. Internal.
 #pragma once
 
+#include <shadelab/render/backend.h>
 #include <shadelab/scene/shadow_setup.h>
 #include <shadelab/shading/shading.h>
 
@@ -15,7 +17,6 @@
 #include <array>
 #include <cstddef>
 #include <cstdint>
-#include <string_view>
 
 namespace shadelab::render::cpu {
 
@@ -64,14 +65,6 @@ struct alignas(64) ShadeLanes {
   float geometricNormal[3][kLanes];
 };
 
-// Lights all kLanes lanes (the caller fills unused lanes with copies of a used one): the
-// shading frame of each lane (n re-normalized first when `normalizeNormal`: phong's
-// interpolated normal), V, then color = emissive + sum over lights of shadeLight, with the
-// light's visibility row where frame.lightShadow gives one (else 1), in light order as
-// shadeAll sums them.
-void shadeLanes(const ShadeFrameConstants& frame, const ShadeConstants& material, ShadeLanes& lanes,
-                bool normalizeNormal);
-
 // One triangle's attributes as planes over window position: value k at window offset (dX,
 // dY) (1/256 pixel, from the triangle's vertex 0) is q0[k] + dqdX[k] dX + dqdY[k] dY, in
 // double. With `perspective` the last of count + 1 planes is 1/w_clip and every value is
@@ -87,27 +80,6 @@ struct AttributePlanes {
   double dqdY[kMaxPlanes];
 };
 
-// Writes value k of fragment i (offsets dX[i], dY[i]) to out[k * kLanes + i], rounded to
-// float once, for i < n <= kLanes.
-void interpolateLanes(const AttributePlanes& planes, const std::int32_t* dX, const std::int32_t* dY, int n,
-                      float* out);
-
-// interpolateLanes for fragments of one row (every dY the same), in fewer operations; the
-// values differ from interpolateLanes' by the rounding of a double.
-void interpolateRow(const AttributePlanes& planes, const std::int32_t* dX, std::int32_t dY, int n, float* out);
-
-// z[i] = float(z0 + dzdX (dX0 + 256 i) + zY) for i < count: a row of a depth plane
-// (fragment.h's DepthPlane, zY its dzdY term), rounded exactly as DepthPlane::at rounds.
-void spanDepths(double z0, double dzdX, double zY, std::int32_t dX0, int count, float* z);
-
-// One row of a one-sample tile into the image with streaming stores (the image is not read
-// back here; writing around the caches saves reading its lines in first): pixel x is
-// colors[x] where depths[x] < 1 (a fragment was written over the cleared depth), else
-// `background`; every colors[x] when depths is null. `out` is 16-byte aligned; 64-byte
-// aligned rows take one store per four pixels. Callers issue _mm_sfence before the pixels
-// are read on another thread.
-void resolveRow(const glm::vec4* colors, const float* depths, int w, glm::vec4 background, glm::vec4* out);
-
 // The 16-float store mask of four RGBA32F pixels from four pixels' bits (bit i spread to bits
 // 4i..4i+3): the resolve's and the vector rasterizer's masked stores of four pixels.
 inline constexpr std::array<std::uint16_t, 16> kFourPixelMask = [] {
@@ -118,22 +90,50 @@ inline constexpr std::array<std::uint16_t, 16> kFourPixelMask = [] {
   return m;
 }();
 
-// out[pixels[l]] = (color[0][l], color[1][l], color[2][l], 1) for l < n <= kLanes: the lit
-// lanes into a tile's colours, one 16-byte store per pixel.
-void storeLaneColors(const float (*color)[kLanes], const std::uint16_t* pixels, int n, glm::vec4* out);
+// The kernels of one instruction set (shadeKernels): what every stage of a frame calls for
+// its batched work. A frame takes one table (FrameContext::kernels) for all of its stages.
+struct ShadeKernels {
+  // Lights all kLanes lanes (the caller fills unused lanes with copies of a used one): the
+  // shading frame of each lane (n re-normalized first when `normalizeNormal`: phong's
+  // interpolated normal), V, then color = emissive + sum over lights of shadeLight, with the
+  // light's visibility row where frame.lightShadow gives one (else 1), in light order as
+  // shadeAll sums them.
+  void (*shade)(const ShadeFrameConstants& frame, const ShadeConstants& material, ShadeLanes& lanes,
+                bool normalizeNormal);
+  // Writes value k of fragment i (offsets dX[i], dY[i]) to out[k * kLanes + i], rounded to
+  // float once, for i < n <= kLanes.
+  void (*interpolate)(const AttributePlanes& planes, const std::int32_t* dX, const std::int32_t* dY, int n,
+                      float* out);
+  // interpolate for fragments of one row (every dY the same), in fewer operations; the values
+  // differ from interpolate's by the rounding of a double.
+  void (*interpolateRow)(const AttributePlanes& planes, const std::int32_t* dX, std::int32_t dY, int n, float* out);
+  // z[i] = float(z0 + dzdX (dX0 + 256 i) + zY) for i < count: a row of a depth plane
+  // (fragment.h's DepthPlane, zY its dzdY term), rounded exactly as DepthPlane::at rounds.
+  void (*spanDepths)(double z0, double dzdX, double zY, std::int32_t dX0, int count, float* z);
+  // A span's depth test (GL_LESS) for count <= kTileSize pixels from dX0 (1/256 pixel) and
+  // tile pixel firstPixel on: where z[i] < depth[i], depth[i] = z[i] and the pixel's centre
+  // offset and index are appended to dX and pixels, in order. Returns how many passed.
+  int (*depthTestSpan)(const float* z, float* depth, int count, std::int32_t dX0, std::uint16_t firstPixel,
+                       std::int32_t* dX, std::uint16_t* pixels);
+  // One row of a one-sample tile into the image with streaming stores (the image is not read
+  // back here; writing around the caches saves reading its lines in first): pixel x is
+  // colors[x] where depths[x] < 1 (a fragment was written over the cleared depth), else
+  // `background`; every colors[x] when depths is null. `out` is 16-byte aligned; 64-byte
+  // aligned rows take one store per four pixels. Callers issue _mm_sfence before the pixels
+  // are read on another thread.
+  void (*resolveRow)(const glm::vec4* colors, const float* depths, int w, glm::vec4 background, glm::vec4* out);
+  // out[pixels[l]] = (color[0][l], color[1][l], color[2][l], 1) for l < n <= kLanes: the lit
+  // lanes into a tile's colours, one 16-byte store per pixel.
+  void (*storeLaneColors)(const float (*color)[kLanes], const std::uint16_t* pixels, int n, glm::vec4* out);
+  // Gouraud's fragment list into a tile in one call: interpolate of three colour planes, then
+  // storeLaneColors of fragments [0, n). A kernel may interpolate up to `computed` fragments
+  // (n <= computed <= kLanes; dX and dY must be readable that far), so that it can work in
+  // whole vectors; only the first n are stored.
+  void (*storeGouraudColors)(const AttributePlanes& planes, const std::int32_t* dX, const std::int32_t* dY,
+                             int computed, int n, const std::uint16_t* pixels, glm::vec4* out);
+};
 
-// Gouraud's fragment list into a tile in one kernel call: interpolateLanes of three colour
-// planes, then storeLaneColors of fragments [0, n). A kernel may interpolate up to
-// `computed` fragments (n <= computed <= kLanes; dX and dY must be readable that far), so
-// that it can work in whole vectors; only the first n are stored.
-void storeGouraudColors(const AttributePlanes& planes, const std::int32_t* dX, const std::int32_t* dY, int computed,
-                        int n, const std::uint16_t* pixels, glm::vec4* out);
-
-// The instruction set the kernels run with on this CPU: "avx512", "avx2" or "x86-64".
-const char* shadeKernelIsa();
-
-// For tests of each set: runs the kernels of `isa` from now on, if this CPU has it (false,
-// and no change, if not). Not thread-safe: call with no frame in flight.
-bool selectShadeKernels(std::string_view isa);
+// The kernels compiled for `isa` (not Auto; the CPU must have it: cpuHas, isa.h).
+const ShadeKernels& shadeKernels(CpuIsa isa);
 
 }  // namespace shadelab::render::cpu

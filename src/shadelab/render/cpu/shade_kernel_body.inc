@@ -296,6 +296,32 @@ SHADELAB_NO_CONTRACT SHADELAB_KERNEL void spanDepthsBody(double z0, double dzdX,
   for (int i = 0; i < count; ++i) z[i] = float(z0 + dzdX * double(dX0 + i * kSubpixelOne) + zY);
 }
 
+// ShadeKernels::depthTestSpan. Most spans pass whole (the nearest surface, or the first drawn):
+// that case is counted first and then written without compaction, in loops that vectorize.
+SHADELAB_KERNEL int depthTestSpanBody(const float* z, float* depth, int count, std::int32_t dX0,
+                                      std::uint16_t firstPixel, std::int32_t* dX, std::uint16_t* pixels) {
+  int failed = 0;
+  for (int i = 0; i < count; ++i) failed += z[i] < depth[i] ? 0 : 1;
+  if (failed == 0) {
+    for (int i = 0; i < count; ++i) {
+      depth[i] = z[i];
+      dX[i] = dX0 + i * kSubpixelOne;
+      pixels[i] = std::uint16_t(firstPixel + i);
+    }
+    return count;
+  }
+  int passed = 0;
+  for (int i = 0; i < count; ++i) {
+    if (z[i] < depth[i]) {  // GL_LESS
+      depth[i] = z[i];
+      dX[passed] = dX0 + i * kSubpixelOne;
+      pixels[passed] = std::uint16_t(firstPixel + i);
+      ++passed;
+    }
+  }
+  return passed;
+}
+
 // resolveRow: four pixels (64 bytes) per step as one AVX-512 store, two AVX2 or four SSE
 // ones (SHADELAB_STREAM_BYTES); single pixels up to the first 64-byte boundary and after the
 // last.

@@ -1,5 +1,7 @@
 #include <shadelab/render/cpu/shade_kernel.h>
 
+#include <shadelab/render/cpu/isa.h>
+
 #include <shadelab/shading/energy.h>
 #include <shadelab/shading/frame.h>
 
@@ -15,26 +17,19 @@
 namespace shadelab::render::cpu {
 namespace {
 
-// Runs `cases` with the kernels of each instruction set this CPU has (at least one), then
-// returns to the native set.
-template <typename Cases>
-void forEachKernelIsa(Cases&& cases) {
-  const std::string native = shadeKernelIsa();
-  int sets = 0;
-  for (const char* isa : {"x86-64", "avx2", "avx512"}) {
-    if (!selectShadeKernels(isa)) continue;
-    ++sets;
-    SCOPED_TRACE(isa);
-    cases();
+// Each test runs with the kernels of one instruction set; a set this CPU lacks is skipped.
+class ShadeKernel : public testing::TestWithParam<CpuIsa> {
+ protected:
+  void SetUp() override {
+    if (!cpuHas(GetParam())) GTEST_SKIP() << "this CPU has no " << toString(GetParam());
   }
-  ASSERT_TRUE(selectShadeKernels(native));
-  EXPECT_GE(sets, 1);
-}
+  const ShadeKernels& kernels() const { return shadeKernels(GetParam()); }
+};
 
 // Every width, from every 16-byte offset into a cache line (the head, the four-pixel body
 // and the tail), with and without depths; each four-pixel group i of the line has the
 // written pixels of mask i % 16; pixels outside the row are left alone.
-void expectResolveRowCases() {
+TEST_P(ShadeKernel, ResolveRowSelectsColourOrBackgroundByDepth) {
   const glm::vec4 background(0.25f, 0.5f, 0.75f, 0.0f);
   const glm::vec4 untouched(-7.0f);
   for (int offset = 0; offset < 4; ++offset) {
@@ -54,7 +49,7 @@ void expectResolveRowCases() {
         const auto base = reinterpret_cast<std::uintptr_t>(storage.data());
         glm::vec4* line = storage.data() + (((base + 63) & ~std::uintptr_t(63)) - base) / sizeof(glm::vec4);
         glm::vec4* out = line + offset;
-        resolveRow(colors.data(), withDepths ? depths.data() : nullptr, w, background, out);
+        kernels().resolveRow(colors.data(), withDepths ? depths.data() : nullptr, w, background, out);
         for (int x = 0; x < w; ++x) {
           const bool written = !withDepths || depths[std::size_t(x)] < 1.0f;
           ASSERT_EQ(out[x], written ? colors[std::size_t(x)] : background)
@@ -67,19 +62,11 @@ void expectResolveRowCases() {
   }
 }
 
-// resolveRow, with the kernels of each instruction set this CPU has.
-TEST(ShadeKernel, ResolveRowSelectsColourOrBackgroundByDepth) {
-  const std::string native = shadeKernelIsa();
-  forEachKernelIsa(expectResolveRowCases);
-  EXPECT_FALSE(selectShadeKernels("sse9"));
-  EXPECT_EQ(shadeKernelIsa(), native);
-}
-
 // storeLaneColors writes lane l's colour, alpha 1, to out[pixels[l]] and nothing else, for
 // every count: runs of consecutive pixels (a span's, which the AVX-512 kernel stores 16 at
 // a time) that start anywhere in a tile row, and pixels that skip or go back (a fragment
 // list's, the four-lane path), alone and after a consecutive run.
-void expectStoreLaneColorsCases() {
+TEST_P(ShadeKernel, StoreLaneColorsWritesEachLanesPixel) {
   float color[3][kLanes];
   for (int l = 0; l < kLanes; ++l)
     for (int c = 0; c < 3; ++c) color[c][l] = float(100 * c + l) + 0.25f;
@@ -95,7 +82,7 @@ void expectStoreLaneColorsCases() {
         pixels[std::size_t(l)] = std::uint16_t(p);
       }
       std::vector<glm::vec4> out(1024, untouched);
-      storeLaneColors(color, pixels.data(), n, out.data());
+      kernels().storeLaneColors(color, pixels.data(), n, out.data());
       std::vector<glm::vec4> expected(1024, untouched);
       for (int l = 0; l < n; ++l)
         expected[pixels[std::size_t(l)]] = glm::vec4(color[0][l], color[1][l], color[2][l], 1.0f);
@@ -104,8 +91,6 @@ void expectStoreLaneColorsCases() {
     }
   }
 }
-
-TEST(ShadeKernel, StoreLaneColorsWritesEachLanesPixel) { forEachKernelIsa(expectStoreLaneColorsCases); }
 
 // shadeLanes' contract evaluated lane by lane with the scalar formulas: n re-normalized
 // when asked, V, the shading frame where the model reads one, the energy compensation,
@@ -175,7 +160,7 @@ ShadeConstants testMaterial(int model, float anisotropy, bool compensation) {
   return k;
 }
 
-void expectShadeLanesCases() {
+TEST_P(ShadeKernel, ShadeLanesIsEmissivePlusEachLightsShadeLight) {
   const std::vector<LaneInput> in = laneInputs();
   const glm::vec3 eye(0.0f, 0.5f, 5.0f), towardCamera = glm::normalize(glm::vec3(0.0f, 0.1f, 1.0f));
   struct ModelCase {
@@ -228,7 +213,7 @@ void expectShadeLanesCases() {
                 s.values[kLaneT + 3][i] = l.handedness;
                 for (int row = 0; row < kShadowRows; ++row) s.visibility[row][i] = float((i + 3 * row) % 5) / 4.0f;
               }
-              shadeLanes(f, k, s, normalize);
+              kernels().shade(f, k, s, normalize);
               for (int i = 0; i < kLanes; ++i) {
                 const LaneInput& l = in[std::size_t(i)];
                 const glm::vec3 n = glm::normalize(l.n);
@@ -265,7 +250,48 @@ void expectShadeLanesCases() {
   EXPECT_EQ(checked, 11 * 4 * 2 * 2 * 2 * 2);
 }
 
-TEST(ShadeKernel, ShadeLanesIsEmissivePlusEachLightsShadeLight) { forEachKernelIsa(expectShadeLanesCases); }
+// depthTestSpan against GL_LESS pixel by pixel: spans of every length, all passing (the
+// common case), all failing, and alternating runs; equal depths fail; the passing pixels'
+// offsets and indices come out in order and the others' depths stay.
+TEST_P(ShadeKernel, DepthTestSpanKeepsThePassingPixelsInOrder) {
+  constexpr int kSpan = 64;  // a tile row
+  for (int pattern = 0; pattern < 4; ++pattern) {
+    for (int count = 1; count <= kSpan; ++count) {
+      std::vector<float> z(kSpan), depth(kSpan);
+      for (int i = 0; i < count; ++i) {
+        z[std::size_t(i)] = 0.25f + 0.001f * float(i);
+        const bool pass = pattern == 0 || (pattern == 2 && i % 3 != 1) || (pattern == 3 && (i / 5) % 2 == 0);
+        // Failing pixels: nearer, or exactly as near (GL_LESS fails on equality).
+        depth[std::size_t(i)] = pass ? 0.9f : (i % 2 ? z[std::size_t(i)] : 0.1f);
+      }
+      std::vector<float> expectedDepth = depth;
+      std::vector<std::int32_t> expectedDX;
+      std::vector<std::uint16_t> expectedPixels;
+      const std::int32_t dX0 = -300;
+      const std::uint16_t firstPixel = 77;
+      for (int i = 0; i < count; ++i) {
+        if (!(z[std::size_t(i)] < depth[std::size_t(i)])) continue;
+        expectedDepth[std::size_t(i)] = z[std::size_t(i)];
+        expectedDX.push_back(dX0 + i * 256);
+        expectedPixels.push_back(std::uint16_t(firstPixel + i));
+      }
+      std::vector<std::int32_t> dX(kSpan, -1);
+      std::vector<std::uint16_t> pixels(kSpan, 0xffff);
+      const int passed = kernels().depthTestSpan(z.data(), depth.data(), count, dX0, firstPixel, dX.data(), pixels.data());
+      ASSERT_EQ(passed, int(expectedDX.size())) << "pattern " << pattern << " count " << count;
+      for (int i = 0; i < passed; ++i) {
+        ASSERT_EQ(dX[std::size_t(i)], expectedDX[std::size_t(i)]) << "pattern " << pattern << " count " << count;
+        ASSERT_EQ(pixels[std::size_t(i)], expectedPixels[std::size_t(i)]) << "pattern " << pattern << " count " << count;
+      }
+      ASSERT_EQ(depth, expectedDepth) << "pattern " << pattern << " count " << count;
+    }
+  }
+}
+
+INSTANTIATE_TEST_SUITE_P(EveryIsa, ShadeKernel, testing::Values(CpuIsa::X86_64, CpuIsa::Avx2, CpuIsa::Avx512),
+                         [](const testing::TestParamInfo<CpuIsa>& info) {
+                           return info.param == CpuIsa::X86_64 ? std::string("x86_64") : std::string(toString(info.param));
+                         });
 
 }  // namespace
 }  // namespace shadelab::render::cpu

@@ -92,7 +92,7 @@ void emitTexturedFragments(const FrameContext& frame, const TriangleSource& sour
   for (int first = 0; first < n; first += kLanes) {
     const int count = std::min(kLanes, n - first);
     if (!flat)
-      interpolateLanes(planes, &tile.fragDX[std::size_t(first)], &tile.fragDY[std::size_t(first)], count,
+      frame.kernels->interpolate(planes, &tile.fragDX[std::size_t(first)], &tile.fragDY[std::size_t(first)], count,
                        &interpolated[0][0]);
     for (int i = 0; i < count; ++i) {
       const std::size_t f = std::size_t(first + i);
@@ -152,7 +152,7 @@ void emitTexturedFragments(const FrameContext& frame, const TriangleSource& sour
         }
         view.lights = occludedLights.data();
       }
-      shadeLanes(view, constants, lanes, true);
+      frame.kernels->shade(view, constants, lanes, true);
       writeFragment(frame, step, tile, pixel, samples, glm::vec3(lanes.color[0][0], lanes.color[1][0], lanes.color[2][0]),
                     alpha);
     }

@@ -205,7 +205,7 @@ void lightVertices(const FrameContext& frame, const StepShading& step, const std
     for (int k = 0; k < 4; ++k) lanes.values[kLaneT + k][l] = a.tangent[k];
   }
   if (frame.shadows) shadowLanes(frame, lanes, count, false);  // per vertex, ng = n
-  shadeLanes(frame.view, step.constants, lanes, false);
+  frame.kernels->shade(frame.view, step.constants, lanes, false);
   for (int l = 0; l < count; ++l) colors[l] = glm::vec3(lanes.color[0][l], lanes.color[1][l], lanes.color[2][l]);
 }
 
@@ -269,7 +269,7 @@ void runVertexStage(FrameContext& frame) {
     const glm::mat4 worldFromObject = d.worldFromObject, clipFromWorld = frame.clipFromWorld;
     tbb::parallel_for(tbb::blocked_range<std::size_t>(0, mesh.positions.size(), 4096),
                       [&](const tbb::blocked_range<std::size_t>& range) {
-      const std::size_t done = frame.avx512 ? windowVertices16(mesh.positions.data() + range.begin(), range.size(),
+      const std::size_t done = frame.isa == CpuIsa::Avx512 ? windowVertices16(mesh.positions.data() + range.begin(), range.size(),
                                                                worldFromObject, clipFromWorld, viewport,
                                                                frame.window.data() + base + range.begin())
                                             : 0;
