@@ -67,7 +67,8 @@ target_link_libraries(shadelab_render_cpu PUBLIC shadelab_scene PRIVATE TBB::tbb
 # kernels' speed moved by up to 4% when unrelated code before them changed size.
 set_source_files_properties(render/cpu/shade_kernel.cpp PROPERTIES COMPILE_OPTIONS
                             "-fno-math-errno;-falign-functions=64;-falign-loops=32")
-set_source_files_properties(render/cpu/raster_tiled.cpp PROPERTIES COMPILE_OPTIONS "-falign-functions=64;-falign-loops=32")
+set_source_files_properties(render/cpu/raster_tiled.cpp render/cpu/fragment_stage.cpp PROPERTIES COMPILE_OPTIONS
+                            "-falign-functions=64;-falign-loops=32")
 
 shadelab_layer(shadelab_render_gl render/gl)
 target_link_libraries(shadelab_render_gl PUBLIC shadelab_scene PkgConfig::EPOXY PkgConfig::EGL)

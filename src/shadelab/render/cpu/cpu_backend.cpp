@@ -2,8 +2,8 @@
 
 #include <shadelab/core/error.h>
 #include <shadelab/render/cpu/exact_shadows.h>
-#include <shadelab/render/cpu/fragment.h>
 #include <shadelab/render/cpu/isa.h>
+#include <shadelab/render/cpu/raster.h>
 
 #include <glm/trigonometric.hpp>
 
@@ -62,7 +62,29 @@ void setViewport(FrameContext& f, int width, int height) {
   f.tilesY = (height + kTileSize - 1) / kTileSize;
 }
 
-// The steps' shading constants, vertex ranges and setup chunks.
+}  // namespace
+
+void chooseShadingPath(const FrameContext& frame, StepShading& step) {
+  const scene::Shading shading = frame.shading;
+  if (frame.shadowPass) step.path = ShadingPath::ShadowDepth;
+  else if (step.textures) step.path = ShadingPath::Textured;
+  else if (shading == scene::Shading::Flat) step.path = ShadingPath::Flat;
+  else if (shading == scene::Shading::Gouraud) step.path = ShadingPath::Gouraud;
+  else step.path = ShadingPath::Phong;
+  // Textured flat and gouraud still light at the centroid or the vertices; textured phong
+  // interpolates its varyings (UVs included) per triangle.
+  step.vertexOutput = frame.shadowPass                        ? VertexOutput::None
+                      : shading == scene::Shading::Gouraud     ? VertexOutput::Colors
+                      : shading == scene::Shading::Flat || step.path == ShadingPath::Phong ? VertexOutput::Attributes
+                                                               : VertexOutput::None;
+  step.flatColors = !frame.shadowPass && shading == scene::Shading::Flat;
+  step.deferDepth = !frame.shadowPass && (step.blend || (step.textures && step.textures->alphaMode == scene::AlphaMode::Mask));
+  step.replacesColor = frame.samples->count == 1 && !step.blend && !frame.countWrites;
+}
+
+namespace {
+
+// The steps' shading constants, vertex ranges, paths and setup chunks.
 void prepareSteps(const scene::PreparedScene& scene, const std::vector<DrawStep>& drawSteps, FrameContext& f) {
   f.steps.clear();
   f.itemVertexBase.assign(scene.items.size(), SIZE_MAX);
@@ -91,6 +113,7 @@ void prepareSteps(const scene::PreparedScene& scene, const std::vector<DrawStep>
     sh.constants.sinRotation = std::sin(rotation);
     sh.constants.energyCompensation = d.material.energyCompensation;
     if (d.textures && !d.textures->empty()) sh.textures = d.textures.get();
+    chooseShadingPath(f, sh);
     f.steps.push_back(sh);
     const std::size_t triangles = d.mesh->triangleCount();
     for (std::size_t first = 0; first < triangles; first += kChunkTriangles) {
@@ -103,7 +126,6 @@ void prepareSteps(const scene::PreparedScene& scene, const std::vector<DrawStep>
   }
   SHADELAB_ASSERT(vertexCount < kClippedBit, "render::cpu::renderCPU(): more than 2^31 vertices");
   f.window.resize(vertexCount);
-  f.vertexColors.resize(f.shading == scene::Shading::Gouraud ? vertexCount : 0);
 }
 
 void prepareFrame(const scene::PreparedScene& scene, const RenderOptions& options, FrameContext& f) {
@@ -126,6 +148,7 @@ void prepareFrame(const scene::PreparedScene& scene, const RenderOptions& option
   f.clipFromWorld = scene.clipFromWorld;
   f.clearColor = glm::vec4(rs.background, 0.0f);
   f.shadows = nullptr;
+  f.shadowPass = false;
   f.depthLight = nullptr;
   prepareSteps(scene, drawOrder(scene), f);
 }
@@ -136,7 +159,8 @@ void prepareFrame(const scene::PreparedScene& scene, const RenderOptions& option
 void prepareShadowFrame(const scene::PreparedScene& scene, const RenderOptions& options, FrameContext& f) {
   f.scene = &scene;
   setSamplePattern(f, 1);
-  f.shading = scene::Shading::Phong;  // unused: depthLight selects the shadow pass's fragments
+  f.shading = scene::Shading::Phong;  // unused: the steps' path is ShadowDepth
+  f.shadowPass = true;
   f.perspective = true;
   f.strategy = options.strategy;
   f.countWrites = false;
@@ -157,109 +181,122 @@ struct TileTarget {
   Image* writeCounts = nullptr;
   float* texels = nullptr;
   std::size_t rowStride = 0;
-};
-
-// Rasterizes every tile: its triangles from every chunk in submission order, then resolves
-// its samples into the image. Each tile writes only its own pixels, so the result does not
-// depend on which thread ran it.
-void rasterizeTiles(const FrameContext& f, std::vector<TileBuffer>& buffers, const TileTarget& target,
-                    std::vector<std::uint64_t>& fragments) {
-  const int samples = f.samples->count;
-  const glm::vec4 background = f.clearColor;
-  Image* writeCounts = target.writeCounts;
-  const std::size_t tileCount = std::size_t(f.tilesX) * std::size_t(f.tilesY);
-  fragments.assign(tileCount, 0);
-  const auto raster = f.strategy == RasterStrategy::Scanline ? rasterizeScanline : rasterizeTiled;
   // With one sample and every step opaque, a pixel's colour was written iff its depth is
   // below the cleared 1 (GL_LESS), so the resolve picks colour or background by depth and
   // the tile's colours need no clearing. Blending (and deferred depth) reads or leaves them.
-  const bool colorByDepth =
-      !target.texels && samples == 1 && !f.countWrites &&
-      std::none_of(f.steps.begin(), f.steps.end(), [&](const StepShading& st) { return defersDepth(f, st); });
+  bool colorByDepth = false;
+};
+
+// Places the tile and clears its samples: depth 1, the background colour (unless the resolve
+// picks it by depth), no writes; in the shadow pass its texels in the map layer to 1.
+void clearTile(const FrameContext& f, std::size_t ti, const TileTarget& target, TileBuffer& tile) {
+  tile.x0 = int(ti % std::size_t(f.tilesX)) * kTileSize;
+  tile.y0 = int(ti / std::size_t(f.tilesX)) * kTileSize;
+  tile.w = std::min(kTileSize, f.width - tile.x0);
+  tile.h = std::min(kTileSize, f.height - tile.y0);
+  tile.fragments = 0;
+  const int samples = f.samples->count;
+  if (target.texels) {  // the shadow pass: depths into the map layer (GL rows), one sample
+    tile.texels = target.texels + std::size_t(tile.y0) * target.rowStride + std::size_t(tile.x0);
+    tile.texelStride = target.rowStride;
+    for (int y = 0; y < tile.h; ++y) {
+      std::fill_n(tile.depth.begin() + std::ptrdiff_t(tile.index(0, y)), tile.w, 1.0f);
+      std::fill_n(tile.texels + std::size_t(y) * tile.texelStride, tile.w, f.clearColor.x);
+    }
+    return;
+  }
+  for (int y = 0; y < tile.h; ++y) {
+    const std::size_t row = tile.index(0, y) * std::size_t(samples);
+    const std::size_t n = std::size_t(tile.w) * std::size_t(samples);
+    std::fill_n(tile.depth.begin() + std::ptrdiff_t(row), n, 1.0f);
+    if (!target.colorByDepth) std::fill_n(tile.color.begin() + std::ptrdiff_t(row), n, f.clearColor);
+    if (f.countWrites) std::fill_n(tile.writes.begin() + std::ptrdiff_t(row), n, std::uint16_t(0));
+  }
+}
+
+// The tile's triangles from every chunk in submission order through the strategy's
+// rasterizer; the phong lanes are lit when the step changes and at the end.
+void drawTile(const FrameContext& f, std::size_t ti, TileBuffer& tile) {
+  const auto rasterizeBin = f.strategy == RasterStrategy::Scanline ? rasterizeBinScanline : rasterizeBinTiled;
+  const StepShading* step = nullptr;
+  for (std::size_t c = 0; c < f.chunkCount; ++c) {
+    const Chunk& chunk = f.chunks[c];
+    if (chunk.binOffsets[ti] == chunk.binOffsets[ti + 1]) continue;
+    if (step != &f.steps[chunk.step]) {
+      if (step) flushPhongLanes(f, *step, tile);
+      step = &f.steps[chunk.step];
+    }
+    rasterizeBin(f, chunk, ti, tile);
+  }
+  if (step) flushPhongLanes(f, *step, tile);
+}
+
+// The tile's samples into the image: their mean (linear, unclamped), alpha = coverage, and
+// the write counts. One sample without write counts: the tile's buffers are swapped out, to
+// be resolved while the next tile is lit (TileBuffer::PendingResolve), after the rest of the
+// previous one.
+void resolveTile(const FrameContext& f, const TileTarget& target, TileBuffer& tile) {
+  const int samples = f.samples->count;
+  if (samples == 1 && !target.writeCounts) {
+    tile.resolvePending(*f.kernels, kTileSize);
+    std::swap(tile.depth, tile.pending.depth);
+    std::swap(tile.color, tile.pending.color);
+    TileBuffer::PendingResolve& p = tile.pending;
+    p.out = &target.image->at(tile.x0, f.height - 1 - tile.y0);
+    p.outStride = -std::ptrdiff_t(f.width);
+    p.w = tile.w;
+    p.rows = tile.h;
+    p.next = 0;
+    p.byDepth = target.colorByDepth;
+    p.background = f.clearColor;
+    return;
+  }
+  const float inv = 1.0f / float(samples);
+  for (int y = 0; y < tile.h; ++y) {
+    const int imageRow = f.height - 1 - (tile.y0 + y);
+    glm::vec4* out = &target.image->at(tile.x0, imageRow);
+    for (int x = 0; x < tile.w; ++x) {
+      const std::size_t base = tile.index(x, y) * std::size_t(samples);
+      if (samples == 1) {
+        out[x] = tile.color[base];
+        continue;
+      }
+      glm::vec4 sum(0.0f);
+      for (int s = 0; s < samples; ++s) sum += tile.color[base + std::size_t(s)];
+      out[x] = sum * inv;
+    }
+    if (!target.writeCounts) continue;
+    for (int x = 0; x < tile.w; ++x) {
+      const std::size_t base = tile.index(x, y) * std::size_t(samples);
+      std::uint16_t maxWrites = 0;
+      for (int s = 0; s < samples; ++s) maxWrites = std::max(maxWrites, tile.writes[base + std::size_t(s)]);
+      target.writeCounts->at(tile.x0 + x, imageRow) = glm::vec4(float(maxWrites), 0.0f, 0.0f, 1.0f);
+    }
+  }
+}
+
+// Every tile: cleared, drawn, resolved. Each tile writes only its own pixels, so the result
+// does not depend on which thread ran it.
+void rasterizeTiles(const FrameContext& f, std::vector<TileBuffer>& buffers, TileTarget target,
+                    std::vector<std::uint64_t>& fragments) {
+  const std::size_t tileCount = std::size_t(f.tilesX) * std::size_t(f.tilesY);
+  fragments.assign(tileCount, 0);
+  target.colorByDepth = !target.texels && f.samples->count == 1 && !f.countWrites &&
+                        std::none_of(f.steps.begin(), f.steps.end(), [](const StepShading& st) { return st.deferDepth; });
   tbb::parallel_for(tbb::blocked_range<std::size_t>(0, tileCount, 1), [&](const tbb::blocked_range<std::size_t>& range) {
     TileBuffer& tile = buffers[std::size_t(tbb::this_task_arena::current_thread_index())];
     // Nothing is pending between ranges: each resolves its last tile before it returns (a
     // frame cut short by an error may not have).
     tile.pending.rows = 0;
     for (std::size_t ti = range.begin(); ti != range.end(); ++ti) {
-      tile.x0 = int(ti % std::size_t(f.tilesX)) * kTileSize;
-      tile.y0 = int(ti / std::size_t(f.tilesX)) * kTileSize;
-      tile.w = std::min(kTileSize, f.width - tile.x0);
-      tile.h = std::min(kTileSize, f.height - tile.y0);
-      tile.fragments = 0;
-      if (target.texels) {  // the shadow pass: depths into the map layer (GL rows), one sample
-        tile.texels = target.texels + std::size_t(tile.y0) * target.rowStride + std::size_t(tile.x0);
-        tile.texelStride = target.rowStride;
-        for (int y = 0; y < tile.h; ++y) {
-          std::fill_n(tile.depth.begin() + std::ptrdiff_t(tile.index(0, y)), tile.w, 1.0f);
-          std::fill_n(tile.texels + std::size_t(y) * tile.texelStride, tile.w, background.x);
-        }
-      } else {
-        for (int y = 0; y < tile.h; ++y) {
-          const std::size_t row = tile.index(0, y) * std::size_t(samples);
-          const std::size_t n = std::size_t(tile.w) * std::size_t(samples);
-          std::fill_n(tile.depth.begin() + std::ptrdiff_t(row), n, 1.0f);
-          if (!colorByDepth) std::fill_n(tile.color.begin() + std::ptrdiff_t(row), n, background);
-          if (f.countWrites) std::fill_n(tile.writes.begin() + std::ptrdiff_t(row), n, std::uint16_t(0));
-        }
-      }
-      for (std::size_t c = 0; c < f.chunkCount; ++c) {
-        const Chunk& chunk = f.chunks[c];
-        TriangleSource source{&f, &chunk, &f.steps[chunk.step], 0};
-        for (std::uint32_t k = chunk.binOffsets[ti]; k < chunk.binOffsets[ti + 1]; ++k) {
-          source.survivor = chunk.binTriangles[k];
-          raster(f, source, source.setup(), tile);
-        }
-      }
-      flushFragments(f, tile);
-      tile.laneStep = nullptr;
+      clearTile(f, ti, target, tile);
+      drawTile(f, ti, tile);
       fragments[ti] = tile.fragments;
-      if (target.texels) continue;  // written in place
-      if (samples == 1 && !writeCounts) {
-        // Resolved while the next tile is lit (TileBuffer::PendingResolve): first the rest of
-        // the previous one, then this one's buffers swapped out for the next.
-        tile.resolvePending(*f.kernels, kTileSize);
-        std::swap(tile.depth, tile.pending.depth);
-        std::swap(tile.color, tile.pending.color);
-        TileBuffer::PendingResolve& p = tile.pending;
-        p.out = &target.image->at(tile.x0, f.height - 1 - tile.y0);
-        p.outStride = -std::ptrdiff_t(f.width);
-        p.w = tile.w;
-        p.rows = tile.h;
-        p.next = 0;
-        p.byDepth = colorByDepth;
-        p.background = background;
-        continue;
-      }
-      // Resolve: the mean of the samples (linear, unclamped); alpha = coverage.
-      const float inv = 1.0f / float(samples);
-      for (int y = 0; y < tile.h; ++y) {
-        const int imageRow = f.height - 1 - (tile.y0 + y);
-        glm::vec4* out = &target.image->at(tile.x0, imageRow);
-        if (samples > 1) {
-          for (int x = 0; x < tile.w; ++x) {
-            const std::size_t base = tile.index(x, y) * std::size_t(samples);
-            glm::vec4 sum(0.0f);
-            for (int s = 0; s < samples; ++s) sum += tile.color[base + std::size_t(s)];
-            out[x] = sum * inv;
-          }
-        } else {
-          for (int x = 0; x < tile.w; ++x) out[x] = tile.color[tile.index(x, y)];
-        }
-        if (writeCounts) {
-          for (int x = 0; x < tile.w; ++x) {
-            const std::size_t base = tile.index(x, y) * std::size_t(samples);
-            std::uint16_t maxWrites = 0;
-            for (int s = 0; s < samples; ++s) maxWrites = std::max(maxWrites, tile.writes[base + std::size_t(s)]);
-            writeCounts->at(tile.x0 + x, imageRow) = glm::vec4(float(maxWrites), 0.0f, 0.0f, 1.0f);
-          }
-        }
-      }
+      if (!target.texels) resolveTile(f, target, tile);  // the shadow pass writes in place
     }
     tile.resolvePending(*f.kernels, kTileSize);
 #if defined(__SSE2__)
-    // The streaming stores are visible before these tiles count as done (once per range:
-    // a fence per tile waited for each tile's stores to drain).
+    // The streaming stores are visible before these tiles count as done (once per range).
     _mm_sfence();
 #endif
   });

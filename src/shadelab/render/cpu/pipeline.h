@@ -1,10 +1,21 @@
-// The CPU backend's internal stages and the data a frame passes between them: vertex stage
-// (vertices.cpp), clipping + triangle setup + binning (setup.cpp), the two rasterization
-// strategies over one tile (raster_tiled.cpp, raster_scanline.cpp), the fragment stage they
-// share (fragment.h, fragment.cpp) and the batched lighting kernel (shade_kernel.h). The
-// shadow pass runs the same stages once per map layer (FrameContext::depthLight), before the
-// frame; shadow_lookup.cpp feeds the maps' (or shadow rays') visibility to the kernel.
-// Internal: only src/shadelab/render/cpu includes it.
+// The CPU backend's stages and the data a frame passes between them. Each stage is named
+// after the GL stage file it stands for (docs/ARCHITECTURE.md, "The CPU backend"):
+// - vertex stage (vertex_stage.cpp, shaders/gl/scene.vert): window positions of every
+//   vertex; after setup, what scene.vert outputs for the vertices that surviving triangles
+//   use (StepShading::vertexOutput);
+// - primitive setup (primitive_setup.cpp, GL's fixed function): near-plane clipping,
+//   culling, triangle setup, binning into tiles;
+// - triangle stage (triangle_stage.cpp, shaders/gl/flat.geom): flat's colour per triangle;
+// - rasterizers (raster_tiled.cpp, raster_scanline.cpp): coverage and the depth test over
+//   one tile, handing covered spans or fragment lists to the step's fragment sink;
+// - fragment stage (fragment_stage.h, shaders/gl/scene.frag and shadow_depth.frag): one sink
+//   per shading path, lighting through the batched kernels (shade_kernel.h);
+// - resolve (cpu_backend.cpp): the tile's samples into the image.
+// Which code of each stage a draw step runs is its ShadingPath, chosen once per step
+// (chooseShadingPath), as the GL backend composes one program per step. The shadow pass runs
+// the same stages once per map layer (FrameContext::depthLight, ShadingPath::ShadowDepth),
+// before the frame; shadow_lookup.cpp feeds the maps' (or shadow rays') visibility to the
+// kernel. Internal: only src/shadelab/render/cpu includes it.
 //
 // Memory: a frame owns the output image; per worker thread a tile of sample buffers and, for
 // one sample, a second tile's depths and colours being resolved while the next is drawn;
@@ -41,33 +52,6 @@
 
 #if defined(__SSE2__)
 #include <immintrin.h>
-#endif
-
-// Hand-written AVX-512 paths (the vertex stage's transform, the tiled rasterizer's vector
-// rows): compiled for AVX-512 whatever the build's baseline, and run only where
-// FrameContext::isa is Avx512. Never contracted into FMAs (GCC contracts
-// intrinsics too), so that they round as the scalar code they stand in for, bit for bit:
-// functions take SHADELAB_AVX512_EXACT among their attributes and open their body with
-// SHADELAB_AVX512_EXACT_BODY (clang's contraction is a pragma); their definitions sit between
-// SHADELAB_AVX512_BEGIN and SHADELAB_AVX512_END.
-#if defined(__x86_64__) && defined(__GNUC__)
-#define SHADELAB_AVX512_PATHS 1
-#if defined(__clang__)
-#define SHADELAB_AVX512_EXACT target("avx512f,avx512vl,avx512bw,avx512dq"), min_vector_width(512)
-#define SHADELAB_AVX512_EXACT_BODY _Pragma("clang fp contract(off)")
-#define SHADELAB_AVX512_BEGIN
-#define SHADELAB_AVX512_END
-#else
-#define SHADELAB_AVX512_EXACT target("avx512f,avx512vl,avx512bw,avx512dq"), optimize("fp-contract=off")
-#define SHADELAB_AVX512_EXACT_BODY
-// GCC 12's AVX-512 headers give the unmasked builtins an undefined vector as their unused
-// source, which these warnings report at every use.
-#define SHADELAB_AVX512_BEGIN                                   \
-  _Pragma("GCC diagnostic push")                                \
-  _Pragma("GCC diagnostic ignored \"-Wuninitialized\"")         \
-  _Pragma("GCC diagnostic ignored \"-Wmaybe-uninitialized\"")
-#define SHADELAB_AVX512_END _Pragma("GCC diagnostic pop")
-#endif
 #endif
 
 namespace shadelab::render::cpu {
@@ -111,6 +95,12 @@ struct WindowVertex {
 };
 inline constexpr std::int32_t kOutsideWindow = INT32_MIN;
 
+// The viewport transform as llvmpipe applies it (ndc * scale + translate, scale = translate)
+// and the far edges of the guard band.
+struct Viewport {
+  float sx, sy, maxX, maxY;
+};
+
 // A triangle ready to rasterize: counter-clockwise in window coordinates (back faces kept
 // with `cull: none` have two vertices swapped; their normals are not flipped).
 // Edge i is the one opposite vertex i, from v[i+1] to v[i+2]; its edge function
@@ -140,7 +130,20 @@ struct SetupTriangle {
 static_assert(sizeof(SetupTriangle) == 96, "a survivor's setup triangle is 96 bytes (the memory note above)");
 static_assert(std::is_trivially_default_constructible_v<SetupTriangle>);
 
-// Per draw step: what the step draws and the constants of the lighting sum.
+// What a step's vertex stage stores for the vertices that surviving triangles use, of what
+// scene.vert outputs: gouraud's lit colours, or the world position, normal and tangent (the
+// triangle stage's input for flat, the fragments' for untextured phong); None where the
+// fragment stage recomputes what it needs per triangle (textured phong, the shadow pass).
+enum class VertexOutput : std::uint8_t { None, Colors, Attributes };
+
+// The code a draw step runs in the fragment stage (fragment_stage.h), as GlRenderer::program
+// picks a program for it: the shading frequency's, the textured one for a step with textures
+// (any frequency: flat and gouraud modulate their lit colour by the base colour texel), or the
+// shadow pass's depth writes.
+enum class ShadingPath : std::uint8_t { Flat, Gouraud, Phong, Textured, ShadowDepth };
+
+// Per draw step: what the step draws, the constants of the lighting sum, and the decisions
+// every stage reads, made once per step (chooseShadingPath).
 struct StepShading {
   std::size_t item = 0;
   std::size_t vertexBase = 0;  // the item's first vertex in FrameContext::window
@@ -151,6 +154,11 @@ struct StepShading {
   // The item's material textures (null: none, or all slots empty); the main pass samples them
   // per pixel (textured.cpp), the shadow pass ignores them.
   const scene::MaterialTextures* textures = nullptr;
+  ShadingPath path = ShadingPath::Phong;
+  VertexOutput vertexOutput = VertexOutput::None;
+  bool flatColors = false;     // the triangle stage lights each surviving triangle (flat)
+  bool deferDepth = false;     // blended, or a mask cut-out: the fragment stage writes depth
+  bool replacesColor = false;  // one sample, opaque, no write counts: a fragment overwrites its pixel
 };
 
 // A triangle made by clipping: its vertices' varyings (gouraud colour included), in its setup
@@ -230,10 +238,11 @@ struct FrameContext {
   glm::mat4 clipFromWorld{1.0f};    // the camera's, or a shadow layer's
   glm::vec4 clearColor{0.0f};       // the background (alpha 0); shadow pass: depth 1
   const FrameShadows* shadows = nullptr;  // main pass with shadows: visibility per light
-  // Shadow pass: fragments store shading::shadowDepth(*depthLight, world position), the
-  // position perspective-correct, straight into the map layer (TileBuffer::texels); one
-  // sample, no culling, no lighting.
-  const shading::ShadowLight* depthLight = nullptr;
+  // The shadow pass (ShadingPath::ShadowDepth for every step): fragments store
+  // shading::shadowDepth(*depthLight, world position), the position perspective-correct,
+  // straight into the map layer (TileBuffer::texels); one sample, no culling, no lighting.
+  bool shadowPass = false;
+  const shading::ShadowLight* depthLight = nullptr;  // per layer
   std::vector<StepShading> steps;           // render::drawOrder's steps
   std::vector<std::size_t> itemVertexBase;  // per item: first vertex in `window` (SIZE_MAX: not drawn)
   std::vector<std::size_t> itemStep;        // per drawn item: its first step
@@ -267,25 +276,19 @@ void shadowLanes(const FrameContext& frame, ShadeLanes& lanes, int count, bool p
 void lightVertices(const FrameContext& frame, const StepShading& step, const std::uint32_t* vertices, int count,
                    glm::vec3* colors);
 
-// What the vertex pass after setup computes for the vertices that surviving triangles use:
-// gouraud's colours (every step: textured ones too), the values of flat (for its per-triangle
-// lighting, every step) and of untextured phong. Textured phong and the shadow pass recompute
-// vertexVaryings per triangle.
-enum class UsedVertexData { None, Colors, Values };
-inline UsedVertexData usedVertexData(const FrameContext& frame, const StepShading& step) {
-  if (frame.depthLight) return UsedVertexData::None;
-  if (frame.shading == scene::Shading::Gouraud) return UsedVertexData::Colors;
-  if (frame.shading == scene::Shading::Flat || (frame.shading == scene::Shading::Phong && !step.textures))
-    return UsedVertexData::Values;
-  return UsedVertexData::None;
-}
+// The shading path of a step and what follows from it (StepShading's last members), from the
+// frame's shading frequency, pass and sample count and the step's blending and textures.
+void chooseShadingPath(const FrameContext& frame, StepShading& step);
 
-// Stages, in order.
+// The stages, in order (CpuRenderer runs them; the rasterizers and the fragment stage per
+// tile, raster.h).
 void runVertexStage(FrameContext& frame);
-// Fills chunks (survivors and bins), marking the vertices that need usedVertexData; then
-// computes it (shadeUsedVertices) and, for flat, the survivors' colours.
+// Fills the chunks (survivors and bins), marking the vertices whose output a step's
+// vertexOutput names; then runs the vertex stage's second half (shadeUsedVertices) and the
+// triangle stage (runTriangleStage).
 void runSetupStage(FrameContext& frame);
 void shadeUsedVertices(FrameContext& frame);
+void runTriangleStage(FrameContext& frame);
 
 // Triangle setup from three window vertices. Returns false for triangles that are culled,
 // have zero area or cover no pixel's samples. `indices` are the vertices' frame indices

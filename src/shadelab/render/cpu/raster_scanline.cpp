@@ -1,12 +1,13 @@
 // The `scanline` strategy, the thesis's own: each edge walked from scanline to scanline with
 // an exact integer DDA (the x where it crosses the scanline kept as quotient and remainder,
 // so spans agree with the edge functions of the tiled strategy sample for sample), spans
-// walked pixel by pixel, and attributes interpolated bilinearly: first along the two edges
-// bounding the span, I_a = I_1 + (I_2 - I_1)(y_s - y_1)/(y_2 - y_1), then along the span,
-// I_p = I_a + (I_b - I_a)(x_p - x_a)/(x_b - x_a) (thesis eqs. 4-17..4-19 for intensities,
-// 4-21..4-23 for normals; here for every varying and for depth).
-#include <shadelab/render/cpu/fragment.h>
-#include <shadelab/shading/shadow.h>
+// walked pixel by pixel, and depth interpolated bilinearly: first along the two edges
+// bounding the span, z_a = z_1 + (z_2 - z_1)(y_s - y_1)/(y_2 - y_1), then along the span,
+// z_p = z_a + (z_b - z_a)(x_p - x_a)/(x_b - x_a) (the thesis's eqs. 4-17..4-19, which it
+// writes for intensities; in double, the same linear function as the tiled strategy's depth
+// plane to far below a float's rounding step). The covered pixels go to the step's sink as
+// a fragment list, whose attributes the fragment stage interpolates.
+#include <shadelab/render/cpu/raster.h>
 
 #include <algorithm>
 
@@ -162,58 +163,24 @@ void spanValues(const SpanEdges& s, const ValueArray<N>& ia, const ValueArray<N>
   for (std::size_t k = 0; k < std::size_t(N); ++k) out[k] = ia[k] + (ib[k] - ia[k]) * f;
 }
 
-// A triangle's vertex values for the lerps: S's varyings (times 1/w_clip, plus 1/w_clip
-// itself, when perspective), as attributePlanes takes them for the tiled strategy.
-template <int N>
-std::array<ValueArray<N>, 3> vertexValues(const SetupTriangle& tri, const std::array<Varyings, 3>& v, int offset,
-                                          int count, bool perspective) {
-  std::array<ValueArray<N>, 3> out{};
-  for (std::size_t i = 0; i < 3; ++i) {
-    const double w = perspective ? double(tri.invW[i]) : 1.0;
-    for (int k = 0; k < count; ++k) out[i][std::size_t(k)] = double(v[i][std::size_t(offset + k)]) * w;
-    if (perspective) out[i][std::size_t(count)] = w;
-  }
-  return out;
-}
-
-// Interpolated values at the pixel, rounded to float once.
-template <int N>
-std::array<float, std::size_t(N)> toFloats(const ValueArray<N + 1>& q, bool perspective) {
-  std::array<float, std::size_t(N)> a{};
-  if (perspective) {
-    const double inv = 1.0 / q[N];
-    for (int k = 0; k < N; ++k) a[std::size_t(k)] = float(q[std::size_t(k)] * inv);
-  } else {
-    for (int k = 0; k < N; ++k) a[std::size_t(k)] = float(q[std::size_t(k)]);
-  }
-  return a;
-}
-
-}  // namespace
-
-void rasterizeScanline(const FrameContext& frame, const TriangleSource& source, const SetupTriangle& tri,
-                       TileBuffer& tile) {
-  const int c0 = std::max(tri.colMin, tile.x0), c1 = std::min(tri.colMax, tile.x0 + tile.w - 1);
-  const int r0 = std::max(tri.rowMin, tile.y0), r1 = std::min(tri.rowMax, tile.y0 + tile.h - 1);
-  if (c0 > c1 || r0 > r1) return;
-
-  const StepShading& step = *source.step;
+// Pass 1, per sample position: coverage by the edge walk, depth by the bilinear lerp; the
+// covered samples that pass the depth test into tile.mask. Returns the columns used, [lo, hi]
+// (lo > hi: none).
+std::pair<int, int> coverSamples(const FrameContext& frame, const SetupTriangle& tri, const TileBox& box,
+                                 bool deferDepth, TileBuffer& tile) {
   const SamplePattern& pattern = *frame.samples;
   const int samples = pattern.count;
   const ScanGeometry geom(tri);
-  const bool deferDepth = defersDepth(frame, step);
   const std::array<ValueArray<1>, 3> depthValues = {
       ValueArray<1>{double(tri.z[0])}, ValueArray<1>{double(tri.z[1])}, ValueArray<1>{double(tri.z[2])}};
-
-  // Pass 1, per sample position: coverage by the edge walk, depth by the bilinear lerp.
-  int usedLo = c1 + 1, usedHi = c0 - 1;
+  int usedLo = box.c1 + 1, usedHi = box.c0 - 1;
   for (int s = 0; s < samples; ++s) {
     const std::int64_t ox = pattern.fixed[std::size_t(s)].x;
     const std::int64_t oy = pattern.fixed[std::size_t(s)].y;
     std::array<EdgeWalk, 3> walk;
-    for (std::size_t i = 0; i < 3; ++i) walk[i].init(tri, i, std::int64_t(r0) * kSubpixelOne + oy);
-    for (int r = r0; r <= r1; ++r) {
-      int lo = c0, hi = c1;
+    for (std::size_t i = 0; i < 3; ++i) walk[i].init(tri, i, std::int64_t(box.r0) * kSubpixelOne + oy);
+    for (int r = box.r0; r <= box.r1; ++r) {
+      int lo = box.c0, hi = box.c1;
       for (const EdgeWalk& w : walk) w.clamp(lo, hi, ox);
       if (lo <= hi) {
         const double ys = double(std::int64_t(r) * kSubpixelOne + oy) / kSubpixelOne;
@@ -237,74 +204,46 @@ void rasterizeScanline(const FrameContext& frame, const TriangleSource& source, 
       for (EdgeWalk& w : walk) w.next(nextY);
     }
   }
-  if (usedLo > usedHi) return;
+  return {usedLo, usedHi};
+}
 
-  if (step.textures && !frame.depthLight) {
-    // Textured: the fragment stage samples with the triangle's plane gradients (the same
-    // linear functions as the lerps below), so hand it the fragments as the tiled strategy does.
-    int n = 0;
-    for (int r = r0; r <= r1; ++r) {
-      for (int c = usedLo; c <= usedHi; ++c) {
-        const std::size_t px = tile.index(c - tile.x0, r - tile.y0);
-        if (!tile.mask[px]) continue;
-        tile.fragPixel[std::size_t(n)] = std::uint16_t(px);
-        tile.fragMask[std::size_t(n)] = tile.mask[px];
-        tile.fragDX[std::size_t(n)] = std::int32_t(std::int64_t(c) * kSubpixelOne + kHalfPixel - tri.x[0]);
-        tile.fragDY[std::size_t(n)] = std::int32_t(std::int64_t(r) * kSubpixelOne + kHalfPixel - tri.y[0]);
-        tile.mask[px] = 0;
-        ++n;
-      }
-    }
-    if (n > 0) emitFragments(frame, source, tri, tile, n);
-    return;
-  }
-
-  // Pass 2, per pixel with a covered sample: shade once at the pixel centre.
-  const bool perspective = frame.perspective;
-  const bool flat = frame.shading == scene::Shading::Flat;
-  // The shadow pass interpolates world positions (perspective-correct) as gouraud does colours.
-  const bool depthPass = frame.depthLight != nullptr;
-  const bool gouraud = frame.shading == scene::Shading::Gouraud || depthPass;
-  std::array<Varyings, 3> varyings{};
-  if (!flat) varyings = source.varyings(tri);
-  const glm::vec3 ng = frame.shadows && !flat && !gouraud ? faceNormal(varyings) : glm::vec3(0.0f);
-  constexpr int kPhong = kLaneValues + 1, kGouraud = 4;
-  const auto phongValues = vertexValues<kPhong>(tri, varyings, kVaryingPosition, kLaneValues, perspective);
-  const auto gouraudValues =
-      vertexValues<kGouraud>(tri, varyings, depthPass ? kVaryingPosition : kVaryingColor, 3, perspective);
-  for (int r = r0; r <= r1; ++r) {
-    bool spanReady = false;
-    SpanEdges span;
-    ValueArray<kPhong> ia{}, ib{}, ip{};
-    ValueArray<kGouraud> ga{}, gb{}, gp{};
+// Pass 2: the pixels with a covered sample, row by row, into the fragment list (clearing
+// tile.mask for the next triangle). Returns the list's length.
+int collectFragments(const SetupTriangle& tri, const TileBox& box, int usedLo, int usedHi, TileBuffer& tile) {
+  int n = 0;
+  for (int r = box.r0; r <= box.r1; ++r) {
     for (int c = usedLo; c <= usedHi; ++c) {
       const std::size_t px = tile.index(c - tile.x0, r - tile.y0);
-      const unsigned mask = tile.mask[px];
-      if (!mask) continue;
+      if (!tile.mask[px]) continue;
+      tile.appendFragment(n++, tri, c, r, tile.mask[px]);
       tile.mask[px] = 0;
-      if (flat) {
-        writeFragment(frame, step, tile, std::uint16_t(px), mask, source.flatColor());
-        continue;
-      }
-      if (!spanReady) {
-        span = spanEdges(geom, double(r) + 0.5);
-        if (gouraud) edgeValues<kGouraud>(span, gouraudValues, ga, gb);
-        else edgeValues<kPhong>(span, phongValues, ia, ib);
-        spanReady = true;
-      }
-      if (gouraud) {
-        spanValues<kGouraud>(span, ga, gb, double(c) + 0.5, gp);
-        const std::array<float, 3> a = toFloats<3>(gp, perspective);
-        if (depthPass)
-          writeDepthTexel(tile, std::uint16_t(px), shading::shadowDepth(*frame.depthLight, glm::vec3(a[0], a[1], a[2])));
-        else
-          writeFragment(frame, step, tile, std::uint16_t(px), mask, glm::vec3(a[0], a[1], a[2]));
-      } else {
-        spanValues<kPhong>(span, ia, ib, double(c) + 0.5, ip);
-        pushPhongFragment(frame, step, tile, std::uint16_t(px), mask, toFloats<kLaneValues>(ip, perspective), ng);
-      }
     }
   }
+  return n;
+}
+
+template <class Sink>
+void rasterizeTriangle(const FrameContext& frame, const TriangleSource& source, const SetupTriangle& tri,
+                       TileBuffer& tile) {
+  const TileBox box(tri, tile);
+  if (box.empty()) return;
+  const auto [usedLo, usedHi] = coverSamples(frame, tri, box, source.step->deferDepth, tile);
+  if (usedLo > usedHi) return;
+  const int n = collectFragments(tri, box, usedLo, usedHi, tile);
+  if (n > 0) Sink(frame, source, tri, tile).fragments(n);
+}
+
+}  // namespace
+
+void rasterizeBinScanline(const FrameContext& frame, const Chunk& chunk, std::size_t tileIndex, TileBuffer& tile) {
+  const TriangleSource base{&frame, &chunk, &frame.steps[chunk.step], 0};
+  withSink(base.step->path, [&]<class Sink>(SinkTag<Sink>) {
+    TriangleSource source = base;
+    for (std::uint32_t k = chunk.binOffsets[tileIndex]; k < chunk.binOffsets[tileIndex + 1]; ++k) {
+      source.survivor = chunk.binTriangles[k];
+      rasterizeTriangle<Sink>(frame, source, source.setup(), tile);
+    }
+  });
 }
 
 }  // namespace shadelab::render::cpu

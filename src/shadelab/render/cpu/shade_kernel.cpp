@@ -15,8 +15,8 @@
 //   -fno-trapping-math (speculating a division that a branch guards) is set below.
 // Neither option changes a result's value; the FMA contraction of the AVX2/AVX-512
 // variants does, by an ulp here and there (the agreement with GL is unaffected).
-// One kernel is written by hand where the compiler's loop does needless work: the AVX-512
-// storeGouraudBody, eight fragments a vector (shade_kernel_body.inc).
+// The AVX-512 table takes three kernels written by hand (avx512.h): the resolve's and the
+// lane colours' 64-byte stores, and gouraud's colours eight fragments a vector.
 #pragma GCC optimize("no-trapping-math")
 
 #include <array>
@@ -39,6 +39,7 @@ __attribute__((simd("notinbranch"))) float log2f(float) noexcept;
 #include <shadelab/render/cpu/shade_kernel.h>
 
 #include <shadelab/core/error.h>
+#include <shadelab/render/cpu/avx512.h>
 #include <shadelab/render/cpu/sample_pattern.h>
 #include <shadelab/shading/energy.h>
 #include <shadelab/shading/frame.h>
@@ -104,9 +105,9 @@ alignas(64) const std::array<std::uint8_t, kLanes> kByteLaneOnes = [] {
 #define SHADELAB_TARGET
 #define SHADELAB_KERNEL __attribute__((flatten, noinline, hot))
 #define SHADELAB_STREAM_BYTES 16
-namespace baseline {
+namespace kernelsBaseline {
 #include "shade_kernel_body.inc"
-}  // namespace baseline
+}  // namespace kernelsBaseline
 #undef SHADELAB_TARGET
 #undef SHADELAB_KERNEL
 #undef SHADELAB_STREAM_BYTES
@@ -114,9 +115,9 @@ namespace baseline {
 #define SHADELAB_TARGET __attribute__((target("avx2,fma")))
 #define SHADELAB_KERNEL __attribute__((flatten, noinline, hot, target("avx2,fma")))
 #define SHADELAB_STREAM_BYTES 32
-namespace avx2 {
+namespace kernelsAvx2 {
 #include "shade_kernel_body.inc"
-}  // namespace avx2
+}  // namespace kernelsAvx2
 #undef SHADELAB_TARGET
 #undef SHADELAB_KERNEL
 #undef SHADELAB_STREAM_BYTES
@@ -130,9 +131,9 @@ namespace avx2 {
 #define SHADELAB_TARGET __attribute__((SHADELAB_AVX512))
 #define SHADELAB_KERNEL __attribute__((flatten, noinline, hot, SHADELAB_AVX512))
 #define SHADELAB_STREAM_BYTES 64
-namespace avx512 {
+namespace kernelsAvx512 {
 #include "shade_kernel_body.inc"
-}  // namespace avx512
+}  // namespace kernelsAvx512
 #undef SHADELAB_TARGET
 #undef SHADELAB_KERNEL
 #undef SHADELAB_STREAM_BYTES
@@ -143,18 +144,18 @@ namespace avx512 {
 
 const ShadeKernels& shadeKernels(CpuIsa isa) {
   static const ShadeKernels baselineKernels = {
-      baseline::shadeLanesBody,  baseline::interpolateDispatch, baseline::interpolateRowDispatch,
-      baseline::spanDepthsBody,  baseline::depthTestSpanBody,   baseline::resolveRowBody,
-      baseline::storeLaneColorsBody, baseline::storeGouraudBody};
+      kernelsBaseline::shadeLanesBody,  kernelsBaseline::interpolateDispatch, kernelsBaseline::interpolateRowDispatch,
+      kernelsBaseline::spanDepthsBody,  kernelsBaseline::depthTestSpanBody,   kernelsBaseline::resolveRowBody,
+      kernelsBaseline::storeLaneColorsBody, kernelsBaseline::storeGouraudBody};
 #if defined(__x86_64__)
   static const ShadeKernels avx2Kernels = {
-      avx2::shadeLanesBody,  avx2::interpolateDispatch, avx2::interpolateRowDispatch,
-      avx2::spanDepthsBody,  avx2::depthTestSpanBody,   avx2::resolveRowBody,
-      avx2::storeLaneColorsBody, avx2::storeGouraudBody};
+      kernelsAvx2::shadeLanesBody,  kernelsAvx2::interpolateDispatch, kernelsAvx2::interpolateRowDispatch,
+      kernelsAvx2::spanDepthsBody,  kernelsAvx2::depthTestSpanBody,   kernelsAvx2::resolveRowBody,
+      kernelsAvx2::storeLaneColorsBody, kernelsAvx2::storeGouraudBody};
   static const ShadeKernels avx512Kernels = {
-      avx512::shadeLanesBody,  avx512::interpolateDispatch, avx512::interpolateRowDispatch,
-      avx512::spanDepthsBody,  avx512::depthTestSpanBody,   avx512::resolveRowBody,
-      avx512::storeLaneColorsBody, avx512::storeGouraudBody};
+      kernelsAvx512::shadeLanesBody,  kernelsAvx512::interpolateDispatch, kernelsAvx512::interpolateRowDispatch,
+      kernelsAvx512::spanDepthsBody,  kernelsAvx512::depthTestSpanBody,   avx512::resolveRow,
+      kernelsAvx512::storeLaneColorsBody, avx512::storeGouraudColors};
   if (isa == CpuIsa::Avx512) return avx512Kernels;
   if (isa == CpuIsa::Avx2) return avx2Kernels;
 #endif

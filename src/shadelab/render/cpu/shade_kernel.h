@@ -80,16 +80,6 @@ struct AttributePlanes {
   double dqdY[kMaxPlanes];
 };
 
-// The 16-float store mask of four RGBA32F pixels from four pixels' bits (bit i spread to bits
-// 4i..4i+3): the resolve's and the vector rasterizer's masked stores of four pixels.
-inline constexpr std::array<std::uint16_t, 16> kFourPixelMask = [] {
-  std::array<std::uint16_t, 16> m{};
-  for (int b = 0; b < 16; ++b)
-    for (int i = 0; i < 4; ++i)
-      if (b & (1 << i)) m[std::size_t(b)] = std::uint16_t(m[std::size_t(b)] | (0xf << (4 * i)));
-  return m;
-}();
-
 // The kernels of one instruction set (shadeKernels): what every stage of a frame calls for
 // its batched work. A frame takes one table (FrameContext::kernels) for all of its stages.
 struct ShadeKernels {

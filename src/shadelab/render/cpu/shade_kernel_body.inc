@@ -322,9 +322,10 @@ SHADELAB_KERNEL int depthTestSpanBody(const float* z, float* depth, int count, s
   return passed;
 }
 
-// resolveRow: four pixels (64 bytes) per step as one AVX-512 store, two AVX2 or four SSE
-// ones (SHADELAB_STREAM_BYTES); single pixels up to the first 64-byte boundary and after the
-// last.
+// resolveRow: four pixels (64 bytes) per step as two AVX2 or four SSE streaming stores
+// (SHADELAB_STREAM_BYTES; the AVX-512 one is avx512::resolveRow); single pixels up to the
+// first 64-byte boundary and after the last.
+#if SHADELAB_STREAM_BYTES != 64  // AVX-512: avx512::resolveRow
 SHADELAB_KERNEL void resolveRowBody(const glm::vec4* colors, const float* depths, int w, glm::vec4 background,
                                     glm::vec4* out) {
 #if !defined(__SSE2__)
@@ -334,20 +335,12 @@ SHADELAB_KERNEL void resolveRowBody(const glm::vec4* colors, const float* depths
   const auto pixel = [&](int x) {
     _mm_stream_ps(&out[x].x, depths && !(depths[x] < 1.0f) ? bg : _mm_loadu_ps(&colors[x].x));
   };
-#if SHADELAB_STREAM_BYTES == 64
-  const __m512 bg4 = _mm512_maskz_broadcast_f32x4(0xffff, bg);  // (not the unmasked form: GCC 12 warns of it)
-#endif
   int x = 0;
   for (; x < w && (reinterpret_cast<std::uintptr_t>(out + x) & 63) != 0; ++x) pixel(x);
   for (; x + 4 <= w; x += 4) {
     // Per pixel, all ones where its colour was written.
     const __m128i written =
         depths ? _mm_castps_si128(_mm_cmplt_ps(_mm_loadu_ps(depths + x), _mm_set1_ps(1.0f))) : _mm_set1_epi32(-1);
-#if SHADELAB_STREAM_BYTES == 64
-    // The written pixels' four floats over the background.
-    const __mmask16 m = kFourPixelMask[std::size_t(_mm_movemask_ps(_mm_castsi128_ps(written)))];
-    _mm512_stream_ps(&out[x].x, _mm512_mask_blend_ps(m, bg4, _mm512_loadu_ps(&colors[x].x)));
-#else
     const auto select = [&](int i, __m128i mask) {
       const __m128 m = _mm_castsi128_ps(mask);
       return _mm_or_ps(_mm_and_ps(m, _mm_loadu_ps(&colors[x + i].x)), _mm_andnot_ps(m, bg));
@@ -363,51 +356,18 @@ SHADELAB_KERNEL void resolveRowBody(const glm::vec4* colors, const float* depths
     _mm_stream_ps(&out[x + 2].x, p2);
     _mm_stream_ps(&out[x + 3].x, p3);
 #endif
-#endif
   }
   for (; x < w; ++x) pixel(x);
 #endif
 }
-
-#if SHADELAB_STREAM_BYTES == 64 && !defined(__clang__)
-// GCC 12's AVX-512 headers give the unmasked builtins an undefined vector as their unused
-// source, which these warnings report at every use (pipeline.h's SHADELAB_AVX512_BEGIN).
-#pragma GCC diagnostic push
-#pragma GCC diagnostic ignored "-Wuninitialized"
-#pragma GCC diagnostic ignored "-Wmaybe-uninitialized"
 #endif
+
 // storeLaneColors: lanes transposed from rows of r, g, b (and 1) to pixels.
 // storeLaneColorsBody's loop, inlined into the kernels that call it.
 SHADELAB_TARGET inline void storeColors(const float (*color)[kLanes], const std::uint16_t* pixels, int n, glm::vec4* out) {
   int l = 0;
 #if SHADELAB_STREAM_BYTES == 64
-  // AVX-512: 16 lanes of consecutive pixels (a span's, the common case) in four 64-byte
-  // stores, transposed with 16 shuffles (the four-lane loop below takes 32 and 16 stores).
-  const __m256i step = _mm256_setr_epi16(0, 1, 2, 3, 4, 5, 6, 7, 8, 9, 10, 11, 12, 13, 14, 15);
-  for (; l + 16 <= n; l += 16) {
-    const __m256i p = _mm256_loadu_si256(reinterpret_cast<const __m256i*>(pixels + l));
-    const __m256i consecutive = _mm256_add_epi16(_mm256_set1_epi16(std::int16_t(pixels[l])), step);
-    if (_mm256_cmpeq_epi16_mask(p, consecutive) != 0xffff) break;  // the rest four at a time
-    const __m512 r = _mm512_loadu_ps(&color[0][l]), g = _mm512_loadu_ps(&color[1][l]);
-    const __m512 b = _mm512_loadu_ps(&color[2][l]), one = _mm512_set1_ps(1.0f);
-    // In each 128-bit lane k (lanes 4k..4k+3): pj holds pixel 4k + j as (r, g, b, 1).
-    const __m512 rg0 = _mm512_unpacklo_ps(r, g), rg1 = _mm512_unpackhi_ps(r, g);
-    const __m512 b0 = _mm512_unpacklo_ps(b, one), b1 = _mm512_unpackhi_ps(b, one);
-    const __m512 p0 = _mm512_shuffle_ps(rg0, b0, _MM_SHUFFLE(1, 0, 1, 0));
-    const __m512 p1 = _mm512_shuffle_ps(rg0, b0, _MM_SHUFFLE(3, 2, 3, 2));
-    const __m512 p2 = _mm512_shuffle_ps(rg1, b1, _MM_SHUFFLE(1, 0, 1, 0));
-    const __m512 p3 = _mm512_shuffle_ps(rg1, b1, _MM_SHUFFLE(3, 2, 3, 2));
-    // The 4x4 transpose of 128-bit lanes: output k holds lane k of p0..p3.
-    const __m512 t0 = _mm512_shuffle_f32x4(p0, p1, _MM_SHUFFLE(1, 0, 1, 0));
-    const __m512 t1 = _mm512_shuffle_f32x4(p2, p3, _MM_SHUFFLE(1, 0, 1, 0));
-    const __m512 t2 = _mm512_shuffle_f32x4(p0, p1, _MM_SHUFFLE(3, 2, 3, 2));
-    const __m512 t3 = _mm512_shuffle_f32x4(p2, p3, _MM_SHUFFLE(3, 2, 3, 2));
-    float* o = &out[pixels[l]].x;
-    _mm512_storeu_ps(o, _mm512_shuffle_f32x4(t0, t1, _MM_SHUFFLE(2, 0, 2, 0)));
-    _mm512_storeu_ps(o + 16, _mm512_shuffle_f32x4(t0, t1, _MM_SHUFFLE(3, 1, 3, 1)));
-    _mm512_storeu_ps(o + 32, _mm512_shuffle_f32x4(t2, t3, _MM_SHUFFLE(2, 0, 2, 0)));
-    _mm512_storeu_ps(o + 48, _mm512_shuffle_f32x4(t2, t3, _MM_SHUFFLE(3, 1, 3, 1)));
-  }
+  l = avx512::storeConsecutiveLanes(color, pixels, n, out);  // runs of 16 consecutive pixels
 #endif
 #if defined(__SSE2__)
   for (; l + 4 <= n; l += 4) {
@@ -430,54 +390,14 @@ SHADELAB_KERNEL void storeLaneColorsBody(const float (*color)[kLanes], const std
 
 // Gouraud's fragments straight into the tile (storeGouraudColors): interpolateBody of the
 // three colour planes, then storeLaneColorsBody of the first n, in one call (one dispatch
-// instead of two, and the colours stay in this kernel).
+// instead of two, and the colours stay in this kernel). The AVX-512 table takes
+// avx512::storeGouraudColors instead.
+#if SHADELAB_STREAM_BYTES != 64  // AVX-512: avx512::storeGouraudColors
 SHADELAB_KERNEL void storeGouraudBody(const AttributePlanes& a, const std::int32_t* dX, const std::int32_t* dY,
                                       int computed, int n, const std::uint16_t* pixels, glm::vec4* out) {
-#if SHADELAB_STREAM_BYTES == 64
-  // AVX-512: eight fragments a vector of doubles, only as many vectors as there are
-  // fragments (a small triangle's list has a few: one division instead of the two of a
-  // 16-fragment block), each value fma(dqdY, y, fma(dqdX, x, q0)) as the loop contracts it.
-  (void)computed;
-  const __m128 one = _mm_set1_ps(1.0f);
-  for (int first = 0; first < n; first += 8) {
-    const int count = std::min(8, n - first);
-    const __mmask8 m = __mmask8((1u << count) - 1);
-    const __m512d x = _mm512_cvtepi32_pd(_mm256_maskz_loadu_epi32(m, dX + first));
-    const __m512d y = _mm512_cvtepi32_pd(_mm256_maskz_loadu_epi32(m, dY + first));
-    // (No lambda here: clang compiles one without the kernel's target.)
-    __m512d value[4];
-    for (int k = 0; k < (a.perspective ? 4 : 3); ++k)
-      value[k] = _mm512_fmadd_pd(_mm512_set1_pd(a.dqdY[k]), y,
-                                 _mm512_fmadd_pd(_mm512_set1_pd(a.dqdX[k]), x, _mm512_set1_pd(a.q0[k])));
-    __m256 rgb[3];
-    if (a.perspective) {
-      const __m512d inv = _mm512_div_pd(_mm512_set1_pd(1.0), value[3]);  // the unused lanes' x = y = 0: q0 = 1/w_0 > 0
-      for (int k = 0; k < 3; ++k) rgb[k] = _mm512_cvtpd_ps(_mm512_mul_pd(value[k], inv));
-    } else {
-      for (int k = 0; k < 3; ++k) rgb[k] = _mm512_cvtpd_ps(value[k]);
-    }
-    // Four pixels at a time from rows of r, g, b (storeColors).
-    for (int half = 0; half < 2 && 4 * half < count; ++half) {
-      __m128 r = half ? _mm256_extractf128_ps(rgb[0], 1) : _mm256_castps256_ps128(rgb[0]);
-      __m128 g = half ? _mm256_extractf128_ps(rgb[1], 1) : _mm256_castps256_ps128(rgb[1]);
-      __m128 b = half ? _mm256_extractf128_ps(rgb[2], 1) : _mm256_castps256_ps128(rgb[2]);
-      __m128 w = one;
-      _MM_TRANSPOSE4_PS(r, g, b, w);
-      const std::uint16_t* p = pixels + first + 4 * half;
-      const int left = count - 4 * half;
-      _mm_storeu_ps(&out[p[0]].x, r);
-      if (left > 1) _mm_storeu_ps(&out[p[1]].x, g);
-      if (left > 2) _mm_storeu_ps(&out[p[2]].x, b);
-      if (left > 3) _mm_storeu_ps(&out[p[3]].x, w);
-    }
-  }
-#else
   alignas(64) float rgb[3][kLanes];
   if (a.perspective) interpolateValues<3, true>(a, dX, dY, computed, &rgb[0][0]);
   else interpolateValues<3, false>(a, dX, dY, computed, &rgb[0][0]);
   storeColors(rgb, pixels, n, out);
-#endif
 }
-#if SHADELAB_STREAM_BYTES == 64 && !defined(__clang__)
-#pragma GCC diagnostic pop
 #endif

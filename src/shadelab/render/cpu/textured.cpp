@@ -5,7 +5,7 @@
 // sampleTrilinear, the filter the GL backend's textureLod applies. One fragment at a time:
 // the material varies per pixel, so each phong fragment is lit alone by the lane kernel
 // (correctness first; untextured steps never come here).
-#include <shadelab/render/cpu/fragment.h>
+#include <shadelab/render/cpu/fragment_stage.h>
 
 #include <shadelab/core/error.h>
 #include <shadelab/core/texture.h>
@@ -62,99 +62,104 @@ glm::vec4 sampleSlot(const std::optional<scene::TextureBinding>& slot, const UvF
   return sampleTrilinear(*slot->texture, shading::transformUv(row0, row1, f.uv[set]), lod, slot->wrapS, slot->wrapT);
 }
 
+// The samples' depths of a mask cut-out's fragment that the test passed, as the rasterizer
+// tested them (pixel corner + sample offset).
+void writeMaskDepths(const FrameContext& frame, const SetupTriangle& tri, const DepthPlane& zPlane, TileBuffer& tile,
+                     std::size_t fragment) {
+  const std::int64_t X = std::int64_t(tile.fragDX[fragment]) + tri.x[0] - kHalfPixel;
+  const std::int64_t Y = std::int64_t(tile.fragDY[fragment]) + tri.y[0] - kHalfPixel;
+  const unsigned samples = tile.fragMask[fragment];
+  float* depth = &tile.depth[std::size_t(tile.fragPixel[fragment]) * std::size_t(tile.samples)];
+  const SamplePattern& pattern = *frame.samples;
+  for (int s = 0; s < tile.samples; ++s)
+    if (samples & (1u << s)) depth[s] = zPlane.at(X + pattern.fixed[std::size_t(s)].x, Y + pattern.fixed[std::size_t(s)].y);
+}
+
+// Phong with textures: every map at one fragment (its interpolated values column i of
+// `interpolated`), the fragment alone in all lanes; returns its colour.
+glm::vec3 shadeTexturedPhong(const FrameContext& frame, const StepShading& step, const float (*interpolated)[kLanes],
+                             int i, glm::vec3 ng, const UvFootprint& uv, glm::vec4 base, ShadeLanes& lanes) {
+  const scene::MaterialTextures& tex = *step.textures;
+  glm::vec3 nn(interpolated[kLaneN][i], interpolated[kLaneN + 1][i], interpolated[kLaneN + 2][i]);
+  nn = glm::normalize(nn);
+  for (int l = 0; l < kLanes; ++l) {
+    for (int k = 0; k < kLaneValues; ++k) lanes.values[k][l] = interpolated[k][i];
+    for (int k = 0; k < 3; ++k) {
+      lanes.values[kLaneN + k][l] = nn[k];
+      lanes.geometricNormal[k][l] = ng[k];
+    }
+  }
+  // The shadow lookup keeps the geometric (unperturbed) normal.
+  if (frame.shadows) shadowLanes(frame, lanes, 1, true);
+  if (tex.normal) {
+    const glm::vec3 t(interpolated[kLaneT][i], interpolated[kLaneT + 1][i], interpolated[kLaneT + 2][i]);
+    const glm::vec3 pn =
+        shading::perturbNormal(nn, t, interpolated[kLaneT + 3][i], sampleSlot(tex.normal, uv), tex.normal->scale);
+    for (int l = 0; l < kLanes; ++l)
+      for (int k = 0; k < 3; ++k) lanes.values[kLaneN + k][l] = pn[k];
+  }
+  ShadeConstants constants = step.constants;
+  constants.surface = shading::texturedMaterial(step.constants.surface, base, sampleSlot(tex.metallicRoughness, uv));
+  constants.emissive = step.constants.emissive * glm::vec3(sampleSlot(tex.emissive, uv));
+  ShadeFrameConstants view = frame.view;
+  std::array<shading::PunctualLight, scene::kMaxLights> occludedLights;
+  if (tex.occlusion) {
+    // lightOcclusion scales an ambient light's shadeLight result, which is linear in its
+    // radiance (ambientReflectance * radiance): scale the radiance instead.
+    const float occlusionR = sampleSlot(tex.occlusion, uv).x;
+    for (int k = 0; k < frame.view.lightCount; ++k) {
+      occludedLights[std::size_t(k)] = frame.view.lights[k];
+      occludedLights[std::size_t(k)].radiance *=
+          shading::lightOcclusion(frame.view.lights[k].type, occlusionR, tex.occlusion->scale);
+    }
+    view.lights = occludedLights.data();
+  }
+  frame.kernels->shade(view, constants, lanes, true);
+  return glm::vec3(lanes.color[0][0], lanes.color[1][0], lanes.color[2][0]);
+}
+
 }  // namespace
 
-void emitTexturedFragments(const FrameContext& frame, const TriangleSource& source, const SetupTriangle& tri,
-                           TileBuffer& tile, int n) {
-  flushFragments(frame, tile);  // earlier phong fragments are written first, in order
-  const StepShading& step = *source.step;
+void TexturedSink::fragments(int n) {
+  const FrameContext& frame = m_frame;
+  const StepShading& step = m_step;
+  const SetupTriangle& tri = m_tri;
+  TileBuffer& tile = m_tile;
   const scene::MaterialTextures& tex = *step.textures;
-  const std::array<Varyings, 3> v = source.varyings(tri);
+  const std::array<Varyings, 3> v = m_source.varyings(tri);
   const AttributePlanes uvPlanes = attributePlanes(tri, v, kVaryingUv, 4, frame.perspective);
   const bool flat = frame.shading == scene::Shading::Flat;
   const bool gouraud = frame.shading == scene::Shading::Gouraud;
   const AttributePlanes planes = flat      ? AttributePlanes{}
                                  : gouraud ? attributePlanes(tri, v, kVaryingColor, 3, frame.perspective)
                                            : attributePlanes(tri, v, kVaryingPosition, kLaneValues, frame.perspective);
-  const glm::vec3 flatColor = flat ? source.flatColor() : glm::vec3(0.0f);
+  const glm::vec3 flatColor = flat ? m_source.flatColor() : glm::vec3(0.0f);
   const glm::vec3 ng = !flat && !gouraud && frame.shadows ? faceNormal(v) : glm::vec3(0.0f);
   const bool mask = tex.alphaMode == scene::AlphaMode::Mask;
   const bool writeDepth = mask && !step.blend;
   const DepthPlane zPlane(tri);
-  const SamplePattern& pattern = *frame.samples;
-
-  const int lightCount = frame.view.lightCount;
-  SHADELAB_ASSERT(lightCount <= scene::kMaxLights, "render::cpu::emitTexturedFragments(): too many lights");
-  std::array<shading::PunctualLight, scene::kMaxLights> occludedLights{};
+  SHADELAB_ASSERT(frame.view.lightCount <= scene::kMaxLights, "render::cpu::TexturedSink::fragments(): too many lights");
   alignas(64) ShadeLanes lanes;
   float interpolated[kLaneValues][kLanes];
-
   for (int first = 0; first < n; first += kLanes) {
     const int count = std::min(kLanes, n - first);
     if (!flat)
       frame.kernels->interpolate(planes, &tile.fragDX[std::size_t(first)], &tile.fragDY[std::size_t(first)], count,
-                       &interpolated[0][0]);
+                                 &interpolated[0][0]);
     for (int i = 0; i < count; ++i) {
       const std::size_t f = std::size_t(first + i);
       const UvFootprint uv = uvFootprint(uvPlanes, tile.fragDX[f], tile.fragDY[f]);
       const glm::vec4 base = sampleSlot(tex.baseColor, uv);
       const float alpha = shading::surfaceAlpha(int(tex.alphaMode), step.opacity, base.w, tex.alphaCutoff);
       if (mask && alpha == 0.0f) continue;  // discard: no colour, no depth
-      const std::uint16_t pixel = tile.fragPixel[f];
-      const unsigned samples = tile.fragMask[f];
-      if (writeDepth) {
-        // The samples' depths, as the rasterizer tested them (pixel corner + sample offset).
-        const std::int64_t X = std::int64_t(tile.fragDX[f]) + tri.x[0] - kHalfPixel;
-        const std::int64_t Y = std::int64_t(tile.fragDY[f]) + tri.y[0] - kHalfPixel;
-        float* depth = &tile.depth[std::size_t(pixel) * std::size_t(tile.samples)];
-        for (int s = 0; s < tile.samples; ++s)
-          if (samples & (1u << s))
-            depth[s] = zPlane.at(X + pattern.fixed[std::size_t(s)].x, Y + pattern.fixed[std::size_t(s)].y);
-      }
-      if (flat || gouraud) {
-        // GL_MODULATE: the base colour texel times the colour lit at vertices or centroids.
-        const glm::vec3 lit =
-            flat ? flatColor : glm::vec3(interpolated[0][i], interpolated[1][i], interpolated[2][i]);
-        writeFragment(frame, step, tile, pixel, samples, lit * glm::vec3(base), alpha);
-        continue;
-      }
-      // Phong: every map, the fragment alone in all lanes.
-      glm::vec3 nn(interpolated[kLaneN][i], interpolated[kLaneN + 1][i], interpolated[kLaneN + 2][i]);
-      nn = glm::normalize(nn);
-      for (int l = 0; l < kLanes; ++l) {
-        for (int k = 0; k < kLaneValues; ++k) lanes.values[k][l] = interpolated[k][i];
-        for (int k = 0; k < 3; ++k) {
-          lanes.values[kLaneN + k][l] = nn[k];
-          lanes.geometricNormal[k][l] = ng[k];
-        }
-      }
-      // The shadow lookup keeps the geometric (unperturbed) normal.
-      if (frame.shadows) shadowLanes(frame, lanes, 1, true);
-      if (tex.normal) {
-        const glm::vec3 t(interpolated[kLaneT][i], interpolated[kLaneT + 1][i], interpolated[kLaneT + 2][i]);
-        const glm::vec3 pn =
-            shading::perturbNormal(nn, t, interpolated[kLaneT + 3][i], sampleSlot(tex.normal, uv), tex.normal->scale);
-        for (int l = 0; l < kLanes; ++l)
-          for (int k = 0; k < 3; ++k) lanes.values[kLaneN + k][l] = pn[k];
-      }
-      ShadeConstants constants = step.constants;
-      constants.surface = shading::texturedMaterial(step.constants.surface, base, sampleSlot(tex.metallicRoughness, uv));
-      constants.emissive = step.constants.emissive * glm::vec3(sampleSlot(tex.emissive, uv));
-      ShadeFrameConstants view = frame.view;
-      if (tex.occlusion) {
-        // lightOcclusion scales an ambient light's shadeLight result, which is linear in its
-        // radiance (ambientReflectance * radiance): scale the radiance instead.
-        const float occlusionR = sampleSlot(tex.occlusion, uv).x;
-        for (int k = 0; k < lightCount; ++k) {
-          occludedLights[std::size_t(k)] = frame.view.lights[k];
-          occludedLights[std::size_t(k)].radiance *=
-              shading::lightOcclusion(frame.view.lights[k].type, occlusionR, tex.occlusion->scale);
-        }
-        view.lights = occludedLights.data();
-      }
-      frame.kernels->shade(view, constants, lanes, true);
-      writeFragment(frame, step, tile, pixel, samples, glm::vec3(lanes.color[0][0], lanes.color[1][0], lanes.color[2][0]),
-                    alpha);
+      if (writeDepth) writeMaskDepths(frame, tri, zPlane, tile, f);
+      // Flat and gouraud: GL_MODULATE, the base colour texel times the colour lit at the
+      // centroid or the vertices; phong: every map, lit here.
+      const glm::vec3 color =
+          flat      ? flatColor * glm::vec3(base)
+          : gouraud ? glm::vec3(interpolated[0][i], interpolated[1][i], interpolated[2][i]) * glm::vec3(base)
+                    : shadeTexturedPhong(frame, step, interpolated, i, ng, uv, base, lanes);
+      writeFragment(frame, step, tile, tile.fragPixel[f], tile.fragMask[f], color, alpha);
     }
   }
 }

@@ -1,8 +1,9 @@
-// Primitive assembly: near-plane (and guard-band) clipping in clip space, perspective
-// divide and viewport for clipped vertices, culling, triangle setup, the rejection of
-// triangles that cover no sample, flat shading, and binning into tiles.
+// Primitive setup, GL's fixed function between the vertex and fragment stages: near-plane
+// (and guard-band) clipping in clip space, perspective divide and viewport for clipped
+// vertices, culling, triangle setup, the rejection of triangles that cover no sample, and
+// binning into tiles.
 #include <shadelab/core/error.h>
-#include <shadelab/render/cpu/fragment.h>
+#include <shadelab/render/cpu/avx512.h>
 #include <shadelab/shading/frame.h>
 
 #include <tbb/blocked_range.h>
@@ -128,188 +129,6 @@ __attribute__((always_inline)) inline bool setupTriangleInline(const FrameContex
 }
 
 
-#if defined(SHADELAB_AVX512_PATHS)
-SHADELAB_AVX512_BEGIN
-// setupTriangleInline for 16 consecutive triangles at once where it is simple, which it is
-// for nearly every triangle of a mesh seen whole: one sample per pixel, the three vertices in
-// the window, a front face that the cull mode keeps (no swap), and either tiny (its coverage
-// found here, in 32-bit integers as tinyCoverage) or a box of more than 8 pixels (kept
-// without a sample test). Such a lane's setup triangle is made here, bit for bit the scalar
-// path's; a lane whose triangle is culled, has zero area or covers no sample is dropped; any
-// other lane is left to the scalar path. There is no branch per triangle: on a dense mesh,
-// whether a triangle faces the eye and covers a pixel's sample changes from one triangle to
-// the next (the scalar loop took 10 ns a triangle of the 2M-triangle sphere).
-struct SetupBlock {
-  // Lane l = 4 L + j's setup triangle in SetupTriangle's layout, 16 bytes at a time: its
-  // words 4 g .. 4 g + 3 are piece[g][j][4 L .. 4 L + 3] (a transpose of the lanes' words, so
-  // that a kept lane is copied in six 16-byte moves instead of 24 of 4 bytes).
-  alignas(64) std::uint32_t piece[6][4][16];
-  alignas(64) std::uint32_t vertex[3][16];  // its frame vertex indices
-  alignas(64) std::uint32_t tileRect[16];   // its tile rectangle (ChunkBuilder::keepLast)
-  std::uint32_t kept = 0;    // lanes set up here
-  std::uint32_t scalar = 0;  // lanes for the scalar path
-};
-// SetupTriangle's words, as SetupBlock holds them.
-static_assert(offsetof(SetupTriangle, x) == 0 && offsetof(SetupTriangle, y) == 12 &&
-              offsetof(SetupTriangle, threshold) == 24 && offsetof(SetupTriangle, coverage) == 28 &&
-              offsetof(SetupTriangle, area2) == 32 && offsetof(SetupTriangle, colMin) == 40 &&
-              offsetof(SetupTriangle, colMax) == 44 && offsetof(SetupTriangle, rowMin) == 48 &&
-              offsetof(SetupTriangle, rowMax) == 52 && offsetof(SetupTriangle, z) == 56 &&
-              offsetof(SetupTriangle, invW) == 68 && offsetof(SetupTriangle, vertex) == 80);
-
-__attribute__((SHADELAB_AVX512_EXACT)) void setupBlock16(const FrameContext& frame, const std::uint32_t* indices,
-                                                        std::uint32_t base, CullFace cull, SetupBlock& out) {
-  SHADELAB_AVX512_EXACT_BODY
-  const WindowVertex* window = frame.window.data();
-  const __m512i zero = _mm512_setzero_si512(), one = _mm512_set1_epi32(1);
-  // The three corners' frame indices: elements 3 l + k of the 48, as windowVertices16 deinterleaves.
-  const __m512i lane = _mm512_setr_epi32(0, 1, 2, 3, 4, 5, 6, 7, 8, 9, 10, 11, 12, 13, 14, 15);
-  const __m512i three = _mm512_mullo_epi32(lane, _mm512_set1_epi32(3));
-  const __m512i ia = _mm512_loadu_si512(indices), ib = _mm512_loadu_si512(indices + 16), ic = _mm512_loadu_si512(indices + 32);
-  __m512i vertex[3], x[3], y[3], z[3], invW[3];
-  __mmask16 outside = 0;
-  for (int k = 0; k < 3; ++k) {
-    const __m512i e = _mm512_add_epi32(three, _mm512_set1_epi32(k));
-    const __m512i ab = _mm512_permutex2var_epi32(ia, e, ib);
-    const __mmask16 fromC = _mm512_cmpge_epi32_mask(e, _mm512_set1_epi32(32));
-    vertex[k] = _mm512_add_epi32(_mm512_mask_permutexvar_epi32(ab, fromC, _mm512_sub_epi32(e, _mm512_set1_epi32(32)), ic),
-                                 _mm512_set1_epi32(std::int32_t(base)));
-    // The 16 window vertices, four to a vector (no gathers: they cost about 50 cycles each
-    // here): q[j] holds the vertex of triangle 4 L + j in its 128-bit lane L, so that the
-    // transpose below puts triangle l's in lane l.
-    __m512i q[4];
-    for (int j = 0; j < 4; ++j) {
-      const auto at = [&](int l) {
-        return _mm_loadu_si128(reinterpret_cast<const __m128i*>(&window[base + indices[3 * l + k]]));
-      };
-      q[j] = _mm512_castsi128_si512(at(j));
-      q[j] = _mm512_inserti32x4(q[j], at(4 + j), 1);
-      q[j] = _mm512_inserti32x4(q[j], at(8 + j), 2);
-      q[j] = _mm512_inserti32x4(q[j], at(12 + j), 3);
-    }
-    const __m512i t0 = _mm512_unpacklo_epi32(q[0], q[1]), t1 = _mm512_unpackhi_epi32(q[0], q[1]);
-    const __m512i t2 = _mm512_unpacklo_epi32(q[2], q[3]), t3 = _mm512_unpackhi_epi32(q[2], q[3]);
-    x[k] = _mm512_unpacklo_epi64(t0, t2);
-    y[k] = _mm512_unpackhi_epi64(t0, t2);
-    z[k] = _mm512_unpacklo_epi64(t1, t3);
-    invW[k] = _mm512_unpackhi_epi64(t1, t3);
-    outside |= _mm512_cmpeq_epi32_mask(x[k], _mm512_set1_epi32(kOutsideWindow));
-  }
-  // area2 = (x1 - x0)(y2 - y0) - (x2 - x0)(y1 - y0) in 64 bits (the guard band keeps the
-  // differences below 2^23): even lanes from the even words, odd from the odd ones; then its
-  // low and high words, lane by lane.
-  const __m512i ax = _mm512_sub_epi32(x[1], x[0]), ay = _mm512_sub_epi32(y[2], y[0]);
-  const __m512i bx = _mm512_sub_epi32(x[2], x[0]), by = _mm512_sub_epi32(y[1], y[0]);
-  const __m512i even = _mm512_sub_epi64(_mm512_mul_epi32(ax, ay), _mm512_mul_epi32(bx, by));
-  const __m512i odd = _mm512_sub_epi64(_mm512_mul_epi32(_mm512_srli_epi64(ax, 32), _mm512_srli_epi64(ay, 32)),
-                                       _mm512_mul_epi32(_mm512_srli_epi64(bx, 32), _mm512_srli_epi64(by, 32)));
-  const __m512i areaLo = _mm512_mask_blend_epi32(0xaaaa, even, _mm512_slli_epi64(odd, 32));
-  const __m512i areaHi = _mm512_mask_blend_epi32(0xaaaa, _mm512_srli_epi64(even, 32), odd);
-  const __mmask16 inside = ~outside;
-  const __mmask16 negative = _mm512_cmplt_epi32_mask(areaHi, zero);
-  const __mmask16 nonZero = _mm512_cmpneq_epi32_mask(_mm512_or_si512(areaLo, areaHi), zero);
-  const __mmask16 front = nonZero & ~negative, back = negative;
-  __mmask16 culled = inside & ~nonZero;
-  if (cull == CullFace::Back) culled |= inside & back;
-  if (cull == CullFace::Front) culled |= inside & front;
-  __mmask16 candidate = cull == CullFace::Front ? 0 : __mmask16(inside & front);
-  // The box of pixels whose sample may be covered.
-  const __m512i xmin = _mm512_min_epi32(_mm512_min_epi32(x[0], x[1]), x[2]);
-  const __m512i xmax = _mm512_max_epi32(_mm512_max_epi32(x[0], x[1]), x[2]);
-  const __m512i ymin = _mm512_min_epi32(_mm512_min_epi32(y[0], y[1]), y[2]);
-  const __m512i ymax = _mm512_max_epi32(_mm512_max_epi32(y[0], y[1]), y[2]);
-  const __m512i colMin = _mm512_max_epi32(
-      zero, _mm512_srai_epi32(_mm512_add_epi32(xmin, _mm512_set1_epi32(kSubpixelOne - 1 - frame.sampleMaxX)), kSubpixelBits));
-  const __m512i colMax = _mm512_min_epi32(_mm512_set1_epi32(frame.width - 1),
-                                          _mm512_srai_epi32(_mm512_sub_epi32(xmax, _mm512_set1_epi32(frame.sampleMinX)), kSubpixelBits));
-  const __m512i rowMin = _mm512_max_epi32(
-      zero, _mm512_srai_epi32(_mm512_add_epi32(ymin, _mm512_set1_epi32(kSubpixelOne - 1 - frame.sampleMaxY)), kSubpixelBits));
-  const __m512i rowMax = _mm512_min_epi32(_mm512_set1_epi32(frame.height - 1),
-                                          _mm512_srai_epi32(_mm512_sub_epi32(ymax, _mm512_set1_epi32(frame.sampleMinY)), kSubpixelBits));
-  const __mmask16 empty = _mm512_cmpgt_epi32_mask(colMin, colMax) | _mm512_cmpgt_epi32_mask(rowMin, rowMax);
-  culled |= candidate & empty;
-  candidate &= ~empty;
-  const __m512i columns = _mm512_sub_epi32(colMax, colMin), rows = _mm512_sub_epi32(rowMax, rowMin);  // less one
-  const __m512i extent = _mm512_set1_epi32(kTinyExtent), boxLimit = _mm512_set1_epi32(kTinyBox);
-  const __mmask16 tiny = candidate & _mm512_cmplt_epi32_mask(_mm512_sub_epi32(xmax, xmin), extent) &
-                         _mm512_cmplt_epi32_mask(_mm512_sub_epi32(ymax, ymin), extent) &
-                         _mm512_cmplt_epi32_mask(columns, boxLimit) & _mm512_cmplt_epi32_mask(rows, boxLimit);
-  const __m512i boxPixels = _mm512_mullo_epi32(_mm512_add_epi32(columns, one), _mm512_add_epi32(rows, one));
-  const __mmask16 large = candidate & ~tiny & _mm512_cmpgt_epi32_mask(boxPixels, _mm512_set1_epi32(8));
-  out.scalar = ~(tiny | large | culled) & 0xffffu;
-  out.kept = large;
-  if ((tiny | large) == 0) return;
-
-  // Top-left rule (setupTriangleInline): threshold 0 on left (dy < 0) and top (dy == 0,
-  // dx < 0) edges, else 1. Edge i runs from vertex i+1 to vertex i+2.
-  __m512i dx[3], dy[3], threshold[3];
-  for (int i = 0; i < 3; ++i) {
-    dx[i] = _mm512_sub_epi32(x[(i + 2) % 3], x[(i + 1) % 3]);
-    dy[i] = _mm512_sub_epi32(y[(i + 2) % 3], y[(i + 1) % 3]);
-    const __mmask16 topLeft = _mm512_cmplt_epi32_mask(dy[i], zero) |
-                              (_mm512_cmpeq_epi32_mask(dy[i], zero) & _mm512_cmplt_epi32_mask(dx[i], zero));
-    threshold[i] = _mm512_maskz_mov_epi32(~topLeft, one);
-  }
-  __m512i coverage = zero;
-  if (tiny != 0) {
-    // tinyCoverage, 16 triangles at a time: E_i at each of the 4 x 4 pixels from (colMin, rowMin).
-    const __m512i X0 = _mm512_add_epi32(_mm512_slli_epi32(colMin, kSubpixelBits), _mm512_set1_epi32(frame.sampleMinX));
-    const __m512i Y0 = _mm512_add_epi32(_mm512_slli_epi32(rowMin, kSubpixelBits), _mm512_set1_epi32(frame.sampleMinY));
-    __m512i rowE[3], a[3], b[3];
-    for (int i = 0; i < 3; ++i) {
-      const int j = (i + 1) % 3;
-      rowE[i] = _mm512_sub_epi32(_mm512_sub_epi32(_mm512_mullo_epi32(dx[i], _mm512_sub_epi32(Y0, y[j])),
-                                                  _mm512_mullo_epi32(dy[i], _mm512_sub_epi32(X0, x[j]))),
-                                 threshold[i]);  // covered iff >= 0
-      a[i] = _mm512_slli_epi32(_mm512_sub_epi32(zero, dy[i]), kSubpixelBits);
-      b[i] = _mm512_slli_epi32(dx[i], kSubpixelBits);
-    }
-    // The bits of pixels outside: where E_0 | E_1 | E_2 is negative.
-    __m512i outsideBits = zero;
-    for (int r = 0; r < kTinyBox; ++r) {
-      __m512i e[3] = {rowE[0], rowE[1], rowE[2]};
-      for (int c = 0; c < kTinyBox; ++c) {
-        const __mmask16 uncovered = _mm512_movepi32_mask(_mm512_ternarylogic_epi32(e[0], e[1], e[2], 0xfe));
-        outsideBits = _mm512_mask_or_epi32(outsideBits, uncovered, outsideBits, _mm512_set1_epi32(1 << (kTinyBox * r + c)));
-        for (int i = 0; i < 3; ++i) e[i] = _mm512_add_epi32(e[i], a[i]);
-      }
-      for (int i = 0; i < 3; ++i) rowE[i] = _mm512_add_epi32(rowE[i], b[i]);
-    }
-    // The box's columns in each of its rows: ((1 << w) - 1) * (0x1111 & ((1 << 4 h) - 1)).
-    const __m512i columnBits = _mm512_sub_epi32(_mm512_sllv_epi32(one, _mm512_add_epi32(columns, one)), one);
-    const __m512i rowBits = _mm512_and_si512(
-        _mm512_set1_epi32(0x1111), _mm512_sub_epi32(_mm512_sllv_epi32(one, _mm512_slli_epi32(_mm512_add_epi32(rows, one), 2)), one));
-    coverage = _mm512_maskz_andnot_epi32(tiny, outsideBits, _mm512_mullo_epi32(columnBits, rowBits));
-    out.kept |= tiny & _mm512_cmpneq_epi32_mask(coverage, zero);  // the others cover no sample: dropped
-  }
-  if (out.kept == 0) return;
-
-  const __m512i thresholds =
-      _mm512_or_si512(_mm512_or_si512(threshold[0], _mm512_slli_epi32(threshold[1], 8)), _mm512_slli_epi32(threshold[2], 16));
-  const __m512i word[24] = {x[0],     x[1],    x[2],    y[0],      y[1],   y[2],   thresholds, coverage,
-                            areaLo,   areaHi,  colMin,  colMax,    rowMin, rowMax, z[0],       z[1],
-                            z[2],     invW[0], invW[1], invW[2],   vertex[0], vertex[1], vertex[2], zero};
-  for (int g = 0; g < 6; ++g) {
-    // A 4 x 4 transpose in each 128-bit lane L: p[j] holds words 4 g .. 4 g + 3 of triangle 4 L + j.
-    const __m512i t0 = _mm512_unpacklo_epi32(word[4 * g], word[4 * g + 1]);
-    const __m512i t1 = _mm512_unpackhi_epi32(word[4 * g], word[4 * g + 1]);
-    const __m512i t2 = _mm512_unpacklo_epi32(word[4 * g + 2], word[4 * g + 3]);
-    const __m512i t3 = _mm512_unpackhi_epi32(word[4 * g + 2], word[4 * g + 3]);
-    _mm512_store_si512(out.piece[g][0], _mm512_unpacklo_epi64(t0, t2));
-    _mm512_store_si512(out.piece[g][1], _mm512_unpackhi_epi64(t0, t2));
-    _mm512_store_si512(out.piece[g][2], _mm512_unpacklo_epi64(t1, t3));
-    _mm512_store_si512(out.piece[g][3], _mm512_unpackhi_epi64(t1, t3));
-  }
-  for (int k = 0; k < 3; ++k) _mm512_store_si512(out.vertex[k], vertex[k]);
-  static_assert(kTileSize == 64);
-  const __m512i tileColMin = _mm512_srli_epi32(colMin, 6), tileColMax = _mm512_srli_epi32(colMax, 6);  // pixels >= 0
-  const __m512i tileRowMin = _mm512_srli_epi32(rowMin, 6), tileRowMax = _mm512_srli_epi32(rowMax, 6);
-  _mm512_store_si512(out.tileRect, _mm512_or_si512(_mm512_or_si512(tileColMin, _mm512_slli_epi32(tileColMax, 8)),
-                                                   _mm512_or_si512(_mm512_slli_epi32(tileRowMin, 16),
-                                                                   _mm512_slli_epi32(tileRowMax, 24))));
-}
-SHADELAB_AVX512_END
-#endif
 }  // namespace
 
 bool setupTriangle(const FrameContext& frame, std::array<WindowVertex, 3> w, std::array<std::uint32_t, 3> indices,
@@ -384,7 +203,7 @@ class ChunkBuilder {
       : m_frame(frame), m_chunk(chunk), m_step(frame.steps[chunk.step]), m_setups(frame.setupArenas[arena].triangles) {
     m_chunk.setupArena = arena;
     m_chunk.setupOffset = m_setups.size();
-    if (usedVertexData(frame, m_step) != UsedVertexData::None) m_vertexUsed = frame.vertexUsed.data();
+    if (m_step.vertexOutput != VertexOutput::None) m_vertexUsed = frame.vertexUsed.data();
     m_gx = 1.0f + 2.0f * kGuardBandPixels / float(frame.width);
     m_gy = 1.0f + 2.0f * kGuardBandPixels / float(frame.height);
   }
@@ -399,11 +218,10 @@ class ChunkBuilder {
     m_chunk.tileRects.reserve(m_chunk.triangleCount);
     const std::size_t end = m_chunk.firstTriangle + m_chunk.triangleCount;
     std::size_t tri = m_chunk.firstTriangle;
-#if defined(SHADELAB_AVX512_PATHS)
     if (m_frame.isa == CpuIsa::Avx512 && m_frame.samples->count == 1) {
-      SetupBlock block;
+      avx512::SetupBlock block;
       for (; tri + 16 <= end; tri += 16) {
-        setupBlock16(m_frame, &indices[3 * tri], base, m_step.cull, block);
+        avx512::setupTriangles(m_frame, &indices[3 * tri], base, m_step.cull, block);
         // In submission order: the lanes set up there, and the scalar path's.
         for (std::uint32_t lanes = block.kept | block.scalar; lanes != 0; lanes &= lanes - 1) {
           const int l = __builtin_ctz(lanes);
@@ -412,7 +230,6 @@ class ChunkBuilder {
         }
       }
     }
-#endif
     for (; tri < end; ++tri) setupOne(indices, base, tri);
     bin();
   }
@@ -436,8 +253,7 @@ class ChunkBuilder {
     markUsed(v);
   }
 
-#if defined(SHADELAB_AVX512_PATHS)
-  void keepBlockLane(const SetupBlock& block, int l, std::uint32_t survivor) {
+  void keepBlockLane(const avx512::SetupBlock& block, int l, std::uint32_t survivor) {
     auto* t = reinterpret_cast<unsigned char*>(&m_setups.emplace_back());
     static_assert(sizeof(SetupTriangle) == 6 * 16);
     for (int g = 0; g < 6; ++g) std::memcpy(t + 16 * g, &block.piece[g][l & 3][4 * (l >> 2)], 16);
@@ -445,7 +261,6 @@ class ChunkBuilder {
     m_chunk.tileRects.push_back(block.tileRect[l]);
     markUsed(block.vertex[0][l], block.vertex[1][l], block.vertex[2][l]);
   }
-#endif
 
   // Records a survivor whose setup triangle is the arena's last.
   void keepLast(std::uint32_t survivor) {
@@ -548,47 +363,6 @@ class ChunkBuilder {
   float m_gx = 1.0f, m_gy = 1.0f;
 };
 
-// Flat shading as shaders/gl/flat.geom, once per surviving triangle (clipped pieces of one
-// triangle get its colour): at the centroid, with the face normal (thesis eq. 4-4) and the
-// summed tangent with the first vertex's handedness, shadows too; kLanes triangles at a time.
-// The vertices' world positions and tangents are shadeUsedVertices's.
-void shadeFlat(const FrameContext& frame, Chunk& chunk) {
-  const StepShading& step = frame.steps[chunk.step];
-  const std::vector<std::uint32_t>& indices = frame.scene->items[step.item].mesh->indices;
-  const std::size_t base = step.vertexBase;
-  const std::size_t n = chunk.survivors.size();
-  chunk.flatColors.resize(n);
-  ShadeLanes lanes;
-  for (std::size_t first = 0; first < n; first += kLanes) {
-    const int count = int(std::min<std::size_t>(kLanes, n - first));
-    for (int l = 0; l < kLanes; ++l) {
-      const std::uint32_t s = chunk.survivors[first + std::size_t(std::min(l, count - 1))];
-      const std::size_t tri = (s & kClippedBit) ? chunk.clipped[s & ~kClippedBit].original : chunk.firstTriangle + s;
-      std::array<glm::vec3, 3> p{};
-      glm::vec3 tangent(0.0f);
-      float handedness = 1.0f;
-      for (std::size_t k = 0; k < 3; ++k) {
-        const VertexValues& a = frame.vertexValues[base + indices[3 * tri + k]];
-        p[k] = glm::vec3(a[kVaryingPosition], a[kVaryingPosition + 1], a[kVaryingPosition + 2]);
-        tangent += glm::vec3(a[kVaryingTangent], a[kVaryingTangent + 1], a[kVaryingTangent + 2]);
-        if (k == 0) handedness = a[kVaryingTangent + 3];
-      }
-      const glm::vec3 normal = shading::triangleFaceNormal(p[0], p[1], p[2]);
-      const glm::vec3 centroid = (p[0] + p[1] + p[2]) * (1.0f / 3.0f);
-      for (int k = 0; k < 3; ++k) {
-        lanes.values[kLaneP + k][l] = centroid[k];
-        lanes.values[kLaneN + k][l] = normal[k];
-        lanes.values[kLaneT + k][l] = tangent[k];
-      }
-      lanes.values[kLaneT + 3][l] = handedness;
-    }
-    if (frame.shadows) shadowLanes(frame, lanes, count, false);  // at the centroid, ng = the face normal
-    frame.kernels->shade(frame.view, step.constants, lanes, false);
-    for (int l = 0; l < count; ++l)
-      chunk.flatColors[first + std::size_t(l)] = glm::vec3(lanes.color[0][l], lanes.color[1][l], lanes.color[2][l]);
-  }
-}
-
 }  // namespace
 
 void runSetupStage(FrameContext& frame) {
@@ -613,11 +387,7 @@ void runSetupStage(FrameContext& frame) {
   }
   if (frame.vertexUsed.empty()) return;
   shadeUsedVertices(frame);
-  if (frame.shading == scene::Shading::Flat)
-    tbb::parallel_for(tbb::blocked_range<std::size_t>(0, frame.chunkCount, 1),
-                      [&](const tbb::blocked_range<std::size_t>& range) {
-      for (std::size_t c = range.begin(); c != range.end(); ++c) shadeFlat(frame, frame.chunks[c]);
-    });
+  runTriangleStage(frame);
 }
 
 }  // namespace shadelab::render::cpu
