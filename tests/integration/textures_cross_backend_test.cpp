@@ -31,6 +31,7 @@ namespace {
 using render::BackendKind;
 using test::light;
 using test::quadrantNormalMap;
+using test::srgbChecker;
 using test::textureOf;
 
 Image renderEncoded(const scene::PreparedScene& p, BackendKind backend,
@@ -111,26 +112,7 @@ scene::Scene tiltedPlane(const scene::Material& m) {
 
 scene::TextureBinding binding(std::shared_ptr<const Texture> t, Wrap wrap = Wrap::Repeat,
                               glm::mat3 uvTransform = glm::mat3(1.0f)) {
-  scene::TextureBinding b;
-  b.texture = std::move(t);
-  b.wrapS = b.wrapT = wrap;
-  b.uvTransform = uvTransform;
-  return b;
-}
-
-// An n x n checker of two sRGB colours (codes decoded to linear, as import does), `alpha`
-// per square.
-MipLevel srgbChecker(int n, int square, float alphaOdd = 1.0f) {
-  MipLevel l;
-  l.width = l.height = n;
-  const glm::vec3 a = srgbDecode(glm::vec3(200.0f, 64.0f, 30.0f) / 255.0f);
-  const glm::vec3 b = srgbDecode(glm::vec3(30.0f, 170.0f, 128.0f) / 255.0f);
-  for (int y = 0; y < n; ++y)
-    for (int x = 0; x < n; ++x) {
-      const bool odd = (x / square + y / square) % 2 == 1;
-      l.texels.push_back(glm::vec4(odd ? a : b, odd ? alphaOdd : 1.0f));
-    }
-  return l;
+  return test::textureBinding(std::move(t), wrap, uvTransform);
 }
 
 std::shared_ptr<scene::MaterialTextures> baseColorOnly(scene::TextureBinding b) {

@@ -1,5 +1,6 @@
 #include "support/scenes.h"
 
+#include <shadelab/core/color.h>
 #include <shadelab/scene/scene_json.h>
 
 #include <glm/geometric.hpp>
@@ -164,6 +165,27 @@ std::shared_ptr<const Texture> textureOf(MipLevel base, bool mipmaps) {
   if (mipmaps) t->levels = buildMipChain(std::move(base));
   else t->levels.push_back(std::move(base));
   return t;
+}
+
+MipLevel srgbChecker(int n, int square, float alphaOdd) {
+  MipLevel l;
+  l.width = l.height = n;
+  const glm::vec3 a = srgbDecode(glm::vec3(200.0f, 64.0f, 30.0f) / 255.0f);
+  const glm::vec3 b = srgbDecode(glm::vec3(30.0f, 170.0f, 128.0f) / 255.0f);
+  for (int y = 0; y < n; ++y)
+    for (int x = 0; x < n; ++x) {
+      const bool odd = (x / square + y / square) % 2 == 1;
+      l.texels.push_back(glm::vec4(odd ? a : b, odd ? alphaOdd : 1.0f));
+    }
+  return l;
+}
+
+scene::TextureBinding textureBinding(std::shared_ptr<const Texture> texture, Wrap wrap, glm::mat3 uvTransform) {
+  scene::TextureBinding b;
+  b.texture = std::move(texture);
+  b.wrapS = b.wrapT = wrap;
+  b.uvTransform = uvTransform;
+  return b;
 }
 
 MipLevel quadrantNormalMap() {

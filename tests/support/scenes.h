@@ -5,6 +5,7 @@
 
 #include <shadelab/core/image.h>
 #include <shadelab/core/texture.h>
+#include <shadelab/scene/mesh_file.h>
 #include <shadelab/scene/scene.h>
 
 #include <glm/vec3.hpp>
@@ -100,6 +101,14 @@ scene::Scene shippedShadowsScene(int width, int height);
 
 // A texture of `base` and, with `mipmaps`, its whole mip chain.
 std::shared_ptr<const Texture> textureOf(MipLevel base, bool mipmaps = true);
+
+// An n x n checker of two sRGB colours (codes (200, 64, 30) and (30, 170, 128) decoded to
+// linear, as import does), squares of `square` texels, the first colour's alpha alphaOdd.
+MipLevel srgbChecker(int n, int square, float alphaOdd = 1.0f);
+
+// A material texture slot holding `texture`, wrapped by `wrap` both ways.
+scene::TextureBinding textureBinding(std::shared_ptr<const Texture> texture, Wrap wrap = Wrap::Repeat,
+                                     glm::mat3 uvTransform = glm::mat3(1.0f));
 
 // A 16 x 16 tangent-space normal map in four quadrants, each tilted 30 degrees: rows y < 8
 // (v < 0.5) toward +t (x) on the left half, +b on the right; rows y >= 8 toward -t, -b.

@@ -49,8 +49,9 @@ struct BackendFlags {
         ->check(CLI::IsMember({"tiled", "scanline"}))
         ->capture_default_str();
     cmd.add_option("--isa", isa,
-                   "CPU backend instruction set: auto (the widest this CPU has), x86-64, avx2 or avx512")
-        ->check(CLI::IsMember({"auto", "x86-64", "avx2", "avx512"}))
+                   "CPU backend instruction set: auto (the widest this CPU has), x86-64, avx2, avx512, or scalar "
+                   "(the reference path: plain per-pixel code on one thread)")
+        ->check(CLI::IsMember({"auto", "scalar", "x86-64", "avx2", "avx512"}))
         ->capture_default_str();
     cmd.add_option("--egl-platform", eglPlatform, "EGL platform: auto, device (GPU) or surfaceless (Mesa)")
         ->check(CLI::IsMember({"auto", "device", "surfaceless"}))

@@ -22,12 +22,15 @@ std::string_view toString(BackendKind kind);
 
 enum class RasterStrategy { Tiled, Scanline };
 
-// The instruction set the CPU backend's kernels run: Auto, the widest this CPU has, or one
-// named: the baseline x86-64 (SSE2), AVX2 with FMA, AVX-512 (F, VL, BW, DQ). Names as the
-// command line spells them: "auto", "x86-64", "avx2", "avx512".
-enum class CpuIsa { Auto, X86_64, Avx2, Avx512 };
+// The instruction set the CPU backend runs: Auto, the widest this CPU has; Scalar, the
+// reference path (plain per-pixel code, one thread, no batching: what the fast paths are
+// tested against); or the fast paths' kernels for the baseline x86-64 (SSE2), AVX2 with FMA,
+// AVX-512 (F, VL, BW, DQ). Names as the command line spells them: "auto", "scalar", "x86-64",
+// "avx2", "avx512".
+enum class CpuIsa { Auto, Scalar, X86_64, Avx2, Avx512 };
 inline std::string_view toString(CpuIsa isa) {
   switch (isa) {
+    case CpuIsa::Scalar: return "scalar";
     case CpuIsa::X86_64: return "x86-64";
     case CpuIsa::Avx2: return "avx2";
     case CpuIsa::Avx512: return "avx512";
@@ -35,7 +38,7 @@ inline std::string_view toString(CpuIsa isa) {
   }
 }
 inline std::optional<CpuIsa> parseCpuIsa(std::string_view name) {
-  for (CpuIsa isa : {CpuIsa::Auto, CpuIsa::X86_64, CpuIsa::Avx2, CpuIsa::Avx512})
+  for (CpuIsa isa : {CpuIsa::Auto, CpuIsa::Scalar, CpuIsa::X86_64, CpuIsa::Avx2, CpuIsa::Avx512})
     if (name == toString(isa)) return isa;
   return std::nullopt;
 }

@@ -4,6 +4,7 @@
 #include <glm/ext/matrix_transform.hpp>
 #include <glm/trigonometric.hpp>
 
+#include <cmath>
 #include <utility>
 
 namespace shadelab::scene {
@@ -44,6 +45,17 @@ shading::SurfaceMaterial Material::toSurface() const {
   m.alphaY = alphaY;
   m.energyCompensation = 0.0f;  // a per-pixel quantity (depends on n.v): the backends fill it
   return m;
+}
+
+shading::MaterialShading Material::shading() const {
+  shading::MaterialShading s;
+  s.surface = toSurface();
+  s.emissive = emissive;
+  const float rotation = glm::radians(anisotropyRotation);
+  s.cosRotation = std::cos(rotation);
+  s.sinRotation = std::sin(rotation);
+  s.energyCompensation = energyCompensation;
+  return s;
 }
 
 namespace {

@@ -4,6 +4,7 @@
 #include <shadelab/render/cpu/exact_shadows.h>
 #include <shadelab/render/cpu/isa.h>
 #include <shadelab/render/cpu/raster.h>
+#include <shadelab/render/cpu/reference.h>
 
 #include <glm/trigonometric.hpp>
 
@@ -106,12 +107,7 @@ void prepareSteps(const scene::PreparedScene& scene, const std::vector<DrawStep>
     sh.cull = drawStep.cull;
     sh.blend = drawStep.blend;
     sh.opacity = d.material.opacity;
-    sh.constants.surface = d.material.toSurface();
-    sh.constants.emissive = d.material.emissive;
-    const float rotation = glm::radians(d.material.anisotropyRotation);
-    sh.constants.cosRotation = std::cos(rotation);
-    sh.constants.sinRotation = std::sin(rotation);
-    sh.constants.energyCompensation = d.material.energyCompensation;
+    sh.constants = d.material.shading();
     if (d.textures && !d.textures->empty()) sh.textures = d.textures.get();
     chooseShadingPath(f, sh);
     f.steps.push_back(sh);
@@ -138,7 +134,7 @@ void prepareFrame(const scene::PreparedScene& scene, const RenderOptions& option
   f.strategy = options.strategy;
   f.countWrites = options.countWrites;
   f.isa = resolveIsa(options.isa);
-  f.kernels = &shadeKernels(f.isa);
+  f.kernels = f.isa == CpuIsa::Scalar ? nullptr : &shadeKernels(f.isa);
   f.view.eye = scene.eye;
   f.view.towardCamera = scene.towardCamera;
   f.view.orthographic = scene.orthographic;
@@ -165,7 +161,7 @@ void prepareShadowFrame(const scene::PreparedScene& scene, const RenderOptions& 
   f.strategy = options.strategy;
   f.countWrites = false;
   f.isa = resolveIsa(options.isa);
-  f.kernels = &shadeKernels(f.isa);
+  f.kernels = f.isa == CpuIsa::Scalar ? nullptr : &shadeKernels(f.isa);
   f.view = ShadeFrameConstants{};
   f.clearColor = glm::vec4(1.0f);
   f.shadows = nullptr;
@@ -367,10 +363,15 @@ void CpuRenderer::prepareShadows(const scene::PreparedScene& scene, const Render
       setViewport(sf, ls.settings.mapSize, ls.settings.mapSize);
       for (int i = 0; i < ls.layerCount; ++i) {
         sf.clipFromWorld = ls.layerClipFromWorld[std::size_t(i)];
+        float* texels = sh.texels.get() + std::size_t(ls.params.layer + i) * layerTexels;
+        if (sf.isa == CpuIsa::Scalar) {
+          drawReference(sf, nullptr, nullptr, texels, std::size_t(sh.setup.layerSize), stats);
+          continue;
+        }
         runVertexStage(sf);
         runSetupStage(sf);
         TileTarget target;
-        target.texels = sh.texels.get() + std::size_t(ls.params.layer + i) * layerTexels;
+        target.texels = texels;
         target.rowStride = std::size_t(sh.setup.layerSize);
         rasterizeTiles(sf, st.shadowTiles, target, st.fragments);
         stats.vertexInvocations += sf.window.size();
@@ -421,18 +422,22 @@ void CpuRenderer::render(const scene::PreparedScene& scene, const RenderOptions&
     f.shadows = &st.shadows;
     f.view.lightShadow = st.shadows.lightShadow.data();
   }
-  st.arena->execute([&] {
-    runVertexStage(f);
-    runSetupStage(f);
-    TileTarget target;
-    target.image = &result.image;
-    target.writeCounts = options.countWrites ? &result.writeCounts : nullptr;
-    rasterizeTiles(f, st.tiles, target, st.fragments);
-  });
-
-  stats.vertexInvocations += f.window.size();
-  for (std::size_t c = 0; c < f.chunkCount; ++c) stats.trianglesDrawn += f.chunks[c].survivors.size();
-  for (std::uint64_t n : st.fragments) stats.fragmentInvocations += n;
+  Image* writeCounts = options.countWrites ? &result.writeCounts : nullptr;
+  if (f.isa == CpuIsa::Scalar) {
+    drawReference(f, &result.image, writeCounts, nullptr, 0, stats);
+  } else {
+    st.arena->execute([&] {
+      runVertexStage(f);
+      runSetupStage(f);
+      TileTarget target;
+      target.image = &result.image;
+      target.writeCounts = writeCounts;
+      rasterizeTiles(f, st.tiles, target, st.fragments);
+    });
+    stats.vertexInvocations += f.window.size();
+    for (std::size_t c = 0; c < f.chunkCount; ++c) stats.trianglesDrawn += f.chunks[c].survivors.size();
+    for (std::uint64_t n : st.fragments) stats.fragmentInvocations += n;
+  }
   stats.hasPipelineStatistics = true;
   stats.frameMilliseconds =
       std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - start).count();

@@ -131,6 +131,12 @@ struct DepthPlane {
   }
 };
 
+// glBlendFuncSeparate(SRC_ALPHA, ONE_MINUS_SRC_ALPHA, ONE, ONE_MINUS_SRC_ALPHA): `color` with
+// source alpha `alpha` over `dst`.
+inline glm::vec4 blendOver(glm::vec3 color, float alpha, glm::vec4 dst) {
+  return glm::vec4(color * alpha + glm::vec3(dst) * (1.0f - alpha), alpha + dst.w * (1.0f - alpha));
+}
+
 // Writes (or, for a blended step, blends) `color` into the samples of `pixel` in `mask`.
 // `alpha` is the source alpha a blended step blends with (untextured: the opacity).
 inline void writeFragment(const FrameContext& frame, const StepShading& step, TileBuffer& tile, std::uint16_t pixel,
@@ -144,14 +150,8 @@ inline void writeFragment(const FrameContext& frame, const StepShading& step, Ti
   for (int s = 0; s < tile.samples; ++s) {
     if (!(mask & (1u << s))) continue;
     glm::vec4& d = tile.color[base + std::size_t(s)];
-    if (step.blend) {
-      // glBlendFuncSeparate(SRC_ALPHA, ONE_MINUS_SRC_ALPHA, ONE, ONE_MINUS_SRC_ALPHA), source
-      // alpha = shaders/gl/scene.frag's (the opacity, times the base colour texel's alpha).
-      const float a = alpha;
-      d = glm::vec4(color * a + glm::vec3(d) * (1.0f - a), a + d.w * (1.0f - a));
-    } else {
-      d = glm::vec4(color, 1.0f);
-    }
+    // Source alpha = shaders/gl/scene.frag's (the opacity, times the base colour texel's alpha).
+    d = step.blend ? blendOver(color, alpha, d) : glm::vec4(color, 1.0f);
     if (frame.countWrites) ++tile.writes[base + std::size_t(s)];
   }
 }
@@ -264,6 +264,19 @@ class ShadowDepthSink : public SinkBase {
   AttributePlanes m_planes;  // world positions, made at the first span
   bool m_planesReady = false;
 };
+
+// Both UV sets at a pixel and their derivatives along window x and y.
+struct UvFootprint {
+  std::array<glm::vec2, 2> uv{};
+  std::array<glm::vec2, 2> ddx{};
+  std::array<glm::vec2, 2> ddy{};
+};
+// From the UV planes of attributePlanes (q = uv / w_clip and r = 1 / w_clip with
+// `perspective`, else uv itself), per 1/256 pixel, at window offset (dX, dY) from vertex 0.
+UvFootprint uvFootprint(const AttributePlanes& uvPlanes, std::int32_t dX, std::int32_t dY);
+// textures.glsl's sampleSlot: the slot's texture at the footprint, trilinear at the level of
+// detail of its derivatives; an absent slot reads vec4(1).
+glm::vec4 sampleSlot(const std::optional<scene::TextureBinding>& slot, const UvFootprint& footprint);
 
 // scene.frag with TEXTURES (textured.cpp): every fragment sampled and shaded where it lies.
 // Mask cut-outs write their depths here (the rasterizer only tests them): discarded

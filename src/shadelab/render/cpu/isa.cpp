@@ -16,7 +16,7 @@ bool cpuHas(CpuIsa isa) {
     default: return true;
   }
 #else
-  return isa == CpuIsa::Auto || isa == CpuIsa::X86_64;
+  return isa == CpuIsa::Auto || isa == CpuIsa::Scalar || isa == CpuIsa::X86_64;
 #endif
 }
 

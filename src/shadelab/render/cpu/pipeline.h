@@ -36,6 +36,7 @@
 #include <shadelab/render/draw_order.h>
 #include <shadelab/scene/prepared_scene.h>
 #include <shadelab/scene/shadow_setup.h>
+#include <shadelab/shading/shadow.h>
 
 #include <glm/mat4x4.hpp>
 #include <glm/vec2.hpp>
@@ -264,12 +265,19 @@ Varyings vertexVaryings(const FrameContext& frame, const StepShading& step, std:
 // clipFromWorld * worldFromObject * p, as scene.vert.
 glm::vec4 vertexClip(const FrameContext& frame, const StepShading& step, std::uint32_t vertex);
 
-// Shadows where the lighting is (docs/shadows.md): for lanes [0, count) of `lanes` (p and n
-// in its values), visibility[k] of every light k of frame.shadows->setup.lights, from its
-// map (shading::ShadowSampler::shadowVisibility) or its shadow ray (filter exact). ng is n
-// (flat: the face normal; gouraud: the vertex normal) or with `phong` the triangle's face
-// normal in geometricNormal (zero: n), turned to n's side. Lanes from count on copy lane
-// count - 1. Points outside a spot's cone get 1 (their light is 0 there anyway).
+// Shadows where the lighting is (docs/shadows.md): visibility[k] of every light k of
+// frame.shadows->setup.lights at p, from its map (shading::ShadowSampler::shadowVisibility)
+// or its shadow ray (filter exact), ng the unit geometric normal on the shading normal's
+// side (flat: the face normal; gouraud: the vertex normal; phong: phongShadowNormal). Points
+// outside a spot's cone get 1 (their light is 0 there anyway).
+void shadowVisibility(const FrameContext& frame, shading::ShadowSampler& sampler, glm::vec3 p, glm::vec3 ng,
+                      float* visibility);
+// Phong's geometric normal for the lookup: the triangle's face normal turned to the side of
+// the interpolated normal n, or normalize(n) where the face normal is zero.
+glm::vec3 phongShadowNormal(glm::vec3 n, glm::vec3 faceNormal);
+// shadowVisibility for lanes [0, count) of `lanes` (p and n in its values) into its
+// visibility rows; ng is n or, with `phong`, phongShadowNormal of n and the lane's
+// geometricNormal. Lanes from count on copy lane count - 1.
 void shadowLanes(const FrameContext& frame, ShadeLanes& lanes, int count, bool phong);
 
 // Gouraud: the colours of `count` (<= kLanes) vertices of a step, lit together.
@@ -289,6 +297,22 @@ void runVertexStage(FrameContext& frame);
 void runSetupStage(FrameContext& frame);
 void shadeUsedVertices(FrameContext& frame);
 void runTriangleStage(FrameContext& frame);
+
+// A polygon vertex in clipping: its clip position and varyings. At most 3 + 5 of them after
+// clipping a triangle against 5 planes.
+struct ClipVertex {
+  glm::vec4 clip;
+  Varyings varyings;
+};
+inline constexpr int kMaxPolygon = 8;
+
+// Clips the triangle poly[0..3) against the planes it crosses of the near plane (z >= -w)
+// and the guard band (Sutherland & Hodgman), then divides and maps to the viewport: the
+// polygon's vertices in poly and their window positions in `window`; returns their count
+// (0: nothing to draw). A triangle inside every plane keeps its vertices, which then snap
+// where the vertex stage's do.
+int clipToWindow(const FrameContext& frame, std::array<ClipVertex, kMaxPolygon>& poly,
+                 std::array<WindowVertex, kMaxPolygon>& window);
 
 // Triangle setup from three window vertices. Returns false for triangles that are culled,
 // have zero area or cover no pixel's samples. `indices` are the vertices' frame indices

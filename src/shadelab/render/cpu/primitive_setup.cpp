@@ -138,14 +138,6 @@ bool setupTriangle(const FrameContext& frame, std::array<WindowVertex, 3> w, std
 
 namespace {
 
-// At most 3 + 5 vertices after clipping a triangle against 5 planes.
-inline constexpr int kMaxPolygon = 8;
-
-struct ClipVertex {
-  glm::vec4 clip;
-  Varyings varyings;
-};
-
 // Signed distances to the clip planes; inside where >= 0. Plane 0 is the near plane
 // z >= -w (GL's clip volume); 1..4 the guard band |x|, |y| <= g w.
 float planeDistance(const glm::vec4& c, int plane, float gx, float gy) {
@@ -197,6 +189,42 @@ int clipPolygon(const std::array<ClipVertex, kMaxPolygon>& in, int count, int pl
   return n;
 }
 
+}  // namespace
+
+int clipToWindow(const FrameContext& frame, std::array<ClipVertex, kMaxPolygon>& poly,
+                 std::array<WindowVertex, kMaxPolygon>& window) {
+  const float gx = 1.0f + 2.0f * kGuardBandPixels / float(frame.width);
+  const float gy = 1.0f + 2.0f * kGuardBandPixels / float(frame.height);
+  // Trivially outside one plane: nothing to draw.
+  for (int plane = 0; plane < 5; ++plane) {
+    int outside = 0;
+    for (int k = 0; k < 3; ++k) outside += planeDistance(poly[std::size_t(k)].clip, plane, gx, gy) < 0.0f ? 1 : 0;
+    if (outside == 3) return 0;
+  }
+  std::array<ClipVertex, kMaxPolygon> tmp{};
+  int count = 3;
+  for (int plane = 0; plane < 5 && count >= 3; ++plane) {
+    bool needed = false;
+    for (int k = 0; k < count; ++k) needed |= planeDistance(poly[std::size_t(k)].clip, plane, gx, gy) < 0.0f;
+    if (!needed) continue;
+    count = clipPolygon(poly, count, plane, gx, gy, frame.perspective, tmp);
+    poly = tmp;
+  }
+  if (count < 3) return 0;
+  // Divide and viewport, as the vertex stage does.
+  const float sx = 0.5f * float(frame.width), sy = 0.5f * float(frame.height);
+  for (int k = 0; k < count; ++k) {
+    const glm::vec4& c = poly[std::size_t(k)].clip;
+    const float invW = 1.0f / c.w;
+    const float xw = c.x * invW * sx + sx;
+    const float yw = c.y * invW * sy + sy;
+    window[std::size_t(k)] = {snapToSubpixel(xw), snapToSubpixel(yw), c.z * invW * 0.5f + 0.5f, invW};
+  }
+  return count;
+}
+
+namespace {
+
 class ChunkBuilder {
  public:
   ChunkBuilder(FrameContext& frame, Chunk& chunk, std::size_t arena)
@@ -204,8 +232,6 @@ class ChunkBuilder {
     m_chunk.setupArena = arena;
     m_chunk.setupOffset = m_setups.size();
     if (m_step.vertexOutput != VertexOutput::None) m_vertexUsed = frame.vertexUsed.data();
-    m_gx = 1.0f + 2.0f * kGuardBandPixels / float(frame.width);
-    m_gy = 1.0f + 2.0f * kGuardBandPixels / float(frame.height);
   }
 
   void build() {
@@ -281,40 +307,17 @@ class ChunkBuilder {
   void markUsed(const std::array<std::uint32_t, 3>& v) { markUsed(v[0], v[1], v[2]); }
 
   void clip(std::uint32_t triangle, const std::array<std::uint32_t, 3>& v) {
-    std::array<ClipVertex, kMaxPolygon> poly{}, tmp{};
+    std::array<ClipVertex, kMaxPolygon> poly{};
     std::array<glm::vec3, 3> colors{};  // gouraud: lit here (the vertex stage's colours come after setup)
-    if (m_frame.shading == scene::Shading::Gouraud) lightVertices(m_frame, m_step, v.data(), 3, colors.data());
+    if (m_step.vertexOutput == VertexOutput::Colors) lightVertices(m_frame, m_step, v.data(), 3, colors.data());
     for (std::size_t k = 0; k < 3; ++k) {
       poly[k].clip = vertexClip(m_frame, m_step, v[k]);
       poly[k].varyings = vertexVaryings(m_frame, m_step, v[k]);
-      if (m_frame.shading == scene::Shading::Gouraud)
+      if (m_step.vertexOutput == VertexOutput::Colors)
         for (int i = 0; i < 3; ++i) poly[k].varyings[std::size_t(kVaryingColor + i)] = colors[k][i];
     }
-    // Trivially outside one plane: nothing to draw.
-    for (int plane = 0; plane < 5; ++plane) {
-      int outside = 0;
-      for (int k = 0; k < 3; ++k) outside += planeDistance(poly[std::size_t(k)].clip, plane, m_gx, m_gy) < 0.0f ? 1 : 0;
-      if (outside == 3) return;
-    }
-    int count = 3;
-    for (int plane = 0; plane < 5 && count >= 3; ++plane) {
-      bool needed = false;
-      for (int k = 0; k < count; ++k) needed |= planeDistance(poly[std::size_t(k)].clip, plane, m_gx, m_gy) < 0.0f;
-      if (!needed) continue;
-      count = clipPolygon(poly, count, plane, m_gx, m_gy, m_frame.perspective, tmp);
-      poly = tmp;
-    }
-    if (count < 3) return;
-    // Divide and viewport, as the vertex stage does.
-    const float sx = 0.5f * float(m_frame.width), sy = 0.5f * float(m_frame.height);
     std::array<WindowVertex, kMaxPolygon> w{};
-    for (int k = 0; k < count; ++k) {
-      const glm::vec4& c = poly[std::size_t(k)].clip;
-      const float invW = 1.0f / c.w;
-      const float xw = c.x * invW * sx + sx;
-      const float yw = c.y * invW * sy + sy;
-      w[std::size_t(k)] = {snapToSubpixel(xw), snapToSubpixel(yw), c.z * invW * 0.5f + 0.5f, invW};
-    }
+    const int count = clipToWindow(m_frame, poly, w);
     // The fan's vertices are numbered by their polygon index; setupTriangle reorders them.
     for (int k = 1; k + 1 < count; ++k) {
       ClippedTriangle ct;
@@ -360,7 +363,6 @@ class ChunkBuilder {
   const StepShading& m_step;
   LargeArray<SetupTriangle>& m_setups;  // this thread's arena
   std::uint8_t* m_vertexUsed = nullptr;  // gouraud
-  float m_gx = 1.0f, m_gy = 1.0f;
 };
 
 }  // namespace

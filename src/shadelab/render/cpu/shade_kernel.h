@@ -9,7 +9,7 @@
 
 #include <shadelab/render/backend.h>
 #include <shadelab/scene/shadow_setup.h>
-#include <shadelab/shading/shading.h>
+#include <shadelab/shading/lighting.h>
 
 #include <glm/vec3.hpp>
 #include <glm/vec4.hpp>
@@ -48,13 +48,7 @@ struct ShadeFrameConstants {
 };
 
 // Per material: the constants of shaders/gl/lighting.glsl's shadeAll.
-struct ShadeConstants {
-  shading::SurfaceMaterial surface{};
-  glm::vec3 emissive{0.0f};
-  float cosRotation = 1.0f;  // of the material's anisotropy_rotation
-  float sinRotation = 0.0f;
-  bool energyCompensation = false;
-};
+using ShadeConstants = shading::MaterialShading;
 
 struct alignas(64) ShadeLanes {
   float values[kLaneValues][kLanes];  // in: p, n, tangent (n and t are rewritten)

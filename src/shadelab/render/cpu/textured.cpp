@@ -17,17 +17,6 @@
 
 namespace shadelab::render::cpu {
 
-namespace {
-
-// Both UV sets at a pixel and their derivatives along window x and y.
-struct UvFootprint {
-  std::array<glm::vec2, 2> uv{};
-  std::array<glm::vec2, 2> ddx{};
-  std::array<glm::vec2, 2> ddy{};
-};
-
-// The UV planes of attributePlanes (q = uv / w_clip and r = 1 / w_clip with `perspective`,
-// else uv itself), per 1/256 pixel, at window offset (dX, dY) from vertex 0.
 UvFootprint uvFootprint(const AttributePlanes& planes, std::int32_t dX, std::int32_t dY) {
   const double x = double(dX), y = double(dY);
   const auto plane = [&](int k) { return planes.q0[k] + planes.dqdX[k] * x + planes.dqdY[k] * y; };
@@ -48,7 +37,6 @@ UvFootprint uvFootprint(const AttributePlanes& planes, std::int32_t dX, std::int
   return f;
 }
 
-// textures.glsl's sampleSlot: an absent slot reads vec4(1).
 glm::vec4 sampleSlot(const std::optional<scene::TextureBinding>& slot, const UvFootprint& f) {
   if (!slot) return glm::vec4(1.0f);
   const std::size_t set = slot->texCoord == 1 ? 1 : 0;
@@ -61,6 +49,8 @@ glm::vec4 sampleSlot(const std::optional<scene::TextureBinding>& slot, const UvF
                                                        glm::vec2(float(level0.width), float(level0.height)));
   return sampleTrilinear(*slot->texture, shading::transformUv(row0, row1, f.uv[set]), lod, slot->wrapS, slot->wrapT);
 }
+
+namespace {
 
 // The samples' depths of a mask cut-out's fragment that the test passed, as the rasterizer
 // tested them (pixel corner + sample offset).
