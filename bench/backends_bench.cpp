@@ -19,7 +19,7 @@
 // "cook-torrance"; default "blinn-phong") with the material's default parameters. Prints
 // Markdown.
 #include <shadelab/geometry/primitives.h>
-#include <shadelab/render/backend.h>
+#include <shadelab/render/renderer.h>
 #include <shadelab/render/cpu/cpu_backend.h>
 #include <shadelab/render/cpu/isa.h>
 #include <shadelab/render/gl/context_egl.h>

@@ -10,7 +10,8 @@ target_include_directories(shadelab_test_support PUBLIC ${PROJECT_SOURCE_DIR}/sr
 target_link_libraries(shadelab_test_support PUBLIC shadelab_core GTest::gtest shadelab_options
   PRIVATE shadelab_warnings)
 add_library(shadelab_test_render_support STATIC support/render_support.cpp)
-target_link_libraries(shadelab_test_render_support PUBLIC shadelab_test_support shadelab_render
+# (render_support.h reads the CPU backend's BVH: surfaceSeenByEachPixel.)
+target_link_libraries(shadelab_test_render_support PUBLIC shadelab_test_support shadelab_render shadelab_render_cpu
   PRIVATE shadelab_warnings)
 target_compile_definitions(shadelab_test_support PUBLIC
   SHADELAB_TEST_DATA_DIR="${PROJECT_SOURCE_DIR}/tests/data"
@@ -59,7 +60,7 @@ if(SHADELAB_BUILD_VIEWER)
 endif()
 shadelab_test_binary(app_tests cpu GLOBS ${src}/app/*_test.cpp LIBS shadelab_app ${render_support})
 shadelab_test_binary(integration_tests gl GLOBS ${CMAKE_CURRENT_SOURCE_DIR}/integration/*_test.cpp
-  LIBS shadelab_lab ${render_support} ${scenes})
+  LIBS shadelab_lab shadelab_import ${render_support} ${scenes})
 shadelab_test_binary(cli_tests cli GLOBS ${CMAKE_CURRENT_SOURCE_DIR}/cli/*_test.cpp LIBS shadelab_core)
 if(TARGET cli_tests)
   add_dependencies(cli_tests shadelab)

@@ -59,8 +59,14 @@ if(SHADELAB_FUZZ)
   endforeach()
 endif()
 
+# The render contract (render/backend.h, draw_order.h, sample_pattern.h): the types both
+# backends and the lab share. Header-only, so that each backend links it without the other.
+add_library(shadelab_render_contract INTERFACE)
+target_include_directories(shadelab_render_contract INTERFACE ${PROJECT_SOURCE_DIR}/src)
+target_link_libraries(shadelab_render_contract INTERFACE shadelab_scene)
+
 shadelab_layer(shadelab_render_cpu render/cpu)
-target_link_libraries(shadelab_render_cpu PUBLIC shadelab_scene PRIVATE TBB::tbb)
+target_link_libraries(shadelab_render_cpu PUBLIC shadelab_render_contract shadelab_scene PRIVATE TBB::tbb)
 # The lighting kernel vectorizes only if sqrt/pow/exp may be assumed not to set errno (no
 # pragma can say that); it is compiled per ISA and dispatched at run time (shade_kernel.cpp).
 # Its functions start on a cache line and its loops on 32 bytes: with GCC's default 16 the
@@ -71,13 +77,15 @@ set_source_files_properties(render/cpu/raster_tiled.cpp render/cpu/fragment_stag
                             "-falign-functions=64;-falign-loops=32")
 
 shadelab_layer(shadelab_render_gl render/gl)
-target_link_libraries(shadelab_render_gl PUBLIC shadelab_scene PkgConfig::EPOXY PkgConfig::EGL)
+target_link_libraries(shadelab_render_gl PUBLIC shadelab_render_contract shadelab_scene PkgConfig::EPOXY PkgConfig::EGL)
 
+# The Renderer facade (render/renderer.h): both backends behind one entry point.
 shadelab_layer(shadelab_render render)
-target_link_libraries(shadelab_render PUBLIC shadelab_render_cpu shadelab_render_gl)
+target_link_libraries(shadelab_render PUBLIC shadelab_render_contract PRIVATE shadelab_render_cpu shadelab_render_gl)
 
 shadelab_layer(shadelab_lab lab)
-target_link_libraries(shadelab_lab PUBLIC shadelab_render shadelab_import PRIVATE nlohmann_json::nlohmann_json TBB::tbb)
+target_link_libraries(shadelab_lab PUBLIC shadelab_render shadelab_render_contract shadelab_scene
+  PRIVATE nlohmann_json::nlohmann_json TBB::tbb)
 
 # The interactive viewer: GLFW window + Dear ImGui. The ImGui GLFW and OpenGL3 backends are
 # compiled from the sources Debian's libimgui-dev ships (its library has no backends).
@@ -96,12 +104,13 @@ if(SHADELAB_BUILD_VIEWER)
     target_compile_options(shadelab_imgui_backends PRIVATE -fsanitize=address -fno-omit-frame-pointer)
   endif()
   shadelab_layer(shadelab_viewer viewer)
-  target_link_libraries(shadelab_viewer PUBLIC shadelab_render shadelab_import shadelab_imgui_backends glfw
-    PRIVATE CLI11::CLI11)
+  target_link_libraries(shadelab_viewer PUBLIC shadelab_render_gl shadelab_render_contract shadelab_import
+    shadelab_imgui_backends glfw PRIVATE CLI11::CLI11)
 endif()
 
 shadelab_layer(shadelab_app app)
-target_link_libraries(shadelab_app PUBLIC shadelab_lab CLI11::CLI11 nlohmann_json::nlohmann_json)
+target_link_libraries(shadelab_app PUBLIC shadelab_lab shadelab_render shadelab_render_gl shadelab_import CLI11::CLI11
+  nlohmann_json::nlohmann_json)
 if(SHADELAB_BUILD_VIEWER)
   target_link_libraries(shadelab_app PUBLIC shadelab_viewer)
   target_compile_definitions(shadelab_app PRIVATE SHADELAB_HAVE_VIEWER=1)

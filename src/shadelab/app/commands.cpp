@@ -7,7 +7,7 @@
 #include <shadelab/core/error.h>
 #include <shadelab/core/image_io.h>
 #include <shadelab/import/model_library.h>
-#include <shadelab/render/backend.h>
+#include <shadelab/render/renderer.h>
 #include <shadelab/render/gl/context_egl.h>
 #include <shadelab/scene/default_scene.h>
 #include <shadelab/scene/presets.h>

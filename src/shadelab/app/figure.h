@@ -3,7 +3,7 @@
 #pragma once
 
 #include <shadelab/core/image.h>
-#include <shadelab/render/backend.h>
+#include <shadelab/render/renderer.h>
 #include <shadelab/scene/scene.h>
 
 #include <functional>

@@ -2,7 +2,7 @@
 
 #include <shadelab/core/error.h>
 // samplePattern(): the one table of MSAA positions, shared with the CPU backend.
-#include <shadelab/render/cpu/sample_pattern.h>
+#include <shadelab/render/sample_pattern.h>
 #include <shadelab/shading/energy.h>
 #include <shadelab/shading/frame.h>
 #include <shadelab/shading/shading.h>
@@ -320,7 +320,7 @@ ExactRender renderExactWithCoverage(const scene::PreparedScene& scene, int threa
   const auto start = std::chrono::steady_clock::now();
   const std::vector<ItemGeometry> items = itemGeometry(scene);
   const int w = scene.render.width, h = scene.render.height;
-  const render::cpu::SamplePattern& pattern = render::cpu::samplePattern(scene.render.samples);
+  const render::SamplePattern& pattern = render::samplePattern(scene.render.samples);
   const glm::dmat4 worldFromClip = glm::inverse(glm::dmat4(scene.clipFromWorld));
   std::vector<ItemShading> shadingOf;
   for (const scene::DrawItem& item : scene.items) {
@@ -351,7 +351,7 @@ ExactRender renderExactWithCoverage(const scene::PreparedScene& scene, int threa
     const double yBase = double(h - 1 - row);  // GL window row
     for (int x = 0; x < w; ++x) {
       glm::vec4 sum(0.0f);
-      std::array<int, render::cpu::kMaxSamples> hitItem{};
+      std::array<int, render::kMaxSamples> hitItem{};
       for (int s = 0; s < pattern.count; ++s) {
         const glm::vec2 sp = pattern.positions[std::size_t(s)];
         const double xn = 2.0 * (double(x) + double(sp.x)) / double(w) - 1.0;

@@ -17,7 +17,7 @@ namespace shadelab::lab {
 
 // Conventions, as docs/ARCHITECTURE.md "The pipeline, exactly":
 // - Pixel (x, r) of the image (row 0 at the top) is GL window row H-1-r; its samples lie at
-//   the MSAA positions of render::cpu::samplePattern(samples) from the pixel's bottom-left
+//   the MSAA positions of render::samplePattern(samples) from the pixel's bottom-left
 //   corner (one sample: the centre). The ray of window point (x_w, y_w) runs from the near
 //   to the far plane through it: NDC (2 x_w / W - 1, 2 y_w / H - 1, -1 .. 1) unprojected by
 //   inverse(clipFromWorld), so perspective and orthographic cameras need no special case and

@@ -3,6 +3,7 @@
 #include <shadelab/core/error.h>
 #include <shadelab/core/image_io.h>
 #include <shadelab/lab/exact.h>
+#include <shadelab/render/renderer.h>
 #include <shadelab/scene/default_scene.h>
 #include <shadelab/scene/prepared_scene.h>
 #include <shadelab/scene/presets.h>

@@ -1,14 +1,18 @@
-// The one entry point that renders a prepared scene on either backend. Both return the
-// scene in linear light, before tone mapping and encoding (see core/color.h), as an RGBA
-// float image with row 0 at the top; alpha is coverage. Both implement exactly the same
-// pipeline, documented in docs/ARCHITECTURE.md ("The pipeline, exactly").
+// The contract both backends and the lab share: what a render is asked (RenderOptions) and
+// what it returns (RenderResult, RenderStats). Both backends return the scene in linear
+// light, before tone mapping and encoding (see core/color.h), as an RGBA float image with row
+// 0 at the top; alpha is coverage. Both implement exactly the same pipeline, documented in
+// docs/ARCHITECTURE.md ("The pipeline, exactly"); render/draw_order.h and
+// render/sample_pattern.h are the rest of the contract. Header-only (the target
+// shadelab_render_contract), so that each backend links it without linking the other; the
+// one entry point for both is render/renderer.h.
 #pragma once
 
+#include <shadelab/core/error.h>
 #include <shadelab/core/image.h>
 #include <shadelab/scene/prepared_scene.h>
 
 #include <cstdint>
-#include <memory>
 #include <optional>
 #include <string>
 #include <string_view>
@@ -17,8 +21,12 @@
 namespace shadelab::render {
 
 enum class BackendKind { Gl, Cpu };
-std::optional<BackendKind> parseBackend(std::string_view name);
-std::string_view toString(BackendKind kind);
+inline std::optional<BackendKind> parseBackend(std::string_view name) {
+  if (name == "gl") return BackendKind::Gl;
+  if (name == "cpu") return BackendKind::Cpu;
+  return std::nullopt;
+}
+inline std::string_view toString(BackendKind kind) { return kind == BackendKind::Gl ? "gl" : "cpu"; }
 
 enum class RasterStrategy { Tiled, Scanline };
 
@@ -69,39 +77,14 @@ struct RenderResult {
   Image writeCounts;  // cpu + countWrites: per-pixel max writes of any sample, in .x
 };
 
-namespace gl {
-class HeadlessContext;
-class GlRenderer;
-}  // namespace gl
-namespace cpu {
-class CpuRenderer;
-}  // namespace cpu
-
-// Renders prepared scenes on either backend. Owns the headless GL context (created on the
-// first GL render; throws Error(NoOpenGL) with what was tried when there is none), the GL
-// renderer's caches (programs, uploaded meshes) and the CPU renderer's frame buffers, so
-// repeated frames cost only drawing.
-class Renderer {
- public:
-  Renderer();
-  ~Renderer();
-  Renderer(const Renderer&) = delete;
-  Renderer& operator=(const Renderer&) = delete;
-
-  RenderResult render(const scene::PreparedScene& scene, const RenderOptions& options = {});
-  // The shadow maps a render of `scene` uses, one grey image per layer (depth 0 black, 1
-  // white), rendered by options.backend; names from scene::shadowLayerNames.
-  std::vector<Image> shadowMapImages(const scene::PreparedScene& scene, const RenderOptions& options = {});
-  // The GL context, created on demand with options.eglPlatform.
-  gl::HeadlessContext& glContext(const std::string& eglPlatform = "auto");
-
- private:
-  gl::GlRenderer& glRenderer(const RenderOptions& options);  // context current, created on demand
-  cpu::CpuRenderer& cpuRenderer();
-
-  std::unique_ptr<gl::HeadlessContext> m_context;
-  std::unique_ptr<gl::GlRenderer> m_gl;
-  std::unique_ptr<cpu::CpuRenderer> m_cpu;  // keeps its frame buffers between frames
-};
+// Throws Error(Usage) unless the scene's shading frequency is one that a rasterizer draws
+// (flat, gouraud, phong): `exact` is the lab's ray-cast ground truth (`shadelab compare`).
+// Both backends check it before anything else.
+inline void requireRasterShading(const scene::PreparedScene& scene) {
+  if (scene.render.shading == scene::Shading::Exact)
+    throw Error("shading 'exact' is the lab's ray-cast ground truth, rendered by `shadelab compare`; the rasterizing "
+                "backends draw flat, gouraud or phong",
+                ErrorKind::Usage);
+}
 
 }  // namespace shadelab::render

@@ -1,4 +1,4 @@
-#include <shadelab/render/backend.h>
+#include <shadelab/render/renderer.h>
 
 #include <shadelab/core/error.h>
 #include <shadelab/render/cpu/cpu_backend.h>
@@ -6,14 +6,6 @@
 #include <shadelab/render/gl/gl_renderer.h>
 
 namespace shadelab::render {
-
-std::optional<BackendKind> parseBackend(std::string_view name) {
-  if (name == "gl") return BackendKind::Gl;
-  if (name == "cpu") return BackendKind::Cpu;
-  return std::nullopt;
-}
-
-std::string_view toString(BackendKind kind) { return kind == BackendKind::Gl ? "gl" : "cpu"; }
 
 Renderer::Renderer() = default;
 
@@ -29,9 +21,6 @@ gl::HeadlessContext& Renderer::glContext(const std::string& eglPlatform) {
 }
 
 RenderResult Renderer::render(const scene::PreparedScene& scene, const RenderOptions& options) {
-  if (scene.render.shading == scene::Shading::Exact)
-    throw Error("shading 'exact' (the ray-cast ground truth) is rendered by `shadelab compare`, not by a rasterizing backend",
-                ErrorKind::Usage);
   if (options.backend == BackendKind::Cpu) return cpuRenderer().render(scene, options);
   return glRenderer(options).render(scene);
 }

@@ -5,7 +5,7 @@
 // against exact geometry.
 #include <shadelab/core/color.h>
 #include <shadelab/core/image_io.h>
-#include <shadelab/render/backend.h>
+#include <shadelab/render/renderer.h>
 #include <shadelab/scene/prepared_scene.h>
 #include <shadelab/scene/default_scene.h>
 #include <shadelab/scene/scene_json.h>

@@ -385,9 +385,7 @@ void CpuRenderer::prepareShadows(const scene::PreparedScene& scene, const Render
 
 void CpuRenderer::render(const scene::PreparedScene& scene, const RenderOptions& options, RenderResult& result) {
   const auto start = std::chrono::steady_clock::now();
-  if (scene.render.shading == scene::Shading::Exact)
-    throw Error("cpu backend: shading 'exact' is the lab's ray-cast ground truth, not a rasterizer mode",
-                ErrorKind::Usage);
+  requireRasterShading(scene);
   State& st = *m_state;
   FrameContext& f = st.frame;
   prepareFrame(scene, options, f);

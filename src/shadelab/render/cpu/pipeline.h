@@ -31,7 +31,7 @@
 
 #include <shadelab/core/memory.h>
 #include <shadelab/render/backend.h>
-#include <shadelab/render/cpu/sample_pattern.h>
+#include <shadelab/render/sample_pattern.h>
 #include <shadelab/render/cpu/shade_kernel.h>
 #include <shadelab/render/draw_order.h>
 #include <shadelab/scene/prepared_scene.h>

@@ -40,7 +40,7 @@ __attribute__((simd("notinbranch"))) float log2f(float) noexcept;
 
 #include <shadelab/core/error.h>
 #include <shadelab/render/cpu/avx512.h>
-#include <shadelab/render/cpu/sample_pattern.h>
+#include <shadelab/render/sample_pattern.h>
 #include <shadelab/shading/energy.h>
 #include <shadelab/shading/frame.h>
 

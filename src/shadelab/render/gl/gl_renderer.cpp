@@ -155,9 +155,7 @@ Program& GlRenderer::program(scene::Shading shading, scene::Interpolation interp
     case scene::Shading::Flat: defines.push_back("SHADING_FLAT"); break;
     case scene::Shading::Gouraud: defines.push_back("SHADING_GOURAUD"); break;
     case scene::Shading::Phong: defines.push_back("SHADING_PHONG"); break;
-    case scene::Shading::Exact:
-      throw Error("shading 'exact' is the lab's ray-cast ground truth; the GL backend rasterizes flat, gouraud or phong",
-                  ErrorKind::Usage);
+    case scene::Shading::Exact: SHADELAB_ASSERT(false, "render::gl::GlRenderer::program(): exact is no raster mode");
   }
   if (interpolation == scene::Interpolation::Screen) defines.push_back("INTERP_SCREEN");
   if (shadows) defines.push_back("SHADOWS");
@@ -592,6 +590,7 @@ void GlRenderer::setMaterialUniforms(Program& p, const scene::Material& material
 }
 
 RenderResult GlRenderer::render(const scene::PreparedScene& scene) {
+  requireRasterShading(scene);
   const scene::RenderSettings& rs = scene.render;
   if (rs.samples > m_maxSamples)
     throw Error("render.samples: " + std::to_string(rs.samples) + " samples requested; this OpenGL implementation supports at most " +

@@ -9,7 +9,7 @@
 #include <shadelab/core/color.h>
 #include <shadelab/core/image_io.h>
 #include <shadelab/core/texture.h>
-#include <shadelab/render/backend.h>
+#include <shadelab/render/renderer.h>
 #include <shadelab/render/gl/gl_renderer.h>
 #include <shadelab/scene/prepared_scene.h>
 #include <shadelab/shading/texture.h>
