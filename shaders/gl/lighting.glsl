@@ -38,7 +38,7 @@ vec3 shadeAllWith(SurfaceMaterial m, vec3 emissive, float occlusionR, float occl
   vec3 v = viewVector(p, u_eye, u_towardCamera, u_orthographic);
   m.energyCompensation = 0.0f;
   if (u_energyCompensation)
-    m.energyCompensation = 1.0f / max(ggxSpecularAlbedo(dot(n, v), m.roughness), 1e-4f) - 1.0f;
+    m.energyCompensation = ggxEnergyCompensationFactor(ggxSpecularAlbedo(dot(n, v), m.roughness));
   vec3 c = emissive;
   for (int i = 0; i < u_lightCount; ++i) {
     float visibility = 1.0f;

@@ -161,6 +161,11 @@ SL_INLINE float V_SmithGGXCorrelated_Anisotropic(float at, float ab, float ToV, 
   return denom > 0.0f ? 0.5f / denom : 0.0f;
 }
 
+// The factor by which evalCookTorrance's energy compensation scales F0, 1 / E_ss - 1, from
+// the specular lobe's directional albedo E_ss(n.v, roughness) (shading/energy.h's table;
+// lighting.glsl's u_ggxAlbedo texture), E_ss floored at 1e-4.
+SL_INLINE float ggxEnergyCompensationFactor(float albedo) { return 1.0f / max(albedo, 1e-4f) - 1.0f; }
+
 // ---- Reflection models ----------------------------------------------------------------
 
 // x^n for x > 0 as GLSL defines pow, exp2(n log2 x) (GLSL 4.50 section 8.2; llvmpipe

@@ -7,7 +7,10 @@ struct ShadingFrame {
 };
 
 // Face normal of a counter-clockwise triangle, thesis eq. 4-4 oriented outward:
-// normalize((b - a) x (c - a)); (0, 1, 0) for a zero-area triangle, never NaN.
+// normalize((b - a) x (c - a)); (0, 1, 0) for a zero-area triangle (geometry's
+// kFallbackNormal, what generateFaceNormals gives one), never NaN. The renderers' one face
+// normal: flat shading's on both backends, and the CPU backend's geometric normal for phong's
+// shadow lookup.
 SL_INLINE vec3 triangleFaceNormal(vec3 a, vec3 b, vec3 c) {
   vec3 n = cross(b - a, c - a);
   float len = length(n);

@@ -3,9 +3,8 @@
 #include <shadelab/core/error.h>
 // samplePattern(): the one table of MSAA positions, shared with the CPU backend.
 #include <shadelab/render/sample_pattern.h>
-#include <shadelab/shading/energy.h>
-#include <shadelab/shading/frame.h>
-#include <shadelab/shading/shading.h>
+#include <shadelab/render/shadow_ray.h>
+#include <shadelab/shading/lighting.h>
 
 #include <glm/geometric.hpp>
 #include <glm/mat4x4.hpp>
@@ -259,39 +258,24 @@ std::optional<SurfaceHit> intersect(const scene::PreparedScene& scene, const std
   return best;
 }
 
-// Per item: the shading material and the anisotropy rotation, as the rasterizers set them.
-struct ItemShading {
-  shading::SurfaceMaterial surface{};
-  glm::vec3 emissive{0.0f};
-  float cosRotation = 1.0f, sinRotation = 0.0f;
-  bool energyCompensation = false;
-};
-
-// The colour of a hit: emissive + sum of shadeLight, the lighting loop of both backends
-// (shaders/gl/lighting.glsl's shadeAll) with exact shadow rays for lights that cast shadows.
+// The colour of a hit: shading::shadeAll (shaders/gl/lighting.glsl's shadeAll, the lighting
+// sum of both backends) with exact shadow rays for lights that cast shadows, from where the
+// CPU backend's start (render::shadowRayOrigin, `lift` the scene's shadowRayLift).
 glm::vec3 shadeHit(const scene::PreparedScene& scene, const std::vector<ItemGeometry>& items,
-                   const ItemShading& sh, const SurfaceHit& hit) {
-  const shading::ShadingFrame f =
-      shading::makeShadingFrame(hit.normal, glm::vec3(hit.tangent), hit.tangent.w, sh.cosRotation, sh.sinRotation);
-  const glm::vec3 v = shading::viewVector(hit.position, scene.eye, scene.towardCamera, scene.orthographic);
-  shading::SurfaceMaterial m = sh.surface;
-  m.energyCompensation = sh.energyCompensation ? shading::ggxEnergyCompensation(glm::dot(hit.normal, v), m.roughness) : 0.0f;
-  glm::vec3 c = sh.emissive;
+                   const shading::MaterialShading& material, const SurfaceHit& hit, float lift) {
+  std::vector<float> visibility(scene.shadingLights.size(), 1.0f);
   for (std::size_t i = 0; i < scene.shadingLights.size(); ++i) {
     const shading::PunctualLight& light = scene.shadingLights[i];
-    float visibility = 1.0f;
-    if (light.type != shading::LIGHT_AMBIENT && scene.lights[i].shadows) {
-      const bool directional = light.type == shading::LIGHT_DIRECTIONAL;
-      const dvec3 p(hit.position);
-      const dvec3 toLight = directional ? -dvec3(light.direction) : dvec3(light.position) - p;
-      // Start off the surface along its normal so the ray does not hit its own origin.
-      const dvec3 start = p + dvec3(hit.normal) * 1e-5 * std::max(1.0, glm::length(p));
-      // Every surface blocks light, whichever way it faces.
-      if (intersect(scene, items, start, toLight, 0.0, directional ? 1e30 : 1.0, false)) visibility = 0.0f;
-    }
-    c += shading::shadeLight(m, light, hit.position, f.n, f.t, f.b, v, visibility);
+    if (light.type == shading::LIGHT_AMBIENT || !scene.lights[i].shadows) continue;
+    const bool directional = light.type == shading::LIGHT_DIRECTIONAL;
+    const dvec3 start(render::shadowRayOrigin(hit.position, hit.normal, lift));
+    const dvec3 toLight = directional ? -dvec3(light.direction) : dvec3(light.position) - start;
+    // Every surface blocks light, whichever way it faces.
+    if (intersect(scene, items, start, toLight, 0.0, directional ? 1e30 : 1.0, false)) visibility[i] = 0.0f;
   }
-  return c;
+  return shading::shadeAll(material, scene.shadingLights.data(), int(scene.shadingLights.size()),
+                           {scene.eye, scene.towardCamera, scene.orthographic}, hit.position, hit.normal, hit.tangent,
+                           visibility.data());
 }
 
 }  // namespace
@@ -322,17 +306,9 @@ ExactRender renderExactWithCoverage(const scene::PreparedScene& scene, int threa
   const int w = scene.render.width, h = scene.render.height;
   const render::SamplePattern& pattern = render::samplePattern(scene.render.samples);
   const glm::dmat4 worldFromClip = glm::inverse(glm::dmat4(scene.clipFromWorld));
-  std::vector<ItemShading> shadingOf;
-  for (const scene::DrawItem& item : scene.items) {
-    ItemShading s;
-    s.surface = item.material.toSurface();
-    s.emissive = item.material.emissive;
-    const float rotation = glm::radians(item.material.anisotropyRotation);
-    s.cosRotation = std::cos(rotation);
-    s.sinRotation = std::sin(rotation);
-    s.energyCompensation = item.material.energyCompensation;
-    shadingOf.push_back(s);
-  }
+  std::vector<shading::MaterialShading> shadingOf;
+  for (const scene::DrawItem& item : scene.items) shadingOf.push_back(item.material.shading());
+  const float lift = render::shadowRayLift(scene);
 
   ExactRender out;
   out.result.image = Image(w, h);
@@ -361,7 +337,7 @@ ExactRender renderExactWithCoverage(const scene::PreparedScene& scene, int threa
         const std::optional<SurfaceHit> hit = intersect(scene, items, nearPoint, farPoint - nearPoint, 0.0, 1.0, cullBack);
         shaded[std::size_t(row)] += hit ? 1 : 0;
         hitItem[std::size_t(s)] = hit ? hit->item : -1;
-        sum += hit ? glm::vec4(shadeHit(scene, items, shadingOf[std::size_t(hit->item)], *hit), 1.0f) : background;
+        sum += hit ? glm::vec4(shadeHit(scene, items, shadingOf[std::size_t(hit->item)], *hit, lift), 1.0f) : background;
       }
       const std::size_t i = std::size_t(row) * std::size_t(w) + std::size_t(x);
       out.result.image.pixels()[i] = pattern.count == 1 ? sum : sum / float(pattern.count);

@@ -74,7 +74,7 @@ float ggxSpecularAlbedo(float NoV, float roughness) {
 }
 
 float ggxEnergyCompensation(float NoV, float roughness) {
-  return 1.0f / std::max(ggxSpecularAlbedo(NoV, roughness), 1e-4f) - 1.0f;
+  return ggxEnergyCompensationFactor(ggxSpecularAlbedo(NoV, roughness));
 }
 
 }  // namespace shadelab::shading

@@ -23,9 +23,9 @@ float integrateGgxSpecularAlbedo(float NoV, float roughness, int samples);
 // NoV and roughness are clamped to [0, 1]. The row NoV = 0 holds the value at NoV = 1e-4.
 float ggxSpecularAlbedo(float NoV, float roughness);
 
-// 1 / E_ss - 1: the value the backends store in SurfaceMaterial::energyCompensation, so that
-// the specular lobe becomes f_ss (1 + F0 (1 / E_ss - 1)) (see evalCookTorrance). E_ss is
-// floored at 1e-4 as in shaders/gl/lighting.glsl.
+// brdf.glsl's ggxEnergyCompensationFactor of ggxSpecularAlbedo: the value the backends store
+// in SurfaceMaterial::energyCompensation, so that the specular lobe becomes
+// f_ss (1 + F0 (1 / E_ss - 1)) (see evalCookTorrance).
 float ggxEnergyCompensation(float NoV, float roughness);
 
 // The whole E_ss table, size x size floats, row-major with NoV varying fastest: entry

@@ -1,6 +1,7 @@
 #include <shadelab/render/cpu/fragment_stage.h>
 
 #include <shadelab/core/error.h>
+#include <shadelab/shading/frame.h>
 #include <shadelab/shading/shadow.h>
 
 #include <glm/geometric.hpp>
@@ -166,19 +167,9 @@ DepthPlane::DepthPlane(const SetupTriangle& t) : z0(t.z[0]), x0(t.x[0]), y0(t.y[
   dzdY = (dz2 * dx1 - dz1 * dx2) * invArea;
 }
 
-glm::vec3 faceNormal(const std::array<Varyings, 3>& v) {
-  return faceNormal({&v[0][kVaryingPosition], &v[1][kVaryingPosition], &v[2][kVaryingPosition]});
-}
-
 glm::vec3 faceNormal(const std::array<const float*, 3>& positions) {
   const auto position = [&](std::size_t i) { return glm::vec3(positions[i][0], positions[i][1], positions[i][2]); };
-  return faceNormal(position(0), position(1), position(2));
-}
-
-glm::vec3 faceNormal(glm::vec3 p0, glm::vec3 p1, glm::vec3 p2) {
-  const glm::vec3 n = glm::cross(p1 - p0, p2 - p0);
-  const float len = glm::length(n);
-  return len > 0.0f ? n / len : glm::vec3(0.0f);
+  return shading::triangleFaceNormal(position(0), position(1), position(2));
 }
 
 void FlatSink::fragments(int n) {

@@ -303,11 +303,13 @@ void withSink(ShadingPath path, Fn&& fn) {
   }
 }
 
-// The unit normal of the plane through the varyings' world positions, zero when they are
-// collinear: phong's geometric normal for the shadow lookup (GL: from dFdx, dFdy).
-glm::vec3 faceNormal(const std::array<Varyings, 3>& v);
-glm::vec3 faceNormal(glm::vec3 p0, glm::vec3 p1, glm::vec3 p2);  // the same from the positions
-glm::vec3 faceNormal(const std::array<const float*, 3>& positions);  // from TriangleSource::vertexData
+// shading::triangleFaceNormal of the world positions (the first three floats) of a
+// triangle's vertices, in its order: phong's geometric normal for the shadow lookup (GL: from
+// dFdx and dFdy of the world position).
+glm::vec3 faceNormal(const std::array<const float*, 3>& positions);
+inline glm::vec3 faceNormal(const std::array<Varyings, 3>& v) {
+  return faceNormal({&v[0][kVaryingPosition], &v[1][kVaryingPosition], &v[2][kVaryingPosition]});
+}
 
 // Lights and writes the phong fragments waiting in the tile's lanes, all of `step`.
 void flushPhongLanes(const FrameContext& frame, const StepShading& step, TileBuffer& tile);

@@ -170,16 +170,15 @@ struct ClippedTriangle {
 };
 
 // A buffer written before it is read: not zero-filled when it grows, and a large one on huge
-// pages (core/memory.h: a new 2M-triangle mesh's first frame spent 2.6 ms per MB of the
-// per-vertex arrays in page faults).
+// pages (core/memory.h): a new large mesh's first frame would otherwise spend most of its
+// time faulting in the per-vertex arrays 4 KiB at a time.
 template <class T>
 using LargeArray = std::vector<T, DefaultInitAllocator<T>>;
 
 // A setup chunk: up to kChunkTriangles consecutive triangles of one step. `survivors` are the
 // triangles that may cover a sample, in submission order: the mesh's triangle index, or
 // kClippedBit | index into `clipped`; `setups` their setup triangles, made once for every
-// tile that a survivor is binned to (rebuilding one per tile from its vertices cost a tenth
-// of a 200k-triangle frame). They lie in the setup arena of the thread that built the chunk
+// tile that a survivor is binned to (not rebuilt per tile from its vertices). They lie in the setup arena of the thread that built the chunk
 // (FrameContext::setupArenas, from setupOffset); `setups` points there once the setup stage
 // is done. `bins` lists, per tile, indices into `survivors`.
 inline constexpr std::uint32_t kClippedBit = 0x80000000u;
@@ -201,9 +200,8 @@ class ExactShadows;
 
 // The setup triangles of the chunks one thread built, one chunk's after another's: densely,
 // so that a large arena is on huge pages without committing memory that no survivor uses
-// (a block per chunk, 0.8 MB, faulted 4 KiB at a time: most of a new 2M mesh's first frame).
-// A cache line of its own: the threads' vectors grow at once, and sharing a line made two
-// threads 12-20% slower.
+// (not a block per chunk, which would be faulted 4 KiB at a time). A cache line of its own:
+// the threads' vectors grow at once, and must not share a line (false sharing).
 struct alignas(64) SetupArena {
   LargeArray<SetupTriangle> triangles;
 };
@@ -272,8 +270,8 @@ glm::vec4 vertexClip(const FrameContext& frame, const StepShading& step, std::ui
 // outside a spot's cone get 1 (their light is 0 there anyway).
 void shadowVisibility(const FrameContext& frame, shading::ShadowSampler& sampler, glm::vec3 p, glm::vec3 ng,
                       float* visibility);
-// Phong's geometric normal for the lookup: the triangle's face normal turned to the side of
-// the interpolated normal n, or normalize(n) where the face normal is zero.
+// Phong's geometric normal for the lookup: the triangle's face normal (faceNormal,
+// fragment_stage.h) turned to the side of the interpolated normal n.
 glm::vec3 phongShadowNormal(glm::vec3 n, glm::vec3 faceNormal);
 // shadowVisibility for lanes [0, count) of `lanes` (p and n in its values) into its
 // visibility rows; ng is n or, with `phong`, phongShadowNormal of n and the lane's

@@ -11,7 +11,6 @@ namespace shadelab::render::cpu {
 
 glm::vec3 phongShadowNormal(glm::vec3 n, glm::vec3 faceNormal) {
   // As scene.frag: the face normal on the side of the (interpolated) shading normal.
-  if (faceNormal == glm::vec3(0.0f)) return glm::normalize(n);
   return glm::dot(faceNormal, n) < 0.0f ? -faceNormal : faceNormal;
 }
 

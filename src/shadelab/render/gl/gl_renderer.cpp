@@ -568,7 +568,8 @@ void GlRenderer::setFrameUniforms(Program& p, const scene::PreparedScene& scene)
 }
 
 void GlRenderer::setMaterialUniforms(Program& p, const scene::Material& material) {
-  const shading::SurfaceMaterial m = material.toSurface();
+  const shading::MaterialShading shading = material.shading();
+  const shading::SurfaceMaterial& m = shading.surface;
   glUniform1i(p.uniform("u_material.model"), m.model);
   setVec3(p, "u_material.ambient", m.ambient);
   setVec3(p, "u_material.diffuse", m.diffuse);
@@ -582,10 +583,9 @@ void GlRenderer::setMaterialUniforms(Program& p, const scene::Material& material
   glUniform1f(p.uniform("u_material.alphaX"), m.alphaX);
   glUniform1f(p.uniform("u_material.alphaY"), m.alphaY);
   glUniform1f(p.uniform("u_material.energyCompensation"), 0.0f);
-  glUniform1i(p.uniform("u_energyCompensation"), material.energyCompensation ? 1 : 0);
-  setVec3(p, "u_emissive", material.emissive);
-  const float rot = glm::radians(material.anisotropyRotation);
-  glUniform2f(p.uniform("u_anisotropyRotation"), std::cos(rot), std::sin(rot));
+  glUniform1i(p.uniform("u_energyCompensation"), shading.energyCompensation ? 1 : 0);
+  setVec3(p, "u_emissive", shading.emissive);
+  glUniform2f(p.uniform("u_anisotropyRotation"), shading.cosRotation, shading.sinRotation);
   glUniform1f(p.uniform("u_opacity"), material.opacity);
 }
 
