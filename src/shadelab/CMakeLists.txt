@@ -69,8 +69,8 @@ shadelab_layer(shadelab_render_cpu render/cpu)
 target_link_libraries(shadelab_render_cpu PUBLIC shadelab_render_contract shadelab_scene PRIVATE TBB::tbb)
 # The lighting kernel vectorizes only if sqrt/pow/exp may be assumed not to set errno (no
 # pragma can say that); it is compiled per ISA and dispatched at run time (shade_kernel.cpp).
-# Its functions start on a cache line and its loops on 32 bytes: with GCC's default 16 the
-# kernels' speed moved by up to 4% when unrelated code before them changed size.
+# Its functions start on a cache line and its loops on 32 bytes, so that the kernels' speed
+# does not depend on the size of unrelated code before them (GCC's default aligns to 16).
 set_source_files_properties(render/cpu/shade_kernel.cpp PROPERTIES COMPILE_OPTIONS
                             "-fno-math-errno;-falign-functions=64;-falign-loops=32")
 set_source_files_properties(render/cpu/raster_tiled.cpp render/cpu/fragment_stage.cpp PROPERTIES COMPILE_OPTIONS

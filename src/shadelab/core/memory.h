@@ -36,8 +36,8 @@ struct DefaultInitAllocator : std::allocator<T> {
   using std::allocator<T>::allocator;
   // Over-allocated by a line with plain operator new, the block's start kept just before the
   // aligned pointer: glibc reuses a freed block of up to 32 MiB for the next allocation (a
-  // 1080p float image is 31.6 MiB), where its aligned operator new returned fresh pages that
-  // cost 80 ms of page faults per image on the development machine.
+  // 1080p float image is 31.6 MiB), where its aligned operator new returns fresh pages, each
+  // image then paying its page faults again.
   static constexpr std::size_t kAlignment = 64;
   T* allocate(std::size_t n) {
     if (n > (SIZE_MAX - kAlignment - sizeof(void*)) / sizeof(T)) throw std::bad_array_new_length();

@@ -410,7 +410,7 @@ void CpuRenderer::render(const scene::PreparedScene& scene, const RenderOptions&
     allow.emplace(tbb::global_control::max_allowed_parallelism, std::size_t(threads));
   beginFrame(threads);
   // Wakes a worker now, so that it is running when the vertex stage starts rather than
-  // joining it late (200k gouraud, 2 threads, frames between GL frames: 7.3 -> 7.05 ms).
+  // joining it late.
   if (threads > 1) st.arena->enqueue([] {});
   for (TileBuffer& t : st.tiles)
     if (t.samples != f.samples->count || t.depth.empty() || t.writes.empty() != !options.countWrites)

@@ -61,7 +61,7 @@ inline std::uint16_t tinyCoverage(const SetupTriangle& t, std::int32_t sampleX, 
   return std::uint16_t(mask & box);
 }
 
-// setupTriangle's body, inlined into the setup loop (2M calls a frame for a 2M-triangle mesh).
+// setupTriangle's body, inlined into the setup loop (a call per triangle of every mesh).
 __attribute__((always_inline)) inline bool setupTriangleInline(const FrameContext& frame, std::array<WindowVertex, 3> w,
                                                                std::array<std::uint32_t, 3> indices, CullFace cull,
                                                                SetupTriangle& t) {

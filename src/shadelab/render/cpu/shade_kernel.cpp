@@ -64,9 +64,10 @@ alignas(64) const float kZeroLanes[3][kLanes] = {};
 
 // Specializes a lane loop's copies of the material and the light to the model and light type
 // it is instantiated for (-1: as the data says): with them constant, GCC compiles only that
-// path of shadeLight. Cook-torrance without `Anisotropic` is the isotropic lobe. (In place,
-// and the loops' loads written out: returning the copies, or loading a lane's vectors
-// through a helper, made GCC leave the tangent-frame models' loops scalar.)
+// path of shadeLight. Cook-torrance without `Anisotropic` is the isotropic lobe. In place,
+// and the loops' loads written out: GCC 12 leaves the tangent-frame models' loops scalar when
+// the copies are returned or a lane's vectors are loaded through a helper
+// (scripts/check-vectorization.sh lists the loops it leaves scalar).
 template <int Model, bool Anisotropic, int LightType>
 inline void specializeLane(SurfaceMaterial& m, PunctualLight& l, float compensation) {
   if constexpr (Model >= 0) m.model = Model;
@@ -85,8 +86,8 @@ inline const float* visibilityRow(const ShadeFrameConstants& f, const ShadeLanes
 // is v). GCC sizes a loop's vectors by its narrowest type: with a byte in it, the loop runs
 // 64 lanes an iteration, four AVX-512 vectors (eight AVX2) per operation side by side,
 // instead of 16. An iteration is a chain of square roots, divisions and libmvec calls that
-// waits on their latency; four such chains interleaved overlap (full-screen phong on one
-// thread 12-14% faster, cook-torrance 10%; frameLanes so widened measured 5% slower).
+// waits on their latency; four such chains interleaved overlap. (Only the light loop: the
+// frame loop has no such chain, and its wider form is the slower.)
 alignas(64) const std::array<std::uint8_t, kLanes> kByteLaneOnes = [] {
   std::array<std::uint8_t, kLanes> a{};
   a.fill(1);

@@ -45,7 +45,7 @@ SHADELAB_TARGET void lightLanesByType(const SurfaceMaterial& m, const PunctualLi
 // and V are stored for them as frameLanes stores them. The same operations on the same
 // values (t and b, which these models do not read, are zero), but GCC contracts the one
 // loop into FMAs not quite as the two: a lane may differ from theirs in the last bits (up
-// to 4.2e-6 in renders in [0, 1]). Full-screen phong 3-7% faster.
+// to 4.2e-6 in renders in [0, 1]).
 template <int Model, int LightType, bool More>
 SHADELAB_KERNEL void frameAndLightLanes(const ShadeFrameConstants& f, const ShadeConstants& k, ShadeLanes& __restrict s,
                                         float (*__restrict v)[kLanes], const float* __restrict visibility) {
