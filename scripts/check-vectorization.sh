@@ -1,0 +1,89 @@
+#!/usr/bin/env bash
+# Lists the CPU backend's lane kernels that GCC left scalar, and fails if one that runs is.
+#   scripts/check-vectorization.sh [BUILD_DIR]   (default build/release, configured with GCC)
+#
+# The kernels' speed rests on GCC vectorizing their loops across lanes (shade_kernel.cpp's
+# header says how), and a small change (a branch in a shared formula, a copy returned
+# instead of updated in place) can leave a loop scalar without changing a result. This
+# compiles shade_kernel.cpp and vertex_stage.cpp with the build's own command plus
+# -fdump-tree-vect-optimized and checks every function that must hold a vectorized loop:
+# each instruction set's lightLanes, frameLanes, frameAndLightLanes, interpolateBody,
+# interpolateRowBody, spanDepthsBody, depthTestSpanBody and storeGouraudBody, and
+# windowVertices. lightLanes instantiated for "any model" or "any light type" (-1: the
+# switches' default branches, which no valid scene reaches) may stay scalar; they are listed
+# apart. Exit status 0 when every other kernel is vectorized, 1 otherwise, 2 on a usage error.
+set -euo pipefail
+cd "$(dirname "$0")/.."
+
+build="${1:-build/release}"
+if [[ ! -f "$build/compile_commands.json" ]]; then
+  echo "check-vectorization: no $build/compile_commands.json (configure with cmake --preset release first)" >&2
+  exit 2
+fi
+work="$(mktemp -d)"
+trap 'rm -rf "$work"' EXIT
+
+for source in shade_kernel vertex_stage; do
+  command="$(/usr/bin/python3 - "$build/compile_commands.json" "$source" <<'EOF'
+import json, sys
+for entry in json.load(open(sys.argv[1])):
+    if entry["file"].endswith("/render/cpu/" + sys.argv[2] + ".cpp"):
+        print(entry["directory"] + "\n" + entry["command"])
+        break
+EOF
+)"
+  directory="${command%%$'\n'*}"
+  command="${command#*$'\n'}"
+  if [[ "$command" != *c++* && "$command" != *g++* ]] || "${command%% *}" --version | grep -qi clang; then
+    echo "check-vectorization: $build is not a GCC build" >&2
+    exit 2
+  fi
+  # The object goes to the scratch folder; the dump names each function and its loops.
+  command="$(sed -E "s# -o [^ ]+# -o $work/$source.o#" <<<"$command")"
+  (cd "$directory" && eval "$command -fdump-tree-vect-optimized=$work/$source.vect")
+done
+
+/usr/bin/python3 - "$work" <<'EOF'
+import re, sys
+work = sys.argv[1]
+kernels = re.compile(r"::(kernels\w+)::(lightLanes|frameLanes|frameAndLightLanes|interpolateBody|interpolateRowBody|"
+                     r"spanDepthsBody|depthTestSpanBody|storeGouraudBody)\b")
+checked, scalar, generic = 0, [], []
+for source in ("shade_kernel", "vertex_stage"):
+    text = open(f"{work}/{source}.vect").read()
+    for section in re.split(r"^;; Function ", text, flags=re.M)[1:]:
+        head = section.split("\n", 1)[0]
+        name = head.split(" (", 1)[0]
+        mangled = head.split(" (", 1)[1].split(",", 1)[0] if " (" in head else ""
+        match = kernels.search(name)
+        if source == "vertex_stage":
+            if not name.endswith("::windowVertices"):
+                continue
+            label = "windowVertices"
+        elif match:
+            arguments = re.search(r"I((?:L[^E]+E)+)E", mangled)
+            # Template arguments as written: Li4E -> 4, Lin1E -> -1, Lb1E -> true.
+            values = re.findall(r"L(i|b)(n?)(\d+)E", arguments.group(1)) if arguments else []
+            written = [("true" if d == "1" else "false") if k == "b" else ("-" if n else "") + d for k, n, d in values]
+            label = f"{match.group(1)}::{match.group(2)}" + (f"<{', '.join(written)}>" if written else "")
+        else:
+            continue
+        vectorized = "loop vectorized" in section
+        checked += 1
+        if vectorized:
+            continue
+        if match and match.group(2) == "lightLanes" and arguments and "Lin1E" in arguments.group(1):
+            generic.append(label)
+        else:
+            scalar.append(label)
+print(f"check-vectorization: {checked} kernel functions checked, {checked - len(scalar) - len(generic)} vectorized")
+if generic:
+    print(f"  {len(generic)} scalar and allowed, for any model or light type (-1: default branches no valid scene"
+          f" reaches): {', '.join(sorted(set(g.split('::', 1)[1] for g in generic)))}")
+for label in scalar:
+    print(f"  SCALAR: {label}")
+if checked < 200:
+    print("check-vectorization: fewer kernel functions than expected; has the code changed shape?")
+    sys.exit(1)
+sys.exit(1 if scalar else 0)
+EOF
