@@ -55,6 +55,47 @@ inline bool hitsBox(glm::vec3 lo, glm::vec3 hi, glm::vec3 origin, glm::vec3 invD
   return t0 <= t1;
 }
 
+// The best binned SAH cut over the three axes of items [first, first + count): the axis and
+// the bin after which to cut, and its cost halfArea(L) nL + halfArea(R) nR; axis -1 when
+// every axis' centroids coincide.
+struct SahCut {
+  float cost = std::numeric_limits<float>::max();
+  int axis = -1, bin = 0;
+};
+SahCut bestSahCut(const std::vector<BuildItem>& items, std::uint32_t first, std::uint32_t count, const Box& centroids) {
+  SahCut best;
+  for (int axis = 0; axis < 3; ++axis) {
+    const float lo = centroids.lo[axis], extent = centroids.hi[axis] - lo;
+    if (!(extent > 0.0f)) continue;
+    std::array<Box, kBins> binBox;
+    std::array<std::uint32_t, kBins> binCount{};
+    const float scale = float(kBins) / extent;
+    for (std::uint32_t i = first; i < first + count; ++i) {
+      const int b = std::min(kBins - 1, int((items[i].centroid[axis] - lo) * scale));
+      binBox[std::size_t(b)].extend(items[i].box);
+      ++binCount[std::size_t(b)];
+    }
+    std::array<float, kBins> rightCost{};
+    Box right;
+    std::uint32_t rightCount = 0;
+    for (int b = kBins - 1; b > 0; --b) {
+      right.extend(binBox[std::size_t(b)]);
+      rightCount += binCount[std::size_t(b)];
+      rightCost[std::size_t(b)] = right.halfArea() * float(rightCount);
+    }
+    Box left;
+    std::uint32_t leftCount = 0;
+    for (int b = 0; b < kBins - 1; ++b) {
+      left.extend(binBox[std::size_t(b)]);
+      leftCount += binCount[std::size_t(b)];
+      if (leftCount == 0 || leftCount == count) continue;
+      const float cost = left.halfArea() * float(leftCount) + rightCost[std::size_t(b + 1)];
+      if (cost < best.cost) best = {cost, axis, b};
+    }
+  }
+  return best;
+}
+
 }  // namespace
 
 TriangleHit intersectTriangle(glm::vec3 origin, glm::vec3 dir, glm::vec3 v0, glm::vec3 e1, glm::vec3 e2,
@@ -114,55 +155,20 @@ Bvh::Bvh(const std::vector<glm::vec3>& vertices) {
     node.count = task.count;
     if (task.count <= kLeafSize || task.depth >= kMaxDepth) continue;
 
-    // The best binned SAH cut over the three axes: halfArea(L) nL + halfArea(R) nR.
-    float bestCost = std::numeric_limits<float>::max();
-    int bestAxis = -1, bestBin = 0;
-    for (int axis = 0; axis < 3; ++axis) {
-      const float lo = centroids.lo[axis], extent = centroids.hi[axis] - lo;
-      if (!(extent > 0.0f)) continue;
-      std::array<Box, kBins> binBox;
-      std::array<std::uint32_t, kBins> binCount{};
-      const float scale = float(kBins) / extent;
-      for (std::uint32_t i = task.first; i < task.first + task.count; ++i) {
-        const int b = std::min(kBins - 1, int((items[i].centroid[axis] - lo) * scale));
-        binBox[std::size_t(b)].extend(items[i].box);
-        ++binCount[std::size_t(b)];
-      }
-      std::array<float, kBins> rightCost{};
-      Box right;
-      std::uint32_t rightCount = 0;
-      for (int b = kBins - 1; b > 0; --b) {
-        right.extend(binBox[std::size_t(b)]);
-        rightCount += binCount[std::size_t(b)];
-        rightCost[std::size_t(b)] = right.halfArea() * float(rightCount);
-      }
-      Box left;
-      std::uint32_t leftCount = 0;
-      for (int b = 0; b < kBins - 1; ++b) {
-        left.extend(binBox[std::size_t(b)]);
-        leftCount += binCount[std::size_t(b)];
-        if (leftCount == 0 || leftCount == task.count) continue;
-        const float cost = left.halfArea() * float(leftCount) + rightCost[std::size_t(b + 1)];
-        if (cost < bestCost) {
-          bestCost = cost;
-          bestAxis = axis;
-          bestBin = b;
-        }
-      }
-    }
+    const SahCut cut = bestSahCut(items, task.first, task.count, centroids);
     // A leaf costs a triangle test per triangle, a split a box test (about as dear) plus
     // its children's expected tests.
     const float leafCost = bounds.halfArea() * float(task.count);
-    const float splitCost = bounds.halfArea() + bestCost;
-    if (task.count <= kMaxLeafSize && (bestAxis < 0 || splitCost >= leafCost)) continue;
+    const float splitCost = bounds.halfArea() + cut.cost;
+    if (task.count <= kMaxLeafSize && (cut.axis < 0 || splitCost >= leafCost)) continue;
 
     std::uint32_t mid;
-    if (bestAxis >= 0) {
-      const float lo = centroids.lo[bestAxis];
-      const float scale = float(kBins) / (centroids.hi[bestAxis] - lo);
+    if (cut.axis >= 0) {
+      const float lo = centroids.lo[cut.axis];
+      const float scale = float(kBins) / (centroids.hi[cut.axis] - lo);
       auto* split = std::partition(items.data() + task.first, items.data() + task.first + task.count,
                                    [&](const BuildItem& it) {
-                                     return std::min(kBins - 1, int((it.centroid[bestAxis] - lo) * scale)) <= bestBin;
+                                     return std::min(kBins - 1, int((it.centroid[cut.axis] - lo) * scale)) <= cut.bin;
                                    });
       mid = std::uint32_t(split - items.data());
     } else {
