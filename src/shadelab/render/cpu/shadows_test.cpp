@@ -1,7 +1,8 @@
-// Shadows on the CPU backend (issue 5, docs/shadows.md): maps rendered by the CPU rasterizer
-// against analytic depths and shadows, exact shadows (filter exact) against the maps and the
-// analytic projection, shadows where the lighting is, determinism across strategies and
-// threads. The agreement with the GL backend: tests/integration/shadows_cross_backend_test.cpp.
+// Shadows on the CPU backend (docs/shadows.md), what only it does: its maps against analytic
+// depths, determinism across strategies and threads, the exact filter's BVH across frames,
+// the shadow pass in the statistics, the limit on shadow-casting lights. The behaviour both
+// backends share: render/shadows_test.cpp; their agreement:
+// tests/integration/shadows_cross_backend_test.cpp.
 #include <shadelab/render/cpu/cpu_backend.h>
 #include <shadelab/render/cpu/exact_shadows.h>
 
@@ -46,103 +47,6 @@ Image render(const scene::Scene& s, const RenderOptions& o = cpuOptions()) {
 bool identical(const Image& a, const Image& b) {
   return a.width() == b.width() && a.height() == b.height() &&
          std::memcmp(a.pixels().data(), b.pixels().data(), a.pixels().size() * sizeof(glm::vec4)) == 0;
-}
-
-// The floor's shadow (under half its lit value) against the cube's analytic shadow, pixels
-// within 1.5 pixels of the cube's footprint left out (its top hides them).
-double cubeShadowIou(const scene::Scene& s, const Image& img) {
-  const int n = s.render.width;
-  const float pixel = s.camera.height / float(n);
-  const float lit = glm::dot(glm::vec3(0.0f, 1.0f, 0.0f), -kCubeShadowSunDirection);
-  std::vector<bool> rendered, analytic, domain;
-  std::size_t shadowPixels = 0;
-  for (int y = 0; y < n; ++y)
-    for (int x = 0; x < n; ++x) {
-      const glm::vec3 q = topDownFloorPoint(s, x, y);
-      domain.push_back(std::abs(q.x) > 0.5f + 1.5f * pixel || std::abs(q.z) > 0.5f + 1.5f * pixel);
-      rendered.push_back(img.at(x, y).x < 0.5f * lit);
-      analytic.push_back(test::rayHitsBox(q, -kCubeShadowSunDirection, std::numeric_limits<float>::infinity(),
-                                         test::kFloorCubeMin, test::kFloorCubeMax));
-      shadowPixels += domain.back() && analytic.back() ? 1 : 0;
-    }
-  EXPECT_GT(shadowPixels, 4000u);
-  return intersectionOverUnion(rendered, analytic, domain);
-}
-
-TEST(CpuShadows, CubeShadowMatchesItsAnalyticProjection) {
-  for (ShadowFilter filter : {ShadowFilter::Hard, ShadowFilter::Exact}) {
-    const scene::Scene s = cubeOnAFloorFromAbove(shadowSettings(filter, 1024));
-    const Image img = render(s);
-    // Exact: one ray per pixel against the very box; the map: within its texels.
-    EXPECT_GE(cubeShadowIou(s, img), filter == ShadowFilter::Exact ? 0.995 : 0.97) << scene::toString(filter);
-    // No peter-panning: along rows crossing the footprint's +x edge, at most one lit pixel
-    // between the cube and its shadow.
-    const int n = s.render.width;
-    int rows = 0;
-    for (int y = 0; y < n; ++y) {
-      if (std::abs(topDownFloorPoint(s, 0, y).z) >= 0.45f) continue;
-      int x = 0;
-      while (topDownFloorPoint(s, x, y).x <= 0.5f) ++x;
-      int gap = 0;
-      const float lit = -kCubeShadowSunDirection.y;
-      while (x < n && img.at(x, y).x >= 0.5f * lit) ++gap, ++x;
-      EXPECT_LE(gap, 1) << "row " << y;
-      ++rows;
-    }
-    EXPECT_GT(rows, 50);
-  }
-}
-
-// scenes/shadows.json, one light at a time: the CPU render's shadow mask with filter exact
-// (a ray per shaded point) against that with the light's map (hard, pcf), IoU >= 0.97 over
-// the surfaces that face the light (ng.l > 0.1: at the terminator of a smooth-shaded mesh a
-// ray shadows facets that the map's bias keeps lit, docs/shadows.md).
-TEST(CpuShadows, ExactShadowsAgreeWithShadowMapsOnTheShadowsScene) {
-  scene::Scene file = test::shippedShadowsScene(200, 150);
-  file.render.toneMap = ToneMap::Clamp;
-  const scene::PreparedScene prepared = scene::prepareScene(file);
-  const ExactShadows exact(prepared);
-  const int w = file.render.width, h = file.render.height;
-  const std::vector<std::optional<test::SurfaceHit>> seen = test::surfaceSeenByEachPixel(prepared, exact.bvh());
-  int casters = 0;
-  for (std::size_t light = 0; light < file.lights.size(); ++light) {
-    if (!file.lights[light].shadows) continue;
-    ++casters;
-    scene::Scene one = file;
-    one.lights = {file.lights[light]};
-    scene::Scene open = one;
-    open.lights[0].shadows.reset();
-    const Image unshadowed = render(open);
-    const shading::PunctualLight resolved = prepared.shadingLights[light];
-    const auto mask = [&](const Image& img) {
-      std::vector<bool> m;
-      for (int y = 0; y < h; ++y)
-        for (int x = 0; x < w; ++x) {
-          const glm::vec4 c = img.at(x, y), u = unshadowed.at(x, y);
-          m.push_back(c.x + c.y + c.z < 0.5f * (u.x + u.y + u.z));
-        }
-      return m;
-    };
-    std::vector<bool> domain;
-    for (int y = 0; y < h; ++y)
-      for (int x = 0; x < w; ++x) {
-        const auto& s = seen[std::size_t(y * w + x)];
-        const glm::vec4 u = unshadowed.at(x, y);
-        domain.push_back(s && glm::dot(s->normal, shading::sampleLight(resolved, s->point).l) > 0.1f &&
-                         u.x + u.y + u.z > 0.01f);
-      }
-    one.lights[0].shadows->filter = ShadowFilter::Exact;
-    const std::vector<bool> reference = mask(render(one));
-    std::size_t shadowPixels = 0;
-    for (std::size_t i = 0; i < reference.size(); ++i) shadowPixels += domain[i] && reference[i] ? 1 : 0;
-    EXPECT_GT(shadowPixels, 500u) << "lights[" << light << "]";
-    for (ShadowFilter filter : {ShadowFilter::Hard, ShadowFilter::Pcf}) {
-      one.lights[0].shadows->filter = filter;
-      EXPECT_GE(intersectionOverUnion(mask(render(one)), reference, domain), 0.97)
-          << "lights[" << light << "], " << scene::toString(filter);
-    }
-  }
-  EXPECT_EQ(casters, 3);  // one light of each kind
 }
 
 // The maps the CPU rasterizer renders: a point light 2 above a unit cube's top on a floor.
@@ -218,35 +122,6 @@ TEST(CpuShadows, SameImageForBothStrategiesAndAnyThreadCount) {
       EXPECT_TRUE(identical(one, renderCPU(p, cpuOptions(1, RasterStrategy::Scanline)).image)) << what;
       EXPECT_TRUE(identical(one, renderCPU(p, cpuOptions(8, RasterStrategy::Scanline)).image)) << what;
     }
-  }
-}
-
-// On a two-triangle floor, flat shading evaluates the shadow once per triangle (the floor
-// takes at most two values) and Gouraud once per vertex (its corners are all lit, so none);
-// Phong shows the cube's shadow, also with filter exact.
-TEST(CpuShadows, ShadowsAreEvaluatedWhereTheLightingIs) {
-  for (ShadowFilter filter : {ShadowFilter::Hard, ShadowFilter::Exact}) {
-    scene::Scene s = cubeOnAFloorFromAbove(shadowSettings(filter, 1024), 96);
-    s.render.shading = scene::Shading::Phong;
-    EXPECT_GT(test::floorValuesAroundTheCube(s, render(s)).size(), 1u);
-    s.render.shading = scene::Shading::Flat;
-    EXPECT_LE(test::floorValuesAroundTheCube(s, render(s)).size(), 2u);
-    s.render.shading = scene::Shading::Gouraud;
-    EXPECT_EQ(test::floorValuesAroundTheCube(s, render(s)).size(), 1u);
-  }
-}
-
-// A surface nothing shadows looks the same with shadows on, bit for bit, for every filter.
-TEST(CpuShadows, ShadowsOnAnUnshadowedSurfaceChangeNothing) {
-  scene::Scene s = test::whitePlaneFromAbove(64);
-  scene::Light sun;
-  sun.type = shading::LIGHT_DIRECTIONAL;
-  sun.direction = {0.3f, -1.0f, 0.2f};
-  s.lights = {sun};
-  const Image plain = render(s);
-  for (ShadowFilter filter : {ShadowFilter::Hard, ShadowFilter::Pcf, ShadowFilter::Pcss, ShadowFilter::Exact}) {
-    s.lights[0].shadows = shadowSettings(filter, 512);
-    EXPECT_TRUE(identical(render(s), plain)) << scene::toString(filter);
   }
 }
 

@@ -1,6 +1,6 @@
-// Images rendered by the OpenGL backend on llvmpipe at small sizes, asserted against the
-// formulas (the foundation issue's image tests). Every test needs an EGL context: without
-// one it fails, unless SHADELAB_SKIP_GL=1 opts out.
+// Images rendered at small sizes, asserted against the formulas: each test runs on both
+// backends (the parameter). The GL runs need an EGL context (llvmpipe is enough) and fail
+// without one, unless SHADELAB_SKIP_GL=1 opts out.
 #include "support/render_support.h"
 
 #include <shadelab/core/color.h>
@@ -8,9 +8,11 @@
 #include <shadelab/shading/shading.h>
 
 #include <glm/geometric.hpp>
+#include <glm/mat4x4.hpp>
 #include <gtest/gtest.h>
 
 #include <algorithm>
+#include <array>
 #include <cmath>
 #include <set>
 #include <tuple>
@@ -20,8 +22,13 @@ namespace {
 
 using render::BackendKind;
 
-#define SKIP_WITHOUT_GL_OPT_OUT() \
-  if (test::glTestsSkipped()) GTEST_SKIP() << "SHADELAB_SKIP_GL=1"
+class Images : public testing::TestWithParam<BackendKind> {
+ protected:
+  void SetUp() override {
+    if (GetParam() == BackendKind::Gl && test::glTestsSkipped()) GTEST_SKIP() << "SHADELAB_SKIP_GL=1";
+  }
+  test::Rendered render(const scene::Scene& s) const { return test::renderScene(s, GetParam()); }
+};
 
 scene::Object primitiveObject(const std::string& primitive, const std::string& material) {
   scene::Object o;
@@ -77,12 +84,11 @@ scene::Scene orthoSphere(int stacks, int slices, scene::Shading shading, int siz
   return s;
 }
 
-TEST(GlImages, PhongSphereMatchesTheFormulaOnTheExactSphere) {
-  SKIP_WITHOUT_GL_OPT_OUT();
+TEST_P(Images, PhongSphereMatchesTheFormulaOnTheExactSphere) {
   for (int model : {shading::MODEL_PHONG, shading::MODEL_BLINN_PHONG, shading::MODEL_LAMBERT}) {
     scene::Scene s = orthoSphere(256, 512, scene::Shading::Phong);
     s.materials["m"] = phongMaterial(model);
-    const test::Rendered r = test::renderScene(s);
+    const test::Rendered r = render(s);
     const scene::PreparedScene prepared = scene::prepareScene(s);
     const shading::SurfaceMaterial m = s.materials["m"].toSurface();
     int interior = 0, within = 0;
@@ -111,35 +117,63 @@ TEST(GlImages, PhongSphereMatchesTheFormulaOnTheExactSphere) {
   }
 }
 
-// Fraction of horizontally adjacent pixel pairs on the object that are exactly equal.
-double equalNeighbourFraction(const Image& img) {
-  int pairs = 0, equal = 0;
-  for (int y = 0; y < img.height(); ++y)
-    for (int x = 0; x + 1 < img.width(); ++x) {
-      if (img.at(x, y).w < 1.0f || img.at(x + 1, y).w < 1.0f) continue;
-      ++pairs;
-      if (img.rgb(x, y) == img.rgb(x + 1, y)) ++equal;
+// Every pixel more than a pixel inside a front triangle's projection has that triangle's one
+// colour under flat shading, and the triangles differ from each other; gouraud's do not.
+TEST_P(Images, FlatShadingIsConstantOverEachTriangle) {
+  scene::Scene s;
+  s.camera.position = {0.5f, 1.0f, 4.0f};
+  s.camera.fovY = 50.0f;
+  s.lights = {ambient(0.2f), directional({-1.0f, -0.5f, -0.8f})};
+  s.materials["m"] = phongMaterial(shading::MODEL_BLINN_PHONG);
+  scene::Object o = primitiveObject("uv-sphere", "m");
+  spec(o).stacks = 12;
+  spec(o).slices = 24;
+  s.objects = {o};
+  s.render.width = 192;
+  s.render.height = 144;
+  const scene::PreparedScene p = scene::prepareScene(s);
+  const geometry::Mesh& mesh = *p.items[0].mesh;
+  for (scene::Shading shading : {scene::Shading::Flat, scene::Shading::Gouraud}) {
+    s.render.shading = shading;
+    const Image img = render(s).linear;
+    int checkedTriangles = 0, constantTriangles = 0;
+    std::set<std::tuple<float, float, float>> colours;
+    for (std::size_t t = 0; t < mesh.triangleCount(); ++t) {
+      std::array<glm::vec2, 3> w{};
+      for (std::size_t k = 0; k < 3; ++k) {
+        const glm::vec4 c = p.clipFromWorld * glm::vec4(mesh.positions[mesh.indices[3 * t + k]], 1.0f);
+        w[k] = (glm::vec2(c) / c.w * 0.5f + 0.5f) * glm::vec2(192.0f, 144.0f);
+      }
+      const float area = (w[1].x - w[0].x) * (w[2].y - w[0].y) - (w[2].x - w[0].x) * (w[1].y - w[0].y);
+      if (area < 20.0f) continue;  // back-facing or tiny
+      std::set<std::tuple<float, float, float>> inside;
+      for (int row = 0; row < 144; ++row)
+        for (int x = 0; x < 192; ++x) {
+          const glm::vec2 q(float(x) + 0.5f, float(143 - row) + 0.5f);  // GL window coordinates, y up
+          bool deep = true;
+          for (std::size_t i = 0; i < 3; ++i) {
+            const glm::vec2 a = w[(i + 1) % 3], b = w[(i + 2) % 3];
+            deep &= ((b.x - a.x) * (q.y - a.y) - (b.y - a.y) * (q.x - a.x)) / glm::length(b - a) > 1.0f;
+          }
+          if (deep) inside.insert({img.at(x, row).x, img.at(x, row).y, img.at(x, row).z});
+        }
+      if (inside.empty()) continue;
+      ++checkedTriangles;
+      constantTriangles += inside.size() == 1 ? 1 : 0;
+      colours.insert(*inside.begin());
     }
-  return pairs ? double(equal) / pairs : 0.0;
+    EXPECT_GT(checkedTriangles, 30) << scene::toString(shading);
+    if (shading == scene::Shading::Flat) {
+      EXPECT_EQ(constantTriangles, checkedTriangles);
+      EXPECT_GT(colours.size(), 25u);  // and the triangles differ from each other
+    } else {
+      EXPECT_LT(constantTriangles, checkedTriangles / 4) << "gouraud varies within a triangle";
+    }
+  }
 }
 
-TEST(GlImages, FlatShadingIsConstantOverEachTriangle) {
-  SKIP_WITHOUT_GL_OPT_OUT();
-  const test::Rendered flat = test::renderScene(orthoSphere(8, 12, scene::Shading::Flat));
-  const test::Rendered gouraud = test::renderScene(orthoSphere(8, 12, scene::Shading::Gouraud));
-  // Triangles here are ~20 px wide: only pairs straddling an edge differ under flat shading.
-  EXPECT_GT(equalNeighbourFraction(flat.linear), 0.85);
-  EXPECT_LT(equalNeighbourFraction(gouraud.linear), 0.3);
-  std::set<std::tuple<float, float, float>> colours;
-  for (const glm::vec4& p : flat.linear.pixels())
-    if (p.w == 1.0f) colours.insert({p.x, p.y, p.z});
-  // At most one colour per triangle (2*12*(8-1) = 168 triangles, about half visible).
-  EXPECT_LE(colours.size(), 168u);
-  EXPECT_GT(colours.size(), 20u);
-}
 
-TEST(GlImages, SpotInTheMiddleOfATwoTrianglePlaneShowsOnlyUnderPhong) {
-  SKIP_WITHOUT_GL_OPT_OUT();
+TEST_P(Images, SpotInTheMiddleOfATwoTrianglePlaneShowsOnlyUnderPhong) {
   scene::Scene s;
   s.camera.position = {0.0f, 5.0f, 0.0f};
   s.camera.up = {0.0f, 0.0f, -1.0f};
@@ -168,16 +202,15 @@ TEST(GlImages, SpotInTheMiddleOfATwoTrianglePlaneShowsOnlyUnderPhong) {
     return hi - lo;
   };
   s.render.shading = scene::Shading::Gouraud;
-  const test::Rendered g = test::renderScene(s);
+  const test::Rendered g = render(s);
   s.render.shading = scene::Shading::Phong;
-  const test::Rendered p = test::renderScene(s);
+  const test::Rendered p = render(s);
   EXPECT_LT(spread(g.encoded), 1.0f / 255.0f);  // the cone misses every vertex: no spot
   EXPECT_GT(spread(p.encoded), 0.3f);
   EXPECT_GT(luminance(p.encoded.rgb(48, 48)), luminance(p.encoded.rgb(5, 48)) + 0.3f);
 }
 
-TEST(GlImages, GouraudLosesAHighlightInTheMiddleOfAFace) {
-  SKIP_WITHOUT_GL_OPT_OUT();
+TEST_P(Images, GouraudLosesAHighlightInTheMiddleOfAFace) {
   // 5 stacks x 8 slices, turned half a slice: the view and light direction +z hits the middle
   // of a face, far from every vertex.
   scene::Scene s = orthoSphere(5, 8, scene::Shading::Phong, 96);
@@ -190,9 +223,9 @@ TEST(GlImages, GouraudLosesAHighlightInTheMiddleOfAFace) {
     for (const glm::vec4& p : img.pixels()) m = std::max(m, p.x);
     return m;
   };
-  const float phong = peak(test::renderScene(s).linear);
+  const float phong = peak(render(s).linear);
   s.render.shading = scene::Shading::Gouraud;
-  const float gouraud = peak(test::renderScene(s).linear);
+  const float gouraud = peak(render(s).linear);
   EXPECT_GT(phong, 0.45f);  // specular 0.5 at the mirror direction
   EXPECT_LT(gouraud, 0.25f * phong);
 }
@@ -223,22 +256,20 @@ scene::Scene planeFacing(bool grazing, scene::Interpolation interpolation) {
   return s;
 }
 
-TEST(GlImages, ScreenAndPerspectiveInterpolationDifferOnlyWhenDepthVaries) {
-  SKIP_WITHOUT_GL_OPT_OUT();
-  const auto persp = test::renderScene(planeFacing(true, scene::Interpolation::Perspective));
-  const auto screen = test::renderScene(planeFacing(true, scene::Interpolation::Screen));
+TEST_P(Images, ScreenAndPerspectiveInterpolationDifferOnlyWhenDepthVaries) {
+  const auto persp = render(planeFacing(true, scene::Interpolation::Perspective));
+  const auto screen = render(planeFacing(true, scene::Interpolation::Screen));
   const test::ImageDiff grazing = test::compareImages(persp.encoded, screen.encoded, 2.0 / 255.0);
   // The affine error concentrates near the light's pool on the plane (~6% of the pixels).
   EXPECT_GT(grazing.maxAbs, 0.1);
   EXPECT_LT(grazing.fractionWithin, 0.97);
-  const auto facingP = test::renderScene(planeFacing(false, scene::Interpolation::Perspective));
-  const auto facingS = test::renderScene(planeFacing(false, scene::Interpolation::Screen));
+  const auto facingP = render(planeFacing(false, scene::Interpolation::Perspective));
+  const auto facingS = render(planeFacing(false, scene::Interpolation::Screen));
   const test::ImageDiff facing = test::compareImages(facingP.encoded, facingS.encoded, 1.0 / 255.0);
   EXPECT_EQ(facing.fractionWithin, 1.0);
 }
 
-TEST(GlImages, SixteenLightsEachContribute) {
-  SKIP_WITHOUT_GL_OPT_OUT();
+TEST_P(Images, SixteenLightsEachContribute) {
   scene::Scene s = orthoSphere(32, 64, scene::Shading::Phong, 64);
   s.lights.clear();
   for (int i = 0; i < 16; ++i) {
@@ -254,11 +285,11 @@ TEST(GlImages, SixteenLightsEachContribute) {
     for (const glm::vec4& p : img.pixels()) sum += p.x + p.y + p.z;
     return sum;
   };
-  const double all = total(test::renderScene(s).linear);
+  const double all = total(render(s).linear);
   for (int i = 0; i < 16; ++i) {
     scene::Scene without = s;
     without.lights.erase(without.lights.begin() + i);
-    EXPECT_LT(total(test::renderScene(without).linear), all * 0.995) << "light " << i;
+    EXPECT_LT(total(render(without).linear), all * 0.995) << "light " << i;
   }
 }
 
@@ -278,8 +309,7 @@ std::pair<int, int> topFaceEdgeWidths(const Image& img) {
   return {widths[1], widths[widths.size() - 2]};  // skip the partially covered end rows
 }
 
-TEST(GlImages, PerspectiveShrinksTheCubesFarFaceOrthographicDoesNot) {
-  SKIP_WITHOUT_GL_OPT_OUT();
+TEST_P(Images, PerspectiveShrinksTheCubesFarFaceOrthographicDoesNot) {
   scene::Scene s;
   s.camera.position = {0.0f, 2.5f, 3.0f};
   s.camera.fovY = 50.0f;
@@ -291,14 +321,17 @@ TEST(GlImages, PerspectiveShrinksTheCubesFarFaceOrthographicDoesNot) {
   s.objects = {cube};
   s.render.width = s.render.height = 160;
   s.render.shading = scene::Shading::Flat;
-  const auto [farP, nearP] = topFaceEdgeWidths(test::renderScene(s).linear);
+  const auto [farP, nearP] = topFaceEdgeWidths(render(s).linear);
   s.camera.projection = scene::Projection::Orthographic;
-  const auto [farO, nearO] = topFaceEdgeWidths(test::renderScene(s).linear);
+  const auto [farO, nearO] = topFaceEdgeWidths(render(s).linear);
   ASSERT_GT(nearP, 20);
   ASSERT_GT(nearO, 20);
   EXPECT_LT(farP, 0.9 * nearP);
   EXPECT_LE(std::abs(farO - nearO), 2);
 }
+
+INSTANTIATE_TEST_SUITE_P(BothBackends, Images, testing::Values(BackendKind::Gl, BackendKind::Cpu),
+                         [](const testing::TestParamInfo<BackendKind>& info) { return std::string(render::toString(info.param)); });
 
 }  // namespace
 }  // namespace shadelab
