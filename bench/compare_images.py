@@ -9,7 +9,7 @@ The matrix (bench/scenes/images/*.json and scenes/shadows.json, rendered as line
 - "flat": the 6 scenes x 9 models, perspective;
 - "msaa4", "screen", "scanline": the 6 scenes x 3 shading frequencies with 4 samples, with
   screen-space interpolation, with the scanline strategy;
-- "textured": textured.json and each --model FILE (a textured model, e.g. a glTF sample)
+- "textured": tests/data/golden/textured.json and each --model FILE (a textured model, e.g. a glTF sample)
   x 3 frequencies x 1 and 4 samples;
 - "shadowed": scenes/shadows.json (PCF, PCSS maps) and shadow_filters.json (hard map,
   exact rays) x 3 frequencies x 1 and 4 samples.
@@ -63,9 +63,9 @@ def cases(extra_models):
             base += ["--samples", "1"]
             out.append(("screen", f"{name}/{shading}/screen", base + ["--interpolation", "screen"]))
             out.append(("scanline", f"{name}/{shading}/scanline", base + ["--strategy", "scanline"]))
-    for scene in [os.path.join(SCENES, "textured.json")] + list(extra_models):
+    for scene in [os.path.join(ROOT, "tests", "data", "golden", "textured.json")] + list(extra_models):
         name = os.path.basename(scene)
-        size = [] if scene.endswith(".json") else ["--width", "240", "--height", "180"]
+        size = ["--width", "200", "--height", "150"] if scene.endswith(".json") else ["--width", "240", "--height", "180"]
         for shading in SHADINGS:
             for samples in ("1", "4"):
                 out.append(("textured", f"{name}/{shading}/x{samples}", [scene, "--shading", shading, "--samples", samples] + size))

@@ -1,6 +1,7 @@
 # Unit tests sit beside their code (src/shadelab/<layer>/*_test.cpp), one test binary per
 # layer; tests/cli drives the `shadelab` binary; tests/integration crosses layers and
-# backends. Labels: `cpu` (no OpenGL), `gl` (needs EGL; llvmpipe is enough), `cli`.
+# backends; tests/golden holds the CPU backend to its golden images (tests/data/golden,
+# scripts/update-goldens.sh). Labels: `cpu` (no OpenGL), `gl` (needs EGL; llvmpipe is enough), `cli`.
 # A GL test without a context fails; set SHADELAB_SKIP_GL=1 to opt out explicitly.
 
 # Support libraries by layer, so that layers below render test without linking it: helpers
@@ -61,6 +62,8 @@ endif()
 shadelab_test_binary(app_tests cpu GLOBS ${src}/app/*_test.cpp LIBS shadelab_app ${render_support})
 shadelab_test_binary(integration_tests gl GLOBS ${CMAKE_CURRENT_SOURCE_DIR}/integration/*_test.cpp
   LIBS shadelab_lab shadelab_import ${render_support} ${scenes})
+shadelab_test_binary(golden_tests cpu GLOBS ${CMAKE_CURRENT_SOURCE_DIR}/golden/*_test.cpp
+  LIBS shadelab_import shadelab_render_cpu)
 shadelab_test_binary(cli_tests cli GLOBS ${CMAKE_CURRENT_SOURCE_DIR}/cli/*_test.cpp LIBS shadelab_core)
 if(TARGET cli_tests)
   add_dependencies(cli_tests shadelab)
