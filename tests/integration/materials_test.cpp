@@ -1,11 +1,12 @@
-// Materials beyond Phong on real renders (both backends): the models match their formula on
-// the exact sphere, and anisotropy stretches and turns the highlight as its tangent says.
+// Materials beyond Phong on real renders, each test on both backends (the parameter): the
+// models' renders match their formulas written out in double precision from the papers
+// (tests/support/shading_reference.h, not brdf.glsl's code) on the exact sphere, anisotropy
+// stretches and turns the highlight as its tangent says, roughness widens and dims it.
 #include "support/render_support.h"
+#include "support/shading_reference.h"
 
 #include <shadelab/core/color.h>
 #include <shadelab/scene/prepared_scene.h>
-#include <shadelab/shading/energy.h>
-#include <shadelab/shading/frame.h>
 #include <shadelab/shading/shading.h>
 
 #include <glm/geometric.hpp>
@@ -14,6 +15,9 @@
 
 #include <algorithm>
 #include <cmath>
+#include <cstdio>
+#include <map>
+#include <string>
 
 namespace shadelab {
 namespace {
@@ -50,34 +54,71 @@ scene::Scene orthoSphere(const scene::Material& m, int size = 128) {
 
 // The pixel centre's orthographic ray hits the exact unit sphere at p (n = p); the exact
 // tangent runs around the y axis (geometry::uvSphere's convention: u grows with the angle
-// phi of (sin phi, 0, cos phi)).
+// phi of (sin phi, 0, cos phi)), turned about n by the material's anisotropy_rotation.
 struct ExactSphere {
   float fraction = 0.0f;  // of interior pixels within 2/255
   int interior = 0;
 };
 
+// test::ggxDirectionalAlbedo at n.v, interpolated linearly between 257 evenly spaced n.v
+// (integrated once per roughness: E_ss is smooth in n.v, the interpolation's error far below
+// the comparison's 2/255).
+double directionalAlbedo(double NoV, double roughness) {
+  static std::map<double, std::vector<double>> tables;
+  std::vector<double>& table = tables[roughness];
+  constexpr int kSteps = 256;
+  if (table.empty())
+    for (int i = 0; i <= kSteps; ++i) table.push_back(test::ggxDirectionalAlbedo(std::max(double(i) / kSteps, 1e-4), roughness));
+  const double x = std::clamp(NoV, 0.0, 1.0) * kSteps;
+  const int i = std::min(int(x), kSteps - 1);
+  return table[std::size_t(i)] + (table[std::size_t(i + 1)] - table[std::size_t(i)]) * (x - i);
+}
+
+// The material's f(l, v) (n.l), from shading_reference.h's double-precision formulas.
+glm::dvec3 referenceTimesCosine(const scene::Material& m, glm::dvec3 n, glm::dvec3 t, glm::dvec3 b, glm::dvec3 l,
+                                glm::dvec3 v) {
+  switch (m.model) {
+    case shading::MODEL_COOK_TORRANCE: {
+      const test::CookTorranceParameters ct{glm::dvec3(m.baseColor), m.metallic, m.roughness, m.reflectance, m.anisotropy};
+      // Filament's compensation 1 / E_ss(n.v) - 1, E_ss integrated here (the backends use a
+      // 32 x 32 table of it, shading/energy.h).
+      const double k = m.energyCompensation ? 1.0 / directionalAlbedo(glm::dot(n, v), m.roughness) - 1.0 : 0.0;
+      return test::cookTorranceTimesCosine(ct, n, t, b, l, v, k);
+    }
+    case shading::MODEL_WARD:
+      return test::wardTimesCosine(glm::dvec3(m.diffuse), glm::dvec3(m.specular), m.alphaX, m.alphaY, n, t, b, l, v);
+    case shading::MODEL_OREN_NAYAR: return test::orenNayarTimesCosine(glm::dvec3(m.diffuse), m.roughness, n, l, v);
+    default: ADD_FAILURE() << "no reference for model " << m.model; return glm::dvec3(0.0);
+  }
+}
+
 ExactSphere compareWithExactSphere(const scene::Scene& s, const Image& encoded) {
-  const scene::PreparedScene prepared = scene::prepareScene(s);
   const scene::Material& mat = s.materials.at("m");
   const int w = s.render.width, h = s.render.height;
+  const double rotation = glm::radians(double(mat.anisotropyRotation));
   int within = 0, interior = 0;
   for (int y = 0; y < h; ++y)
     for (int x = 0; x < w; ++x) {
-      const float wx = ((float(x) + 0.5f) / float(w) * 2.0f - 1.0f) * 1.25f;
-      const float wy = (1.0f - (float(y) + 0.5f) / float(h) * 2.0f) * 1.25f;
-      const float r2 = wx * wx + wy * wy;
-      if (r2 > 0.9f * 0.9f) continue;  // interior: away from the silhouette band
-      const glm::vec3 p(wx, wy, std::sqrt(1.0f - r2));
-      const glm::vec3 tangent = glm::normalize(glm::vec3(p.z, 0.0f, -p.x));
-      const float rot = glm::radians(mat.anisotropyRotation);
-      const shading::ShadingFrame f = shading::makeShadingFrame(p, tangent, 1.0f, std::cos(rot), std::sin(rot));
-      const glm::vec3 v(0.0f, 0.0f, 1.0f);
-      shading::SurfaceMaterial m = mat.toSurface();
-      if (mat.energyCompensation) m.energyCompensation = shading::ggxEnergyCompensation(glm::dot(p, v), m.roughness);
-      glm::vec3 c = mat.emissive;
-      for (const shading::PunctualLight& l : prepared.shadingLights)
-        c += shading::shadeLight(m, l, p, f.n, f.t, f.b, v, 1.0f);
-      const glm::vec3 expected = srgbEncode(toneMap(c, s.render.toneMap, s.render.exposure));
+      const double wx = ((x + 0.5) / w * 2.0 - 1.0) * 1.25;
+      const double wy = (1.0 - (y + 0.5) / h * 2.0) * 1.25;
+      const double r2 = wx * wx + wy * wy;
+      if (r2 > 0.9 * 0.9) continue;  // interior: away from the silhouette band
+      const glm::dvec3 n(wx, wy, std::sqrt(1.0 - r2));
+      const glm::dvec3 t0 = glm::normalize(glm::dvec3(n.z, 0.0, -n.x)), b0 = glm::cross(n, t0);
+      const glm::dvec3 t = t0 * std::cos(rotation) + b0 * std::sin(rotation);
+      const glm::dvec3 b = b0 * std::cos(rotation) - t0 * std::sin(rotation);
+      const glm::dvec3 v(0.0, 0.0, 1.0);
+      glm::dvec3 c(mat.emissive);
+      for (const scene::Light& light : s.lights) {
+        const glm::dvec3 radiance = glm::dvec3(light.color) * double(light.intensity);
+        if (light.type == shading::LIGHT_AMBIENT) {
+          // Ambient light reflects base_color for cook-torrance (glTF), the ambient colour else.
+          c += radiance * glm::dvec3(mat.model == shading::MODEL_COOK_TORRANCE ? mat.baseColor : mat.ambient);
+          continue;
+        }
+        c += radiance * referenceTimesCosine(mat, n, t, b, -glm::normalize(glm::dvec3(light.direction)), v);
+      }
+      const glm::vec3 expected = srgbEncode(toneMap(glm::vec3(c), s.render.toneMap, s.render.exposure));
       const glm::vec3 got = encoded.rgb(x, y);
       const float err = std::max({std::abs(got.x - expected.x), std::abs(got.y - expected.y), std::abs(got.z - expected.z)});
       ++interior;
@@ -95,8 +136,17 @@ scene::Material cookTorrance(float roughness, float metallic) {
   return m;
 }
 
-TEST(Materials, ModelsMatchTheirFormulaOnTheExactSphere) {
-  if (test::glTestsSkipped()) GTEST_SKIP() << "SHADELAB_SKIP_GL=1";
+class Materials : public testing::TestWithParam<BackendKind> {
+ protected:
+  void SetUp() override {
+    if (GetParam() == BackendKind::Gl && test::glTestsSkipped()) GTEST_SKIP() << "SHADELAB_SKIP_GL=1";
+  }
+};
+
+// Every reflection model with a double-precision reference: the render on the exact sphere
+// within 2/255 of it (after tone mapping and encoding) on 99% of the interior pixels; the
+// rest is where the tessellation's interpolated normals are least exact.
+TEST_P(Materials, ModelsMatchTheirReferenceFormulaOnTheExactSphere) {
   std::vector<std::pair<std::string, scene::Material>> cases;
   cases.push_back({"cook-torrance rough dielectric", cookTorrance(0.6f, 0.0f)});
   cases.push_back({"cook-torrance metal", cookTorrance(0.4f, 1.0f)});
@@ -119,13 +169,14 @@ TEST(Materials, ModelsMatchTheirFormulaOnTheExactSphere) {
   oren.diffuse = {0.7f, 0.6f, 0.5f};
   oren.roughness = 0.5f;
   cases.push_back({"oren-nayar", oren});
-  for (BackendKind backend : {BackendKind::Gl, BackendKind::Cpu})
-    for (const auto& [name, m] : cases) {
-      const scene::Scene s = orthoSphere(m);
-      const ExactSphere e = compareWithExactSphere(s, test::renderScene(s, backend).encoded);
-      ASSERT_GT(e.interior, 5000);
-      EXPECT_GE(e.fraction, 0.99) << name << " on " << render::toString(backend);
-    }
+  for (const auto& [name, m] : cases) {
+    const scene::Scene s = orthoSphere(m);
+    const ExactSphere e = compareWithExactSphere(s, test::renderScene(s, GetParam()).encoded);
+    ASSERT_GT(e.interior, 5000);
+    EXPECT_GE(e.fraction, 0.99) << name;
+    std::printf("[ measured ] %s on %s: %.2f%% of the interior within 2/255 of the reference\n", name.c_str(),
+                std::string(render::toString(GetParam())).c_str(), 100.0 * e.fraction);
+  }
 }
 
 // Second moments of the highlight: pixels within 85% of the peak luminance.
@@ -158,9 +209,9 @@ Moments highlightMoments(const Image& linear) {
   return m;
 }
 
-TEST(Materials, AnisotropyStretchesTheHighlightAcrossTheSmoothDirection) {
-  if (test::glTestsSkipped()) GTEST_SKIP() << "SHADELAB_SKIP_GL=1";
-  for (BackendKind backend : {BackendKind::Gl, BackendKind::Cpu}) {
+TEST_P(Materials, AnisotropyStretchesTheHighlightAcrossTheSmoothDirection) {
+  const BackendKind backend = GetParam();
+  {
     // Smaller roughness along the tangent (around the y axis: horizontal at the highlight)
     // than across it: the highlight stretches across the tangent, i.e. vertically.
     scene::Material m = cookTorrance(0.25f, 1.0f);
@@ -187,18 +238,17 @@ TEST(Materials, AnisotropyStretchesTheHighlightAcrossTheSmoothDirection) {
   }
 }
 
-TEST(Materials, RoughnessWidensAndDimsTheHighlight) {
-  if (test::glTestsSkipped()) GTEST_SKIP() << "SHADELAB_SKIP_GL=1";
+TEST_P(Materials, RoughnessWidensAndDimsTheHighlight) {
   // 129 px: one pixel centre lies exactly on the sphere's centre, where n = v = l and the
   // tessellated sphere has a vertex (u = 0 at +z on the equator).
-  auto render = [](float roughness) {
+  auto render = [this](float roughness) {
     scene::Scene s = orthoSphere(cookTorrance(roughness, 1.0f), 129);
     s.lights.resize(1);
     scene::Light head;
     head.type = shading::LIGHT_DIRECTIONAL;
     head.direction = {0.0f, 0.0f, -1.0f};
     s.lights.push_back(head);
-    return test::renderScene(s, BackendKind::Gl).linear;
+    return test::renderScene(s, GetParam()).linear;
   };
   const Image smooth = render(0.1f), rough = render(0.9f);
   auto peak = [](const Image& img) {
@@ -215,6 +265,9 @@ TEST(Materials, RoughnessWidensAndDimsTheHighlight) {
   }
   EXPECT_GT(highlightMoments(rough).xx, 20.0 * highlightMoments(smooth).xx);
 }
+
+INSTANTIATE_TEST_SUITE_P(BothBackends, Materials, testing::Values(BackendKind::Gl, BackendKind::Cpu),
+                         [](const testing::TestParamInfo<BackendKind>& info) { return std::string(render::toString(info.param)); });
 
 }  // namespace
 }  // namespace shadelab

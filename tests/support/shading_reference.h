@@ -1,9 +1,13 @@
 // What the shading tests write their expectations in: a tangent frame, directions by angle,
-// and glTF 2.0 Appendix B's GGX terms written out in double precision (a reference for
-// shaders/shading/brdf.glsl independent of its float code).
+// glTF 2.0 Appendix B's GGX terms and whole reflection models written out in double
+// precision from their papers (a reference for shaders/shading/brdf.glsl independent of its
+// float code).
 #pragma once
 
+#include <glm/geometric.hpp>
 #include <glm/vec3.hpp>
+
+#include <algorithm>
 
 #include <cmath>
 #include <numbers>
@@ -32,6 +36,91 @@ inline double ggxD(double NoH, double alpha) {
 inline double smithV(double NoL, double NoV, double alpha) {
   const double a2 = alpha * alpha;
   return 0.5 / (NoL * std::sqrt(NoV * NoV * (1.0 - a2) + a2) + NoV * std::sqrt(NoL * NoL * (1.0 - a2) + a2));
+}
+
+// glTF 2.0 Appendix B's metallic-roughness BRDF times n.l, with KHR_materials_anisotropy's
+// anisotropic GGX (alpha_t = mix(alpha, 1, anisotropy^2) along t, alpha_b = alpha, for
+// anisotropy >= 0) and the specular lobe scaled by 1 + F0 compensation (Filament's energy
+// compensation; 0: none). n, t, b orthonormal; l, v unit.
+struct CookTorranceParameters {
+  glm::dvec3 baseColor{0.8};
+  double metallic = 0.0, roughness = 0.5, reflectance = 0.5, anisotropy = 0.0;
+};
+inline glm::dvec3 cookTorranceTimesCosine(const CookTorranceParameters& m, glm::dvec3 n, glm::dvec3 t, glm::dvec3 b,
+                                          glm::dvec3 l, glm::dvec3 v, double compensation = 0.0) {
+  const double NoL = glm::dot(n, l), NoV = glm::dot(n, v);
+  if (NoL <= 0.0 || NoV <= 0.0) return glm::dvec3(0.0);
+  const glm::dvec3 h = glm::normalize(l + v);
+  const double alpha = m.roughness * m.roughness;
+  const glm::dvec3 f0 = glm::mix(glm::dvec3(0.16 * m.reflectance * m.reflectance), m.baseColor, m.metallic);
+  const glm::dvec3 F = f0 + (glm::dvec3(1.0) - f0) * std::pow(1.0 - std::clamp(glm::dot(v, h), 0.0, 1.0), 5.0);
+  const double at = alpha + (1.0 - alpha) * m.anisotropy * m.anisotropy, ab = alpha;
+  const double th = glm::dot(t, h) / at, bh = glm::dot(b, h) / ab, nh = glm::dot(n, h);
+  const double D = 1.0 / (kPi * at * ab * (th * th + bh * bh + nh * nh) * (th * th + bh * bh + nh * nh));
+  const auto lambda = [&](glm::dvec3 w) {
+    const double tw = at * glm::dot(t, w), bw = ab * glm::dot(b, w), nw = glm::dot(n, w);
+    return std::sqrt(tw * tw + bw * bw + nw * nw);
+  };
+  const double V = 0.5 / (NoL * lambda(v) + NoV * lambda(l));
+  const glm::dvec3 diffuse = (glm::dvec3(1.0) - F) * m.baseColor * (1.0 - m.metallic) / kPi;
+  const glm::dvec3 specular = F * D * V * (glm::dvec3(1.0) + f0 * compensation);
+  return (diffuse + specular) * NoL;
+}
+
+// The directional albedo E_ss(n.v) of the single-scattering GGX lobe (F = 1, isotropic):
+// the integral of D V (n.l) over the hemisphere of l, by the midpoint rule in the half
+// vector's polar angle (cosine-spaced) and azimuth, dl = 4 (v.h) dh.
+inline double ggxDirectionalAlbedo(double NoV, double roughness) {
+  const double alpha = roughness * roughness, a2 = alpha * alpha;
+  const glm::dvec3 v(std::sqrt(1.0 - NoV * NoV), 0.0, NoV);
+  constexpr int kTheta = 512, kPhi = 256;
+  double sum = 0.0;
+  for (int i = 0; i < kTheta; ++i) {
+    const double cosT = (i + 0.5) / kTheta, sinT = std::sqrt(1.0 - cosT * cosT);
+    for (int j = 0; j < kPhi; ++j) {
+      const double phi = 2.0 * kPi * (j + 0.5) / kPhi;
+      const glm::dvec3 h(sinT * std::cos(phi), sinT * std::sin(phi), cosT);
+      const double VoH = glm::dot(v, h);
+      if (VoH <= 0.0) continue;
+      const glm::dvec3 l = 2.0 * VoH * h - v;
+      if (l.z <= 0.0) continue;
+      // D(h) dh with dh = d(cos theta) d(phi), and dl = 4 (v.h) dh.
+      const double d = cosT * cosT * (a2 - 1.0) + 1.0;
+      sum += a2 / (kPi * d * d) * smithV(l.z, NoV, alpha) * l.z * 4.0 * VoH;
+    }
+  }
+  return sum * (1.0 / kTheta) * (2.0 * kPi / kPhi);
+}
+
+// Ward 1992, "Measuring and Modeling Anisotropic Reflection", eq. 5 times n.l:
+// rho_d/pi + rho_s exp(-tan^2(delta) (cos^2(phi)/ax^2 + sin^2(phi)/ay^2)) /
+// (4 pi ax ay sqrt(cos(theta_i) cos(theta_o))), delta the half vector's angle from n, phi its
+// azimuth from t.
+inline glm::dvec3 wardTimesCosine(glm::dvec3 diffuse, glm::dvec3 specular, double ax, double ay, glm::dvec3 n,
+                                  glm::dvec3 t, glm::dvec3 b, glm::dvec3 l, glm::dvec3 v) {
+  const double NoL = glm::dot(n, l), NoV = glm::dot(n, v);
+  if (NoL <= 0.0 || NoV <= 0.0) return glm::dvec3(0.0);
+  const glm::dvec3 h = glm::normalize(l + v);
+  const double cosDelta = glm::dot(n, h), tan2 = (1.0 - cosDelta * cosDelta) / (cosDelta * cosDelta);
+  const double phi = std::atan2(glm::dot(b, h), glm::dot(t, h));
+  const double e = tan2 * (std::cos(phi) * std::cos(phi) / (ax * ax) + std::sin(phi) * std::sin(phi) / (ay * ay));
+  return (diffuse / kPi + specular * (std::exp(-e) / (4.0 * kPi * ax * ay * std::sqrt(NoL * NoV)))) * NoL;
+}
+
+// Oren & Nayar 1994, "Generalization of Lambert's Reflectance Model", the qualitative model
+// (their eq. 30) times n.l, from the angles themselves: rho/pi (A + B max(0, cos(phi_i -
+// phi_o)) sin(alpha) tan(beta)), alpha = max(theta_i, theta_o), beta = min, sigma in radians.
+inline glm::dvec3 orenNayarTimesCosine(glm::dvec3 rho, double sigma, glm::dvec3 n, glm::dvec3 l, glm::dvec3 v) {
+  const double NoL = glm::dot(n, l), NoV = glm::dot(n, v);
+  if (NoL <= 0.0 || NoV <= 0.0) return glm::dvec3(0.0);
+  const double s2 = sigma * sigma;
+  const double A = 1.0 - 0.5 * s2 / (s2 + 0.33), B = 0.45 * s2 / (s2 + 0.09);
+  const double thetaI = std::acos(std::min(NoL, 1.0)), thetaO = std::acos(std::min(NoV, 1.0));
+  const glm::dvec3 li = l - n * NoL, vo = v - n * NoV;  // their projections on the tangent plane
+  const double lengths = glm::length(li) * glm::length(vo);
+  const double cosPhi = lengths > 1e-12 ? glm::dot(li, vo) / lengths : 0.0;
+  const double alpha = std::max(thetaI, thetaO), beta = std::min(thetaI, thetaO);
+  return rho / kPi * (A + B * std::max(0.0, cosPhi) * std::sin(alpha) * std::tan(beta)) * NoL;
 }
 
 }  // namespace shadelab::test
