@@ -1,5 +1,5 @@
-// The CPU reference rasterizer against the OpenGL backend on llvmpipe (issue 3's agreement
-// criterion): for every scene of the suite x shading frequency x reflection model x
+// The CPU backend against the OpenGL backend on llvmpipe (the cross-backend criterion,
+// docs/ARCHITECTURE.md): for every scene of the suite x shading frequency x reflection model x
 // interpolation (x MSAA where listed), the mean absolute difference of the encoded images is
 // at most 0.5/255 and at least 99.5% of the pixels are within 2/255. Differences are allowed
 // only where coverage rules differ (silhouettes) and float rounding flips a pixel.

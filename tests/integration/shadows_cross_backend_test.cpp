@@ -1,6 +1,6 @@
-// Shadows on the CPU backend against the OpenGL backend on llvmpipe (issue 5): the same maps
-// (rendered by each backend's own rasterizer) and the same images, by the criterion of issue
-// 3 (tests/integration/cross_backend_test.cpp): mean absolute difference of the encoded
+// Shadows on the CPU backend against the OpenGL backend on llvmpipe: the same maps (rendered
+// by each backend's own rasterizer) and the same images, by the cross-backend criterion
+// (tests/integration/cross_backend_test.cpp): mean absolute difference of the encoded
 // images <= 0.5/255, >= 99.5% of the pixels within 2/255. Small images and maps.
 #include "support/render_support.h"
 #include "support/scenes.h"

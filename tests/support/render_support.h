@@ -15,7 +15,7 @@
 
 namespace shadelab::test {
 
-// The cross-backend criterion (docs/ARCHITECTURE.md, issue 3): the mean absolute difference
+// The cross-backend criterion (docs/ARCHITECTURE.md): the mean absolute difference
 // of the encoded GL and CPU images at most 0.5/255, at least 99.5% of the pixels within 2/255.
 constexpr double kCrossBackendMeanTolerance = 0.5 / 255.0;
 constexpr double kCrossBackendPixelTolerance = 2.0 / 255.0;

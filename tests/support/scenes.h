@@ -1,5 +1,5 @@
 // Scenes, and the parts of scenes, that tests of several layers build: primitive objects,
-// lights, shadow settings, cameras, the shadow scenes of issue 5 and small textures, with the
+// lights, shadow settings, cameras, the shadow scenes (docs/shadows.md) and small textures, with the
 // analytic facts the tests check them against. Links the scene layer (shadelab_test_scenes).
 #pragma once
 

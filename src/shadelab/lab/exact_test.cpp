@@ -52,7 +52,7 @@ PrimitiveSpec primitive(const std::string& name) {
   return p;
 }
 
-// The test: a lambert sphere under a directional light equals the closed form
+// A lambert sphere under a directional light equals the closed form
 // diffuse * max(n.l, 0) at every pixel centre, n = (x, y, sqrt(1 - x^2 - y^2)).
 TEST(Exact, LambertSphereMatchesClosedFormAtEveryPixel) {
   const int size = 96;

@@ -105,7 +105,7 @@ TEST(Sweep, CellsAndKeys) {
   EXPECT_THROW(enumerateCells(bad), Error);
 }
 
-// The CI sweep: a complete report folder whose numbers behave as theory says.
+// A small sweep, as CI runs it: a complete report folder whose numbers behave as theory says.
 TEST(Sweep, TinySweepWritesEverythingAndBehavesAsTheorySays) {
   test::TempDir dir;
   const SweepConfig config = tinySweep();
