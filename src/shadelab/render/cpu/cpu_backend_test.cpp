@@ -447,10 +447,15 @@ TEST(CpuBackend, VectorSetupMakesTheScalarSetupsTriangles) {
       EXPECT_LE(maxDiff, 2e-5f) << what;
     }
   }
-  // Edges through pixel centres, where the top-left rule decides: a grid of squares with
-  // corners on pixel centres, split along alternating diagonals, 2 pixels (tiny triangles)
-  // and 10 pixels a side; every pixel of the grid written once.
-  for (float cell : {2.0f, 10.0f}) {
+}
+
+// Edges through pixel centres, where the top-left rule alone decides: grids of squares with
+// corners on pixel centres, split along alternating diagonals, of 2 pixels a side (tiny
+// triangles), 6 (small boxes: the per-pixel rows, or the AVX-512 rows), 10 and 20 (spans),
+// with 1 and 4 samples: every pixel of the grid written once (each sample once), by every
+// instruction set and the reference path, with both strategies.
+TEST(CpuBackend, EdgesThroughPixelCentresAreCoveredExactlyOnce) {
+  for (float cell : {2.0f, 6.0f, 10.0f, 20.0f}) {
     scene::PreparedScene grid = makeScene(64, 64, pixelCamera(64));
     grid.render.shading = Shading::Flat;
     grid.render.cull = scene::CullMode::None;
@@ -464,14 +469,30 @@ TEST(CpuBackend, VectorSetupMakesTheScalarSetupsTriangles) {
         else p.insert(p.end(), {a, b, d, b, c, d});
       }
     addMesh(grid, triangles(p), emissiveMaterial(glm::vec3(1.0f)));
-    const RenderResult vector = render(grid, RasterStrategy::Tiled, 1, true, CpuIsa::Avx512);
-    const RenderResult scalar = render(grid, RasterStrategy::Tiled, 1, true, CpuIsa::X86_64);
-    EXPECT_TRUE(identical(vector.writeCounts, scalar.writeCounts)) << cell;
     const int side = int(cell) * n;
-    EXPECT_EQ(vector.stats.fragmentInvocations, std::uint64_t(side * side)) << cell;
-    float most = 0.0f;
-    for (const glm::vec4& w : vector.writeCounts.pixels()) most = std::max(most, w.x);
-    EXPECT_EQ(most, 1.0f) << cell;
+    for (int samples : {1, 4}) {
+      grid.render.samples = samples;
+      for (CpuIsa isa : {CpuIsa::Scalar, CpuIsa::X86_64, CpuIsa::Avx2, CpuIsa::Avx512}) {
+        if (!cpuHas(isa)) continue;
+        for (RasterStrategy strategy : {RasterStrategy::Tiled, RasterStrategy::Scanline}) {
+          const RenderResult r = render(grid, strategy, 1, true, isa);
+          const std::string what = "cell " + std::to_string(int(cell)) + ", x" + std::to_string(samples) + ", " +
+                                   std::string(toString(isa)) + (strategy == RasterStrategy::Tiled ? " tiled" : " scanline");
+          float most = 0.0f;
+          for (const glm::vec4& w : r.writeCounts.pixels()) most = std::max(most, w.x);
+          EXPECT_EQ(most, 1.0f) << what;
+          if (samples == 1) {
+            EXPECT_EQ(r.stats.fragmentInvocations, std::uint64_t(side * side)) << what;
+            continue;
+          }
+          // Every sample of the pixels wholly inside the grid (window [2.5, 62.5]^2) covered.
+          int partial = 0;
+          for (int row = 2; row < 61; ++row)
+            for (int x = 3; x < 62; ++x) partial += r.image.at(x, row).w == 1.0f ? 0 : 1;
+          EXPECT_EQ(partial, 0) << what;
+        }
+      }
+    }
   }
 }
 
