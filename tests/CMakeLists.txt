@@ -1,7 +1,8 @@
 # Unit tests sit beside their code (src/shadelab/<layer>/*_test.cpp), one test binary per
 # layer; tests/cli drives the `shadelab` binary; tests/integration crosses layers and
 # backends; tests/golden holds the CPU backend to its golden images (tests/data/golden,
-# scripts/update-goldens.sh). Labels: `cpu` (no OpenGL), `gl` (needs EGL; llvmpipe is enough), `cli`.
+# scripts/update-goldens.sh). Labels: `cpu` (no OpenGL), `gl` (needs EGL, runs Mesa; llvmpipe
+# is enough; the viewer's and the command line's tests carry it besides `viewer` and `cli`).
 # A GL test without a context fails; set SHADELAB_SKIP_GL=1 to opt out explicitly.
 
 # Support libraries by layer, so that layers below render test without linking it: helpers
@@ -36,7 +37,7 @@ function(shadelab_test_binary name label)
   add_executable(${name} ${srcs})
   target_link_libraries(${name} PRIVATE ${ARG_LIBS} shadelab_test_support GTest::gtest_main
     shadelab_warnings)
-  gtest_discover_tests(${name} DISCOVERY_MODE PRE_TEST PROPERTIES LABELS ${label}
+  gtest_discover_tests(${name} DISCOVERY_MODE PRE_TEST PROPERTIES LABELS "${label}"
     DISCOVERY_TIMEOUT 60)
 endfunction()
 
@@ -54,7 +55,7 @@ shadelab_test_binary(render_gl_tests gl GLOBS ${src}/render/gl/*_test.cpp LIBS s
 shadelab_test_binary(render_tests gl GLOBS ${src}/render/*_test.cpp LIBS shadelab_render ${render_support} ${scenes})
 shadelab_test_binary(lab_tests cpu GLOBS ${src}/lab/*_test.cpp LIBS shadelab_lab ${render_support})
 if(SHADELAB_BUILD_VIEWER)
-  shadelab_test_binary(viewer_tests viewer GLOBS ${src}/viewer/*_test.cpp LIBS shadelab_viewer ${render_support})
+  shadelab_test_binary(viewer_tests "viewer;gl" GLOBS ${src}/viewer/*_test.cpp LIBS shadelab_viewer ${render_support})
   if(TARGET viewer_tests)
     add_dependencies(viewer_tests shadelab)
   endif()
@@ -64,11 +65,11 @@ shadelab_test_binary(integration_tests gl GLOBS ${CMAKE_CURRENT_SOURCE_DIR}/inte
   LIBS shadelab_lab shadelab_import ${render_support} ${scenes})
 shadelab_test_binary(golden_tests cpu GLOBS ${CMAKE_CURRENT_SOURCE_DIR}/golden/*_test.cpp
   LIBS shadelab_import shadelab_render_cpu)
-shadelab_test_binary(cli_tests cli GLOBS ${CMAKE_CURRENT_SOURCE_DIR}/cli/*_test.cpp LIBS shadelab_core)
+shadelab_test_binary(cli_tests "cli;gl" GLOBS ${CMAKE_CURRENT_SOURCE_DIR}/cli/*_test.cpp LIBS shadelab_core)
 if(TARGET cli_tests)
   add_dependencies(cli_tests shadelab)
 endif()
-shadelab_test_binary(report_tests cli GLOBS ${CMAKE_CURRENT_SOURCE_DIR}/report/*_test.cpp LIBS shadelab_lab)
+shadelab_test_binary(report_tests "cli;gl" GLOBS ${CMAKE_CURRENT_SOURCE_DIR}/report/*_test.cpp LIBS shadelab_lab)
 if(TARGET report_tests)
   add_dependencies(report_tests shadelab)
 endif()

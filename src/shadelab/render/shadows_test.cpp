@@ -390,7 +390,12 @@ TEST_P(Shadows, PcfAndPcssEdgesAreGradedHardEdgesAreNot) {
 
 // --- Maps, limits, errors -----------------------------------------------------------------
 
-TEST_P(Shadows, ShadowMapImagesHoldEachLayersDepths) {
+// The maps: a directional light's over a cube on a floor, and a point light 2 above the
+// cube's top. Directional: depths in (0, 1) where the floor and the cube are, the box's
+// margin clear (1). The point light's +y face sees nothing; its -y face sees the cube's top
+// (distance 2 at its centre) over exactly the texels whose centres' directions cross it, the
+// floor (distance 3 below) around it.
+TEST_P(Shadows, ShadowMapsHoldTheNearestSurfacesLightDepth) {
   scene::Scene s = cubeOnAFloorFromAbove(shadowSettings(ShadowFilter::Pcf, 128));
   scene::Light bulb;
   bulb.type = shading::LIGHT_POINT;
@@ -401,25 +406,30 @@ TEST_P(Shadows, ShadowMapImagesHoldEachLayersDepths) {
   ASSERT_EQ(maps.size(), 7u);
   EXPECT_EQ(maps[0].width(), 128);
   for (std::size_t i = 1; i < 7; ++i) EXPECT_EQ(maps[i].width(), 64);
-  auto range = [](const Image& img) {
-    float lo = 1e9f, hi = -1e9f;
-    for (const glm::vec4& p : img.pixels()) {
-      lo = std::min(lo, p.x);
-      hi = std::max(hi, p.x);
+  int clear = 0;
+  float nearest = 1.0f;
+  for (const glm::vec4& t : maps[0].pixels()) {
+    clear += t.x == 1.0f ? 1 : 0;
+    nearest = std::min(nearest, t.x);
+  }
+  EXPECT_GT(nearest, 0.0f);
+  EXPECT_GE(clear, 4 * 127);
+  EXPECT_LT(clear, 128 * 128 / 2);
+  for (int i = 0; i < 128; ++i) EXPECT_EQ(maps[0].at(i, 0).x, 1.0f);
+  for (const glm::vec4& t : maps[3].pixels()) EXPECT_EQ(t.x, 1.0f);  // +y: nothing above the light
+  const float far = scene::computeShadowSetup(scene::prepareScene(s)).lights[1].far;
+  const Image& down = maps[4];
+  int top = 0;
+  for (int y = 0; y < 64; ++y)
+    for (int x = 0; x < 64; ++x) {
+      // The direction through the texel centre, in face coordinates (-1, 1) of the -y face.
+      const float sx = (float(x) + 0.5f) / 32.0f - 1.0f, sy = (float(y) + 0.5f) / 32.0f - 1.0f;
+      const float d = down.at(x, y).x * far;
+      const bool onTop = std::abs(sx) < 0.25f && std::abs(sy) < 0.25f;
+      top += onTop ? 1 : 0;
+      EXPECT_NEAR(d, (onTop ? 2.0f : 3.0f) * std::sqrt(1.0f + sx * sx + sy * sy), 1e-4f) << x << " " << y;
     }
-    return std::make_pair(lo, hi);
-  };
-  // Directional: every depth in (0, 1]; the margin outside the floor is clear (1).
-  EXPECT_GT(range(maps[0]).first, 0.0f);
-  EXPECT_EQ(range(maps[0]).second, 1.0f);
-  // Point light above the floor: the +y face (layer 1 + 2) sees nothing, the -y face only floor and cube.
-  EXPECT_EQ(range(maps[3]).first, 1.0f);
-  EXPECT_LT(range(maps[4]).second, 1.0f);
-  // The cube's top (distance 2) is nearer than the floor below it (3): the -y face's centre.
-  const scene::PreparedScene p = scene::prepareScene(s);
-  const float far = scene::computeShadowSetup(p).lights[1].far;
-  EXPECT_NEAR(maps[4].at(32, 32).x, 2.0f / far, 2e-3f);
-  EXPECT_NEAR(maps[4].at(0, 0).x, glm::length(glm::vec3(3.0f, 3.0f, 3.0f)) / far, 0.1f);
+  EXPECT_EQ(top, 256);
 }
 
 INSTANTIATE_TEST_SUITE_P(BothBackends, Shadows, testing::Values(BackendKind::Gl, BackendKind::Cpu),

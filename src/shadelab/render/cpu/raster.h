@@ -39,8 +39,24 @@ struct TileBox {
   bool empty() const { return c0 > c1 || r0 > r1; }
 };
 
+// Calls rasterizeTriangle(SinkTag<Sink>{}, source, setupTriangle) for every triangle of
+// `chunk` binned to tile `tileIndex`, in submission order, Sink the sink of the chunk's step's
+// shading path: a rasterizer's loop over a bin, the path chosen once for it.
+template <class RasterizeTriangle>
+void forEachBinnedTriangle(const FrameContext& frame, const Chunk& chunk, std::size_t tileIndex,
+                           RasterizeTriangle&& rasterizeTriangle) {
+  const TriangleSource base{&frame, &chunk, &frame.steps[chunk.step], 0};
+  withSink(base.step->path, [&]<class Sink>(SinkTag<Sink> sink) {
+    TriangleSource source = base;
+    for (std::uint32_t k = chunk.binOffsets[tileIndex]; k < chunk.binOffsets[tileIndex + 1]; ++k) {
+      source.survivor = chunk.binTriangles[k];
+      rasterizeTriangle(sink, source, source.setup());
+    }
+  });
+}
+
 // The triangles of `chunk` binned to tile `tileIndex`, in submission order, through the
-// sink of their step's shading path, with frame.strategy's rasterizer.
+// sink of their step's shading path, with one strategy's rasterizer.
 void rasterizeBinTiled(const FrameContext& frame, const Chunk& chunk, std::size_t tileIndex, TileBuffer& tile);
 void rasterizeBinScanline(const FrameContext& frame, const Chunk& chunk, std::size_t tileIndex, TileBuffer& tile);
 

@@ -236,14 +236,10 @@ void rasterizeTriangle(const FrameContext& frame, const TriangleSource& source, 
 }  // namespace
 
 void rasterizeBinScanline(const FrameContext& frame, const Chunk& chunk, std::size_t tileIndex, TileBuffer& tile) {
-  const TriangleSource base{&frame, &chunk, &frame.steps[chunk.step], 0};
-  withSink(base.step->path, [&]<class Sink>(SinkTag<Sink>) {
-    TriangleSource source = base;
-    for (std::uint32_t k = chunk.binOffsets[tileIndex]; k < chunk.binOffsets[tileIndex + 1]; ++k) {
-      source.survivor = chunk.binTriangles[k];
-      rasterizeTriangle<Sink>(frame, source, source.setup(), tile);
-    }
-  });
+  forEachBinnedTriangle(frame, chunk, tileIndex,
+                        [&]<class Sink>(SinkTag<Sink>, const TriangleSource& source, const SetupTriangle& tri) {
+                          rasterizeTriangle<Sink>(frame, source, tri, tile);
+                        });
 }
 
 }  // namespace shadelab::render::cpu

@@ -17,7 +17,10 @@
 // variants does, by an ulp here and there (the agreement with GL is unaffected).
 // The AVX-512 table takes three kernels written by hand (avx512.h): the resolve's and the
 // lane colours' 64-byte stores, and gouraud's colours eight fragments a vector.
+// (GCC's pragma and simd attribute; clang, which the sanitizer builds use, has neither.)
+#if defined(__GNUC__) && !defined(__clang__)
 #pragma GCC optimize("no-trapping-math")
+#endif
 
 #include <array>
 #include <cmath>
@@ -27,7 +30,7 @@
 #include <immintrin.h>
 #endif
 
-#if defined(__x86_64__) && defined(__GLIBC__)
+#if defined(__x86_64__) && defined(__GLIBC__) && !defined(__clang__)
 extern "C" {
 __attribute__((simd("notinbranch"))) float powf(float, float) noexcept;
 __attribute__((simd("notinbranch"))) float expf(float) noexcept;

@@ -1,5 +1,5 @@
-// Shadows on the CPU backend (docs/shadows.md), what only it does: its maps against analytic
-// depths, determinism across strategies and threads, the exact filter's BVH across frames,
+// Shadows on the CPU backend (docs/shadows.md), what only it does: determinism across
+// strategies and threads, the exact filter's BVH across frames,
 // the shadow pass in the statistics, the limit on shadow-casting lights. The behaviour both
 // backends share: render/shadows_test.cpp; their agreement:
 // tests/integration/shadows_cross_backend_test.cpp.
@@ -47,53 +47,6 @@ Image render(const scene::Scene& s, const RenderOptions& o = cpuOptions()) {
 bool identical(const Image& a, const Image& b) {
   return a.width() == b.width() && a.height() == b.height() &&
          std::memcmp(a.pixels().data(), b.pixels().data(), a.pixels().size() * sizeof(glm::vec4)) == 0;
-}
-
-// The maps the CPU rasterizer renders: a point light 2 above a unit cube's top on a floor.
-// The -y face sees the cube's top (distance 2 at its centre) over exactly the texels whose
-// centres' directions cross it, the floor (distance >= 3) around it; the +y face nothing.
-TEST(CpuShadows, ShadowMapsHoldTheNearestSurfacesLightDepth) {
-  scene::Scene s = cubeOnAFloorFromAbove(shadowSettings(ShadowFilter::Pcf, 128));
-  scene::Light bulb;
-  bulb.type = shading::LIGHT_POINT;
-  bulb.position = {0.0f, 3.0f, 0.0f};
-  bulb.shadows = shadowSettings(ShadowFilter::Hard, 64);
-  s.lights.push_back(bulb);
-  const scene::PreparedScene p = scene::prepareScene(s);
-  CpuRenderer renderer;
-  const std::vector<Image> maps = renderer.shadowMapImages(p, cpuOptions());
-  ASSERT_EQ(maps.size(), 7u);
-  EXPECT_EQ(maps[0].width(), 128);
-  const scene::ShadowSetup setup = scene::computeShadowSetup(p);
-  const float far = setup.lights[1].far;
-  // Directional: depths in (0, 1) where the floor and the cube are; the box's margin clear.
-  int clear = 0;
-  float nearest = 1.0f;
-  for (const glm::vec4& t : maps[0].pixels()) {
-    clear += t.x == 1.0f ? 1 : 0;
-    nearest = std::min(nearest, t.x);
-  }
-  EXPECT_GT(nearest, 0.0f);
-  EXPECT_GE(clear, 4 * 127);
-  EXPECT_LT(clear, 128 * 128 / 2);
-  for (int i = 0; i < 128; ++i) EXPECT_EQ(maps[0].at(i, 0).x, 1.0f);
-  for (std::size_t i = 1; i < 7; ++i) EXPECT_EQ(maps[i].width(), 64);
-  for (const glm::vec4& t : maps[3].pixels()) EXPECT_EQ(t.x, 1.0f);  // +y: nothing above the light
-  const Image& down = maps[4];
-  int top = 0;
-  for (int y = 0; y < 64; ++y)
-    for (int x = 0; x < 64; ++x) {
-      // The direction through the texel centre, in face coordinates (-1, 1) of the -y face.
-      const float sx = (float(x) + 0.5f) / 32.0f - 1.0f, sy = (float(y) + 0.5f) / 32.0f - 1.0f;
-      const float d = down.at(x, y).x * far;
-      if (std::abs(sx) < 0.25f && std::abs(sy) < 0.25f) {
-        ++top;
-        EXPECT_NEAR(d, 2.0f * std::sqrt(1.0f + sx * sx + sy * sy), 1e-4f) << x << " " << y;
-      } else {
-        EXPECT_NEAR(d, 3.0f * std::sqrt(1.0f + sx * sx + sy * sy), 1e-4f) << x << " " << y;
-      }
-    }
-  EXPECT_EQ(top, 256);
 }
 
 // With every filter, shading and light kind at once (and an exact light), the image is the
