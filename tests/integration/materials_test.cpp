@@ -241,7 +241,7 @@ TEST_P(Materials, AnisotropyStretchesTheHighlightAcrossTheSmoothDirection) {
 TEST_P(Materials, RoughnessWidensAndDimsTheHighlight) {
   // 129 px: one pixel centre lies exactly on the sphere's centre, where n = v = l and the
   // tessellated sphere has a vertex (u = 0 at +z on the equator).
-  auto render = [this](float roughness) {
+  auto render = [](float roughness) {
     scene::Scene s = orthoSphere(cookTorrance(roughness, 1.0f), 129);
     s.lights.resize(1);
     scene::Light head;
