@@ -15,10 +15,14 @@ option(SHADELAB_BUILD_BENCHMARKS "Build the Google Benchmark programs" ON)
 option(SHADELAB_BUILD_VIEWER "Build the GLFW + Dear ImGui viewer" ON)
 option(SHADELAB_SANITIZE "Build with AddressSanitizer and UndefinedBehaviorSanitizer" OFF)
 option(SHADELAB_FUZZ "Build libFuzzer targets (clang only)" OFF)
+option(SHADELAB_WERROR "Treat compiler warnings as errors (CI builds with it on)" OFF)
 
 # Warnings live on an INTERFACE target every shadelab target links.
 add_library(shadelab_warnings INTERFACE)
 target_compile_options(shadelab_warnings INTERFACE -Wall -Wextra -Wpedantic)
+if(SHADELAB_WERROR)
+  target_compile_options(shadelab_warnings INTERFACE -Werror)
+endif()
 # GCC 12 reports -Wrestrict inside libstdc++'s std::string at -O2/-O3 for ordinary string
 # assignments and concatenations (GCC bug 105329, fixed in GCC 13): a false positive.
 if(CMAKE_CXX_COMPILER_ID STREQUAL "GNU" AND CMAKE_CXX_COMPILER_VERSION VERSION_LESS 13)
