@@ -14,6 +14,8 @@ packages=(
 if [[ "${1:-}" == "--test" ]]; then
   packages+=(xvfb xauth xdotool imagemagick clang-14 libclang-rt-14-dev chromium)
 fi
+# CI's checks of the house's habits (scripts/check-vectorization.sh, function-sizes.py).
+[[ "${1:-}" == "--test" ]] && packages+=(python3)
 
 missing=()
 for p in "${packages[@]}"; do
