@@ -93,23 +93,28 @@ TEST_P(Shadows, CubeShadowMatchesItsAnalyticProjectionAndTouchesTheCube) {
       }
     ASSERT_GT(shadowPixels, 4000u);
     EXPECT_GE(test::intersectionOverUnion(rendered, analytic, domain), filter == ShadowFilter::Exact ? 0.995 : 0.97);
+    // The lit pixels from the cube's +x edge along row k (alongRow), or from its +z edge down
+    // column k, to its shadow.
+    const auto gapPastEdge = [&](int k, bool alongRow) {
+      const auto past = [&](int i) {
+        return alongRow ? topDownFloorPoint(s, i, k).x > 0.5f : topDownFloorPoint(s, k, i).z > 0.5f;
+      };
+      const auto shadowed = [&](int i) { return rendered[std::size_t(alongRow ? k * n + i : i * n + k)]; };
+      int i = 0;
+      while (!past(i)) ++i;
+      int gap = 0;
+      while (i < n && !shadowed(i)) ++gap, ++i;
+      return gap;
+    };
     int edgesChecked = 0;
     for (int k = 0; k < n; ++k) {
       const glm::vec3 q = topDownFloorPoint(s, k, k);
       if (std::abs(q.z) < 0.5f - 2.0f * pixel) {  // row k crosses the +x edge
-        int x = 0;
-        while (topDownFloorPoint(s, x, k).x <= 0.5f) ++x;
-        int gap = 0;
-        while (x < n && !rendered[std::size_t(k * n + x)]) ++gap, ++x;
-        EXPECT_LE(gap, 1) << "row " << k;
+        EXPECT_LE(gapPastEdge(k, true), 1) << "row " << k;
         ++edgesChecked;
       }
-      if (std::abs(q.x) < 0.5f - 2.0f * pixel) {  // column k crosses the +z edge (downward in the image)
-        int y = 0;
-        while (topDownFloorPoint(s, k, y).z <= 0.5f) ++y;
-        int gap = 0;
-        while (y < n && !rendered[std::size_t(y * n + k)]) ++gap, ++y;
-        EXPECT_LE(gap, 1) << "column " << k;
+      if (std::abs(q.x) < 0.5f - 2.0f * pixel) {  // column k crosses the +z edge
+        EXPECT_LE(gapPastEdge(k, false), 1) << "column " << k;
         ++edgesChecked;
       }
     }
