@@ -187,23 +187,27 @@ void GouraudSink::span(const SpanRow& s) {
   // at a time; shorter ones (a dense mesh's) are cheaper one by one.
   constexpr int kBatchedSpanMinPixels = 32;
   float* depth = spanDepth(s);
-  glm::vec4* color = &m_tile.color[spanPixel(s)];
+  const int firstPixel = spanPixel(s);
+  glm::vec4* color = &m_tile.color[std::size_t(firstPixel)];
   std::int32_t dX[kLanes];
   std::uint16_t pixel[kLanes];
   float rgb[3][kLanes];
   for (int i0 = 0; i0 < s.count; i0 += kLanes) {
     const int lanes = std::min(kLanes, s.count - i0);
-    for (int j = 0; j < lanes; ++j) dX[j] = s.dX0 + (i0 + j) * kSubpixelOne;
+    // The pixels before the kernel call, not after: GCC keeps their 16-bit base across the
+    // call in a 16-bit stack slot and broadcasts it with a 32-bit load, which waits for the
+    // store to retire (no store forwarding from a narrower store).
+    for (int j = 0; j < lanes; ++j) {
+      dX[j] = s.dX0 + (i0 + j) * kSubpixelOne;
+      pixel[j] = std::uint16_t(firstPixel + i0 + j);
+    }
     m_frame.kernels->interpolateRow(m_planes, dX, s.dY, lanes, &rgb[0][0]);
     float* runDepth = depth + i0;
     int failed = 0;  // none, the common case
     if (lanes >= kBatchedSpanMinPixels)
       for (int j = 0; j < lanes; ++j) failed += s.z[i0 + j] < runDepth[j] ? 0 : 1;
     if (lanes >= kBatchedSpanMinPixels && failed == 0) {
-      for (int j = 0; j < lanes; ++j) {
-        runDepth[j] = s.z[i0 + j];
-        pixel[j] = std::uint16_t(spanPixel(s) + i0 + j);
-      }
+      for (int j = 0; j < lanes; ++j) runDepth[j] = s.z[i0 + j];
       m_frame.kernels->storeLaneColors(rgb, pixel, lanes, m_tile.color.data());
       m_tile.fragments += std::uint64_t(lanes);
       continue;
