@@ -15,9 +15,9 @@ option(SHADELAB_BUILD_BENCHMARKS "Build the Google Benchmark programs" ON)
 option(SHADELAB_BUILD_VIEWER "Build the GLFW + Dear ImGui viewer" ON)
 option(SHADELAB_SANITIZE "Build with AddressSanitizer and UndefinedBehaviorSanitizer" OFF)
 option(SHADELAB_FUZZ "Build libFuzzer targets (clang only)" OFF)
-option(SHADELAB_WERROR "Treat compiler warnings as errors (CI builds with it on)" OFF)
 
 # Warnings live on an INTERFACE target every shadelab target links.
+option(SHADELAB_WERROR "Treat compiler warnings as errors (CI builds with it on)" OFF)
 add_library(shadelab_warnings INTERFACE)
 target_compile_options(shadelab_warnings INTERFACE -Wall -Wextra -Wpedantic)
 if(SHADELAB_WERROR)
