@@ -25,8 +25,12 @@ endif()
 option(SHADELAB_BUILD_PYTHON "Build the Python module (pybind11, Debian's python3)" ${python_default})
 
 # Warnings live on an INTERFACE target every shadelab target links.
+option(SHADELAB_WERROR "Treat compiler warnings as errors (CI builds with it on)" OFF)
 add_library(shadelab_warnings INTERFACE)
 target_compile_options(shadelab_warnings INTERFACE -Wall -Wextra -Wpedantic)
+if(SHADELAB_WERROR)
+  target_compile_options(shadelab_warnings INTERFACE -Werror)
+endif()
 # GCC 12 reports -Wrestrict inside libstdc++'s std::string at -O2/-O3 for ordinary string
 # assignments and concatenations (GCC bug 105329, fixed in GCC 13): a false positive.
 if(CMAKE_CXX_COMPILER_ID STREQUAL "GNU" AND CMAKE_CXX_COMPILER_VERSION VERSION_LESS 13)

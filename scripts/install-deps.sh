@@ -17,6 +17,8 @@ if [[ "${1:-}" == "--test" ]]; then
   # The Python example's plot; the Debian package's dependencies (dpkg-shlibdeps, file).
   packages+=(python3-matplotlib dpkg-dev file)
 fi
+# CI's checks of the house's habits (scripts/check-vectorization.sh, function-sizes.py).
+[[ "${1:-}" == "--test" ]] && packages+=(python3)
 
 missing=()
 for p in "${packages[@]}"; do

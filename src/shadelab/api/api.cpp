@@ -11,6 +11,7 @@
 #include <shadelab/lab/exact.h>
 #include <shadelab/lab/metrics.h>
 #include <shadelab/render/backend.h>
+#include <shadelab/render/renderer.h>
 #include <shadelab/render/output_image.h>
 #include <shadelab/scene/default_scene.h>
 #include <shadelab/scene/scene_json.h>

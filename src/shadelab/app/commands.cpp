@@ -10,6 +10,7 @@
 #include <shadelab/import/model_library.h>
 #include <shadelab/lab/exact.h>
 #include <shadelab/render/backend.h>
+#include <shadelab/render/renderer.h>
 #include <shadelab/render/gl/context_egl.h>
 #include <shadelab/render/output_image.h>
 #include <shadelab/scene/default_scene.h>
@@ -41,6 +42,7 @@ struct BackendFlags {
   std::string backend = "gl";
   int threads = 0;
   std::string strategy = "tiled";
+  std::string isa = "auto";
   std::string eglPlatform = "auto";
 
   void add(CLI::App& cmd) {
@@ -52,6 +54,11 @@ struct BackendFlags {
     cmd.add_option("--strategy", strategy, "CPU backend rasterization: tiled (edge functions) or scanline (the thesis's DDA)")
         ->check(choice({"tiled", "scanline"}))
         ->capture_default_str();
+    cmd.add_option("--isa", isa,
+                   "CPU backend instruction set: auto (the widest this CPU has), x86-64, avx2, avx512, or scalar "
+                   "(the reference path: plain per-pixel code on one thread)")
+        ->check(CLI::IsMember({"auto", "scalar", "x86-64", "avx2", "avx512"}))
+        ->capture_default_str();
     cmd.add_option("--egl-platform", eglPlatform, "EGL platform: auto, device (GPU) or surfaceless (Mesa)")
         ->check(choice({"auto", "device", "surfaceless"}))
         ->capture_default_str();
@@ -61,6 +68,7 @@ struct BackendFlags {
     o.backend = *render::parseBackend(backend);
     o.threads = threads;
     o.strategy = strategy == "scanline" ? render::RasterStrategy::Scanline : render::RasterStrategy::Tiled;
+    o.isa = *render::parseCpuIsa(isa);
     o.eglPlatform = eglPlatform;
     return o;
   }

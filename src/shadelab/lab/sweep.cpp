@@ -2,6 +2,8 @@
 
 #include <shadelab/core/error.h>
 #include <shadelab/core/image_io.h>
+#include <shadelab/lab/exact.h>
+#include <shadelab/render/renderer.h>
 #include <shadelab/lab/normal_sweep.h>
 #include <shadelab/lab/shadow_sweep.h>
 #include <shadelab/lab/sweep_plan.h>

@@ -6,6 +6,7 @@
 
 #include <shadelab/lab/sweep.h>
 #include <shadelab/render/backend.h>
+#include <shadelab/render/renderer.h>
 #include <shadelab/scene/prepared_scene.h>
 
 #include <filesystem>

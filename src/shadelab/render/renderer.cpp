@@ -1,4 +1,4 @@
-#include <shadelab/render/backend.h>
+#include <shadelab/render/renderer.h>
 
 #include <shadelab/core/error.h>
 #include <shadelab/render/cpu/cpu_backend.h>
@@ -9,14 +9,6 @@
 #include <ctime>
 
 namespace shadelab::render {
-
-std::optional<BackendKind> parseBackend(std::string_view name) {
-  if (name == "gl") return BackendKind::Gl;
-  if (name == "cpu") return BackendKind::Cpu;
-  return std::nullopt;
-}
-
-std::string_view toString(BackendKind kind) { return kind == BackendKind::Gl ? "gl" : "cpu"; }
 
 Renderer::Renderer() = default;
 
@@ -50,10 +42,7 @@ std::string outputName(const scene::PreparedScene& scene, const RenderOptions& o
 
 RenderResult Renderer::render(const scene::PreparedScene& scene, const RenderOptions& options) {
   checkOptions(options);
-  if (scene.render.shading == scene::Shading::Exact)
-    throw Error("shading 'exact' (the ray-cast ground truth) is rendered by the lab (lab::renderExact: `shadelab render` "
-                "and `shadelab compare`), not by a rasterizing backend",
-                ErrorKind::Usage);
+  requireRasterShading(scene);
   const auto cpuNow = [] {
     timespec t{};
     clock_gettime(CLOCK_PROCESS_CPUTIME_ID, &t);

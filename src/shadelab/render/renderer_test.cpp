@@ -3,6 +3,7 @@
 #include "support/render_support.h"
 
 #include <shadelab/render/backend.h>
+#include <shadelab/render/renderer.h>
 #include <shadelab/scene/default_scene.h>
 #include <shadelab/scene/prepared_scene.h>
 

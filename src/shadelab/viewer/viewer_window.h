@@ -4,6 +4,7 @@
 
 #include <shadelab/geometry/mesh.h>
 #include <shadelab/render/backend.h>
+#include <shadelab/render/renderer.h>
 #include <shadelab/scene/prepared_scene.h>
 #include <shadelab/viewer/frame_targets.h>
 #include <shadelab/viewer/layout.h>

@@ -1,10 +1,21 @@
-// The CPU backend's internal stages and the data a frame passes between them: vertex stage
-// (vertices.cpp), clipping + triangle setup + binning (setup.cpp), the two rasterization
-// strategies over one tile (raster_tiled.cpp, raster_scanline.cpp), the fragment stage they
-// share (fragment.h, fragment.cpp) and the batched lighting kernel (shade_kernel.h). The
-// shadow pass runs the same stages once per map layer (FrameContext::depthLight), before the
-// frame; shadow_lookup.cpp feeds the maps' (or shadow rays') visibility to the kernel.
-// Internal: only src/shadelab/render/cpu includes it.
+// The CPU backend's stages and the data a frame passes between them. Each stage is named
+// after the GL stage file it stands for (docs/ARCHITECTURE.md, "The CPU backend"):
+// - vertex stage (vertex_stage.cpp, shaders/gl/scene.vert): window positions of every
+//   vertex; after setup, what scene.vert outputs for the vertices that surviving triangles
+//   use (StepShading::vertexOutput);
+// - primitive setup (primitive_setup.cpp, GL's fixed function): near-plane clipping,
+//   culling, triangle setup, binning into tiles;
+// - triangle stage (triangle_stage.cpp, shaders/gl/flat.geom): flat's colour per triangle;
+// - rasterizers (raster_tiled.cpp, raster_scanline.cpp): coverage and the depth test over
+//   one tile, handing covered spans or fragment lists to the step's fragment sink;
+// - fragment stage (fragment_stage.h, shaders/gl/scene.frag and shadow_depth.frag): one sink
+//   per shading path, lighting through the batched kernels (shade_kernel.h);
+// - resolve (cpu_backend.cpp): the tile's samples into the image.
+// Which code of each stage a draw step runs is its ShadingPath, chosen once per step
+// (chooseShadingPath), as the GL backend composes one program per step. The shadow pass runs
+// the same stages once per map layer (FrameContext::depthLight, ShadingPath::ShadowDepth),
+// before the frame; shadow_lookup.cpp feeds the maps' (or shadow rays') visibility to the
+// kernel. Internal: only src/shadelab/render/cpu includes it.
 //
 // Memory: a frame owns the output image; per worker thread a tile of sample buffers and, for
 // one sample, a second tile's depths and colours being resolved while the next is drawn;
@@ -20,11 +31,12 @@
 
 #include <shadelab/core/memory.h>
 #include <shadelab/render/backend.h>
-#include <shadelab/render/cpu/sample_pattern.h>
+#include <shadelab/render/sample_pattern.h>
 #include <shadelab/render/cpu/shade_kernel.h>
 #include <shadelab/render/draw_order.h>
 #include <shadelab/scene/prepared_scene.h>
 #include <shadelab/scene/shadow_setup.h>
+#include <shadelab/shading/shadow.h>
 
 #include <glm/mat4x4.hpp>
 #include <glm/vec2.hpp>
@@ -41,33 +53,6 @@
 
 #if defined(__SSE2__)
 #include <immintrin.h>
-#endif
-
-// Hand-written AVX-512 paths (the vertex stage's transform, the tiled rasterizer's vector
-// rows): compiled for AVX-512 whatever the build's baseline, and run only where
-// FrameContext::avx512 says the CPU has it. Never contracted into FMAs (GCC contracts
-// intrinsics too), so that they round as the scalar code they stand in for, bit for bit:
-// functions take SHADELAB_AVX512_EXACT among their attributes and open their body with
-// SHADELAB_AVX512_EXACT_BODY (clang's contraction is a pragma); their definitions sit between
-// SHADELAB_AVX512_BEGIN and SHADELAB_AVX512_END.
-#if defined(__x86_64__) && defined(__GNUC__)
-#define SHADELAB_AVX512_PATHS 1
-#if defined(__clang__)
-#define SHADELAB_AVX512_EXACT target("avx512f,avx512vl,avx512bw,avx512dq"), min_vector_width(512)
-#define SHADELAB_AVX512_EXACT_BODY _Pragma("clang fp contract(off)")
-#define SHADELAB_AVX512_BEGIN
-#define SHADELAB_AVX512_END
-#else
-#define SHADELAB_AVX512_EXACT target("avx512f,avx512vl,avx512bw,avx512dq"), optimize("fp-contract=off")
-#define SHADELAB_AVX512_EXACT_BODY
-// GCC 12's AVX-512 headers give the unmasked builtins an undefined vector as their unused
-// source, which these warnings report at every use.
-#define SHADELAB_AVX512_BEGIN                                   \
-  _Pragma("GCC diagnostic push")                                \
-  _Pragma("GCC diagnostic ignored \"-Wuninitialized\"")         \
-  _Pragma("GCC diagnostic ignored \"-Wmaybe-uninitialized\"")
-#define SHADELAB_AVX512_END _Pragma("GCC diagnostic pop")
-#endif
 #endif
 
 namespace shadelab::render::cpu {
@@ -111,6 +96,12 @@ struct WindowVertex {
 };
 inline constexpr std::int32_t kOutsideWindow = INT32_MIN;
 
+// The viewport transform as llvmpipe applies it (ndc * scale + translate, scale = translate)
+// and the far edges of the guard band.
+struct Viewport {
+  float sx, sy, maxX, maxY;
+};
+
 // A triangle ready to rasterize: counter-clockwise in window coordinates (back faces kept
 // with `cull: none` have two vertices swapped; their normals are not flipped).
 // Edge i is the one opposite vertex i, from v[i+1] to v[i+2]; its edge function
@@ -140,7 +131,20 @@ struct SetupTriangle {
 static_assert(sizeof(SetupTriangle) == 96, "a survivor's setup triangle is 96 bytes (the memory note above)");
 static_assert(std::is_trivially_default_constructible_v<SetupTriangle>);
 
-// Per draw step: what the step draws and the constants of the lighting sum.
+// What a step's vertex stage stores for the vertices that surviving triangles use, of what
+// scene.vert outputs: gouraud's lit colours, or the world position, normal and tangent (the
+// triangle stage's input for flat, the fragments' for untextured phong); None where the
+// fragment stage recomputes what it needs per triangle (textured phong, the shadow pass).
+enum class VertexOutput : std::uint8_t { None, Colors, Attributes };
+
+// The code a draw step runs in the fragment stage (fragment_stage.h), as GlRenderer::program
+// picks a program for it: the shading frequency's, the textured one for a step with textures
+// (any frequency: flat and gouraud modulate their lit colour by the base colour texel), or the
+// shadow pass's depth writes.
+enum class ShadingPath : std::uint8_t { Flat, Gouraud, Phong, Textured, ShadowDepth };
+
+// Per draw step: what the step draws, the constants of the lighting sum, and the decisions
+// every stage reads, made once per step (chooseShadingPath).
 struct StepShading {
   std::size_t item = 0;
   std::size_t vertexBase = 0;  // the item's first vertex in FrameContext::window
@@ -151,6 +155,11 @@ struct StepShading {
   // The item's material textures (null: none, or all slots empty); the main pass samples them
   // per pixel (textured.cpp), the shadow pass ignores them.
   const scene::MaterialTextures* textures = nullptr;
+  ShadingPath path = ShadingPath::Phong;
+  VertexOutput vertexOutput = VertexOutput::None;
+  bool flatColors = false;     // the triangle stage lights each surviving triangle (flat)
+  bool deferDepth = false;     // blended, or a mask cut-out: the fragment stage writes depth
+  bool replacesColor = false;  // one sample, opaque, no write counts: a fragment overwrites its pixel
 };
 
 // A triangle made by clipping: its vertices' varyings (gouraud colour included), in its setup
@@ -161,16 +170,15 @@ struct ClippedTriangle {
 };
 
 // A buffer written before it is read: not zero-filled when it grows, and a large one on huge
-// pages (core/memory.h: a new 2M-triangle mesh's first frame spent 2.6 ms per MB of the
-// per-vertex arrays in page faults).
+// pages (core/memory.h): a new large mesh's first frame would otherwise spend most of its
+// time faulting in the per-vertex arrays 4 KiB at a time.
 template <class T>
 using LargeArray = std::vector<T, DefaultInitAllocator<T>>;
 
 // A setup chunk: up to kChunkTriangles consecutive triangles of one step. `survivors` are the
 // triangles that may cover a sample, in submission order: the mesh's triangle index, or
 // kClippedBit | index into `clipped`; `setups` their setup triangles, made once for every
-// tile that a survivor is binned to (rebuilding one per tile from its vertices cost a tenth
-// of a 200k-triangle frame). They lie in the setup arena of the thread that built the chunk
+// tile that a survivor is binned to (not rebuilt per tile from its vertices). They lie in the setup arena of the thread that built the chunk
 // (FrameContext::setupArenas, from setupOffset); `setups` points there once the setup stage
 // is done. `bins` lists, per tile, indices into `survivors`.
 inline constexpr std::uint32_t kClippedBit = 0x80000000u;
@@ -192,9 +200,8 @@ class ExactShadows;
 
 // The setup triangles of the chunks one thread built, one chunk's after another's: densely,
 // so that a large arena is on huge pages without committing memory that no survivor uses
-// (a block per chunk, 0.8 MB, faulted 4 KiB at a time: most of a new 2M mesh's first frame).
-// A cache line of its own: the threads' vectors grow at once, and sharing a line made two
-// threads 12-20% slower.
+// (not a block per chunk, which would be faulted 4 KiB at a time). A cache line of its own:
+// the threads' vectors grow at once, and must not share a line (false sharing).
 struct alignas(64) SetupArena {
   LargeArray<SetupTriangle> triangles;
 };
@@ -224,15 +231,17 @@ struct FrameContext {
   bool perspective = true;  // interpolation
   RasterStrategy strategy = RasterStrategy::Tiled;
   bool countWrites = false;
-  bool avx512 = false;  // the kernels run AVX-512 (shadeKernelIsa): so do the vertex stage and the vector rows
+  CpuIsa isa = CpuIsa::X86_64;            // every stage's instruction set (isa.h; never Auto)
+  const ShadeKernels* kernels = nullptr;  // shadeKernels(isa)
   ShadeFrameConstants view{};
   glm::mat4 clipFromWorld{1.0f};    // the camera's, or a shadow layer's
   glm::vec4 clearColor{0.0f};       // the background (alpha 0); shadow pass: depth 1
   const FrameShadows* shadows = nullptr;  // main pass with shadows: visibility per light
-  // Shadow pass: fragments store shading::shadowDepth(*depthLight, world position), the
-  // position perspective-correct, straight into the map layer (TileBuffer::texels); one
-  // sample, no culling, no lighting.
-  const shading::ShadowLight* depthLight = nullptr;
+  // The shadow pass (ShadingPath::ShadowDepth for every step): fragments store
+  // shading::shadowDepth(*depthLight, world position), the position perspective-correct,
+  // straight into the map layer (TileBuffer::texels); one sample, no culling, no lighting.
+  bool shadowPass = false;
+  const shading::ShadowLight* depthLight = nullptr;  // per layer
   std::vector<StepShading> steps;           // render::drawOrder's steps
   std::vector<std::size_t> itemVertexBase;  // per item: first vertex in `window` (SIZE_MAX: not drawn)
   std::vector<std::size_t> itemStep;        // per drawn item: its first step
@@ -254,37 +263,54 @@ Varyings vertexVaryings(const FrameContext& frame, const StepShading& step, std:
 // clipFromWorld * worldFromObject * p, as scene.vert.
 glm::vec4 vertexClip(const FrameContext& frame, const StepShading& step, std::uint32_t vertex);
 
-// Shadows where the lighting is (docs/shadows.md): for lanes [0, count) of `lanes` (p and n
-// in its values), visibility[k] of every light k of frame.shadows->setup.lights, from its
-// map (shading::ShadowSampler::shadowVisibility) or its shadow ray (filter exact). ng is n
-// (flat: the face normal; gouraud: the vertex normal) or with `phong` the triangle's face
-// normal in geometricNormal (zero: n), turned to n's side. Lanes from count on copy lane
-// count - 1. Points outside a spot's cone get 1 (their light is 0 there anyway).
+// Shadows where the lighting is (docs/shadows.md): visibility[k] of every light k of
+// frame.shadows->setup.lights at p, from its map (shading::ShadowSampler::shadowVisibility)
+// or its shadow ray (filter exact), ng the unit geometric normal on the shading normal's
+// side (flat: the face normal; gouraud: the vertex normal; phong: phongShadowNormal). Points
+// outside a spot's cone get 1 (their light is 0 there anyway).
+void shadowVisibility(const FrameContext& frame, shading::ShadowSampler& sampler, glm::vec3 p, glm::vec3 ng,
+                      float* visibility);
+// Phong's geometric normal for the lookup: the triangle's face normal (faceNormal,
+// fragment_stage.h) turned to the side of the interpolated normal n.
+glm::vec3 phongShadowNormal(glm::vec3 n, glm::vec3 faceNormal);
+// shadowVisibility for lanes [0, count) of `lanes` (p and n in its values) into its
+// visibility rows; ng is n or, with `phong`, phongShadowNormal of n and the lane's
+// geometricNormal. Lanes from count on copy lane count - 1.
 void shadowLanes(const FrameContext& frame, ShadeLanes& lanes, int count, bool phong);
 
 // Gouraud: the colours of `count` (<= kLanes) vertices of a step, lit together.
 void lightVertices(const FrameContext& frame, const StepShading& step, const std::uint32_t* vertices, int count,
                    glm::vec3* colors);
 
-// What the vertex pass after setup computes for the vertices that surviving triangles use:
-// gouraud's colours (every step: textured ones too), the values of flat (for its per-triangle
-// lighting, every step) and of untextured phong. Textured phong and the shadow pass recompute
-// vertexVaryings per triangle.
-enum class UsedVertexData { None, Colors, Values };
-inline UsedVertexData usedVertexData(const FrameContext& frame, const StepShading& step) {
-  if (frame.depthLight) return UsedVertexData::None;
-  if (frame.shading == scene::Shading::Gouraud) return UsedVertexData::Colors;
-  if (frame.shading == scene::Shading::Flat || (frame.shading == scene::Shading::Phong && !step.textures))
-    return UsedVertexData::Values;
-  return UsedVertexData::None;
-}
+// The shading path of a step and what follows from it (StepShading's last members), from the
+// frame's shading frequency, pass and sample count and the step's blending and textures.
+void chooseShadingPath(const FrameContext& frame, StepShading& step);
 
-// Stages, in order.
+// The stages, in order (CpuRenderer runs them; the rasterizers and the fragment stage per
+// tile, raster.h).
 void runVertexStage(FrameContext& frame);
-// Fills chunks (survivors and bins), marking the vertices that need usedVertexData; then
-// computes it (shadeUsedVertices) and, for flat, the survivors' colours.
+// Fills the chunks (survivors and bins), marking the vertices whose output a step's
+// vertexOutput names; then runs the vertex stage's second half (shadeUsedVertices) and the
+// triangle stage (runTriangleStage).
 void runSetupStage(FrameContext& frame);
 void shadeUsedVertices(FrameContext& frame);
+void runTriangleStage(FrameContext& frame);
+
+// A polygon vertex in clipping: its clip position and varyings. At most 3 + 5 of them after
+// clipping a triangle against 5 planes.
+struct ClipVertex {
+  glm::vec4 clip;
+  Varyings varyings;
+};
+inline constexpr int kMaxPolygon = 8;
+
+// Clips the triangle poly[0..3) against the planes it crosses of the near plane (z >= -w)
+// and the guard band (Sutherland & Hodgman), then divides and maps to the viewport: the
+// polygon's vertices in poly and their window positions in `window`; returns their count
+// (0: nothing to draw). A triangle inside every plane keeps its vertices, which then snap
+// where the vertex stage's do.
+int clipToWindow(const FrameContext& frame, std::array<ClipVertex, kMaxPolygon>& poly,
+                 std::array<WindowVertex, kMaxPolygon>& window);
 
 // Triangle setup from three window vertices. Returns false for triangles that are culled,
 // have zero area or cover no pixel's samples. `indices` are the vertices' frame indices
