@@ -39,7 +39,7 @@ vec3 shadeAllWith(SurfaceMaterial m, vec3 emissive, float occlusionR, float occl
   m.energyCompensation = 0.0f;
   if (u_energyCompensation)
     m.energyCompensation = 1.0f / max(ggxSpecularAlbedo(dot(n, v), m.roughness), 1e-4f) - 1.0f;
-  vec3 c = emissive;
+  vec3 c = surfaceEmission(m, emissive);
   for (int i = 0; i < u_lightCount; ++i) {
     float visibility = 1.0f;
 #if defined(SHADOWS)

@@ -26,6 +26,7 @@ const int MODEL_WARD = 5;
 const int MODEL_ASHIKHMIN_SHIRLEY = 6;
 const int MODEL_KAJIYA_KAY = 7;
 const int MODEL_OREN_NAYAR = 8;
+const int MODEL_UNLIT = 9;  // KHR_materials_unlit: the base colour, whatever the lights
 
 const int LIGHT_AMBIENT = 0;
 const int LIGHT_DIRECTIONAL = 1;
@@ -48,6 +49,8 @@ struct SurfaceMaterial {
   float alphaX;      // ward: slope rms along t; ashikhmin-shirley: exponent nu along t
   float alphaY;      // ward: slope rms along b; ashikhmin-shirley: exponent nv along b
   float energyCompensation; // cook-torrance: 1 / E_ss(n.v) - 1 scale, 0 when off (see below)
+  vec3 specularColor;  // cook-torrance: KHR_materials_specular's f0_color (x the IOR's F0), 1 by default
+  float specularWeight; // cook-torrance: KHR_materials_specular's weight, [0, 1], 1 by default
 };
 
 // A light with its parameters resolved for shading: `radiance` is color * intensity;
@@ -193,8 +196,15 @@ SL_INLINE float specularBlinnPhong(vec3 n, vec3 l, vec3 v, float shininess) {
 // metal_brdf = F_Schlick(base colour, v.h) specular. The two specular lobes sum to
 // F_Schlick(mix(dielectric F0, base colour, metallic), v.h) specular; the diffuse is
 // (1 - metallic)(1 - F_Schlick(dielectric F0, v.h)) base / pi.
+// KHR_materials_specular (ratified; its README's fresnel_mix with f0_color and weight) and
+// KHR_materials_ior change the dielectric only: F0 = min(dielectric F0 x specularColor, 1)
+// per channel, fr = F_Schlick(F0, v.h), dielectric_brdf = weight fr specular + (1 - weight
+// max(fr.r, fr.g, fr.b)) diffuse; the metal keeps F_Schlick(base colour, v.h). The defaults
+// (colour 1, weight 1) give the core model. (The IOR enters through specularColor: the
+// importer scales it by ((ior - 1) / (ior + 1))^2 / 0.04, so that its clamped product is the
+// extensions' min(F0(ior) specularColor, 1).)
 // Optional multiple-scattering compensation scales the specular lobe by 1 + F0 (1/E_ss - 1)
-// (F0 the mixed one), the form of Filament's
+// (F0 the mixed one, the dielectric's times its weight), the form of Filament's
 // "Physically Based Rendering in Filament", section "Energy loss in specular reflectance"
 // (its simplification of Kulla & Conty 2017, "Revisiting Physically Based Shading at
 // Imageworks", and Fdez-Aguera 2019, "A Multiple-Scattering Microfacet Model for Real-Time
@@ -209,10 +219,11 @@ SL_INLINE vec3 evalCookTorrance(SL_IN(SurfaceMaterial) m, vec3 n, vec3 t, vec3 b
   float NoH = sl_saturate(dot(n, h));
   float VoH = sl_saturate(dot(v, h));
   float alpha = ggxAlpha(m.roughness);
-  float dielectricF0 = 0.16f * m.reflectance * m.reflectance;
-  vec3 f0 = mix(vec3(dielectricF0), m.baseColor, m.metallic);
-  vec3 F = F_Schlick(f0, VoH);
-  float dielectricF = F_Schlick(vec3(dielectricF0), VoH).x;
+  vec3 dielectricF0 = min(vec3(0.16f * m.reflectance * m.reflectance) * m.specularColor, vec3(1.0f));
+  vec3 dielectricF = F_Schlick(dielectricF0, VoH);
+  vec3 F = mix(dielectricF * m.specularWeight, F_Schlick(m.baseColor, VoH), m.metallic);
+  vec3 f0 = mix(dielectricF0 * m.specularWeight, m.baseColor, m.metallic);
+  float dielectricFMax = max(max(dielectricF.x, dielectricF.y), dielectricF.z);
   float DV;
   if (m.anisotropy == 0.0f) {
     DV = D_GGX(NoH, alpha) * V_SmithGGXCorrelated(NoV, NoL, alpha);
@@ -225,7 +236,7 @@ SL_INLINE vec3 evalCookTorrance(SL_IN(SurfaceMaterial) m, vec3 n, vec3 t, vec3 b
          V_SmithGGXCorrelated_Anisotropic(at, ab, dot(t, v), dot(b, v), dot(t, l), dot(b, l), NoV, NoL);
   }
   vec3 specular = F * DV * (vec3(1.0f) + f0 * m.energyCompensation);
-  vec3 diffuse = m.baseColor * ((1.0f - m.metallic) * (1.0f - dielectricF) * (1.0f / SL_PI));
+  vec3 diffuse = m.baseColor * ((1.0f - m.metallic) * (1.0f - m.specularWeight * dielectricFMax) * (1.0f / SL_PI));
   return (diffuse + specular) * NoL;
 }
 
@@ -304,6 +315,7 @@ SL_INLINE vec3 evalOrenNayar(SL_IN(SurfaceMaterial) m, vec3 n, vec3 l, vec3 v) {
 // The factor by which a light's incident radiance is multiplied (see the header).
 SL_INLINE vec3 evalReflection(SL_IN(SurfaceMaterial) m, vec3 n, vec3 t, vec3 b, vec3 l, vec3 v) {
   float NoL = dot(n, l);
+  if (m.model == MODEL_UNLIT) return vec3(0.0f);
   if (m.model == MODEL_COOK_TORRANCE) return evalCookTorrance(m, n, t, b, l, v);
   if (m.model == MODEL_WARD) return evalWard(m, n, t, b, l, v);
   if (m.model == MODEL_ASHIKHMIN_SHIRLEY) return evalAshikhminShirley(m, n, t, b, l, v);
@@ -328,10 +340,18 @@ SL_INLINE bool usesTangentFrame(SL_IN(SurfaceMaterial) m) {
          (m.model == MODEL_COOK_TORRANCE && m.anisotropy != 0.0f);
 }
 
-// What ambient light reflects: base_color for cook-torrance (glTF), the ambient colour for
-// every other model.
+// What ambient light reflects: base_color for cook-torrance (glTF), nothing for unlit, the
+// ambient colour for every other model.
 SL_INLINE vec3 ambientReflectance(SL_IN(SurfaceMaterial) m) {
+  if (m.model == MODEL_UNLIT) return vec3(0.0f);
   return m.model == MODEL_COOK_TORRANCE ? m.baseColor : m.ambient;
+}
+
+// What a surface emits, the start of the lighting sum: its emissive colour, or for unlit
+// (KHR_materials_unlit: "the base color ... is the final color"; its emissive is ignored) the
+// base colour, textured where the caller passes the textured material.
+SL_INLINE vec3 surfaceEmission(SL_IN(SurfaceMaterial) m, vec3 emissive) {
+  return m.model == MODEL_UNLIT ? m.baseColor : emissive;
 }
 
 // One light's contribution at p (n, t, b the frame, v toward the eye); `visibility` is the

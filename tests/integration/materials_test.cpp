@@ -1,6 +1,7 @@
 // Materials beyond Phong on real renders (both backends): the models match their formula on
 // the exact sphere, and anisotropy stretches and turns the highlight as its tangent says.
 #include "support/render_support.h"
+#include "support/shading_reference.h"
 
 #include <shadelab/core/color.h>
 #include <shadelab/scene/prepared_scene.h>
@@ -14,6 +15,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <functional>
 
 namespace shadelab {
 namespace {
@@ -56,7 +58,10 @@ struct ExactSphere {
   int interior = 0;
 };
 
-ExactSphere compareWithExactSphere(const scene::Scene& s, const Image& encoded) {
+// `reference`: the linear colour at the sphere's point p (normal p, v = +z), an independent
+// evaluation; without one, the lighting loop of both backends on the exact frame.
+ExactSphere compareWithExactSphere(const scene::Scene& s, const Image& encoded,
+                                   const std::function<glm::vec3(glm::vec3)>& reference = {}) {
   const scene::PreparedScene prepared = scene::prepareScene(s);
   const scene::Material& mat = s.materials.at("m");
   const int w = s.render.width, h = s.render.height;
@@ -77,6 +82,7 @@ ExactSphere compareWithExactSphere(const scene::Scene& s, const Image& encoded) 
       glm::vec3 c = mat.emissive;
       for (const shading::PunctualLight& l : prepared.shadingLights)
         c += shading::shadeLight(m, l, p, f.n, f.t, f.b, v, 1.0f);
+      if (reference) c = reference(p);
       const glm::vec3 expected = srgbEncode(toneMap(c, s.render.toneMap, s.render.exposure));
       const glm::vec3 got = encoded.rgb(x, y);
       const float err = std::max({std::abs(got.x - expected.x), std::abs(got.y - expected.y), std::abs(got.z - expected.z)});
@@ -125,6 +131,65 @@ TEST(Materials, ModelsMatchTheirFormulaOnTheExactSphere) {
       const ExactSphere e = compareWithExactSphere(s, test::renderScene(s, backend).encoded);
       ASSERT_GT(e.interior, 5000);
       EXPECT_GE(e.fraction, 0.99) << name << " on " << render::toString(backend);
+    }
+}
+
+TEST(Materials, SpecularIorAndEmissiveStrengthMatchTheExtensionsOnTheExactSphere) {
+  // KHR_materials_specular (weight 0.7, a tinted f0_color) with KHR_materials_ior 1.8 and an
+  // emissive colour past 1 (KHR_materials_emissive_strength), as the glTF importer sets them
+  // (specularColor = f0_color F0(ior) / 0.04, emissive = factor x strength), against the
+  // specifications' composition in double precision (shading_reference.h): emissive + ambient
+  // base colour + the sun's BRDF n.l radiance.
+  if (test::glTestsSkipped()) GTEST_SKIP() << "SHADELAB_SKIP_GL=1";
+  const double ior = 1.8, weight = 0.7;
+  const glm::dvec3 f0Color(1.0, 0.5, 0.25);
+  scene::Material m = cookTorrance(0.35f, 0.2f);
+  m.specularColor = glm::vec3(f0Color * (test::iorF0(ior) / 0.04));
+  m.specularWeight = float(weight);
+  m.emissive = glm::vec3(0.25f, 0.0625f, 0.0f) * 4.0f;  // strength 4 on (0.25, 0.0625, 0)
+  scene::Scene s = orthoSphere(m);
+  s.render.exposure = 0.5f;  // the emission's 1.0 in red stays below the clamp
+  const scene::Light& ambient = s.lights[0];
+  const scene::Light& sun = s.lights[1];
+  const auto reference = [&](glm::vec3 p) {
+    const glm::dvec3 n(p), v(0.0, 0.0, 1.0), l = -glm::normalize(glm::dvec3(sun.direction));
+    const glm::dvec3 brdf = test::gltfSpecularBrdf(glm::dvec3(m.baseColor), m.metallic, m.roughness,
+                                                   test::iorF0(ior), f0Color, weight, n, l, v);
+    const glm::dvec3 c = glm::dvec3(m.emissive) + double(ambient.intensity) * glm::dvec3(m.baseColor) +
+                         brdf * std::max(glm::dot(n, l), 0.0) * double(sun.intensity);
+    return glm::vec3(c);
+  };
+  for (BackendKind backend : {BackendKind::Gl, BackendKind::Cpu}) {
+    const ExactSphere e = compareWithExactSphere(s, test::renderScene(s, backend).encoded, reference);
+    ASSERT_GT(e.interior, 5000);
+    EXPECT_GE(e.fraction, 0.99) << render::toString(backend);
+  }
+}
+
+TEST(Materials, UnlitIsItsBaseColourWhateverTheLightsOnBothBackends) {
+  // KHR_materials_unlit: the base colour is the output, lights and emissive ignored, by
+  // every shading frequency.
+  if (test::glTestsSkipped()) GTEST_SKIP() << "SHADELAB_SKIP_GL=1";
+  scene::Material m;
+  m.model = shading::MODEL_UNLIT;
+  m.baseColor = {0.7f, 0.5f, 0.25f};
+  m.emissive = {0.5f, 0.5f, 0.5f};
+  scene::Scene s = orthoSphere(m, 64);
+  const glm::vec3 want = srgbEncode(m.baseColor);
+  for (BackendKind backend : {BackendKind::Gl, BackendKind::Cpu})
+    for (const scene::Shading shading : {scene::Shading::Flat, scene::Shading::Gouraud, scene::Shading::Phong}) {
+      s.render.shading = shading;
+      const Image img = test::renderScene(s, backend).encoded;
+      int covered = 0;
+      for (int y = 0; y < img.height(); ++y)
+        for (int x = 0; x < img.width(); ++x) {
+          if (img.at(x, y).w == 0.0f) continue;
+          ++covered;
+          for (int k = 0; k < 3; ++k)
+            ASSERT_NEAR(img.at(x, y)[k], want[k], 0.5 / 255.0)
+                << render::toString(backend) << " " << scene::toString(shading) << " " << x << "," << y;
+        }
+      EXPECT_GT(covered, 1500);  // the disc of radius 0.4 of the image: ~2000 pixels
     }
 }
 

@@ -43,7 +43,8 @@ constexpr std::uint64_t kJsonDomFactor = 8;
 
 const std::set<std::string>& supportedExtensions() {
   static const std::set<std::string> s = {"KHR_lights_punctual", "KHR_materials_anisotropy",
-                                          "KHR_materials_emissive_strength", "KHR_texture_transform",
+                                          "KHR_materials_emissive_strength", "KHR_materials_ior",
+                                          "KHR_materials_specular", "KHR_materials_unlit", "KHR_texture_transform",
                                           "KHR_mesh_quantization"};
   return s;
 }
@@ -105,7 +106,8 @@ class GltfParser {
         if (!supportedExtensions().count(e.get<std::string>()))
           m_doc.fail(element("extensionsRequired", i), "required extension '" + e.get<std::string>() +
                                                      "' is not supported (supported: KHR_lights_punctual, KHR_materials_anisotropy, "
-                                                     "KHR_materials_emissive_strength, KHR_mesh_quantization, KHR_texture_transform)");
+                                                     "KHR_materials_emissive_strength, KHR_materials_ior, KHR_materials_specular, KHR_materials_unlit, "
+                                                     "KHR_mesh_quantization, KHR_texture_transform)");
       }
     }
     if (const json* used = m_doc.findArray(m_doc.root(), "extensionsUsed", "")) {

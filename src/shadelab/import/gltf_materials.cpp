@@ -152,7 +152,7 @@ ImportedMaterial MaterialReader::material(const json& m, const std::string& path
   else if (alpha == "BLEND") out.alphaMode = AlphaMode::Blend;
   else m_doc.fail(member(path, "alphaMode"), "'" + alpha + "' is not OPAQUE, MASK or BLEND");
   out.alphaCutoff = m_doc.number(m, "alphaCutoff", path, 0.5f, 0.0f);
-  out.doubleSided = m_doc.boolean(m, "doubleSided", path, false);
+  mat.doubleSided = m_doc.boolean(m, "doubleSided", path, false);
   if (const json* ext = m_doc.findObject(m, "extensions", path)) {
     const std::string ep = member(path, "extensions");
     for (auto it = ext->begin(); it != ext->end(); ++it) {
@@ -167,6 +167,8 @@ ImportedMaterial MaterialReader::material(const json& m, const std::string& path
         const std::string sp = member(ep, "KHR_materials_emissive_strength");
         if (!it->is_object()) m_doc.fail(sp, "expected an object, got " + kindOf(*it));
         emissive *= m_doc.number(*it, "emissiveStrength", sp, 1.0f, 0.0f);
+      } else if (name == "KHR_materials_ior" || name == "KHR_materials_specular" || name == "KHR_materials_unlit") {
+        readPending(out, name, *it, member(ep, name.c_str()));
       } else if (isPendingMaterialExtension(name)) {
         readPending(out, name, *it, member(ep, name.c_str()));
         if (m_ignoredExtensions.insert(name).second) addWarning(m_model, pendingWarning(file, name));
@@ -176,29 +178,36 @@ ImportedMaterial MaterialReader::material(const json& m, const std::string& path
       }
     }
   }
-  if (out.doubleSided && m_doubleSidedWarned++ == 0)
-    addWarning(m_model, file + ": " + path + " ('" + out.name +
-                            "') is doubleSided, which is not rendered yet: its back faces are culled (with --cull none "
-                            "they show, lit as if seen from the front)");
   mat.baseColor = glm::vec3(base);
   mat.opacity = out.alphaMode == AlphaMode::Opaque ? 1.0f : base.w;
   mat.metallic = metallic;
   mat.roughness = roughness;
   mat.emissive = emissive;
   mat.reflectance = 0.5f;  // F0 = 0.04: the glTF dielectric (IOR 1.5)
+  // KHR_materials_ior's F0 = ((ior - 1) / (ior + 1))^2 enters as a factor of the specular
+  // colour, F0 / 0.04 (brdf.glsl's evalCookTorrance clamps the product as the extensions do).
+  const PendingMaterialExtensions& pending = out.pending;
+  const float ior = pending.ior.value_or(1.5f);
+  const float iorF0 = ((ior - 1.0f) / (ior + 1.0f)) * ((ior - 1.0f) / (ior + 1.0f));
+  mat.specularColor = (pending.specular ? pending.specular->colorFactor : glm::vec3(1.0f)) * (iorF0 / 0.04f);
+  mat.specularWeight = pending.specular ? pending.specular->factor : 1.0f;
+  if (pending.specular && (pending.specular->texture || pending.specular->colorTexture))
+    addWarning(m_model, file + ": " + member(member(path, "extensions"), "KHR_materials_specular") +
+                            ": specularTexture and specularColorTexture are not sampled yet (their factors apply)");
   // For the other reflection models: the same albedo, a Fresnel-at-normal specular colour
   // and the equivalent Blinn-Phong exponent.
   mat.diffuse = mat.baseColor * (1.0f - metallic);
   mat.ambient = mat.baseColor;
-  mat.specular = glm::mix(glm::vec3(0.04f), mat.baseColor, metallic);
+  mat.specular = glm::mix(glm::min(0.04f * mat.specularColor, glm::vec3(1.0f)) * mat.specularWeight, mat.baseColor,
+                          metallic);
   mat.shininess = shininessFromRoughness(roughness);
+  if (pending.unlit) mat.model = shading::MODEL_UNLIT;  // the base colour (and its texture) as is
   m_budget.chargeBytes(sizeof(ImportedMaterial), path);
   return out;
 }
 
 bool isPendingMaterialExtension(const std::string& name) {
-  return name == "KHR_materials_ior" || name == "KHR_materials_specular" || name == "KHR_materials_clearcoat" ||
-         name == "KHR_materials_sheen" || name == "KHR_materials_unlit";
+  return name == "KHR_materials_clearcoat" || name == "KHR_materials_sheen";
 }
 
 std::string pendingWarning(const std::string& file, const std::string& name) {
@@ -206,7 +215,7 @@ std::string pendingWarning(const std::string& file, const std::string& name) {
 }
 
 // The material extensions of PendingMaterialExtensions, with their specifications' ranges
-// and defaults.
+// and defaults (KHR_materials_ior: "a value of 0 is allowed" besides [1, inf)).
 void MaterialReader::readPending(ImportedMaterial& out, const std::string& name, const json& e, const std::string& path) {
   PendingMaterialExtensions& p = out.pending;
   if (!e.is_object()) m_doc.fail(path, "expected an object, got " + kindOf(e));

@@ -16,8 +16,8 @@
 
 namespace shadelab::import::gltf {
 
-// The material extensions read into ImportedMaterial::pending (validated, not rendered
-// yet), and the warning that names one.
+// The material extensions read into ImportedMaterial::pending and validated but not
+// rendered yet (clearcoat, sheen), and the warning that names one.
 bool isPendingMaterialExtension(const std::string& name);
 std::string pendingWarning(const std::string& file, const std::string& name);
 
@@ -54,7 +54,6 @@ class MaterialReader {
   std::set<std::string>& m_ignoredExtensions;
   std::vector<int> m_imageMap;  // images[i] -> index into model.images; -1 when missing
   int m_defaultMaterial = -1;
-  int m_doubleSidedWarned = 0;  // the first doubleSided material is named, once a file
 };
 
 }  // namespace shadelab::import::gltf

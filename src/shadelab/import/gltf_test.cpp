@@ -305,7 +305,7 @@ TEST(GltfImport, HierarchyTransformsAccessorTypesAndMaterialsAreExact) {
   EXPECT_FLOAT_EQ(gold.material.anisotropy, 0.6f);
   EXPECT_FLOAT_EQ(gold.material.anisotropyRotation, 90.0f);
   EXPECT_EQ(gold.alphaMode, AlphaMode::Blend);
-  EXPECT_TRUE(gold.doubleSided);
+  EXPECT_TRUE(gold.material.doubleSided);
   ASSERT_TRUE(gold.baseColorTexture.has_value());
   const TextureRef& t = *gold.baseColorTexture;
   EXPECT_EQ(t.colorSpace, ColorSpace::Srgb);
@@ -376,7 +376,7 @@ TEST(GltfImport, PrimitivesWithoutAMaterialGetTheSpecificationsDefault) {
   EXPECT_EQ(d.material.opacity, 1.0f);
   EXPECT_EQ(d.material.emissive, glm::vec3(0.0f));
   EXPECT_EQ(d.alphaMode, AlphaMode::Opaque);
-  EXPECT_FALSE(d.doubleSided);
+  EXPECT_FALSE(d.material.doubleSided);
   EXPECT_FALSE(d.baseColorTexture);
 }
 
@@ -437,9 +437,10 @@ TEST(GltfImport, GeneratedTangentsAreMikkTSpaceAsAFileWithThemSuppliesThem) {
 }
 
 TEST(GltfImport, PendingMaterialExtensionsAreReadValidatedAndNamed) {
-  // KHR_materials_ior, _specular, _clearcoat, _sheen and _unlit are not rendered yet: their
-  // parameters are kept (with the specifications' defaults) and each is named in a warning,
-  // as is a doubleSided material.
+  // KHR_materials_clearcoat and _sheen are not rendered yet: their parameters are kept (with
+  // the specifications' defaults) and each is named in a warning. _unlit makes the model
+  // unlit; KHR_materials_ior and _specular are rendered through specularColor (f0_color x F0(ior) / 0.04) and
+  // specularWeight, their textures not yet (a warning says so); doubleSided is rendered.
   TempDir dir;
   writeImage(dir / "t.png");
   Builder b = triangleModel();
@@ -474,16 +475,18 @@ TEST(GltfImport, PendingMaterialExtensionsAreReadValidatedAndNamed) {
   EXPECT_EQ(p.sheen->colorFactor, glm::vec3(0.5f, 0.25f, 1.0f));
   EXPECT_FLOAT_EQ(p.sheen->roughnessFactor, 0.3f);
   EXPECT_TRUE(p.unlit);
-  EXPECT_TRUE(model.materials[0].doubleSided);
+  EXPECT_EQ(model.materials[0].material.model, shading::MODEL_UNLIT);
+  EXPECT_TRUE(model.materials[0].material.doubleSided);
+  const double iorF0 = std::pow((1.33 - 1.0) / (1.33 + 1.0), 2.0);
+  const glm::vec3 specularColor = model.materials[0].material.specularColor;
+  for (int c = 0; c < 3; ++c) EXPECT_NEAR(specularColor[c], iorF0 / 0.04, 1e-6);
+  EXPECT_EQ(model.materials[0].material.specularWeight, 0.5f);
   const std::string f = file.string();
   const std::vector<std::string> want = {
-      f + ": extension 'KHR_materials_ior' is read but not rendered yet (its materials render without it)",
-      f + ": extension 'KHR_materials_specular' is read but not rendered yet (its materials render without it)",
       f + ": extension 'KHR_materials_clearcoat' is read but not rendered yet (its materials render without it)",
       f + ": extension 'KHR_materials_sheen' is read but not rendered yet (its materials render without it)",
-      f + ": extension 'KHR_materials_unlit' is read but not rendered yet (its materials render without it)",
-      f + ": materials[0] ('coated') is doubleSided, which is not rendered yet: its back faces are culled (with "
-          "--cull none they show, lit as if seen from the front)"};
+      f + ": materials[0].extensions.KHR_materials_specular: specularTexture and specularColorTexture are not "
+          "sampled yet (their factors apply)"};
   EXPECT_EQ(model.warnings, want);
   // Out of range: the specification's limits, with the JSON path.
   b.doc["materials"][0]["extensions"]["KHR_materials_ior"]["ior"] = 0.5;
@@ -624,8 +627,8 @@ INSTANTIATE_TEST_SUITE_P(
         BadGltf{"UnsupportedRequiredExtension",
                 [](Builder& b) { b.doc["extensionsRequired"] = {"KHR_draco_mesh_compression"}; },
                 "extensionsRequired[0]: required extension 'KHR_draco_mesh_compression' is not supported (supported: "
-                "KHR_lights_punctual, KHR_materials_anisotropy, KHR_materials_emissive_strength, KHR_mesh_quantization, "
-                "KHR_texture_transform)"},
+                "KHR_lights_punctual, KHR_materials_anisotropy, KHR_materials_emissive_strength, KHR_materials_ior, "
+                "KHR_materials_specular, KHR_materials_unlit, KHR_mesh_quantization, KHR_texture_transform)"},
         BadGltf{"Version1", [](Builder& b) { b.doc["asset"]["version"] = "1.0"; },
                 "asset.version: is '1.0'; only glTF 2.x is supported"},
         BadGltf{"NodeCycle",

@@ -79,9 +79,11 @@ struct TextureRef {
 
 using scene::AlphaMode;  // Opaque, Mask, Blend (scene/mesh_file.h)
 
-// glTF material extensions read and validated but not rendered yet (both backends and the
-// exact reference need them first; docs/import.md): their parameters with the specifications'
-// defaults, for the renderer to take up. Each present one is also named in a warning.
+// glTF material extensions as the file gives them, with the specifications' defaults.
+// KHR_materials_ior and KHR_materials_specular are rendered through the Material's
+// specularColor and specularWeight (their textures not yet, with a warning), unlit as the
+// model `unlit`; clearcoat and sheen are read and validated but not rendered yet
+// (docs/import.md), each named in a warning.
 struct PendingMaterialExtensions {
   struct Specular {  // KHR_materials_specular
     float factor = 1.0f;
@@ -101,7 +103,7 @@ struct PendingMaterialExtensions {
   std::optional<Specular> specular;
   std::optional<Clearcoat> clearcoat;
   std::optional<Sheen> sheen;
-  bool unlit = false;  // KHR_materials_unlit
+  bool unlit = false;  // KHR_materials_unlit: Material::model is MODEL_UNLIT
 };
 
 struct ImportedMaterial {
@@ -115,7 +117,6 @@ struct ImportedMaterial {
   std::optional<TextureRef> anisotropyTexture; // KHR_materials_anisotropy (linear)
   AlphaMode alphaMode = AlphaMode::Opaque;
   float alphaCutoff = 0.5f;
-  bool doubleSided = false;  // read; not rendered yet (back faces stay culled), with a warning
   PendingMaterialExtensions pending;
 };
 

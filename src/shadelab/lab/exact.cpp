@@ -242,16 +242,19 @@ std::optional<SurfaceHit> intersect(const scene::PreparedScene& scene, const std
       if (!near.best) break;
       const scene::DrawItem& item = scene.items[i];
       const glm::vec3 n = glm::normalize(item.normalFromObject * glm::vec3(near.best->n));
-      if (cullBack && glm::dot(glm::dvec3(n), direction) > 0.0) {
+      const bool back = glm::dot(glm::dvec3(n), direction) > 0.0;
+      if (cullBack && back && !item.material.doubleSided) {
         lo = near.best->t;
         continue;
       }
+      // A double-sided material's back is lit with the frame reversed (scene/back_sides.h).
+      const float side = back && item.material.doubleSided ? -1.0f : 1.0f;
       SurfaceHit h;
       h.t = near.best->t;
       h.item = int(i);
       h.position = glm::vec3(origin + h.t * direction);
-      h.normal = n;
-      h.tangent = glm::vec4(glm::normalize(glm::mat3(item.worldFromObject) * glm::vec3(near.best->tangent)), 1.0f);
+      h.normal = side * n;
+      h.tangent = side * glm::vec4(glm::normalize(glm::mat3(item.worldFromObject) * glm::vec3(near.best->tangent)), 1.0f);
       best = h;
       break;
     }
@@ -326,7 +329,7 @@ ExactRender renderExactWithCoverage(const scene::PreparedScene& scene, int threa
   for (const scene::DrawItem& item : scene.items) {
     ItemShading s;
     s.surface = item.material.toSurface();
-    s.emissive = item.material.emissive;
+    s.emissive = shading::surfaceEmission(s.surface, item.material.emissive);
     const float rotation = glm::radians(item.material.anisotropyRotation);
     s.cosRotation = std::cos(rotation);
     s.sinRotation = std::sin(rotation);

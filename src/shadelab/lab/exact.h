@@ -29,7 +29,9 @@ namespace shadelab::lab {
 //   (cos phi, 0, -sin phi) on the sphere, cylinder and cone sides and the torus; +X on the
 //   plane and on caps; on the cube per face (+X face -Z, -X face +Z, +Z +X, -Z -X, +-Y +X).
 // - `cull: back` drops hits whose outward normal faces away from the ray (the plane seen from
-//   below; insides of closed shapes); `none` keeps them, normals not flipped.
+//   below; insides of closed shapes); `none` keeps them, normals not flipped. A double-sided
+//   material's such hits are kept whatever the cull mode, their normal and tangent (w too)
+//   negated, as the rasterizers draw its back side (scene/back_sides.h).
 // - Colour per sample = emissive + sum over lights of shadeLight, with the cook-torrance
 //   energy compensation when the material asks; averaged over the pixel's samples (linear,
 //   unclamped). Background: render.background with alpha 0; alpha = covered fraction.
@@ -46,7 +48,7 @@ struct SurfaceHit {
   double t = 0.0;          // ray parameter
   int item = -1;           // index into PreparedScene::items
   glm::vec3 position{0.0f};
-  glm::vec3 normal{0.0f};  // unit, outward
+  glm::vec3 normal{0.0f};  // unit, outward (toward the ray on a double-sided material's back)
   glm::vec4 tangent{1.0f, 0.0f, 0.0f, 1.0f};
 };
 

@@ -184,6 +184,39 @@ TEST(Exact, BackFacesAreCulledUnlessCullIsNone) {
   EXPECT_NEAR(h->normal.z, -1.0f, 1e-6f);  // not flipped
 }
 
+TEST(Exact, DoubleSidedBacksAreKeptWithTheFrameReversed) {
+  scene::Scene sc = oneObject(primitive("plane"), 8, {0.0f, 0.0f, 1.0f});
+  sc.objects[0].transform.rotate = {-90.0f, 0.0f, 0.0f};  // +Y -> -Z: facing away from the camera
+  sc.materials["m"].doubleSided = true;
+  for (const scene::CullMode cull : {scene::CullMode::Back, scene::CullMode::None}) {
+    sc.render.cull = cull;
+    const scene::PreparedScene prepared = scene::prepareScene(sc);
+    const std::optional<SurfaceHit> h = shoot(prepared, 0.0, 0.0);
+    ASSERT_TRUE(h.has_value());
+    EXPECT_NEAR(h->normal.z, 1.0f, 1e-6f);  // toward the camera
+    EXPECT_NEAR(h->tangent.x, -1.0f, 1e-6f);  // the plane's +X tangent reversed, w too
+    EXPECT_EQ(h->tangent.w, -1.0f);
+    // Lambert red 0.8: lit with n.l = 1 by a light from the camera's side (travelling -z),
+    // dark under one from the plane's front side (travelling +z).
+    sc.lights[0].direction = {0.0f, 0.0f, -1.0f};
+    const Image img = renderExact(scene::prepareScene(sc), 1).image;
+    EXPECT_NEAR(img.at(4, 4).x, 0.8f, 1e-6f);
+    sc.lights[0].direction = {0.0f, 0.0f, 1.0f};
+    EXPECT_NEAR(renderExact(scene::prepareScene(sc), 1).image.at(4, 4).x, 0.0f, 1e-6f);
+  }
+}
+
+TEST(Exact, UnlitShowsItsBaseColourWhateverTheLights) {
+  scene::Scene sc = oneObject(primitive("uv-sphere"), 16, glm::normalize(glm::vec3(-1.0f, -2.0f, -3.0f)));
+  scene::Material& m = sc.materials["m"];
+  m.model = shading::MODEL_UNLIT;
+  m.baseColor = {0.7f, 0.5f, 0.25f};
+  m.emissive = {1.0f, 1.0f, 1.0f};  // ignored (KHR_materials_unlit)
+  const Image img = renderExact(scene::prepareScene(sc), 1).image;
+  for (int y = 6; y < 10; ++y)
+    for (int x = 6; x < 10; ++x) EXPECT_EQ(img.rgb(x, y), m.baseColor) << x << "," << y;
+}
+
 TEST(Exact, LightsWithShadowsAreBlockedByOtherShapes) {
   // A 4 x 4 plane facing the camera at z = -1 and a ball of radius 0.3 at z = 0.5, lit along
   // (1, 0, -1): the ball's shadow falls around x = 1.5 on the plane, away from the ball's image.

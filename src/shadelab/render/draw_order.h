@@ -3,6 +3,8 @@
 // counts as opaque) sorted back to front by the eye
 // distance of their world-space bounds' centre, each drawn back faces first, then front
 // faces (with culling on), so a closed transparent shape composites its far side first.
+// Double-sided items (scene/back_sides.h: each follows its back side, at the same distance)
+// cull back faces whatever the render's cull mode.
 // Header-only: both backends include it without linking each other.
 #pragma once
 
@@ -34,7 +36,7 @@ inline std::vector<DrawStep> drawOrder(const scene::PreparedScene& scene) {
     const bool blended = mode == scene::AlphaMode::Blend ||
                          (mode != scene::AlphaMode::Mask && item.material.opacity < 1.0f);
     if (!blended) {
-      steps.push_back({i, sceneCull, false});
+      steps.push_back({i, item.material.doubleSided ? CullFace::Back : sceneCull, false});
     } else {
       const glm::vec3 centre =
           glm::vec3(item.worldFromObject * glm::vec4(geometry::computeBounds(*item.mesh).center(), 1.0f));
@@ -45,7 +47,9 @@ inline std::vector<DrawStep> drawOrder(const scene::PreparedScene& scene) {
   std::stable_sort(transparent.begin(), transparent.end(),
                    [](const auto& a, const auto& b) { return a.first > b.first; });
   for (const auto& [distance, i] : transparent) {
-    if (sceneCull == CullFace::Back) {
+    if (scene.items[i].material.doubleSided) {
+      steps.push_back({i, CullFace::Back, true});
+    } else if (sceneCull == CullFace::Back) {
       steps.push_back({i, CullFace::Front, true});
       steps.push_back({i, CullFace::Back, true});
     } else {

@@ -39,6 +39,8 @@ shading::SurfaceMaterial Material::toSurface() const {
   m.metallic = metallic;
   m.roughness = roughness;
   m.reflectance = reflectance;
+  m.specularColor = specularColor;
+  m.specularWeight = specularWeight;
   m.anisotropy = anisotropy;
   m.alphaX = alphaX;
   m.alphaY = alphaY;

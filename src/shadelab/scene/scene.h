@@ -71,6 +71,10 @@ struct Material {
   float metallic = 0.0f;
   float roughness = 0.5f;
   float reflectance = 0.5f;
+  // KHR_materials_specular's specularColorFactor (times KHR_materials_ior's F0 / 0.04 for
+  // imported materials) and specularFactor: cook-torrance's dielectric lobe (brdf.glsl).
+  glm::vec3 specularColor{1.0f};
+  float specularWeight = 1.0f;
   float anisotropy = 0.0f;
   float anisotropyRotation = 0.0f;  // degrees, rotates the tangent about the normal
   float alphaX = 0.2f;  // ward: rms slope along the tangent; ashikhmin-shirley: nu
@@ -78,6 +82,8 @@ struct Material {
   float opacity = 1.0f;
   glm::vec3 emissive{0.0f};
   bool energyCompensation = false;
+  // Back faces drawn too, lit with the normal reversed (glTF's doubleSided; scene/back_sides.h).
+  bool doubleSided = false;
 
   shading::SurfaceMaterial toSurface() const;
 };

@@ -29,7 +29,7 @@ const Keys kShadowKeys = {"filter", "map_size", "pcf_size", "bias", "slope_bias"
 const Keys kMaterialKeys = {"preset", "model", "ambient", "diffuse", "specular", "shininess",
                             "base_color", "metallic", "roughness", "reflectance", "anisotropy",
                             "anisotropy_rotation", "alpha_x", "alpha_y", "opacity", "emissive",
-                            "energy_compensation"};
+                            "energy_compensation", "double_sided", "specular_color", "specular_weight"};
 const Keys kObjectKeys = {"name", "mesh", "normals", "crease_angle", "material", "transform"};
 const Keys kTransformKeys = {"translate", "rotate", "scale"};
 const Keys kRenderKeys = {"width", "height", "shading", "interpolation", "samples", "background",
@@ -340,6 +340,9 @@ class Parser {
     read(j, path, "opacity", m.opacity);
     read(j, path, "emissive", m.emissive);
     read(j, path, "energy_compensation", m.energyCompensation);
+    read(j, path, "double_sided", m.doubleSided);
+    read(j, path, "specular_color", m.specularColor);
+    read(j, path, "specular_weight", m.specularWeight);
     return m;
   }
 
@@ -501,6 +504,9 @@ Json toJson(const Material& m) {
   j["opacity"] = tidy(m.opacity);
   j["emissive"] = toJson(m.emissive);
   j["energy_compensation"] = m.energyCompensation;
+  j["double_sided"] = m.doubleSided;
+  j["specular_color"] = toJson(m.specularColor);
+  j["specular_weight"] = tidy(m.specularWeight);
   return j;
 }
 

@@ -161,6 +161,8 @@ class Validator {
     inRange(path + ".roughness", m.roughness, 0.0f,
             m.model == shading::MODEL_OREN_NAYAR ? 1.5707964f : 1.0f);
     inRange(path + ".reflectance", m.reflectance, 0.0f, 1.0f);
+    color(path + ".specular_color", m.specularColor);
+    inRange(path + ".specular_weight", m.specularWeight, 0.0f, 1.0f);
     inRange(path + ".anisotropy", m.anisotropy, -1.0f, 1.0f);
     finite(path + ".anisotropy_rotation", m.anisotropyRotation);
     positive(path + ".alpha_x", m.alphaX);

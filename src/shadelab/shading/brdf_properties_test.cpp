@@ -37,6 +37,8 @@ TEST(Reciprocity, PhysicallyBasedModelsAreSymmetricInLAndV) {
   m.specular = vec3(0.2f, 0.4f, 0.6f);
   m.baseColor = vec3(0.9f, 0.6f, 0.3f);
   m.reflectance = 0.5f;
+  m.specularColor = vec3(1.0f);
+  m.specularWeight = 1.0f;
   m.model = MODEL_LAMBERT;
   materials.push_back(m);
   m.model = MODEL_BLINN_PHONG_NORMALIZED;

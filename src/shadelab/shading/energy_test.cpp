@@ -112,6 +112,8 @@ SurfaceMaterial whiteMetal(float roughness) {
   m.metallic = 1.0f;
   m.roughness = roughness;
   m.reflectance = 0.5f;
+  m.specularColor = vec3(1.0f);
+  m.specularWeight = 1.0f;
   return m;
 }
 

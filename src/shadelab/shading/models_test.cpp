@@ -23,6 +23,8 @@ SurfaceMaterial material(int model) {
   m.specular = vec3(0.3f, 0.5f, 0.7f);
   m.shininess = 10.0f;
   m.reflectance = 0.5f;
+  m.specularColor = vec3(1.0f);
+  m.specularWeight = 1.0f;
   m.alphaX = 0.2f;
   m.alphaY = 0.2f;
   return m;
@@ -231,6 +233,42 @@ TEST(CookTorrance, MatchesTheRevisedGltfAppendixBAtEveryMetallic) {
                        std::to_string(v.z) + ")");
           expectVec(eval(m, d.l, d.v), want.x, want.y, want.z, 2e-5);
         }
+}
+
+TEST(CookTorrance, MatchesKhrMaterialsSpecularAndIor) {
+  // KHR_materials_specular's fresnel_mix(f0_color, ior, weight, base, layer) with
+  // KHR_materials_ior's F0, against shading_reference.h's double-precision composition. The
+  // IOR enters as specularColor = f0_color F0(ior) / 0.04 (the importer's mapping, with the
+  // default reflectance 0.5: F0 0.04), so that brdf.glsl's min(0.04 specularColor, 1) is the
+  // specification's min(F0(ior) f0_color, 1). Cases: a tinted colour (max_value picks the
+  // largest channel for the diffuse weight), a colour clamped at F0 1, ior 0 (F0 1), weight 0
+  // (no dielectric specular: a pure diffuse), and the metal, which neither changes.
+  struct Case {
+    double ior;
+    glm::dvec3 f0Color;
+    double weight;
+  };
+  const Case cases[] = {{1.5, {1.0, 0.5, 0.25}, 1.0}, {1.33, {1.0, 1.0, 1.0}, 0.5}, {2.0, {2.0, 0.2, 9.5}, 0.8},
+                        {0.0, {0.3, 0.6, 0.9}, 1.0},  {1.5, {1.0, 1.0, 1.0}, 0.0}};
+  const vec3 ls[] = {inXz(60.0), inYz(70.0), inXz(80.0)};
+  const vec3 vs[] = {kN, inXz(20.0), inXz(-85.0)};
+  const glm::dvec3 base(0.8, 0.5, 0.2);
+  for (const Case& c : cases)
+    for (double metallic : {0.0, 0.4, 1.0})
+      for (std::size_t k = 0; k < 3; ++k) {
+        SurfaceMaterial m = material(MODEL_COOK_TORRANCE);
+        m.baseColor = vec3(base);
+        m.metallic = float(metallic);
+        m.roughness = 0.45f;
+        m.specularColor = vec3(c.f0Color * (iorF0(c.ior) / 0.04));
+        m.specularWeight = float(c.weight);
+        const glm::dvec3 n(kN), l(ls[k]), v(vs[k]);
+        const glm::dvec3 want =
+            gltfSpecularBrdf(base, metallic, 0.45, iorF0(c.ior), c.f0Color, c.weight, n, l, v) * glm::dot(n, l);
+        SCOPED_TRACE("ior " + std::to_string(c.ior) + ", weight " + std::to_string(c.weight) + ", metallic " +
+                     std::to_string(metallic) + ", directions " + std::to_string(k));
+        expectVec(eval(m, ls[k], vs[k]), want.x, want.y, want.z, 2e-5);
+      }
 }
 
 TEST(CookTorrance, HalfMetallicDiffuseIsWeightedByTheDielectricFresnel) {

@@ -15,6 +15,6 @@ namespace shadelab::shading {
 std::optional<int> parseModel(std::string_view name);
 std::string_view modelName(int model);
 // Every model, in MODEL_* order.
-inline constexpr int kModelCount = 9;
+inline constexpr int kModelCount = 10;
 
 }  // namespace shadelab::shading

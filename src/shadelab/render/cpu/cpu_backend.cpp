@@ -3,6 +3,7 @@
 #include <shadelab/core/error.h>
 #include <shadelab/render/cpu/exact_shadows.h>
 #include <shadelab/render/cpu/fragment.h>
+#include <shadelab/scene/back_sides.h>
 
 #include <glm/trigonometric.hpp>
 
@@ -35,6 +36,7 @@ struct CpuRenderer::State {
   // meshes are held, so an unchanged pointer is an unchanged mesh).
   std::unique_ptr<ExactShadows> exact;
   std::vector<std::pair<std::shared_ptr<const geometry::Mesh>, glm::mat4>> exactGeometry;
+  scene::BackSides backSides;  // double-sided items' back sides (scene/back_sides.h)
 };
 
 namespace {
@@ -87,7 +89,7 @@ void prepareSteps(const scene::PreparedScene& scene, const std::vector<DrawStep>
     sh.blend = drawStep.blend;
     sh.opacity = d.material.opacity;
     sh.constants.surface = d.material.toSurface();
-    sh.constants.emissive = d.material.emissive;
+    sh.constants.emissive = shading::surfaceEmission(sh.constants.surface, d.material.emissive);
     const float rotation = glm::radians(d.material.anisotropyRotation);
     sh.constants.cosRotation = std::cos(rotation);
     sh.constants.sinRotation = std::sin(rotation);
@@ -345,12 +347,13 @@ void CpuRenderer::prepareShadows(const scene::PreparedScene& scene, const Render
   sf.depthLight = nullptr;
 }
 
-void CpuRenderer::render(const scene::PreparedScene& scene, const RenderOptions& options, RenderResult& result) {
+void CpuRenderer::render(const scene::PreparedScene& input, const RenderOptions& options, RenderResult& result) {
   const auto start = std::chrono::steady_clock::now();
-  if (scene.render.shading == scene::Shading::Exact)
+  if (input.render.shading == scene::Shading::Exact)
     throw Error("cpu backend: shading 'exact' is the lab's ray-cast ground truth, not a rasterizer mode",
                 ErrorKind::Usage);
   State& st = *m_state;
+  const scene::PreparedScene& scene = st.backSides.expand(input);
   FrameContext& f = st.frame;
   prepareFrame(scene, options, f);
 

@@ -139,7 +139,8 @@ void emitTexturedFragments(const FrameContext& frame, const TriangleSource& sour
       }
       ShadeConstants constants = step.constants;
       constants.surface = shading::texturedMaterial(step.constants.surface, base, sampleSlot(tex.metallicRoughness, uv));
-      constants.emissive = step.constants.emissive * glm::vec3(sampleSlot(tex.emissive, uv));
+      constants.emissive =
+          shading::surfaceEmission(constants.surface, step.constants.emissive * glm::vec3(sampleSlot(tex.emissive, uv)));
       ShadeFrameConstants view = frame.view;
       if (tex.occlusion) {
         // lightOcclusion scales an ambient light's shadeLight result, which is linear in its

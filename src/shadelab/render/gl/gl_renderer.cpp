@@ -308,6 +308,7 @@ void GlRenderer::setTextureUniforms(Program& p, const scene::MaterialTextures& t
 }
 
 void GlRenderer::releaseUnusedMeshes() {
+  m_backSides.prune();
   for (auto it = m_textures.begin(); it != m_textures.end();) {
     if (it->second.texture.use_count() == 1) {
       glDeleteTextures(1, &it->second.id);
@@ -580,6 +581,8 @@ void GlRenderer::setMaterialUniforms(Program& p, const scene::Material& material
   glUniform1f(p.uniform("u_material.metallic"), m.metallic);
   glUniform1f(p.uniform("u_material.roughness"), m.roughness);
   glUniform1f(p.uniform("u_material.reflectance"), m.reflectance);
+  setVec3(p, "u_material.specularColor", m.specularColor);
+  glUniform1f(p.uniform("u_material.specularWeight"), m.specularWeight);
   glUniform1f(p.uniform("u_material.anisotropy"), m.anisotropy);
   glUniform1f(p.uniform("u_material.alphaX"), m.alphaX);
   glUniform1f(p.uniform("u_material.alphaY"), m.alphaY);
@@ -619,7 +622,8 @@ RenderResult GlRenderer::render(const scene::PreparedScene& scene) {
   return result;
 }
 
-RenderStats GlRenderer::draw(const scene::PreparedScene& scene, int x, int y, int w, int h) {
+RenderStats GlRenderer::draw(const scene::PreparedScene& input, int x, int y, int w, int h) {
+  const scene::PreparedScene& scene = m_backSides.expand(input);
   const scene::RenderSettings& rs = scene.render;
   const auto wallStart = std::chrono::steady_clock::now();
   const scene::ShadowSetup& shadows = shadowSetupFor(scene);

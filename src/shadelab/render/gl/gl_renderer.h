@@ -10,6 +10,7 @@
 #pragma once
 
 #include <shadelab/render/backend.h>
+#include <shadelab/scene/back_sides.h>
 #include <shadelab/scene/shadow_setup.h>
 
 #include <epoxy/gl.h>
@@ -136,6 +137,7 @@ class GlRenderer {
   scene::ShadowSetup m_shadowSetup;
   bool m_shadowMapsCurrent = false;  // m_shadowMaps hold the maps of m_shadowSetup
   bool m_reuseShadowMaps = false;
+  scene::BackSides m_backSides;  // double-sided items' back sides (scene/back_sides.h)
   std::unique_ptr<Program> m_shadowDepthProgram;
   GLuint m_ggxAlbedoTexture = 0;
   GLuint m_queries[4] = {0, 0, 0, 0};
