@@ -194,12 +194,17 @@ void ViewerWindow::load(const fs::path& path, bool keepCamera) {
   const bool first = m_viewports.empty();
   try {
     // A new library each time: a reload must read the model file again, not its cache.
-    import::ModelLibrary library({}, [](const std::string& w) { std::fprintf(stderr, "shadelab: warning: %s\n", w.c_str()); });
+    std::vector<std::string> warnings;
+    import::ModelLibrary library({}, [&warnings](const std::string& w) {
+      std::fprintf(stderr, "shadelab: warning: %s\n", w.c_str());
+      warnings.push_back(w);
+    });
     scene::Scene s = loadViewerScene(path, library);
     scene::PreparedScene p = library.prepare(s);
     m_scene = std::move(s);
     m_prepared = std::move(p);
     m_errors.clear();
+    m_warnings = std::move(warnings);
     std::fprintf(stderr, "shadelab: view: opened %s (%zu triangles)\n",
                  path.empty() ? "the default scene" : path.c_str(), m_prepared.triangleCount());
   } catch (const Error& e) {
@@ -454,19 +459,25 @@ void ViewerWindow::drawShadowMapOverlay() {
 }
 
 void ViewerWindow::drawErrors() {
-  if (m_errors.empty()) return;
+  if (m_errors.empty() && m_warnings.empty()) return;
   const ImGuiIO& io = ImGui::GetIO();
   ImGui::SetNextWindowPos(ImVec2(0.5f * io.DisplaySize.x, io.DisplaySize.y - 10.0f), ImGuiCond_Always,
                           ImVec2(0.5f, 1.0f));
   ImGui::SetNextWindowSizeConstraints(ImVec2(0, 0), ImVec2(io.DisplaySize.x * 0.9f, io.DisplaySize.y * 0.5f));
-  ImGui::PushStyleColor(ImGuiCol_WindowBg, ImVec4(0.55f, 0.08f, 0.08f, 1.0f));
+  // Red with an error, amber with warnings alone.
+  ImGui::PushStyleColor(ImGuiCol_WindowBg,
+                        m_errors.empty() ? ImVec4(0.50f, 0.35f, 0.05f, 1.0f) : ImVec4(0.55f, 0.08f, 0.08f, 1.0f));
   ImGui::Begin("errors", nullptr,
                ImGuiWindowFlags_NoDecoration | ImGuiWindowFlags_AlwaysAutoResize | ImGuiWindowFlags_NoMove |
                    ImGuiWindowFlags_NoSavedSettings | ImGuiWindowFlags_NoFocusOnAppearing);
   ImGui::PushTextWrapPos(io.DisplaySize.x * 0.85f);
   for (const std::string& e : m_errors) ImGui::TextUnformatted(e.c_str());
+  for (const std::string& w : m_warnings) ImGui::TextUnformatted(("warning: " + w).c_str());
   ImGui::PopTextWrapPos();
-  if (ImGui::Button("Dismiss")) m_errors.clear();
+  if (ImGui::Button("Dismiss")) {
+    m_errors.clear();
+    m_warnings.clear();
+  }
   ImGui::End();
   ImGui::PopStyleColor();
 }

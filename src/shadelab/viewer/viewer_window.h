@@ -122,6 +122,9 @@ class ViewerWindow {
   int m_newLightType = 2;  // shading::LIGHT_POINT
 
   std::vector<std::string> m_errors;
+  // The loaded model's import warnings (what it asks for that is not rendered), shown in the
+  // window under the errors until dismissed or another file loads.
+  std::vector<std::string> m_warnings;
 
   // Drag state; positions in window (screen) coordinates.
   int m_dragButton = -1;

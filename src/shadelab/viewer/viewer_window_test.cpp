@@ -469,6 +469,27 @@ TEST(Viewer, DroppingAMissingFileShowsAnErrorAndLivesOn) {
 }
 
 // Saving the scene file reloads it and keeps the camera.
+TEST(Viewer, AModelsWarningsShowInTheWindow) {
+  // What the file asks for that is not rendered is named in the window, not only on stderr:
+  // an amber strip (no error) with the import warnings, until dismissed.
+  test::TempDir dir;
+  test::writeTextFile(dir / "tet.obj", "mtllib nothere.mtl\nv 0 0 0\nv 1 0 0\nv 0 1 0\nv 0 0 1\n"
+                                       "f 1 3 2\nf 1 2 4\nf 1 4 3\nf 2 3 4\n");
+  Viewer v({"--width", "512", "--height", "512"}, dir / "tet.obj");
+  ASSERT_TRUE(waitFor([&] { return v.log().find("tet.obj (4 triangles)") != std::string::npos; }, 10.0)) << v.log();
+  EXPECT_NE(v.log().find("material library 'nothere.mtl' not found"), std::string::npos) << v.log();
+  const Image shot = v.screenshot();
+  int amber = 0, red = 0;  // ImVec4(0.50, 0.35, 0.05) and the errors' (0.55, 0.08, 0.08), as ImGui rounds them
+  for (const glm::vec4& p : shot.pixels()) {
+    const glm::vec3 c = glm::vec3(p) * 255.0f;
+    amber += glm::all(glm::lessThan(glm::abs(c - glm::vec3(128.0f, 89.0f, 13.0f)), glm::vec3(1.5f)));
+    red += glm::all(glm::lessThan(glm::abs(c - glm::vec3(140.0f, 20.0f, 20.0f)), glm::vec3(1.5f)));
+  }
+  EXPECT_GT(amber, 2000);
+  EXPECT_EQ(red, 0);
+  EXPECT_TRUE(v.alive());
+}
+
 TEST(Viewer, ReloadsTheSceneFileAndKeepsTheCamera) {
   test::TempDir dir;
   scene::Scene s = scene::defaultScene();
