@@ -107,7 +107,7 @@ TEST(DoubleSided, CookTorranceBackUnderAPointLightMatchesTheReferenceBrdf) {
   }
 }
 
-TEST(DoubleSided, BackSidesPrecedeTheirItemsAndBlendFirst) {
+TEST(DoubleSided, BackSidesFollowOpaqueItemsAndPrecedeBlendedOnes) {
   scene::Scene s = planeFromBelow(true);
   s.materials["white"].opacity = 0.5f;
   const scene::PreparedScene prepared = scene::prepareScene(s);
@@ -138,6 +138,13 @@ TEST(DoubleSided, BackSidesPrecedeTheirItemsAndBlendFirst) {
   }
   const auto backMesh = drawn.items[0].mesh;
   EXPECT_EQ(backSides.expand(prepared).items[0].mesh, backMesh);
+  // Opaque: the back side after the item (its insides then fail the depth test).
+  scene::PreparedScene opaque = prepared;
+  opaque.items[0].material.opacity = 1.0f;
+  const scene::PreparedScene& opaqueDrawn = backSides.expand(opaque);
+  ASSERT_EQ(opaqueDrawn.items.size(), 2u);
+  EXPECT_EQ(opaqueDrawn.items[1].name, opaqueDrawn.items[0].name + " (back side)");
+  EXPECT_EQ(opaqueDrawn.items[1].mesh, backMesh);
   // No double-sided item: the scene itself.
   scene::PreparedScene single = prepared;
   single.items[0].material.doubleSided = false;

@@ -3,8 +3,8 @@
 // counts as opaque) sorted back to front by the eye
 // distance of their world-space bounds' centre, each drawn back faces first, then front
 // faces (with culling on), so a closed transparent shape composites its far side first.
-// Double-sided items (scene/back_sides.h: each follows its back side, at the same distance)
-// cull back faces whatever the render's cull mode.
+// Double-sided items (scene/back_sides.h: a blended one follows its back side, at the same
+// distance) cull back faces whatever the render's cull mode.
 // Header-only: both backends include it without linking each other.
 #pragma once
 
@@ -31,11 +31,7 @@ inline std::vector<DrawStep> drawOrder(const scene::PreparedScene& scene) {
   std::vector<std::pair<float, std::size_t>> transparent;
   for (std::size_t i = 0; i < scene.items.size(); ++i) {
     const scene::DrawItem& item = scene.items[i];
-    // glTF alpha modes: MASK is opaque (cut out by the shader), BLEND blends even at opacity 1.
-    const scene::AlphaMode mode = item.textures ? item.textures->alphaMode : scene::AlphaMode::Opaque;
-    const bool blended = mode == scene::AlphaMode::Blend ||
-                         (mode != scene::AlphaMode::Mask && item.material.opacity < 1.0f);
-    if (!blended) {
+    if (!scene::isBlended(item)) {
       steps.push_back({i, item.material.doubleSided ? CullFace::Back : sceneCull, false});
     } else {
       const glm::vec3 centre =

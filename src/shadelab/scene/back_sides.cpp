@@ -34,7 +34,12 @@ const PreparedScene& BackSides::expand(const PreparedScene& scene) {
       back.name += " (back side)";
       back.mesh = cached.second;
       back.primitive.reset();  // not the analytic surface: its normals point inward
+      // Blended: the back side composites first. Opaque: after the item, so that the insides
+      // of a closed mesh fail the depth test instead of being shaded and then covered.
+      if (!isBlended(item)) m_expanded.items.push_back(item);
       m_expanded.items.push_back(std::move(back));
+      if (isBlended(item)) m_expanded.items.push_back(item);
+      continue;
     }
     m_expanded.items.push_back(item);
   }

@@ -2,9 +2,9 @@
 // `double_sided`): "back-face culling is disabled and double-sided lighting is enabled. The
 // back-face must have its normals reversed before the lighting equation is evaluated."
 //
-// Both backends draw such an item as two: its back side first, a copy whose triangles wind
-// the other way and whose normals and tangents (xyz and handedness) are negated, then the item
-// itself, each with back faces culled (render::drawOrder). Where the item shows its back, the
+// Both backends draw such an item as two: the item and its back side, a copy whose triangles
+// wind the other way and whose normals and tangents (xyz and handedness) are negated, each
+// with back faces culled (render::drawOrder). Where the item shows its back, the
 // copy shows its front: the same coverage, depths and interpolation, lit with the reversed
 // shading frame (-t, -b, -n) that the glTF Sample Viewer uses for back faces, by every
 // shading frequency unchanged (flat's face normal of the reversed winding is the reversed
@@ -30,8 +30,10 @@ geometry::Mesh backSideOf(const geometry::Mesh& mesh);
 class BackSides {
  public:
   // `scene` itself when no item's material is double-sided; otherwise a copy, valid until the
-  // next call, in which each double-sided item is preceded by its back side (named
-  // "<name> (back side)", the same material, textures and transform).
+  // next call, in which each double-sided item has its back side (named "<name> (back
+  // side)", the same material, textures and transform) next to it: after an opaque item
+  // (the depth test then rejects a closed mesh's insides before they are shaded), before a
+  // blended one (composited first).
   const PreparedScene& expand(const PreparedScene& scene);
   // Drops the back sides of meshes that no longer live (expand does so too).
   void prune();

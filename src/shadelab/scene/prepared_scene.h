@@ -35,6 +35,13 @@ struct DrawItem {
   std::optional<PrimitiveSpec> primitive;
 };
 
+// Whether an item is drawn blended, after the opaque ones (render::drawOrder): glTF alpha
+// mode BLEND even at opacity 1, or opacity < 1 unless the mode is MASK (cut out, opaque).
+inline bool isBlended(const DrawItem& item) {
+  const AlphaMode mode = item.textures ? item.textures->alphaMode : AlphaMode::Opaque;
+  return mode == AlphaMode::Blend || (mode != AlphaMode::Mask && item.material.opacity < 1.0f);
+}
+
 struct PreparedScene {
   RenderSettings render;
   Camera camera;
