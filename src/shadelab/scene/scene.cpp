@@ -40,6 +40,8 @@ shading::SurfaceMaterial Material::toSurface() const {
   m.metallic = metallic;
   m.roughness = roughness;
   m.reflectance = reflectance;
+  m.specularColor = specularColor;
+  m.specularWeight = specularWeight;
   m.anisotropy = anisotropy;
   m.alphaX = alphaX;
   m.alphaY = alphaY;
@@ -50,7 +52,7 @@ shading::SurfaceMaterial Material::toSurface() const {
 shading::MaterialShading Material::shading() const {
   shading::MaterialShading s;
   s.surface = toSurface();
-  s.emissive = emissive;
+  s.emissive = shading::surfaceEmission(s.surface, emissive);
   const float rotation = glm::radians(anisotropyRotation);
   s.cosRotation = std::cos(rotation);
   s.sinRotation = std::sin(rotation);

@@ -5,6 +5,7 @@
 #include <shadelab/render/cpu/isa.h>
 #include <shadelab/render/cpu/raster.h>
 #include <shadelab/render/cpu/reference.h>
+#include <shadelab/scene/back_sides.h>
 
 #include <glm/trigonometric.hpp>
 
@@ -37,6 +38,7 @@ struct CpuRenderer::State {
   // meshes are held, so an unchanged pointer is an unchanged mesh).
   std::unique_ptr<ExactShadows> exact;
   std::vector<std::pair<std::shared_ptr<const geometry::Mesh>, glm::mat4>> exactGeometry;
+  scene::BackSides backSides;  // double-sided items' back sides (scene/back_sides.h)
 };
 
 namespace {
@@ -383,10 +385,11 @@ void CpuRenderer::prepareShadows(const scene::PreparedScene& scene, const Render
   sf.depthLight = nullptr;
 }
 
-void CpuRenderer::render(const scene::PreparedScene& scene, const RenderOptions& options, RenderResult& result) {
+void CpuRenderer::render(const scene::PreparedScene& input, const RenderOptions& options, RenderResult& result) {
   const auto start = std::chrono::steady_clock::now();
-  requireRasterShading(scene);
+  requireRasterShading(input);
   State& st = *m_state;
+  const scene::PreparedScene& scene = st.backSides.expand(input);
   FrameContext& f = st.frame;
   prepareFrame(scene, options, f);
 

@@ -154,7 +154,8 @@ class Reference {
       shadingNormal = glm::normalize(
           shading::perturbNormal(n, glm::vec3(tangent), tangent.w, sampleSlot(tex->normal, uv), tex->normal->scale));
     material.surface = shading::texturedMaterial(step.constants.surface, base, sampleSlot(tex->metallicRoughness, uv));
-    material.emissive = step.constants.emissive * glm::vec3(sampleSlot(tex->emissive, uv));
+    material.emissive =
+        shading::surfaceEmission(material.surface, step.constants.emissive * glm::vec3(sampleSlot(tex->emissive, uv)));
     const float occlusionR = tex->occlusion ? sampleSlot(tex->occlusion, uv).x : 1.0f;
     const float occlusionStrength = tex->occlusion ? tex->occlusion->scale : 0.0f;
     return FragmentColor{light(material, p, shadingNormal, tangent, ng, occlusionR, occlusionStrength), alpha};

@@ -90,7 +90,7 @@ glm::vec3 shadeTexturedPhong(const FrameContext& frame, const StepShading& step,
   }
   ShadeConstants constants = step.constants;
   constants.surface = shading::texturedMaterial(step.constants.surface, base, sampleSlot(tex.metallicRoughness, uv));
-  constants.emissive = step.constants.emissive * glm::vec3(sampleSlot(tex.emissive, uv));
+  constants.emissive = shading::surfaceEmission(constants.surface, step.constants.emissive * glm::vec3(sampleSlot(tex.emissive, uv)));
   ShadeFrameConstants view = frame.view;
   std::array<shading::PunctualLight, scene::kMaxLights> occludedLights;
   if (tex.occlusion) {
