@@ -1,12 +1,13 @@
 #!/usr/bin/env bash
-# Runs every model-import libFuzzer target (src/shadelab/import/*_fuzz.cpp) for a bounded
+# Runs every libFuzzer target (src/shadelab/import/*_fuzz.cpp, the model importers, and
+# src/shadelab/environment/*_fuzz.cpp, the environment maps) for a bounded
 # time over its crash-free corpus (tests/fuzz_corpus/<loader>/) with AddressSanitizer and
 # UndefinedBehaviorSanitizer, and exits non-zero if any target crashes, leaks, times out or
 # trips a sanitizer. New inputs go to a scratch folder, so the corpus in the repository only
 # changes with --merge (which minimizes them into it).
 #
 #   scripts/fuzz.sh [--seconds N] [--build-dir DIR] [--merge] [target...]
-#   targets: obj mtl gltf glb (default: all)
+#   targets: obj mtl gltf glb environment (default: all)
 #
 # The build uses the "fuzz" CMake preset's settings (clang-14, SHADELAB_FUZZ=ON).
 set -euo pipefail
@@ -25,7 +26,7 @@ while [[ $# -gt 0 ]]; do
     *) targets+=("$1"); shift ;;
   esac
 done
-[[ ${#targets[@]} -eq 0 ]] && targets=(obj mtl gltf glb)
+[[ ${#targets[@]} -eq 0 ]] && targets=(obj mtl gltf glb environment)
 
 if [[ ! -f "$build/CMakeCache.txt" ]]; then
   cmake -S "$root" -B "$build" -G Ninja -DCMAKE_BUILD_TYPE=RelWithDebInfo \

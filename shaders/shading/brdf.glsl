@@ -31,6 +31,7 @@ const int LIGHT_AMBIENT = 0;
 const int LIGHT_DIRECTIONAL = 1;
 const int LIGHT_POINT = 2;
 const int LIGHT_SPOT = 3;
+const int LIGHT_ENVIRONMENT = 4;  // image-based: shading/environment.glsl lights it, not shadeLight
 
 // Parameters of every model; each model reads only its own (documented in
 // docs/scene-format.md). Colours are linear RGB.
@@ -322,17 +323,32 @@ SL_INLINE bool usesTangentFrame(SL_IN(SurfaceMaterial) m) {
          (m.model == MODEL_COOK_TORRANCE && m.anisotropy != 0.0f);
 }
 
-// What ambient light reflects: base_color for cook-torrance (glTF), the ambient colour for
-// every other model.
-SL_INLINE vec3 ambientReflectance(SL_IN(SurfaceMaterial) m) {
-  return m.model == MODEL_COOK_TORRANCE ? m.baseColor : m.ambient;
+// The models with a BRDF's 1/pi built in; the others (lambert, phong, blinn-phong,
+// kajiya-kay) are the thesis's Phong family, whose diffuse 1 reflects 1 at normal incidence.
+SL_INLINE bool isPhysicallyBased(int model) {
+  return model == MODEL_COOK_TORRANCE || model == MODEL_WARD || model == MODEL_ASHIKHMIN_SHIRLEY ||
+         model == MODEL_BLINN_PHONG_NORMALIZED || model == MODEL_OREN_NAYAR;
+}
+
+// Declared here, defined per backend: the split-sum DFG terms of shading/dfg.h (C++) and
+// their texture lookup (shaders/gl/lighting.glsl).
+vec3 dfgTerms(float NoV, float roughness);
+// Defined in shading/environment.glsl, which is included after this file.
+SL_INLINE vec3 uniformEnvironmentResponse(SL_IN(SurfaceMaterial) m, vec3 n, vec3 t, vec3 b, vec3 v);
+
+// What ambient light of radiance 1 reflects: the ambient colour for the Phong family, as the
+// thesis has it; for the physically based models a uniform environment of that radiance
+// (docs/environment.md), so that metals reflect it through Fresnel.
+SL_INLINE vec3 ambientResponse(SL_IN(SurfaceMaterial) m, vec3 n, vec3 t, vec3 b, vec3 v) {
+  return isPhysicallyBased(m.model) ? uniformEnvironmentResponse(m, n, t, b, v) : m.ambient;
 }
 
 // One light's contribution at p (n, t, b the frame, v toward the eye); `visibility` is the
 // light's shadow factor in [0, 1].
 SL_INLINE vec3 shadeLight(SL_IN(SurfaceMaterial) m, SL_IN(PunctualLight) light, vec3 p, vec3 n,
                           vec3 t, vec3 b, vec3 v, float visibility) {
-  if (light.type == LIGHT_AMBIENT) return ambientReflectance(m) * light.radiance;
+  if (light.type == LIGHT_AMBIENT) return ambientResponse(m, n, t, b, v) * light.radiance;
+  if (light.type == LIGHT_ENVIRONMENT) return vec3(0.0f);
   LightSample s = sampleLight(light, p);
   return evalReflection(m, n, t, b, s.l, v) * s.radiance * visibility;
 }

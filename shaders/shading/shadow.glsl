@@ -11,7 +11,8 @@
 // map_size N uses texels [0, N) x [0, N) of its layers, x along the light's window x, y along
 // its window y (up). A texel holds shadowDepth() of the nearest surface at its centre,
 // cleared to 1 (nothing). Directional and spot lights use one layer, point lights six: the
-// cube faces +x -x +y -y +z -z, with OpenGL's face convention (cubeFaceAxes).
+// cube faces +x -x +y -y +z -z, with OpenGL's face convention (cubeFaceAxes in
+// shading/cube_face.glsl, which is included before this file).
 
 #if !defined(SL_SHADOW_PART) || SL_SHADOW_PART == 1
 
@@ -66,26 +67,6 @@ struct ShadowCoord {
   float depth;
   bool inside;  // false outside the light's frustum: lit
 };
-
-// (sc, tc, ma) of direction d for cube face `face` (0..5 = +x -x +y -y +z -z), the OpenGL
-// 3.3 specification's Table 3.21; the face coordinates are s = (sc/ma + 1)/2, t = (tc/ma + 1)/2.
-// Linear in d, so scene/shadow_setup.cpp builds each face's render matrix from it.
-SL_INLINE vec3 cubeFaceAxes(int face, vec3 d) {
-  if (face == 0) return vec3(-d.z, -d.y, d.x);
-  if (face == 1) return vec3(d.z, -d.y, -d.x);
-  if (face == 2) return vec3(d.x, d.z, d.y);
-  if (face == 3) return vec3(d.x, -d.z, -d.y);
-  if (face == 4) return vec3(d.x, -d.y, d.z);
-  return vec3(-d.x, -d.y, -d.z);
-}
-
-// The face whose major axis is d's largest component (ties: x before y before z).
-SL_INLINE int cubeFaceOf(vec3 d) {
-  vec3 a = abs(d);
-  if (a.x >= a.y && a.x >= a.z) return d.x >= 0.0f ? 0 : 1;
-  if (a.y >= a.z) return d.y >= 0.0f ? 2 : 3;
-  return d.z >= 0.0f ? 4 : 5;
-}
 
 // What a map texel stores for a surface at p, and what a receiver at p is compared with.
 SL_INLINE float shadowDepth(SL_IN(ShadowLight) s, vec3 p) {

@@ -37,8 +37,12 @@ target_link_libraries(shadelab_shading PUBLIC shadelab_core)
 # The shared BRDF file is included from C++ as well as spliced into GLSL.
 target_include_directories(shadelab_shading PUBLIC ${PROJECT_SOURCE_DIR}/shaders)
 
+# Environment maps: reading .hdr/.exr, presets, SH irradiance, prefiltered radiance.
+shadelab_layer(shadelab_environment environment)
+target_link_libraries(shadelab_environment PUBLIC shadelab_shading PRIVATE PkgConfig::STB OpenEXR::OpenEXR TBB::tbb)
+
 shadelab_layer(shadelab_scene scene)
-target_link_libraries(shadelab_scene PUBLIC shadelab_geometry shadelab_shading
+target_link_libraries(shadelab_scene PUBLIC shadelab_geometry shadelab_shading shadelab_environment
   PRIVATE nlohmann_json::nlohmann_json)
 
 shadelab_layer(shadelab_import import)
@@ -48,7 +52,9 @@ target_link_libraries(shadelab_import PUBLIC shadelab_geometry shadelab_scene
 # compiled with coverage instrumentation so the fuzzer sees inside them.
 if(SHADELAB_FUZZ)
   target_compile_options(shadelab_import PRIVATE -fsanitize=fuzzer-no-link)
-  file(GLOB fuzz_srcs CONFIGURE_DEPENDS "${CMAKE_CURRENT_SOURCE_DIR}/import/*_fuzz.cpp")
+  target_compile_options(shadelab_environment PRIVATE -fsanitize=fuzzer-no-link)
+  file(GLOB fuzz_srcs CONFIGURE_DEPENDS "${CMAKE_CURRENT_SOURCE_DIR}/import/*_fuzz.cpp"
+       "${CMAKE_CURRENT_SOURCE_DIR}/environment/*_fuzz.cpp")
   foreach(f IN LISTS fuzz_srcs)
     get_filename_component(fuzz_name "${f}" NAME_WE)
     add_executable(${fuzz_name} "${f}")

@@ -5,6 +5,7 @@
 #include <glm/geometric.hpp>
 #include <glm/common.hpp>
 #include <glm/exponential.hpp>
+#include <glm/trigonometric.hpp>
 #include <glm/vec2.hpp>
 #include <glm/vec3.hpp>
 #include <glm/vec4.hpp>
@@ -16,11 +17,16 @@ namespace shadelab::shading {
 using glm::vec2;
 using glm::vec3;
 using glm::vec4;
+using glm::abs;
+using glm::acos;
+using glm::asin;
+using glm::atan;
 using glm::clamp;
 using glm::cross;
 using glm::dot;
 using glm::exp;
 using glm::exp2;
+using glm::floor;
 using glm::length;
 using glm::log2;
 using glm::max;

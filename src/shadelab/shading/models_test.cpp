@@ -119,10 +119,14 @@ TEST(PhongFamily, AmbientReflectsTheAmbientColour) {
   a.type = LIGHT_AMBIENT;
   a.radiance = vec3(2.0f, 1.0f, 0.5f);
   expectVec(shadeLight(m, a, vec3(0.0f), kN, kT, kB, kN, 1.0f), 0.2, 0.2, 0.15, 1e-6);
-  // cook-torrance reflects base_color (glTF), not the ambient colour.
+  // cook-torrance reflects what a uniform environment of that radiance does
+  // (docs/environment.md), not the ambient colour: a smooth metal seen along n, base_color
+  // (F(1) = F0, all of the mirror lobe; 2e-3: the DFG table's integration).
   m.model = MODEL_COOK_TORRANCE;
   m.baseColor = vec3(0.5f, 0.25f, 1.0f);
-  expectVec(shadeLight(m, a, vec3(0.0f), kN, kT, kB, kN, 1.0f), 1.0, 0.25, 0.5, 1e-6);
+  m.metallic = 1.0f;
+  m.roughness = 0.0f;
+  expectVec(shadeLight(m, a, vec3(0.0f), kN, kT, kB, kN, 1.0f), 1.0, 0.25, 0.5, 2e-3);
 }
 
 // ---- Lights ---------------------------------------------------------------------------

@@ -36,10 +36,17 @@ vec3 sampleGgxHalfVector(vec2 u, float alpha) {
   return vec3(sinTheta * std::cos(phi), sinTheta * std::sin(phi), cosTheta);
 }
 
-vec3 sampleGgxVisibleNormal(vec3 v, float alpha, vec2 u) {
+vec3 sampleGgxVisibleNormal(vec3 v, float alpha, vec2 u) { return sampleGgxVisibleNormal(v, alpha, alpha, u); }
+
+float lambdaGgx(vec3 v, float alphaX, float alphaY) {
+  const float a2 = (alphaX * alphaX * v.x * v.x + alphaY * alphaY * v.y * v.y) / (v.z * v.z);
+  return 0.5f * (std::sqrt(1.0f + a2) - 1.0f);
+}
+
+vec3 sampleGgxVisibleNormal(vec3 v, float alphaX, float alphaY, vec2 u) {
   // The view in the hemisphere configuration (alpha = 1), an orthonormal basis around it,
   // a point on the projected disk warped toward the visible half, then back to alpha.
-  const vec3 vh = normalize(vec3(alpha * v.x, alpha * v.y, v.z));
+  const vec3 vh = normalize(vec3(alphaX * v.x, alphaY * v.y, v.z));
   const float lensq = vh.x * vh.x + vh.y * vh.y;
   const vec3 t1 = lensq > 0.0f ? vec3(-vh.y, vh.x, 0.0f) / std::sqrt(lensq) : vec3(1.0f, 0.0f, 0.0f);
   const vec3 t2 = cross(vh, t1);
@@ -49,7 +56,7 @@ vec3 sampleGgxVisibleNormal(vec3 v, float alpha, vec2 u) {
   const float s = 0.5f * (1.0f + vh.z);
   const float p2 = (1.0f - s) * std::sqrt(std::max(1.0f - p1 * p1, 0.0f)) + s * r * std::sin(phi);
   const vec3 nh = p1 * t1 + p2 * t2 + std::sqrt(std::max(1.0f - p1 * p1 - p2 * p2, 0.0f)) * vh;
-  return normalize(vec3(alpha * nh.x, alpha * nh.y, std::max(nh.z, 0.0f)));
+  return normalize(vec3(alphaX * nh.x, alphaY * nh.y, std::max(nh.z, 0.0f)));
 }
 
 }  // namespace shadelab::shading

@@ -25,4 +25,13 @@ vec3 sampleGgxHalfVector(vec2 u, float alpha);
 // G1(v) max(v.h, 0) D(h) / v.z, so l = reflect(-v, h) weighs G2 / G1(v) <= 1 in an albedo.
 vec3 sampleGgxVisibleNormal(vec3 v, float alpha, vec2 u);
 
+// The same for anisotropic GGX, alphaX along +X and alphaY along +Y (Heitz 2018 handles both
+// by stretching the view): pdf over h is G1(v) max(v.h, 0) D(h) / v.z with
+// D = D_GGX_Anisotropic and G1 = 1 / (1 + lambdaGgx(v)).
+vec3 sampleGgxVisibleNormal(vec3 v, float alphaX, float alphaY, vec2 u);
+
+// Smith's Lambda for anisotropic GGX (Heitz 2014, eq. 86): (sqrt(1 + (ax^2 vx^2 + ay^2 vy^2) /
+// vz^2) - 1) / 2, for v.z > 0.
+float lambdaGgx(vec3 v, float alphaX, float alphaY);
+
 }  // namespace shadelab::shading

@@ -3,7 +3,7 @@
 // scope; part 2 (the filters) inside ShadowSampler, whose shadowTexel reads maps in memory.
 #pragma once
 
-#include <shadelab/shading/glsl_compat.h>
+#include <shadelab/shading/shading.h>  // cubeFaceAxes, cubeFaceOf (shading/cube_face.glsl)
 
 #include <glm/mat4x4.hpp>
 

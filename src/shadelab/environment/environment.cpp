@@ -1,0 +1,118 @@
+#include <shadelab/environment/environment.h>
+
+#include <shadelab/core/error.h>
+#include <shadelab/environment/presets.h>
+#include <shadelab/environment/spherical_harmonics.h>
+
+#include <glm/trigonometric.hpp>
+
+#include <chrono>
+#include <cmath>
+#include <deque>
+#include <functional>
+#include <string_view>
+
+namespace shadelab::environment {
+
+Environment::Environment(std::string name, EquirectMap map, std::vector<std::string> warnings,
+                         const PrefilterSettings& settings)
+    : m_name(std::move(name)), m_map(std::move(map)), m_warnings(std::move(warnings)) {
+  const auto start = std::chrono::steady_clock::now();
+  m_irradiance = irradianceCoefficients(projectRadiance(m_map));
+  m_radiance = prefilterRadiance(m_map, settings);
+  m_prefilterMilliseconds = std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - start).count();
+}
+
+const EnvironmentDistribution& Environment::distribution() const {
+  std::call_once(m_distributionOnce, [this] { m_distribution = std::make_unique<EnvironmentDistribution>(m_map); });
+  return *m_distribution;
+}
+
+shading::EnvironmentLight Environment::shadingLight(glm::vec3 radiance, float rotationDegrees, float blur,
+                                                    bool shIrradiance) const {
+  shading::EnvironmentLight e{};
+  e.irradiance = shIrradiance ? shading::ENVIRONMENT_IRRADIANCE_SH : shading::ENVIRONMENT_IRRADIANCE_MAP;
+  e.radiance = radiance;
+  const float r = glm::radians(rotationDegrees);
+  e.cosRotation = std::cos(r);
+  e.sinRotation = std::sin(r);
+  for (std::size_t i = 0; i < 9; ++i) e.sh[i] = m_irradiance[i];
+  e.levelCount = m_radiance.levelCount;
+  for (int i = 0; i <= m_radiance.levelCount; ++i) {
+    e.levelSize[i] = m_radiance.levelSize[std::size_t(i)];
+    e.levelY[i] = m_radiance.levelY[std::size_t(i)];
+  }
+  e.sourceWidth = m_map.width;
+  e.sourceHeight = m_map.height;
+  e.blur = blur;
+  return e;
+}
+
+shading::EnvironmentSampler Environment::sampler() const {
+  shading::EnvironmentSampler s;
+  s.atlas = m_radiance.atlas.data();
+  s.atlasWidth = m_radiance.atlasWidth;
+  s.source = m_map.texels.data();
+  s.sourceWidth = m_map.width;
+  return s;
+}
+
+namespace {
+
+struct CacheEntry {
+  std::string key;
+  std::shared_ptr<const Environment> environment;
+};
+
+// The most recently used environments (a viewer toggling between two probes, a sweep over
+// a few), newest first.
+constexpr std::size_t kCached = 3;
+
+std::shared_ptr<const Environment> cached(const std::string& key,
+                                          const std::function<std::shared_ptr<const Environment>()>& make) {
+  static std::mutex mutex;
+  static std::deque<CacheEntry> entries;
+  {
+    std::lock_guard<std::mutex> lock(mutex);
+    for (auto it = entries.begin(); it != entries.end(); ++it)
+      if (it->key == key) {
+        CacheEntry hit = *it;
+        entries.erase(it);
+        entries.push_front(hit);
+        return hit.environment;
+      }
+  }
+  std::shared_ptr<const Environment> made = make();  // outside the lock: it may take a while
+  std::lock_guard<std::mutex> lock(mutex);
+  entries.push_front({key, made});
+  if (entries.size() > kCached) entries.pop_back();
+  return made;
+}
+
+}  // namespace
+
+std::shared_ptr<const Environment> loadEnvironment(const EnvironmentSource& source, const EnvironmentLimits& limits) {
+  if (source.file.empty()) {
+    if (!environmentPreset(source.preset)) {
+      std::string names;
+      for (const std::string& n : environmentPresetNames()) names += (names.empty() ? "'" : ", '") + n + "'";
+      throw Error("unknown environment preset '" + source.preset + "'; expected one of " + names);
+    }
+    return cached("preset:" + source.preset, [&] {
+      return std::make_shared<const Environment>("preset '" + source.preset + "'", *environmentPreset(source.preset),
+                                                 std::vector<std::string>{});
+    });
+  }
+  const std::string name = source.file.string();
+  std::vector<unsigned char> bytes = readEnvironmentBytes(source.file, limits);
+  const std::size_t hash =
+      std::hash<std::string_view>{}(std::string_view(reinterpret_cast<const char*>(bytes.data()), bytes.size()));
+  const std::string key = "file:" + std::to_string(bytes.size()) + ":" + std::to_string(hash);
+  return cached(key, [&] {
+    DecodedEnvironment decoded = decodeEnvironment(bytes.data(), bytes.size(), name, limits);
+    bytes = {};
+    return std::make_shared<const Environment>(name, std::move(decoded.map), std::move(decoded.warnings));
+  });
+}
+
+}  // namespace shadelab::environment

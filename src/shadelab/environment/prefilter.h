@@ -1,0 +1,65 @@
+// The specular half of the split sum (Karis 2013, "Real Shading in Unreal Engine 4"): the
+// map's radiance prefiltered with GGX lobes of increasing roughness, one cube per level,
+// under the split sum's assumption n = v = r, in the atlas layout shaders/shading/
+// environment.glsl documents and samples. Computed once on the CPU; both backends sample
+// the same texels.
+#pragma once
+
+#include <shadelab/environment/equirect.h>
+
+#include <array>
+#include <vector>
+
+namespace shadelab::environment {
+
+inline constexpr int kMaxRadianceLevels = 16;  // shading::ENVIRONMENT_MAX_LEVELS
+
+struct PrefilterSettings {
+  int levelCount = 9;          // level i holds perceptual roughness i / (levelCount - 1); [2, 15]
+  int baseSize = 0;            // level 0's cube side; 0: nextpow2(width / 4) in [8, 512]
+  float texelsPerAlpha = 4.0f;        // level i's side: the power of two >= this / alpha_i,
+  float sampledTexelsPerAlpha = 2.0f; // (this for sampled levels), in [smallestLevel, baseSize]
+  int smallestLevel = 16;
+  float sourceTexelsPerAlpha = 3.14159265f;  // quadrature levels read the source mip of side >= this / alpha
+  int samples = 64;            // GGX samples per texel of sampled levels (alpha < 1/64; up to 4x for wider)
+  float mipBias = 1.0f;        // added to the source mip a sample's solid angle selects
+  int coarsestMip = 8;         // the smallest source cube side read
+};
+
+struct PrefilteredRadiance {
+  int levelCount = 0;                               // radiance levels; [levelCount] is the irradiance
+  std::array<int, kMaxRadianceLevels> levelSize{};  // cube side N of each level
+  std::array<int, kMaxRadianceLevels> levelY{};     // the atlas row where each level starts
+  int atlasWidth = 0;
+  int atlasHeight = 0;
+  std::vector<float> atlas;  // atlasWidth x atlasHeight RGB triples, row 0 first
+
+  float roughness(int level) const { return float(level) / float(levelCount - 1); }
+};
+
+// Level 0 (roughness 0) is the map itself resampled: each texel the mean of 2 x 2 bilinear
+// lookups (shading::environmentSource) at the quarter points of its face square. Level
+// i >= 1 is the mean of L under the cook-torrance lobe D(h) V (n.l) with n = v = d, the
+// texel's direction, computed in one of two ways:
+// - narrow lobes (alpha < 0.1): importance sampled, sum over GGX half vectors h (Hammersley
+//   points, Walter et al. 2007's sampling, about d) of V (n.l) L(l) / sum of V (n.l),
+//   l = reflect(-d, h), each L read from a cube of the map at the mip whose texel solid
+//   angle matches the sample's, 1 / (samples pdf(l)) with pdf(l) = D(h) / 4, plus one (the
+//   source-mip selection of Colbert & Krivanek 2007, GPU Gems 3 chapter 20, which keeps
+//   bright spots from breaking into points). Each texel's sample pattern is rotated into a
+//   frame about d whose tangent follows +Y, smooth everywhere but at the poles.
+// - wide lobes: by quadrature over every texel of the cube's mip whose texels are at most
+//   alpha / pi wide. A few dozen samples of a wide lobe meet a probe's bright lamps at
+//   random (on royal_esplanade they erred by up to 40% at roughness 1); the levels are small
+//   there, so summing over a mip that resolves the lobe costs less than enough samples.
+// After the last level, one more: the irradiance E(d) / pi, the mean of L weighted by
+// (n.l) (a quadrature over the cube's 16 x 16 mip), 32 texels a side.
+// The cube is built by splatting the map's texels with their solid angles (energy kept)
+// at half the map's resolution, its mips averaged by solid angle, every face bordered.
+PrefilteredRadiance prefilterRadiance(const EquirectMap& map, const PrefilterSettings& settings = {});
+
+// The unit direction of face coordinates (s, t) in [0, 1] of cube face `face`: the inverse
+// of shading::cubeFaceAxes (s = (sc / ma + 1) / 2, t = (tc / ma + 1) / 2).
+glm::vec3 cubeFaceDirection(int face, float s, float t);
+
+}  // namespace shadelab::environment

@@ -1,0 +1,98 @@
+#include <shadelab/shading/dfg.h>
+
+#include <shadelab/core/error.h>
+#include <shadelab/shading/sampling.h>
+#include <shadelab/shading/shading.h>
+
+#include <algorithm>
+#include <cmath>
+#include <cstddef>
+#include <thread>
+
+namespace shadelab::shading {
+
+namespace {
+
+// As in energy.cpp: l = reflect(-v, h) is degenerate with v on the horizon.
+constexpr float kMinNoV = 1e-4f;
+
+std::vector<float> buildTable() {
+  const int size = kDfgTableSize;
+  std::vector<float> table(std::size_t(3 * size * size));
+  // Rows in parallel: the table is built on first use by every process that lights a
+  // physically based material with ambient or environment light.
+  const auto rows = [&](int first, int step) {
+    for (int j = first; j < size; j += step)
+      for (int i = 0; i < size; ++i) {
+        const vec3 e = integrateDfg(std::max(float(i) / float(size - 1), kMinNoV), float(j) / float(size - 1),
+                                    kDfgTableSamples);
+        const std::size_t k = std::size_t(3 * (j * size + i));
+        table[k] = e.x;
+        table[k + 1] = e.y;
+        table[k + 2] = e.z;
+      }
+  };
+  const int threads = int(std::clamp(std::thread::hardware_concurrency(), 1u, 8u));
+  std::vector<std::thread> workers;
+  for (int t = 1; t < threads; ++t) workers.emplace_back(rows, t, threads);
+  rows(0, threads);
+  for (std::thread& w : workers) w.join();
+  return table;
+}
+
+}  // namespace
+
+vec3 integrateDfg(float NoV, float roughness, int samples) {
+  SHADELAB_ASSERT(samples > 0, "shading::integrateDfg(): samples must be > 0");
+  SHADELAB_ASSERT(NoV > 0.0f && NoV <= 1.0f, "shading::integrateDfg(): NoV must be in (0, 1]");
+  const float alpha = ggxAlpha(roughness);
+  const float a2 = alpha * alpha;
+  const vec3 v(std::sqrt(std::max(1.0f - NoV * NoV, 0.0f)), 0.0f, NoV);
+  // Visible normals: each sample weighs D V (n.l) / pdf_l = G2 / G1(v) (energy.cpp).
+  const double lambdaTerm = std::sqrt(double(a2) + (1.0 - double(a2)) * double(NoV) * double(NoV));
+  const double invG1 = (double(NoV) + lambdaTerm) / (2.0 * double(NoV));  // Heitz 2014 eq. 72
+  double a = 0.0, b = 0.0, c = 0.0;
+  for (int k = 0; k < samples; ++k) {
+    const vec2 u = hammersley(std::uint32_t(k), std::uint32_t(samples));
+    const vec3 h = sampleGgxVisibleNormal(v, alpha, u);
+    const float VoH = dot(v, h);
+    const vec3 l = 2.0f * VoH * h - v;
+    if (l.z > 0.0f) {
+      const double w = 4.0 * double(V_SmithGGXCorrelated(NoV, l.z, alpha)) * double(l.z) * double(NoV) * invG1;
+      const double fc = std::pow(1.0 - double(std::clamp(VoH, 0.0f, 1.0f)), 5.0);
+      a += (1.0 - fc) * w;
+      b += fc * w;
+    }
+    // Cosine-weighted l: (1/pi) integral of (1 - Fc) (n.l) dl is the mean of 1 - Fc.
+    const vec3 ld = sampleCosineHemisphere(u);
+    const float VoHd = std::clamp(dot(v, normalize(ld + v)), 0.0f, 1.0f);
+    c += 1.0 - std::pow(1.0 - double(VoHd), 5.0);
+  }
+  return vec3(float(a / double(samples)), float(b / double(samples)), float(c / double(samples)));
+}
+
+const std::vector<float>& dfgTable(int* size) {
+  static const std::vector<float> table = buildTable();
+  if (size != nullptr) *size = kDfgTableSize;
+  return table;
+}
+
+vec3 dfgTerms(float NoV, float roughness) {
+  const std::vector<float>& table = dfgTable(nullptr);
+  const int size = kDfgTableSize;
+  const float x = std::clamp(NoV, 0.0f, 1.0f) * float(size - 1);
+  const float y = std::clamp(roughness, 0.0f, 1.0f) * float(size - 1);
+  const int i0 = std::min(int(x), size - 2);
+  const int j0 = std::min(int(y), size - 2);
+  const float fx = x - float(i0);
+  const float fy = y - float(j0);
+  const auto at = [&](int i, int j) {
+    const std::size_t k = std::size_t(3 * (j * size + i));
+    return vec3(table[k], table[k + 1], table[k + 2]);
+  };
+  const vec3 bottom = mix(at(i0, j0), at(i0 + 1, j0), fx);
+  const vec3 top = mix(at(i0, j0 + 1), at(i0 + 1, j0 + 1), fx);
+  return mix(bottom, top, fy);
+}
+
+}  // namespace shadelab::shading
