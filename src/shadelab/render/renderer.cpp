@@ -32,6 +32,11 @@ RenderResult Renderer::render(const scene::PreparedScene& scene, const RenderOpt
   if (scene.render.shading == scene::Shading::Exact)
     throw Error("shading 'exact' (the ray-cast ground truth) is rendered by `shadelab compare`, not by a rasterizing backend",
                 ErrorKind::Usage);
+  if (options.backend == BackendKind::Cpu && scene.environment)
+    throw Error((scene.sourceFile.empty() ? std::string() : scene.sourceFile.string() + ": ") + "lights[" +
+                    std::to_string(scene.environmentLight) +
+                    "]: an environment light is not supported on the CPU backend yet; use --backend gl",
+                ErrorKind::Usage);
   if (options.backend == BackendKind::Cpu) return cpuRenderer().render(scene, options);
   return glRenderer(options).render(scene);
 }

@@ -128,6 +128,28 @@ shading::PunctualLight resolveLight(const Light& light) {
   return out;
 }
 
+void prepareEnvironment(PreparedScene& scene) {
+  scene.environment.reset();
+  scene.environmentLight = -1;
+  scene.environmentLighting = shading::EnvironmentLight{};
+  for (std::size_t i = 0; i < scene.lights.size(); ++i) {
+    const Light& l = scene.lights[i];
+    if (l.type != shading::LIGHT_ENVIRONMENT) continue;
+    environment::EnvironmentSource source;
+    source.file = l.file;
+    source.preset = l.preset;
+    try {
+      scene.environment = environment::loadEnvironment(source);
+    } catch (const Error& e) {
+      const std::string prefix = scene.sourceFile.empty() ? std::string() : scene.sourceFile.string() + ": ";
+      throw Error(prefix + "lights[" + std::to_string(i) + "]: " + e.what(), e.kind());
+    }
+    scene.environmentLight = int(i);
+    scene.environmentLighting = scene.environment->shadingLight(l.color * l.intensity, l.rotation, l.blur, l.shIrradiance);
+    return;
+  }
+}
+
 std::size_t PreparedScene::triangleCount() const {
   std::size_t n = 0;
   for (const DrawItem& item : items) n += item.mesh->triangleCount();
@@ -198,6 +220,7 @@ PreparedScene prepareScene(const Scene& scene, const MeshFileLoader& loader) {
   out.eye = scene.camera.position;
   out.towardCamera = glm::normalize(scene.camera.position - scene.camera.target);
   out.orthographic = scene.camera.projection == Projection::Orthographic;
+  prepareEnvironment(out);
   return out;
 }
 

@@ -3,6 +3,7 @@
 // PreparedScene; nothing here knows OpenGL.
 #pragma once
 
+#include <shadelab/environment/environment.h>
 #include <shadelab/geometry/mesh.h>
 #include <shadelab/scene/mesh_file.h>
 #include <shadelab/scene/scene.h>
@@ -42,6 +43,10 @@ struct PreparedScene {
   std::vector<shading::PunctualLight> shadingLights;  // same order, resolved
   std::vector<DrawItem> items;
   std::filesystem::path sourceFile;
+  // The environment light's data and parameters (prepareEnvironment); null without one.
+  std::shared_ptr<const environment::Environment> environment;
+  int environmentLight = -1;                 // its index in `lights`
+  shading::EnvironmentLight environmentLighting{};
 
   glm::mat4 viewFromWorld{1.0f};
   glm::mat4 clipFromView{1.0f};
@@ -55,6 +60,13 @@ struct PreparedScene {
 
 // Converts one light; `direction` normalized, cones to cosines, radiance = color*intensity.
 shading::PunctualLight resolveLight(const Light& light);
+
+// Sets scene.environment, environmentLight and environmentLighting from the environment
+// light in scene.lights (loaded through environment::loadEnvironment's cache), or clears
+// them when there is none; for prepareScene and for editors that change scene.lights.
+// Throws Error(BadInput) "<scene file>: lights[i]: <map file>: <reason>" for a map that
+// cannot be used.
+void prepareEnvironment(PreparedScene& scene);
 
 // Validates the scene (validateScene: so flag overrides and code-built scenes obey the file's
 // rules), then builds every mesh with the requested normals and tangents: primitives here,

@@ -68,7 +68,7 @@ constexpr std::pair<std::string_view, Encoding> kEncodings[] = {{"srgb", Encodin
                                                                  {"linear", Encoding::Linear}};
 constexpr std::pair<std::string_view, int> kLightTypes[] = {
     {"ambient", shading::LIGHT_AMBIENT}, {"directional", shading::LIGHT_DIRECTIONAL},
-    {"point", shading::LIGHT_POINT}, {"spot", shading::LIGHT_SPOT}};
+    {"point", shading::LIGHT_POINT}, {"spot", shading::LIGHT_SPOT}, {"environment", shading::LIGHT_ENVIRONMENT}};
 
 template <typename T, std::size_t N>
 std::optional<T> lookUp(const std::pair<std::string_view, T> (&table)[N], std::string_view name) {

@@ -58,7 +58,16 @@ struct Light {
   glm::vec3 attenuation{1.0f, 0.0f, 0.0f};
   float innerCone = 20.0f;  // degrees, half-angle
   float outerCone = 30.0f;  // degrees, half-angle
-  std::optional<ShadowSettings> shadows;
+  std::optional<ShadowSettings> shadows;  // environment: on means occlusion in the exact renderer
+  // Environment lights (docs/environment.md): a map file (resolved against the scene file's
+  // folder) or, when `file` is empty, a preset; its rotation about +Y in degrees; whether
+  // the background shows it, prefiltered at roughness `blur`.
+  std::filesystem::path file;
+  std::string preset = "studio";
+  float rotation = 0.0f;
+  bool background = true;
+  float blur = 0.0f;
+  bool shIrradiance = false;  // "irradiance": "sh": diffuse light from spherical harmonics, not the map
 };
 
 struct Material {

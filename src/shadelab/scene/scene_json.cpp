@@ -42,6 +42,8 @@ Keys lightKeys(int type) {
     case shading::LIGHT_DIRECTIONAL: return {"type", "direction", "color", "intensity", "shadows"};
     case shading::LIGHT_POINT:
       return {"type", "position", "color", "intensity", "attenuation", "shadows"};
+    case shading::LIGHT_ENVIRONMENT:
+      return {"type", "file", "preset", "color", "intensity", "rotation", "background", "blur", "irradiance", "shadows"};
     default:
       return {"type", "position", "direction", "color", "intensity", "attenuation",
               "inner_cone", "outer_cone", "shadows"};
@@ -271,9 +273,10 @@ class Parser {
     const std::string type(lightTypeName(l.type));
     for (const auto& [key, value] : j.items()) {
       if (contains(valid, key)) continue;
-      for (int other : {shading::LIGHT_AMBIENT, shading::LIGHT_DIRECTIONAL, shading::LIGHT_POINT, shading::LIGHT_SPOT})
+      for (int other : {shading::LIGHT_AMBIENT, shading::LIGHT_DIRECTIONAL, shading::LIGHT_POINT, shading::LIGHT_SPOT,
+                        shading::LIGHT_ENVIRONMENT})
         if (contains(lightKeys(other), key))
-          fail(memberPath(path, key), "not used by " + std::string(type == "ambient" ? "an " : "a ") +
+          fail(memberPath(path, key), "not used by " + std::string(type == "ambient" || type == "environment" ? "an " : "a ") +
                                           type + " light (its keys: " + quotedList(valid) + ")");
     }
     checkKeys(j, path, valid);
@@ -284,8 +287,33 @@ class Parser {
     read(j, path, "attenuation", l.attenuation);
     read(j, path, "inner_cone", l.innerCone);
     read(j, path, "outer_cone", l.outerCone);
+    if (l.type == shading::LIGHT_ENVIRONMENT) environment(j, path, l);
     if (const Json* s = find(j, "shadows")) l.shadows = shadows(*s, memberPath(path, "shadows"));
     return l;
+  }
+
+  void environment(const Json& j, const std::string& path, Light& l) const {
+    const Json* f = find(j, "file");
+    const Json* p = find(j, "preset");
+    if (f && p) fail(path, "expected either 'file' or 'preset', got both");
+    if (f) {
+      const std::string file = string(*f, memberPath(path, "file"));
+      if (file.empty()) fail(memberPath(path, "file"), "expected a file path, got \"\"");
+      l.file = (m_folder / std::filesystem::path(file)).lexically_normal();
+    }
+    read(j, path, "preset", l.preset);
+    read(j, path, "rotation", l.rotation);
+    read(j, path, "background", l.background);
+    read(j, path, "blur", l.blur);
+    if (const Json* i = find(j, "irradiance")) {
+      const std::string ipath = memberPath(path, "irradiance");
+      const std::string mode = string(*i, ipath);
+      if (mode != "map" && mode != "sh") fail(ipath, "expected one of 'map', 'sh', got '" + mode + "'");
+      l.shIrradiance = mode == "sh";
+    }
+    if (const Json* s = find(j, "shadows"); s && !s->is_boolean())
+      fail(memberPath(path, "shadows"), "expected true or false (an environment light's occlusion, exact renderer only), got " +
+                                            found(*s));
   }
 
   std::optional<ShadowSettings> shadows(const Json& j, const std::string& path) const {
@@ -455,7 +483,7 @@ Json toJson(const Camera& c) {
   return j;
 }
 
-Json toJson(const Light& l) {
+Json toJson(const Light& l, const std::filesystem::path& folder) {
   Json j;
   j["type"] = lightTypeName(l.type);
   const Keys keys = lightKeys(l.type);
@@ -467,6 +495,21 @@ Json toJson(const Light& l) {
   if (contains(keys, "inner_cone")) {
     j["inner_cone"] = tidy(l.innerCone);
     j["outer_cone"] = tidy(l.outerCone);
+  }
+  if (l.type == shading::LIGHT_ENVIRONMENT) {
+    if (!l.file.empty()) {
+      std::filesystem::path f = l.file;
+      if (!folder.empty() && !f.lexically_relative(folder).empty()) f = f.lexically_relative(folder);
+      j["file"] = f.generic_string();
+    } else {
+      j["preset"] = l.preset;
+    }
+    j["rotation"] = tidy(l.rotation);
+    j["background"] = l.background;
+    j["blur"] = tidy(l.blur);
+    j["irradiance"] = l.shIrradiance ? "sh" : "map";
+    j["shadows"] = l.shadows.has_value();
+    return j;
   }
   if (contains(keys, "shadows")) {
     if (!l.shadows) {
@@ -648,7 +691,7 @@ std::string sceneToJsonText(const Scene& scene) {
   Json j;
   j["camera"] = toJson(scene.camera);
   j["lights"] = Json::array();
-  for (const Light& l : scene.lights) j["lights"].push_back(toJson(l));
+  for (const Light& l : scene.lights) j["lights"].push_back(toJson(l, folder));
   j["materials"] = Json::object();
   for (const auto& [name, m] : scene.materials) j["materials"][name] = toJson(m);
   j["objects"] = Json::array();

@@ -140,7 +140,7 @@ ShadowSetup computeShadowSetup(const PreparedScene& scene) {
   setup.lightShadow.assign(scene.lights.size(), -1);
   for (std::size_t i = 0; i < scene.lights.size(); ++i) {
     const Light& light = scene.lights[i];
-    if (!light.shadows || light.type == shading::LIGHT_AMBIENT) continue;
+    if (!light.shadows || light.type == shading::LIGHT_AMBIENT || light.type == shading::LIGHT_ENVIRONMENT) continue;
     if (int(setup.lights.size()) == kMaxShadowLights)
       throw Error((scene.sourceFile.empty() ? std::string() : scene.sourceFile.string() + ": ") + "lights[" +
                   std::to_string(i) + "].shadows: at most " + std::to_string(kMaxShadowLights) +

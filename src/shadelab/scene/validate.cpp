@@ -1,12 +1,14 @@
 #include <shadelab/scene/validate.h>
 
 #include <shadelab/core/error.h>
+#include <shadelab/environment/presets.h>
 #include <shadelab/scene/messages.h>
 #include <shadelab/scene/prepared_scene.h>
 #include <shadelab/scene/presets.h>
 
 #include <glm/geometric.hpp>
 
+#include <algorithm>
 #include <cmath>
 
 namespace shadelab::scene {
@@ -33,6 +35,10 @@ class Validator {
 
   void run() {
     camera(m_scene.camera);
+    int environments = 0;
+    for (std::size_t i = 0; i < m_scene.lights.size(); ++i)
+      if (m_scene.lights[i].type == shading::LIGHT_ENVIRONMENT && ++environments > 1)
+        fail("lights[" + std::to_string(i) + "].type", "expected at most one environment light, got a second");
     if (m_scene.lights.size() > std::size_t(kMaxLights))
       fail("lights", "expected at most " + std::to_string(kMaxLights) + " lights, got " +
                          std::to_string(m_scene.lights.size()));
@@ -118,6 +124,22 @@ class Validator {
     nonNegative(path + ".intensity", l.intensity);
     if (l.type == shading::LIGHT_AMBIENT) {
       if (l.shadows) fail(path + ".shadows", "an ambient light casts no shadows");
+      return;
+    }
+    if (l.type == shading::LIGHT_ENVIRONMENT) {
+      if (l.file.empty()) {
+        const std::vector<std::string> names = environment::environmentPresetNames();
+        if (std::find(names.begin(), names.end(), l.preset) == names.end()) {
+          const std::string guess = closestName(l.preset, std::vector<std::string_view>(names.begin(), names.end()));
+          fail(path + ".preset", "unknown environment preset '" + l.preset + "'; expected one of " +
+                                     quotedList(std::vector<std::string_view>(names.begin(), names.end())) +
+                                     (guess.empty() ? "" : "; did you mean '" + guess + "'?"));
+        }
+      }
+      finite(path + ".rotation", l.rotation);
+      inRange(path + ".blur", l.blur, 0.0f, 1.0f);
+      if (l.shadows && !(*l.shadows == ShadowSettings{}))
+        fail(path + ".shadows", "an environment light's shadows are on or off (exact occlusion); it has no shadow map");
       return;
     }
     if (l.type != shading::LIGHT_POINT) direction(path + ".direction", l.direction);
