@@ -14,6 +14,10 @@ uniform vec3 u_eye;
 uniform vec3 u_towardCamera;
 uniform bool u_orthographic;
 
+#if defined(ENVIRONMENT)
+uniform EnvironmentLight u_environment;  // its maps: gl/environment_maps.glsl
+#endif
+
 #if defined(SHADOWS)
 const int MAX_SHADOW_LIGHTS = 8;  // scene::kMaxShadowLights
 uniform ShadowLight u_shadows[MAX_SHADOW_LIGHTS];
@@ -30,7 +34,8 @@ float ggxSpecularAlbedo(float NoV, float roughness) {
 // ng: the geometric normal, for the shadow lookup's normal offset and slope bias (the face
 // normal for flat and phong shading, the vertex normal for gouraud). `m` and `emissive` are
 // the material at this point (textured or the uniforms); occlusionR and occlusionStrength
-// scale ambient light only (lightOcclusion in shading/texture.glsl; strength 0: none).
+// scale ambient and environment light only (lightOcclusion in shading/texture.glsl;
+// strength 0: none).
 vec3 shadeAllWith(SurfaceMaterial m, vec3 emissive, float occlusionR, float occlusionStrength, vec3 p, vec3 n,
                   vec4 tangent, vec3 ng) {
   ShadingFrame f = makeShadingFrame(n, tangent.xyz, tangent.w, u_anisotropyRotation.x,
@@ -49,6 +54,9 @@ vec3 shadeAllWith(SurfaceMaterial m, vec3 emissive, float occlusionR, float occl
     c += shadeLight(m, u_lights[i], p, f.n, f.t, f.b, v, visibility) *
          lightOcclusion(u_lights[i].type, occlusionR, occlusionStrength);
   }
+#if defined(ENVIRONMENT)
+  c += shadeEnvironment(u_environment, m, f.n, f.t, f.b, v) * lightOcclusion(LIGHT_AMBIENT, occlusionR, occlusionStrength);
+#endif
   return c;
 }
 

@@ -1,6 +1,7 @@
 // Materials beyond Phong on real renders (both backends): the models match their formula on
 // the exact sphere, and anisotropy stretches and turns the highlight as its tangent says.
 #include "support/render_support.h"
+#include "support/shading_reference.h"
 
 #include <shadelab/core/color.h>
 #include <shadelab/scene/prepared_scene.h>
@@ -10,6 +11,7 @@
 
 #include <glm/geometric.hpp>
 #include <glm/trigonometric.hpp>
+
 #include <gtest/gtest.h>
 
 #include <algorithm>
@@ -207,10 +209,22 @@ TEST(Materials, RoughnessWidensAndDimsTheHighlight) {
     return p;
   };
   // Closed form at the mirror direction (n = v = l, F = F0): f*NoL = F0 * D(1) * V(1,1),
-  // D(1) = 1/(pi alpha^2), V(1,1) = 1/4; plus the ambient light's base_color * 0.05.
+  // D(1) = 1/(pi alpha^2), V(1,1) = 1/4; plus the ambient light 0.05 times what a uniform
+  // environment reflects at n = v (docs/environment.md): the metal's directional albedo,
+  // integral of F(v.h) D V (n.l) dl, by quadrature over the angle t of l from n (v.h = cos(t/2)).
+  auto albedo = [](double alpha, double f0) {
+    const int steps = 20000;
+    double sum = 0.0;
+    for (int i = 0; i < steps; ++i) {
+      const double t = (i + 0.5) / steps * (0.5 * test::kPi), VoH = std::cos(0.5 * t);
+      const double F = f0 + (1.0 - f0) * std::pow(1.0 - VoH, 5.0);
+      sum += F * test::ggxD(VoH, alpha) * test::smithV(std::cos(t), 1.0, alpha) * std::cos(t) * std::sin(t);
+    }
+    return 2.0 * test::kPi * sum * (0.5 * test::kPi / steps);
+  };
   for (auto [img, r] : {std::pair{&smooth, 0.1f}, std::pair{&rough, 0.9f}}) {
     const float alpha = r * r;
-    const float expected = 0.8f * (1.0f / (3.14159265f * alpha * alpha)) * 0.25f + 0.8f * 0.05f;
+    const float expected = 0.8f * (1.0f / (3.14159265f * alpha * alpha)) * 0.25f + float(albedo(alpha, 0.8)) * 0.05f;
     EXPECT_NEAR(peak(*img), expected, 0.01f * expected) << "roughness " << r;
   }
   EXPECT_GT(highlightMoments(rough).xx, 20.0 * highlightMoments(smooth).xx);

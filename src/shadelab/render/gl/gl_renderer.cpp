@@ -2,6 +2,7 @@
 
 #include <shadelab/core/error.h>
 #include <shadelab/render/draw_order.h>
+#include <shadelab/render/gl/environment_textures.h>
 #include <shadelab/render/gl/program.h>
 #include <shadelab/shading/energy.h>
 
@@ -18,9 +19,9 @@ namespace shadelab::render::gl {
 
 namespace {
 
-std::string programKey(scene::Shading s, scene::Interpolation i, bool shadows, bool textures) {
+std::string programKey(scene::Shading s, scene::Interpolation i, bool shadows, bool textures, bool environment) {
   return std::string(scene::toString(s)) + "/" + std::string(scene::toString(i)) + (shadows ? "/shadows" : "") +
-         (textures ? "/textures" : "");
+         (textures ? "/textures" : "") + (environment ? "/environment" : "");
 }
 
 void setVec3(Program& p, const std::string& name, glm::vec3 v) {
@@ -127,6 +128,8 @@ GlRenderer::GlRenderer(int maxSamples) : m_maxSamples(maxSamples) {
   glTexParameteri(GL_TEXTURE_2D, GL_TEXTURE_WRAP_T, GL_CLAMP_TO_EDGE);
   glBindTexture(GL_TEXTURE_2D, 0);
 
+  m_environment = std::make_unique<EnvironmentTextures>();
+
   glGenQueries(4, m_queries);
   m_hasPipelineStatistics = epoxy_has_gl_extension("GL_ARB_pipeline_statistics_query");
 }
@@ -140,13 +143,14 @@ GlRenderer::~GlRenderer() {
   for (auto& [key, id] : m_samplers) glDeleteSamplers(1, &id);
   destroyTarget();
   destroyShadowMaps();
+  m_environment.reset();
   glDeleteTextures(1, &m_ggxAlbedoTexture);
   glDeleteQueries(4, m_queries);
 }
 
 Program& GlRenderer::program(scene::Shading shading, scene::Interpolation interpolation, bool shadows,
-                             bool textures) {
-  const std::string key = programKey(shading, interpolation, shadows, textures);
+                             bool textures, bool environment) {
+  const std::string key = programKey(shading, interpolation, shadows, textures, environment);
   auto it = m_programs.find(key);
   if (it != m_programs.end()) return *it->second;
   std::vector<std::string> defines;
@@ -162,8 +166,14 @@ Program& GlRenderer::program(scene::Shading shading, scene::Interpolation interp
   if (interpolation == scene::Interpolation::Screen) defines.push_back("INTERP_SCREEN");
   if (shadows) defines.push_back("SHADOWS");
   if (textures) defines.push_back("TEXTURES");
-  std::vector<std::string> shared = {"shading/brdf.glsl", "shading/frame.glsl", "shading/texture.glsl"};
+  // Without an environment light only environment.glsl's first part (the ambient light of
+  // physically based models needs it), which reads no maps.
+  defines.push_back(environment ? "ENVIRONMENT" : "SL_ENVIRONMENT_PART 1");
+  std::vector<std::string> shared = {"shading/brdf.glsl", "shading/cube_face.glsl", "shading/frame.glsl",
+                                     "shading/texture.glsl", "gl/dfg.glsl"};
   if (shadows) shared.insert(shared.end(), {"gl/shadow_maps.glsl", "shading/shadow.glsl"});
+  if (environment) shared.push_back("gl/environment_maps.glsl");
+  shared.push_back("shading/environment.glsl");
   shared.push_back("gl/lighting.glsl");
   auto withStage = [&](std::vector<std::string> stageFiles) {
     std::vector<std::string> files = shared;
@@ -453,7 +463,8 @@ void GlRenderer::renderShadowMaps(const scene::PreparedScene& scene, const scene
   glGetIntegerv(GL_READ_FRAMEBUFFER_BINDING, &readFbo);
   ensureShadowMaps(setup.layerSize, setup.layerCount);
   if (!m_shadowDepthProgram) {
-    const std::vector<std::string> frag = {"gl/shadow_maps.glsl", "shading/shadow.glsl", "gl/shadow_depth.frag"};
+    const std::vector<std::string> frag = {"shading/cube_face.glsl", "gl/shadow_maps.glsl", "shading/shadow.glsl",
+                                           "gl/shadow_depth.frag"};
     m_shadowDepthProgram = std::make_unique<Program>(
         "shadow depth",
         std::vector<StageSource>{{GL_VERTEX_SHADER, {"gl/shadow_depth.vert"}}, {GL_FRAGMENT_SHADER, frag}},
@@ -567,6 +578,8 @@ void GlRenderer::setFrameUniforms(Program& p, const scene::PreparedScene& scene)
   int size = 0;
   shading::ggxSpecularAlbedoTable(&size);
   glUniform1f(p.uniform("u_ggxAlbedoSize"), float(size));
+  m_environment->bindDfg(p);
+  if (scene.environment) m_environment->bindEnvironment(p, scene.environmentLighting);
 }
 
 void GlRenderer::setMaterialUniforms(Program& p, const scene::Material& material) {
@@ -623,13 +636,15 @@ RenderStats GlRenderer::draw(const scene::PreparedScene& scene, int x, int y, in
   const scene::RenderSettings& rs = scene.render;
   const auto wallStart = std::chrono::steady_clock::now();
   const scene::ShadowSetup& shadows = shadowSetupFor(scene);
+  const bool environment = scene.environment != nullptr;
+  m_environment->ensure(scene.environment);  // uploads a new map (a size past the limit throws)
   // Compiled (on first use) before the queries begin; a compile error throws from here.
   const bool anyTextured = std::any_of(scene.items.begin(), scene.items.end(),
                                        [](const scene::DrawItem& item) { return item.textures != nullptr; });
   const bool anyUntextured = std::any_of(scene.items.begin(), scene.items.end(),
                                          [](const scene::DrawItem& item) { return item.textures == nullptr; });
-  if (anyUntextured) program(rs.shading, rs.interpolation, shadows.hasMaps(), false);
-  if (anyTextured) program(rs.shading, rs.interpolation, shadows.hasMaps(), true);
+  if (anyUntextured) program(rs.shading, rs.interpolation, shadows.hasMaps(), false, environment);
+  if (anyTextured) program(rs.shading, rs.interpolation, shadows.hasMaps(), true, environment);
   glViewport(x, y, w, h);
   glEnable(GL_SCISSOR_TEST);
   glScissor(x, y, w, h);
@@ -649,12 +664,14 @@ RenderStats GlRenderer::draw(const scene::PreparedScene& scene, int x, int y, in
     renderShadowMaps(scene, shadows);  // restores the framebuffer binding
     glViewport(x, y, w, h);
   }
+  if (environment && scene.lights.at(std::size_t(scene.environmentLight)).background)
+    m_environment->drawBackground(scene, x, y, w, h);
   // Up to two programs per frame, untextured and textured; each gets the frame's uniforms
   // when first used.
   Program* current = nullptr;
   std::vector<Program*> prepared;
   auto useProgram = [&](bool textures) -> Program& {
-    Program& p = program(rs.shading, rs.interpolation, shadows.hasMaps(), textures);
+    Program& p = program(rs.shading, rs.interpolation, shadows.hasMaps(), textures, environment);
     if (&p != current) {
       p.use();
       current = &p;

@@ -24,6 +24,7 @@
 namespace shadelab::render::gl {
 
 class Program;
+class EnvironmentTextures;
 
 class GlRenderer {
  public:
@@ -44,10 +45,10 @@ class GlRenderer {
   RenderStats draw(const scene::PreparedScene& scene, int x, int y, int w, int h);
 
   // The program used for a shading frequency and interpolation, with or without shadow
-  // lookups and material textures (compiled on first use). Scenes without shadows use the
-  // shadowless one; items without textures the untextured one.
+  // lookups, material textures and an environment light (compiled on first use). Scenes
+  // without shadows use the shadowless one; items without textures the untextured one.
   Program& program(scene::Shading shading, scene::Interpolation interpolation, bool shadows = false,
-                   bool textures = false);
+                   bool textures = false, bool environment = false);
 
   // The scene's shadow maps, rendered as for a frame and read back: one image per layer in
   // scene::shadowLayerNames order, each mapSize x mapSize of its light, grey = the stored
@@ -138,6 +139,7 @@ class GlRenderer {
   bool m_reuseShadowMaps = false;
   std::unique_ptr<Program> m_shadowDepthProgram;
   GLuint m_ggxAlbedoTexture = 0;
+  std::unique_ptr<EnvironmentTextures> m_environment;  // the DFG table, the environment's maps
   GLuint m_queries[4] = {0, 0, 0, 0};
   bool m_hasPipelineStatistics = false;
 };

@@ -1,0 +1,18 @@
+// The split-sum DFG table (src/shadelab/shading/dfg.h): the GLSL side of the dfgTerms that
+// shading/brdf.glsl declares. Explicit texel fetches and the same bilinear weights as the
+// C++ side (shading::dfgTerms), so both backends read the same numbers.
+
+uniform sampler2D u_dfg;  // RGB32F, width = NoV, height = roughness
+uniform int u_dfgSize;
+
+vec3 dfgTerms(float NoV, float roughness) {
+  float x = clamp(NoV, 0.0f, 1.0f) * float(u_dfgSize - 1);
+  float y = clamp(roughness, 0.0f, 1.0f) * float(u_dfgSize - 1);
+  int i0 = min(int(x), u_dfgSize - 2);
+  int j0 = min(int(y), u_dfgSize - 2);
+  float fx = x - float(i0);
+  float fy = y - float(j0);
+  vec3 bottom = mix(texelFetch(u_dfg, ivec2(i0, j0), 0).xyz, texelFetch(u_dfg, ivec2(i0 + 1, j0), 0).xyz, fx);
+  vec3 top = mix(texelFetch(u_dfg, ivec2(i0, j0 + 1), 0).xyz, texelFetch(u_dfg, ivec2(i0 + 1, j0 + 1), 0).xyz, fx);
+  return mix(bottom, top, fy);
+}
