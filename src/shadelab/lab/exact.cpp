@@ -1,10 +1,14 @@
 #include <shadelab/lab/exact.h>
 
+#include <shadelab/core/color.h>
 #include <shadelab/core/error.h>
+#include <shadelab/lab/low_discrepancy.h>
 // samplePattern(): the one table of MSAA positions, shared with the CPU backend.
 #include <shadelab/render/cpu/sample_pattern.h>
 #include <shadelab/shading/energy.h>
+#include <shadelab/shading/environment.h>
 #include <shadelab/shading/frame.h>
+#include <shadelab/shading/sampling.h>
 #include <shadelab/shading/shading.h>
 
 #include <glm/geometric.hpp>
@@ -279,6 +283,9 @@ glm::vec3 shadeHit(const scene::PreparedScene& scene, const std::vector<ItemGeom
   glm::vec3 c = sh.emissive;
   for (std::size_t i = 0; i < scene.shadingLights.size(); ++i) {
     const shading::PunctualLight& light = scene.shadingLights[i];
+    // Image-based light is the Monte Carlo part's (ImageBasedLight below).
+    if (light.type == shading::LIGHT_ENVIRONMENT) continue;
+    if (light.type == shading::LIGHT_AMBIENT && shading::isPhysicallyBased(m.model)) continue;
     float visibility = 1.0f;
     if (light.type != shading::LIGHT_AMBIENT && scene.lights[i].shadows) {
       const bool directional = light.type == shading::LIGHT_DIRECTIONAL;
@@ -292,6 +299,180 @@ glm::vec3 shadeHit(const scene::PreparedScene& scene, const std::vector<ItemGeom
     c += shading::shadeLight(m, light, hit.position, f.n, f.t, f.b, v, visibility);
   }
   return c;
+}
+
+
+// ---- Image-based light by Monte Carlo ---------------------------------------------------
+
+// What is integrated: the environment light (map, distribution, occlusion) and the ambient
+// lights' radiance, a uniform environment for the physically based models.
+struct ImageBasedLight {
+  bool environment = false;
+  shading::EnvironmentLight light{};
+  mutable shading::EnvironmentSampler sampler{};  // its lookups are non-const; they change nothing
+  const environment::EnvironmentDistribution* distribution = nullptr;
+  bool sampleMap = false;  // false for a map that is nowhere brighter than its mean
+  bool occluded = false;
+  glm::vec3 ambient{0.0f};
+
+  glm::vec3 radiance(glm::vec3 l) const { return sampler.environmentSource(light, l) * light.radiance; }
+  glm::vec3 toWorld(glm::vec3 d) const {  // Ry(rotation) d, the inverse of environmentLocal
+    return {light.cosRotation * d.x + light.sinRotation * d.z, d.y, -light.sinRotation * d.x + light.cosRotation * d.z};
+  }
+};
+
+ImageBasedLight imageBasedLight(const scene::PreparedScene& scene) {
+  ImageBasedLight ibl;
+  for (const shading::PunctualLight& l : scene.shadingLights)
+    if (l.type == shading::LIGHT_AMBIENT) ibl.ambient += l.radiance;
+  if (scene.environment) {
+    ibl.environment = true;
+    ibl.light = scene.environmentLighting;
+    ibl.sampler = scene.environment->sampler();
+    ibl.distribution = &scene.environment->distribution();
+    ibl.sampleMap = !ibl.distribution->empty();
+    ibl.occluded = scene.lights.at(std::size_t(scene.environmentLight)).shadows.has_value();
+  }
+  return ibl;
+}
+
+float maxComponent(glm::vec3 c) { return std::max(c.x, std::max(c.y, c.z)); }
+
+// One hit's BRDF sampling: the frame, the view in it, the lobe widths and the probability of
+// drawing from the GGX lobe rather than the cosine.
+struct HitSampling {
+  shading::SurfaceMaterial m{};
+  shading::ShadingFrame f{};
+  glm::vec3 p{0.0f};      // the hit
+  glm::vec3 v{0.0f};      // world
+  glm::vec3 vLocal{0.0f};  // in (t, b, n)
+  float scale = 1.0f;     // 1 / pi for the Phong family (docs/environment.md)
+  float pSpecular = 0.0f;
+  float alphaT = 1.0f, alphaB = 1.0f;
+  bool physicallyBased = false;
+
+  glm::vec3 toLocal(glm::vec3 w) const { return {glm::dot(w, f.t), glm::dot(w, f.b), glm::dot(w, f.n)}; }
+  glm::vec3 toWorld(glm::vec3 w) const { return f.t * w.x + f.b * w.y + f.n * w.z; }
+  glm::vec3 reflectance(glm::vec3 l) const { return shading::evalReflection(m, f.n, f.t, f.b, l, v) * scale; }
+
+  // The mixture's density at a direction of the local frame.
+  float pdf(glm::vec3 l) const {
+    if (l.z <= 0.0f) return 0.0f;
+    float specular = 0.0f;
+    if (pSpecular > 0.0f) {
+      const glm::vec3 h = glm::normalize(l + vLocal);
+      if (h.z > 0.0f && glm::dot(vLocal, h) > 0.0f) {
+        const float D = shading::D_GGX_Anisotropic(h.z, h.x, h.y, alphaT, alphaB);
+        const float G1 = 1.0f / (1.0f + shading::lambdaGgx(vLocal, alphaT, alphaB));
+        specular = G1 * D / (4.0f * vLocal.z);
+      }
+    }
+    return pSpecular * specular + (1.0f - pSpecular) * l.z * (1.0f / shading::SL_PI);
+  }
+};
+
+HitSampling hitSampling(const scene::PreparedScene& scene, const ItemShading& sh, const SurfaceHit& hit) {
+  HitSampling hs;
+  hs.f = shading::makeShadingFrame(hit.normal, glm::vec3(hit.tangent), hit.tangent.w, sh.cosRotation, sh.sinRotation);
+  hs.v = shading::viewVector(hit.position, scene.eye, scene.towardCamera, scene.orthographic);
+  hs.p = hit.position;
+  hs.m = sh.surface;
+  hs.m.energyCompensation =
+      sh.energyCompensation ? shading::ggxEnergyCompensation(glm::dot(hit.normal, hs.v), hs.m.roughness) : 0.0f;
+  hs.physicallyBased = shading::isPhysicallyBased(hs.m.model);
+  hs.scale = hs.physicallyBased ? 1.0f : 1.0f / shading::SL_PI;
+  hs.vLocal = hs.toLocal(hs.v);
+  // The GGX lobe: the model's own for cook-torrance, ward's slopes and ashikhmin-shirley's
+  // exponents, the environment lobes' equivalent width for the rest.
+  const shading::EnvironmentLobes lobes = shading::environmentLobes(hs.m, hs.f.n, hs.f.t, hs.f.b, hs.v);
+  const shading::SurfaceMaterial& m = hs.m;
+  float at = std::max(lobes.roughness * lobes.roughness, 1e-4f), ab = at;
+  if (m.model == shading::MODEL_COOK_TORRANCE) {
+    const float alpha = shading::ggxAlpha(m.roughness), s = m.anisotropy * m.anisotropy;
+    at = m.anisotropy > 0.0f ? glm::mix(alpha, 1.0f, s) : alpha;
+    ab = m.anisotropy < 0.0f ? glm::mix(alpha, 1.0f, s) : alpha;
+  } else if (m.model == shading::MODEL_WARD) {
+    at = std::max(m.alphaX, 1e-4f);
+    ab = std::max(m.alphaY, 1e-4f);
+  } else if (m.model == shading::MODEL_ASHIKHMIN_SHIRLEY) {
+    at = shading::alphaOfBlinnExponent(m.alphaX);
+    ab = shading::alphaOfBlinnExponent(m.alphaY);
+  }
+  hs.alphaT = at;
+  hs.alphaB = ab;
+  const float specular = luminance(lobes.specular), diffuse = luminance(lobes.diffuse);
+  if (hs.vLocal.z > 0.0f && specular > 0.0f)
+    hs.pSpecular = diffuse > 0.0f ? std::clamp(specular / (specular + diffuse), 0.05f, 0.95f) : 1.0f;
+  return hs;
+}
+
+// Whether the ray from the hit toward l reaches the environment.
+bool unoccluded(const scene::PreparedScene& scene, const std::vector<ItemGeometry>& items, const HitSampling& hs,
+                glm::vec3 l) {
+  const dvec3 p(hs.p);
+  const dvec3 start = p + dvec3(hs.f.n) * 1e-5 * std::max(1.0, glm::length(p));
+  return !intersect(scene, items, start, dvec3(l), 0.0, 1e30, false);
+}
+
+// One sample of the integral, the points of index k.
+glm::vec3 imageBasedSample(const scene::PreparedScene& scene, const std::vector<ItemGeometry>& items,
+                           const ImageBasedLight& ibl, const HitSampling& hs, const OwenSobol& points, std::uint32_t k) {
+  glm::vec3 c(0.0f);
+  const bool ambient = hs.physicallyBased && maxComponent(ibl.ambient) > 0.0f;
+  if (ambient || ibl.environment) {
+    // From the BRDF: the GGX lobe's visible normals or the cosine.
+    const glm::vec2 u = points.point(k, 0);
+    const float choice = points.point(k, 2).x;
+    glm::vec3 l;
+    if (choice < hs.pSpecular) {
+      const glm::vec3 h = shading::sampleGgxVisibleNormal(hs.vLocal, hs.alphaT, hs.alphaB, u);
+      l = 2.0f * glm::dot(hs.vLocal, h) * h - hs.vLocal;
+    } else {
+      l = shading::sampleCosineHemisphere(u);
+    }
+    const float pb = hs.pdf(l);
+    if (pb > 0.0f) {
+      const glm::vec3 lw = glm::normalize(hs.toWorld(l));
+      const glm::vec3 f = hs.reflectance(lw);
+      if (maxComponent(f) > 0.0f) {
+        if (ambient) c += ibl.ambient * f / pb;
+        if (ibl.environment) {
+          const glm::vec3 radiance = ibl.radiance(lw);
+          if (maxComponent(radiance) > 0.0f && (!ibl.occluded || unoccluded(scene, items, hs, lw))) {
+            const float pe = ibl.distribution->pdf(shading::environmentLocal(ibl.light, lw));
+            c += f * radiance * (pb / (pb * pb + pe * pe));  // the power heuristic's weight / pb
+          }
+        }
+      }
+    }
+  }
+  if (ibl.sampleMap) {
+    // From the map.
+    const environment::EnvironmentDistribution::Sample s = ibl.distribution->sample(points.point(k, 1));
+    const glm::vec3 lw = ibl.toWorld(s.direction);
+    if (glm::dot(lw, hs.f.n) > 0.0f) {
+      const glm::vec3 f = hs.reflectance(lw);
+      if (maxComponent(f) > 0.0f) {
+        const glm::vec3 radiance = ibl.radiance(lw);
+        const float pb = hs.pdf(hs.toLocal(lw));
+        if (!ibl.occluded || unoccluded(scene, items, hs, lw)) c += f * radiance * (s.pdf / (pb * pb + s.pdf * s.pdf));
+      }
+    }
+  }
+  return c;
+}
+
+// Independent randomizations per pixel, for the standard error (exact.h).
+constexpr int kReplicates = 16;
+
+// The encoded value's standard error: the change of the output transform across mean +-
+// one standard error, halved, in the channel where it is largest.
+float encodedError(glm::vec3 mean, glm::vec3 error, const scene::RenderSettings& rs) {
+  const auto encode = [&](glm::vec3 x) {
+    const glm::vec3 t = toneMap(glm::max(x, glm::vec3(0.0f)), rs.toneMap, rs.exposure);
+    return rs.encoding == Encoding::Srgb ? srgbEncode(t) : t;
+  };
+  return maxComponent(glm::abs(encode(mean + error) - encode(mean - error))) * 0.5f;
 }
 
 }  // namespace
@@ -315,8 +496,26 @@ std::optional<SurfaceHit> intersectScene(const scene::PreparedScene& scene, glm:
                    scene.render.cull == scene::CullMode::Back);
 }
 
+bool needsMonteCarlo(const scene::PreparedScene& scene) {
+  if (scene.environment) return true;
+  const bool ambient = std::any_of(scene.shadingLights.begin(), scene.shadingLights.end(), [](const auto& l) {
+    return l.type == shading::LIGHT_AMBIENT && maxComponent(l.radiance) > 0.0f;
+  });
+  return ambient && std::any_of(scene.items.begin(), scene.items.end(), [](const scene::DrawItem& item) {
+           return shading::isPhysicallyBased(item.material.model);
+         });
+}
+
 ExactRender renderExactWithCoverage(const scene::PreparedScene& scene, int threads) {
-  SHADELAB_ASSERT(threads >= 0, "lab::renderExact(): threads must be >= 0");
+  ExactOptions options;
+  options.threads = threads;
+  return renderExactWithCoverage(scene, options);
+}
+
+ExactRender renderExactWithCoverage(const scene::PreparedScene& scene, const ExactOptions& options) {
+  SHADELAB_ASSERT(options.threads >= 0, "lab::renderExact(): threads must be >= 0");
+  SHADELAB_ASSERT(options.samples >= 0 && options.maxSamples > 0,
+                  "lab::renderExact(): sample counts must be positive");
   const auto start = std::chrono::steady_clock::now();
   const std::vector<ItemGeometry> items = itemGeometry(scene);
   const int w = scene.render.width, h = scene.render.height;
@@ -333,9 +532,14 @@ ExactRender renderExactWithCoverage(const scene::PreparedScene& scene, int threa
     s.energyCompensation = item.material.energyCompensation;
     shadingOf.push_back(s);
   }
+  const ImageBasedLight ibl = imageBasedLight(scene);
+  const bool monteCarlo = needsMonteCarlo(scene);
+  const bool environmentBackground =
+      scene.environment && scene.lights.at(std::size_t(scene.environmentLight)).background;
 
   ExactRender out;
   out.result.image = Image(w, h);
+  if (monteCarlo) out.noise = Image(w, h);
   out.coverage.width = w;
   out.coverage.height = h;
   out.coverage.label.assign(std::size_t(w) * std::size_t(h), -1);
@@ -350,8 +554,12 @@ ExactRender renderExactWithCoverage(const scene::PreparedScene& scene, int threa
   const auto renderRow = [&](int row) {
     const double yBase = double(h - 1 - row);  // GL window row
     for (int x = 0; x < w; ++x) {
-      glm::vec4 sum(0.0f);
+      // Per MSAA sample: the hit, its deterministic colour (emissive, punctual lights, the
+      // background) with alpha, and its BRDF sampling.
       std::array<int, render::cpu::kMaxSamples> hitItem{};
+      std::array<glm::vec4, render::cpu::kMaxSamples> fixed{};
+      std::array<std::optional<HitSampling>, render::cpu::kMaxSamples> sampling{};
+      bool anyHit = false;
       for (int s = 0; s < pattern.count; ++s) {
         const glm::vec2 sp = pattern.positions[std::size_t(s)];
         const double xn = 2.0 * (double(x) + double(sp.x)) / double(w) - 1.0;
@@ -361,10 +569,68 @@ ExactRender renderExactWithCoverage(const scene::PreparedScene& scene, int threa
         const std::optional<SurfaceHit> hit = intersect(scene, items, nearPoint, farPoint - nearPoint, 0.0, 1.0, cullBack);
         shaded[std::size_t(row)] += hit ? 1 : 0;
         hitItem[std::size_t(s)] = hit ? hit->item : -1;
-        sum += hit ? glm::vec4(shadeHit(scene, items, shadingOf[std::size_t(hit->item)], *hit), 1.0f) : background;
+        if (hit) {
+          const ItemShading& sh = shadingOf[std::size_t(hit->item)];
+          fixed[std::size_t(s)] = glm::vec4(shadeHit(scene, items, sh, *hit), 1.0f);
+          if (monteCarlo) sampling[std::size_t(s)] = hitSampling(scene, sh, *hit);
+          anyHit = true;
+        } else if (environmentBackground) {
+          const glm::vec3 d = glm::normalize(glm::vec3(farPoint - nearPoint));
+          fixed[std::size_t(s)] = glm::vec4(ibl.sampler.environmentBackground(ibl.light, d), 1.0f);
+        } else {
+          fixed[std::size_t(s)] = background;
+        }
       }
+      glm::vec4 value(0.0f);
+      for (int s = 0; s < pattern.count; ++s) value += fixed[std::size_t(s)];
+      value /= float(pattern.count);
       const std::size_t i = std::size_t(row) * std::size_t(w) + std::size_t(x);
-      out.result.image.pixels()[i] = pattern.count == 1 ? sum : sum / float(pattern.count);
+      if (monteCarlo && anyHit) {
+        // kReplicates independent randomizations, sample n in replicate n mod kReplicates;
+        // within one, its k-th sample lights MSAA sample k mod count. The standard error is
+        // that of the replicates' means, which sees the quasi-Monte Carlo points' faster
+        // convergence (a variance over single samples would not).
+        const std::uint32_t pixelSeed = hash32(std::uint32_t(x) * 0x8da6b343u ^ std::uint32_t(row) * 0xd8163841u) ^
+                                        hash32(options.seed + 0x2545f491u);
+        std::array<OwenSobol, kReplicates> points;
+        for (int r = 0; r < kReplicates; ++r) points[std::size_t(r)] = OwenSobol(hash32(pixelSeed + std::uint32_t(r)));
+        std::array<glm::dvec3, kReplicates> sums{};
+        const bool fixedCount = options.samples > 0;
+        const int limit = fixedCount ? options.samples : options.maxSamples;
+        int n = 0;
+        float error = 0.0f;
+        int check = kReplicates * 4;  // then at every doubling
+        while (n < limit) {
+          const int end = std::min(limit, fixedCount ? limit : check);
+          for (; n < end; ++n) {
+            const int r = n % kReplicates, k = n / kReplicates;
+            const int s = k % pattern.count;
+            glm::vec3 e = glm::vec3(fixed[std::size_t(s)]);
+            if (sampling[std::size_t(s)])
+              e += imageBasedSample(scene, items, ibl, *sampling[std::size_t(s)], points[std::size_t(r)],
+                                    std::uint32_t(k / pattern.count));
+            sums[std::size_t(r)] += dvec3(e);
+          }
+          dvec3 total(0.0);
+          for (const dvec3& sr : sums) total += sr;
+          const dvec3 mean = total / double(n);
+          dvec3 spread(0.0);
+          for (int r = 0; r < kReplicates; ++r) {
+            const int count = n / kReplicates + (r < n % kReplicates ? 1 : 0);
+            const dvec3 d = (count > 0 ? sums[std::size_t(r)] / double(count) : mean) - mean;
+            spread += d * d;
+          }
+          const dvec3 se = glm::sqrt(spread / double(kReplicates * (kReplicates - 1)));
+          error = encodedError(glm::vec3(mean), glm::vec3(se), scene.render);
+          if (fixedCount || error < options.noiseTarget) break;
+          check *= 2;
+        }
+        dvec3 total(0.0);
+        for (const dvec3& sr : sums) total += sr;
+        value = glm::vec4(glm::vec3(total / double(n)), value.w);
+        out.noise.pixels()[i] = glm::vec4(error, float(n), 0.0f, 1.0f);
+      }
+      out.result.image.pixels()[i] = value;
       // The label is the item most samples hit (ties: the earliest sample's).
       int bestCount = 0;
       bool mixed = false;
@@ -380,7 +646,7 @@ ExactRender renderExactWithCoverage(const scene::PreparedScene& scene, int threa
       out.coverage.mixed[i] = mixed ? 1 : 0;
     }
   };
-  const int workers = threads > 0 ? threads : tbb::info::default_concurrency();
+  const int workers = options.threads > 0 ? options.threads : tbb::info::default_concurrency();
   std::optional<tbb::global_control> allow;
   if (workers > tbb::info::default_concurrency())
     allow.emplace(tbb::global_control::max_allowed_parallelism, std::size_t(workers));
@@ -391,6 +657,26 @@ ExactRender renderExactWithCoverage(const scene::PreparedScene& scene, int threa
     });
   });
   for (std::uint64_t n : shaded) out.result.stats.fragmentInvocations += n;
+  if (monteCarlo) {
+    MonteCarloStats& mc = out.monteCarlo;
+    mc.used = true;
+    std::uint64_t pixels = 0, converged = 0;
+    double errors = 0.0;
+    for (const glm::vec4& p : out.noise.pixels()) {
+      if (p.y <= 0.0f) continue;
+      ++pixels;
+      mc.samples += std::uint64_t(p.y);
+      mc.maxSamples = std::max(mc.maxSamples, int(p.y));
+      errors += double(p.x);
+      mc.maxError = std::max(mc.maxError, p.x);
+      converged += p.x < options.noiseTarget ? 1 : 0;
+    }
+    if (pixels > 0) {
+      mc.meanSamples = double(mc.samples) / double(pixels);
+      mc.meanError = float(errors / double(pixels));
+      mc.converged = double(converged) / double(pixels);
+    }
+  }
   out.result.stats.frameMilliseconds =
       std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - start).count();
   return out;

@@ -11,6 +11,7 @@
 
 #include <glm/vec3.hpp>
 
+#include <cstdint>
 #include <optional>
 
 namespace shadelab::lab {
@@ -37,6 +38,22 @@ namespace shadelab::lab {
 //   surface point toward it hits any item first: the exact, hard shadow. Lights without
 //   `shadows` see everything, as in the rasterizers.
 // - Opacity is ignored: every item is opaque.
+// - Image-based light (docs/environment.md) is integrated by Monte Carlo: the environment
+//   light, and the ambient lights' uniform environment for the physically based models, as
+//   integral f(l) L(l) V(l) dl (f / pi for the Phong family; L the map's bilinear radiance,
+//   environmentSource; V the occlusion by the scene's own items when the environment light
+//   has `shadows`, ambient light never occluded). Each sample draws one direction from the
+//   BRDF (a mixture of GGX visible normals, Heitz 2018, at the model's lobe width, and the
+//   cosine, weighted by the environment lobes' weights) and one from the map
+//   (environment::EnvironmentDistribution), combined by the power heuristic (Veach 1997,
+//   section 9.2.4, exponent 2), with randomized quasi-Monte Carlo points (low_discrepancy.h) seeded by
+//   the pixel and ExactOptions::seed: the same image for any thread count. A pixel's samples
+//   form 16 independent randomizations, and its standard error is that of their 16 means
+//   (so it measures the quasi-Monte Carlo error, not a single sample's variance); it takes
+//   64 samples, then doubles them until the standard error of its encoded value (the
+//   scene's exposure, tone map and sRGB) is below the noise target in every channel, or a
+//   stated count.
+//   Missed rays show the environment's background as the rasterizers do.
 // Supported primitives: uv-sphere and icosphere (both the sphere of their radius), plane,
 // cube, cylinder (with caps), cone (with its base) and torus. Any other item (pyramid, a mesh
 // file) throws Error(BadInput) naming it.
@@ -55,15 +72,43 @@ struct SurfaceHit {
 std::optional<SurfaceHit> intersectScene(const scene::PreparedScene& scene, glm::dvec3 origin,
                                          glm::dvec3 direction, double tMin, double tMax);
 
+struct ExactOptions {
+  int threads = 0;                    // 0: all hardware threads
+  std::uint32_t seed = 0;             // of the Monte Carlo points
+  int samples = 0;                    // Monte Carlo samples per pixel; 0: until noiseTarget
+  float noiseTarget = 0.5f / 255.0f;  // standard error of the encoded value, each channel
+  int maxSamples = 16384;             // with samples = 0: the most a pixel takes
+};
+
+// What the Monte Carlo integration did (all zero when the scene needs none).
+struct MonteCarloStats {
+  bool used = false;
+  std::uint64_t samples = 0;       // over all pixels
+  double meanSamples = 0.0;        // per pixel that took any
+  int maxSamples = 0;
+  float meanError = 0.0f;          // the pixels' standard errors (encoded), mean and largest
+  float maxError = 0.0f;
+  double converged = 1.0;          // the fraction of those pixels below the noise target
+};
+
 struct ExactRender {
   render::RenderResult result;  // stats: frameMilliseconds (wall), fragmentInvocations (shaded samples)
   Coverage coverage;            // per pixel: the item most samples hit, and whether they disagree
+  // Monte Carlo: per pixel the standard error of its encoded value (the largest channel's)
+  // in x and its sample count in y; empty when the scene needs no integration.
+  Image noise;
+  MonteCarloStats monteCarlo;
 };
 
-// Renders `scene` exactly on `threads` threads (0: all hardware threads); deterministic: the
-// same image for any thread count (each pixel is computed independently).
+// Renders `scene` exactly; deterministic: the same image for any thread count (each pixel is
+// computed independently).
+ExactRender renderExactWithCoverage(const scene::PreparedScene& scene, const ExactOptions& options);
 ExactRender renderExactWithCoverage(const scene::PreparedScene& scene, int threads);
 render::RenderResult renderExact(const scene::PreparedScene& scene, int threads);
+
+// Whether rendering `scene` exactly integrates image-based light by Monte Carlo: it has an
+// environment light, or ambient light and a physically based material.
+bool needsMonteCarlo(const scene::PreparedScene& scene);
 
 // Throws Error(BadInput) naming the first item the exact renderer cannot ray cast.
 void checkExactSupported(const scene::PreparedScene& scene);
