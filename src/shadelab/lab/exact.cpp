@@ -4,10 +4,12 @@
 #include <shadelab/core/error.h>
 #include <shadelab/lab/low_discrepancy.h>
 // samplePattern(): the one table of MSAA positions, shared with the CPU backend.
-#include <shadelab/render/cpu/sample_pattern.h>
+#include <shadelab/render/sample_pattern.h>
+#include <shadelab/render/shadow_ray.h>
 #include <shadelab/shading/energy.h>
 #include <shadelab/shading/environment.h>
 #include <shadelab/shading/frame.h>
+#include <shadelab/shading/lighting.h>
 #include <shadelab/shading/sampling.h>
 #include <shadelab/shading/shading.h>
 
@@ -263,44 +265,31 @@ std::optional<SurfaceHit> intersect(const scene::PreparedScene& scene, const std
   return best;
 }
 
-// Per item: the shading material and the anisotropy rotation, as the rasterizers set them.
-struct ItemShading {
-  shading::SurfaceMaterial surface{};
-  glm::vec3 emissive{0.0f};
-  float cosRotation = 1.0f, sinRotation = 0.0f;
-  bool energyCompensation = false;
-};
-
-// The colour of a hit: emissive + sum of shadeLight, the lighting loop of both backends
-// (shaders/gl/lighting.glsl's shadeAll) with exact shadow rays for lights that cast shadows.
+// The colour of a hit: shading::shadeAll (shaders/gl/lighting.glsl's shadeAll, the lighting
+// sum of both backends) with exact shadow rays for lights that cast shadows, from where the
+// CPU backend's start (render::shadowRayOrigin, `lift` the scene's shadowRayLift). Without
+// the light that the Monte Carlo part integrates (ImageBasedLight below): the environment,
+// and the ambient light of the physically based models.
 glm::vec3 shadeHit(const scene::PreparedScene& scene, const std::vector<ItemGeometry>& items,
-                   const ItemShading& sh, const SurfaceHit& hit) {
-  const shading::ShadingFrame f =
-      shading::makeShadingFrame(hit.normal, glm::vec3(hit.tangent), hit.tangent.w, sh.cosRotation, sh.sinRotation);
-  const glm::vec3 v = shading::viewVector(hit.position, scene.eye, scene.towardCamera, scene.orthographic);
-  shading::SurfaceMaterial m = sh.surface;
-  m.energyCompensation = sh.energyCompensation ? shading::ggxEnergyCompensation(glm::dot(hit.normal, v), m.roughness) : 0.0f;
-  glm::vec3 c = sh.emissive;
+                   const shading::MaterialShading& material, const SurfaceHit& hit, float lift) {
+  std::vector<shading::PunctualLight> lights;
+  std::vector<float> visibility;
   for (std::size_t i = 0; i < scene.shadingLights.size(); ++i) {
     const shading::PunctualLight& light = scene.shadingLights[i];
-    // Image-based light is the Monte Carlo part's (ImageBasedLight below).
     if (light.type == shading::LIGHT_ENVIRONMENT) continue;
-    if (light.type == shading::LIGHT_AMBIENT && shading::isPhysicallyBased(m.model)) continue;
-    float visibility = 1.0f;
-    if (light.type != shading::LIGHT_AMBIENT && scene.lights[i].shadows) {
-      const bool directional = light.type == shading::LIGHT_DIRECTIONAL;
-      const dvec3 p(hit.position);
-      const dvec3 toLight = directional ? -dvec3(light.direction) : dvec3(light.position) - p;
-      // Start off the surface along its normal so the ray does not hit its own origin.
-      const dvec3 start = p + dvec3(hit.normal) * 1e-5 * std::max(1.0, glm::length(p));
-      // Every surface blocks light, whichever way it faces.
-      if (intersect(scene, items, start, toLight, 0.0, directional ? 1e30 : 1.0, false)) visibility = 0.0f;
-    }
-    c += shading::shadeLight(m, light, hit.position, f.n, f.t, f.b, v, visibility);
+    if (light.type == shading::LIGHT_AMBIENT && shading::isPhysicallyBased(material.surface.model)) continue;
+    lights.push_back(light);
+    visibility.push_back(1.0f);
+    if (light.type == shading::LIGHT_AMBIENT || !scene.lights[i].shadows) continue;
+    const bool directional = light.type == shading::LIGHT_DIRECTIONAL;
+    const dvec3 start(render::shadowRayOrigin(hit.position, hit.normal, lift));
+    const dvec3 toLight = directional ? -dvec3(light.direction) : dvec3(light.position) - start;
+    // Every surface blocks light, whichever way it faces.
+    if (intersect(scene, items, start, toLight, 0.0, directional ? 1e30 : 1.0, false)) visibility.back() = 0.0f;
   }
-  return c;
+  return shading::shadeAll(material, lights.data(), int(lights.size()), {scene.eye, scene.towardCamera, scene.orthographic},
+                           hit.position, hit.normal, hit.tangent, visibility.data());
 }
-
 
 // ---- Image-based light by Monte Carlo ---------------------------------------------------
 
@@ -371,7 +360,7 @@ struct HitSampling {
   }
 };
 
-HitSampling hitSampling(const scene::PreparedScene& scene, const ItemShading& sh, const SurfaceHit& hit) {
+HitSampling hitSampling(const scene::PreparedScene& scene, const shading::MaterialShading& sh, const SurfaceHit& hit) {
   HitSampling hs;
   hs.f = shading::makeShadingFrame(hit.normal, glm::vec3(hit.tangent), hit.tangent.w, sh.cosRotation, sh.sinRotation);
   hs.v = shading::viewVector(hit.position, scene.eye, scene.towardCamera, scene.orthographic);
@@ -519,19 +508,11 @@ ExactRender renderExactWithCoverage(const scene::PreparedScene& scene, const Exa
   const auto start = std::chrono::steady_clock::now();
   const std::vector<ItemGeometry> items = itemGeometry(scene);
   const int w = scene.render.width, h = scene.render.height;
-  const render::cpu::SamplePattern& pattern = render::cpu::samplePattern(scene.render.samples);
+  const render::SamplePattern& pattern = render::samplePattern(scene.render.samples);
   const glm::dmat4 worldFromClip = glm::inverse(glm::dmat4(scene.clipFromWorld));
-  std::vector<ItemShading> shadingOf;
-  for (const scene::DrawItem& item : scene.items) {
-    ItemShading s;
-    s.surface = item.material.toSurface();
-    s.emissive = item.material.emissive;
-    const float rotation = glm::radians(item.material.anisotropyRotation);
-    s.cosRotation = std::cos(rotation);
-    s.sinRotation = std::sin(rotation);
-    s.energyCompensation = item.material.energyCompensation;
-    shadingOf.push_back(s);
-  }
+  std::vector<shading::MaterialShading> shadingOf;
+  for (const scene::DrawItem& item : scene.items) shadingOf.push_back(item.material.shading());
+  const float lift = render::shadowRayLift(scene);
   const ImageBasedLight ibl = imageBasedLight(scene);
   const bool monteCarlo = needsMonteCarlo(scene);
   const bool environmentBackground =
@@ -556,9 +537,9 @@ ExactRender renderExactWithCoverage(const scene::PreparedScene& scene, const Exa
     for (int x = 0; x < w; ++x) {
       // Per MSAA sample: the hit, its deterministic colour (emissive, punctual lights, the
       // background) with alpha, and its BRDF sampling.
-      std::array<int, render::cpu::kMaxSamples> hitItem{};
-      std::array<glm::vec4, render::cpu::kMaxSamples> fixed{};
-      std::array<std::optional<HitSampling>, render::cpu::kMaxSamples> sampling{};
+      std::array<int, render::kMaxSamples> hitItem{};
+      std::array<glm::vec4, render::kMaxSamples> fixed{};
+      std::array<std::optional<HitSampling>, render::kMaxSamples> sampling{};
       bool anyHit = false;
       for (int s = 0; s < pattern.count; ++s) {
         const glm::vec2 sp = pattern.positions[std::size_t(s)];
@@ -570,8 +551,8 @@ ExactRender renderExactWithCoverage(const scene::PreparedScene& scene, const Exa
         shaded[std::size_t(row)] += hit ? 1 : 0;
         hitItem[std::size_t(s)] = hit ? hit->item : -1;
         if (hit) {
-          const ItemShading& sh = shadingOf[std::size_t(hit->item)];
-          fixed[std::size_t(s)] = glm::vec4(shadeHit(scene, items, sh, *hit), 1.0f);
+          const shading::MaterialShading& sh = shadingOf[std::size_t(hit->item)];
+          fixed[std::size_t(s)] = glm::vec4(shadeHit(scene, items, sh, *hit, lift), 1.0f);
           if (monteCarlo) sampling[std::size_t(s)] = hitSampling(scene, sh, *hit);
           anyHit = true;
         } else if (environmentBackground) {

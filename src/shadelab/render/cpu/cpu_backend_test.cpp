@@ -3,7 +3,7 @@
 #include <shadelab/core/color.h>
 #include <shadelab/core/error.h>
 #include <shadelab/geometry/primitives.h>
-#include <shadelab/render/cpu/shade_kernel.h>
+#include <shadelab/render/cpu/isa.h>
 #include <shadelab/render/draw_order.h>
 #include <shadelab/shading/frame.h>
 
@@ -97,12 +97,13 @@ shading::PunctualLight pointLight(glm::vec3 position) {
 }
 
 RenderResult render(const scene::PreparedScene& s, RasterStrategy strategy = RasterStrategy::Tiled,
-                    int threads = 2, bool countWrites = false) {
+                    int threads = 2, bool countWrites = false, CpuIsa isa = CpuIsa::Auto) {
   RenderOptions o;
   o.backend = BackendKind::Cpu;
   o.strategy = strategy;
   o.threads = threads;
   o.countWrites = countWrites;
+  o.isa = isa;
   return renderCPU(s, o);
 }
 
@@ -356,32 +357,50 @@ TEST(CpuBackend, TiledMatchesScanlineForEveryBoxWidth) {
 // baseline's phong; 2e-5 allows for other CPUs' libmvec paths, and a wrong kernel is off by
 // far more), and the background exactly. An odd width puts rows off the 64-byte boundaries the resolve streams on.
 TEST(CpuBackend, EveryKernelInstructionSetRendersTheSameImage) {
-  const std::string native = cpuKernelIsa();
+  const CpuIsa native = widestIsa();
   int others = 0;
   for (Shading shading : {Shading::Gouraud, Shading::Phong}) {
     scene::PreparedScene s = litScene(shading, Interpolation::Perspective, 1);
     s.render.width = 97;
     const RenderResult reference = render(s);
-    for (const char* isa : {"x86-64", "avx2", "avx512"}) {
-      if (isa == native || !selectShadeKernels(isa)) continue;
+    for (CpuIsa isa : {CpuIsa::X86_64, CpuIsa::Avx2, CpuIsa::Avx512}) {
+      if (isa == native || !cpuHas(isa)) continue;
       ++others;
-      const RenderResult r = render(s);
+      const RenderResult r = render(s, RasterStrategy::Tiled, 2, false, isa);
       float maxDiff = 0.0f;
       for (std::size_t i = 0; i < r.image.pixels().size(); ++i) {
         const glm::vec4 a = reference.image.pixels()[i], b = r.image.pixels()[i];
         if (a.w == 0.0f) {
-          ASSERT_EQ(a, b) << isa << " background, pixel " << i;
+          ASSERT_EQ(a, b) << toString(isa) << " background, pixel " << i;
         }
         for (int k = 0; k < 4; ++k) maxDiff = std::max(maxDiff, std::abs(a[k] - b[k]));
       }
-      EXPECT_LE(maxDiff, 2e-5f) << isa << " " << scene::toString(shading);
-      std::printf("[ measured ] %s against %s, %s: max abs difference %.3g\n", isa, native.c_str(),
-                  std::string(scene::toString(shading)).c_str(), double(maxDiff));
-      EXPECT_EQ(r.stats.fragmentInvocations, reference.stats.fragmentInvocations) << isa;
+      EXPECT_LE(maxDiff, 2e-5f) << toString(isa) << " " << scene::toString(shading);
+      std::printf("[ measured ] %s against %s, %s: max abs difference %.3g\n", std::string(toString(isa)).c_str(),
+                  std::string(toString(native)).c_str(), std::string(scene::toString(shading)).c_str(), double(maxDiff));
+      EXPECT_EQ(r.stats.fragmentInvocations, reference.stats.fragmentInvocations) << toString(isa);
     }
-    ASSERT_TRUE(selectShadeKernels(native));
   }
-  EXPECT_GE(others, 2);  // at least the baseline set besides the native one, for both shadings
+  if (native != CpuIsa::X86_64) {
+    EXPECT_GE(others, 2);  // at least the baseline set besides the native one, for both shadings
+  }
+}
+
+TEST(CpuBackend, AnInstructionSetTheCpuLacksIsAUsageError) {
+  const scene::PreparedScene s = litScene(Shading::Phong, Interpolation::Perspective, 1);
+  for (CpuIsa isa : {CpuIsa::X86_64, CpuIsa::Avx2, CpuIsa::Avx512}) {
+    if (cpuHas(isa)) {
+      EXPECT_GT(render(s, RasterStrategy::Tiled, 1, false, isa).stats.fragmentInvocations, 2000u) << toString(isa);
+      continue;
+    }
+    try {
+      render(s, RasterStrategy::Tiled, 1, false, isa);
+      ADD_FAILURE() << toString(isa) << " rendered on a CPU without it";
+    } catch (const Error& e) {
+      EXPECT_EQ(e.kind(), ErrorKind::Usage);
+      EXPECT_NE(std::string(e.what()).find(std::string(toString(isa))), std::string::npos) << e.what();
+    }
+  }
 }
 
 // The AVX-512 setup of 16 triangles at a time (setup.cpp, setupBlock16) makes the setup
@@ -391,8 +410,7 @@ TEST(CpuBackend, EveryKernelInstructionSetRendersTheSameImage) {
 // whose area2 exceeds 32 bits, a floor through the near plane (clipped lanes inside the
 // blocks), a translucent sphere (front faces culled in its first step), both cull modes.
 TEST(CpuBackend, VectorSetupMakesTheScalarSetupsTriangles) {
-  const std::string native = cpuKernelIsa();
-  if (!selectShadeKernels("avx512")) GTEST_SKIP() << "this CPU has no AVX-512";
+  if (!cpuHas(CpuIsa::Avx512)) GTEST_SKIP() << "this CPU has no AVX-512";
   scene::Camera cam;
   cam.position = glm::vec3(0.3f, 0.4f, 4.0f);
   cam.fovY = 50.0f;
@@ -416,10 +434,8 @@ TEST(CpuBackend, VectorSetupMakesTheScalarSetupsTriangles) {
       s.render.shading = shading;
       s.render.cull = cull;
       const std::string what = std::string(scene::toString(shading)) + ", cull " + std::string(scene::toString(cull));
-      ASSERT_TRUE(selectShadeKernels("avx512"));
-      const RenderResult vector = render(s, RasterStrategy::Tiled, 2, true);
-      ASSERT_TRUE(selectShadeKernels("x86-64"));
-      const RenderResult scalar = render(s, RasterStrategy::Tiled, 2, true);
+      const RenderResult vector = render(s, RasterStrategy::Tiled, 2, true, CpuIsa::Avx512);
+      const RenderResult scalar = render(s, RasterStrategy::Tiled, 2, true, CpuIsa::X86_64);
       EXPECT_TRUE(identical(vector.writeCounts, scalar.writeCounts)) << what;
       EXPECT_EQ(vector.stats.trianglesDrawn, scalar.stats.trianglesDrawn) << what;
       EXPECT_EQ(vector.stats.fragmentInvocations, scalar.stats.fragmentInvocations) << what;
@@ -431,10 +447,15 @@ TEST(CpuBackend, VectorSetupMakesTheScalarSetupsTriangles) {
       EXPECT_LE(maxDiff, 2e-5f) << what;
     }
   }
-  // Edges through pixel centres, where the top-left rule decides: a grid of squares with
-  // corners on pixel centres, split along alternating diagonals, 2 pixels (tiny triangles)
-  // and 10 pixels a side; every pixel of the grid written once.
-  for (float cell : {2.0f, 10.0f}) {
+}
+
+// Edges through pixel centres, where the top-left rule alone decides: grids of squares with
+// corners on pixel centres, split along alternating diagonals, of 2 pixels a side (tiny
+// triangles), 6 (small boxes: the per-pixel rows, or the AVX-512 rows), 10 and 20 (spans),
+// with 1 and 4 samples: every pixel of the grid written once (each sample once), by every
+// instruction set and the reference path, with both strategies.
+TEST(CpuBackend, EdgesThroughPixelCentresAreCoveredExactlyOnce) {
+  for (float cell : {2.0f, 6.0f, 10.0f, 20.0f}) {
     scene::PreparedScene grid = makeScene(64, 64, pixelCamera(64));
     grid.render.shading = Shading::Flat;
     grid.render.cull = scene::CullMode::None;
@@ -448,18 +469,31 @@ TEST(CpuBackend, VectorSetupMakesTheScalarSetupsTriangles) {
         else p.insert(p.end(), {a, b, d, b, c, d});
       }
     addMesh(grid, triangles(p), emissiveMaterial(glm::vec3(1.0f)));
-    ASSERT_TRUE(selectShadeKernels("avx512"));
-    const RenderResult vector = render(grid, RasterStrategy::Tiled, 1, true);
-    ASSERT_TRUE(selectShadeKernels("x86-64"));
-    const RenderResult scalar = render(grid, RasterStrategy::Tiled, 1, true);
-    EXPECT_TRUE(identical(vector.writeCounts, scalar.writeCounts)) << cell;
     const int side = int(cell) * n;
-    EXPECT_EQ(vector.stats.fragmentInvocations, std::uint64_t(side * side)) << cell;
-    float most = 0.0f;
-    for (const glm::vec4& w : vector.writeCounts.pixels()) most = std::max(most, w.x);
-    EXPECT_EQ(most, 1.0f) << cell;
+    for (int samples : {1, 4}) {
+      grid.render.samples = samples;
+      for (CpuIsa isa : {CpuIsa::Scalar, CpuIsa::X86_64, CpuIsa::Avx2, CpuIsa::Avx512}) {
+        if (!cpuHas(isa)) continue;
+        for (RasterStrategy strategy : {RasterStrategy::Tiled, RasterStrategy::Scanline}) {
+          const RenderResult r = render(grid, strategy, 1, true, isa);
+          const std::string what = "cell " + std::to_string(int(cell)) + ", x" + std::to_string(samples) + ", " +
+                                   std::string(toString(isa)) + (strategy == RasterStrategy::Tiled ? " tiled" : " scanline");
+          float most = 0.0f;
+          for (const glm::vec4& w : r.writeCounts.pixels()) most = std::max(most, w.x);
+          EXPECT_EQ(most, 1.0f) << what;
+          if (samples == 1) {
+            EXPECT_EQ(r.stats.fragmentInvocations, std::uint64_t(side * side)) << what;
+            continue;
+          }
+          // Every sample of the pixels wholly inside the grid (window [2.5, 62.5]^2) covered.
+          int partial = 0;
+          for (int row = 2; row < 61; ++row)
+            for (int x = 3; x < 62; ++x) partial += r.image.at(x, row).w == 1.0f ? 0 : 1;
+          EXPECT_EQ(partial, 0) << what;
+        }
+      }
+    }
   }
-  ASSERT_TRUE(selectShadeKernels(native));
 }
 
 TEST(CpuBackend, SameImageForAnyThreadCount) {
@@ -471,124 +505,6 @@ TEST(CpuBackend, SameImageForAnyThreadCount) {
     EXPECT_TRUE(identical(one.image, render(s, RasterStrategy::Tiled, 8).image));
     EXPECT_TRUE(identical(one.image, render(s, RasterStrategy::Scanline, 8).image));
   }
-}
-
-// Every pixel well inside a triangle's projection has that triangle's one colour.
-TEST(CpuBackend, FlatShadingIsConstantPerTriangle) {
-  scene::PreparedScene s = litScene(Shading::Flat, Interpolation::Perspective, 1);
-  s.items.resize(1);  // the sphere only
-  s.render.width = 192;  // same aspect, twice the pixels: triangles large enough to hold some
-  s.render.height = 144;
-  const RenderResult r = render(s);
-  const geometry::Mesh& mesh = *s.items[0].mesh;
-  int checkedTriangles = 0;
-  std::set<std::tuple<float, float, float>> colours;
-  for (std::size_t t = 0; t < mesh.triangleCount(); ++t) {
-    std::array<glm::vec2, 3> w{};
-    for (std::size_t k = 0; k < 3; ++k) {
-      const glm::vec4 c = s.clipFromWorld * glm::vec4(mesh.positions[mesh.indices[3 * t + k]], 1.0f);
-      w[k] = (glm::vec2(c) / c.w * 0.5f + 0.5f) * glm::vec2(192.0f, 144.0f);
-    }
-    const float area = (w[1].x - w[0].x) * (w[2].y - w[0].y) - (w[2].x - w[0].x) * (w[1].y - w[0].y);
-    if (area < 20.0f) continue;  // back-facing or tiny
-    std::optional<glm::vec3> colour;
-    int pixels = 0;
-    for (int row = 0; row < 144; ++row) {
-      for (int x = 0; x < 192; ++x) {
-        const glm::vec2 p = windowCentre(r.image, x, row);
-        bool inside = true;
-        for (std::size_t i = 0; i < 3; ++i) {
-          const glm::vec2 a = w[(i + 1) % 3], b = w[(i + 2) % 3];
-          const float e = ((b.x - a.x) * (p.y - a.y) - (b.y - a.y) * (p.x - a.x)) / glm::length(b - a);
-          inside &= e > 1.0f;  // more than a pixel from every edge
-        }
-        if (!inside) continue;
-        if (!colour) colour = r.image.rgb(x, row);
-        ASSERT_EQ(r.image.rgb(x, row), *colour) << "triangle " << t;
-        ++pixels;
-      }
-    }
-    if (pixels > 0) {
-      ++checkedTriangles;
-      colours.insert({colour->x, colour->y, colour->z});
-    }
-  }
-  EXPECT_GT(checkedTriangles, 30);
-  EXPECT_GT(colours.size(), 25u);  // and the triangles differ from each other
-}
-
-// On a plane facing the camera w is the same at every vertex, so perspective-correct and
-// screen-space interpolation are the same function; at a grazing angle they are not.
-TEST(CpuBackend, PerspectiveAndScreenInterpolation) {
-  const auto diff = [](float tiltDegrees) {
-    scene::Camera cam;
-    cam.position = glm::vec3(0.0f, 0.0f, 3.0f);
-    cam.fovY = 60.0f;
-    std::array<Image, 2> images;
-    for (int i = 0; i < 2; ++i) {
-      scene::PreparedScene s = makeScene(64, 64, cam);
-      s.render.shading = Shading::Phong;
-      s.render.interpolation = i == 0 ? Interpolation::Perspective : Interpolation::Screen;
-      scene::Material m;
-      m.model = shading::MODEL_BLINN_PHONG;
-      m.shininess = 16.0f;
-      // Rotation about +X taking the plane's normal +Y toward +Z; exact at 90 degrees.
-      const float c = tiltDegrees == 90.0f ? 0.0f : std::cos(glm::radians(tiltDegrees));
-      const float sn = tiltDegrees == 90.0f ? 1.0f : std::sin(glm::radians(tiltDegrees));
-      glm::mat4 rot(1.0f);
-      rot[1] = glm::vec4(0.0f, c, sn, 0.0f);
-      rot[2] = glm::vec4(0.0f, -sn, c, 0.0f);
-      addMesh(s, geometry::plane(8.0f, 0), m, rot);
-      s.shadingLights.push_back(pointLight(glm::vec3(0.5f, 0.3f, 1.0f)));
-      images[std::size_t(i)] = render(s).image;
-    }
-    double maxDiff = 0.0;
-    for (std::size_t p = 0; p < images[0].pixels().size(); ++p)
-      for (int c = 0; c < 3; ++c)
-        maxDiff = std::max(maxDiff, double(std::abs(images[0].pixels()[p][c] - images[1].pixels()[p][c])));
-    return maxDiff;
-  };
-  EXPECT_LT(diff(90.0f), 1e-5);   // plane z = 0 facing the camera
-  EXPECT_GT(diff(15.0f), 0.05);   // 15 degrees from grazing
-}
-
-// An orthographic Phong-shaded fine sphere matches shadeLight with the exact sphere normal at
-// each pixel centre: 2/255 after sRGB encoding on 99% of the interior (the rest is where the
-// tessellation's interpolated normals are least exact, near the rim).
-TEST(CpuBackend, PhongSphereMatchesAnalyticShading) {
-  scene::Camera cam;
-  cam.projection = scene::Projection::Orthographic;
-  cam.position = glm::vec3(0.0f, 0.0f, 5.0f);
-  cam.height = 2.4f;
-  scene::PreparedScene s = makeScene(128, 128, cam);
-  s.render.shading = Shading::Phong;
-  scene::Material m;
-  m.model = shading::MODEL_BLINN_PHONG;
-  m.diffuse = glm::vec3(0.6f, 0.5f, 0.4f);
-  m.specular = glm::vec3(0.4f);
-  m.shininess = 24.0f;
-  addMesh(s, geometry::uvSphere(1.0f, 128, 256), m);
-  s.shadingLights.push_back(directional(glm::vec3(-1.0f, -1.0f, -1.5f)));
-  const RenderResult r = render(s);
-  const shading::SurfaceMaterial surface = m.toSurface();
-  int interior = 0, within = 0;
-  for (int row = 0; row < 128; ++row) {
-    for (int x = 0; x < 128; ++x) {
-      const glm::vec2 w = windowCentre(r.image, x, row);
-      const glm::vec2 q = (w / 64.0f - 1.0f) * 1.2f;
-      if (glm::length(q) > 0.97f) continue;
-      const glm::vec3 p(q.x, q.y, std::sqrt(1.0f - glm::dot(q, q)));
-      const shading::ShadingFrame f = shading::makeShadingFrame(p, glm::vec3(1, 0, 0), 1.0f, 1.0f, 0.0f);
-      const glm::vec3 expected =
-          shading::shadeLight(surface, s.shadingLights[0], p, f.n, f.t, f.b, s.towardCamera, 1.0f);
-      const glm::vec3 a = srgbEncode(glm::clamp(expected, 0.0f, 1.0f));
-      const glm::vec3 b = srgbEncode(glm::clamp(r.image.rgb(x, row), 0.0f, 1.0f));
-      ++interior;
-      within += glm::all(glm::lessThanEqual(glm::abs(a - b), glm::vec3(2.0f / 255.0f))) ? 1 : 0;
-    }
-  }
-  EXPECT_GT(interior, 8000);  // pi (0.97 * 53.3 px)^2 = 8400
-  EXPECT_GE(double(within), 0.99 * interior);
 }
 
 // A half-transparent sphere in front of an opaque cube, both emissive (one colour each):

@@ -15,20 +15,22 @@
 //   -fno-trapping-math (speculating a division that a branch guards) is set below.
 // Neither option changes a result's value; the FMA contraction of the AVX2/AVX-512
 // variants does, by an ulp here and there (the agreement with GL is unaffected).
-// One kernel is written by hand where the compiler's loop does needless work: the AVX-512
-// storeGouraudBody, eight fragments a vector (shade_kernel_body.inc).
+// The AVX-512 table takes three kernels written by hand (avx512.h): the resolve's and the
+// lane colours' 64-byte stores, and gouraud's colours eight fragments a vector.
+// (GCC's pragma and simd attribute; clang, which the sanitizer builds use, has neither.)
+#if defined(__GNUC__) && !defined(__clang__)
 #pragma GCC optimize("no-trapping-math")
+#endif
 
 #include <array>
 #include <cmath>
 #include <cstdint>
-#include <string_view>
 
 #if defined(__SSE2__)
 #include <immintrin.h>
 #endif
 
-#if defined(__x86_64__) && defined(__GLIBC__)
+#if defined(__x86_64__) && defined(__GLIBC__) && !defined(__clang__)
 extern "C" {
 __attribute__((simd("notinbranch"))) float powf(float, float) noexcept;
 __attribute__((simd("notinbranch"))) float expf(float) noexcept;
@@ -39,7 +41,9 @@ __attribute__((simd("notinbranch"))) float log2f(float) noexcept;
 
 #include <shadelab/render/cpu/shade_kernel.h>
 
-#include <shadelab/render/cpu/sample_pattern.h>
+#include <shadelab/core/error.h>
+#include <shadelab/render/cpu/avx512.h>
+#include <shadelab/render/sample_pattern.h>
 #include <shadelab/shading/energy.h>
 #include <shadelab/shading/frame.h>
 
@@ -63,9 +67,10 @@ alignas(64) const float kZeroLanes[3][kLanes] = {};
 
 // Specializes a lane loop's copies of the material and the light to the model and light type
 // it is instantiated for (-1: as the data says): with them constant, GCC compiles only that
-// path of shadeLight. Cook-torrance without `Anisotropic` is the isotropic lobe. (In place,
-// and the loops' loads written out: returning the copies, or loading a lane's vectors
-// through a helper, made GCC leave the tangent-frame models' loops scalar.)
+// path of shadeLight. Cook-torrance without `Anisotropic` is the isotropic lobe. In place,
+// and the loops' loads written out: GCC 12 leaves the tangent-frame models' loops scalar when
+// the copies are returned or a lane's vectors are loaded through a helper
+// (scripts/check-vectorization.sh lists the loops it leaves scalar).
 template <int Model, bool Anisotropic, int LightType>
 inline void specializeLane(SurfaceMaterial& m, PunctualLight& l, float compensation) {
   if constexpr (Model >= 0) m.model = Model;
@@ -84,8 +89,8 @@ inline const float* visibilityRow(const ShadeFrameConstants& f, const ShadeLanes
 // is v). GCC sizes a loop's vectors by its narrowest type: with a byte in it, the loop runs
 // 64 lanes an iteration, four AVX-512 vectors (eight AVX2) per operation side by side,
 // instead of 16. An iteration is a chain of square roots, divisions and libmvec calls that
-// waits on their latency; four such chains interleaved overlap (full-screen phong on one
-// thread 12-14% faster, cook-torrance 10%; frameLanes so widened measured 5% slower).
+// waits on their latency; four such chains interleaved overlap. (Only the light loop: the
+// frame loop has no such chain, and its wider form is the slower.)
 alignas(64) const std::array<std::uint8_t, kLanes> kByteLaneOnes = [] {
   std::array<std::uint8_t, kLanes> a{};
   a.fill(1);
@@ -104,9 +109,9 @@ alignas(64) const std::array<std::uint8_t, kLanes> kByteLaneOnes = [] {
 #define SHADELAB_TARGET
 #define SHADELAB_KERNEL __attribute__((flatten, noinline, hot))
 #define SHADELAB_STREAM_BYTES 16
-namespace baseline {
+namespace kernelsBaseline {
 #include "shade_kernel_body.inc"
-}  // namespace baseline
+}  // namespace kernelsBaseline
 #undef SHADELAB_TARGET
 #undef SHADELAB_KERNEL
 #undef SHADELAB_STREAM_BYTES
@@ -114,9 +119,9 @@ namespace baseline {
 #define SHADELAB_TARGET __attribute__((target("avx2,fma")))
 #define SHADELAB_KERNEL __attribute__((flatten, noinline, hot, target("avx2,fma")))
 #define SHADELAB_STREAM_BYTES 32
-namespace avx2 {
+namespace kernelsAvx2 {
 #include "shade_kernel_body.inc"
-}  // namespace avx2
+}  // namespace kernelsAvx2
 #undef SHADELAB_TARGET
 #undef SHADELAB_KERNEL
 #undef SHADELAB_STREAM_BYTES
@@ -130,104 +135,36 @@ namespace avx2 {
 #define SHADELAB_TARGET __attribute__((SHADELAB_AVX512))
 #define SHADELAB_KERNEL __attribute__((flatten, noinline, hot, SHADELAB_AVX512))
 #define SHADELAB_STREAM_BYTES 64
-namespace avx512 {
+namespace kernelsAvx512 {
 #include "shade_kernel_body.inc"
-}  // namespace avx512
+}  // namespace kernelsAvx512
 #undef SHADELAB_TARGET
 #undef SHADELAB_KERNEL
 #undef SHADELAB_STREAM_BYTES
 #undef SHADELAB_AVX512
 #endif
 
-using ShadeFn = void (*)(const ShadeFrameConstants&, const ShadeConstants&, ShadeLanes&, bool);
-using InterpolateFn = void (*)(const AttributePlanes&, const std::int32_t*, const std::int32_t*, int, float*);
-using InterpolateRowFn = void (*)(const AttributePlanes&, const std::int32_t*, std::int32_t, int, float*);
-using SpanDepthsFn = void (*)(double, double, double, std::int32_t, int, float*);
-using ResolveRowFn = void (*)(const glm::vec4*, const float*, int, glm::vec4, glm::vec4*);
-using StoreLaneColorsFn = void (*)(const float (*)[kLanes], const std::uint16_t*, int, glm::vec4*);
-using StoreGouraudFn = void (*)(const AttributePlanes&, const std::int32_t*, const std::int32_t*, int, int,
-                               const std::uint16_t*, glm::vec4*);
-
-struct Kernels {
-  ShadeFn shade = baseline::shadeLanesBody;
-  InterpolateFn interpolate = baseline::interpolateDispatch;
-  InterpolateRowFn interpolateRow = baseline::interpolateRowDispatch;
-  SpanDepthsFn spanDepths = baseline::spanDepthsBody;
-  ResolveRowFn resolveRow = baseline::resolveRowBody;
-  StoreLaneColorsFn storeLaneColors = baseline::storeLaneColorsBody;
-  StoreGouraudFn storeGouraud = baseline::storeGouraudBody;
-  const char* isa = "x86-64";
-};
-
-// The kernels of instruction set `isa` ("avx512", "avx2", "x86-64"), if this CPU has it.
-bool kernelsFor(std::string_view isa, Kernels& out) {
-  if (isa == "x86-64") {
-    out = Kernels{};
-    return true;
-  }
-#if defined(__x86_64__)
-  __builtin_cpu_init();
-  if (isa == "avx512" && __builtin_cpu_supports("avx512f") && __builtin_cpu_supports("avx512vl") &&
-      __builtin_cpu_supports("avx512bw") && __builtin_cpu_supports("avx512dq")) {
-    out = {avx512::shadeLanesBody, avx512::interpolateDispatch, avx512::interpolateRowDispatch, avx512::spanDepthsBody,
-           avx512::resolveRowBody, avx512::storeLaneColorsBody, avx512::storeGouraudBody, "avx512"};
-    return true;
-  }
-  if (isa == "avx2" && __builtin_cpu_supports("avx2") && __builtin_cpu_supports("fma")) {
-    out = {avx2::shadeLanesBody, avx2::interpolateDispatch, avx2::interpolateRowDispatch, avx2::spanDepthsBody,
-           avx2::resolveRowBody, avx2::storeLaneColorsBody, avx2::storeGouraudBody, "avx2"};
-    return true;
-  }
-#endif
-  return false;
-}
-
-// The widest set this CPU has, unless selectShadeKernels chose another.
-Kernels& kernels() {
-  static Kernels k = [] {
-    Kernels r;
-    for (const char* isa : {"avx512", "avx2"})
-      if (kernelsFor(isa, r)) break;
-    return r;
-  }();
-  return k;
-}
-
 }  // namespace
 
-void shadeLanes(const ShadeFrameConstants& frame, const ShadeConstants& material, ShadeLanes& lanes,
-                bool normalizeNormal) {
-  kernels().shade(frame, material, lanes, normalizeNormal);
+const ShadeKernels& shadeKernels(CpuIsa isa) {
+  static const ShadeKernels baselineKernels = {
+      kernelsBaseline::shadeLanesBody,  kernelsBaseline::interpolateDispatch, kernelsBaseline::interpolateRowDispatch,
+      kernelsBaseline::spanDepthsBody,  kernelsBaseline::depthTestSpanBody,   kernelsBaseline::resolveRowBody,
+      kernelsBaseline::storeLaneColorsBody, kernelsBaseline::storeGouraudBody};
+#if defined(__x86_64__)
+  static const ShadeKernels avx2Kernels = {
+      kernelsAvx2::shadeLanesBody,  kernelsAvx2::interpolateDispatch, kernelsAvx2::interpolateRowDispatch,
+      kernelsAvx2::spanDepthsBody,  kernelsAvx2::depthTestSpanBody,   kernelsAvx2::resolveRowBody,
+      kernelsAvx2::storeLaneColorsBody, kernelsAvx2::storeGouraudBody};
+  static const ShadeKernels avx512Kernels = {
+      kernelsAvx512::shadeLanesBody,  kernelsAvx512::interpolateDispatch, kernelsAvx512::interpolateRowDispatch,
+      kernelsAvx512::spanDepthsBody,  kernelsAvx512::depthTestSpanBody,   avx512::resolveRow,
+      kernelsAvx512::storeLaneColorsBody, avx512::storeGouraudColors};
+  if (isa == CpuIsa::Avx512) return avx512Kernels;
+  if (isa == CpuIsa::Avx2) return avx2Kernels;
+#endif
+  SHADELAB_ASSERT(isa == CpuIsa::X86_64, "render::cpu::shadeKernels(): resolve Auto first (resolveIsa)");
+  return baselineKernels;
 }
-
-void interpolateLanes(const AttributePlanes& planes, const std::int32_t* dX, const std::int32_t* dY, int n,
-                      float* out) {
-  kernels().interpolate(planes, dX, dY, n, out);
-}
-
-void interpolateRow(const AttributePlanes& planes, const std::int32_t* dX, std::int32_t dY, int n, float* out) {
-  kernels().interpolateRow(planes, dX, dY, n, out);
-}
-
-void spanDepths(double z0, double dzdX, double zY, std::int32_t dX0, int count, float* z) {
-  kernels().spanDepths(z0, dzdX, zY, dX0, count, z);
-}
-
-void resolveRow(const glm::vec4* colors, const float* depths, int w, glm::vec4 background, glm::vec4* out) {
-  kernels().resolveRow(colors, depths, w, background, out);
-}
-
-void storeLaneColors(const float (*color)[kLanes], const std::uint16_t* pixels, int n, glm::vec4* out) {
-  kernels().storeLaneColors(color, pixels, n, out);
-}
-
-void storeGouraudColors(const AttributePlanes& planes, const std::int32_t* dX, const std::int32_t* dY, int computed,
-                        int n, const std::uint16_t* pixels, glm::vec4* out) {
-  kernels().storeGouraud(planes, dX, dY, computed, n, pixels, out);
-}
-
-const char* shadeKernelIsa() { return kernels().isa; }
-
-bool selectShadeKernels(std::string_view isa) { return kernelsFor(isa, kernels()); }
 
 }  // namespace shadelab::render::cpu

@@ -159,9 +159,7 @@ Program& GlRenderer::program(scene::Shading shading, scene::Interpolation interp
     case scene::Shading::Flat: defines.push_back("SHADING_FLAT"); break;
     case scene::Shading::Gouraud: defines.push_back("SHADING_GOURAUD"); break;
     case scene::Shading::Phong: defines.push_back("SHADING_PHONG"); break;
-    case scene::Shading::Exact:
-      throw Error("shading 'exact' is the lab's ray-cast ground truth; the GL backend rasterizes flat, gouraud or phong",
-                  ErrorKind::Usage);
+    case scene::Shading::Exact: SHADELAB_ASSERT(false, "render::gl::GlRenderer::program(): exact is no raster mode");
   }
   if (interpolation == scene::Interpolation::Screen) defines.push_back("INTERP_SCREEN");
   if (shadows) defines.push_back("SHADOWS");
@@ -583,7 +581,8 @@ void GlRenderer::setFrameUniforms(Program& p, const scene::PreparedScene& scene)
 }
 
 void GlRenderer::setMaterialUniforms(Program& p, const scene::Material& material) {
-  const shading::SurfaceMaterial m = material.toSurface();
+  const shading::MaterialShading shading = material.shading();
+  const shading::SurfaceMaterial& m = shading.surface;
   glUniform1i(p.uniform("u_material.model"), m.model);
   setVec3(p, "u_material.ambient", m.ambient);
   setVec3(p, "u_material.diffuse", m.diffuse);
@@ -597,14 +596,14 @@ void GlRenderer::setMaterialUniforms(Program& p, const scene::Material& material
   glUniform1f(p.uniform("u_material.alphaX"), m.alphaX);
   glUniform1f(p.uniform("u_material.alphaY"), m.alphaY);
   glUniform1f(p.uniform("u_material.energyCompensation"), 0.0f);
-  glUniform1i(p.uniform("u_energyCompensation"), material.energyCompensation ? 1 : 0);
-  setVec3(p, "u_emissive", material.emissive);
-  const float rot = glm::radians(material.anisotropyRotation);
-  glUniform2f(p.uniform("u_anisotropyRotation"), std::cos(rot), std::sin(rot));
+  glUniform1i(p.uniform("u_energyCompensation"), shading.energyCompensation ? 1 : 0);
+  setVec3(p, "u_emissive", shading.emissive);
+  glUniform2f(p.uniform("u_anisotropyRotation"), shading.cosRotation, shading.sinRotation);
   glUniform1f(p.uniform("u_opacity"), material.opacity);
 }
 
 RenderResult GlRenderer::render(const scene::PreparedScene& scene) {
+  requireRasterShading(scene);
   const scene::RenderSettings& rs = scene.render;
   if (rs.samples > m_maxSamples)
     throw Error("render.samples: " + std::to_string(rs.samples) + " samples requested; this OpenGL implementation supports at most " +
