@@ -146,6 +146,25 @@ std::vector<SuiteScene> suite() {
     s.objects = {cube, ball};
     out.push_back({"transparentSphereOverCube", s, true, true, 1});
   }
+  {
+    // Image-based light: the studio preset, rotated and shown as the background (composited
+    // under the coverage of 4 samples), with the ambient and point lights of the others.
+    scene::Scene s = base();
+    scene::Light env;
+    env.type = shading::LIGHT_ENVIRONMENT;
+    env.preset = "studio";
+    env.rotation = 40.0f;
+    env.intensity = 0.8f;
+    s.lights.push_back(env);
+    scene::Object ball = object("uv-sphere", {-0.6f, 0.0f, 0.0f});
+    std::get<scene::PrimitiveSpec>(ball.mesh).stacks = 24;
+    std::get<scene::PrimitiveSpec>(ball.mesh).slices = 48;
+    scene::Object cube = object("cube", {0.9f, 0.0f, -0.6f});
+    cube.transform.rotate = {25.0f, 35.0f, 0.0f};
+    cube.transform.scale = glm::vec3(0.7f);
+    s.objects = {ball, cube};
+    out.push_back({"environment", s, true});
+  }
   return out;
 }
 

@@ -21,11 +21,6 @@ gl::HeadlessContext& Renderer::glContext(const std::string& eglPlatform) {
 }
 
 RenderResult Renderer::render(const scene::PreparedScene& scene, const RenderOptions& options) {
-  if (options.backend == BackendKind::Cpu && scene.environment)
-    throw Error((scene.sourceFile.empty() ? std::string() : scene.sourceFile.string() + ": ") + "lights[" +
-                    std::to_string(scene.environmentLight) +
-                    "]: an environment light is not supported on the CPU backend yet; use --backend gl",
-                ErrorKind::Usage);
   if (options.backend == BackendKind::Cpu) return cpuRenderer().render(scene, options);
   return glRenderer(options).render(scene);
 }

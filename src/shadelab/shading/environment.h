@@ -37,4 +37,11 @@ struct EnvironmentSampler {
 #undef SL_ENVIRONMENT_PART
 };
 
+// An environment light with its maps, as C++ callers light with it (shading::shadeAll, the
+// CPU backend's kernels); environment::Environment::sampler and shadingLight fill it.
+struct EnvironmentShading {
+  EnvironmentLight light{};
+  mutable EnvironmentSampler sampler{};  // its lookups are non-const members; they change nothing
+};
+
 }  // namespace shadelab::shading

@@ -4,6 +4,7 @@
 // lanes (render/cpu/shade_kernel.h).
 #pragma once
 
+#include <shadelab/shading/environment.h>
 #include <shadelab/shading/shading.h>
 
 #include <glm/vec3.hpp>
@@ -34,9 +35,10 @@ struct ViewPoint {
 // lightOcclusion(light type, occlusionR, occlusionStrength), as shadeAllWith: the frame from
 // the unit normal n and `tangent` (xyz, handedness w) rotated by the material's rotation
 // (makeShadingFrame), v from `view`, m.energyCompensation = ggxEnergyCompensation(n.v,
-// roughness) when the material asks for it. visibility null: 1 for every light.
+// roughness) when the material asks for it. visibility null: 1 for every light. With an
+// `environment`, plus its shadeEnvironment, scaled as ambient light by lightOcclusion.
 glm::vec3 shadeAll(const MaterialShading& material, const PunctualLight* lights, int lightCount, const ViewPoint& view,
                    glm::vec3 p, glm::vec3 n, glm::vec4 tangent, const float* visibility, float occlusionR = 1.0f,
-                   float occlusionStrength = 0.0f);
+                   float occlusionStrength = 0.0f, const EnvironmentShading* environment = nullptr);
 
 }  // namespace shadelab::shading

@@ -6,6 +6,8 @@
 #include <shadelab/render/cpu/raster.h>
 #include <shadelab/render/cpu/reference.h>
 
+#include <glm/geometric.hpp>
+#include <glm/matrix.hpp>
 #include <glm/trigonometric.hpp>
 
 #include <tbb/blocked_range.h>
@@ -143,10 +145,44 @@ void prepareFrame(const scene::PreparedScene& scene, const RenderOptions& option
   f.view.lightShadow = nullptr;
   f.clipFromWorld = scene.clipFromWorld;
   f.clearColor = glm::vec4(rs.background, 0.0f);
+  f.view.environment = nullptr;
+  if (scene.environment) {
+    f.environment.light = scene.environmentLighting;
+    f.environment.sampler = scene.environment->sampler();
+    f.view.environment = &f.environment;
+    // The environment background is composited under the frame afterwards (environmentBackground).
+    if (scene.lights.at(std::size_t(scene.environmentLight)).background) f.clearColor = glm::vec4(0.0f);
+  }
+  f.view.environmentScale = 1.0f;
   f.shadows = nullptr;
   f.shadowPass = false;
   f.depthLight = nullptr;
   prepareSteps(scene, drawOrder(scene), f);
+}
+
+// The environment background, as the GL backend draws it before the objects: at each pixel
+// centre the ray from the near to the far plane looked up by environmentBackground, alpha 1,
+// under the frame (cleared to 0 for it): pixel + (1 - alpha) background, which is what
+// blending and coverage over that background give.
+void environmentBackground(const scene::PreparedScene& scene, const shading::EnvironmentShading& e, Image& image,
+                           tbb::task_arena& arena) {
+  const glm::dmat4 worldFromClip = glm::inverse(glm::dmat4(scene.clipFromWorld));
+  const int w = image.width(), h = image.height();
+  arena.execute([&] {
+    tbb::parallel_for(tbb::blocked_range<int>(0, h, 8), [&](const tbb::blocked_range<int>& rows) {
+      for (int row = rows.begin(); row != rows.end(); ++row) {
+        const double ndcY = (double(h - 1 - row) + 0.5) / double(h) * 2.0 - 1.0;  // GL window row
+        for (int x = 0; x < w; ++x) {
+          const double ndcX = (double(x) + 0.5) / double(w) * 2.0 - 1.0;
+          const glm::dvec4 nearPoint = worldFromClip * glm::dvec4(ndcX, ndcY, -1.0, 1.0);
+          const glm::dvec4 farPoint = worldFromClip * glm::dvec4(ndcX, ndcY, 1.0, 1.0);
+          const glm::vec3 d(glm::normalize(glm::dvec3(farPoint) / farPoint.w - glm::dvec3(nearPoint) / nearPoint.w));
+          glm::vec4& px = image.at(x, row);
+          px += (1.0f - px.w) * glm::vec4(e.sampler.environmentBackground(e.light, d), 1.0f);
+        }
+      }
+    });
+  });
 }
 
 // The shadow pass (docs/shadows.md, "Rendering a map"): every item in scene order, no
@@ -436,6 +472,8 @@ void CpuRenderer::render(const scene::PreparedScene& scene, const RenderOptions&
     for (std::size_t c = 0; c < f.chunkCount; ++c) stats.trianglesDrawn += f.chunks[c].survivors.size();
     for (std::uint64_t n : st.fragments) stats.fragmentInvocations += n;
   }
+  if (f.view.environment && scene.lights.at(std::size_t(scene.environmentLight)).background)
+    environmentBackground(scene, f.environment, result.image, *st.arena);
   stats.hasPipelineStatistics = true;
   stats.frameMilliseconds =
       std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - start).count();

@@ -234,6 +234,7 @@ struct FrameContext {
   CpuIsa isa = CpuIsa::X86_64;            // every stage's instruction set (isa.h; never Auto)
   const ShadeKernels* kernels = nullptr;  // shadeKernels(isa)
   ShadeFrameConstants view{};
+  shading::EnvironmentShading environment{};  // the scene's environment light: view.environment
   glm::mat4 clipFromWorld{1.0f};    // the camera's, or a shadow layer's
   glm::vec4 clearColor{0.0f};       // the background (alpha 0); shadow pass: depth 1
   const FrameShadows* shadows = nullptr;  // main pass with shadows: visibility per light

@@ -173,7 +173,7 @@ class Reference {
         if (view.lightShadow[i] >= 0) visibility[i] = rows[view.lightShadow[i]];
     }
     return shading::shadeAll(material, view.lights, view.lightCount, {view.eye, view.towardCamera, view.orthographic},
-                             p, n, tangent, visibility, occlusionR, occlusionStrength);
+                             p, n, tangent, visibility, occlusionR, occlusionStrength, view.environment);
   }
 
   // One triangle of a step: its vertices shaded, clipped to the near plane and the guard band,

@@ -45,6 +45,10 @@ struct ShadeFrameConstants {
   int lightCount = 0;
   // Per light: its row of ShadeLanes::visibility, or -1 (unshadowed); nullptr: no shadows.
   const int* lightShadow = nullptr;
+  // The environment light, after the lights (shadeEnvironment), times environmentScale (a
+  // texture's occlusion: lightOcclusion as for ambient light); nullptr: none.
+  const shading::EnvironmentShading* environment = nullptr;
+  float environmentScale = 1.0f;
 };
 
 // Per material: the constants of shaders/gl/lighting.glsl's shadeAll.
@@ -81,7 +85,7 @@ struct ShadeKernels {
   // shading frame of each lane (n re-normalized first when `normalizeNormal`: phong's
   // interpolated normal), V, then color = emissive + sum over lights of shadeLight, with the
   // light's visibility row where frame.lightShadow gives one (else 1), in light order as
-  // shadeAll sums them.
+  // shadeAll sums them, then frame.environment's light.
   void (*shade)(const ShadeFrameConstants& frame, const ShadeConstants& material, ShadeLanes& lanes,
                 bool normalizeNormal);
   // Writes value k of fragment i (offsets dX[i], dY[i]) to out[k * kLanes + i], rounded to

@@ -25,12 +25,37 @@ SHADELAB_KERNEL void lightLanes(const SurfaceMaterial& material, const PunctualL
   }
 }
 
+// The models whose ambient response (brdf.glsl's ambientResponse: a uniform environment)
+// calls what GCC cannot vectorize: cook-torrance's DFG table lookup (shading::dfgTerms, out
+// of line) and oren-nayar's acos.
+template <int Model>
+inline constexpr bool kScalarAmbient = Model == shading::MODEL_COOK_TORRANCE || Model == shading::MODEL_OREN_NAYAR;
+
+// An ambient light over every lane for those models: shadeLight one lane at a time.
+SHADELAB_TARGET void ambientLanes(const SurfaceMaterial& material, const PunctualLight& light, ShadeLanes& s,
+                                  const float* compensation, const float (*b)[kLanes], const float (*v)[kLanes]) {
+  for (int i = 0; i < kLanes; ++i) {
+    SurfaceMaterial m = material;
+    m.energyCompensation = compensation[i];
+    const glm::vec3 n(s.values[kLaneN][i], s.values[kLaneN + 1][i], s.values[kLaneN + 2][i]);
+    const glm::vec3 t(s.values[kLaneT][i], s.values[kLaneT + 1][i], s.values[kLaneT + 2][i]);
+    const glm::vec3 bb(b[0][i], b[1][i], b[2][i]);
+    const glm::vec3 vv(v[0][i], v[1][i], v[2][i]);
+    const glm::vec3 c = shading::shadeLight(m, light, glm::vec3(0.0f), n, t, bb, vv, 1.0f);
+    s.color[0][i] += c.x;
+    s.color[1][i] += c.y;
+    s.color[2][i] += c.z;
+  }
+}
+
 template <int Model, bool Anisotropic = false>
 SHADELAB_TARGET void lightLanesByType(const SurfaceMaterial& m, const PunctualLight& light, ShadeLanes& s,
                                              const float* ec, const float (*b)[kLanes], const float (*v)[kLanes],
                                              const float* vis) {
   switch (light.type) {
-    case shading::LIGHT_AMBIENT: return lightLanes<Model, shading::LIGHT_AMBIENT, Anisotropic>(m, light, s, ec, b, v, vis);
+    case shading::LIGHT_AMBIENT:
+      if constexpr (kScalarAmbient<Model>) return ambientLanes(m, light, s, ec, b, v);
+      else return lightLanes<Model, shading::LIGHT_AMBIENT, Anisotropic>(m, light, s, ec, b, v, vis);
     case shading::LIGHT_DIRECTIONAL: return lightLanes<Model, shading::LIGHT_DIRECTIONAL, Anisotropic>(m, light, s, ec, b, v, vis);
     case shading::LIGHT_POINT: return lightLanes<Model, shading::LIGHT_POINT, Anisotropic>(m, light, s, ec, b, v, vis);
     case shading::LIGHT_SPOT: return lightLanes<Model, shading::LIGHT_SPOT, Anisotropic>(m, light, s, ec, b, v, vis);
@@ -81,7 +106,10 @@ template <int Model, bool More>
 SHADELAB_TARGET bool frameAndLightByType(const ShadeFrameConstants& f, const ShadeConstants& k, ShadeLanes& s,
                                          float (*v)[kLanes], const float* vis) {
   switch (f.lights[0].type) {
-    case shading::LIGHT_AMBIENT: frameAndLightLanes<Model, shading::LIGHT_AMBIENT, More>(f, k, s, v, vis); return true;
+    case shading::LIGHT_AMBIENT:
+      if constexpr (kScalarAmbient<Model>) return false;  // frameLanes, then ambientLanes
+      else frameAndLightLanes<Model, shading::LIGHT_AMBIENT, More>(f, k, s, v, vis);
+      return true;
     case shading::LIGHT_DIRECTIONAL: frameAndLightLanes<Model, shading::LIGHT_DIRECTIONAL, More>(f, k, s, v, vis); return true;
     case shading::LIGHT_POINT: frameAndLightLanes<Model, shading::LIGHT_POINT, More>(f, k, s, v, vis); return true;
     case shading::LIGHT_SPOT: frameAndLightLanes<Model, shading::LIGHT_SPOT, More>(f, k, s, v, vis); return true;
@@ -144,6 +172,25 @@ SHADELAB_KERNEL void frameLanes(const ShadeFrameConstants& f, const ShadeConstan
   }
 }
 
+// The environment light over every lane, after the lights as shadeAllWith adds it: its
+// lookups read texels at places that depend on the lane, so this loop stays scalar.
+SHADELAB_TARGET void environmentLanes(const ShadeFrameConstants& f, const SurfaceMaterial& material, ShadeLanes& s,
+                                      const float* compensation, const float (*b)[kLanes], const float (*v)[kLanes]) {
+  const shading::EnvironmentShading& e = *f.environment;
+  for (int i = 0; i < kLanes; ++i) {
+    SurfaceMaterial m = material;
+    m.energyCompensation = compensation[i];
+    const glm::vec3 n(s.values[kLaneN][i], s.values[kLaneN + 1][i], s.values[kLaneN + 2][i]);
+    const glm::vec3 t(s.values[kLaneT][i], s.values[kLaneT + 1][i], s.values[kLaneT + 2][i]);
+    const glm::vec3 bb(b[0][i], b[1][i], b[2][i]);
+    const glm::vec3 vv(v[0][i], v[1][i], v[2][i]);
+    const glm::vec3 c = e.sampler.shadeEnvironment(e.light, m, n, t, bb, vv) * f.environmentScale;
+    s.color[0][i] += c.x;
+    s.color[1][i] += c.y;
+    s.color[2][i] += c.z;
+  }
+}
+
 SHADELAB_TARGET void shadeLanesBody(const ShadeFrameConstants& f, const ShadeConstants& k, ShadeLanes& s,
                                            bool normalizeNormal) {
   float frameB[3][kLanes];
@@ -153,7 +200,8 @@ SHADELAB_TARGET void shadeLanesBody(const ShadeFrameConstants& f, const ShadeCon
   // The lights summed by frameAndLightLanes: 0 or the first.
   int summed = 0;
   // (Not for an orthographic view: GCC left a loop with the view's test in it scalar.)
-  if (normalizeNormal && !f.orthographic && !tangentFrame && !k.energyCompensation && f.lightCount > 0) {
+  if (normalizeNormal && !f.orthographic && !tangentFrame && !k.energyCompensation && f.lightCount > 0 &&
+      !f.environment) {
     const float* vis = visibilityRow(f, s, 0);
     if (f.lightCount == 1) {
       if (frameAndLightByModel<false>(f, k, s, v, vis)) return;
@@ -188,6 +236,7 @@ SHADELAB_TARGET void shadeLanesBody(const ShadeFrameConstants& f, const ShadeCon
   const SurfaceMaterial& m = k.surface;
   for (int l = summed; l < f.lightCount; ++l) {
     const PunctualLight& light = f.lights[l];
+    if (light.type == shading::LIGHT_ENVIRONMENT) continue;  // environmentLanes, below
     const float* vis = visibilityRow(f, s, l);
     switch (m.model) {
       case shading::MODEL_LAMBERT: lightLanesByType<shading::MODEL_LAMBERT>(m, light, s, compensation, b, v, vis); break;
@@ -210,6 +259,7 @@ SHADELAB_TARGET void shadeLanesBody(const ShadeFrameConstants& f, const ShadeCon
       default: lightLanes<-1, -1, true>(m, light, s, compensation, b, v, vis); break;
     }
   }
+  if (f.environment) environmentLanes(f, m, s, compensation, b, v);
 }
 
 // interpolateBody's loop, inlined into the kernels that call it (with their target).

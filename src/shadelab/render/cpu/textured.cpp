@@ -95,7 +95,8 @@ glm::vec3 shadeTexturedPhong(const FrameContext& frame, const StepShading& step,
   std::array<shading::PunctualLight, scene::kMaxLights> occludedLights;
   if (tex.occlusion) {
     // lightOcclusion scales an ambient light's shadeLight result, which is linear in its
-    // radiance (ambientReflectance * radiance): scale the radiance instead.
+    // radiance (ambientResponse * radiance): scale the radiance instead; the environment's
+    // by environmentScale.
     const float occlusionR = sampleSlot(tex.occlusion, uv).x;
     for (int k = 0; k < frame.view.lightCount; ++k) {
       occludedLights[std::size_t(k)] = frame.view.lights[k];
@@ -103,6 +104,7 @@ glm::vec3 shadeTexturedPhong(const FrameContext& frame, const StepShading& step,
           shading::lightOcclusion(frame.view.lights[k].type, occlusionR, tex.occlusion->scale);
     }
     view.lights = occludedLights.data();
+    view.environmentScale = shading::lightOcclusion(shading::LIGHT_AMBIENT, occlusionR, tex.occlusion->scale);
   }
   frame.kernels->shade(view, constants, lanes, true);
   return glm::vec3(lanes.color[0][0], lanes.color[1][0], lanes.color[2][0]);

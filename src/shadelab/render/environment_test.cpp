@@ -1,15 +1,14 @@
-// Image-based lighting on the OpenGL backend: the white furnace, the orientation of the map
-// on a mirror, the background, the ambient light's meaning for physically based models, and
-// the CPU backend's refusal (until it integrates environment lighting).
+// Image-based lighting (docs/environment.md) on both backends, one test per behaviour with the
+// backend as its parameter: the white furnace, the orientation of the map on a mirror, the
+// background, the ambient light's meaning for physically based models. The backends'
+// agreement: tests/integration/cross_backend_test.cpp.
 #include "support/render_support.h"
 
-#include <shadelab/core/error.h>
 #include <shadelab/environment/environment.h>
 #include <shadelab/scene/prepared_scene.h>
 
 #include <glm/geometric.hpp>
 #include <glm/matrix.hpp>
-#include <gmock/gmock.h>
 #include <gtest/gtest.h>
 
 #include <cmath>
@@ -17,8 +16,21 @@
 namespace shadelab {
 namespace {
 
-#define SKIP_WITHOUT_GL_OPT_OUT() \
-  if (test::glTestsSkipped()) GTEST_SKIP() << "SHADELAB_SKIP_GL=1"
+using render::BackendKind;
+
+class Environment : public testing::TestWithParam<BackendKind> {
+ protected:
+  void SetUp() override {
+    if (GetParam() == BackendKind::Gl && test::glTestsSkipped()) GTEST_SKIP() << "SHADELAB_SKIP_GL=1";
+  }
+  // The linear image (not tone mapped).
+  Image render(const scene::PreparedScene& p) const {
+    render::RenderOptions o;
+    o.backend = GetParam();
+    return test::sharedRenderer().render(p, o).image;
+  }
+  Image render(const scene::Scene& s) const { return render(scene::prepareScene(s)); }
+};
 
 // One sphere of radius 1 at the origin seen orthographically from +Z, filling a size x size
 // image (the view is 2.2 units tall), lit by an environment light alone.
@@ -73,9 +85,8 @@ void forInterior(int size, float cosLimit, F&& f) {
     }
 }
 
-TEST(GlEnvironment, WhiteLambertInAUniformEnvironmentIsOne) {
-  SKIP_WITHOUT_GL_OPT_OUT();
-  const Image img = test::renderScene(sphereIn(lambert(1.0f))).linear;
+TEST_P(Environment, WhiteLambertInAUniformEnvironmentIsOne) {
+  const Image img = render(sphereIn(lambert(1.0f)));
   int n = 0;
   forInterior(64, 0.05f, [&](int x, int y, glm::vec3) {
     EXPECT_NEAR(img.at(x, y).x, 1.0f, 1e-3f) << x << "," << y;
@@ -84,10 +95,9 @@ TEST(GlEnvironment, WhiteLambertInAUniformEnvironmentIsOne) {
   EXPECT_GT(n, 2500);
 }
 
-TEST(GlEnvironment, WhiteRoughMetalWithCompensationIsOne) {
-  SKIP_WITHOUT_GL_OPT_OUT();
-  const Image on = test::renderScene(sphereIn(metal(1.0f, true))).linear;
-  const Image off = test::renderScene(sphereIn(metal(1.0f, false))).linear;
+TEST_P(Environment, WhiteRoughMetalWithCompensationIsOne) {
+  const Image on = render(sphereIn(metal(1.0f, true)));
+  const Image off = render(sphereIn(metal(1.0f, false)));
   forInterior(64, 0.2f, [&](int x, int y, glm::vec3 n) {
     EXPECT_NEAR(on.at(x, y).x, 1.0f, 0.02f) << x << "," << y;
     // Without it the single-scattering lobe loses E_ss's complement: 1 - ln 2 at normal
@@ -99,8 +109,7 @@ TEST(GlEnvironment, WhiteRoughMetalWithCompensationIsOne) {
   });
 }
 
-TEST(GlEnvironment, AmbientLightOnPhysicallyBasedModelsIsAUniformEnvironment) {
-  SKIP_WITHOUT_GL_OPT_OUT();
+TEST_P(Environment, AmbientLightOnPhysicallyBasedModelsIsAUniformEnvironment) {
   scene::Material gold;
   gold.model = shading::MODEL_COOK_TORRANCE;
   gold.baseColor = {1.0f, 0.78f, 0.34f};
@@ -112,7 +121,7 @@ TEST(GlEnvironment, AmbientLightOnPhysicallyBasedModelsIsAUniformEnvironment) {
   ambient.lights[0] = scene::Light{};
   ambient.lights[0].type = shading::LIGHT_AMBIENT;
   ambient.lights[0].intensity = 0.7f;
-  const Image a = test::renderScene(env).linear, b = test::renderScene(ambient).linear;
+  const Image a = render(env), b = render(ambient);
   forInterior(64, 0.05f, [&](int x, int y, glm::vec3) {
     EXPECT_NEAR(a.at(x, y).x, b.at(x, y).x, 1e-5f);
     EXPECT_NEAR(a.at(x, y).z, b.at(x, y).z, 1e-5f);
@@ -128,8 +137,7 @@ void useMap(scene::PreparedScene& p, environment::EquirectMap map) {
   p.environmentLighting = p.environment->shadingLight(l.color * l.intensity, l.rotation, l.blur, l.shIrradiance);
 }
 
-TEST(GlEnvironment, OneBrightTexelLandsWhereAMirrorReflectsIt) {
-  SKIP_WITHOUT_GL_OPT_OUT();
+TEST_P(Environment, OneBrightTexelLandsWhereAMirrorReflectsIt) {
   // The texel at (u, v) ~ (0.6, 0.55): its direction d reaches the eye from the sphere point
   // whose normal is normalize(d + v), v = +Z.
   environment::EquirectMap map(256, 128);
@@ -141,7 +149,7 @@ TEST(GlEnvironment, OneBrightTexelLandsWhereAMirrorReflectsIt) {
   const float ex = (n.x / 2.2f + 0.5f) * float(size), ey = (0.5f - n.y / 2.2f) * float(size);
   scene::PreparedScene p = scene::prepareScene(sphereIn(metal(0.0f, false), size));
   useMap(p, map);
-  const Image img = test::sharedRenderer().render(p).image;
+  const Image img = render(p);
   int bx = 0, by = 0;
   for (int y = 0; y < size; ++y)
     for (int x = 0; x < size; ++x)
@@ -154,8 +162,7 @@ TEST(GlEnvironment, OneBrightTexelLandsWhereAMirrorReflectsIt) {
   EXPECT_GT(img.at(bx, by).x, 10.0f);
 }
 
-TEST(GlEnvironment, BackgroundShowsTheMapAndItsBlur) {
-  SKIP_WITHOUT_GL_OPT_OUT();
+TEST_P(Environment, BackgroundShowsTheMapAndItsBlur) {
   scene::Scene s = sphereIn(lambert(0.5f), 32);
   s.lights[0].preset = "studio";
   s.lights[0].background = true;
@@ -167,7 +174,7 @@ TEST(GlEnvironment, BackgroundShowsTheMapAndItsBlur) {
   for (float blur : {0.0f, 0.4f}) {
     s.lights[0].blur = blur;
     const scene::PreparedScene p = scene::prepareScene(s);
-    const Image img = test::sharedRenderer().render(p).image;
+    const Image img = render(p);
     shading::EnvironmentSampler sampler = p.environment->sampler();
     const glm::mat4 worldFromClip = glm::inverse(p.clipFromWorld);
     for (int y : {3, 16, 29})
@@ -183,18 +190,8 @@ TEST(GlEnvironment, BackgroundShowsTheMapAndItsBlur) {
   }
 }
 
-TEST(GlEnvironment, CpuBackendRefusesItCleanly) {
-  const scene::PreparedScene p = scene::prepareScene(sphereIn(lambert(1.0f)));
-  render::RenderOptions o;
-  o.backend = render::BackendKind::Cpu;
-  try {
-    test::sharedRenderer().render(p, o);
-    FAIL() << "no error";
-  } catch (const Error& e) {
-    EXPECT_EQ(e.kind(), ErrorKind::Usage);
-    EXPECT_THAT(e.what(), testing::HasSubstr("lights[0]: an environment light is not supported on the CPU backend yet"));
-  }
-}
+INSTANTIATE_TEST_SUITE_P(BothBackends, Environment, testing::Values(BackendKind::Gl, BackendKind::Cpu),
+                         [](const testing::TestParamInfo<BackendKind>& info) { return std::string(render::toString(info.param)); });
 
 }  // namespace
 }  // namespace shadelab
