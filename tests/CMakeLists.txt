@@ -54,7 +54,7 @@ shadelab_test_binary(import_tests cpu GLOBS ${src}/import/*_test.cpp LIBS shadel
 shadelab_test_binary(render_cpu_tests cpu GLOBS ${src}/render/cpu/*_test.cpp LIBS shadelab_render_cpu ${render_support} ${scenes})
 shadelab_test_binary(render_gl_tests gl GLOBS ${src}/render/gl/*_test.cpp LIBS shadelab_render_gl ${render_support} ${scenes})
 shadelab_test_binary(render_tests gl GLOBS ${src}/render/*_test.cpp LIBS shadelab_render ${render_support} ${scenes})
-shadelab_test_binary(lab_tests cpu GLOBS ${src}/lab/*_test.cpp LIBS shadelab_lab ${render_support})
+shadelab_test_binary(lab_tests cpu GLOBS ${src}/lab/*_test.cpp LIBS shadelab_lab ${render_support} ${scenes})
 if(SHADELAB_BUILD_VIEWER)
   shadelab_test_binary(viewer_tests "viewer;gl" GLOBS ${src}/viewer/*_test.cpp LIBS shadelab_viewer ${render_support})
   if(TARGET viewer_tests)

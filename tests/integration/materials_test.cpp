@@ -113,8 +113,11 @@ ExactSphere compareWithExactSphere(const scene::Scene& s, const Image& encoded) 
       for (const scene::Light& light : s.lights) {
         const glm::dvec3 radiance = glm::dvec3(light.color) * double(light.intensity);
         if (light.type == shading::LIGHT_AMBIENT) {
-          // Ambient light reflects base_color for cook-torrance (glTF), the ambient colour else.
-          c += radiance * glm::dvec3(mat.model == shading::MODEL_COOK_TORRANCE ? mat.baseColor : mat.ambient);
+          // The Phong family reflects the ambient colour. The physically based models' ambient
+          // light is a uniform environment (its own tests: render/environment_test.cpp,
+          // shading/dfg_test.cpp); their scenes here leave it out.
+          EXPECT_FALSE(shading::isPhysicallyBased(mat.model));
+          c += radiance * glm::dvec3(mat.ambient);
           continue;
         }
         c += radiance * referenceTimesCosine(mat, n, t, b, -glm::normalize(glm::dvec3(light.direction)), v);
@@ -171,7 +174,8 @@ TEST_P(Materials, ModelsMatchTheirReferenceFormulaOnTheExactSphere) {
   oren.roughness = 0.5f;
   cases.push_back({"oren-nayar", oren});
   for (const auto& [name, m] : cases) {
-    const scene::Scene s = orthoSphere(m);
+    scene::Scene s = orthoSphere(m);
+    if (shading::isPhysicallyBased(m.model)) s.lights.erase(s.lights.begin());  // the ambient light
     const ExactSphere e = compareWithExactSphere(s, test::renderScene(s, GetParam()).encoded);
     ASSERT_GT(e.interior, 5000);
     EXPECT_GE(e.fraction, 0.99) << name;

@@ -1,6 +1,7 @@
 #include "support/scenes.h"
 
 #include <shadelab/core/color.h>
+#include <shadelab/environment/environment.h>
 #include <shadelab/scene/scene_json.h>
 
 #include <glm/geometric.hpp>
@@ -199,6 +200,33 @@ MipLevel quadrantNormalMap() {
       l.texels.push_back(glm::vec4(n * 0.5f + 0.5f, 1.0f));
     }
   return l;
+}
+
+scene::Scene sphereInEnvironment(const scene::Material& material, int size, const scene::PrimitiveSpec& mesh) {
+  scene::Scene s;
+  s.camera.projection = scene::Projection::Orthographic;
+  s.camera.position = {0.0f, 0.0f, 5.0f};
+  s.camera.height = 2.2f;
+  s.camera.near = 1.0f;
+  s.camera.far = 10.0f;
+  scene::Light env;
+  env.type = shading::LIGHT_ENVIRONMENT;
+  env.preset = "uniform";
+  env.background = false;
+  s.lights = {env};
+  s.materials["m"] = material;
+  scene::Object o;
+  o.mesh = mesh;
+  o.material = "m";
+  s.objects = {o};
+  s.render.width = s.render.height = size;
+  return s;
+}
+
+void useEnvironmentMap(scene::PreparedScene& p, environment::EquirectMap map) {
+  p.environment = std::make_shared<const environment::Environment>("test map", std::move(map), std::vector<std::string>{});
+  const scene::Light& l = p.lights.at(std::size_t(p.environmentLight));
+  p.environmentLighting = p.environment->shadingLight(l.color * l.intensity, l.rotation, l.blur, l.shIrradiance);
 }
 
 }  // namespace shadelab::test

@@ -5,7 +5,9 @@
 
 #include <shadelab/core/image.h>
 #include <shadelab/core/texture.h>
+#include <shadelab/environment/equirect.h>
 #include <shadelab/scene/mesh_file.h>
+#include <shadelab/scene/prepared_scene.h>
 #include <shadelab/scene/scene.h>
 
 #include <glm/vec3.hpp>
@@ -114,5 +116,16 @@ scene::TextureBinding textureBinding(std::shared_ptr<const Texture> texture, Wra
 // (v < 0.5) toward +t (x) on the left half, +b on the right; rows y >= 8 toward -t, -b.
 // Texels hold (n + 1) / 2, as tools store them.
 MipLevel quadrantNormalMap();
+
+// --- Image-based light ---------------------------------------------------------------------
+
+// One sphere of radius 1 at the origin (`mesh`: its tessellation) seen orthographically from
+// +Z, filling a size x size image (the view is 2.2 units tall), lit by the uniform preset
+// alone (radiance 1: the white furnace), no background.
+scene::Scene sphereInEnvironment(const scene::Material& material, int size, const scene::PrimitiveSpec& mesh = {});
+
+// The prepared scene's environment replaced by `map` (the light's rotation, radiance, blur and
+// irradiance source kept).
+void useEnvironmentMap(scene::PreparedScene& p, environment::EquirectMap map);
 
 }  // namespace shadelab::test

@@ -4,6 +4,8 @@
 // thread count, the noise it reports and the occlusion by the scene's objects.
 #include <shadelab/lab/exact.h>
 
+#include "support/scenes.h"
+
 #include <shadelab/core/color.h>
 #include <shadelab/environment/environment.h>
 
@@ -18,40 +20,13 @@ namespace {
 
 constexpr double kPi = 3.14159265358979323846;
 
-// A unit sphere at the origin seen orthographically from +Z (view 2.2 units tall), lit by
-// an environment light alone.
-scene::Scene sphereIn(const scene::Material& material, int size) {
-  scene::Scene s;
-  s.camera.projection = scene::Projection::Orthographic;
-  s.camera.position = {0.0f, 0.0f, 5.0f};
-  s.camera.height = 2.2f;
-  s.camera.near = 1.0f;
-  s.camera.far = 10.0f;
-  scene::Light env;
-  env.type = shading::LIGHT_ENVIRONMENT;
-  env.preset = "uniform";
-  env.background = false;
-  s.lights = {env};
-  s.materials["m"] = material;
-  scene::Object o;
-  o.mesh = scene::PrimitiveSpec{};
-  o.material = "m";
-  s.objects = {o};
-  s.render.width = s.render.height = size;
-  return s;
-}
+scene::Scene sphereIn(const scene::Material& material, int size) { return test::sphereInEnvironment(material, size); }
 
 scene::Material lambert() {
   scene::Material m;
   m.model = shading::MODEL_LAMBERT;
   m.diffuse = glm::vec3(1.0f);
   return m;
-}
-
-void useMap(scene::PreparedScene& p, environment::EquirectMap map) {
-  p.environment = std::make_shared<const environment::Environment>("test map", std::move(map), std::vector<std::string>{});
-  const scene::Light& l = p.lights.at(std::size_t(p.environmentLight));
-  p.environmentLighting = p.environment->shadingLight(l.color * l.intensity, l.rotation, l.blur, l.shIrradiance);
 }
 
 environment::EquirectMap sky() {
@@ -106,7 +81,7 @@ TEST(ExactEnvironment, MeanOverSeedsConvergesToTheSkysClosedForm) {
   // seeds' spread) and 0.5% of the closed form I(t) / pi, t the normal's angle to +Y.
   const int size = 16, seeds = 32;
   scene::PreparedScene p = scene::prepareScene(sphereIn(lambert(), size));
-  useMap(p, sky());
+  test::useEnvironmentMap(p, sky());
   std::vector<double> sum(std::size_t(size * size), 0.0), squares(std::size_t(size * size), 0.0);
   for (int seed = 0; seed < seeds; ++seed) {
     ExactOptions o;
@@ -135,7 +110,7 @@ TEST(ExactEnvironment, MeanOverSeedsConvergesToTheSkysClosedForm) {
 
 TEST(ExactEnvironment, SameImageForAnyThreadCountAndSeedsDiffer) {
   scene::PreparedScene p = scene::prepareScene(sphereIn(lambert(), 24));
-  useMap(p, sky());
+  test::useEnvironmentMap(p, sky());
   ExactOptions o;
   o.samples = 32;
   o.threads = 1;
@@ -149,7 +124,7 @@ TEST(ExactEnvironment, SameImageForAnyThreadCountAndSeedsDiffer) {
 
 TEST(ExactEnvironment, ReportsItsNoiseAndReachesTheTarget) {
   scene::PreparedScene p = scene::prepareScene(sphereIn(lambert(), 16));
-  useMap(p, sky());
+  test::useEnvironmentMap(p, sky());
   ExactOptions o;
   o.samples = 16;
   const ExactRender fixed = renderExactWithCoverage(p, o);

@@ -3,6 +3,7 @@
 // background, the ambient light's meaning for physically based models. The backends'
 // agreement: tests/integration/cross_backend_test.cpp.
 #include "support/render_support.h"
+#include "support/scenes.h"
 
 #include <shadelab/environment/environment.h>
 #include <shadelab/scene/prepared_scene.h>
@@ -32,28 +33,12 @@ class Environment : public testing::TestWithParam<BackendKind> {
   Image render(const scene::Scene& s) const { return render(scene::prepareScene(s)); }
 };
 
-// One sphere of radius 1 at the origin seen orthographically from +Z, filling a size x size
-// image (the view is 2.2 units tall), lit by an environment light alone.
+// The furnace sphere, finely tessellated: interpolated normals close to the sphere's.
 scene::Scene sphereIn(const scene::Material& material, int size = 64) {
-  scene::Scene s;
-  s.camera.projection = scene::Projection::Orthographic;
-  s.camera.position = {0.0f, 0.0f, 5.0f};
-  s.camera.height = 2.2f;
-  scene::Light env;
-  env.type = shading::LIGHT_ENVIRONMENT;
-  env.preset = "uniform";
-  env.background = false;
-  s.lights = {env};
-  s.materials["m"] = material;
-  scene::Object o;
-  scene::PrimitiveSpec p;
-  p.stacks = 96;
-  p.slices = 192;
-  o.mesh = p;
-  o.material = "m";
-  s.objects = {o};
-  s.render.width = s.render.height = size;
-  return s;
+  scene::PrimitiveSpec mesh;
+  mesh.stacks = 96;
+  mesh.slices = 192;
+  return test::sphereInEnvironment(material, size, mesh);
 }
 
 scene::Material lambert(float albedo) {
@@ -130,13 +115,6 @@ TEST_P(Environment, AmbientLightOnPhysicallyBasedModelsIsAUniformEnvironment) {
   EXPECT_GT(b.at(32, 32).x, 2.0f * b.at(32, 32).z);
 }
 
-// The scene with its environment replaced by `map` (rotation and radiance kept).
-void useMap(scene::PreparedScene& p, environment::EquirectMap map) {
-  p.environment = std::make_shared<const environment::Environment>("test map", std::move(map), std::vector<std::string>{});
-  const scene::Light& l = p.lights.at(std::size_t(p.environmentLight));
-  p.environmentLighting = p.environment->shadingLight(l.color * l.intensity, l.rotation, l.blur, l.shIrradiance);
-}
-
 TEST_P(Environment, OneBrightTexelLandsWhereAMirrorReflectsIt) {
   // The texel at (u, v) ~ (0.6, 0.55): its direction d reaches the eye from the sphere point
   // whose normal is normalize(d + v), v = +Z.
@@ -148,7 +126,7 @@ TEST_P(Environment, OneBrightTexelLandsWhereAMirrorReflectsIt) {
   const int size = 128;
   const float ex = (n.x / 2.2f + 0.5f) * float(size), ey = (0.5f - n.y / 2.2f) * float(size);
   scene::PreparedScene p = scene::prepareScene(sphereIn(metal(0.0f, false), size));
-  useMap(p, map);
+  test::useEnvironmentMap(p, map);
   const Image img = render(p);
   int bx = 0, by = 0;
   for (int y = 0; y < size; ++y)
