@@ -3,6 +3,7 @@
 #include <shadelab/core/error.h>
 #include <shadelab/shading/sampling.h>
 #include <shadelab/shading/shading.h>
+#include <shadelab/shading/table_lookup.h>
 
 #include <algorithm>
 #include <cmath>
@@ -80,19 +81,10 @@ const std::vector<float>& dfgTable(int* size) {
 vec3 dfgTerms(float NoV, float roughness) {
   const std::vector<float>& table = dfgTable(nullptr);
   const int size = kDfgTableSize;
-  const float x = std::clamp(NoV, 0.0f, 1.0f) * float(size - 1);
-  const float y = std::clamp(roughness, 0.0f, 1.0f) * float(size - 1);
-  const int i0 = std::min(int(x), size - 2);
-  const int j0 = std::min(int(y), size - 2);
-  const float fx = x - float(i0);
-  const float fy = y - float(j0);
-  const auto at = [&](int i, int j) {
+  return bilinearTableLookup(size, NoV, roughness, [&](int i, int j) {
     const std::size_t k = std::size_t(3 * (j * size + i));
     return vec3(table[k], table[k + 1], table[k + 2]);
-  };
-  const vec3 bottom = mix(at(i0, j0), at(i0 + 1, j0), fx);
-  const vec3 top = mix(at(i0, j0 + 1), at(i0 + 1, j0 + 1), fx);
-  return mix(bottom, top, fy);
+  });
 }
 
 }  // namespace shadelab::shading

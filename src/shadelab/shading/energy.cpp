@@ -3,6 +3,7 @@
 #include <shadelab/core/error.h>
 #include <shadelab/shading/sampling.h>
 #include <shadelab/shading/shading.h>
+#include <shadelab/shading/table_lookup.h>
 
 #include <algorithm>
 #include <cmath>
@@ -61,16 +62,7 @@ const std::vector<float>& ggxSpecularAlbedoTable(int* size) {
 float ggxSpecularAlbedo(float NoV, float roughness) {
   const std::vector<float>& table = ggxSpecularAlbedoTable(nullptr);
   const int size = kGgxAlbedoTableSize;
-  const float x = std::clamp(NoV, 0.0f, 1.0f) * float(size - 1);
-  const float y = std::clamp(roughness, 0.0f, 1.0f) * float(size - 1);
-  const int i0 = std::min(int(x), size - 2);
-  const int j0 = std::min(int(y), size - 2);
-  const float fx = x - float(i0);
-  const float fy = y - float(j0);
-  auto at = [&](int i, int j) { return table[std::size_t(j * size + i)]; };
-  const float bottom = at(i0, j0) + (at(i0 + 1, j0) - at(i0, j0)) * fx;
-  const float top = at(i0, j0 + 1) + (at(i0 + 1, j0 + 1) - at(i0, j0 + 1)) * fx;
-  return bottom + (top - bottom) * fy;
+  return bilinearTableLookup(size, NoV, roughness, [&](int i, int j) { return table[std::size_t(j * size + i)]; });
 }
 
 float ggxEnergyCompensation(float NoV, float roughness) {
