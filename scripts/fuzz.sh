@@ -1,15 +1,15 @@
 #!/usr/bin/env bash
-# Runs every libFuzzer target (src/shadelab/{scene,import}/*_fuzz.cpp: the scene parser, the
-# model loaders, texture decoding) for a bounded time over its crash-free corpus
-# (tests/fuzz_corpus/<target>/) with AddressSanitizer and UndefinedBehaviorSanitizer, and
-# exits non-zero if any target crashes, leaks, times out or trips a sanitizer. The scene
-# target is also seeded, at every run, with the shipped scenes (scenes/*.json) and the JSON
-# examples of README.md and docs/*.md, so it starts from what users start from. New inputs
-# go to a scratch folder, so the corpus in the repository only changes with --merge (which
-# minimizes them, and the seeds, into it).
+# Runs every libFuzzer target (src/shadelab/{scene,import,environment}/*_fuzz.cpp: the scene
+# parser, the model loaders, texture decoding, the environment maps) for a bounded time over
+# its crash-free corpus (tests/fuzz_corpus/<target>/) with AddressSanitizer and
+# UndefinedBehaviorSanitizer, and exits non-zero if any target crashes, leaks, times out or
+# trips a sanitizer. The scene target is also seeded, at every run, with the shipped scenes
+# (scenes/*.json) and the JSON examples of README.md and docs/*.md, so it starts from what
+# users start from. New inputs go to a scratch folder, so the corpus in the repository only
+# changes with --merge (which minimizes them, and the seeds, into it).
 #
 #   scripts/fuzz.sh [--seconds N] [--build-dir DIR] [--merge] [target...]
-#   targets: obj mtl gltf glb ply stl off scene texture (default: all)
+#   targets: obj mtl gltf glb ply stl off scene texture environment (default: all)
 #
 # The build uses the "fuzz" CMake preset's settings (clang-14, SHADELAB_FUZZ=ON).
 set -euo pipefail
@@ -28,7 +28,7 @@ while [[ $# -gt 0 ]]; do
     *) targets+=("$1"); shift ;;
   esac
 done
-[[ ${#targets[@]} -eq 0 ]] && targets=(obj mtl gltf glb ply stl off scene texture)
+[[ ${#targets[@]} -eq 0 ]] && targets=(obj mtl gltf glb ply stl off scene texture environment)
 
 if [[ ! -f "$build/CMakeCache.txt" ]]; then
   cmake -S "$root" -B "$build" -G Ninja -DCMAKE_BUILD_TYPE=RelWithDebInfo \

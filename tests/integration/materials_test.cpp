@@ -11,14 +11,16 @@
 
 #include <glm/geometric.hpp>
 #include <glm/trigonometric.hpp>
+
 #include <gtest/gtest.h>
 
 #include <algorithm>
 #include <cmath>
 #include <cstdio>
 #include <map>
-#include <string>
 #include <functional>
+#include <string>
+#include <vector>
 
 namespace shadelab {
 namespace {
@@ -114,11 +116,14 @@ ExactSphere compareWithExactSphere(const scene::Scene& s, const Image& encoded,
       const glm::dvec3 b = b0 * std::cos(rotation) - t0 * std::sin(rotation);
       const glm::dvec3 v(0.0, 0.0, 1.0);
       glm::dvec3 c(mat.emissive);
-      for (const scene::Light& light : s.lights) {
+      for (const scene::Light& light : reference ? std::vector<scene::Light>{} : s.lights) {
         const glm::dvec3 radiance = glm::dvec3(light.color) * double(light.intensity);
         if (light.type == shading::LIGHT_AMBIENT) {
-          // Ambient light reflects base_color for cook-torrance (glTF), the ambient colour else.
-          c += radiance * glm::dvec3(mat.model == shading::MODEL_COOK_TORRANCE ? mat.baseColor : mat.ambient);
+          // The Phong family reflects the ambient colour. The physically based models' ambient
+          // light is a uniform environment (its own tests: render/environment_test.cpp,
+          // shading/dfg_test.cpp); their scenes here leave it out.
+          EXPECT_FALSE(shading::isPhysicallyBased(mat.model));
+          c += radiance * glm::dvec3(mat.ambient);
           continue;
         }
         c += radiance * referenceTimesCosine(mat, n, t, b, -glm::normalize(glm::dvec3(light.direction)), v);
@@ -176,7 +181,8 @@ TEST_P(Materials, ModelsMatchTheirReferenceFormulaOnTheExactSphere) {
   oren.roughness = 0.5f;
   cases.push_back({"oren-nayar", oren});
   for (const auto& [name, m] : cases) {
-    const scene::Scene s = orthoSphere(m);
+    scene::Scene s = orthoSphere(m);
+    if (shading::isPhysicallyBased(m.model)) s.lights.erase(s.lights.begin());  // the ambient light
     const ExactSphere e = compareWithExactSphere(s, test::renderScene(s, GetParam()).encoded);
     ASSERT_GT(e.interior, 5000);
     EXPECT_GE(e.fraction, 0.99) << name;
@@ -189,8 +195,9 @@ TEST(Materials, SpecularIorAndEmissiveStrengthMatchTheExtensionsOnTheExactSphere
   // KHR_materials_specular (weight 0.7, a tinted f0_color) with KHR_materials_ior 1.8 and an
   // emissive colour past 1 (KHR_materials_emissive_strength), as the glTF importer sets them
   // (specularColor = f0_color F0(ior) / 0.04, emissive = factor x strength), against the
-  // specifications' composition in double precision (shading_reference.h): emissive + ambient
-  // base colour + the sun's BRDF n.l radiance.
+  // specifications' composition in double precision (shading_reference.h): emissive + the
+  // sun's BRDF n.l radiance (the ambient light, a uniform environment for cook-torrance, is
+  // left out as in ModelsMatchTheirReferenceFormula; shading/dfg_test.cpp covers it).
   if (test::glTestsSkipped()) GTEST_SKIP() << "SHADELAB_SKIP_GL=1";
   const double ior = 1.8, weight = 0.7;
   const glm::dvec3 f0Color(1.0, 0.5, 0.25);
@@ -200,14 +207,13 @@ TEST(Materials, SpecularIorAndEmissiveStrengthMatchTheExtensionsOnTheExactSphere
   m.emissive = glm::vec3(0.25f, 0.0625f, 0.0f) * 4.0f;  // strength 4 on (0.25, 0.0625, 0)
   scene::Scene s = orthoSphere(m);
   s.render.exposure = 0.5f;  // the emission's 1.0 in red stays below the clamp
-  const scene::Light& ambient = s.lights[0];
-  const scene::Light& sun = s.lights[1];
+  s.lights.erase(s.lights.begin());  // the ambient light
+  const scene::Light& sun = s.lights[0];
   const auto reference = [&](glm::vec3 p) {
     const glm::dvec3 n(p), v(0.0, 0.0, 1.0), l = -glm::normalize(glm::dvec3(sun.direction));
     const glm::dvec3 brdf = test::gltfSpecularBrdf(glm::dvec3(m.baseColor), m.metallic, m.roughness,
                                                    test::iorF0(ior), f0Color, weight, n, l, v);
-    const glm::dvec3 c = glm::dvec3(m.emissive) + double(ambient.intensity) * glm::dvec3(m.baseColor) +
-                         brdf * std::max(glm::dot(n, l), 0.0) * double(sun.intensity);
+    const glm::dvec3 c = glm::dvec3(m.emissive) + brdf * std::max(glm::dot(n, l), 0.0) * double(sun.intensity);
     return glm::vec3(c);
   };
   for (BackendKind backend : {BackendKind::Gl, BackendKind::Cpu}) {
@@ -322,10 +328,22 @@ TEST_P(Materials, RoughnessWidensAndDimsTheHighlight) {
     return p;
   };
   // Closed form at the mirror direction (n = v = l, F = F0): f*NoL = F0 * D(1) * V(1,1),
-  // D(1) = 1/(pi alpha^2), V(1,1) = 1/4; plus the ambient light's base_color * 0.05.
+  // D(1) = 1/(pi alpha^2), V(1,1) = 1/4; plus the ambient light 0.05 times what a uniform
+  // environment reflects at n = v (docs/environment.md): the metal's directional albedo,
+  // integral of F(v.h) D V (n.l) dl, by quadrature over the angle t of l from n (v.h = cos(t/2)).
+  auto albedo = [](double alpha, double f0) {
+    const int steps = 20000;
+    double sum = 0.0;
+    for (int i = 0; i < steps; ++i) {
+      const double t = (i + 0.5) / steps * (0.5 * test::kPi), VoH = std::cos(0.5 * t);
+      const double F = f0 + (1.0 - f0) * std::pow(1.0 - VoH, 5.0);
+      sum += F * test::ggxD(VoH, alpha) * test::smithV(std::cos(t), 1.0, alpha) * std::cos(t) * std::sin(t);
+    }
+    return 2.0 * test::kPi * sum * (0.5 * test::kPi / steps);
+  };
   for (auto [img, r] : {std::pair{&smooth, 0.1f}, std::pair{&rough, 0.9f}}) {
     const float alpha = r * r;
-    const float expected = 0.8f * (1.0f / (3.14159265f * alpha * alpha)) * 0.25f + 0.8f * 0.05f;
+    const float expected = 0.8f * (1.0f / (3.14159265f * alpha * alpha)) * 0.25f + float(albedo(alpha, 0.8)) * 0.05f;
     EXPECT_NEAR(peak(*img), expected, 0.01f * expected) << "roughness " << r;
   }
   EXPECT_GT(highlightMoments(rough).xx, 20.0 * highlightMoments(smooth).xx);
