@@ -501,8 +501,6 @@ Image gridImage(const fs::path& dir, const ImageGrid& grid, const std::string& t
   return out;
 }
 
-const CellResult* highest(const Line& l) { return l.cells.empty() ? nullptr : l.cells.back(); }
-
 std::string attributes(const Attributes& data) {
   std::string s;
   for (const auto& [k, v] : data) s += " data-" + k + "=\"" + escapeHtml(v) + "\"";
