@@ -34,70 +34,22 @@ namespace fs = std::filesystem;
 
 namespace {
 
-// A FILE* that remembers its first error: writes after a failed one are skipped, and
-// close() reports it (or the close's own failure) as Error(BadInput) naming `target`.
-class CheckedFile {
- public:
-  CheckedFile(const fs::path& tmp, const fs::path& target) : m_target(target) {
-    m_file = std::fopen(tmp.c_str(), "wb");
-    if (!m_file) fail();
-  }
-  ~CheckedFile() {
-    if (m_file) std::fclose(m_file);
-  }
-  CheckedFile(const CheckedFile&) = delete;
-  CheckedFile& operator=(const CheckedFile&) = delete;
-
-  void write(const void* data, std::size_t size) {
-    if (m_errno == 0 && std::fwrite(data, 1, size, m_file) != size) m_errno = errno ? errno : EIO;
-  }
-  std::uint64_t tell() {
-    const long long p = ::ftello(m_file);
-    if (p < 0 && m_errno == 0) m_errno = errno;
-    return p < 0 ? 0 : std::uint64_t(p);
-  }
-  void seek(std::uint64_t pos) {
-    if (m_errno == 0 && ::fseeko(m_file, off_t(pos), SEEK_SET) != 0) m_errno = errno;
-  }
-  bool failed() const { return m_errno != 0; }
-  // Flushes and closes; throws for the first error of any write, seek or the close.
-  void close() {
-    std::FILE* f = m_file;
-    m_file = nullptr;
-    if (std::fclose(f) != 0 && m_errno == 0) m_errno = errno ? errno : EIO;
-    if (m_errno != 0) {
-      errno = m_errno;
-      fail();
-    }
-  }
-
- private:
-  [[noreturn]] void fail() const {
-    throw Error("cannot write '" + m_target.string() + "': " + std::strerror(errno), ErrorKind::BadInput);
-  }
-
-  fs::path m_target;
-  std::FILE* m_file = nullptr;
-  int m_errno = 0;
-};
-
-// OpenEXR's output stream over a CheckedFile. write() throws on failure as Imf::OStream
-// requires; the file keeps the error for close() when OpenEXR swallows the exception.
+// OpenEXR's output stream over an OutputFile. write() and seekp() throw on failure as
+// Imf::OStream requires; the file keeps the failure for close() when OpenEXR swallows the
+// exception (it writes its offset table from a destructor).
 class ExrStream final : public Imf::OStream {
  public:
-  ExrStream(CheckedFile& file, const fs::path& target) : Imf::OStream(target.c_str()), m_file(file) {}
+  ExrStream(OutputFile& file, const fs::path& target) : Imf::OStream(target.c_str()), m_file(file) {}
   void write(const char c[], int n) override {
-    m_file.write(c, std::size_t(n));
-    if (m_file.failed()) throw std::runtime_error("write failed");
+    if (!m_file.tryWrite(c, std::size_t(n))) throw std::runtime_error("write failed");
   }
-  std::uint64_t tellp() override { return m_file.tell(); }
+  std::uint64_t tellp() override { return m_file.tryTell(); }
   void seekp(std::uint64_t pos) override {
-    m_file.seek(pos);
-    if (m_file.failed()) throw std::runtime_error("seek failed");
+    if (!m_file.trySeek(pos)) throw std::runtime_error("seek failed");
   }
 
  private:
-  CheckedFile& m_file;
+  OutputFile& m_file;
 };
 
 void addAttribute(Imf::Header& header, const ExrAttribute& a) {
@@ -141,7 +93,7 @@ void writeExr(const fs::path& path, const Image& image, const ExrOptions& option
   }
 
   writeFileAtomically(path, [&](const fs::path& tmp) {
-    CheckedFile file(tmp, path);
+    OutputFile file(tmp, path);
     try {
       ExrStream stream(file, path);
       Imf::OutputFile out(stream, header, 0);  // 0: no worker threads of OpenEXR's own
@@ -168,9 +120,9 @@ void writeHdr(const fs::path& path, const Image& image) {
       rgb[3 * i + std::size_t(c)] = v > 0.0f ? std::min(v, kLargest) : 0.0f;
     }
   writeFileAtomically(path, [&](const fs::path& tmp) {
-    CheckedFile file(tmp, path);
+    OutputFile file(tmp, path);
     const auto sink = [](void* context, void* data, int size) {
-      static_cast<CheckedFile*>(context)->write(data, std::size_t(size));
+      static_cast<OutputFile*>(context)->tryWrite(data, std::size_t(std::max(size, 0)));
     };
     if (!stbi_write_hdr_to_func(sink, &file, w, h, 3, rgb.data()))
       throw Error("cannot write '" + path.string() + "': stb_image_write refused the image", ErrorKind::BadInput);

@@ -152,14 +152,44 @@ void OutputFile::fail(int error) const {
   cannotWrite(m_shown, error != 0 ? std::strerror(error) : "write error");
 }
 
-void OutputFile::write(const void* data, std::size_t size) {
-  SHADELAB_ASSERT(m_file, "OutputFile::write(): the file is closed");
+bool OutputFile::keep(bool ok) noexcept {
+  if (!ok && m_error == 0) m_error = errno != 0 ? errno : EIO;
+  return m_error == 0;
+}
+
+bool OutputFile::tryWrite(const void* data, std::size_t size) noexcept {
+  SHADELAB_ASSERT(m_file, "OutputFile::tryWrite(): the file is closed");
+  if (m_error != 0) return false;
   errno = 0;
-  if (size > 0 && std::fwrite(data, 1, size, m_file) != size) fail(errno);
+  return keep(size == 0 || std::fwrite(data, 1, size, m_file) == size);
+}
+
+std::uint64_t OutputFile::tryTell() noexcept {
+  SHADELAB_ASSERT(m_file, "OutputFile::tryTell(): the file is closed");
+  if (m_error != 0) return 0;
+  errno = 0;
+  const off_t p = ::ftello(m_file);
+  return keep(p >= 0) ? std::uint64_t(p) : 0;
+}
+
+bool OutputFile::trySeek(std::uint64_t position) noexcept {
+  SHADELAB_ASSERT(m_file, "OutputFile::trySeek(): the file is closed");
+  if (m_error != 0) return false;
+  errno = 0;
+  return keep(::fseeko(m_file, off_t(position), SEEK_SET) == 0);
+}
+
+void OutputFile::write(const void* data, std::size_t size) {
+  if (!tryWrite(data, size)) fail(m_error);
 }
 
 void OutputFile::close() {
   SHADELAB_ASSERT(m_file, "OutputFile::close(): the file is closed");
+  if (m_error != 0) {
+    std::fclose(m_file);
+    m_file = nullptr;
+    fail(m_error);
+  }
   errno = 0;
   const bool flushed = std::fflush(m_file) == 0 && !std::ferror(m_file);
   const int flushError = errno;
@@ -204,26 +234,15 @@ void writePng(const fs::path& path, const Image& image, bool withAlpha) {
       bytes[i++] = std::uint8_t(std::lround(std::clamp(p[c], 0.0f, 1.0f) * 255.0f));
   writeFileAtomically(path, [&](const fs::path& tmp) {
     OutputFile out(tmp, path);
-    // stb encodes into memory and hands the bytes over; the writer's errors are kept and
-    // rethrown after stb returns (an exception must not unwind through stb's C code, which
-    // would leak its buffer).
-    struct Sink {
-      OutputFile& out;
-      std::exception_ptr error;
-    } sink{out, nullptr};
+    // stb encodes into memory and hands the bytes over; a failed write is kept and reported
+    // by close() (an exception must not unwind through stb's C code, which would leak its
+    // buffer).
     const auto put = [](void* context, void* data, int size) {
-      Sink& s = *static_cast<Sink*>(context);
-      if (s.error || size <= 0) return;
-      try {
-        s.out.write(data, std::size_t(size));
-      } catch (...) {
-        s.error = std::current_exception();
-      }
+      static_cast<OutputFile*>(context)->tryWrite(data, std::size_t(std::max(size, 0)));
     };
-    const int ok = stbi_write_png_to_func(put, &sink, image.width(), image.height(), channels, bytes.data(),
+    const int ok = stbi_write_png_to_func(put, &out, image.width(), image.height(), channels, bytes.data(),
                                           image.width() * channels);
-    if (sink.error) std::rethrow_exception(sink.error);
-    if (!ok) cannotWrite(path, "the PNG encoder failed (out of memory)");
+    if (ok == 0 && !out.failed()) cannotWrite(path, "the PNG encoder failed (out of memory)");
     out.close();
   });
 }

@@ -12,6 +12,7 @@
 
 #include <shadelab/core/image.h>
 
+#include <cstdint>
 #include <cstdio>
 #include <filesystem>
 #include <functional>
@@ -71,7 +72,10 @@ void writeFile(const std::filesystem::path& path, std::string_view bytes);
 
 // A file opened for writing whose every write and whose close are checked: each failure
 // throws Error(BadInput) "cannot write '<shown>': <reason>". For the `write` callbacks of
-// writeFileAtomically (`shown` is then the target, not the temporary file).
+// writeFileAtomically (`shown` is then the target, not the temporary file). The first
+// failure is kept: the try* calls, for callers that must not throw (an encoder's C
+// callback, a library that swallows its stream's exceptions), skip everything after it,
+// and close() reports it.
 class OutputFile {
  public:
   OutputFile(const std::filesystem::path& path, const std::filesystem::path& shown);
@@ -81,13 +85,21 @@ class OutputFile {
 
   void write(const void* data, std::size_t size);
   void write(std::string_view text) { write(text.data(), text.size()); }
-  // Flushes and closes; throws when either fails (a full disk may show only here).
+  // False once any write, tell or seek has failed.
+  bool tryWrite(const void* data, std::size_t size) noexcept;
+  std::uint64_t tryTell() noexcept;  // 0 after a failure
+  bool trySeek(std::uint64_t position) noexcept;
+  bool failed() const { return m_error != 0; }
+  // Flushes and closes; throws for a failure kept from before, or when either fails (a full
+  // disk may show only here).
   void close();
 
  private:
+  bool keep(bool ok) noexcept;  // records errno (EIO when it is 0) unless ok
   [[noreturn]] void fail(int error) const;
   std::FILE* m_file = nullptr;
   std::filesystem::path m_shown;
+  int m_error = 0;
 };
 
 }  // namespace shadelab
