@@ -83,7 +83,10 @@ class PlyParser {
       else if (e.name == "face") readFaces(e);
       else {
         addWarning(m_model, m_file + ": element '" + e.name + "' (" + std::to_string(e.count) + ") is ignored");
-        for (std::uint64_t i = 0; i < e.count; ++i) skipInstance(e, i);
+        // An element without properties holds no data, however many instances it declares.
+        checkCount(e);
+        if (!e.properties.empty())
+          for (std::uint64_t i = 0; i < e.count; ++i) skipInstance(e, i);
       }
     }
     if (m_format == Format::Ascii && !m_tokens.atEnd()) {

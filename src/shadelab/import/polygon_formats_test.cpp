@@ -114,6 +114,22 @@ TEST(PlyImport, WithoutNormalsTheMeshGetsCreaseAngleNormals) {
   for (const glm::vec3& n : m.meshes[0].mesh.normals) EXPECT_LT(glm::length(n - glm::vec3(0, 0, 1)), 1e-6f);
 }
 
+// The header allows counts up to 2^53; an element with no properties holds no data, so reading
+// one is instant however many instances it declares (the fuzzer found the loop over them).
+const std::string kPlyStartForSkip =
+    "ply\nformat ascii 1.0\nelement vertex 3\nproperty float x\nproperty float y\nproperty float z\n"
+    "element face 1\nproperty list uchar int vertex_indices\n";
+
+TEST(PlyImport, AnElementWithoutPropertiesIsSkippedAtOnce) {
+  TempDir dir;
+  writeBytes(dir / "e.ply", kPlyStartForSkip + "element junk 9007199254740992\nend_header\n0 0 0\n1 0 0\n0 1 0\n3 0 1 2\n");
+  const ImportedModel m = loadModel(dir / "e.ply", {});
+  ASSERT_EQ(m.meshes.size(), 1u);
+  EXPECT_EQ(m.meshes[0].mesh.indices.size(), 3u);
+  ASSERT_EQ(m.warnings.size(), 1u);
+  EXPECT_EQ(m.warnings[0], (dir / "e.ply").string() + ": element 'junk' (9007199254740992) is ignored");
+}
+
 struct BadFile {
   const char* name;
   std::string bytes;
