@@ -24,13 +24,13 @@
 #include <shadelab/render/cpu/isa.h>
 #include <shadelab/render/gl/context_egl.h>
 
+#include "timing.h"
+
 #include <glm/gtc/matrix_inverse.hpp>
 
 #include <tbb/info.h>
 
 #include <algorithm>
-#include <chrono>
-#include <ctime>
 #include <cstdio>
 #include <cstdlib>
 #include <cstring>
@@ -41,6 +41,9 @@
 namespace {
 
 using namespace shadelab;
+using bench::median;
+using bench::processCpuMs;
+using bench::wallMs;
 
 struct MeshCase {
   const char* name;
@@ -84,27 +87,6 @@ scene::PreparedScene makeScene(const MeshCase& mc, scene::Shading shading, int m
   s.lights.push_back(light);
   s.shadingLights.push_back(scene::resolveLight(light));
   return s;
-}
-
-double median(std::vector<double> v) {
-  std::sort(v.begin(), v.end());
-  const std::size_t n = v.size();
-  return n % 2 ? v[n / 2] : 0.5 * (v[n / 2 - 1] + v[n / 2]);
-}
-
-// Process CPU time (all threads), for a machine shared with other work: with N threads
-// busy, wall time ~ CPU time / N when nothing else competes for the cores.
-double processCpuMs() {
-  timespec t{};
-  clock_gettime(CLOCK_PROCESS_CPUTIME_ID, &t);
-  return double(t.tv_sec) * 1e3 + double(t.tv_nsec) * 1e-6;
-}
-
-template <typename F>
-double wallMs(F&& f) {
-  const auto t0 = std::chrono::steady_clock::now();
-  f();
-  return std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t0).count();
 }
 
 // Largest absolute difference of two linear images, for the "same output" check.

@@ -1,0 +1,186 @@
+// Image-based light (docs/environment.md), the three costs issue 18 sets targets for, in one
+// run:
+//  1. Prefiltering a 1024x512 probe: the spherical harmonics and every radiance level, the
+//     median of --repeats fresh Environment constructions (decoding the file not counted).
+//  2. A 1920x1080 frame of the accuracy chart (12 cook-torrance spheres, orthographic) lit by
+//     the environment alone (with its background, as a user sees it, and without) against
+//     the same frame lit by one directional light, on both backends, after a warm-up; each
+//     the median of --frames frames.
+//  3. The exact reference of the chart at --exact-size a side: samples per second and the
+//     time until every pixel's standard error is below 0.5/255 after encoding.
+//
+// Usage: shadelab_environment_bench [--probe FILE.hdr|exr] [--threads N] [--frames N]
+//        [--repeats N] [--exact-size N] [--no-exact]
+// Without --probe the studio preset, resampled to 1024x512, stands in for a probe (the
+// prefilter's cost depends on the map's size, not its content; the exact renderer's does
+// depend on the content: try a probe with a sun). Prints Markdown.
+#include <shadelab/environment/environment.h>
+#include <shadelab/environment/environment_file.h>
+#include <shadelab/environment/presets.h>
+#include <shadelab/lab/exact.h>
+#include <shadelab/render/renderer.h>
+#include <shadelab/render/gl/context_egl.h>
+#include <shadelab/scene/prepared_scene.h>
+#include <shadelab/scene/scene_json.h>
+
+#include "timing.h"
+
+#include <tbb/global_control.h>
+#include <tbb/info.h>
+
+#include <cstdio>
+#include <cstdlib>
+#include <filesystem>
+#include <string>
+#include <vector>
+
+namespace {
+
+using namespace shadelab;
+using bench::median;
+using bench::processCpuMs;
+using bench::wallMs;
+
+// The studio preset at twice its resolution (each texel 2 x 2), a map of the probes' size.
+environment::EquirectMap studioAt1024() {
+  const environment::EquirectMap s = environment::studioEnvironment();
+  environment::EquirectMap m(2 * s.width, 2 * s.height);
+  for (int y = 0; y < m.height; ++y)
+    for (int x = 0; x < m.width; ++x) {
+      const glm::vec3 c = s.at(x / 2, y / 2);
+      float* p = &m.texels[3 * (std::size_t(y) * std::size_t(m.width) + std::size_t(x))];
+      p[0] = c.x;
+      p[1] = c.y;
+      p[2] = c.z;
+    }
+  return m;
+}
+
+// The chart of docs/environment.md's accuracy table: grey, gold and blue rows at roughness
+// 0.05, 0.3, 0.6 and 1, lit by `light` (a scene-format light object), compensation off.
+std::string chartScene(const std::string& light, int width, int height) {
+  std::string materials, objects;
+  const char* rows[][2] = {{"grey", "\"base_color\": [0.5, 0.5, 0.5], \"metallic\": 0"},
+                           {"gold", "\"base_color\": [1.0, 0.766, 0.336], \"metallic\": 1"},
+                           {"blue", "\"base_color\": [0.05, 0.15, 0.6], \"metallic\": 0"}};
+  const char* roughness[] = {"0.05", "0.3", "0.6", "1"};
+  for (int j = 0; j < 3; ++j)
+    for (int i = 0; i < 4; ++i) {
+      const std::string name = std::string(rows[j][0]) + "-" + roughness[i];
+      materials += (materials.empty() ? "" : ", ") + std::string("\"") + name +
+                   "\": {\"model\": \"cook-torrance\", \"roughness\": " + roughness[i] + ", " + rows[j][1] + "}";
+      objects += (objects.empty() ? "" : ", ") + std::string("{\"mesh\": {\"primitive\": \"uv-sphere\", \"radius\": 0.45, ") +
+                 "\"stacks\": 64, \"slices\": 128}, \"material\": \"" + name + "\", \"transform\": {\"translate\": [" +
+                 std::to_string(-1.5 + i) + ", " + std::to_string(1.0 - j) + ", 0]}}";
+    }
+  return "{\"camera\": {\"projection\": \"orthographic\", \"position\": [0, 0, 10], \"target\": [0, 0, 0], "
+         "\"height\": 4.2, \"near\": 1, \"far\": 20}, \"lights\": [" + light + "], \"materials\": {" + materials +
+         "}, \"objects\": [" + objects + "], \"render\": {\"width\": " + std::to_string(width) +
+         ", \"height\": " + std::to_string(height) + ", \"shading\": \"phong\", \"samples\": 1}}";
+}
+
+scene::PreparedScene prepared(const std::string& text) {
+  return scene::prepareScene(scene::parseSceneText(text, std::filesystem::current_path() / "bench.json"));
+}
+
+}  // namespace
+
+int main(int argc, char** argv) {
+  std::string probe;
+  int threads = 0, frames = 7, repeats = 5, exactSize = 512;
+  bool exact = true;
+  for (int i = 1; i < argc; ++i) {
+    const std::string a = argv[i];
+    const bool hasValue = i + 1 < argc;
+    if (a == "--no-exact") exact = false;
+    else if (a == "--probe" && hasValue) probe = argv[++i];
+    else if (a == "--threads" && hasValue) threads = std::atoi(argv[++i]);
+    else if (a == "--frames" && hasValue) frames = std::max(1, std::atoi(argv[++i]));
+    else if (a == "--repeats" && hasValue) repeats = std::max(1, std::atoi(argv[++i]));
+    else if (a == "--exact-size" && hasValue) exactSize = std::max(16, std::atoi(argv[++i]));
+    else {
+      std::fprintf(stderr, "usage: %s [--probe FILE] [--threads N] [--frames N] [--repeats N] [--exact-size N] [--no-exact]\n",
+                   argv[0]);
+      return 2;
+    }
+  }
+  const int n = threads > 0 ? threads : tbb::info::default_concurrency();
+  setenv("LP_NUM_THREADS", std::to_string(n).c_str(), 1);
+  tbb::global_control limit(tbb::global_control::max_allowed_parallelism, std::size_t(n));
+
+  // 1. Prefiltering.
+  environment::EquirectMap map;
+  if (probe.empty()) {
+    map = studioAt1024();
+  } else {
+    const std::vector<unsigned char> bytes = environment::readEnvironmentBytes(probe);
+    map = environment::decodeEnvironment(bytes.data(), bytes.size(), probe).map;
+  }
+  std::vector<double> wall, cpu;
+  for (int r = 0; r < repeats; ++r) {
+    const double c0 = processCpuMs();
+    wall.push_back(wallMs([&] { environment::Environment e("bench", map, {}); }));
+    cpu.push_back(processCpuMs() - c0);
+  }
+  const std::string source = probe.empty() ? "the studio preset at 1024x512" : probe;
+  std::printf("%d thread(s) (TBB and LP_NUM_THREADS).\n\n", n);
+  std::printf("| prefilter (SH + radiance levels) | map | wall ms | CPU-time ms |\n|---|---|---:|---:|\n");
+  std::printf("| median of %d | %s, %dx%d | %.1f | %.1f |\n\n", repeats, source.c_str(), map.width, map.height,
+              median(wall), median(cpu));
+  std::fflush(stdout);
+
+  // 2. A 1080p frame: environment against one directional light, both backends.
+  const std::string envLight = probe.empty()
+                                   ? "{\"type\": \"environment\", \"preset\": \"studio\"}"
+                                   : "{\"type\": \"environment\", \"file\": \"" + std::filesystem::absolute(probe).string() + "\"}";
+  const std::string sunLight = "{\"type\": \"directional\", \"direction\": [-1, -1, -1], \"intensity\": 3}";
+  const scene::PreparedScene withEnv = prepared(chartScene(envLight, 1920, 1080));
+  std::string hidden = envLight;
+  hidden.insert(hidden.size() - 1, ", \"background\": false");
+  const scene::PreparedScene withEnvOnly = prepared(chartScene(hidden, 1920, 1080));
+  const scene::PreparedScene withSun = prepared(chartScene(sunLight, 1920, 1080));
+  render::Renderer renderer;
+  const render::gl::ContextInfo info = renderer.glContext().info();
+  std::printf("GL: %s | %s. 1920x1080, 12 spheres of 16k triangles, phong shading, 1 sample; median of %d frames "
+              "after 2 warm-up frames, alternating GL and CPU.\n\n",
+              info.glRenderer.c_str(), info.glVersion.c_str(), frames);
+  std::printf("| backend | directional ms | environment ms | environment / directional | environment, no background, ms | "
+              "its ratio |\n|---|---:|---:|---:|---:|---:|\n");
+  for (render::BackendKind backend : {render::BackendKind::Gl, render::BackendKind::Cpu}) {
+    render::RenderOptions options;
+    options.backend = backend;
+    options.threads = n;
+    std::vector<double> sun, env, envOnly;
+    for (int f = 0; f < frames + 2; ++f) {
+      const double s = wallMs([&] { renderer.render(withSun, options); });
+      const double e = wallMs([&] { renderer.render(withEnv, options); });
+      const double o = wallMs([&] { renderer.render(withEnvOnly, options); });
+      if (f < 2) continue;
+      sun.push_back(s);
+      env.push_back(e);
+      envOnly.push_back(o);
+    }
+    std::printf("| %s | %.1f | %.1f | %.2fx | %.1f | %.2fx |\n", backend == render::BackendKind::Gl ? "gl (llvmpipe)" : "cpu",
+                median(sun), median(env), median(env) / median(sun), median(envOnly), median(envOnly) / median(sun));
+    std::fflush(stdout);
+  }
+
+  // 3. The exact reference to the noise target.
+  if (exact) {
+    const scene::PreparedScene chart = prepared(chartScene(envLight, exactSize, exactSize));
+    lab::ExactOptions options;
+    options.threads = n;
+    const double c0 = processCpuMs();
+    lab::ExactRender r;
+    const double ms = wallMs([&] { r = lab::renderExactWithCoverage(chart, options); });
+    const double cpuMs = processCpuMs() - c0;
+    const lab::MonteCarloStats& mc = r.monteCarlo;
+    std::printf("\n| exact, %dx%d chart, to 0.5/255 | seconds | CPU-time s | samples | samples/s | mean per pixel | "
+                "max per pixel | mean error (1/255) | converged |\n|---|---:|---:|---:|---:|---:|---:|---:|---:|\n",
+                exactSize, exactSize);
+    std::printf("| %s | %.1f | %.1f | %.3g | %.3g | %.0f | %d | %.3f | %.4f |\n", source.c_str(), ms * 1e-3, cpuMs * 1e-3,
+                double(mc.samples), double(mc.samples) / (ms * 1e-3), mc.meanSamples, mc.maxSamples,
+                double(mc.meanError) * 255.0, mc.converged);
+  }
+  return 0;
+}
