@@ -153,22 +153,23 @@ Image sceneFigure(render::Renderer& renderer, const render::RenderOptions& optio
 
 namespace {
 
-// One sphere under a key, a fill and an ambient light: the chart's studio.
+// One sphere in the studio environment (image-based light: metals reflect a room, as in the
+// peers' material views) and under a key light for a highlight; the background stays a flat
+// grey so the sphere reads against it.
 scene::Scene chartScene(const scene::Material& material, int samples) {
   scene::Scene s;
   s.camera.position = {0.0f, 0.0f, 4.2f};
   s.camera.fovY = 32.0f;
+  scene::Light studio;
+  studio.type = shading::LIGHT_ENVIRONMENT;
+  studio.preset = "studio";
+  studio.background = false;
+  studio.intensity = 0.55f;  // the room's mean radiance is about 1: white would clip
   scene::Light key;
   key.type = shading::LIGHT_DIRECTIONAL;
   key.direction = glm::normalize(glm::vec3(-0.6f, -0.5f, -0.7f));
-  key.intensity = 3.0f;
-  scene::Light fill = key;
-  fill.direction = glm::normalize(glm::vec3(0.8f, 0.2f, -0.4f));
-  fill.intensity = 0.6f;
-  scene::Light ambient;
-  ambient.type = shading::LIGHT_AMBIENT;
-  ambient.intensity = 0.08f;
-  s.lights = {ambient, key, fill};
+  key.intensity = 1.5f;
+  s.lights = {studio, key};
   s.materials["m"] = material;
   scene::Object o;
   scene::PrimitiveSpec sphere;
