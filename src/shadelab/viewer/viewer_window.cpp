@@ -437,14 +437,18 @@ FrameTiming ViewerWindow::frame(bool finish) {
   if (finish) glFinish();
   timing.ui = millisecondsSince(uiStart);
 
+  // A screenshot waits for a frame whose UI did not change, and at least one frame after the
+  // one that handled the request: a window ImGui shows for the first time is hidden on its
+  // first frame (to measure itself) and appears on the next. A UI that never settles is
+  // taken after kMaxSettleFrames.
+  const bool capture = m_screenshotRequested && ++m_screenshotFramesWaited >= 2 &&
+                       (!timing.uiRedrawn || m_screenshotFramesWaited > kMaxSettleFrames);
   Image shot;
-  if (m_screenshotRequested) {
-    shot = readWindowPixels(m_geometry.framebufferRect());
-  }
+  if (capture) shot = readWindowPixels(m_geometry.framebufferRect());
   glfwSwapBuffers(m_window);
   timing.total = millisecondsSince(start);
   // Written after the swap: once the file exists, the window shows the same frame.
-  if (m_screenshotRequested) {
+  if (capture) {
     m_screenshotRequested = false;
     writeScreenshot(shot);
   }
@@ -654,7 +658,10 @@ void ViewerWindow::onKey(int key, int mods) {
       break;
     case GLFW_KEY_W: m_overlays.wireframe = !m_overlays.wireframe; break;
     case GLFW_KEY_N: m_overlays.vertexNormals = !m_overlays.vertexNormals; break;
-    case GLFW_KEY_P: m_screenshotRequested = true; break;
+    case GLFW_KEY_P:
+      m_screenshotRequested = true;
+      m_screenshotFramesWaited = 0;
+      break;
     case GLFW_KEY_S:
       if (mods & GLFW_MOD_CONTROL) saveScene();
       break;
@@ -731,6 +738,7 @@ void ViewerWindow::run() {
     } else if (!t.uiRedrawn) {
       m_settleFrames = 0;
     }
+    if (m_screenshotRequested) m_pendingFrames = std::max(m_pendingFrames, 1);
   }
 }
 
