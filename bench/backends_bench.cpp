@@ -19,10 +19,10 @@
 // "cook-torrance"; default "blinn-phong") with the material's default parameters. Prints
 // Markdown.
 #include <shadelab/geometry/primitives.h>
-#include <shadelab/render/renderer.h>
 #include <shadelab/render/cpu/cpu_backend.h>
 #include <shadelab/render/cpu/isa.h>
 #include <shadelab/render/gl/context_egl.h>
+#include <shadelab/render/renderer.h>
 
 #include "timing.h"
 
@@ -51,8 +51,8 @@ struct MeshCase {
 };
 
 // uvSphere(r, n, n) has 2 n (n - 1) triangles.
-const MeshCase kMeshes[] = {{"sphere 2k", 32}, {"sphere 20k", 100}, {"sphere 200k", 316}, {"sphere 2M", 1000},
-                            {"full-screen quad", 0}};
+const MeshCase kMeshes[] = {
+    {"sphere 2k", 32}, {"sphere 20k", 100}, {"sphere 200k", 316}, {"sphere 2M", 1000}, {"full-screen quad", 0}};
 const scene::Shading kShadings[] = {scene::Shading::Flat, scene::Shading::Gouraud, scene::Shading::Phong};
 
 scene::PreparedScene makeScene(const MeshCase& mc, scene::Shading shading, int model, int width, int height) {
@@ -74,8 +74,8 @@ scene::PreparedScene makeScene(const MeshCase& mc, scene::Shading shading, int m
   } else {
     // Facing the camera and larger than the view at z = 0 (half-height 3 tan 22.5 = 1.24).
     m = geometry::plane(6.0f, 0);
-    item.worldFromObject = glm::mat4(glm::vec4(1, 0, 0, 0), glm::vec4(0, 0, 1, 0), glm::vec4(0, -1, 0, 0),
-                                     glm::vec4(0, 0, 0, 1));
+    item.worldFromObject =
+        glm::mat4(glm::vec4(1, 0, 0, 0), glm::vec4(0, 0, 1, 0), glm::vec4(0, -1, 0, 0), glm::vec4(0, 0, 0, 1));
   }
   item.mesh = std::make_shared<const geometry::Mesh>(std::move(m));
   item.normalFromObject = glm::inverseTranspose(glm::mat3(item.worldFromObject));
@@ -121,8 +121,10 @@ int main(int argc, char** argv) {
     else if (a == "--width" && hasValue) width = v;
     else if (a == "--height" && hasValue) height = v;
     else {
-      std::fprintf(stderr, "usage: %s [--threads N] [--frames N] [--width W --height H] [--only TEXT] [--cpu-only] [--model NAME]\n",
-                   argv[0]);
+      std::fprintf(
+          stderr,
+          "usage: %s [--threads N] [--frames N] [--width W --height H] [--only TEXT] [--cpu-only] [--model NAME]\n",
+          argv[0]);
       return 2;
     }
   }
@@ -138,13 +140,15 @@ int main(int argc, char** argv) {
   cpuOptions.backend = render::BackendKind::Cpu;
   cpuOptions.threads = cpuThreads;
 
-  std::printf("GL: %s | %s; CPU kernels: %s; %d thread(s) each (LP_NUM_THREADS=%d); %dx%d, 1 sample; median of %d "
-              "frames, alternating GL and CPU, after 2 warm-up frames each.\n\n",
-              info.glRenderer.c_str(), info.glVersion.c_str(), std::string(render::toString(render::cpu::widestIsa())).c_str(), cpuThreads, cpuThreads,
-              width, height, frames);
-  std::printf("| scene | shading | triangles | fragments | GL wall ms | GL query ms | GL CPU-time ms | CPU ms | "
-              "CPU ms (image reused) | CPU CPU-time ms (reused) | GL wall / CPU | Mpixel/s CPU | Mtri/s CPU | "
-              "max abs diff |\n");
+  std::printf(
+      "GL: %s | %s; CPU kernels: %s; %d thread(s) each (LP_NUM_THREADS=%d); %dx%d, 1 sample; median of %d "
+      "frames, alternating GL and CPU, after 2 warm-up frames each.\n\n",
+      info.glRenderer.c_str(), info.glVersion.c_str(), std::string(render::toString(render::cpu::widestIsa())).c_str(),
+      cpuThreads, cpuThreads, width, height, frames);
+  std::printf(
+      "| scene | shading | triangles | fragments | GL wall ms | GL query ms | GL CPU-time ms | CPU ms | "
+      "CPU ms (image reused) | CPU CPU-time ms (reused) | GL wall / CPU | Mpixel/s CPU | Mtri/s CPU | "
+      "max abs diff |\n");
   std::printf("|---|---|---:|---:|---:|---:|---:|---:|---:|---:|---:|---:|---:|---:|\n");
   for (const MeshCase& mc : kMeshes) {
     for (scene::Shading shading : kShadings) {
@@ -179,10 +183,10 @@ int main(int argc, char** argv) {
         return std::string(text);
       };
       std::printf("| %s | %s | %.0f | %.0f | %s | %s | %s | %s | %.2f | %.2f | %s | %.0f | %.1f | %s |\n", mc.name,
-                  std::string(scene::toString(shading)).c_str(), triangles, fragments, gl("%.2f", median(glWall)).c_str(),
-                  gl("%.2f", median(glQuery)).c_str(), gl("%.2f", median(glCpu)).c_str(), gl("%.2f", cpuMs).c_str(),
-                  median(cpuReuse), median(cpuCpu), gl("%.2fx", median(glWall) / cpuMs).c_str(),
-                  fragments / cpuMs * 1e-3, triangles / cpuMs * 1e-3,
+                  std::string(scene::toString(shading)).c_str(), triangles, fragments,
+                  gl("%.2f", median(glWall)).c_str(), gl("%.2f", median(glQuery)).c_str(),
+                  gl("%.2f", median(glCpu)).c_str(), gl("%.2f", cpuMs).c_str(), median(cpuReuse), median(cpuCpu),
+                  gl("%.2fx", median(glWall) / cpuMs).c_str(), fragments / cpuMs * 1e-3, triangles / cpuMs * 1e-3,
                   gl("%.3g", cpuOnly ? 0.0 : maxDiff(glResult.image, cpuResult.image)).c_str());
       std::fflush(stdout);
     }

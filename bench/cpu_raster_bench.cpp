@@ -40,8 +40,8 @@ const scene::PreparedScene& benchScene(int mesh, scene::Shading shading) {
   } else {
     // Facing the camera and larger than the view at z = 0 (half-height 3 tan 22.5 = 1.24).
     m = geometry::plane(6.0f, 0);
-    item.worldFromObject = glm::mat4(glm::vec4(1, 0, 0, 0), glm::vec4(0, 0, 1, 0), glm::vec4(0, -1, 0, 0),
-                                     glm::vec4(0, 0, 0, 1));
+    item.worldFromObject =
+        glm::mat4(glm::vec4(1, 0, 0, 0), glm::vec4(0, 0, 1, 0), glm::vec4(0, -1, 0, 0), glm::vec4(0, 0, 0, 1));
   }
   item.mesh = std::make_shared<const geometry::Mesh>(std::move(m));
   item.normalFromObject = glm::inverseTranspose(glm::mat3(item.worldFromObject));
@@ -71,8 +71,7 @@ void BM_CpuFrame(benchmark::State& state) {
   const std::uint64_t fragments = r.stats.fragmentInvocations;
   static const char* kMeshes[] = {"sphere2k", "sphere20k", "sphere200k", "sphere2M", "quad"};
   static const char* kShadings[] = {"flat", "gouraud", "phong"};
-  state.SetLabel(std::string(kMeshes[mesh]) + "/" + kShadings[state.range(1)] + "/t" +
-                 std::to_string(options.threads));
+  state.SetLabel(std::string(kMeshes[mesh]) + "/" + kShadings[state.range(1)] + "/t" + std::to_string(options.threads));
   state.counters["fragments"] = double(fragments);
 }
 

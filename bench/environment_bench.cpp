@@ -18,8 +18,8 @@
 #include <shadelab/environment/environment_file.h>
 #include <shadelab/environment/presets.h>
 #include <shadelab/lab/exact.h>
-#include <shadelab/render/renderer.h>
 #include <shadelab/render/gl/context_egl.h>
+#include <shadelab/render/renderer.h>
 #include <shadelab/scene/prepared_scene.h>
 #include <shadelab/scene/scene_json.h>
 
@@ -69,14 +69,16 @@ std::string chartScene(const std::string& light, int width, int height) {
       const std::string name = std::string(rows[j][0]) + "-" + roughness[i];
       materials += (materials.empty() ? "" : ", ") + std::string("\"") + name +
                    "\": {\"model\": \"cook-torrance\", \"roughness\": " + roughness[i] + ", " + rows[j][1] + "}";
-      objects += (objects.empty() ? "" : ", ") + std::string("{\"mesh\": {\"primitive\": \"uv-sphere\", \"radius\": 0.45, ") +
+      objects += (objects.empty() ? "" : ", ") +
+                 std::string("{\"mesh\": {\"primitive\": \"uv-sphere\", \"radius\": 0.45, ") +
                  "\"stacks\": 64, \"slices\": 128}, \"material\": \"" + name + "\", \"transform\": {\"translate\": [" +
                  std::to_string(-1.5 + i) + ", " + std::to_string(1.0 - j) + ", 0]}}";
     }
   return "{\"camera\": {\"projection\": \"orthographic\", \"position\": [0, 0, 10], \"target\": [0, 0, 0], "
-         "\"height\": 4.2, \"near\": 1, \"far\": 20}, \"lights\": [" + light + "], \"materials\": {" + materials +
-         "}, \"objects\": [" + objects + "], \"render\": {\"width\": " + std::to_string(width) +
-         ", \"height\": " + std::to_string(height) + ", \"shading\": \"phong\", \"samples\": 1}}";
+         "\"height\": 4.2, \"near\": 1, \"far\": 20}, \"lights\": [" +
+         light + "], \"materials\": {" + materials + "}, \"objects\": [" + objects +
+         "], \"render\": {\"width\": " + std::to_string(width) + ", \"height\": " + std::to_string(height) +
+         ", \"shading\": \"phong\", \"samples\": 1}}";
 }
 
 scene::PreparedScene prepared(const std::string& text) {
@@ -99,7 +101,8 @@ int main(int argc, char** argv) {
     else if (a == "--repeats" && hasValue) repeats = std::max(1, std::atoi(argv[++i]));
     else if (a == "--exact-size" && hasValue) exactSize = std::max(16, std::atoi(argv[++i]));
     else {
-      std::fprintf(stderr, "usage: %s [--probe FILE] [--threads N] [--frames N] [--repeats N] [--exact-size N] [--no-exact]\n",
+      std::fprintf(stderr,
+                   "usage: %s [--probe FILE] [--threads N] [--frames N] [--repeats N] [--exact-size N] [--no-exact]\n",
                    argv[0]);
       return 2;
     }
@@ -130,9 +133,9 @@ int main(int argc, char** argv) {
   std::fflush(stdout);
 
   // 2. A 1080p frame: environment against one directional light, both backends.
-  const std::string envLight = probe.empty()
-                                   ? "{\"type\": \"environment\", \"preset\": \"studio\"}"
-                                   : "{\"type\": \"environment\", \"file\": \"" + std::filesystem::absolute(probe).string() + "\"}";
+  const std::string envLight =
+      probe.empty() ? "{\"type\": \"environment\", \"preset\": \"studio\"}"
+                    : "{\"type\": \"environment\", \"file\": \"" + std::filesystem::absolute(probe).string() + "\"}";
   const std::string sunLight = "{\"type\": \"directional\", \"direction\": [-1, -1, -1], \"intensity\": 3}";
   const scene::PreparedScene withEnv = prepared(chartScene(envLight, 1920, 1080));
   std::string hidden = envLight;
@@ -141,11 +144,13 @@ int main(int argc, char** argv) {
   const scene::PreparedScene withSun = prepared(chartScene(sunLight, 1920, 1080));
   render::Renderer renderer;
   const render::gl::ContextInfo info = renderer.glContext().info();
-  std::printf("GL: %s | %s. 1920x1080, 12 spheres of 16k triangles, phong shading, 1 sample; median of %d frames "
-              "after 2 warm-up frames, alternating GL and CPU.\n\n",
-              info.glRenderer.c_str(), info.glVersion.c_str(), frames);
-  std::printf("| backend | directional ms | environment ms | environment / directional | environment, no background, ms | "
-              "its ratio |\n|---|---:|---:|---:|---:|---:|\n");
+  std::printf(
+      "GL: %s | %s. 1920x1080, 12 spheres of 16k triangles, phong shading, 1 sample; median of %d frames "
+      "after 2 warm-up frames, alternating GL and CPU.\n\n",
+      info.glRenderer.c_str(), info.glVersion.c_str(), frames);
+  std::printf(
+      "| backend | directional ms | environment ms | environment / directional | environment, no background, ms | "
+      "its ratio |\n|---|---:|---:|---:|---:|---:|\n");
   for (render::BackendKind backend : {render::BackendKind::Gl, render::BackendKind::Cpu}) {
     render::RenderOptions options;
     options.backend = backend;
@@ -160,8 +165,9 @@ int main(int argc, char** argv) {
       env.push_back(e);
       envOnly.push_back(o);
     }
-    std::printf("| %s | %.1f | %.1f | %.2fx | %.1f | %.2fx |\n", backend == render::BackendKind::Gl ? "gl (llvmpipe)" : "cpu",
-                median(sun), median(env), median(env) / median(sun), median(envOnly), median(envOnly) / median(sun));
+    std::printf("| %s | %.1f | %.1f | %.2fx | %.1f | %.2fx |\n",
+                backend == render::BackendKind::Gl ? "gl (llvmpipe)" : "cpu", median(sun), median(env),
+                median(env) / median(sun), median(envOnly), median(envOnly) / median(sun));
     std::fflush(stdout);
   }
 
@@ -175,11 +181,12 @@ int main(int argc, char** argv) {
     const double ms = wallMs([&] { r = lab::renderExactWithCoverage(chart, options); });
     const double cpuMs = processCpuMs() - c0;
     const lab::MonteCarloStats& mc = r.monteCarlo;
-    std::printf("\n| exact, %dx%d chart, to 0.5/255 | seconds | CPU-time s | samples | samples/s | mean per pixel | "
-                "max per pixel | mean error (1/255) | converged |\n|---|---:|---:|---:|---:|---:|---:|---:|---:|\n",
-                exactSize, exactSize);
-    std::printf("| %s | %.1f | %.1f | %.3g | %.3g | %.0f | %d | %.3f | %.4f |\n", source.c_str(), ms * 1e-3, cpuMs * 1e-3,
-                double(mc.samples), double(mc.samples) / (ms * 1e-3), mc.meanSamples, mc.maxSamples,
+    std::printf(
+        "\n| exact, %dx%d chart, to 0.5/255 | seconds | CPU-time s | samples | samples/s | mean per pixel | "
+        "max per pixel | mean error (1/255) | converged |\n|---|---:|---:|---:|---:|---:|---:|---:|---:|\n",
+        exactSize, exactSize);
+    std::printf("| %s | %.1f | %.1f | %.3g | %.3g | %.0f | %d | %.3f | %.4f |\n", source.c_str(), ms * 1e-3,
+                cpuMs * 1e-3, double(mc.samples), double(mc.samples) / (ms * 1e-3), mc.meanSamples, mc.maxSamples,
                 double(mc.meanError) * 255.0, mc.converged);
   }
   return 0;

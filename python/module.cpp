@@ -117,11 +117,13 @@ PYBIND11_MODULE(_shadelab, m) {
   g_errors.base = newError(m, "Error", PyExc_RuntimeError,
                            "A shadelab failure; str() is the message the command line prints, json_path the scene "
                            "value at fault (or None), exit_code the command's exit code.");
-  const auto withValueError = [](PyObject* base) { return py::make_tuple(py::handle(base), py::handle(PyExc_ValueError)); };
+  const auto withValueError = [](PyObject* base) {
+    return py::make_tuple(py::handle(base), py::handle(PyExc_ValueError));
+  };
   py::tuple valueBases = withValueError(g_errors.base);
   g_errors.usage = newError(m, "UsageError", valueBases.ptr(), "A request that cannot be met (exit code 2).");
-  g_errors.badInput = newError(m, "BadInputError", valueBases.ptr(),
-                               "A scene, model or image that cannot be used (exit code 3).");
+  g_errors.badInput =
+      newError(m, "BadInputError", valueBases.ptr(), "A scene, model or image that cannot be used (exit code 3).");
   g_errors.noOpenGL = newError(m, "NoOpenGLError", g_errors.base,
                                "No OpenGL context could be created (exit code 4); backend='cpu' needs none.");
   py::register_exception_translator([](std::exception_ptr p) {
@@ -145,8 +147,7 @@ PYBIND11_MODULE(_shadelab, m) {
                   })
       .def_static("builtin", &api::Scene::builtIn, py::arg("name") = "default")
       .def_static("builtin_names", &api::Scene::builtInNames)
-      .def("set_json",
-           [](api::Scene& s, std::string_view path, std::string_view json) { s.setJson(path, json); })
+      .def("set_json", [](api::Scene& s, std::string_view path, std::string_view json) { s.setJson(path, json); })
       .def("to_json", &api::Scene::toJson)
       .def("triangle_count", [](const api::Scene& s) {
         py::gil_scoped_release release;
@@ -184,9 +185,10 @@ PYBIND11_MODULE(_shadelab, m) {
     return d;
   });
 
-  m.def("_save", [](const std::filesystem::path& path, const FloatArray& image, const api::Scene& scene, bool exrFloat) {
-    const api::Image img = fromArray(image, "image");
-    py::gil_scoped_release release;
-    api::saveImage(path, img, scene, api::SaveOptions{exrFloat});
-  });
+  m.def("_save",
+        [](const std::filesystem::path& path, const FloatArray& image, const api::Scene& scene, bool exrFloat) {
+          const api::Image img = fromArray(image, "image");
+          py::gil_scoped_release release;
+          api::saveImage(path, img, scene, api::SaveOptions{exrFloat});
+        });
 }

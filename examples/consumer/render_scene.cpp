@@ -17,8 +17,8 @@ int main(int argc, char** argv) {
     options.backend = api::Backend::Cpu;
     const api::Image image = api::render(scene, options);
     api::saveImage(argv[1], image, scene);
-    std::printf("%s: %dx%d, %zu triangles, shadelab %s\n", argv[1], image.width, image.height,
-                scene.triangleCount(), api::version().c_str());
+    std::printf("%s: %dx%d, %zu triangles, shadelab %s\n", argv[1], image.width, image.height, scene.triangleCount(),
+                api::version().c_str());
   } catch (const api::Error& e) {
     std::fprintf(stderr, "render_scene: %s\n", e.what());
     return e.exitCode();

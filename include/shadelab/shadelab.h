@@ -176,13 +176,13 @@ SHADELAB_API Image render(const Scene& scene, const RenderOptions& options = {})
 struct RegionMetrics {
   std::size_t pixels = 0;
   double rmse = 0.0;
-  double psnr = 0.0;           // dB, peak 1; +infinity when the region matches exactly
+  double psnr = 0.0;  // dB, peak 1; +infinity when the region matches exactly
   double maxError = 0.0;
   double ssim = 1.0;
   double peakReference = 0.0;  // the highlight's linear luminance in the reference
   double peakTest = 0.0;
-  double peakError = 0.0;      // (test - reference) / reference
-  double peakShift = 0.0;      // pixels between the two highlights
+  double peakError = 0.0;  // (test - reference) / reference
+  double peakShift = 0.0;  // pixels between the two highlights
 };
 
 // Over the whole image, the interior (covered pixels farther than 2 pixels from an edge of

@@ -142,7 +142,10 @@ double srgb(double v) {
 
 TEST(Api, CompareGivesTheLabsMetricsOfTheDisplayedImages) {
   api::Scene scene = api::Scene::builtIn("sphere");
-  scene.set("render.width", 64).set("render.height", 64).set("objects[0].mesh.stacks", 6).set("objects[0].mesh.slices", 12);
+  scene.set("render.width", 64)
+      .set("render.height", 64)
+      .set("objects[0].mesh.stacks", 6)
+      .set("objects[0].mesh.slices", 12);
   const api::Image test = api::render(scene, cpu());
   scene.set("render.shading", "exact");
   const api::Image exact = api::render(scene, cpu());

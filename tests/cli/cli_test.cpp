@@ -64,9 +64,8 @@ TEST(Cli, PrintedDefaultSceneRendersLikeTheBuiltIn) {
   ASSERT_EQ(scene.exitCode, 0);
   test::writeTextFile(dir / "default.json", scene.output);
   ASSERT_EQ(test::runShadelab("render --width 96 --height 72 -o " + (dir / "builtin.pfm").string()).exitCode, 0);
-  const auto fromFile =
-      test::runShadelab("render " + (dir / "default.json").string() + " --width 96 --height 72 -o " +
-                        (dir / "file.pfm").string());
+  const auto fromFile = test::runShadelab("render " + (dir / "default.json").string() + " --width 96 --height 72 -o " +
+                                          (dir / "file.pfm").string());
   ASSERT_EQ(fromFile.exitCode, 0) << fromFile.output;
   const test::ImageDiff d = test::compareImages(readImage(dir / "builtin.pfm"), readImage(dir / "file.pfm"), 0.0);
   EXPECT_EQ(d.maxAbs, 0.0);
@@ -138,8 +137,9 @@ TEST(Cli, AShaderCompileErrorNamesTheFileAndLine) {
   // The dev mode loads shaders from disk: copy them and break one line of the fragment stage.
   fs::copy(SHADELAB_SOURCE_DIR "/shaders", dir / "shaders", fs::copy_options::recursive);
   test::writeTextFile(dir / "shaders/gl/scene.frag", "void main() {\n  this is not glsl;\n}\n");
-  const auto r = test::runShell("SHADELAB_SHADER_DIR='" + (dir / "shaders").string() + "' '" SHADELAB_BINARY_PATH
-                                "' render --width 16 --height 16 -o " + (dir / "o.png").string());
+  const auto r =
+      test::runShell("SHADELAB_SHADER_DIR='" + (dir / "shaders").string() +
+                     "' '" SHADELAB_BINARY_PATH "' render --width 16 --height 16 -o " + (dir / "o.png").string());
   EXPECT_EQ(r.exitCode, 1) << r.output;
   EXPECT_THAT(r.output, HasSubstr("shader compile error"));
   EXPECT_THAT(r.output, HasSubstr("gl/scene.frag:2"));
@@ -151,8 +151,9 @@ TEST(Cli, DebugShadowMapWritesEachLayer) {
   const auto scene = test::runShadelab("scene shadows");
   ASSERT_EQ(scene.exitCode, 0) << scene.output;
   test::writeTextFile(dir / "shadows.json", scene.output);
-  const auto r = test::runShadelab("render " + (dir / "shadows.json").string() +
-                                   " --width 80 --height 60 --samples 1 --debug shadow-map -o " + (dir / "s.png").string());
+  const auto r =
+      test::runShadelab("render " + (dir / "shadows.json").string() +
+                        " --width 80 --height 60 --samples 1 --debug shadow-map -o " + (dir / "s.png").string());
   ASSERT_EQ(r.exitCode, 0) << r.output;
   // scenes/shadows.json: a directional and a spot light (one layer each), a point light (six
   // cube faces). Maps that see the scene are not flat; the point light's +y face sees sky.
@@ -197,7 +198,8 @@ TEST(Cli, ModelsAreFramedFromTheFrontAndTheCameraFlagsMoveTheView) {
   test::TempDir dir;
   test::writeTextFile(dir / "cube.obj", kCubeObj);
   const std::string cube = (dir / "cube.obj").string();
-  const auto r = test::runShadelab("render " + cube + " --backend cpu --width 160 --height 120 -o " + (dir / "a.pfm").string());
+  const auto r =
+      test::runShadelab("render " + cube + " --backend cpu --width 160 --height 120 -o " + (dir / "a.pfm").string());
   ASSERT_EQ(r.exitCode, 0) << r.output;
   // The cube's projected box spans 90% of the image's height (its limiting axis): the cube
   // itself, a little less (its box's near corners are its own).
@@ -206,8 +208,8 @@ TEST(Cli, ModelsAreFramedFromTheFrontAndTheCameraFlagsMoveTheView) {
   EXPECT_GT(e.minY, 0);
   EXPECT_LT(e.maxY, 119);
   // --view top, --orbit and --camera-position give other images of it; all valid.
-  for (const std::string flags : {"--view top", "--orbit=-30,20", "--camera-position 0,0,6 --fov 30",
-                                  "--view iso --projection orthographic"}) {
+  for (const std::string flags :
+       {"--view top", "--orbit=-30,20", "--camera-position 0,0,6 --fov 30", "--view iso --projection orthographic"}) {
     const auto v = test::runShadelab("render " + cube + " --backend cpu --width 64 --height 48 " + flags + " -o " +
                                      (dir / "v.pfm").string());
     ASSERT_EQ(v.exitCode, 0) << flags << ": " << v.output;
@@ -219,8 +221,9 @@ TEST(Cli, ModelsAreFramedFromTheFrontAndTheCameraFlagsMoveTheView) {
 TEST(Cli, TurntableWritesNumberedFramesAroundTheModel) {
   test::TempDir dir;
   test::writeTextFile(dir / "cube.obj", kCubeObj);
-  const auto r = test::runShadelab("render " + (dir / "cube.obj").string() +
-                                   " --backend cpu --width 48 --height 48 --turntable 4 -o " + (dir / "spin.png").string());
+  const auto r =
+      test::runShadelab("render " + (dir / "cube.obj").string() +
+                        " --backend cpu --width 48 --height 48 --turntable 4 -o " + (dir / "spin.png").string());
   ASSERT_EQ(r.exitCode, 0) << r.output;
   for (const char* name : {"spin-000.png", "spin-001.png", "spin-002.png", "spin-003.png"})
     EXPECT_TRUE(fs::exists(dir / name)) << name;
@@ -232,7 +235,8 @@ TEST(Cli, TurntableWritesNumberedFramesAroundTheModel) {
 TEST(Cli, BadCameraFlagsAreUsageErrorsAndWriteNothing) {
   test::TempDir dir;
   test::writeTextFile(dir / "cube.obj", kCubeObj);
-  const std::string base = "render " + (dir / "cube.obj").string() + " --backend cpu -o " + (dir / "o.png").string() + " ";
+  const std::string base =
+      "render " + (dir / "cube.obj").string() + " --backend cpu -o " + (dir / "o.png").string() + " ";
   const std::pair<const char*, const char*> cases[] = {
       {"--camera main", "--camera: no camera 'main' in the file (it has none; or auto)"},
       {"--orbit 10", "--orbit: expected AZIMUTH,ELEVATION in degrees (two numbers), got '10'"},
@@ -256,7 +260,8 @@ TEST(Cli, CameraFlagsFrameSceneFilesToo) {
   test::TempDir dir;
   // The default scene's objects seen from above: something is drawn, and the camera moved.
   const auto own = test::runShadelab("render --backend cpu --width 64 --height 48 -o " + (dir / "own.pfm").string());
-  const auto top = test::runShadelab("render --backend cpu --width 64 --height 48 --view top -o " + (dir / "top.pfm").string());
+  const auto top =
+      test::runShadelab("render --backend cpu --width 64 --height 48 --view top -o " + (dir / "top.pfm").string());
   ASSERT_EQ(own.exitCode, 0) << own.output;
   ASSERT_EQ(top.exitCode, 0) << top.output;
   const test::ImageDiff d = test::compareImages(readImage(dir / "own.pfm"), readImage(dir / "top.pfm"), 0.0);
@@ -275,8 +280,8 @@ TEST(Cli, FigureComposesAContactSheetOfImages) {
   for (int y = 0; y < 32; ++y)
     for (int x = 32; x < 64; ++x) src.at(x, y) = glm::vec4(0, 0, 1, 1);
   writePng(dir / "src.png", src);
-  const auto r = test::runShadelab("figure --image one=" + (dir / "src.png").string() + " --image empty= --columns 2 --panel-size 32 -o " +
-                                   (dir / "sheet.png").string());
+  const auto r = test::runShadelab("figure --image one=" + (dir / "src.png").string() +
+                                   " --image empty= --columns 2 --panel-size 32 -o " + (dir / "sheet.png").string());
   ASSERT_EQ(r.exitCode, 0) << r.output;
   const Image sheet = readImage(dir / "sheet.png");
   // Two 32-pixel panels with 8-pixel margins; labels under them.
@@ -303,15 +308,17 @@ TEST(Cli, MissingSceneFileIsBadInput) {
 TEST(Cli, NoOpenGLExitsFourAndSaysWhatWasTried) {
   test::TempDir dir;
   // glvnd with no vendor library: no EGL platform can initialize.
-  const auto r = test::runShell("__EGL_VENDOR_LIBRARY_FILENAMES=/nonexistent.json '" SHADELAB_BINARY_PATH
-                                "' render -o " + (dir / "o.png").string());
+  const auto r =
+      test::runShell("__EGL_VENDOR_LIBRARY_FILENAMES=/nonexistent.json '" SHADELAB_BINARY_PATH "' render -o " +
+                     (dir / "o.png").string());
   EXPECT_EQ(r.exitCode, 4) << r.output;
   EXPECT_THAT(r.output, HasSubstr("tried"));
   EXPECT_THAT(r.output, HasSubstr("--backend cpu"));
   EXPECT_FALSE(fs::exists(dir / "o.png"));
   // The CPU backend needs no OpenGL.
   const auto cpu = test::runShell("__EGL_VENDOR_LIBRARY_FILENAMES=/nonexistent.json '" SHADELAB_BINARY_PATH
-                                  "' render --backend cpu --width 32 --height 32 -o " + (dir / "c.png").string());
+                                  "' render --backend cpu --width 32 --height 32 -o " +
+                                  (dir / "c.png").string());
   EXPECT_EQ(cpu.exitCode, 0) << cpu.output;
 }
 
@@ -330,7 +337,8 @@ TEST(Cli, CompareSweepsSayWhatTheyNeed) {
   const auto lights = test::runShadelab("compare --lights 4 -o '" + out + "'");
   EXPECT_EQ(lights.exitCode, 2);
   EXPECT_THAT(lights.output, HasSubstr("--lights: only for --sweep lights"));
-  const auto mesh = test::runShadelab("compare '" + std::string(SHADELAB_TEST_DATA_DIR) + "/meshes/ellipsoid.obj' -o '" + out + "'");
+  const auto mesh =
+      test::runShadelab("compare '" + std::string(SHADELAB_TEST_DATA_DIR) + "/meshes/ellipsoid.obj' -o '" + out + "'");
   EXPECT_EQ(mesh.exitCode, 2);
   EXPECT_THAT(mesh.output, HasSubstr("only --sweep normals measures meshes"));
   const auto filter = test::runShadelab("compare --sweep shadows --filters pcf4 -o '" + out + "'");

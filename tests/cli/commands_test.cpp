@@ -9,8 +9,8 @@
 #include <gmock/gmock.h>
 #include <gtest/gtest.h>
 
-#include <glm/geometric.hpp>
 #include <glm/ext/vector_double2.hpp>
+#include <glm/geometric.hpp>
 
 #include <filesystem>
 #include <regex>
@@ -38,8 +38,10 @@ TEST(CliVoice, MisspeltCommandsFlagsAndValuesGetASuggestion) {
        "shadelab: --shading: expected one of 'flat', 'gouraud', 'phong', 'exact', got 'phnog'; did you mean 'phong'?"},
       {"render --model cook-torance" + out, "got 'cook-torance'; did you mean 'cook-torrance'?"},
       {"render --material goldd" + out, "shadelab: --material: unknown preset 'goldd'; did you mean 'gold'?"},
-      {"render --shadng phong" + out, "shadelab: unknown flag '--shadng' for `shadelab render`; did you mean '--shading'?"},
-      {"render --backend cpuu" + out, "shadelab: --backend: expected one of 'gl', 'cpu', got 'cpuu'; did you mean 'cpu'?"},
+      {"render --shadng phong" + out,
+       "shadelab: unknown flag '--shadng' for `shadelab render`; did you mean '--shading'?"},
+      {"render --backend cpuu" + out,
+       "shadelab: --backend: expected one of 'gl', 'cpu', got 'cpuu'; did you mean 'cpu'?"},
       {"scene defualt", "shadelab: scene 'defualt': no such built-in scene or file; did you mean 'default'?"},
   };
   for (const Case& c : cases) {
@@ -64,7 +66,8 @@ TEST(CliVoice, MoreSamplesThanTheDriverAllowsSaysWhatItAllows) {
   EXPECT_THAT(r.output, HasSubstr("supports at most " + std::string(m[1]) + " samples per pixel"));
   EXPECT_THAT(r.output, HasSubstr("--backend cpu"));
   EXPECT_FALSE(fs::exists(dir / "a.png"));
-  const auto cpu = test::runShadelab("render --backend cpu --samples 8 --width 16 --height 16 -o " + (dir / "a.png").string());
+  const auto cpu =
+      test::runShadelab("render --backend cpu --samples 8 --width 16 --height 16 -o " + (dir / "a.png").string());
   EXPECT_EQ(cpu.exitCode, 0) << cpu.output;
 }
 
@@ -74,8 +77,8 @@ TEST(CliVoice, AMissingModelFileNamesTheSceneAndTheJsonPath) {
                       R"({"objects": [{"mesh": {"primitive": "cube"}}, {"mesh": {"file": "gone.obj"}}]})");
   const auto r = test::runShadelab("render " + (dir / "scene.json").string() + " -o " + (dir / "a.png").string());
   EXPECT_EQ(r.exitCode, 3) << r.output;
-  EXPECT_THAT(r.output, HasSubstr("shadelab: " + (dir / "scene.json").string() + ": objects[1].mesh.file: " +
-                                  (dir / "gone.obj").string() + ": cannot open"));
+  EXPECT_THAT(r.output, HasSubstr("shadelab: " + (dir / "scene.json").string() +
+                                  ": objects[1].mesh.file: " + (dir / "gone.obj").string() + ": cannot open"));
   EXPECT_FALSE(fs::exists(dir / "a.png"));
 }
 
@@ -86,7 +89,8 @@ TEST(CliVoice, AWarningNamesTheFileOnce) {
   const auto r = test::runShadelab("render --backend cpu --width 16 --height 16 " + obj.string() + " -o " +
                                    (dir / "a.png").string());
   EXPECT_EQ(r.exitCode, 0) << r.output;
-  EXPECT_THAT(r.output, HasSubstr("shadelab: warning: " + obj.string() + ":1: material library 'missing.mtl' not found"));
+  EXPECT_THAT(r.output,
+              HasSubstr("shadelab: warning: " + obj.string() + ":1: material library 'missing.mtl' not found"));
   EXPECT_THAT(r.output, Not(HasSubstr(obj.string() + ": " + obj.string())));
 }
 
@@ -100,11 +104,12 @@ TEST(CliExact, RendersTheTrueSurface) {
     "lights": [{"type": "ambient", "intensity": 1}],
     "objects": [{"mesh": {"primitive": "uv-sphere", "stacks": 4, "slices": 8}}],
     "render": {"width": 100, "height": 100, "shading": "exact"}})");
-  const auto exact = test::runShadelab("render " + (dir / "sphere.json").string() + " --stats -o " + (dir / "e.png").string());
+  const auto exact =
+      test::runShadelab("render " + (dir / "sphere.json").string() + " --stats -o " + (dir / "e.png").string());
   ASSERT_EQ(exact.exitCode, 0) << exact.output;
   EXPECT_THAT(exact.output, HasSubstr("(exact: ray cast on the CPU)"));
-  const auto phong = test::runShadelab("render " + (dir / "sphere.json").string() + " --shading phong --backend cpu -o " +
-                                       (dir / "p.png").string());
+  const auto phong = test::runShadelab("render " + (dir / "sphere.json").string() +
+                                       " --shading phong --backend cpu -o " + (dir / "p.png").string());
   ASSERT_EQ(phong.exitCode, 0) << phong.output;
   auto outsideTheCircle = [](const Image& img) {
     int wrong = 0, covered = 0;
@@ -122,14 +127,14 @@ TEST(CliExact, RendersTheTrueSurface) {
   EXPECT_NEAR(exactCovered, 3.14159265 * 40 * 40, 40);
   EXPECT_GT(outsideTheCircle(readImage(dir / "p.png")).first, 150);  // the polygon is visibly smaller (240)
   // --shading exact does the same for a scene that asks for another shading.
-  const auto flag = test::runShadelab("render " + (dir / "sphere.json").string() + " --shading exact -o " +
-                                      (dir / "f.png").string());
+  const auto flag =
+      test::runShadelab("render " + (dir / "sphere.json").string() + " --shading exact -o " + (dir / "f.png").string());
   ASSERT_EQ(flag.exitCode, 0) << flag.output;
   EXPECT_EQ(outsideTheCircle(readImage(dir / "f.png")).first, 0);
   // What the exact renderer cannot ray cast is bad input, named.
   test::writeTextFile(dir / "pyramid.json", R"({"objects": [{"mesh": {"primitive": "pyramid"}}]})");
-  const auto pyramid =
-      test::runShadelab("render " + (dir / "pyramid.json").string() + " --shading exact -o " + (dir / "y.png").string());
+  const auto pyramid = test::runShadelab("render " + (dir / "pyramid.json").string() + " --shading exact -o " +
+                                         (dir / "y.png").string());
   EXPECT_EQ(pyramid.exitCode, 3) << pyramid.output;
   EXPECT_THAT(pyramid.output, HasSubstr("pyramid"));
   EXPECT_FALSE(fs::exists(dir / "y.png"));
@@ -148,8 +153,10 @@ TEST(CliStats, FrameTimeIsWallTimeAndGpuTimeOnlyWhereMeasured) {
     EXPECT_THAT(r.output, HasSubstr("no GPU time"));
     EXPECT_THAT(r.output, Not(HasSubstr("GPU 0.0")));
   }
-  const auto cpu = test::runShadelab("render --stats --backend cpu --width 64 --height 48 -o " + (dir / "a.png").string());
-  ASSERT_TRUE(std::regex_search(cpu.output, m, std::regex("frame: ([0-9.]+) ms wall \\(cpu backend\\)\n"))) << cpu.output;
+  const auto cpu =
+      test::runShadelab("render --stats --backend cpu --width 64 --height 48 -o " + (dir / "a.png").string());
+  ASSERT_TRUE(std::regex_search(cpu.output, m, std::regex("frame: ([0-9.]+) ms wall \\(cpu backend\\)\n")))
+      << cpu.output;
 }
 
 TEST(CliFigure, ShowsAUsersModelInTheThreeShadings) {
@@ -162,7 +169,8 @@ TEST(CliFigure, ShowsAUsersModelInTheThreeShadings) {
   // One row of three panels as wide as the model's scene (4:3), with a title and labels.
   EXPECT_GT(f.width(), 3 * 128);
   EXPECT_LT(f.height(), 96 + 100);
-  const auto both = test::runShadelab("figure " + (dir / "tet.obj").string() + " --materials -o " + (dir / "g.png").string());
+  const auto both =
+      test::runShadelab("figure " + (dir / "tet.obj").string() + " --materials -o " + (dir / "g.png").string());
   EXPECT_EQ(both.exitCode, 2) << both.output;
   EXPECT_THAT(both.output, HasSubstr("shadelab: --materials draws built-in scenes"));
 }

@@ -224,7 +224,8 @@ TEST(CompareShards, ShardsOfAnotherKindOrOtherAxesDoNotMerge) {
   const std::string shadows =
       " --sweep shadows cube --backends cpu --filters pcf3 --biases default --light-samples 2 --size 16 --repeats 0";
   for (int k = 1; k <= 2; ++k)
-    run("compare -o " + (dir / ("shading" + std::to_string(k))).string() + kSweep + " --shard " + std::to_string(k) + "/2");
+    run("compare -o " + (dir / ("shading" + std::to_string(k))).string() + kSweep + " --shard " + std::to_string(k) +
+        "/2");
   for (int k = 1; k <= 3; ++k)  // 2 cells in 3 shards: the third has none
     run("compare -o " + (dir / ("lights" + std::to_string(k))).string() + lights + " --lights 1,2 --shard " +
         std::to_string(k) + "/3");
@@ -252,8 +253,8 @@ TEST(CompareShards, ShardsOfAnotherKindOrOtherAxesDoNotMerge) {
 
   // The shards that belong together merge, the empty one too.
   EXPECT_EQ(readJson(dir / "lights3" / "results.json").at("cells").size(), 0u);
-  run("compare --merge " + (dir / "out").string() + " " + (dir / "lights1").string() + " " + (dir / "lights2").string() +
-      " " + (dir / "lights3").string());
+  run("compare --merge " + (dir / "out").string() + " " + (dir / "lights1").string() + " " +
+      (dir / "lights2").string() + " " + (dir / "lights3").string());
   const json merged = readJson(dir / "out" / "results.json");
   EXPECT_EQ(merged.at("settings").at("sweep"), "lights");
   EXPECT_EQ(merged.at("cells").size(), 2u);

@@ -57,20 +57,23 @@ TEST(CliHardening, OneBudgetCoversTheWholeScene) {
                                   "the limit is 50M (raise it with --max-triangles)"));
   EXPECT_FALSE(fs::exists(dir / "out.png"));
   // The flags apply to primitives and model files alike.
-  test::writeTextFile(dir / "cubes.json", R"({"objects": [{"mesh": {"primitive": "cube"}}, {"mesh": {"primitive": "cube"}}]})");
+  test::writeTextFile(dir / "cubes.json",
+                      R"({"objects": [{"mesh": {"primitive": "cube"}}, {"mesh": {"primitive": "cube"}}]})");
   const auto small = test::runShadelab("render " + (dir / "cubes.json").string() + " --max-triangles 20 -o " +
                                        (dir / "out.png").string());
   EXPECT_EQ(small.exitCode, 3) << small.output;
-  EXPECT_THAT(small.output, HasSubstr("cubes.json: objects[1].mesh: 12 triangles and 12 elsewhere in the scene; the limit is 20"));
+  EXPECT_THAT(small.output,
+              HasSubstr("cubes.json: objects[1].mesh: 12 triangles and 12 elsewhere in the scene; the limit is 20"));
   test::writeTextFile(dir / "tet.obj", "v 0 0 0\nv 1 0 0\nv 0 1 0\nv 0 0 1\nf 1 3 2\nf 1 2 4\nf 1 4 3\nf 2 3 4\n");
-  test::writeTextFile(dir / "two.json", R"({"objects": [{"mesh": {"primitive": "cube"}}, {"mesh": {"file": "tet.obj"}}]})");
+  test::writeTextFile(dir / "two.json",
+                      R"({"objects": [{"mesh": {"primitive": "cube"}}, {"mesh": {"file": "tet.obj"}}]})");
   const auto file = test::runShadelab("render " + (dir / "two.json").string() + " --max-triangles 15 -o " +
                                       (dir / "out.png").string());
   EXPECT_EQ(file.exitCode, 3) << file.output;
   EXPECT_THAT(file.output, HasSubstr("two.json: objects[1].mesh.file: " + (dir / "tet.obj").string() +
                                      ": f: 4 triangles and 12 elsewhere in the scene; the limit is 15"));
-  EXPECT_EQ(test::runShadelab("render " + (dir / "two.json").string() + " --max-triangles 16 --width 32 --height 32 -o " +
-                              (dir / "out.png").string())
+  EXPECT_EQ(test::runShadelab("render " + (dir / "two.json").string() +
+                              " --max-triangles 16 --width 32 --height 32 -o " + (dir / "out.png").string())
                 .exitCode,
             0);
 }
@@ -78,23 +81,26 @@ TEST(CliHardening, OneBudgetCoversTheWholeScene) {
 // A mesh file that cannot be read names the scene file and objects[i].mesh.file.
 TEST(CliHardening, ABadMeshFileNamesTheSceneAndThePath) {
   test::TempDir dir;
-  test::writeTextFile(dir / "s.json", R"({"objects": [{"mesh": {"primitive": "cube"}}, {"mesh": {"file": "gone.obj"}}]})");
+  test::writeTextFile(dir / "s.json",
+                      R"({"objects": [{"mesh": {"primitive": "cube"}}, {"mesh": {"file": "gone.obj"}}]})");
   const auto r = test::runShadelab("render " + (dir / "s.json").string() + " -o " + (dir / "out.png").string());
   EXPECT_EQ(r.exitCode, 3) << r.output;
-  EXPECT_THAT(r.output, HasSubstr((dir / "s.json").string() + ": objects[1].mesh.file: " + (dir / "gone.obj").string()));
+  EXPECT_THAT(r.output,
+              HasSubstr((dir / "s.json").string() + ": objects[1].mesh.file: " + (dir / "gone.obj").string()));
   test::writeTextFile(dir / "bad.obj", "v 0 0 0\nf 1 2 3\n");
   test::writeTextFile(dir / "s.json", R"({"objects": [{"mesh": {"file": "bad.obj"}}]})");
   const auto bad = test::runShadelab("render " + (dir / "s.json").string() + " -o " + (dir / "out.png").string());
   EXPECT_EQ(bad.exitCode, 3) << bad.output;
-  EXPECT_THAT(bad.output, HasSubstr((dir / "s.json").string() + ": objects[0].mesh.file: " + (dir / "bad.obj").string() + ":2:"));
+  EXPECT_THAT(bad.output,
+              HasSubstr((dir / "s.json").string() + ": objects[0].mesh.file: " + (dir / "bad.obj").string() + ":2:"));
   EXPECT_FALSE(fs::exists(dir / "out.png"));
 }
 
 // Runs shadelab with bash's file size limit (`ulimit -f`, KiB) and SIGXFSZ ignored, so that a
 // write past the limit fails with EFBIG ("File too large"), as on a full disk.
 test::CommandResult runWithFileSizeLimit(int kib, const std::string& args) {
-  return test::runShell("bash -c 'ulimit -f " + std::to_string(kib) + "; trap \"\" XFSZ; exec \"" SHADELAB_BINARY_PATH
-                        "\" " + args + "'");
+  return test::runShell("bash -c 'ulimit -f " + std::to_string(kib) +
+                        "; trap \"\" XFSZ; exec \"" SHADELAB_BINARY_PATH "\" " + args + "'");
 }
 
 bool everyPngReadable(const fs::path& dir) {
@@ -134,7 +140,8 @@ TEST(CliHardening, AFullDiskIsAnErrorAndLeavesNoFile) {
   EXPECT_EQ(r.exitCode, 3) << r.output;
   EXPECT_THAT(r.output, HasSubstr("cannot write '" + out.string() + "': No space left on device"));
   EXPECT_TRUE(fs::is_empty(disk.path()));
-  const auto fig = test::runShadelab("figure --backend cpu --samples 1 --panel-size 1024 -o " + (disk / "fig.png").string());
+  const auto fig =
+      test::runShadelab("figure --backend cpu --samples 1 --panel-size 1024 -o " + (disk / "fig.png").string());
   EXPECT_EQ(fig.exitCode, 3) << fig.output;
   EXPECT_THAT(fig.output, HasSubstr("No space left on device"));
   EXPECT_TRUE(fs::is_empty(disk.path()));
@@ -161,8 +168,10 @@ TEST(CliHardening, FigureShadowMapsAndCompareCheckTheirWrites) {
   EXPECT_TRUE(everyPngReadable(dir.path()));
 
   const fs::path report = dir / "report";
-  const auto cmp = runWithFileSizeLimit(16, "compare --backends cpu --models phong --shading phong --tessellation 1 "
-                                            "--size 64 --repeats 0 -o " + report.string());
+  const auto cmp = runWithFileSizeLimit(16,
+                                        "compare --backends cpu --models phong --shading phong --tessellation 1 "
+                                        "--size 64 --repeats 0 -o " +
+                                            report.string());
   EXPECT_EQ(cmp.exitCode, 3) << cmp.output;
   EXPECT_THAT(cmp.output, HasSubstr("File too large"));
   EXPECT_TRUE(hasNoTemporaryFile(report));

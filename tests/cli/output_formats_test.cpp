@@ -76,7 +76,8 @@ TEST(CliOutput, HalfExrIsThePfmToHalfPrecision) {
       const double v = pfm.pixels()[i][c];
       maxValue = std::max(maxValue, v);
       // binary16: 11 significant bits, so within 2^-11 relative (2^-25 absolute near 0).
-      ASSERT_LE(std::abs(exr.image.pixels()[i][c] - v), std::max(std::abs(v) * std::ldexp(1.0, -11), std::ldexp(1.0, -25)));
+      ASSERT_LE(std::abs(exr.image.pixels()[i][c] - v),
+                std::max(std::abs(v) * std::ldexp(1.0, -11), std::ldexp(1.0, -25)));
     }
   EXPECT_GT(maxValue, 4.0);
   EXPECT_EQ(exr.header.typedAttribute<Imf::FloatAttribute>("shadelab/exposure").value(), 40.0f);
@@ -132,7 +133,9 @@ TEST(CliOutput, NoBackgroundGivesCoverageAsAlpha) {
   unsigned char* png = stbi_load((dir / "none.png").c_str(), &w, &h, &n, 0);
   ASSERT_NE(png, nullptr);
   ASSERT_EQ(n, 4);
-  const auto at = [&](int x, int y, int c) { return int(png[(std::size_t(y) * 64 + std::size_t(x)) * 4 + std::size_t(c)]); };
+  const auto at = [&](int x, int y, int c) {
+    return int(png[(std::size_t(y) * 64 + std::size_t(x)) * 4 + std::size_t(c)]);
+  };
   EXPECT_EQ(at(15, 32, 3), 128);
   EXPECT_EQ(at(32, 32, 3), 255);
   EXPECT_EQ(at(0, 0, 3), 0);

@@ -61,7 +61,7 @@ Image renderGolden(const Golden& g, render::CpuIsa isa) {
   s.render.shading = *scene::parseShading(g.shading);
   import::ImportOptions options;
   options.normals = scene::NormalMode::Analytic;
-  import::ModelLibrary models(options, [](const std::string&) {});
+  import::ModelLibrary models(options, [](const std::string&){});
   scene::PreparedScene prepared = models.prepare(s);
   if (g.model != "-")
     for (scene::DrawItem& item : prepared.items) item.material.model = *shading::parseModel(g.model);

@@ -105,7 +105,9 @@ std::vector<SuiteScene> suite() {
     s.lights = {light(shading::LIGHT_AMBIENT, {}, {0, -1, 0}, 0.5f)};
     for (int i = 0; i < 15; ++i) {
       const float a = float(i) * 0.4188790f;
-      const int type = i % 3 == 0 ? shading::LIGHT_DIRECTIONAL : i % 3 == 1 ? shading::LIGHT_POINT : shading::LIGHT_SPOT;
+      const int type = i % 3 == 0   ? shading::LIGHT_DIRECTIONAL
+                       : i % 3 == 1 ? shading::LIGHT_POINT
+                                    : shading::LIGHT_SPOT;
       const glm::vec3 pos(3.0f * std::cos(a), 1.5f, 3.0f * std::sin(a));
       s.lights.push_back(light(type, pos, -pos, 0.15f));
     }

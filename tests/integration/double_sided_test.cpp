@@ -11,8 +11,8 @@
 #include <shadelab/scene/back_sides.h>
 #include <shadelab/scene/prepared_scene.h>
 
-#include <glm/geometric.hpp>
 #include <gtest/gtest.h>
+#include <glm/geometric.hpp>
 
 #include <cmath>
 
@@ -99,7 +99,8 @@ TEST(DoubleSided, CookTorranceBackUnderAPointLightMatchesTheReferenceBrdf) {
         const glm::dvec3 toLight = glm::dvec3(lightPosition) - p;
         const glm::dvec3 l = glm::normalize(toLight);
         const glm::dvec3 n(0.0, -1.0, 0.0);
-        const glm::dvec3 brdf = test::gltfMetallicRoughnessBrdf(glm::dvec3(m.baseColor), m.metallic, m.roughness, n, l, n);
+        const glm::dvec3 brdf =
+            test::gltfMetallicRoughnessBrdf(glm::dvec3(m.baseColor), m.metallic, m.roughness, n, l, n);
         const glm::dvec3 c = brdf * glm::dot(n, l) * 2.0;  // intensity 2, attenuation (1, 0, 0): none
         const glm::vec3 want = srgbEncode(toneMap(glm::vec3(c), s.render.toneMap, s.render.exposure));
         for (int k = 0; k < 3; ++k) ASSERT_NEAR(img.at(x, y)[k], want[k], 2.0 / 255.0) << x << "," << y << " " << k;

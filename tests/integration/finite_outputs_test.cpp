@@ -59,9 +59,11 @@ scene::Scene baseScene(int model) {
   return s;
 }
 
-constexpr int kModels[] = {shading::MODEL_LAMBERT, shading::MODEL_PHONG, shading::MODEL_BLINN_PHONG,
-                           shading::MODEL_BLINN_PHONG_NORMALIZED, shading::MODEL_COOK_TORRANCE, shading::MODEL_WARD,
-                           shading::MODEL_ASHIKHMIN_SHIRLEY, shading::MODEL_KAJIYA_KAY, shading::MODEL_OREN_NAYAR};
+constexpr int kModels[] = {shading::MODEL_LAMBERT,           shading::MODEL_PHONG,
+                           shading::MODEL_BLINN_PHONG,       shading::MODEL_BLINN_PHONG_NORMALIZED,
+                           shading::MODEL_COOK_TORRANCE,     shading::MODEL_WARD,
+                           shading::MODEL_ASHIKHMIN_SHIRLEY, shading::MODEL_KAJIYA_KAY,
+                           shading::MODEL_OREN_NAYAR};
 
 std::vector<BackendKind> backends() {
   if (test::glTestsSkipped()) return {BackendKind::Cpu};
@@ -124,70 +126,129 @@ std::vector<Case> rangeEnds() {
       scene::kMinLength, scene::kMinWardAlpha, scene::kMinFieldOfView;
   const glm::vec3 big(kMaxColor);
   std::vector<Case> c = {
-      {"alphas smallest", [](scene::Scene& s) { setMaterial(s, [](scene::Material& m) { m.alphaX = m.alphaY = kMinWardAlpha; }); }},
-      {"alphas largest", [](scene::Scene& s) { setMaterial(s, [](scene::Material& m) { m.alphaX = m.alphaY = kMaxExponent; }); }},
-      {"alphas mixed", [](scene::Scene& s) { setMaterial(s, [](scene::Material& m) { m.alphaX = kMinWardAlpha; m.alphaY = kMaxExponent; }); }},
+      {"alphas smallest",
+       [](scene::Scene& s) { setMaterial(s, [](scene::Material& m) { m.alphaX = m.alphaY = kMinWardAlpha; }); }},
+      {"alphas largest",
+       [](scene::Scene& s) { setMaterial(s, [](scene::Material& m) { m.alphaX = m.alphaY = kMaxExponent; }); }},
+      {"alphas mixed",
+       [](scene::Scene& s) {
+         setMaterial(s, [](scene::Material& m) {
+           m.alphaX = kMinWardAlpha;
+           m.alphaY = kMaxExponent;
+         });
+       }},
       {"shininess 0", [](scene::Scene& s) { setMaterial(s, [](scene::Material& m) { m.shininess = 0.0f; }); }},
-      {"shininess largest", [](scene::Scene& s) { setMaterial(s, [](scene::Material& m) { m.shininess = kMaxExponent; }); }},
-      {"colours largest", [big](scene::Scene& s) {
+      {"shininess largest",
+       [](scene::Scene& s) { setMaterial(s, [](scene::Material& m) { m.shininess = kMaxExponent; }); }},
+      {"colours largest",
+       [big](scene::Scene& s) {
          setMaterial(s, [big](scene::Material& m) { m.diffuse = m.specular = m.ambient = m.emissive = big; });
        }},
-      {"roughness 0, anisotropy 1", [](scene::Scene& s) {
-         setMaterial(s, [](scene::Material& m) { m.roughness = 0.0f; m.anisotropy = 1.0f; m.metallic = 1.0f; });
+      {"roughness 0, anisotropy 1",
+       [](scene::Scene& s) {
+         setMaterial(s, [](scene::Material& m) {
+           m.roughness = 0.0f;
+           m.anisotropy = 1.0f;
+           m.metallic = 1.0f;
+         });
        }},
-      {"roughness 0, anisotropy -1", [](scene::Scene& s) {
-         setMaterial(s, [](scene::Material& m) { m.roughness = 0.0f; m.anisotropy = -1.0f; m.energyCompensation = true; });
+      {"roughness 0, anisotropy -1",
+       [](scene::Scene& s) {
+         setMaterial(s, [](scene::Material& m) {
+           m.roughness = 0.0f;
+           m.anisotropy = -1.0f;
+           m.energyCompensation = true;
+         });
        }},
-      {"roughness 1, compensated", [](scene::Scene& s) {
-         setMaterial(s, [](scene::Material& m) { m.roughness = 1.0f; m.reflectance = 1.0f; m.energyCompensation = true; });
+      {"roughness 1, compensated",
+       [](scene::Scene& s) {
+         setMaterial(s, [](scene::Material& m) {
+           m.roughness = 1.0f;
+           m.reflectance = 1.0f;
+           m.energyCompensation = true;
+         });
        }},
-      {"rotation huge", [](scene::Scene& s) { setMaterial(s, [](scene::Material& m) { m.anisotropyRotation = 3e38f; }); }},
-      {"intensity and colour largest", [big](scene::Scene& s) {
-         setLights(s, [big](scene::Light& l) { l.intensity = kMaxColor; l.color = big; });
+      {"rotation huge",
+       [](scene::Scene& s) { setMaterial(s, [](scene::Material& m) { m.anisotropyRotation = 3e38f; }); }},
+      {"intensity and colour largest",
+       [big](scene::Scene& s) {
+         setLights(s, [big](scene::Light& l) {
+           l.intensity = kMaxColor;
+           l.color = big;
+         });
        }},
       {"intensity 0", [](scene::Scene& s) { setLights(s, [](scene::Light& l) { l.intensity = 0.0f; }); }},
-      {"lights far away", [](scene::Scene& s) {
+      {"lights far away",
+       [](scene::Scene& s) {
          setLights(s, [](scene::Light& l) { l.position = glm::vec3(kMaxCoordinate, kMaxCoordinate, -kMaxCoordinate); });
        }},
-      {"lights on the surfaces", [](scene::Scene& s) {
+      {"lights on the surfaces",
+       [](scene::Scene& s) {
          s.lights[2].position = {0.0f, 0.0f, 0.0f};  // on the plane
          s.lights[3].position = {0.0f, 1.2f, 0.0f};  // on the sphere's top
          s.lights[3].direction = {0.0f, -1.0f, 0.0f};
        }},
-      {"attenuation largest", [](scene::Scene& s) {
-         setLights(s, [](scene::Light& l) { l.attenuation = glm::vec3(kMaxColor); });
+      {"attenuation largest",
+       [](scene::Scene& s) { setLights(s, [](scene::Light& l) { l.attenuation = glm::vec3(kMaxColor); }); }},
+      {"quadratic attenuation only, smallest",
+       [](scene::Scene& s) {
+         setLights(s, [](scene::Light& l) {
+           l.attenuation = {0.0f, 0.0f, 1e-38f};
+           l.intensity = kMaxColor;
+         });
        }},
-      {"quadratic attenuation only, smallest", [](scene::Scene& s) {
-         setLights(s, [](scene::Light& l) { l.attenuation = {0.0f, 0.0f, 1e-38f}; l.intensity = kMaxColor; });
-       }},
-      {"shadow terms largest", [](scene::Scene& s) {
+      {"shadow terms largest",
+       [](scene::Scene& s) {
          setShadows(s, [](scene::ShadowSettings& sh) {
            sh.bias = sh.slopeBias = sh.normalOffset = kMaxExponent;
            sh.lightSize = kMaxLength;
            sh.pcfSize = 15;
          });
        }},
-      {"shadow light smallest", [](scene::Scene& s) {
-         setShadows(s, [](scene::ShadowSettings& sh) { sh.lightSize = kMinLength; sh.mapSize = 16; });
+      {"shadow light smallest",
+       [](scene::Scene& s) {
+         setShadows(s, [](scene::ShadowSettings& sh) {
+           sh.lightSize = kMinLength;
+           sh.mapSize = 16;
+         });
        }},
       {"field of view smallest", [](scene::Scene& s) { s.camera.fovY = kMinFieldOfView; }},
       {"field of view widest", [](scene::Scene& s) { s.camera.fovY = 179.99f; }},
-      {"near and far at the ends", [](scene::Scene& s) { s.camera.near = kMinLength; s.camera.far = kMaxLength; }},
-      {"camera far away", [](scene::Scene& s) {
+      {"near and far at the ends",
+       [](scene::Scene& s) {
+         s.camera.near = kMinLength;
+         s.camera.far = kMaxLength;
+       }},
+      {"camera far away",
+       [](scene::Scene& s) {
          s.camera.position = glm::vec3(kMaxCoordinate, kMaxCoordinate, kMaxCoordinate);
          s.camera.far = kMaxLength;
        }},
-      {"orthographic, tiny", [](scene::Scene& s) { s.camera.projection = scene::Projection::Orthographic; s.camera.height = kMinLength; }},
-      {"orthographic, huge", [](scene::Scene& s) { s.camera.projection = scene::Projection::Orthographic; s.camera.height = kMaxLength; }},
-      {"sphere scaled [1e6, 1e-6, 1]", [](scene::Scene& s) { s.objects[0].transform.scale = {kMaxLength, kMinLength, 1.0f}; }},
-      {"everything scaled 1e6", [](scene::Scene& s) {
+      {"orthographic, tiny",
+       [](scene::Scene& s) {
+         s.camera.projection = scene::Projection::Orthographic;
+         s.camera.height = kMinLength;
+       }},
+      {"orthographic, huge",
+       [](scene::Scene& s) {
+         s.camera.projection = scene::Projection::Orthographic;
+         s.camera.height = kMaxLength;
+       }},
+      {"sphere scaled [1e6, 1e-6, 1]",
+       [](scene::Scene& s) {
+         s.objects[0].transform.scale = {kMaxLength, kMinLength, 1.0f};
+       }},
+      {"everything scaled 1e6",
+       [](scene::Scene& s) {
          for (scene::Object& o : s.objects) o.transform.scale = glm::vec3(kMaxLength);
          s.camera.far = kMaxLength;
        }},
-      {"everything scaled 1e-6", [](scene::Scene& s) {
+      {"everything scaled 1e-6",
+       [](scene::Scene& s) {
          for (scene::Object& o : s.objects) o.transform.scale = glm::vec3(kMinLength);
        }},
-      {"sphere far away and huge", [](scene::Scene& s) {
+      {"sphere far away and huge",
+       [](scene::Scene& s) {
          s.objects[0].transform.translate = glm::vec3(-kMaxCoordinate);
          std::get<scene::PrimitiveSpec>(s.objects[0].mesh).radius = kMaxLength;
        }},
@@ -196,7 +257,8 @@ std::vector<Case> rangeEnds() {
       {"exposure largest", [](scene::Scene& s) { s.render.exposure = kMaxExposure; }},
       {"exposure tiny", [](scene::Scene& s) { s.render.exposure = 1e-38f; }},
       {"background largest", [big](scene::Scene& s) { s.render.background = big; }},
-      {"screen interpolation, MSAA", [](scene::Scene& s) {
+      {"screen interpolation, MSAA",
+       [](scene::Scene& s) {
          s.render.interpolation = scene::Interpolation::Screen;
          s.render.samples = 4;
        }},
@@ -253,7 +315,8 @@ TEST(FiniteOutputs, TheValuesThatMadeNaNAreRefused) {
             "s.json: objects[0].transform.scale[0]: expected a number in [1e-06, 1e+06], got 1e+30");
   EXPECT_EQ(error(R"({"lights": [{"type": "ambient", "intensity": 3e38}]})"),
             "s.json: lights[0].intensity: expected a number in [0, 1e+06], got 3e+38");
-  EXPECT_EQ(error(R"({"render": {"exposure": 1e7}})"), "s.json: render.exposure: expected a number in (0, 1e+06], got 1e+07");
+  EXPECT_EQ(error(R"({"render": {"exposure": 1e7}})"),
+            "s.json: render.exposure: expected a number in (0, 1e+06], got 1e+07");
 }
 
 }  // namespace

@@ -17,8 +17,8 @@
 #include <algorithm>
 #include <cmath>
 #include <cstdio>
-#include <map>
 #include <functional>
+#include <map>
 #include <string>
 #include <vector>
 
@@ -71,7 +71,8 @@ double directionalAlbedo(double NoV, double roughness) {
   std::vector<double>& table = tables[roughness];
   constexpr int kSteps = 256;
   if (table.empty())
-    for (int i = 0; i <= kSteps; ++i) table.push_back(test::ggxDirectionalAlbedo(std::max(double(i) / kSteps, 1e-4), roughness));
+    for (int i = 0; i <= kSteps; ++i)
+      table.push_back(test::ggxDirectionalAlbedo(std::max(double(i) / kSteps, 1e-4), roughness));
   const double x = std::clamp(NoV, 0.0, 1.0) * kSteps;
   const int i = std::min(int(x), kSteps - 1);
   return table[std::size_t(i)] + (table[std::size_t(i + 1)] - table[std::size_t(i)]) * (x - i);
@@ -82,7 +83,8 @@ glm::dvec3 referenceTimesCosine(const scene::Material& m, glm::dvec3 n, glm::dve
                                 glm::dvec3 v) {
   switch (m.model) {
     case shading::MODEL_COOK_TORRANCE: {
-      const test::CookTorranceParameters ct{glm::dvec3(m.baseColor), m.metallic, m.roughness, m.reflectance, m.anisotropy};
+      const test::CookTorranceParameters ct{glm::dvec3(m.baseColor), m.metallic, m.roughness, m.reflectance,
+                                            m.anisotropy};
       // Filament's compensation 1 / E_ss(n.v) - 1, E_ss integrated here (the backends use a
       // 32 x 32 table of it, shading/energy.h).
       const double k = m.energyCompensation ? 1.0 / directionalAlbedo(glm::dot(n, v), m.roughness) - 1.0 : 0.0;
@@ -131,7 +133,8 @@ ExactSphere compareWithExactSphere(const scene::Scene& s, const Image& encoded,
       if (reference) c = glm::dvec3(reference(glm::vec3(n)));
       const glm::vec3 expected = srgbEncode(toneMap(glm::vec3(c), s.render.toneMap, s.render.exposure));
       const glm::vec3 got = encoded.rgb(x, y);
-      const float err = std::max({std::abs(got.x - expected.x), std::abs(got.y - expected.y), std::abs(got.z - expected.z)});
+      const float err =
+          std::max({std::abs(got.x - expected.x), std::abs(got.y - expected.y), std::abs(got.z - expected.z)});
       ++interior;
       if (err <= 2.0f / 255.0f) ++within;
     }
@@ -206,13 +209,13 @@ TEST(Materials, SpecularIorAndEmissiveStrengthMatchTheExtensionsOnTheExactSphere
   m.specularWeight = float(weight);
   m.emissive = glm::vec3(0.25f, 0.0625f, 0.0f) * 4.0f;  // strength 4 on (0.25, 0.0625, 0)
   scene::Scene s = orthoSphere(m);
-  s.render.exposure = 0.5f;  // the emission's 1.0 in red stays below the clamp
+  s.render.exposure = 0.5f;          // the emission's 1.0 in red stays below the clamp
   s.lights.erase(s.lights.begin());  // the ambient light
   const scene::Light& sun = s.lights[0];
   const auto reference = [&](glm::vec3 p) {
     const glm::dvec3 n(p), v(0.0, 0.0, 1.0), l = -glm::normalize(glm::dvec3(sun.direction));
-    const glm::dvec3 brdf = test::gltfSpecularBrdf(glm::dvec3(m.baseColor), m.metallic, m.roughness,
-                                                   test::iorF0(ior), f0Color, weight, n, l, v);
+    const glm::dvec3 brdf = test::gltfSpecularBrdf(glm::dvec3(m.baseColor), m.metallic, m.roughness, test::iorF0(ior),
+                                                   f0Color, weight, n, l, v);
     const glm::dvec3 c = glm::dvec3(m.emissive) + brdf * std::max(glm::dot(n, l), 0.0) * double(sun.intensity);
     return glm::vec3(c);
   };
@@ -350,7 +353,9 @@ TEST_P(Materials, RoughnessWidensAndDimsTheHighlight) {
 }
 
 INSTANTIATE_TEST_SUITE_P(BothBackends, Materials, testing::Values(BackendKind::Gl, BackendKind::Cpu),
-                         [](const testing::TestParamInfo<BackendKind>& info) { return std::string(render::toString(info.param)); });
+                         [](const testing::TestParamInfo<BackendKind>& info) {
+                           return std::string(render::toString(info.param));
+                         });
 
 }  // namespace
 }  // namespace shadelab

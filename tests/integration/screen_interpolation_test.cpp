@@ -101,7 +101,8 @@ scene::PreparedScene preparedWithTiltedNormals(const ClippedCase& c) {
   for (std::size_t i = 0; i < mesh.normals.size(); ++i) {
     mesh.normals[i] = glm::normalize(mesh.normals[i] + c.tilt * tilts[i % 4]);
     const glm::vec3 t = glm::vec3(mesh.tangents[i]);
-    mesh.tangents[i] = glm::vec4(glm::normalize(t - glm::dot(t, mesh.normals[i]) * mesh.normals[i]), mesh.tangents[i].w);
+    mesh.tangents[i] =
+        glm::vec4(glm::normalize(t - glm::dot(t, mesh.normals[i]) * mesh.normals[i]), mesh.tangents[i].w);
   }
   p.items[0].mesh = std::make_shared<const geometry::Mesh>(std::move(mesh));
   return p;
@@ -225,7 +226,8 @@ ExpectedImage expectedGouraud(const scene::PreparedScene& prepared, bool screen)
     const shading::ShadingFrame f = shading::makeShadingFrame(n, glm::vec3(t), t.w, 1.0f, 0.0f);
     const glm::vec3 v = glm::normalize(prepared.eye - p);
     glm::vec3 c = item.material.emissive;
-    for (const shading::PunctualLight& l : prepared.shadingLights) c += shading::shadeLight(m, l, p, f.n, f.t, f.b, v, 1.0f);
+    for (const shading::PunctualLight& l : prepared.shadingLights)
+      c += shading::shadeLight(m, l, p, f.n, f.t, f.b, v, 1.0f);
     vertexColor[i] = glm::dvec3(c);
     vertexW[i] = (clipFromObject * glm::dvec4(glm::dvec3(mesh.positions[i]), 1.0)).w;
   }
@@ -235,7 +237,8 @@ ExpectedImage expectedGouraud(const scene::PreparedScene& prepared, bool screen)
   for (int row = 0; row < h; ++row)
     for (int x = 0; x < w; ++x) {
       const double nx = (x + 0.5) / w * 2.0 - 1.0, ny = (h - row - 0.5) / h * 2.0 - 1.0;
-      const glm::dvec4 a = objectFromClip * glm::dvec4(nx, ny, -1.0, 1.0), b = objectFromClip * glm::dvec4(nx, ny, 1.0, 1.0);
+      const glm::dvec4 a = objectFromClip * glm::dvec4(nx, ny, -1.0, 1.0),
+                       b = objectFromClip * glm::dvec4(nx, ny, 1.0, 1.0);
       const glm::dvec3 o = glm::dvec3(a) / a.w, d = glm::dvec3(b) / b.w - o;
       if (std::abs(d.y) < 1e-12) continue;
       const double t = -o.y / d.y;  // the plane is y = 0 in object space
@@ -247,7 +250,8 @@ ExpectedImage expectedGouraud(const scene::PreparedScene& prepared, bool screen)
             p2(mesh.positions[i2].x, mesh.positions[i2].z), pq(q.x, q.z);
         auto cross = [](glm::dvec2 u, glm::dvec2 v) { return u.x * v.y - u.y * v.x; };
         const double area = cross(p1 - p0, p2 - p0);
-        const glm::dvec3 l(cross(p1 - pq, p2 - pq) / area, cross(p2 - pq, p0 - pq) / area, cross(p0 - pq, p1 - pq) / area);
+        const glm::dvec3 l(cross(p1 - pq, p2 - pq) / area, cross(p2 - pq, p0 - pq) / area,
+                           cross(p0 - pq, p1 - pq) / area);
         if (l.x < 0.0 || l.y < 0.0 || l.z < 0.0) continue;
         glm::dvec3 mu = l;
         if (screen) {

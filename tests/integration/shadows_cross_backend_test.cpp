@@ -9,10 +9,10 @@
 #include <shadelab/render/cpu/cpu_backend.h>
 #include <shadelab/scene/prepared_scene.h>
 
+#include <gtest/gtest.h>
 #include <glm/common.hpp>
 #include <glm/geometric.hpp>
 #include <glm/vec2.hpp>
-#include <gtest/gtest.h>
 
 #include <algorithm>
 #include <cmath>
@@ -24,8 +24,8 @@ namespace {
 using render::BackendKind;
 using scene::ShadowFilter;
 using test::primitiveObject;
-using test::sharedRenderer;
 using test::shadowSettings;
+using test::sharedRenderer;
 
 Image encoded(const scene::Scene& s, BackendKind backend) {
   render::RenderOptions o;

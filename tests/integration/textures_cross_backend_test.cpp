@@ -14,8 +14,8 @@
 
 #include <stb/stb_image_write.h>
 
-#include <glm/geometric.hpp>
 #include <gtest/gtest.h>
+#include <glm/geometric.hpp>
 
 #include <cmath>
 #include <cstdio>
@@ -54,8 +54,8 @@ void expectAgreement(const scene::PreparedScene& p, const std::string& name,
   const Image gl = renderEncoded(p, BackendKind::Gl);
   const Image cpu = renderEncoded(p, BackendKind::Cpu);
   const test::ImageDiff d = test::compareImages(gl, cpu, test::kCrossBackendPixelTolerance);
-  const test::ImageDiff scan =
-      test::compareImages(gl, renderEncoded(p, BackendKind::Cpu, render::RasterStrategy::Scanline), test::kCrossBackendPixelTolerance);
+  const test::ImageDiff scan = test::compareImages(
+      gl, renderEncoded(p, BackendKind::Cpu, render::RasterStrategy::Scanline), test::kCrossBackendPixelTolerance);
   EXPECT_LE(scan.meanAbs, test::kCrossBackendMeanTolerance) << "scanline";
   EXPECT_GE(scan.fractionWithin, test::kCrossBackendFractionWithin) << "scanline";
   std::size_t covered = 0;
@@ -64,13 +64,15 @@ void expectAgreement(const scene::PreparedScene& p, const std::string& name,
   EXPECT_LE(d.meanAbs, test::kCrossBackendMeanTolerance);
   EXPECT_GE(d.fractionWithin, test::kCrossBackendFractionWithin);
   if (reference) {
-    const test::ImageDiff r = test::compareImages(gl, renderEncoded(*reference, BackendKind::Gl), test::kCrossBackendPixelTolerance);
+    const test::ImageDiff r =
+        test::compareImages(gl, renderEncoded(*reference, BackendKind::Gl), test::kCrossBackendPixelTolerance);
     EXPECT_GT(r.meanAbs, 0.01) << "the textures change the image";
   }
-  std::printf("[ measured ] %-30s tiled: mean %.3f/255, max %.1f/255, %.3f%% within 2/255; scanline: mean %.3f/255, "
-              "%.3f%% within\n",
-              name.c_str(), d.meanAbs * 255.0, d.maxAbs * 255.0, 100.0 * d.fractionWithin, scan.meanAbs * 255.0,
-              100.0 * scan.fractionWithin);
+  std::printf(
+      "[ measured ] %-30s tiled: mean %.3f/255, max %.1f/255, %.3f%% within 2/255; scanline: mean %.3f/255, "
+      "%.3f%% within\n",
+      name.c_str(), d.meanAbs * 255.0, d.maxAbs * 255.0, 100.0 * d.fractionWithin, scan.meanAbs * 255.0,
+      100.0 * scan.fractionWithin);
 }
 
 scene::Material blinnPhong() {

@@ -43,8 +43,8 @@ std::size_t count(const std::string& text, const std::string& what) {
 TEST(ReportPage, OpensFromDiskWithEveryImageLoadedAndEveryPlotDrawn) {
   test::TempDir dir;
   const fs::path report = dir / "report";
-  const test::CommandResult run =
-      test::runShadelab("compare -o '" + report.string() + "' --tessellation 3 --max-triangles 2000 --size 64 --repeats 0");
+  const test::CommandResult run = test::runShadelab("compare -o '" + report.string() +
+                                                    "' --tessellation 3 --max-triangles 2000 --size 64 --repeats 0");
   ASSERT_EQ(run.exitCode, 0) << run.output;
   EXPECT_NE(run.output.find("Findings:"), std::string::npos) << run.output;  // the summary
   EXPECT_NE(run.output.find("tris for 40 dB inside"), std::string::npos) << run.output;
@@ -60,10 +60,12 @@ TEST(ReportPage, OpensFromDiskWithEveryImageLoadedAndEveryPlotDrawn) {
                                                  (report / "index.html").string() + "' 2>/dev/null");
   ASSERT_EQ(dom.exitCode, 0) << dom.output.substr(0, 2000);
   std::smatch m;
-  ASSERT_TRUE(std::regex_search(dom.output, m,
-                                std::regex("data-images=\"(\\d+)/(\\d+)\" data-plots=\"(\\d+)/(\\d+)\" data-series=\"([0-9,]+)\" "
-                                           "data-scroll-width=\"(\\d+)/(\\d+)\"")))
-      << "the self-check did not run:\n" << dom.output.substr(0, 2000);
+  ASSERT_TRUE(std::regex_search(
+      dom.output, m,
+      std::regex("data-images=\"(\\d+)/(\\d+)\" data-plots=\"(\\d+)/(\\d+)\" data-series=\"([0-9,]+)\" "
+                 "data-scroll-width=\"(\\d+)/(\\d+)\"")))
+      << "the self-check did not run:\n"
+      << dom.output.substr(0, 2000);
   EXPECT_EQ(std::stoul(m[1]), images) << "images that failed to load";
   EXPECT_EQ(std::stoul(m[2]), images);
   EXPECT_EQ(std::stoul(m[3]), plots) << "plots without a drawn series";
@@ -78,8 +80,9 @@ TEST(ReportPage, OpensFromDiskWithEveryImageLoadedAndEveryPlotDrawn) {
   // The screenshot: a page with text, tables and the plots' lines in the first series colour
   // (#4e79a7).
   const fs::path shot = dir / "shot.png";
-  const test::CommandResult s = test::runShell(chromium(dir) + " --screenshot='" + shot.string() +
-                                               "' --window-size=1400,8000 'file://" + (report / "index.html").string() + "'");
+  const test::CommandResult s =
+      test::runShell(chromium(dir) + " --screenshot='" + shot.string() + "' --window-size=1400,8000 'file://" +
+                     (report / "index.html").string() + "'");
   ASSERT_TRUE(fs::exists(shot)) << s.output;
   const Image img = readImage(shot);
   ASSERT_EQ(img.width(), 1400);
@@ -96,14 +99,15 @@ TEST(ReportPage, OpensFromDiskWithEveryImageLoadedAndEveryPlotDrawn) {
   // the plots alone, series k of the page in rgb(30 + 22 (k mod 10), 30 + 22 (k div 10 mod
   // 10), 8 (k div 100)) without antialiasing, each over the ones before it.
   const fs::path check = dir / "series.png";
-  const test::CommandResult c = test::runShell(chromium(dir) + " --screenshot='" + check.string() +
-                                               "' --window-size=1400,4000 'file://" + (report / "index.html").string() +
-                                               "#series-check'");
+  const test::CommandResult c =
+      test::runShell(chromium(dir) + " --screenshot='" + check.string() + "' --window-size=1400,4000 'file://" +
+                     (report / "index.html").string() + "#series-check'");
   ASSERT_TRUE(fs::exists(check)) << c.output;
   const Image plotsOnly = readImage(check);
   std::map<int, std::size_t> pixels;
   for (const glm::vec4& p : plotsOnly.pixels()) {
-    const int r = int(std::lround(p.x * 255.0f)), g = int(std::lround(p.y * 255.0f)), b = int(std::lround(p.z * 255.0f));
+    const int r = int(std::lround(p.x * 255.0f)), g = int(std::lround(p.y * 255.0f)),
+              b = int(std::lround(p.z * 255.0f));
     if ((r - 30) % 22 != 0 || (g - 30) % 22 != 0 || b % 8 != 0 || r < 30 || g < 30 || r > 228 || g > 228) continue;
     ++pixels[(r - 30) / 22 + 10 * ((g - 30) / 22) + 100 * (b / 8)];
   }
@@ -120,14 +124,16 @@ TEST(ReportPage, CtrlCKeepsFinishedCellsAndARerunResumes) {
                            "' --backends cpu --tessellation 6 --max-triangles 500000 --size 64 --repeats 2";
   // Job control (set -m) so that the background job does not start with SIGINT ignored.
   test::writeTextFile(dir / "interrupt.sh",
-                      "set -m\n'" + std::string(SHADELAB_BINARY_PATH) + "' " + args + " > '" + (dir / "out.txt").string() +
-                          "' 2>&1 &\npid=$!\nfor i in $(seq 1 1200); do [ -s '" + (report / "results.json").string() +
+                      "set -m\n'" + std::string(SHADELAB_BINARY_PATH) + "' " + args + " > '" +
+                          (dir / "out.txt").string() + "' 2>&1 &\npid=$!\nfor i in $(seq 1 1200); do [ -s '" +
+                          (report / "results.json").string() +
                           "' ] && break; sleep 0.025; done\nkill -INT $pid\nwait $pid\necho \"rc=$?\"\n");
   const test::CommandResult run = test::runShell("bash '" + (dir / "interrupt.sh").string() + "'");
   const std::string out = readText(dir / "out.txt");
   ASSERT_NE(run.output.find("rc=130"), std::string::npos) << run.output << out;
   std::smatch m;
-  ASSERT_TRUE(std::regex_search(out, m, std::regex("interrupted: (\\d+) of (\\d+) cells done, rerun to resume"))) << out;
+  ASSERT_TRUE(std::regex_search(out, m, std::regex("interrupted: (\\d+) of (\\d+) cells done, rerun to resume")))
+      << out;
   const std::size_t done = std::stoul(m[1]), total = std::stoul(m[2]);
   EXPECT_GE(done, 1u);
   EXPECT_LT(done, total);

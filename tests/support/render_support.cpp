@@ -12,8 +12,7 @@ render::Renderer& sharedRenderer() {
   return renderer;
 }
 
-Rendered renderScene(const scene::Scene& scene, render::BackendKind backend,
-                     const render::RenderOptions& options) {
+Rendered renderScene(const scene::Scene& scene, render::BackendKind backend, const render::RenderOptions& options) {
   render::RenderOptions o = options;
   o.backend = backend;
   const scene::PreparedScene prepared = scene::prepareScene(scene);

@@ -3,8 +3,8 @@
 
 #include "support/test_support.h"
 
-#include <shadelab/render/renderer.h>
 #include <shadelab/render/cpu/bvh.h>
+#include <shadelab/render/renderer.h>
 #include <shadelab/scene/prepared_scene.h>
 #include <shadelab/scene/scene.h>
 

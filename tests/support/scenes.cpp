@@ -156,8 +156,8 @@ void addSpotOverASphere(scene::Scene& s, const std::string& material, int subdiv
   s.lights.push_back(spot);
 }
 
-const BoxWall kBoxWalls[6] = {{{1, 0, 0}, {0, 0, 90}},   {{-1, 0, 0}, {0, 0, -90}}, {{0, 1, 0}, {180, 0, 0}},
-                              {{0, -1, 0}, {0, 0, 0}},   {{0, 0, 1}, {-90, 0, 0}},  {{0, 0, -1}, {90, 0, 0}}};
+const BoxWall kBoxWalls[6] = {{{1, 0, 0}, {0, 0, 90}}, {{-1, 0, 0}, {0, 0, -90}}, {{0, 1, 0}, {180, 0, 0}},
+                              {{0, -1, 0}, {0, 0, 0}}, {{0, 0, 1}, {-90, 0, 0}},  {{0, 0, -1}, {90, 0, 0}}};
 
 glm::vec3 addWallAndItsCaster(scene::Scene& s, const BoxWall& wall, glm::vec3 light, const std::string& material) {
   scene::Object plane = primitiveObject("plane", 2.0f * wall.axis, 4.0f, material);
@@ -240,7 +240,8 @@ scene::Scene sphereInEnvironment(const scene::Material& material, int size, cons
 }
 
 void useEnvironmentMap(scene::PreparedScene& p, environment::EquirectMap map) {
-  p.environment = std::make_shared<const environment::Environment>("test map", std::move(map), std::vector<std::string>{});
+  p.environment =
+      std::make_shared<const environment::Environment>("test map", std::move(map), std::vector<std::string>{});
   const scene::Light& l = p.lights.at(std::size_t(p.environmentLight));
   p.environmentLighting = p.environment->shadingLight(l.color * l.intensity, l.rotation, l.blur, l.shIrradiance);
 }

@@ -77,7 +77,6 @@ inline glm::dvec3 gltfSpecularBrdf(glm::dvec3 baseColor, double metallic, double
     result[c] = (1.0 - metallic) * dielectricBrdf + metallic * metalBrdf;
   }
   return result;
-
 }
 
 // glTF 2.0 Appendix B's metallic-roughness BRDF (B.3.5 as revised in 2024) times n.l, with KHR_materials_anisotropy's
@@ -172,7 +171,7 @@ inline glm::dvec3 orenNayarTimesCosine(glm::dvec3 rho, double sigma, glm::dvec3 
 // max_value(fr) is fr itself); `dielectricF0` 0.04 (ior 1.5) unless given (shadelab's
 // `reflectance`: 0.16 reflectance^2).
 inline glm::dvec3 gltfMetallicRoughnessBrdf(glm::dvec3 baseColor, double metallic, double roughness, glm::dvec3 n,
-                                           glm::dvec3 l, glm::dvec3 v, double dielectricF0 = 0.04) {
+                                            glm::dvec3 l, glm::dvec3 v, double dielectricF0 = 0.04) {
   return gltfSpecularBrdf(baseColor, metallic, roughness, dielectricF0, glm::dvec3(1.0), 1.0, n, l, v);
 }
 

@@ -26,7 +26,8 @@ struct ReferenceTriangle {
 
 // The tangent at the vertex at `position` (with unit normal n), over the triangles touching
 // it. Returns w = 0 when the triangles' orientations disagree (not a single group).
-inline glm::dvec4 mikkTSpaceTangentAt(const std::vector<ReferenceTriangle>& triangles, glm::dvec3 position, glm::dvec3 n) {
+inline glm::dvec4 mikkTSpaceTangentAt(const std::vector<ReferenceTriangle>& triangles, glm::dvec3 position,
+                                      glm::dvec3 n) {
   auto project = [&](glm::dvec3 v) { return glm::normalize(v - n * glm::dot(n, v)); };
   glm::dvec3 sum(0.0);
   int orientation = 0;

@@ -1,21 +1,20 @@
 #include "support/test_support.h"
 
+#include <sys/mount.h>
+#include <sys/wait.h>
 #include <algorithm>
-#include <cstdlib>
 #include <array>
 #include <cmath>
 #include <cstdio>
+#include <cstdlib>
 #include <fstream>
 #include <random>
 #include <stdexcept>
-#include <sys/mount.h>
-#include <sys/wait.h>
 
 namespace shadelab::test {
 
 ImageDiff compareImages(const Image& a, const Image& b, double tolerance) {
-  if (a.width() != b.width() || a.height() != b.height())
-    throw std::invalid_argument("compareImages(): sizes differ");
+  if (a.width() != b.width() || a.height() != b.height()) throw std::invalid_argument("compareImages(): sizes differ");
   ImageDiff d;
   std::size_t within = 0;
   double sum = 0.0;
@@ -47,8 +46,7 @@ double intersectionOverUnion(const std::vector<bool>& a, const std::vector<bool>
 
 TempDir::TempDir() {
   std::random_device rd;
-  m_path = std::filesystem::temp_directory_path() /
-           ("shadelab-test-" + std::to_string(rd()) + std::to_string(rd()));
+  m_path = std::filesystem::temp_directory_path() / ("shadelab-test-" + std::to_string(rd()) + std::to_string(rd()));
   std::filesystem::create_directories(m_path);
 }
 

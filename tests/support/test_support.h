@@ -13,7 +13,7 @@
 namespace shadelab::test {
 
 struct ImageDiff {
-  double meanAbs = 0.0;         // mean over pixels and RGB channels of |a - b|
+  double meanAbs = 0.0;  // mean over pixels and RGB channels of |a - b|
   double maxAbs = 0.0;
   double fractionWithin = 0.0;  // fraction of pixels whose max channel |a - b| <= tolerance
 };

@@ -11,8 +11,8 @@
 #include <shadelab/lab/exact.h>
 #include <shadelab/lab/metrics.h>
 #include <shadelab/render/backend.h>
-#include <shadelab/render/renderer.h>
 #include <shadelab/render/output_image.h>
+#include <shadelab/render/renderer.h>
 #include <shadelab/scene/default_scene.h>
 #include <shadelab/scene/scene_json.h>
 
@@ -68,8 +68,10 @@ auto translated(F&& f) -> decltype(f()) {
 struct Models {
   std::mutex mutex;
   import::ModelLibrary library{import::ImportOptions{},
-                               [](const std::string& w) { std::fprintf(stderr, "shadelab: warning: %s\n", w.c_str()); }};
-};
+                               [](const std::string& w){std::fprintf(stderr, "shadelab: warning: %s\n", w.c_str());
+}
+};  // namespace
+};  // namespace shadelab::api
 
 }  // namespace
 
@@ -178,7 +180,7 @@ Image publicImage(const shadelab::Image& image, const render::RenderMetadata& me
   out.pixels.resize(image.pixelCount() * 4);
   static_assert(sizeof(glm::vec4) == 4 * sizeof(float), "glm::vec4 is four packed floats");
   std::memcpy(out.pixels.data(), image.pixels().data(), out.pixels.size() * sizeof(float));
-  out.info = {metadata.backend, metadata.shading, metadata.interpolation, metadata.models,
+  out.info = {metadata.backend, metadata.shading,  metadata.interpolation, metadata.models,
               metadata.samples, metadata.exposure, metadata.scene};
   return out;
 }
@@ -246,12 +248,11 @@ Comparison compareAs(const Image& reference, const Image& test, scene::RenderSet
     const shadelab::Image img = internalImage(test, "compare(): test");
     if (ref.width() != img.width() || ref.height() != img.height())
       throw shadelab::Error("compare(): the reference is " + std::to_string(ref.width()) + "x" +
-                                std::to_string(ref.height()) + ", the test image " + std::to_string(img.width()) +
-                                "x" + std::to_string(img.height()),
+                                std::to_string(ref.height()) + ", the test image " + std::to_string(img.width()) + "x" +
+                                std::to_string(img.height()),
                             shadelab::ErrorKind::Usage);
     settings.exposure = 1.0f;  // render() applied it
-    const lab::Comparison c =
-        lab::compareImages(ref, img, lab::makeRegions(lab::coverageFromAlpha(ref)), settings);
+    const lab::Comparison c = lab::compareImages(ref, img, lab::makeRegions(lab::coverageFromAlpha(ref)), settings);
     return Comparison{publicMetrics(c.all), publicMetrics(c.interior), publicMetrics(c.silhouette)};
   });
 }
@@ -270,7 +271,8 @@ void saveImage(const fs::path& path, const Image& image, const Scene& scene, con
   translated([&] {
     render::checkOutputPath(path);
     const RenderInfo& i = image.info;
-    const render::RenderMetadata metadata{i.backend, i.shading, i.interpolation, i.models, i.samples, i.exposure, i.scene};
+    const render::RenderMetadata metadata{i.backend, i.shading,  i.interpolation, i.models,
+                                          i.samples, i.exposure, i.scene};
     render::writeOutputImage(path, internalImage(image, "saveImage()"), SceneAccess::scene(scene).render, metadata,
                              options.exrFloat ? ExrPixelType::Float : ExrPixelType::Half);
   });

@@ -70,7 +70,8 @@ void CameraFlags::add(CLI::App& cmd) {
   cmd.add_option("--orbit", orbit,
                  "Automatic framing from AZIMUTH,ELEVATION in degrees (0,0: the front, +z; 90,0: the +x side; "
                  "default 0,15)");
-  cmd.add_option("--camera-position", position, "Camera position X,Y,Z (looking at --camera-target, else the model's centre)");
+  cmd.add_option("--camera-position", position,
+                 "Camera position X,Y,Z (looking at --camera-target, else the model's centre)");
   cmd.add_option("--camera-target", target, "The point X,Y,Z the camera looks at");
   cmd.add_option("--fov", fov, "Vertical field of view in degrees (perspective)")->check(CLI::Range(0.1f, 179.0f));
   cmd.add_option("--turntable", turntable,
@@ -86,7 +87,8 @@ bool CameraFlags::any() const {
 scene::CameraRequest CameraFlags::request(const SceneOverrides& overrides) const {
   scene::CameraRequest r;
   r.camera = camera;
-  if (!view.empty() && !orbit.empty()) throw Error("--view and --orbit both set the view; give one of them", ErrorKind::Usage);
+  if (!view.empty() && !orbit.empty())
+    throw Error("--view and --orbit both set the view; give one of them", ErrorKind::Usage);
   if (!view.empty()) r.orbit = scene::namedView(view);
   if (!orbit.empty()) {
     const std::vector<float> v = numbers(orbit, 2, "--orbit", "AZIMUTH,ELEVATION in degrees (two numbers)");

@@ -12,13 +12,15 @@
 namespace shadelab::app {
 
 int runCli(int argc, char** argv) {
-  CLI::App app{"shadelab: a laboratory for shading algorithms in 3D (flat, Gouraud and Phong shading "
-               "x Lambert, Phong, Blinn-Phong, Cook-Torrance, ... on OpenGL and on a CPU reference rasterizer)",
-               "shadelab"};
+  CLI::App app{
+      "shadelab: a laboratory for shading algorithms in 3D (flat, Gouraud and Phong shading "
+      "x Lambert, Phong, Blinn-Phong, Cook-Torrance, ... on OpenGL and on a CPU reference rasterizer)",
+      "shadelab"};
   app.set_version_flag("--version", std::string("shadelab ") + SHADELAB_VERSION);
   app.require_subcommand(1);
-  app.footer("Exit codes: 0 ok, 1 internal error, 2 usage, 3 bad input, 4 no OpenGL available.\n"
-             "Run `shadelab COMMAND --help` for a command's options.");
+  app.footer(
+      "Exit codes: 0 ok, 1 internal error, 2 usage, 3 bad input, 4 no OpenGL available.\n"
+      "Run `shadelab COMMAND --help` for a command's options.");
   registerCommands(app);
   try {
     checkCommand(app, argc, argv);

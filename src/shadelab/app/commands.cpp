@@ -10,14 +10,14 @@
 #include <shadelab/import/model_library.h>
 #include <shadelab/lab/exact.h>
 #include <shadelab/render/backend.h>
-#include <shadelab/render/renderer.h>
 #include <shadelab/render/gl/context_egl.h>
 #include <shadelab/render/output_image.h>
+#include <shadelab/render/renderer.h>
 #include <shadelab/scene/default_scene.h>
 #include <shadelab/scene/messages.h>
 #include <shadelab/scene/presets.h>
-#include <shadelab/scene/shadow_setup.h>
 #include <shadelab/scene/scene_json.h>
+#include <shadelab/scene/shadow_setup.h>
 
 #if SHADELAB_HAVE_VIEWER
 #include <shadelab/app/view_command.h>
@@ -51,7 +51,8 @@ struct BackendFlags {
         ->capture_default_str();
     cmd.add_option("--threads", threads, "CPU backend threads (0: all; at most 256)")
         ->check(CLI::Range(0, render::kMaxThreads));
-    cmd.add_option("--strategy", strategy, "CPU backend rasterization: tiled (edge functions) or scanline (the thesis's DDA)")
+    cmd.add_option("--strategy", strategy,
+                   "CPU backend rasterization: tiled (edge functions) or scanline (the thesis's DDA)")
         ->check(choice({"tiled", "scanline"}))
         ->capture_default_str();
     cmd.add_option("--isa", isa,
@@ -75,7 +76,8 @@ struct BackendFlags {
 };
 
 void addRender(CLI::App& app) {
-  auto* cmd = app.add_subcommand("render", "Render a scene (or the built-in default scene) to PNG, PFM, OpenEXR or Radiance HDR");
+  auto* cmd = app.add_subcommand("render",
+                                 "Render a scene (or the built-in default scene) to PNG, PFM, OpenEXR or Radiance HDR");
   auto input = std::make_shared<std::string>();
   auto out = std::make_shared<std::string>();
   auto ov = std::make_shared<SceneOverrides>();
@@ -83,7 +85,8 @@ void addRender(CLI::App& app) {
   auto importFlags = std::make_shared<ImportFlags>();
   auto cameraFlags = std::make_shared<CameraFlags>();
   auto stats = std::make_shared<bool>(false);
-  cmd->add_option("scene", *input, "Scene file (.json) or model (.obj, .gltf, .glb, .ply, .stl, .off); omitted: the default scene");
+  cmd->add_option("scene", *input,
+                  "Scene file (.json) or model (.obj, .gltf, .glb, .ply, .stl, .off); omitted: the default scene");
   cmd->add_option("-o,--output", *out,
                   "Output image: .png (display-encoded, 8-bit), .pfm (linear float RGB), .exr (linear RGBA OpenEXR) "
                   "or .hdr (linear Radiance RGBE)")
@@ -117,7 +120,8 @@ void addRender(CLI::App& app) {
       const render::gl::ContextInfo& gl = renderer.glContext(flags->eglPlatform).info();
       if (*ov->samples > gl.maxSamples)
         throw Error("--samples " + std::to_string(*ov->samples) + ": " + gl.glRenderer + " supports at most " +
-                        std::to_string(gl.maxSamples) + " samples per pixel; the CPU backend supports 1, 2, 4 and 8 "
+                        std::to_string(gl.maxSamples) +
+                        " samples per pixel; the CPU backend supports 1, 2, 4 and 8 "
                         "(add --backend cpu)",
                     ErrorKind::Usage);
     }
@@ -135,7 +139,8 @@ void addRender(CLI::App& app) {
         if (maps.empty()) std::fprintf(stderr, "shadelab: no light casts shadows: no shadow maps to write\n");
         for (std::size_t i = 0; i < maps.size(); ++i) {
           fs::path p = shotOut;
-          p.replace_filename(shotOut.stem().string() + "-" + (i < names.size() ? names[i] : std::to_string(i)) + ".png");
+          p.replace_filename(shotOut.stem().string() + "-" + (i < names.size() ? names[i] : std::to_string(i)) +
+                             ".png");
           writePng(p, maps[i]);
           std::fprintf(stderr, "shadelab: wrote %s (%dx%d)\n", p.c_str(), maps[i].width(), maps[i].height());
         }
@@ -180,20 +185,27 @@ void addFigure(CLI::App& app) {
                   "Scene file (.json) or model (.obj, .gltf, .glb) to show in flat, Gouraud and Phong shading; "
                   "omitted: the sphere and the cube");
   cmd->add_option("-o,--output", *out, "Output PNG")->required();
-  cmd->add_flag("--materials", *materials, "Render the material chart instead (roughness x metallic, anisotropy, surfaces, metals)");
-  cmd->add_flag("--shadows", *shadows, "Render the shadow filters side by side instead (hard, PCF, PCSS, exact; exact needs the CPU backend)");
+  cmd->add_flag("--materials", *materials,
+                "Render the material chart instead (roughness x metallic, anisotropy, surfaces, metals)");
+  cmd->add_flag("--shadows", *shadows,
+                "Render the shadow filters side by side instead (hard, PCF, PCSS, exact; exact needs the CPU backend)");
   cmd->add_option("--panel-size", *panel, "Panel size in pixels")->check(CLI::Range(32, 4096))->capture_default_str();
-  cmd->add_option("--samples", *samples, "MSAA samples per pixel")->check(choice({"1", "2", "4", "8"}))->capture_default_str();
+  cmd->add_option("--samples", *samples, "MSAA samples per pixel")
+      ->check(choice({"1", "2", "4", "8"}))
+      ->capture_default_str();
   auto images = std::make_shared<std::vector<std::string>>();
   auto panelWidth = std::make_shared<int>(0);
   auto columns = std::make_shared<int>(4);
   auto title = std::make_shared<std::string>();
-  cmd->add_option("--image", *images,
-                  "A contact sheet of images instead: LABEL=FILE (PNG or JPEG; LABEL= for an empty panel), repeated, each "
-                  "scaled to fit its panel");
+  cmd->add_option(
+      "--image", *images,
+      "A contact sheet of images instead: LABEL=FILE (PNG or JPEG; LABEL= for an empty panel), repeated, each "
+      "scaled to fit its panel");
   cmd->add_option("--panel-width", *panelWidth, "Contact sheet: panel width in pixels (default: --panel-size)")
       ->check(CLI::Range(32, 4096));
-  cmd->add_option("--columns", *columns, "Contact sheet: panels per row")->check(CLI::Range(1, 64))->capture_default_str();
+  cmd->add_option("--columns", *columns, "Contact sheet: panels per row")
+      ->check(CLI::Range(1, 64))
+      ->capture_default_str();
   cmd->add_option("--title", *title, "Contact sheet: a title line");
   flags->add(*cmd);
   importFlags->add(*cmd);
@@ -201,8 +213,9 @@ void addFigure(CLI::App& app) {
     const fs::path outPath = *out;
     render::checkOutputPath(outPath);
     if (!input->empty() && (*materials || *shadows))
-      throw Error(std::string(*materials ? "--materials" : "--shadows") + " draws built-in scenes; give it no scene file",
-                  ErrorKind::Usage);
+      throw Error(
+          std::string(*materials ? "--materials" : "--shadows") + " draws built-in scenes; give it no scene file",
+          ErrorKind::Usage);
     if (!images->empty()) {
       FigureLayout layout;
       layout.panelSize = *panel;
@@ -213,8 +226,7 @@ void addFigure(CLI::App& app) {
       std::vector<LabelledImage> panels;
       for (const std::string& item : *images) {
         const std::size_t eq = item.find('=');
-        if (eq == std::string::npos)
-          throw Error("--image: expected LABEL=FILE, got '" + item + "'", ErrorKind::Usage);
+        if (eq == std::string::npos) throw Error("--image: expected LABEL=FILE, got '" + item + "'", ErrorKind::Usage);
         const fs::path file = item.substr(eq + 1);
         const int w = *panelWidth > 0 ? *panelWidth : *panel;
         if (file.empty()) {  // LABEL= : a panel with its label only
@@ -244,13 +256,16 @@ void addFigure(CLI::App& app) {
 
 void addScene(CLI::App& app) {
   auto* cmd = app.add_subcommand(
-      "scene", "Print a built-in scene, or the scene shadelab builds for a model file, as JSON: a starting point for your own");
+      "scene",
+      "Print a built-in scene, or the scene shadelab builds for a model file, as JSON: a starting point for your own");
   auto name = std::make_shared<std::string>("default");
   auto importFlags = std::make_shared<ImportFlags>();
   const std::vector<std::string> names = scene::builtInSceneNames();
   std::string list;
   for (const std::string& n : names) list += (list.empty() ? "" : ", ") + n;
-  cmd->add_option("name", *name, "A built-in scene (" + list + ") or a model (.obj, .gltf, .glb, .ply, .stl, .off) or scene (.json) file")
+  cmd->add_option(
+         "name", *name,
+         "A built-in scene (" + list + ") or a model (.obj, .gltf, .glb, .ply, .stl, .off) or scene (.json) file")
       ->capture_default_str();
   importFlags->add(*cmd);
   cmd->callback([=] {
@@ -260,7 +275,7 @@ void addScene(CLI::App& app) {
     } else if (fs::exists(*name)) {
       import::ModelLibrary models = importFlags->library();
       s = loadSceneInput(*name, models);
-      models.prepare(s);  // every file it names loads (and warns) now, not when it is rendered
+      models.prepare(s);     // every file it names loads (and warns) now, not when it is rendered
       s.sourceFile.clear();  // "file" paths as given: relative to where the command runs
     } else {
       const std::string guess = scene::closestName(*name, {names.begin(), names.end()});

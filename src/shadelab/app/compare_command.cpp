@@ -77,7 +77,8 @@ std::string joinedNumbers(const std::vector<T>& v) {
 }
 
 template <typename T, typename Parse>
-std::vector<T> parseList(const std::vector<std::string>& values, const char* flag, Parse parse, const std::string& valid) {
+std::vector<T> parseList(const std::vector<std::string>& values, const char* flag, Parse parse,
+                         const std::string& valid) {
   std::vector<T> out;
   for (const std::string& v : values) {
     const auto parsed = parse(v);
@@ -102,9 +103,9 @@ std::string sweepCommand(const std::vector<std::string>& scenes, const lab::Swee
   s << " --shading " << joined(shadings);
   if (!models.empty()) s << " --models " << joined(models);
   if (!c.materials.empty()) s << " --materials " << joined(c.materials);
-  s << " --interpolation " << joined(interpolations) << " --normals " << joined(normals) << " --backends " << joined(backends)
-    << " --tessellation " << c.tessellationLevels << " --min-triangles " << c.minTriangles << " --max-triangles "
-    << c.maxTriangles;
+  s << " --interpolation " << joined(interpolations) << " --normals " << joined(normals) << " --backends "
+    << joined(backends) << " --tessellation " << c.tessellationLevels << " --min-triangles " << c.minTriangles
+    << " --max-triangles " << c.maxTriangles;
   if (c.kind == lab::SweepKind::Shadows)
     s << " --filters " << joined(c.shadowFilters) << " --map-sizes " << joinedNumbers(c.shadowMapSizes) << " --biases "
       << joined(c.shadowBiases) << " --light-samples " << c.shadowLightSamples;
@@ -116,7 +117,9 @@ std::string sweepCommand(const std::vector<std::string>& scenes, const lab::Swee
 
 lab::SweepConfig configFrom(const CompareFlags& f) {
   const auto kind = lab::parseSweepKind(f.sweep);
-  if (!kind) throw Error("--sweep: unknown '" + f.sweep + "'; expected shading, shadows, lights, normals or environment", ErrorKind::Usage);
+  if (!kind)
+    throw Error("--sweep: unknown '" + f.sweep + "'; expected shading, shadows, lights, normals or environment",
+                ErrorKind::Usage);
   lab::SweepConfig c = lab::defaultSweep(*kind);
   const auto only = [&](const char* flag, lab::SweepKind k) {
     if (f.given(flag) && c.kind != k)
@@ -133,15 +136,18 @@ lab::SweepConfig configFrom(const CompareFlags& f) {
     c.subjects.clear();
     for (const std::string& path : f.scenes) {
       // A built-in subject of the sweep by its name ("sphere", "cube", ...).
-      const auto named = std::find_if(builtIn.begin(), builtIn.end(), [&](const lab::Subject& s) { return s.name == path; });
+      const auto named =
+          std::find_if(builtIn.begin(), builtIn.end(), [&](const lab::Subject& s) { return s.name == path; });
       if (named != builtIn.end() && !fs::exists(path)) {
         c.subjects.push_back(*named);
         continue;
       }
       if (import::isModelFile(path)) {
         if (c.kind != lab::SweepKind::Normals)
-          throw Error("'" + path + "': a mesh file has no exact surface to compare with; only --sweep normals measures "
-                      "meshes (against their finest tessellation)", ErrorKind::Usage);
+          throw Error("'" + path +
+                          "': a mesh file has no exact surface to compare with; only --sweep normals measures "
+                          "meshes (against their finest tessellation)",
+                      ErrorKind::Usage);
         c.subjects.push_back(lab::meshSubject(path));
         continue;
       }
@@ -150,27 +156,34 @@ lab::SweepConfig configFrom(const CompareFlags& f) {
     }
   }
   if (f.given("--shading"))
-    c.shadings = parseList<scene::Shading>(f.shadings, "--shading", [](const std::string& s) {
-      const auto v = scene::parseShading(s);
-      return v && *v != scene::Shading::Exact ? v : std::nullopt;
-    }, "flat, gouraud or phong");
+    c.shadings = parseList<scene::Shading>(
+        f.shadings, "--shading",
+        [](const std::string& s) {
+          const auto v = scene::parseShading(s);
+          return v && *v != scene::Shading::Exact ? v : std::nullopt;
+        },
+        "flat, gouraud or phong");
   if (f.given("--models"))
-    c.models = parseList<int>(f.models, "--models", [](const std::string& s) { return shading::parseModel(s); },
-                              "lambert, phong, blinn-phong, blinn-phong-normalized, cook-torrance, ward, "
-                              "ashikhmin-shirley, kajiya-kay or oren-nayar");
+    c.models = parseList<int>(
+        f.models, "--models", [](const std::string& s) { return shading::parseModel(s); },
+        "lambert, phong, blinn-phong, blinn-phong-normalized, cook-torrance, ward, "
+        "ashikhmin-shirley, kajiya-kay or oren-nayar");
   if (f.given("--materials")) c.materials = f.materials;
   if (f.given("--interpolation"))
-    c.interpolations = parseList<scene::Interpolation>(f.interpolations, "--interpolation",
-                                                       [](const std::string& s) { return scene::parseInterpolation(s); },
-                                                       "perspective or screen");
+    c.interpolations = parseList<scene::Interpolation>(
+        f.interpolations, "--interpolation", [](const std::string& s) { return scene::parseInterpolation(s); },
+        "perspective or screen");
   if (f.given("--backends"))
-    c.backends = parseList<render::BackendKind>(f.backends, "--backends",
-                                                [](const std::string& s) { return render::parseBackend(s); }, "gl or cpu");
+    c.backends = parseList<render::BackendKind>(
+        f.backends, "--backends", [](const std::string& s) { return render::parseBackend(s); }, "gl or cpu");
   if (f.given("--normals"))
-    c.normals = parseList<scene::NormalMode>(f.normals, "--normals", [](const std::string& s) {
-      const auto v = scene::parseNormalMode(s);
-      return v && *v != scene::NormalMode::Face ? v : std::nullopt;
-    }, "analytic, mean, area or angle");
+    c.normals = parseList<scene::NormalMode>(
+        f.normals, "--normals",
+        [](const std::string& s) {
+          const auto v = scene::parseNormalMode(s);
+          return v && *v != scene::NormalMode::Face ? v : std::nullopt;
+        },
+        "analytic, mean, area or angle");
   if (f.given("--tessellation")) c.tessellationLevels = f.tessellation;
   if (f.given("--min-triangles")) c.minTriangles = f.minTriangles;
   if (f.given("--max-triangles")) c.maxTriangles = f.maxTriangles;
@@ -202,7 +215,8 @@ std::string machineDescription() {
       break;
     }
   const unsigned threads = std::thread::hardware_concurrency();
-  return (model.empty() ? "unknown CPU" : model) + ", " + std::to_string(threads) + " hardware thread" + (threads == 1 ? "" : "s");
+  return (model.empty() ? "unknown CPU" : model) + ", " + std::to_string(threads) + " hardware thread" +
+         (threads == 1 ? "" : "s");
 }
 
 std::string duration(double seconds) {
@@ -292,44 +306,73 @@ void addCompareCommand(CLI::App& app) {
       "Measure real-time approximations against their exact references (--sweep shading, shadows, lights or "
       "normals); write a report folder (index.html, report.md, results.csv, results.json)");
   auto f = std::make_shared<CompareFlags>();
-  cmd->add_option("--sweep", f->sweep, "What to sweep: shading (flat/gouraud/phong x models x tessellation, the default), "
-                                       "shadows (filters x map sizes x bias), lights (1 to 64 lights), normals (weighting x "
-                                       "crease angle, also on meshes from files), environment (needs image-based lighting)")
+  cmd->add_option("--sweep", f->sweep,
+                  "What to sweep: shading (flat/gouraud/phong x models x tessellation, the default), "
+                  "shadows (filters x map sizes x bias), lights (1 to 64 lights), normals (weighting x "
+                  "crease angle, also on meshes from files), environment (needs image-based lighting)")
       ->check(CLI::IsMember({"shading", "shadows", "lights", "normals", "environment"}))
       ->capture_default_str();
-  cmd->add_option("scenes", f->scenes,
-                  "Scene files (.json) of analytic primitives; for --sweep normals also mesh files (.obj, .gltf, .glb); "
-                  "or the names of the sweep's own subjects (sphere, cube; normals: cylinder too). Omitted: the "
-                  "sweep's own subjects (docs/lab.md)");
+  cmd->add_option(
+      "scenes", f->scenes,
+      "Scene files (.json) of analytic primitives; for --sweep normals also mesh files (.obj, .gltf, .glb); "
+      "or the names of the sweep's own subjects (sphere, cube; normals: cylinder too). Omitted: the "
+      "sweep's own subjects (docs/lab.md)");
   auto* output = cmd->add_option("-o,--output", f->output, "Report folder (created; a rerun into it resumes)");
   const auto sweepDefault = [&](const std::string& name, CLI::Option* o) { f->options[name] = o; };
-  sweepDefault("--shading", cmd->add_option("--shading", f->shadings, "Shading frequencies: flat, gouraud, phong (default: per sweep)")->delimiter(','));
-  sweepDefault("--models", cmd->add_option("--models", f->models, "Reflection models (see `shadelab render --help`; default: per sweep)")->delimiter(','));
-  sweepDefault("--materials", cmd->add_option("--materials", f->materials, "Materials (scene materials or presets); default: each object's own")
-      ->delimiter(','));
-  sweepDefault("--interpolation", cmd->add_option("--interpolation", f->interpolations, "perspective, screen (default perspective)")->delimiter(','));
-  sweepDefault("--normals", cmd->add_option("--normals", f->normals, "Vertex normals: analytic, mean, area, angle (default: per sweep)")->delimiter(','));
-  sweepDefault("--backends", cmd->add_option("--backends", f->backends, "gl, cpu (default: both; normals: cpu)")->delimiter(','));
-  sweepDefault("--tessellation", cmd->add_option("--tessellation", f->tessellation, "Tessellation levels, geometrically spaced (default: per sweep)"));
-  sweepDefault("--min-triangles", cmd->add_option("--min-triangles", f->minTriangles, "Triangles at the coarsest level (default: per sweep)"));
-  sweepDefault("--max-triangles", cmd->add_option("--max-triangles", f->maxTriangles, "Triangles at the finest level (default: per sweep)"));
-  sweepDefault("--filters", cmd->add_option("--filters", f->filters, "shadows: hard, pcf<N> (N odd), pcss (default hard,pcf3,pcf7,pcss)")->delimiter(','));
-  sweepDefault("--map-sizes", cmd->add_option("--map-sizes", f->mapSizes, "shadows: texels per side (default 256,512,1024,2048)")->delimiter(','));
-  sweepDefault("--biases", cmd->add_option("--biases", f->biases, "shadows: none, constant, default, large (default: all four)")->delimiter(','));
-  sweepDefault("--light-samples", cmd->add_option("--light-samples", f->lightSamples, "shadows: the exact shadow casts this squared rays to the area light")
-      ->capture_default_str());
-  sweepDefault("--lights", cmd->add_option("--lights", f->lights, "lights: light counts (default 1,2,4,8,16,32,64)")->delimiter(','));
-  sweepDefault("--crease", cmd->add_option("--crease", f->creases, "normals: crease angles in degrees (default 180,60,30)")->delimiter(','));
+  sweepDefault("--shading", cmd->add_option("--shading", f->shadings,
+                                            "Shading frequencies: flat, gouraud, phong (default: per sweep)")
+                                ->delimiter(','));
+  sweepDefault("--models", cmd->add_option("--models", f->models,
+                                           "Reflection models (see `shadelab render --help`; default: per sweep)")
+                               ->delimiter(','));
+  sweepDefault("--materials", cmd->add_option("--materials", f->materials,
+                                              "Materials (scene materials or presets); default: each object's own")
+                                  ->delimiter(','));
+  sweepDefault("--interpolation",
+               cmd->add_option("--interpolation", f->interpolations, "perspective, screen (default perspective)")
+                   ->delimiter(','));
+  sweepDefault("--normals", cmd->add_option("--normals", f->normals,
+                                            "Vertex normals: analytic, mean, area, angle (default: per sweep)")
+                                ->delimiter(','));
+  sweepDefault("--backends",
+               cmd->add_option("--backends", f->backends, "gl, cpu (default: both; normals: cpu)")->delimiter(','));
+  sweepDefault("--tessellation", cmd->add_option("--tessellation", f->tessellation,
+                                                 "Tessellation levels, geometrically spaced (default: per sweep)"));
+  sweepDefault("--min-triangles", cmd->add_option("--min-triangles", f->minTriangles,
+                                                  "Triangles at the coarsest level (default: per sweep)"));
+  sweepDefault("--max-triangles", cmd->add_option("--max-triangles", f->maxTriangles,
+                                                  "Triangles at the finest level (default: per sweep)"));
+  sweepDefault("--filters", cmd->add_option("--filters", f->filters,
+                                            "shadows: hard, pcf<N> (N odd), pcss (default hard,pcf3,pcf7,pcss)")
+                                ->delimiter(','));
+  sweepDefault("--map-sizes",
+               cmd->add_option("--map-sizes", f->mapSizes, "shadows: texels per side (default 256,512,1024,2048)")
+                   ->delimiter(','));
+  sweepDefault("--biases",
+               cmd->add_option("--biases", f->biases, "shadows: none, constant, default, large (default: all four)")
+                   ->delimiter(','));
+  sweepDefault("--light-samples", cmd->add_option("--light-samples", f->lightSamples,
+                                                  "shadows: the exact shadow casts this squared rays to the area light")
+                                      ->capture_default_str());
+  sweepDefault(
+      "--lights",
+      cmd->add_option("--lights", f->lights, "lights: light counts (default 1,2,4,8,16,32,64)")->delimiter(','));
+  sweepDefault(
+      "--crease",
+      cmd->add_option("--crease", f->creases, "normals: crease angles in degrees (default 180,60,30)")->delimiter(','));
   cmd->add_option("--size", f->size, "Longer image side in pixels")->capture_default_str();
-  cmd->add_option("--samples", f->samples, "MSAA samples per pixel (1, 2, 4, 8), also of the reference")->capture_default_str();
-  cmd->add_option("--repeats", f->repeats, "Timed frames per cell after the first (median reported)")->capture_default_str();
+  cmd->add_option("--samples", f->samples, "MSAA samples per pixel (1, 2, 4, 8), also of the reference")
+      ->capture_default_str();
+  cmd->add_option("--repeats", f->repeats, "Timed frames per cell after the first (median reported)")
+      ->capture_default_str();
   cmd->add_option("--threads", f->threads, "CPU backend and exact renderer threads (0: all; at most 256)")
       ->check(CLI::Range(0, render::kMaxThreads));
   cmd->add_option("--egl-platform", f->eglPlatform, "EGL platform: auto, device or surfaceless")
       ->check(CLI::IsMember({"auto", "device", "surfaceless"}))
       ->capture_default_str();
-  cmd->add_option("--shard", f->shard,
-                  "K/N: compute every N-th cell, starting at the K-th, into -o's folder; join the N folders with --merge");
+  cmd->add_option(
+      "--shard", f->shard,
+      "K/N: compute every N-th cell, starting at the K-th, into -o's folder; join the N folders with --merge");
   auto* merge = cmd->add_option("--merge", f->merge,
                                 "OUT DIR...: join the folders of shards 1..N of one sweep into the report folder OUT")
                     ->expected(2, 1 << 20)
@@ -350,7 +393,8 @@ void addCompareCommand(CLI::App& app) {
     info.machine = machineDescription();
     config.machine = info.machine;
     if (std::find(config.backends.begin(), config.backends.end(), render::BackendKind::Gl) != config.backends.end())
-      info.glRenderer = render::gl::HeadlessContext::create(config.eglPlatform)->info().glRenderer;  // fails early without GL
+      info.glRenderer =
+          render::gl::HeadlessContext::create(config.eglPlatform)->info().glRenderer;  // fails early without GL
     config.glRenderer = info.glRenderer;
     lab::SweepOutcome outcome;
     {
@@ -376,8 +420,9 @@ void addCompareCommand(CLI::App& app) {
       std::exit(130);  // 128 + SIGINT, as a shell reports a process ended by Ctrl-C
     }
     if (shard)
-      std::fprintf(stderr, "shadelab: shard %d/%d done in %s (%zu cells, %zu computed now); when every shard is, "
-                           "`shadelab compare --merge OUT SHARD_DIR...` writes the report\n",
+      std::fprintf(stderr,
+                   "shadelab: shard %d/%d done in %s (%zu cells, %zu computed now); when every shard is, "
+                   "`shadelab compare --merge OUT SHARD_DIR...` writes the report\n",
                    config.shardIndex + 1, config.shardCount, dir.c_str(), outcome.total, outcome.computed);
     else
       std::fprintf(stderr, "shadelab: wrote %s (%zu cells, %zu computed now)\n", (dir / "index.html").c_str(),

@@ -55,14 +55,14 @@ Image composeFigure(const FigureLayout& layout, const std::vector<LabelledImage>
     drawText(figure, x + (panelW - textWidth(label, layout.textScale)) / 2, y + panelH + kMargin / 2, label,
              layout.textScale, kInk);
     if (c == 0 && r < int(layout.rowLabels.size()))
-      drawText(figure, kMargin, y + panelH / 2 - textHeight(layout.textScale) / 2,
-               layout.rowLabels[std::size_t(r)], layout.textScale, kInk);
+      drawText(figure, kMargin, y + panelH / 2 - textHeight(layout.textScale) / 2, layout.rowLabels[std::size_t(r)],
+               layout.textScale, kInk);
   }
   return figure;
 }
 
-Image renderFigure(render::Renderer& renderer, const render::RenderOptions& options,
-                   const FigureLayout& layout, const std::vector<Panel>& panels, const scene::MeshFileLoader& loader) {
+Image renderFigure(render::Renderer& renderer, const render::RenderOptions& options, const FigureLayout& layout,
+                   const std::vector<Panel>& panels, const scene::MeshFileLoader& loader) {
   const int panelW = layout.panelWidth > 0 ? layout.panelWidth : layout.panelSize;
   const int panelH = layout.panelSize;
   std::vector<LabelledImage> images;
@@ -86,7 +86,8 @@ Image fitImage(const Image& image, int width, int height) {
   // The largest scale that fits, each output pixel the mean of the source area it covers
   // (a box filter; exact fractional coverage), on white where the image is transparent.
   const double scale = std::min({double(width) / image.width(), double(height) / image.height(), 1.0});
-  const int w = std::max(1, int(std::lround(image.width() * scale))), h = std::max(1, int(std::lround(image.height() * scale)));
+  const int w = std::max(1, int(std::lround(image.width() * scale))),
+            h = std::max(1, int(std::lround(image.height() * scale)));
   Image out(w, h, kPaper);
   const double sx = double(image.width()) / w, sy = double(image.height()) / h;
   for (int y = 0; y < h; ++y)
@@ -108,8 +109,7 @@ Image fitImage(const Image& image, int width, int height) {
   return out;
 }
 
-Image comparisonFigure(render::Renderer& renderer, const render::RenderOptions& options, int panelSize,
-                       int samples) {
+Image comparisonFigure(render::Renderer& renderer, const render::RenderOptions& options, int panelSize, int samples) {
   FigureLayout layout;
   layout.title = "shading frequency x shape, Phong reflection model, " +
                  std::string(render::toString(options.backend)) + " backend";
@@ -232,8 +232,8 @@ Image materialChart(render::Renderer& renderer, const render::RenderOptions& opt
     add(m, fixed(a.strength, 1) + " @" + fixed(a.rotation, 0));
   }
   for (const char* name : {"ideal", "medium-rough", "rough", "plastic", "rubber", "hair"}) add(preset(name), name);
-  for (const char* name : {"metal-gold", "metal-silver", "metal-copper", "metal-aluminium", "metal-iron", "metal-chromium",
-                           "metal-titanium", "metal-nickel", "metal-platinum"})
+  for (const char* name : {"metal-gold", "metal-silver", "metal-copper", "metal-aluminium", "metal-iron",
+                           "metal-chromium", "metal-titanium", "metal-nickel", "metal-platinum"})
     add(preset(name), std::string(name).substr(6));
   // Multiple-scattering compensation: a rough white metal loses energy without it.
   for (bool on : {false, true}) {
@@ -270,8 +270,9 @@ Image shadowFigure(render::Renderer& renderer, const render::RenderOptions& opti
     scene::ShadowFilter filter;
     const char* label;
   };
-  for (Filter f : {Filter{scene::ShadowFilter::Hard, "hard"}, Filter{scene::ShadowFilter::Pcf, "PCF 5x5"},
-                   Filter{scene::ShadowFilter::Pcss, "PCSS"}, Filter{scene::ShadowFilter::Exact, "exact (ray traced)"}}) {
+  for (Filter f :
+       {Filter{scene::ShadowFilter::Hard, "hard"}, Filter{scene::ShadowFilter::Pcf, "PCF 5x5"},
+        Filter{scene::ShadowFilter::Pcss, "PCSS"}, Filter{scene::ShadowFilter::Exact, "exact (ray traced)"}}) {
     scene::Scene s = *shipped;
     // The ambient light and the spot only: one shadow, so the filters read clearly.
     std::vector<scene::Light> lights;

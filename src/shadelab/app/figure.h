@@ -21,7 +21,7 @@ struct Panel {
 };
 
 struct FigureLayout {
-  int panelWidth = 0;   // 0: panelSize (square panels)
+  int panelWidth = 0;  // 0: panelSize (square panels)
   std::string title;
   std::vector<std::string> columnLabels;
   std::vector<std::string> rowLabels;
@@ -47,13 +47,12 @@ Image fitImage(const Image& image, int width, int height);
 // Renders panels row-major (rows x columns = panels.size()) into one sRGB-encoded image
 // with a title, column headers and row labels; each scene's own tone mapping applies.
 // `loader` loads the model files the scenes name.
-Image renderFigure(render::Renderer& renderer, const render::RenderOptions& options,
-                   const FigureLayout& layout, const std::vector<Panel>& panels,
-                   const scene::MeshFileLoader& loader = {});
+Image renderFigure(render::Renderer& renderer, const render::RenderOptions& options, const FigureLayout& layout,
+                   const std::vector<Panel>& panels, const scene::MeshFileLoader& loader = {});
 
 // The default comparison figure: rows sphere and cube, columns flat, Gouraud, Phong.
-Image comparisonFigure(render::Renderer& renderer, const render::RenderOptions& options,
-                       int panelSize = 256, int samples = 4);
+Image comparisonFigure(render::Renderer& renderer, const render::RenderOptions& options, int panelSize = 256,
+                       int samples = 4);
 
 // The same comparison for a user's scene or model (`name` in the title): one row, columns
 // flat, Gouraud and Phong, each with the scene's own camera, lights and materials, panels
@@ -64,8 +63,8 @@ Image sceneFigure(render::Renderer& renderer, const render::RenderOptions& optio
 // The material chart: roughness x metallic sweeps, anisotropy strengths and rotations, the
 // thesis's three surfaces and other models, and the measured metals; spheres under a key
 // light, a fill light and ambient, tone mapped with Khronos PBR Neutral.
-Image materialChart(render::Renderer& renderer, const render::RenderOptions& options,
-                    int panelSize = 160, int samples = 4);
+Image materialChart(render::Renderer& renderer, const render::RenderOptions& options, int panelSize = 160,
+                    int samples = 4);
 
 // Shadow filters side by side on scenes/shadows.json's spot light: hard, PCF, PCSS (both
 // backends) and exact ray-traced shadows (always on the CPU backend, the ground truth).

@@ -12,8 +12,8 @@
 #include <CLI/CLI.hpp>
 
 #include <algorithm>
-#include <cstdlib>
 #include <cstdio>
+#include <cstdlib>
 #include <filesystem>
 
 namespace shadelab::app {
@@ -27,7 +27,8 @@ scene::Scene loadSceneInput(const std::string& path, import::ModelLibrary& model
   if (!fs::exists(path)) throw Error(path + ": no such file");
   if (ext == ".json") return scene::loadSceneFile(path);
   if (import::isModelFile(path)) return models.sceneFor(path);
-  throw Error(path + ": unknown input type '" + ext + "' (expected a .json scene, or an .obj, .gltf, .glb, .ply, .stl or .off model)",
+  throw Error(path + ": unknown input type '" + ext +
+                  "' (expected a .json scene, or an .obj, .gltf, .glb, .ply, .stl or .off model)",
               ErrorKind::Usage);
 }
 
@@ -43,13 +44,13 @@ void ImportFlags::add(CLI::App& cmd) {
       ->check(CLI::PositiveNumber);
 }
 
-import::ModelLibrary ImportFlags::library() const {
-  import::ImportOptions o;
-  if (maxTriangles) o.limits.maxTriangles = maxTriangles;
-  if (maxBytes) o.limits.maxBytes = maxBytes;
-  o.normals = scene::NormalMode::Analytic;
-  return import::ModelLibrary(o, [](const std::string& w) { std::fprintf(stderr, "shadelab: warning: %s\n", w.c_str()); });
-}
+import::ModelLibrary ImportFlags::library() const {import::ImportOptions o;
+if (maxTriangles) o.limits.maxTriangles = maxTriangles;
+if (maxBytes) o.limits.maxBytes = maxBytes;
+o.normals = scene::NormalMode::Analytic;
+return import::ModelLibrary(o,
+                            [](const std::string& w) { std::fprintf(stderr, "shadelab: warning: %s\n", w.c_str()); });
+}  // namespace shadelab::app
 
 void SceneOverrides::add(CLI::App& cmd) {
   cmd.add_option("--shading", shading,
@@ -59,8 +60,9 @@ void SceneOverrides::add(CLI::App& cmd) {
                  "Reflection model for every material: lambert, phong, blinn-phong, blinn-phong-normalized, "
                  "cook-torrance, ward, ashikhmin-shirley, kajiya-kay, oren-nayar")
       ->check(choice({"lambert", "phong", "blinn-phong", "blinn-phong-normalized", "cook-torrance", "ward",
-                             "ashikhmin-shirley", "kajiya-kay", "oren-nayar"}));
-  cmd.add_option("--interpolation", interpolation, "perspective (perspective-correct) or screen (affine, the thesis's scanline)")
+                      "ashikhmin-shirley", "kajiya-kay", "oren-nayar"}));
+  cmd.add_option("--interpolation", interpolation,
+                 "perspective (perspective-correct) or screen (affine, the thesis's scanline)")
       ->check(choice({"perspective", "screen"}));
   cmd.add_option("--material", material, "Material preset for every object (see `shadelab presets`)");
   cmd.add_option("--width", width, "Image width in pixels")->check(CLI::Range(1, 16384));

@@ -24,10 +24,16 @@ void addViewCommand(CLI::App& app) {
     bool hidePanel = false;
   };
   auto f = std::make_shared<Flags>();
-  cmd->add_option("file", f->file, "Scene (.json) or model (.obj, .gltf, .glb, .ply, .stl, .off); omitted: the default scene");
-  cmd->add_option("--width", f->width, "Window width (screen coordinates)")->check(CLI::Range(64, 16384))->capture_default_str();
-  cmd->add_option("--height", f->height, "Window height (screen coordinates)")->check(CLI::Range(64, 16384))->capture_default_str();
-  cmd->add_option("--split", f->split, "Viewports side by side with linked cameras: 1 to 4 (flat, gouraud, phong, phong/screen)")
+  cmd->add_option("file", f->file,
+                  "Scene (.json) or model (.obj, .gltf, .glb, .ply, .stl, .off); omitted: the default scene");
+  cmd->add_option("--width", f->width, "Window width (screen coordinates)")
+      ->check(CLI::Range(64, 16384))
+      ->capture_default_str();
+  cmd->add_option("--height", f->height, "Window height (screen coordinates)")
+      ->check(CLI::Range(64, 16384))
+      ->capture_default_str();
+  cmd->add_option("--split", f->split,
+                  "Viewports side by side with linked cameras: 1 to 4 (flat, gouraud, phong, phong/screen)")
       ->check(CLI::Range(1, 4))
       ->capture_default_str();
   cmd->add_option("--backend", f->backend,
@@ -36,7 +42,8 @@ void addViewCommand(CLI::App& app) {
       ->check(choice({"gl", "cpu"}))
       ->capture_default_str();
   cmd->add_option("--threads", f->threads, "CPU backend threads (0: all)")->check(CLI::NonNegativeNumber);
-  cmd->add_option("--screenshot-dir", f->screenshotDir, "Folder for the screenshots the P key takes")->capture_default_str();
+  cmd->add_option("--screenshot-dir", f->screenshotDir, "Folder for the screenshots the P key takes")
+      ->capture_default_str();
   cmd->add_option("--shading", f->shading, "Starting shading: flat, gouraud or phong (default: the scene's)")
       ->check(choice({"flat", "gouraud", "phong"}));
   cmd->add_option("--model", f->model, "One reflection model for every material (default: each material's own)")

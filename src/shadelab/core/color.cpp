@@ -67,9 +67,7 @@ glm::vec3 toneMap(glm::vec3 c, ToneMap op, float exposure) {
   switch (op) {
     case ToneMap::Clamp: break;
     case ToneMap::Reinhard: c = c / (glm::vec3(1.0f) + c); break;
-    case ToneMap::Aces:
-      c = (c * (2.51f * c + 0.03f)) / (c * (2.43f * c + 0.59f) + 0.14f);
-      break;
+    case ToneMap::Aces: c = (c * (2.51f * c + 0.03f)) / (c * (2.43f * c + 0.59f) + 0.14f); break;
     case ToneMap::PbrNeutral: c = pbrNeutral(c); break;
   }
   return glm::clamp(c, glm::vec3(0.0f), glm::vec3(1.0f));

@@ -16,8 +16,7 @@ ExitCode Error::exitCode() const {
 }
 
 void assertionFailed(const char* condition, const char* message, const char* file, int line) {
-  std::fprintf(stderr, "shadelab: internal error: %s (%s) at %s:%d\n", message, condition, file,
-               line);
+  std::fprintf(stderr, "shadelab: internal error: %s (%s) at %s:%d\n", message, condition, file, line);
   std::abort();
 }
 

@@ -10,10 +10,10 @@ namespace shadelab {
 // Exit codes of the `shadelab` command, documented in the README.
 enum class ExitCode : int {
   Ok = 0,
-  Internal = 1,   // a bug in shadelab (an assertion, an unexpected exception)
-  Usage = 2,      // bad command line
-  BadInput = 3,   // a scene or model file that cannot be used
-  NoOpenGL = 4,   // no OpenGL context could be created
+  Internal = 1,       // a bug in shadelab (an assertion, an unexpected exception)
+  Usage = 2,          // bad command line
+  BadInput = 3,       // a scene or model file that cannot be used
+  NoOpenGL = 4,       // no OpenGL context could be created
   Interrupted = 130,  // stopped by SIGINT (128 + 2, the shell's convention); work done is kept
 };
 
@@ -37,14 +37,13 @@ class Error : public std::runtime_error {
   std::string m_jsonPath;
 };
 
-[[noreturn]] void assertionFailed(const char* condition, const char* message, const char* file,
-                                  int line);
+[[noreturn]] void assertionFailed(const char* condition, const char* message, const char* file, int line);
 
 }  // namespace shadelab
 
 // Always-on precondition check; the message names the function first, e.g.
 // SHADELAB_ASSERT(n % 3 == 0, "geometry::flatNormals(): index count not divisible by 3").
-#define SHADELAB_ASSERT(condition, message)                                   \
-  do {                                                                        \
+#define SHADELAB_ASSERT(condition, message)                                                 \
+  do {                                                                                      \
     if (!(condition)) ::shadelab::assertionFailed(#condition, message, __FILE__, __LINE__); \
   } while (false)

@@ -23,8 +23,8 @@
 
 #include <cmath>
 #include <csignal>
-#include <functional>
 #include <fstream>
+#include <functional>
 #include <limits>
 
 namespace shadelab {
@@ -91,8 +91,8 @@ TEST(Exr, FloatRoundTripsBitForBit) {
 TEST(Exr, HeaderIsScanlineZipWithChromaticitiesAndAttributes) {
   test::TempDir dir;
   ExrOptions options;
-  options.attributes = {{"shadelab/model", std::string("cook-torrance")}, {"shadelab/samples", 4},
-                        {"shadelab/exposure", 0.5f}};
+  options.attributes = {
+      {"shadelab/model", std::string("cook-torrance")}, {"shadelab/samples", 4}, {"shadelab/exposure", 0.5f}};
   writeExr(dir / "a.exr", hdrRamp(8, 8), options);
   const Imf::Header h = readExrFile(dir / "a.exr").header;
   EXPECT_EQ(h.compression(), Imf::ZIP_COMPRESSION);

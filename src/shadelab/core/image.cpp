@@ -41,8 +41,7 @@ void Image::fillRect(int x0, int y0, int x1, int y1, glm::vec4 color) {
 
 void Image::flipVertically() {
   for (int y = 0; y < m_height / 2; ++y)
-    std::swap_ranges(m_pixels.begin() + std::ptrdiff_t(y) * m_width,
-                     m_pixels.begin() + std::ptrdiff_t(y + 1) * m_width,
+    std::swap_ranges(m_pixels.begin() + std::ptrdiff_t(y) * m_width, m_pixels.begin() + std::ptrdiff_t(y + 1) * m_width,
                      m_pixels.begin() + std::ptrdiff_t(m_height - 1 - y) * m_width);
 }
 
@@ -52,8 +51,8 @@ void requireFinite(const Image& image, const std::string& what) {
   for (std::size_t i = 0; i < px.size(); ++i) {
     const glm::vec4& p = px[i];
     // One test per pixel: a sum is finite only when every term is (inf - inf is NaN).
-    if (std::isfinite(p.x + p.y + p.z + p.w) || (std::isfinite(p.x) && std::isfinite(p.y) &&
-                                                  std::isfinite(p.z) && std::isfinite(p.w)))
+    if (std::isfinite(p.x + p.y + p.z + p.w) ||
+        (std::isfinite(p.x) && std::isfinite(p.y) && std::isfinite(p.z) && std::isfinite(p.w)))
       continue;
     if (bad++ == 0) first = i;
   }

@@ -4,8 +4,8 @@
 
 #include <shadelab/core/memory.h>
 
-#include <glm/vec4.hpp>
 #include <glm/vec3.hpp>
+#include <glm/vec4.hpp>
 
 #include <cstddef>
 #include <string>
@@ -31,9 +31,7 @@ class Image {
   std::size_t pixelCount() const { return m_pixels.size(); }
 
   glm::vec4& at(int x, int y) { return m_pixels[std::size_t(y) * std::size_t(m_width) + std::size_t(x)]; }
-  const glm::vec4& at(int x, int y) const {
-    return m_pixels[std::size_t(y) * std::size_t(m_width) + std::size_t(x)];
-  }
+  const glm::vec4& at(int x, int y) const { return m_pixels[std::size_t(y) * std::size_t(m_width) + std::size_t(x)]; }
   glm::vec3 rgb(int x, int y) const { return glm::vec3(at(x, y)); }
 
   Pixels& pixels() { return m_pixels; }

@@ -32,8 +32,7 @@ ImageFormat imageFormatFor(const fs::path& path) {
   if (ext == ".pfm") return ImageFormat::Pfm;
   if (ext == ".exr") return ImageFormat::Exr;
   if (ext == ".hdr") return ImageFormat::Hdr;
-  throw Error("output '" + path.string() + "': unknown image format '" + ext +
-                  "' (expected .png, .pfm, .exr or .hdr)",
+  throw Error("output '" + path.string() + "': unknown image format '" + ext + "' (expected .png, .pfm, .exr or .hdr)",
               ErrorKind::Usage);
 }
 
@@ -148,9 +147,7 @@ OutputFile::~OutputFile() {
   if (m_file) std::fclose(m_file);
 }
 
-void OutputFile::fail(int error) const {
-  cannotWrite(m_shown, error != 0 ? std::strerror(error) : "write error");
-}
+void OutputFile::fail(int error) const { cannotWrite(m_shown, error != 0 ? std::strerror(error) : "write error"); }
 
 bool OutputFile::keep(bool ok) noexcept {
   if (!ok && m_error == 0) m_error = errno != 0 ? errno : EIO;
@@ -230,8 +227,7 @@ void writePng(const fs::path& path, const Image& image, bool withAlpha) {
   std::vector<std::uint8_t> bytes(image.pixelCount() * std::size_t(channels));
   std::size_t i = 0;
   for (const glm::vec4& p : image.pixels())
-    for (int c = 0; c < channels; ++c)
-      bytes[i++] = std::uint8_t(std::lround(std::clamp(p[c], 0.0f, 1.0f) * 255.0f));
+    for (int c = 0; c < channels; ++c) bytes[i++] = std::uint8_t(std::lround(std::clamp(p[c], 0.0f, 1.0f) * 255.0f));
   writeFileAtomically(path, [&](const fs::path& tmp) {
     OutputFile out(tmp, path);
     // stb encodes into memory and hands the bytes over; a failed write is kept and reported
@@ -305,8 +301,7 @@ Image readImage(const fs::path& path) {
   if (ext == ".pfm") return readPfm(path);
   int w = 0, h = 0, n = 0;
   unsigned char* data = stbi_load(path.c_str(), &w, &h, &n, 4);
-  if (!data)
-    throw Error("cannot read image '" + path.string() + "': " + stbi_failure_reason());
+  if (!data) throw Error("cannot read image '" + path.string() + "': " + stbi_failure_reason());
   Image image(w, h);
   for (std::size_t i = 0; i < image.pixelCount(); ++i)
     image.pixels()[i] = glm::vec4(data[4 * i], data[4 * i + 1], data[4 * i + 2], data[4 * i + 3]) / 255.0f;

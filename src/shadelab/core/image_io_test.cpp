@@ -83,8 +83,8 @@ TEST(ImageWriters, AFullDiskIsAnErrorAndLeavesNoFile) {
   for (const char* name : {"a.png", "a.pfm"}) {
     const Error e = errorOf([&] { writeImage(disk / name, img); });
     EXPECT_EQ(e.exitCode(), ExitCode::BadInput) << name;
-    EXPECT_THAT(e.what(), HasSubstr(std::string("cannot write '") + (disk / name).string() +
-                                    "': No space left on device"));
+    EXPECT_THAT(e.what(),
+                HasSubstr(std::string("cannot write '") + (disk / name).string() + "': No space left on device"));
     EXPECT_TRUE(empty(disk.path())) << name;
   }
   const Error text = errorOf([&] { writeFile(disk / "big.json", std::string(200 * 1024, ' ')); });

@@ -21,13 +21,13 @@ int drawText(Image& image, int x, int y, std::string_view text, int scale, glm::
   // stb_easy_font emits ~270 bytes per character of quads (4 vertices of 16 bytes each per
   // segment, up to ~4 segments).
   std::vector<EasyFontVertex> buffer(s.size() * 64 + 64);
-  const int quads = stb_easy_font_print(0, 0, s.data(), nullptr, buffer.data(),
-                                        int(buffer.size() * sizeof(EasyFontVertex)));
+  const int quads =
+      stb_easy_font_print(0, 0, s.data(), nullptr, buffer.data(), int(buffer.size() * sizeof(EasyFontVertex)));
   for (int q = 0; q < quads; ++q) {
     const EasyFontVertex* v = &buffer[std::size_t(q) * 4];
     // Quads are axis-aligned with integer corners v[0] (top-left) and v[2] (bottom-right).
-    image.fillRect(x + int(v[0].x) * scale, y + int(v[0].y) * scale, x + int(v[2].x) * scale,
-                   y + int(v[2].y) * scale, color);
+    image.fillRect(x + int(v[0].x) * scale, y + int(v[0].y) * scale, x + int(v[2].x) * scale, y + int(v[2].y) * scale,
+                   color);
   }
   return textWidth(text, scale);
 }

@@ -61,13 +61,14 @@ float EnvironmentDistribution::cellPdf(int x, int y, float sinTheta) const {
 EnvironmentDistribution::Sample EnvironmentDistribution::sample(glm::vec2 u) const {
   // The row: the last y whose cumulative weight is <= u.x * total.
   const double target = double(u.x) * m_total;
-  const int y = int(std::clamp<std::ptrdiff_t>(std::upper_bound(m_rows.begin(), m_rows.end(), target) - m_rows.begin() - 1,
-                                               0, m_height - 1));
+  const int y = int(std::clamp<std::ptrdiff_t>(
+      std::upper_bound(m_rows.begin(), m_rows.end(), target) - m_rows.begin() - 1, 0, m_height - 1));
   const double rowWeight = m_rows[std::size_t(y + 1)] - m_rows[std::size_t(y)];
   const double fy = rowWeight > 0.0 ? std::clamp((target - m_rows[std::size_t(y)]) / rowWeight, 0.0, 1.0) : 0.5;
   const float* cdf = &m_columns[std::size_t(y) * std::size_t(m_width + 1)];
   const float inRow = u.y * cdf[m_width];
-  const int x = int(std::clamp<std::ptrdiff_t>(std::upper_bound(cdf, cdf + m_width + 1, inRow) - cdf - 1, 0, m_width - 1));
+  const int x =
+      int(std::clamp<std::ptrdiff_t>(std::upper_bound(cdf, cdf + m_width + 1, inRow) - cdf - 1, 0, m_width - 1));
   const float cell = cdf[x + 1] - cdf[x];
   const float fx = cell > 0.0f ? std::clamp((inRow - cdf[x]) / cell, 0.0f, 1.0f) : 0.5f;
   const float mu = (float(x) + fx) / float(m_width);

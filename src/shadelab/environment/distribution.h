@@ -42,9 +42,9 @@ class EnvironmentDistribution {
   float cellPdf(int x, int y, float sinTheta) const;
 
   int m_width = 0, m_height = 0;
-  std::vector<double> m_rows;     // m_height + 1: the marginal cumulative distribution
-  std::vector<float> m_columns;   // per row m_width + 1: the conditional ones
-  std::vector<float> m_weights;   // per cell
+  std::vector<double> m_rows;    // m_height + 1: the marginal cumulative distribution
+  std::vector<float> m_columns;  // per row m_width + 1: the conditional ones
+  std::vector<float> m_weights;  // per cell
   double m_total = 0.0;
 };
 

@@ -38,7 +38,7 @@ class Environment {
   const EquirectMap& map() const { return m_map; }
   const std::array<glm::vec3, 9>& irradiance() const { return m_irradiance; }  // shIrradiance's coefficients
   const PrefilteredRadiance& radiance() const { return m_radiance; }
-  const std::vector<std::string>& warnings() const { return m_warnings; }  // from reading the file
+  const std::vector<std::string>& warnings() const { return m_warnings; }   // from reading the file
   double prefilterMilliseconds() const { return m_prefilterMilliseconds; }  // SH and levels, wall clock
   // Built on first use (thread-safe); only the exact renderer samples the map.
   const EnvironmentDistribution& distribution() const;
@@ -67,6 +67,7 @@ class Environment {
 // the last few environments stay cached, so a file is decoded and prefiltered once while
 // it does not change. Throws Error(BadInput) for an unknown preset or a file that cannot be
 // used (environment_file.h).
-std::shared_ptr<const Environment> loadEnvironment(const EnvironmentSource& source, const EnvironmentLimits& limits = {});
+std::shared_ptr<const Environment> loadEnvironment(const EnvironmentSource& source,
+                                                   const EnvironmentLimits& limits = {});
 
 }  // namespace shadelab::environment

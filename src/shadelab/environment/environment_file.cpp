@@ -2,12 +2,12 @@
 
 #include <shadelab/core/error.h>
 
+#include <Iex.h>
 #include <ImfChannelList.h>
 #include <ImfFrameBuffer.h>
 #include <ImfHeader.h>
 #include <ImfIO.h>
 #include <ImfInputFile.h>
-#include <Iex.h>
 #include <stb/stb_image.h>
 
 #include <algorithm>
@@ -47,7 +47,8 @@ bool radianceSize(const unsigned char* data, std::size_t size, long& width, long
   for (std::size_t i = 0; i + 1 < limit; ++i) {
     if (data[i] != '\n' || data[i + 1] != '\n') continue;
     const std::size_t start = i + 2;
-    const auto* lineEnd = static_cast<const unsigned char*>(std::memchr(data + start, '\n', size - std::min(size, start)));
+    const auto* lineEnd =
+        static_cast<const unsigned char*>(std::memchr(data + start, '\n', size - std::min(size, start)));
     dataStart = lineEnd ? std::size_t(lineEnd - data) + 1 : size;
     truncated = lineEnd == nullptr;
     const std::string line(reinterpret_cast<const char*>(data) + std::min(start, size),
@@ -182,19 +183,22 @@ EquirectMap decodeExr(const unsigned char* data, std::size_t size, const std::st
     if (!rgb && !grey) fail(name, "has neither R, G, B channels nor a Y channel (an environment map needs radiance)");
     for (auto it = channels.begin(); it != channels.end(); ++it) {
       const std::string c = it.name();
-      if ((c == "R" || c == "G" || c == "B" || c == "Y") && (it.channel().xSampling != 1 || it.channel().ySampling != 1))
+      if ((c == "R" || c == "G" || c == "B" || c == "Y") &&
+          (it.channel().xSampling != 1 || it.channel().ySampling != 1))
         fail(name, "channel " + c + " is subsampled; only full-resolution channels are read");
     }
     EquirectMap map{int(w), int(h)};
     // The frame buffer's base is offset so that texel (dw.min.x, dw.min.y) lands at [0].
-    char* base = reinterpret_cast<char*>(map.texels.data()) -
-                 (std::ptrdiff_t(dw.min.x) + std::ptrdiff_t(dw.min.y) * std::ptrdiff_t(w)) * std::ptrdiff_t(3 * sizeof(float));
+    char* base =
+        reinterpret_cast<char*>(map.texels.data()) -
+        (std::ptrdiff_t(dw.min.x) + std::ptrdiff_t(dw.min.y) * std::ptrdiff_t(w)) * std::ptrdiff_t(3 * sizeof(float));
     const std::size_t xStride = 3 * sizeof(float), yStride = xStride * std::size_t(w);
     Imf::FrameBuffer frame;
     const char* names[3] = {"R", "G", "B"};
     for (int c = 0; c < (rgb ? 3 : 1); ++c)
-      frame.insert(rgb ? names[c] : "Y", Imf::Slice(Imf::FLOAT, base + std::ptrdiff_t(c) * std::ptrdiff_t(sizeof(float)),
-                                                    xStride, yStride, 1, 1, 0.0));
+      frame.insert(rgb ? names[c] : "Y",
+                   Imf::Slice(Imf::FLOAT, base + std::ptrdiff_t(c) * std::ptrdiff_t(sizeof(float)), xStride, yStride, 1,
+                              1, 0.0));
     file.setFrameBuffer(frame);
     file.readPixels(dw.min.y, dw.max.y);
     if (!rgb)  // luminance only: grey
@@ -249,7 +253,8 @@ DecodedEnvironment decodeEnvironment(const unsigned char* data, std::size_t size
 
 std::vector<unsigned char> readEnvironmentBytes(const std::filesystem::path& path, const EnvironmentLimits& limits) {
   std::error_code ec;
-  if (std::filesystem::is_directory(path, ec)) fail(path.string(), "is a folder, expected an environment map (.hdr, .exr)");
+  if (std::filesystem::is_directory(path, ec))
+    fail(path.string(), "is a folder, expected an environment map (.hdr, .exr)");
   std::ifstream in(path, std::ios::binary | std::ios::ate);
   if (!in) fail(path.string(), "cannot open the environment map");
   const std::streamoff size = in.tellg();
@@ -258,7 +263,8 @@ std::vector<unsigned char> readEnvironmentBytes(const std::filesystem::path& pat
     fail(path.string(), std::to_string(size) + " bytes exceed the limit of " + std::to_string(limits.maxFileBytes));
   std::vector<unsigned char> bytes(static_cast<std::size_t>(size));
   in.seekg(0);
-  if (size > 0 && !in.read(reinterpret_cast<char*>(bytes.data()), size)) fail(path.string(), "cannot read the environment map");
+  if (size > 0 && !in.read(reinterpret_cast<char*>(bytes.data()), size))
+    fail(path.string(), "cannot read the environment map");
   return bytes;
 }
 

@@ -33,6 +33,7 @@ DecodedEnvironment decodeEnvironment(const unsigned char* data, std::size_t size
 
 // Reads the file's bytes (Error(BadInput) when it cannot be read or is larger than
 // limits.maxFileBytes).
-std::vector<unsigned char> readEnvironmentBytes(const std::filesystem::path& path, const EnvironmentLimits& limits = {});
+std::vector<unsigned char> readEnvironmentBytes(const std::filesystem::path& path,
+                                                const EnvironmentLimits& limits = {});
 
 }  // namespace shadelab::environment

@@ -52,7 +52,8 @@ std::vector<unsigned char> readFile(const std::filesystem::path& p) {
 
 // An EXR of `channels` ("RGB" or "Y") as float, with texel (x, y) = pattern or `value`.
 std::vector<unsigned char> writeExr(const std::filesystem::path& p, int w, int h, const std::string& channels,
-                                    float value = std::numeric_limits<float>::quiet_NaN(), int badX = -1, int badY = -1) {
+                                    float value = std::numeric_limits<float>::quiet_NaN(), int badX = -1,
+                                    int badY = -1) {
   Imf::Header header(w, h);
   for (char c : channels) header.channels().insert(std::string(1, c), Imf::Channel(Imf::FLOAT));
   std::vector<float> planes(channels.size() * std::size_t(w * h));

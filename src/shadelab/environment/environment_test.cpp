@@ -89,7 +89,8 @@ TEST(SphericalHarmonics, IrradianceOfTheSkyMatchesItsClosedForm) {
   EXPECT_NEAR(shading::shIrradiance(e, {0, 0, 1}).x, 0.25 - 10.0 / 256.0, 2e-4);
   // The series dips to 1/4 - 1/3 + 20/256 = -0.0052 at the nadir; shIrradiance clamps it at 0.
   EXPECT_EQ(shading::shIrradiance(e, {0, -1, 0}).x, 0.0f);
-  EXPECT_NEAR(shading::shIrradiance(e, glm::normalize(glm::vec3(0, -1, 1))).x, 0.25 - 1.0 / 3.0 * std::sqrt(0.5) - (5.0 * (3.0 * 0.5 - 1.0) + 15.0 * (0.0 - 0.5)) / 256.0, 2e-4);
+  EXPECT_NEAR(shading::shIrradiance(e, glm::normalize(glm::vec3(0, -1, 1))).x,
+              0.25 - 1.0 / 3.0 * std::sqrt(0.5) - (5.0 * (3.0 * 0.5 - 1.0) + 15.0 * (0.0 - 0.5)) / 256.0, 2e-4);
   // Within the truncation's few percent of the true irradiance (2/3)((pi - t) cos t + sin t) / pi.
   for (float t : {0.0f, 0.7f, 1.2f, 1.5707963f}) {
     const double truth = 2.0 / 3.0 * ((M_PI - t) * std::cos(t) + std::sin(t)) / M_PI;
@@ -103,7 +104,8 @@ TEST(SphericalHarmonics, UniformPresetIsTheWhiteFurnace) {
   for (glm::vec3 n : {glm::vec3(0, 1, 0), glm::vec3(0, -1, 0), glm::normalize(glm::vec3(1, 2, -3))})
     EXPECT_NEAR(shading::shIrradiance(e, n).x, 1.0f, 1e-4f);
   shading::EnvironmentSampler s = env.sampler();
-  for (float r : {0.0f, 0.1f, 0.45f, 0.8f, 1.0f}) EXPECT_NEAR(s.environmentRadiance(e, glm::normalize(glm::vec3(1, -2, 0.5f)), r).x, 1.0f, 1e-5f);
+  for (float r : {0.0f, 0.1f, 0.45f, 0.8f, 1.0f})
+    EXPECT_NEAR(s.environmentRadiance(e, glm::normalize(glm::vec3(1, -2, 0.5f)), r).x, 1.0f, 1e-5f);
 }
 
 TEST(Prefilter, CubeFaceDirectionInvertsCubeFaceAxes) {
@@ -198,13 +200,15 @@ TEST(Prefilter, OneBrightTexelLandsAtItsDirection) {
 }
 
 TEST(Distribution, DensityIntegratesToOneAndMatchesItsSamples) {
-  const EquirectMap m = mapOf(128, 64, [](glm::vec3 d) { return glm::vec3(std::exp(8.0f * (d.y - 1.0f)) * 50.0f + 0.2f); });
+  const EquirectMap m =
+      mapOf(128, 64, [](glm::vec3 d) { return glm::vec3(std::exp(8.0f * (d.y - 1.0f)) * 50.0f + 0.2f); });
   const EnvironmentDistribution dist(m);
   ASSERT_FALSE(dist.empty());
   double total = 0.0;
   const EquirectMap fine(512, 256);
   for (int y = 0; y < fine.height; ++y)
-    for (int x = 0; x < fine.width; ++x) total += double(dist.pdf(texelDirection(fine, x, y))) * texelSolidAngle(fine, y);
+    for (int x = 0; x < fine.width; ++x)
+      total += double(dist.pdf(texelDirection(fine, x, y))) * texelSolidAngle(fine, y);
   EXPECT_NEAR(total, 1.0, 0.02);
   for (float a : {0.1f, 0.5f, 0.93f})
     for (float b : {0.2f, 0.7f}) {
@@ -235,8 +239,8 @@ TEST(Presets, StudioHasSoftPanelsOnAGreyRoom) {
   mean /= weight;
   EXPECT_GT(mean, 0.6);
   EXPECT_LT(mean, 1.6);
-  EXPECT_GT(peak, 8.0f);                                       // the key panel
-  EXPECT_GT(m.at(256, 0).y, m.at(256, 255).y);                 // ceiling brighter than floor
+  EXPECT_GT(peak, 8.0f);                        // the key panel
+  EXPECT_GT(m.at(256, 0).y, m.at(256, 255).y);  // ceiling brighter than floor
   EXPECT_FALSE(environmentPreset("studi").has_value());
 }
 

@@ -69,7 +69,8 @@ class SourceCube {
         const glm::vec3 a = shading::cubeFaceAxes(face, d);
         const int i = std::clamp(int((a.x / a.z * 0.5f + 0.5f) * float(size)), 0, size - 1);
         const int j = std::clamp(int((a.y / a.z * 0.5f + 0.5f) * float(size)), 0, size - 1);
-        double* s = &sums[4 * ((std::size_t(face) * std::size_t(size) + std::size_t(j)) * std::size_t(size) + std::size_t(i))];
+        double* s =
+            &sums[4 * ((std::size_t(face) * std::size_t(size) + std::size_t(j)) * std::size_t(size) + std::size_t(i))];
         const glm::vec3 c = map.at(x, y);
         s[0] += double(c.x) * omega;
         s[1] += double(c.y) * omega;
@@ -80,10 +81,12 @@ class SourceCube {
     for (int face = 0; face < 6; ++face)
       for (int y = 0; y < size; ++y)
         for (int x = 0; x < size; ++x) {
-          const double* s = &sums[4 * ((std::size_t(face) * std::size_t(size) + std::size_t(y)) * std::size_t(size) + std::size_t(x))];
+          const double* s = &sums[4 * ((std::size_t(face) * std::size_t(size) + std::size_t(y)) * std::size_t(size) +
+                                       std::size_t(x))];
           base.set(face, x + 1, y + 1,
                    s[3] > 0.0 ? glm::vec3(float(s[0] / s[3]), float(s[1] / s[3]), float(s[2] / s[3]))
-                              : lookup(cubeFaceDirection(face, (float(x) + 0.5f) / float(size), (float(y) + 0.5f) / float(size))));
+                              : lookup(cubeFaceDirection(face, (float(x) + 0.5f) / float(size),
+                                                         (float(y) + 0.5f) / float(size))));
         }
     fillBorder(base);
     for (int s = size / 2; s >= 1; s /= 2) {
@@ -160,7 +163,8 @@ class SourceCube {
     int size;
     std::vector<float> texels;  // 6 faces of (size + 2)^2 bordered RGB texels
     std::size_t index(int face, int j, int k) const {
-      return 3 * ((std::size_t(face) * std::size_t(size + 2) + std::size_t(k)) * std::size_t(size + 2) + std::size_t(j));
+      return 3 *
+             ((std::size_t(face) * std::size_t(size + 2) + std::size_t(k)) * std::size_t(size + 2) + std::size_t(j));
     }
     glm::vec3 at(int face, int j, int k) const {
       const float* p = &texels[index(face, j, k)];
@@ -200,8 +204,9 @@ class SourceCube {
           const int x0 = std::min(int(x), std::max(n - 1, 1)), y0 = std::min(int(y), std::max(n - 1, 1));
           const int x1 = std::min(x0 + 1, n), y1 = std::min(y0 + 1, n);
           const float wx = x - float(x0), wy = y - float(y0);
-          m.set(face, j, k, glm::mix(glm::mix(m.at(f, x0, y0), m.at(f, x1, y0), wx),
-                                     glm::mix(m.at(f, x0, y1), m.at(f, x1, y1), wx), wy));
+          m.set(face, j, k,
+                glm::mix(glm::mix(m.at(f, x0, y0), m.at(f, x1, y0), wx), glm::mix(m.at(f, x0, y1), m.at(f, x1, y1), wx),
+                         wy));
         }
   }
 
@@ -261,24 +266,26 @@ glm::vec3 cosineQuadrature(const SourceCube::Texels& t, glm::vec3 n) {
 constexpr int kIrradianceSize = 32;
 
 struct LobeSample {
-  glm::vec3 l;  // about +Z
+  glm::vec3 l;   // about +Z
   float weight;  // lobeWeight
   float mip;
 };
 
-std::vector<LobeSample> lobeSamples(float roughness, int count, const SourceCube& cube, const PrefilterSettings& settings) {
+std::vector<LobeSample> lobeSamples(float roughness, int count, const SourceCube& cube,
+                                    const PrefilterSettings& settings) {
   const float alpha = shading::ggxAlpha(roughness);
   const double texelSolidAngle = 4.0 * M_PI / (6.0 * double(cube.size()) * double(cube.size()));
   std::vector<LobeSample> out;
   for (int k = 0; k < count; ++k) {
-    const glm::vec3 h = shading::sampleGgxHalfVector(shading::hammersley(std::uint32_t(k), std::uint32_t(count)), alpha);
+    const glm::vec3 h =
+        shading::sampleGgxHalfVector(shading::hammersley(std::uint32_t(k), std::uint32_t(count)), alpha);
     const glm::vec3 l = 2.0f * h.z * h - glm::vec3(0.0f, 0.0f, 1.0f);
     if (l.z <= 0.0f) continue;
     const double pdf = double(shading::D_GGX(h.z, alpha)) / 4.0;
     const double sampleSolidAngle = 1.0 / (double(count) * pdf);
     const double coarsest = std::max(0.0, std::log2(double(cube.size()) / double(settings.coarsestMip)));
-    const float mip = float(std::clamp(0.5 * std::log2(sampleSolidAngle / texelSolidAngle) + double(settings.mipBias), 0.0,
-                                       std::min(coarsest, double(cube.maxMip()))));
+    const float mip = float(std::clamp(0.5 * std::log2(sampleSolidAngle / texelSolidAngle) + double(settings.mipBias),
+                                       0.0, std::min(coarsest, double(cube.maxMip()))));
     out.push_back({glm::normalize(l), lobeWeight(l.z, alpha), mip});
   }
   return out;
@@ -311,7 +318,8 @@ PrefilteredRadiance prefilterRadiance(const EquirectMap& map, const PrefilterSet
     const float alpha = shading::ggxAlpha(out.roughness(i));
     const float k = alpha >= kQuadratureAlpha ? settings.texelsPerAlpha : settings.sampledTexelsPerAlpha;
     out.levelSize[std::size_t(i)] =
-        i == 0 ? base : std::clamp(nextPowerOfTwo(double(k) / double(alpha)), std::min(settings.smallestLevel, base), base);
+        i == 0 ? base
+               : std::clamp(nextPowerOfTwo(double(k) / double(alpha)), std::min(settings.smallestLevel, base), base);
   }
   out.levelSize[std::size_t(out.levelCount)] = std::min(kIrradianceSize, base);  // the irradiance level
   for (int i = 0; i <= out.levelCount; ++i) {
@@ -333,10 +341,13 @@ PrefilteredRadiance prefilterRadiance(const EquirectMap& map, const PrefilterSet
   for (int i = 1; i < out.levelCount; ++i) {
     const float alpha = shading::ggxAlpha(out.roughness(i));
     if (alpha >= kQuadratureAlpha)
-      quadrature[std::size_t(i)] = cube.texels(std::clamp(nextPowerOfTwo(double(settings.sourceTexelsPerAlpha) / double(alpha)), std::min(16, cube.size()), cube.size()));
+      quadrature[std::size_t(i)] =
+          cube.texels(std::clamp(nextPowerOfTwo(double(settings.sourceTexelsPerAlpha) / double(alpha)),
+                                 std::min(16, cube.size()), cube.size()));
     else  // wider lobes meet more of the map's bright spots: up to 4x the samples
-      samples[std::size_t(i)] = lobeSamples(
-          out.roughness(i), int(float(settings.samples) * std::clamp(alpha / (1.0f / 64.0f), 1.0f, 4.0f)), cube, settings);
+      samples[std::size_t(i)] =
+          lobeSamples(out.roughness(i), int(float(settings.samples) * std::clamp(alpha / (1.0f / 64.0f), 1.0f, 4.0f)),
+                      cube, settings);
   }
 
   // One task per (level, face, bordered row).

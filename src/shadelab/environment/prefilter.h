@@ -15,15 +15,15 @@ namespace shadelab::environment {
 inline constexpr int kMaxRadianceLevels = 16;  // shading::ENVIRONMENT_MAX_LEVELS
 
 struct PrefilterSettings {
-  int levelCount = 9;          // level i holds perceptual roughness i / (levelCount - 1); [2, 15]
-  int baseSize = 0;            // level 0's cube side; 0: nextpow2(width / 4) in [8, 512]
-  float texelsPerAlpha = 4.0f;        // level i's side: the power of two >= this / alpha_i,
-  float sampledTexelsPerAlpha = 2.0f; // (this for sampled levels), in [smallestLevel, baseSize]
+  int levelCount = 9;                  // level i holds perceptual roughness i / (levelCount - 1); [2, 15]
+  int baseSize = 0;                    // level 0's cube side; 0: nextpow2(width / 4) in [8, 512]
+  float texelsPerAlpha = 4.0f;         // level i's side: the power of two >= this / alpha_i,
+  float sampledTexelsPerAlpha = 2.0f;  // (this for sampled levels), in [smallestLevel, baseSize]
   int smallestLevel = 16;
   float sourceTexelsPerAlpha = 3.14159265f;  // quadrature levels read the source mip of side >= this / alpha
-  int samples = 64;            // GGX samples per texel of sampled levels (alpha < 1/64; up to 4x for wider)
-  float mipBias = 1.0f;        // added to the source mip a sample's solid angle selects
-  int coarsestMip = 8;         // the smallest source cube side read
+  int samples = 64;      // GGX samples per texel of sampled levels (alpha < 1/64; up to 4x for wider)
+  float mipBias = 1.0f;  // added to the source mip a sample's solid angle selects
+  int coarsestMip = 8;   // the smallest source cube side read
 };
 
 struct PrefilteredRadiance {

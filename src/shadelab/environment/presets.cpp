@@ -23,11 +23,11 @@ struct Panel {
 constexpr float kEdge = 0.04f;
 
 const Panel kPanels[] = {
-    {1, +1.0f, -0.45f, 0.45f, -0.45f, 0.45f, glm::vec3(5.0f)},                 // ceiling: x, z
-    {2, +1.0f, -0.95f, -0.15f, 0.15f, 0.85f, glm::vec3(9.0f, 8.8f, 8.4f)},     // key, front: x, y
-    {0, -1.0f, 0.0f, 0.7f, -0.7f, 0.3f, glm::vec3(3.2f, 3.3f, 3.5f)},          // fill, -X: y, z
-    {2, -1.0f, -0.8f, 0.8f, 0.35f, 0.6f, glm::vec3(4.0f)},                     // rim, back: x, y
-    {0, +1.0f, -0.3f, 0.65f, -0.12f, 0.12f, glm::vec3(2.5f)},                  // strip, +X: y, z
+    {1, +1.0f, -0.45f, 0.45f, -0.45f, 0.45f, glm::vec3(5.0f)},              // ceiling: x, z
+    {2, +1.0f, -0.95f, -0.15f, 0.15f, 0.85f, glm::vec3(9.0f, 8.8f, 8.4f)},  // key, front: x, y
+    {0, -1.0f, 0.0f, 0.7f, -0.7f, 0.3f, glm::vec3(3.2f, 3.3f, 3.5f)},       // fill, -X: y, z
+    {2, -1.0f, -0.8f, 0.8f, 0.35f, 0.6f, glm::vec3(4.0f)},                  // rim, back: x, y
+    {0, +1.0f, -0.3f, 0.65f, -0.12f, 0.12f, glm::vec3(2.5f)},               // strip, +X: y, z
 };
 
 float soft(float x, float lo, float hi) {

@@ -6,8 +6,7 @@ namespace shadelab::geometry {
 
 std::size_t Mesh::byteSize() const {
   return positions.size() * sizeof(glm::vec3) + normals.size() * sizeof(glm::vec3) +
-         tangents.size() * sizeof(glm::vec4) + uvs.size() * sizeof(glm::vec2) +
-         indices.size() * sizeof(std::uint32_t);
+         tangents.size() * sizeof(glm::vec4) + uvs.size() * sizeof(glm::vec2) + indices.size() * sizeof(std::uint32_t);
 }
 
 void Bounds::extend(glm::vec3 p) {

@@ -13,9 +13,9 @@ namespace shadelab::geometry {
 
 struct Mesh {
   std::vector<glm::vec3> positions;
-  std::vector<glm::vec3> normals;   // unit length, one per position (may be empty)
-  std::vector<glm::vec4> tangents;  // xyz unit tangent along +u, w = handedness (+-1); may be empty
-  std::vector<glm::vec2> uvs;       // may be empty
+  std::vector<glm::vec3> normals;      // unit length, one per position (may be empty)
+  std::vector<glm::vec4> tangents;     // xyz unit tangent along +u, w = handedness (+-1); may be empty
+  std::vector<glm::vec2> uvs;          // may be empty
   std::vector<std::uint32_t> indices;  // 3 per triangle
 
   std::size_t vertexCount() const { return positions.size(); }

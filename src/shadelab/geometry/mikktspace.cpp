@@ -73,7 +73,8 @@ std::vector<glm::vec4> mikkTSpaceCornerTangents(const Mesh& mesh, std::span<cons
                                                 UvConvention convention) {
   const std::size_t nv = mesh.positions.size();
   SHADELAB_ASSERT(mesh.normals.size() == nv, "geometry::mikkTSpaceCornerTangents(): needs one normal per position");
-  SHADELAB_ASSERT(mesh.indices.size() % 3 == 0, "geometry::mikkTSpaceCornerTangents(): index count not a multiple of 3");
+  SHADELAB_ASSERT(mesh.indices.size() % 3 == 0,
+                  "geometry::mikkTSpaceCornerTangents(): index count not a multiple of 3");
   for (std::uint32_t i : mesh.indices)
     SHADELAB_ASSERT(i < nv, "geometry::mikkTSpaceCornerTangents(): index out of range");
   const std::size_t corners = mesh.indices.size();
@@ -193,8 +194,8 @@ std::vector<glm::vec4> mikkTSpaceCornerTangents(const Mesh& mesh, std::span<cons
   // is checked first so that the common case costs one evaluation a group).
   std::vector<TangentSpace> space(corners);
   std::vector<std::uint32_t> sub, order;
-  std::vector<glm::vec3> os, ot;                  // the members' projected derivatives
-  std::vector<std::uint32_t> subStart, subSize;   // the group's distinct subgroups in subPool
+  std::vector<glm::vec3> os, ot;                 // the members' projected derivatives
+  std::vector<std::uint32_t> subStart, subSize;  // the group's distinct subgroups in subPool
   std::vector<std::uint32_t> subPool;
   std::vector<glm::vec3> subTangent;
   for (const Group& g : groups) {
@@ -278,7 +279,8 @@ std::vector<glm::vec4> mikkTSpaceCornerTangents(const Mesh& mesh, std::span<cons
     for (std::size_t t = 0; t < nt; ++t)
       if (tris[t].flags & kDegenerate)
         for (int k = 0; k < 3; ++k)
-          if (const auto it = firstGood.find(w(t, k)); it != firstGood.end()) space[3 * t + std::size_t(k)] = space[it->second];
+          if (const auto it = firstGood.find(w(t, k)); it != firstGood.end())
+            space[3 * t + std::size_t(k)] = space[it->second];
   }
 
   for (std::size_t c = 0; c < corners; ++c)
@@ -296,7 +298,8 @@ std::vector<std::uint32_t> planVertices(const Mesh& mesh, std::span<const glm::v
   SHADELAB_ASSERT(tangents.size() == mesh.indices.size(), "geometry::applyCornerTangents(): one tangent per corner");
   const std::size_t nv = mesh.positions.size();
   std::vector<std::int64_t> firstCorner(nv, -1);
-  std::unordered_map<std::uint32_t, std::vector<std::pair<std::size_t, std::uint32_t>>> extra;  // vertex -> (corner, copy)
+  std::unordered_map<std::uint32_t, std::vector<std::pair<std::size_t, std::uint32_t>>>
+      extra;  // vertex -> (corner, copy)
   std::vector<std::uint32_t> vertexOf(mesh.indices.size());
   copies.clear();
   for (std::size_t c = 0; c < mesh.indices.size(); ++c) {

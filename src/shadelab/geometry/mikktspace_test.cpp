@@ -175,7 +175,8 @@ TEST(MikkTSpace, AHugeFanAroundOneVertexStaysLinear) {
     m.normals.push_back(glm::normalize(glm::vec3(float(std::cos(a)), 1.0f, float(-std::sin(a)))));
     m.uvs.push_back({0.5f + 0.5f * float(std::cos(a)), 0.5f - 0.5f * float(std::sin(a))});
   }
-  for (int i = 0; i < n; ++i) m.indices.insert(m.indices.end(), {0u, std::uint32_t(1 + i), std::uint32_t(1 + (i + 1) % n)});
+  for (int i = 0; i < n; ++i)
+    m.indices.insert(m.indices.end(), {0u, std::uint32_t(1 + i), std::uint32_t(1 + (i + 1) % n)});
   const auto start = std::chrono::steady_clock::now();
   const std::vector<glm::vec4> t = mikkTSpaceCornerTangents(m, m.uvs);
   const double seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();

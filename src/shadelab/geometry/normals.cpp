@@ -31,8 +31,8 @@ glm::vec3 faceCross(glm::vec3 a, glm::vec3 b, glm::vec3 c) {
   const float len = glm::length(cr);
   const glm::vec3 m = glm::max(glm::abs(a), glm::max(glm::abs(b), glm::abs(c)));
   const float l1 = glm::length(e1), l2 = glm::length(e2);
-  const float tolerance = 8.0f * std::numeric_limits<float>::epsilon() *
-                          (l1 * l2 + std::max({m.x, m.y, m.z}) * (l1 + l2));
+  const float tolerance =
+      8.0f * std::numeric_limits<float>::epsilon() * (l1 * l2 + std::max({m.x, m.y, m.z}) * (l1 + l2));
   if (!std::isfinite(len) || !(len > tolerance)) return glm::vec3(0.0f);
   return cr;
 }
@@ -60,8 +60,7 @@ FaceWeights faceWeights(const Mesh& mesh, NormalWeighting weighting) {
   f.corner.resize(3 * triangles);
   for (std::size_t t = 0; t < triangles; ++t) {
     const std::uint32_t* idx = &mesh.indices[3 * t];
-    const glm::vec3 p[3] = {mesh.positions[idx[0]], mesh.positions[idx[1]],
-                            mesh.positions[idx[2]]};
+    const glm::vec3 p[3] = {mesh.positions[idx[0]], mesh.positions[idx[1]], mesh.positions[idx[2]]};
     const glm::vec3 cr = faceCross(p[0], p[1], p[2]);
     if (cr == glm::vec3(0.0f)) {
       f.normal[t] = glm::vec3(0.0f);
@@ -76,9 +75,7 @@ FaceWeights faceWeights(const Mesh& mesh, NormalWeighting weighting) {
         case NormalWeighting::Mean: w = n; break;
         // |cross| is twice the area; the common factor 2 drops out in the normalization.
         case NormalWeighting::Area: w = cr; break;
-        case NormalWeighting::Angle:
-          w = cornerAngle(p[k], p[(k + 1) % 3], p[(k + 2) % 3]) * n;
-          break;
+        case NormalWeighting::Angle: w = cornerAngle(p[k], p[(k + 1) % 3], p[(k + 2) % 3]) * n; break;
       }
       f.corner[3 * t + k] = w;
     }
@@ -382,8 +379,9 @@ glm::vec3 quadNormal(glm::vec3 a, glm::vec3 b, glm::vec3 c, glm::vec3 d) {
 }
 
 void generateFaceNormals(Mesh& mesh) {
-  checkMesh(mesh, "geometry::generateFaceNormals(): inconsistent mesh (index count not a "
-                  "multiple of 3, index out of range, or attribute count != position count)");
+  checkMesh(mesh,
+            "geometry::generateFaceNormals(): inconsistent mesh (index count not a "
+            "multiple of 3, index out of range, or attribute count != position count)");
   const std::size_t corners = mesh.indices.size();
   Mesh out;
   out.positions.resize(corners);
@@ -393,8 +391,7 @@ void generateFaceNormals(Mesh& mesh) {
   out.indices.resize(corners);
   for (std::size_t t = 0; t < mesh.triangleCount(); ++t) {
     const std::uint32_t* idx = &mesh.indices[3 * t];
-    const glm::vec3 n = faceNormal(mesh.positions[idx[0]], mesh.positions[idx[1]],
-                                   mesh.positions[idx[2]]);
+    const glm::vec3 n = faceNormal(mesh.positions[idx[0]], mesh.positions[idx[1]], mesh.positions[idx[2]]);
     const glm::vec3 normal = n == glm::vec3(0.0f) ? kFallbackNormal : n;
     for (std::size_t k = 0; k < 3; ++k) {
       const std::size_t c = 3 * t + k;
@@ -411,14 +408,14 @@ void generateFaceNormals(Mesh& mesh) {
 }
 
 void generateVertexNormals(Mesh& mesh, NormalWeighting weighting, float creaseAngleDegrees) {
-  checkMesh(mesh, "geometry::generateVertexNormals(): inconsistent mesh (index count not a "
-                  "multiple of 3, index out of range, or attribute count != position count)");
+  checkMesh(mesh,
+            "geometry::generateVertexNormals(): inconsistent mesh (index count not a "
+            "multiple of 3, index out of range, or attribute count != position count)");
   for (const glm::vec3& p : mesh.positions) {
     SHADELAB_ASSERT(std::isfinite(p.x) && std::isfinite(p.y) && std::isfinite(p.z),
                     "geometry::generateVertexNormals(): positions must be finite");
   }
-  SHADELAB_ASSERT(!std::isnan(creaseAngleDegrees),
-                  "geometry::generateVertexNormals(): crease angle is NaN");
+  SHADELAB_ASSERT(!std::isnan(creaseAngleDegrees), "geometry::generateVertexNormals(): crease angle is NaN");
 
   const std::size_t vertexCount = mesh.positions.size();
   const std::size_t cornerCount = mesh.indices.size();
@@ -539,7 +536,8 @@ void generateVertexNormals(Mesh& mesh, NormalWeighting weighting, float creaseAn
       for (glm::vec3& n : cellNormal) n = normalizeOrFallback(n);
       const CreaseCone cells(cellNormal.data(), cellWeight.data(), cellNormal.size(), cosCrease);
       std::uint64_t cellWork = cells.buildWork() + count;
-      for (std::uint32_t i = 0; i < count; ++i) classResult[i] = toNormal(cells.sumAround(classNormal[i], cellWork), unit);
+      for (std::uint32_t i = 0; i < count; ++i)
+        classResult[i] = toNormal(cells.sumAround(classNormal[i], cellWork), unit);
       workUnits += cellWork;
     }
     for (std::uint32_t i = begin; i < end; ++i) {
@@ -553,8 +551,7 @@ void generateVertexNormals(Mesh& mesh, NormalWeighting weighting, float creaseAn
   // map from (vertex, normal), not by comparing with each copy so far). Corners of
   // degenerate triangles cover no pixels, so they stay on the vertex and never split it;
   // a vertex with no other corner takes the uncreased normal of its position.
-  const CornerLists byVertex =
-      cornerLists(vertexCount, cornerCount, [&](std::size_t c) { return mesh.indices[c]; });
+  const CornerLists byVertex = cornerLists(vertexCount, cornerCount, [&](std::size_t c) { return mesh.indices[c]; });
   NormalKeyMap copyMap;
   std::vector<std::uint32_t> copies;  // v and its copies so far (small fans)
   for (std::size_t v = 0; v < vertexCount; ++v) {

@@ -62,7 +62,6 @@ void generateFaceNormals(Mesh& mesh);
 // vertex); a vertex used only by them takes the uncreased normal of its welded position,
 // and one with no contribution at all kFallbackNormal. Tangents, if
 // present, are re-orthonormalized against the new normals keeping their handedness.
-void generateVertexNormals(Mesh& mesh, NormalWeighting weighting,
-                           float creaseAngleDegrees = 180.0f);
+void generateVertexNormals(Mesh& mesh, NormalWeighting weighting, float creaseAngleDegrees = 180.0f);
 
 }  // namespace shadelab::geometry

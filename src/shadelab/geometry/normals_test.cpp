@@ -18,8 +18,8 @@
 namespace shadelab::geometry {
 namespace {
 
-constexpr std::array<NormalWeighting, 3> kWeightings = {
-    NormalWeighting::Mean, NormalWeighting::Area, NormalWeighting::Angle};
+constexpr std::array<NormalWeighting, 3> kWeightings = {NormalWeighting::Mean, NormalWeighting::Area,
+                                                        NormalWeighting::Angle};
 
 // Angle between unit vectors in degrees; atan2 resolves small angles that acos rounds away.
 double angleDeg(glm::vec3 a, glm::vec3 b) {
@@ -54,8 +54,7 @@ TEST(FaceNormal, KnownTrianglesAndOrientation) {
   EXPECT_EQ(faceNormal({0, 0, 0}, {0, 1, 0}, {1, 0, 0}), glm::vec3(0, 0, -1));
   // Independent of size and position.
   EXPECT_EQ(faceNormal({5, 5, 5}, {5, 5, 105}, {105, 5, 5}), glm::vec3(0, 1, 0));
-  expectNear(faceNormal({1, 0, 0}, {0, 1, 0}, {0, 0, 1}), glm::vec3(1.0f / std::sqrt(3.0f)),
-             1e-7f);
+  expectNear(faceNormal({1, 0, 0}, {0, 1, 0}, {0, 0, 1}), glm::vec3(1.0f / std::sqrt(3.0f)), 1e-7f);
 }
 
 TEST(FaceNormal, DegenerateTrianglesGiveTheZeroVector) {
@@ -74,8 +73,8 @@ TEST(QuadNormal, PlanarAndNonPlanar) {
   // (-1,0,1)/sqrt2; their normalized mean is (-1,-1,2)/sqrt6 (thesis eq. 4-11).
   const glm::vec3 n = quadNormal({0, 0, 0}, {1, 0, 0}, {1, 1, 1}, {0, 1, 0});
   expectNear(n, glm::vec3(-1, -1, 2) / std::sqrt(6.0f), 1e-6f);
-  const glm::vec3 mean = 0.5f * (faceNormal({0, 0, 0}, {1, 0, 0}, {1, 1, 1}) +
-                                 faceNormal({0, 0, 0}, {1, 1, 1}, {0, 1, 0}));
+  const glm::vec3 mean =
+      0.5f * (faceNormal({0, 0, 0}, {1, 0, 0}, {1, 1, 1}) + faceNormal({0, 0, 0}, {1, 1, 1}, {0, 1, 0}));
   expectNear(n, glm::normalize(mean), 1e-7f);
   // A quad folded flat onto itself has no normal.
   EXPECT_EQ(quadNormal({0, 0, 0}, {1, 0, 0}, {1, 1, 0}, {2, 0, 0}), glm::vec3(0));
@@ -83,8 +82,7 @@ TEST(QuadNormal, PlanarAndNonPlanar) {
 
 TEST(CornerAngle, KnownAngles) {
   EXPECT_FLOAT_EQ(cornerAngle({0, 0, 0}, {1, 0, 0}, {0, 3, 0}), std::numbers::pi_v<float> / 2);
-  EXPECT_FLOAT_EQ(cornerAngle({0, 0, 0}, {1, 0, 0}, {0.5f, std::sqrt(0.75f), 0}),
-                  std::numbers::pi_v<float> / 3);
+  EXPECT_FLOAT_EQ(cornerAngle({0, 0, 0}, {1, 0, 0}, {0.5f, std::sqrt(0.75f), 0}), std::numbers::pi_v<float> / 3);
   EXPECT_EQ(cornerAngle({0, 0, 0}, {0, 0, 0}, {1, 0, 0}), 0.0f);
 }
 
@@ -101,8 +99,7 @@ TEST(GenerateFaceNormals, UnweldsWithOneNormalPerTriangle) {
     EXPECT_EQ(m.positions[c], original.positions[original.indices[c]]);
     EXPECT_EQ(m.uvs[c], original.uvs[original.indices[c]]);
     const std::size_t t = c / 3;
-    EXPECT_EQ(m.normals[c], faceNormal(m.positions[3 * t], m.positions[3 * t + 1],
-                                       m.positions[3 * t + 2]));
+    EXPECT_EQ(m.normals[c], faceNormal(m.positions[3 * t], m.positions[3 * t + 1], m.positions[3 * t + 2]));
     EXPECT_NEAR(glm::dot(glm::vec3(m.tangents[c]), m.normals[c]), 0.0f, 1e-6f);
     EXPECT_NEAR(glm::length(glm::vec3(m.tangents[c])), 1.0f, 1e-6f);
   }
@@ -235,9 +232,7 @@ TEST(GenerateVertexNormals, CreaseAngleKeepsCubeFacesAndSmoothsAt180) {
     for (std::size_t v = 0; v < 24; ++v) {
       const glm::vec3 n = smooth.normals[v];
       // Pointing into the corner's octant, no longer along an axis.
-      EXPECT_GT(std::min({n.x * hard.positions[v].x, n.y * hard.positions[v].y,
-                          n.z * hard.positions[v].z}),
-                0.3f);
+      EXPECT_GT(std::min({n.x * hard.positions[v].x, n.y * hard.positions[v].y, n.z * hard.positions[v].z}), 0.3f);
     }
   }
 }
@@ -253,8 +248,7 @@ TEST(GenerateVertexNormals, CreaseSplitsTheWeldedCubeInto24Vertices) {
     ASSERT_EQ(m.triangleCount(), 12u);
     for (std::size_t t = 0; t < 12; ++t) {
       const std::uint32_t* idx = &m.indices[3 * t];
-      const glm::vec3 fn =
-          faceNormal(m.positions[idx[0]], m.positions[idx[1]], m.positions[idx[2]]);
+      const glm::vec3 fn = faceNormal(m.positions[idx[0]], m.positions[idx[1]], m.positions[idx[2]]);
       for (int k = 0; k < 3; ++k) {
         EXPECT_EQ(m.normals[idx[k]], fn);
         EXPECT_EQ(m.positions[idx[k]], welded.positions[welded.indices[3 * t + k]]);
@@ -280,10 +274,10 @@ std::vector<glm::dvec3> creasedReference(const Mesh& mesh, NormalWeighting w, fl
                             mesh.positions[mesh.indices[3 * t + 2]]};
     normal[c] = faceNormal(p[0], p[1], p[2]);
     const glm::vec3 cr = glm::cross(p[1] - p[0], p[2] - p[0]);
-    weight[c] = w == NormalWeighting::Mean   ? glm::dvec3(normal[c])
-                : w == NormalWeighting::Area ? glm::dvec3(cr)
-                                             : double(cornerAngle(p[k], p[(k + 1) % 3], p[(k + 2) % 3])) *
-                                                   glm::dvec3(normal[c]);
+    weight[c] = w == NormalWeighting::Mean ? glm::dvec3(normal[c])
+                : w == NormalWeighting::Area
+                    ? glm::dvec3(cr)
+                    : double(cornerAngle(p[k], p[(k + 1) % 3], p[(k + 2) % 3])) * glm::dvec3(normal[c]);
   }
   std::vector<glm::dvec3> out(mesh.indices.size());
   for (std::size_t c = 0; c < mesh.indices.size(); c += stride) {

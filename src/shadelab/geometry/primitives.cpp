@@ -75,16 +75,14 @@ glm::vec3 slantNormal(glm::vec2 sc, float radial, float height) {
 
 // A flat disc cap at height y facing +Y (up) or -Y: centre vertex plus `n` rim vertices at
 // the angles of `ring`, fanned. Tangent +X; v along cross(n, +X) (-Z up, +Z down).
-void addCap(MeshBuilder& b, const std::vector<glm::vec2>& ring, int n, float radius, float y,
-            bool up) {
+void addCap(MeshBuilder& b, const std::vector<glm::vec2>& ring, int n, float radius, float y, bool up) {
   const glm::vec3 normal(0.0f, up ? 1.0f : -1.0f, 0.0f);
   const glm::vec3 tangent(1.0f, 0.0f, 0.0f);
   const float vSign = up ? -1.0f : 1.0f;
   const std::uint32_t centre = b.vertex({0.0f, y, 0.0f}, normal, tangent, {0.5f, 0.5f});
   for (int j = 0; j < n; ++j) {
     const glm::vec2 sc = ring[static_cast<std::size_t>(j)];
-    b.vertex(aroundY(sc, radius, y), normal, tangent,
-             {0.5f + 0.5f * sc.x, 0.5f + vSign * 0.5f * sc.y});
+    b.vertex(aroundY(sc, radius, y), normal, tangent, {0.5f + 0.5f * sc.x, 0.5f + vSign * 0.5f * sc.y});
   }
   for (int j = 0; j < n; ++j) {
     const std::uint32_t a = centre + 1 + static_cast<std::uint32_t>(j);
@@ -151,22 +149,18 @@ Mesh uvSphere(float radius, int stacks, int slices) {
 }
 
 Mesh icosphere(float radius, int subdivisions) {
-  SHADELAB_ASSERT(positiveFinite(radius),
-                  "geometry::icosphere(): radius must be finite and > 0");
-  SHADELAB_ASSERT(subdivisions >= 0 && subdivisions <= 9,
-                  "geometry::icosphere(): subdivisions must be in 0..9");
+  SHADELAB_ASSERT(positiveFinite(radius), "geometry::icosphere(): radius must be finite and > 0");
+  SHADELAB_ASSERT(subdivisions >= 0 && subdivisions <= 9, "geometry::icosphere(): subdivisions must be in 0..9");
 
   // Icosahedron after A. Kahler, "Creating an icosphere mesh in code" (2009): the 12
   // vertices are the cyclic permutations of (+-1, +-golden, 0); faces counter-clockwise.
   const float g = std::numbers::phi_v<float>;
-  std::vector<glm::vec3> unit = {{-1, g, 0}, {1, g, 0}, {-1, -g, 0}, {1, -g, 0},
-                                 {0, -1, g}, {0, 1, g}, {0, -1, -g}, {0, 1, -g},
-                                 {g, 0, -1}, {g, 0, 1}, {-g, 0, -1}, {-g, 0, 1}};
+  std::vector<glm::vec3> unit = {{-1, g, 0},  {1, g, 0},  {-1, -g, 0}, {1, -g, 0}, {0, -1, g},  {0, 1, g},
+                                 {0, -1, -g}, {0, 1, -g}, {g, 0, -1},  {g, 0, 1},  {-g, 0, -1}, {-g, 0, 1}};
   for (glm::vec3& p : unit) p = glm::normalize(p);
-  std::vector<std::uint32_t> tris = {0, 11, 5,  0, 5,  1, 0, 1, 7, 0, 7,  10, 0, 10, 11,
-                                     1, 5,  9,  5, 11, 4, 11, 10, 2, 10, 7, 6,  7, 1,  8,
-                                     3, 9,  4,  3, 4,  2, 3, 2, 6, 3, 6,  8,  3, 8,  9,
-                                     4, 9,  5,  2, 4,  11, 6, 2, 10, 8, 6, 7,  9, 8,  1};
+  std::vector<std::uint32_t> tris = {0, 11, 5,  0, 5,  1, 0, 1, 7, 0, 7,  10, 0, 10, 11, 1, 5, 9, 5, 11,
+                                     4, 11, 10, 2, 10, 7, 6, 7, 1, 8, 3,  9,  4, 3,  4,  2, 3, 2, 6, 3,
+                                     6, 8,  3,  8, 9,  4, 9, 5, 2, 4, 11, 6,  2, 10, 8,  6, 7, 9, 8, 1};
 
   for (int level = 0; level < subdivisions; ++level) {
     std::unordered_map<std::uint64_t, std::uint32_t> midpoints;
@@ -192,9 +186,7 @@ Mesh icosphere(float radius, int subdivisions) {
     const float u = std::atan2(p.x, p.z) / kTwoPi;
     return u < 0.0f ? u + 1.0f : u;
   };
-  const auto vOf = [](glm::vec3 p) {
-    return std::acos(std::clamp(-p.y, -1.0f, 1.0f)) / std::numbers::pi_v<float>;
-  };
+  const auto vOf = [](glm::vec3 p) { return std::acos(std::clamp(-p.y, -1.0f, 1.0f)) / std::numbers::pi_v<float>; };
   // On the axis atan2 is meaningless; such a vertex takes its u per triangle.
   const auto onAxis = [](glm::vec3 p) { return p.x * p.x + p.z * p.z < 1e-12f; };
 
@@ -206,8 +198,8 @@ Mesh icosphere(float radius, int subdivisions) {
   const auto emit = [&](std::uint32_t original, float u) {
     const glm::vec3 n = unit[original];
     const float phi = kTwoPi * u;
-    const glm::vec3 t = onAxis(n) ? glm::vec3(std::cos(phi), 0.0f, -std::sin(phi))
-                                  : glm::normalize(glm::vec3(n.z, 0.0f, -n.x));
+    const glm::vec3 t =
+        onAxis(n) ? glm::vec3(std::cos(phi), 0.0f, -std::sin(phi)) : glm::normalize(glm::vec3(n.z, 0.0f, -n.x));
     return b.vertex(radius * n, n, t, {u, vOf(n)});
   };
   for (std::size_t t = 0; t < tris.size(); t += 3) {
@@ -258,11 +250,11 @@ Mesh cube(float size, int subdivisions) {
   };
   // Tangents: u to the right seen from outside with y up; on the +-Y faces +X.
   const std::array<Face, 6> faces = {{{{1, 0, 0}, {0, 0, -1}},
-                                          {{-1, 0, 0}, {0, 0, 1}},
-                                          {{0, 1, 0}, {1, 0, 0}},
-                                          {{0, -1, 0}, {1, 0, 0}},
-                                          {{0, 0, 1}, {1, 0, 0}},
-                                          {{0, 0, -1}, {-1, 0, 0}}}};
+                                      {{-1, 0, 0}, {0, 0, 1}},
+                                      {{0, 1, 0}, {1, 0, 0}},
+                                      {{0, -1, 0}, {1, 0, 0}},
+                                      {{0, 0, 1}, {1, 0, 0}},
+                                      {{0, 0, -1}, {-1, 0, 0}}}};
   if (subdivisions == 0) {
     const std::array<glm::vec2, 4> corners = {{{-1, -1}, {1, -1}, {1, 1}, {-1, 1}}};
     MeshBuilder b(24, 12);
@@ -291,7 +283,7 @@ Mesh cube(float size, int subdivisions) {
         // so that the faces' shared edge vertices are bit-for-bit equal (no cracks).
         glm::vec3 p;
         for (int a = 0; a < 3; ++a) {
-          const float lattice = f.n[a] != 0.0f ? (f.n[a] > 0.0f ? float(cells) : 0.0f)
+          const float lattice = f.n[a] != 0.0f   ? (f.n[a] > 0.0f ? float(cells) : 0.0f)
                                 : f.t[a] != 0.0f ? (f.t[a] > 0.0f ? float(col) : float(cells - col))
                                                  : (bt[a] > 0.0f ? float(row) : float(cells - row));
           p[a] = h * (2.0f * lattice / float(cells) - 1.0f);
@@ -324,10 +316,8 @@ Mesh pyramid(float radius, float height, int sides) {
     // The base edge runs along the face's middle direction's tangent.
     const glm::vec3 tangent = tangentAroundY(mid[j]);
     const float u0 = static_cast<float>(j) * du;
-    const std::uint32_t a =
-        b.vertex(aroundY(ring[j], radius, -0.5f * height), normal, tangent, {u0, 0.0f});
-    const std::uint32_t c =
-        b.vertex(aroundY(ring[j + 1], radius, -0.5f * height), normal, tangent, {u0 + du, 0.0f});
+    const std::uint32_t a = b.vertex(aroundY(ring[j], radius, -0.5f * height), normal, tangent, {u0, 0.0f});
+    const std::uint32_t c = b.vertex(aroundY(ring[j + 1], radius, -0.5f * height), normal, tangent, {u0 + du, 0.0f});
     const std::uint32_t top = b.vertex(apex, normal, tangent, {u0 + 0.5f * du, 1.0f});
     b.triangle(a, c, top);
   }
@@ -346,13 +336,13 @@ Mesh cone(float radius, float height, int segments) {
   const float du = 1.0f / static_cast<float>(segments);
   const std::uint32_t base = b.nextIndex();
   for (std::uint32_t j = 0; j <= n; ++j) {
-    b.vertex(aroundY(ring[j], radius, -0.5f * height), slantNormal(ring[j], radius, height),
-             tangentAroundY(ring[j]), {static_cast<float>(j) * du, 0.0f});
+    b.vertex(aroundY(ring[j], radius, -0.5f * height), slantNormal(ring[j], radius, height), tangentAroundY(ring[j]),
+             {static_cast<float>(j) * du, 0.0f});
   }
   const std::uint32_t apex = b.nextIndex();
   for (std::uint32_t j = 0; j < n; ++j) {
-    b.vertex({0.0f, 0.5f * height, 0.0f}, slantNormal(mid[j], radius, height),
-             tangentAroundY(mid[j]), {(static_cast<float>(j) + 0.5f) * du, 1.0f});
+    b.vertex({0.0f, 0.5f * height, 0.0f}, slantNormal(mid[j], radius, height), tangentAroundY(mid[j]),
+             {(static_cast<float>(j) + 0.5f) * du, 1.0f});
   }
   for (std::uint32_t j = 0; j < n; ++j) b.triangle(base + j, base + j + 1, apex + j);
   addCap(b, ring, segments, radius, -0.5f * height, false);
@@ -370,8 +360,8 @@ Mesh cylinder(float radius, float height, int segments) {
   const std::uint32_t bottom = b.nextIndex();
   for (float v : {0.0f, 1.0f}) {
     for (std::uint32_t j = 0; j <= n; ++j) {
-      b.vertex(aroundY(ring[j], radius, (v - 0.5f) * height), aroundY(ring[j], 1.0f, 0.0f),
-               tangentAroundY(ring[j]), {static_cast<float>(j) * du, v});
+      b.vertex(aroundY(ring[j], radius, (v - 0.5f) * height), aroundY(ring[j], 1.0f, 0.0f), tangentAroundY(ring[j]),
+               {static_cast<float>(j) * du, v});
     }
   }
   const std::uint32_t top = bottom + n + 1;
@@ -394,8 +384,7 @@ Mesh plane(float size, int subdivisions) {
     const float v = static_cast<float>(row) / static_cast<float>(cells);
     for (std::uint32_t col = 0; col < side; ++col) {
       const float u = static_cast<float>(col) / static_cast<float>(cells);
-      b.vertex({(u - 0.5f) * size, 0.0f, (0.5f - v) * size}, {0.0f, 1.0f, 0.0f},
-               {1.0f, 0.0f, 0.0f}, {u, v});
+      b.vertex({(u - 0.5f) * size, 0.0f, (0.5f - v) * size}, {0.0f, 1.0f, 0.0f}, {1.0f, 0.0f, 0.0f}, {u, v});
     }
   }
   for (std::uint32_t row = 0; row < cells; ++row) {
@@ -409,8 +398,7 @@ Mesh plane(float size, int subdivisions) {
 }
 
 Mesh torus(float majorRadius, float minorRadius, int majorSegments, int minorSegments) {
-  SHADELAB_ASSERT(positiveFinite(minorRadius) && std::isfinite(majorRadius) &&
-                      majorRadius > minorRadius,
+  SHADELAB_ASSERT(positiveFinite(minorRadius) && std::isfinite(majorRadius) && majorRadius > minorRadius,
                   "geometry::torus(): radii must be finite with 0 < minorRadius < majorRadius");
   SHADELAB_ASSERT(majorSegments >= 3 && minorSegments >= 3,
                   "geometry::torus(): majorSegments and minorSegments must be >= 3");
@@ -426,14 +414,13 @@ Mesh torus(float majorRadius, float minorRadius, int majorSegments, int minorSeg
       // minor[j] = (sin theta, cos theta).
       const glm::vec3 n = minor[j].y * radial + glm::vec3(0.0f, minor[j].x, 0.0f);
       b.vertex(majorRadius * radial + minorRadius * n, n, tangent,
-               {static_cast<float>(i) / static_cast<float>(nu),
-                static_cast<float>(j) / static_cast<float>(nv)});
+               {static_cast<float>(i) / static_cast<float>(nu), static_cast<float>(j) / static_cast<float>(nv)});
     }
   }
   for (std::uint32_t i = 0; i < nu; ++i) {
     for (std::uint32_t j = 0; j < nv; ++j) {
       const std::uint32_t a = i * (nv + 1) + j;  // (u_i, v_j)
-      const std::uint32_t c = a + nv + 1;         // (u_i+1, v_j)
+      const std::uint32_t c = a + nv + 1;        // (u_i+1, v_j)
       b.triangle(a, c, c + 1);
       b.triangle(a, c + 1, a + 1);
     }

@@ -10,8 +10,8 @@
 #include <cmath>
 #include <cstring>
 #include <functional>
-#include <set>
 #include <numbers>
+#include <set>
 #include <string>
 
 namespace shadelab::geometry {
@@ -30,8 +30,7 @@ glm::vec3 origin(glm::vec3) { return glm::vec3(0.0f); }
 // normals at all three corners and points away from the interior).
 // minTangentAgreement: the least cosine between a tangent and the one derived from the UVs
 // (coarse curved meshes interpolate the UV map badly, so they get a looser bound).
-void expectValidPrimitive(const Mesh& mesh, const InsidePoint& inside,
-                          float minTangentAgreement = 0.5f) {
+void expectValidPrimitive(const Mesh& mesh, const InsidePoint& inside, float minTangentAgreement = 0.5f) {
   const std::size_t n = mesh.vertexCount();
   ASSERT_GT(n, 0u);
   ASSERT_EQ(mesh.normals.size(), n);
@@ -43,23 +42,19 @@ void expectValidPrimitive(const Mesh& mesh, const InsidePoint& inside,
   for (std::size_t v = 0; v < n && bad < 5; ++v) {
     const glm::vec3 p = mesh.positions[v], nrm = mesh.normals[v];
     const glm::vec4 t = mesh.tangents[v];
-    const bool ok = finite(p) && finite(nrm) && finite(glm::vec3(t)) &&
-                    std::abs(glm::length(nrm) - 1.0f) < 1e-5f &&
+    const bool ok = finite(p) && finite(nrm) && finite(glm::vec3(t)) && std::abs(glm::length(nrm) - 1.0f) < 1e-5f &&
                     std::abs(glm::length(glm::vec3(t)) - 1.0f) < 1e-5f &&
                     std::abs(glm::dot(nrm, glm::vec3(t))) < 1e-5f && t.w == 1.0f &&
-                    glm::dot(nrm, p - inside(p)) > 0.0f && std::isfinite(mesh.uvs[v].x) &&
-                    std::isfinite(mesh.uvs[v].y);
+                    glm::dot(nrm, p - inside(p)) > 0.0f && std::isfinite(mesh.uvs[v].x) && std::isfinite(mesh.uvs[v].y);
     if (!ok) {
       ++bad;
-      ADD_FAILURE() << "vertex " << v << " p=(" << p.x << "," << p.y << "," << p.z << ") n=("
-                    << nrm.x << "," << nrm.y << "," << nrm.z << ") t=(" << t.x << "," << t.y
-                    << "," << t.z << "," << t.w << ")";
+      ADD_FAILURE() << "vertex " << v << " p=(" << p.x << "," << p.y << "," << p.z << ") n=(" << nrm.x << "," << nrm.y
+                    << "," << nrm.z << ") t=(" << t.x << "," << t.y << "," << t.z << "," << t.w << ")";
     }
   }
   for (std::size_t tri = 0; tri < mesh.triangleCount() && bad < 5; ++tri) {
     const std::uint32_t* idx = &mesh.indices[3 * tri];
-    const glm::vec3 a = mesh.positions[idx[0]], b = mesh.positions[idx[1]],
-                    c = mesh.positions[idx[2]];
+    const glm::vec3 a = mesh.positions[idx[0]], b = mesh.positions[idx[1]], c = mesh.positions[idx[2]];
     const glm::vec3 fn = faceNormal(a, b, c);
     const glm::vec3 centroid = (a + b + c) / 3.0f;
     bool ok = fn != glm::vec3(0.0f) && glm::dot(fn, centroid - inside(centroid)) > 0.0f;
@@ -127,8 +122,7 @@ TEST(UvSphere, SeamVerticesAreBitIdenticalAndPolesAreOneRing) {
   const Mesh m = uvSphere(1.0f, stacks, slices);
   for (int i = 0; i < stacks - 1; ++i) {
     const std::size_t first = static_cast<std::size_t>(slices + i * (slices + 1));
-    EXPECT_EQ(std::memcmp(&m.positions[first], &m.positions[first + slices], sizeof(glm::vec3)),
-              0);
+    EXPECT_EQ(std::memcmp(&m.positions[first], &m.positions[first + slices], sizeof(glm::vec3)), 0);
     EXPECT_EQ(m.uvs[first].x, 0.0f);
     EXPECT_EQ(m.uvs[first + slices].x, 1.0f);
   }
@@ -208,8 +202,7 @@ TEST(Cube, HardEdgesCountsAndBounds) {
   for (int f = 0; f < 6; ++f) EXPECT_EQ(perAxis[f], 4);
   for (std::size_t t = 0; t < 12; ++t) {
     const std::uint32_t* idx = &m.indices[3 * t];
-    EXPECT_EQ(faceNormal(m.positions[idx[0]], m.positions[idx[1]], m.positions[idx[2]]),
-              m.normals[idx[0]]);
+    EXPECT_EQ(faceNormal(m.positions[idx[0]], m.positions[idx[1]], m.positions[idx[2]]), m.normals[idx[0]]);
   }
 }
 
@@ -257,8 +250,7 @@ TEST(Pyramid, FacetsApexAndBase) {
   int apices = 0;
   for (std::size_t t = 0; t < m.triangleCount(); ++t) {
     const std::uint32_t* idx = &m.indices[3 * t];
-    const glm::vec3 fn =
-        faceNormal(m.positions[idx[0]], m.positions[idx[1]], m.positions[idx[2]]);
+    const glm::vec3 fn = faceNormal(m.positions[idx[0]], m.positions[idx[1]], m.positions[idx[2]]);
     for (int k = 0; k < 3; ++k) {
       // Hard edges: every corner carries the face's exact normal.
       EXPECT_NEAR(glm::distance(m.normals[idx[k]], fn), 0.0f, 1e-6f);
@@ -351,9 +343,7 @@ TEST(Torus, NormalsPointAwayFromTheTubeCentre) {
   const Mesh m = torus(big, small, 24, 12);
   EXPECT_EQ(m.triangleCount(), 2u * 24 * 12);
   EXPECT_EQ(m.vertexCount(), 25u * 13u);
-  const auto tubeCentre = [&](glm::vec3 p) {
-    return big * glm::normalize(glm::vec3(p.x, 0.0f, p.z));
-  };
+  const auto tubeCentre = [&](glm::vec3 p) { return big * glm::normalize(glm::vec3(p.x, 0.0f, p.z)); };
   expectValidPrimitive(m, tubeCentre);
   for (std::size_t v = 0; v < m.vertexCount(); ++v) {
     const glm::vec3 p = m.positions[v];

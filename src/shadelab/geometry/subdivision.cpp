@@ -100,7 +100,8 @@ Mesh weldPositions(const Mesh& mesh) {
     remap[i] = it->second;
   }
   for (std::size_t t = 0; t < mesh.triangleCount(); ++t) {
-    const std::uint32_t a = remap[mesh.indices[3 * t]], b = remap[mesh.indices[3 * t + 1]], c = remap[mesh.indices[3 * t + 2]];
+    const std::uint32_t a = remap[mesh.indices[3 * t]], b = remap[mesh.indices[3 * t + 1]],
+                        c = remap[mesh.indices[3 * t + 2]];
     if (a == b || b == c || c == a) continue;
     out.indices.insert(out.indices.end(), {a, b, c});
   }
@@ -127,7 +128,7 @@ Mesh loopSubdivide(const Mesh& mesh) {
   for (auto& [key, e] : edges) {
     const glm::dvec3 a(mesh.positions[key >> 32]), b(mesh.positions[key & 0xffffffffu]);
     const glm::dvec3 q = e.triangles == 2 ? 0.375 * (a + b) + 0.125 * (glm::dvec3(mesh.positions[e.opposite[0]]) +
-                                                                      glm::dvec3(mesh.positions[e.opposite[1]]))
+                                                                       glm::dvec3(mesh.positions[e.opposite[1]]))
                                           : 0.5 * (a + b);
     e.point = std::uint32_t(out.positions.size());
     out.positions.push_back(glm::vec3(q));
@@ -157,7 +158,7 @@ LoopLimit loopLimit(const Mesh& mesh) {
   for (std::size_t t = 0; t < mesh.triangleCount(); ++t)
     for (int k = 0; k < 3; ++k)
       fan[mesh.indices[3 * t + std::size_t(k)]].emplace_back(mesh.indices[3 * t + std::size_t((k + 1) % 3)],
-                                                              mesh.indices[3 * t + std::size_t((k + 2) % 3)]);
+                                                             mesh.indices[3 * t + std::size_t((k + 2) % 3)]);
   LoopLimit out;
   out.positions.resize(n);
   out.normals.resize(n);

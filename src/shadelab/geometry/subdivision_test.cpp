@@ -4,8 +4,8 @@
 
 #include <shadelab/geometry/primitives.h>
 
-#include <glm/geometric.hpp>
 #include <gtest/gtest.h>
+#include <glm/geometric.hpp>
 
 #include <cmath>
 #include <numbers>
@@ -29,7 +29,8 @@ Mesh fan(int n) {
     const double a = 2 * std::numbers::pi * i / n;
     m.positions.push_back(glm::vec3(float(std::cos(a)), float(std::sin(a)), 0.0f));
   }
-  for (int i = 0; i < n; ++i) m.indices.insert(m.indices.end(), {0u, std::uint32_t(1 + i), std::uint32_t(1 + (i + 1) % n)});
+  for (int i = 0; i < n; ++i)
+    m.indices.insert(m.indices.end(), {0u, std::uint32_t(1 + i), std::uint32_t(1 + (i + 1) % n)});
   return m;
 }
 
@@ -40,13 +41,15 @@ TEST(Subdivision, CountsAndOrientation) {
   EXPECT_EQ(s.triangleCount(), 16u);
   // Every triangle still faces outward (the tetrahedron is centred at the origin).
   for (std::size_t i = 0; i < s.triangleCount(); ++i) {
-    const glm::vec3 a = s.positions[s.indices[3 * i]], b = s.positions[s.indices[3 * i + 1]], c = s.positions[s.indices[3 * i + 2]];
+    const glm::vec3 a = s.positions[s.indices[3 * i]], b = s.positions[s.indices[3 * i + 1]],
+                    c = s.positions[s.indices[3 * i + 2]];
     EXPECT_GT(glm::dot(glm::cross(b - a, c - a), a + b + c), 0.0f) << i;
   }
   // Valence 3: beta = (5/8 - (3/8 + cos(120 deg) / 4)^2) / 3 = (5/8 - 1/16) / 3 = 3/16, so each old
   // vertex becomes (1 - 9/16) v + 3/16 (the other three) = 7/16 v - 3/16 v = v / 4 here
   // (the other three sum to -v).
-  for (int v = 0; v < 4; ++v) EXPECT_NEAR(glm::length(s.positions[std::size_t(v)] - 0.25f * t.positions[std::size_t(v)]), 0.0f, 1e-6f);
+  for (int v = 0; v < 4; ++v)
+    EXPECT_NEAR(glm::length(s.positions[std::size_t(v)] - 0.25f * t.positions[std::size_t(v)]), 0.0f, 1e-6f);
   // Edge (0, 1), opposite 2 and 3: 3/8 (v0 + v1) + 1/8 (v2 + v3).
   const glm::vec3 e01 = 0.375f * (t.positions[0] + t.positions[1]) + 0.125f * (t.positions[2] + t.positions[3]);
   bool found = false;
@@ -85,7 +88,8 @@ TEST(Subdivision, LimitPositionsAndNormalsDoNotChangeUnderSubdivision) {
   for (const Mesh* level : {&once, &twice}) {
     const LoopLimit l = loopLimit(*level);
     for (std::size_t i = 0; i < level->indices.size(); i += 3)
-      worst[k] = std::max(worst[k], double(glm::length(l.normals[level->indices[i]] - l.normals[level->indices[i + 1]])));
+      worst[k] =
+          std::max(worst[k], double(glm::length(l.normals[level->indices[i]] - l.normals[level->indices[i + 1]])));
     ++k;
   }
   EXPECT_LT(worst[1], 0.6 * worst[0]);

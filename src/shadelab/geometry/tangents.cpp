@@ -36,10 +36,8 @@ glm::vec4 orthonormalizeTangent(glm::vec4 t, glm::vec3 n) {
 
 void generateTangents(Mesh& mesh) {
   const std::size_t n = mesh.positions.size();
-  SHADELAB_ASSERT(mesh.normals.size() == n,
-                  "geometry::generateTangents(): needs one normal per position");
-  SHADELAB_ASSERT(mesh.indices.size() % 3 == 0,
-                  "geometry::generateTangents(): index count not a multiple of 3");
+  SHADELAB_ASSERT(mesh.normals.size() == n, "geometry::generateTangents(): needs one normal per position");
+  SHADELAB_ASSERT(mesh.indices.size() % 3 == 0, "geometry::generateTangents(): index count not a multiple of 3");
   for (std::uint32_t i : mesh.indices) {
     SHADELAB_ASSERT(i < n, "geometry::generateTangents(): index out of range");
   }
@@ -48,8 +46,7 @@ void generateTangents(Mesh& mesh) {
   if (mesh.uvs.size() == n) {
     for (std::size_t t = 0; t < mesh.triangleCount(); ++t) {
       const std::uint32_t* idx = &mesh.indices[3 * t];
-      const glm::vec3 p[3] = {mesh.positions[idx[0]], mesh.positions[idx[1]],
-                              mesh.positions[idx[2]]};
+      const glm::vec3 p[3] = {mesh.positions[idx[0]], mesh.positions[idx[1]], mesh.positions[idx[2]]};
       if (faceNormal(p[0], p[1], p[2]) == glm::vec3(0.0f)) continue;
       const glm::vec3 e1 = p[1] - p[0], e2 = p[2] - p[0];
       const glm::vec2 d1 = mesh.uvs[idx[1]] - mesh.uvs[idx[0]];

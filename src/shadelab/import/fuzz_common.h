@@ -4,9 +4,9 @@
 
 #include <shadelab/import/model.h>
 
+#include <unistd.h>
 #include <filesystem>
 #include <string>
-#include <unistd.h>
 
 namespace shadelab::import {
 

@@ -42,10 +42,9 @@ constexpr float kPi = std::numbers::pi_v<float>;
 constexpr std::uint64_t kJsonDomFactor = 8;
 
 const std::set<std::string>& supportedExtensions() {
-  static const std::set<std::string> s = {"KHR_lights_punctual", "KHR_materials_anisotropy",
-                                          "KHR_materials_emissive_strength", "KHR_materials_ior",
-                                          "KHR_materials_specular", "KHR_materials_unlit", "KHR_texture_transform",
-                                          "KHR_mesh_quantization"};
+  static const std::set<std::string> s = {
+      "KHR_lights_punctual",    "KHR_materials_anisotropy", "KHR_materials_emissive_strength", "KHR_materials_ior",
+      "KHR_materials_specular", "KHR_materials_unlit",      "KHR_texture_transform",           "KHR_mesh_quantization"};
   return s;
 }
 
@@ -57,7 +56,10 @@ struct NodeInstance {
 class GltfParser {
  public:
   GltfParser(const fs::path& file, const ImportOptions& options)
-      : m_file(file.string()), m_options(options), m_budget(options.limits, file.string()), m_doc(file.string()),
+      : m_file(file.string()),
+        m_options(options),
+        m_budget(options.limits, file.string()),
+        m_doc(file.string()),
         m_buffers(m_doc, file.parent_path(), m_budget),
         m_materials(m_doc, m_buffers, m_budget, file.parent_path(), m_model, m_ignoredExtensions) {}
 
@@ -104,10 +106,12 @@ class GltfParser {
         const json& e = (*req)[i];
         if (!e.is_string()) m_doc.fail(element("extensionsRequired", i), "expected a string, got " + kindOf(e));
         if (!supportedExtensions().count(e.get<std::string>()))
-          m_doc.fail(element("extensionsRequired", i), "required extension '" + e.get<std::string>() +
-                                                     "' is not supported (supported: KHR_lights_punctual, KHR_materials_anisotropy, "
-                                                     "KHR_materials_emissive_strength, KHR_materials_ior, KHR_materials_specular, KHR_materials_unlit, "
-                                                     "KHR_mesh_quantization, KHR_texture_transform)");
+          m_doc.fail(
+              element("extensionsRequired", i),
+              "required extension '" + e.get<std::string>() +
+                  "' is not supported (supported: KHR_lights_punctual, KHR_materials_anisotropy, "
+                  "KHR_materials_emissive_strength, KHR_materials_ior, KHR_materials_specular, KHR_materials_unlit, "
+                  "KHR_mesh_quantization, KHR_texture_transform)");
       }
     }
     if (const json* used = m_doc.findArray(m_doc.root(), "extensionsUsed", "")) {
@@ -149,18 +153,19 @@ class GltfParser {
       out.color = m_doc.numbers<3>(l, "color", path, glm::vec3(1.0f), 0.0f, 1.0f);
       out.intensity = m_doc.number(l, "intensity", path, 1.0f, 0.0f);
       // Point and spot intensities are candela: illuminance falls off as 1/d^2.
-      out.attenuation = out.type == shading::LIGHT_DIRECTIONAL ? glm::vec3(1.0f, 0.0f, 0.0f) : glm::vec3(0.0f, 0.0f, 1.0f);
+      out.attenuation =
+          out.type == shading::LIGHT_DIRECTIONAL ? glm::vec3(1.0f, 0.0f, 0.0f) : glm::vec3(0.0f, 0.0f, 1.0f);
       if (m_doc.find(l, "range")) {
         m_doc.number(l, "range", path, 0.0f, 0.0f);
-        addWarning(m_model, m_file + ": " + member(path, "range") + " is ignored (the falloff stays 1/d^2 without a cut-off)");
+        addWarning(m_model,
+                   m_file + ": " + member(path, "range") + " is ignored (the falloff stays 1/d^2 without a cut-off)");
       }
       if (out.type == shading::LIGHT_SPOT) {
         const json* spot = m_doc.findObject(l, "spot", path);
         const std::string sp = member(path, "spot");
         const float kMaxCone = glm::radians(89.9f);
         float inner = spot ? m_doc.number(*spot, "innerConeAngle", sp, 0.0f, 0.0f, kPi / 2.0f) : 0.0f;
-        float outer = spot ? m_doc.number(*spot, "outerConeAngle", sp, kPi / 4.0f, 0.0f, kPi / 2.0f)
-                                 : kPi / 4.0f;
+        float outer = spot ? m_doc.number(*spot, "outerConeAngle", sp, kPi / 4.0f, 0.0f, kPi / 2.0f) : kPi / 4.0f;
         if (inner >= outer) m_doc.fail(sp, "innerConeAngle must be less than outerConeAngle");
         // scene::Light cones are below 90 degrees (a hemisphere has no cone direction).
         if (outer > kMaxCone) {
@@ -210,14 +215,14 @@ class GltfParser {
     const std::size_t count = flat.size() / std::size_t(N);
     if (expectedCount != 0 && count != expectedCount)
       m_doc.fail(ap, "accessors[" + std::to_string(a) + "] has " + std::to_string(count) + " elements; POSITION has " +
-                   std::to_string(expectedCount));
+                         std::to_string(expectedCount));
     std::vector<glm::vec<N, float>> out(count);
     for (std::size_t i = 0; i < count; ++i)
       for (int c = 0; c < N; ++c) {
         const float v = flat[i * std::size_t(N) + std::size_t(c)];
         if (!std::isfinite(v))
           m_doc.fail(ap, "element " + std::to_string(i) + " of accessors[" + std::to_string(a) + "] is not finite (" +
-                       std::to_string(v) + ")");
+                             std::to_string(v) + ")");
         out[i][c] = v;
       }
     return out;
@@ -226,7 +231,8 @@ class GltfParser {
   std::optional<ImportedMesh> primitive(const json& prim, const std::string& path) {
     const int mode = int(m_doc.integer(prim, "mode", path, 0, 6).value_or(4));
     if (mode < 4) {
-      addWarning(m_model, m_file + ": " + path + ": points and lines (mode " + std::to_string(mode) + ") are not drawn; skipped");
+      addWarning(m_model, m_file + ": " + path + ": points and lines (mode " + std::to_string(mode) +
+                              ") are not drawn; skipped");
       return std::nullopt;
     }
     const json* attrs = m_doc.findObject(prim, "attributes", path);
@@ -237,7 +243,8 @@ class GltfParser {
     for (auto it = attrs->begin(); it != attrs->end(); ++it) {
       const std::string& k = it.key();
       if (k.rfind("COLOR_", 0) == 0) addWarning(m_model, m_file + ": vertex colours (COLOR_n) are ignored");
-      if (k.rfind("JOINTS_", 0) == 0 || k.rfind("WEIGHTS_", 0) == 0) addWarning(m_model, m_file + ": skinning attributes are ignored");
+      if (k.rfind("JOINTS_", 0) == 0 || k.rfind("WEIGHTS_", 0) == 0)
+        addWarning(m_model, m_file + ": skinning attributes are ignored");
     }
     // Float or KHR_mesh_quantization's integer types; the core spec's normalized types for UVs.
     const auto anyType = {5120, 5121, 5122, 5123, 5126};
@@ -253,7 +260,8 @@ class GltfParser {
     for (glm::vec3& v : mesh.normals) {
       const float len = glm::length(v);
       if (!(len > 0.0f) || !std::isfinite(len)) {
-        addWarning(m_model, m_file + ": " + member(ap, "NORMAL") + " has zero-length normals; flat normals are used instead");
+        addWarning(m_model,
+                   m_file + ": " + member(ap, "NORMAL") + " has zero-length normals; flat normals are used instead");
         mesh.normals.clear();
         break;
       }
@@ -262,7 +270,8 @@ class GltfParser {
     for (glm::vec4& t : tangents) {
       const float len = glm::length(glm::vec3(t));
       if (!(len > 0.0f) || !std::isfinite(len)) {
-        addWarning(m_model, m_file + ": " + member(ap, "TANGENT") + " has zero-length tangents; tangents are generated");
+        addWarning(m_model,
+                   m_file + ": " + member(ap, "TANGENT") + " has zero-length tangents; tangents are generated");
         tangents.clear();
         break;
       }
@@ -280,7 +289,7 @@ class GltfParser {
       for (std::size_t i = 0; i < idx.size(); ++i)
         if (idx[i] >= n)
           m_doc.fail(member(path, "indices"), "index " + std::to_string(idx[i]) + " at element " + std::to_string(i) +
-                                            " is out of range (POSITION has " + std::to_string(n) + " vertices)");
+                                                  " is out of range (POSITION has " + std::to_string(n) + " vertices)");
     } else {
       m_budget.chargeBytes(n * sizeof(std::uint32_t), path);
       idx.resize(n);
@@ -290,7 +299,7 @@ class GltfParser {
     if (mode == 4) {
       if (idx.size() % 3 != 0)
         m_doc.fail(indices >= 0 ? member(path, "indices") : member(ap, "POSITION"),
-             std::to_string(idx.size()) + " vertices do not make whole triangles (not a multiple of 3)");
+                   std::to_string(idx.size()) + " vertices do not make whole triangles (not a multiple of 3)");
       mesh.indices = std::move(idx);
     } else if (idx.size() >= 3) {
       const std::size_t tris = idx.size() - 2;
@@ -322,9 +331,10 @@ class GltfParser {
       const std::string mp = member(path, "matrix");
       if (!m.is_array() || m.size() != 16) m_doc.fail(mp, "expected an array of 16 numbers, got " + kindOf(m));
       glm::mat4 out;
-      for (int i = 0; i < 16; ++i) glm::value_ptr(out)[i] = m_doc.numberValue(m[std::size_t(i)], element(mp, std::size_t(i)),
-                                                                       -std::numeric_limits<float>::max(),
-                                                                       std::numeric_limits<float>::max());
+      for (int i = 0; i < 16; ++i)
+        glm::value_ptr(out)[i] =
+            m_doc.numberValue(m[std::size_t(i)], element(mp, std::size_t(i)), -std::numeric_limits<float>::max(),
+                              std::numeric_limits<float>::max());
       return out;  // column-major, as glTF stores it
     }
     const glm::vec3 t = m_doc.numbers<3>(node, "translation", path, glm::vec3(0.0f));
@@ -350,7 +360,8 @@ class GltfParser {
         if (parent[i] < 0) roots.push_back(int(i));
       return roots;
     }
-    const int s = m_doc.find(m_doc.root(), "scene") ? m_doc.indexValue(*m_doc.find(m_doc.root(), "scene"), "scene", "scenes") : 0;
+    const int s =
+        m_doc.find(m_doc.root(), "scene") ? m_doc.indexValue(*m_doc.find(m_doc.root(), "scene"), "scene", "scenes") : 0;
     const std::string sp = element("scenes", std::size_t(s));
     const json& scene = m_doc.objectAt(scenes, std::size_t(s), "scenes");
     if (const json* nodes = m_doc.findArray(scene, "nodes", sp))
@@ -358,7 +369,8 @@ class GltfParser {
         const int n = m_doc.indexValue((*nodes)[i], element(member(sp, "nodes"), i), "nodes");
         if (parent[std::size_t(n)] >= 0)
           m_doc.fail(element(member(sp, "nodes"), i), "node " + std::to_string(n) + " is a child of node " +
-                                                    std::to_string(parent[std::size_t(n)]) + "; scenes list root nodes only");
+                                                          std::to_string(parent[std::size_t(n)]) +
+                                                          "; scenes list root nodes only");
         roots.push_back(n);
       }
     return roots;
@@ -378,7 +390,8 @@ class GltfParser {
           const int c = m_doc.indexValue((*children)[k], cp, "nodes");
           if (std::size_t(c) == i) m_doc.fail(cp, "a node cannot be its own child");
           if (parent[std::size_t(c)] >= 0)
-            m_doc.fail(cp, "node " + std::to_string(c) + " already has parent node " + std::to_string(parent[std::size_t(c)]));
+            m_doc.fail(
+                cp, "node " + std::to_string(c) + " already has parent node " + std::to_string(parent[std::size_t(c)]));
           parent[std::size_t(c)] = int(i);
         }
     }
@@ -419,8 +432,10 @@ class GltfParser {
           const std::string lpath = member(member(path, "extensions"), "KHR_lights_punctual");
           const json* li = m_doc.find(*lp, "light");
           if (!li) m_doc.fail(lpath, "'light' is required");
-          if (!li->is_number_integer() || li->get<std::int64_t>() < 0 || std::uint64_t(li->get<std::int64_t>()) >= m_lights.size())
-            m_doc.fail(member(lpath, "light"), li->dump() + " is out of range (" + std::to_string(m_lights.size()) + " lights)");
+          if (!li->is_number_integer() || li->get<std::int64_t>() < 0 ||
+              std::uint64_t(li->get<std::int64_t>()) >= m_lights.size())
+            m_doc.fail(member(lpath, "light"),
+                       li->dump() + " is out of range (" + std::to_string(m_lights.size()) + " lights)");
           scene::Light light = m_lights[std::size_t(li->get<std::int64_t>())];
           light.position = glm::vec3(inst.world[3]);
           const glm::vec3 dir = glm::mat3(inst.world) * glm::vec3(0.0f, 0.0f, -1.0f);
@@ -436,13 +451,15 @@ class GltfParser {
     const bool mirrored = glm::determinant(glm::mat3(world)) < 0.0f;
     for (ImportedMesh& prim : prims) {
       m_budget.chargeTriangles(prim.mesh.triangleCount(), member(path, "mesh"));
-      if (!last) m_budget.chargeBytes(prim.mesh.byteSize() + prim.uvs1.size() * sizeof(glm::vec2), member(path, "mesh"));
+      if (!last)
+        m_budget.chargeBytes(prim.mesh.byteSize() + prim.uvs1.size() * sizeof(glm::vec2), member(path, "mesh"));
       ImportedMesh out = last ? std::move(prim) : prim;
       out.worldFromObject = world;
       if (mirrored) {
         // Front faces become clockwise in world space; reversing each triangle restores
         // counter-clockwise, and w keeps the bitangent cross(n, t) * w pointing along +v.
-        for (std::size_t i = 0; i + 2 < out.mesh.indices.size(); i += 3) std::swap(out.mesh.indices[i + 1], out.mesh.indices[i + 2]);
+        for (std::size_t i = 0; i + 2 < out.mesh.indices.size(); i += 3)
+          std::swap(out.mesh.indices[i + 1], out.mesh.indices[i + 2]);
         for (glm::vec4& t : out.mesh.tangents) t.w = -t.w;
       }
       m_model.meshes.push_back(std::move(out));

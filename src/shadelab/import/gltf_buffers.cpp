@@ -13,7 +13,7 @@ namespace fs = std::filesystem;
 
 namespace {
 
-constexpr std::uint32_t kGlbMagic = 0x46546C67;  // "glTF"
+constexpr std::uint32_t kGlbMagic = 0x46546C67;   // "glTF"
 constexpr std::uint32_t kChunkJson = 0x4E4F534A;  // "JSON"
 constexpr std::uint32_t kChunkBin = 0x004E4942;   // "BIN\0"
 
@@ -23,8 +23,10 @@ std::uint32_t readU32(const unsigned char* p) {
 
 std::uint64_t componentSize(int type) {
   switch (type) {
-    case 5120: case 5121: return 1;
-    case 5122: case 5123: return 2;
+    case 5120:
+    case 5121: return 1;
+    case 5122:
+    case 5123: return 2;
     default: return 4;  // 5125, 5126
   }
 }
@@ -35,12 +37,36 @@ std::uint64_t componentSize(int type) {
 template <class T>
 T component(const unsigned char* p, int type, bool normalized) {
   switch (type) {
-    case 5120: { std::int8_t v; std::memcpy(&v, p, 1); return normalized ? T(std::max(float(v) / 127.0f, -1.0f)) : T(v); }
-    case 5121: { std::uint8_t v; std::memcpy(&v, p, 1); return normalized ? T(float(v) / 255.0f) : T(v); }
-    case 5122: { std::int16_t v; std::memcpy(&v, p, 2); return normalized ? T(std::max(float(v) / 32767.0f, -1.0f)) : T(v); }
-    case 5123: { std::uint16_t v; std::memcpy(&v, p, 2); return normalized ? T(float(v) / 65535.0f) : T(v); }
-    case 5125: { std::uint32_t v; std::memcpy(&v, p, 4); return T(v); }
-    default: { float v; std::memcpy(&v, p, 4); return T(v); }
+    case 5120: {
+      std::int8_t v;
+      std::memcpy(&v, p, 1);
+      return normalized ? T(std::max(float(v) / 127.0f, -1.0f)) : T(v);
+    }
+    case 5121: {
+      std::uint8_t v;
+      std::memcpy(&v, p, 1);
+      return normalized ? T(float(v) / 255.0f) : T(v);
+    }
+    case 5122: {
+      std::int16_t v;
+      std::memcpy(&v, p, 2);
+      return normalized ? T(std::max(float(v) / 32767.0f, -1.0f)) : T(v);
+    }
+    case 5123: {
+      std::uint16_t v;
+      std::memcpy(&v, p, 2);
+      return normalized ? T(float(v) / 65535.0f) : T(v);
+    }
+    case 5125: {
+      std::uint32_t v;
+      std::memcpy(&v, p, 4);
+      return T(v);
+    }
+    default: {
+      float v;
+      std::memcpy(&v, p, 4);
+      return T(v);
+    }
   }
 }
 
@@ -53,10 +79,12 @@ GlbChunks readGlb(std::span<const unsigned char> data, const std::string& file) 
   const std::size_t size = data.size();
   if (size < 12) throw Error(file + ": truncated .glb: " + std::to_string(size) + " bytes, the header alone is 12");
   const std::uint32_t version = readU32(p + 4);
-  if (version != 2) throw Error(file + ": .glb container version " + std::to_string(version) + "; only version 2 is supported");
+  if (version != 2)
+    throw Error(file + ": .glb container version " + std::to_string(version) + "; only version 2 is supported");
   const std::uint64_t length = readU32(p + 8);
   if (length > size)
-    throw Error(file + ": truncated .glb: the header says " + std::to_string(length) + " bytes, the file has " + std::to_string(size));
+    throw Error(file + ": truncated .glb: the header says " + std::to_string(length) + " bytes, the file has " +
+                std::to_string(size));
   GlbChunks out;
   bool haveJson = false;
   std::uint64_t offset = 12;
@@ -65,8 +93,8 @@ GlbChunks readGlb(std::span<const unsigned char> data, const std::string& file) 
     const std::uint64_t chunkLength = readU32(p + offset);
     const std::uint32_t chunkType = readU32(p + offset + 4);
     if (chunkLength > length - offset - 8)
-      throw Error(file + ": truncated .glb: chunk " + std::to_string(chunk) + " claims " +
-                  std::to_string(chunkLength) + " bytes, " + std::to_string(length - offset - 8) + " remain");
+      throw Error(file + ": truncated .glb: chunk " + std::to_string(chunk) + " claims " + std::to_string(chunkLength) +
+                  " bytes, " + std::to_string(length - offset - 8) + " remain");
     const unsigned char* body = p + offset + 8;
     if (chunk == 0) {
       if (chunkType != kChunkJson) throw Error(file + ": .glb: the first chunk must be JSON");
@@ -110,7 +138,8 @@ void Buffers::readBuffers(const GlbChunks& glb) {
         const std::string ctx = file + ": " + member(path, "uri");
         const fs::path found = resolveInside(m_root, percentDecode(u, ctx), ctx);
         std::error_code ec;
-        if (!fs::is_regular_file(found, ec)) m_doc.fail(member(path, "uri"), "'" + u + "' not found in the model's folder");
+        if (!fs::is_regular_file(found, ec))
+          m_doc.fail(member(path, "uri"), "'" + u + "' not found in the model's folder");
         const std::uintmax_t size = fs::file_size(found, ec);
         if (!ec) m_budget.chargeBytes(size, member(path, "uri") + " '" + u + "'");
         const std::string data = readFileLimited(found, m_budget.limits().maxBytes);
@@ -121,7 +150,7 @@ void Buffers::readBuffers(const GlbChunks& glb) {
     } else {
       if (i != 0 || !glb.haveBin)
         m_doc.fail(path, "has no uri" + std::string(glb.haveBin ? "; only buffers[0] may refer to the .glb BIN chunk"
-                                                               : " and the file has no .glb BIN chunk"));
+                                                                : " and the file has no .glb BIN chunk"));
       out.data = glb.bin.data();
       out.size = glb.bin.size();
     }
@@ -143,7 +172,8 @@ void Buffers::readBufferViews() {
     out.offset = std::uint64_t(m_doc.integer(v, "byteOffset", path).value_or(0));
     out.length = std::uint64_t(m_doc.requiredInteger(v, "byteLength", path, 1));
     if (const auto stride = m_doc.integer(v, "byteStride", path, 4, 252)) {
-      if (*stride % 4 != 0) m_doc.fail(member(path, "byteStride"), "is " + std::to_string(*stride) + "; expected a multiple of 4");
+      if (*stride % 4 != 0)
+        m_doc.fail(member(path, "byteStride"), "is " + std::to_string(*stride) + "; expected a multiple of 4");
       out.stride = std::uint64_t(*stride);
     }
     const std::uint64_t bufferLength = m_buffers[out.buffer].length;
@@ -170,12 +200,12 @@ Buffers::Accessor Buffers::accessorHeader(int idx) const {
   if (out.componentType == 5124)
     m_doc.fail(member(path, "componentType"), "5124 (INT) is not a valid glTF component type");
   const std::string type = m_doc.string(a, "type", path);
-  static const std::pair<const char*, int> kTypes[] = {{"SCALAR", 1}, {"VEC2", 2},  {"VEC3", 3},
-                                                       {"VEC4", 4},   {"MAT2", 4},  {"MAT3", 9},
-                                                       {"MAT4", 16}};
+  static const std::pair<const char*, int> kTypes[] = {{"SCALAR", 1}, {"VEC2", 2}, {"VEC3", 3}, {"VEC4", 4},
+                                                       {"MAT2", 4},   {"MAT3", 9}, {"MAT4", 16}};
   for (const auto& [name, n] : kTypes)
     if (type == name) out.components = n;
-  if (out.components == 0) m_doc.fail(member(path, "type"), "'" + type + "' is not SCALAR, VEC2, VEC3, VEC4, MAT2, MAT3 or MAT4");
+  if (out.components == 0)
+    m_doc.fail(member(path, "type"), "'" + type + "' is not SCALAR, VEC2, VEC3, VEC4, MAT2, MAT3 or MAT4");
   out.normalized = m_doc.boolean(a, "normalized", path, false);
   if (out.normalized && (out.componentType == 5126 || out.componentType == 5125))
     m_doc.fail(member(path, "normalized"), "is true, but only 8- and 16-bit integer accessors may be normalized");
@@ -240,21 +270,23 @@ template <class T>
 void Buffers::readSparse(const json& s, const std::string& path, const Accessor& h, std::vector<T>& out) const {
   const std::uint64_t count = std::uint64_t(m_doc.requiredInteger(s, "count", path, 1));
   if (count > h.count)
-    m_doc.fail(member(path, "count"), "is " + std::to_string(count) + ", more than the accessor's " + std::to_string(h.count));
+    m_doc.fail(member(path, "count"),
+               "is " + std::to_string(count) + ", more than the accessor's " + std::to_string(h.count));
   const json* indices = m_doc.findObject(s, "indices", path);
   const json* values = m_doc.findObject(s, "values", path);
   if (!indices || !values) m_doc.fail(path, "needs 'indices' and 'values'");
   const std::string ip = member(path, "indices"), vp = member(path, "values");
   const int itype = int(m_doc.requiredInteger(*indices, "componentType", ip, 5121, 5125));
-  if (itype != 5121 && itype != 5123 && itype != 5125) m_doc.fail(member(ip, "componentType"), "must be 5121, 5123 or 5125");
+  if (itype != 5121 && itype != 5123 && itype != 5125)
+    m_doc.fail(member(ip, "componentType"), "must be 5121, 5123 or 5125");
   std::uint64_t istride = 0, vstride = 0;
   const std::uint64_t esize = componentSize(h.componentType) * std::uint64_t(h.components);
   const unsigned char* ib = viewData(m_doc.index(*indices, "bufferView", ip, "bufferViews", true),
                                      std::uint64_t(m_doc.integer(*indices, "byteOffset", ip).value_or(0)), count,
                                      componentSize(itype), istride, ip);
-  const unsigned char* vb = viewData(m_doc.index(*values, "bufferView", vp, "bufferViews", true),
-                                     std::uint64_t(m_doc.integer(*values, "byteOffset", vp).value_or(0)), count, esize,
-                                     vstride, vp);
+  const unsigned char* vb =
+      viewData(m_doc.index(*values, "bufferView", vp, "bufferViews", true),
+               std::uint64_t(m_doc.integer(*values, "byteOffset", vp).value_or(0)), count, esize, vstride, vp);
   // Sparse views are tightly packed whatever byteStride says (spec 3.6.2.3).
   istride = componentSize(itype);
   vstride = esize;
@@ -264,9 +296,8 @@ void Buffers::readSparse(const json& s, const std::string& path, const Accessor&
       m_doc.fail(ip, "index " + std::to_string(target) + " at element " + std::to_string(k) +
                          " is out of range (the accessor has " + std::to_string(h.count) + " elements)");
     for (int c = 0; c < h.components; ++c)
-      out[std::size_t(target) * std::size_t(h.components) + std::size_t(c)] =
-          component<T>(vb + k * vstride + std::uint64_t(c) * componentSize(h.componentType), h.componentType,
-                       h.normalized);
+      out[std::size_t(target) * std::size_t(h.components) + std::size_t(c)] = component<T>(
+          vb + k * vstride + std::uint64_t(c) * componentSize(h.componentType), h.componentType, h.normalized);
   }
 }
 

@@ -46,8 +46,7 @@ class Buffers {
   // (which must match its type), sparse substitution applied; `componentTypes` lists the
   // component types allowed for this use, `use` names it in messages.
   template <class T>
-  std::vector<T> read(int accessor, int components, std::initializer_list<int> componentTypes,
-                      const std::string& use);
+  std::vector<T> read(int accessor, int components, std::initializer_list<int> componentTypes, const std::string& use);
 
  private:
   struct Buffer {

@@ -52,24 +52,22 @@ class Document {
   const json* findArray(const json& obj, const char* key, const std::string& path) const;
 
   std::int64_t integerValue(const json& j, const std::string& path, std::int64_t min, std::int64_t max) const;
-  std::optional<std::int64_t> integer(const json& obj, const char* key, const std::string& path,
-                                      std::int64_t min = 0, std::int64_t max = kMaxJsonInteger) const;
+  std::optional<std::int64_t> integer(const json& obj, const char* key, const std::string& path, std::int64_t min = 0,
+                                      std::int64_t max = kMaxJsonInteger) const;
   std::int64_t requiredInteger(const json& obj, const char* key, const std::string& path, std::int64_t min = 0,
                                std::int64_t max = kMaxJsonInteger) const;
 
   // A finite number in [min, max] (which must fit a float).
   float numberValue(const json& j, const std::string& path, float min, float max) const;
   float number(const json& obj, const char* key, const std::string& path, float fallback,
-               float min = -std::numeric_limits<float>::max(),
-               float max = std::numeric_limits<float>::max()) const;
+               float min = -std::numeric_limits<float>::max(), float max = std::numeric_limits<float>::max()) const;
   // An array of exactly N numbers, each in [min, max].
   template <int N>
   glm::vec<N, float> numbers(const json& obj, const char* key, const std::string& path, glm::vec<N, float> fallback,
                              float min = -std::numeric_limits<float>::max(),
                              float max = std::numeric_limits<float>::max()) const;
 
-  std::string string(const json& obj, const char* key, const std::string& path,
-                     const std::string& fallback = {}) const;
+  std::string string(const json& obj, const char* key, const std::string& path, const std::string& fallback = {}) const;
   bool boolean(const json& obj, const char* key, const std::string& path, bool fallback) const;
 
   // An index into the top-level array `arrayName`; -1 when absent and not required.

@@ -76,7 +76,8 @@ std::optional<TextureRef> MaterialReader::textureInfo(const json& m, const char*
   const json& tex = m_doc.objectAt(m_doc.array("textures"), std::size_t(t), "textures");
   const int source = m_doc.index(tex, "source", tpath, "images", false);
   if (source < 0) {
-    addWarning(m_model, file + ": " + tpath + " has no core 'source' image (KHR_texture_basisu or similar); " + path + " is dropped");
+    addWarning(m_model, file + ": " + tpath + " has no core 'source' image (KHR_texture_basisu or similar); " + path +
+                            " is dropped");
     return std::nullopt;
   }
   if (m_imageMap[std::size_t(source)] < 0) return std::nullopt;  // warned in readImages()
@@ -198,8 +199,8 @@ ImportedMaterial MaterialReader::material(const json& m, const std::string& path
   // and the equivalent Blinn-Phong exponent.
   mat.diffuse = mat.baseColor * (1.0f - metallic);
   mat.ambient = mat.baseColor;
-  mat.specular = glm::mix(glm::min(0.04f * mat.specularColor, glm::vec3(1.0f)) * mat.specularWeight, mat.baseColor,
-                          metallic);
+  mat.specular =
+      glm::mix(glm::min(0.04f * mat.specularColor, glm::vec3(1.0f)) * mat.specularWeight, mat.baseColor, metallic);
   mat.shininess = shininessFromRoughness(roughness);
   if (pending.unlit) mat.model = shading::MODEL_UNLIT;  // the base colour (and its texture) as is
   m_budget.chargeBytes(sizeof(ImportedMaterial), path);
@@ -216,12 +217,14 @@ std::string pendingWarning(const std::string& file, const std::string& name) {
 
 // The material extensions of PendingMaterialExtensions, with their specifications' ranges
 // and defaults (KHR_materials_ior: "a value of 0 is allowed" besides [1, inf)).
-void MaterialReader::readPending(ImportedMaterial& out, const std::string& name, const json& e, const std::string& path) {
+void MaterialReader::readPending(ImportedMaterial& out, const std::string& name, const json& e,
+                                 const std::string& path) {
   PendingMaterialExtensions& p = out.pending;
   if (!e.is_object()) m_doc.fail(path, "expected an object, got " + kindOf(e));
   if (name == "KHR_materials_ior") {
     const float ior = m_doc.number(e, "ior", path, 1.5f, 0.0f);
-    if (ior != 0.0f && ior < 1.0f) m_doc.fail(member(path, "ior"), "is " + json(ior).dump() + "; expected 0 or at least 1");
+    if (ior != 0.0f && ior < 1.0f)
+      m_doc.fail(member(path, "ior"), "is " + json(ior).dump() + "; expected 0 or at least 1");
     p.ior = ior;
   } else if (name == "KHR_materials_specular") {
     PendingMaterialExtensions::Specular s;

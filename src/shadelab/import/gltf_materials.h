@@ -27,7 +27,11 @@ class MaterialReader {
   // of the parser, so that each is named once).
   MaterialReader(const Document& doc, const Buffers& buffers, Budget& budget, std::filesystem::path root,
                  ImportedModel& model, std::set<std::string>& ignoredExtensions)
-      : m_doc(doc), m_buffers(buffers), m_budget(budget), m_root(std::move(root)), m_model(model),
+      : m_doc(doc),
+        m_buffers(buffers),
+        m_budget(budget),
+        m_root(std::move(root)),
+        m_model(model),
         m_ignoredExtensions(ignoredExtensions) {}
 
   // `images` into model.images; a missing external image is a warning and is left out (the

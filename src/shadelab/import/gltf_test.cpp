@@ -202,8 +202,12 @@ Builder hierarchyModel() {
                              "KHR_materials_emissive_strength"};
   b.doc["extensions"] = {
       {"KHR_lights_punctual",
-       {{"lights", json::array({{{"type", "spot"}, {"color", {1, 0.5, 0.25}}, {"intensity", 40},
-                                 {"spot", {{"innerConeAngle", std::numbers::pi / 8}, {"outerConeAngle", std::numbers::pi / 4}}}}})}}}};
+       {{"lights",
+         json::array(
+             {{{"type", "spot"},
+               {"color", {1, 0.5, 0.25}},
+               {"intensity", 40},
+               {"spot", {{"innerConeAngle", std::numbers::pi / 8}, {"outerConeAngle", std::numbers::pi / 4}}}}})}}}};
   b.doc["images"] = json::array({{{"uri", "tex/base%20color.png"}}, {{"uri", "missing.png"}}});
   b.doc["samplers"] = json::array({{{"wrapS", 33071}, {"wrapT", 33648}, {"minFilter", 9729}}});
   b.doc["textures"] = json::array({{{"source", 0}, {"sampler", 0}}, {{"source", 1}}});
@@ -213,7 +217,8 @@ Builder hierarchyModel() {
               {"baseColorTexture",
                {{"index", 0},
                 {"extensions",
-                 {{"KHR_texture_transform", {{"offset", {0.5, 0}}, {"rotation", 0.25}, {"scale", {2, 2}}, {"texCoord", 1}}}}}}}};
+                 {{"KHR_texture_transform",
+                   {{"offset", {0.5, 0}}, {"rotation", 0.25}, {"scale", {2, 2}}, {"texCoord", 1}}}}}}}};
   json gold = {{"name", "gold"},
                {"pbrMetallicRoughness", pbr},
                {"normalTexture", {{"index", 0}, {"scale", 0.5}}},
@@ -221,7 +226,8 @@ Builder hierarchyModel() {
                {"emissiveFactor", {0.5, 0.25, 0}},
                {"alphaMode", "BLEND"},
                {"doubleSided", true}};
-  gold["extensions"]["KHR_materials_anisotropy"] = {{"anisotropyStrength", 0.6}, {"anisotropyRotation", std::numbers::pi / 2}};
+  gold["extensions"]["KHR_materials_anisotropy"] = {{"anisotropyStrength", 0.6},
+                                                    {"anisotropyRotation", std::numbers::pi / 2}};
   gold["extensions"]["KHR_materials_emissive_strength"] = {{"emissiveStrength", 4}};
   json plain = {{"name", "plain"}};
   b.doc["materials"] = json::array({gold, plain});
@@ -264,10 +270,10 @@ TEST(GltfImport, HierarchyTransformsAccessorTypesAndMaterialsAreExact) {
     EXPECT_TRUE(q.hadNormals);
     EXPECT_FALSE(q.hadTangents);
     for (const glm::vec3& n : q.mesh.normals) EXPECT_EQ(n, glm::vec3(0, 0, 1));  // 127/127
-    EXPECT_EQ(q.mesh.uvs[1], glm::vec2(1, 0));   // 65535 / 65535
+    EXPECT_EQ(q.mesh.uvs[1], glm::vec2(1, 0));                                   // 65535 / 65535
     ASSERT_EQ(q.uvs1.size(), 4u);
-    EXPECT_EQ(q.uvs1[0], glm::vec2(0, 1));       // 255 / 255
-    ASSERT_EQ(q.mesh.tangents.size(), 4u);        // generated from the UVs: along +u = +x
+    EXPECT_EQ(q.uvs1[0], glm::vec2(0, 1));  // 255 / 255
+    ASSERT_EQ(q.mesh.tangents.size(), 4u);  // generated from the UVs: along +u = +x
     for (const glm::vec4& t : q.mesh.tangents) EXPECT_LT(glm::length(glm::vec3(t) - glm::vec3(1, 0, 0)), 1e-5f);
   }
   EXPECT_EQ(m.meshes[0].material, 0);
@@ -322,7 +328,8 @@ TEST(GltfImport, HierarchyTransformsAccessorTypesAndMaterialsAreExact) {
   EXPECT_EQ(gold.normalTexture->scale, 0.5f);
   // The occlusion image is missing: no texture, a warning naming it.
   EXPECT_FALSE(gold.occlusionTexture.has_value());
-  const std::string w = (dir / "m.gltf").string() + ": images[1].uri: 'missing.png' not found; materials using it render with their flat colour";
+  const std::string w = (dir / "m.gltf").string() +
+                        ": images[1].uri: 'missing.png' not found; materials using it render with their flat colour";
   EXPECT_NE(std::find(m.warnings.begin(), m.warnings.end(), w), m.warnings.end());
   EXPECT_EQ(m.materials[1].material.baseColor, glm::vec3(1.0f));  // the defaults
   EXPECT_EQ(m.materials[1].material.roughness, 1.0f);
@@ -538,7 +545,9 @@ TEST(GltfImport, MirroringNodesReverseTheWindingSoFrontStaysCounterClockwise) {
   const ImportedModel m = loadModel(b.writeGltf(dir), {});
   const ImportedMesh& mesh = m.meshes[0];
   // World-space winding normal agrees with the world-space shading normal.
-  auto world = [&](std::uint32_t i) { return glm::vec3(mesh.worldFromObject * glm::vec4(mesh.mesh.positions[i], 1.0f)); };
+  auto world = [&](std::uint32_t i) {
+    return glm::vec3(mesh.worldFromObject * glm::vec4(mesh.mesh.positions[i], 1.0f));
+  };
   const auto& idx = mesh.mesh.indices;
   const glm::vec3 winding = glm::cross(world(idx[1]) - world(idx[0]), world(idx[2]) - world(idx[0]));
   const glm::vec3 n = glm::transpose(glm::inverse(glm::mat3(mesh.worldFromObject))) * mesh.mesh.normals[idx[0]];
@@ -585,15 +594,19 @@ INSTANTIATE_TEST_SUITE_P(
     ::testing::Values(
         BadGltf{"IndexOutOfRange",
                 [](Builder& b) {
-                  b.doc["meshes"][0]["primitives"][0]["indices"] = b.data(std::vector<std::uint16_t>{0, 1, 7}, 5123, "SCALAR", 1);
+                  b.doc["meshes"][0]["primitives"][0]["indices"] =
+                      b.data(std::vector<std::uint16_t>{0, 1, 7}, 5123, "SCALAR", 1);
                 },
                 "meshes[0].primitives[0].indices: index 7 at element 2 is out of range (POSITION has 3 vertices)"},
         BadGltf{"AccessorPastTheEndOfItsView", [](Builder& b) { b.doc["accessors"][0]["count"] = 4; },
-                "accessors[0]: 4 elements of 12 bytes (stride 12) from byteOffset 0 need 48 bytes, but bufferViews[0] has 36"},
+                "accessors[0]: 4 elements of 12 bytes (stride 12) from byteOffset 0 need 48 bytes, but bufferViews[0] "
+                "has 36"},
         BadGltf{"AccessorOffsetPastTheView", [](Builder& b) { b.doc["accessors"][0]["byteOffset"] = 4; },
-                "accessors[0]: 3 elements of 12 bytes (stride 12) from byteOffset 4 need 40 bytes, but bufferViews[0] has 36"},
+                "accessors[0]: 3 elements of 12 bytes (stride 12) from byteOffset 4 need 40 bytes, but bufferViews[0] "
+                "has 36"},
         BadGltf{"CountThatOverflows", [](Builder& b) { b.doc["accessors"][0]["count"] = 9007199254740992LL; },
-                "accessors[0]: 9007199254740992 elements of 12 bytes (stride 12) from byteOffset 0 need 108086391056891904 bytes, "
+                "accessors[0]: 9007199254740992 elements of 12 bytes (stride 12) from byteOffset 0 need "
+                "108086391056891904 bytes, "
                 "but bufferViews[0] has 36"},
         BadGltf{"CountPast2To53", [](Builder& b) { b.doc["accessors"][0]["count"] = 18446744073709551615ULL; },
                 "accessors[0].count: is 18446744073709551615; expected at most 9007199254740992"},
@@ -620,10 +633,14 @@ INSTANTIATE_TEST_SUITE_P(
         BadGltf{"EmptyPrimitives", [](Builder& b) { b.doc["meshes"][0]["primitives"] = json::array(); },
                 "meshes[0].primitives: is required and must not be empty"},
         BadGltf{"NoMeshAtAll", [](Builder& b) { b.doc["nodes"][0].erase("mesh"); }, "the model has no triangles"},
-        BadGltf{"NoPosition", [](Builder& b) { b.doc["meshes"][0]["primitives"][0]["attributes"] = json::object({{"NORMAL", 0}}); },
+        BadGltf{"NoPosition",
+                [](Builder& b) {
+                  b.doc["meshes"][0]["primitives"][0]["attributes"] = json::object({{"NORMAL", 0}});
+                },
                 "meshes[0].primitives[0].attributes: POSITION is required"},
         BadGltf{"NotWholeTriangles", [](Builder& b) { b.doc["accessors"][0]["count"] = 2; },
-                "meshes[0].primitives[0].attributes.POSITION: 2 vertices do not make whole triangles (not a multiple of 3)"},
+                "meshes[0].primitives[0].attributes.POSITION: 2 vertices do not make whole triangles (not a multiple "
+                "of 3)"},
         BadGltf{"UnsupportedRequiredExtension",
                 [](Builder& b) { b.doc["extensionsRequired"] = {"KHR_draco_mesh_compression"}; },
                 "extensionsRequired[0]: required extension 'KHR_draco_mesh_compression' is not supported (supported: "
@@ -632,9 +649,14 @@ INSTANTIATE_TEST_SUITE_P(
         BadGltf{"Version1", [](Builder& b) { b.doc["asset"]["version"] = "1.0"; },
                 "asset.version: is '1.0'; only glTF 2.x is supported"},
         BadGltf{"NodeCycle",
-                [](Builder& b) { b.doc["nodes"] = json::array({{{"children", {1}}}, {{"children", {0}}, {"mesh", 0}}}); },
+                [](Builder& b) {
+                  b.doc["nodes"] = json::array({{{"children", {1}}}, {{"children", {0}}, {"mesh", 0}}});
+                },
                 "scenes[0].nodes[0]: node 0 is a child of node 1; scenes list root nodes only"},
-        BadGltf{"SceneListsANodeTwice", [](Builder& b) { b.doc["scenes"][0]["nodes"] = {0, 0}; },
+        BadGltf{"SceneListsANodeTwice",
+                [](Builder& b) {
+                  b.doc["scenes"][0]["nodes"] = {0, 0};
+                },
                 "nodes[0]: is reached twice (listed twice in the scene, or part of a cycle)"},
         BadGltf{"NodeWithTwoParents",
                 [](Builder& b) {
@@ -650,19 +672,41 @@ INSTANTIATE_TEST_SUITE_P(
         BadGltf{"BadMaterialIndex", [](Builder& b) { b.doc["meshes"][0]["primitives"][0]["material"] = 2; },
                 "meshes[0].primitives[0].material: 2 is out of range (materials has 0 entries)"},
         BadGltf{"ColorOutOfRange",
-                [](Builder& b) { b.doc["materials"] = json::array({{{"pbrMetallicRoughness", {{"baseColorFactor", {1, 2, 0, 1}}}}}}); },
+                [](Builder& b) {
+                  b.doc["materials"] = json::array({{{"pbrMetallicRoughness", {{"baseColorFactor", {1, 2, 0, 1}}}}}});
+                },
                 "materials[0].pbrMetallicRoughness.baseColorFactor[1]: is 2; expected a number in [0.0, 1.0]"},
-        BadGltf{"UriEscapes", [](Builder& b) { b.doc["images"] = json::array({{{"uri", "../../etc/passwd"}}}); },
+        BadGltf{"UriEscapes",
+                [](Builder& b) {
+                  b.doc["images"] = json::array({{{"uri", "../../etc/passwd"}}});
+                },
                 "images[0].uri: '../../etc/passwd' leaves the model's folder; refused"},
-        BadGltf{"UriEscapesPercentEncoded", [](Builder& b) { b.doc["images"] = json::array({{{"uri", "%2E%2E/secret.png"}}}); },
+        BadGltf{"UriEscapesPercentEncoded",
+                [](Builder& b) {
+                  b.doc["images"] = json::array({{{"uri", "%2E%2E/secret.png"}}});
+                },
                 "images[0].uri: '../secret.png' leaves the model's folder; refused"},
-        BadGltf{"AbsoluteUri", [](Builder& b) { b.doc["images"] = json::array({{{"uri", "/etc/passwd"}}}); },
+        BadGltf{"AbsoluteUri",
+                [](Builder& b) {
+                  b.doc["images"] = json::array({{{"uri", "/etc/passwd"}}});
+                },
                 "images[0].uri: '/etc/passwd' is an absolute path; only files inside the model's folder are read"},
-        BadGltf{"FileUrl", [](Builder& b) { b.doc["images"] = json::array({{{"uri", "file:///etc/passwd"}}}); },
-                "images[0].uri: 'file:///etc/passwd' is a URL or drive path; only relative files inside the model's folder are read"},
-        BadGltf{"HttpUrl", [](Builder& b) { b.doc["images"] = json::array({{{"uri", "http://example.com/a.png"}}}); },
-                "images[0].uri: 'http://example.com/a.png' is a URL or drive path; only relative files inside the model's folder are read"},
-        BadGltf{"BadDataUri", [](Builder& b) { b.doc["images"] = json::array({{{"uri", "data:image/png;base64,@@@@"}}}); },
+        BadGltf{"FileUrl",
+                [](Builder& b) {
+                  b.doc["images"] = json::array({{{"uri", "file:///etc/passwd"}}});
+                },
+                "images[0].uri: 'file:///etc/passwd' is a URL or drive path; only relative files inside the model's "
+                "folder are read"},
+        BadGltf{"HttpUrl",
+                [](Builder& b) {
+                  b.doc["images"] = json::array({{{"uri", "http://example.com/a.png"}}});
+                },
+                "images[0].uri: 'http://example.com/a.png' is a URL or drive path; only relative files inside the "
+                "model's folder are read"},
+        BadGltf{"BadDataUri",
+                [](Builder& b) {
+                  b.doc["images"] = json::array({{{"uri", "data:image/png;base64,@@@@"}}});
+                },
                 "images[0].uri: invalid base64 character at offset 0 of the data: URI"}),
     [](const ::testing::TestParamInfo<BadGltf>& info) { return std::string(info.param.name); });
 
@@ -674,7 +718,8 @@ TEST(GltfImport, BuffersMustHoldTheirByteLength) {
   EXPECT_EQ(badInputMessage([&] { loadModel(file, {}); }),
             file.string() + ": buffers[0].byteLength: is 36 but the data holds only 20 bytes (truncated?)");
   fs::remove(dir / "m.bin");
-  EXPECT_EQ(badInputMessage([&] { loadModel(file, {}); }), file.string() + ": buffers[0].uri: 'm.bin' not found in the model's folder");
+  EXPECT_EQ(badInputMessage([&] { loadModel(file, {}); }),
+            file.string() + ": buffers[0].uri: 'm.bin' not found in the model's folder");
 }
 
 TEST(GltfImport, BufferSymlinkOutOfTheFolderIsRefused) {
@@ -698,11 +743,12 @@ TEST(GltfImport, TruncatedGlbIsAnError) {
   std::vector<unsigned char> bytes = b.glbBytes();
   const fs::path file = dir / "t.glb";
   writeBytes(file, bytes.data(), bytes.size() - 8);
-  EXPECT_EQ(badInputMessage([&] { loadModel(file, {}); }),
-            file.string() + ": truncated .glb: the header says " + std::to_string(bytes.size()) + " bytes, the file has " +
-                std::to_string(bytes.size() - 8));
+  EXPECT_EQ(badInputMessage([&] { loadModel(file, {}); }), file.string() + ": truncated .glb: the header says " +
+                                                               std::to_string(bytes.size()) + " bytes, the file has " +
+                                                               std::to_string(bytes.size() - 8));
   writeBytes(file, bytes.data(), 10);
-  EXPECT_EQ(badInputMessage([&] { loadModel(file, {}); }), file.string() + ": truncated .glb: 10 bytes, the header alone is 12");
+  EXPECT_EQ(badInputMessage([&] { loadModel(file, {}); }),
+            file.string() + ": truncated .glb: 10 bytes, the header alone is 12");
   // A chunk length past the end, with a consistent header.
   bytes[12] = 0xff;
   bytes[13] = 0xff;
@@ -713,7 +759,8 @@ TEST(GltfImport, TruncatedGlbIsAnError) {
 TEST(GltfImport, RootMustBeAnObject) {
   TempDir dir;
   test::writeTextFile(dir / "m.gltf", "[1, 2]");
-  EXPECT_EQ(badInputMessage([&] { loadModel(dir / "m.gltf", {}); }), (dir / "m.gltf").string() + ": (root): expected a JSON object, got an array");
+  EXPECT_EQ(badInputMessage([&] { loadModel(dir / "m.gltf", {}); }),
+            (dir / "m.gltf").string() + ": (root): expected a JSON object, got an array");
 }
 
 TEST(GltfImport, InvalidJsonNamesTheLine) {
@@ -747,7 +794,8 @@ TEST(GltfImport, UnknownExtensionsWarnAndLinesAreSkipped) {
   const ImportedModel m = loadModel(file, {});
   ASSERT_EQ(m.warnings.size(), 2u);
   EXPECT_EQ(m.warnings[0], file.string() + ": extension 'KHR_materials_transmission' is ignored");
-  EXPECT_EQ(m.warnings[1], file.string() + ": meshes[0].primitives[1]: points and lines (mode 1) are not drawn; skipped");
+  EXPECT_EQ(m.warnings[1],
+            file.string() + ": meshes[0].primitives[1]: points and lines (mode 1) are not drawn; skipped");
   EXPECT_EQ(m.meshes.size(), 1u);
 }
 

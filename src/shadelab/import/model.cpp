@@ -1,16 +1,16 @@
 #include <shadelab/import/model.h>
 
 #include <shadelab/core/error.h>
-#include <shadelab/geometry/normals.h>
 #include <shadelab/geometry/mikktspace.h>
+#include <shadelab/geometry/normals.h>
 #include <shadelab/geometry/tangents.h>
 #include <shadelab/import/budget.h>
 #include <shadelab/import/gltf.h>
 #include <shadelab/import/obj.h>
 #include <shadelab/import/off.h>
+#include <shadelab/import/paths.h>
 #include <shadelab/import/ply.h>
 #include <shadelab/import/stl.h>
-#include <shadelab/import/paths.h>
 
 #include <algorithm>
 #include <cctype>
@@ -108,10 +108,10 @@ std::uint64_t deindexedBytes(const ImportedMesh& m) {
 
 }  // namespace
 
-void completeMesh(ImportedMesh& m, const ImportOptions& options, bool flatWhenMissing,
-                  bool tangentsFromUvs1, Budget& budget) {
-  using scene::NormalMode;
+void completeMesh(ImportedMesh& m, const ImportOptions& options, bool flatWhenMissing, bool tangentsFromUvs1,
+                  Budget& budget) {
   using geometry::NormalWeighting;
+  using scene::NormalMode;
   const std::string where = "mesh '" + m.name + "'";
   const bool haveNormals = m.mesh.normals.size() == m.mesh.positions.size();
   NormalMode mode = options.normals;
@@ -134,7 +134,8 @@ void completeMesh(ImportedMesh& m, const ImportOptions& options, bool flatWhenMi
     // get different tangents (mirrored UVs through shared vertices) are split, charged first.
     const bool onUvs1 = tangentsFromUvs1 && m.uvs1.size() == m.mesh.positions.size();
     const std::vector<glm::vec4> corners = geometry::mikkTSpaceCornerTangents(m.mesh, onUvs1 ? m.uvs1 : m.mesh.uvs);
-    const std::size_t perVertex = sizeof(glm::vec3) * 2 + sizeof(glm::vec4) + (m.mesh.uvs.empty() ? 0 : sizeof(glm::vec2)) +
+    const std::size_t perVertex = sizeof(glm::vec3) * 2 + sizeof(glm::vec4) +
+                                  (m.mesh.uvs.empty() ? 0 : sizeof(glm::vec2)) +
                                   (m.uvs1.empty() ? 0 : sizeof(glm::vec2));
     const std::uint64_t split = std::uint64_t(geometry::extraVerticesFor(m.mesh, corners)) * perVertex;
     budget.chargeBytes(split, where + ": tangents");
@@ -152,8 +153,7 @@ void completeMesh(ImportedMesh& m, const ImportOptions& options, bool flatWhenMi
 void finishModel(ImportedModel& model, const std::string& fileName) {
   model.bounds = geometry::Bounds{};
   for (const ImportedMesh& m : model.meshes)
-    for (const glm::vec3& p : m.mesh.positions)
-      model.bounds.extend(glm::vec3(m.worldFromObject * glm::vec4(p, 1.0f)));
+    for (const glm::vec3& p : m.mesh.positions) model.bounds.extend(glm::vec3(m.worldFromObject * glm::vec4(p, 1.0f)));
   if (model.triangleCount() == 0) throw Error(fileName + ": the model has no triangles");
   const geometry::Bounds& b = model.bounds;
   for (int i = 0; i < 3; ++i)

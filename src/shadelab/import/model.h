@@ -74,7 +74,7 @@ struct ImageSource {
 };
 
 struct TextureRef {
-  int image = -1;  // index into ImportedModel::images
+  int image = -1;                            // index into ImportedModel::images
   ColorSpace colorSpace = ColorSpace::Srgb;  // Srgb for colour maps, Linear for data maps
   int texCoord = 0;                          // 0: mesh.uvs, 1: ImportedMesh::uvs1
   TextureTransform transform;
@@ -116,12 +116,12 @@ struct PendingMaterialExtensions {
 struct ImportedMaterial {
   std::string name;
   scene::Material material;
-  std::optional<TextureRef> baseColorTexture;  // OBJ map_Kd, glTF baseColorTexture (sRGB)
+  std::optional<TextureRef> baseColorTexture;          // OBJ map_Kd, glTF baseColorTexture (sRGB)
   std::optional<TextureRef> metallicRoughnessTexture;  // glTF: B metallic, G roughness (linear)
-  std::optional<TextureRef> normalTexture;     // tangent space, linear
-  std::optional<TextureRef> occlusionTexture;  // R channel, linear
-  std::optional<TextureRef> emissiveTexture;   // sRGB
-  std::optional<TextureRef> anisotropyTexture; // KHR_materials_anisotropy (linear)
+  std::optional<TextureRef> normalTexture;             // tangent space, linear
+  std::optional<TextureRef> occlusionTexture;          // R channel, linear
+  std::optional<TextureRef> emissiveTexture;           // sRGB
+  std::optional<TextureRef> anisotropyTexture;         // KHR_materials_anisotropy (linear)
   AlphaMode alphaMode = AlphaMode::Opaque;
   float alphaCutoff = 0.5f;
   PendingMaterialExtensions pending;
@@ -129,7 +129,7 @@ struct ImportedMaterial {
 
 struct ImportedMesh {
   std::string name;
-  geometry::Mesh mesh;  // always has normals and tangents after loadModel()
+  geometry::Mesh mesh;          // always has normals and tangents after loadModel()
   std::vector<glm::vec2> uvs1;  // a second UV set (glTF TEXCOORD_1); empty or one per position
   int material = -1;            // index into ImportedModel::materials; -1: none (OBJ faces before any usemtl)
   glm::mat4 worldFromObject{1.0f};
@@ -141,10 +141,10 @@ struct ImportedModel {
   std::vector<ImportedMesh> meshes;
   std::vector<ImportedMaterial> materials;
   std::vector<ImageSource> images;
-  std::vector<scene::Light> lights;     // KHR_lights_punctual, in world space
+  std::vector<scene::Light> lights;        // KHR_lights_punctual, in world space
   std::vector<scene::FileCamera> cameras;  // every camera node, in depth-first order
-  std::vector<std::string> warnings;    // each distinct warning once, in order
-  geometry::Bounds bounds;              // world space, over every mesh's transformed positions
+  std::vector<std::string> warnings;       // each distinct warning once, in order
+  geometry::Bounds bounds;                 // world space, over every mesh's transformed positions
 
   std::size_t triangleCount() const;
   std::size_t byteSize() const;  // bytes held by the meshes' arrays
@@ -176,8 +176,8 @@ float shininessFromRoughness(float roughness);  // r <= 0.01 gives 2/1e-8 - 2, t
 // angle-weighted ones split at options.creaseAngle), then tangents where missing
 // (geometry::generateTangents, from mesh.uvs, or from uvs1 when `tangentsFromUvs1`).
 // Charges the memory the new vertices take to `budget` (flat normals before allocating).
-void completeMesh(ImportedMesh& mesh, const ImportOptions& options, bool flatWhenMissing,
-                  bool tangentsFromUvs1, Budget& budget);
+void completeMesh(ImportedMesh& mesh, const ImportOptions& options, bool flatWhenMissing, bool tangentsFromUvs1,
+                  Budget& budget);
 
 // The last step of every parser: the world-space bounds, and Error(BadInput) "<file>: the
 // model has no triangles" for an empty model or one whose transformed positions overflow.

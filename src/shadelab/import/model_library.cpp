@@ -3,8 +3,8 @@
 #include <shadelab/core/error.h>
 #include <shadelab/import/model_scene.h>
 #include <shadelab/import/texture.h>
-#include <shadelab/scene/framing.h>
 #include <shadelab/scene/budget.h>
+#include <shadelab/scene/framing.h>
 
 #include <glm/gtc/matrix_inverse.hpp>
 
@@ -176,7 +176,8 @@ const LoadedModel& ModelLibrary::load(const fs::path& file, scene::NormalMode no
   }
   // Named once: the loaders' warnings mostly begin with the file (and line) already.
   if (m_warn)
-    for (const std::string& w : out.warnings) m_warn(w.rfind(file.string() + ":", 0) == 0 ? w : file.string() + ": " + w);
+    for (const std::string& w : out.warnings)
+      m_warn(w.rfind(file.string() + ":", 0) == 0 ? w : file.string() + ": " + w);
   LoadedModel& stored = m_models.emplace(id, std::move(out)).first->second;
   if (render) render->markCharged(&stored);
   return stored;
@@ -211,7 +212,8 @@ scene::Scene ModelLibrary::sceneFor(const fs::path& file, int width, int height)
 }
 
 scene::PreparedScene ModelLibrary::prepare(const scene::Scene& scene) {
-  return scene::prepareScene(scene, loader(), scene::RenderLimits{m_options.limits.maxTriangles, m_options.limits.maxBytes});
+  return scene::prepareScene(scene, loader(),
+                             scene::RenderLimits{m_options.limits.maxTriangles, m_options.limits.maxBytes});
 }
 
 bool isModelFile(const fs::path& file) {

@@ -21,10 +21,10 @@ namespace shadelab::import {
 
 struct LoadedModel {
   std::vector<scene::MeshFilePart> parts;
-  std::uint64_t triangles = 0;  // over the parts (instances counted)
-  std::uint64_t meshBytes = 0;  // the parts' meshes and second UV sets, each once
-  geometry::Bounds bounds;              // in the file's space
-  std::vector<scene::Light> lights;     // KHR_lights_punctual
+  std::uint64_t triangles = 0;             // over the parts (instances counted)
+  std::uint64_t meshBytes = 0;             // the parts' meshes and second UV sets, each once
+  geometry::Bounds bounds;                 // in the file's space
+  std::vector<scene::Light> lights;        // KHR_lights_punctual
   std::vector<scene::FileCamera> cameras;  // the file's camera nodes, in depth-first order
   std::vector<std::string> warnings;
 };

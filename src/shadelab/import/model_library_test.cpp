@@ -22,11 +22,11 @@ namespace {
 
 // One triangle in z = 0 with positions, normals and two UV sets, in tri.bin.
 void writeTriangleBin(const std::filesystem::path& p) {
-  const float f[] = {0, 0, 0, 1, 0, 0, 0, 1, 0,   // POSITION
-                     0, 0, 1, 0, 0, 1, 0, 0, 1,   // NORMAL
-                     0, 0, 1, 0, 0, 1,            // TEXCOORD_0
-                     0.5f, 0.5f, 0.25f, 0.5f, 0.5f, 0.75f};  // TEXCOORD_1
-  const std::uint16_t idx[4] = {0, 1, 2, 0};  // padded to 4 bytes
+  const float f[] = {0,    0,    0,     1,    0,    0,    0, 1, 0,  // POSITION
+                     0,    0,    1,     0,    0,    1,    0, 0, 1,  // NORMAL
+                     0,    0,    1,     0,    0,    1,              // TEXCOORD_0
+                     0.5f, 0.5f, 0.25f, 0.5f, 0.5f, 0.75f};         // TEXCOORD_1
+  const std::uint16_t idx[4] = {0, 1, 2, 0};                        // padded to 4 bytes
   std::ofstream out(p, std::ios::binary);
   out.write(reinterpret_cast<const char*>(f), sizeof f);
   out.write(reinterpret_cast<const char*>(idx), sizeof idx);
@@ -76,7 +76,7 @@ TEST(ModelLibrary, BindsDecodedTexturesToTheirSlots) {
 
   ASSERT_TRUE(t.baseColor);
   const Texture& base = *t.baseColor->texture;
-  ASSERT_EQ(base.levels.size(), 3u);  // 4x2, 2x1, 1x1
+  ASSERT_EQ(base.levels.size(), 3u);                                        // 4x2, 2x1, 1x1
   EXPECT_FLOAT_EQ(base.levels[0].at(0, 0).x, srgbDecode(128.0f / 255.0f));  // sRGB colour map
   EXPECT_FLOAT_EQ(base.levels[0].at(0, 0).w, 200.0f / 255.0f);              // alpha linear
   EXPECT_EQ(t.baseColor->wrapS, Wrap::ClampToEdge);
@@ -103,8 +103,7 @@ TEST(ModelLibrary, BindsDecodedTexturesToTheirSlots) {
   EXPECT_FALSE(t.metallicRoughness);
   ASSERT_EQ(warned.size(), 1u);
   EXPECT_NE(warned[0].find("broken.png: cannot decode the image"), std::string::npos) << warned[0];
-  EXPECT_NE(warned[0].find("material 'painted' renders its metallic-roughness with the flat factor"),
-            std::string::npos)
+  EXPECT_NE(warned[0].find("material 'painted' renders its metallic-roughness with the flat factor"), std::string::npos)
       << warned[0];
 
   ASSERT_TRUE(part.uvs1);
@@ -131,7 +130,6 @@ TEST(ModelLibrary, PrepareSceneKeepsTheFileMaterialsTexturesUnlessTheObjectNames
   EXPECT_FALSE(named.items[0].textures);  // the named material has no textures
   EXPECT_TRUE(named.items[0].uvs1);       // the mesh's data stays
 }
-
 
 // The triangle of tri.bin with two camera nodes and a light:
 //   node 1 "front": perspective, yfov 0.8 rad, aspectRatio 2, at (1, 2, 10) looking down -z;

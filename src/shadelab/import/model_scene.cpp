@@ -37,7 +37,8 @@ std::vector<scene::Light> defaultLightRig(const scene::Camera& camera) {
 
 std::vector<scene::Light> modelLights(const std::vector<scene::Light>& fileLights, const scene::Camera& camera) {
   if (fileLights.empty()) return defaultLightRig(camera);
-  return {fileLights.begin(), fileLights.begin() + std::ptrdiff_t(std::min(fileLights.size(), std::size_t(scene::kMaxLights)))};
+  return {fileLights.begin(),
+          fileLights.begin() + std::ptrdiff_t(std::min(fileLights.size(), std::size_t(scene::kMaxLights)))};
 }
 
 scene::Scene modelScene(const ImportedModel& model, const std::filesystem::path& modelFile,
@@ -51,7 +52,8 @@ scene::Scene modelScene(const ImportedModel& model, const std::filesystem::path&
   const std::string stem = modelFile.stem().string();
   std::string first;
   for (std::size_t i = 0; i < model.materials.size(); ++i) {
-    std::string name = stem + "/" + (model.materials[i].name.empty() ? "material" + std::to_string(i) : model.materials[i].name);
+    std::string name =
+        stem + "/" + (model.materials[i].name.empty() ? "material" + std::to_string(i) : model.materials[i].name);
     while (s.materials.count(name)) name += "'";
     s.materials[name] = model.materials[i].material;
     if (first.empty()) first = name;

@@ -69,8 +69,9 @@ TEST(ModelScene, BuildsAValidSceneWithTheRigAndTheModelMaterials) {
   EXPECT_EQ(s.objects[0].material, "c/px");
   EXPECT_EQ(std::get<scene::FileMeshSpec>(s.objects[0].mesh).file, dir / "c.obj");
   // No camera in the file: framed automatically, from the front, slightly above.
-  EXPECT_LT(glm::length(glm::normalize(s.camera.position - s.camera.target) - scene::orbitDirection(scene::kDefaultOrbit)),
-            1e-5f);
+  EXPECT_LT(
+      glm::length(glm::normalize(s.camera.position - s.camera.target) - scene::orbitDirection(scene::kDefaultOrbit)),
+      1e-5f);
 }
 
 // What prepareScene does for primitives, here for the imported items.

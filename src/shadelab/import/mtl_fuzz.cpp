@@ -13,8 +13,8 @@ extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size
   try {
     ImportedModel model;
     Budget budget(fuzzOptions().limits, "fuzz.mtl");
-    parseMtl(std::string_view(reinterpret_cast<const char*>(data), size), fuzzFolder() / "fuzz.mtl", fuzzFolder(), model,
-             budget);
+    parseMtl(std::string_view(reinterpret_cast<const char*>(data), size), fuzzFolder() / "fuzz.mtl", fuzzFolder(),
+             model, budget);
   } catch (const shadelab::Error&) {
   }
   return 0;

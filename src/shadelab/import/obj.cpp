@@ -154,7 +154,10 @@ scene::Material toMaterial(const MtlValues& v) {
 class MtlParser : TextParser {
  public:
   MtlParser(const fs::path& file, const fs::path& root, ImportedModel& model, Budget& budget)
-      : TextParser(file.string(), model), m_fileFolder(file.parent_path()), m_root(root), m_model(model),
+      : TextParser(file.string(), model),
+        m_fileFolder(file.parent_path()),
+        m_root(root),
+        m_model(model),
         m_budget(budget) {}
 
   void parse(std::string_view text) {
@@ -171,7 +174,8 @@ class MtlParser : TextParser {
   glm::vec3 color(std::string_view rest, const char* key) {
     const std::string_view first = nextToken(rest);
     if (first == "spectral" || first == "xyz") {
-      warnOnce(std::string(key) + " " + std::string(first), std::string(key) + " " + std::string(first) + " colours are not supported; using the default");
+      warnOnce(std::string(key) + " " + std::string(first),
+               std::string(key) + " " + std::string(first) + " colours are not supported; using the default");
       return glm::vec3(-1.0f);
     }
     glm::vec3 c;
@@ -248,9 +252,8 @@ class MtlParser : TextParser {
     TextureRef ref;
     ref.colorSpace = ColorSpace::Srgb;
     static const std::map<std::string_view, int> kArgs = {
-        {"-blendu", 1}, {"-blendv", 1}, {"-bm", 1},  {"-boost", 1}, {"-cc", 1},
-        {"-clamp", 1},  {"-imfchan", 1}, {"-mm", 2}, {"-texres", 1}, {"-type", 1},
-        {"-colorspace", 1}};
+        {"-blendu", 1},  {"-blendv", 1}, {"-bm", 1},     {"-boost", 1}, {"-cc", 1},        {"-clamp", 1},
+        {"-imfchan", 1}, {"-mm", 2},     {"-texres", 1}, {"-type", 1},  {"-colorspace", 1}};
     while (true) {
       std::string_view probe = rest;
       const std::string_view option = nextToken(probe);
@@ -318,8 +321,8 @@ class MtlParser : TextParser {
     if (!m_current) return;
     for (const ImportedMaterial& m : m_model.materials)
       if (m.name == m_currentName) {
-        addWarning(m_model, m_file + ":" + std::to_string(m_currentLine) + ": material '" +
-                                m_currentName + "' defined again; the first definition is used");
+        addWarning(m_model, m_file + ":" + std::to_string(m_currentLine) + ": material '" + m_currentName +
+                                "' defined again; the first definition is used");
         m_current.reset();
         return;
       }
@@ -353,8 +356,8 @@ struct CornerKey {
 
 std::uint64_t hashKey(const CornerKey& k) {
   // splitmix64's finalizer over the packed key (Steele et al. 2014).
-  std::uint64_t x = (std::uint64_t(k.v) << 32) ^ (std::uint64_t(k.t) << 16) ^ std::uint64_t(k.n) ^
-                    (std::uint64_t(k.n) << 48);
+  std::uint64_t x =
+      (std::uint64_t(k.v) << 32) ^ (std::uint64_t(k.t) << 16) ^ std::uint64_t(k.n) ^ (std::uint64_t(k.n) << 48);
   x ^= x >> 30;
   x *= 0xbf58476d1ce4e5b9ull;
   x ^= x >> 27;
@@ -405,7 +408,9 @@ struct MeshBuilder {
 class ObjParser : TextParser {
  public:
   ObjParser(const fs::path& file, const ImportOptions& options)
-      : TextParser(file.string(), m_model), m_options(options), m_root(file.parent_path()),
+      : TextParser(file.string(), m_model),
+        m_options(options),
+        m_root(file.parent_path()),
         m_budget(options.limits, file.string()) {}
 
   ImportedModel parse(std::string_view text) {
@@ -462,8 +467,8 @@ class ObjParser : TextParser {
       for (std::size_t i = 0; i < m_model.materials.size(); ++i)
         if (m_model.materials[i].name == name) m_material = int(i);
       if (m_material < 0)
-        warnOnce("usemtl:" + name, at() + ": material '" + name +
-                                       "' is not defined in any mtllib; the default material is used");
+        warnOnce("usemtl:" + name,
+                 at() + ": material '" + name + "' is not defined in any mtllib; the default material is used");
       m_builder = nullptr;
     } else if (key == "mtllib") {
       mtllib(rest);
@@ -489,8 +494,8 @@ class ObjParser : TextParser {
     if (i == 0) fail(std::string(what) + " index 0; OBJ indices start at 1");
     const long long resolved = i > 0 ? i - 1 : (long long)count + i;
     if (resolved < 0 || resolved >= (long long)count)
-      fail(std::string(what) + " index " + std::string(token) + " is out of range (" +
-           std::to_string(count) + " defined so far)");
+      fail(std::string(what) + " index " + std::string(token) + " is out of range (" + std::to_string(count) +
+           " defined so far)");
     return std::uint32_t(resolved);
   }
 
@@ -516,8 +521,7 @@ class ObjParser : TextParser {
       }
       m_corners.push_back(k);
     }
-    if (m_corners.size() < 3)
-      fail("a face needs at least 3 vertices, got " + std::to_string(m_corners.size()));
+    if (m_corners.size() < 3) fail("a face needs at least 3 vertices, got " + std::to_string(m_corners.size()));
     const std::size_t triangles = m_corners.size() - 2;
     m_budget.chargeTriangles(triangles, "f");
     m_budget.chargeBytes(triangles * 3 * sizeof(std::uint32_t), "f");
@@ -540,9 +544,9 @@ class ObjParser : TextParser {
     const std::uint32_t v = b.find(k, isNew);
     if (!isNew) return v;
     // The vertex's arrays, its generated normal and tangent, and the table's key and slots.
-    m_budget.chargeBytes(sizeof(glm::vec3) * 2 + sizeof(glm::vec2) + sizeof(glm::vec4) +
-                             sizeof(CornerKey) + 2 * sizeof(std::uint32_t),
-                         "f");
+    m_budget.chargeBytes(
+        sizeof(glm::vec3) * 2 + sizeof(glm::vec2) + sizeof(glm::vec4) + sizeof(CornerKey) + 2 * sizeof(std::uint32_t),
+        "f");
     geometry::Mesh& mesh = b.mesh.mesh;
     if (mesh.positions.size() >= std::size_t(kNone) - 1) fail("a mesh with more than 2^32 - 2 vertices");
     mesh.positions.push_back(m_positions[k.v]);
@@ -667,8 +671,8 @@ ImportedModel parseObj(std::string_view text, const fs::path& file, const Import
   return ObjParser(file, options).parse(text);
 }
 
-void parseMtl(std::string_view text, const fs::path& file, const fs::path& modelFolder,
-              ImportedModel& model, Budget& budget) {
+void parseMtl(std::string_view text, const fs::path& file, const fs::path& modelFolder, ImportedModel& model,
+              Budget& budget) {
   MtlParser(file, modelFolder, model, budget).parse(text);
 }
 

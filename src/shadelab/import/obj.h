@@ -23,13 +23,12 @@ namespace shadelab::import {
 // the root that mtllib and texture paths must stay inside. The result is complete (normals
 // and tangents per options, bounds), as loadModel() returns it. A missing MTL file or
 // texture is a warning; an escaping one an error.
-ImportedModel parseObj(std::string_view text, const std::filesystem::path& file,
-                       const ImportOptions& options);
+ImportedModel parseObj(std::string_view text, const std::filesystem::path& file, const ImportOptions& options);
 
 // Parses MTL text, appending its materials to model.materials and the textures it names to
 // model.images. `file` names it in messages; `modelFolder` is the root that texture paths
 // must stay inside (texture paths are relative to the MTL file's own folder).
-void parseMtl(std::string_view text, const std::filesystem::path& file,
-              const std::filesystem::path& modelFolder, ImportedModel& model, Budget& budget);
+void parseMtl(std::string_view text, const std::filesystem::path& file, const std::filesystem::path& modelFolder,
+              ImportedModel& model, Budget& budget);
 
 }  // namespace shadelab::import

@@ -20,7 +20,6 @@ using test::badInputMessage;
 using test::TempDir;
 using test::writeTextFile;
 
-
 ImportedModel loadText(const TempDir& dir, const std::string& obj, const ImportOptions& options = {}) {
   writeTextFile(dir / "m.obj", obj);
   return loadModel(dir / "m.obj", options);
@@ -178,8 +177,9 @@ TEST(ObjImport, TriangulatesPolygonsAsFansAndSplitsGroups) {
 
 TEST(ObjImport, CreaseAngleSplitsHardEdgesOfASharedVertexCube) {
   TempDir dir;
-  std::string obj = "v -1 -1 -1\nv 1 -1 -1\nv 1 1 -1\nv -1 1 -1\nv -1 -1 1\nv 1 -1 1\nv 1 1 1\nv -1 1 1\n"
-                    "f 2 3 7 6\nf 1 5 8 4\nf 4 8 7 3\nf 1 2 6 5\nf 5 6 7 8\nf 1 4 3 2\n";
+  std::string obj =
+      "v -1 -1 -1\nv 1 -1 -1\nv 1 1 -1\nv -1 1 -1\nv -1 -1 1\nv 1 -1 1\nv 1 1 1\nv -1 1 1\n"
+      "f 2 3 7 6\nf 1 5 8 4\nf 4 8 7 3\nf 1 2 6 5\nf 5 6 7 8\nf 1 4 3 2\n";
   ImportOptions options;
   options.creaseAngle = 60.0f;
   const ImportedModel hard = loadText(dir, obj, options);
@@ -189,7 +189,8 @@ TEST(ObjImport, CreaseAngleSplitsHardEdgesOfASharedVertexCube) {
   ASSERT_EQ(smooth.meshes[0].mesh.positions.size(), 8u);
   // Smooth cube normals are the normalized positions (magnum's smoothCube).
   for (std::size_t i = 0; i < 8; ++i)
-    EXPECT_LT(glm::length(smooth.meshes[0].mesh.normals[i] - glm::normalize(smooth.meshes[0].mesh.positions[i])), 1e-6f);
+    EXPECT_LT(glm::length(smooth.meshes[0].mesh.normals[i] - glm::normalize(smooth.meshes[0].mesh.positions[i])),
+              1e-6f);
 }
 
 struct BadObj {
@@ -230,7 +231,8 @@ INSTANTIATE_TEST_SUITE_P(
         BadObj{"v 0 0 0\nv 1 0 0\nv 0 1 0\nf 1 2 9\n", "4: vertex index 9 is out of range (3 defined so far)"},
         BadObj{"v 0 0 0\nv 1 0 0\nv 0 1 0\nf 1 2 -4\n", "4: vertex index -4 is out of range (3 defined so far)"},
         BadObj{"v 0 0 0\nv 1 0 0\nv 0 1 0\nf 0 1 2\n", "4: vertex index 0; OBJ indices start at 1"},
-        BadObj{"v 0 0 0\nv 1 0 0\nv 0 1 0\nf 1/1 2/1 3/1\n", "4: texture coordinate index 1 is out of range (0 defined so far)"},
+        BadObj{"v 0 0 0\nv 1 0 0\nv 0 1 0\nf 1/1 2/1 3/1\n",
+               "4: texture coordinate index 1 is out of range (0 defined so far)"},
         BadObj{"v 0 0 0\nv 1 0 0\nv 0 1 0\nf 1//1 2//1 3//1\n", "4: normal index 1 is out of range (0 defined so far)"},
         BadObj{"v 0 0 0\nv 1 nan 0\n", "2: y is 'nan'; expected a finite number"},
         BadObj{"v 0 0 inf\n", "1: z is 'inf'; expected a finite number"},
@@ -238,11 +240,12 @@ INSTANTIATE_TEST_SUITE_P(
         BadObj{"v 0 0\n", "1: expected z, got the end of the line"},
         BadObj{"v 0 0 zero\n", "1: expected z (a number), got 'zero'"},
         BadObj{"v 0 0 0\nv 1 0 0\nf 1 2\n", "3: a face needs at least 3 vertices, got 2"},
-        BadObj{"v 0 0 0\nv 1 0 0\nv 0 1 0\nf 1 2 3//\n", "4: malformed face corner '3//' (expected v, v/vt, v//vn or v/vt/vn)"},
+        BadObj{"v 0 0 0\nv 1 0 0\nv 0 1 0\nf 1 2 3//\n",
+               "4: malformed face corner '3//' (expected v, v/vt, v//vn or v/vt/vn)"},
         BadObj{"v 0 0 0\nv 1 0 0\nv 0 1 0\nf 1 2 3x\n", "4: expected a vertex index, got '3x'"},
-        BadObj{"v 0 0 0\nv 1 0 0\nv 0 1 0\nf 1 2 99999999999999999999\n", "4: expected a vertex index, got '99999999999999999999'"},
-        BadObj{"# nothing\nv 0 0 0\n", " the model has no triangles"},
-        BadObj{"", " the model has no triangles"},
+        BadObj{"v 0 0 0\nv 1 0 0\nv 0 1 0\nf 1 2 99999999999999999999\n",
+               "4: expected a vertex index, got '99999999999999999999'"},
+        BadObj{"# nothing\nv 0 0 0\n", " the model has no triangles"}, BadObj{"", " the model has no triangles"},
         BadObj{"\xFF\xFEv\0 \0", " UTF-16 text is not supported; save the file as UTF-8"},
         BadObj{"v 0 0 0\nv 1 0 0\nv 0 1 0\nf 1 2 \\\n 7\n", "4: vertex index 7 is out of range (3 defined so far)"}));
 
@@ -251,7 +254,8 @@ TEST(ObjImport, TruncatedFileIsAnErrorAtItsLastLine) {
   const std::string full = "v 0 0 0\nv 1 0 0\nv 0 1 0\nf 1/1 2/2 3/3\n";
   // Cut inside the last vertex: "v 0 1" has no z.
   const std::string cut = full.substr(0, full.find("v 0 1 0") + 5);
-  EXPECT_EQ(badInputMessage([&] { loadText(dir, cut); }), (dir / "m.obj").string() + ":3: expected z, got the end of the line");
+  EXPECT_EQ(badInputMessage([&] { loadText(dir, cut); }),
+            (dir / "m.obj").string() + ":3: expected z, got the end of the line");
 }
 
 TEST(ObjImport, MtlErrorsNameTheMtlFileAndLine) {
@@ -276,7 +280,8 @@ TEST(ObjImport, MissingMtlAndTextureAreWarningsWithAFlatColour) {
   const std::string mtl = fs::weakly_canonical(dir / "a.mtl").string();
   ASSERT_EQ(m.warnings.size(), 3u);
   EXPECT_EQ(m.warnings[0], mtl + ":3: texture 'missing.png' not found; material 'red' renders with its flat colour Kd");
-  EXPECT_EQ(m.warnings[1], obj + ":1: material library 'nothere.mtl' not found; its materials render with the default material");
+  EXPECT_EQ(m.warnings[1],
+            obj + ":1: material library 'nothere.mtl' not found; its materials render with the default material");
   EXPECT_EQ(m.warnings[2], obj + ":7: material 'blue' is not defined in any mtllib; the default material is used");
   ASSERT_EQ(m.meshes.size(), 2u);
   EXPECT_EQ(m.meshes[1].material, -1);
@@ -311,10 +316,13 @@ TEST(ObjImport, ReferencesThatEscapeTheModelFolderAreRefused) {
   };
   EXPECT_EQ(badInputMessage([&] { load("mtllib ../outside.mtl\n" + tri); }),
             obj.string() + ":1: mtllib: '../outside.mtl' leaves the model's folder; refused");
-  EXPECT_EQ(badInputMessage([&] { load("mtllib /etc/passwd\n" + tri); }),
-            obj.string() + ":1: mtllib: '/etc/passwd' is an absolute path; only files inside the model's folder are read");
-  EXPECT_EQ(badInputMessage([&] { load("mtllib C:\\x.mtl\n" + tri); }),
-            obj.string() + ":1: mtllib: 'C:/x.mtl' is a URL or drive path; only relative files inside the model's folder are read");
+  EXPECT_EQ(
+      badInputMessage([&] { load("mtllib /etc/passwd\n" + tri); }),
+      obj.string() + ":1: mtllib: '/etc/passwd' is an absolute path; only files inside the model's folder are read");
+  EXPECT_EQ(
+      badInputMessage([&] { load("mtllib C:\\x.mtl\n" + tri); }),
+      obj.string() +
+          ":1: mtllib: 'C:/x.mtl' is a URL or drive path; only relative files inside the model's folder are read");
   fs::create_symlink(dir / "outside.mtl", dir / "model" / "link.mtl");
   const std::string linkMsg = badInputMessage([&] { load("mtllib link.mtl\n" + tri); });
   EXPECT_NE(linkMsg.find("'link.mtl' resolves to " + fs::weakly_canonical(dir / "outside.mtl").string() +
@@ -322,7 +330,9 @@ TEST(ObjImport, ReferencesThatEscapeTheModelFolderAreRefused) {
             std::string::npos)
       << linkMsg;
   writeTextFile(dir / "model" / "in.mtl", "newmtl x\nmap_Kd ../outside.png\n");
-  EXPECT_NE(badInputMessage([&] { load("mtllib in.mtl\n" + tri); }).find(":2: map_Kd: '../outside.png' leaves the model's folder"),
+  EXPECT_NE(badInputMessage([&] {
+              load("mtllib in.mtl\n" + tri);
+            }).find(":2: map_Kd: '../outside.png' leaves the model's folder"),
             std::string::npos);
 }
 
@@ -340,13 +350,14 @@ TEST(ObjImport, LimitsRefuseLargeModelsAndNameTheFlag) {
   EXPECT_NE(msg.find("the limit is 200 B (raise it with --max-bytes)"), std::string::npos) << msg;
   options.limits.maxBytes = 10;
   EXPECT_EQ(badInputMessage([&] { loadText(dir, quad, options); }),
-            (dir / "m.obj").string() + ": is " + std::to_string(quad.size()) + " bytes; the limit is 10 (raise it with --max-bytes)");
+            (dir / "m.obj").string() + ": is " + std::to_string(quad.size()) +
+                " bytes; the limit is 10 (raise it with --max-bytes)");
 }
 
 TEST(ObjImport, IgnoredStatementsWarnOnce) {
   TempDir dir;
-  const ImportedModel m = loadText(dir,
-                                   "v 0 0 0\nv 1 0 0\nv 0 1 0\nl 1 2\nl 2 3\nmaterial chrome\ns 1\ncurv 0 1 1 2\nf 1 2 3\n");
+  const ImportedModel m =
+      loadText(dir, "v 0 0 0\nv 1 0 0\nv 0 1 0\nl 1 2\nl 2 3\nmaterial chrome\ns 1\ncurv 0 1 1 2\nf 1 2 3\n");
   const std::string obj = (dir / "m.obj").string();
   ASSERT_EQ(m.warnings.size(), 3u);
   EXPECT_EQ(m.warnings[0], obj + ":4: points and lines are not drawn; ignored");
@@ -359,7 +370,9 @@ TEST(ObjImport, UnknownExtensionIsAnError) {
   writeTextFile(dir / "m.3ds", "3ds\n");
   EXPECT_EQ(badInputMessage([&] { loadModel(dir / "m.3ds", {}); }),
             (dir / "m.3ds").string() + ": unknown model format '.3ds'; expected .obj, .gltf, .glb, .ply, .stl or .off");
-  EXPECT_EQ(badInputMessage([&] { loadModel(dir / "none.obj", {}); }).rfind((dir / "none.obj").string() + ": cannot open", 0), 0u);
+  EXPECT_EQ(
+      badInputMessage([&] { loadModel(dir / "none.obj", {}); }).rfind((dir / "none.obj").string() + ": cannot open", 0),
+      0u);
 }
 
 }  // namespace
@@ -377,7 +390,8 @@ TEST(ObjImport, UnknownTextureOptionDropsOnlyTheTexture) {
   EXPECT_FALSE(m.materials[0].baseColorTexture.has_value());
   EXPECT_EQ(m.materials[0].material.diffuse, glm::vec3(0.5f));
   ASSERT_EQ(m.warnings.size(), 1u);
-  EXPECT_EQ(m.warnings[0], fs::weakly_canonical(dir / "a.mtl").string() + ":3: unknown map_Kd option '-halo'; the texture is dropped");
+  EXPECT_EQ(m.warnings[0],
+            fs::weakly_canonical(dir / "a.mtl").string() + ":3: unknown map_Kd option '-halo'; the texture is dropped");
 }
 
 }  // namespace

@@ -30,8 +30,9 @@ ImportedModel parseOff(std::string_view text, const std::filesystem::path& path,
     if (k.substr(0, 1) == "N") normals = true, k.remove_prefix(1);
     if (k.substr(0, 1) == "4" || k.substr(0, 1) == "n")
       tokens.fail("'" + std::string(head.substr(0, 20)) + "': 4D and nD OFF files are not supported");
-    if (k.substr(0, 3) != "OFF") tokens.fail("not an OFF file: expected a header such as OFF, COFF or NOFF, got '" +
-                                             std::string(head.substr(0, 20)) + "'");
+    if (k.substr(0, 3) != "OFF")
+      tokens.fail("not an OFF file: expected a header such as OFF, COFF or NOFF, got '" +
+                  std::string(head.substr(0, 20)) + "'");
     rest = k.substr(3);  // "OFF490" (ModelNet): the count follows without a space
     if (rest.empty() && tokens.peek() == "BINARY" && !tokens.nextIsOnANewLine())
       tokens.fail("binary OFF files are not supported");
@@ -50,7 +51,8 @@ ImportedModel parseOff(std::string_view text, const std::filesystem::path& path,
   if (double(vertexCount) * 6.0 + double(faceCount) * 8.0 > double(text.size()) + 16.0)
     tokens.fail(std::to_string(vertexCount) + " vertices and " + std::to_string(faceCount) +
                 " faces do not fit in a file of " + std::to_string(text.size()) + " bytes");
-  budget.chargeBytes(vertexCount * (sizeof(glm::vec3) * (normals ? 2 : 1) + (st ? sizeof(glm::vec2) : 0)), "the vertices");
+  budget.chargeBytes(vertexCount * (sizeof(glm::vec3) * (normals ? 2 : 1) + (st ? sizeof(glm::vec2) : 0)),
+                     "the vertices");
   geometry::Mesh& m = mesh.mesh;
   m.positions.resize(std::size_t(vertexCount));
   if (normals) m.normals.resize(std::size_t(vertexCount));
@@ -79,7 +81,8 @@ ImportedModel parseOff(std::string_view text, const std::filesystem::path& path,
   std::vector<std::uint32_t> corners;
   for (std::uint64_t f = 0; f < faceCount; ++f) {
     const std::uint64_t n = tokens.count("a face's vertex count", 1u << 20);
-    if (double(n) * 2.0 > double(text.size())) tokens.fail("a face of " + std::to_string(n) + " vertices is longer than the file");
+    if (double(n) * 2.0 > double(text.size()))
+      tokens.fail("a face of " + std::to_string(n) + " vertices is longer than the file");
     corners.resize(std::size_t(n));
     for (std::size_t k = 0; k < n; ++k) {
       const std::uint64_t index = tokens.count("a vertex index", 0xfffffffeull);

@@ -15,8 +15,8 @@ std::string readFileLimited(const fs::path& file, std::size_t maxBytes) {
   const std::uintmax_t size = fs::file_size(file, ec);
   if (ec) throw Error(file.string() + ": cannot open: " + ec.message());
   if (size > maxBytes)
-    throw Error(file.string() + ": is " + std::to_string(size) + " bytes; the limit is " +
-                std::to_string(maxBytes) + " (raise it with --max-bytes)");
+    throw Error(file.string() + ": is " + std::to_string(size) + " bytes; the limit is " + std::to_string(maxBytes) +
+                " (raise it with --max-bytes)");
   std::ifstream in(file, std::ios::binary);
   if (!in) throw Error(file.string() + ": cannot open");
   std::string data(std::size_t(size), '\0');
@@ -50,7 +50,8 @@ fs::path resolveInside(const fs::path& folder, std::string_view ref, const std::
   // A scheme ("http:", "file:") or a drive letter ("C:") both put ':' before any '/'.
   const std::size_t colon = ref.find(':');
   if (colon != std::string_view::npos && ref.substr(0, colon).find('/') == std::string_view::npos)
-    throw Error(context + ": " + quoted + " is a URL or drive path; only relative files inside the model's folder are read");
+    throw Error(context + ": " + quoted +
+                " is a URL or drive path; only relative files inside the model's folder are read");
   const fs::path rel = fs::path(std::string(ref)).lexically_normal();
   if (!rel.empty() && *rel.begin() == "..")
     throw Error(context + ": " + quoted + " leaves the model's folder; refused");
@@ -93,8 +94,7 @@ std::string percentDecode(std::string_view uri, const std::string& context) {
 
 bool isDataUri(std::string_view uri) { return uri.substr(0, 5) == "data:"; }
 
-std::vector<unsigned char> decodeDataUri(std::string_view uri, std::string& mimeType,
-                                         const std::string& context) {
+std::vector<unsigned char> decodeDataUri(std::string_view uri, std::string& mimeType, const std::string& context) {
   const std::size_t comma = uri.find(',');
   if (!isDataUri(uri) || comma == std::string_view::npos)
     throw Error(context + ": malformed data: URI (expected data:<type>;base64,<payload>)");

@@ -32,7 +32,6 @@ std::string percentDecode(std::string_view uri, const std::string& context);
 bool isDataUri(std::string_view uri);
 // Decodes a base64 data: URI's payload; `mimeType` receives its media type. Throws
 // Error(BadInput) "<context>: ..." when it is not base64 or malformed.
-std::vector<unsigned char> decodeDataUri(std::string_view uri, std::string& mimeType,
-                                         const std::string& context);
+std::vector<unsigned char> decodeDataUri(std::string_view uri, std::string& mimeType, const std::string& context);
 
 }  // namespace shadelab::import

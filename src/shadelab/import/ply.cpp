@@ -32,8 +32,10 @@ std::optional<Type> parseType(std::string_view s) {
 
 std::size_t sizeOf(Type t) {
   switch (t) {
-    case Type::Int8: case Type::UInt8: return 1;
-    case Type::Int16: case Type::UInt16: return 2;
+    case Type::Int8:
+    case Type::UInt8: return 1;
+    case Type::Int16:
+    case Type::UInt16: return 2;
     case Type::Float64: return 8;
     default: return 4;
   }
@@ -71,7 +73,10 @@ enum class Format { Ascii, LittleEndian, BigEndian };
 class PlyParser {
  public:
   PlyParser(std::string_view data, const std::filesystem::path& file, const ImportOptions& options)
-      : m_data(data), m_file(file.string()), m_options(options), m_budget(options.limits, file.string()),
+      : m_data(data),
+        m_file(file.string()),
+        m_options(options),
+        m_budget(options.limits, file.string()),
         m_tokens(data, file.string()) {}
 
   ImportedModel parse() {
@@ -160,7 +165,8 @@ class PlyParser {
       } else {
         m_tokens.fail("unknown header keyword '" + std::string(word.substr(0, 40)) + "'");
       }
-      if (!m_tokens.nextIsOnANewLine()) m_tokens.fail("unexpected '" + std::string(m_tokens.peek().substr(0, 40)) + "' at the end of the line");
+      if (!m_tokens.nextIsOnANewLine())
+        m_tokens.fail("unexpected '" + std::string(m_tokens.peek().substr(0, 40)) + "' at the end of the line");
     }
     if (!haveFormat) m_tokens.fail("the header has no format line");
     m_binaryAt = m_tokens.offsetAfterLine();
@@ -185,20 +191,39 @@ class PlyParser {
       return type == Type::Float32 ? double(m_tokens.floatNumber(where.c_str())) : m_tokens.number(where.c_str());
     }
     const std::size_t n = sizeOf(type);
-    if (m_data.size() - m_binaryAt < n)
-      throw Error(m_file + ": " + where + ": the file ends (truncated binary data)");
+    if (m_data.size() - m_binaryAt < n) throw Error(m_file + ": " + where + ": the file ends (truncated binary data)");
     unsigned char b[8];
     std::memcpy(b, m_data.data() + m_binaryAt, n);
     m_binaryAt += n;
     if ((m_format == Format::BigEndian) == (std::endian::native == std::endian::little))
       for (std::size_t i = 0; i < n / 2; ++i) std::swap(b[i], b[n - 1 - i]);
     switch (type) {
-      case Type::Int8: { std::int8_t v; std::memcpy(&v, b, 1); return v; }
+      case Type::Int8: {
+        std::int8_t v;
+        std::memcpy(&v, b, 1);
+        return v;
+      }
       case Type::UInt8: return b[0];
-      case Type::Int16: { std::int16_t v; std::memcpy(&v, b, 2); return v; }
-      case Type::UInt16: { std::uint16_t v; std::memcpy(&v, b, 2); return v; }
-      case Type::Int32: { std::int32_t v; std::memcpy(&v, b, 4); return v; }
-      case Type::UInt32: { std::uint32_t v; std::memcpy(&v, b, 4); return v; }
+      case Type::Int16: {
+        std::int16_t v;
+        std::memcpy(&v, b, 2);
+        return v;
+      }
+      case Type::UInt16: {
+        std::uint16_t v;
+        std::memcpy(&v, b, 2);
+        return v;
+      }
+      case Type::Int32: {
+        std::int32_t v;
+        std::memcpy(&v, b, 4);
+        return v;
+      }
+      case Type::UInt32: {
+        std::uint32_t v;
+        std::memcpy(&v, b, 4);
+        return v;
+      }
       case Type::Float32: {
         float v;
         std::memcpy(&v, b, 4);
@@ -228,10 +253,12 @@ class PlyParser {
   // for it): each instance takes at least one value.
   void checkCount(const Element& e) const {
     std::size_t minimum = 0;
-    for (const Property& p : e.properties) minimum += m_format == Format::Ascii ? 2 : p.list ? sizeOf(p.countType) : sizeOf(p.type);
+    for (const Property& p : e.properties)
+      minimum += m_format == Format::Ascii ? 2 : p.list ? sizeOf(p.countType) : sizeOf(p.type);
     if (minimum > 0 && double(e.count) * double(minimum) > double(remaining()) + 2.0)
-      throw Error(m_file + ":" + std::to_string(e.line) + ": element '" + e.name + "' declares " + std::to_string(e.count) +
-                  " instances of at least " + std::to_string(minimum) + " bytes, more than the file holds");
+      throw Error(m_file + ":" + std::to_string(e.line) + ": element '" + e.name + "' declares " +
+                  std::to_string(e.count) + " instances of at least " + std::to_string(minimum) +
+                  " bytes, more than the file holds");
   }
 
   void skipInstance(const Element& e, std::uint64_t i) {
@@ -248,8 +275,8 @@ class PlyParser {
     checkCount(e);
     // Which property feeds which attribute: 0-2 position, 3-5 normal, 6-7 uv, -1 none.
     static const std::pair<const char*, int> kNames[] = {
-        {"x", 0}, {"y", 1}, {"z", 2}, {"nx", 3}, {"ny", 4}, {"nz", 5}, {"u", 6}, {"v", 7}, {"s", 6}, {"t", 7},
-        {"texture_u", 6}, {"texture_v", 7}, {"texture_s", 6}, {"texture_t", 7}};
+        {"x", 0}, {"y", 1}, {"z", 2}, {"nx", 3},        {"ny", 4},        {"nz", 5},        {"u", 6},
+        {"v", 7}, {"s", 6}, {"t", 7}, {"texture_u", 6}, {"texture_v", 7}, {"texture_s", 6}, {"texture_t", 7}};
     std::vector<int> slot(e.properties.size(), -1);
     int have = 0;
     for (std::size_t i = 0; i < e.properties.size(); ++i) {
@@ -272,7 +299,8 @@ class PlyParser {
     if ((have & 0x38) && !normals) addWarning(m_model, m_file + ": vertex normals need nx, ny and nz; ignored");
     if ((have & 0xC0) && !uvs) addWarning(m_model, m_file + ": texture coordinates need both u and v; ignored");
     if (e.count >= 0xffffffffull) throw Error(m_file + ": more than 2^32 - 2 vertices");
-    m_budget.chargeBytes(e.count * (sizeof(glm::vec3) * (normals ? 2 : 1) + (uvs ? sizeof(glm::vec2) : 0)), "element vertex");
+    m_budget.chargeBytes(e.count * (sizeof(glm::vec3) * (normals ? 2 : 1) + (uvs ? sizeof(glm::vec2) : 0)),
+                         "element vertex");
     mesh.mesh.positions.resize(std::size_t(e.count));
     if (normals) mesh.mesh.normals.resize(std::size_t(e.count));
     if (uvs) mesh.mesh.uvs.resize(std::size_t(e.count));
@@ -305,7 +333,8 @@ class PlyParser {
       const Property& p = e.properties[i];
       if ((p.name == "vertex_indices" || p.name == "vertex_index") && indexProperty < 0) {
         if (!p.list || !isInteger(p.type))
-          throw Error(m_file + ":" + std::to_string(e.line) + ": face property " + p.name + " must be a list of integers");
+          throw Error(m_file + ":" + std::to_string(e.line) + ": face property " + p.name +
+                      " must be a list of integers");
         indexProperty = int(i);
       } else {
         addWarning(m_model, m_file + ": face property '" + p.name + "' is ignored");
@@ -327,7 +356,8 @@ class PlyParser {
         m_budget.chargeBytes(n * sizeof(std::uint32_t), where);
         for (std::uint64_t j = 0; j < n; ++j) {
           const double index = value(p.type, where);
-          if (index < 0.0 || index >= double(0xffffffffu)) fail(where, "vertex index " + std::to_string(std::int64_t(index)) + " is out of range");
+          if (index < 0.0 || index >= double(0xffffffffu))
+            fail(where, "vertex index " + std::to_string(std::int64_t(index)) + " is out of range");
           if (n >= 3) m_corners.push_back(std::uint32_t(index));
         }
         if (n >= 3) m_faceSizes.push_back(std::uint32_t(n));

@@ -43,16 +43,16 @@ std::vector<glm::vec3> corners(const ImportedModel& m) {
 }
 
 // A unit square in z = 0 (a quad, fan triangulated) and a triangle above it.
-const std::vector<glm::vec3> kSquareAndTriangle = {{0, 0, 0}, {1, 0, 0}, {1, 1, 0}, {0, 0, 0}, {1, 1, 0}, {0, 1, 0},
-                                                   {0, 0, 1}, {1, 0, 1}, {0, 1, 1}};
+const std::vector<glm::vec3> kSquareAndTriangle = {{0, 0, 0}, {1, 0, 0}, {1, 1, 0}, {0, 0, 0}, {1, 1, 0},
+                                                   {0, 1, 0}, {0, 0, 1}, {1, 0, 1}, {0, 1, 1}};
 
 constexpr const char* kPlyHeader =
     "ply\nformat %s 1.0\ncomment made by hand\nelement vertex 7\nproperty float x\nproperty float y\nproperty float z\n"
     "property float nx\nproperty float ny\nproperty float nz\nproperty float s\nproperty float t\nproperty uchar red\n"
     "element face 2\nproperty list uchar int vertex_indices\nproperty uchar flags\nend_header\n";
 
-const float kVerts[7][8] = {{0, 0, 0, 0, 0, 2, 0, 0},   {1, 0, 0, 0, 0, 2, 1, 0},     {1, 1, 0, 0, 0, 2, 1, 1},
-                            {0, 1, 0, 0, 0, 2, 0, 1},   {0, 0, 1, 0, 0, 1, 0, 0.25f}, {1, 0, 1, 0, 0, 1, 0.5f, 0},
+const float kVerts[7][8] = {{0, 0, 0, 0, 0, 2, 0, 0}, {1, 0, 0, 0, 0, 2, 1, 0},     {1, 1, 0, 0, 0, 2, 1, 1},
+                            {0, 1, 0, 0, 0, 2, 0, 1}, {0, 0, 1, 0, 0, 1, 0, 0.25f}, {1, 0, 1, 0, 0, 1, 0.5f, 0},
                             {0, 1, 1, 0, 0, 1, 0, 0}};
 
 std::string plyAscii() {
@@ -122,7 +122,8 @@ const std::string kPlyStartForSkip =
 
 TEST(PlyImport, AnElementWithoutPropertiesIsSkippedAtOnce) {
   TempDir dir;
-  writeBytes(dir / "e.ply", kPlyStartForSkip + "element junk 9007199254740992\nend_header\n0 0 0\n1 0 0\n0 1 0\n3 0 1 2\n");
+  writeBytes(dir / "e.ply",
+             kPlyStartForSkip + "element junk 9007199254740992\nend_header\n0 0 0\n1 0 0\n0 1 0\n3 0 1 2\n");
   const ImportedModel m = loadModel(dir / "e.ply", {});
   ASSERT_EQ(m.meshes.size(), 1u);
   EXPECT_EQ(m.meshes[0].mesh.indices.size(), 3u);
@@ -149,7 +150,8 @@ TEST_P(BadModelFiles, NameTheFileAndWhereAndWhat) {
   EXPECT_EQ(badInputMessage([&] { loadModel(dir / c.name, o); }), (dir / c.name).string() + c.message);
 }
 
-const std::string kPlyStart = "ply\nformat ascii 1.0\nelement vertex 3\nproperty float x\nproperty float y\nproperty float z\n";
+const std::string kPlyStart =
+    "ply\nformat ascii 1.0\nelement vertex 3\nproperty float x\nproperty float y\nproperty float z\n";
 
 INSTANTIATE_TEST_SUITE_P(
     Ply, BadModelFiles,
@@ -158,36 +160,47 @@ INSTANTIATE_TEST_SUITE_P(
         BadFile{"format.ply", "ply\nformat utf8 1.0\nend_header\n",
                 ":2: format 'utf8' is not ascii, binary_little_endian or binary_big_endian"},
         BadFile{"type.ply", "ply\nformat ascii 1.0\nelement vertex 1\nproperty float16 x\nend_header\n",
-                ":4: unknown property type 'float16' (expected char, uchar, short, ushort, int, uint, float, double or int8 ... float64)"},
+                ":4: unknown property type 'float16' (expected char, uchar, short, ushort, int, uint, float, double or "
+                "int8 ... float64)"},
         BadFile{"noxyz.ply", "ply\nformat ascii 1.0\nelement vertex 1\nproperty float x\nend_header\n1\n",
                 ":3: element vertex needs properties x, y and z"},
-        BadFile{"index.ply", kPlyStart + "element face 1\nproperty list uchar int vertex_indices\nend_header\n0 0 0\n1 0 0\n0 1 0\n3 0 1 7\n",
-                ": face 0: vertex index 7 is out of range (3 vertices)"},
-        BadFile{"nan.ply", kPlyStart + "end_header\n0 0 0\n1 nan 0\n0 1 0\n", ":9: vertex 1 y is 'nan'; expected a finite number"},
-        BadFile{"short.ply", kPlyStart + "end_header\n0 0 0\n1 0\n", ":9: expected vertex 1 z, got the end of the file"},
-        BadFile{"huge.ply",
-                "ply\nformat binary_little_endian 1.0\nelement vertex 1099511627776\nproperty float x\nproperty float y\n"
-                "property float z\nend_header\n",
-                ":3: element 'vertex' declares 1099511627776 instances of at least 12 bytes, more than the file holds"},
-        BadFile{"truncated.ply",
-                "ply\nformat binary_big_endian 1.0\nelement face 1\nproperty list uchar int vertex_indices\nend_header\n"
-                "\x03" + std::string(10, '\0'),
-                ": face 0 vertex_indices: the file ends (truncated binary data)"},
-        BadFile{"list.ply",
-                "ply\nformat binary_little_endian 1.0\nelement face 1\nproperty list int int vertex_indices\nend_header\n" +
-                    bytesOf(std::int32_t(1 << 30)),
-                ": face 0 vertex_indices: a list of 1073741824 entries is longer than the rest of the file"}),
+        BadFile{
+            "index.ply",
+            kPlyStart +
+                "element face 1\nproperty list uchar int vertex_indices\nend_header\n0 0 0\n1 0 0\n0 1 0\n3 0 1 7\n",
+            ": face 0: vertex index 7 is out of range (3 vertices)"},
+        BadFile{"nan.ply", kPlyStart + "end_header\n0 0 0\n1 nan 0\n0 1 0\n",
+                ":9: vertex 1 y is 'nan'; expected a finite number"},
+        BadFile{"short.ply", kPlyStart + "end_header\n0 0 0\n1 0\n",
+                ":9: expected vertex 1 z, got the end of the file"},
+        BadFile{
+            "huge.ply",
+            "ply\nformat binary_little_endian 1.0\nelement vertex 1099511627776\nproperty float x\nproperty float y\n"
+            "property float z\nend_header\n",
+            ":3: element 'vertex' declares 1099511627776 instances of at least 12 bytes, more than the file holds"},
+        BadFile{
+            "truncated.ply",
+            "ply\nformat binary_big_endian 1.0\nelement face 1\nproperty list uchar int vertex_indices\nend_header\n"
+            "\x03" +
+                std::string(10, '\0'),
+            ": face 0 vertex_indices: the file ends (truncated binary data)"},
+        BadFile{
+            "list.ply",
+            "ply\nformat binary_little_endian 1.0\nelement face 1\nproperty list int int vertex_indices\nend_header\n" +
+                bytesOf(std::int32_t(1 << 30)),
+            ": face 0 vertex_indices: a list of 1073741824 entries is longer than the rest of the file"}),
     [](const testing::TestParamInfo<BadFile>& i) { return std::string(fs::path(i.param.name).stem()); });
 
 // ---- OFF ---------------------------------------------------------------------------------
 
 TEST(OffImport, ReadsPolygonsNormalsColoursAndTextureCoordinates) {
   TempDir dir;
-  writeBytes(dir / "a.off",
-             "# a comment\nSTCNOFF\n7 2 0\n"
-             "0 0 0  0 0 1  1 0 0 1  0 0\n1 0 0  0 0 1  1 0 0 1  1 0\n1 1 0  0 0 1  1 0 0 1  1 1\n0 1 0  0 0 1  1 0 0 1  0 1\n"
-             "0 0 1  0 0 1  0.5 0.5 0.5 1  0 0.25\n1 0 1  0 0 1  0 0 0 1  0.5 0 # colour and uv\n0 1 1  0 0 1  0 0 0 1  0 0\n"
-             "4 0 1 2 3\n3 4 5 6  1 0 0\n");
+  writeBytes(
+      dir / "a.off",
+      "# a comment\nSTCNOFF\n7 2 0\n"
+      "0 0 0  0 0 1  1 0 0 1  0 0\n1 0 0  0 0 1  1 0 0 1  1 0\n1 1 0  0 0 1  1 0 0 1  1 1\n0 1 0  0 0 1  1 0 0 1  0 1\n"
+      "0 0 1  0 0 1  0.5 0.5 0.5 1  0 0.25\n1 0 1  0 0 1  0 0 0 1  0.5 0 # colour and uv\n0 1 1  0 0 1  0 0 0 1  0 0\n"
+      "4 0 1 2 3\n3 4 5 6  1 0 0\n");
   const ImportedModel m = loadModel(dir / "a.off", {});
   EXPECT_EQ(corners(m), kSquareAndTriangle);
   EXPECT_TRUE(m.meshes[0].hadNormals);
@@ -210,18 +223,22 @@ TEST(OffImport, ModelNetsRunTogetherHeaderAndAHeaderlessFileRead) {
 
 INSTANTIATE_TEST_SUITE_P(
     Off, BadModelFiles,
-    testing::Values(BadFile{"bad.off", "OFX\n3 1 0\n", ":1: not an OFF file: expected a header such as OFF, COFF or NOFF, got 'OFX'"},
+    testing::Values(BadFile{"bad.off", "OFX\n3 1 0\n",
+                            ":1: not an OFF file: expected a header such as OFF, COFF or NOFF, got 'OFX'"},
                     BadFile{"four.off", "4OFF\n", ":1: '4OFF': 4D and nD OFF files are not supported"},
                     BadFile{"binary.off", "OFF BINARY\n", ":1: binary OFF files are not supported"},
                     BadFile{"index.off", "OFF\n3 1 0\n0 0 0\n1 0 0\n0 1 0\n3 0 1 3\n",
                             ":6: face 0: vertex index 3 is out of range (3 vertices)"},
                     BadFile{"negative.off", "OFF\n3 1 0\n0 0 0\n1 0 0\n0 1 0\n3 0 -1 2\n",
                             ":6: a vertex index -1 is out of range (expected 0 to 4294967294)"},
-                    BadFile{"word.off", "OFF\n3 1 0\n0 0 0\n1 zero 0\n", ":4: expected a vertex coordinate (a number), got 'zero'"},
+                    BadFile{"word.off", "OFF\n3 1 0\n0 0 0\n1 zero 0\n",
+                            ":4: expected a vertex coordinate (a number), got 'zero'"},
                     BadFile{"huge.off", "OFF\n4000000000 1 0\n",
                             ":2: 4000000000 vertices and 1 faces do not fit in a file of 19 bytes"},
                     BadFile{"empty.off", "OFF\n0 0 0\n", ": the model has no triangles"}),
-    [](const testing::TestParamInfo<BadFile>& i) { return std::string("off_") + std::string(fs::path(i.param.name).stem()); });
+    [](const testing::TestParamInfo<BadFile>& i) {
+      return std::string("off_") + std::string(fs::path(i.param.name).stem());
+    });
 
 // ---- STL ---------------------------------------------------------------------------------
 
@@ -231,7 +248,8 @@ std::string stlAscii() {
   for (std::size_t t = 0; t < c.size(); t += 3) {
     s += "  FACET NORMAL 0 0 0\n    outer loop\n";
     for (std::size_t k = 0; k < 3; ++k)
-      s += "      vertex " + std::to_string(c[t + k].x) + " " + std::to_string(c[t + k].y) + " " + std::to_string(c[t + k].z) + "\n";
+      s += "      vertex " + std::to_string(c[t + k].x) + " " + std::to_string(c[t + k].y) + " " +
+           std::to_string(c[t + k].z) + "\n";
     s += "    endloop\n  endfacet\n";
   }
   return s + "endsolid two\n";
@@ -267,19 +285,24 @@ TEST(StlImport, AsciiAndBinaryReadTheSameWeldedModel) {
 INSTANTIATE_TEST_SUITE_P(
     Stl, BadModelFiles,
     testing::Values(
-        BadFile{"tiny.stl", "abc", ": not an STL file: 3 bytes, too short for a binary STL header and not ASCII ('solid ...')"},
-        BadFile{"truncated.stl", std::string(80, ' ') + bytesOf(std::uint32_t(1000000)) + std::string(50, '\0'),
-                ": binary STL header says 1000000 triangles, which take 50000084 bytes, but the file has 134 (truncated?)"},
+        BadFile{"tiny.stl", "abc",
+                ": not an STL file: 3 bytes, too short for a binary STL header and not ASCII ('solid ...')"},
+        BadFile{
+            "truncated.stl", std::string(80, ' ') + bytesOf(std::uint32_t(1000000)) + std::string(50, '\0'),
+            ": binary STL header says 1000000 triangles, which take 50000084 bytes, but the file has 134 (truncated?)"},
         BadFile{"keyword.stl", "solid x\nfacet normal 0 0 0\nouter loop\nvertex 0 0 0\nvertx 1 0 0\n",
                 ":5: expected 'vertex' or 'endloop', got 'vertx'"},
         BadFile{"inf.stl", "solid x\nfacet normal 0 0 0\nouter loop\nvertex 0 0 inf\n",
                 ":4: a vertex coordinate is 'inf'; expected a finite number"},
         BadFile{"open.stl", "solid x\nfacet normal 0 0 0\nouter loop\nvertex 0 0 0\n",
                 ":4: expected vertex or endloop, got the end of the file"},  // the last line
-        BadFile{"nanbin.stl", std::string(80, ' ') + bytesOf(std::uint32_t(1)) + std::string(12, '\0') +
-                                  bytesOf(std::numeric_limits<float>::quiet_NaN()) + std::string(34, '\0'),
+        BadFile{"nanbin.stl",
+                std::string(80, ' ') + bytesOf(std::uint32_t(1)) + std::string(12, '\0') +
+                    bytesOf(std::numeric_limits<float>::quiet_NaN()) + std::string(34, '\0'),
                 ": triangle 0: vertex 0 is not finite"}),
-    [](const testing::TestParamInfo<BadFile>& i) { return std::string("stl_") + std::string(fs::path(i.param.name).stem()); });
+    [](const testing::TestParamInfo<BadFile>& i) {
+      return std::string("stl_") + std::string(fs::path(i.param.name).stem());
+    });
 
 TEST(PolygonFormats, TheTriangleLimitNamesTheFlag) {
   TempDir dir;

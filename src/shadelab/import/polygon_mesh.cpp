@@ -14,7 +14,8 @@ void appendFan(std::vector<std::uint32_t>& indices, std::span<const std::uint32_
   const std::size_t triangles = corners.size() - 2;
   budget.chargeTriangles(triangles, where);
   budget.chargeBytes(3 * triangles * sizeof(std::uint32_t), where);
-  for (std::size_t i = 1; i + 1 < corners.size(); ++i) indices.insert(indices.end(), {corners[0], corners[i], corners[i + 1]});
+  for (std::size_t i = 1; i + 1 < corners.size(); ++i)
+    indices.insert(indices.end(), {corners[0], corners[i], corners[i + 1]});
 }
 
 void normalizeFileNormals(ImportedMesh& mesh, ImportedModel& model, const std::string& where) {

@@ -71,7 +71,8 @@ void readBinary(std::string_view data, const std::string& file, Budget& budget, 
   }
 }
 
-void readAscii(std::string_view data, const std::string& file, Budget& budget, ImportedMesh& mesh, ImportedModel& model) {
+void readAscii(std::string_view data, const std::string& file, Budget& budget, ImportedMesh& mesh,
+               ImportedModel& model) {
   TextTokens tokens(data, file);
   Welder welder(mesh.mesh);
   std::vector<std::uint32_t> corners;
@@ -85,7 +86,8 @@ void readAscii(std::string_view data, const std::string& file, Budget& budget, I
         if (!tokens.atEnd() && !tokens.nextIsOnANewLine()) tokens.restOfLine();
         break;
       }
-      if (!equalsIgnoringCase(w, "facet")) tokens.fail("expected 'facet' or 'endsolid', got '" + std::string(w.substr(0, 40)) + "'");
+      if (!equalsIgnoringCase(w, "facet"))
+        tokens.fail("expected 'facet' or 'endsolid', got '" + std::string(w.substr(0, 40)) + "'");
       tokens.expectWord("normal", true);
       for (int c = 0; c < 3; ++c) tokens.floatNumber("a facet normal component");  // not used
       tokens.expectWord("outer", true);
@@ -94,7 +96,8 @@ void readAscii(std::string_view data, const std::string& file, Budget& budget, I
       while (true) {
         const std::string_view v = tokens.expect("vertex or endloop");
         if (equalsIgnoringCase(v, "endloop")) break;
-        if (!equalsIgnoringCase(v, "vertex")) tokens.fail("expected 'vertex' or 'endloop', got '" + std::string(v.substr(0, 40)) + "'");
+        if (!equalsIgnoringCase(v, "vertex"))
+          tokens.fail("expected 'vertex' or 'endloop', got '" + std::string(v.substr(0, 40)) + "'");
         glm::vec3 p;
         for (int c = 0; c < 3; ++c) p[c] = tokens.floatNumber("a vertex coordinate");
         budget.chargeBytes(kBytesPerCorner, "facet " + std::to_string(facets));
@@ -118,8 +121,10 @@ ImportedModel parseStl(std::string_view data, const std::filesystem::path& path,
   ImportedModel model;
   ImportedMesh mesh;
   mesh.name = path.stem().string();
-  const bool binarySize = data.size() >= 84 &&
-                          std::uint64_t(data.size()) == 84 + 50 * std::uint64_t(readU32(reinterpret_cast<const unsigned char*>(data.data()) + 80));
+  const bool binarySize =
+      data.size() >= 84 &&
+      std::uint64_t(data.size()) ==
+          84 + 50 * std::uint64_t(readU32(reinterpret_cast<const unsigned char*>(data.data()) + 80));
   if (binarySize) {
     readBinary(data, file, budget, mesh);
   } else if (startsWithSolid(data)) {

@@ -58,7 +58,8 @@ std::string_view TextTokens::next() {
   if (m_pos >= m_text.size()) return {};  // the end: messages keep the last token's line
   m_tokenLine = m_line;
   const std::size_t start = m_pos;
-  while (m_pos < m_text.size() && !isSpace(m_text[m_pos]) && !(m_comment != '\0' && m_text[m_pos] == m_comment)) ++m_pos;
+  while (m_pos < m_text.size() && !isSpace(m_text[m_pos]) && !(m_comment != '\0' && m_text[m_pos] == m_comment))
+    ++m_pos;
   return m_text.substr(start, m_pos - start);
 }
 

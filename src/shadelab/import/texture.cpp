@@ -9,8 +9,8 @@
 #include <stb/stb_image.h>
 
 #include <array>
-#include <cstdlib>
 #include <cstdint>
+#include <cstdlib>
 #include <limits>
 #include <memory>
 #include <string>
@@ -52,7 +52,7 @@ bool radianceDecoderTerminates(std::span<const unsigned char> data) {
   for (long y = 0; y < height; ++y) {
     const int c1 = next(), c2 = next(), hi = next();
     if (c1 != 2 || c2 != 2 || (hi & 0x80)) return true;  // flat from here on
-    if (((hi << 8) | next()) != width) return true;       // stb refuses it
+    if (((hi << 8) | next()) != width) return true;      // stb refuses it
     for (int channel = 0; channel < 4; ++channel)
       for (long i = 0; i < width;) {
         const int count = next();
@@ -73,11 +73,10 @@ bool radianceDecoderTerminates(std::span<const unsigned char> data) {
 
 }  // namespace
 
-Texture decodeTexture(std::span<const unsigned char> encoded, ColorSpace colorSpace,
-                      const ImportLimits& limits, const std::string& name, bool mipmaps) {
+Texture decodeTexture(std::span<const unsigned char> encoded, ColorSpace colorSpace, const ImportLimits& limits,
+                      const std::string& name, bool mipmaps) {
   if (encoded.empty()) throw Error(name + ": empty image");
-  if (encoded.size() > std::size_t(std::numeric_limits<int>::max()))
-    throw Error(name + ": image larger than 2 GB");
+  if (encoded.size() > std::size_t(std::numeric_limits<int>::max())) throw Error(name + ": image larger than 2 GB");
   const auto* data = encoded.data();
   const int size = int(encoded.size());
   int w = 0, h = 0, n = 0;
@@ -85,8 +84,8 @@ Texture decodeTexture(std::span<const unsigned char> encoded, ColorSpace colorSp
   if (!stbi_info_from_memory(data, size, &w, &h, &n))
     throw Error(name + ": cannot decode the image: " + stbi_failure_reason());
   if (w <= 0 || h <= 0 || w > limits.maxTextureSize || h > limits.maxTextureSize)
-    throw Error(name + ": image is " + std::to_string(w) + "x" + std::to_string(h) +
-                "; the limit is " + std::to_string(limits.maxTextureSize) + " per side");
+    throw Error(name + ": image is " + std::to_string(w) + "x" + std::to_string(h) + "; the limit is " +
+                std::to_string(limits.maxTextureSize) + " per side");
   // The decoded 8/16-bit copy plus the float chain (4/3 of level 0).
   const double bytes = double(w) * double(h) * (4.0 * 2.0 + 16.0 * (mipmaps ? 4.0 / 3.0 : 1.0));
   if (bytes > double(limits.maxBytes))
@@ -103,8 +102,8 @@ Texture decodeTexture(std::span<const unsigned char> encoded, ColorSpace colorSp
     }
   } charge{limits.render, 0};
   if (limits.render) {
-    limits.render->chargeBytes(std::uint64_t(bytes), name + ": decoding the " + std::to_string(w) + "x" +
-                                                         std::to_string(h) + " image");
+    limits.render->chargeBytes(std::uint64_t(bytes),
+                               name + ": decoding the " + std::to_string(w) + "x" + std::to_string(h) + " image");
     charge.bytes = std::uint64_t(bytes);
   }
   MipLevel base;
@@ -132,10 +131,10 @@ Texture decodeTexture(std::span<const unsigned char> encoded, ColorSpace colorSp
       const stbi_us* p = px.get() + n * i;
       const auto at = [&](std::size_t k) { return float(p[k]) / 65535.0f; };
       // grey, grey + alpha, RGB, RGBA
-      glm::vec4 c = n == 1 ? glm::vec4(glm::vec3(at(0)), 1.0f)
-                  : n == 2 ? glm::vec4(glm::vec3(at(0)), at(1))
-                  : n == 3 ? glm::vec4(at(0), at(1), at(2), 1.0f)
-                           : glm::vec4(at(0), at(1), at(2), at(3));
+      glm::vec4 c = n == 1   ? glm::vec4(glm::vec3(at(0)), 1.0f)
+                    : n == 2 ? glm::vec4(glm::vec3(at(0)), at(1))
+                    : n == 3 ? glm::vec4(at(0), at(1), at(2), 1.0f)
+                             : glm::vec4(at(0), at(1), at(2), at(3));
       if (colorSpace == ColorSpace::Srgb) c = glm::vec4(srgbDecode(glm::vec3(c)), c.w);
       base.texels[i] = c;
     }

@@ -21,11 +21,10 @@ namespace shadelab::import {
 // limits.maxTextureSize, or one whose mip chain would exceed limits.maxBytes. With
 // limits.render set, the decoded texels are charged to that render's budget first (a
 // scene::BudgetExceeded when they do not fit). `mipmaps` false keeps only level 0.
-Texture decodeTexture(std::span<const unsigned char> encoded, ColorSpace colorSpace,
-                      const ImportLimits& limits, const std::string& name, bool mipmaps = true);
+Texture decodeTexture(std::span<const unsigned char> encoded, ColorSpace colorSpace, const ImportLimits& limits,
+                      const std::string& name, bool mipmaps = true);
 
 // The image's file (read within limits.maxBytes) or embedded bytes, then decodeTexture().
-Texture loadTexture(const ImageSource& image, ColorSpace colorSpace, const ImportLimits& limits,
-                    bool mipmaps = true);
+Texture loadTexture(const ImageSource& image, ColorSpace colorSpace, const ImportLimits& limits, bool mipmaps = true);
 
 }  // namespace shadelab::import

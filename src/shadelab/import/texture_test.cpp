@@ -60,7 +60,8 @@ TEST(Texture, RefusesCorruptAndOversizedImages) {
     decodeTexture(bytes, ColorSpace::Srgb, limits, "big.png");
     ADD_FAILURE() << "no Error";
   } catch (const Error& e) {
-    EXPECT_STREQ(e.what(), "big.png: decoding the 64x8 image needs 15 kB; the limit is 1 kB (raise it with --max-bytes)");
+    EXPECT_STREQ(e.what(),
+                 "big.png: decoding the 64x8 image needs 15 kB; the limit is 1 kB (raise it with --max-bytes)");
   }
   std::vector<unsigned char> cut(bytes.begin(), bytes.begin() + 40);
   try {
@@ -85,8 +86,8 @@ TEST(Texture, DecodesSixteenBitGreyPnmsWithinTheirBuffer) {
     EXPECT_EQ(t.levels[0].texels[std::size_t(i)], glm::vec4(v, v, v, 1.0f)) << i;
   }
   // The fuzzer's input itself: maxval 2551, data cut short. Decodes or is refused, in bounds.
-  const unsigned char found[] = {0x50, 0x35, 0x0a, 0x34, 0x20, 0x32, 0x0a, 0x32, 0x35, 0x35, 0x31, 0x00,
-                                 0x1e, 0x3c, 0x5a, 0x07, 0x25, 0x43, 0x61};
+  const unsigned char found[] = {0x50, 0x35, 0x0a, 0x34, 0x20, 0x32, 0x0a, 0x32, 0x35, 0x35,
+                                 0x31, 0x00, 0x1e, 0x3c, 0x5a, 0x07, 0x25, 0x43, 0x61};
   try {
     EXPECT_EQ(decodeTexture(found, ColorSpace::Srgb, {}, "found.pgm").levels[0].width, 4);
   } catch (const Error&) {
@@ -105,7 +106,7 @@ TEST(Texture, RefusesRadianceImagesThatWouldHangTheDecoder) {
   ASSERT_EQ(t.levels[0].width, 16);
   EXPECT_FLOAT_EQ(t.levels[0].at(15, 0).x, std::ldexp(64.0f, 129 - 136));  // RGBE as stb reads it: m 2^(e - 136)
   for (const std::string& bad : {header + std::string("\x02\x02\x00\x10\x00", 5),  // a count of 0
-                                 good.substr(0, good.size() - 3)}) {                // cut short
+                                 good.substr(0, good.size() - 3)}) {               // cut short
     const std::vector<unsigned char> bytes(bad.begin(), bad.end());
     try {
       decodeTexture(bytes, ColorSpace::Linear, {}, "bad.hdr", false);

@@ -98,7 +98,8 @@ void planeHits(const scene::PrimitiveSpec& s, const dvec3& o, const dvec3& d, Ne
   if (d.y == 0.0) return;
   const double t = -o.y / d.y, half = 0.5 * double(s.size);
   const dvec3 p = o + t * d;
-  if (std::abs(p.x) <= half && std::abs(p.z) <= half) out.offer({t, dvec3(p.x, 0.0, p.z), {0.0, 1.0, 0.0}, {1.0, 0.0, 0.0}});
+  if (std::abs(p.x) <= half && std::abs(p.z) <= half)
+    out.offer({t, dvec3(p.x, 0.0, p.z), {0.0, 1.0, 0.0}, {1.0, 0.0, 0.0}});
 }
 
 // Slabs (Kay & Kajiya 1986): the entry and exit faces of the box [-h, h]^3.
@@ -113,8 +114,14 @@ void cubeHits(const scene::PrimitiveSpec& s, const dvec3& o, const dvec3& d, Nea
     }
     double ta = (-h - o[a]) / d[a], tb = (h - o[a]) / d[a];
     if (ta > tb) std::swap(ta, tb);
-    if (ta > tNear) { tNear = ta; axisNear = a; }
-    if (tb < tFar) { tFar = tb; axisFar = a; }
+    if (ta > tNear) {
+      tNear = ta;
+      axisNear = a;
+    }
+    if (tb < tFar) {
+      tFar = tb;
+      axisFar = a;
+    }
   }
   if (tNear > tFar) return;
   const auto face = [&](double t, int axis) {
@@ -260,7 +267,8 @@ std::optional<SurfaceHit> intersect(const scene::PreparedScene& scene, const std
       h.item = int(i);
       h.position = glm::vec3(origin + h.t * direction);
       h.normal = side * n;
-      h.tangent = side * glm::vec4(glm::normalize(glm::mat3(item.worldFromObject) * glm::vec3(near.best->tangent)), 1.0f);
+      h.tangent =
+          side * glm::vec4(glm::normalize(glm::mat3(item.worldFromObject) * glm::vec3(near.best->tangent)), 1.0f);
       best = h;
       break;
     }
@@ -290,8 +298,9 @@ glm::vec3 shadeHit(const scene::PreparedScene& scene, const std::vector<ItemGeom
     // Every surface blocks light, whichever way it faces.
     if (intersect(scene, items, start, toLight, 0.0, directional ? 1e30 : 1.0, false)) visibility.back() = 0.0f;
   }
-  return shading::shadeAll(material, lights.data(), int(lights.size()), {scene.eye, scene.towardCamera, scene.orthographic},
-                           hit.position, hit.normal, hit.tangent, visibility.data());
+  return shading::shadeAll(material, lights.data(), int(lights.size()),
+                           {scene.eye, scene.towardCamera, scene.orthographic}, hit.position, hit.normal, hit.tangent,
+                           visibility.data());
 }
 
 // ---- Image-based light by Monte Carlo ---------------------------------------------------
@@ -335,10 +344,10 @@ float maxComponent(glm::vec3 c) { return std::max(c.x, std::max(c.y, c.z)); }
 struct HitSampling {
   shading::SurfaceMaterial m{};
   shading::ShadingFrame f{};
-  glm::vec3 p{0.0f};      // the hit
-  glm::vec3 v{0.0f};      // world
+  glm::vec3 p{0.0f};       // the hit
+  glm::vec3 v{0.0f};       // world
   glm::vec3 vLocal{0.0f};  // in (t, b, n)
-  float scale = 1.0f;     // 1 / pi for the Phong family (docs/environment.md)
+  float scale = 1.0f;      // 1 / pi for the Phong family (docs/environment.md)
   float pSpecular = 0.0f;
   float alphaT = 1.0f, alphaB = 1.0f;
   bool physicallyBased = false;
@@ -408,7 +417,8 @@ bool unoccluded(const scene::PreparedScene& scene, const std::vector<ItemGeometr
 
 // One sample of the integral, the points of index k.
 glm::vec3 imageBasedSample(const scene::PreparedScene& scene, const std::vector<ItemGeometry>& items,
-                           const ImageBasedLight& ibl, const HitSampling& hs, const OwenSobol& points, std::uint32_t k) {
+                           const ImageBasedLight& ibl, const HitSampling& hs, const OwenSobol& points,
+                           std::uint32_t k) {
   glm::vec3 c(0.0f);
   const bool ambient = hs.physicallyBased && maxComponent(ibl.ambient) > 0.0f;
   if (ambient || ibl.environment) {
@@ -506,8 +516,7 @@ ExactRender renderExactWithCoverage(const scene::PreparedScene& scene, int threa
 
 ExactRender renderExactWithCoverage(const scene::PreparedScene& scene, const ExactOptions& options) {
   SHADELAB_ASSERT(options.threads >= 0, "lab::renderExact(): threads must be >= 0");
-  SHADELAB_ASSERT(options.samples >= 0 && options.maxSamples > 0,
-                  "lab::renderExact(): sample counts must be positive");
+  SHADELAB_ASSERT(options.samples >= 0 && options.maxSamples > 0, "lab::renderExact(): sample counts must be positive");
   const auto start = std::chrono::steady_clock::now();
   const std::vector<ItemGeometry> items = itemGeometry(scene);
   const int w = scene.render.width, h = scene.render.height;
@@ -550,7 +559,8 @@ ExactRender renderExactWithCoverage(const scene::PreparedScene& scene, const Exa
         const double yn = 2.0 * (yBase + double(sp.y)) / double(h) - 1.0;
         const dvec3 nearPoint = unproject(xn, yn, -1.0);
         const dvec3 farPoint = unproject(xn, yn, 1.0);
-        const std::optional<SurfaceHit> hit = intersect(scene, items, nearPoint, farPoint - nearPoint, 0.0, 1.0, cullBack);
+        const std::optional<SurfaceHit> hit =
+            intersect(scene, items, nearPoint, farPoint - nearPoint, 0.0, 1.0, cullBack);
         shaded[std::size_t(row)] += hit ? 1 : 0;
         hitItem[std::size_t(s)] = hit ? hit->item : -1;
         if (hit) {

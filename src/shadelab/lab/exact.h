@@ -62,8 +62,8 @@ namespace shadelab::lab {
 
 // The exact surface point a ray hits, in world space.
 struct SurfaceHit {
-  double t = 0.0;          // ray parameter
-  int item = -1;           // index into PreparedScene::items
+  double t = 0.0;  // ray parameter
+  int item = -1;   // index into PreparedScene::items
   glm::vec3 position{0.0f};
   glm::vec3 normal{0.0f};  // unit, outward (toward the ray on a double-sided material's back)
   glm::vec4 tangent{1.0f, 0.0f, 0.0f, 1.0f};
@@ -71,8 +71,8 @@ struct SurfaceHit {
 
 // The nearest hit with t in (tMin, tMax) of the world ray origin + t * direction, after
 // culling by scene.render.cull; nullopt when none.
-std::optional<SurfaceHit> intersectScene(const scene::PreparedScene& scene, glm::dvec3 origin,
-                                         glm::dvec3 direction, double tMin, double tMax);
+std::optional<SurfaceHit> intersectScene(const scene::PreparedScene& scene, glm::dvec3 origin, glm::dvec3 direction,
+                                         double tMin, double tMax);
 
 struct ExactOptions {
   int threads = 0;                    // 0: all hardware threads
@@ -85,12 +85,12 @@ struct ExactOptions {
 // What the Monte Carlo integration did (all zero when the scene needs none).
 struct MonteCarloStats {
   bool used = false;
-  std::uint64_t samples = 0;       // over all pixels
-  double meanSamples = 0.0;        // per pixel that took any
+  std::uint64_t samples = 0;  // over all pixels
+  double meanSamples = 0.0;   // per pixel that took any
   int maxSamples = 0;
-  float meanError = 0.0f;          // the pixels' standard errors (encoded), mean and largest
+  float meanError = 0.0f;  // the pixels' standard errors (encoded), mean and largest
   float maxError = 0.0f;
-  double converged = 1.0;          // the fraction of those pixels below the noise target
+  double converged = 1.0;  // the fraction of those pixels below the noise target
 };
 
 struct ExactRender {

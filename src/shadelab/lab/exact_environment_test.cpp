@@ -38,7 +38,8 @@ environment::EquirectMap sky() {
 
 // The sphere's normal at a pixel centre (null outside, or within 0.05 of the silhouette).
 std::optional<glm::vec3> normalAt(int x, int y, int size) {
-  const float px = ((float(x) + 0.5f) / float(size) - 0.5f) * 2.2f, py = (0.5f - (float(y) + 0.5f) / float(size)) * 2.2f;
+  const float px = ((float(x) + 0.5f) / float(size) - 0.5f) * 2.2f,
+              py = (0.5f - (float(y) + 0.5f) / float(size)) * 2.2f;
   const float r2 = px * px + py * py;
   if (r2 > 0.95f * 0.95f) return std::nullopt;
   return glm::vec3(px, py, std::sqrt(1.0f - r2));

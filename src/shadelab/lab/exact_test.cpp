@@ -111,10 +111,10 @@ TEST(Exact, SameImageForAnyThreadCountAndCoverageIsTheItem) {
   EXPECT_GT(hit, 200);
   EXPECT_EQ(a.result.stats.fragmentInvocations,
             std::uint64_t(std::lround(4.0 * double([&] {
-              double sum = 0.0;
-              for (const glm::vec4& p : a.result.image.pixels()) sum += double(p.w);
-              return sum;
-            }()))));
+                                        double sum = 0.0;
+                                        for (const glm::vec4& p : a.result.image.pixels()) sum += double(p.w);
+                                        return sum;
+                                      }()))));
 }
 
 // A ray down -z at (x, y) from z = 10, against a one-object scene.
@@ -165,7 +165,8 @@ TEST(Exact, HitsPointsNormalsAndTangentsOfEachShape) {
                                                            {{0, 0, 1}, {1, 0, 0}},  {{0, 0, -1}, {-1, 0, 0}},
                                                            {{0, 1, 0}, {1, 0, 0}},  {{0, -1, 0}, {1, 0, 0}}};
   for (const auto& [n, t] : faces) {
-    const glm::dvec3 offset = glm::dvec3(0.1, 0.2, 0.3) - glm::dvec3(n) * glm::dot(glm::dvec3(n), glm::dvec3(0.1, 0.2, 0.3));
+    const glm::dvec3 offset =
+        glm::dvec3(0.1, 0.2, 0.3) - glm::dvec3(n) * glm::dot(glm::dvec3(n), glm::dvec3(0.1, 0.2, 0.3));
     const std::optional<SurfaceHit> h = intersectScene(cube, glm::dvec3(n) * 5.0 + offset, -glm::dvec3(n), 0.0, 100.0);
     ASSERT_TRUE(h.has_value());
     EXPECT_NEAR(h->t, 4.0, 1e-9);
@@ -193,7 +194,7 @@ TEST(Exact, DoubleSidedBacksAreKeptWithTheFrameReversed) {
     const scene::PreparedScene prepared = scene::prepareScene(sc);
     const std::optional<SurfaceHit> h = shoot(prepared, 0.0, 0.0);
     ASSERT_TRUE(h.has_value());
-    EXPECT_NEAR(h->normal.z, 1.0f, 1e-6f);  // toward the camera
+    EXPECT_NEAR(h->normal.z, 1.0f, 1e-6f);    // toward the camera
     EXPECT_NEAR(h->tangent.x, -1.0f, 1e-6f);  // the plane's +X tangent reversed, w too
     EXPECT_EQ(h->tangent.w, -1.0f);
     // Lambert red 0.8: lit with n.l = 1 by a light from the camera's side (travelling -z),

@@ -21,8 +21,8 @@ constexpr double kPi = std::numbers::pi;
 
 // Linear sRGB to CIE XYZ (D65), IEC 61966-2-1's matrix; glm is column-major, so the rows
 // of the matrix as printed in the standard are written as its columns here and transposed.
-const glm::dmat3 kXyzFromRgb = glm::transpose(glm::dmat3(0.4124, 0.3576, 0.1805,   //
-                                                         0.2126, 0.7152, 0.0722,   //
+const glm::dmat3 kXyzFromRgb = glm::transpose(glm::dmat3(0.4124, 0.3576, 0.1805,  //
+                                                         0.2126, 0.7152, 0.0722,  //
                                                          0.0193, 0.1192, 0.9505));
 const glm::dmat3 kRgbFromXyz = glm::inverse(kXyzFromRgb);
 const dvec3 kWhite = kXyzFromRgb * dvec3(1.0);
@@ -48,7 +48,9 @@ dvec3 linearFromYcxcz(dvec3 v) {
 dvec3 huntLabFromLinear(dvec3 rgb) {
   const dvec3 n = (kXyzFromRgb * rgb) / kWhite;
   constexpr double delta = 6.0 / 29.0;
-  const auto f = [&](double t) { return t > delta * delta * delta ? std::cbrt(t) : t / (3.0 * delta * delta) + 4.0 / 29.0; };
+  const auto f = [&](double t) {
+    return t > delta * delta * delta ? std::cbrt(t) : t / (3.0 * delta * delta) + 4.0 / 29.0;
+  };
   const double l = 116.0 * f(n.y) - 16.0;
   const double a = 500.0 * (f(n.x) - f(n.y));
   const double b = 200.0 * (f(n.y) - f(n.z));
@@ -211,7 +213,8 @@ std::vector<float> flipColorDifference(const Image& reference, const Image& test
   std::vector<float> out(a.size());
   for (std::size_t i = 0; i < a.size(); ++i) {
     const double e = std::pow(hyab(a[i], b[i]), kQc);
-    const double d = e < kPc * cmax ? kPt / (kPc * cmax) * e : kPt + (e - kPc * cmax) / (cmax - kPc * cmax) * (1.0 - kPt);
+    const double d =
+        e < kPc * cmax ? kPt / (kPc * cmax) * e : kPt + (e - kPc * cmax) / (cmax - kPc * cmax) * (1.0 - kPt);
     out[i] = float(std::min(d, 1.0));
   }
   return out;

@@ -57,7 +57,9 @@ TEST(Flip, IdenticalImagesAreZero) {
 TEST(Flip, UniformImagesGiveTheRedistributedHyabOfTheirColours) {
   const struct {
     glm::vec3 a, b;
-  } pairs[] = {{{0, 0, 0}, {1, 1, 1}}, {{0.5f, 0.5f, 0.5f}, {0.52f, 0.5f, 0.5f}}, {{0.2f, 0.4f, 0.8f}, {0.25f, 0.3f, 0.7f}},
+  } pairs[] = {{{0, 0, 0}, {1, 1, 1}},
+               {{0.5f, 0.5f, 0.5f}, {0.52f, 0.5f, 0.5f}},
+               {{0.2f, 0.4f, 0.8f}, {0.25f, 0.3f, 0.7f}},
                {{1, 0, 0}, {0, 1, 0}}};
   for (const auto& p : pairs) {
     const std::vector<float> map = flipMap(uniform(48, 40, p.a), uniform(48, 40, p.b));
@@ -66,7 +68,8 @@ TEST(Flip, UniformImagesGiveTheRedistributedHyabOfTheirColours) {
   }
   // Black and white: HyAB is |100 - 0| exactly; the value sits on the upper, compressed branch.
   const double cmax = std::pow(hyab(huntLab(0, 1, 0), huntLab(0, 0, 1)), 0.7);
-  EXPECT_NEAR(uniformFlip({0, 0, 0}, {1, 1, 1}), 0.95 + (std::pow(100.0, 0.7) - 0.4 * cmax) / (0.6 * cmax) * 0.05, 1e-12);
+  EXPECT_NEAR(uniformFlip({0, 0, 0}, {1, 1, 1}), 0.95 + (std::pow(100.0, 0.7) - 0.4 * cmax) / (0.6 * cmax) * 0.05,
+              1e-12);
   // Green against blue is the largest distance: FLIP 1 exactly.
   for (float v : flipMap(uniform(32, 32, {0, 1, 0}), uniform(32, 32, {0, 0, 1}))) EXPECT_NEAR(v, 1.0f, 1e-5f);
 }

@@ -34,7 +34,8 @@ std::vector<scene::Light> spreadLights(const scene::Scene& scene, int count) {
     l.color = key ? key->color : glm::vec3(1.0f);
     l.intensity = (key ? key->intensity : 1.0f) / float(count);
     l.attenuation = key ? key->attenuation : glm::vec3(1.0f, 0.0f, 0.0f);
-    l.position = centre + distance * glm::vec3(float(r * std::cos(phi)) * u + float(r * std::sin(phi)) * v + float(z) * w);
+    l.position =
+        centre + distance * glm::vec3(float(r * std::cos(phi)) * u + float(r * std::sin(phi)) * v + float(z) * w);
     out.push_back(l);
   }
   return out;
@@ -52,7 +53,8 @@ class LightPlan final : public PreparedScenePlan {
     std::vector<CellGroup> groups;
     for (const Subject& subject : m_config.subjects)
       for (const scene::Scene& level : levelScenes(subject, m_config)) {
-        CellGroup g{&subject, level, withAxis(baseCells(m_config, subject, level, m_config.normals.front()), "lights", counts), 0};
+        CellGroup g{&subject, level,
+                    withAxis(baseCells(m_config, subject, level, m_config.normals.front()), "lights", counts), 0};
         for (scene::Object& o : g.scene.objects) o.normals = m_config.normals.front();
         groups.push_back(std::move(g));
       }

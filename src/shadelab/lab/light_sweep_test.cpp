@@ -5,9 +5,9 @@
 
 #include <support/test_support.h>
 
+#include <gtest/gtest.h>
 #include <glm/geometric.hpp>
 #include <glm/trigonometric.hpp>
-#include <gtest/gtest.h>
 
 #include <cmath>
 
@@ -55,8 +55,9 @@ TEST(LightSweep, CiSizedSweepTimesEveryCountAgainstItsOwnReference) {
   ASSERT_EQ(out.results.size(), 6u);
   for (const CellResult& r : out.results) {
     EXPECT_GT(r.metrics.interior.psnr, 20.0) << r.cell.key();
-    EXPECT_TRUE(std::filesystem::exists(dir.path() / ("images/" + referenceStem("sphere", r.cell.model, r.cell.material) + "_" +
-                                        r.cell.variantValue("lights") + "-lights.png")));
+    EXPECT_TRUE(
+        std::filesystem::exists(dir.path() / ("images/" + referenceStem("sphere", r.cell.model, r.cell.material) + "_" +
+                                              r.cell.variantValue("lights") + "-lights.png")));
     if (r.cell.shading == scene::Shading::Phong) {
       EXPECT_GT(r.metrics.interior.psnr, 35.0) << r.cell.key();
     }

@@ -111,15 +111,13 @@ double maxAbsError(const Image& a, const Image& b, const Mask& mask) {
   double m = 0.0;
   for (std::size_t i = 0; i < a.pixelCount(); ++i) {
     if (!selected(mask, i)) continue;
-    for (int c = 0; c < 3; ++c)
-      m = std::max(m, std::abs(double(a.pixels()[i][c]) - double(b.pixels()[i][c])));
+    for (int c = 0; c < 3; ++c) m = std::max(m, std::abs(double(a.pixels()[i][c]) - double(b.pixels()[i][c])));
   }
   return m;
 }
 
 std::vector<float> ssimMap(const Image& a, const Image& b) {
-  SHADELAB_ASSERT(a.width() == b.width() && a.height() == b.height(),
-                  "lab::ssimMap(): images must have the same size");
+  SHADELAB_ASSERT(a.width() == b.width() && a.height() == b.height(), "lab::ssimMap(): images must have the same size");
   const int w = a.width(), h = a.height();
   const std::size_t n = a.pixelCount();
   // The five moments E[x], E[y], E[x^2], E[y^2], E[xy] under the Gaussian window, by two

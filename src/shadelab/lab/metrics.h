@@ -85,14 +85,14 @@ Highlight findHighlight(const Image& linear, const Mask& mask = {});
 struct RegionMetrics {
   std::size_t pixels = 0;
   double rmse = 0.0;
-  double psnr = 0.0;       // dB; +infinity when the region matches exactly
+  double psnr = 0.0;  // dB; +infinity when the region matches exactly
   double maxError = 0.0;
   double ssim = 1.0;
-  double flip = 0.0;       // mean LDR-FLIP (flip.h); NaN where unknown (results of older versions)
+  double flip = 0.0;           // mean LDR-FLIP (flip.h); NaN where unknown (results of older versions)
   double peakReference = 0.0;  // linear luminance
   double peakTest = 0.0;
-  double peakError = 0.0;      // (test - reference) / reference; 0 without a highlight
-  double peakShift = 0.0;      // pixels between the highlights' positions
+  double peakError = 0.0;  // (test - reference) / reference; 0 without a highlight
+  double peakShift = 0.0;  // pixels between the highlights' positions
 };
 
 struct Comparison {

@@ -162,7 +162,7 @@ Image highlightImage(double cx, double cy, float peak) {
 }
 
 TEST(Metrics, HighlightPeakAndPositionErrors) {
-  const Image ref = highlightImage(20.5, 30.5, 2.0f);   // peak on pixel (20, 30)'s centre
+  const Image ref = highlightImage(20.5, 30.5, 2.0f);  // peak on pixel (20, 30)'s centre
   const Image moved = highlightImage(24.5, 27.5, 1.5f);
   const Highlight h = findHighlight(ref);
   ASSERT_TRUE(h.found);

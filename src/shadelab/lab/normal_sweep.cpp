@@ -6,10 +6,10 @@
 #include <shadelab/geometry/subdivision.h>
 #include <shadelab/geometry/tangents.h>
 #include <shadelab/import/model.h>
-#include <shadelab/scene/framing.h>
 #include <shadelab/import/model_scene.h>
 #include <shadelab/lab/sweep_plan.h>
 #include <shadelab/scene/default_scene.h>
+#include <shadelab/scene/framing.h>
 #include <shadelab/scene/presets.h>
 
 #include <cstdio>
@@ -24,7 +24,8 @@ Subject meshSubject(const fs::path& file) {
   geometry::Mesh merged;
   for (const import::ImportedMesh& m : model.meshes) {
     const auto first = std::uint32_t(merged.positions.size());
-    for (const glm::vec3& p : m.mesh.positions) merged.positions.push_back(glm::vec3(m.worldFromObject * glm::vec4(p, 1.0f)));
+    for (const glm::vec3& p : m.mesh.positions)
+      merged.positions.push_back(glm::vec3(m.worldFromObject * glm::vec4(p, 1.0f)));
     for (std::uint32_t i : m.mesh.indices) merged.indices.push_back(first + i);
   }
   auto mesh = std::make_shared<geometry::Mesh>(geometry::weldPositions(merged));

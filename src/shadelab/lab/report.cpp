@@ -210,13 +210,24 @@ std::string marker(int m, double x, double y, const char* color) {
   const auto pt = [](double a, double b) { return fmt("%.1f", a) + "," + fmt("%.1f", b) + " "; };
   switch (m) {
     case 0: return "<circle cx=\"" + fmt("%.1f", x) + "\" cy=\"" + fmt("%.1f", y) + "\" r=\"" + fmt("%.1f", r) + stroke;
-    case 1: return "<rect x=\"" + fmt("%.1f", x - r) + "\" y=\"" + fmt("%.1f", y - r) + "\" width=\"" + fmt("%.1f", 2 * r) +
-                   "\" height=\"" + fmt("%.1f", 2 * r) + stroke;
-    case 2: return "<polygon points=\"" + pt(x, y - 1.2 * r) + pt(x + 1.1 * r, y + 0.8 * r) + pt(x - 1.1 * r, y + 0.8 * r) + stroke;
-    case 3: return "<polygon points=\"" + pt(x, y - 1.3 * r) + pt(x + 1.3 * r, y) + pt(x, y + 1.3 * r) + pt(x - 1.3 * r, y) + stroke;
-    case 4: return "<polygon points=\"" + pt(x, y + 1.2 * r) + pt(x + 1.1 * r, y - 0.8 * r) + pt(x - 1.1 * r, y - 0.8 * r) + stroke;
-    case 5: return "<path d=\"M" + pt(x - 1.3 * r, y) + "L" + pt(x + 1.3 * r, y) + "M" + pt(x, y - 1.3 * r) + "L" + pt(x, y + 1.3 * r) + stroke;
-    default: return "<path d=\"M" + pt(x - r, y - r) + "L" + pt(x + r, y + r) + "M" + pt(x - r, y + r) + "L" + pt(x + r, y - r) + stroke;
+    case 1:
+      return "<rect x=\"" + fmt("%.1f", x - r) + "\" y=\"" + fmt("%.1f", y - r) + "\" width=\"" + fmt("%.1f", 2 * r) +
+             "\" height=\"" + fmt("%.1f", 2 * r) + stroke;
+    case 2:
+      return "<polygon points=\"" + pt(x, y - 1.2 * r) + pt(x + 1.1 * r, y + 0.8 * r) + pt(x - 1.1 * r, y + 0.8 * r) +
+             stroke;
+    case 3:
+      return "<polygon points=\"" + pt(x, y - 1.3 * r) + pt(x + 1.3 * r, y) + pt(x, y + 1.3 * r) + pt(x - 1.3 * r, y) +
+             stroke;
+    case 4:
+      return "<polygon points=\"" + pt(x, y + 1.2 * r) + pt(x + 1.1 * r, y - 0.8 * r) + pt(x - 1.1 * r, y - 0.8 * r) +
+             stroke;
+    case 5:
+      return "<path d=\"M" + pt(x - 1.3 * r, y) + "L" + pt(x + 1.3 * r, y) + "M" + pt(x, y - 1.3 * r) + "L" +
+             pt(x, y + 1.3 * r) + stroke;
+    default:
+      return "<path d=\"M" + pt(x - r, y - r) + "L" + pt(x + r, y + r) + "M" + pt(x - r, y + r) + "L" +
+             pt(x + r, y - r) + stroke;
   }
 }
 
@@ -236,7 +247,8 @@ std::vector<std::pair<std::size_t, std::size_t>> overlappingSeries(const Plot& p
         ++drawn;
         bool near = false;
         for (const glm::dvec2& q : plot.series[i].points)
-          if (usable(q, plot) && std::abs(f.px(p.x) - f.px(q.x)) < 1.5 && std::abs(f.py(p.y) - f.py(q.y)) < 1.5) near = true;
+          if (usable(q, plot) && std::abs(f.px(p.x) - f.px(q.x)) < 1.5 && std::abs(f.py(p.y) - f.py(q.y)) < 1.5)
+            near = true;
         all = all && near;
       }
       if (drawn > 0 && all) {
@@ -257,7 +269,8 @@ std::string svgPlot(const Plot& plot, int width, int height) {
       if (later == i) name += " (overlaps " + plot.series[earlier].name + ")";
     legend.push_back(name);
     longest = std::max(longest, name.size());
-    for (const glm::dvec2& p : plot.series[i].points) leftOut += std::isfinite(p.x) && std::isfinite(p.y) && !usable(p, plot) ? 1 : 0;
+    for (const glm::dvec2& p : plot.series[i].points)
+      leftOut += std::isfinite(p.x) && std::isfinite(p.y) && !usable(p, plot) ? 1 : 0;
   }
   // The legend's width from its longest name (about 6.6 px per character at 12 px).
   const double legendWidth = std::max(150.0, 6.6 * double(longest) + 56.0);
@@ -286,9 +299,10 @@ std::string svgPlot(const Plot& plot, int width, int height) {
   o << "<rect x=\"" << f.left << "\" y=\"" << f.top << "\" width=\"" << f.pw << "\" height=\"" << f.ph
     << "\" fill=\"none\" stroke=\"#444\"/>\n";
   std::string xLabel = plot.xLabel;
-  if (leftOut > 0) xLabel += " (" + std::to_string(leftOut) + " point" + (leftOut > 1 ? "s" : "") + " <= 0 not on the log axis)";
-  o << "<text x=\"" << f.left + f.pw / 2 << "\" y=\"" << height - 10 << "\" text-anchor=\"middle\">" << escapeHtml(xLabel)
-    << "</text>\n";
+  if (leftOut > 0)
+    xLabel += " (" + std::to_string(leftOut) + " point" + (leftOut > 1 ? "s" : "") + " <= 0 not on the log axis)";
+  o << "<text x=\"" << f.left + f.pw / 2 << "\" y=\"" << height - 10 << "\" text-anchor=\"middle\">"
+    << escapeHtml(xLabel) << "</text>\n";
   o << "<text transform=\"translate(16 " << f.top + f.ph / 2 << ") rotate(-90)\" text-anchor=\"middle\">"
     << escapeHtml(plot.yLabel) << "</text>\n";
   if (plot.guideY && f.any) {
@@ -302,8 +316,8 @@ std::string svgPlot(const Plot& plot, int width, int height) {
     const PlotSeries& s = plot.series[i];
     const SeriesStyle st = seriesStyle(i);
     const std::string dash = *st.dash ? std::string(" stroke-dasharray=\"") + st.dash + "\"" : "";
-    o << "<g class=\"series\" data-name=\"" << escapeHtml(s.name) << "\">\n<polyline fill=\"none\" stroke=\"" << st.color
-      << "\" stroke-width=\"1.8\"" << dash << " points=\"";
+    o << "<g class=\"series\" data-name=\"" << escapeHtml(s.name) << "\">\n<polyline fill=\"none\" stroke=\""
+      << st.color << "\" stroke-width=\"1.8\"" << dash << " points=\"";
     for (const glm::dvec2& p : s.points)
       if (usable(p, plot)) o << fmt("%.1f", f.px(p.x)) << "," << fmt("%.1f", f.py(p.y)) << " ";
     o << "\"/>\n";
@@ -322,7 +336,7 @@ std::string svgPlot(const Plot& plot, int width, int height) {
 std::optional<double> trianglesToReach(const std::vector<glm::dvec2>& psnrByTriangles, double targetDb) {
   for (std::size_t i = 0; i < psnrByTriangles.size(); ++i) {
     const glm::dvec2 b = psnrByTriangles[i];
-    if (!(b.y >= targetDb)) continue;  // NaN never reaches
+    if (!(b.y >= targetDb)) continue;               // NaN never reaches
     if (i == 0 || !std::isfinite(b.y)) return b.x;  // an exact match: no slope to follow
     const glm::dvec2 a = psnrByTriangles[i - 1];
     const double f = (targetDb - a.y) / (b.y - a.y);
@@ -340,7 +354,8 @@ std::vector<std::string> subjectsOf(const std::vector<CellResult>& results) {
   return s;
 }
 
-render::BackendKind errorBackend(const SweepConfig& config, const std::vector<CellResult>& results, const std::string& subject) {
+render::BackendKind errorBackend(const SweepConfig& config, const std::vector<CellResult>& results,
+                                 const std::string& subject) {
   for (render::BackendKind b : config.backends)
     for (const CellResult& r : results)
       if (r.cell.subject == subject && r.cell.backend == b) return b;
@@ -370,7 +385,8 @@ double silhouetteShare(const CellResult& c) {
 
 std::vector<NamedPlot> timePlots(const std::string& subject, const std::vector<Line>& lines, const ReportInfo& info,
                                  const std::string& xLabel, bool logX, double (*x)(const CellResult&)) {
-  const auto plot = [&](const std::string& title, const std::string& yLabel, double (*y)(const CellResult&), bool glOnly) {
+  const auto plot = [&](const std::string& title, const std::string& yLabel, double (*y)(const CellResult&),
+                        bool glOnly) {
     Plot p;
     p.title = subject + ": " + title;
     p.xLabel = xLabel;
@@ -382,8 +398,9 @@ std::vector<NamedPlot> timePlots(const std::string& subject, const std::vector<L
         p.series.push_back({l.label + " " + std::string(render::toString(l.backend)), curve(l, x, y)});
     return p;
   };
-  std::vector<NamedPlot> out{{"time-wall", plot("wall clock per frame", "ms per frame (wall clock)", wallTime, false)},
-                             {"time-cpu", plot("CPU time per frame, all threads", "ms per frame (CPU time)", cpuTime, false)}};
+  std::vector<NamedPlot> out{
+      {"time-wall", plot("wall clock per frame", "ms per frame (wall clock)", wallTime, false)},
+      {"time-cpu", plot("CPU time per frame, all threads", "ms per frame (CPU time)", cpuTime, false)}};
   if (gpuTimerIsMeaningful(info.glRenderer))
     out.push_back({"time-gpu", plot("GPU time per frame (GL timer query)", "ms per frame (GPU)", gpuTime, true)});
   return out;
@@ -515,7 +532,8 @@ void htmlTable(std::ostringstream& h, const Table& t) {
   h << "</tr>\n";
   for (const TableRow& r : t.rows) {
     h << "<tr" << attributes(r.data) << ">";
-    for (std::size_t i = 0; i < r.cells.size(); ++i) h << (i == 0 ? "<td>" : "<td class=\"n\">") << escapeHtml(r.cells[i]) << "</td>";
+    for (std::size_t i = 0; i < r.cells.size(); ++i)
+      h << (i == 0 ? "<td>" : "<td class=\"n\">") << escapeHtml(r.cells[i]) << "</td>";
     h << "</tr>\n";
   }
   h << "</table>\n";
@@ -544,7 +562,8 @@ Table allCellsTable(const SweepConfig& config, const std::vector<CellResult>& re
   t.header = {"algorithm", "backend", "triangles"};
   const std::vector<std::string> axes = sweepVariantAxes(config.kind);
   for (const std::string& a : axes) t.header.push_back(a);
-  for (const char* c : {"PSNR", "interior", "band", "SSIM inside", "FLIP inside", "max error", "peak error", "wall ms", "CPU ms"})
+  for (const char* c :
+       {"PSNR", "interior", "band", "SSIM inside", "FLIP inside", "max error", "peak error", "wall ms", "CPU ms"})
     t.header.push_back(c);
   const bool gpu = gpuTimerIsMeaningful(info.glRenderer);
   if (gpu) t.header.push_back("GPU ms");
@@ -555,12 +574,14 @@ Table allCellsTable(const SweepConfig& config, const std::vector<CellResult>& re
   for (const CellResult& r : results) {
     if (r.cell.subject != subject) continue;
     TableRow row;
-    row.cells = {algorithmLabel(r.cell, config), std::string(render::toString(r.cell.backend)), std::to_string(r.cell.triangles)};
+    row.cells = {algorithmLabel(r.cell, config), std::string(render::toString(r.cell.backend)),
+                 std::to_string(r.cell.triangles)};
     for (const std::string& a : axes) row.cells.push_back(r.cell.variantValue(a));
-    row.cells.insert(row.cells.end(),
-                     {dbText(r.metrics.all.psnr), dbText(r.metrics.interior.psnr), dbText(r.metrics.silhouette.psnr),
-                      ssimText(r.metrics.interior.ssim), fmt("%.4f", r.metrics.interior.flip), fmt("%.3f", r.metrics.all.maxError),
-                      fmt("%+.1f%%", 100.0 * r.metrics.interior.peakError), msText(r.wallMilliseconds), msText(r.cpuMilliseconds)});
+    row.cells.insert(
+        row.cells.end(),
+        {dbText(r.metrics.all.psnr), dbText(r.metrics.interior.psnr), dbText(r.metrics.silhouette.psnr),
+         ssimText(r.metrics.interior.ssim), fmt("%.4f", r.metrics.interior.flip), fmt("%.3f", r.metrics.all.maxError),
+         fmt("%+.1f%%", 100.0 * r.metrics.interior.peakError), msText(r.wallMilliseconds), msText(r.cpuMilliseconds)});
     if (gpu) row.cells.push_back(r.cell.backend == render::BackendKind::Gl ? msText(r.milliseconds) : "-");
     for (const std::string& m : measures) row.cells.push_back(fmt("%.4g", r.measure(m)));
     row.cells.push_back(r.hasPipelineStatistics ? std::to_string(r.vertexInvocations) : "n/a");
@@ -577,7 +598,8 @@ const char* kStyle =
     "th{background:#f0f0f0}td.n{text-align:right;font-variant-numeric:tabular-nums}caption{text-align:left;"
     "font-size:13px;color:#444;padding:2px 0}\n"
     "table.cells td,table.cells th{font-size:11px;padding:2px 4px}\n"
-    ".grid{table-layout:fixed;width:100%}.grid td,.grid th{text-align:center;vertical-align:top;padding:2px;font-size:11px;"
+    ".grid{table-layout:fixed;width:100%}.grid td,.grid "
+    "th{text-align:center;vertical-align:top;padding:2px;font-size:11px;"
     "overflow-wrap:anywhere}.grid th.row{width:11%;text-align:left}\n"
     ".grid img{display:block;width:100%;max-width:192px;margin:0 auto}.grid .cap{font-size:11px;color:#555}\n"
     ".plots{display:flex;flex-wrap:wrap;gap:8px}.plots svg{border:1px solid #ddd;width:calc(50% - 6px);height:auto}\n"
@@ -616,33 +638,40 @@ const char* kScript =
     "    p.style.border = 'none';\n"
     "    p.querySelectorAll('g.axes, g.legend, text').forEach(function (a) { a.style.display = 'none'; });\n"
     "    p.querySelectorAll('g.series').forEach(function (g) {\n"
-    "      var c = 'rgb(' + (30 + 22 * (k % 10)) + ',' + (30 + 22 * (Math.floor(k / 10) % 10)) + ',' + 8 * Math.floor(k / 100) + ')';\n"
-    "      g.querySelectorAll('*').forEach(function (m) { m.setAttribute('stroke', c); m.setAttribute('shape-rendering',"
+    "      var c = 'rgb(' + (30 + 22 * (k % 10)) + ',' + (30 + 22 * (Math.floor(k / 10) % 10)) + ',' + 8 * "
+    "Math.floor(k / 100) + ')';\n"
+    "      g.querySelectorAll('*').forEach(function (m) { m.setAttribute('stroke', c); "
+    "m.setAttribute('shape-rendering',"
     " 'crispEdges'); });\n"
     "      ++k;\n    });\n  });\n});\n</script>\n";
 
 }  // namespace
 
-void writeReport(const fs::path& dir, const SweepConfig& config, const std::vector<CellResult>& results, const ReportInfo& info) {
+void writeReport(const fs::path& dir, const SweepConfig& config, const std::vector<CellResult>& results,
+                 const ReportInfo& info) {
   std::error_code ec;
   fs::create_directories(dir / "figures", ec);
   if (ec) throw Error("cannot create '" + (dir / "figures").string() + "': " + ec.message(), ErrorKind::Usage);
   const ReportContent content = reportContent(config, results, info);
   for (const SubjectReport& s : content.subjects) {
     for (const NamedPlot& p : s.plots)
-      writeFile(dir / ("figures/" + s.subject + "-" + p.name + ".svg"), "<?xml version=\"1.0\" encoding=\"UTF-8\"?>\n" + svgPlot(p.plot));
+      writeFile(dir / ("figures/" + s.subject + "-" + p.name + ".svg"),
+                "<?xml version=\"1.0\" encoding=\"UTF-8\"?>\n" + svgPlot(p.plot));
     if (!s.grids.empty())
-      writePng(dir / ("figures/" + s.subject + "-grid.png"), gridImage(dir, s.grids.front(), s.subject + ": " + s.grids.front().caption));
+      writePng(dir / ("figures/" + s.subject + "-grid.png"),
+               gridImage(dir, s.grids.front(), s.subject + ": " + s.grids.front().caption));
   }
 
   std::ostringstream h, m;
   h << "<!DOCTYPE html>\n<html lang=\"en\">\n<head>\n<meta charset=\"utf-8\">\n"
        "<meta name=\"viewport\" content=\"width=device-width, initial-scale=1\">\n<title>"
-    << escapeHtml(content.title) << "</title>\n<style>\n" << kStyle << "</style>\n</head>\n<body>\n";
+    << escapeHtml(content.title) << "</title>\n<style>\n"
+    << kStyle << "</style>\n</head>\n<body>\n";
   h << "<h1>" << escapeHtml(content.title) << "</h1>\n";
   m << "## " << content.title << "\n\n";
   if (!info.complete) {
-    h << "<p class=\"warn\">This sweep was interrupted: the report shows the cells finished so far. Rerun the same command to complete it.</p>\n";
+    h << "<p class=\"warn\">This sweep was interrupted: the report shows the cells finished so far. Rerun the same "
+         "command to complete it.</p>\n";
     m << "**Interrupted**: the cells finished so far.\n\n";
   }
   std::string run = std::to_string(results.size()) + " renders at " + std::to_string(config.size) + " px, " +
@@ -664,7 +693,8 @@ void writeReport(const fs::path& dir, const SweepConfig& config, const std::vect
   h << "</ul>\n";
   m << "\n";
   if (!content.claims.empty()) {
-    h << "<h2>Claims, checked</h2>\n<table class=\"claims\" id=\"claims\">\n<tr><th>claim</th><th>verdict</th><th>the numbers</th></tr>\n";
+    h << "<h2>Claims, checked</h2>\n<table class=\"claims\" id=\"claims\">\n<tr><th>claim</th><th>verdict</th><th>the "
+         "numbers</th></tr>\n";
     m << "### Claims, checked\n\n| claim | verdict | the numbers |\n|---|---|---|\n";
     for (const Claim& c : content.claims) {
       std::string cls = c.verdict;
@@ -707,8 +737,8 @@ void writeReport(const fs::path& dir, const SweepConfig& config, const std::vect
       if (perColumn) {
         h << "<tr><th class=\"row\">" << escapeHtml(g.referenceLabel) << "</th>";
         for (std::size_t c = 0; c < g.columnReferences.size(); ++c)
-          h << "<td><img alt=\"reference\" src=\"" << fileDataUri(dir, g.columnReferences[c]) << "\">" << (c == 0 ? scaleImage : "")
-            << "</td>";
+          h << "<td><img alt=\"reference\" src=\"" << fileDataUri(dir, g.columnReferences[c]) << "\">"
+            << (c == 0 ? scaleImage : "") << "</td>";
         h << "</tr>\n";
       }
       for (std::size_t r = 0; r < g.rowLabels.size(); ++r) {
@@ -721,9 +751,9 @@ void writeReport(const fs::path& dir, const SweepConfig& config, const std::vect
         for (const CellResult* c : g.cells[r]) {
           h << "<td>";
           if (c)
-            h << "<img alt=\"" << escapeHtml(c->cell.key()) << "\" src=\"" << fileDataUri(dir, c->image) << "\"><img alt=\""
-              << escapeHtml(c->cell.key()) << " error\" src=\"" << fileDataUri(dir, c->errorImage) << "\"><div class=\"cap\">"
-              << dbText(c->metrics.all.psnr) << " dB</div>";
+            h << "<img alt=\"" << escapeHtml(c->cell.key()) << "\" src=\"" << fileDataUri(dir, c->image)
+              << "\"><img alt=\"" << escapeHtml(c->cell.key()) << " error\" src=\"" << fileDataUri(dir, c->errorImage)
+              << "\"><div class=\"cap\">" << dbText(c->metrics.all.psnr) << " dB</div>";
           h << "</td>";
         }
         h << "</tr>\n";
@@ -737,8 +767,8 @@ void writeReport(const fs::path& dir, const SweepConfig& config, const std::vect
     t.replace(t.find("class=\"data\""), 12, "class=\"cells\"");
     h << t << "</details>\n";
   }
-  h << "<p>Data: <a href=\"results.csv\">results.csv</a>, <a href=\"results.json\">results.json</a>.</p>\n" << kScript
-    << "</body>\n</html>\n";
+  h << "<p>Data: <a href=\"results.csv\">results.csv</a>, <a href=\"results.json\">results.json</a>.</p>\n"
+    << kScript << "</body>\n</html>\n";
   writeFile(dir / "index.html", h.str());
   writeFile(dir / "report.md", m.str());
 }
@@ -756,7 +786,8 @@ std::string summaryTable(const SweepConfig& config, const std::vector<CellResult
     std::vector<std::size_t> width(t.header.size(), 0);
     for (std::size_t i = 0; i < t.header.size(); ++i) width[i] = t.header[i].size();
     for (const TableRow& r : t.rows)
-      for (std::size_t i = 0; i < r.cells.size() && i < width.size(); ++i) width[i] = std::max(width[i], r.cells[i].size());
+      for (std::size_t i = 0; i < r.cells.size() && i < width.size(); ++i)
+        width[i] = std::max(width[i], r.cells[i].size());
     const auto line = [&](const std::vector<std::string>& cells) {
       o << " ";
       for (std::size_t i = 0; i < cells.size() && i < width.size(); ++i) {

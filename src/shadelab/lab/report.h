@@ -103,6 +103,7 @@ void writeReport(const std::filesystem::path& dir, const SweepConfig& config, co
                  const ReportInfo& info);
 
 // The summary printed by `shadelab compare`: the findings, then each subject's summary table.
-std::string summaryTable(const SweepConfig& config, const std::vector<CellResult>& results, const ReportInfo& info = {});
+std::string summaryTable(const SweepConfig& config, const std::vector<CellResult>& results,
+                         const ReportInfo& info = {});
 
 }  // namespace shadelab::lab

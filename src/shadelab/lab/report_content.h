@@ -36,7 +36,7 @@ struct TableRow {
 };
 
 struct Table {
-  std::string name;     // data-table, and the key a test looks for
+  std::string name;  // data-table, and the key a test looks for
   std::string caption;
   std::vector<std::string> header;
   std::vector<TableRow> rows;
@@ -85,9 +85,9 @@ ReportContent normalReport(const SweepConfig& config, const std::vector<CellResu
 
 // printf into a string.
 std::string fmt(const char* format, double v);
-std::string dbText(double v);         // "38.2", "inf"
-std::string percentText(double v);    // 0.123 -> "12.3%"
-std::string msText(double v);         // "0.62", "12.1", "144"
+std::string dbText(double v);       // "38.2", "inf"
+std::string percentText(double v);  // 0.123 -> "12.3%"
+std::string msText(double v);       // "0.62", "12.1", "144"
 inline constexpr double kNaN = std::numeric_limits<double>::quiet_NaN();
 
 // One algorithm's cells on one backend, sorted by x.
@@ -107,7 +107,8 @@ std::vector<Line> linesOf(const std::vector<CellResult>& results, LabelOf labelO
 std::vector<std::string> subjectsOf(const std::vector<CellResult>& results);
 // The backend whose renders stand for the error metrics of `subject` (both backends render
 // the same pipeline): the first of the sweep's backends with results for it.
-render::BackendKind errorBackend(const SweepConfig& config, const std::vector<CellResult>& results, const std::string& subject);
+render::BackendKind errorBackend(const SweepConfig& config, const std::vector<CellResult>& results,
+                                 const std::string& subject);
 
 std::vector<glm::dvec2> curve(const Line& line, double (*x)(const CellResult&), double (*y)(const CellResult&));
 double trianglesOf(const CellResult& c);
@@ -144,7 +145,8 @@ std::vector<Line> linesOf(const std::vector<CellResult>& results, LabelOf labelO
     it->cells.push_back(&r);
   }
   for (Line& l : lines)
-    std::stable_sort(l.cells.begin(), l.cells.end(), [&](const CellResult* a, const CellResult* b) { return xOf(*a) < xOf(*b); });
+    std::stable_sort(l.cells.begin(), l.cells.end(),
+                     [&](const CellResult* a, const CellResult* b) { return xOf(*a) < xOf(*b); });
   return lines;
 }
 

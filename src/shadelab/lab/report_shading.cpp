@@ -25,7 +25,8 @@ std::string variantOf(const Line& l) {
 const CellResult* nearest(const Line& l, double triangles) {
   const CellResult* best = nullptr;
   for (const CellResult* c : l.cells)
-    if (!best || std::abs(std::log(double(c->cell.triangles) / triangles)) < std::abs(std::log(double(best->cell.triangles) / triangles)))
+    if (!best || std::abs(std::log(double(c->cell.triangles) / triangles)) <
+                     std::abs(std::log(double(best->cell.triangles) / triangles)))
       best = c;
   return best;
 }
@@ -115,7 +116,8 @@ ReportContent shadingReport(const SweepConfig& config, const std::vector<CellRes
       "(with the outline); a cheapest algorithm is the one whose first level reaching it costs the least CPU time "
       "per frame on that backend. The findings compare CPU time, the work a frame takes: on a shared machine it "
       "varies far less than the wall clock, which the tables show beside it."};
-  const std::vector<Line> lines = linesOf(results, [&](const CellResult& r) { return algorithmLabel(r.cell, config); }, trianglesOf);
+  const std::vector<Line> lines = linesOf(
+      results, [&](const CellResult& r) { return algorithmLabel(r.cell, config); }, trianglesOf);
 
   struct Verdict {
     int yes = 0, no = 0;
@@ -137,18 +139,20 @@ ReportContent shadingReport(const SweepConfig& config, const std::vector<CellRes
     const std::vector<std::uint64_t> levels(levelSet.begin(), levelSet.end());
     double thesis = double(levels.front());
     for (std::uint64_t t : levels)
-      if (std::abs(std::log(double(t) / kThesisTriangles)) < std::abs(std::log(thesis / kThesisTriangles))) thesis = double(t);
+      if (std::abs(std::log(double(t) / kThesisTriangles)) < std::abs(std::log(thesis / kThesisTriangles)))
+        thesis = double(t);
     s.notes.push_back("Error numbers are the " + std::string(render::toString(eb)) + " renders'; " +
-                      std::to_string(levels.size()) + " tessellation levels from " + humanCount(double(levels.front())) +
-                      " to " + humanCount(double(levels.back())) + " triangles.");
+                      std::to_string(levels.size()) + " tessellation levels from " +
+                      humanCount(double(levels.front())) + " to " + humanCount(double(levels.back())) + " triangles.");
 
     // Summary.
     Table summary;
     summary.name = "summary";
     summary.caption = "per algorithm (" + std::string(render::toString(eb)) + " errors); highlight at " +
                       humanCount(thesis) + " triangles, the rest at the most";
-    summary.header = {"algorithm", "tris for 40 dB", "tris for 40 dB inside", "PSNR at fewest", "PSNR at most",
-                      "interior PSNR", "band PSNR", "SSIM inside", "FLIP inside", "highlight error", "highlight shift px"};
+    summary.header = {
+        "algorithm", "tris for 40 dB", "tris for 40 dB inside", "PSNR at fewest",  "PSNR at most",      "interior PSNR",
+        "band PSNR", "SSIM inside",    "FLIP inside",           "highlight error", "highlight shift px"};
     for (render::BackendKind b : config.backends) {
       summary.header.push_back(std::string(render::toString(b)) + " wall ms");
       summary.header.push_back(std::string(render::toString(b)) + " CPU ms");
@@ -159,10 +163,16 @@ ReportContent shadingReport(const SweepConfig& config, const std::vector<CellRes
       const CellResult& most = *l->cells.back();
       const CellResult& at = *nearest(*l, thesis);
       TableRow row;
-      row.cells = {l->label, reach ? humanCount(*reach) : "never", inside ? humanCount(*inside) : "never",
-                   dbText(l->first().metrics.all.psnr), dbText(most.metrics.all.psnr), dbText(most.metrics.interior.psnr),
-                   dbText(most.metrics.silhouette.psnr), ssimText(most.metrics.interior.ssim),
-                   fmt("%.4f", most.metrics.interior.flip), fmt("%+.1f%%", 100.0 * at.metrics.interior.peakError),
+      row.cells = {l->label,
+                   reach ? humanCount(*reach) : "never",
+                   inside ? humanCount(*inside) : "never",
+                   dbText(l->first().metrics.all.psnr),
+                   dbText(most.metrics.all.psnr),
+                   dbText(most.metrics.interior.psnr),
+                   dbText(most.metrics.silhouette.psnr),
+                   ssimText(most.metrics.interior.ssim),
+                   fmt("%.4f", most.metrics.interior.flip),
+                   fmt("%+.1f%%", 100.0 * at.metrics.interior.peakError),
                    fmt("%.1f", at.metrics.interior.peakShift)};
       for (render::BackendKind b : config.backends) {
         const Line* o = nullptr;
@@ -183,9 +193,10 @@ ReportContent shadingReport(const SweepConfig& config, const std::vector<CellRes
     cheapest.name = "cheapest";
     cheapest.caption = "the first level reaching 40 dB, per backend, and what a frame costs there";
     cheapest.header = {"algorithm", "backend", "quality", "triangles", "PSNR there", "wall ms", "CPU ms"};
-    for (const auto& [quality, psnr, words] :
-         {std::tuple<const char*, double (*)(const CellResult&), const char*>{"interior", psnrInterior, "inside the silhouette"},
-          std::tuple<const char*, double (*)(const CellResult&), const char*>{"all", psnrAll, "over the whole image"}}) {
+    for (const auto& [quality, psnr, words] : {std::tuple<const char*, double (*)(const CellResult&), const char*>{
+                                                   "interior", psnrInterior, "inside the silhouette"},
+                                               std::tuple<const char*, double (*)(const CellResult&), const char*>{
+                                                   "all", psnrAll, "over the whole image"}}) {
       for (render::BackendKind b : config.backends) {
         const CellResult* best = nullptr;
         const Line* bestLine = nullptr;
@@ -198,9 +209,16 @@ ReportContent shadingReport(const SweepConfig& config, const std::vector<CellRes
             if (psnr(*c) > bestDb) bestDb = psnr(*c), bestDbLine = &l;
           const CellResult* c = firstReaching(l, psnr, kPsnrTarget);
           TableRow row;
-          row.cells = {l.label, std::string(render::toString(b)), quality, c ? humanCount(double(c->cell.triangles)) : "never",
-                       c ? dbText(psnr(*c)) : "-", c ? msText(c->wallMilliseconds) : "-", c ? msText(c->cpuMilliseconds) : "-"};
-          row.data = {{"algorithm", l.label}, {"backend", std::string(render::toString(b))}, {"quality", quality},
+          row.cells = {l.label,
+                       std::string(render::toString(b)),
+                       quality,
+                       c ? humanCount(double(c->cell.triangles)) : "never",
+                       c ? dbText(psnr(*c)) : "-",
+                       c ? msText(c->wallMilliseconds) : "-",
+                       c ? msText(c->cpuMilliseconds) : "-"};
+          row.data = {{"algorithm", l.label},
+                      {"backend", std::string(render::toString(b))},
+                      {"quality", quality},
                       {"triangles", c ? std::to_string(c->cell.triangles) : "never"},
                       {"cpu-ms", c ? fmt("%.6g", c->cpuMilliseconds) : "never"}};
           cheapest.rows.push_back(std::move(row));
@@ -209,22 +227,27 @@ ReportContent shadingReport(const SweepConfig& config, const std::vector<CellRes
         }
         if (!bestDbLine) continue;
         Finding f;
-        f.data = {{"finding", "cheapest"}, {"subject", subject}, {"backend", std::string(render::toString(b))}, {"quality", quality}};
+        f.data = {{"finding", "cheapest"},
+                  {"subject", subject},
+                  {"backend", std::string(render::toString(b))},
+                  {"quality", quality}};
         if (!best) {
-          f.text = subject + " on " + std::string(render::toString(b)) + ": nothing reaches 40 dB " + words + " up to " +
-                   humanCount(double(levels.back())) + " triangles (best: " + bestDbLine->label + ", " + dbText(bestDb) + " dB).";
+          f.text = subject + " on " + std::string(render::toString(b)) + ": nothing reaches 40 dB " + words +
+                   " up to " + humanCount(double(levels.back())) + " triangles (best: " + bestDbLine->label + ", " +
+                   dbText(bestDb) + " dB).";
           f.data.emplace_back("algorithm", "none");
         } else {
           for (const Line& l : lines) {
             if (l.subject != subject || l.backend != b || &l == bestLine) continue;
             const CellResult* c = firstReaching(l, psnr, kPsnrTarget);
-            others.push_back(c ? l.label + " " + humanCount(double(c->cell.triangles)) + " triangles, " + msText(c->cpuMilliseconds) + " ms"
+            others.push_back(c ? l.label + " " + humanCount(double(c->cell.triangles)) + " triangles, " +
+                                     msText(c->cpuMilliseconds) + " ms"
                                : l.label + " never");
           }
           std::string rest;
           for (const std::string& o : others) rest += (rest.empty() ? "" : "; ") + o;
-          f.text = subject + " on " + std::string(render::toString(b)) + ": the cheapest way to 40 dB " + words + " is " +
-                   bestLine->label + " at " + humanCount(double(best->cell.triangles)) + " triangles, " +
+          f.text = subject + " on " + std::string(render::toString(b)) + ": the cheapest way to 40 dB " + words +
+                   " is " + bestLine->label + " at " + humanCount(double(best->cell.triangles)) + " triangles, " +
                    msText(best->cpuMilliseconds) + " ms of CPU time a frame (" + rest + ").";
           f.data.emplace_back("algorithm", bestLine->label);
           f.data.emplace_back("triangles", std::to_string(best->cell.triangles));
@@ -246,7 +269,8 @@ ReportContent shadingReport(const SweepConfig& config, const std::vector<CellRes
       row.cells = {l->label};
       row.data = {{"algorithm", l->label}};
       for (std::uint64_t t : levels) {
-        const auto it = std::find_if(l->cells.begin(), l->cells.end(), [&](const CellResult* c) { return c->cell.triangles == t; });
+        const auto it =
+            std::find_if(l->cells.begin(), l->cells.end(), [&](const CellResult* c) { return c->cell.triangles == t; });
         const double share = it == l->cells.end() ? kNaN : silhouetteShare(**it);
         row.cells.push_back(percentText(share));
         row.data.emplace_back("share-" + std::to_string(t), fmt("%.6g", share));
@@ -264,10 +288,11 @@ ReportContent shadingReport(const SweepConfig& config, const std::vector<CellRes
           list += (list.empty() ? "" : ", ") + percentText(silhouetteShare(c)) + " of " + l->label + "'s";
           shares += (shares.empty() ? "" : ";") + l->label + "=" + fmt("%.6g", silhouetteShare(c));
         }
-        out.findings.push_back({subject + " at " + humanCount(at) + " triangles: the silhouette band (" +
-                                    percentText(band / std::max(1.0, covered)) + " of the covered pixels) holds " + list +
-                                    " squared error; the rest is inside.",
-                                {{"finding", "error-origin"}, {"subject", subject}, {"triangles", fmt("%.0f", at)}, {"shares", shares}}});
+        out.findings.push_back(
+            {subject + " at " + humanCount(at) + " triangles: the silhouette band (" +
+                 percentText(band / std::max(1.0, covered)) + " of the covered pixels) holds " + list +
+                 " squared error; the rest is inside.",
+             {{"finding", "error-origin"}, {"subject", subject}, {"triangles", fmt("%.0f", at)}, {"shares", shares}}});
       }
     }
     s.tables.push_back(std::move(origin));
@@ -289,14 +314,16 @@ ReportContent shadingReport(const SweepConfig& config, const std::vector<CellRes
               if (double(c->cell.triangles) == q.x) return c->cpuMilliseconds;
             return kNaN;
           };
-          cost.rows.push_back({{p->label + " / " + g.label, std::string(render::toString(b)), humanCount(q.x), msText(at(*p)),
-                                msText(at(g)), fmt("%.2f", q.y)},
-                               {{"backend", std::string(render::toString(b))}, {"triangles", fmt("%.0f", q.x)}, {"ratio", fmt("%.6g", q.y)}}});
+          cost.rows.push_back({{p->label + " / " + g.label, std::string(render::toString(b)), humanCount(q.x),
+                                msText(at(*p)), msText(at(g)), fmt("%.2f", q.y)},
+                               {{"backend", std::string(render::toString(b))},
+                                {"triangles", fmt("%.0f", q.x)},
+                                {"ratio", fmt("%.6g", q.y)}}});
         }
         if (r.ratios.empty()) continue;
         const std::string on = std::string(render::toString(b));
-        std::string text = subject + " on " + on + ": " + p->label + " costs " + ratioText(r.ratios.front().y) + " " + g.label +
-                           "'s CPU time at " + humanCount(r.ratios.front().x) + " triangles and " +
+        std::string text = subject + " on " + on + ": " + p->label + " costs " + ratioText(r.ratios.front().y) + " " +
+                           g.label + "'s CPU time at " + humanCount(r.ratios.front().x) + " triangles and " +
                            ratioText(r.ratios.back().y) + " at " + humanCount(r.ratios.back().x);
         std::string crossover = "none";
         if (!r.crossover) text += "; per-pixel lighting stays the dearer one throughout.";
@@ -305,14 +332,20 @@ ReportContent shadingReport(const SweepConfig& config, const std::vector<CellRes
           text += "; per-pixel lighting is the cheaper one from about " + humanCount(*r.crossover) + " triangles on.";
           crossover = fmt("%.6g", *r.crossover);
         }
-        out.findings.push_back({text, {{"finding", "crossover"}, {"subject", subject}, {"backend", on},
-                                       {"crossover", crossover}, {"ratio-first", fmt("%.6g", r.ratios.front().y)},
-                                       {"ratio-last", fmt("%.6g", r.ratios.back().y)}}});
+        out.findings.push_back({text,
+                                {{"finding", "crossover"},
+                                 {"subject", subject},
+                                 {"backend", on},
+                                 {"crossover", crossover},
+                                 {"ratio-first", fmt("%.6g", r.ratios.front().y)},
+                                 {"ratio-last", fmt("%.6g", r.ratios.back().y)}}});
         Verdict& v = claims["cost"];
-        const bool always = std::all_of(r.ratios.begin(), r.ratios.end(), [](const glm::dvec2& q) { return q.y > 1.0; });
+        const bool always =
+            std::all_of(r.ratios.begin(), r.ratios.end(), [](const glm::dvec2& q) { return q.y > 1.0; });
         (always ? v.yes : v.no) += 1;
-        v.evidence.push_back(subject + " " + on + ": " + ratioText(r.ratios.front().y) + " at " + humanCount(r.ratios.front().x) +
-                             ", " + ratioText(r.ratios.back().y) + " at " + humanCount(r.ratios.back().x) +
+        v.evidence.push_back(subject + " " + on + ": " + ratioText(r.ratios.front().y) + " at " +
+                             humanCount(r.ratios.front().x) + ", " + ratioText(r.ratios.back().y) + " at " +
+                             humanCount(r.ratios.back().x) +
                              (r.crossover && *r.crossover > 0.0 ? ", cheaper from ~" + humanCount(*r.crossover) : ""));
         break;  // the first model's pair stands for the backend
       }
@@ -329,9 +362,10 @@ ReportContent shadingReport(const SweepConfig& config, const std::vector<CellRes
         text += (text.empty() ? "" : ", ") + l->label + " h^" + fmt("%.2f", p);
       }
       if (!text.empty())
-        out.findings.push_back({subject + ": the error inside falls as " + text +
-                                    " (h the triangles' size, ~ triangles^-1/2; least squares over the levels below 90 dB).",
-                                {{"finding", "convergence"}, {"subject", subject}, {"orders", orders}}});
+        out.findings.push_back(
+            {subject + ": the error inside falls as " + text +
+                 " (h the triangles' size, ~ triangles^-1/2; least squares over the levels below 90 dB).",
+             {{"finding", "convergence"}, {"subject", subject}, {"orders", orders}}});
     }
 
     // Claims of the thesis, from this subject's numbers.
@@ -345,16 +379,19 @@ ReportContent shadingReport(const SweepConfig& config, const std::vector<CellRes
           if (!variantOf(o).empty() && !variantOf(*f).empty() && variantOf(o).rfind(variantOf(*f), 0) != 0) continue;
           for (const CellResult* c : f->cells)
             for (const CellResult* d : o.cells)
-              if (c->cell.triangles == d->cell.triangles && !(c->metrics.interior.psnr < d->metrics.interior.psnr)) worse = false;
+              if (c->cell.triangles == d->cell.triangles && !(c->metrics.interior.psnr < d->metrics.interior.psnr))
+                worse = false;
         }
       }
       const double pf = convergenceOrder(*f);
       const std::optional<double> reach = trianglesToReach(curve(*f, trianglesOf, psnrInterior), kPsnrTarget);
       Verdict& v = claims["facets"];
       (worse ? v.yes : v.no) += 1;
-      v.evidence.push_back(subject + ": " + f->label + (worse ? " has the lowest interior PSNR at every level" : " is not the worst at every level") +
-                           (std::isfinite(pf) ? ", error order " + fmt("%.2f", pf) : "") +
-                           (reach ? ", 40 dB inside at " + humanCount(*reach) : ", never 40 dB inside"));
+      v.evidence.push_back(
+          subject + ": " + f->label +
+          (worse ? " has the lowest interior PSNR at every level" : " is not the worst at every level") +
+          (std::isfinite(pf) ? ", error order " + fmt("%.2f", pf) : "") +
+          (reach ? ", 40 dB inside at " + humanCount(*reach) : ", never 40 dB inside"));
       break;
     }
     for (const Line* g : err) {
@@ -366,11 +403,12 @@ ReportContent shadingReport(const SweepConfig& config, const std::vector<CellRes
             (!worst || std::abs(c->metrics.interior.peakError) > std::abs(worst->metrics.interior.peakError)))
           worst = c;
       if (worst) {
-        const bool misses = std::abs(worst->metrics.interior.peakError) > 0.05 || worst->metrics.interior.peakShift > 2.0;
+        const bool misses =
+            std::abs(worst->metrics.interior.peakError) > 0.05 || worst->metrics.interior.peakShift > 2.0;
         Verdict& v = claims["gouraud-highlight"];
         (misses ? v.yes : v.no) += 1;
-        v.evidence.push_back(subject + ": " + g->label + " at " + humanCount(double(worst->cell.triangles)) + " triangles: peak " +
-                             fmt("%+.1f%%", 100.0 * worst->metrics.interior.peakError) + ", " +
+        v.evidence.push_back(subject + ": " + g->label + " at " + humanCount(double(worst->cell.triangles)) +
+                             " triangles: peak " + fmt("%+.1f%%", 100.0 * worst->metrics.interior.peakError) + ", " +
                              fmt("%.1f", worst->metrics.interior.peakShift) + " px off");
       }
       if (p) {
@@ -378,14 +416,16 @@ ReportContent shadingReport(const SweepConfig& config, const std::vector<CellRes
         std::uint64_t at = 0;
         for (const CellResult* c : p->cells) {
           if (!(c->metrics.interior.peakReference > 0.0)) continue;
-          if (std::abs(c->metrics.interior.peakError) >= maxErr) maxErr = std::abs(c->metrics.interior.peakError), at = c->cell.triangles;
+          if (std::abs(c->metrics.interior.peakError) >= maxErr)
+            maxErr = std::abs(c->metrics.interior.peakError), at = c->cell.triangles;
           maxShift = std::max(maxShift, c->metrics.interior.peakShift);
         }
         const bool right = maxErr <= 0.02 && maxShift <= 1.5;
         Verdict& v = claims["phong-highlight"];
         (right ? v.yes : v.no) += 1;
-        v.evidence.push_back(subject + ": " + p->label + "'s peak within " + fmt("%.1f%%", 100.0 * maxErr) + " (worst at " +
-                             humanCount(double(at)) + ") and " + fmt("%.1f", maxShift) + " px at every level");
+        v.evidence.push_back(subject + ": " + p->label + "'s peak within " + fmt("%.1f%%", 100.0 * maxErr) +
+                             " (worst at " + humanCount(double(at)) + ") and " + fmt("%.1f", maxShift) +
+                             " px at every level");
       }
       break;
     }
@@ -404,26 +444,34 @@ ReportContent shadingReport(const SweepConfig& config, const std::vector<CellRes
               worst = d->metrics.interior.psnr - c->metrics.interior.psnr, at = c->cell.triangles;
         Verdict& v = claims[name];
         (worst <= 1.0 ? v.yes : v.no) += 1;
-        v.evidence.push_back(subject + ": " + a->label + " at most " + fmt("%.1f", worst) + " dB below " + b->label + " inside" +
-                             (at ? " (at " + humanCount(double(at)) + " triangles)" : "") + what);
+        v.evidence.push_back(subject + ": " + a->label + " at most " + fmt("%.1f", worst) + " dB below " + b->label +
+                             " inside" + (at ? " (at " + humanCount(double(at)) + " triangles)" : "") + what);
       }
     };
-    pairClaim("mean-normals", [&](const Line& a) -> const Line* {
-      if (!a.first().cell.normals || *a.first().cell.normals != scene::NormalMode::Mean) return nullptr;
-      for (const Line* o : err)
-        if (o->first().cell.normals == scene::NormalMode::Analytic && o->first().cell.shading == a.first().cell.shading &&
-            o->first().cell.model == a.first().cell.model && o->first().cell.interpolation == a.first().cell.interpolation)
-          return o;
-      return nullptr;
-    }, "");
-    pairClaim("screen", [&](const Line& a) -> const Line* {
-      if (a.first().cell.interpolation != scene::Interpolation::Screen) return nullptr;
-      for (const Line* o : err)
-        if (o->first().cell.interpolation == scene::Interpolation::Perspective && o->first().cell.shading == a.first().cell.shading &&
-            o->first().cell.model == a.first().cell.model && o->first().cell.normals == a.first().cell.normals)
-          return o;
-      return nullptr;
-    }, "");
+    pairClaim(
+        "mean-normals",
+        [&](const Line& a) -> const Line* {
+          if (!a.first().cell.normals || *a.first().cell.normals != scene::NormalMode::Mean) return nullptr;
+          for (const Line* o : err)
+            if (o->first().cell.normals == scene::NormalMode::Analytic &&
+                o->first().cell.shading == a.first().cell.shading && o->first().cell.model == a.first().cell.model &&
+                o->first().cell.interpolation == a.first().cell.interpolation)
+              return o;
+          return nullptr;
+        },
+        "");
+    pairClaim(
+        "screen",
+        [&](const Line& a) -> const Line* {
+          if (a.first().cell.interpolation != scene::Interpolation::Screen) return nullptr;
+          for (const Line* o : err)
+            if (o->first().cell.interpolation == scene::Interpolation::Perspective &&
+                o->first().cell.shading == a.first().cell.shading && o->first().cell.model == a.first().cell.model &&
+                o->first().cell.normals == a.first().cell.normals)
+              return o;
+          return nullptr;
+        },
+        "");
 
     // Plots and images.
     if (levels.size() >= 2) {
@@ -442,32 +490,39 @@ ReportContent shadingReport(const SweepConfig& config, const std::vector<CellRes
       errorPlot("psnr", "PSNR, whole image", "PSNR (dB)", psnrAll, kPsnrTarget);
       errorPlot("psnr-interior", "PSNR, interior", "PSNR (dB)", psnrInterior, kPsnrTarget);
       errorPlot("psnr-silhouette", "PSNR, silhouette band", "PSNR (dB)", psnrSilhouette, std::nullopt);
-      errorPlot("highlight", "highlight peak error, interior", "peak luminance error (%)",
-                [](const CellResult& c) { return 100.0 * c.metrics.interior.peakError; }, 0.0);
+      errorPlot(
+          "highlight", "highlight peak error, interior", "peak luminance error (%)",
+          [](const CellResult& c) { return 100.0 * c.metrics.interior.peakError; }, 0.0);
       errorPlot("flip-interior", "mean FLIP, interior", "FLIP", flipInterior, std::nullopt);
       s.plots.back().plot.logY = true;
-      for (NamedPlot& p : timePlots(subject, lines, info, "triangles", true, trianglesOf)) s.plots.push_back(std::move(p));
+      for (NamedPlot& p : timePlots(subject, lines, info, "triangles", true, trianglesOf))
+        s.plots.push_back(std::move(p));
     }
     ImageGrid grid;
     grid.caption = "renders (" + std::string(render::toString(eb)) + ") above their error maps";
     std::vector<std::uint64_t> columns;
     const std::size_t shown = std::min<std::size_t>(levels.size(), 6);
     for (std::size_t k = 0; k < shown; ++k)
-      columns.push_back(levels[shown == 1 ? 0 : std::size_t(std::lround(double(k) * double(levels.size() - 1) / double(shown - 1)))]);
+      columns.push_back(
+          levels[shown == 1 ? 0 : std::size_t(std::lround(double(k) * double(levels.size() - 1) / double(shown - 1)))]);
     for (std::uint64_t t : columns) grid.columns.push_back(humanCount(double(t)) + " tris");
     for (const Line* l : err) {
-      if (l->first().cell.model != err.front()->first().cell.model || l->first().cell.material != err.front()->first().cell.material)
+      if (l->first().cell.model != err.front()->first().cell.model ||
+          l->first().cell.material != err.front()->first().cell.material)
         continue;
       grid.rowLabels.push_back(l->label);
       std::vector<const CellResult*> row;
       for (std::uint64_t t : columns) {
-        const auto it = std::find_if(l->cells.begin(), l->cells.end(), [&](const CellResult* c) { return c->cell.triangles == t; });
+        const auto it =
+            std::find_if(l->cells.begin(), l->cells.end(), [&](const CellResult* c) { return c->cell.triangles == t; });
         row.push_back(it == l->cells.end() ? nullptr : *it);
       }
       grid.cells.push_back(row);
     }
     if (!err.empty()) {
-      grid.reference = "images/" + referenceStem(subject, err.front()->first().cell.model, err.front()->first().cell.material) + ".png";
+      grid.reference = "images/" +
+                       referenceStem(subject, err.front()->first().cell.model, err.front()->first().cell.material) +
+                       ".png";
       s.grids.push_back(std::move(grid));
     }
     out.subjects.push_back(std::move(s));
@@ -487,17 +542,26 @@ ReportContent shadingReport(const SweepConfig& config, const std::vector<CellRes
     c.data = {{"claim", key}};
     out.claims.push_back(std::move(c));
   };
-  claim("facets", "Flat shading shows the facets; smooth shading hides them (flat has the largest error inside at every level)",
+  claim("facets",
+        "Flat shading shows the facets; smooth shading hides them (flat has the largest error inside at every level)",
         "needs flat and a smooth shading");
-  claim("gouraud-highlight", "Gouraud shading misses or smears highlights that fall inside a polygon (peak off by over 5% or 2 px at up to 1k triangles)",
+  claim("gouraud-highlight",
+        "Gouraud shading misses or smears highlights that fall inside a polygon (peak off by over 5% or 2 px at up to "
+        "1k triangles)",
         "needs gouraud at coarse levels");
-  claim("phong-highlight", "Phong shading renders the highlight right at any tessellation (peak within 2% and 1.5 px at every level)",
+  claim("phong-highlight",
+        "Phong shading renders the highlight right at any tessellation (peak within 2% and 1.5 px at every level)",
         "needs gouraud and phong");
-  claim("cost", "Phong shading costs more than Gouraud shading (per-pixel over per-vertex CPU time above 1 at every level)",
+  claim("cost",
+        "Phong shading costs more than Gouraud shading (per-pixel over per-vertex CPU time above 1 at every level)",
         "needs gouraud and phong");
-  claim("mean-normals", "The mean of the adjacent face normals (thesis eq. 4-12) approximates the surface normal (within 1 dB of the analytic normals inside)",
+  claim("mean-normals",
+        "The mean of the adjacent face normals (thesis eq. 4-12) approximates the surface normal (within 1 dB of the "
+        "analytic normals inside)",
         "run with --normals analytic,mean, or --sweep normals");
-  claim("screen", "Bilinear screen-space interpolation (thesis eqs. 4-17..4-23) is adequate (within 1 dB of perspective-correct inside)",
+  claim("screen",
+        "Bilinear screen-space interpolation (thesis eqs. 4-17..4-23) is adequate (within 1 dB of perspective-correct "
+        "inside)",
         "run with --interpolation perspective,screen");
   return out;
 }

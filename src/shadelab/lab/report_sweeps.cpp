@@ -53,14 +53,16 @@ const CellResult* cellAt(const Line& l, double (*x)(const CellResult&), double v
   return nullptr;
 }
 
-Plot linePlot(const std::string& title, const std::string& xLabel, const std::string& yLabel, const std::vector<const Line*>& lines,
-              double (*x)(const CellResult&), double (*y)(const CellResult&), bool logY, bool withBackend) {
+Plot linePlot(const std::string& title, const std::string& xLabel, const std::string& yLabel,
+              const std::vector<const Line*>& lines, double (*x)(const CellResult&), double (*y)(const CellResult&),
+              bool logY, bool withBackend) {
   Plot p;
   p.title = title;
   p.xLabel = xLabel;
   p.yLabel = yLabel;
   p.logY = logY;
-  for (const Line* l : lines) p.series.push_back({withBackend ? l->label + " " + backendName(l->backend) : l->label, curve(*l, x, y)});
+  for (const Line* l : lines)
+    p.series.push_back({withBackend ? l->label + " " + backendName(l->backend) : l->label, curve(*l, x, y)});
   return p;
 }
 
@@ -88,7 +90,8 @@ ReportContent shadowReport(const SweepConfig& config, const std::vector<CellResu
   ReportContent out;
   out.title = "shadelab compare --sweep shadows";
   out.method = {
-      "Each subject has one shadow-casting light; every cell sets its filter (hard, PCF of N x N texels, PCSS), its map "
+      "Each subject has one shadow-casting light; every cell sets its filter (hard, PCF of N x N texels, PCSS), its "
+      "map "
       "size and its bias settings (none: constant bias, slope bias and normal offset all 0, leaving only the lookup's "
       "receiver-plane term of docs/shadows.md; constant: the default constant depth bias alone; default: constant and "
       "slope-scaled bias with normal offset, shadelab's defaults; large: ten times the constant bias, twice the slope "
@@ -103,13 +106,16 @@ ReportContent shadowReport(const SweepConfig& config, const std::vector<CellResu
       "shadow's outline, against the exact one's; acne, the reference-lit pixels (v >= 0.95) the render darkens by "
       "more than 0.25; peter-panning, the pixels in the exact umbra within a quarter of the occluder's size of it "
       "(near contact) that the render lightens by more than 0.25. Cost: wall clock and CPU time of a frame, shadow "
-      "maps included, medians of " + std::to_string(std::max(1, config.timingRepeats)) + " frames; the findings "
-      "compare CPU time, which a shared machine disturbs far less than the wall clock.",
+      "maps included, medians of " +
+          std::to_string(std::max(1, config.timingRepeats)) +
+          " frames; the findings "
+          "compare CPU time, which a shared machine disturbs far less than the wall clock.",
       "Quality stated for the findings: IoU at least 0.95, penumbra within 1 px of the exact one's width, acne on at "
       "most 0.1% of the lit pixels and peter-panning on at most 2% of the contact pixels (about 2 pixels at 256 px)."};
   SweepConfig noMap = config;
   noMap.shadowMapSizes = {0};
-  const std::vector<Line> lines = linesOf(results, [&](const CellResult& r) { return algorithmLabel(r.cell, noMap); }, mapOf);
+  const std::vector<Line> lines = linesOf(
+      results, [&](const CellResult& r) { return algorithmLabel(r.cell, noMap); }, mapOf);
   std::map<std::string, Tally> tallies;
   for (const std::string& subject : subjectsOf(results)) {
     SubjectReport s;
@@ -124,8 +130,8 @@ ReportContent shadowReport(const SweepConfig& config, const std::vector<CellResu
     Table t;
     t.name = "summary";
     t.caption = "every setting (" + backendName(eb) + " measures)";
-    t.header = {"filter", "map", "bias", "IoU", "penumbra px", "penumbra error px", "acne", "peter-panning", "interior PSNR",
-                "FLIP inside", "good"};
+    t.header = {"filter", "map",           "bias",          "IoU",         "penumbra px", "penumbra error px",
+                "acne",   "peter-panning", "interior PSNR", "FLIP inside", "good"};
     for (render::BackendKind b : config.backends) {
       t.header.push_back(backendName(b) + " wall ms");
       t.header.push_back(backendName(b) + " CPU ms");
@@ -133,19 +139,26 @@ ReportContent shadowReport(const SweepConfig& config, const std::vector<CellResu
     for (const Line* l : err)
       for (const CellResult* c : l->cells) {
         TableRow row;
-        row.cells = {c->cell.variantValue("filter"), c->cell.variantValue("map"), c->cell.variantValue("bias"),
-                     fmt("%.3f", iouOf(*c)), fmt("%.2f", c->measure("penumbra_px")), fmt("%+.2f", penumbraErrorOf(*c)),
-                     percentText(c->measure("acne")), percentText(c->measure("peter_panning")),
-                     dbText(c->metrics.interior.psnr), fmt("%.4f", c->metrics.interior.flip), goodShadow(*c) ? "yes" : "no"};
-        row.data = {{"filter", c->cell.variantValue("filter")}, {"map", c->cell.variantValue("map")},
-                    {"bias", c->cell.variantValue("bias")}, {"iou", fmt("%.6g", iouOf(*c))},
-                    {"penumbra-error", fmt("%.6g", penumbraErrorOf(*c))}, {"acne", fmt("%.6g", c->measure("acne"))},
-                    {"peter-panning", fmt("%.6g", c->measure("peter_panning"))}, {"good", goodShadow(*c) ? "yes" : "no"}};
+        row.cells = {c->cell.variantValue("filter"),         c->cell.variantValue("map"),
+                     c->cell.variantValue("bias"),           fmt("%.3f", iouOf(*c)),
+                     fmt("%.2f", c->measure("penumbra_px")), fmt("%+.2f", penumbraErrorOf(*c)),
+                     percentText(c->measure("acne")),        percentText(c->measure("peter_panning")),
+                     dbText(c->metrics.interior.psnr),       fmt("%.4f", c->metrics.interior.flip),
+                     goodShadow(*c) ? "yes" : "no"};
+        row.data = {{"filter", c->cell.variantValue("filter")},
+                    {"map", c->cell.variantValue("map")},
+                    {"bias", c->cell.variantValue("bias")},
+                    {"iou", fmt("%.6g", iouOf(*c))},
+                    {"penumbra-error", fmt("%.6g", penumbraErrorOf(*c))},
+                    {"acne", fmt("%.6g", c->measure("acne"))},
+                    {"peter-panning", fmt("%.6g", c->measure("peter_panning"))},
+                    {"good", goodShadow(*c) ? "yes" : "no"}};
         for (render::BackendKind b : config.backends) {
           const CellResult* o = nullptr;
           for (const CellResult& r : results)
-            if (r.cell.subject == subject && r.cell.backend == b && settingOf(r) == settingOf(*c) && r.cell.shading == c->cell.shading &&
-                r.cell.model == c->cell.model && r.cell.material == c->cell.material)
+            if (r.cell.subject == subject && r.cell.backend == b && settingOf(r) == settingOf(*c) &&
+                r.cell.shading == c->cell.shading && r.cell.model == c->cell.model &&
+                r.cell.material == c->cell.material)
               o = &r;
           row.cells.push_back(o ? msText(o->wallMilliseconds) : "-");
           row.cells.push_back(o ? msText(o->cpuMilliseconds) : "-");
@@ -162,17 +175,19 @@ ReportContent shadowReport(const SweepConfig& config, const std::vector<CellResu
       for (const Line* l : on(lines, subject, b))
         for (const CellResult* c : l->cells) {
           if (goodShadow(*c) && (!best || c->cpuMilliseconds < best->cpuMilliseconds)) best = c;
-          if (!closest || iouOf(*c) - std::abs(penumbraErrorOf(*c)) > iouOf(*closest) - std::abs(penumbraErrorOf(*closest)))
+          if (!closest ||
+              iouOf(*c) - std::abs(penumbraErrorOf(*c)) > iouOf(*closest) - std::abs(penumbraErrorOf(*closest)))
             closest = c;
         }
       if (!closest) continue;
       Finding f;
       f.data = {{"finding", "cheapest"}, {"subject", subject}, {"backend", backendName(b)}};
       if (best) {
-        f.text = subject + " on " + backendName(b) + ": the cheapest shadow of the stated quality is " + settingOf(*best) + " (" +
-                 msText(best->cpuMilliseconds) + " ms of CPU time a frame; IoU " + fmt("%.3f", iouOf(*best)) + ", penumbra " +
-                 fmt("%+.2f", penumbraErrorOf(*best)) + " px off, acne " + percentText(best->measure("acne")) +
-                 ", peter-panning " + percentText(best->measure("peter_panning")) + ").";
+        f.text = subject + " on " + backendName(b) + ": the cheapest shadow of the stated quality is " +
+                 settingOf(*best) + " (" + msText(best->cpuMilliseconds) + " ms of CPU time a frame; IoU " +
+                 fmt("%.3f", iouOf(*best)) + ", penumbra " + fmt("%+.2f", penumbraErrorOf(*best)) + " px off, acne " +
+                 percentText(best->measure("acne")) + ", peter-panning " + percentText(best->measure("peter_panning")) +
+                 ").";
         f.data.insert(f.data.end(), {{"setting", settingOf(*best)}, {"cpu-ms", fmt("%.6g", best->cpuMilliseconds)}});
       } else {
         f.text = subject + " on " + backendName(b) + ": no setting reaches the stated quality; the closest is " +
@@ -201,10 +216,13 @@ ReportContent shadowReport(const SweepConfig& config, const std::vector<CellResu
           }
       if (count == 0) continue;
       meanOf[bias] = {acneSum / count, leakSum / count};
-      acneText += (acneText.empty() ? "" : ", ") + bias + " " + percentText(acneSum / count) + " (worst " + percentText(acne) + ")";
-      leakText += (leakText.empty() ? "" : ", ") + bias + " " + percentText(leakSum / count) + " (worst " + percentText(leak) + ")";
+      acneText += (acneText.empty() ? "" : ", ") + bias + " " + percentText(acneSum / count) + " (worst " +
+                  percentText(acne) + ")";
+      leakText += (leakText.empty() ? "" : ", ") + bias + " " + percentText(leakSum / count) + " (worst " +
+                  percentText(leak) + ")";
       if (bias == "none")
-        tallies["acne"].add(acne > 0.001, subject + ": without bias at most " + percentText(acne) + " of the lit pixels darkened");
+        tallies["acne"].add(acne > 0.001,
+                            subject + ": without bias at most " + percentText(acne) + " of the lit pixels darkened");
     }
     if (meanOf.count("default") && meanOf.count("large")) {
       const auto [acneDefault, leakDefault] = meanOf.at("default");
@@ -214,8 +232,8 @@ ReportContent shadowReport(const SweepConfig& config, const std::vector<CellResu
                                percentText(acneDefault) + ", peter-panning " + percentText(leakLarge) + " vs " +
                                percentText(leakDefault) + " (means)");
     }
-    out.findings.push_back({subject + ": acne (of the lit pixels) per bias setting, mean over filters and maps: " + acneText +
-                                "; peter-panning (of the contact pixels): " + leakText + ".",
+    out.findings.push_back({subject + ": acne (of the lit pixels) per bias setting, mean over filters and maps: " +
+                                acneText + "; peter-panning (of the contact pixels): " + leakText + ".",
                             {{"finding", "bias"}, {"subject", subject}}});
 
     // PCF's width in texels: its pixels shrink with the map.
@@ -235,41 +253,49 @@ ReportContent shadowReport(const SweepConfig& config, const std::vector<CellResu
 
     // Penumbra width per filter at the largest map with the default (or first) bias.
     const int largest = *std::max_element(config.shadowMapSizes.begin(), config.shadowMapSizes.end());
-    const std::string bias = std::find(config.shadowBiases.begin(), config.shadowBiases.end(), "default") != config.shadowBiases.end()
-                                 ? "default"
-                                 : config.shadowBiases.front();
+    const std::string bias =
+        std::find(config.shadowBiases.begin(), config.shadowBiases.end(), "default") != config.shadowBiases.end()
+            ? "default"
+            : config.shadowBiases.front();
     std::string widths;
     for (const Line* l : err) {
       const CellResult* c = cellAt(*l, mapOf, double(largest));
       if (!c || c->cell.variantValue("bias") != bias) continue;
-      widths += (widths.empty() ? "" : ", ") + c->cell.variantValue("filter") + " " + fmt("%.2f", c->measure("penumbra_px"));
+      widths +=
+          (widths.empty() ? "" : ", ") + c->cell.variantValue("filter") + " " + fmt("%.2f", c->measure("penumbra_px"));
       if (c->cell.variantValue("filter") == "pcss") {
         bool all = true;
         std::string per;
         for (const CellResult* d : l->cells)
           if (mapOf(*d) >= 1024.0) {
             all = all && std::abs(penumbraErrorOf(*d)) <= 1.0;
-            per += (per.empty() ? "" : ", ") + fmt("%+.2f", penumbraErrorOf(*d)) + " px at " + d->cell.variantValue("map");
+            per +=
+                (per.empty() ? "" : ", ") + fmt("%+.2f", penumbraErrorOf(*d)) + " px at " + d->cell.variantValue("map");
           }
         if (!per.empty()) tallies["pcss"].add(all, subject + ": pcss " + per);
       }
     }
     if (!widths.empty())
-      out.findings.push_back({subject + ": penumbra widths at " + std::to_string(largest) + " texels with " + bias +
-                                  " bias, in pixels: " + widths + " (exact: " + fmt("%.2f", referenceWidth) + ").",
-                              {{"finding", "penumbra"}, {"subject", subject}, {"reference", fmt("%.6g", referenceWidth)}}});
+      out.findings.push_back(
+          {subject + ": penumbra widths at " + std::to_string(largest) + " texels with " + bias +
+               " bias, in pixels: " + widths + " (exact: " + fmt("%.2f", referenceWidth) + ").",
+           {{"finding", "penumbra"}, {"subject", subject}, {"reference", fmt("%.6g", referenceWidth)}}});
 
     if (config.shadowMapSizes.size() >= 2) {
       const std::string t = " (" + backendName(eb) + " renders)";
-      s.plots.push_back({"iou", linePlot(subject + ": shadow IoU" + t, "shadow map texels per side", "IoU", err, mapOf, iouOf, false, false)});
-      s.plots.push_back({"penumbra", linePlot(subject + ": penumbra width error" + t, "shadow map texels per side",
-                                              "penumbra width - exact (px)", err, mapOf, penumbraErrorOf, false, false)});
+      s.plots.push_back({"iou", linePlot(subject + ": shadow IoU" + t, "shadow map texels per side", "IoU", err, mapOf,
+                                         iouOf, false, false)});
+      s.plots.push_back(
+          {"penumbra", linePlot(subject + ": penumbra width error" + t, "shadow map texels per side",
+                                "penumbra width - exact (px)", err, mapOf, penumbraErrorOf, false, false)});
       s.plots.back().plot.guideY = 0.0;
-      s.plots.push_back({"acne", linePlot(subject + ": acne" + t, "shadow map texels per side", "lit pixels darkened (%)", err, mapOf,
-                                          acneOf, false, false)});
-      s.plots.push_back({"peter-panning", linePlot(subject + ": peter-panning near contact" + t, "shadow map texels per side",
-                                                   "contact pixels lit (%)", err, mapOf, peterPanningOf, false, false)});
-      for (NamedPlot& p : timePlots(subject, lines, info, "shadow map texels per side", true, mapOf)) s.plots.push_back(std::move(p));
+      s.plots.push_back({"acne", linePlot(subject + ": acne" + t, "shadow map texels per side",
+                                          "lit pixels darkened (%)", err, mapOf, acneOf, false, false)});
+      s.plots.push_back(
+          {"peter-panning", linePlot(subject + ": peter-panning near contact" + t, "shadow map texels per side",
+                                     "contact pixels lit (%)", err, mapOf, peterPanningOf, false, false)});
+      for (NamedPlot& p : timePlots(subject, lines, info, "shadow map texels per side", true, mapOf))
+        s.plots.push_back(std::move(p));
     }
     ImageGrid grid;
     grid.caption = "renders (" + backendName(eb) + ") above their error maps against the exact shadow";
@@ -282,19 +308,24 @@ ReportContent shadowReport(const SweepConfig& config, const std::vector<CellResu
     }
     if (!err.empty()) {
       const Cell& c = err.front()->first().cell;
-      grid.reference = "images/" + stemOf("ref/" + subject + "/" + std::string(scene::toString(c.shading)) + "/" + modelText(c.model) +
-                                          "/" + materialText(c.material) + "/" + backendName(eb)) + ".png";
+      grid.reference = "images/" +
+                       stemOf("ref/" + subject + "/" + std::string(scene::toString(c.shading)) + "/" +
+                              modelText(c.model) + "/" + materialText(c.material) + "/" + backendName(eb)) +
+                       ".png";
       s.grids.push_back(std::move(grid));
     }
     out.subjects.push_back(std::move(s));
   }
-  out.claims.push_back(verdict("acne", "Shadow maps without bias show acne (over 0.1% of the lit pixels darkened)", tallies,
-                               "run with --biases none"));
-  out.claims.push_back(verdict("trade", "A larger bias trades acne for peter-panning (less acne, more light leaking near contact)",
-                               tallies, "run with --biases default,large"));
-  out.claims.push_back(verdict("pcf", "PCF's penumbra is a fixed number of texels: it narrows as the map grows (2x or more over 4x the map)",
-                               tallies, "run with --filters pcf<N> and map sizes 4x apart"));
-  out.claims.push_back(verdict("pcss", "PCSS gives the area light's penumbra (within 1 px at maps of 1024 texels and more)",
+  out.claims.push_back(verdict("acne", "Shadow maps without bias show acne (over 0.1% of the lit pixels darkened)",
+                               tallies, "run with --biases none"));
+  out.claims.push_back(
+      verdict("trade", "A larger bias trades acne for peter-panning (less acne, more light leaking near contact)",
+              tallies, "run with --biases default,large"));
+  out.claims.push_back(verdict(
+      "pcf", "PCF's penumbra is a fixed number of texels: it narrows as the map grows (2x or more over 4x the map)",
+      tallies, "run with --filters pcf<N> and map sizes 4x apart"));
+  out.claims.push_back(verdict("pcss",
+                               "PCSS gives the area light's penumbra (within 1 px at maps of 1024 texels and more)",
                                tallies, "run with --filters pcss and a map of 1024 or more"));
   return out;
 }
@@ -314,7 +345,8 @@ ReportContent lightReport(const SweepConfig& config, const std::vector<CellResul
       "Each cell lights the subject with N point lights spread evenly over the cap within 60 degrees of the camera's "
       "direction, each with 1/N of the scene's key light intensity: the total light stays the same, its highlights "
       "multiply. References: the exact image with the same lights.",
-      "Cost per light: the least-squares slope of the CPU time (the findings) and of the wall clock per frame over the light counts " +
+      "Cost per light: the least-squares slope of the CPU time (the findings) and of the wall clock per frame over the "
+      "light counts " +
           [&] {
             std::string s;
             for (int n : config.lightCounts) s += (s.empty() ? "" : ", ") + std::to_string(n);
@@ -336,17 +368,20 @@ ReportContent lightReport(const SweepConfig& config, const std::vector<CellResul
     Table cost;
     cost.name = "cost-per-light";
     cost.caption = "what a light costs per frame (least squares over the light counts)";
-    cost.header = {"algorithm", "backend", "triangles", "wall ms, fewest lights", "wall ms, most lights", "ms per light",
-                   "CPU ms per light"};
+    cost.header = {"algorithm",    "backend",         "triangles", "wall ms, fewest lights", "wall ms, most lights",
+                   "ms per light", "CPU ms per light"};
     std::map<std::string, std::map<std::string, double>> perLight;  // backend+triangles -> shading -> ms
     for (const Line& l : lines) {
       if (l.subject != subject) continue;
-      const double slope = fitLine(curve(l, lightsOf, wallTime)).first, cpuSlope = fitLine(curve(l, lightsOf, cpuTime)).first;
+      const double slope = fitLine(curve(l, lightsOf, wallTime)).first,
+                   cpuSlope = fitLine(curve(l, lightsOf, cpuTime)).first;
       cost.rows.push_back({{l.label, backendName(l.backend), std::to_string(l.first().cell.triangles),
-                            msText(l.cells.front()->wallMilliseconds), msText(l.cells.back()->wallMilliseconds), fmt("%.4f", slope),
-                            fmt("%.4f", cpuSlope)},
-                           {{"algorithm", l.label}, {"backend", backendName(l.backend)},
-                            {"triangles", std::to_string(l.first().cell.triangles)}, {"ms-per-light", fmt("%.6g", slope)},
+                            msText(l.cells.front()->wallMilliseconds), msText(l.cells.back()->wallMilliseconds),
+                            fmt("%.4f", slope), fmt("%.4f", cpuSlope)},
+                           {{"algorithm", l.label},
+                            {"backend", backendName(l.backend)},
+                            {"triangles", std::to_string(l.first().cell.triangles)},
+                            {"ms-per-light", fmt("%.6g", slope)},
                             {"cpu-ms-per-light", fmt("%.6g", cpuSlope)}}});
       perLight[backendName(l.backend) + " " + std::to_string(l.first().cell.triangles)]
               [std::string(scene::toString(l.first().cell.shading))] = cpuSlope;
@@ -354,16 +389,21 @@ ReportContent lightReport(const SweepConfig& config, const std::vector<CellResul
     s.tables.push_back(std::move(cost));
     for (const auto& [where, shadings] : perLight) {
       std::string list;
-      for (const auto& [shading, ms] : shadings) list += (list.empty() ? "" : ", ") + shading + " " + fmt("%.3f", ms) + " ms";
+      for (const auto& [shading, ms] : shadings)
+        list += (list.empty() ? "" : ", ") + shading + " " + fmt("%.3f", ms) + " ms";
       const std::size_t space = where.find(' ');
-      out.findings.push_back({subject + " on " + where.substr(0, space) + " at " + humanCount(std::stod(where.substr(space + 1))) +
-                                  " triangles: one more light costs " + list + " of CPU time per frame.",
-                              {{"finding", "cost-per-light"}, {"subject", subject}, {"backend", where.substr(0, space)},
+      out.findings.push_back({subject + " on " + where.substr(0, space) + " at " +
+                                  humanCount(std::stod(where.substr(space + 1))) + " triangles: one more light costs " +
+                                  list + " of CPU time per frame.",
+                              {{"finding", "cost-per-light"},
+                               {"subject", subject},
+                               {"backend", where.substr(0, space)},
                                {"triangles", where.substr(space + 1)}}});
       if (shadings.count("gouraud") && shadings.count("phong"))
         tallies["vertex-scales"].add(shadings.at("gouraud") < shadings.at("phong"),
-                                     subject + " " + where + " triangles: gouraud " + fmt("%.3f", shadings.at("gouraud")) +
-                                         " vs phong " + fmt("%.3f", shadings.at("phong")) + " CPU ms per light");
+                                     subject + " " + where + " triangles: gouraud " +
+                                         fmt("%.3f", shadings.at("gouraud")) + " vs phong " +
+                                         fmt("%.3f", shadings.at("phong")) + " CPU ms per light");
     }
 
     Table err;
@@ -387,30 +427,37 @@ ReportContent lightReport(const SweepConfig& config, const std::vector<CellResul
       const double perDoubling = fitLine([&] {
                                    std::vector<glm::dvec2> p;
                                    for (const CellResult* c : l->cells)
-                                     if (std::isfinite(c->metrics.interior.psnr)) p.emplace_back(std::log2(lightsOf(*c)), c->metrics.interior.psnr);
+                                     if (std::isfinite(c->metrics.interior.psnr))
+                                       p.emplace_back(std::log2(lightsOf(*c)), c->metrics.interior.psnr);
                                    return p;
-                                 }()).first;
-      out.findings.push_back({subject + ": " + l->label + (severalLevels ? "" : " at " + humanCount(double(a.cell.triangles)) + " triangles") +
-                                  ": interior PSNR " +
-                                  dbText(a.metrics.interior.psnr) + " dB with " + fmt("%.0f", lightsOf(a)) + " light(s), " +
-                                  dbText(b.metrics.interior.psnr) + " dB with " + fmt("%.0f", lightsOf(b)) + " (" +
-                                  fmt("%+.2f", perDoubling) + " dB per doubling).",
-                              {{"finding", "error-by-lights"}, {"subject", subject}, {"algorithm", l->label},
-                               {"first", fmt("%.6g", a.metrics.interior.psnr)}, {"last", fmt("%.6g", b.metrics.interior.psnr)}}});
+                                 }())
+                                     .first;
+      out.findings.push_back({subject + ": " + l->label +
+                                  (severalLevels ? "" : " at " + humanCount(double(a.cell.triangles)) + " triangles") +
+                                  ": interior PSNR " + dbText(a.metrics.interior.psnr) + " dB with " +
+                                  fmt("%.0f", lightsOf(a)) + " light(s), " + dbText(b.metrics.interior.psnr) +
+                                  " dB with " + fmt("%.0f", lightsOf(b)) + " (" + fmt("%+.2f", perDoubling) +
+                                  " dB per doubling).",
+                              {{"finding", "error-by-lights"},
+                               {"subject", subject},
+                               {"algorithm", l->label},
+                               {"first", fmt("%.6g", a.metrics.interior.psnr)},
+                               {"last", fmt("%.6g", b.metrics.interior.psnr)}}});
       if (a.cell.shading == scene::Shading::Gouraud)
         tallies["gouraud-grows"].add(b.metrics.interior.psnr < a.metrics.interior.psnr - 1.0,
-                                     subject + " " + humanCount(double(a.cell.triangles)) + " triangles: " +
-                                         dbText(a.metrics.interior.psnr) + " -> " + dbText(b.metrics.interior.psnr) + " dB inside");
+                                     subject + " " + humanCount(double(a.cell.triangles)) +
+                                         " triangles: " + dbText(a.metrics.interior.psnr) + " -> " +
+                                         dbText(b.metrics.interior.psnr) + " dB inside");
     }
     s.tables.push_back(std::move(err));
 
     if (config.lightCounts.size() >= 2) {
       const std::vector<const Line*> e = on(lines, subject, eb);
       const std::string t = " (" + backendName(eb) + " renders)";
-      s.plots.push_back({"psnr-interior", linePlot(subject + ": PSNR, interior" + t, "lights", "PSNR (dB)", e, lightsOf, psnrInterior,
-                                                   false, false)});
-      s.plots.push_back({"flip-interior", linePlot(subject + ": mean FLIP, interior" + t, "lights", "FLIP", e, lightsOf, flipInterior,
-                                                   true, false)});
+      s.plots.push_back({"psnr-interior", linePlot(subject + ": PSNR, interior" + t, "lights", "PSNR (dB)", e, lightsOf,
+                                                   psnrInterior, false, false)});
+      s.plots.push_back({"flip-interior", linePlot(subject + ": mean FLIP, interior" + t, "lights", "FLIP", e, lightsOf,
+                                                   flipInterior, true, false)});
       for (NamedPlot& p : timePlots(subject, lines, info, "lights", true, lightsOf)) s.plots.push_back(std::move(p));
     }
     ImageGrid grid;
@@ -425,18 +472,21 @@ ReportContent lightReport(const SweepConfig& config, const std::vector<CellResul
       grid.cells.push_back(row);
       if (grid.columnReferences.empty())
         for (int n : config.lightCounts)
-          grid.columnReferences.push_back("images/" + referenceStem(subject, l->first().cell.model, l->first().cell.material) + "_" +
-                                          std::to_string(n) + "-lights.png");
+          grid.columnReferences.push_back("images/" +
+                                          referenceStem(subject, l->first().cell.model, l->first().cell.material) +
+                                          "_" + std::to_string(n) + "-lights.png");
     }
     if (!grid.rowLabels.empty()) s.grids.push_back(std::move(grid));
     out.subjects.push_back(std::move(s));
   }
-  out.claims.push_back(verdict("vertex-scales", "Per-vertex (Gouraud) lighting costs less per added light than per-pixel (Phong) lighting",
-                               tallies, "needs gouraud and phong"));
-  out.claims.push_back(verdict("gouraud-grows",
-                               "Gouraud shading's error grows with the number of lights (the total light held constant; over 1 dB lost inside "
-                               "from the fewest to the most)",
-                               tallies, "needs gouraud"));
+  out.claims.push_back(verdict(
+      "vertex-scales", "Per-vertex (Gouraud) lighting costs less per added light than per-pixel (Phong) lighting",
+      tallies, "needs gouraud and phong"));
+  out.claims.push_back(verdict(
+      "gouraud-grows",
+      "Gouraud shading's error grows with the number of lights (the total light held constant; over 1 dB lost inside "
+      "from the fewest to the most)",
+      tallies, "needs gouraud"));
   return out;
 }
 
@@ -444,7 +494,9 @@ ReportContent lightReport(const SweepConfig& config, const std::vector<CellResul
 
 namespace {
 
-std::string weightingOf(const CellResult& c) { return c.cell.normals ? std::string(scene::toString(*c.cell.normals)) : "-"; }
+std::string weightingOf(const CellResult& c) {
+  return c.cell.normals ? std::string(scene::toString(*c.cell.normals)) : "-";
+}
 
 }  // namespace
 
@@ -460,7 +512,8 @@ ReportContent normalReport(const SweepConfig& config, const std::vector<CellResu
       "subdivided k times with its vertices moved onto that surface, and the reference is the next, finer level, "
       "shaded per pixel with the limit surface's exact normals at its vertices (CPU backend). Its subject's notes say "
       "which level that is."};
-  const std::vector<Line> lines = linesOf(results, [&](const CellResult& r) { return algorithmLabel(r.cell, config); }, trianglesOf);
+  const std::vector<Line> lines = linesOf(
+      results, [&](const CellResult& r) { return algorithmLabel(r.cell, config); }, trianglesOf);
   std::map<std::string, Tally> tallies;
   const float widest = *std::max_element(config.creaseAngles.begin(), config.creaseAngles.end());
   char widestText[16];
@@ -491,8 +544,10 @@ ReportContent normalReport(const SweepConfig& config, const std::vector<CellResu
       const std::optional<double> reach = trianglesToReach(curve(*l, trianglesOf, psnrInterior), kPsnrTarget);
       TableRow row;
       row.cells = {l->label, reach ? humanCount(*reach) : "never"};
-      row.data = {{"algorithm", l->label}, {"shading", std::string(scene::toString(l->first().cell.shading))},
-                  {"normals", weightingOf(l->first())}, {"crease", l->first().cell.variantValue("crease")},
+      row.data = {{"algorithm", l->label},
+                  {"shading", std::string(scene::toString(l->first().cell.shading))},
+                  {"normals", weightingOf(l->first())},
+                  {"crease", l->first().cell.variantValue("crease")},
                   {"reach-interior", reach ? fmt("%.6g", *reach) : "never"}};
       for (std::uint64_t tri : levels) {
         const CellResult* c = cellAt(*l, trianglesOf, double(tri));
@@ -510,7 +565,8 @@ ReportContent normalReport(const SweepConfig& config, const std::vector<CellResu
       const auto find = [&](const std::string& weighting, const std::string& crease) -> const Line* {
         for (const Line* l : err)
           if (l->first().cell.shading == shading && weightingOf(l->first()) == weighting &&
-              l->first().cell.variantValue("crease") == crease && l->first().cell.model == err.front()->first().cell.model &&
+              l->first().cell.variantValue("crease") == crease &&
+              l->first().cell.model == err.front()->first().cell.model &&
               l->first().cell.material == err.front()->first().cell.material)
             return l;
         return nullptr;
@@ -526,22 +582,26 @@ ReportContent normalReport(const SweepConfig& config, const std::vector<CellResu
           double top = -1e300;
           std::string who;
           for (const auto& [w, l] : weightings)
-            if (const CellResult* c = cellAt(*l, trianglesOf, double(tri)); c && c->metrics.interior.psnr > top) top = c->metrics.interior.psnr, who = w;
+            if (const CellResult* c = cellAt(*l, trianglesOf, double(tri)); c && c->metrics.interior.psnr > top)
+              top = c->metrics.interior.psnr, who = w;
           best += (best.empty() ? "" : ", ") + who;
           ++wins[who];
         }
-        for (const auto& [w, l] : weightings) atFinest += (atFinest.empty() ? "" : ", ") + w + " " + dbText(l->cells.back()->metrics.interior.psnr);
+        for (const auto& [w, l] : weightings)
+          atFinest += (atFinest.empty() ? "" : ", ") + w + " " + dbText(l->cells.back()->metrics.interior.psnr);
         if (analytic) atFinest += ", analytic " + dbText(analytic->cells.back()->metrics.interior.psnr);
-        out.findings.push_back({subject + ", " + sh + " shading, crease " + widestText + ": the best weighting per level (" +
-                                    humanCount(double(levels.front())) + " to " + humanCount(double(levels.back())) +
-                                    " triangles) is " + best + "; at the finest level, interior PSNR " + atFinest + " dB.",
-                                {{"finding", "best-weighting"}, {"subject", subject}, {"shading", sh}, {"best", best}}});
+        out.findings.push_back(
+            {subject + ", " + sh + " shading, crease " + widestText + ": the best weighting per level (" +
+                 humanCount(double(levels.front())) + " to " + humanCount(double(levels.back())) + " triangles) is " +
+                 best + "; at the finest level, interior PSNR " + atFinest + " dB.",
+             {{"finding", "best-weighting"}, {"subject", subject}, {"shading", sh}, {"best", best}}});
         // Mean against the best available normals; angle against mean.
         const Line* mean = weightings.front().first == "mean" ? weightings.front().second : nullptr;
         const auto worstLoss = [&](const Line& a, const Line& b) {
           double loss = 0.0;
           for (const CellResult* c : a.cells)
-            if (const CellResult* d = cellAt(b, trianglesOf, double(c->cell.triangles)); d && std::isfinite(d->metrics.interior.psnr))
+            if (const CellResult* d = cellAt(b, trianglesOf, double(c->cell.triangles));
+                d && std::isfinite(d->metrics.interior.psnr))
               loss = std::max(loss, d->metrics.interior.psnr - c->metrics.interior.psnr);
           return loss;
         };
@@ -553,7 +613,8 @@ ReportContent normalReport(const SweepConfig& config, const std::vector<CellResu
           for (const auto& [w, l] : weightings)
             if (w == "angle") {
               const double angleLoss = worstLoss(*l, *mean);
-              tallies["angle"].add(angleLoss <= 0.1, subject + " " + sh + ": angle at most " + fmt("%.2f", angleLoss) + " dB below mean");
+              tallies["angle"].add(angleLoss <= 0.1,
+                                   subject + " " + sh + ": angle at most " + fmt("%.2f", angleLoss) + " dB below mean");
             }
         }
       }
@@ -576,11 +637,15 @@ ReportContent normalReport(const SweepConfig& config, const std::vector<CellResu
               hi = std::max(hi, delta);
             }
           if (lo > hi) continue;
-          out.findings.push_back({subject + ", " + sh + ", " + w + " weighting: crease " + ct + " instead of " + widestText +
-                                      " changes the interior PSNR by " + fmt("%+.1f", lo) + " to " + fmt("%+.1f", hi) +
-                                      " dB over the levels.",
-                                  {{"finding", "crease"}, {"subject", subject}, {"shading", sh}, {"crease", ct},
-                                   {"delta-min", fmt("%.6g", lo)}, {"delta-max", fmt("%.6g", hi)}}});
+          out.findings.push_back({subject + ", " + sh + ", " + w + " weighting: crease " + ct + " instead of " +
+                                      widestText + " changes the interior PSNR by " + fmt("%+.1f", lo) + " to " +
+                                      fmt("%+.1f", hi) + " dB over the levels.",
+                                  {{"finding", "crease"},
+                                   {"subject", subject},
+                                   {"shading", sh},
+                                   {"crease", ct},
+                                   {"delta-min", fmt("%.6g", lo)},
+                                   {"delta-max", fmt("%.6g", hi)}}});
         }
         break;
       }
@@ -588,8 +653,9 @@ ReportContent normalReport(const SweepConfig& config, const std::vector<CellResu
         std::vector<const Line*> mine;
         for (const Line* l : err)
           if (l->first().cell.shading == shading) mine.push_back(l);
-        s.plots.push_back({"psnr-interior-" + sh, linePlot(subject + ": PSNR inside, " + sh + " shading (" + backendName(eb) + ")",
-                                                           "triangles", "PSNR (dB)", mine, trianglesOf, psnrInterior, false, false)});
+        s.plots.push_back(
+            {"psnr-interior-" + sh, linePlot(subject + ": PSNR inside, " + sh + " shading (" + backendName(eb) + ")",
+                                             "triangles", "PSNR (dB)", mine, trianglesOf, psnrInterior, false, false)});
         s.plots.back().plot.logX = true;
         s.plots.back().plot.guideY = kPsnrTarget;
         s.plots.back().plot.guideLabel = "40 dB";
@@ -606,18 +672,23 @@ ReportContent normalReport(const SweepConfig& config, const std::vector<CellResu
       grid.cells.push_back(row);
     }
     if (!err.empty() && !grid.rowLabels.empty()) {
-      grid.reference = "images/" + referenceStem(subject, err.front()->first().cell.model, err.front()->first().cell.material) + ".png";
+      grid.reference = "images/" +
+                       referenceStem(subject, err.front()->first().cell.model, err.front()->first().cell.material) +
+                       ".png";
       if (mesh) grid.referenceLabel = "reference";
       s.grids.push_back(std::move(grid));
     }
     out.subjects.push_back(std::move(s));
   }
   (void)info;
-  out.claims.push_back(verdict("mean", "The mean of the adjacent face normals (thesis eq. 4-12) approximates the surface normal "
-                                       "(within 1 dB inside of the analytic normals, or of the best weighting on a mesh)",
-                               tallies, "run with --normals mean"));
-  out.claims.push_back(verdict("angle", "Angle weighting (Thurmer & Wuthrich 1998) is at least as good as the plain mean (within 0.1 dB)",
-                               tallies, "run with --normals mean,angle"));
+  out.claims.push_back(
+      verdict("mean",
+              "The mean of the adjacent face normals (thesis eq. 4-12) approximates the surface normal "
+              "(within 1 dB inside of the analytic normals, or of the best weighting on a mesh)",
+              tallies, "run with --normals mean"));
+  out.claims.push_back(verdict(
+      "angle", "Angle weighting (Thurmer & Wuthrich 1998) is at least as good as the plain mean (within 0.1 dB)",
+      tallies, "run with --normals mean,angle"));
   return out;
 }
 

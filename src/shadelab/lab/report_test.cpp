@@ -8,10 +8,10 @@
 
 #include <algorithm>
 #include <cmath>
+#include <fstream>
 #include <map>
 #include <optional>
 #include <regex>
-#include <fstream>
 #include <sstream>
 
 namespace shadelab::lab {
@@ -54,7 +54,8 @@ TEST(Report, PngInMemoryDecodesToTheSamePixels) {
   ASSERT_GT(png.size(), 8u);
   EXPECT_EQ(png[1], 'P');
   EXPECT_EQ(png[2], 'N');
-  std::ofstream(dir / "a.png", std::ios::binary).write(reinterpret_cast<const char*>(png.data()), std::streamsize(png.size()));
+  std::ofstream(dir / "a.png", std::ios::binary)
+      .write(reinterpret_cast<const char*>(png.data()), std::streamsize(png.size()));
   const Image back = readImage(dir / "a.png");
   ASSERT_EQ(back.width(), 5);
   EXPECT_NEAR(back.at(1, 2).x, 1.0f, 1e-6f);
@@ -68,7 +69,7 @@ TEST(Report, PngInMemoryDecodesToTheSamePixels) {
 TEST(Report, TrianglesToReachInterpolatesInLogTriangles) {
   const std::vector<glm::dvec2> c{{100.0, 30.0}, {1000.0, 50.0}, {10000.0, 60.0}};
   EXPECT_NEAR(*trianglesToReach(c, 40.0), std::pow(10.0, 2.5), 1e-6);  // halfway in dB and in log
-  EXPECT_EQ(*trianglesToReach(c, 20.0), 100.0);                         // already there
+  EXPECT_EQ(*trianglesToReach(c, 20.0), 100.0);                        // already there
   EXPECT_NEAR(*trianglesToReach(c, 60.0), 10000.0, 1e-6);
   EXPECT_FALSE(trianglesToReach(c, 61.0).has_value());
   const std::vector<glm::dvec2> exact{{12.0, 30.0}, {48.0, INFINITY}};
@@ -93,9 +94,10 @@ TEST(Report, SvgPlotHasAxesTicksSeriesAndLegend) {
   EXPECT_EQ(count(svg, "<circle"), 3u + 1u);
   EXPECT_EQ(count(svg, "<rect x="), 1u + 2u + 1u);  // the frame, the markers, the legend's
   EXPECT_NE(svg.find("t &lt;&amp;&gt;"), std::string::npos);
-  for (const char* tick : {">100<", ">1k<", ">10k<", ">100k<", ">1M<"}) EXPECT_NE(svg.find(tick), std::string::npos) << tick;
+  for (const char* tick : {">100<", ">1k<", ">10k<", ">100k<", ">1M<"})
+    EXPECT_NE(svg.find(tick), std::string::npos) << tick;
   EXPECT_NE(svg.find("stroke-dasharray=\"5 4\""), std::string::npos);  // the 40 dB guide
-  EXPECT_NE(svg.find(">flat<"), std::string::npos);                      // legend
+  EXPECT_NE(svg.find(">flat<"), std::string::npos);                    // legend
   EXPECT_EQ(svg.find("overlaps"), std::string::npos);
 }
 
@@ -103,7 +105,8 @@ TEST(Report, SeriesDifferInColourMarkerAndDash) {
   for (std::size_t i = 0; i < 210; ++i)
     for (std::size_t j = i + 1; j < 210; ++j) {
       const SeriesStyle a = seriesStyle(i), b = seriesStyle(j);
-      EXPECT_FALSE(std::string(a.color) == b.color && a.marker == b.marker && std::string(a.dash) == b.dash) << i << " " << j;
+      EXPECT_FALSE(std::string(a.color) == b.color && a.marker == b.marker && std::string(a.dash) == b.dash)
+          << i << " " << j;
       if (j == i + 1) {  // neighbours differ in all three
         EXPECT_NE(std::string(a.color), b.color);
         EXPECT_NE(a.marker, b.marker);
@@ -116,7 +119,7 @@ TEST(Report, OverlappingSeriesAreNamedInTheLegend) {
   Plot p;
   p.series = {{"phong phong", {{24, 20}, {528, 30}, {2000, 40}}},
               {"phong blinn-phong", {{24, 20.01}, {528, 30.02}, {2000, 40.0}}},  // within a pixel everywhere
-              {"gouraud", {{24, 20}, {528, 25}, {2000, 40}}}};                    // apart at 528
+              {"gouraud", {{24, 20}, {528, 25}, {2000, 40}}}};                   // apart at 528
   const auto overlaps = overlappingSeries(p);
   ASSERT_EQ(overlaps.size(), 1u);
   EXPECT_EQ(overlaps[0], std::make_pair(std::size_t(1), std::size_t(0)));
@@ -139,8 +142,8 @@ TEST(Report, LogAxesLeaveNonPositiveValuesOutAndSaySo) {
 
 TEST(Report, SsimShowsTheDigitsThatTellValuesApart) {
   EXPECT_EQ(ssimText(0.81), "0.8100");
-  EXPECT_EQ(ssimText(0.99612), "0.9961");        // 1 - s = 0.0039: two digits of it
-  EXPECT_EQ(ssimText(0.9999911), "0.9999911");   // 8.9e-6
+  EXPECT_EQ(ssimText(0.99612), "0.9961");       // 1 - s = 0.0039: two digits of it
+  EXPECT_EQ(ssimText(0.9999911), "0.9999911");  // 8.9e-6
   EXPECT_NE(ssimText(0.99998), ssimText(0.99999));
   EXPECT_EQ(ssimText(1.0), "1.00000000");
   EXPECT_EQ(gpuTimerIsMeaningful("llvmpipe (LLVM 15.0.6, 256 bits)"), false);
@@ -181,9 +184,9 @@ TEST(Report, ReportIsSelfContained) {
   // Per subject 5 error plots and wall and CPU time; no GL timer plot.
   EXPECT_EQ(count(html, "<svg class=\"plot\""), 2u * 7u);
   EXPECT_NE(html.find("id=\"selfcheck\""), std::string::npos);
-  for (const char* f : {"sphere-psnr.svg", "sphere-psnr-interior.svg", "sphere-psnr-silhouette.svg", "sphere-highlight.svg",
-                        "sphere-flip-interior.svg", "sphere-time-wall.svg", "sphere-time-cpu.svg", "sphere-grid.png",
-                        "cube-psnr-interior.svg", "cube-grid.png"})
+  for (const char* f : {"sphere-psnr.svg", "sphere-psnr-interior.svg", "sphere-psnr-silhouette.svg",
+                        "sphere-highlight.svg", "sphere-flip-interior.svg", "sphere-time-wall.svg",
+                        "sphere-time-cpu.svg", "sphere-grid.png", "cube-psnr-interior.svg", "cube-grid.png"})
     EXPECT_TRUE(fs::exists(dir.path() / "figures" / f)) << f;
   EXPECT_FALSE(fs::exists(dir.path() / "figures" / "sphere-time-gpu.svg"));
   const Image grid = readImage(dir.path() / "figures" / "sphere-grid.png");
@@ -214,7 +217,8 @@ std::vector<std::map<std::string, std::string>> elements(const std::string& html
 }
 
 // The rows of the table called `name` within the section of `subject`.
-std::vector<std::map<std::string, std::string>> rows(const std::string& html, const std::string& subject, const std::string& name) {
+std::vector<std::map<std::string, std::string>> rows(const std::string& html, const std::string& subject,
+                                                     const std::string& name) {
   const std::size_t begin = html.find("<h2 id=\"subject-" + subject + "\">");
   EXPECT_NE(begin, std::string::npos) << subject;
   const std::size_t end = html.find("<h2 id=\"subject-", begin + 1);
@@ -260,9 +264,9 @@ TEST(Report, FindingsAreConsistentWithTheReportsOwnTables) {
   const auto findings = elements(html, "<li class=\"finding\"");
   std::map<std::string, int> kinds;
   for (const auto& f : findings) ++kinds[f.at("finding")];
-  EXPECT_EQ(kinds["cheapest"], 2 * 2);     // 2 subjects x (inside, whole image) on one backend
-  EXPECT_EQ(kinds["crossover"], 2);        // per subject and backend
-  EXPECT_EQ(kinds["error-origin"], 2 * 2); // the thesis's level and the finest, per subject
+  EXPECT_EQ(kinds["cheapest"], 2 * 2);      // 2 subjects x (inside, whole image) on one backend
+  EXPECT_EQ(kinds["crossover"], 2);         // per subject and backend
+  EXPECT_EQ(kinds["error-origin"], 2 * 2);  // the thesis's level and the finest, per subject
   EXPECT_EQ(kinds["convergence"], 2);
 
   for (const auto& f : findings) {
@@ -272,7 +276,8 @@ TEST(Report, FindingsAreConsistentWithTheReportsOwnTables) {
       std::string best;
       double bestMs = INFINITY;
       for (const auto& r : rows(html, subject, "cheapest")) {
-        if (r.at("backend") != f.at("backend") || r.at("quality") != f.at("quality") || r.at("triangles") == "never") continue;
+        if (r.at("backend") != f.at("backend") || r.at("quality") != f.at("quality") || r.at("triangles") == "never")
+          continue;
         if (std::stod(r.at("cpu-ms")) < bestMs) bestMs = std::stod(r.at("cpu-ms")), best = r.at("algorithm");
       }
       EXPECT_EQ(f.at("algorithm"), best.empty() ? "none" : best) << subject;
@@ -282,7 +287,8 @@ TEST(Report, FindingsAreConsistentWithTheReportsOwnTables) {
     } else if (f.at("finding") == "crossover") {
       std::vector<std::pair<double, double>> ratios;
       for (const auto& r : rows(html, subject, "cost-ratio"))
-        if (r.at("backend") == f.at("backend")) ratios.emplace_back(std::stod(r.at("triangles")), std::stod(r.at("ratio")));
+        if (r.at("backend") == f.at("backend"))
+          ratios.emplace_back(std::stod(r.at("triangles")), std::stod(r.at("ratio")));
       ASSERT_FALSE(ratios.empty());
       EXPECT_NEAR(std::stod(f.at("ratio-first")), ratios.front().second, 1e-5 * ratios.front().second);
       EXPECT_NEAR(std::stod(f.at("ratio-last")), ratios.back().second, 1e-5 * ratios.back().second);
@@ -296,7 +302,8 @@ TEST(Report, FindingsAreConsistentWithTheReportsOwnTables) {
             EXPECT_LE(ratio, 1.0) << t;  // cheaper from the crossover on
           }
         if (at > 0.0) {
-          EXPECT_TRUE(std::any_of(ratios.begin(), ratios.end(), [&](auto q) { return q.first < at && q.second > 1.0; }));
+          EXPECT_TRUE(
+              std::any_of(ratios.begin(), ratios.end(), [&](auto q) { return q.first < at && q.second > 1.0; }));
         }
       }
     } else if (f.at("finding") == "error-origin") {
@@ -325,7 +332,8 @@ TEST(Report, FindingsAreConsistentWithTheReportsOwnTables) {
   for (const auto& r : csvRows(dir / "results.csv")) {
     const std::string at = r.at("subject") + "/" + r.at("triangles") + "/" + r.at("model");
     if (r.at("shading") == "phong")
-      right = right && std::abs(std::stod(r.at("interior_peak_error"))) <= 0.02 && std::stod(r.at("interior_peak_shift")) <= 1.5;
+      right = right && std::abs(std::stod(r.at("interior_peak_error"))) <= 0.02 &&
+              std::stod(r.at("interior_peak_shift")) <= 1.5;
     if (r.at("shading") == "flat") flatPsnr[at] = std::stod(r.at("interior_psnr"));
     else smoothPsnr[at] = std::min(smoothPsnr.count(at) ? smoothPsnr[at] : INFINITY, std::stod(r.at("interior_psnr")));
   }
@@ -355,7 +363,7 @@ TEST(Report, FindingsAreConsistentWithTheReportsOwnTables) {
           reach = i == 0 || !std::isfinite(curve[i].y)
                       ? curve[i].x
                       : std::exp(std::log(curve[i - 1].x) + (40.0 - curve[i - 1].y) / (curve[i].y - curve[i - 1].y) *
-                                                               (std::log(curve[i].x) - std::log(curve[i - 1].x)));
+                                                                (std::log(curve[i].x) - std::log(curve[i - 1].x)));
       if (!reach) {
         EXPECT_EQ(r.at("reach-interior"), "never");
       } else {

@@ -161,13 +161,14 @@ ExactShadow exactShadow(const scene::PreparedScene& scene, int samplesPerSide, i
         out.occluderDistance[i] = float(b->t * glm::length(toCentre));
         out.contactRadius[i] = float(0.25 * itemRadius[std::size_t(b->item)]);
       }
-      const glm::dvec3 u = glm::normalize(glm::cross(std::abs(w.x) < 0.9 ? glm::dvec3(1, 0, 0) : glm::dvec3(0, 1, 0), w));
+      const glm::dvec3 u =
+          glm::normalize(glm::cross(std::abs(w.x) < 0.9 ? glm::dvec3(1, 0, 0) : glm::dvec3(0, 1, 0), w));
       const glm::dvec3 v = glm::cross(w, u);
       int open = 0;
       for (int a = 0; a < samplesPerSide; ++a)
         for (int c = 0; c < samplesPerSide; ++c) {
-          const glm::dvec2 d =
-              radius * concentricDisc((double(a) + 0.5) / double(samplesPerSide), (double(c) + 0.5) / double(samplesPerSide));
+          const glm::dvec2 d = radius * concentricDisc((double(a) + 0.5) / double(samplesPerSide),
+                                                       (double(c) + 0.5) / double(samplesPerSide));
           // Point lights: a point of the disc facing p; directional: a direction of the cone.
           const glm::dvec3 ray = directional ? w + u * d.x + v * d.y : toCentre + u * d.x + v * d.y;
           if (!intersectScene(blockers, start, ray, 0.0, tMax)) ++open;
@@ -252,8 +253,10 @@ class ShadowPlan final : public PreparedScenePlan {
     std::vector<CellGroup> groups;
     for (const Subject& subject : m_config.subjects)
       for (const scene::Scene& level : levelScenes(subject, m_config)) {
-        const scene::NormalMode normals = level.objects.empty() ? scene::NormalMode::Analytic : level.objects[0].normals;
-        std::vector<Cell> cells = withAxis(baseCells(m_config, subject, level, normals), "filter", m_config.shadowFilters);
+        const scene::NormalMode normals =
+            level.objects.empty() ? scene::NormalMode::Analytic : level.objects[0].normals;
+        std::vector<Cell> cells =
+            withAxis(baseCells(m_config, subject, level, normals), "filter", m_config.shadowFilters);
         cells = withAxis(withAxis(cells, "map", maps), "bias", m_config.shadowBiases);
         groups.push_back({&subject, level, std::move(cells), 0});
       }
@@ -274,9 +277,9 @@ class ShadowPlan final : public PreparedScenePlan {
   CellResult runCell(const Cell& cell) override {
     applyCell(cell);
     const render::RenderOptions options = renderOptions(m_config, cell.backend);
-    const std::string stem = stemOf("ref/" + cell.subject + "/" + std::string(scene::toString(cell.shading)) + "/" +
-                                    modelText(cell.model) + "/" + materialText(cell.material) + "/" +
-                                    std::string(render::toString(cell.backend)));
+    const std::string stem =
+        stemOf("ref/" + cell.subject + "/" + std::string(scene::toString(cell.shading)) + "/" + modelText(cell.model) +
+               "/" + materialText(cell.material) + "/" + std::string(render::toString(cell.backend)));
     auto u = m_unshadowed.find(stem);
     if (u == m_unshadowed.end()) u = m_unshadowed.emplace(stem, unshadowed(options, stem)).first;
 
@@ -298,12 +301,8 @@ class ShadowPlan final : public PreparedScenePlan {
     }
     CellResult r = measuredCell(cell, timed, Reference{composed(u->second), m_regions}, m_prepared, m_dir);
     const ShadowMeasures m = measureShadow(m_exact, v, compared);
-    r.measures = {{"iou", m.iou},
-                  {"penumbra_px", m.penumbra},
-                  {"penumbra_reference_px", m.penumbraReference},
-                  {"acne", m.acne},
-                  {"peter_panning", m.peterPanning},
-                  {"contact_pixels", m.contactPixels}};
+    r.measures = {{"iou", m.iou},   {"penumbra_px", m.penumbra},       {"penumbra_reference_px", m.penumbraReference},
+                  {"acne", m.acne}, {"peter_panning", m.peterPanning}, {"contact_pixels", m.contactPixels}};
     return r;
   }
 

@@ -3,10 +3,10 @@
 #include <shadelab/core/error.h>
 #include <shadelab/core/image_io.h>
 #include <shadelab/lab/exact.h>
-#include <shadelab/render/renderer.h>
 #include <shadelab/lab/normal_sweep.h>
 #include <shadelab/lab/shadow_sweep.h>
 #include <shadelab/lab/sweep_plan.h>
+#include <shadelab/render/renderer.h>
 #include <shadelab/scene/default_scene.h>
 #include <shadelab/scene/prepared_scene.h>
 #include <shadelab/scene/scene_json.h>
@@ -38,8 +38,9 @@ constexpr std::string_view kKindNames[] = {"shading", "shadows", "lights", "norm
 [[noreturn]] void usage(const std::string& what) { throw Error("compare: " + what, ErrorKind::Usage); }
 
 [[noreturn]] void noEnvironment() {
-  usage("--sweep environment: needs environment (image-based) lighting, which this version of shadelab does not "
-        "have; the sweeps it has are shading, shadows, lights and normals");
+  usage(
+      "--sweep environment: needs environment (image-based) lighting, which this version of shadelab does not "
+      "have; the sweeps it has are shading, shadows, lights and normals");
 }
 
 }  // namespace
@@ -70,7 +71,9 @@ Subject cylinderSubject() {
 
 }  // namespace
 
-std::vector<Subject> defaultSubjects() { return {{"sphere", scene::sphereScene(), {}, nullptr}, {"cube", scene::cubeScene(), {}, nullptr}}; }
+std::vector<Subject> defaultSubjects() {
+  return {{"sphere", scene::sphereScene(), {}, nullptr}, {"cube", scene::cubeScene(), {}, nullptr}};
+}
 
 bool isShadowFilterName(std::string_view name) {
   if (name == "hard" || name == "pcss") return true;
@@ -96,9 +99,12 @@ void applyShadowVariant(scene::ShadowSettings& s, std::string_view filter, int m
   }
   s.mapSize = mapSize;
   s.bias = bias == "none" ? 0.0f : bias == "large" ? 10.0f * defaults.bias : defaults.bias;
-  s.slopeBias = bias == "none" || bias == "constant" ? 0.0f : bias == "large" ? 2.0f * defaults.slopeBias : defaults.slopeBias;
-  s.normalOffset =
-      bias == "none" || bias == "constant" ? 0.0f : bias == "large" ? 2.0f * defaults.normalOffset : defaults.normalOffset;
+  s.slopeBias = bias == "none" || bias == "constant" ? 0.0f
+                : bias == "large"                    ? 2.0f * defaults.slopeBias
+                                                     : defaults.slopeBias;
+  s.normalOffset = bias == "none" || bias == "constant" ? 0.0f
+                   : bias == "large"                    ? 2.0f * defaults.normalOffset
+                                                        : defaults.normalOffset;
 }
 
 SweepConfig defaultSweep(SweepKind kind) {
@@ -125,7 +131,8 @@ SweepConfig defaultSweep(SweepKind kind) {
       c.subjects.push_back(cylinderSubject());
       c.shadings = {scene::Shading::Gouraud, scene::Shading::Phong};
       c.models = {shading::MODEL_BLINN_PHONG};
-      c.normals = {scene::NormalMode::Analytic, scene::NormalMode::Mean, scene::NormalMode::Area, scene::NormalMode::Angle};
+      c.normals = {scene::NormalMode::Analytic, scene::NormalMode::Mean, scene::NormalMode::Area,
+                   scene::NormalMode::Angle};
       c.backends = {render::BackendKind::Cpu};
       c.tessellationLevels = 6;
       c.minTriangles = 20;
@@ -157,13 +164,15 @@ void validateSweep(const SweepConfig& c) {
     if (!names.insert(s.name).second) usage("two scenes are called '" + s.name + "'");
   for (const Subject& s : c.subjects)
     if (!s.meshFile.empty() && c.kind != SweepKind::Normals)
-      usage("'" + s.meshFile.string() + "': a mesh file has no exact surface; only --sweep normals measures meshes "
+      usage("'" + s.meshFile.string() +
+            "': a mesh file has no exact surface; only --sweep normals measures meshes "
             "(against their finest tessellation)");
   if (c.kind == SweepKind::Shadows) {
     if (c.shadowFilters.empty() || c.shadowMapSizes.empty() || c.shadowBiases.empty())
       usage("--filters, --map-sizes and --biases each need at least one value");
     for (const std::string& f : c.shadowFilters)
-      if (!isShadowFilterName(f)) usage("--filters: unknown '" + f + "'; expected hard, pcf<N> (N odd, 1 to 15) or pcss");
+      if (!isShadowFilterName(f))
+        usage("--filters: unknown '" + f + "'; expected hard, pcf<N> (N odd, 1 to 15) or pcss");
     for (const std::string& b : c.shadowBiases)
       if (!isShadowBiasName(b)) usage("--biases: unknown '" + b + "'; expected none, constant, default or large");
     for (int m : c.shadowMapSizes)
@@ -182,7 +191,8 @@ void validateSweep(const SweepConfig& c) {
     for (float a : c.creaseAngles)
       if (!(a >= 0.0f && a <= 180.0f)) usage("--crease: expected angles from 0 to 180 degrees");
     for (scene::NormalMode n : c.normals)
-      if (n == scene::NormalMode::Face) usage("--normals: 'face' is flat shading's; expected analytic, mean, area or angle");
+      if (n == scene::NormalMode::Face)
+        usage("--normals: 'face' is flat shading's; expected analytic, mean, area or angle");
   }
   if (c.shardCount < 1 || c.shardIndex < 0 || c.shardIndex >= c.shardCount)
     usage("--shard: expected K/N with 1 <= K <= N");
@@ -217,8 +227,8 @@ void retessellate(scene::PrimitiveSpec& p, double target) {
   if (p.primitive == "uv-sphere") {
     // 2 slices (stacks - 1) triangles with slices = 2 stacks: 4 s (s - 1).
     const long long s0 = std::max<long long>(2, around((1.0 + std::sqrt(1.0 + target)) / 2.0));
-    const long long s = closestInRatio(std::max<long long>(2, s0 - 1), s0 + 1, target,
-                                       [](long long k) { return 4 * k * (k - 1); });
+    const long long s =
+        closestInRatio(std::max<long long>(2, s0 - 1), s0 + 1, target, [](long long k) { return 4 * k * (k - 1); });
     p.stacks = int(s);
     p.slices = int(2 * s);
   } else if (p.primitive == "icosphere") {
@@ -302,10 +312,10 @@ std::string tessellationLabel(const scene::Scene& scene) {
 // ---- cells -----------------------------------------------------------------------------
 
 std::string Cell::key() const {
-  std::string k = subject + "/" + std::string(scene::toString(shading)) + "/" + modelText(model) + "/" + materialText(material) +
-                  "/" + (interpolation ? std::string(scene::toString(*interpolation)) : "-") + "/" +
-                  (normals ? std::string(scene::toString(*normals)) : "-") + "/" + std::string(render::toString(backend)) +
-                  "/" + std::to_string(triangles);
+  std::string k = subject + "/" + std::string(scene::toString(shading)) + "/" + modelText(model) + "/" +
+                  materialText(material) + "/" + (interpolation ? std::string(scene::toString(*interpolation)) : "-") +
+                  "/" + (normals ? std::string(scene::toString(*normals)) : "-") + "/" +
+                  std::string(render::toString(backend)) + "/" + std::to_string(triangles);
   for (const auto& [axis, value] : variant) k += "/" + value;
   return k;
 }
@@ -346,7 +356,8 @@ std::string algorithmLabel(const Cell& cell, const SweepConfig& config) {
   std::string s(scene::toString(cell.shading));
   if (config.models.size() > 1) s += " " + modelText(cell.model);
   if (config.materials.size() > 1) s += " " + materialText(cell.material);
-  if (cell.interpolation && config.interpolations.size() > 1) s += " " + std::string(scene::toString(*cell.interpolation));
+  if (cell.interpolation && config.interpolations.size() > 1)
+    s += " " + std::string(scene::toString(*cell.interpolation));
   if (cell.normals && config.normals.size() > 1) s += " " + std::string(scene::toString(*cell.normals));
   const auto several = [&](const std::string& axis) {
     if (axis == "filter") return config.shadowFilters.size() > 1;
@@ -544,9 +555,10 @@ SweepConfig sweepFromJson(const json& j, const fs::path& file) {
   if (!parseSweepKind(kind)) throw Error(file.string() + ": sweep.kind: unknown sweep '" + kind + "'");
   c.kind = *parseSweepKind(kind);
   for (const json& s : j.at("subjects"))
-    c.subjects.push_back(s.contains("mesh_file")
-                             ? recordedMeshSubject(s, file)
-                             : Subject{s.at("name").get<std::string>(), scene::parseSceneText(s.at("scene").dump()), {}, nullptr});
+    c.subjects.push_back(
+        s.contains("mesh_file")
+            ? recordedMeshSubject(s, file)
+            : Subject{s.at("name").get<std::string>(), scene::parseSceneText(s.at("scene").dump()), {}, nullptr});
   c.shadings = parsedNames<scene::Shading>(j.at("shadings"), scene::parseShading, file);
   c.models = parsedNames<int>(j.at("models"), shading::parseModel, file);
   c.materials = j.at("materials").get<std::vector<std::string>>();
@@ -585,11 +597,16 @@ double numberOr(const json& j, double fallback) { return j.is_number() ? j.get<d
 constexpr double kNaN = std::numeric_limits<double>::quiet_NaN();
 
 json regionJson(const RegionMetrics& r) {
-  return {{"pixels", r.pixels},          {"rmse", r.rmse},
-          {"psnr", finiteOrNull(r.psnr)}, {"max_error", r.maxError},
-          {"ssim", r.ssim},              {"flip", finiteOrNull(r.flip)},
-          {"peak_reference", r.peakReference}, {"peak_test", r.peakTest},
-          {"peak_error", r.peakError},   {"peak_shift", r.peakShift}};
+  return {{"pixels", r.pixels},
+          {"rmse", r.rmse},
+          {"psnr", finiteOrNull(r.psnr)},
+          {"max_error", r.maxError},
+          {"ssim", r.ssim},
+          {"flip", finiteOrNull(r.flip)},
+          {"peak_reference", r.peakReference},
+          {"peak_test", r.peakTest},
+          {"peak_error", r.peakError},
+          {"peak_shift", r.peakShift}};
 }
 
 RegionMetrics regionFromJson(const json& j) {
@@ -658,7 +675,8 @@ CellResult cellFromJson(const json& j, const fs::path& file, SweepKind kind) {
   }
   const std::string material = j.at("material").get<std::string>();
   c.material = material == "own" ? "" : material;
-  if (!j.at("interpolation").is_null()) c.interpolation = scene::parseInterpolation(j.at("interpolation").get<std::string>());
+  if (!j.at("interpolation").is_null())
+    c.interpolation = scene::parseInterpolation(j.at("interpolation").get<std::string>());
   if (!j.at("normals").is_null()) c.normals = scene::parseNormalMode(j.at("normals").get<std::string>());
   const auto backend = render::parseBackend(j.at("backend").get<std::string>());
   if (!backend) throw bad("unknown backend");
@@ -687,7 +705,8 @@ CellResult cellFromJson(const json& j, const fs::path& file, SweepKind kind) {
   r.metrics.all = regionFromJson(m.at("all"));
   r.metrics.interior = regionFromJson(m.at("interior"));
   r.metrics.silhouette = regionFromJson(m.at("silhouette"));
-  if (c.key() != j.at("key").get<std::string>()) throw bad("key '" + j.at("key").get<std::string>() + "' does not match its fields");
+  if (c.key() != j.at("key").get<std::string>())
+    throw bad("key '" + j.at("key").get<std::string>() + "' does not match its fields");
   return r;
 }
 
@@ -713,9 +732,9 @@ SweepKind kindOf(const json& results, const fs::path& file) {
   return *kind;
 }
 
-const char* kCsvHeader =
-    "key,subject,shading,model,material,interpolation,normals,backend,triangles,tessellation";
-const char* kCsvCost = "mesh_bytes,ms,wall_ms,cpu_ms,vertex_invocations,fragment_invocations,triangles_drawn,pipeline_statistics";
+const char* kCsvHeader = "key,subject,shading,model,material,interpolation,normals,backend,triangles,tessellation";
+const char* kCsvCost =
+    "mesh_bytes,ms,wall_ms,cpu_ms,vertex_invocations,fragment_invocations,triangles_drawn,pipeline_statistics";
 const char* kRegionNames[] = {"all", "interior", "silhouette"};
 
 std::string csvNumber(double v) {
@@ -731,8 +750,8 @@ std::string csvHeader(SweepKind kind) {
   h += std::string(",") + kCsvCost;
   for (const std::string& m : sweepMeasureNames(kind)) h += "," + m;
   for (const char* r : kRegionNames)
-    for (const char* m : {"pixels", "rmse", "psnr", "max_error", "ssim", "flip", "peak_reference", "peak_test", "peak_error",
-                          "peak_shift"})
+    for (const char* m : {"pixels", "rmse", "psnr", "max_error", "ssim", "flip", "peak_reference", "peak_test",
+                          "peak_error", "peak_shift"})
       h += std::string(",") + r + "_" + m;
   return h + ",image,error_image\n";
 }
@@ -742,16 +761,16 @@ std::string csvLine(const CellResult& r) {
   std::ostringstream s;
   s << c.key() << ',' << c.subject << ',' << scene::toString(c.shading) << ',' << modelText(c.model) << ','
     << materialText(c.material) << ',' << (c.interpolation ? scene::toString(*c.interpolation) : "-") << ','
-    << (c.normals ? scene::toString(*c.normals) : "-") << ',' << render::toString(c.backend) << ',' << c.triangles << ','
-    << c.tessellation;
+    << (c.normals ? scene::toString(*c.normals) : "-") << ',' << render::toString(c.backend) << ',' << c.triangles
+    << ',' << c.tessellation;
   for (const auto& [axis, value] : c.variant) s << ',' << value;
   s << ',' << r.meshBytes << ',' << csvNumber(r.milliseconds) << ',' << csvNumber(r.wallMilliseconds) << ','
-    << csvNumber(r.cpuMilliseconds) << ',' << r.vertexInvocations << ',' << r.fragmentInvocations << ',' << r.trianglesDrawn
-    << ',' << (r.hasPipelineStatistics ? 1 : 0);
+    << csvNumber(r.cpuMilliseconds) << ',' << r.vertexInvocations << ',' << r.fragmentInvocations << ','
+    << r.trianglesDrawn << ',' << (r.hasPipelineStatistics ? 1 : 0);
   for (const auto& [name, value] : r.measures) s << ',' << csvNumber(value);
   for (const RegionMetrics* m : {&r.metrics.all, &r.metrics.interior, &r.metrics.silhouette})
-    s << ',' << m->pixels << ',' << csvNumber(m->rmse) << ',' << csvNumber(m->psnr) << ',' << csvNumber(m->maxError) << ','
-      << csvNumber(m->ssim) << ',' << csvNumber(m->flip) << ',' << csvNumber(m->peakReference) << ','
+    s << ',' << m->pixels << ',' << csvNumber(m->rmse) << ',' << csvNumber(m->psnr) << ',' << csvNumber(m->maxError)
+      << ',' << csvNumber(m->ssim) << ',' << csvNumber(m->flip) << ',' << csvNumber(m->peakReference) << ','
       << csvNumber(m->peakTest) << ',' << csvNumber(m->peakError) << ',' << csvNumber(m->peakShift);
   s << ',' << r.image << ',' << r.errorImage << '\n';
   return s.str();
@@ -905,8 +924,8 @@ MergedSweep mergeShards(const fs::path& out, const std::vector<fs::path>& shards
                   " sweep, '" + first.dir.string() + "' one of a " + std::string(toString(first.config.kind)) +
                   " sweep: only the shards of one sweep merge");
     if (const std::string d = identityDifference(sweepIdentity(shard.config), identity); !d.empty())
-      throw usage("'" + shard.dir.string() + "' holds a shard of another sweep than '" + first.dir.string() + "' (" + d +
-                  "): only the shards of one sweep merge");
+      throw usage("'" + shard.dir.string() + "' holds a shard of another sweep than '" + first.dir.string() + "' (" +
+                  d + "): only the shards of one sweep merge");
     if (shard.config.shardCount != count)
       throw usage("'" + shard.dir.string() + "' holds shard " + shardName(shard) + ", '" + first.dir.string() +
                   "' shard " + shardName(first) + ": the shards of one sweep share their count");
@@ -937,9 +956,9 @@ MergedSweep mergeShards(const fs::path& out, const std::vector<fs::path>& shards
     }
     if (finished < expected) {
       const std::string k = shardName(shard);
-      throw usage("shard " + k + " in '" + shard.dir.string() + "' is incomplete (" + std::to_string(finished) + " of " +
-                  std::to_string(expected) + " cells): run `" + shard.config.commandLine + " -o " + shard.dir.string() +
-                  " --shard " + k + "` again to finish it");
+      throw usage("shard " + k + " in '" + shard.dir.string() + "' is incomplete (" + std::to_string(finished) +
+                  " of " + std::to_string(expected) + " cells): run `" + shard.config.commandLine + " -o " +
+                  shard.dir.string() + " --shard " + k + "` again to finish it");
     }
   }
 
@@ -1005,7 +1024,8 @@ SweepOutcome runSweep(const SweepConfig& config, const fs::path& dir, const Swee
 
   for (const CellGroup& g : groups) {
     if (outcome.interrupted) break;
-    const bool pending = std::any_of(g.cells.begin(), g.cells.end(), [&](const Cell& c) { return !store.find(c.key()); });
+    const bool pending =
+        std::any_of(g.cells.begin(), g.cells.end(), [&](const Cell& c) { return !store.find(c.key()); });
     if (!pending) continue;
     plan->beginGroup(g);
     for (const Cell& cell : g.cells) {

@@ -76,9 +76,9 @@ struct SweepConfig {
   int tessellationLevels = 8;
   std::uint64_t minTriangles = 20;
   std::uint64_t maxTriangles = 2'000'000;
-  int size = 256;     // the longer image side; the subject's aspect ratio is kept
-  int samples = 1;    // MSAA samples per pixel, of the renders and of the reference
-  int threads = 0;    // CPU backend and exact renderer (0: all hardware threads)
+  int size = 256;         // the longer image side; the subject's aspect ratio is kept
+  int samples = 1;        // MSAA samples per pixel, of the renders and of the reference
+  int threads = 0;        // CPU backend and exact renderer (0: all hardware threads)
   int timingRepeats = 3;  // timed frames per cell after the first (median reported)
   std::string eglPlatform = "auto";
   // shadows
@@ -139,13 +139,13 @@ std::uint64_t sceneTriangles(const scene::Scene& scene);
 struct Cell {
   std::string subject;
   scene::Shading shading = scene::Shading::Phong;
-  std::optional<int> model;         // nullopt: the material's own
-  std::string material;             // empty: the object's own
+  std::optional<int> model;  // nullopt: the material's own
+  std::string material;      // empty: the object's own
   std::optional<scene::Interpolation> interpolation;
   std::optional<scene::NormalMode> normals;
   render::BackendKind backend = render::BackendKind::Cpu;
-  std::uint64_t triangles = 0;      // of the subject at this level
-  std::string tessellation;         // tessellationLabel()
+  std::uint64_t triangles = 0;  // of the subject at this level
+  std::string tessellation;     // tessellationLabel()
   // The kind's own axes, in the order the kind declares them (sweepVariantAxes()), e.g.
   // {"filter", "pcf7"}, {"map", "1024"}, {"bias", "default"}; empty for the shading sweep.
   std::vector<std::pair<std::string, std::string>> variant;
@@ -168,10 +168,10 @@ std::vector<std::string> sweepMeasureNames(SweepKind kind);
 
 struct CellResult {
   Cell cell;
-  std::size_t meshBytes = 0;        // positions, normals, tangents, uvs and indices
-  double milliseconds = 0.0;        // median frame time the backend reports (RenderStats::frameMilliseconds)
-  double wallMilliseconds = 0.0;    // median wall clock of a whole Renderer::render() call (GL: with readback)
-  double cpuMilliseconds = 0.0;     // median CPU time of the process's threads during that call
+  std::size_t meshBytes = 0;      // positions, normals, tangents, uvs and indices
+  double milliseconds = 0.0;      // median frame time the backend reports (RenderStats::frameMilliseconds)
+  double wallMilliseconds = 0.0;  // median wall clock of a whole Renderer::render() call (GL: with readback)
+  double cpuMilliseconds = 0.0;   // median CPU time of the process's threads during that call
   std::uint64_t vertexInvocations = 0;
   std::uint64_t fragmentInvocations = 0;
   std::uint64_t trianglesDrawn = 0;
@@ -199,11 +199,11 @@ std::string referenceStem(const std::string& subject, std::optional<int> model, 
 std::vector<Cell> enumerateCells(const SweepConfig& config);
 
 struct SweepProgress {
-  std::size_t total = 0;       // cells in the sweep
-  std::size_t done = 0;        // finished, this run's and earlier runs'
-  std::size_t skipped = 0;     // found finished at start
-  double elapsedSeconds = 0.0; // this run
-  double etaSeconds = -1.0;    // < 0: unknown yet
+  std::size_t total = 0;             // cells in the sweep
+  std::size_t done = 0;              // finished, this run's and earlier runs'
+  std::size_t skipped = 0;           // found finished at start
+  double elapsedSeconds = 0.0;       // this run
+  double etaSeconds = -1.0;          // < 0: unknown yet
   const CellResult* last = nullptr;  // the cell just finished (null for the start report)
 };
 
@@ -214,8 +214,8 @@ struct SweepCallbacks {
 
 struct SweepOutcome {
   std::size_t total = 0;
-  std::size_t skipped = 0;    // finished by an earlier run
-  std::size_t computed = 0;   // by this run
+  std::size_t skipped = 0;   // finished by an earlier run
+  std::size_t computed = 0;  // by this run
   bool interrupted = false;
   std::vector<CellResult> results;  // every finished cell, in enumeration order
 };

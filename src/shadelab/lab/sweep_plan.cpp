@@ -9,8 +9,8 @@
 #include <glm/trigonometric.hpp>
 
 #include <algorithm>
-#include <cmath>
 #include <cctype>
+#include <cmath>
 #include <set>
 
 namespace shadelab::lab {
@@ -69,8 +69,9 @@ std::vector<scene::Scene> levelScenes(const Subject& subject, const SweepConfig&
   const scene::Scene base = sized(subject, config);
   for (const scene::Object& o : base.objects)
     if (!std::holds_alternative<scene::PrimitiveSpec>(o.mesh))
-      throw Error("compare: scene '" + subject.name + "': object '" + o.name +
-                  "' is a mesh file; the exact ground truth needs analytic primitives (--sweep normals measures meshes)");
+      throw Error(
+          "compare: scene '" + subject.name + "': object '" + o.name +
+          "' is a mesh file; the exact ground truth needs analytic primitives (--sweep normals measures meshes)");
   if (!isTessellable(base)) return {base};
   std::vector<scene::Scene> out;
   std::set<std::uint64_t> seen;
@@ -87,8 +88,10 @@ void applyMaterial(scene::PreparedScene& prepared, const std::vector<scene::Mate
   if (!material.empty()) {
     chosen = scene::lookUpMaterial(scene, material);
     if (!chosen)
-      throw Error("compare: --materials: '" + material + "' is neither a material of the scene nor a preset "
-                  "(`shadelab presets` lists them)", ErrorKind::Usage);
+      throw Error("compare: --materials: '" + material +
+                      "' is neither a material of the scene nor a preset "
+                      "(`shadelab presets` lists them)",
+                  ErrorKind::Usage);
   }
   for (std::size_t i = 0; i < prepared.items.size(); ++i) {
     prepared.items[i].material = chosen ? *chosen : original[i];
@@ -131,7 +134,8 @@ std::vector<Cell> baseCells(const SweepConfig& config, const Subject& subject, c
   return cells;
 }
 
-std::vector<Cell> withAxis(const std::vector<Cell>& cells, const std::string& axis, const std::vector<std::string>& values) {
+std::vector<Cell> withAxis(const std::vector<Cell>& cells, const std::string& axis,
+                           const std::vector<std::string>& values) {
   std::vector<Cell> out;
   for (const Cell& c : cells)
     for (const std::string& v : values) {
@@ -175,7 +179,8 @@ CellResult PreparedScenePlan::runCell(const Cell& cell) {
   const std::string stem = referenceStemOf(cell);
   auto ref = m_references.find(stem);
   if (ref == m_references.end()) ref = m_references.emplace(stem, makeReference(cell, stem)).first;
-  const TimedRender timed = timedRender(*m_renderer, m_prepared, renderOptions(m_config, cell.backend), m_config.timingRepeats);
+  const TimedRender timed =
+      timedRender(*m_renderer, m_prepared, renderOptions(m_config, cell.backend), m_config.timingRepeats);
   return measuredCell(cell, timed, ref->second, m_prepared, m_dir);
 }
 
@@ -187,8 +192,8 @@ render::RenderOptions renderOptions(const SweepConfig& config, render::BackendKi
   return options;
 }
 
-TimedRender timedRender(render::Renderer& renderer, const scene::PreparedScene& scene, const render::RenderOptions& options,
-                        int repeats) {
+TimedRender timedRender(render::Renderer& renderer, const scene::PreparedScene& scene,
+                        const render::RenderOptions& options, int repeats) {
   TimedRender t;
   t.first = renderer.render(scene, options);
   std::vector<double> frame, wall, cpu;

@@ -55,7 +55,8 @@ std::unique_ptr<SweepPlan> makeNormalPlan(const SweepConfig& config, const std::
 std::vector<Cell> baseCells(const SweepConfig& config, const Subject& subject, const scene::Scene& level,
                             scene::NormalMode normals);
 // Each cell of `cells` once per value of the kind's axis `axis`, that axis innermost.
-std::vector<Cell> withAxis(const std::vector<Cell>& cells, const std::string& axis, const std::vector<std::string>& values);
+std::vector<Cell> withAxis(const std::vector<Cell>& cells, const std::string& axis,
+                           const std::vector<std::string>& values);
 
 // The body most kinds share: one prepared scene per group (prepare()), per cell its material,
 // the kind's own settings (configure()), the reference of its stem computed once
@@ -69,7 +70,7 @@ class PreparedScenePlan : public SweepPlan {
  protected:
   virtual scene::PreparedScene prepare(const CellGroup& group);  // prepareScene, checkExactSupported
   virtual void configure(const Cell&) {}
-  virtual std::string referenceStemOf(const Cell& cell) const;   // referenceStem(subject, model, material)
+  virtual std::string referenceStemOf(const Cell& cell) const;  // referenceStem(subject, model, material)
   virtual Reference makeReference(const Cell& cell, const std::string& stem);
   // The cell's material, shading and interpolation on m_prepared.
   void applyCell(const Cell& cell);
@@ -87,7 +88,7 @@ class PreparedScenePlan : public SweepPlan {
 
 std::string modelText(std::optional<int> model);        // "own" for nullopt
 std::string materialText(const std::string& material);  // "own" for empty
-std::string stemOf(std::string key);                     // a key as a file name
+std::string stemOf(std::string key);                    // a key as a file name
 std::vector<std::optional<int>> modelAxis(const SweepConfig& config);
 std::vector<std::string> materialAxis(const SweepConfig& config);
 

@@ -119,8 +119,8 @@ TEST(Tessellation, TargetsAreGeometricAndSphereCountsComeClose) {
   // The cube's faces are subdivided: 12 (s + 1)^2 triangles, the closest in ratio.
   const scene::Scene cube = defaultSubjects()[1].scene;
   EXPECT_TRUE(isTessellable(cube));
-  EXPECT_EQ(primitiveOf(tessellate(cube, 20)).subdivisions, 0);    // 12 (48 is farther in ratio)
-  EXPECT_EQ(primitiveOf(tessellate(cube, 126)).subdivisions, 2);   // 108
+  EXPECT_EQ(primitiveOf(tessellate(cube, 20)).subdivisions, 0);     // 12 (48 is farther in ratio)
+  EXPECT_EQ(primitiveOf(tessellate(cube, 126)).subdivisions, 2);    // 108
   EXPECT_EQ(primitiveOf(tessellate(cube, 5000)).subdivisions, 19);  // 4800
   EXPECT_EQ(tessellationLabel(tessellate(cube, 5000)), "cube 19");
   // A pyramid is exact as it is: one level.
@@ -136,8 +136,10 @@ TEST(Tessellation, TargetsAreGeometricAndSphereCountsComeClose) {
     scene::PrimitiveSpec p;
     p.primitive = name;
     one.objects[0].mesh = p;
-    const double n = double(scene::primitiveTriangleCount(std::get<scene::PrimitiveSpec>(tessellate(one, 10000).objects[0].mesh)));
-    EXPECT_NEAR(std::log(n / 10000.0), 0.0, std::string(name) == "icosphere" ? std::log(2.0) : 0.05) << name << " " << n;
+    const double n =
+        double(scene::primitiveTriangleCount(std::get<scene::PrimitiveSpec>(tessellate(one, 10000).objects[0].mesh)));
+    EXPECT_NEAR(std::log(n / 10000.0), 0.0, std::string(name) == "icosphere" ? std::log(2.0) : 0.05)
+        << name << " " << n;
   }
 }
 
@@ -240,7 +242,8 @@ TEST(Sweep, TinySweepWritesEverythingAndBehavesAsTheorySays) {
   for (const CellResult* r : cube[Shading::Phong]) EXPECT_GT(r->metrics.interior.psnr, 45.0);
   for (Shading sh : {Shading::Flat, Shading::Gouraud}) {
     ASSERT_EQ(cube[sh].size(), 4u);
-    for (std::size_t i = 1; i < 4; ++i) EXPECT_GT(cube[sh][i]->metrics.interior.psnr, cube[sh][i - 1]->metrics.interior.psnr + 3.0);
+    for (std::size_t i = 1; i < 4; ++i)
+      EXPECT_GT(cube[sh][i]->metrics.interior.psnr, cube[sh][i - 1]->metrics.interior.psnr + 3.0);
   }
 }
 

@@ -60,7 +60,7 @@ struct RenderOptions {
   int threads = 0;  // 0: all hardware threads; at most kMaxThreads
   RasterStrategy strategy = RasterStrategy::Tiled;
   CpuIsa isa = CpuIsa::Auto;  // one that this CPU lacks is a usage error
-  bool countWrites = false;  // debug: record how many times each sample is written
+  bool countWrites = false;   // debug: record how many times each sample is written
   // gl backend
   std::string eglPlatform = "auto";  // auto | surfaceless | device
 };
@@ -83,7 +83,7 @@ struct RenderStats {
   double cpuMilliseconds = 0.0;
   std::uint64_t vertexInvocations = 0;  // shading computations per vertex (gouraud) / vertices transformed
   std::uint64_t fragmentInvocations = 0;
-  std::uint64_t trianglesDrawn = 0;     // after culling and clipping
+  std::uint64_t trianglesDrawn = 0;  // after culling and clipping
   bool hasPipelineStatistics = false;
 };
 
@@ -98,9 +98,10 @@ struct RenderResult {
 // Both backends check it before anything else.
 inline void requireRasterShading(const scene::PreparedScene& scene) {
   if (scene.render.shading == scene::Shading::Exact)
-    throw Error("shading 'exact' is the lab's ray-cast ground truth, rendered by `shadelab render` and "
-                "`shadelab compare` (lab::renderExact); the rasterizing backends draw flat, gouraud or phong",
-                ErrorKind::Usage);
+    throw Error(
+        "shading 'exact' is the lab's ray-cast ground truth, rendered by `shadelab render` and "
+        "`shadelab compare` (lab::renderExact); the rasterizing backends draw flat, gouraud or phong",
+        ErrorKind::Usage);
 }
 
 }  // namespace shadelab::render

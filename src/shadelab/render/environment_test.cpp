@@ -8,9 +8,9 @@
 #include <shadelab/environment/environment.h>
 #include <shadelab/scene/prepared_scene.h>
 
+#include <gtest/gtest.h>
 #include <glm/geometric.hpp>
 #include <glm/matrix.hpp>
-#include <gtest/gtest.h>
 
 #include <cmath>
 
@@ -64,7 +64,8 @@ template <class F>
 void forInterior(int size, float cosLimit, F&& f) {
   for (int y = 0; y < size; ++y)
     for (int x = 0; x < size; ++x) {
-      const float px = ((float(x) + 0.5f) / float(size) - 0.5f) * 2.2f, py = (0.5f - (float(y) + 0.5f) / float(size)) * 2.2f;
+      const float px = ((float(x) + 0.5f) / float(size) - 0.5f) * 2.2f,
+                  py = (0.5f - (float(y) + 0.5f) / float(size)) * 2.2f;
       const float r2 = px * px + py * py;
       if (r2 < 1.0f && std::sqrt(1.0f - r2) >= cosLimit) f(x, y, glm::vec3(px, py, std::sqrt(1.0f - r2)));
     }
@@ -169,7 +170,9 @@ TEST_P(Environment, BackgroundShowsTheMapAndItsBlur) {
 }
 
 INSTANTIATE_TEST_SUITE_P(BothBackends, Environment, testing::Values(BackendKind::Gl, BackendKind::Cpu),
-                         [](const testing::TestParamInfo<BackendKind>& info) { return std::string(render::toString(info.param)); });
+                         [](const testing::TestParamInfo<BackendKind>& info) {
+                           return std::string(render::toString(info.param));
+                         });
 
 }  // namespace
 }  // namespace shadelab

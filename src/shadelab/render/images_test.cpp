@@ -7,9 +7,9 @@
 #include <shadelab/scene/prepared_scene.h>
 #include <shadelab/shading/shading.h>
 
+#include <gtest/gtest.h>
 #include <glm/geometric.hpp>
 #include <glm/mat4x4.hpp>
-#include <gtest/gtest.h>
 
 #include <algorithm>
 #include <array>
@@ -106,8 +106,8 @@ TEST_P(Images, PhongSphereMatchesTheFormulaOnTheExactSphere) {
           c += shading::shadeLight(m, l, p, p, glm::vec3(1, 0, 0), glm::vec3(0, 1, 0), glm::vec3(0, 0, 1), 1.0f);
         const glm::vec3 expected = srgbEncode(toneMap(c, ToneMap::Clamp));
         const glm::vec3 got = r.encoded.rgb(x, y);
-        const float err = std::max({std::abs(got.x - expected.x), std::abs(got.y - expected.y),
-                                    std::abs(got.z - expected.z)});
+        const float err =
+            std::max({std::abs(got.x - expected.x), std::abs(got.y - expected.y), std::abs(got.z - expected.z)});
         ++interior;
         if (err <= 2.0f / 255.0f) ++within;
       }
@@ -171,7 +171,6 @@ TEST_P(Images, FlatShadingIsConstantOverEachTriangle) {
     }
   }
 }
-
 
 TEST_P(Images, SpotInTheMiddleOfATwoTrianglePlaneShowsOnlyUnderPhong) {
   scene::Scene s;
@@ -335,7 +334,9 @@ TEST_P(Images, PerspectiveShrinksTheCubesFarFaceOrthographicDoesNot) {
 }
 
 INSTANTIATE_TEST_SUITE_P(BothBackends, Images, testing::Values(BackendKind::Gl, BackendKind::Cpu),
-                         [](const testing::TestParamInfo<BackendKind>& info) { return std::string(render::toString(info.param)); });
+                         [](const testing::TestParamInfo<BackendKind>& info) {
+                           return std::string(render::toString(info.param));
+                         });
 
 }  // namespace
 }  // namespace shadelab

@@ -30,7 +30,8 @@ RenderMetadata describeRender(const scene::PreparedScene& scene, std::string_vie
   m.interpolation = std::string(scene::toString(scene.render.interpolation));
   std::vector<int> models;
   for (const scene::DrawItem& item : scene.items)
-    if (std::find(models.begin(), models.end(), item.material.model) == models.end()) models.push_back(item.material.model);
+    if (std::find(models.begin(), models.end(), item.material.model) == models.end())
+      models.push_back(item.material.model);
   for (int model : models) m.models += (m.models.empty() ? "" : ",") + std::string(shading::modelName(model));
   m.samples = scene.render.samples;
   m.exposure = scene.render.exposure;
@@ -40,10 +41,9 @@ RenderMetadata describeRender(const scene::PreparedScene& scene, std::string_vie
 
 std::vector<ExrAttribute> exrAttributes(const RenderMetadata& m) {
   std::vector<ExrAttribute> a = {{"shadelab/version", std::string(SHADELAB_VERSION)}};
-  for (const auto& [name, value] : {std::pair{"shadelab/backend", &m.backend},
-                                    std::pair{"shadelab/shading", &m.shading},
-                                    std::pair{"shadelab/interpolation", &m.interpolation},
-                                    std::pair{"shadelab/model", &m.models}})
+  for (const auto& [name, value] :
+       {std::pair{"shadelab/backend", &m.backend}, std::pair{"shadelab/shading", &m.shading},
+        std::pair{"shadelab/interpolation", &m.interpolation}, std::pair{"shadelab/model", &m.models}})
     if (!value->empty()) a.push_back({name, *value});
   if (m.samples > 0) {
     a.push_back({"shadelab/samples", m.samples});
@@ -60,8 +60,7 @@ void writeOutputImage(const std::filesystem::path& path, const Image& exposed, c
     case ImageFormat::Png: {
       Image display = exposed;
       if (transparent)
-        for (glm::vec4& p : display.pixels())
-          p = p.w > 0.0f ? glm::vec4(glm::vec3(p) / p.w, p.w) : glm::vec4(0.0f);
+        for (glm::vec4& p : display.pixels()) p = p.w > 0.0f ? glm::vec4(glm::vec3(p) / p.w, p.w) : glm::vec4(0.0f);
       // Exposure is in the values already; multiplying by 1 leaves them bit for bit.
       applyOutputTransform(display, settings.toneMap, 1.0f, settings.encoding);
       writePng(path, display, transparent);

@@ -38,8 +38,8 @@ struct RenderMetadata {
   std::string interpolation;  // perspective, screen
   std::string models;         // the draw items' reflection models, distinct, in item order, comma-separated
   int samples = 1;
-  float exposure = 1.0f;      // applied to the values
-  std::string scene;          // the scene or model file; empty for built-in scenes
+  float exposure = 1.0f;  // applied to the values
+  std::string scene;      // the scene or model file; empty for built-in scenes
 };
 RenderMetadata describeRender(const scene::PreparedScene& scene, std::string_view backend);
 

@@ -50,8 +50,10 @@ RenderResult Renderer::render(const scene::PreparedScene& scene, const RenderOpt
   };
   const double cpu0 = cpuNow();
   const auto wall0 = std::chrono::steady_clock::now();
-  RenderResult r = options.backend == BackendKind::Cpu ? cpuRenderer().render(scene, options) : glRenderer(options).render(scene);
-  r.stats.wallMilliseconds = std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - wall0).count();
+  RenderResult r =
+      options.backend == BackendKind::Cpu ? cpuRenderer().render(scene, options) : glRenderer(options).render(scene);
+  r.stats.wallMilliseconds =
+      std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - wall0).count();
   r.stats.cpuMilliseconds = cpuNow() - cpu0;
   requireFinite(r.image, outputName(scene, options, "image"));
   return r;

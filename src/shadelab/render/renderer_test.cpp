@@ -36,8 +36,8 @@ TEST(Renderer, ThreadsAreBoundedAsAUsageError) {
       ADD_FAILURE() << threads;
     } catch (const Error& e) {
       EXPECT_EQ(e.exitCode(), ExitCode::Usage);
-      EXPECT_THAT(e.what(), HasSubstr("--threads: expected 0 (all hardware threads) to 256, got " +
-                                      std::to_string(threads)));
+      EXPECT_THAT(e.what(),
+                  HasSubstr("--threads: expected 0 (all hardware threads) to 256, got " + std::to_string(threads)));
     }
   }
   render::RenderOptions o;

@@ -43,11 +43,16 @@ inline SamplePattern makeSamplePattern(std::initializer_list<glm::vec2> p) {
   return s;
 }
 inline const std::array<SamplePattern, 4> kSamplePatterns = {
-    makeSamplePattern({{0.5f, 0.5f}}),
-    makeSamplePattern({{0.75f, 0.75f}, {0.25f, 0.25f}}),
+    makeSamplePattern({{0.5f, 0.5f}}), makeSamplePattern({{0.75f, 0.75f}, {0.25f, 0.25f}}),
     makeSamplePattern({{0.375f, 0.125f}, {0.875f, 0.375f}, {0.125f, 0.625f}, {0.625f, 0.875f}}),
-    makeSamplePattern({{0.5625f, 0.3125f}, {0.4375f, 0.6875f}, {0.8125f, 0.5625f}, {0.3125f, 0.1875f},
-                       {0.1875f, 0.8125f}, {0.0625f, 0.4375f}, {0.6875f, 0.9375f}, {0.9375f, 0.0625f}})};
+    makeSamplePattern({{0.5625f, 0.3125f},
+                       {0.4375f, 0.6875f},
+                       {0.8125f, 0.5625f},
+                       {0.3125f, 0.1875f},
+                       {0.1875f, 0.8125f},
+                       {0.0625f, 0.4375f},
+                       {0.6875f, 0.9375f},
+                       {0.9375f, 0.0625f}})};
 }  // namespace detail
 
 // The pattern of 1, 2, 4 or 8 samples (any other count trips SHADELAB_ASSERT).

@@ -13,16 +13,16 @@
 #include <shadelab/scene/prepared_scene.h>
 #include <shadelab/scene/shadow_setup.h>
 
+#include <gtest/gtest.h>
 #include <glm/geometric.hpp>
 #include <glm/gtc/matrix_transform.hpp>
 #include <glm/matrix.hpp>
 #include <glm/trigonometric.hpp>
-#include <gtest/gtest.h>
 
 #include <algorithm>
 #include <cmath>
-#include <set>
 #include <limits>
+#include <set>
 #include <string>
 #include <vector>
 
@@ -88,7 +88,7 @@ TEST_P(Shadows, CubeShadowMatchesItsAnalyticProjectionAndTouchesTheCube) {
         domain.push_back(std::abs(q.x) > 0.5f + 1.5f * pixel || std::abs(q.z) > 0.5f + 1.5f * pixel);
         rendered.push_back(img.at(x, y).x < 0.5f * lit);
         analytic.push_back(test::rayHitsBox(q, -kCubeShadowSunDirection, std::numeric_limits<float>::infinity(),
-                                           test::kFloorCubeMin, test::kFloorCubeMax));
+                                            test::kFloorCubeMin, test::kFloorCubeMax));
         shadowPixels += domain.back() && analytic.back() ? 1 : 0;
       }
     ASSERT_GT(shadowPixels, 4000u);
@@ -145,7 +145,8 @@ TEST_P(Shadows, ShadowsOnAnUnshadowedSurfaceChangeNothing) {
   scene::Scene s = test::whitePlaneFromAbove(64);
   s.lights = {test::directionalLight({0.3f, -1.0f, 0.2f}, std::nullopt)};
   const Image plain = render(s);
-  for (ShadowFilter filter : filters({ShadowFilter::Hard, ShadowFilter::Pcf, ShadowFilter::Pcss, ShadowFilter::Exact})) {
+  for (ShadowFilter filter :
+       filters({ShadowFilter::Hard, ShadowFilter::Pcf, ShadowFilter::Pcss, ShadowFilter::Exact})) {
     s.lights[0].shadows = shadowSettings(filter, 512);
     EXPECT_LE(test::compareImages(render(s), plain, 0.0).maxAbs, GetParam() == BackendKind::Cpu ? 0.0 : 1e-6)
         << scene::toString(filter);
@@ -438,7 +439,9 @@ TEST_P(Shadows, ShadowMapsHoldTheNearestSurfacesLightDepth) {
 }
 
 INSTANTIATE_TEST_SUITE_P(BothBackends, Shadows, testing::Values(BackendKind::Gl, BackendKind::Cpu),
-                         [](const testing::TestParamInfo<BackendKind>& info) { return std::string(render::toString(info.param)); });
+                         [](const testing::TestParamInfo<BackendKind>& info) {
+                           return std::string(render::toString(info.param));
+                         });
 
 }  // namespace
 }  // namespace shadelab

@@ -46,11 +46,10 @@ void RenderBudget::requireBytes(std::uint64_t bytes, const std::string& where) c
 void RenderBudget::chargeBytes(std::uint64_t bytes, const std::string& where, std::uint64_t local) {
   if (bytes > m_limits.maxBytes || m_bytes > m_limits.maxBytes - bytes) {
     const std::uint64_t elsewhere = m_bytes > local ? m_bytes - local : 0;
-    throw BudgetExceeded(where + ": needs " + humanBytes(double(bytes)) + " more (" + humanBytes(double(m_bytes)) +
-                         " already" +
-                         (elsewhere > 0 && local > 0 ? ", " + humanBytes(double(elsewhere)) + " of it elsewhere in the scene"
-                                                     : "") +
-                         "); the limit is " + humanBytes(double(m_limits.maxBytes)) + " (raise it with --max-bytes)");
+    throw BudgetExceeded(
+        where + ": needs " + humanBytes(double(bytes)) + " more (" + humanBytes(double(m_bytes)) + " already" +
+        (elsewhere > 0 && local > 0 ? ", " + humanBytes(double(elsewhere)) + " of it elsewhere in the scene" : "") +
+        "); the limit is " + humanBytes(double(m_limits.maxBytes)) + " (raise it with --max-bytes)");
   }
   m_bytes += bytes;
 }

@@ -104,8 +104,7 @@ Scene cubeScene() {
 
 std::vector<std::string> shippedSceneNames() {
   std::vector<std::string> names;
-  for (const auto& [file, text] : embedded::sceneFiles())
-    names.push_back(std::filesystem::path(file).stem().string());
+  for (const auto& [file, text] : embedded::sceneFiles()) names.push_back(std::filesystem::path(file).stem().string());
   return names;
 }
 

@@ -51,8 +51,10 @@ TEST(EnvironmentLight, RefusesWhatItCannotUse) {
   EXPECT_THAT(message(R"({"type": "environment", "file": "a.hdr", "preset": "studio"})"),
               HasSubstr("lights[0]: expected either 'file' or 'preset', got both"));
   EXPECT_THAT(message(R"({"type": "environment", "preset": "studo"})"),
-              HasSubstr("lights[0].preset: unknown environment preset 'studo'; expected one of 'uniform', 'studio'; did you mean 'studio'?"));
-  EXPECT_THAT(message(R"({"type": "environment", "blur": 1.5})"), HasSubstr("lights[0].blur: expected a number in [0, 1]"));
+              HasSubstr("lights[0].preset: unknown environment preset 'studo'; expected one of 'uniform', 'studio'; "
+                        "did you mean 'studio'?"));
+  EXPECT_THAT(message(R"({"type": "environment", "blur": 1.5})"),
+              HasSubstr("lights[0].blur: expected a number in [0, 1]"));
   EXPECT_THAT(message(R"({"type": "environment", "position": [0, 1, 0]})"),
               HasSubstr("lights[0].position: not used by an environment light"));
   EXPECT_THAT(message(R"({"type": "environment", "shadows": {"filter": "pcf"}})"),

@@ -74,7 +74,8 @@ float fitDistance(const Box& box, const Basis& f, glm::vec3 target, float tanX, 
     const glm::vec3 r = p - target;
     const float z = glm::dot(r, f.back);
     zMax = std::max(zMax, z);
-    d = std::max({d, z + std::abs(glm::dot(r, f.right)) / (fill * tanX), z + std::abs(glm::dot(r, f.up)) / (fill * tanY)});
+    d = std::max(
+        {d, z + std::abs(glm::dot(r, f.right)) / (fill * tanX), z + std::abs(glm::dot(r, f.up)) / (fill * tanY)});
   }
   // Never inside the box: the nearest corner at least 5% of the diagonal in front.
   return std::max(d, zMax + 0.05f * box.diagonal);
@@ -225,7 +226,8 @@ std::vector<Camera> frameTurntable(const geometry::Bounds& bounds, Orbit start, 
 std::vector<Camera> turntable(const Camera& camera, glm::vec3 pivot, int frames) {
   std::vector<Camera> out;
   for (int i = 0; i < frames; ++i) {
-    const glm::mat4 r = glm::rotate(glm::mat4(1.0f), glm::radians(360.0f * float(i) / float(frames)), glm::vec3(0, 1, 0));
+    const glm::mat4 r =
+        glm::rotate(glm::mat4(1.0f), glm::radians(360.0f * float(i) / float(frames)), glm::vec3(0, 1, 0));
     Camera c = camera;
     c.position = pivot + glm::vec3(r * glm::vec4(camera.position - pivot, 0.0f));
     c.target = pivot + glm::vec3(r * glm::vec4(camera.target - pivot, 0.0f));
@@ -240,10 +242,8 @@ Camera withProjection(const Camera& camera, Projection projection) {
   if (projection == camera.projection) return c;
   const float distance = glm::length(camera.target - camera.position);
   c.projection = projection;
-  if (projection == Projection::Orthographic)
-    c.height = 2.0f * distance * std::tan(0.5f * glm::radians(camera.fovY));
-  else
-    c.fovY = glm::degrees(2.0f * std::atan(0.5f * camera.height / distance));
+  if (projection == Projection::Orthographic) c.height = 2.0f * distance * std::tan(0.5f * glm::radians(camera.fovY));
+  else c.fovY = glm::degrees(2.0f * std::atan(0.5f * camera.height / distance));
   return c;
 }
 
@@ -295,10 +295,8 @@ std::vector<Camera> resolveCameras(const CameraRequest& request, const geometry:
     base = withProjection(base, framing.projection);
     if (chosen->aspectRatio && !(size.widthGiven && size.heightGiven)) {
       const float a = *chosen->aspectRatio;
-      if (size.widthGiven)
-        size.height = std::clamp(int(std::lround(float(size.width) / a)), 1, 16384);
-      else
-        size.width = std::clamp(int(std::lround(float(size.height) * a)), 1, 16384);
+      if (size.widthGiven) size.height = std::clamp(int(std::lround(float(size.width) / a)), 1, 16384);
+      else size.width = std::clamp(int(std::lround(float(size.height) * a)), 1, 16384);
     }
   }
   if (request.fovY) {

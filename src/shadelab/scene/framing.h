@@ -42,7 +42,7 @@ glm::vec3 orbitUp(Orbit orbit);
 
 struct Framing {
   Projection projection = Projection::Perspective;
-  float fovY = 45.0f;   // degrees, perspective
+  float fovY = 45.0f;  // degrees, perspective
   float aspect = 4.0f / 3.0f;
   // The part of the image the projected box spans along its limiting axis.
   float fill = 0.9f;
@@ -75,8 +75,8 @@ geometry::Bounds worldBounds(const PreparedScene& prepared);
 // A camera a file defines: a glTF camera node (its world transform applied), or a scene
 // file's one camera.
 struct FileCamera {
-  std::string name;   // the glTF camera's name, else its node's, else "camera <index>"
-  int index = 0;      // in the file's `cameras` array
+  std::string name;  // the glTF camera's name, else its node's, else "camera <index>"
+  int index = 0;     // in the file's `cameras` array
   Camera camera;
   // The image aspect (width / height) the file asks for: perspective aspectRatio, or
   // xmag / ymag for orthographic cameras; none: the viewport's (glTF 2.0 spec 5.12).
@@ -88,11 +88,11 @@ struct CameraRequest {
   // "": the first file camera, else automatic framing; "auto"; a file camera's name, or its
   // index in the file's cameras array.
   std::string camera;
-  std::optional<Orbit> orbit;      // --view / --orbit: automatic framing from there
+  std::optional<Orbit> orbit;  // --view / --orbit: automatic framing from there
   std::optional<glm::vec3> position, target;
-  std::optional<float> fovY;       // degrees
+  std::optional<float> fovY;  // degrees
   std::optional<Projection> projection;
-  int turntable = 0;               // frames around the model; 0: one image
+  int turntable = 0;  // frames around the model; 0: one image
 };
 
 // The image size the cameras are for. A chosen file camera with an aspect ratio shapes it:

@@ -76,9 +76,9 @@ TEST(Framing, TheProjectedBoxFillsTheLimitingAxisCentred) {
       for (float fov : {20.0f, 45.0f, 90.0f})
         for (const geometry::Bounds& b : boxes)
           for (const Orbit& o : orbits) {
-            SCOPED_TRACE(testing::Message() << "projection " << int(projection) << " aspect " << aspect << " fov "
-                                            << fov << " box " << b.min.x << ".." << b.max.x << " orbit "
-                                            << o.azimuth << "," << o.elevation);
+            SCOPED_TRACE(testing::Message()
+                         << "projection " << int(projection) << " aspect " << aspect << " fov " << fov << " box "
+                         << b.min.x << ".." << b.max.x << " orbit " << o.azimuth << "," << o.elevation);
             Framing f;
             f.projection = projection;
             f.fovY = fov;
@@ -98,10 +98,10 @@ TEST(Framing, TheProjectedBoxFillsTheLimitingAxisCentred) {
               const glm::vec3 back = glm::normalize(c.position - c.target);
               float nearest = 1e30f;
               for (int i = 0; i < 8; ++i)
-                nearest = std::min(nearest, glm::dot(c.position - glm::vec3((i & 1) ? b.max.x : b.min.x,
-                                                                             (i & 2) ? b.max.y : b.min.y,
-                                                                             (i & 4) ? b.max.z : b.min.z),
-                                                     back));
+                nearest = std::min(
+                    nearest, glm::dot(c.position - glm::vec3((i & 1) ? b.max.x : b.min.x, (i & 2) ? b.max.y : b.min.y,
+                                                             (i & 4) ? b.max.z : b.min.z),
+                                      back));
               EXPECT_NEAR(nearest, 0.05f * glm::length(b.extent()), 1e-3f * glm::length(b.extent()));
             }
             EXPECT_NEAR(p.min.x + p.max.x, 0.0f, 2e-3f);  // centred

@@ -42,7 +42,7 @@ std::size_t editDistanceWithin(std::string_view a, std::string_view b, std::size
   for (std::size_t i = 1; i <= n; ++i) {
     const std::size_t lo = i > limit ? i - limit : 1;
     const std::size_t hi = std::min(m, i + limit);
-    std::size_t diagonal = row[lo - 1];                 // (i - 1, lo - 1)
+    std::size_t diagonal = row[lo - 1];                // (i - 1, lo - 1)
     row[lo - 1] = lo == 1 ? std::min(i, over) : over;  // (i, lo - 1)
     std::size_t best = row[lo - 1];
     for (std::size_t j = lo; j <= hi; ++j) {
@@ -107,8 +107,7 @@ std::string choiceError(std::string_view value, const std::vector<std::string_vi
 
 std::string memberPath(std::string_view parent, std::string_view key) {
   bool plain = !key.empty();
-  for (char c : key)
-    plain = plain && (std::isalnum(static_cast<unsigned char>(c)) || c == '-' || c == '_');
+  for (char c : key) plain = plain && (std::isalnum(static_cast<unsigned char>(c)) || c == '-' || c == '_');
   std::string out(parent);
   if (!plain || key.size() > kMaxQuoted) return out + "[\"" + excerpt(key) + "\"]";
   if (!out.empty()) out += ".";

@@ -97,8 +97,8 @@ void checkTriangleBudget(const PrimitiveSpec& p, const std::string& context) {
   else if (k == "icosphere" || k == "plane" || k == "cube") one("subdivisions", p.subdivisions);
   else if (k == "pyramid") one("sides", p.sides);
   else one("slices", p.slices);
-  throw Error(context + "." + key + ": " + counts + " would make " + humanCount(n) +
-              " triangles; the limit is " + humanCount(double(kMaxTrianglesPerMesh)));
+  throw Error(context + "." + key + ": " + counts + " would make " + humanCount(n) + " triangles; the limit is " +
+              humanCount(double(kMaxTrianglesPerMesh)));
 }
 
 shading::PunctualLight resolveLight(const Light& light) {
@@ -131,7 +131,8 @@ void prepareEnvironment(PreparedScene& scene) {
       throw Error(prefix + "lights[" + std::to_string(i) + "]: " + e.what(), e.kind());
     }
     scene.environmentLight = int(i);
-    scene.environmentLighting = scene.environment->shadingLight(l.color * l.intensity, l.rotation, l.blur, l.shIrradiance);
+    scene.environmentLighting =
+        scene.environment->shadingLight(l.color * l.intensity, l.rotation, l.blur, l.shIrradiance);
     return;
   }
 }

@@ -48,19 +48,19 @@ inline bool isBlended(const DrawItem& item) {
 struct PreparedScene {
   RenderSettings render;
   Camera camera;
-  std::vector<Light> lights;                     // as in the file
+  std::vector<Light> lights;                          // as in the file
   std::vector<shading::PunctualLight> shadingLights;  // same order, resolved
   std::vector<DrawItem> items;
   std::filesystem::path sourceFile;
   // The environment light's data and parameters (prepareEnvironment); null without one.
   std::shared_ptr<const environment::Environment> environment;
-  int environmentLight = -1;                 // its index in `lights`
+  int environmentLight = -1;  // its index in `lights`
   shading::EnvironmentLight environmentLighting{};
 
   glm::mat4 viewFromWorld{1.0f};
   glm::mat4 clipFromView{1.0f};
   glm::mat4 clipFromWorld{1.0f};
-  glm::vec3 eye{0.0f};          // camera position
+  glm::vec3 eye{0.0f};                       // camera position
   glm::vec3 towardCamera{0.0f, 0.0f, 1.0f};  // orthographic V: the constant direction to the eye
   bool orthographic = false;
 

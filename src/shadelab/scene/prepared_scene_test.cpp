@@ -1,14 +1,14 @@
 #include <shadelab/scene/prepared_scene.h>
 
 #include <shadelab/core/error.h>
-#include <shadelab/scene/default_scene.h>
 #include <shadelab/geometry/primitives.h>
+#include <shadelab/scene/default_scene.h>
 #include <shadelab/scene/presets.h>
 
 #include <gmock/gmock.h>
-#include <glm/gtc/matrix_transform.hpp>
 #include <gtest/gtest.h>
 #include <glm/geometric.hpp>
+#include <glm/gtc/matrix_transform.hpp>
 #include <glm/trigonometric.hpp>
 
 #include <chrono>
@@ -104,8 +104,8 @@ float worstNormalEdgeCosine(const geometry::Mesh& mesh, const glm::mat4& world, 
     const glm::vec3 c = apply(world, mesh.positions[idx[2]]);
     for (int k = 0; k < 3; ++k) {
       const glm::vec3 n = glm::normalize(normalMatrix * mesh.normals[idx[k]]);
-      worst = std::max({worst, std::abs(glm::dot(n, glm::normalize(b - a))),
-                        std::abs(glm::dot(n, glm::normalize(c - a)))});
+      worst =
+          std::max({worst, std::abs(glm::dot(n, glm::normalize(b - a))), std::abs(glm::dot(n, glm::normalize(c - a)))});
     }
   }
   return worst;
@@ -163,8 +163,8 @@ TEST(PrepareScene, NormalModes) {
     worst = std::max(worst, glm::length(mm.normals[v] - glm::normalize(mm.positions[v])));
   EXPECT_GT(worst, 0.2f);
   // Every mode leaves normals and tangents on every vertex.
-  for (NormalMode mode : {NormalMode::Analytic, NormalMode::Face, NormalMode::Mean,
-                          NormalMode::Area, NormalMode::Angle}) {
+  for (NormalMode mode :
+       {NormalMode::Analytic, NormalMode::Face, NormalMode::Mean, NormalMode::Area, NormalMode::Angle}) {
     const PreparedScene p = prepareScene(oneObject(primitive("torus"), mode));
     const geometry::Mesh& mesh = *p.items[0].mesh;
     EXPECT_EQ(mesh.normals.size(), mesh.vertexCount());
@@ -251,8 +251,9 @@ TEST(PrepareScene, OneTriangleBudgetCoversEveryPrimitiveBeforeAnythingIsBuilt) {
   // The limit is the caller's (--max-triangles): three cubes of 12 triangles.
   Scene cubes;
   for (int i = 0; i < 3; ++i) cubes.objects.push_back(oneObject(primitive("cube")).objects[0]);
-  EXPECT_EQ(prepareError(cubes, {}, RenderLimits{35, 1ull << 30}),
-            "objects[2].mesh: 12 triangles and 24 elsewhere in the scene; the limit is 35 (raise it with --max-triangles)");
+  EXPECT_EQ(
+      prepareError(cubes, {}, RenderLimits{35, 1ull << 30}),
+      "objects[2].mesh: 12 triangles and 24 elsewhere in the scene; the limit is 35 (raise it with --max-triangles)");
   EXPECT_EQ(prepareError(cubes, {}, RenderLimits{36, 1ull << 30}), "");
 }
 
@@ -281,8 +282,8 @@ TEST(PrepareScene, OneByteBudgetCoversPrimitivesAndFiles) {
   };
   EXPECT_EQ(prepareError(s, loader, RenderLimits{1000000, bound}),
             "s.json: objects[1].mesh.file: model.obj: f: needs " + humanBytes(double(bound - held + 1)) + " more (" +
-                humanBytes(double(held)) +
-                " already); the limit is " + humanBytes(double(bound)) + " (raise it with --max-bytes)");
+                humanBytes(double(held)) + " already); the limit is " + humanBytes(double(bound)) +
+                " (raise it with --max-bytes)");
   EXPECT_EQ(before, held);
 }
 
@@ -294,8 +295,10 @@ TEST(PrepareScene, LoaderErrorsNameTheSceneFileAndTheObject) {
   Object file;
   file.mesh = FileMeshSpec{"dir/missing.obj"};
   s.objects.push_back(file);
-  const MeshFileLoader loader = [&](const std::filesystem::path& p, NormalMode, float, RenderBudget&)
-      -> std::vector<MeshFilePart> { throw Error(p.string() + ": cannot open the file: No such file or directory"); };
+  const MeshFileLoader loader = [&](const std::filesystem::path& p, NormalMode, float,
+                                    RenderBudget&) -> std::vector<MeshFilePart> {
+    throw Error(p.string() + ": cannot open the file: No such file or directory");
+  };
   EXPECT_EQ(prepareError(s, loader),
             "dir/scene.json: objects[1].mesh.file: dir/missing.obj: cannot open the file: No such file or directory");
 }
@@ -309,7 +312,8 @@ TEST(PrepareScene, MeshFilesNeedALoader) {
     prepareScene(s);
     FAIL() << "no error";
   } catch (const Error& e) {
-    EXPECT_EQ(std::string(e.what()), "scene: objects[0].mesh.file: 'models/bunny.obj': this program reads no model files");
+    EXPECT_EQ(std::string(e.what()),
+              "scene: objects[0].mesh.file: 'models/bunny.obj': this program reads no model files");
   }
 }
 
@@ -335,8 +339,8 @@ TEST(PrepareScene, FilePartsBecomeDrawItemsUnderTheObjectTransform) {
   EXPECT_EQ(asked, std::filesystem::path("lamp.gltf"));
   ASSERT_EQ(p.items.size(), 2u);
   EXPECT_EQ(p.items[0].name, "lamp/base");
-  EXPECT_EQ(p.items[0].material.diffuse, glm::vec3(1.0f, 0.0f, 0.0f));       // the file's material
-  EXPECT_EQ(p.items[1].material.diffuse, Material{}.diffuse);                // the default
+  EXPECT_EQ(p.items[0].material.diffuse, glm::vec3(1.0f, 0.0f, 0.0f));  // the file's material
+  EXPECT_EQ(p.items[1].material.diffuse, Material{}.diffuse);           // the default
   EXPECT_EQ(glm::vec3(p.items[1].worldFromObject[3]), glm::vec3(1.0f, 2.0f, 0.0f));
   EXPECT_FALSE(p.items[0].primitive.has_value());
   // An object that names a material overrides the file's.

@@ -28,14 +28,22 @@ constexpr std::array<ClassicEntry, 24> kClassic = {{
     {"pearl", {0.25f, 0.20725f, 0.20725f}, {1.0f, 0.829f, 0.829f}, {0.296648f, 0.296648f, 0.296648f}, 0.088f},
     {"ruby", {0.1745f, 0.01175f, 0.01175f}, {0.61424f, 0.04136f, 0.04136f}, {0.727811f, 0.626959f, 0.626959f}, 0.6f},
     {"turquoise", {0.1f, 0.18725f, 0.1745f}, {0.396f, 0.74151f, 0.69102f}, {0.297254f, 0.30829f, 0.306678f}, 0.1f},
-    {"brass", {0.329412f, 0.223529f, 0.027451f}, {0.780392f, 0.568627f, 0.113725f}, {0.992157f, 0.941176f, 0.807843f}, 0.21794872f},
+    {"brass",
+     {0.329412f, 0.223529f, 0.027451f},
+     {0.780392f, 0.568627f, 0.113725f},
+     {0.992157f, 0.941176f, 0.807843f},
+     0.21794872f},
     {"bronze", {0.2125f, 0.1275f, 0.054f}, {0.714f, 0.4284f, 0.18144f}, {0.393548f, 0.271906f, 0.166721f}, 0.2f},
     {"chrome", {0.25f, 0.25f, 0.25f}, {0.4f, 0.4f, 0.4f}, {0.774597f, 0.774597f, 0.774597f}, 0.6f},
     {"copper", {0.19125f, 0.0735f, 0.0225f}, {0.7038f, 0.27048f, 0.0828f}, {0.256777f, 0.137622f, 0.086014f}, 0.1f},
     {"gold", {0.24725f, 0.1995f, 0.0745f}, {0.75164f, 0.60648f, 0.22648f}, {0.628281f, 0.555802f, 0.366065f}, 0.4f},
     {"silver", {0.19225f, 0.19225f, 0.19225f}, {0.50754f, 0.50754f, 0.50754f}, {0.508273f, 0.508273f, 0.508273f}, 0.4f},
     {"black-plastic", {0.0f, 0.0f, 0.0f}, {0.01f, 0.01f, 0.01f}, {0.5f, 0.5f, 0.5f}, 0.25f},
-    {"cyan-plastic", {0.0f, 0.1f, 0.06f}, {0.0f, 0.50980392f, 0.50980392f}, {0.50196078f, 0.50196078f, 0.50196078f}, 0.25f},
+    {"cyan-plastic",
+     {0.0f, 0.1f, 0.06f},
+     {0.0f, 0.50980392f, 0.50980392f},
+     {0.50196078f, 0.50196078f, 0.50196078f},
+     0.25f},
     {"green-plastic", {0.0f, 0.0f, 0.0f}, {0.1f, 0.35f, 0.1f}, {0.45f, 0.55f, 0.45f}, 0.25f},
     {"red-plastic", {0.0f, 0.0f, 0.0f}, {0.5f, 0.0f, 0.0f}, {0.7f, 0.6f, 0.6f}, 0.25f},
     {"white-plastic", {0.0f, 0.0f, 0.0f}, {0.55f, 0.55f, 0.55f}, {0.7f, 0.7f, 0.7f}, 0.25f},
@@ -115,7 +123,7 @@ std::vector<NamedMaterial> otherPresets() {
   out.push_back({"rough", dielectric(grey, 0.8f)});
   out.push_back({"plastic", dielectric({0.8f, 0.05f, 0.05f}, 0.3f)});
   Material brushed = metal(kMetals[3].f0, 0.4f);  // aluminium
-  brushed.anisotropy = 0.8f;                       // rougher along the tangent
+  brushed.anisotropy = 0.8f;                      // rougher along the tangent
   out.push_back({"brushed-aluminium", brushed});
   Material hair;
   hair.model = shading::MODEL_KAJIYA_KAY;
@@ -159,8 +167,7 @@ std::vector<std::string> presetNames() {
 
 std::optional<Material> lookUpMaterial(const Scene& scene, std::string_view name) {
   if (name.empty()) return materialPreset("default");
-  if (auto it = scene.materials.find(std::string(name)); it != scene.materials.end())
-    return it->second;
+  if (auto it = scene.materials.find(std::string(name)); it != scene.materials.end()) return it->second;
   return materialPreset(name);
 }
 

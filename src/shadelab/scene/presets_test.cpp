@@ -39,11 +39,11 @@ TEST(Presets, ClassicShininessIsTheTableValueTimes128) {
 }
 
 TEST(Presets, AllTwentyFourClassicMaterialsExist) {
-  for (const char* name : {"emerald", "jade", "obsidian", "pearl", "ruby", "turquoise", "brass",
-                           "bronze", "chrome", "copper", "gold", "silver", "black-plastic",
-                           "cyan-plastic", "green-plastic", "red-plastic", "white-plastic",
-                           "yellow-plastic", "black-rubber", "cyan-rubber", "green-rubber",
-                           "red-rubber", "white-rubber", "yellow-rubber"}) {
+  for (const char* name :
+       {"emerald",       "jade",         "obsidian",      "pearl",       "ruby",          "turquoise",
+        "brass",         "bronze",       "chrome",        "copper",      "gold",          "silver",
+        "black-plastic", "cyan-plastic", "green-plastic", "red-plastic", "white-plastic", "yellow-plastic",
+        "black-rubber",  "cyan-rubber",  "green-rubber",  "red-rubber",  "white-rubber",  "yellow-rubber"}) {
     const std::optional<Material> m = materialPreset(name);
     ASSERT_TRUE(m) << name;
     EXPECT_EQ(m->model, shading::MODEL_PHONG) << name;
@@ -61,8 +61,8 @@ TEST(Presets, MeasuredMetalsAreCookTorranceWithF0AsBaseColor) {
   expectVec(gold->baseColor, {1.0f, 0.782f, 0.344f});
   expectVec(materialPreset("metal-aluminium")->baseColor, {0.913f, 0.922f, 0.924f});
   expectVec(materialPreset("metal-titanium")->baseColor, {0.542f, 0.497f, 0.449f});
-  for (const char* name : {"metal-silver", "metal-copper", "metal-iron", "metal-chromium",
-                           "metal-nickel", "metal-platinum"}) {
+  for (const char* name :
+       {"metal-silver", "metal-copper", "metal-iron", "metal-chromium", "metal-nickel", "metal-platinum"}) {
     ASSERT_TRUE(materialPreset(name)) << name;
     EXPECT_EQ(materialPreset(name)->metallic, 1.0f) << name;
   }

@@ -64,25 +64,27 @@ namespace {
 
 // One table per enum: the file/flag name of each value, in enum order.
 constexpr std::pair<std::string_view, Shading> kShadings[] = {
-    {"flat", Shading::Flat}, {"gouraud", Shading::Gouraud}, {"phong", Shading::Phong},
-    {"exact", Shading::Exact}};
-constexpr std::pair<std::string_view, Interpolation> kInterpolations[] = {
-    {"perspective", Interpolation::Perspective}, {"screen", Interpolation::Screen}};
-constexpr std::pair<std::string_view, Projection> kProjections[] = {
-    {"perspective", Projection::Perspective}, {"orthographic", Projection::Orthographic}};
-constexpr std::pair<std::string_view, NormalMode> kNormalModes[] = {
-    {"analytic", NormalMode::Analytic}, {"face", NormalMode::Face}, {"mean", NormalMode::Mean},
-    {"area", NormalMode::Area}, {"angle", NormalMode::Angle}};
-constexpr std::pair<std::string_view, CullMode> kCullModes[] = {{"back", CullMode::Back},
-                                                                 {"none", CullMode::None}};
-constexpr std::pair<std::string_view, ShadowFilter> kShadowFilters[] = {
-    {"hard", ShadowFilter::Hard}, {"pcf", ShadowFilter::Pcf}, {"pcss", ShadowFilter::Pcss},
-    {"exact", ShadowFilter::Exact}};
-constexpr std::pair<std::string_view, Encoding> kEncodings[] = {{"srgb", Encoding::Srgb},
-                                                                 {"linear", Encoding::Linear}};
-constexpr std::pair<std::string_view, int> kLightTypes[] = {
-    {"ambient", shading::LIGHT_AMBIENT}, {"directional", shading::LIGHT_DIRECTIONAL},
-    {"point", shading::LIGHT_POINT}, {"spot", shading::LIGHT_SPOT}, {"environment", shading::LIGHT_ENVIRONMENT}};
+    {"flat", Shading::Flat}, {"gouraud", Shading::Gouraud}, {"phong", Shading::Phong}, {"exact", Shading::Exact}};
+constexpr std::pair<std::string_view, Interpolation> kInterpolations[] = {{"perspective", Interpolation::Perspective},
+                                                                          {"screen", Interpolation::Screen}};
+constexpr std::pair<std::string_view, Projection> kProjections[] = {{"perspective", Projection::Perspective},
+                                                                    {"orthographic", Projection::Orthographic}};
+constexpr std::pair<std::string_view, NormalMode> kNormalModes[] = {{"analytic", NormalMode::Analytic},
+                                                                    {"face", NormalMode::Face},
+                                                                    {"mean", NormalMode::Mean},
+                                                                    {"area", NormalMode::Area},
+                                                                    {"angle", NormalMode::Angle}};
+constexpr std::pair<std::string_view, CullMode> kCullModes[] = {{"back", CullMode::Back}, {"none", CullMode::None}};
+constexpr std::pair<std::string_view, ShadowFilter> kShadowFilters[] = {{"hard", ShadowFilter::Hard},
+                                                                        {"pcf", ShadowFilter::Pcf},
+                                                                        {"pcss", ShadowFilter::Pcss},
+                                                                        {"exact", ShadowFilter::Exact}};
+constexpr std::pair<std::string_view, Encoding> kEncodings[] = {{"srgb", Encoding::Srgb}, {"linear", Encoding::Linear}};
+constexpr std::pair<std::string_view, int> kLightTypes[] = {{"ambient", shading::LIGHT_AMBIENT},
+                                                            {"directional", shading::LIGHT_DIRECTIONAL},
+                                                            {"point", shading::LIGHT_POINT},
+                                                            {"spot", shading::LIGHT_SPOT},
+                                                            {"environment", shading::LIGHT_ENVIRONMENT}};
 
 template <typename T, std::size_t N>
 std::optional<T> lookUp(const std::pair<std::string_view, T> (&table)[N], std::string_view name) {

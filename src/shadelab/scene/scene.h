@@ -27,8 +27,8 @@ struct Camera {
   glm::vec3 position{0.0f, 0.0f, 5.0f};
   glm::vec3 target{0.0f};
   glm::vec3 up{0.0f, 1.0f, 0.0f};
-  float fovY = 45.0f;    // degrees, full vertical angle (perspective)
-  float height = 4.0f;   // world units, full vertical extent (orthographic)
+  float fovY = 45.0f;   // degrees, full vertical angle (perspective)
+  float height = 4.0f;  // world units, full vertical extent (orthographic)
   float near = 0.1f;
   float far = 100.0f;
 
@@ -42,10 +42,10 @@ struct ShadowSettings {
   ShadowFilter filter = ShadowFilter::Pcf;
   int mapSize = 2048;
   int pcfSize = 3;
-  float bias = 0.0005f;        // constant depth bias, in [0,1] depth units of the light
-  float slopeBias = 2.0f;      // times the depth slope (as glPolygonOffset's factor)
-  float normalOffset = 1.5f;   // texels of the shadow map, along the surface normal
-  float lightSize = 0.05f;     // pcss: the light's radius in world units
+  float bias = 0.0005f;       // constant depth bias, in [0,1] depth units of the light
+  float slopeBias = 2.0f;     // times the depth slope (as glPolygonOffset's factor)
+  float normalOffset = 1.5f;  // texels of the shadow map, along the surface normal
+  float lightSize = 0.05f;    // pcss: the light's radius in world units
   bool operator==(const ShadowSettings&) const = default;
 };
 
@@ -56,8 +56,8 @@ struct Light {
   glm::vec3 position{0.0f};
   glm::vec3 direction{0.0f, -1.0f, 0.0f};  // the direction the light travels; resolveLight normalizes
   glm::vec3 attenuation{1.0f, 0.0f, 0.0f};
-  float innerCone = 20.0f;  // degrees, half-angle
-  float outerCone = 30.0f;  // degrees, half-angle
+  float innerCone = 20.0f;                // degrees, half-angle
+  float outerCone = 30.0f;                // degrees, half-angle
   std::optional<ShadowSettings> shadows;  // environment: on means occlusion in the exact renderer
   // Environment lights (docs/environment.md): a map file (resolved against the scene file's
   // folder) or, when `file` is empty, a preset; its rotation about +Y in degrees; whether
@@ -86,7 +86,7 @@ struct Material {
   float specularWeight = 1.0f;
   float anisotropy = 0.0f;
   float anisotropyRotation = 0.0f;  // degrees, rotates the tangent about the normal
-  float alphaX = 0.2f;  // ward: rms slope along the tangent; ashikhmin-shirley: nu
+  float alphaX = 0.2f;              // ward: rms slope along the tangent; ashikhmin-shirley: nu
   float alphaY = 0.2f;
   float opacity = 1.0f;
   glm::vec3 emissive{0.0f};
@@ -106,13 +106,13 @@ struct Material {
 struct PrimitiveSpec {
   std::string primitive = "uv-sphere";  // uv-sphere icosphere cube pyramid cone cylinder plane torus
   float radius = 1.0f;
-  float size = 2.0f;         // cube side, plane side
-  float height = 2.0f;       // pyramid, cone, cylinder
-  float minorRadius = 0.25f; // torus tube radius (radius is the major radius)
+  float size = 2.0f;          // cube side, plane side
+  float height = 2.0f;        // pyramid, cone, cylinder
+  float minorRadius = 0.25f;  // torus tube radius (radius is the major radius)
   int stacks = 16;
   int slices = 32;
-  int subdivisions = 0;      // icosphere, plane, cube
-  int sides = 4;             // pyramid
+  int subdivisions = 0;  // icosphere, plane, cube
+  int sides = 4;         // pyramid
 };
 
 struct FileMeshSpec {

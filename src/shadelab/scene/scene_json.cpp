@@ -28,27 +28,43 @@ using Keys = std::vector<std::string_view>;
 const Keys kRootKeys = {"camera", "lights", "materials", "objects", "render"};
 const Keys kCameraKeys = {"projection", "position", "target", "up", "fov_y", "height", "near", "far"};
 const Keys kShadowKeys = {"filter", "map_size", "pcf_size", "bias", "slope_bias", "normal_offset", "light_size"};
-const Keys kMaterialKeys = {"preset", "model", "ambient", "diffuse", "specular", "shininess",
-                            "base_color", "metallic", "roughness", "reflectance", "anisotropy",
-                            "anisotropy_rotation", "alpha_x", "alpha_y", "opacity", "emissive",
-                            "energy_compensation", "double_sided", "specular_color", "specular_weight"};
+const Keys kMaterialKeys = {"preset",
+                            "model",
+                            "ambient",
+                            "diffuse",
+                            "specular",
+                            "shininess",
+                            "base_color",
+                            "metallic",
+                            "roughness",
+                            "reflectance",
+                            "anisotropy",
+                            "anisotropy_rotation",
+                            "alpha_x",
+                            "alpha_y",
+                            "opacity",
+                            "emissive",
+                            "energy_compensation",
+                            "double_sided",
+                            "specular_color",
+                            "specular_weight"};
 const Keys kObjectKeys = {"name", "mesh", "normals", "crease_angle", "material", "transform"};
 const Keys kTransformKeys = {"translate", "rotate", "scale"};
-const Keys kRenderKeys = {"width", "height", "shading", "interpolation", "samples", "background",
-                          "cull", "encoding", "tone_map", "exposure"};
+const Keys kRenderKeys = {"width",      "height", "shading",  "interpolation", "samples",
+                          "background", "cull",   "encoding", "tone_map",      "exposure"};
 const Keys kToneMapNames = {"clamp", "reinhard", "aces", "pbr-neutral"};
 
 Keys lightKeys(int type) {
   switch (type) {
     case shading::LIGHT_AMBIENT: return {"type", "color", "intensity"};
     case shading::LIGHT_DIRECTIONAL: return {"type", "direction", "color", "intensity", "shadows"};
-    case shading::LIGHT_POINT:
-      return {"type", "position", "color", "intensity", "attenuation", "shadows"};
+    case shading::LIGHT_POINT: return {"type", "position", "color", "intensity", "attenuation", "shadows"};
     case shading::LIGHT_ENVIRONMENT:
-      return {"type", "file", "preset", "color", "intensity", "rotation", "background", "blur", "irradiance", "shadows"};
+      return {"type",     "file",       "preset", "color",      "intensity",
+              "rotation", "background", "blur",   "irradiance", "shadows"};
     default:
-      return {"type", "position", "direction", "color", "intensity", "attenuation",
-              "inner_cone", "outer_cone", "shadows"};
+      return {"type",        "position",   "direction",  "color",  "intensity",
+              "attenuation", "inner_cone", "outer_cone", "shadows"};
   }
 }
 
@@ -69,9 +85,7 @@ bool contains(const Keys& keys, std::string_view key) {
   return false;
 }
 
-std::string indexPath(const std::string& parent, std::size_t i) {
-  return parent + "[" + std::to_string(i) + "]";
-}
+std::string indexPath(const std::string& parent, std::size_t i) { return parent + "[" + std::to_string(i) + "]"; }
 
 // What was found, for messages: the JSON text of `j`, at most kMaxQuoted characters. An
 // array or object is written only as far as that, so nothing deep or long is visited.
@@ -149,7 +163,7 @@ class DocumentBuilder {
  private:
   struct Frame {
     Json* value;
-    std::string key;  // objects: the member being read
+    std::string key;        // objects: the member being read
     std::size_t index = 0;  // arrays: the number of elements so far
   };
 
@@ -188,8 +202,7 @@ class DocumentBuilder {
   bool close() {
     const Frame& top = m_stack.back();
     if (top.value->is_object()) {
-      const auto& members =
-          static_cast<const Json::object_t::Container&>(top.value->get_ref<const Json::object_t&>());
+      const auto& members = static_cast<const Json::object_t::Container&>(top.value->get_ref<const Json::object_t&>());
       if (members.size() > 1) {
         // Sorted by key, then position: of the keys that repeat, report the one whose
         // second occurrence comes first in the file.
@@ -218,8 +231,7 @@ class DocumentBuilder {
   std::string pathOf(std::size_t depth) const {
     std::string path;
     for (std::size_t i = 0; i < depth; ++i)
-      path = m_stack[i].value->is_object() ? memberPath(path, m_stack[i].key)
-                                           : indexPath(path, m_stack[i].index - 1);
+      path = m_stack[i].value->is_object() ? memberPath(path, m_stack[i].key) : indexPath(path, m_stack[i].index - 1);
     return path;
   }
 
@@ -227,8 +239,7 @@ class DocumentBuilder {
   std::string pathOfNextValue() const {
     const std::string parent = pathOf(m_stack.size() - 1);
     const Frame& top = m_stack.back();
-    const std::string path =
-        top.value->is_object() ? memberPath(parent, top.key) : indexPath(parent, top.index);
+    const std::string path = top.value->is_object() ? memberPath(parent, top.key) : indexPath(parent, top.index);
     return path.empty() ? "(root)" : path;
   }
 
@@ -240,8 +251,7 @@ class DocumentBuilder {
 
 class Parser {
  public:
-  Parser(std::string prefix, std::filesystem::path folder)
-      : m_prefix(std::move(prefix)), m_folder(std::move(folder)) {}
+  Parser(std::string prefix, std::filesystem::path folder) : m_prefix(std::move(prefix)), m_folder(std::move(folder)) {}
 
   void scene(const Json& j, Scene& s) const {
     object(j, "");
@@ -253,8 +263,7 @@ class Parser {
     }
     if (const Json* m = find(j, "materials")) {
       object(*m, "materials");
-      for (const auto& [name, value] : m->items())
-        s.materials[name] = material(value, memberPath("materials", name));
+      for (const auto& [name, value] : m->items()) s.materials[name] = material(value, memberPath("materials", name));
     }
     if (const Json* o = find(j, "objects")) {
       array(*o, "objects");
@@ -391,7 +400,8 @@ class Parser {
       for (int other : {shading::LIGHT_AMBIENT, shading::LIGHT_DIRECTIONAL, shading::LIGHT_POINT, shading::LIGHT_SPOT,
                         shading::LIGHT_ENVIRONMENT})
         if (contains(lightKeys(other), key))
-          fail(memberPath(path, key), "not used by " + std::string(type == "ambient" || type == "environment" ? "an " : "a ") +
+          fail(memberPath(path, key), "not used by " +
+                                          std::string(type == "ambient" || type == "environment" ? "an " : "a ") +
                                           type + " light (its keys: " + quotedList(valid) + ")");
     }
     checkKeys(j, path, valid);
@@ -427,8 +437,8 @@ class Parser {
       l.shIrradiance = mode == "sh";
     }
     if (const Json* s = find(j, "shadows"); s && !s->is_boolean())
-      fail(memberPath(path, "shadows"), "expected true or false (an environment light's occlusion, exact renderer only), got " +
-                                            found(*s));
+      fail(memberPath(path, "shadows"),
+           "expected true or false (an environment light's occlusion, exact renderer only), got " + found(*s));
   }
 
   std::optional<ShadowSettings> shadows(const Json& j, const std::string& path) const {
@@ -511,8 +521,8 @@ class Parser {
     for (const auto& [key, value] : j.items()) {
       if (contains(valid, key)) continue;
       const std::string guess = closestName(key, valid);
-      fail(memberPath(path, key), "not a parameter of '" + p.primitive + "' (its keys: " + quotedList(valid) +
-                                      ")" + (guess.empty() ? "" : "; did you mean '" + guess + "'?"));
+      fail(memberPath(path, key), "not a parameter of '" + p.primitive + "' (its keys: " + quotedList(valid) + ")" +
+                                      (guess.empty() ? "" : "; did you mean '" + guess + "'?"));
     }
     read(j, path, "radius", p.radius);
     read(j, path, "size", p.size);
@@ -642,8 +652,8 @@ Json toJson(const Light& l, const std::filesystem::path& folder) {
       j["shadows"] = false;
     } else {
       const ShadowSettings& s = *l.shadows;
-      j["shadows"] = {{"filter", toString(s.filter)}, {"map_size", s.mapSize},
-                      {"pcf_size", s.pcfSize},       {"bias", tidy(s.bias)},
+      j["shadows"] = {{"filter", toString(s.filter)},    {"map_size", s.mapSize},
+                      {"pcf_size", s.pcfSize},           {"bias", tidy(s.bias)},
                       {"slope_bias", tidy(s.slopeBias)}, {"normal_offset", tidy(s.normalOffset)},
                       {"light_size", tidy(s.lightSize)}};
     }
@@ -767,8 +777,8 @@ std::string syntaxMessage(const std::string& file, std::string_view text, const 
   unsigned line = 0, column = 0;
   std::string detail = what;
   if (const auto bracket = what.find("] "); bracket != std::string::npos) detail = what.substr(bracket + 2);
-  if (const auto at = what.find(" at line "); at != std::string::npos &&
-      std::sscanf(what.c_str() + at, " at line %u, column %u", &line, &column) == 2) {
+  if (const auto at = what.find(" at line ");
+      at != std::string::npos && std::sscanf(what.c_str() + at, " at line %u, column %u", &line, &column) == 2) {
     if (const auto colon = what.find(": ", at); colon != std::string::npos) detail = what.substr(colon + 2);
   } else if (const auto open = what.find(" parsing '"); open != std::string::npos) {
     const std::string token = what.substr(open + 10, what.find('\'', open + 10) - (open + 10));
@@ -781,8 +791,7 @@ std::string syntaxMessage(const std::string& file, std::string_view text, const 
       }
     }
   }
-  const std::string location =
-      line > 0 ? file + ":" + std::to_string(line) + ":" + std::to_string(column) : file;
+  const std::string location = line > 0 ? file + ":" + std::to_string(line) + ":" + std::to_string(column) : file;
   return location + ": invalid JSON: " + detail;
 }
 

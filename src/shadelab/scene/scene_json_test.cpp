@@ -177,8 +177,7 @@ TEST(SceneJson, ParsesEveryKey) {
   EXPECT_EQ(torus.slices, 24);
   EXPECT_EQ(torus.stacks, 12);
   // Relative to the scene file's folder.
-  EXPECT_EQ(std::get<FileMeshSpec>(s.objects[8].mesh).file,
-            std::filesystem::path("scenes/models/bunny.obj"));
+  EXPECT_EQ(std::get<FileMeshSpec>(s.objects[8].mesh).file, std::filesystem::path("scenes/models/bunny.obj"));
 
   EXPECT_EQ(s.render.width, 320);
   EXPECT_EQ(s.render.height, 200);
@@ -349,7 +348,7 @@ TEST(SceneJson, RoundTripsThroughText) {
   EXPECT_THAT(text, HasSubstr("\n  \"camera\": {\n    \"projection\": \"orthographic\""));  // 2-space indent
   EXPECT_THAT(text, HasSubstr("\"near\": 0.5"));
   EXPECT_THAT(text, HasSubstr("\"position\": [1.0, 2.0, 3.0],"));  // number arrays on one line
-  EXPECT_THAT(text, HasSubstr("0.1,"));  // floats printed shortest, not 0.10000000149011612
+  EXPECT_THAT(text, HasSubstr("0.1,"));                            // floats printed shortest, not 0.10000000149011612
   const Scene again = parseSceneText(text, kFile);
   expectSameScene(s, again);
   EXPECT_EQ(sceneToJsonText(again), text);
@@ -468,7 +467,7 @@ TEST(SceneJson, NestingIsBoundedWhileParsing) {
   const std::string atLimit =
       "{\"camera\": " + std::string(kMaxJsonDepth - 1, '[') + std::string(kMaxJsonDepth - 1, ']') + "}";
   EXPECT_EQ(errorOf(atLimit), "s.json: camera: expected an object, got " + std::string(kMaxJsonDepth - 1, '[') +
-                                 std::string(kMaxQuoted - 3 - (kMaxJsonDepth - 1), ']') + "...");
+                                  std::string(kMaxQuoted - 3 - (kMaxJsonDepth - 1), ']') + "...");
 }
 
 // Messages quote at most 40 characters of what they found, however large it is.
@@ -476,12 +475,12 @@ TEST(SceneJson, MessagesQuoteAShortExcerpt) {
   const std::string longName(100000, 'x');
   EXPECT_EQ(errorOf(R"({"camera": [)" + std::string("1,", 0) + "\"" + longName + "\"]}"),
             "s.json: camera: expected an object, got [\"" + std::string(kMaxQuoted - 5, 'x') + "...");
-  EXPECT_EQ(errorOf(R"({"render": {"shading": ")" + longName + R"("}})"),
-            "s.json: render.shading: expected one of 'flat', 'gouraud', 'phong', 'exact', got '" +
-                excerpt(longName) + "'");
-  EXPECT_EQ(errorOf("{\"" + longName + "\": 1}"),
-            "s.json: [\"" + excerpt(longName) + "\"]: unknown key; expected one of 'camera', 'lights', "
-            "'materials', 'objects', 'render'");
+  EXPECT_EQ(
+      errorOf(R"({"render": {"shading": ")" + longName + R"("}})"),
+      "s.json: render.shading: expected one of 'flat', 'gouraud', 'phong', 'exact', got '" + excerpt(longName) + "'");
+  EXPECT_EQ(errorOf("{\"" + longName + "\": 1}"), "s.json: [\"" + excerpt(longName) +
+                                                      "\"]: unknown key; expected one of 'camera', 'lights', "
+                                                      "'materials', 'objects', 'render'");
   EXPECT_EQ(errorOf(R"({"objects": [{"material": ")" + longName + R"("}]})"),
             "s.json: objects[0].material: unknown material '" + excerpt(longName) +
                 "'; expected a name from 'materials' or a preset");
@@ -544,8 +543,8 @@ TEST(SceneJson, ParsingCostsLinearWork) {
 }
 
 TEST(Messages, EditDistanceWithinABandIsExactUpToItsLimit) {
-  const char* words[] = {"", "a", "ab", "color", "colour", "COLOR", "tone_map", "tonemap", "kitten", "sitting",
-                         "flaw", "lawn", "intention", "execution"};
+  const char* words[] = {"",        "a",      "ab",      "color", "colour", "COLOR",     "tone_map",
+                         "tonemap", "kitten", "sitting", "flaw",  "lawn",   "intention", "execution"};
   for (const char* a : words)
     for (const char* b : words)
       for (std::size_t limit : {0u, 1u, 2u, 3u, 5u}) {
@@ -643,9 +642,11 @@ const Rejected kRejected[] = {
     {R"({"camera": {"near": 1e39}})", "camera.near: expected a number within single precision range, got 1e+39"},
     {R"({"lights": {}})", "lights: expected an array, got {}"},
     {R"({"lights": [{"shadows": 1}]})", "lights[0].shadows: expected true, false or an object, got 1"},
-    {R"({"materials": {"m": {"energy_compensation": 1}}})", "materials.m.energy_compensation: expected true or false, got 1"},
+    {R"({"materials": {"m": {"energy_compensation": 1}}})",
+     "materials.m.energy_compensation: expected true or false, got 1"},
     {R"({"objects": [{"name": 3}]})", "objects[0].name: expected a string, got 3"},
-    {R"({"objects": [{"transform": {"scale": "big"}}]})", "objects[0].transform.scale: expected a number or an array of 3 numbers, got \"big\""},
+    {R"({"objects": [{"transform": {"scale": "big"}}]})",
+     "objects[0].transform.scale: expected a number or an array of 3 numbers, got \"big\""},
     // camera
     {R"({"camera": {"near": 0}})", "camera.near: expected a number in [1e-06, 1e+06], got 0"},
     {R"({"camera": {"near": -1}})", "camera.near: expected a number in [1e-06, 1e+06], got -1"},
@@ -661,23 +662,38 @@ const Rejected kRejected[] = {
     // lights
     {R"({"lights": [{"color": [1, -0.5, 0]}]})", "lights[0].color[1]: expected a number in [0, 1e+06], got -0.5"},
     {R"({"lights": [{"intensity": -2}]})", "lights[0].intensity: expected a number in [0, 1e+06], got -2"},
-    {R"({"lights": [{"type": "directional", "direction": [0, 0, 0]}]})", "lights[0].direction: expected a non-zero vector, got [0, 0, 0]"},
-    {R"({"lights": [{"attenuation": [0, 0, 0]}]})", "lights[0].attenuation: expected at least one positive coefficient, got [0, 0, 0]"},
-    {R"({"lights": [{"attenuation": [1, -1, 0]}]})", "lights[0].attenuation[1]: expected a number in [0, 1e+06], got -1"},
-    {R"({"lights": [{"type": "spot", "inner_cone": 40, "outer_cone": 30}]})", "lights[0].inner_cone: expected at most outer_cone (30), got 40"},
-    {R"({"lights": [{"type": "spot", "outer_cone": 90}]})", "lights[0].outer_cone: expected a number in [0, 90), got 90"},
-    {R"({"lights": [{"type": "spot", "inner_cone": -5}]})", "lights[0].inner_cone: expected a number in [0, 90), got -5"},
-    {R"({"lights": [{"type": "ambient", "shadows": true}]})", "lights[0].shadows: not used by an ambient light (its keys: 'type', 'color', 'intensity')"},
-    {R"({"lights": [{"shadows": {"map_size": 8}}]})", "lights[0].shadows.map_size: expected an integer in [16, 16384], got 8"},
-    {R"({"lights": [{"shadows": {"pcf_size": 0}}]})", "lights[0].shadows.pcf_size: expected an integer in [1, 15], got 0"},
-    {R"({"lights": [{"shadows": {"bias": -0.1}}]})", "lights[0].shadows.bias: expected a number in [0, 1e+06], got -0.1"},
-    {R"({"lights": [{"shadows": {"light_size": 0}}]})", "lights[0].shadows.light_size: expected a number in [1e-06, 1e+06], got 0"},
-    {R"({"lights": [{"shadows": {"filter": "soft"}}]})", "lights[0].shadows.filter: expected one of 'hard', 'pcf', 'pcss', 'exact', got 'soft'"},
+    {R"({"lights": [{"type": "directional", "direction": [0, 0, 0]}]})",
+     "lights[0].direction: expected a non-zero vector, got [0, 0, 0]"},
+    {R"({"lights": [{"attenuation": [0, 0, 0]}]})",
+     "lights[0].attenuation: expected at least one positive coefficient, got [0, 0, 0]"},
+    {R"({"lights": [{"attenuation": [1, -1, 0]}]})",
+     "lights[0].attenuation[1]: expected a number in [0, 1e+06], got -1"},
+    {R"({"lights": [{"type": "spot", "inner_cone": 40, "outer_cone": 30}]})",
+     "lights[0].inner_cone: expected at most outer_cone (30), got 40"},
+    {R"({"lights": [{"type": "spot", "outer_cone": 90}]})",
+     "lights[0].outer_cone: expected a number in [0, 90), got 90"},
+    {R"({"lights": [{"type": "spot", "inner_cone": -5}]})",
+     "lights[0].inner_cone: expected a number in [0, 90), got -5"},
+    {R"({"lights": [{"type": "ambient", "shadows": true}]})",
+     "lights[0].shadows: not used by an ambient light (its keys: 'type', 'color', 'intensity')"},
+    {R"({"lights": [{"shadows": {"map_size": 8}}]})",
+     "lights[0].shadows.map_size: expected an integer in [16, 16384], got 8"},
+    {R"({"lights": [{"shadows": {"pcf_size": 0}}]})",
+     "lights[0].shadows.pcf_size: expected an integer in [1, 15], got 0"},
+    {R"({"lights": [{"shadows": {"bias": -0.1}}]})",
+     "lights[0].shadows.bias: expected a number in [0, 1e+06], got -0.1"},
+    {R"({"lights": [{"shadows": {"light_size": 0}}]})",
+     "lights[0].shadows.light_size: expected a number in [1e-06, 1e+06], got 0"},
+    {R"({"lights": [{"shadows": {"filter": "soft"}}]})",
+     "lights[0].shadows.filter: expected one of 'hard', 'pcf', 'pcss', 'exact', got 'soft'"},
     // materials
-    {R"({"materials": {"m": {"diffuse": [0.5, 0.5, -0.1]}}})", "materials.m.diffuse[2]: expected a number in [0, 1e+06], got -0.1"},
-    {R"({"materials": {"m": {"base_color": [1.2, 0.5, 0.5]}}})", "materials.m.base_color[0]: expected a number in [0, 1], got 1.2"},
+    {R"({"materials": {"m": {"diffuse": [0.5, 0.5, -0.1]}}})",
+     "materials.m.diffuse[2]: expected a number in [0, 1e+06], got -0.1"},
+    {R"({"materials": {"m": {"base_color": [1.2, 0.5, 0.5]}}})",
+     "materials.m.base_color[0]: expected a number in [0, 1], got 1.2"},
     {R"({"materials": {"m": {"roughness": 1.5}}})", "materials.m.roughness: expected a number in [0, 1], got 1.5"},
-    {R"({"materials": {"m": {"model": "oren-nayar", "roughness": 2}}})", "materials.m.roughness: expected a number in [0, 1.5707964], got 2"},
+    {R"({"materials": {"m": {"model": "oren-nayar", "roughness": 2}}})",
+     "materials.m.roughness: expected a number in [0, 1.5707964], got 2"},
     {R"({"materials": {"m": {"metallic": -0.1}}})", "materials.m.metallic: expected a number in [0, 1], got -0.1"},
     {R"({"materials": {"m": {"anisotropy": 1.1}}})", "materials.m.anisotropy: expected a number in [-1, 1], got 1.1"},
     {R"({"materials": {"m": {"shininess": -1}}})", "materials.m.shininess: expected a number in [0, 1e+06], got -1"},
@@ -685,22 +701,33 @@ const Rejected kRejected[] = {
     {R"({"materials": {"m": {"opacity": 2}}})", "materials.m.opacity: expected a number in [0, 1], got 2"},
     {R"({"materials": {"": {}}})", "materials: expected non-empty material names, got \"\""},
     // objects
-    {R"({"objects": [{}, {}, {"mesh": {"radius": -1}}]})", "objects[2].mesh.radius: expected a number in [1e-06, 1e+06], got -1"},
-    {R"({"objects": [{"mesh": {"primitive": "cube", "size": 0}}]})", "objects[0].mesh.size: expected a number in [1e-06, 1e+06], got 0"},
+    {R"({"objects": [{}, {}, {"mesh": {"radius": -1}}]})",
+     "objects[2].mesh.radius: expected a number in [1e-06, 1e+06], got -1"},
+    {R"({"objects": [{"mesh": {"primitive": "cube", "size": 0}}]})",
+     "objects[0].mesh.size: expected a number in [1e-06, 1e+06], got 0"},
     {R"({"objects": [{"mesh": {"stacks": 1}}]})", "objects[0].mesh.stacks: expected an integer >= 2, got 1"},
     {R"({"objects": [{"mesh": {"slices": 0}}]})", "objects[0].mesh.slices: expected an integer >= 3, got 0"},
-    {R"({"objects": [{"mesh": {"primitive": "icosphere", "subdivisions": 10}}]})", "objects[0].mesh.subdivisions: expected an integer in [0, 9], got 10"},
-    {R"({"objects": [{"mesh": {"primitive": "pyramid", "sides": 2}}]})", "objects[0].mesh.sides: expected an integer >= 3, got 2"},
-    {R"({"objects": [{"mesh": {"primitive": "cone", "height": -1}}]})", "objects[0].mesh.height: expected a number in [1e-06, 1e+06], got -1"},
-    {R"({"objects": [{"mesh": {"primitive": "plane", "subdivisions": -1}}]})", "objects[0].mesh.subdivisions: expected an integer >= 0, got -1"},
-    {R"({"objects": [{"mesh": {"primitive": "torus", "radius": 1, "minor_radius": 1}}]})", "objects[0].mesh.minor_radius: expected a number in [1e-06, radius = 1), got 1"},
-    {R"({"objects": [{"mesh": {"primitive": "cube", "file": "a.obj"}}]})", "objects[0].mesh: expected either 'primitive' or 'file', got both"},
+    {R"({"objects": [{"mesh": {"primitive": "icosphere", "subdivisions": 10}}]})",
+     "objects[0].mesh.subdivisions: expected an integer in [0, 9], got 10"},
+    {R"({"objects": [{"mesh": {"primitive": "pyramid", "sides": 2}}]})",
+     "objects[0].mesh.sides: expected an integer >= 3, got 2"},
+    {R"({"objects": [{"mesh": {"primitive": "cone", "height": -1}}]})",
+     "objects[0].mesh.height: expected a number in [1e-06, 1e+06], got -1"},
+    {R"({"objects": [{"mesh": {"primitive": "plane", "subdivisions": -1}}]})",
+     "objects[0].mesh.subdivisions: expected an integer >= 0, got -1"},
+    {R"({"objects": [{"mesh": {"primitive": "torus", "radius": 1, "minor_radius": 1}}]})",
+     "objects[0].mesh.minor_radius: expected a number in [1e-06, radius = 1), got 1"},
+    {R"({"objects": [{"mesh": {"primitive": "cube", "file": "a.obj"}}]})",
+     "objects[0].mesh: expected either 'primitive' or 'file', got both"},
     {R"({"objects": [{"mesh": {"file": ""}}]})", "objects[0].mesh.file: expected a file path, got \"\""},
     {R"({"objects": [{"crease_angle": 200}]})", "objects[0].crease_angle: expected a number in [0, 180], got 200"},
     {R"({"objects": [{"material": ""}]})", "objects[0].material: expected a material name, got \"\""},
-    {R"({"objects": [{"normals": "smooth"}]})", "objects[0].normals: expected one of 'analytic', 'face', 'mean', 'area', 'angle', got 'smooth'"},
-    {R"({"objects": [{"transform": {"scale": 0}}]})", "objects[0].transform.scale: expected a number in [1e-06, 1e+06], got 0"},
-    {R"({"objects": [{"transform": {"scale": [1, -1, 1]}}]})", "objects[0].transform.scale[1]: expected a number in [1e-06, 1e+06], got -1"},
+    {R"({"objects": [{"normals": "smooth"}]})",
+     "objects[0].normals: expected one of 'analytic', 'face', 'mean', 'area', 'angle', got 'smooth'"},
+    {R"({"objects": [{"transform": {"scale": 0}}]})",
+     "objects[0].transform.scale: expected a number in [1e-06, 1e+06], got 0"},
+    {R"({"objects": [{"transform": {"scale": [1, -1, 1]}}]})",
+     "objects[0].transform.scale[1]: expected a number in [1e-06, 1e+06], got -1"},
     // triangle budget, checked before anything is built
     {R"({"objects": [{}, {}, {"mesh": {"stacks": 200000, "slices": 200}}]})",
      "objects[2].mesh.stacks: 200000 stacks x 200 slices would make 80M triangles; the limit is 50M"},
@@ -713,12 +740,15 @@ const Rejected kRejected[] = {
     {R"({"render": {"height": 16385}})", "render.height: expected an integer in [1, 16384], got 16385"},
     {R"({"render": {"samples": 3}})", "render.samples: expected one of 1, 2, 4, 8, got 3"},
     {R"({"render": {"background": [0, -1, 0]}})", "render.background[1]: expected a number in [0, 1e+06], got -1"},
-    {R"({"render": {"background": "white"}})", "render.background: expected an array of 3 numbers or \"none\", got \"white\""},
+    {R"({"render": {"background": "white"}})",
+     "render.background: expected an array of 3 numbers or \"none\", got \"white\""},
     {R"({"render": {"exposure": 0}})", "render.exposure: expected a number in (0, 1e+06], got 0"},
     {R"({"render": {"cull": "front"}})", "render.cull: expected one of 'back', 'none', got 'front'"},
     {R"({"render": {"encoding": "gamma"}})", "render.encoding: expected one of 'srgb', 'linear', got 'gamma'"},
-    {R"({"render": {"interpolation": "affine"}})", "render.interpolation: expected one of 'perspective', 'screen', got 'affine'"},
-    {R"({"camera": {"projection": "fisheye"}})", "camera.projection: expected one of 'perspective', 'orthographic', got 'fisheye'"},
+    {R"({"render": {"interpolation": "affine"}})",
+     "render.interpolation: expected one of 'perspective', 'screen', got 'affine'"},
+    {R"({"camera": {"projection": "fisheye"}})",
+     "camera.projection: expected one of 'perspective', 'orthographic', got 'fisheye'"},
 };
 
 INSTANTIATE_TEST_SUITE_P(Rules, SceneJsonRejects, ::testing::ValuesIn(kRejected));

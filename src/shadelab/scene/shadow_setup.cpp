@@ -85,8 +85,7 @@ void fitDistanceRange(const PreparedScene& scene, glm::vec3 position, LightShado
   ls.params.texelWorld = 0.0f;
 }
 
-void fitPerspective(const PreparedScene& scene, const shading::PunctualLight& light, float outerCone,
-                    LightShadow& ls) {
+void fitPerspective(const PreparedScene& scene, const shading::PunctualLight& light, float outerCone, LightShadow& ls) {
   fitDistanceRange(scene, light.position, ls);
   const float size = float(ls.settings.mapSize);
   // The outer cone inscribed in the square frustum, plus a texel at the rim.
@@ -158,12 +157,10 @@ ShadowSetup computeShadowSetup(const PreparedScene& scene) {
     s.slopeBias = ls.settings.slopeBias;
     s.normalOffset = ls.settings.normalOffset;
     s.lightSize = ls.settings.lightSize;
-    if (light.type == shading::LIGHT_DIRECTIONAL)
-      fitOrthographic(scene, resolved, ls);
+    if (light.type == shading::LIGHT_DIRECTIONAL) fitOrthographic(scene, resolved, ls);
     else if (light.type == shading::LIGHT_SPOT && light.outerCone <= kMaxPerspectiveSpotCone)
       fitPerspective(scene, resolved, light.outerCone, ls);
-    else
-      fitCube(scene, resolved.position, ls);
+    else fitCube(scene, resolved.position, ls);
     if (ls.settings.filter == ShadowFilter::Exact) {
       ls.layerCount = 0;  // ray cast, no map
       s.layer = -1;

@@ -22,7 +22,7 @@ inline constexpr int kMaxShadowLights = 8;
 inline constexpr float kMaxPerspectiveSpotCone = 60.0f;
 
 struct LightShadow {
-  std::size_t light = 0;          // index into PreparedScene::lights
+  std::size_t light = 0;  // index into PreparedScene::lights
   ShadowSettings settings;
   shading::ShadowLight params{};  // what the lookup reads; params.layer is the first layer
   int layerCount = 0;             // 1 (directional, spot), 6 (point: +x -x +y -y +z -z), 0 (exact)
@@ -38,7 +38,7 @@ struct ShadowSetup {
   int layerCount = 0;               // map layers in all (exact lights have none)
   int layerSize = 0;                // the largest map_size: every layer is layerSize^2 texels
   bool hasMaps() const { return layerCount > 0; }
-  bool hasExact() const;            // some light uses filter "exact"
+  bool hasExact() const;  // some light uses filter "exact"
 };
 
 // Fits every shadow-casting light's map to the scene's geometry (all items' world-space

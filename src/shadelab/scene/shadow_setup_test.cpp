@@ -48,7 +48,8 @@ Scene objectsOnAFloor() {
   Object floor = primitiveObject("plane", {0.0f, 0.0f, 0.0f});
   std::get<PrimitiveSpec>(floor.mesh).size = 6.0f;
   s.objects = {floor, primitiveObject("cube", {-1.0f, 1.0f, 0.0f}, {20.0f, 30.0f, 0.0f}),
-               primitiveObject("uv-sphere", {1.2f, 1.0f, -0.5f}), primitiveObject("torus", {0.0f, 0.5f, 1.5f}, {70.0f, 0.0f, 0.0f})};
+               primitiveObject("uv-sphere", {1.2f, 1.0f, -0.5f}),
+               primitiveObject("torus", {0.0f, 0.5f, 1.5f}, {70.0f, 0.0f, 0.0f})};
   return s;
 }
 
@@ -73,9 +74,12 @@ TEST(ShadowSetup, LightsWithoutShadowsGetNoMaps) {
 
 TEST(ShadowSetup, AssignsLayersInLightOrderAndSkipsExactAndAmbient) {
   Scene s = objectsOnAFloor();
-  s.lights = {light(shading::LIGHT_AMBIENT, false), light(shading::LIGHT_DIRECTIONAL, true, ShadowFilter::Hard, 512),
-              light(shading::LIGHT_POINT, false), light(shading::LIGHT_POINT, true, ShadowFilter::Pcf, 128),
-              light(shading::LIGHT_SPOT, true, ShadowFilter::Exact, 1024), light(shading::LIGHT_SPOT, true, ShadowFilter::Pcss, 64)};
+  s.lights = {light(shading::LIGHT_AMBIENT, false),
+              light(shading::LIGHT_DIRECTIONAL, true, ShadowFilter::Hard, 512),
+              light(shading::LIGHT_POINT, false),
+              light(shading::LIGHT_POINT, true, ShadowFilter::Pcf, 128),
+              light(shading::LIGHT_SPOT, true, ShadowFilter::Exact, 1024),
+              light(shading::LIGHT_SPOT, true, ShadowFilter::Pcss, 64)};
   const ShadowSetup setup = computeShadowSetup(prepareScene(s));
   EXPECT_THAT(setup.lightShadow, ::testing::ElementsAre(-1, 0, -1, 1, 2, 3));
   ASSERT_EQ(setup.lights.size(), 4u);
@@ -104,7 +108,11 @@ TEST(ShadowSetup, MoreThanEightShadowLightsIsAnErrorNamingTheNinth) {
   s.lights.assign(9, light(shading::LIGHT_DIRECTIONAL, true));
   s.sourceFile = "scene.json";
   s.lights.insert(s.lights.begin(), light(shading::LIGHT_POINT, false));
-  EXPECT_NO_THROW(computeShadowSetup(prepareScene([&] { Scene t = s; t.lights.pop_back(); return t; }())));
+  EXPECT_NO_THROW(computeShadowSetup(prepareScene([&] {
+    Scene t = s;
+    t.lights.pop_back();
+    return t;
+  }())));
   try {
     computeShadowSetup(prepareScene(s));
     FAIL() << "expected an error";
@@ -203,9 +211,9 @@ TEST(ShadowLookup, CubeFacesFollowTheOpenGlTable) {
     int face;
     float s, t;
   };
-  const Case cases[] = {{{1.0f, 0.2f, 0.4f}, 0, 0.3f, 0.4f},  {{-1.0f, 0.2f, 0.4f}, 1, 0.7f, 0.4f},
-                        {{0.2f, 1.0f, 0.4f}, 2, 0.6f, 0.7f},  {{0.2f, -1.0f, 0.4f}, 3, 0.6f, 0.3f},
-                        {{0.2f, 0.4f, 1.0f}, 4, 0.6f, 0.3f},  {{0.2f, 0.4f, -1.0f}, 5, 0.4f, 0.3f}};
+  const Case cases[] = {{{1.0f, 0.2f, 0.4f}, 0, 0.3f, 0.4f}, {{-1.0f, 0.2f, 0.4f}, 1, 0.7f, 0.4f},
+                        {{0.2f, 1.0f, 0.4f}, 2, 0.6f, 0.7f}, {{0.2f, -1.0f, 0.4f}, 3, 0.6f, 0.3f},
+                        {{0.2f, 0.4f, 1.0f}, 4, 0.6f, 0.3f}, {{0.2f, 0.4f, -1.0f}, 5, 0.4f, 0.3f}};
   shading::ShadowLight s{};
   s.projection = shading::SHADOW_PROJECTION_CUBE;
   s.layer = 10;

@@ -30,8 +30,7 @@ std::string vecText(glm::vec3 v) {
 class Validator {
  public:
   explicit Validator(const Scene& scene)
-      : m_scene(scene),
-        m_prefix(scene.sourceFile.empty() ? "" : scene.sourceFile.string() + ": ") {}
+      : m_scene(scene), m_prefix(scene.sourceFile.empty() ? "" : scene.sourceFile.string() + ": ") {}
 
   void run() {
     camera(m_scene.camera);
@@ -40,8 +39,8 @@ class Validator {
       if (m_scene.lights[i].type == shading::LIGHT_ENVIRONMENT && ++environments > 1)
         fail("lights[" + std::to_string(i) + "].type", "expected at most one environment light, got a second");
     if (m_scene.lights.size() > std::size_t(kMaxLights))
-      fail("lights", "expected at most " + std::to_string(kMaxLights) + " lights, got " +
-                         std::to_string(m_scene.lights.size()));
+      fail("lights",
+           "expected at most " + std::to_string(kMaxLights) + " lights, got " + std::to_string(m_scene.lights.size()));
     for (std::size_t i = 0; i < m_scene.lights.size(); ++i)
       light(m_scene.lights[i], "lights[" + std::to_string(i) + "]");
     for (const auto& [name, m] : m_scene.materials) {
@@ -62,29 +61,25 @@ class Validator {
     if (!std::isfinite(x)) fail(path, "expected a finite number, got " + formatNumber(x));
   }
   void positive(const std::string& path, float x) const {
-    if (!(std::isfinite(x) && x > 0.0f))
-      fail(path, "expected a positive number, got " + formatNumber(x));
+    if (!(std::isfinite(x) && x > 0.0f)) fail(path, "expected a positive number, got " + formatNumber(x));
   }
   void nonNegative(const std::string& path, float x) const {
-    if (!(std::isfinite(x) && x >= 0.0f))
-      fail(path, "expected a non-negative number, got " + formatNumber(x));
+    if (!(std::isfinite(x) && x >= 0.0f)) fail(path, "expected a non-negative number, got " + formatNumber(x));
   }
   // [lo, hi]; `hiOpen` makes it [lo, hi), `loOpen` (lo, ...
-  void inRange(const std::string& path, float x, float lo, float hi, bool loOpen = false,
-               bool hiOpen = false) const {
+  void inRange(const std::string& path, float x, float lo, float hi, bool loOpen = false, bool hiOpen = false) const {
     const bool ok = std::isfinite(x) && (loOpen ? x > lo : x >= lo) && (hiOpen ? x < hi : x <= hi);
     if (!ok)
-      fail(path, std::string("expected a number in ") + (loOpen ? "(" : "[") + formatNumber(lo) +
-                     ", " + formatNumber(hi) + (hiOpen ? ")" : "]") + ", got " + formatNumber(x));
+      fail(path, std::string("expected a number in ") + (loOpen ? "(" : "[") + formatNumber(lo) + ", " +
+                     formatNumber(hi) + (hiOpen ? ")" : "]") + ", got " + formatNumber(x));
   }
   void integer(const std::string& path, int n, int lo, int hi) const {
     if (n < lo || n > hi)
-      fail(path, "expected an integer in [" + std::to_string(lo) + ", " + std::to_string(hi) +
-                     "], got " + std::to_string(n));
+      fail(path,
+           "expected an integer in [" + std::to_string(lo) + ", " + std::to_string(hi) + "], got " + std::to_string(n));
   }
   void atLeast(const std::string& path, int n, int lo) const {
-    if (n < lo)
-      fail(path, "expected an integer >= " + std::to_string(lo) + ", got " + std::to_string(n));
+    if (n < lo) fail(path, "expected an integer >= " + std::to_string(lo) + ", got " + std::to_string(n));
   }
   void finite(const std::string& path, glm::vec3 v) const {
     for (int i = 0; i < 3; ++i) finite(path + "[" + std::to_string(i) + "]", v[i]);
@@ -94,8 +89,7 @@ class Validator {
   }
   // A point: each coordinate within +-kMaxCoordinate.
   void point(const std::string& path, glm::vec3 v) const {
-    for (int i = 0; i < 3; ++i)
-      inRange(path + "[" + std::to_string(i) + "]", v[i], -kMaxCoordinate, kMaxCoordinate);
+    for (int i = 0; i < 3; ++i) inRange(path + "[" + std::to_string(i) + "]", v[i], -kMaxCoordinate, kMaxCoordinate);
   }
   void length(const std::string& path, float x) const { inRange(path, x, kMinLength, kMaxLength); }
   void direction(const std::string& path, glm::vec3 d) const {
@@ -112,15 +106,15 @@ class Validator {
       fail("camera.target", "expected a point other than camera.position, got " + vecText(c.target));
     const float s = glm::length(glm::cross(glm::normalize(view), glm::normalize(c.up)));
     if (!(s > 1e-4f))
-      fail("camera.up", "expected a vector not parallel to the view direction target - position = " +
-                            vecText(view) + ", got " + vecText(c.up));
+      fail("camera.up", "expected a vector not parallel to the view direction target - position = " + vecText(view) +
+                            ", got " + vecText(c.up));
     inRange("camera.fov_y", c.fovY, kMinFieldOfView, 180.0f, false, true);
     length("camera.height", c.height);
     length("camera.near", c.near);
     length("camera.far", c.far);
     if (!(c.far > c.near))
-      fail("camera.far", "expected a number greater than camera.near (" + formatNumber(c.near) +
-                             "), got " + formatNumber(c.far));
+      fail("camera.far",
+           "expected a number greater than camera.near (" + formatNumber(c.near) + "), got " + formatNumber(c.far));
   }
 
   void light(const Light& l, const std::string& path) const {
@@ -154,15 +148,14 @@ class Validator {
       for (int i = 0; i < 3; ++i)
         inRange(path + ".attenuation[" + std::to_string(i) + "]", l.attenuation[i], 0.0f, kMaxColor);
       if (!(l.attenuation.x > 0.0f || l.attenuation.y > 0.0f || l.attenuation.z > 0.0f))
-        fail(path + ".attenuation", "expected at least one positive coefficient, got " +
-                                        vecText(l.attenuation));
+        fail(path + ".attenuation", "expected at least one positive coefficient, got " + vecText(l.attenuation));
     }
     if (l.type == shading::LIGHT_SPOT) {
       inRange(path + ".inner_cone", l.innerCone, 0.0f, 90.0f, false, true);
       inRange(path + ".outer_cone", l.outerCone, 0.0f, 90.0f, false, true);
       if (l.innerCone > l.outerCone)
-        fail(path + ".inner_cone", "expected at most outer_cone (" + formatNumber(l.outerCone) +
-                                       "), got " + formatNumber(l.innerCone));
+        fail(path + ".inner_cone",
+             "expected at most outer_cone (" + formatNumber(l.outerCone) + "), got " + formatNumber(l.innerCone));
     }
     if (l.shadows) {
       const ShadowSettings& s = *l.shadows;
@@ -177,18 +170,15 @@ class Validator {
   }
 
   void material(const Material& m, const std::string& path) const {
-    if (shading::modelName(m.model) == "unknown")
-      fail(path + ".model", "unknown model " + std::to_string(m.model));
+    if (shading::modelName(m.model) == "unknown") fail(path + ".model", "unknown model " + std::to_string(m.model));
     color(path + ".ambient", m.ambient);
     color(path + ".diffuse", m.diffuse);
     color(path + ".specular", m.specular);
     inRange(path + ".shininess", m.shininess, 0.0f, kMaxExponent);
-    for (int i = 0; i < 3; ++i)
-      inRange(path + ".base_color[" + std::to_string(i) + "]", m.baseColor[i], 0.0f, 1.0f);
+    for (int i = 0; i < 3; ++i) inRange(path + ".base_color[" + std::to_string(i) + "]", m.baseColor[i], 0.0f, 1.0f);
     inRange(path + ".metallic", m.metallic, 0.0f, 1.0f);
     // Oren-Nayar reads roughness as the slope angle sigma in radians, up to pi/2.
-    inRange(path + ".roughness", m.roughness, 0.0f,
-            m.model == shading::MODEL_OREN_NAYAR ? 1.5707964f : 1.0f);
+    inRange(path + ".roughness", m.roughness, 0.0f, m.model == shading::MODEL_OREN_NAYAR ? 1.5707964f : 1.0f);
     inRange(path + ".reflectance", m.reflectance, 0.0f, 1.0f);
     color(path + ".specular_color", m.specularColor);
     inRange(path + ".specular_weight", m.specularWeight, 0.0f, 1.0f);
@@ -247,16 +237,14 @@ class Validator {
       const std::string guess = closestName(o.material, names);
       fail(path + ".material",
            "unknown material '" + excerpt(o.material) + "'" +
-               (guess.empty() ? "; expected a name from 'materials' or a preset"
-                              : "; did you mean '" + guess + "'?"));
+               (guess.empty() ? "; expected a name from 'materials' or a preset" : "; did you mean '" + guess + "'?"));
     }
     point(path + ".transform.translate", o.transform.translate);
     finite(path + ".transform.rotate", o.transform.rotate);
     const glm::vec3 s = o.transform.scale;
     if (s.x == s.y && s.y == s.z)  // written as one number, or may as well have been
       length(path + ".transform.scale", s.x);
-    for (int i = 0; i < 3; ++i)
-      length(path + ".transform.scale[" + std::to_string(i) + "]", s[i]);
+    for (int i = 0; i < 3; ++i) length(path + ".transform.scale[" + std::to_string(i) + "]", s[i]);
   }
 
   void render(const RenderSettings& r) const {

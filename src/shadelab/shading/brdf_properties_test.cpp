@@ -24,9 +24,7 @@ vec3 randomUpper(std::mt19937& rng) {
 }
 
 // The BRDF f = evalReflection / (n.l).
-vec3 brdf(const SurfaceMaterial& m, vec3 l, vec3 v) {
-  return evalReflection(m, kN, kT, kB, l, v) / dot(kN, l);
-}
+vec3 brdf(const SurfaceMaterial& m, vec3 l, vec3 v) { return evalReflection(m, kN, kT, kB, l, v) / dot(kN, l); }
 
 TEST(Reciprocity, PhysicallyBasedModelsAreSymmetricInLAndV) {
   // Physically based models only; phong, blinn-phong (S is not divided by n.l) and

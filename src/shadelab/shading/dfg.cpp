@@ -25,8 +25,8 @@ std::vector<float> buildTable() {
   const auto rows = [&](int first, int step) {
     for (int j = first; j < size; j += step)
       for (int i = 0; i < size; ++i) {
-        const vec3 e = integrateDfg(std::max(float(i) / float(size - 1), kMinNoV), float(j) / float(size - 1),
-                                    kDfgTableSamples);
+        const vec3 e =
+            integrateDfg(std::max(float(i) / float(size - 1), kMinNoV), float(j) / float(size - 1), kDfgTableSamples);
         const std::size_t k = std::size_t(3 * (j * size + i));
         table[k] = e.x;
         table[k + 1] = e.y;

@@ -60,7 +60,8 @@ TEST(Dfg, SumMatchesTheAlbedoTable) {
 }
 
 TEST(Dfg, DiffuseFresnelMatchesAQuadrature) {
-  for (double mu : {0.1, 0.4, 0.7, 1.0}) EXPECT_NEAR(dfgTerms(float(mu), 0.5f).z, diffuseFresnelReference(mu), 2e-3) << mu;
+  for (double mu : {0.1, 0.4, 0.7, 1.0})
+    EXPECT_NEAR(dfgTerms(float(mu), 0.5f).z, diffuseFresnelReference(mu), 2e-3) << mu;
 }
 
 TEST(Dfg, TableLayoutIsNoVFastest) {
@@ -96,8 +97,9 @@ vec3 uniformResponse(const SurfaceMaterial& m, vec3 v) {
 
 TEST(UniformEnvironment, CookTorranceMatchesItsDirectionalAlbedo) {
   // The split sum is exact in a uniform environment: the lobes' weights are the albedo.
-  for (const SurfaceMaterial& m : {cookTorrance(vec3(0.8f, 0.3f, 0.1f), 0.0f, 0.4f), cookTorrance(vec3(0.95f, 0.64f, 0.54f), 1.0f, 0.5f),
-                                   cookTorrance(vec3(0.5f), 0.5f, 0.8f)})
+  for (const SurfaceMaterial& m :
+       {cookTorrance(vec3(0.8f, 0.3f, 0.1f), 0.0f, 0.4f), cookTorrance(vec3(0.95f, 0.64f, 0.54f), 1.0f, 0.5f),
+        cookTorrance(vec3(0.5f), 0.5f, 0.8f)})
     for (double deg : {0.0, 40.0, 70.0}) {
       const vec3 v = test::inXz(deg);
       const vec3 expected = directionalAlbedo(m, v, 1 << 16);

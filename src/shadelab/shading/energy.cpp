@@ -22,9 +22,8 @@ std::vector<float> buildTable() {
   std::vector<float> table(std::size_t(size * size));
   for (int j = 0; j < size; ++j)
     for (int i = 0; i < size; ++i)
-      table[std::size_t(j * size + i)] = integrateGgxSpecularAlbedo(
-          std::max(float(i) / float(size - 1), kMinNoV), float(j) / float(size - 1),
-          kGgxAlbedoTableSamples);
+      table[std::size_t(j * size + i)] = integrateGgxSpecularAlbedo(std::max(float(i) / float(size - 1), kMinNoV),
+                                                                    float(j) / float(size - 1), kGgxAlbedoTableSamples);
   return table;
 }
 
@@ -32,8 +31,7 @@ std::vector<float> buildTable() {
 
 float integrateGgxSpecularAlbedo(float NoV, float roughness, int samples) {
   SHADELAB_ASSERT(samples > 0, "shading::integrateGgxSpecularAlbedo(): samples must be > 0");
-  SHADELAB_ASSERT(NoV > 0.0f && NoV <= 1.0f,
-                  "shading::integrateGgxSpecularAlbedo(): NoV must be in (0, 1]");
+  SHADELAB_ASSERT(NoV > 0.0f && NoV <= 1.0f, "shading::integrateGgxSpecularAlbedo(): NoV must be in (0, 1]");
   const float alpha = ggxAlpha(roughness);
   const float a2 = alpha * alpha;
   const vec3 v(std::sqrt(std::max(1.0f - NoV * NoV, 0.0f)), 0.0f, NoV);

@@ -38,8 +38,7 @@ TEST(GgxAlbedo, TableLayoutIsNoVFastest) {
   EXPECT_NEAR(table[31], 1.0f, 1e-4);
   for (int j = 0; j < size; j += 5)
     for (int i = 0; i < size; i += 3)
-      EXPECT_FLOAT_EQ(ggxSpecularAlbedo(float(i) / 31.0f, float(j) / 31.0f),
-                      table[std::size_t(j * size + i)]);
+      EXPECT_FLOAT_EQ(ggxSpecularAlbedo(float(i) / 31.0f, float(j) / 31.0f), table[std::size_t(j * size + i)]);
 }
 
 TEST(GgxAlbedo, RoughnessOneMatchesTheClosedForm) {
@@ -62,8 +61,7 @@ TEST(GgxAlbedo, IsABoundedFractionAndInterpolatesTheDirectIntegral) {
   // Off the nodes, against a direct 2^16-point integral.
   for (float mu : {0.2f, 0.45f, 0.77f, 0.93f})
     for (float r : {0.15f, 0.42f, 0.66f, 0.9f})
-      EXPECT_NEAR(ggxSpecularAlbedo(mu, r), integrateGgxSpecularAlbedo(mu, r, 1 << 16), 2e-3)
-          << mu << " " << r;
+      EXPECT_NEAR(ggxSpecularAlbedo(mu, r), integrateGgxSpecularAlbedo(mu, r, 1 << 16), 2e-3) << mu << " " << r;
   EXPECT_FLOAT_EQ(ggxEnergyCompensation(0.5f, 0.6f), 1.0f / ggxSpecularAlbedo(0.5f, 0.6f) - 1.0f);
   EXPECT_NEAR(ggxEnergyCompensation(1.0f, 0.0f), 0.0f, 1e-4);
 }
@@ -94,8 +92,8 @@ TEST(GgxDistribution, IntegratesToOneIsotropicAndAnisotropic) {
       for (int q = 0; q < phiSteps; ++q) {
         const double phi = (q + 0.5) / phiSteps * 2.0 * kPi;
         const float s = float(std::sin(theta));
-        sum += double(D_GGX_Anisotropic(float(std::cos(theta)), s * float(std::cos(phi)),
-                                        s * float(std::sin(phi)), p[0], p[1])) *
+        sum += double(D_GGX_Anisotropic(float(std::cos(theta)), s * float(std::cos(phi)), s * float(std::sin(phi)),
+                                        p[0], p[1])) *
                std::cos(theta) * std::sin(theta) * dTheta;
       }
     }
@@ -137,8 +135,8 @@ TEST(DirectionalAlbedo, CrossChecksTheImportanceSampledTable) {
   for (float r : {0.3f, 0.5f, 0.75f, 1.0f})
     for (double deg : {0.0, 30.0, 60.0, 80.0}) {
       const vec3 v = viewAt(deg);
-      EXPECT_NEAR(directionalAlbedo(whiteMetal(r), v, kSamples).x,
-                  integrateGgxSpecularAlbedo(v.z, r, 1 << 16), kQuadratureTol)
+      EXPECT_NEAR(directionalAlbedo(whiteMetal(r), v, kSamples).x, integrateGgxSpecularAlbedo(v.z, r, 1 << 16),
+                  kQuadratureTol)
           << r << " " << deg;
     }
 }

@@ -2,9 +2,9 @@
 // only from shading.h, which includes the shared file inside namespace shadelab::shading.
 #pragma once
 
-#include <glm/geometric.hpp>
 #include <glm/common.hpp>
 #include <glm/exponential.hpp>
+#include <glm/geometric.hpp>
 #include <glm/trigonometric.hpp>
 #include <glm/vec2.hpp>
 #include <glm/vec3.hpp>
@@ -14,9 +14,6 @@
 #define SL_IN(Type) const Type&
 
 namespace shadelab::shading {
-using glm::vec2;
-using glm::vec3;
-using glm::vec4;
 using glm::abs;
 using glm::acos;
 using glm::asin;
@@ -36,4 +33,7 @@ using glm::normalize;
 using glm::pow;
 using glm::reflect;
 using glm::sqrt;
+using glm::vec2;
+using glm::vec3;
+using glm::vec4;
 }  // namespace shadelab::shading

@@ -51,16 +51,14 @@ TEST(PhongFamily, PhongOffMirrorIsCosOfAngleToR) {
   SurfaceMaterial m = material(MODEL_PHONG);
   // R = reflect(-l, n) lies at -60 deg; v at -40 deg is 20 deg from R.
   const double s = std::pow(std::cos(rad(20.0)), 10.0);
-  expectVec(eval(m, inXz(60.0), inXz(-40.0)), 0.6 * 0.5 + 0.3 * s, 0.4 * 0.5 + 0.5 * s,
-            0.2 * 0.5 + 0.7 * s, 1e-5);
+  expectVec(eval(m, inXz(60.0), inXz(-40.0)), 0.6 * 0.5 + 0.3 * s, 0.4 * 0.5 + 0.5 * s, 0.2 * 0.5 + 0.7 * s, 1e-5);
 }
 
 TEST(PhongFamily, BlinnPhongOffMirrorIsCosOfAngleToH) {
   SurfaceMaterial m = material(MODEL_BLINN_PHONG);
   // l at 60 deg and v at -40 deg: H bisects them at 10 deg.
   const double s = std::pow(std::cos(rad(10.0)), 10.0);
-  expectVec(eval(m, inXz(60.0), inXz(-40.0)), 0.6 * 0.5 + 0.3 * s, 0.4 * 0.5 + 0.5 * s,
-            0.2 * 0.5 + 0.7 * s, 1e-5);
+  expectVec(eval(m, inXz(60.0), inXz(-40.0)), 0.6 * 0.5 + 0.3 * s, 0.4 * 0.5 + 0.5 * s, 0.2 * 0.5 + 0.7 * s, 1e-5);
 }
 
 TEST(PhongFamily, PhongAndBlinnPhongAgreeAtTheMirrorDirection) {
@@ -102,8 +100,8 @@ TEST(PhongFamily, SpecularIsClampedAtZeroNotNegative) {
   const double c = std::cos(rad(80.0));
   expectVec(eval(b, inXz(80.0), v), 0.6 * c, 0.4 * c, 0.2 * c, 1e-5);
   // V = -L: no half vector; no NaN.
-  expectVec(eval(b, inXz(30.0), -inXz(30.0)), 0.6 * std::cos(rad(30.0)),
-            0.4 * std::cos(rad(30.0)), 0.2 * std::cos(rad(30.0)), 1e-5);
+  expectVec(eval(b, inXz(30.0), -inXz(30.0)), 0.6 * std::cos(rad(30.0)), 0.4 * std::cos(rad(30.0)),
+            0.2 * std::cos(rad(30.0)), 1e-5);
 }
 
 TEST(PhongFamily, BlinnPhongNormalizedScalesByNPlus8Over8Pi) {
@@ -111,8 +109,8 @@ TEST(PhongFamily, BlinnPhongNormalizedScalesByNPlus8Over8Pi) {
   const double norm = (10.0 + 8.0) / (8.0 * kPi);
   const double s = std::pow(std::cos(rad(10.0)), 10.0);
   const double c = 0.5;  // n.l at 60 deg
-  expectVec(eval(m, inXz(60.0), inXz(-40.0)), (0.6 / kPi + 0.3 * norm * s) * c,
-            (0.4 / kPi + 0.5 * norm * s) * c, (0.2 / kPi + 0.7 * norm * s) * c, 1e-5);
+  expectVec(eval(m, inXz(60.0), inXz(-40.0)), (0.6 / kPi + 0.3 * norm * s) * c, (0.4 / kPi + 0.5 * norm * s) * c,
+            (0.2 / kPi + 0.7 * norm * s) * c, 1e-5);
 }
 
 TEST(PhongFamily, AmbientReflectsTheAmbientColour) {
@@ -185,8 +183,7 @@ TEST(Lights, SampleLightDirectionalPointAndSpot) {
   // 15 deg: half-way through the smooth edge (in cosines).
   const vec3 mid(2.0f * std::tan(float(rad(15.0))), 0.0f, 0.0f);
   const double d15 = 2.0 / std::cos(rad(15.0));
-  const double k = (std::cos(rad(15.0)) - std::cos(rad(20.0))) /
-                   (std::cos(rad(10.0)) - std::cos(rad(20.0))) * 3.0 /
+  const double k = (std::cos(rad(15.0)) - std::cos(rad(20.0))) / (std::cos(rad(10.0)) - std::cos(rad(20.0))) * 3.0 /
                    (1.0 + 0.5 * d15 + 0.25 * d15 * d15);
   expectVec(sampleLight(sp, mid).radiance, k, k, k, 1e-5);
 }
@@ -199,8 +196,7 @@ TEST(Lights, ShadeLightMultipliesReflectionRadianceAndVisibility) {
   p.position = vec3(0.0f, 0.0f, 2.0f);
   p.attenuation = vec3(0.0f, 0.0f, 1.0f);
   // n.l = 1, attenuation 1/4, visibility 0.5.
-  expectVec(shadeLight(m, p, vec3(0.0f), kN, kT, kB, kN, 0.5f), 0.6 * 0.5, 0.4 * 0.5,
-            0.2 * 0.5, 1e-6);
+  expectVec(shadeLight(m, p, vec3(0.0f), kN, kT, kB, kN, 0.5f), 0.6 * 0.5, 0.4 * 0.5, 0.2 * 0.5, 1e-6);
 }
 
 // ---- Physically based models -----------------------------------------------------------
@@ -252,8 +248,11 @@ TEST(CookTorrance, MatchesKhrMaterialsSpecularAndIor) {
     glm::dvec3 f0Color;
     double weight;
   };
-  const Case cases[] = {{1.5, {1.0, 0.5, 0.25}, 1.0}, {1.33, {1.0, 1.0, 1.0}, 0.5}, {2.0, {2.0, 0.2, 9.5}, 0.8},
-                        {0.0, {0.3, 0.6, 0.9}, 1.0},  {1.5, {1.0, 1.0, 1.0}, 0.0}};
+  const Case cases[] = {{1.5, {1.0, 0.5, 0.25}, 1.0},
+                        {1.33, {1.0, 1.0, 1.0}, 0.5},
+                        {2.0, {2.0, 0.2, 9.5}, 0.8},
+                        {0.0, {0.3, 0.6, 0.9}, 1.0},
+                        {1.5, {1.0, 1.0, 1.0}, 0.0}};
   const vec3 ls[] = {inXz(60.0), inYz(70.0), inXz(80.0)};
   const vec3 vs[] = {kN, inXz(20.0), inXz(-85.0)};
   const glm::dvec3 base(0.8, 0.5, 0.2);
@@ -341,8 +340,8 @@ TEST(Ward, OriginalFormAtThePeakAndTiltedAlongTAndB) {
     const double s = std::exp(-tan2 / (a * a)) / (4.0 * kPi * 0.2 * 0.4 * std::sqrt(cosL * cosV));
     const vec3 l = axis == 0 ? inXz(50.0) : inYz(50.0);
     const vec3 v = axis == 0 ? inXz(-10.0) : inYz(-10.0);
-    expectVec(eval(m, l, v), (0.6 / kPi + 0.3 * s) * cosL, (0.4 / kPi + 0.5 * s) * cosL,
-              (0.2 / kPi + 0.7 * s) * cosL, 1e-4);
+    expectVec(eval(m, l, v), (0.6 / kPi + 0.3 * s) * cosL, (0.4 / kPi + 0.5 * s) * cosL, (0.2 / kPi + 0.7 * s) * cosL,
+              1e-4);
   }
 }
 
@@ -353,17 +352,17 @@ TEST(AshikhminShirley, PaperFormulaAtThePeakAndOffIt) {
   const double rd[3] = {0.6, 0.4, 0.2}, rs[3] = {0.3, 0.5, 0.7};
   auto expected = [&](int c, double NoL, double NoV, double NoH, double VoH, double exponent) {
     const double F = rs[c] + (1.0 - rs[c]) * std::pow(1.0 - VoH, 5.0);
-    const double spec = std::sqrt(21.0 * 81.0) / (8.0 * kPi) * std::pow(NoH, exponent) /
-                        (VoH * std::max(NoL, NoV)) * F;
-    const double diff = 28.0 * rd[c] / (23.0 * kPi) * (1.0 - rs[c]) *
-                        (1.0 - std::pow(1.0 - NoL / 2.0, 5.0)) * (1.0 - std::pow(1.0 - NoV / 2.0, 5.0));
+    const double spec = std::sqrt(21.0 * 81.0) / (8.0 * kPi) * std::pow(NoH, exponent) / (VoH * std::max(NoL, NoV)) * F;
+    const double diff = 28.0 * rd[c] / (23.0 * kPi) * (1.0 - rs[c]) * (1.0 - std::pow(1.0 - NoL / 2.0, 5.0)) *
+                        (1.0 - std::pow(1.0 - NoV / 2.0, 5.0));
     return (diff + spec) * NoL;
   };
   vec3 got = eval(m, kN, kN);
   EXPECT_NEAR(got.x, expected(0, 1, 1, 1, 1, 0), 1e-4 * got.x);
   EXPECT_NEAR(got.z, expected(2, 1, 1, 1, 1, 0), 1e-4 * got.z);
   // h at 20 deg toward t: the exponent is nu; toward b: nv. v.h = cos 30.
-  const double NoL = std::cos(rad(50.0)), NoV = std::cos(rad(10.0)), NoH = std::cos(rad(20.0)), VoH = std::cos(rad(30.0));
+  const double NoL = std::cos(rad(50.0)), NoV = std::cos(rad(10.0)), NoH = std::cos(rad(20.0)),
+               VoH = std::cos(rad(30.0));
   got = eval(m, inXz(50.0), inXz(-10.0));
   for (int c = 0; c < 3; ++c) EXPECT_NEAR(got[c], expected(c, NoL, NoV, NoH, VoH, 20.0), 1e-4 * got[c]);
   got = eval(m, inYz(50.0), inYz(-10.0));

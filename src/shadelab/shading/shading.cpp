@@ -6,8 +6,8 @@ namespace shadelab::shading {
 
 namespace {
 constexpr std::array<std::string_view, kModelCount> kModelNames = {
-    "lambert", "phong", "blinn-phong", "blinn-phong-normalized", "cook-torrance",
-    "ward", "ashikhmin-shirley", "kajiya-kay", "oren-nayar", "unlit"};
+    "lambert",    "phong",      "blinn-phong", "blinn-phong-normalized", "cook-torrance", "ward", "ashikhmin-shirley",
+    "kajiya-kay", "oren-nayar", "unlit"};
 static_assert(MODEL_UNLIT + 1 == kModelCount, "kModelNames must list every MODEL_*");
 }  // namespace
 

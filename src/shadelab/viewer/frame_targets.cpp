@@ -122,7 +122,8 @@ void FrameTargets::ensure(int width, int height, int samples) {
 
 void FrameTargets::bindScene() {
   glBindFramebuffer(GL_FRAMEBUFFER, m_samples > 1 ? m_msFbo : m_linearFbo);
-  if (m_samples > 1) glEnable(GL_MULTISAMPLE); else glDisable(GL_MULTISAMPLE);
+  if (m_samples > 1) glEnable(GL_MULTISAMPLE);
+  else glDisable(GL_MULTISAMPLE);
 }
 
 void FrameTargets::writeEncodedViewport(const Image& image, const ViewRect& viewport, float exposure) {

@@ -55,9 +55,9 @@ class FrameTargets {
   void destroy();
 
   int m_width = 0, m_height = 0, m_samples = 0;
-  GLuint m_msFbo = 0, m_msColor = 0, m_msDepth = 0;  // samples > 1
+  GLuint m_msFbo = 0, m_msColor = 0, m_msDepth = 0;              // samples > 1
   GLuint m_linearFbo = 0, m_linearColor = 0, m_linearDepth = 0;  // texture, resolved
-  GLuint m_outputFbo = 0, m_outputColor = 0;  // sRGB-encoded bytes
+  GLuint m_outputFbo = 0, m_outputColor = 0;                     // sRGB-encoded bytes
   GLuint m_emptyVao = 0;
   std::unique_ptr<render::gl::Program> m_present;
   std::vector<std::uint8_t> m_encoded;  // writeEncodedViewport's bytes, bottom row first

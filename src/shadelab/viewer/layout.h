@@ -48,7 +48,9 @@ struct WindowGeometry {
   // Framebuffer pixels per screen coordinate in x and y (1 while either size is empty).
   double scaleX() const;
   double scaleY() const;
-  std::vector<ViewRect> viewports(int count) const { return layoutViewports(count, framebufferWidth, framebufferHeight); }
+  std::vector<ViewRect> viewports(int count) const {
+    return layoutViewports(count, framebufferWidth, framebufferHeight);
+  }
   // The viewport under a cursor position (screen coordinates, top-left origin), or -1.
   int viewportAt(int count, double windowX, double windowY) const;
   // A viewport (framebuffer pixels, GL origin) in screen coordinates from the top left, for

@@ -18,8 +18,12 @@ float nearFor(float distance, float radius) { return std::max(1e-4f * radius, di
 }  // namespace
 
 OrbitCamera::OrbitCamera(const scene::Camera& c)
-    : m_projection(c.projection), m_target(c.target), m_fovY(c.fovY), m_orthoHeight(c.height),
-      m_near(c.near), m_far(c.far) {
+    : m_projection(c.projection),
+      m_target(c.target),
+      m_fovY(c.fovY),
+      m_orthoHeight(c.height),
+      m_near(c.near),
+      m_far(c.far) {
   const glm::vec3 offset = c.position - c.target;
   m_distance = glm::length(offset);
   if (m_distance <= 0.0f) {
@@ -81,10 +85,8 @@ void OrbitCamera::frame(const geometry::Bounds& bounds, float aspect) {
 void OrbitCamera::setProjection(scene::Projection projection) {
   if (projection == m_projection) return;
   const float t = std::tan(0.5f * glm::radians(m_fovY));
-  if (projection == scene::Projection::Orthographic)
-    m_orthoHeight = 2.0f * m_distance * t;
-  else
-    m_distance = std::max(0.5f * m_orthoHeight / t, m_minDistance);
+  if (projection == scene::Projection::Orthographic) m_orthoHeight = 2.0f * m_distance * t;
+  else m_distance = std::max(0.5f * m_orthoHeight / t, m_minDistance);
   m_projection = projection;
 }
 

@@ -65,7 +65,7 @@ TEST(OrbitCamera, PanKeepsThePointUnderTheCursor) {
   o.pan(100.0f, 0.0f, 400.0f);  // a quarter of the height to the right: the scene follows
   expectNear(o.target(), {-0.25f * visible, 0.0f, 0.0f}, 1e-5f);
   expectNear(o.eye() - o.target(), {0.0f, 0.0f, 5.0f}, 1e-4f);  // a pan does not turn
-  o.pan(0.0f, -200.0f, 400.0f);  // up by half the height: the target moves down
+  o.pan(0.0f, -200.0f, 400.0f);                                 // up by half the height: the target moves down
   EXPECT_NEAR(o.target().y, -0.5f * visible, 1e-5f);
 }
 
@@ -96,7 +96,7 @@ TEST(OrbitCamera, FrameFitsTheBoundingSphere) {
   geometry::Bounds b;
   b.extend({1.0f, 1.0f, 1.0f});
   b.extend({3.0f, 3.0f, 3.0f});  // centre (2,2,2), radius sqrt(3)
-  o.frame(b, 2.0f);  // wide: the vertical field of view is the narrower one
+  o.frame(b, 2.0f);              // wide: the vertical field of view is the narrower one
   expectNear(o.target(), {2.0f, 2.0f, 2.0f}, 1e-6f);
   EXPECT_NEAR(o.distance(), std::sqrt(3.0f) / std::sin(glm::radians(22.5f)), 1e-4f);
   const scene::Camera c = o.camera();
@@ -130,7 +130,7 @@ TEST(OrbitCamera, ClipPlanesWidenForTheSceneSphere) {
   o.setSceneRadius(2.0f);
   EXPECT_FLOAT_EQ(o.camera().far, 5.0f + 4.0f * 2.0f);  // wider than the scene's 10
   EXPECT_FLOAT_EQ(o.camera().near, c.near);             // the scene's 0.1 is already near enough
-  o.zoom(-20.0f);  // far away: the sphere must stay inside
+  o.zoom(-20.0f);                                       // far away: the sphere must stay inside
   EXPECT_GT(o.camera().far, o.distance() + 2.0f);
 }
 

@@ -36,8 +36,8 @@ void addOctahedron(ColoredLines& out, glm::vec3 p, float s, glm::vec3 color) {
         for (float b : {-1.0f, 1.0f}) out.add(p + a * axes[i], p + b * axes[j], color);
 }
 
-void addCone(ColoredLines& out, glm::vec3 apex, glm::vec3 dir, float length, float halfAngleDegrees,
-             glm::vec3 color, bool withRays) {
+void addCone(ColoredLines& out, glm::vec3 apex, glm::vec3 dir, float length, float halfAngleDegrees, glm::vec3 color,
+             bool withRays) {
   const float r = length * std::tan(glm::radians(std::clamp(halfAngleDegrees, 0.0f, 89.0f)));
   const glm::vec3 u = perpendicular(dir);
   const glm::vec3 v = glm::cross(dir, u);
@@ -135,8 +135,8 @@ OverlayRenderer::MeshLines& OverlayRenderer::lines(const std::shared_ptr<const g
   glEnableVertexAttribArray(0);
   glVertexAttribPointer(0, 3, GL_FLOAT, GL_FALSE, 0, nullptr);
   glBindBuffer(GL_ELEMENT_ARRAY_BUFFER, m.wireBuffers[1]);
-  glBufferData(GL_ELEMENT_ARRAY_BUFFER, GLsizeiptr(mesh->indices.size() * sizeof(std::uint32_t)),
-               mesh->indices.data(), GL_STATIC_DRAW);
+  glBufferData(GL_ELEMENT_ARRAY_BUFFER, GLsizeiptr(mesh->indices.size() * sizeof(std::uint32_t)), mesh->indices.data(),
+               GL_STATIC_DRAW);
   m.wireIndexCount = GLsizei(mesh->indices.size());
   glBindVertexArray(0);
   return m_meshes.emplace(mesh.get(), std::move(m)).first->second;
@@ -259,8 +259,8 @@ void OverlayRenderer::draw(const scene::PreparedScene& scene, const OverlaySetti
       std::vector<float> data;
       data.reserve(g.points.size() * 6);
       for (std::size_t i = 0; i < g.points.size(); ++i)
-        data.insert(data.end(), {g.points[i].x, g.points[i].y, g.points[i].z, g.colors[i].x, g.colors[i].y,
-                                 g.colors[i].z});
+        data.insert(data.end(),
+                    {g.points[i].x, g.points[i].y, g.points[i].z, g.colors[i].x, g.colors[i].y, g.colors[i].z});
       const glm::mat4 identity(1.0f);
       const glm::mat3 identity3(1.0f);
       glUniformMatrix4fv(p.uniform("u_worldFromObject"), 1, GL_FALSE, glm::value_ptr(identity));

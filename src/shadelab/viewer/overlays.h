@@ -24,7 +24,7 @@ struct OverlaySettings {
   bool wireframe = false;
   bool faceNormals = false;
   bool vertexNormals = false;
-  bool lightGizmos = false;  // on in the panel's Overlays
+  bool lightGizmos = false;   // on in the panel's Overlays
   float normalLength = 0.1f;  // times the scene's radius
   glm::vec3 wireColor{0.02f, 0.02f, 0.02f};
   glm::vec3 faceNormalColor{1.0f, 0.8f, 0.0f};

@@ -35,7 +35,8 @@ SceneToSave sceneWithEdits(const scene::Scene& loaded, const std::vector<scene::
   s.render.background = view.background;
   s.render.exposure = view.exposure;
   s.render.samples = view.samples;
-  const bool exactShownAsPhong = loaded.render.shading == scene::Shading::Exact && view.shading == scene::Shading::Phong;
+  const bool exactShownAsPhong =
+      loaded.render.shading == scene::Shading::Exact && view.shading == scene::Shading::Phong;
   if (!exactShownAsPhong) s.render.shading = view.shading;
   s.render.interpolation = view.interpolation;
 
@@ -50,7 +51,8 @@ SceneToSave sceneWithEdits(const scene::Scene& loaded, const std::vector<scene::
     if (!changed) continue;
     const scene::Material& m = edited.items[items.front()].material;
     if (!std::all_of(items.begin(), items.end(), [&](std::size_t i) { return edited.items[i].material == m; })) {
-      out.unsaved.push_back(objectLabel(s, j) + ": its parts' materials were edited apart, and a scene object has one material");
+      out.unsaved.push_back(objectLabel(s, j) +
+                            ": its parts' materials were edited apart, and a scene object has one material");
       continue;
     }
     if (s.objects[j].material.empty() &&

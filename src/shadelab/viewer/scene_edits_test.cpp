@@ -39,8 +39,9 @@ scene::Object modelFile(const std::string& name, const fs::path& file, float x) 
 // Two triangles in two materials (two parts), and a textured quad.
 void writeModels(const fs::path& dir) {
   test::writeTextFile(dir / "two.mtl", "newmtl red\nKd 0.8 0.1 0.1\nnewmtl blue\nKd 0.1 0.1 0.8\n");
-  test::writeTextFile(dir / "two.obj",
-                      "mtllib two.mtl\nv 0 0 0\nv 1 0 0\nv 0 1 0\nv 1 1 0\nusemtl red\nf 1 2 3\nusemtl blue\nf 2 4 3\n");
+  test::writeTextFile(
+      dir / "two.obj",
+      "mtllib two.mtl\nv 0 0 0\nv 1 0 0\nv 0 1 0\nv 1 1 0\nusemtl red\nf 1 2 3\nusemtl blue\nf 2 4 3\n");
   Image tex(2, 2, glm::vec4(0.5f, 0.7f, 0.2f, 1.0f));
   writePng(dir / "tex.png", tex);
   test::writeTextFile(dir / "tex.mtl", "newmtl t\nKd 1 1 1\nmap_Kd tex.png\n");
@@ -81,8 +82,12 @@ TEST(SceneEdits, MaterialsLightsAndCameraReloadEqual) {
   scene::Scene s;
   s.materials["m"] = scene::Material{};
   s.materials["n"] = *scene::materialPreset("jade");
-  s.objects = {primitive("a", "m", 0.0f), primitive("b", "m", 2.0f), primitive("c", "n", 4.0f),
-               primitive("d", "m", 6.0f), primitive("gold ball", "gold", 8.0f), primitive("plain", "", 10.0f),
+  s.objects = {primitive("a", "m", 0.0f),
+               primitive("b", "m", 2.0f),
+               primitive("c", "n", 4.0f),
+               primitive("d", "m", 6.0f),
+               primitive("gold ball", "gold", 8.0f),
+               primitive("plain", "", 10.0f),
                modelFile("two", dir / "two.obj", 12.0f)};
   scene::Light l;
   l.type = shading::LIGHT_POINT;
@@ -96,10 +101,10 @@ TEST(SceneEdits, MaterialsLightsAndCameraReloadEqual) {
   scene::PreparedScene edited = before.prepared;
   scene::Material shared = edited.items[0].material;
   shared.diffuse = {0.2f, 0.9f, 0.3f};
-  edited.items[0].material = edited.items[1].material = shared;  // a and b alike; d keeps "m"
-  edited.items[2].material.shininess = 77.0f;                     // c: n's only user
-  edited.items[4].material.roughness = 0.9f;                      // the preset's user
-  edited.items[5].material.emissive = {0.1f, 0.0f, 0.0f};         // no material of its own
+  edited.items[0].material = edited.items[1].material = shared;                            // a and b alike; d keeps "m"
+  edited.items[2].material.shininess = 77.0f;                                              // c: n's only user
+  edited.items[4].material.roughness = 0.9f;                                               // the preset's user
+  edited.items[5].material.emissive = {0.1f, 0.0f, 0.0f};                                  // no material of its own
   for (std::size_t i : {6, 7}) edited.items[i].material = *scene::materialPreset("ruby");  // the model, alike
   edited.lights[0].intensity = 3.5f;
   edited.lights.push_back(scene::Light{});

@@ -20,7 +20,8 @@ scene::Scene loadViewerScene(const fs::path& path, import::ModelLibrary& library
   if (fs::is_directory(path, ec)) throw Error(path.string() + ": is a folder, expected a .json, .obj or .gltf file");
   if (ext == ".json") return scene::loadSceneFile(path);
   if (import::isModelFile(path)) return library.sceneFor(path, width, height);
-  throw Error(path.string() + ": unknown file type '" + ext + "' (expected .json, .obj, .gltf, .glb, .ply, .stl or .off)");
+  throw Error(path.string() + ": unknown file type '" + ext +
+              "' (expected .json, .obj, .gltf, .glb, .ply, .stl or .off)");
 }
 
 FileWatch::FileWatch(const fs::path& path) : m_path(path), m_last(stamp(path)) {}

@@ -45,7 +45,8 @@ TEST(SceneSource, ErrorsNameTheFileAndTheProblem) {
   EXPECT_EQ(errorOf(dir / "missing.json"), (dir / "missing.json").string() + ": no such file");
   test::writeTextFile(dir / "notes.txt", "hello");
   EXPECT_EQ(errorOf(dir / "notes.txt"),
-            (dir / "notes.txt").string() + ": unknown file type '.txt' (expected .json, .obj, .gltf, .glb, .ply, .stl or .off)");
+            (dir / "notes.txt").string() +
+                ": unknown file type '.txt' (expected .json, .obj, .gltf, .glb, .ply, .stl or .off)");
   test::writeTextFile(dir / "bad.json", "{ \"camera\": 3 }");
   EXPECT_NE(errorOf(dir / "bad.json").find("bad.json"), std::string::npos);
   EXPECT_NE(errorOf(dir.path()).find("is a folder"), std::string::npos);
@@ -54,8 +55,7 @@ TEST(SceneSource, ErrorsNameTheFileAndTheProblem) {
 TEST(SceneSource, LoadsAModelFramedInItsOwnScene) {
   test::TempDir dir;
   // A tetrahedron, counter-clockwise from outside.
-  test::writeTextFile(dir / "tet.obj",
-                      "v 0 0 0\nv 1 0 0\nv 0 1 0\nv 0 0 1\nf 1 3 2\nf 1 2 4\nf 1 4 3\nf 2 3 4\n");
+  test::writeTextFile(dir / "tet.obj", "v 0 0 0\nv 1 0 0\nv 0 1 0\nv 0 0 1\nf 1 3 2\nf 1 2 4\nf 1 4 3\nf 2 3 4\n");
   import::ModelLibrary library;
   const scene::Scene s = loadViewerScene(dir / "tet.obj", library);
   ASSERT_EQ(s.objects.size(), 1u);

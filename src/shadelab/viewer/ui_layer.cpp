@@ -60,7 +60,8 @@ std::vector<ViewRect> UiCoverage::rects() const {
       }
       const int first = c;
       while (c < m_columns && m_covered[std::size_t(r) * std::size_t(m_columns) + std::size_t(c)]) ++c;
-      const auto above = std::find_if(open.begin(), open.end(), [&](const Open& o) { return o.first == first && o.end == c; });
+      const auto above =
+          std::find_if(open.begin(), open.end(), [&](const Open& o) { return o.first == first && o.end == c; });
       if (above != open.end()) {
         next.push_back({first, c, above->topRow, above->rows + 1});
         above->rows = 0;  // taken
@@ -138,7 +139,8 @@ bool DrawDataSnapshot::changed(const ImDrawData& data) {
 }
 
 UiLayer::UiLayer() {
-  m_composite = std::make_unique<render::gl::Program>("viewer ui layer", "viewer/ui_layer.vert", "viewer/ui_layer.frag");
+  m_composite =
+      std::make_unique<render::gl::Program>("viewer ui layer", "viewer/ui_layer.vert", "viewer/ui_layer.frag");
   glGenVertexArrays(1, &m_vao);
   glGenBuffers(1, &m_vbo);
   glBindVertexArray(m_vao);

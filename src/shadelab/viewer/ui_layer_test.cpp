@@ -68,12 +68,13 @@ ImDrawData& settledPanel(const std::string& text, ImVec2 displaySize, ImVec2 fra
 }
 
 bool covered(const std::vector<ViewRect>& rects, int x, int y) {  // GL window coordinates
-  return std::any_of(rects.begin(), rects.end(),
-                     [&](const ViewRect& r) { return x >= r.x && x < r.x + r.width && y >= r.y && y < r.y + r.height; });
+  return std::any_of(rects.begin(), rects.end(), [&](const ViewRect& r) {
+    return x >= r.x && x < r.x + r.width && y >= r.y && y < r.y + r.height;
+  });
 }
 
 TEST(UiCoverage, ABoxCoversItsTilesOnly) {
-  UiCoverage c(100, 50);  // 13 x 7 tiles of 8 pixels, the last ones cut by the edge
+  UiCoverage c(100, 50);           // 13 x 7 tiles of 8 pixels, the last ones cut by the edge
   c.add(9.5f, 3.0f, 17.0f, 4.0f);  // columns 1-2, row 0 (top)
   const std::vector<ViewRect> r = c.rects();
   ASSERT_EQ(r.size(), 1u);
@@ -85,7 +86,7 @@ TEST(UiCoverage, ABoxCoversItsTilesOnly) {
 
 TEST(UiCoverage, RowsWithEqualRunsMergeAndTheEdgesClip) {
   UiCoverage c(100, 50);
-  c.add(-5.0f, -5.0f, 20.0f, 30.0f);  // columns 0-2, rows 0-3: one rectangle
+  c.add(-5.0f, -5.0f, 20.0f, 30.0f);   // columns 0-2, rows 0-3: one rectangle
   c.add(90.0f, 45.0f, 140.0f, 90.0f);  // the bottom-right tile, cut to 96..100 x 48..50
   c.add(0.0f, 0.0f, 0.0f, 10.0f);      // empty: covers no pixel centre
   std::vector<ViewRect> r = c.rects();
@@ -103,9 +104,9 @@ TEST(UiCoverage, RowsWithEqualRunsMergeAndTheEdgesClip) {
 
 TEST(UiCoverage, RectanglesAreDisjointAndCoverEveryTouchedTile) {
   UiCoverage c(64, 64);
-  c.add(0.0f, 0.0f, 30.0f, 10.0f);   // an L: a wide top ...
-  c.add(0.0f, 10.0f, 10.0f, 40.0f);  // ... and a narrow left side
-  c.add(40.0f, 20.0f, 41.0f, 60.0f); // a thin vertical line apart
+  c.add(0.0f, 0.0f, 30.0f, 10.0f);    // an L: a wide top ...
+  c.add(0.0f, 10.0f, 10.0f, 40.0f);   // ... and a narrow left side
+  c.add(40.0f, 20.0f, 41.0f, 60.0f);  // a thin vertical line apart
   const std::vector<ViewRect> r = c.rects();
   int area = 0;
   for (const ViewRect& v : r) area += v.width * v.height;
@@ -137,8 +138,8 @@ TEST(UiCoverage, DrawDataAreMappedByTheFramebufferScale) {
     EXPECT_LE(v.y + v.height, 400 - 16);
     EXPECT_GE(v.y, 400 - bottom - UiCoverage::kTile);
   }
-  EXPECT_TRUE(covered(r, 25, 400 - 25));                    // just inside the top-left corner
-  EXPECT_TRUE(covered(r, right - 3, 400 - (bottom - 3)));   // just inside the bottom-right one
+  EXPECT_TRUE(covered(r, 25, 400 - 25));                   // just inside the top-left corner
+  EXPECT_TRUE(covered(r, right - 3, 400 - (bottom - 3)));  // just inside the bottom-right one
   EXPECT_FALSE(covered(r, 600, 20));
 }
 
@@ -248,9 +249,9 @@ class UiLayerGl : public ::testing::Test {
         differing += d > 0;
         twos += d > 1;
         changed += drawn;
-        if (!covered(layer.compositeRects(), x, y)) outsideChanged += layered[i] != background[i] ||
-                                                                      layered[i + 1] != background[i + 1] ||
-                                                                      layered[i + 2] != background[i + 2];
+        if (!covered(layer.compositeRects(), x, y))
+          outsideChanged +=
+              layered[i] != background[i] || layered[i + 1] != background[i + 1] || layered[i + 2] != background[i + 2];
       }
     // The panel covers a good part of the window; only rounding tells the two apart.
     EXPECT_GT(changed, width * height / 10);

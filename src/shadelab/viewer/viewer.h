@@ -17,9 +17,9 @@ struct ViewerOptions {
   std::filesystem::path file;  // empty: the default scene
   int width = 1280;            // window size in screen coordinates
   int height = 720;
-  int split = 1;               // viewports, 1..4
+  int split = 1;                                          // viewports, 1..4
   render::BackendKind backend = render::BackendKind::Gl;  // what draws the viewports
-  int threads = 0;             // the CPU backend's (0: all hardware threads)
+  int threads = 0;                                        // the CPU backend's (0: all hardware threads)
   std::filesystem::path screenshotDir = ".";
   std::optional<scene::Shading> shading;  // the single view's (default: the scene's)
   std::optional<int> model;               // one reflection model for every material

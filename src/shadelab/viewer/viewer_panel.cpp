@@ -60,15 +60,14 @@ void ViewerWindow::drawPanel() {
   ImGui::TextUnformatted(m_file.empty() ? "default scene" : m_file.filename().c_str());
   // Wall time, each part finished: what a frame costs on any driver. The GPU's own time only
   // where the timer query measures it (llvmpipe's reads 0.00 ms: it times command recording).
-  if (m_shownFps > 0.0)
-    ImGui::Text("frame %.2f ms (%.0f fps), wall time", m_shownTiming.total, m_shownFps);
+  if (m_shownFps > 0.0) ImGui::Text("frame %.2f ms (%.0f fps), wall time", m_shownTiming.total, m_shownFps);
   else  // the first frames (shader compilation) are not counted
     ImGui::Text("frame %.2f ms, wall time", m_shownTiming.total);
   ImGui::Text("scene %.2f ms, ui %.2f ms", m_shownTiming.scene, m_shownTiming.ui);
-  if (m_shownTiming.gpu)
-    ImGui::Text("GPU %.2f ms (timer query)", *m_shownTiming.gpu);
+  if (m_shownTiming.gpu) ImGui::Text("GPU %.2f ms (timer query)", *m_shownTiming.gpu);
   else if (m_backend == render::BackendKind::Gl)
-    ImGui::TextDisabled("no GPU time (%s: a software rasterizer)", m_glRenderer.substr(0, m_glRenderer.find(' ')).c_str());
+    ImGui::TextDisabled("no GPU time (%s: a software rasterizer)",
+                        m_glRenderer.substr(0, m_glRenderer.find(' ')).c_str());
   ImGui::Text("%zu triangles x %zu viewport(s)", m_triangles, m_viewports.size());
 
   if (ImGui::CollapsingHeader("View", ImGuiTreeNodeFlags_DefaultOpen)) {
@@ -115,8 +114,8 @@ void ViewerWindow::drawPanel() {
   for (std::size_t i = 0; i < m_viewports.size(); ++i) {
     ViewportSettings& v = m_viewports[i];
     ImGui::PushID(int(i));
-    const std::string header = (m_viewports.size() > 1 ? "viewport " + std::to_string(i + 1) + ": " : "shading: ") +
-                               v.label() + "###viewport";
+    const std::string header =
+        (m_viewports.size() > 1 ? "viewport " + std::to_string(i + 1) + ": " : "shading: ") + v.label() + "###viewport";
     if (ImGui::CollapsingHeader(header.c_str(), ImGuiTreeNodeFlags_DefaultOpen)) {
       int s = int(std::find(std::begin(kShadings), std::end(kShadings), v.shading) - std::begin(kShadings));
       if (ImGui::Combo("shading (1/2/3)", &s, shadingItems.c_str())) {
@@ -194,7 +193,8 @@ void ViewerWindow::drawMaterialEditor(scene::Material& material) {
   if (m != shading::MODEL_COOK_TORRANCE) ImGui::ColorEdit3("diffuse", &material.diffuse.x, color);
   if (m != shading::MODEL_COOK_TORRANCE && m != shading::MODEL_LAMBERT && m != shading::MODEL_OREN_NAYAR)
     ImGui::ColorEdit3("specular", &material.specular.x, color);
-  if (isPhongFamily(m) && m != shading::MODEL_LAMBERT) ImGui::DragFloat("shininess", &material.shininess, 1.0f, 1.0f, 4096.0f);
+  if (isPhongFamily(m) && m != shading::MODEL_LAMBERT)
+    ImGui::DragFloat("shininess", &material.shininess, 1.0f, 1.0f, 4096.0f);
   if (m == shading::MODEL_KAJIYA_KAY) ImGui::DragFloat("exponent", &material.shininess, 1.0f, 1.0f, 4096.0f);
   if (m == shading::MODEL_COOK_TORRANCE) {
     ImGui::ColorEdit3("base colour", &material.baseColor.x, color);
@@ -258,7 +258,8 @@ void ViewerWindow::drawLightEditor() {
       if (l.type != shading::LIGHT_AMBIENT) {
         bool shadows = l.shadows.has_value();
         if (ImGui::Checkbox("shadows", &shadows)) {
-          if (shadows) l.shadows.emplace(); else l.shadows.reset();
+          if (shadows) l.shadows.emplace();
+          else l.shadows.reset();
           changed = true;
         }
         if (l.shadows) {

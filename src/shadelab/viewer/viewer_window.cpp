@@ -95,9 +95,8 @@ ViewerWindow::ViewerWindow(const ViewerOptions& options) : m_options(options) {
     if (action != GLFW_RELEASE) self(w).onKey(key, mods);
     self(w).m_pendingFrames = 2;
   });
-  glfwSetMouseButtonCallback(m_window, [](GLFWwindow* w, int button, int action, int mods) {
-    self(w).onMouseButton(button, action, mods);
-  });
+  glfwSetMouseButtonCallback(
+      m_window, [](GLFWwindow* w, int button, int action, int mods) { self(w).onMouseButton(button, action, mods); });
   glfwSetCursorPosCallback(m_window, [](GLFWwindow* w, double x, double y) { self(w).onCursor(x, y); });
   glfwSetScrollCallback(m_window, [](GLFWwindow* w, double, double dy) { self(w).onScroll(dy); });
   glfwSetDropCallback(m_window, [](GLFWwindow* w, int count, const char** paths) { self(w).onDrop(count, paths); });
@@ -160,8 +159,8 @@ ViewerWindow::ViewerWindow(const ViewerOptions& options) : m_options(options) {
   if (options.samples) {
     if (*options.samples > maxSamples())
       reportError("--samples " + std::to_string(*options.samples) + ": this OpenGL implementation (" + m_glRenderer +
-                  ") supports at most " + std::to_string(m_glMaxSamples) +
-                  "; showing " + std::to_string(m_glMaxSamples) + " (the CPU backend supports 8: --backend cpu)");
+                  ") supports at most " + std::to_string(m_glMaxSamples) + "; showing " +
+                  std::to_string(m_glMaxSamples) + " (the CPU backend supports 8: --backend cpu)");
     m_samples = std::min(*options.samples, maxSamples());
   }
   setSplit(options.split);
@@ -211,58 +210,59 @@ void ViewerWindow::load(const fs::path& path, bool keepCamera) {
     // A new library each time: a reload must read the model file again, not its cache.
     import::ModelLibrary library({}, [&](const std::string& w) {
       std::fprintf(stderr, "shadelab: warning: %s\n", w.c_str());
-      warnings.push_back(w);
-    });
-    // A model is framed for the window's (first) view; a scene file keeps its own camera.
-    const ViewRect view = m_geometry.viewports(std::max(1, int(m_viewports.size()))).front();
-    scene::Scene s = loadViewerScene(path, library, std::max(view.width, 1), std::max(view.height, 1));
-    scene::PreparedScene p = library.prepare(s);
-    m_scene = std::move(s);
-    m_prepared = std::move(p);
-    m_errors.clear();
-    m_warnings = std::move(warnings);
-    m_fileLoaded = true;
-    std::fprintf(stderr, "shadelab: view: opened %s (%zu triangles)\n",
-                 path.empty() ? "the default scene" : path.c_str(), m_prepared.triangleCount());
-  } catch (const Error& e) {
-    reportError(e.what());
-    m_fileLoaded = false;
-    if (!first) return;  // keep showing (and watching) what was there
-    // Nothing shown yet: an empty scene, so the window opens and the file is watched until
-    // it can be loaded.
-    m_scene = scene::Scene{};
-    m_scene.sourceFile = path;
-    m_prepared = scene::prepareScene(m_scene);
-    m_warnings.clear();
-  }
-  m_loadedMaterials.clear();
-  for (const scene::DrawItem& item : m_prepared.items) m_loadedMaterials.push_back(item.material);
-  m_file = path;
-  m_watch = FileWatch(path);
-  m_triangles = m_prepared.triangleCount();
-  m_bounds = scene::worldBounds(m_prepared);
-  m_center = m_bounds.empty() ? glm::vec3(0.0f) : m_bounds.center();
-  m_radius = m_bounds.empty() ? 1.0f : std::max(0.5f * glm::length(m_bounds.extent()), 1e-4f);
-  if (!keepCamera) {
-    m_samples = std::clamp(m_scene.render.samples, 1, maxSamples());
-    m_exposure = m_scene.render.exposure;
-    m_camera = OrbitCamera(m_scene.camera);
-    m_camera.setSceneRadius(m_radius);
-  }
-  // The file decides the single view's shading; the exact ground truth is the lab's (ray
-  // cast), so the rasterizing viewer shows its closest, Phong.
-  if (!m_options.shading || keepCamera) {
-    m_singleSettings.shading =
-        m_scene.render.shading == scene::Shading::Exact ? scene::Shading::Phong : m_scene.render.shading;
-    m_singleSettings.interpolation = m_scene.render.interpolation;
-  }
-  if (m_viewports.size() <= 1) m_viewports.assign(1, m_singleSettings);
-  m_renderer->releaseUnusedMeshes();
-  m_overlayRenderer->releaseUnusedMeshes();
-  if (m_shadowMapLight >= int(m_prepared.lights.size())) m_shadowMapLight = -1;
-  m_shadowMapDirty = true;
-  m_pendingFrames = 2;
+    warnings.push_back(w);
+  });
+  // A model is framed for the window's (first) view; a scene file keeps its own camera.
+  const ViewRect view = m_geometry.viewports(std::max(1, int(m_viewports.size()))).front();
+  scene::Scene s = loadViewerScene(path, library, std::max(view.width, 1), std::max(view.height, 1));
+  scene::PreparedScene p = library.prepare(s);
+  m_scene = std::move(s);
+  m_prepared = std::move(p);
+  m_errors.clear();
+  m_warnings = std::move(warnings);
+  m_fileLoaded = true;
+  std::fprintf(stderr, "shadelab: view: opened %s (%zu triangles)\n", path.empty() ? "the default scene" : path.c_str(),
+               m_prepared.triangleCount());
 }
+catch (const Error& e) {
+  reportError(e.what());
+  m_fileLoaded = false;
+  if (!first) return;  // keep showing (and watching) what was there
+  // Nothing shown yet: an empty scene, so the window opens and the file is watched until
+  // it can be loaded.
+  m_scene = scene::Scene{};
+  m_scene.sourceFile = path;
+  m_prepared = scene::prepareScene(m_scene);
+  m_warnings.clear();
+}
+m_loadedMaterials.clear();
+for (const scene::DrawItem& item : m_prepared.items) m_loadedMaterials.push_back(item.material);
+m_file = path;
+m_watch = FileWatch(path);
+m_triangles = m_prepared.triangleCount();
+m_bounds = scene::worldBounds(m_prepared);
+m_center = m_bounds.empty() ? glm::vec3(0.0f) : m_bounds.center();
+m_radius = m_bounds.empty() ? 1.0f : std::max(0.5f * glm::length(m_bounds.extent()), 1e-4f);
+if (!keepCamera) {
+  m_samples = std::clamp(m_scene.render.samples, 1, maxSamples());
+  m_exposure = m_scene.render.exposure;
+  m_camera = OrbitCamera(m_scene.camera);
+  m_camera.setSceneRadius(m_radius);
+}
+// The file decides the single view's shading; the exact ground truth is the lab's (ray
+// cast), so the rasterizing viewer shows its closest, Phong.
+if (!m_options.shading || keepCamera) {
+  m_singleSettings.shading =
+      m_scene.render.shading == scene::Shading::Exact ? scene::Shading::Phong : m_scene.render.shading;
+  m_singleSettings.interpolation = m_scene.render.interpolation;
+}
+if (m_viewports.size() <= 1) m_viewports.assign(1, m_singleSettings);
+m_renderer->releaseUnusedMeshes();
+m_overlayRenderer->releaseUnusedMeshes();
+if (m_shadowMapLight >= int(m_prepared.lights.size())) m_shadowMapLight = -1;
+m_shadowMapDirty = true;
+m_pendingFrames = 2;
+}  // namespace shadelab::viewer
 
 void ViewerWindow::checkFileWatch() {
   const double now = glfwGetTime();
@@ -354,10 +354,8 @@ void ViewerWindow::drawViewports(FrameTiming& timing) {
       m_targets->bindScene();
     }
   }
-  if (cpu)
-    m_targets->presentEncoded();
-  else
-    m_targets->present(m_exposure);
+  if (cpu) m_targets->presentEncoded();
+  else m_targets->present(m_exposure);
   glViewport(0, 0, m_geometry.framebufferWidth, m_geometry.framebufferHeight);
 }
 
@@ -384,7 +382,7 @@ void ViewerWindow::saveScene() {
   SceneToSave out = sceneWithEdits(m_scene, m_loadedMaterials, m_prepared, view);
   std::string ext = m_file.extension().string();
   std::transform(ext.begin(), ext.end(), ext.begin(), [](unsigned char c) { return char(std::tolower(c)); });
-  const fs::path target = ext == ".json" ? m_file
+  const fs::path target = ext == ".json"   ? m_file
                           : m_file.empty() ? m_options.screenshotDir / "shadelab-scene.json"
                                            : m_file.parent_path() / (m_file.stem().string() + ".scene.json");
   out.scene.sourceFile = target;  // "file" paths are written relative to its folder
@@ -478,10 +476,8 @@ void ViewerWindow::drawUi(FrameTiming& timing) {
   drawMessages();
   ImGui::Render();
   timing.uiBuild = millisecondsSince(start);
-  if (m_uiDirect)
-    m_uiLayer->drawDirect(*ImGui::GetDrawData());
-  else
-    timing.uiRedrawn = m_uiLayer->draw(*ImGui::GetDrawData());
+  if (m_uiDirect) m_uiLayer->drawDirect(*ImGui::GetDrawData());
+  else timing.uiRedrawn = m_uiLayer->draw(*ImGui::GetDrawData());
 }
 
 void ViewerWindow::drawLabels() {
@@ -576,8 +572,8 @@ void ViewerWindow::drawMessages() {
                           ImVec2(0.5f, 1.0f));
   ImGui::SetNextWindowSizeConstraints(ImVec2(0, 0), ImVec2(io.DisplaySize.x * 0.9f, io.DisplaySize.y * 0.5f));
   // Red while there are errors; the loader's warnings and notices alone on dark amber.
-  ImGui::PushStyleColor(ImGuiCol_WindowBg, m_errors.empty() ? ImVec4(0.35f, 0.25f, 0.05f, 1.0f)
-                                                            : ImVec4(0.55f, 0.08f, 0.08f, 1.0f));
+  ImGui::PushStyleColor(ImGuiCol_WindowBg,
+                        m_errors.empty() ? ImVec4(0.35f, 0.25f, 0.05f, 1.0f) : ImVec4(0.55f, 0.08f, 0.08f, 1.0f));
   ImGui::Begin("messages", nullptr,
                ImGuiWindowFlags_NoDecoration | ImGuiWindowFlags_AlwaysAutoResize | ImGuiWindowFlags_NoMove |
                    ImGuiWindowFlags_NoSavedSettings | ImGuiWindowFlags_NoFocusOnAppearing);
@@ -633,16 +629,20 @@ void ViewerWindow::onKey(int key, int mods) {
     for (int i : keyTargets()) m_viewports[std::size_t(i)].shading = s;
   };
   switch (key) {
-    case GLFW_KEY_1: case GLFW_KEY_KP_1: setShading(scene::Shading::Flat); break;
-    case GLFW_KEY_2: case GLFW_KEY_KP_2: setShading(scene::Shading::Gouraud); break;
-    case GLFW_KEY_3: case GLFW_KEY_KP_3: setShading(scene::Shading::Phong); break;
+    case GLFW_KEY_1:
+    case GLFW_KEY_KP_1: setShading(scene::Shading::Flat); break;
+    case GLFW_KEY_2:
+    case GLFW_KEY_KP_2: setShading(scene::Shading::Gouraud); break;
+    case GLFW_KEY_3:
+    case GLFW_KEY_KP_3: setShading(scene::Shading::Phong); break;
     case GLFW_KEY_TAB: {
       // Cycles the materials' own models, then each model in turn (Shift: backwards).
       const int step = (mods & GLFW_MOD_SHIFT) ? -1 : 1;
       for (int i : keyTargets()) {
         std::optional<int>& m = m_viewports[std::size_t(i)].model;
         const int index = (m ? *m + 1 : 0) + step;  // 0 = own materials
-        const int wrapped = (index % (shading::kModelCount + 1) + shading::kModelCount + 1) % (shading::kModelCount + 1);
+        const int wrapped =
+            (index % (shading::kModelCount + 1) + shading::kModelCount + 1) % (shading::kModelCount + 1);
         m = wrapped == 0 ? std::nullopt : std::optional<int>(wrapped - 1);
       }
       break;
@@ -654,7 +654,7 @@ void ViewerWindow::onKey(int key, int mods) {
     }
     case GLFW_KEY_O:
       m_camera.setProjection(m_camera.projection() == scene::Projection::Perspective ? scene::Projection::Orthographic
-                                                                                      : scene::Projection::Perspective);
+                                                                                     : scene::Projection::Perspective);
       break;
     case GLFW_KEY_W: m_overlays.wireframe = !m_overlays.wireframe; break;
     case GLFW_KEY_N: m_overlays.vertexNormals = !m_overlays.vertexNormals; break;
@@ -697,10 +697,8 @@ void ViewerWindow::onCursor(double x, double y) {
   const std::vector<ViewRect> rects = viewportRects();
   // The drag is measured in window coordinates, so is the viewport's height.
   const float height = m_geometry.heightInWindowUnits(rects[std::size_t(m_dragViewport) % rects.size()]);
-  if (m_dragPans)
-    m_camera.pan(float(dx), float(dy), height);
-  else
-    m_camera.orbit(float(dx), float(dy), height);
+  if (m_dragPans) m_camera.pan(float(dx), float(dy), height);
+  else m_camera.orbit(float(dx), float(dy), height);
   m_pendingFrames = 2;
 }
 
@@ -719,10 +717,8 @@ void ViewerWindow::onDrop(int count, const char** paths) {
 void ViewerWindow::run() {
   while (!glfwWindowShouldClose(m_window)) {
     // Draw on demand: an idle viewer waits for input or the next file check.
-    if (m_pendingFrames > 0)
-      glfwPollEvents();
-    else
-      glfwWaitEventsTimeout(0.25);
+    if (m_pendingFrames > 0) glfwPollEvents();
+    else glfwWaitEventsTimeout(0.25);
     checkFileWatch();
     if (m_pendingFrames <= 0 && !m_screenshotRequested) continue;
     if (m_pendingFrames >= 2) m_settleFrames = 0;  // an event asked for them
@@ -784,18 +780,22 @@ void ViewerWindow::runBenchmark(int frames) {
   }
   m_uiDirect = false;
   const bool cpu = m_backend == render::BackendKind::Cpu;
-  std::printf("viewer benchmark: %d frames each, %dx%d framebuffer, %zu viewport(s), %zu triangles per viewport, "
-              "%d sample(s), %s%s\n",
-              frames, m_geometry.framebufferWidth, m_geometry.framebufferHeight, m_viewports.size(), m_triangles,
-              m_samples, cpu ? "CPU backend, shown through " : "", m_glRenderer.c_str());
+  std::printf(
+      "viewer benchmark: %d frames each, %dx%d framebuffer, %zu viewport(s), %zu triangles per viewport, "
+      "%d sample(s), %s%s\n",
+      frames, m_geometry.framebufferWidth, m_geometry.framebufferHeight, m_viewports.size(), m_triangles, m_samples,
+      cpu ? "CPU backend, shown through " : "", m_glRenderer.c_str());
   const char* names[3] = {"panel (UI layer)", "panel (direct)  ", "no panel        "};
   for (Mode mode : {Layer, Direct, None}) {
     const Samples& x = s[mode];
-    std::printf("%s: frame mean %.2f ms, median %.2f ms (%.1f fps); median scene %.2f ms, UI %.2f ms (building %.2f ms), "
-                "UI share %.1f%%\n",
-                names[mode], mean(x.total), median(x.total), 1000.0 / median(x.total), median(x.scene), median(x.ui),
-                median(x.uiBuild), 100.0 * median(x.uiShare));
-    if (cpu) std::printf("                  of the scene: the CPU backend's rendering %.2f ms (median)\n", median(x.cpuRender));
+    std::printf(
+        "%s: frame mean %.2f ms, median %.2f ms (%.1f fps); median scene %.2f ms, UI %.2f ms (building %.2f ms), "
+        "UI share %.1f%%\n",
+        names[mode], mean(x.total), median(x.total), 1000.0 / median(x.total), median(x.scene), median(x.ui),
+        median(x.uiBuild), 100.0 * median(x.uiShare));
+    if (cpu)
+      std::printf("                  of the scene: the CPU backend's rendering %.2f ms (median)\n",
+                  median(x.cpuRender));
   }
   for (Mode mode : {Layer, Direct})
     std::printf("%s vs no panel: %+.1f%% of the frame (medians)\n", names[mode],
@@ -807,10 +807,8 @@ void ViewerWindow::runBenchmark(int frames) {
 
 void runViewer(const ViewerOptions& options) {
   ViewerWindow window(options);
-  if (options.benchmarkFrames > 0)
-    window.runBenchmark(options.benchmarkFrames);
-  else
-    window.run();
+  if (options.benchmarkFrames > 0) window.runBenchmark(options.benchmarkFrames);
+  else window.run();
 }
 
 }  // namespace shadelab::viewer

@@ -34,11 +34,11 @@ namespace shadelab::viewer {
 // How long one frame took, split into its parts (milliseconds, wall time, each part
 // finished with glFinish).
 struct FrameTiming {
-  double total = 0.0;  // input to swap
-  double scene = 0.0;  // viewports and overlays (the CPU backend: rendering and the upload)
+  double total = 0.0;      // input to swap
+  double scene = 0.0;      // viewports and overlays (the CPU backend: rendering and the upload)
   double cpuRender = 0.0;  // of which the CPU backend's rendering (Renderer::render)
-  double ui = 0.0;     // building and drawing the panel, labels and errors
-  double uiBuild = 0.0;  // of which building (ImGui's CPU side, before drawing)
+  double ui = 0.0;         // building and drawing the panel, labels and errors
+  double uiBuild = 0.0;    // of which building (ImGui's CPU side, before drawing)
   // The GL renderer's GPU time over all viewports, where the driver's timer query measures
   // the GPU (render::RenderStats::gpuMilliseconds; not on llvmpipe, not for the CPU backend).
   std::optional<double> gpu;
@@ -128,15 +128,15 @@ class ViewerWindow {
   std::vector<ViewportSettings> m_viewports;
   ViewportSettings m_singleSettings;  // restored when the split view closes
   OverlaySettings m_overlays;
-  int m_shadowMapLight = -1;     // the light whose shadow map is shown, -1: none
-  bool m_shadowMapDirty = true;  // lights or geometry changed since the maps were read
+  int m_shadowMapLight = -1;                // the light whose shadow map is shown, -1: none
+  bool m_shadowMapDirty = true;             // lights or geometry changed since the maps were read
   std::vector<GLuint> m_shadowMapTextures;  // one per layer of that light (cube: six)
-  std::string m_shadowMapNote;   // why there is no map to show
+  std::string m_shadowMapNote;              // why there is no map to show
   int m_samples = 1;
   float m_exposure = 1.0f;
   bool m_showPanel = true;
   bool m_uiDirect = false;  // the benchmark's comparison: ImGui drawn without the cached layer
-  int m_newLightType = 2;  // shading::LIGHT_POINT
+  int m_newLightType = 2;   // shading::LIGHT_POINT
 
   std::vector<std::string> m_errors;
   std::vector<std::string> m_warnings;  // the loader's, for the file shown

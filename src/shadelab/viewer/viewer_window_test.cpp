@@ -6,9 +6,9 @@
 #include <shadelab/core/color.h>
 #include <shadelab/core/image_io.h>
 #include <shadelab/render/renderer.h>
-#include <shadelab/scene/prepared_scene.h>
 #include <shadelab/scene/default_scene.h>
 #include <shadelab/scene/framing.h>
+#include <shadelab/scene/prepared_scene.h>
 #include <shadelab/scene/scene_json.h>
 #include <shadelab/viewer/layout.h>
 #include <shadelab/viewer/orbit_camera.h>
@@ -19,20 +19,20 @@
 
 #include <glm/common.hpp>
 
+#include <fcntl.h>
+#include <poll.h>
+#include <sys/prctl.h>
+#include <sys/wait.h>
+#include <unistd.h>
 #include <algorithm>
 #include <chrono>
 #include <csignal>
 #include <cstdio>
 #include <cstdlib>
-#include <fcntl.h>
 #include <fstream>
 #include <iterator>
-#include <poll.h>
 #include <set>
-#include <sys/prctl.h>
-#include <sys/wait.h>
 #include <thread>
-#include <unistd.h>
 
 extern char** environ;
 
@@ -159,8 +159,9 @@ class Viewer {
     std::vector<std::string> env = baseEnvironment();
     env.push_back("DISPLAY=" + XServer::shared().display());
     m_pid = spawn(argv, env, m_dir / "viewer.log");
-    const test::CommandResult found = test::runShell("DISPLAY=" + XServer::shared().display() +
-                                                     " timeout 20 xdotool search --sync --onlyvisible --name '^shadelab view$'");
+    const test::CommandResult found =
+        test::runShell("DISPLAY=" + XServer::shared().display() +
+                       " timeout 20 xdotool search --sync --onlyvisible --name '^shadelab view$'");
     if (found.exitCode != 0) throw std::runtime_error("the viewer's window did not appear: " + log());
     m_window = found.output.substr(0, found.output.find('\n'));
     xdotool("windowfocus " + m_window);
@@ -351,8 +352,11 @@ TEST(Viewer, ShadingKeysShowFlatGouraudAndPhong) {
   const test::ImageDiff gp = test::compareImages(shots[1], shots[2], 1.5 / 255.0);
   EXPECT_GT(gp.maxAbs, 0.1);
   EXPECT_LT(gp.fractionWithin, 0.99);
-  std::printf("distinct colours: flat %zu, gouraud %zu, phong %zu; gouraud vs phong: max %.3f, mean %.4f, %.2f%% within 1.5/255\n",
-              flat.distinctColors, gouraud.distinctColors, phong.distinctColors, gp.maxAbs, gp.meanAbs, 100.0 * gp.fractionWithin);
+  std::printf(
+      "distinct colours: flat %zu, gouraud %zu, phong %zu; gouraud vs phong: max %.3f, mean %.4f, %.2f%% within "
+      "1.5/255\n",
+      flat.distinctColors, gouraud.distinctColors, phong.distinctColors, gp.maxAbs, gp.meanAbs,
+      100.0 * gp.fractionWithin);
 }
 
 // A left drag of a quarter of the viewport's height turns the camera by 90 degrees about
@@ -403,7 +407,8 @@ TEST(Viewer, ThePanelCoversOnlyItsCorner) {
   for (int y = 0; y < with.height(); ++y)
     for (int x = 0; x < with.width(); ++x) {
       if (with.rgb(x, y) == without.rgb(x, y)) continue;
-      if (x < 360 + 8) ++panelPixels; else ++elsewhere;  // 360: the panel's width; 8: a tile
+      if (x < 360 + 8) ++panelPixels;
+      else ++elsewhere;  // 360: the panel's width; 8: a tile
       titleBar += x < 360 && y < 15;
       rightmostChanged = std::max(rightmostChanged, x);
     }
@@ -456,29 +461,29 @@ TEST(Viewer, DroppingAMissingFileShowsAnErrorAndLivesOn) {
   Viewer v({"--width", "512", "--height", "512"}, writeScene(dir, scene::sphereScene()));
   const Foreground before = foreground(v.screenshot());
   const std::string missing = (dir / "missing.json").string();
-  const std::string dropped =
-      testing::dropFile(XServer::shared().display(), std::stoul(v.window()), missing, 10.0);
+  const std::string dropped = testing::dropFile(XServer::shared().display(), std::stoul(v.window()), missing, 10.0);
   ASSERT_EQ(dropped, "");
-  ASSERT_TRUE(waitFor([&] { return v.log().find(missing + ": no such file") != std::string::npos; }, 10.0))
-      << v.log();
+  ASSERT_TRUE(waitFor([&] { return v.log().find(missing + ": no such file") != std::string::npos; }, 10.0)) << v.log();
   const Image shot = v.screenshot();
   int red = 0;  // the error area's background, ImVec4(0.55, 0.08, 0.08) as ImGui rounds it
   for (const glm::vec4& p : shot.pixels())
     red += glm::all(glm::lessThan(glm::abs(glm::vec3(p) * 255.0f - glm::vec3(140.0f, 20.0f, 20.0f)), glm::vec3(1.5f)));
   EXPECT_GT(red, 2000);
   EXPECT_TRUE(v.alive());
-  const Foreground after = foreground(shot, 0, 0, 512, 380);  // above the error area
+  const Foreground after = foreground(shot, 0, 0, 512, 380);                 // above the error area
   EXPECT_EQ(after.count, foreground(v.screenshot(), 0, 0, 512, 380).count);  // and stays
   EXPECT_GT(after.count, before.count / 2);
   EXPECT_TRUE(v.alive());
   // A model dropped next opens, framed, and clears the error.
   test::writeTextFile(dir / "tet.obj", "v 0 0 0\nv 1 0 0\nv 0 1 0\nv 0 0 1\nf 1 3 2\nf 1 2 4\nf 1 4 3\nf 2 3 4\n");
-  ASSERT_EQ(testing::dropFile(XServer::shared().display(), std::stoul(v.window()), (dir / "tet.obj").string(), 10.0), "");
+  ASSERT_EQ(testing::dropFile(XServer::shared().display(), std::stoul(v.window()), (dir / "tet.obj").string(), 10.0),
+            "");
   ASSERT_TRUE(waitFor([&] { return v.log().find("tet.obj (4 triangles)") != std::string::npos; }, 10.0)) << v.log();
   const Image model = v.screenshot();
   int redLeft = 0;
   for (const glm::vec4& p : model.pixels())
-    redLeft += glm::all(glm::lessThan(glm::abs(glm::vec3(p) * 255.0f - glm::vec3(140.0f, 20.0f, 20.0f)), glm::vec3(1.5f)));
+    redLeft +=
+        glm::all(glm::lessThan(glm::abs(glm::vec3(p) * 255.0f - glm::vec3(140.0f, 20.0f, 20.0f)), glm::vec3(1.5f)));
   EXPECT_EQ(redLeft, 0);
   const Foreground tet = foreground(model);
   EXPECT_GT(tet.count, 512 * 512 / 20);  // framed: the bounding box fills the view
@@ -494,8 +499,9 @@ TEST(Viewer, AModelsWarningsShowInTheWindow) {
   // What the file asks for that is not rendered is named in the window, not only on stderr:
   // an amber strip (no error) with the import warnings, until dismissed.
   test::TempDir dir;
-  test::writeTextFile(dir / "tet.obj", "mtllib nothere.mtl\nv 0 0 0\nv 1 0 0\nv 0 1 0\nv 0 0 1\n"
-                                       "f 1 3 2\nf 1 2 4\nf 1 4 3\nf 2 3 4\n");
+  test::writeTextFile(dir / "tet.obj",
+                      "mtllib nothere.mtl\nv 0 0 0\nv 1 0 0\nv 0 1 0\nv 0 0 1\n"
+                      "f 1 3 2\nf 1 2 4\nf 1 4 3\nf 2 3 4\n");
   Viewer v({"--width", "512", "--height", "512"}, dir / "tet.obj");
   ASSERT_TRUE(waitFor([&] { return v.log().find("tet.obj (4 triangles)") != std::string::npos; }, 10.0)) << v.log();
   EXPECT_NE(v.log().find("material library 'nothere.mtl' not found"), std::string::npos) << v.log();
@@ -638,7 +644,8 @@ TEST(Viewer, CpuBackendShowsTheCpuRenderersFrames) {
     // Not vacuous: eight samples are not one (the silhouette's pixels differ).
     scene::Scene one = s;
     one.render.samples = 1;
-    EXPECT_LT(test::compareImages(shot, renderEncoded(one, shadings[i], render::BackendKind::Cpu), 1.5 / 255.0).fractionWithin,
+    EXPECT_LT(test::compareImages(shot, renderEncoded(one, shadings[i], render::BackendKind::Cpu), 1.5 / 255.0)
+                  .fractionWithin,
               0.999);
   }
   EXPECT_EQ(v.log().find("samples"), std::string::npos) << v.log();  // 8 is allowed: no message
@@ -669,7 +676,8 @@ TEST(Viewer, CpuBackendWireframeIsHiddenLikeGls) {
     both += masks[0][i] && masks[1][i];
     either += masks[0][i] || masks[1][i];
   }
-  std::printf("wire pixels: gl %d, cpu %d, intersection over union %.4f\n", counts[0], counts[1], double(both) / either);
+  std::printf("wire pixels: gl %d, cpu %d, intersection over union %.4f\n", counts[0], counts[1],
+              double(both) / either);
   EXPECT_GT(counts[0], 2000);
   EXPECT_GT(double(both) / double(either), 0.95);
 }
@@ -711,7 +719,8 @@ TEST(Viewer, RedrawsUntilTheUiHasSettled) {
   EXPECT_GT(panelBottom(opened), panelBottom(before) + 60) << "the section did not open";
   EXPECT_EQ(panelBottom(opened), panelBottom(moved));
   // Below the frame times (which change from frame to frame), the same pixels.
-  const test::ImageDiff d = test::compareImages(crop(opened, 0, 100, 360, 500), crop(moved, 0, 100, 360, 500), 0.5 / 255.0);
+  const test::ImageDiff d =
+      test::compareImages(crop(opened, 0, 100, 360, 500), crop(moved, 0, 100, 360, 500), 0.5 / 255.0);
   EXPECT_EQ(d.fractionWithin, 1.0);
 }
 
@@ -768,7 +777,8 @@ TEST(Viewer, TheSplitViewFitsTheDefaultWindow) {
     fitted.render.width = r.width;
     fitted.render.height = 720;
     const Image ref = renderEncoded(fitted, shadings[i]);
-    const test::ImageDiff d = test::compareImages(crop(column, 2, 2, r.width - 4, 650), crop(ref, 2, 2, r.width - 4, 650), 1.5 / 255.0);
+    const test::ImageDiff d =
+        test::compareImages(crop(column, 2, 2, r.width - 4, 650), crop(ref, 2, 2, r.width - 4, 650), 1.5 / 255.0);
     EXPECT_GT(d.fractionWithin, 0.999) << "viewport " << i;
     // Not vacuous: the scene's own camera at this aspect cuts the objects at the sides.
     scene::Scene unfitted = fitted;
@@ -821,8 +831,8 @@ TEST(Viewer, CtrlSSavesTheSceneAndItReloadsEqual) {
   const fs::path next = dir / "tet.scene.json";
   ASSERT_TRUE(waitFor([&] { return model.log().find("saved " + next.string()) != std::string::npos; }, 10.0))
       << model.log();
-  const test::CommandResult r = test::runShadelab("render " + next.string() + " --width 32 --height 24 -o " +
-                                                  (dir / "tet.png").string());
+  const test::CommandResult r =
+      test::runShadelab("render " + next.string() + " --width 32 --height 24 -o " + (dir / "tet.png").string());
   EXPECT_EQ(r.exitCode, 0) << r.output;
 }
 
@@ -849,7 +859,8 @@ TEST(Viewer, LoaderWarningsShowInTheWindow) {
 TEST(Viewer, TooManySamplesSaysWhatTheDriverAllows) {
   test::TempDir dir;
   const test::CommandResult info = test::runShadelab("info");
-  if (info.output.find("max MSAA:       8") != std::string::npos || info.output.find("max MSAA:       16") != std::string::npos)
+  if (info.output.find("max MSAA:       8") != std::string::npos ||
+      info.output.find("max MSAA:       16") != std::string::npos)
     GTEST_SKIP() << "this driver allows 8 samples";
   Viewer v({"--width", "320", "--height", "240", "--samples", "8"}, writeScene(dir, scene::sphereScene()));
   v.screenshot();

@@ -58,8 +58,7 @@ struct Xlib {
 
 // Drops `path` (as a file:// URI) on the window `target` of `display`. Returns "" once the
 // target has taken the data and sent XdndFinished, otherwise what did not happen in time.
-std::string dropFile(const std::string& display, unsigned long target, const std::string& path,
-                     double timeoutSeconds) {
+std::string dropFile(const std::string& display, unsigned long target, const std::string& path, double timeoutSeconds) {
   Xlib x;
   Display* d = x.openDisplay(display.c_str());
   if (!d) return "cannot open display " + display;

@@ -45,7 +45,7 @@ constexpr std::array<std::uint16_t, 16> kFourPixelMask = [] {
 // windowVertices: the same operations in the same order. (The compiler leaves the portable
 // loop's loads of the 12-byte positions, its guard-band tests and its 16-byte stores scalar.)
 SHADELAB_AVX512_FUNCTION std::size_t windowVertices(const glm::vec3* positions, std::size_t count, const glm::mat4& m,
-                                                   const glm::mat4& c, const Viewport& vp, WindowVertex* out) {
+                                                    const glm::mat4& c, const Viewport& vp, WindowVertex* out) {
   SHADELAB_AVX512_EXACT_BODY
   static_assert(sizeof(glm::vec3) == 12 && sizeof(WindowVertex) == 16);
   // Element 3 l + k of the 48 floats of 16 positions: permutation indices into two vectors.
@@ -66,25 +66,34 @@ SHADELAB_AVX512_FUNCTION std::size_t windowVertices(const glm::vec3* positions, 
     }
     __m512 world[4], clip[4];
     for (int r = 0; r < 4; ++r)
-      world[r] = _mm512_add_ps(_mm512_add_ps(_mm512_mul_ps(_mm512_set1_ps(m[0][r]), p[0]), _mm512_mul_ps(_mm512_set1_ps(m[1][r]), p[1])),
-                               _mm512_add_ps(_mm512_mul_ps(_mm512_set1_ps(m[2][r]), p[2]), _mm512_mul_ps(_mm512_set1_ps(m[3][r]), _mm512_set1_ps(1.0f))));
+      world[r] = _mm512_add_ps(
+          _mm512_add_ps(_mm512_mul_ps(_mm512_set1_ps(m[0][r]), p[0]), _mm512_mul_ps(_mm512_set1_ps(m[1][r]), p[1])),
+          _mm512_add_ps(_mm512_mul_ps(_mm512_set1_ps(m[2][r]), p[2]),
+                        _mm512_mul_ps(_mm512_set1_ps(m[3][r]), _mm512_set1_ps(1.0f))));
     for (int r = 0; r < 4; ++r)
-      clip[r] = _mm512_add_ps(
-          _mm512_add_ps(_mm512_mul_ps(_mm512_set1_ps(c[0][r]), world[0]), _mm512_mul_ps(_mm512_set1_ps(c[1][r]), world[1])),
-          _mm512_add_ps(_mm512_mul_ps(_mm512_set1_ps(c[2][r]), world[2]), _mm512_mul_ps(_mm512_set1_ps(c[3][r]), world[3])));
+      clip[r] = _mm512_add_ps(_mm512_add_ps(_mm512_mul_ps(_mm512_set1_ps(c[0][r]), world[0]),
+                                            _mm512_mul_ps(_mm512_set1_ps(c[1][r]), world[1])),
+                              _mm512_add_ps(_mm512_mul_ps(_mm512_set1_ps(c[2][r]), world[2]),
+                                            _mm512_mul_ps(_mm512_set1_ps(c[3][r]), world[3])));
     const __m512 invW = _mm512_div_ps(_mm512_set1_ps(1.0f), clip[3]);
-    const __m512 xw = _mm512_add_ps(_mm512_mul_ps(_mm512_mul_ps(clip[0], invW), _mm512_set1_ps(vp.sx)), _mm512_set1_ps(vp.sx));
-    const __m512 yw = _mm512_add_ps(_mm512_mul_ps(_mm512_mul_ps(clip[1], invW), _mm512_set1_ps(vp.sy)), _mm512_set1_ps(vp.sy));
+    const __m512 xw =
+        _mm512_add_ps(_mm512_mul_ps(_mm512_mul_ps(clip[0], invW), _mm512_set1_ps(vp.sx)), _mm512_set1_ps(vp.sx));
+    const __m512 yw =
+        _mm512_add_ps(_mm512_mul_ps(_mm512_mul_ps(clip[1], invW), _mm512_set1_ps(vp.sy)), _mm512_set1_ps(vp.sy));
     __mmask16 inside = _mm512_cmp_ps_mask(clip[2], _mm512_sub_ps(_mm512_setzero_ps(), clip[3]), _CMP_GE_OQ);
     inside &= _mm512_cmp_ps_mask(clip[3], _mm512_setzero_ps(), _CMP_GT_OQ);
-    inside &= _mm512_cmp_ps_mask(xw, _mm512_set1_ps(-guard), _CMP_GE_OQ) & _mm512_cmp_ps_mask(xw, _mm512_set1_ps(vp.maxX), _CMP_LE_OQ);
-    inside &= _mm512_cmp_ps_mask(yw, _mm512_set1_ps(-guard), _CMP_GE_OQ) & _mm512_cmp_ps_mask(yw, _mm512_set1_ps(vp.maxY), _CMP_LE_OQ);
+    inside &= _mm512_cmp_ps_mask(xw, _mm512_set1_ps(-guard), _CMP_GE_OQ) &
+              _mm512_cmp_ps_mask(xw, _mm512_set1_ps(vp.maxX), _CMP_LE_OQ);
+    inside &= _mm512_cmp_ps_mask(yw, _mm512_set1_ps(-guard), _CMP_GE_OQ) &
+              _mm512_cmp_ps_mask(yw, _mm512_set1_ps(vp.maxY), _CMP_LE_OQ);
     // snapToSubpixel: round to nearest even (the default rounding mode, as cvtss2si).
-    const __m512i x = _mm512_mask_blend_epi32(inside, _mm512_set1_epi32(kOutsideWindow),
-                                              _mm512_cvtps_epi32(_mm512_mul_ps(xw, _mm512_set1_ps(float(kSubpixelOne)))));
-    const __m512i y = _mm512_maskz_mov_epi32(inside, _mm512_cvtps_epi32(_mm512_mul_ps(yw, _mm512_set1_ps(float(kSubpixelOne)))));
-    const __m512 z = _mm512_maskz_mov_ps(inside, _mm512_add_ps(_mm512_mul_ps(_mm512_mul_ps(clip[2], invW), _mm512_set1_ps(0.5f)),
-                                                               _mm512_set1_ps(0.5f)));
+    const __m512i x =
+        _mm512_mask_blend_epi32(inside, _mm512_set1_epi32(kOutsideWindow),
+                                _mm512_cvtps_epi32(_mm512_mul_ps(xw, _mm512_set1_ps(float(kSubpixelOne)))));
+    const __m512i y =
+        _mm512_maskz_mov_epi32(inside, _mm512_cvtps_epi32(_mm512_mul_ps(yw, _mm512_set1_ps(float(kSubpixelOne)))));
+    const __m512 z = _mm512_maskz_mov_ps(
+        inside, _mm512_add_ps(_mm512_mul_ps(_mm512_mul_ps(clip[2], invW), _mm512_set1_ps(0.5f)), _mm512_set1_ps(0.5f)));
     const __m512 w = _mm512_maskz_mov_ps(inside, invW);
     // Transposed into 16-byte vertices: (x, y, z, w) per lane.
     const __m512i xi = x, yi = y, zi = _mm512_castps_si512(z), wi = _mm512_castps_si512(w);
@@ -120,21 +129,25 @@ namespace {
 
 // The 16 triangles' frame vertex indices and window vertices; returns the lanes with a vertex
 // outside the window (or behind the near plane).
-__attribute__((always_inline, SHADELAB_AVX512_ATTRIBUTES)) inline __mmask16 loadTriangles(
-    const FrameContext& frame, const std::uint32_t* indices, std::uint32_t base, SetupLanes& t) {
+__attribute__((always_inline, SHADELAB_AVX512_ATTRIBUTES)) inline __mmask16 loadTriangles(const FrameContext& frame,
+                                                                                          const std::uint32_t* indices,
+                                                                                          std::uint32_t base,
+                                                                                          SetupLanes& t) {
   SHADELAB_AVX512_EXACT_BODY
   const WindowVertex* window = frame.window.data();
   // The three corners' frame indices: elements 3 l + k of the 48, as windowVertices deinterleaves.
   const __m512i lane = _mm512_setr_epi32(0, 1, 2, 3, 4, 5, 6, 7, 8, 9, 10, 11, 12, 13, 14, 15);
   const __m512i three = _mm512_mullo_epi32(lane, _mm512_set1_epi32(3));
-  const __m512i ia = _mm512_loadu_si512(indices), ib = _mm512_loadu_si512(indices + 16), ic = _mm512_loadu_si512(indices + 32);
+  const __m512i ia = _mm512_loadu_si512(indices), ib = _mm512_loadu_si512(indices + 16),
+                ic = _mm512_loadu_si512(indices + 32);
   __mmask16 outside = 0;
   for (int k = 0; k < 3; ++k) {
     const __m512i e = _mm512_add_epi32(three, _mm512_set1_epi32(k));
     const __m512i ab = _mm512_permutex2var_epi32(ia, e, ib);
     const __mmask16 fromC = _mm512_cmpge_epi32_mask(e, _mm512_set1_epi32(32));
-    t.vertex[k] = _mm512_add_epi32(_mm512_mask_permutexvar_epi32(ab, fromC, _mm512_sub_epi32(e, _mm512_set1_epi32(32)), ic),
-                                   _mm512_set1_epi32(std::int32_t(base)));
+    t.vertex[k] =
+        _mm512_add_epi32(_mm512_mask_permutexvar_epi32(ab, fromC, _mm512_sub_epi32(e, _mm512_set1_epi32(32)), ic),
+                         _mm512_set1_epi32(std::int32_t(base)));
     // The 16 window vertices, four to a vector (no gathers: they cost about 50 cycles each):
     // q[j] holds the vertex of triangle 4 L + j in its 128-bit lane L, so that the transpose
     // below puts triangle l's in lane l.
@@ -193,13 +206,17 @@ __attribute__((always_inline, SHADELAB_AVX512_ATTRIBUTES)) inline void classifyT
   const __m512i ymin = _mm512_min_epi32(_mm512_min_epi32(y[0], y[1]), y[2]);
   const __m512i ymax = _mm512_max_epi32(_mm512_max_epi32(y[0], y[1]), y[2]);
   t.colMin = _mm512_max_epi32(
-      zero, _mm512_srai_epi32(_mm512_add_epi32(xmin, _mm512_set1_epi32(kSubpixelOne - 1 - frame.sampleMaxX)), kSubpixelBits));
-  t.colMax = _mm512_min_epi32(_mm512_set1_epi32(frame.width - 1),
-                              _mm512_srai_epi32(_mm512_sub_epi32(xmax, _mm512_set1_epi32(frame.sampleMinX)), kSubpixelBits));
+      zero,
+      _mm512_srai_epi32(_mm512_add_epi32(xmin, _mm512_set1_epi32(kSubpixelOne - 1 - frame.sampleMaxX)), kSubpixelBits));
+  t.colMax =
+      _mm512_min_epi32(_mm512_set1_epi32(frame.width - 1),
+                       _mm512_srai_epi32(_mm512_sub_epi32(xmax, _mm512_set1_epi32(frame.sampleMinX)), kSubpixelBits));
   t.rowMin = _mm512_max_epi32(
-      zero, _mm512_srai_epi32(_mm512_add_epi32(ymin, _mm512_set1_epi32(kSubpixelOne - 1 - frame.sampleMaxY)), kSubpixelBits));
-  t.rowMax = _mm512_min_epi32(_mm512_set1_epi32(frame.height - 1),
-                              _mm512_srai_epi32(_mm512_sub_epi32(ymax, _mm512_set1_epi32(frame.sampleMinY)), kSubpixelBits));
+      zero,
+      _mm512_srai_epi32(_mm512_add_epi32(ymin, _mm512_set1_epi32(kSubpixelOne - 1 - frame.sampleMaxY)), kSubpixelBits));
+  t.rowMax =
+      _mm512_min_epi32(_mm512_set1_epi32(frame.height - 1),
+                       _mm512_srai_epi32(_mm512_sub_epi32(ymax, _mm512_set1_epi32(frame.sampleMinY)), kSubpixelBits));
   const __mmask16 empty = _mm512_cmpgt_epi32_mask(t.colMin, t.colMax) | _mm512_cmpgt_epi32_mask(t.rowMin, t.rowMax);
   culled |= candidate & empty;
   candidate &= ~empty;
@@ -231,7 +248,7 @@ __attribute__((always_inline, SHADELAB_AVX512_ATTRIBUTES)) inline void edgeThres
 // The tiny lanes' coverage (setupTriangle's tinyCoverage): E_i at each of the 4 x 4 pixels
 // from (colMin, rowMin), exact in 32 bits as there.
 __attribute__((always_inline, SHADELAB_AVX512_ATTRIBUTES)) inline __m512i tinyCoverage(const FrameContext& frame,
-                                                                                      const SetupLanes& t) {
+                                                                                       const SetupLanes& t) {
   SHADELAB_AVX512_EXACT_BODY
   const __m512i zero = _mm512_setzero_si512(), one = _mm512_set1_epi32(1);
   const __m512i X0 = _mm512_add_epi32(_mm512_slli_epi32(t.colMin, kSubpixelBits), _mm512_set1_epi32(frame.sampleMinX));
@@ -251,7 +268,8 @@ __attribute__((always_inline, SHADELAB_AVX512_ATTRIBUTES)) inline __m512i tinyCo
     __m512i e[3] = {rowE[0], rowE[1], rowE[2]};
     for (int c = 0; c < kTinyBox; ++c) {
       const __mmask16 uncovered = _mm512_movepi32_mask(_mm512_ternarylogic_epi32(e[0], e[1], e[2], 0xfe));
-      outsideBits = _mm512_mask_or_epi32(outsideBits, uncovered, outsideBits, _mm512_set1_epi32(1 << (kTinyBox * r + c)));
+      outsideBits =
+          _mm512_mask_or_epi32(outsideBits, uncovered, outsideBits, _mm512_set1_epi32(1 << (kTinyBox * r + c)));
       for (int i = 0; i < 3; ++i) e[i] = _mm512_add_epi32(e[i], a[i]);
     }
     for (int i = 0; i < 3; ++i) rowE[i] = _mm512_add_epi32(rowE[i], b[i]);
@@ -259,20 +277,23 @@ __attribute__((always_inline, SHADELAB_AVX512_ATTRIBUTES)) inline __m512i tinyCo
   // The box's columns in each of its rows: ((1 << w) - 1) * (0x1111 & ((1 << 4 h) - 1)).
   const __m512i columnBits = _mm512_sub_epi32(_mm512_sllv_epi32(one, _mm512_add_epi32(t.columns, one)), one);
   const __m512i rowBits = _mm512_and_si512(
-      _mm512_set1_epi32(0x1111), _mm512_sub_epi32(_mm512_sllv_epi32(one, _mm512_slli_epi32(_mm512_add_epi32(t.rows, one), 2)), one));
+      _mm512_set1_epi32(0x1111),
+      _mm512_sub_epi32(_mm512_sllv_epi32(one, _mm512_slli_epi32(_mm512_add_epi32(t.rows, one), 2)), one));
   return _mm512_maskz_andnot_epi32(t.tiny, outsideBits, _mm512_mullo_epi32(columnBits, rowBits));
 }
 
 // The lanes' setup triangles into out.piece (SetupTriangle's words, transposed), their
 // vertices and tile rectangles.
-__attribute__((always_inline, SHADELAB_AVX512_ATTRIBUTES)) inline void storeSetups(const SetupLanes& t, SetupBlock& out) {
+__attribute__((always_inline, SHADELAB_AVX512_ATTRIBUTES)) inline void storeSetups(const SetupLanes& t,
+                                                                                   SetupBlock& out) {
   SHADELAB_AVX512_EXACT_BODY
   const __m512i zero = _mm512_setzero_si512();
   const __m512i thresholds = _mm512_or_si512(_mm512_or_si512(t.threshold[0], _mm512_slli_epi32(t.threshold[1], 8)),
                                              _mm512_slli_epi32(t.threshold[2], 16));
-  const __m512i word[24] = {t.x[0],    t.x[1],    t.x[2],    t.y[0],      t.y[1],      t.y[2],      thresholds, t.coverage,
-                            t.areaLo,  t.areaHi,  t.colMin,  t.colMax,    t.rowMin,    t.rowMax,    t.z[0],     t.z[1],
-                            t.z[2],    t.invW[0], t.invW[1], t.invW[2],   t.vertex[0], t.vertex[1], t.vertex[2], zero};
+  const __m512i word[24] = {t.x[0],     t.x[1],     t.x[2],      t.y[0],      t.y[1],      t.y[2],
+                            thresholds, t.coverage, t.areaLo,    t.areaHi,    t.colMin,    t.colMax,
+                            t.rowMin,   t.rowMax,   t.z[0],      t.z[1],      t.z[2],      t.invW[0],
+                            t.invW[1],  t.invW[2],  t.vertex[0], t.vertex[1], t.vertex[2], zero};
   for (int g = 0; g < 6; ++g) {
     // A 4 x 4 transpose in each 128-bit lane L: p[j] holds words 4 g .. 4 g + 3 of triangle 4 L + j.
     const __m512i t0 = _mm512_unpacklo_epi32(word[4 * g], word[4 * g + 1]);
@@ -286,7 +307,8 @@ __attribute__((always_inline, SHADELAB_AVX512_ATTRIBUTES)) inline void storeSetu
   }
   for (int k = 0; k < 3; ++k) _mm512_store_si512(out.vertex[k], t.vertex[k]);
   static_assert(kTileSize == 64);
-  const __m512i tileColMin = _mm512_srli_epi32(t.colMin, 6), tileColMax = _mm512_srli_epi32(t.colMax, 6);  // pixels >= 0
+  const __m512i tileColMin = _mm512_srli_epi32(t.colMin, 6),
+                tileColMax = _mm512_srli_epi32(t.colMax, 6);  // pixels >= 0
   const __m512i tileRowMin = _mm512_srli_epi32(t.rowMin, 6), tileRowMax = _mm512_srli_epi32(t.rowMax, 6);
   _mm512_store_si512(out.tileRect, _mm512_or_si512(_mm512_or_si512(tileColMin, _mm512_slli_epi32(tileColMax, 8)),
                                                    _mm512_or_si512(_mm512_slli_epi32(tileRowMin, 16),
@@ -303,8 +325,8 @@ static_assert(offsetof(SetupTriangle, x) == 0 && offsetof(SetupTriangle, y) == 1
               offsetof(SetupTriangle, rowMax) == 52 && offsetof(SetupTriangle, z) == 56 &&
               offsetof(SetupTriangle, invW) == 68 && offsetof(SetupTriangle, vertex) == 80);
 
-SHADELAB_AVX512_FUNCTION void setupTriangles(const FrameContext& frame, const std::uint32_t* indices, std::uint32_t base,
-                                             CullFace cull, SetupBlock& out) {
+SHADELAB_AVX512_FUNCTION void setupTriangles(const FrameContext& frame, const std::uint32_t* indices,
+                                             std::uint32_t base, CullFace cull, SetupBlock& out) {
   SHADELAB_AVX512_EXACT_BODY
   SetupLanes t;
   classifyTriangles(frame, cull, loadTriangles(frame, indices, base, t), t);
@@ -315,7 +337,8 @@ SHADELAB_AVX512_FUNCTION void setupTriangles(const FrameContext& frame, const st
   t.coverage = _mm512_setzero_si512();
   if (t.tiny != 0) {
     t.coverage = tinyCoverage(frame, t);
-    out.kept |= t.tiny & _mm512_cmpneq_epi32_mask(t.coverage, _mm512_setzero_si512());  // the others cover no sample: dropped
+    out.kept |=
+        t.tiny & _mm512_cmpneq_epi32_mask(t.coverage, _mm512_setzero_si512());  // the others cover no sample: dropped
   }
   if (out.kept == 0) return;
   storeSetups(t, out);
@@ -332,8 +355,9 @@ static_assert(kFragmentListSlack >= 16, "the vector rows store 16 fragment-list 
 // Appends the lanes of `pass` (in lane order) to the fragment list from entry n: their tile
 // pixel indices, centre offsets from vertex 0 and one sample each; returns the new length.
 // The compressed vectors are stored whole: the lists have room past their last entry.
-__attribute__((always_inline, SHADELAB_AVX512_ATTRIBUTES)) inline int appendFragments(TileBuffer& tile, int n, __mmask16 pass,
-                                                                                __m512i pixel, __m512i dX, __m512i dY) {
+__attribute__((always_inline, SHADELAB_AVX512_ATTRIBUTES)) inline int appendFragments(TileBuffer& tile, int n,
+                                                                                      __mmask16 pass, __m512i pixel,
+                                                                                      __m512i dX, __m512i dY) {
   _mm256_storeu_si256(reinterpret_cast<__m256i*>(&tile.fragPixel[std::size_t(n)]),
                       _mm512_cvtepi32_epi16(_mm512_maskz_compress_epi32(pass, pixel)));
   _mm512_storeu_si512(&tile.fragDX[std::size_t(n)], _mm512_maskz_compress_epi32(pass, dX));
@@ -354,10 +378,10 @@ __attribute__((always_inline, SHADELAB_AVX512_ATTRIBUTES)) inline int appendFrag
 // the colours).
 template <int Vectors, BoxOutput Output>
 __attribute__((hot, SHADELAB_AVX512_ATTRIBUTES)) int boxRowsFragments(const SetupTriangle& tri, const EdgeEquations& e,
-                                                                const DepthPlane& zPlane, std::int64_t sampleX,
-                                                                std::int64_t sampleY, int c0, int c1, int r0, int r1,
-                                                                bool writeDepth, glm::vec4 flatColor,
-                                                                TileBuffer& tile) {
+                                                                      const DepthPlane& zPlane, std::int64_t sampleX,
+                                                                      std::int64_t sampleY, int c0, int c1, int r0,
+                                                                      int r1, bool writeDepth, glm::vec4 flatColor,
+                                                                      TileBuffer& tile) {
   SHADELAB_AVX512_EXACT_BODY
   const __m512i lane = _mm512_setr_epi32(0, 1, 2, 3, 4, 5, 6, 7, 8, 9, 10, 11, 12, 13, 14, 15);
   const std::int64_t X0 = std::int64_t(c0) * kSubpixelOne + sampleX;
@@ -381,13 +405,14 @@ __attribute__((hot, SHADELAB_AVX512_ATTRIBUTES)) int boxRowsFragments(const Setu
       edge[v][i] = _mm512_add_epi32(_mm512_set1_epi32(first),
                                     _mm512_mullo_epi32(column, _mm512_set1_epi32(std::int32_t(e.a[i] * kSubpixelOne))));
     }
-    const __m512i sampleDX = _mm512_add_epi32(_mm512_set1_epi32(std::int32_t(X0 - zPlane.x0)),
-                                              _mm512_slli_epi32(column, kSubpixelBits));
+    const __m512i sampleDX =
+        _mm512_add_epi32(_mm512_set1_epi32(std::int32_t(X0 - zPlane.x0)), _mm512_slli_epi32(column, kSubpixelBits));
     zX[v][0] = _mm512_add_pd(z0, _mm512_mul_pd(dzdX, _mm512_cvtepi32_pd(_mm512_castsi512_si256(sampleDX))));
     zX[v][1] = _mm512_add_pd(z0, _mm512_mul_pd(dzdX, _mm512_cvtepi32_pd(_mm512_extracti64x4_epi64(sampleDX, 1))));
     pixel0[v] = _mm512_add_epi32(_mm512_set1_epi32(c0 - tile.x0), column);
-    centreDX[v] = _mm512_add_epi32(_mm512_set1_epi32(std::int32_t(std::int64_t(c0) * kSubpixelOne + kHalfPixel - tri.x[0])),
-                                   _mm512_slli_epi32(column, kSubpixelBits));
+    centreDX[v] =
+        _mm512_add_epi32(_mm512_set1_epi32(std::int32_t(std::int64_t(c0) * kSubpixelOne + kHalfPixel - tri.x[0])),
+                         _mm512_slli_epi32(column, kSubpixelBits));
   }
   const __m512 flat = _mm512_broadcast_f32x4(_mm_loadu_ps(&flatColor.x));  // four pixels
   int n = 0;
@@ -403,7 +428,8 @@ __attribute__((hot, SHADELAB_AVX512_ATTRIBUTES)) int boxRowsFragments(const Setu
         edge[v][i] = _mm512_add_epi32(edge[v][i], rowStep[i]);
       }
       if (covered == 0) continue;
-      const __m256 zLo = _mm512_cvtpd_ps(_mm512_add_pd(zX[v][0], zY)), zHi = _mm512_cvtpd_ps(_mm512_add_pd(zX[v][1], zY));
+      const __m256 zLo = _mm512_cvtpd_ps(_mm512_add_pd(zX[v][0], zY)),
+                   zHi = _mm512_cvtpd_ps(_mm512_add_pd(zX[v][1], zY));
       const __m512 z = _mm512_insertf32x8(_mm512_castps256_ps512(zLo), zHi, 1);
       float* depth = &tile.depth[std::size_t(row + c0 - tile.x0 + 16 * v)];
       const __mmask16 pass = _mm512_mask_cmp_ps_mask(covered, z, _mm512_maskz_loadu_ps(covered, depth), _CMP_LT_OQ);
@@ -428,18 +454,15 @@ __attribute__((hot, SHADELAB_AVX512_ATTRIBUTES)) int boxRowsFragments(const Setu
 // a quarter of the row steps. The same tests, the same depths and the fragments in the
 // same order (row by row, in column order).
 template <int Rows, BoxOutput Output>
-__attribute__((hot, SHADELAB_AVX512_ATTRIBUTES)) int boxStackedRowsFragments(const SetupTriangle& tri,
-                                                                      const EdgeEquations& e,
-                                                                      const DepthPlane& zPlane, std::int64_t sampleX,
-                                                                      std::int64_t sampleY, int c0, int c1, int r0,
-                                                                      int r1, bool writeDepth, glm::vec4 flatColor,
-                                                                      TileBuffer& tile) {
+__attribute__((hot, SHADELAB_AVX512_ATTRIBUTES)) int boxStackedRowsFragments(
+    const SetupTriangle& tri, const EdgeEquations& e, const DepthPlane& zPlane, std::int64_t sampleX,
+    std::int64_t sampleY, int c0, int c1, int r0, int r1, bool writeDepth, glm::vec4 flatColor, TileBuffer& tile) {
   SHADELAB_AVX512_EXACT_BODY
   static_assert(Rows == 2 || Rows == 4);
   constexpr int W = 16 / Rows;
   const __m512i lane = _mm512_setr_epi32(0, 1, 2, 3, 4, 5, 6, 7, 8, 9, 10, 11, 12, 13, 14, 15);
-  const __m512i column = _mm512_and_si512(lane, _mm512_set1_epi32(W - 1));           // from c0
-  const __m512i sub = _mm512_srli_epi32(lane, Rows == 2 ? 3 : 2);                     // row from r
+  const __m512i column = _mm512_and_si512(lane, _mm512_set1_epi32(W - 1));  // from c0
+  const __m512i sub = _mm512_srli_epi32(lane, Rows == 2 ? 3 : 2);           // row from r
   const std::int64_t X0 = std::int64_t(c0) * kSubpixelOne + sampleX;
   const std::int64_t Y0 = std::int64_t(r0) * kSubpixelOne + sampleY;
   const __mmask16 columns = _mm512_cmplt_epi32_mask(column, _mm512_set1_epi32(c1 - c0 + 1));
@@ -453,20 +476,20 @@ __attribute__((hot, SHADELAB_AVX512_ATTRIBUTES)) int boxStackedRowsFragments(con
     rowStep[i] = _mm512_set1_epi32(b * Rows);
   }
   const __m512d z0 = _mm512_set1_pd(zPlane.z0), dzdX = _mm512_set1_pd(zPlane.dzdX), dzdY = _mm512_set1_pd(zPlane.dzdY);
-  const __m512i sampleDX = _mm512_add_epi32(_mm512_set1_epi32(std::int32_t(X0 - zPlane.x0)),
-                                            _mm512_slli_epi32(column, kSubpixelBits));
+  const __m512i sampleDX =
+      _mm512_add_epi32(_mm512_set1_epi32(std::int32_t(X0 - zPlane.x0)), _mm512_slli_epi32(column, kSubpixelBits));
   const __m512i subY = _mm512_slli_epi32(sub, kSubpixelBits);  // the lane's row from r, 1/256 pixel
   const __m512d zX[2] = {
       _mm512_add_pd(z0, _mm512_mul_pd(dzdX, _mm512_cvtepi32_pd(_mm512_castsi512_si256(sampleDX)))),
       _mm512_add_pd(z0, _mm512_mul_pd(dzdX, _mm512_cvtepi32_pd(_mm512_extracti64x4_epi64(sampleDX, 1))))};
   const __m512d subYd[2] = {_mm512_cvtepi32_pd(_mm512_castsi512_si256(subY)),
                             _mm512_cvtepi32_pd(_mm512_extracti64x4_epi64(subY, 1))};
-  const __m512i pixel0 = _mm512_add_epi32(_mm512_set1_epi32(c0 - tile.x0),
-                                          _mm512_add_epi32(column, _mm512_slli_epi32(sub, 6)));
+  const __m512i pixel0 =
+      _mm512_add_epi32(_mm512_set1_epi32(c0 - tile.x0), _mm512_add_epi32(column, _mm512_slli_epi32(sub, 6)));
   static_assert(kTileSize == 64, "a lane's row offset in the tile is sub << 6");
-  const __m512i centreDX = _mm512_add_epi32(
-      _mm512_set1_epi32(std::int32_t(std::int64_t(c0) * kSubpixelOne + kHalfPixel - tri.x[0])),
-      _mm512_slli_epi32(column, kSubpixelBits));
+  const __m512i centreDX =
+      _mm512_add_epi32(_mm512_set1_epi32(std::int32_t(std::int64_t(c0) * kSubpixelOne + kHalfPixel - tri.x[0])),
+                       _mm512_slli_epi32(column, kSubpixelBits));
   const __m512 flat = _mm512_broadcast_f32x4(_mm_loadu_ps(&flatColor.x));  // four pixels
   int n = 0;
   for (int r = r0; r <= r1; r += Rows) {
@@ -492,7 +515,8 @@ __attribute__((hot, SHADELAB_AVX512_ATTRIBUTES)) int boxStackedRowsFragments(con
     } else {
       const __m512 lo = _mm512_insertf32x4(_mm512_castps128_ps512(_mm_maskz_loadu_ps(__mmask8(covered & 0xf), depth)),
                                            _mm_maskz_loadu_ps(__mmask8((covered >> 4) & 0xf), depth + kTileSize), 1);
-      const __m512 mid = _mm512_insertf32x4(lo, _mm_maskz_loadu_ps(__mmask8((covered >> 8) & 0xf), depth + 2 * kTileSize), 2);
+      const __m512 mid =
+          _mm512_insertf32x4(lo, _mm_maskz_loadu_ps(__mmask8((covered >> 8) & 0xf), depth + 2 * kTileSize), 2);
       d = _mm512_insertf32x4(mid, _mm_maskz_loadu_ps(__mmask8(covered >> 12), depth + 3 * kTileSize), 3);
     }
     const __mmask16 pass = _mm512_mask_cmp_ps_mask(covered, z, d, _CMP_LT_OQ);
@@ -516,8 +540,8 @@ __attribute__((hot, SHADELAB_AVX512_ATTRIBUTES)) int boxStackedRowsFragments(con
       tile.fragments += std::uint64_t(__builtin_popcount(pass));
       continue;
     }
-    const __m512i dYCentre = _mm512_add_epi32(
-        _mm512_set1_epi32(std::int32_t(std::int64_t(r) * kSubpixelOne + kHalfPixel - tri.y[0])), subY);
+    const __m512i dYCentre =
+        _mm512_add_epi32(_mm512_set1_epi32(std::int32_t(std::int64_t(r) * kSubpixelOne + kHalfPixel - tri.y[0])), subY);
     n = appendFragments(tile, n, pass, _mm512_add_epi32(pixel0, _mm512_set1_epi32(row)), centreDX, dYCentre);
   }
   return n;
@@ -532,9 +556,11 @@ int boxRows(const SetupTriangle& tri, const EdgeEquations& e, glm::ivec2 sample,
   const int c0 = box.c0, c1 = box.c1, r0 = box.r0, r1 = box.r1;
   const int width = c1 - c0 + 1;
   if (width <= 4 && r1 - r0 >= 2)
-    return boxStackedRowsFragments<4, Output>(tri, e, zPlane, sampleX, sampleY, c0, c1, r0, r1, writeDepth, flatColor, tile);
+    return boxStackedRowsFragments<4, Output>(tri, e, zPlane, sampleX, sampleY, c0, c1, r0, r1, writeDepth, flatColor,
+                                              tile);
   if (width <= 8 && r1 > r0)
-    return boxStackedRowsFragments<2, Output>(tri, e, zPlane, sampleX, sampleY, c0, c1, r0, r1, writeDepth, flatColor, tile);
+    return boxStackedRowsFragments<2, Output>(tri, e, zPlane, sampleX, sampleY, c0, c1, r0, r1, writeDepth, flatColor,
+                                              tile);
   if (width <= 16)
     return boxRowsFragments<1, Output>(tri, e, zPlane, sampleX, sampleY, c0, c1, r0, r1, writeDepth, flatColor, tile);
   if (width <= 32)
@@ -553,7 +579,6 @@ void boxFlatColor(const SetupTriangle& tri, const EdgeEquations& e, glm::ivec2 s
                   glm::vec4 color, TileBuffer& tile) {
   boxRows<BoxOutput::FlatColor>(tri, e, sample, box, true, color, tile);
 }
-
 
 SHADELAB_AVX512_FUNCTION void resolveRow(const glm::vec4* colors, const float* depths, int w, glm::vec4 background,
                                          glm::vec4* out) {
@@ -607,8 +632,9 @@ SHADELAB_AVX512_FUNCTION int storeConsecutiveLanes(const float (*color)[kLanes],
   return l;
 }
 
-SHADELAB_AVX512_FUNCTION void storeGouraudColors(const AttributePlanes& a, const std::int32_t* dX, const std::int32_t* dY,
-                                                 int computed, int n, const std::uint16_t* pixels, glm::vec4* out) {
+SHADELAB_AVX512_FUNCTION void storeGouraudColors(const AttributePlanes& a, const std::int32_t* dX,
+                                                 const std::int32_t* dY, int computed, int n,
+                                                 const std::uint16_t* pixels, glm::vec4* out) {
   (void)computed;
   const __m128 one = _mm_set1_ps(1.0f);
   for (int first = 0; first < n; first += 8) {
@@ -657,7 +683,9 @@ std::size_t windowVertices(const glm::vec3*, std::size_t, const glm::mat4&, cons
   SHADELAB_NO_AVX512;
   return 0;
 }
-void setupTriangles(const FrameContext&, const std::uint32_t*, std::uint32_t, CullFace, SetupBlock&) { SHADELAB_NO_AVX512; }
+void setupTriangles(const FrameContext&, const std::uint32_t*, std::uint32_t, CullFace, SetupBlock&) {
+  SHADELAB_NO_AVX512;
+}
 int boxFragments(const SetupTriangle&, const EdgeEquations&, glm::ivec2, const TileBox&, bool, TileBuffer&) {
   SHADELAB_NO_AVX512;
   return 0;

@@ -33,8 +33,8 @@ struct SetupBlock {
   alignas(64) std::uint32_t piece[6][4][16];
   alignas(64) std::uint32_t vertex[3][16];  // its frame vertex indices
   alignas(64) std::uint32_t tileRect[16];   // its tile rectangle (as ChunkBuilder::keepLast packs it)
-  std::uint32_t kept = 0;    // lanes set up here
-  std::uint32_t scalar = 0;  // lanes for setupTriangle
+  std::uint32_t kept = 0;                   // lanes set up here
+  std::uint32_t scalar = 0;                 // lanes for setupTriangle
 };
 // Triangles indices[3 l .. 3 l + 2] (+ base: frame vertex indices) for l < 16.
 void setupTriangles(const FrameContext& frame, const std::uint32_t* indices, std::uint32_t base, CullFace cull,

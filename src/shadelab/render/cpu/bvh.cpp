@@ -98,8 +98,7 @@ SahCut bestSahCut(const std::vector<BuildItem>& items, std::uint32_t first, std:
 
 }  // namespace
 
-TriangleHit intersectTriangle(glm::vec3 origin, glm::vec3 dir, glm::vec3 v0, glm::vec3 e1, glm::vec3 e2,
-                              float tMax) {
+TriangleHit intersectTriangle(glm::vec3 origin, glm::vec3 dir, glm::vec3 v0, glm::vec3 e1, glm::vec3 e2, float tMax) {
   TriangleHit h;
   const glm::vec3 pvec = glm::cross(dir, e2);
   const float det = glm::dot(e1, pvec);
@@ -166,10 +165,10 @@ Bvh::Bvh(const std::vector<glm::vec3>& vertices) {
     if (cut.axis >= 0) {
       const float lo = centroids.lo[cut.axis];
       const float scale = float(kBins) / (centroids.hi[cut.axis] - lo);
-      auto* split = std::partition(items.data() + task.first, items.data() + task.first + task.count,
-                                   [&](const BuildItem& it) {
-                                     return std::min(kBins - 1, int((it.centroid[cut.axis] - lo) * scale)) <= cut.bin;
-                                   });
+      auto* split =
+          std::partition(items.data() + task.first, items.data() + task.first + task.count, [&](const BuildItem& it) {
+            return std::min(kBins - 1, int((it.centroid[cut.axis] - lo) * scale)) <= cut.bin;
+          });
       mid = std::uint32_t(split - items.data());
     } else {
       mid = task.first + task.count / 2;  // coincident centroids: halve, so leaves stay small

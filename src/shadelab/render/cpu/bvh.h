@@ -22,8 +22,7 @@ struct TriangleHit {
 // Moller & Trumbore 1997, "Fast, Minimum Storage Ray/Triangle Intersection": the hit of
 // origin + t dir with triangle (v0, v0 + e1, v0 + e2) for 0 < t < tMax, either side; a
 // ray in the triangle's plane and a degenerate triangle never hit.
-TriangleHit intersectTriangle(glm::vec3 origin, glm::vec3 dir, glm::vec3 v0, glm::vec3 e1, glm::vec3 e2,
-                              float tMax);
+TriangleHit intersectTriangle(glm::vec3 origin, glm::vec3 dir, glm::vec3 v0, glm::vec3 e1, glm::vec3 e2, float tMax);
 
 struct BvhHit {
   float t = 0.0f;
@@ -72,7 +71,7 @@ class Bvh {
   std::optional<BvhHit> traverse(glm::vec3 origin, glm::vec3 dir, float tMax) const;
 
   std::vector<Node> m_nodes;
-  std::vector<Triangle> m_triangles;     // in leaf order
+  std::vector<Triangle> m_triangles;      // in leaf order
   std::vector<std::uint32_t> m_position;  // input index -> position in m_triangles
 };
 

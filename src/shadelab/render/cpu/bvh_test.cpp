@@ -6,8 +6,8 @@
 
 #include "support/scenes.h"
 
-#include <glm/geometric.hpp>
 #include <gtest/gtest.h>
+#include <glm/geometric.hpp>
 
 #include <algorithm>
 #include <cmath>
@@ -29,10 +29,10 @@ TEST(IntersectTriangle, HitsFromEitherSideWithItsBarycentrics) {
   h = intersectTriangle({0.2f, 0.3f, -2.0f}, {0.0f, 0.0f, 4.0f}, a, e1, e2, kInf);  // from behind, t in dir's units
   ASSERT_TRUE(h.hit);
   EXPECT_FLOAT_EQ(h.t, 0.5f);
-  EXPECT_FALSE(intersectTriangle({0.6f, 0.6f, 1.0f}, {0.0f, 0.0f, -1.0f}, a, e1, e2, kInf).hit);  // u + v > 1
-  EXPECT_FALSE(intersectTriangle({0.2f, 0.3f, 1.0f}, {0.0f, 0.0f, -1.0f}, a, e1, e2, 1.0f).hit);  // t = tMax
-  EXPECT_FALSE(intersectTriangle({0.2f, 0.3f, 1.0f}, {0.0f, 0.0f, 1.0f}, a, e1, e2, kInf).hit);   // behind
-  EXPECT_FALSE(intersectTriangle({-1.0f, 0.3f, 0.0f}, {1.0f, 0.0f, 0.0f}, a, e1, e2, kInf).hit);  // in its plane
+  EXPECT_FALSE(intersectTriangle({0.6f, 0.6f, 1.0f}, {0.0f, 0.0f, -1.0f}, a, e1, e2, kInf).hit);         // u + v > 1
+  EXPECT_FALSE(intersectTriangle({0.2f, 0.3f, 1.0f}, {0.0f, 0.0f, -1.0f}, a, e1, e2, 1.0f).hit);         // t = tMax
+  EXPECT_FALSE(intersectTriangle({0.2f, 0.3f, 1.0f}, {0.0f, 0.0f, 1.0f}, a, e1, e2, kInf).hit);          // behind
+  EXPECT_FALSE(intersectTriangle({-1.0f, 0.3f, 0.0f}, {1.0f, 0.0f, 0.0f}, a, e1, e2, kInf).hit);         // in its plane
   EXPECT_FALSE(intersectTriangle({0.0f, 0.0f, 1.0f}, {0.0f, 0.0f, -1.0f}, a, e1, 2.0f * e1, kInf).hit);  // degenerate
 }
 
@@ -62,8 +62,8 @@ TEST(Bvh, AgreesWithBruteForceOnRandomRays) {
     const float tMax = i % 3 == 0 ? kInf : len(rng);
     float bestT = kInf;
     for (std::uint32_t t = 0; t < tris.size() / 3; ++t) {
-      const TriangleHit h = intersectTriangle(o, d, tris[3 * t], tris[3 * t + 1] - tris[3 * t],
-                                              tris[3 * t + 2] - tris[3 * t], tMax);
+      const TriangleHit h =
+          intersectTriangle(o, d, tris[3 * t], tris[3 * t + 1] - tris[3 * t], tris[3 * t + 2] - tris[3 * t], tMax);
       if (h.hit) bestT = std::min(bestT, h.t);
     }
     const bool any = bestT < kInf;
@@ -149,7 +149,8 @@ TEST(ExactShadows, FloorShadowOfACubeIsItsAnalyticShadowVolume) {
         const bool inShadow = segmentHitsUnitCube(q, dir, directional ? kInf : 1.0f);
         // Skip points within 1e-3 of the shadow's boundary, where the two may round apart.
         bool nearEdge = false;
-        for (glm::vec3 e : {glm::vec3(1e-3f, 0, 0), glm::vec3(-1e-3f, 0, 0), glm::vec3(0, 0, 1e-3f), glm::vec3(0, 0, -1e-3f)}) {
+        for (glm::vec3 e :
+             {glm::vec3(1e-3f, 0, 0), glm::vec3(-1e-3f, 0, 0), glm::vec3(0, 0, 1e-3f), glm::vec3(0, 0, -1e-3f)}) {
           const glm::vec3 d2 = directional ? dir : light.position - (q + e);
           nearEdge = nearEdge || segmentHitsUnitCube(q + e, d2, directional ? kInf : 1.0f) != inShadow;
         }

@@ -78,12 +78,13 @@ void chooseShadingPath(const FrameContext& frame, StepShading& step) {
   else step.path = ShadingPath::Phong;
   // Textured flat and gouraud still light at the centroid or the vertices; textured phong
   // interpolates its varyings (UVs included) per triangle.
-  step.vertexOutput = frame.shadowPass                        ? VertexOutput::None
-                      : shading == scene::Shading::Gouraud     ? VertexOutput::Colors
+  step.vertexOutput = frame.shadowPass                                                     ? VertexOutput::None
+                      : shading == scene::Shading::Gouraud                                 ? VertexOutput::Colors
                       : shading == scene::Shading::Flat || step.path == ShadingPath::Phong ? VertexOutput::Attributes
-                                                               : VertexOutput::None;
+                                                                                           : VertexOutput::None;
   step.flatColors = !frame.shadowPass && shading == scene::Shading::Flat;
-  step.deferDepth = !frame.shadowPass && (step.blend || (step.textures && step.textures->alphaMode == scene::AlphaMode::Mask));
+  step.deferDepth =
+      !frame.shadowPass && (step.blend || (step.textures && step.textures->alphaMode == scene::AlphaMode::Mask));
   step.replacesColor = frame.samples->count == 1 && !step.blend && !frame.countWrites;
 }
 
@@ -315,25 +316,27 @@ void rasterizeTiles(const FrameContext& f, std::vector<TileBuffer>& buffers, Til
                     std::vector<std::uint64_t>& fragments) {
   const std::size_t tileCount = std::size_t(f.tilesX) * std::size_t(f.tilesY);
   fragments.assign(tileCount, 0);
-  target.colorByDepth = !target.texels && f.samples->count == 1 && !f.countWrites &&
-                        std::none_of(f.steps.begin(), f.steps.end(), [](const StepShading& st) { return st.deferDepth; });
-  tbb::parallel_for(tbb::blocked_range<std::size_t>(0, tileCount, 1), [&](const tbb::blocked_range<std::size_t>& range) {
-    TileBuffer& tile = buffers[std::size_t(tbb::this_task_arena::current_thread_index())];
-    // Nothing is pending between ranges: each resolves its last tile before it returns (a
-    // frame cut short by an error may not have).
-    tile.pending.rows = 0;
-    for (std::size_t ti = range.begin(); ti != range.end(); ++ti) {
-      clearTile(f, ti, target, tile);
-      drawTile(f, ti, tile);
-      fragments[ti] = tile.fragments;
-      if (!target.texels) resolveTile(f, target, tile);  // the shadow pass writes in place
-    }
-    tile.resolvePending(*f.kernels, kTileSize);
+  target.colorByDepth =
+      !target.texels && f.samples->count == 1 && !f.countWrites &&
+      std::none_of(f.steps.begin(), f.steps.end(), [](const StepShading& st) { return st.deferDepth; });
+  tbb::parallel_for(tbb::blocked_range<std::size_t>(0, tileCount, 1),
+                    [&](const tbb::blocked_range<std::size_t>& range) {
+                      TileBuffer& tile = buffers[std::size_t(tbb::this_task_arena::current_thread_index())];
+                      // Nothing is pending between ranges: each resolves its last tile before it returns (a
+                      // frame cut short by an error may not have).
+                      tile.pending.rows = 0;
+                      for (std::size_t ti = range.begin(); ti != range.end(); ++ti) {
+                        clearTile(f, ti, target, tile);
+                        drawTile(f, ti, tile);
+                        fragments[ti] = tile.fragments;
+                        if (!target.texels) resolveTile(f, target, tile);  // the shadow pass writes in place
+                      }
+                      tile.resolvePending(*f.kernels, kTileSize);
 #if defined(__SSE2__)
-    // The streaming stores are visible before these tiles count as done (once per range).
-    _mm_sfence();
+                      // The streaming stores are visible before these tiles count as done (once per range).
+                      _mm_sfence();
 #endif
-  });
+                    });
 }
 
 bool castsShadows(const scene::PreparedScene& scene) {
@@ -374,7 +377,8 @@ void CpuRenderer::prepareShadows(const scene::PreparedScene& scene, const Render
   if (!mapsOnly && sh.setup.hasExact()) {
     bool same = st.exact && st.exactGeometry.size() == scene.items.size();
     for (std::size_t i = 0; same && i < scene.items.size(); ++i)
-      same = st.exactGeometry[i].first == scene.items[i].mesh && st.exactGeometry[i].second == scene.items[i].worldFromObject;
+      same = st.exactGeometry[i].first == scene.items[i].mesh &&
+             st.exactGeometry[i].second == scene.items[i].worldFromObject;
     if (!same) {
       st.exact = std::make_unique<ExactShadows>(scene);
       st.exactGeometry.clear();
@@ -478,8 +482,7 @@ void CpuRenderer::render(const scene::PreparedScene& input, const RenderOptions&
   if (f.view.environment && scene.lights.at(std::size_t(scene.environmentLight)).background)
     environmentBackground(scene, f.environment, result.image, *st.arena);
   stats.hasPipelineStatistics = true;
-  stats.frameMilliseconds =
-      std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - start).count();
+  stats.frameMilliseconds = std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - start).count();
 }
 
 std::vector<Image> CpuRenderer::shadowMapImages(const scene::PreparedScene& scene, const RenderOptions& options) {

@@ -96,8 +96,8 @@ shading::PunctualLight pointLight(glm::vec3 position) {
   return scene::resolveLight(l);
 }
 
-RenderResult render(const scene::PreparedScene& s, RasterStrategy strategy = RasterStrategy::Tiled,
-                    int threads = 2, bool countWrites = false, CpuIsa isa = CpuIsa::Auto) {
+RenderResult render(const scene::PreparedScene& s, RasterStrategy strategy = RasterStrategy::Tiled, int threads = 2,
+                    bool countWrites = false, CpuIsa isa = CpuIsa::Auto) {
   RenderOptions o;
   o.backend = BackendKind::Cpu;
   o.strategy = strategy;
@@ -328,18 +328,21 @@ TEST(CpuBackend, ScanlineAndTiledBitIdentical) {
 TEST(CpuBackend, TiledMatchesScanlineForEveryBoxWidth) {
   for (int w = 1; w <= 66; ++w) {
     const float W = float(w) + 0.15f, bottom = 5.7f;
-    for (const auto& [left, shading] : {std::pair{64.45f, Shading::Phong}, std::pair{64.0f - 0.4f * W - 0.3f, Shading::Phong},
-                                        std::pair{64.45f, Shading::Flat}, std::pair{64.0f - 0.4f * W - 0.3f, Shading::Flat},
-                                        std::pair{64.45f, Shading::Gouraud}}) {
+    for (const auto& [left, shading] :
+         {std::pair{64.45f, Shading::Phong}, std::pair{64.0f - 0.4f * W - 0.3f, Shading::Phong},
+          std::pair{64.45f, Shading::Flat}, std::pair{64.0f - 0.4f * W - 0.3f, Shading::Flat},
+          std::pair{64.45f, Shading::Gouraud}}) {
       scene::PreparedScene s = makeScene(128, 128, pixelCamera(128));
       s.render.shading = shading;
       const auto at = [](float x, float y, float z) { return glm::vec3(x - 64.0f, y - 64.0f, z); };
       // A vertical right edge, so that the last column is covered on every row.
-      addMesh(s, triangles({at(left + W - 0.05f, bottom + W, 30.0f), at(left, bottom + 0.3f * W, -20.0f),
-                            at(left + W - 0.05f, bottom + 0.2f, 10.0f)}),
+      addMesh(s,
+              triangles({at(left + W - 0.05f, bottom + W, 30.0f), at(left, bottom + 0.3f * W, -20.0f),
+                         at(left + W - 0.05f, bottom + 0.2f, 10.0f)}),
               scene::Material{});
-      addMesh(s, triangles({at(left + 0.5f * W, bottom - 1.0f, 60.0f), at(left + 0.5f * W + 3.0f, bottom + W, 60.0f),
-                            at(left + 0.5f * W - 2.0f, bottom + 0.7f * W, 60.0f)}),
+      addMesh(s,
+              triangles({at(left + 0.5f * W, bottom - 1.0f, 60.0f), at(left + 0.5f * W + 3.0f, bottom + W, 60.0f),
+                         at(left + 0.5f * W - 2.0f, bottom + 0.7f * W, 60.0f)}),
               emissiveMaterial(glm::vec3(0.2f, 0.9f, 0.4f)));
       s.shadingLights.push_back(pointLight(at(left + 0.5f * W, bottom + 0.5f * W, 40.0f)));
       const RenderResult tiled = render(s, RasterStrategy::Tiled);
@@ -377,7 +380,8 @@ TEST(CpuBackend, EveryKernelInstructionSetRendersTheSameImage) {
       }
       EXPECT_LE(maxDiff, 2e-5f) << toString(isa) << " " << scene::toString(shading);
       std::printf("[ measured ] %s against %s, %s: max abs difference %.3g\n", std::string(toString(isa)).c_str(),
-                  std::string(toString(native)).c_str(), std::string(scene::toString(shading)).c_str(), double(maxDiff));
+                  std::string(toString(native)).c_str(), std::string(scene::toString(shading)).c_str(),
+                  double(maxDiff));
       EXPECT_EQ(r.stats.fragmentInvocations, reference.stats.fragmentInvocations) << toString(isa);
     }
   }
@@ -477,7 +481,8 @@ TEST(CpuBackend, EdgesThroughPixelCentresAreCoveredExactlyOnce) {
         for (RasterStrategy strategy : {RasterStrategy::Tiled, RasterStrategy::Scanline}) {
           const RenderResult r = render(grid, strategy, 1, true, isa);
           const std::string what = "cell " + std::to_string(int(cell)) + ", x" + std::to_string(samples) + ", " +
-                                   std::string(toString(isa)) + (strategy == RasterStrategy::Tiled ? " tiled" : " scanline");
+                                   std::string(toString(isa)) +
+                                   (strategy == RasterStrategy::Tiled ? " tiled" : " scanline");
           float most = 0.0f;
           for (const glm::vec4& w : r.writeCounts.pixels()) most = std::max(most, w.x);
           EXPECT_EQ(most, 1.0f) << what;
@@ -519,12 +524,14 @@ TEST(CpuBackend, TransparentSphereBlendsOverOpaqueCube) {
     scene::PreparedScene s = makeScene(64, 64, pixelCamera(64));
     s.render.shading = Shading::Flat;
     s.render.background = background;
-    if (cube) addMesh(s, geometry::cube(24.0f), emissiveMaterial(cubeColor),
-                      glm::translate(glm::mat4(1.0f), glm::vec3(8.0f, 0.0f, -20.0f)));
+    if (cube)
+      addMesh(s, geometry::cube(24.0f), emissiveMaterial(cubeColor),
+              glm::translate(glm::mat4(1.0f), glm::vec3(8.0f, 0.0f, -20.0f)));
     if (sphere) {
       scene::Material glass = emissiveMaterial(sphereColor);
       glass.opacity = opacity;
-      addMesh(s, geometry::uvSphere(14.0f, 24, 48), glass, glm::translate(glm::mat4(1.0f), glm::vec3(-6.0f, 0.0f, 20.0f)));
+      addMesh(s, geometry::uvSphere(14.0f, 24, 48), glass,
+              glm::translate(glm::mat4(1.0f), glm::vec3(-6.0f, 0.0f, 20.0f)));
     }
     return s;
   };
@@ -548,7 +555,8 @@ TEST(CpuBackend, TransparentSphereBlendsOverOpaqueCube) {
       } else if (c.w > 0.0f) {
         ++cubeOnly;
       }
-      for (int k = 0; k < 4; ++k) ASSERT_NEAR(got[k], expected[k], 1e-6f) << "pixel " << x << ", " << row << " channel " << k;
+      for (int k = 0; k < 4; ++k)
+        ASSERT_NEAR(got[k], expected[k], 1e-6f) << "pixel " << x << ", " << row << " channel " << k;
     }
   }
   EXPECT_GT(overlap, 100);
@@ -576,8 +584,8 @@ TEST(CpuBackend, TransparentItemsTestButDoNotWriteDepth) {
   addMesh(s, quad(-10, 10, 0.0f), emissiveMaterial(glm::vec3(0.0f, 1.0f, 0.0f)));  // opaque
   addMesh(s, quad(-10, 10, -5.0f), red);                                           // behind it
   EXPECT_EQ(render(s).image.at(16, 16), glm::vec4(0.0f, 1.0f, 0.0f, 1.0f));
-  addMesh(s, quad(-10, 190, 5.0f), red);   // near
-  addMesh(s, quad(-10, 10, 4.0f), blue);   // far
+  addMesh(s, quad(-10, 190, 5.0f), red);  // near
+  addMesh(s, quad(-10, 10, 4.0f), blue);  // far
   ASSERT_EQ(render::drawOrder(s).back().item, 3u);
   const glm::vec4 opaque(0.0f, 1.0f, 0.0f, 1.0f);
   const glm::vec4 nearOver(0.25f, 0.75f * opaque.y, 0.0f, 0.25f + 0.75f * opaque.w);

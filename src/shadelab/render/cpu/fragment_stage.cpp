@@ -59,9 +59,10 @@ std::array<Varyings, 3> TriangleSource::varyings(const SetupTriangle& tri) const
 }
 
 std::array<const float*, 3> TriangleSource::vertexData(const SetupTriangle& tri, int offset,
-                                                      std::array<Varyings, 3>& scratch) const {
+                                                       std::array<Varyings, 3>& scratch) const {
   const auto at = [offset](const std::array<Varyings, 3>& v) {
-    return std::array<const float*, 3>{&v[0][std::size_t(offset)], &v[1][std::size_t(offset)], &v[2][std::size_t(offset)]};
+    return std::array<const float*, 3>{&v[0][std::size_t(offset)], &v[1][std::size_t(offset)],
+                                       &v[2][std::size_t(offset)]};
   };
   const std::uint32_t s = chunk->survivors[survivor];
   if (s & kClippedBit) return at(chunk->clipped[s & ~kClippedBit].varyings);
@@ -122,7 +123,8 @@ void interpolateFew(const SetupTriangle& t, const std::array<const float*, 3>& v
   double w[3];
   for (std::size_t i = 0; i < 3; ++i) {
     const std::size_t j = (i + 1) % 3, k = (i + 2) % 3;
-    const double e = double((std::int64_t(t.x[k]) - t.x[j]) * (Y - t.y[j]) - (std::int64_t(t.y[k]) - t.y[j]) * (X - t.x[j]));
+    const double e =
+        double((std::int64_t(t.x[k]) - t.x[j]) * (Y - t.y[j]) - (std::int64_t(t.y[k]) - t.y[j]) * (X - t.x[j]));
     w[i] = perspective ? e * double(t.invW[i]) : e;
   }
   const double inv = 1.0 / (perspective ? w[0] + w[1] + w[2] : double(t.area2));
@@ -230,7 +232,8 @@ void GouraudSink::fragments(int n) {
     for (int i = 0; i < n; ++i) {
       interpolateFew<3>(m_tri, v, m_frame.perspective, m_tile.fragDX[std::size_t(i)], m_tile.fragDY[std::size_t(i)],
                         &rgb[0][0]);
-      writeFragment(m_frame, m_step, m_tile, m_tile.fragPixel[std::size_t(i)], 1u, glm::vec3(rgb[0][0], rgb[1][0], rgb[2][0]));
+      writeFragment(m_frame, m_step, m_tile, m_tile.fragPixel[std::size_t(i)], 1u,
+                    glm::vec3(rgb[0][0], rgb[1][0], rgb[2][0]));
     }
     return;
   }
@@ -311,7 +314,8 @@ void PhongSink::fragments(int n) {
     std::copy_n(&tile.fragPixel[std::size_t(first)], count, &tile.lanePixel[std::size_t(tile.laneCount)]);
     std::copy_n(&tile.fragMask[std::size_t(first)], count, &tile.laneMask[std::size_t(tile.laneCount)]);
     if (m_frame.shadows)
-      for (int k = 0; k < 3; ++k) std::fill_n(&tile.lanes.geometricNormal[k][tile.laneCount], count, m_geometricNormal[k]);
+      for (int k = 0; k < 3; ++k)
+        std::fill_n(&tile.lanes.geometricNormal[k][tile.laneCount], count, m_geometricNormal[k]);
     tile.laneCount += count;
     first += count;
     if (tile.laneCount == kLanes) flushPhongLanes(m_frame, m_step, tile);
@@ -345,7 +349,8 @@ void ShadowDepthSink::span(const SpanRow& s) {
     m_planesReady = true;
   }
   float* depth = spanDepth(s);
-  float* texels = m_tile.texels + std::size_t(s.row - m_tile.y0) * m_tile.texelStride + std::size_t(s.first - m_tile.x0);
+  float* texels =
+      m_tile.texels + std::size_t(s.row - m_tile.y0) * m_tile.texelStride + std::size_t(s.first - m_tile.x0);
   std::int32_t dX[kLanes];
   float p[3][kLanes];
   for (int i0 = 0; i0 < s.count; i0 += kLanes) {

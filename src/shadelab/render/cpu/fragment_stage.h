@@ -40,8 +40,8 @@ struct TileBuffer {
   int x0 = 0, y0 = 0;  // pixel origin (GL rows)
   int w = 0, h = 0;
   int samples = 1;
-  std::vector<float> depth;        // [(y * kTileSize + x) * samples + s]
-  std::vector<glm::vec4> color;    // same layout
+  std::vector<float> depth;      // [(y * kTileSize + x) * samples + s]
+  std::vector<glm::vec4> color;  // same layout
   std::vector<std::uint16_t> writes;
   std::vector<std::uint8_t> mask;  // scanline: per pixel, samples covered by the current triangle
   std::uint64_t fragments = 0;
@@ -126,9 +126,7 @@ struct DepthPlane {
   double z0 = 0.0, dzdX = 0.0, dzdY = 0.0;
   std::int64_t x0 = 0, y0 = 0;
   explicit DepthPlane(const SetupTriangle& t);
-  float at(std::int64_t X, std::int64_t Y) const {
-    return float(z0 + dzdX * double(X - x0) + dzdY * double(Y - y0));
-  }
+  float at(std::int64_t X, std::int64_t Y) const { return float(z0 + dzdX * double(X - x0) + dzdY * double(Y - y0)); }
 };
 
 // glBlendFuncSeparate(SRC_ALPHA, ONE_MINUS_SRC_ALPHA, ONE, ONE_MINUS_SRC_ALPHA): `color` with
@@ -185,8 +183,12 @@ class SinkBase {
 
  protected:
   // The tile's depths of span `s` (its first pixel's).
-  float* spanDepth(const SpanRow& s) const { return &m_tile.depth[m_tile.index(s.first - m_tile.x0, s.row - m_tile.y0)]; }
-  std::uint16_t spanPixel(const SpanRow& s) const { return std::uint16_t(m_tile.index(s.first - m_tile.x0, s.row - m_tile.y0)); }
+  float* spanDepth(const SpanRow& s) const {
+    return &m_tile.depth[m_tile.index(s.first - m_tile.x0, s.row - m_tile.y0)];
+  }
+  std::uint16_t spanPixel(const SpanRow& s) const {
+    return std::uint16_t(m_tile.index(s.first - m_tile.x0, s.row - m_tile.y0));
+  }
 
   const FrameContext& m_frame;
   const TriangleSource& m_source;

@@ -30,8 +30,8 @@ CpuIsa widestIsa() {
 CpuIsa resolveIsa(CpuIsa requested) {
   if (requested == CpuIsa::Auto) return widestIsa();
   if (!cpuHas(requested))
-    throw Error("cpu backend: --isa " + std::string(toString(requested)) + ": this CPU does not have it (the widest it has is " +
-                    std::string(toString(widestIsa())) + ")",
+    throw Error("cpu backend: --isa " + std::string(toString(requested)) +
+                    ": this CPU does not have it (the widest it has is " + std::string(toString(widestIsa())) + ")",
                 ErrorKind::Usage);
   return requested;
 }

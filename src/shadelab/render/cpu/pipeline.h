@@ -31,9 +31,9 @@
 
 #include <shadelab/core/memory.h>
 #include <shadelab/render/backend.h>
-#include <shadelab/render/sample_pattern.h>
 #include <shadelab/render/cpu/shade_kernel.h>
 #include <shadelab/render/draw_order.h>
+#include <shadelab/render/sample_pattern.h>
 #include <shadelab/scene/prepared_scene.h>
 #include <shadelab/scene/shadow_setup.h>
 #include <shadelab/shading/shadow.h>
@@ -69,7 +69,6 @@ inline constexpr int kMaxViewport = 16384;
 inline constexpr float kGuardBandPixels = 8192.0f;
 // Input triangles per setup chunk (setup runs in parallel over chunks).
 inline constexpr std::size_t kChunkTriangles = 8192;
-
 
 // The attributes a vertex carries to the rasterizer, as floats: world position, world
 // normal, world tangent (xyz, handedness w), the gouraud colour and, for textured items, both
@@ -115,18 +114,18 @@ struct Viewport {
 //
 // Trivial (no member initializers): setup writes every member of a triangle it keeps, in
 // place in its arena, which then grows without a fill.
-inline constexpr int kTinyBox = 4;                     // pixels per side of a tiny triangle's box at most
-inline constexpr std::int32_t kTinyExtent = 8 * 256;   // the most its vertices span, 1/256 pixel (exclusive)
+inline constexpr int kTinyBox = 4;                    // pixels per side of a tiny triangle's box at most
+inline constexpr std::int32_t kTinyExtent = 8 * 256;  // the most its vertices span, 1/256 pixel (exclusive)
 struct SetupTriangle {
   std::array<std::int32_t, 3> x, y;      // snapped window coordinates (1/256 pixel, y up)
   std::array<std::int8_t, 3> threshold;  // covered iff E_i >= threshold_i: 0 on top/left edges, 1 otherwise
   std::uint16_t coverage;                // a tiny triangle's covered pixels (above)
   std::int64_t area2;
-  std::int32_t colMin, colMax;           // pixels whose samples may be covered, inclusive
-  std::int32_t rowMin, rowMax;           // GL rows (0 = bottom)
-  std::array<float, 3> z;                // z_w
-  std::array<float, 3> invW;             // 1 / w_clip
-  std::array<std::uint32_t, 3> vertex;   // unclipped: frame vertex indices, in this order
+  std::int32_t colMin, colMax;          // pixels whose samples may be covered, inclusive
+  std::int32_t rowMin, rowMax;          // GL rows (0 = bottom)
+  std::array<float, 3> z;               // z_w
+  std::array<float, 3> invW;            // 1 / w_clip
+  std::array<std::uint32_t, 3> vertex;  // unclipped: frame vertex indices, in this order
 };
 static_assert(sizeof(SetupTriangle) == 96, "a survivor's setup triangle is 96 bytes (the memory note above)");
 static_assert(std::is_trivially_default_constructible_v<SetupTriangle>);
@@ -189,10 +188,10 @@ struct Chunk {
   std::vector<std::uint32_t> survivors;
   const SetupTriangle* setups = nullptr;  // per survivor
   std::size_t setupArena = 0, setupOffset = 0;
-  std::vector<glm::vec3> flatColors;      // flat: per survivor
+  std::vector<glm::vec3> flatColors;  // flat: per survivor
   std::vector<ClippedTriangle> clipped;
-  std::vector<std::uint32_t> tileRects;   // per survivor: tile rectangle, 4 x 8 bits
-  std::vector<std::uint32_t> binOffsets;  // per tile, into binTriangles; tileCount + 1 entries
+  std::vector<std::uint32_t> tileRects;    // per survivor: tile rectangle, 4 x 8 bits
+  std::vector<std::uint32_t> binOffsets;   // per tile, into binTriangles; tileCount + 1 entries
   LargeArray<std::uint32_t> binTriangles;  // written whole before it is read
 };
 
@@ -215,8 +214,8 @@ struct FrameShadows {
   // rest of a larger layer is never touched (nor, by the OS, allocated).
   std::unique_ptr<float[]> texels;
   std::size_t texelCount = 0;
-  std::vector<int> lightShadow;           // per shading light: index into setup.lights, or -1
-  const ExactShadows* exact = nullptr;    // when some light uses filter "exact"
+  std::vector<int> lightShadow;         // per shading light: index into setup.lights, or -1
+  const ExactShadows* exact = nullptr;  // when some light uses filter "exact"
 };
 
 struct FrameContext {
@@ -235,27 +234,27 @@ struct FrameContext {
   const ShadeKernels* kernels = nullptr;  // shadeKernels(isa)
   ShadeFrameConstants view{};
   shading::EnvironmentShading environment{};  // the scene's environment light: view.environment
-  glm::mat4 clipFromWorld{1.0f};    // the camera's, or a shadow layer's
-  glm::vec4 clearColor{0.0f};       // the background (alpha 0); shadow pass: depth 1
-  const FrameShadows* shadows = nullptr;  // main pass with shadows: visibility per light
+  glm::mat4 clipFromWorld{1.0f};              // the camera's, or a shadow layer's
+  glm::vec4 clearColor{0.0f};                 // the background (alpha 0); shadow pass: depth 1
+  const FrameShadows* shadows = nullptr;      // main pass with shadows: visibility per light
   // The shadow pass (ShadingPath::ShadowDepth for every step): fragments store
   // shading::shadowDepth(*depthLight, world position), the position perspective-correct,
   // straight into the map layer (TileBuffer::texels); one sample, no culling, no lighting.
   bool shadowPass = false;
   const shading::ShadowLight* depthLight = nullptr;  // per layer
-  std::vector<StepShading> steps;           // render::drawOrder's steps
-  std::vector<std::size_t> itemVertexBase;  // per item: first vertex in `window` (SIZE_MAX: not drawn)
-  std::vector<std::size_t> itemStep;        // per drawn item: its first step
+  std::vector<StepShading> steps;                    // render::drawOrder's steps
+  std::vector<std::size_t> itemVertexBase;           // per item: first vertex in `window` (SIZE_MAX: not drawn)
+  std::vector<std::size_t> itemStep;                 // per drawn item: its first step
   // Per vertex; written before they are read (LargeArray).
   LargeArray<WindowVertex> window;
   // The vertices of surviving unclipped triangles (1), marked by the setup stage where
   // usedVertexData says so; then shadeUsedVertices computes their data.
   LargeArray<std::uint8_t> vertexUsed;
-  LargeArray<glm::vec3> vertexColors;      // gouraud
-  LargeArray<VertexValues> vertexValues;   // flat; phong's untextured steps
+  LargeArray<glm::vec3> vertexColors;     // gouraud
+  LargeArray<VertexValues> vertexValues;  // flat; phong's untextured steps
   std::vector<Chunk> chunks;
-  std::vector<SetupArena> setupArenas;      // per worker thread (arena slot)
-  std::size_t chunkCount = 0;               // chunks in use this frame (the vector only grows)
+  std::vector<SetupArena> setupArenas;  // per worker thread (arena slot)
+  std::size_t chunkCount = 0;           // chunks in use this frame (the vector only grows)
 };
 
 // The vertex shader of shaders/gl/scene.vert for one vertex of a step's item: world

@@ -42,8 +42,9 @@ inline std::uint16_t tinyCoverage(const SetupTriangle& t, std::int32_t sampleX, 
   for (int i = 0; i < 3; ++i) row[i] = _mm_setr_epi32(e0[i], e0[i] + a[i], e0[i] + 2 * a[i], e0[i] + 3 * a[i]);
   const __m128i minusOne = _mm_set1_epi32(-1);
   for (int r = 0; r < kTinyBox; ++r) {
-    const __m128i inside = _mm_and_si128(_mm_and_si128(_mm_cmpgt_epi32(row[0], minusOne), _mm_cmpgt_epi32(row[1], minusOne)),
-                                         _mm_cmpgt_epi32(row[2], minusOne));
+    const __m128i inside =
+        _mm_and_si128(_mm_and_si128(_mm_cmpgt_epi32(row[0], minusOne), _mm_cmpgt_epi32(row[1], minusOne)),
+                      _mm_cmpgt_epi32(row[2], minusOne));
     mask |= unsigned(_mm_movemask_ps(_mm_castsi128_ps(inside))) << (4 * r);
     for (int i = 0; i < 3; ++i) row[i] = _mm_add_epi32(row[i], _mm_set1_epi32(b[i]));
   }
@@ -118,7 +119,8 @@ __attribute__((always_inline)) inline bool setupTriangleInline(const FrameContex
           bool inside = true;
           for (std::size_t i = 0; i < 3 && inside; ++i) {
             const std::size_t j = (i + 1) % 3, k = (i + 2) % 3;
-            const std::int64_t e = (std::int64_t(t.x[k]) - t.x[j]) * (Y - t.y[j]) - (std::int64_t(t.y[k]) - t.y[j]) * (X - t.x[j]);
+            const std::int64_t e =
+                (std::int64_t(t.x[k]) - t.x[j]) * (Y - t.y[j]) - (std::int64_t(t.y[k]) - t.y[j]) * (X - t.x[j]);
             inside = e >= t.threshold[i];
           }
           if (inside) return true;
@@ -127,7 +129,6 @@ __attribute__((always_inline)) inline bool setupTriangleInline(const FrameContex
   }
   return true;
 }
-
 
 }  // namespace
 
@@ -263,7 +264,8 @@ class ChunkBuilder {
  private:
   void setupOne(const std::vector<std::uint32_t>& indices, std::uint32_t base, std::size_t tri) {
     const WindowVertex* window = m_frame.window.data();
-    const std::array<std::uint32_t, 3> v = {base + indices[3 * tri], base + indices[3 * tri + 1], base + indices[3 * tri + 2]};
+    const std::array<std::uint32_t, 3> v = {base + indices[3 * tri], base + indices[3 * tri + 1],
+                                            base + indices[3 * tri + 2]};
     const std::array<WindowVertex, 3> w = {window[v[0]], window[v[1]], window[v[2]]};
     if (w[0].x == kOutsideWindow || w[1].x == kOutsideWindow || w[2].x == kOutsideWindow) {
       clip(std::uint32_t(tri), v);
@@ -353,7 +355,8 @@ class ChunkBuilder {
     m_chunk.binTriangles.resize(offsets[tileCount]);
     // Scatter with offsets[tile] as the cursor, then shift the advanced cursors back.
     for (std::size_t i = 0; i < m_chunk.tileRects.size(); ++i)
-      forTiles(m_chunk.tileRects[i], [&](std::size_t tile) { m_chunk.binTriangles[offsets[tile]++] = std::uint32_t(i); });
+      forTiles(m_chunk.tileRects[i],
+               [&](std::size_t tile) { m_chunk.binTriangles[offsets[tile]++] = std::uint32_t(i); });
     for (std::size_t i = tileCount; i > 0; --i) offsets[i] = offsets[i - 1];
     offsets[0] = 0;
   }
@@ -361,7 +364,7 @@ class ChunkBuilder {
   const FrameContext& m_frame;
   Chunk& m_chunk;
   const StepShading& m_step;
-  LargeArray<SetupTriangle>& m_setups;  // this thread's arena
+  LargeArray<SetupTriangle>& m_setups;   // this thread's arena
   std::uint8_t* m_vertexUsed = nullptr;  // gouraud
 };
 
@@ -380,9 +383,10 @@ void runSetupStage(FrameContext& frame) {
   }
   tbb::parallel_for(tbb::blocked_range<std::size_t>(0, frame.chunkCount, 1),
                     [&](const tbb::blocked_range<std::size_t>& range) {
-    const std::size_t arena = std::size_t(tbb::this_task_arena::current_thread_index());
-    for (std::size_t c = range.begin(); c != range.end(); ++c) ChunkBuilder(frame, frame.chunks[c], arena).build();
-  });
+                      const std::size_t arena = std::size_t(tbb::this_task_arena::current_thread_index());
+                      for (std::size_t c = range.begin(); c != range.end(); ++c)
+                        ChunkBuilder(frame, frame.chunks[c], arena).build();
+                    });
   for (std::size_t c = 0; c < frame.chunkCount; ++c) {
     Chunk& chunk = frame.chunks[c];
     chunk.setups = frame.setupArenas[chunk.setupArena].triangles.data() + chunk.setupOffset;

@@ -34,8 +34,10 @@ struct EdgeEquations {
 struct TileBox {
   int c0, c1, r0, r1;
   TileBox(const SetupTriangle& tri, const TileBuffer& tile)
-      : c0(std::max(tri.colMin, tile.x0)), c1(std::min(tri.colMax, tile.x0 + tile.w - 1)),
-        r0(std::max(tri.rowMin, tile.y0)), r1(std::min(tri.rowMax, tile.y0 + tile.h - 1)) {}
+      : c0(std::max(tri.colMin, tile.x0)),
+        c1(std::min(tri.colMax, tile.x0 + tile.w - 1)),
+        r0(std::max(tri.rowMin, tile.y0)),
+        r1(std::min(tri.rowMax, tile.y0 + tile.h - 1)) {}
   bool empty() const { return c0 > c1 || r0 > r1; }
 };
 

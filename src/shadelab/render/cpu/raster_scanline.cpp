@@ -46,7 +46,7 @@ struct EdgeWalk {
       d = -dy;
       n = thr - dx * (y0 - t.y[j]);
       step = -dx * kSubpixelOne;
-    } else {       // E_i >= thr  <=>  X - x_j <= (dx (Y - y_j) - thr) / dy
+    } else {  // E_i >= thr  <=>  X - x_j <= (dx (Y - y_j) - thr) / dy
       side = 1;
       d = dy;
       n = dx * (y0 - t.y[j]) - thr;
@@ -129,11 +129,19 @@ SpanEdges spanEdges(const ScanGeometry& g, double ys) {
     xs = xAt(shortEdge, ts);
   }
   if (xl <= xs) {
-    s.a = longEdge; s.ta = tl; s.xa = xl;
-    s.b = shortEdge; s.tb = ts; s.xb = xs;
+    s.a = longEdge;
+    s.ta = tl;
+    s.xa = xl;
+    s.b = shortEdge;
+    s.tb = ts;
+    s.xb = xs;
   } else {
-    s.a = shortEdge; s.ta = ts; s.xa = xs;
-    s.b = longEdge; s.tb = tl; s.xb = xl;
+    s.a = shortEdge;
+    s.ta = ts;
+    s.xa = xs;
+    s.b = longEdge;
+    s.tb = tl;
+    s.xb = xl;
   }
   return s;
 }
@@ -143,8 +151,7 @@ using ValueArray = std::array<double, std::size_t(N)>;
 
 // The span's end values, eq. 4-17 (4-21 for normals) on each bounding edge.
 template <int N>
-void edgeValues(const SpanEdges& s, const std::array<ValueArray<N>, 3>& v, ValueArray<N>& ia,
-                ValueArray<N>& ib) {
+void edgeValues(const SpanEdges& s, const std::array<ValueArray<N>, 3>& v, ValueArray<N>& ia, ValueArray<N>& ib) {
   const auto& a1 = v[std::size_t(s.a[0])];
   const auto& a2 = v[std::size_t(s.a[1])];
   const auto& b1 = v[std::size_t(s.b[0])];
@@ -157,8 +164,7 @@ void edgeValues(const SpanEdges& s, const std::array<ValueArray<N>, 3>& v, Value
 
 // Eq. 4-18/4-19 (4-22/4-23): along the span.
 template <int N>
-void spanValues(const SpanEdges& s, const ValueArray<N>& ia, const ValueArray<N>& ib, double xp,
-                ValueArray<N>& out) {
+void spanValues(const SpanEdges& s, const ValueArray<N>& ia, const ValueArray<N>& ib, double xp, ValueArray<N>& out) {
   const double f = s.xb != s.xa ? (xp - s.xa) / (s.xb - s.xa) : 0.0;
   for (std::size_t k = 0; k < std::size_t(N); ++k) out[k] = ia[k] + (ib[k] - ia[k]) * f;
 }
@@ -171,8 +177,8 @@ std::pair<int, int> coverSamples(const FrameContext& frame, const SetupTriangle&
   const SamplePattern& pattern = *frame.samples;
   const int samples = pattern.count;
   const ScanGeometry geom(tri);
-  const std::array<ValueArray<1>, 3> depthValues = {
-      ValueArray<1>{double(tri.z[0])}, ValueArray<1>{double(tri.z[1])}, ValueArray<1>{double(tri.z[2])}};
+  const std::array<ValueArray<1>, 3> depthValues = {ValueArray<1>{double(tri.z[0])}, ValueArray<1>{double(tri.z[1])},
+                                                    ValueArray<1>{double(tri.z[2])}};
   int usedLo = box.c1 + 1, usedHi = box.c0 - 1;
   for (int s = 0; s < samples; ++s) {
     const std::int64_t ox = pattern.fixed[std::size_t(s)].x;

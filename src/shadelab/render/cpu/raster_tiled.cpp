@@ -92,12 +92,14 @@ int sampleFragments(const FrameContext& frame, const SetupTriangle& tri, const E
   std::array<std::array<std::int64_t, 3>, kMaxSamples> sampleOffset{};
   for (std::size_t i = 0; i < 3; ++i)
     for (int s = 0; s < samples; ++s)
-      sampleOffset[std::size_t(s)][i] = e.a[i] * pattern.fixed[std::size_t(s)].x + e.b[i] * pattern.fixed[std::size_t(s)].y;
+      sampleOffset[std::size_t(s)][i] =
+          e.a[i] * pattern.fixed[std::size_t(s)].x + e.b[i] * pattern.fixed[std::size_t(s)].y;
   const std::array<std::int64_t, 3> stepX = {e.a[0] * kSubpixelOne, e.a[1] * kSubpixelOne, e.a[2] * kSubpixelOne};
   int n = 0;
   for (int r = box.r0; r <= box.r1; ++r) {
     std::array<std::int64_t, 3> row{};
-    for (std::size_t i = 0; i < 3; ++i) row[i] = e.at(i, std::int64_t(box.c0) * kSubpixelOne, std::int64_t(r) * kSubpixelOne);
+    for (std::size_t i = 0; i < 3; ++i)
+      row[i] = e.at(i, std::int64_t(box.c0) * kSubpixelOne, std::int64_t(r) * kSubpixelOne);
     for (int c = box.c0; c <= box.c1; ++c) {
       float* depth = &tile.depth[tile.index(c - tile.x0, r - tile.y0) * std::size_t(samples)];
       unsigned mask = 0;

@@ -33,7 +33,9 @@ Varyings interpolate(const SetupTriangle& tri, const std::array<Varyings, 3>& v,
   return out;
 }
 
-glm::vec3 vec3At(const Varyings& v, int offset) { return glm::vec3(v[std::size_t(offset)], v[std::size_t(offset + 1)], v[std::size_t(offset + 2)]); }
+glm::vec3 vec3At(const Varyings& v, int offset) {
+  return glm::vec3(v[std::size_t(offset)], v[std::size_t(offset + 1)], v[std::size_t(offset + 2)]);
+}
 glm::vec4 vec4At(const Varyings& v, int offset) { return glm::vec4(vec3At(v, offset), v[std::size_t(offset + 3)]); }
 
 // A frame's samples, per pixel (GL rows) and sample: depth, colour, writes.
@@ -102,8 +104,8 @@ class Reference {
     ClipVertex out{vertexClip(m_frame, step, vertex), vertexVaryings(m_frame, step, vertex)};
     if (m_frame.shading == scene::Shading::Gouraud && !m_frame.shadowPass) {
       const glm::vec3 n = vec3At(out.varyings, kVaryingNormal);
-      const glm::vec3 c = light(step.constants, vec3At(out.varyings, kVaryingPosition), n,
-                                vec4At(out.varyings, kVaryingTangent), n);
+      const glm::vec3 c =
+          light(step.constants, vec3At(out.varyings, kVaryingPosition), n, vec4At(out.varyings, kVaryingTangent), n);
       for (int k = 0; k < 3; ++k) out.varyings[std::size_t(kVaryingColor + k)] = c[k];
     }
     return out;
@@ -119,7 +121,8 @@ class Reference {
     const glm::vec3 p0 = vec3At(v[0], kVaryingPosition), p1 = vec3At(v[1], kVaryingPosition),
                     p2 = vec3At(v[2], kVaryingPosition);
     const glm::vec3 n = shading::triangleFaceNormal(p0, p1, p2);
-    const glm::vec3 tangent = vec3At(v[0], kVaryingTangent) + vec3At(v[1], kVaryingTangent) + vec3At(v[2], kVaryingTangent);
+    const glm::vec3 tangent =
+        vec3At(v[0], kVaryingTangent) + vec3At(v[1], kVaryingTangent) + vec3At(v[2], kVaryingTangent);
     return light(step.constants, (p0 + p1 + p2) * (1.0f / 3.0f), n, glm::vec4(tangent, v[0][kVaryingTangent + 3]), n);
   }
 
@@ -142,7 +145,8 @@ class Reference {
       if (tex->alphaMode == scene::AlphaMode::Mask && alpha == 0.0f) return std::nullopt;  // discard
     }
     if (m_frame.shading == scene::Shading::Flat) return FragmentColor{flatColor * glm::vec3(base), alpha};
-    if (m_frame.shading == scene::Shading::Gouraud) return FragmentColor{vec3At(at, kVaryingColor) * glm::vec3(base), alpha};
+    if (m_frame.shading == scene::Shading::Gouraud)
+      return FragmentColor{vec3At(at, kVaryingColor) * glm::vec3(base), alpha};
     // Phong: the normal re-normalized, the geometric normal for shadows from the triangle.
     const glm::vec3 p = vec3At(at, kVaryingPosition);
     const glm::vec3 n = glm::normalize(vec3At(at, kVaryingNormal));
@@ -190,7 +194,8 @@ class Reference {
     for (int k = 1; k + 1 < count; ++k) {
       SetupTriangle tri;
       const std::array<std::uint32_t, 3> corners = {0u, std::uint32_t(k), std::uint32_t(k + 1)};
-      if (!setupTriangle(m_frame, {window[0], window[std::size_t(k)], window[std::size_t(k + 1)]}, corners, step.cull, tri))
+      if (!setupTriangle(m_frame, {window[0], window[std::size_t(k)], window[std::size_t(k + 1)]}, corners, step.cull,
+                         tri))
         continue;
       ++m_stats.trianglesDrawn;
       if (step.flatColors && !flatColor) flatColor = triangleShader(step, triangle);
@@ -221,9 +226,11 @@ class Reference {
           if (covered && z[std::size_t(s)] < m_samples.depth[m_samples.at(c, r, s)]) mask |= 1u << s;
         }
         if (mask == 0) continue;
-        const std::int64_t X = std::int64_t(c) * kSubpixelOne + kHalfPixel, Y = std::int64_t(r) * kSubpixelOne + kHalfPixel;
-        const std::optional<FragmentColor> f = fragmentShader(step, tri, v, interpolate(tri, v, X, Y, m_frame.perspective),
-                                                              std::int32_t(X - tri.x[0]), std::int32_t(Y - tri.y[0]), flatColor);
+        const std::int64_t X = std::int64_t(c) * kSubpixelOne + kHalfPixel,
+                           Y = std::int64_t(r) * kSubpixelOne + kHalfPixel;
+        const std::optional<FragmentColor> f =
+            fragmentShader(step, tri, v, interpolate(tri, v, X, Y, m_frame.perspective), std::int32_t(X - tri.x[0]),
+                           std::int32_t(Y - tri.y[0]), flatColor);
         if (f) write(step, c, r, mask, z, *f);
       }
   }
@@ -262,7 +269,8 @@ void drawReference(const FrameContext& frame, Image* image, Image* writeCounts, 
   SHADELAB_ASSERT(frame.shadowPass == (texels != nullptr), "render::cpu::drawReference(): texels iff the shadow pass");
   Reference reference(frame, texels, rowStride, stats);
   if (texels)
-    for (int y = 0; y < frame.height; ++y) std::fill_n(texels + std::size_t(y) * rowStride, frame.width, frame.clearColor.x);
+    for (int y = 0; y < frame.height; ++y)
+      std::fill_n(texels + std::size_t(y) * rowStride, frame.width, frame.clearColor.x);
   reference.draw();
   if (image) reference.resolve(*image, writeCounts);
 }

@@ -13,8 +13,8 @@
 #include <shadelab/render/cpu/isa.h>
 #include <shadelab/scene/prepared_scene.h>
 
-#include <glm/geometric.hpp>
 #include <gtest/gtest.h>
+#include <glm/geometric.hpp>
 
 #include <algorithm>
 #include <cmath>
@@ -47,7 +47,8 @@ void expectFastPathsMatchTheReference(const scene::PreparedScene& s, const std::
   for (CpuIsa isa : {CpuIsa::X86_64, CpuIsa::Avx2, CpuIsa::Avx512}) {
     if (!cpuHas(isa)) continue;
     for (RasterStrategy strategy : {RasterStrategy::Tiled, RasterStrategy::Scanline}) {
-      const std::string path = std::string(toString(isa)) + (strategy == RasterStrategy::Tiled ? " tiled" : " scanline");
+      const std::string path =
+          std::string(toString(isa)) + (strategy == RasterStrategy::Tiled ? " tiled" : " scanline");
       const RenderResult fast = renderWith(s, isa, strategy);
       EXPECT_EQ(fast.stats.fragmentInvocations, reference.stats.fragmentInvocations) << path;
       EXPECT_EQ(fast.stats.trianglesDrawn, reference.stats.trianglesDrawn) << path;
@@ -120,8 +121,9 @@ scene::Scene mixedScene(int model, Shading shading) {
 TEST(Reference, EveryModelAndFrequencyMatchesTheFastPaths) {
   for (int model = 0; model < shading::kModelCount; ++model)
     for (Shading shading : {Shading::Flat, Shading::Gouraud, Shading::Phong})
-      expectFastPathsMatchTheReference(scene::prepareScene(mixedScene(model, shading)),
-                                       std::string(shading::modelName(model)) + ", " + std::string(scene::toString(shading)));
+      expectFastPathsMatchTheReference(
+          scene::prepareScene(mixedScene(model, shading)),
+          std::string(shading::modelName(model)) + ", " + std::string(scene::toString(shading)));
 }
 
 TEST(Reference, MsaaScreenInterpolationAndOrthographicMatchTheFastPaths) {
@@ -191,15 +193,15 @@ TEST(Reference, TexturedFragmentsMatchTheFastPaths) {
 }
 
 TEST(Reference, ShadowsMatchTheFastPaths) {
-  for (scene::ShadowFilter filter : {scene::ShadowFilter::Hard, scene::ShadowFilter::Pcf, scene::ShadowFilter::Pcss,
-                                     scene::ShadowFilter::Exact}) {
+  for (scene::ShadowFilter filter :
+       {scene::ShadowFilter::Hard, scene::ShadowFilter::Pcf, scene::ShadowFilter::Pcss, scene::ShadowFilter::Exact}) {
     for (Shading shading : {Shading::Flat, Shading::Gouraud, Shading::Phong}) {
       scene::Scene s = mixedScene(shading::MODEL_BLINN_PHONG, shading);
       s.lights[1].shadows = test::shadowSettings(filter, 256);
       s.lights[2].shadows = test::shadowSettings(filter, 256);
       s.lights[3].shadows = test::shadowSettings(filter, 256);
-      expectFastPathsMatchTheReference(scene::prepareScene(s),
-                                       std::string(scene::toString(filter)) + ", " + std::string(scene::toString(shading)));
+      expectFastPathsMatchTheReference(
+          scene::prepareScene(s), std::string(scene::toString(filter)) + ", " + std::string(scene::toString(shading)));
     }
   }
 }

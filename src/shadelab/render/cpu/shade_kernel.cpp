@@ -148,18 +148,19 @@ namespace kernelsAvx512 {
 
 const ShadeKernels& shadeKernels(CpuIsa isa) {
   static const ShadeKernels baselineKernels = {
-      kernelsBaseline::shadeLanesBody,  kernelsBaseline::interpolateDispatch, kernelsBaseline::interpolateRowDispatch,
-      kernelsBaseline::spanDepthsBody,  kernelsBaseline::depthTestSpanBody,   kernelsBaseline::resolveRowBody,
-      kernelsBaseline::storeLaneColorsBody, kernelsBaseline::storeGouraudBody};
+      kernelsBaseline::shadeLanesBody,         kernelsBaseline::interpolateDispatch,
+      kernelsBaseline::interpolateRowDispatch, kernelsBaseline::spanDepthsBody,
+      kernelsBaseline::depthTestSpanBody,      kernelsBaseline::resolveRowBody,
+      kernelsBaseline::storeLaneColorsBody,    kernelsBaseline::storeGouraudBody};
 #if defined(__x86_64__)
-  static const ShadeKernels avx2Kernels = {
-      kernelsAvx2::shadeLanesBody,  kernelsAvx2::interpolateDispatch, kernelsAvx2::interpolateRowDispatch,
-      kernelsAvx2::spanDepthsBody,  kernelsAvx2::depthTestSpanBody,   kernelsAvx2::resolveRowBody,
-      kernelsAvx2::storeLaneColorsBody, kernelsAvx2::storeGouraudBody};
-  static const ShadeKernels avx512Kernels = {
-      kernelsAvx512::shadeLanesBody,  kernelsAvx512::interpolateDispatch, kernelsAvx512::interpolateRowDispatch,
-      kernelsAvx512::spanDepthsBody,  kernelsAvx512::depthTestSpanBody,   avx512::resolveRow,
-      kernelsAvx512::storeLaneColorsBody, avx512::storeGouraudColors};
+  static const ShadeKernels avx2Kernels = {kernelsAvx2::shadeLanesBody,         kernelsAvx2::interpolateDispatch,
+                                           kernelsAvx2::interpolateRowDispatch, kernelsAvx2::spanDepthsBody,
+                                           kernelsAvx2::depthTestSpanBody,      kernelsAvx2::resolveRowBody,
+                                           kernelsAvx2::storeLaneColorsBody,    kernelsAvx2::storeGouraudBody};
+  static const ShadeKernels avx512Kernels = {kernelsAvx512::shadeLanesBody,         kernelsAvx512::interpolateDispatch,
+                                             kernelsAvx512::interpolateRowDispatch, kernelsAvx512::spanDepthsBody,
+                                             kernelsAvx512::depthTestSpanBody,      avx512::resolveRow,
+                                             kernelsAvx512::storeLaneColorsBody,    avx512::storeGouraudColors};
   if (isa == CpuIsa::Avx512) return avx512Kernels;
   if (isa == CpuIsa::Avx2) return avx2Kernels;
 #endif

@@ -90,8 +90,7 @@ struct ShadeKernels {
                 bool normalizeNormal);
   // Writes value k of fragment i (offsets dX[i], dY[i]) to out[k * kLanes + i], rounded to
   // float once, for i < n <= kLanes.
-  void (*interpolate)(const AttributePlanes& planes, const std::int32_t* dX, const std::int32_t* dY, int n,
-                      float* out);
+  void (*interpolate)(const AttributePlanes& planes, const std::int32_t* dX, const std::int32_t* dY, int n, float* out);
   // interpolate for fragments of one row (every dY the same), in fewer operations; the values
   // differ from interpolate's by the rounding of a double.
   void (*interpolateRow)(const AttributePlanes& planes, const std::int32_t* dX, std::int32_t dY, int n, float* out);

@@ -6,9 +6,9 @@
 
 // One light over every lane, the model and light type fixed (-1: as the data says).
 template <int Model, int LightType, bool Anisotropic>
-SHADELAB_KERNEL void lightLanes(const SurfaceMaterial& material, const PunctualLight& light,
-                                       ShadeLanes& s, const float* compensation, const float (*b)[kLanes],
-                                       const float (*v)[kLanes], const float* __restrict visibility) {
+SHADELAB_KERNEL void lightLanes(const SurfaceMaterial& material, const PunctualLight& light, ShadeLanes& s,
+                                const float* compensation, const float (*b)[kLanes], const float (*v)[kLanes],
+                                const float* __restrict visibility) {
   for (int i = 0; i < kLanes; ++i) {
     SurfaceMaterial m = material;
     PunctualLight l = light;
@@ -50,13 +50,14 @@ SHADELAB_TARGET void ambientLanes(const SurfaceMaterial& material, const Punctua
 
 template <int Model, bool Anisotropic = false>
 SHADELAB_TARGET void lightLanesByType(const SurfaceMaterial& m, const PunctualLight& light, ShadeLanes& s,
-                                             const float* ec, const float (*b)[kLanes], const float (*v)[kLanes],
-                                             const float* vis) {
+                                      const float* ec, const float (*b)[kLanes], const float (*v)[kLanes],
+                                      const float* vis) {
   switch (light.type) {
     case shading::LIGHT_AMBIENT:
       if constexpr (kScalarAmbient<Model>) return ambientLanes(m, light, s, ec, b, v);
       else return lightLanes<Model, shading::LIGHT_AMBIENT, Anisotropic>(m, light, s, ec, b, v, vis);
-    case shading::LIGHT_DIRECTIONAL: return lightLanes<Model, shading::LIGHT_DIRECTIONAL, Anisotropic>(m, light, s, ec, b, v, vis);
+    case shading::LIGHT_DIRECTIONAL:
+      return lightLanes<Model, shading::LIGHT_DIRECTIONAL, Anisotropic>(m, light, s, ec, b, v, vis);
     case shading::LIGHT_POINT: return lightLanes<Model, shading::LIGHT_POINT, Anisotropic>(m, light, s, ec, b, v, vis);
     case shading::LIGHT_SPOT: return lightLanes<Model, shading::LIGHT_SPOT, Anisotropic>(m, light, s, ec, b, v, vis);
     default: return lightLanes<Model, -1, Anisotropic>(m, light, s, ec, b, v, vis);
@@ -86,8 +87,8 @@ SHADELAB_KERNEL void frameAndLightLanes(const ShadeFrameConstants& f, const Shad
     const glm::vec3 n =
         glm::normalize(glm::vec3(s.values[kLaneN][i], s.values[kLaneN + 1][i], s.values[kLaneN + 2][i]));
     const glm::vec3 vv = shading::viewVector(p, eye, towardCamera, false);
-    const glm::vec3 c = shading::shadeLight(m, l, p, n, glm::vec3(0.0f), glm::vec3(0.0f), vv,
-                                            visibility[i] * float(kByteLaneOnes[i]));
+    const glm::vec3 c =
+        shading::shadeLight(m, l, p, n, glm::vec3(0.0f), glm::vec3(0.0f), vv, visibility[i] * float(kByteLaneOnes[i]));
     if constexpr (More) {
       s.values[kLaneN][i] = n.x;
       s.values[kLaneN + 1][i] = n.y;
@@ -110,7 +111,9 @@ SHADELAB_TARGET bool frameAndLightByType(const ShadeFrameConstants& f, const Sha
       if constexpr (kScalarAmbient<Model>) return false;  // frameLanes, then ambientLanes
       else frameAndLightLanes<Model, shading::LIGHT_AMBIENT, More>(f, k, s, v, vis);
       return true;
-    case shading::LIGHT_DIRECTIONAL: frameAndLightLanes<Model, shading::LIGHT_DIRECTIONAL, More>(f, k, s, v, vis); return true;
+    case shading::LIGHT_DIRECTIONAL:
+      frameAndLightLanes<Model, shading::LIGHT_DIRECTIONAL, More>(f, k, s, v, vis);
+      return true;
     case shading::LIGHT_POINT: frameAndLightLanes<Model, shading::LIGHT_POINT, More>(f, k, s, v, vis); return true;
     case shading::LIGHT_SPOT: frameAndLightLanes<Model, shading::LIGHT_SPOT, More>(f, k, s, v, vis); return true;
     default: return false;
@@ -153,7 +156,8 @@ SHADELAB_KERNEL void frameLanes(const ShadeFrameConstants& f, const ShadeConstan
     s.values[kLaneN + 2][i] = n.z;
     if constexpr (TangentFrame) {
       const glm::vec3 t(s.values[kLaneT][i], s.values[kLaneT + 1][i], s.values[kLaneT + 2][i]);
-      const shading::ShadingFrame fr = shading::makeShadingFrame(n, t, s.values[kLaneT + 3][i], cosRotation, sinRotation);
+      const shading::ShadingFrame fr =
+          shading::makeShadingFrame(n, t, s.values[kLaneT + 3][i], cosRotation, sinRotation);
       s.values[kLaneT][i] = fr.t.x;
       s.values[kLaneT + 1][i] = fr.t.y;
       s.values[kLaneT + 2][i] = fr.t.z;
@@ -192,10 +196,10 @@ SHADELAB_TARGET void environmentLanes(const ShadeFrameConstants& f, const Surfac
 }
 
 SHADELAB_TARGET void shadeLanesBody(const ShadeFrameConstants& f, const ShadeConstants& k, ShadeLanes& s,
-                                           bool normalizeNormal) {
+                                    bool normalizeNormal) {
   float frameB[3][kLanes];
   float v[3][kLanes];
-  const float (*b)[kLanes] = frameB;
+  const float(*b)[kLanes] = frameB;
   const bool tangentFrame = shading::usesTangentFrame(k.surface);
   // The lights summed by frameAndLightLanes: 0 or the first.
   int summed = 0;
@@ -228,8 +232,8 @@ SHADELAB_TARGET void shadeLanesBody(const ShadeFrameConstants& f, const ShadeCon
   if (k.energyCompensation) {
     for (int i = 0; i < kLanes; ++i) {
       const glm::vec3 n(s.values[kLaneN][i], s.values[kLaneN + 1][i], s.values[kLaneN + 2][i]);
-      energy[i] = shading::ggxEnergyCompensation(glm::dot(n, glm::vec3(v[0][i], v[1][i], v[2][i])),
-                                                 k.surface.roughness);
+      energy[i] =
+          shading::ggxEnergyCompensation(glm::dot(n, glm::vec3(v[0][i], v[1][i], v[2][i])), k.surface.roughness);
     }
     compensation = energy;
   }
@@ -239,9 +243,13 @@ SHADELAB_TARGET void shadeLanesBody(const ShadeFrameConstants& f, const ShadeCon
     if (light.type == shading::LIGHT_ENVIRONMENT) continue;  // environmentLanes, below
     const float* vis = visibilityRow(f, s, l);
     switch (m.model) {
-      case shading::MODEL_LAMBERT: lightLanesByType<shading::MODEL_LAMBERT>(m, light, s, compensation, b, v, vis); break;
+      case shading::MODEL_LAMBERT:
+        lightLanesByType<shading::MODEL_LAMBERT>(m, light, s, compensation, b, v, vis);
+        break;
       case shading::MODEL_PHONG: lightLanesByType<shading::MODEL_PHONG>(m, light, s, compensation, b, v, vis); break;
-      case shading::MODEL_BLINN_PHONG: lightLanesByType<shading::MODEL_BLINN_PHONG>(m, light, s, compensation, b, v, vis); break;
+      case shading::MODEL_BLINN_PHONG:
+        lightLanesByType<shading::MODEL_BLINN_PHONG>(m, light, s, compensation, b, v, vis);
+        break;
       case shading::MODEL_BLINN_PHONG_NORMALIZED:
         lightLanesByType<shading::MODEL_BLINN_PHONG_NORMALIZED>(m, light, s, compensation, b, v, vis);
         break;
@@ -253,9 +261,15 @@ SHADELAB_TARGET void shadeLanesBody(const ShadeFrameConstants& f, const ShadeCon
         }
         break;
       case shading::MODEL_WARD: lightLanesByType<shading::MODEL_WARD>(m, light, s, compensation, b, v, vis); break;
-      case shading::MODEL_ASHIKHMIN_SHIRLEY: lightLanesByType<shading::MODEL_ASHIKHMIN_SHIRLEY>(m, light, s, compensation, b, v, vis); break;
-      case shading::MODEL_KAJIYA_KAY: lightLanesByType<shading::MODEL_KAJIYA_KAY>(m, light, s, compensation, b, v, vis); break;
-      case shading::MODEL_OREN_NAYAR: lightLanesByType<shading::MODEL_OREN_NAYAR>(m, light, s, compensation, b, v, vis); break;
+      case shading::MODEL_ASHIKHMIN_SHIRLEY:
+        lightLanesByType<shading::MODEL_ASHIKHMIN_SHIRLEY>(m, light, s, compensation, b, v, vis);
+        break;
+      case shading::MODEL_KAJIYA_KAY:
+        lightLanesByType<shading::MODEL_KAJIYA_KAY>(m, light, s, compensation, b, v, vis);
+        break;
+      case shading::MODEL_OREN_NAYAR:
+        lightLanesByType<shading::MODEL_OREN_NAYAR>(m, light, s, compensation, b, v, vis);
+        break;
       default: lightLanes<-1, -1, true>(m, light, s, compensation, b, v, vis); break;
     }
   }
@@ -278,8 +292,8 @@ inline void interpolateValues(const AttributePlanes& a, const std::int32_t* dX, 
 }
 
 template <int Count, bool Perspective>
-SHADELAB_KERNEL void interpolateBody(const AttributePlanes& a, const std::int32_t* dX, const std::int32_t* dY,
-                                            int n, float* out) {
+SHADELAB_KERNEL void interpolateBody(const AttributePlanes& a, const std::int32_t* dX, const std::int32_t* dY, int n,
+                                     float* out) {
   interpolateValues<Count, Perspective>(a, dX, dY, n, out);
 }
 
@@ -318,8 +332,8 @@ SHADELAB_TARGET void interpolateRowDispatch(const AttributePlanes& a, const std:
   }
 }
 
-SHADELAB_TARGET void interpolateDispatch(const AttributePlanes& a, const std::int32_t* dX,
-                                                const std::int32_t* dY, int n, float* out) {
+SHADELAB_TARGET void interpolateDispatch(const AttributePlanes& a, const std::int32_t* dX, const std::int32_t* dY,
+                                         int n, float* out) {
   switch (a.count) {
     case kLaneValues:
       if (a.perspective) interpolateBody<kLaneValues, true>(a, dX, dY, n, out);
@@ -414,7 +428,8 @@ SHADELAB_KERNEL void resolveRowBody(const glm::vec4* colors, const float* depths
 
 // storeLaneColors: lanes transposed from rows of r, g, b (and 1) to pixels.
 // storeLaneColorsBody's loop, inlined into the kernels that call it.
-SHADELAB_TARGET inline void storeColors(const float (*color)[kLanes], const std::uint16_t* pixels, int n, glm::vec4* out) {
+SHADELAB_TARGET inline void storeColors(const float (*color)[kLanes], const std::uint16_t* pixels, int n,
+                                        glm::vec4* out) {
   int l = 0;
 #if SHADELAB_STREAM_BYTES == 64
   l = avx512::storeConsecutiveLanes(color, pixels, n, out);  // runs of 16 consecutive pixels

@@ -75,9 +75,9 @@ TEST_P(ShadeKernel, StoreLaneColorsWritesEachLanesPixel) {
     for (int n = 0; n <= kLanes; ++n) {
       std::vector<std::uint16_t> pixels(std::size_t(kLanes) + 16);  // readable past n
       for (int l = 0; l < n; ++l) {
-        int p = 37 + l;                                      // 0: consecutive
-        if (pattern == 1) p = 37 + 2 * l;                    // every other pixel
-        if (pattern == 2) p = l < 20 ? 37 + l : 300 + 3 * l;  // a run, then a jump
+        int p = 37 + l;                                         // 0: consecutive
+        if (pattern == 1) p = 37 + 2 * l;                       // every other pixel
+        if (pattern == 2) p = l < 20 ? 37 + l : 300 + 3 * l;    // a run, then a jump
         if (pattern == 3) p = l % 16 == 15 ? 500 + l : 37 + l;  // each 16th lane breaks the run
         pixels[std::size_t(l)] = std::uint16_t(p);
       }
@@ -168,17 +168,13 @@ TEST_P(ShadeKernel, ShadeLanesIsEmissivePlusEachLightsShadeLight) {
     float anisotropy;
     bool compensation;
   };
-  const ModelCase models[] = {{shading::MODEL_LAMBERT, 0.0f, false},
-                              {shading::MODEL_PHONG, 0.0f, false},
-                              {shading::MODEL_BLINN_PHONG, 0.0f, false},
-                              {shading::MODEL_BLINN_PHONG_NORMALIZED, 0.0f, false},
-                              {shading::MODEL_COOK_TORRANCE, 0.0f, false},
-                              {shading::MODEL_COOK_TORRANCE, 0.0f, true},
-                              {shading::MODEL_COOK_TORRANCE, 0.6f, false},
-                              {shading::MODEL_WARD, 0.0f, false},
-                              {shading::MODEL_ASHIKHMIN_SHIRLEY, 0.0f, false},
-                              {shading::MODEL_KAJIYA_KAY, 0.0f, false},
-                              {shading::MODEL_OREN_NAYAR, 0.0f, false}};
+  const ModelCase models[] = {
+      {shading::MODEL_LAMBERT, 0.0f, false},           {shading::MODEL_PHONG, 0.0f, false},
+      {shading::MODEL_BLINN_PHONG, 0.0f, false},       {shading::MODEL_BLINN_PHONG_NORMALIZED, 0.0f, false},
+      {shading::MODEL_COOK_TORRANCE, 0.0f, false},     {shading::MODEL_COOK_TORRANCE, 0.0f, true},
+      {shading::MODEL_COOK_TORRANCE, 0.6f, false},     {shading::MODEL_WARD, 0.0f, false},
+      {shading::MODEL_ASHIKHMIN_SHIRLEY, 0.0f, false}, {shading::MODEL_KAJIYA_KAY, 0.0f, false},
+      {shading::MODEL_OREN_NAYAR, 0.0f, false}};
   const int types[] = {shading::LIGHT_AMBIENT, shading::LIGHT_DIRECTIONAL, shading::LIGHT_POINT, shading::LIGHT_SPOT};
   int checked = 0;
   for (const ModelCase& mc : models) {
@@ -226,7 +222,8 @@ TEST_P(ShadeKernel, ShadeLanesIsEmissivePlusEachLightsShadeLight) {
                   b = fr.b;
                 }
                 shading::SurfaceMaterial m = k.surface;
-                if (k.energyCompensation) m.energyCompensation = shading::ggxEnergyCompensation(glm::dot(n, v), m.roughness);
+                if (k.energyCompensation)
+                  m.energyCompensation = shading::ggxEnergyCompensation(glm::dot(n, v), m.roughness);
                 glm::vec3 expected = k.emissive;
                 for (int light = 0; light < count; ++light) {
                   const float visibility = shadowed ? s.visibility[shadowRows[light]][i] : 1.0f;
@@ -234,10 +231,9 @@ TEST_P(ShadeKernel, ShadeLanesIsEmissivePlusEachLightsShadeLight) {
                 }
                 for (int c = 0; c < 3; ++c) {
                   ASSERT_NEAR(s.color[c][i], expected[c], 1e-4f * std::max(1.0f, std::abs(expected[c])))
-                      << "model " << mc.model << " anisotropy " << mc.anisotropy << " compensation "
-                      << mc.compensation << " first light " << first << " lights " << count << " orthographic "
-                      << orthographic << " normalize " << normalize << " shadowed " << shadowed << " lane " << i
-                      << " channel " << c;
+                      << "model " << mc.model << " anisotropy " << mc.anisotropy << " compensation " << mc.compensation
+                      << " first light " << first << " lights " << count << " orthographic " << orthographic
+                      << " normalize " << normalize << " shadowed " << shadowed << " lane " << i << " channel " << c;
                 }
               }
               ++checked;
@@ -277,11 +273,13 @@ TEST_P(ShadeKernel, DepthTestSpanKeepsThePassingPixelsInOrder) {
       }
       std::vector<std::int32_t> dX(kSpan, -1);
       std::vector<std::uint16_t> pixels(kSpan, 0xffff);
-      const int passed = kernels().depthTestSpan(z.data(), depth.data(), count, dX0, firstPixel, dX.data(), pixels.data());
+      const int passed =
+          kernels().depthTestSpan(z.data(), depth.data(), count, dX0, firstPixel, dX.data(), pixels.data());
       ASSERT_EQ(passed, int(expectedDX.size())) << "pattern " << pattern << " count " << count;
       for (int i = 0; i < passed; ++i) {
         ASSERT_EQ(dX[std::size_t(i)], expectedDX[std::size_t(i)]) << "pattern " << pattern << " count " << count;
-        ASSERT_EQ(pixels[std::size_t(i)], expectedPixels[std::size_t(i)]) << "pattern " << pattern << " count " << count;
+        ASSERT_EQ(pixels[std::size_t(i)], expectedPixels[std::size_t(i)])
+            << "pattern " << pattern << " count " << count;
       }
       ASSERT_EQ(depth, expectedDepth) << "pattern " << pattern << " count " << count;
     }
@@ -290,7 +288,8 @@ TEST_P(ShadeKernel, DepthTestSpanKeepsThePassingPixelsInOrder) {
 
 INSTANTIATE_TEST_SUITE_P(EveryIsa, ShadeKernel, testing::Values(CpuIsa::X86_64, CpuIsa::Avx2, CpuIsa::Avx512),
                          [](const testing::TestParamInfo<CpuIsa>& info) {
-                           return info.param == CpuIsa::X86_64 ? std::string("x86_64") : std::string(toString(info.param));
+                           return info.param == CpuIsa::X86_64 ? std::string("x86_64")
+                                                               : std::string(toString(info.param));
                          });
 
 }  // namespace

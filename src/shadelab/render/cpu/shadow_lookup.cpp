@@ -25,8 +25,9 @@ void shadowVisibility(const FrameContext& frame, shading::ShadowSampler& sampler
     // visibility: the lookup (or the ray) would change nothing.
     visibility[k] = 1.0f;
     if (sample.radiance != glm::vec3(0.0f))
-      visibility[k] = ls.settings.filter == scene::ShadowFilter::Exact ? sh.exact->visibility(light, p, ng)
-                                                                        : sampler.shadowVisibility(ls.params, p, ng, sample.l);
+      visibility[k] = ls.settings.filter == scene::ShadowFilter::Exact
+                          ? sh.exact->visibility(light, p, ng)
+                          : sampler.shadowVisibility(ls.params, p, ng, sample.l);
   }
 }
 
@@ -40,8 +41,9 @@ void shadowLanes(const FrameContext& frame, ShadeLanes& s, int count, bool phong
     const glm::vec3 p(s.values[kLaneP][i], s.values[kLaneP + 1][i], s.values[kLaneP + 2][i]);
     const glm::vec3 n(s.values[kLaneN][i], s.values[kLaneN + 1][i], s.values[kLaneN + 2][i]);
     const glm::vec3 ng =
-        phong ? phongShadowNormal(n, glm::vec3(s.geometricNormal[0][i], s.geometricNormal[1][i], s.geometricNormal[2][i]))
-              : n;
+        phong
+            ? phongShadowNormal(n, glm::vec3(s.geometricNormal[0][i], s.geometricNormal[1][i], s.geometricNormal[2][i]))
+            : n;
     float visibility[kShadowRows];
     shadowVisibility(frame, sampler, p, ng, visibility);
     for (std::size_t k = 0; k < lights; ++k) s.visibility[k][i] = visibility[k];

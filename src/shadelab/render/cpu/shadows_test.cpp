@@ -14,9 +14,9 @@
 #include <shadelab/scene/scene_json.h>
 #include <shadelab/scene/shadow_setup.h>
 
-#include <glm/geometric.hpp>
 #include <gmock/gmock.h>
 #include <gtest/gtest.h>
+#include <glm/geometric.hpp>
 
 #include <cmath>
 #include <cstring>
@@ -108,7 +108,8 @@ TEST(CpuShadows, StatisticsIncludeTheShadowPass) {
 TEST(CpuShadows, AtMostEightLightsCastShadows) {
   scene::Scene s = cubeOnAFloorFromAbove(shadowSettings(ShadowFilter::Hard, 64), 32);
   s.lights.assign(9, s.lights[0]);
-  EXPECT_THAT([&] { render(s); }, ::testing::ThrowsMessage<Error>(::testing::HasSubstr("lights[8].shadows: at most 8")));
+  EXPECT_THAT([&] { render(s); },
+              ::testing::ThrowsMessage<Error>(::testing::HasSubstr("lights[8].shadows: at most 8")));
 }
 
 }  // namespace

@@ -62,7 +62,8 @@ void writeMaskDepths(const FrameContext& frame, const SetupTriangle& tri, const 
   float* depth = &tile.depth[std::size_t(tile.fragPixel[fragment]) * std::size_t(tile.samples)];
   const SamplePattern& pattern = *frame.samples;
   for (int s = 0; s < tile.samples; ++s)
-    if (samples & (1u << s)) depth[s] = zPlane.at(X + pattern.fixed[std::size_t(s)].x, Y + pattern.fixed[std::size_t(s)].y);
+    if (samples & (1u << s))
+      depth[s] = zPlane.at(X + pattern.fixed[std::size_t(s)].x, Y + pattern.fixed[std::size_t(s)].y);
 }
 
 // Phong with textures: every map at one fragment (its interpolated values column i of
@@ -90,7 +91,8 @@ glm::vec3 shadeTexturedPhong(const FrameContext& frame, const StepShading& step,
   }
   ShadeConstants constants = step.constants;
   constants.surface = shading::texturedMaterial(step.constants.surface, base, sampleSlot(tex.metallicRoughness, uv));
-  constants.emissive = shading::surfaceEmission(constants.surface, step.constants.emissive * glm::vec3(sampleSlot(tex.emissive, uv)));
+  constants.emissive =
+      shading::surfaceEmission(constants.surface, step.constants.emissive * glm::vec3(sampleSlot(tex.emissive, uv)));
   ShadeFrameConstants view = frame.view;
   std::array<shading::PunctualLight, scene::kMaxLights> occludedLights;
   if (tex.occlusion) {
@@ -130,7 +132,8 @@ void TexturedSink::fragments(int n) {
   const bool mask = tex.alphaMode == scene::AlphaMode::Mask;
   const bool writeDepth = mask && !step.blend;
   const DepthPlane zPlane(tri);
-  SHADELAB_ASSERT(frame.view.lightCount <= scene::kMaxLights, "render::cpu::TexturedSink::fragments(): too many lights");
+  SHADELAB_ASSERT(frame.view.lightCount <= scene::kMaxLights,
+                  "render::cpu::TexturedSink::fragments(): too many lights");
   alignas(64) ShadeLanes lanes;
   float interpolated[kLaneValues][kLanes];
   for (int first = 0; first < n; first += kLanes) {

@@ -59,9 +59,9 @@ void lightTriangles(const FrameContext& frame, Chunk& chunk) {
 void runTriangleStage(FrameContext& frame) {
   tbb::parallel_for(tbb::blocked_range<std::size_t>(0, frame.chunkCount, 1),
                     [&](const tbb::blocked_range<std::size_t>& range) {
-    for (std::size_t c = range.begin(); c != range.end(); ++c)
-      if (frame.steps[frame.chunks[c].step].flatColors) lightTriangles(frame, frame.chunks[c]);
-  });
+                      for (std::size_t c = range.begin(); c != range.end(); ++c)
+                        if (frame.steps[frame.chunks[c].step].flatColors) lightTriangles(frame, frame.chunks[c]);
+                    });
 }
 
 }  // namespace shadelab::render::cpu

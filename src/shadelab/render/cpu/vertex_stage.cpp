@@ -77,7 +77,8 @@ void windowVertices(const glm::vec3* positions, std::size_t count, const glm::ma
     for (int l = 0; l < n; ++l) {
       WindowVertex w;
       w.x = kOutsideWindow;
-      if (cz[l] >= -cw[l] && cw[l] > 0.0f && xw[l] >= -guard && xw[l] <= vp.maxX && yw[l] >= -guard && yw[l] <= vp.maxY) {
+      if (cz[l] >= -cw[l] && cw[l] > 0.0f && xw[l] >= -guard && xw[l] <= vp.maxX && yw[l] >= -guard &&
+          yw[l] <= vp.maxY) {
         w.x = snapToSubpixel(xw[l]);
         w.y = snapToSubpixel(yw[l]);
         w.z = cz[l] * invW[l] * 0.5f + 0.5f;
@@ -87,7 +88,6 @@ void windowVertices(const glm::vec3* positions, std::size_t count, const glm::ma
     }
   }
 }
-
 
 }  // namespace
 
@@ -137,28 +137,29 @@ void shadeUsedVertices(FrameContext& frame) {
     const scene::DrawItem& d = frame.scene->items[item];
     tbb::parallel_for(tbb::blocked_range<std::size_t>(base, base + d.mesh->vertexCount(), 4096),
                       [&](const tbb::blocked_range<std::size_t>& range) {
-      if (data == VertexOutput::Attributes) {
-        for (std::size_t v = range.begin(); v != range.end(); ++v) {
-          if (!frame.vertexUsed[v]) continue;
-          storeAttributes(vertexAttributes(d, v - base), frame.vertexValues[v].data());
-        }
-        return;
-      }
-      std::array<std::uint32_t, kLanes> batch{};
-      std::array<glm::vec3, kLanes> colors{};
-      int n = 0;
-      const auto light = [&] {
-        lightVertices(frame, step, batch.data(), n, colors.data());
-        for (int l = 0; l < n; ++l) frame.vertexColors[batch[std::size_t(l)]] = colors[std::size_t(l)];
-        n = 0;
-      };
-      for (std::size_t v = range.begin(); v != range.end(); ++v) {
-        if (!frame.vertexUsed[v]) continue;
-        batch[std::size_t(n++)] = std::uint32_t(v);
-        if (n == kLanes) light();
-      }
-      if (n > 0) light();
-    });
+                        if (data == VertexOutput::Attributes) {
+                          for (std::size_t v = range.begin(); v != range.end(); ++v) {
+                            if (!frame.vertexUsed[v]) continue;
+                            storeAttributes(vertexAttributes(d, v - base), frame.vertexValues[v].data());
+                          }
+                          return;
+                        }
+                        std::array<std::uint32_t, kLanes> batch{};
+                        std::array<glm::vec3, kLanes> colors{};
+                        int n = 0;
+                        const auto light = [&] {
+                          lightVertices(frame, step, batch.data(), n, colors.data());
+                          for (int l = 0; l < n; ++l)
+                            frame.vertexColors[batch[std::size_t(l)]] = colors[std::size_t(l)];
+                          n = 0;
+                        };
+                        for (std::size_t v = range.begin(); v != range.end(); ++v) {
+                          if (!frame.vertexUsed[v]) continue;
+                          batch[std::size_t(n++)] = std::uint32_t(v);
+                          if (n == kLanes) light();
+                        }
+                        if (n > 0) light();
+                      });
   }
 }
 
@@ -189,18 +190,20 @@ void runVertexStage(FrameContext& frame) {
                     "render::cpu::renderCPU(): a draw item's mesh lacks normals or tangents");
     const std::size_t base = frame.itemVertexBase[item];
     const glm::mat4 worldFromObject = d.worldFromObject, clipFromWorld = frame.clipFromWorld;
-    tbb::parallel_for(tbb::blocked_range<std::size_t>(0, mesh.positions.size(), 4096),
-                      [&](const tbb::blocked_range<std::size_t>& range) {
-      const std::size_t done =
-          frame.isa == CpuIsa::Avx512 ? avx512::windowVertices(mesh.positions.data() + range.begin(), range.size(),
-                                                               worldFromObject, clipFromWorld, viewport,
-                                                               frame.window.data() + base + range.begin())
-                                      : 0;
-      windowVertices(mesh.positions.data() + range.begin() + done, range.size() - done, worldFromObject,
-                     clipFromWorld, viewport, frame.window.data() + base + range.begin() + done);
-      if (marks) std::fill(frame.vertexUsed.begin() + std::ptrdiff_t(base + range.begin()),
-                             frame.vertexUsed.begin() + std::ptrdiff_t(base + range.end()), std::uint8_t(0));
-    });
+    tbb::parallel_for(
+        tbb::blocked_range<std::size_t>(0, mesh.positions.size(), 4096),
+        [&](const tbb::blocked_range<std::size_t>& range) {
+          const std::size_t done =
+              frame.isa == CpuIsa::Avx512
+                  ? avx512::windowVertices(mesh.positions.data() + range.begin(), range.size(), worldFromObject,
+                                           clipFromWorld, viewport, frame.window.data() + base + range.begin())
+                  : 0;
+          windowVertices(mesh.positions.data() + range.begin() + done, range.size() - done, worldFromObject,
+                         clipFromWorld, viewport, frame.window.data() + base + range.begin() + done);
+          if (marks)
+            std::fill(frame.vertexUsed.begin() + std::ptrdiff_t(base + range.begin()),
+                      frame.vertexUsed.begin() + std::ptrdiff_t(base + range.end()), std::uint8_t(0));
+        });
   }
 }
 

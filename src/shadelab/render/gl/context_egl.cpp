@@ -81,7 +81,9 @@ std::vector<Attempt> candidateDisplays(const std::string& platform, std::string&
           ++hardware;
         }
       }
-      if (hardware == 0) log += "  device: no usable EGL device (" + std::to_string(count) + " enumerated, software ones skipped in auto mode)\n";
+      if (hardware == 0)
+        log += "  device: no usable EGL device (" + std::to_string(count) +
+               " enumerated, software ones skipped in auto mode)\n";
     }
   }
   if (wantSurfaceless) {
@@ -91,8 +93,7 @@ std::vector<Attempt> candidateDisplays(const std::string& platform, std::string&
       EGLDisplay d = eglGetPlatformDisplayEXT(EGL_PLATFORM_SURFACELESS_MESA, EGL_DEFAULT_DISPLAY, nullptr);
       if (d == EGL_NO_DISPLAY)
         log += "  surfaceless: eglGetPlatformDisplay failed: " + eglErrorString(eglGetError()) + "\n";
-      else
-        out.push_back({d, "surfaceless"});
+      else out.push_back({d, "surfaceless"});
     }
   }
   return out;
@@ -123,8 +124,7 @@ std::string glString(GLenum name) {
 
 }  // namespace
 
-std::unique_ptr<HeadlessContext> HeadlessContext::tryCreate(const std::string& platform,
-                                                            std::string* tried) {
+std::unique_ptr<HeadlessContext> HeadlessContext::tryCreate(const std::string& platform, std::string* tried) {
   std::string log;
   if (platform != "auto" && platform != "device" && platform != "surfaceless") {
     if (tried) *tried = "  unknown EGL platform '" + platform + "' (expected auto, device or surfaceless)\n";
@@ -145,8 +145,7 @@ std::unique_ptr<HeadlessContext> HeadlessContext::tryCreate(const std::string& p
       terminateIfUnused(a.display);
       continue;
     }
-    const EGLint configAttribs[] = {EGL_SURFACE_TYPE, EGL_PBUFFER_BIT, EGL_RENDERABLE_TYPE,
-                                    EGL_OPENGL_BIT, EGL_NONE};
+    const EGLint configAttribs[] = {EGL_SURFACE_TYPE, EGL_PBUFFER_BIT, EGL_RENDERABLE_TYPE, EGL_OPENGL_BIT, EGL_NONE};
     EGLConfig config = nullptr;
     EGLint numConfigs = 0;
     // Surfaceless contexts need no surface; accept any OpenGL config when none has pbuffers.
@@ -154,9 +153,9 @@ std::unique_ptr<HeadlessContext> HeadlessContext::tryCreate(const std::string& p
       const EGLint anyGl[] = {EGL_RENDERABLE_TYPE, EGL_OPENGL_BIT, EGL_NONE};
       if (!eglChooseConfig(a.display, anyGl, &config, 1, &numConfigs) || numConfigs == 0) config = nullptr;
     }
-    const EGLint contextAttribs[] = {EGL_CONTEXT_MAJOR_VERSION, 3, EGL_CONTEXT_MINOR_VERSION, 3,
-                                     EGL_CONTEXT_OPENGL_PROFILE_MASK,
-                                     EGL_CONTEXT_OPENGL_CORE_PROFILE_BIT, EGL_NONE};
+    const EGLint contextAttribs[] = {
+        EGL_CONTEXT_MAJOR_VERSION,           3,       EGL_CONTEXT_MINOR_VERSION, 3, EGL_CONTEXT_OPENGL_PROFILE_MASK,
+        EGL_CONTEXT_OPENGL_CORE_PROFILE_BIT, EGL_NONE};
     EGLContext ctx = eglCreateContext(a.display, config, EGL_NO_CONTEXT, contextAttribs);
     if (ctx == EGL_NO_CONTEXT) {
       log += "  " + a.label + ": eglCreateContext(OpenGL 3.3 core) failed: " + eglErrorString(eglGetError()) + "\n";
@@ -195,15 +194,13 @@ std::unique_ptr<HeadlessContext> HeadlessContext::create(const std::string& plat
   std::string tried;
   auto c = tryCreate(platform, &tried);
   if (!c)
-    throw Error("no OpenGL 3.3 core context could be created (EGL platform '" + platform +
-                    "'); tried:\n" + tried + "the CPU backend needs no OpenGL: --backend cpu",
+    throw Error("no OpenGL 3.3 core context could be created (EGL platform '" + platform + "'); tried:\n" + tried +
+                    "the CPU backend needs no OpenGL: --backend cpu",
                 ErrorKind::NoOpenGL);
   return c;
 }
 
-void HeadlessContext::makeCurrent() {
-  eglMakeCurrent(m_display, EGL_NO_SURFACE, EGL_NO_SURFACE, m_context);
-}
+void HeadlessContext::makeCurrent() { eglMakeCurrent(m_display, EGL_NO_SURFACE, EGL_NO_SURFACE, m_context); }
 
 HeadlessContext::~HeadlessContext() {
   if (m_display) {

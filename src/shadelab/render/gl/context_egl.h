@@ -25,8 +25,7 @@ class HeadlessContext {
   // platform: "auto" (device first when a non-software EGL device exists, then
   // surfaceless), "device" or "surfaceless". On failure returns nullopt and, when `tried`
   // is given, a line per attempt saying what failed and why, EGL errors in words.
-  static std::unique_ptr<HeadlessContext> tryCreate(const std::string& platform,
-                                                    std::string* tried = nullptr);
+  static std::unique_ptr<HeadlessContext> tryCreate(const std::string& platform, std::string* tried = nullptr);
   // As tryCreate, but throws Error(NoOpenGL) listing what was tried.
   static std::unique_ptr<HeadlessContext> create(const std::string& platform);
 

@@ -31,7 +31,8 @@ void setEnvironmentLight(Program& p, const std::string& base, const shading::Env
   glUniform3fv(p.uniform(base + "radiance"), 1, glm::value_ptr(e.radiance));
   glUniform1f(p.uniform(base + "cosRotation"), e.cosRotation);
   glUniform1f(p.uniform(base + "sinRotation"), e.sinRotation);
-  for (int i = 0; i < 9; ++i) glUniform3fv(p.uniform(base + "sh[" + std::to_string(i) + "]"), 1, glm::value_ptr(e.sh[i]));
+  for (int i = 0; i < 9; ++i)
+    glUniform3fv(p.uniform(base + "sh[" + std::to_string(i) + "]"), 1, glm::value_ptr(e.sh[i]));
   glUniform1i(p.uniform(base + "levelCount"), e.levelCount);
   glUniform1iv(p.uniform(base + "levelSize[0]"), shading::ENVIRONMENT_MAX_LEVELS, e.levelSize);
   glUniform1iv(p.uniform(base + "levelY[0]"), shading::ENVIRONMENT_MAX_LEVELS, e.levelY);
@@ -98,9 +99,9 @@ void EnvironmentTextures::bindEnvironment(Program& p, const shading::Environment
 
 void EnvironmentTextures::drawBackground(const scene::PreparedScene& scene, int x, int y, int w, int h) {
   if (!m_background) {
-    const std::vector<std::string> frag = {"shading/brdf.glsl", "shading/cube_face.glsl", "gl/dfg.glsl",
-                                           "gl/environment_maps.glsl", "shading/environment.glsl",
-                                           "gl/background.frag"};
+    const std::vector<std::string> frag = {
+        "shading/brdf.glsl",        "shading/cube_face.glsl",   "gl/dfg.glsl",
+        "gl/environment_maps.glsl", "shading/environment.glsl", "gl/background.frag"};
     m_background = std::make_unique<Program>(
         "environment background",
         std::vector<StageSource>{{GL_VERTEX_SHADER, {"gl/background.vert"}}, {GL_FRAGMENT_SHADER, frag}},

@@ -26,9 +26,7 @@ std::string programKey(scene::Shading s, scene::Interpolation i, bool shadows, b
          (textures ? "/textures" : "") + (environment ? "/environment" : "");
 }
 
-void setVec3(Program& p, const std::string& name, glm::vec3 v) {
-  glUniform3fv(p.uniform(name), 1, glm::value_ptr(v));
-}
+void setVec3(Program& p, const std::string& name, glm::vec3 v) { glUniform3fv(p.uniform(name), 1, glm::value_ptr(v)); }
 
 // The texture unit of the shadow map array (unit 0 holds the GGX albedo table).
 constexpr int kShadowMapUnit = 1;
@@ -136,7 +134,8 @@ GlRenderer::GlRenderer(int maxSamples) : m_maxSamples(maxSamples) {
   m_hasPipelineStatistics = epoxy_has_gl_extension("GL_ARB_pipeline_statistics_query");
   // Software rasterizers draw when the commands are flushed, after the query has ended.
   const std::string renderer = reinterpret_cast<const char*>(glGetString(GL_RENDERER));
-  m_timerMeasuresGpu = renderer.find("llvmpipe") == std::string::npos && renderer.find("softpipe") == std::string::npos &&
+  m_timerMeasuresGpu = renderer.find("llvmpipe") == std::string::npos &&
+                       renderer.find("softpipe") == std::string::npos &&
                        renderer.find("SwiftShader") == std::string::npos;
 }
 
@@ -154,8 +153,8 @@ GlRenderer::~GlRenderer() {
   glDeleteQueries(4, m_queries);
 }
 
-Program& GlRenderer::program(scene::Shading shading, scene::Interpolation interpolation, bool shadows,
-                             bool textures, bool environment) {
+Program& GlRenderer::program(scene::Shading shading, scene::Interpolation interpolation, bool shadows, bool textures,
+                             bool environment) {
   const std::string key = programKey(shading, interpolation, shadows, textures, environment);
   auto it = m_programs.find(key);
   if (it != m_programs.end()) return *it->second;
@@ -185,8 +184,8 @@ Program& GlRenderer::program(scene::Shading shading, scene::Interpolation interp
   };
   std::vector<StageSource> stages = {{GL_VERTEX_SHADER, withStage({"gl/scene.vert"})}};
   if (shading == scene::Shading::Flat) stages.push_back({GL_GEOMETRY_SHADER, withStage({"gl/flat.geom"})});
-  stages.push_back({GL_FRAGMENT_SHADER, textures ? withStage({"gl/textures.glsl", "gl/scene.frag"})
-                                                 : withStage({"gl/scene.frag"})});
+  stages.push_back(
+      {GL_FRAGMENT_SHADER, textures ? withStage({"gl/textures.glsl", "gl/scene.frag"}) : withStage({"gl/scene.frag"})});
   auto p = std::make_unique<Program>("scene " + key, stages, defines);
   Program& ref = *p;
   m_programs.emplace(key, std::move(p));
@@ -239,8 +238,8 @@ GlRenderer::GpuMesh& GlRenderer::upload(const scene::DrawItem& item) {
     glVertexAttribPointer(4, 2, GL_FLOAT, GL_FALSE, 0, reinterpret_cast<const void*>(u1Offset));
   }
   glBindBuffer(GL_ELEMENT_ARRAY_BUFFER, g.buffers[1]);
-  glBufferData(GL_ELEMENT_ARRAY_BUFFER, GLsizeiptr(m.indices.size() * sizeof(std::uint32_t)),
-               m.indices.data(), GL_STATIC_DRAW);
+  glBufferData(GL_ELEMENT_ARRAY_BUFFER, GLsizeiptr(m.indices.size() * sizeof(std::uint32_t)), m.indices.data(),
+               GL_STATIC_DRAW);
   glBindVertexArray(0);
   // Disabled arrays read the current generic attribute: (0, 0) UVs.
   glVertexAttrib4f(3, 0.0f, 0.0f, 0.0f, 1.0f);
@@ -412,7 +411,8 @@ void GlRenderer::readPixels(int width, int height, GLenum format, int channels, 
   glPixelStorei(GL_PACK_ALIGNMENT, 4);
   for (int y = 0; y < height; y += bandRows) {
     const int rows = std::min(bandRows, height - y);
-    glReadPixels(0, y, width, rows, format, GL_FLOAT, out + std::size_t(y) * std::size_t(width) * std::size_t(channels));
+    glReadPixels(0, y, width, rows, format, GL_FLOAT,
+                 out + std::size_t(y) * std::size_t(width) * std::size_t(channels));
   }
 }
 
@@ -434,8 +434,9 @@ void GlRenderer::ensureShadowMaps(int size, int layers) {
     throw Error("shadows: map_size " + std::to_string(size) + " exceeds this OpenGL implementation's limit of " +
                 std::to_string(maxSize) + " (GL_MAX_TEXTURE_SIZE); use a smaller map_size or --backend cpu");
   if (layers > maxLayers)
-    throw Error("shadows: " + std::to_string(layers) + " shadow map layers exceed this OpenGL implementation's limit of " +
-                std::to_string(maxLayers) + " (GL_MAX_ARRAY_TEXTURE_LAYERS)");
+    throw Error("shadows: " + std::to_string(layers) +
+                " shadow map layers exceed this OpenGL implementation's limit of " + std::to_string(maxLayers) +
+                " (GL_MAX_ARRAY_TEXTURE_LAYERS)");
   // Drain earlier errors so that the check below reports only the allocation's.
   for (int i = 0; i < 16 && glGetError() != GL_NO_ERROR; ++i) {
   }
@@ -574,7 +575,8 @@ std::vector<Image> GlRenderer::shadowMapImages(const scene::PreparedScene& scene
     const int n = ls.settings.mapSize;
     texels.resize(std::size_t(n) * std::size_t(n));
     for (int i = 0; i < ls.layerCount; ++i) {
-      glFramebufferTextureLayer(GL_READ_FRAMEBUFFER, GL_COLOR_ATTACHMENT0, m_shadowMaps.texture, 0, ls.params.layer + i);
+      glFramebufferTextureLayer(GL_READ_FRAMEBUFFER, GL_COLOR_ATTACHMENT0, m_shadowMaps.texture, 0,
+                                ls.params.layer + i);
       readPixels(n, n, GL_RED, 1, texels.data());
       Image& img = images[std::size_t(ls.params.layer + i)];
       img = Image(n, n);
@@ -649,11 +651,12 @@ RenderResult GlRenderer::render(const scene::PreparedScene& scene) {
   const scene::RenderSettings& rs = scene.render;
   if (rs.samples > m_maxSamples)
     throw Error(filePrefix(scene) + "render.samples: " + std::to_string(rs.samples) +
-                " samples requested; this OpenGL implementation supports at most " +
-                std::to_string(m_maxSamples) + " (the CPU backend supports 8: --backend cpu)");
+                " samples requested; this OpenGL implementation supports at most " + std::to_string(m_maxSamples) +
+                " (the CPU backend supports 8: --backend cpu)");
   ensureTarget(rs.width, rs.height, rs.samples);
   glBindFramebuffer(GL_FRAMEBUFFER, rs.samples > 1 ? m_target.msFbo : m_target.fbo);
-  if (rs.samples > 1) glEnable(GL_MULTISAMPLE); else glDisable(GL_MULTISAMPLE);
+  if (rs.samples > 1) glEnable(GL_MULTISAMPLE);
+  else glDisable(GL_MULTISAMPLE);
   RenderResult result;
   result.stats = draw(scene, 0, 0, rs.width, rs.height);
   const auto finishStart = std::chrono::steady_clock::now();

@@ -76,7 +76,7 @@ class GlRenderer {
 
  private:
   struct GpuMesh {
-    std::shared_ptr<const geometry::Mesh> mesh;         // keeps the key alive
+    std::shared_ptr<const geometry::Mesh> mesh;          // keeps the key alive
     std::shared_ptr<const std::vector<glm::vec2>> uvs1;  // likewise (may be null)
     GLuint vao = 0;
     GLuint buffers[2] = {0, 0};

@@ -57,8 +57,7 @@ std::string infoLog(GLuint object, GetIv getIv, GetLog getLog) {
   return std::string(log.c_str());
 }
 
-GLuint compileStage(const std::string& programName, const StageSource& src,
-                    const std::vector<std::string>& defines) {
+GLuint compileStage(const std::string& programName, const StageSource& src, const std::vector<std::string>& defines) {
   std::string text = "#version 330 core\n";
   for (const std::string& d : defines) text += "#define " + d + "\n";
   text += "#define SL_INLINE\n#define SL_IN(Type) Type\n";
@@ -76,8 +75,8 @@ GLuint compileStage(const std::string& programName, const StageSource& src,
   if (!ok) {
     const std::string log = infoLog(shader, glGetShaderiv, glGetShaderInfoLog);
     glDeleteShader(shader);
-    throw Error("shader compile error in program '" + programName + "' (" + src.files.back() +
-                    "):\n" + annotateShaderLog(log, src.files),
+    throw Error("shader compile error in program '" + programName + "' (" + src.files.back() + "):\n" +
+                    annotateShaderLog(log, src.files),
                 ErrorKind::Internal);
   }
   return shader;

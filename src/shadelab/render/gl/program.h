@@ -13,8 +13,8 @@
 namespace shadelab::render::gl {
 
 struct StageSource {
-  GLenum stage;                     // GL_VERTEX_SHADER, GL_GEOMETRY_SHADER, GL_FRAGMENT_SHADER
-  std::vector<std::string> files;   // relative to shaders/, spliced in order
+  GLenum stage;                    // GL_VERTEX_SHADER, GL_GEOMETRY_SHADER, GL_FRAGMENT_SHADER
+  std::vector<std::string> files;  // relative to shaders/, spliced in order
 };
 
 // Reads one shader file (embedded, or from SHADELAB_SHADER_DIR). Throws Error.
@@ -23,8 +23,7 @@ std::string shaderFileText(const std::string& relativePath);
 class Program {
  public:
   // Throws Error with the file name, line and the driver's log on a compile or link error.
-  Program(const std::string& name, const std::vector<StageSource>& stages,
-          const std::vector<std::string>& defines);
+  Program(const std::string& name, const std::vector<StageSource>& stages, const std::vector<std::string>& defines);
   // A program of one vertex and one fragment file, without defines.
   Program(const std::string& name, const std::string& vertexFile, const std::string& fragmentFile);
   ~Program();

@@ -1,7 +1,7 @@
 #include <shadelab/render/gl/program.h>
 
-#include <gtest/gtest.h>
 #include <gmock/gmock.h>
+#include <gtest/gtest.h>
 
 namespace shadelab::render::gl {
 namespace {

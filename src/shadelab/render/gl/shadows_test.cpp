@@ -12,12 +12,12 @@
 #include <shadelab/scene/prepared_scene.h>
 #include <shadelab/scene/shadow_setup.h>
 
+#include <gmock/gmock.h>
+#include <gtest/gtest.h>
 #include <glm/geometric.hpp>
 #include <glm/gtc/matrix_transform.hpp>
 #include <glm/matrix.hpp>
 #include <glm/trigonometric.hpp>
-#include <gmock/gmock.h>
-#include <gtest/gtest.h>
 
 #include <algorithm>
 #include <cmath>
@@ -113,7 +113,8 @@ TEST_F(GlShadows, TheCachedShadowSetupFollowsLightsMeshesAndPlacements) {
     p.lights[0].direction = glm::normalize(glm::vec3(-1.0f, -1.2f, 0.4f));
     p.shadingLights[0] = scene::resolveLight(p.lights[0]);
     expectAsFresh("light direction");
-    p.items[1].worldFromObject = glm::translate(glm::mat4(1.0f), glm::vec3(-0.6f, 0.0f, 0.3f)) * p.items[1].worldFromObject;
+    p.items[1].worldFromObject =
+        glm::translate(glm::mat4(1.0f), glm::vec3(-0.6f, 0.0f, 0.3f)) * p.items[1].worldFromObject;
     expectAsFresh("caster moved");
     p.items[1].mesh = sphere.items[1].mesh;
     expectAsFresh("caster's mesh replaced");

@@ -9,18 +9,18 @@
 #include <shadelab/core/color.h>
 #include <shadelab/core/image_io.h>
 #include <shadelab/core/texture.h>
-#include <shadelab/render/renderer.h>
 #include <shadelab/render/gl/gl_renderer.h>
+#include <shadelab/render/renderer.h>
 #include <shadelab/scene/prepared_scene.h>
 #include <shadelab/shading/texture.h>
 
 #include <stb/stb_image.h>
 #include <stb/stb_image_write.h>
 
+#include <gtest/gtest.h>
 #include <glm/geometric.hpp>
 #include <glm/gtc/matrix_inverse.hpp>
 #include <glm/mat4x4.hpp>
-#include <gtest/gtest.h>
 
 #include <algorithm>
 #include <cmath>
@@ -90,7 +90,7 @@ scene::Material unlitWhite() {
 }
 
 std::shared_ptr<scene::MaterialTextures> withBaseColor(std::shared_ptr<const Texture> t, Wrap wrap = Wrap::Repeat,
-                                                      glm::mat3 uvTransform = glm::mat3(1.0f)) {
+                                                       glm::mat3 uvTransform = glm::mat3(1.0f)) {
   auto m = std::make_shared<scene::MaterialTextures>();
   scene::TextureBinding b;
   b.texture = std::move(t);
@@ -152,7 +152,8 @@ TEST(GlTextures, PerspectiveUvDerivativeIsTheQuotientRule) {
   EXPECT_NEAR(exact.x, numeric.x, 1e-6);
   EXPECT_NEAR(exact.y, numeric.y, 1e-6);
   // The transform's linear part only: an offset does not change a derivative.
-  EXPECT_EQ(shading::transformUvDerivative({2.0f, 0.0f, 5.0f}, {0.0f, 3.0f, 7.0f}, {1.0f, 1.0f}), glm::vec2(2.0f, 3.0f));
+  EXPECT_EQ(shading::transformUvDerivative({2.0f, 0.0f, 5.0f}, {0.0f, 3.0f, 7.0f}, {1.0f, 1.0f}),
+            glm::vec2(2.0f, 3.0f));
   EXPECT_EQ(shading::transformUv({2.0f, 0.0f, 5.0f}, {0.0f, 3.0f, 7.0f}, {1.0f, 1.0f}), glm::vec2(7.0f, 10.0f));
 }
 
@@ -166,7 +167,9 @@ TEST(GlTextures, TexelCentresShowTheDecodedLinearTexels) {
     for (int x = 0; x < 8; ++x) {
       const bool odd = (x + y) % 2 == 1;
       const bool corner = x == 7 && y == 0;
-      const unsigned char c[4] = {corner ? (unsigned char)255 : odd ? (unsigned char)200 : (unsigned char)30,
+      const unsigned char c[4] = {corner ? (unsigned char)255
+                                  : odd  ? (unsigned char)200
+                                         : (unsigned char)30,
                                   (unsigned char)(odd ? 64 : 170), (unsigned char)(corner ? 0 : 128), 255};
       codes.insert(codes.end(), c, c + 4);
     }
@@ -284,10 +287,10 @@ TEST(GlTextures, MinifiedCheckerAtAGrazingAngleFiltersLikeTheCpuSampler) {
   EXPECT_GE(double(within) / compared, 0.995);
   // Beyond lod 3.5 the checker is grey, its mean: no aliasing (level 0 would give 0 or 1).
   EXPECT_EQ(farNearMean, far);
-  std::printf("[ measured ] %d pixels: |GL - CPU trilinear| mean %.2e, max %.2e (%.3f/255), %.2f%% within 2/255; "
-              "lod up to %.2f\n",
-              compared, sumAbs / compared, double(worst), double(worst) * 255.0, 100.0 * within / compared,
-              double(lodMax));
+  std::printf(
+      "[ measured ] %d pixels: |GL - CPU trilinear| mean %.2e, max %.2e (%.3f/255), %.2f%% within 2/255; "
+      "lod up to %.2f\n",
+      compared, sumAbs / compared, double(worst), double(worst) * 255.0, 100.0 * within / compared, double(lodMax));
 }
 
 TEST(GlTextures, NormalMapTiltsTheShadingNormalInTangentSpace) {
@@ -374,7 +377,8 @@ std::string quadsGltf(const std::string& materials, int rightMaterial, const std
     {"bufferView": 0, "byteOffset": 192, "componentType": 5126, "count": 8, "type": "VEC2"},
     {"bufferView": 1, "byteOffset": 0, "componentType": 5123, "count": 6, "type": "SCALAR"},
     {"bufferView": 1, "byteOffset": 12, "componentType": 5123, "count": 6, "type": "SCALAR"}],
-  "materials": )" + materials;
+  "materials": )" +
+                  materials;
   if (!image.empty()) j += R"(, "textures": [{"source": 0}], "images": [{"uri": ")" + image + R"("}])";
   return j + "}";
 }
@@ -387,8 +391,8 @@ std::string factorMaterial(glm::vec3 c, const char* extra = "") {
 // Renders a model with the command on the GL backend to a linear PFM.
 Image renderModel(const std::filesystem::path& model, std::string* output = nullptr) {
   const std::filesystem::path out = model.parent_path() / (model.stem().string() + ".pfm");
-  const test::CommandResult r =
-      test::runShadelab("render '" + model.string() + "' --backend gl --width 64 --height 48 -o '" + out.string() + "'");
+  const test::CommandResult r = test::runShadelab("render '" + model.string() +
+                                                  "' --backend gl --width 64 --height 48 -o '" + out.string() + "'");
   EXPECT_EQ(r.exitCode, 0) << r.output;
   if (output) *output = r.output;
   return r.exitCode == 0 ? readImage(out) : Image(64, 48);
@@ -438,8 +442,7 @@ TEST(GlTextures, MissingOrUndecodableTextureRendersTheFactorWithAWarning) {
   test::TempDir dir;
   writeQuadsBin(dir / "quads.bin");
   const glm::vec3 blue(0.1f, 0.2f, 0.7f);
-  const std::string withMap =
-      factorMaterial(blue, R"(, "baseColorTexture": {"index": 0})");
+  const std::string withMap = factorMaterial(blue, R"(, "baseColorTexture": {"index": 0})");
   test::writeTextFile(dir / "missing.gltf", quadsGltf("[" + withMap + "]", 0, "nowhere.png"));
   test::writeTextFile(dir / "broken.png", "this is not a PNG file");
   test::writeTextFile(dir / "broken.gltf", quadsGltf("[" + withMap + "]", 0, "broken.png"));
