@@ -7,11 +7,15 @@
 
 #include <imgui.h>
 
+#include <glm/common.hpp>
+
 #include <algorithm>
 #include <cstdio>
 #include <numeric>
 
 namespace shadelab::viewer {
+
+namespace fs = std::filesystem;
 
 namespace {
 
@@ -167,6 +171,8 @@ void ViewerWindow::drawPanel() {
     }
   }
 
+  if (ImGui::CollapsingHeader("Environment")) drawEnvironmentEditor();
+
   if (ImGui::CollapsingHeader("Lights")) drawLightEditor();
 
   if (ImGui::CollapsingHeader("Keys")) {
@@ -174,7 +180,9 @@ void ViewerWindow::drawPanel() {
         "left drag: orbit   right/middle or shift+left drag: pan   wheel: zoom\n"
         "F frame all   O perspective/orthographic   1/2/3 flat/Gouraud/Phong   Tab next model\n"
         "W wireframe   N vertex normals   H hide panel   P screenshot   Esc quit\n"
-        "In the split view, keys change the viewport under the cursor. Drop a file to open it.");
+        "E next environment   [ ] rotate it by 15 deg   B its background\n"
+        "In the split view, keys change the viewport under the cursor. Drop a file to open it\n"
+        "(an .hdr or .exr: the environment).");
   }
   ImGui::End();
   if (changed) m_pendingFrames = 2;
@@ -218,8 +226,68 @@ void ViewerWindow::drawMaterialEditor(scene::Material& material) {
   // Every edit arrives with an input event, which already asks for the frames that show it.
 }
 
+void ViewerWindow::drawEnvironmentEditor() {
+  static const std::string choiceItems = [] {
+    std::vector<std::string> v;
+    for (EnvironmentChoice c : kEnvironmentChoices) v.emplace_back(environmentChoiceName(c));
+    return comboItems(v);
+  }();
+  const EnvironmentChoice current = environmentChoice(m_prepared);
+  int choice = int(std::find(std::begin(kEnvironmentChoices), std::end(kEnvironmentChoices), current) -
+                   std::begin(kEnvironmentChoices));
+  if (ImGui::Combo("environment (E)", &choice, choiceItems.c_str())) {
+    const EnvironmentChoice c = kEnvironmentChoices[choice];
+    if (c != EnvironmentChoice::File)
+      chooseEnvironment(c);
+    else if (!m_environmentFile.empty())
+      chooseEnvironment(c, m_environmentFile);
+    else
+      reportError("environment: no file yet: type its path below, or drop an .hdr or .exr file on the window");
+  }
+  // A path relative to the folder the viewer was started in; Enter or "open" loads it.
+  const bool entered = ImGui::InputTextWithHint("##environmentFile", ".hdr or .exr file, or drop one",
+                                                m_environmentPath.data(), m_environmentPath.size(),
+                                                ImGuiInputTextFlags_EnterReturnsTrue);
+  ImGui::SameLine();
+  if ((ImGui::Button("open") || entered) && m_environmentPath[0] != '\0')
+    chooseEnvironment(EnvironmentChoice::File, fs::path(m_environmentPath.data()));
+  scene::Light* env = environmentLight(m_prepared);
+  if (!env || !m_prepared.environment) {
+    ImGui::TextDisabled("no environment light: lit by the lights alone");
+    return;
+  }
+  const environment::EquirectMap& map = m_prepared.environment->map();
+  ImGui::TextWrapped("%s, %d x %d, prefiltered in %.0f ms (once per content)", m_prepared.environment->name().c_str(),
+                     map.width, map.height, m_prepared.environment->prefilterMilliseconds());
+  bool changed = ImGui::SliderFloat("rotation ([ ])", &env->rotation, -180.0f, 180.0f, "%.1f deg about +Y");
+  changed |= ImGui::SliderFloat("intensity##environment", &env->intensity, 0.0f, 100.0f, "%.3f", ImGuiSliderFlags_Logarithmic);
+  changed |= ImGui::ColorEdit3("colour##environment", &env->color.x, ImGuiColorEditFlags_Float);
+  changed |= ImGui::Checkbox("background (B)", &env->background);
+  ImGui::SameLine();
+  if (!env->background) ImGui::BeginDisabled();
+  changed |= ImGui::SliderFloat("blur", &env->blur, 0.0f, 1.0f, "%.2f");
+  if (!env->background) ImGui::EndDisabled();
+  int irradiance = env->shIrradiance ? 1 : 0;
+  ImGui::TextUnformatted("diffuse from");
+  ImGui::SameLine();
+  changed |= ImGui::RadioButton("map", &irradiance, 0);
+  ImGui::SameLine();
+  changed |= ImGui::RadioButton("spherical harmonics", &irradiance, 1);
+  env->shIrradiance = irradiance == 1;
+  // Sliders typed into (Ctrl+click) are not clamped: keep the scene format's ranges.
+  env->intensity = std::max(env->intensity, 0.0f);
+  env->color = glm::max(env->color, glm::vec3(0.0f));
+  env->blur = std::clamp(env->blur, 0.0f, 1.0f);
+  if (changed) environmentEdited();
+}
+
 void ViewerWindow::drawLightEditor() {
-  static const std::string typeItems = comboItems(toStrings(scene::lightTypeNames()));
+  // Environment lights are the Environment section's (one per scene, with data to load).
+  static const std::string typeItems = [] {
+    std::vector<std::string> names = toStrings(scene::lightTypeNames());
+    names.pop_back();  // "environment", the last type
+    return comboItems(names);
+  }();
   bool changed = false;
   const bool full = int(m_prepared.lights.size()) >= scene::kMaxLights;
   ImGui::SetNextItemWidth(120.0f * ImGui::GetIO().FontGlobalScale);
@@ -239,6 +307,10 @@ void ViewerWindow::drawLightEditor() {
   int remove = -1;
   for (std::size_t i = 0; i < m_prepared.lights.size(); ++i) {
     scene::Light& l = m_prepared.lights[i];
+    if (l.type == shading::LIGHT_ENVIRONMENT) {
+      ImGui::TextDisabled("%zu: environment (in Environment)", i + 1);
+      continue;
+    }
     ImGui::PushID(int(i));
     const std::string title = std::to_string(i + 1) + ": " + std::string(scene::lightTypeName(l.type)) + "###light";
     if (ImGui::TreeNode(title.c_str())) {

@@ -237,6 +237,7 @@ void ViewerWindow::load(const fs::path& path, bool keepCamera) {
   }
   m_loadedMaterials.clear();
   for (const scene::DrawItem& item : m_prepared.items) m_loadedMaterials.push_back(item.material);
+  if (const scene::Light* env = environmentLight(m_prepared); env && !env->file.empty()) m_environmentFile = env->file;
   m_file = path;
   m_watch = FileWatch(path);
   m_triangles = m_prepared.triangleCount();
@@ -278,8 +279,37 @@ void ViewerWindow::checkFileWatch() {
 
 void ViewerWindow::refreshLights() {
   m_shadowMapDirty = true;
-  m_prepared.shadingLights.clear();
-  for (const scene::Light& l : m_prepared.lights) m_prepared.shadingLights.push_back(scene::resolveLight(l));
+  refreshResolvedLights(m_prepared);
+  m_pendingFrames = 2;
+}
+
+void ViewerWindow::chooseEnvironment(EnvironmentChoice choice, const fs::path& file) {
+  m_pendingFrames = 2;
+  const std::string before = m_prepared.environment ? m_prepared.environment->name() : "none";
+  try {
+    const Clock::time_point start = Clock::now();
+    const std::vector<std::string> warnings = setEnvironment(m_prepared, choice, file);
+    const double ms = millisecondsSince(start);
+    for (const std::string& w : warnings) {
+      std::fprintf(stderr, "shadelab: warning: %s\n", w.c_str());
+      if (std::find(m_warnings.begin(), m_warnings.end(), w) == m_warnings.end()) m_warnings.push_back(w);
+    }
+    if (m_prepared.environment) {
+      const environment::EquirectMap& map = m_prepared.environment->map();
+      std::fprintf(stderr, "shadelab: view: environment %s (%d x %d), ready in %.1f ms\n",
+                   m_prepared.environment->name().c_str(), map.width, map.height, ms);
+    } else {
+      std::fprintf(stderr, "shadelab: view: environment none\n");
+    }
+    if (choice == EnvironmentChoice::File) m_environmentFile = file;
+    m_shadowMapDirty = true;  // the shadow map overlay's list of lights
+  } catch (const Error& e) {
+    reportError(std::string(e.what()) + "; the environment stays " + before);
+  }
+}
+
+void ViewerWindow::environmentEdited() {
+  updateEnvironmentParameters(m_prepared);
   m_pendingFrames = 2;
 }
 
@@ -655,6 +685,28 @@ void ViewerWindow::onKey(int key, int mods) {
     case GLFW_KEY_W: m_overlays.wireframe = !m_overlays.wireframe; break;
     case GLFW_KEY_N: m_overlays.vertexNormals = !m_overlays.vertexNormals; break;
     case GLFW_KEY_P: m_screenshotRequested = true; break;
+    case GLFW_KEY_E: {
+      // The next environment: none, studio, uniform, the last file (when there was one).
+      const auto* first = std::begin(kEnvironmentChoices);
+      const auto* at = std::find(first, std::end(kEnvironmentChoices), environmentChoice(m_prepared));
+      EnvironmentChoice next = first[(at - first + 1) % std::size(kEnvironmentChoices)];
+      if (next == EnvironmentChoice::File && m_environmentFile.empty()) next = EnvironmentChoice::None;
+      chooseEnvironment(next, m_environmentFile);
+      break;
+    }
+    case GLFW_KEY_LEFT_BRACKET:
+    case GLFW_KEY_RIGHT_BRACKET:
+      if (scene::Light* env = environmentLight(m_prepared)) {
+        env->rotation = addRotation(env->rotation, key == GLFW_KEY_RIGHT_BRACKET ? 15.0f : -15.0f);
+        environmentEdited();
+      }
+      break;
+    case GLFW_KEY_B:
+      if (scene::Light* env = environmentLight(m_prepared)) {
+        env->background = !env->background;
+        environmentEdited();
+      }
+      break;
     case GLFW_KEY_S:
       if (mods & GLFW_MOD_CONTROL) saveScene();
       break;
@@ -704,9 +756,16 @@ void ViewerWindow::onScroll(double dy) {
 }
 
 void ViewerWindow::onDrop(int count, const char** paths) {
-  if (count < 1) return;
-  if (count > 1) reportError("dropped " + std::to_string(count) + " files; opening the first, " + paths[0]);
-  load(paths[0], false);
+  // An .hdr or .exr lights the scene shown (after a scene or model dropped with it opens);
+  // anything else is opened, as a scene or a model.
+  std::vector<fs::path> maps, others;
+  for (int i = 0; i < count; ++i) (isEnvironmentFile(paths[i]) ? maps : others).emplace_back(paths[i]);
+  if (others.size() > 1)
+    reportError("dropped " + std::to_string(others.size()) + " scenes or models; opening the first, " + others[0].string());
+  if (maps.size() > 1)
+    reportError("dropped " + std::to_string(maps.size()) + " environment maps; using the first, " + maps[0].string());
+  if (!others.empty()) load(others[0], false);
+  if (!maps.empty()) chooseEnvironment(EnvironmentChoice::File, maps[0]);
 }
 
 void ViewerWindow::run() {
@@ -740,23 +799,34 @@ void ViewerWindow::runBenchmark(int frames) {
   // ImGui's backend straight into the window (without the layer), and no panel. The first
   // frames of each block are not counted: ImGui sizes a window that appears over two
   // frames, and the layer is then drawn anew.
+  // With an environment light, a fourth way: as the first, the environment rotated by one
+  // degree before each frame, as a drag of the panel's slider does (the update is timed).
   constexpr int kWarmUp = 5, kBlock = 10, kSettle = 3;
-  enum Mode { Layer, Direct, None };
+  enum Mode { Layer, Direct, None, Rotating };
   struct Samples {
-    std::vector<double> total, scene, cpuRender, ui, uiBuild, uiShare;
+    std::vector<double> total, scene, cpuRender, ui, uiBuild, uiShare, update;
     int redrawn = 0;
   };
-  Samples s[3];
+  Samples s[4];
+  std::vector<Mode> modes = {Layer, Direct, None};
+  if (m_prepared.environment) modes.push_back(Rotating);
   std::size_t rects = 0, pixels = 0;
   for (int i = 0; i < kWarmUp; ++i) frame(true);
   while (int(s[None].total.size()) < frames) {
-    for (Mode mode : {Layer, Direct, None}) {
+    for (Mode mode : modes) {
       m_showPanel = mode != None;
       m_uiDirect = mode == Direct;
       Samples& out = s[mode];
       for (int i = 0; i < kSettle + kBlock && int(out.total.size()) < frames; ++i) {
         glfwPollEvents();
         if (glfwWindowShouldClose(m_window)) return;
+        if (mode == Rotating) {
+          const Clock::time_point updateStart = Clock::now();
+          scene::Light& env = m_prepared.lights.at(std::size_t(m_prepared.environmentLight));
+          env.rotation = addRotation(env.rotation, 1.0f);
+          environmentEdited();
+          if (i >= kSettle) out.update.push_back(millisecondsSince(updateStart));
+        }
         const FrameTiming t = frame(true);
         if (i < kSettle) continue;
         out.total.push_back(t.total);
@@ -780,18 +850,28 @@ void ViewerWindow::runBenchmark(int frames) {
               "%d sample(s), %s%s\n",
               frames, m_geometry.framebufferWidth, m_geometry.framebufferHeight, m_viewports.size(), m_triangles,
               m_samples, cpu ? "CPU backend, shown through " : "", m_glRenderer.c_str());
-  const char* names[3] = {"panel (UI layer)", "panel (direct)  ", "no panel        "};
-  for (Mode mode : {Layer, Direct, None}) {
+  if (m_prepared.environment)
+    std::printf("environment %s (%d x %d), prefiltered once in %.1f ms\n", m_prepared.environment->name().c_str(),
+                m_prepared.environment->map().width, m_prepared.environment->map().height,
+                m_prepared.environment->prefilterMilliseconds());
+  const char* names[4] = {"panel (UI layer)", "panel (direct)  ", "no panel        ", "env. rotating   "};
+  for (Mode mode : modes) {
     const Samples& x = s[mode];
     std::printf("%s: frame mean %.2f ms, median %.2f ms (%.1f fps); median scene %.2f ms, UI %.2f ms (building %.2f ms), "
                 "UI share %.1f%%\n",
                 names[mode], mean(x.total), median(x.total), 1000.0 / median(x.total), median(x.scene), median(x.ui),
                 median(x.uiBuild), 100.0 * median(x.uiShare));
     if (cpu) std::printf("                  of the scene: the CPU backend's rendering %.2f ms (median)\n", median(x.cpuRender));
+    if (mode == Rotating)
+      std::printf("                  the rotation's update before the frame %.4f ms (median), max %.4f ms\n",
+                  median(x.update), *std::max_element(x.update.begin(), x.update.end()));
   }
   for (Mode mode : {Layer, Direct})
     std::printf("%s vs no panel: %+.1f%% of the frame (medians)\n", names[mode],
                 100.0 * (median(s[mode].total) - median(s[None].total)) / median(s[mode].total));
+  if (m_prepared.environment)
+    std::printf("%s vs panel (UI layer): %+.1f%% of the frame (medians)\n", names[Rotating],
+                100.0 * (median(s[Rotating].total) - median(s[Layer].total)) / median(s[Layer].total));
   std::printf("UI layer redrawn in %d of %d frames, composited in %zu rectangle(s), %.1f%% of the framebuffer\n",
               s[Layer].redrawn, frames, rects,
               100.0 * double(pixels) / (double(m_geometry.framebufferWidth) * double(m_geometry.framebufferHeight)));

@@ -6,6 +6,7 @@
 #include <shadelab/render/backend.h>
 #include <shadelab/render/renderer.h>
 #include <shadelab/scene/prepared_scene.h>
+#include <shadelab/viewer/environment_controls.h>
 #include <shadelab/viewer/frame_targets.h>
 #include <shadelab/viewer/layout.h>
 #include <shadelab/viewer/orbit_camera.h>
@@ -18,6 +19,7 @@
 #define GLFW_INCLUDE_NONE
 #include <GLFW/glfw3.h>
 
+#include <array>
 #include <deque>
 #include <filesystem>
 #include <memory>
@@ -67,6 +69,10 @@ class ViewerWindow {
   int maxSamples() const { return m_backend == render::BackendKind::Cpu ? 8 : m_glMaxSamples; }
   void setBackend(render::BackendKind backend);
   void refreshLights();
+  // The environment (environment_controls.h): a new source is loaded (a bad file is reported
+  // and the environment shown stays); a parameter edit only updates the shading parameters.
+  void chooseEnvironment(EnvironmentChoice choice, const std::filesystem::path& file = {});
+  void environmentEdited();
   void setSplit(int count);
 
   FrameTiming frame(bool finish);
@@ -76,6 +82,7 @@ class ViewerWindow {
   void drawPanel();  // viewer_panel.cpp
   void drawMaterialEditor(scene::Material& material);
   void drawLightEditor();
+  void drawEnvironmentEditor();
   void drawLabels();
   void updateShadowMapOverlay();
   void drawShadowMapOverlay();
@@ -137,6 +144,9 @@ class ViewerWindow {
   bool m_showPanel = true;
   bool m_uiDirect = false;  // the benchmark's comparison: ImGui drawn without the cached layer
   int m_newLightType = 2;  // shading::LIGHT_POINT
+  // The last environment file shown (E and the panel come back to it) and the panel's path field.
+  std::filesystem::path m_environmentFile;
+  std::array<char, 4096> m_environmentPath{};
 
   std::vector<std::string> m_errors;
   std::vector<std::string> m_warnings;  // the loader's, for the file shown

@@ -5,6 +5,8 @@
 // against exact geometry.
 #include <shadelab/core/color.h>
 #include <shadelab/core/image_io.h>
+#include <shadelab/environment/equirect.h>
+#include <shadelab/environment/presets.h>
 #include <shadelab/render/renderer.h>
 #include <shadelab/scene/prepared_scene.h>
 #include <shadelab/scene/default_scene.h>
@@ -13,11 +15,14 @@
 #include <shadelab/viewer/layout.h>
 #include <shadelab/viewer/orbit_camera.h>
 
+#include "support/shading_reference.h"
 #include "support/test_support.h"
 
 #include <gtest/gtest.h>
 
 #include <glm/common.hpp>
+#include <glm/geometric.hpp>
+#include <glm/trigonometric.hpp>
 
 #include <algorithm>
 #include <chrono>
@@ -842,6 +847,268 @@ TEST(Viewer, LoaderWarningsShowInTheWindow) {
   const std::string log = v.log();
   ASSERT_NE(log.find(warning), std::string::npos) << log;
   EXPECT_EQ(log.find(warning, log.find(warning) + 1), std::string::npos) << "printed twice: " << log;
+}
+
+// Environment lighting in the viewer (E, [ ], B, a dropped map). The scenes: a sphere of
+// radius 1 at the origin, seen along -Z by an orthographic camera showing [-1.2, 1.2]
+// vertically, so that its point (x, y) is at pixel (size (0.5 + x / 2.4), size (0.5 - y / 2.4))
+// and the view vector is +Z everywhere; no lights, unless added.
+scene::Scene orthographicSphere(const scene::Material& material, int size) {
+  scene::Scene s;
+  s.render.width = s.render.height = size;
+  s.camera.projection = scene::Projection::Orthographic;
+  s.camera.position = {0.0f, 0.0f, 5.0f};
+  s.camera.height = 2.4f;
+  s.materials["m"] = material;
+  scene::Object o;
+  o.name = "sphere";
+  scene::PrimitiveSpec p;
+  p.primitive = "uv-sphere";
+  p.stacks = 64;
+  p.slices = 128;
+  o.mesh = p;
+  o.material = "m";
+  s.objects.push_back(o);
+  return s;
+}
+
+scene::Material metal(float roughness) {
+  scene::Material m;
+  m.model = shading::MODEL_COOK_TORRANCE;
+  m.baseColor = glm::vec3(0.9f);
+  m.metallic = 1.0f;
+  m.roughness = roughness;
+  return m;
+}
+
+// The linear radiance shown in the 3 x 3 pixels about pixel (x, y) of a screenshot (decoded from sRGB).
+glm::vec3 linearAt(const Image& shot, int x, int y) {
+  glm::vec3 sum(0.0f);
+  for (int dy = -1; dy <= 1; ++dy)
+    for (int dx = -1; dx <= 1; ++dx) sum += srgbDecode(shot.rgb(x + dx, y + dy));
+  return sum / 9.0f;
+}
+
+int countNear(const Image& shot, glm::vec3 color255) {
+  int n = 0;
+  for (const glm::vec4& p : shot.pixels())
+    n += glm::all(glm::lessThan(glm::abs(glm::vec3(p) * 255.0f - color255), glm::vec3(1.5f)));
+  return n;
+}
+int redPixels(const Image& shot) { return countNear(shot, {140.0f, 20.0f, 20.0f}); }  // the error area's
+
+std::string repeated(const std::string& key, int times) {
+  std::string keys;
+  for (int i = 0; i < times; ++i) keys += (i ? " " : "") + key;
+  return keys;
+}
+
+std::string readBytes(const fs::path& path) {
+  std::ifstream in(path, std::ios::binary);
+  return std::string((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
+}
+
+// E chooses the studio preset: the centre of a smooth metal sphere seen from below, black
+// under a light from the side, shows the studio's floor. Predicted independently: the exact
+// reflected radiance at n = v (the centre), the integral over the map of L(l) f(l, v) (n.l)
+// with glTF Appendix B's metal BRDF (tests/support/shading_reference.h), summed over the
+// studio's texels (4 x 4 directions each). At normal view the split sum's n = v assumption
+// is exact, and the floor is uniform (0.2) for 45 degrees about the nadir, far wider than the
+// lobe, so the prefiltering's approximations do not show: within 2 % and one 8-bit step.
+// (Seen from +Z the centre reflects the wall next to the key softbox's corner, where the
+// split sum's levels read 11 % above the exact answer: the lab's business, not the viewer's.)
+// The same on both backends.
+glm::dvec3 studioReflectedAtNormalView(const scene::Material& m, glm::dvec3 n) {
+  const environment::EquirectMap studio = environment::studioEnvironment();
+  glm::dvec3 sum(0.0);
+  for (int y = 0; y < studio.height; ++y) {
+    const double omega = environment::texelSolidAngle(studio, y) / 16.0;
+    for (int x = 0; x < studio.width; ++x)
+      for (int k = 0; k < 16; ++k) {
+        const float u = (float(x) + (float(k % 4) + 0.5f) / 4.0f) / float(studio.width);
+        const float v = 1.0f - (float(y) + (float(k / 4) + 0.5f) / 4.0f) / float(studio.height);
+        const glm::dvec3 l(environment::equirectDirection(u, v));
+        if (glm::dot(n, l) <= 0.0) continue;
+        sum += glm::dvec3(studio.at(x, y)) * omega * glm::dot(n, l) *
+               test::gltfMetallicRoughnessBrdf(glm::dvec3(m.baseColor), m.metallic, m.roughness, n, l, n);
+      }
+  }
+  return sum;
+}
+
+TEST(Viewer, TheStudioPresetLightsAMetalSphere) {
+  const glm::dvec3 predicted = studioReflectedAtNormalView(metal(0.2f), {0.0, -1.0, 0.0});
+  ASSERT_GT(predicted.x, 0.1);
+  test::TempDir dir;
+  scene::Scene s = orthographicSphere(metal(0.2f), 256);
+  s.camera.position = {0.0f, -5.0f, 0.0f};
+  s.camera.up = {0.0f, 0.0f, 1.0f};
+  scene::Light side;
+  side.type = shading::LIGHT_DIRECTIONAL;
+  side.direction = {1.0f, 0.0f, 0.0f};  // from -X, grazing the centre (n = -Y)
+  s.lights.push_back(side);
+  const fs::path file = writeScene(dir, s);
+  for (const char* backend : {"gl", "cpu"}) {
+    Viewer v({"--width", "256", "--height", "256", "--backend", backend}, file);
+    const glm::vec3 before = linearAt(v.screenshot(), 128, 128);
+    EXPECT_LT(std::max({before.x, before.y, before.z}), 0.01f) << backend;
+    const Image shot = v.screenshot("e");
+    ASSERT_TRUE(waitFor([&] { return v.log().find("environment preset 'studio' (512 x 256)") != std::string::npos; }, 5.0))
+        << v.log();
+    const glm::vec3 centre = linearAt(shot, 128, 128);
+    for (int c = 0; c < 3; ++c)
+      EXPECT_NEAR(centre[c], predicted[c], 0.02 * predicted[c] + 1.0 / 255.0) << backend << " channel " << c;
+    std::printf("%s: centre before %.4f, with the studio %.4f %.4f %.4f (predicted %.4f %.4f %.4f)\n", backend, before.x,
+                centre.x, centre.y, centre.z, predicted.x, predicted.y, predicted.z);
+    // E again: the uniform preset, the white furnace: the centre reflects F0 (A + B) = 0.9 x
+    // [0.9, 1] of radiance 1, the background (the map, orthographic: one direction) 1.
+    const Image furnace = v.screenshot("e");
+    const glm::vec3 f = linearAt(furnace, 128, 128);
+    EXPECT_GE(f.x, 0.81f - 2.0f / 255.0f) << backend;
+    EXPECT_LE(f.x, 0.9f + 2.0f / 255.0f) << backend;
+    EXPECT_EQ(glm::vec3(furnace.rgb(2, 2)), glm::vec3(1.0f)) << backend;
+    // E again: none (no file was used), as at first.
+    EXPECT_LT(linearAt(v.screenshot("e"), 128, 128).x, 0.01f) << backend;
+    EXPECT_TRUE(v.alive());
+  }
+}
+
+// A small map written here, dropped on the window, lights the scene: a constant radiance L
+// (exact in RGBE: 0.5, 0.25, 0.125) on a white Lambert sphere reflects 0.8 L at every normal
+// (the white furnace), and the background shows L; Ctrl+S writes the environment light with
+// the map's file, and the scene opened before is kept.
+TEST(Viewer, ADroppedMapBecomesTheEnvironment) {
+  test::TempDir dir;
+  const glm::vec3 radiance(0.5f, 0.25f, 0.125f);
+  writeHdr(dir / "constant.hdr", Image(32, 16, glm::vec4(radiance, 1.0f)));
+  scene::Material lambert;
+  lambert.model = shading::MODEL_LAMBERT;
+  lambert.diffuse = glm::vec3(0.8f);
+  const fs::path file = writeScene(dir, orthographicSphere(lambert, 256));
+  Viewer v({"--width", "256", "--height", "256"}, file);
+  EXPECT_LT(linearAt(v.screenshot(), 128, 128).x, 0.5f / 255.0f);
+  const std::string map = (dir / "constant.hdr").string();
+  ASSERT_EQ(testing::dropFile(XServer::shared().display(), std::stoul(v.window()), map, 10.0), "");
+  ASSERT_TRUE(waitFor([&] { return v.log().find("environment " + map + " (32 x 16)") != std::string::npos; }, 10.0))
+      << v.log();
+  const Image shot = v.screenshot();
+  const glm::vec3 expected = 0.8f * radiance;
+  for (const auto& [x, y] : {std::pair{128, 128}, std::pair{90, 160}, std::pair{200, 100}}) {
+    const glm::vec3 c = glm::vec3(shot.rgb(x, y));
+    for (int k = 0; k < 3; ++k) EXPECT_NEAR(c[k], srgbEncode(expected[k]), 1.5f / 255.0f) << x << ", " << y;
+  }
+  for (int k = 0; k < 3; ++k) EXPECT_NEAR(shot.rgb(3, 3)[k], srgbEncode(radiance[k]), 1.0f / 255.0f);
+  // B hides the background: the scene's (black) again.
+  EXPECT_EQ(glm::vec3(v.screenshot("b").rgb(3, 3)), glm::vec3(0.0f));
+  xdotool("key ctrl+s");
+  ASSERT_TRUE(waitFor([&] { return v.log().find("saved " + file.string()) != std::string::npos; }, 10.0)) << v.log();
+  const scene::Scene saved = scene::loadSceneFile(file);
+  ASSERT_EQ(saved.lights.size(), 1u);
+  EXPECT_EQ(saved.lights[0].type, shading::LIGHT_ENVIRONMENT);
+  EXPECT_EQ(saved.lights[0].file, dir / "constant.hdr");
+  EXPECT_FALSE(saved.lights[0].background);
+  EXPECT_EQ(saved.objects.size(), 1u);
+}
+
+// A bad map dropped (truncated; not a map at all): the error area names the file and the
+// reason, the environment shown stays (the picture above the error area is the same, to the
+// byte), and the viewer lives on.
+TEST(Viewer, ABadDroppedMapIsReportedAndTheEnvironmentStays) {
+  test::TempDir dir;
+  scene::Scene s = orthographicSphere(metal(0.3f), 512);
+  scene::Light studio;
+  studio.type = shading::LIGHT_ENVIRONMENT;
+  studio.preset = "studio";
+  s.lights.push_back(studio);
+  const fs::path file = writeScene(dir, s);
+  writeHdr(dir / "truncated.hdr", Image(64, 32, glm::vec4(1.0f)));
+  std::string bytes = readBytes(dir / "truncated.hdr");
+  test::writeTextFile(dir / "truncated.hdr", bytes.substr(0, bytes.size() / 2));
+  test::writeTextFile(dir / "notes.exr", "these are notes, not an OpenEXR image\n");
+  Viewer v({"--width", "512", "--height", "512"}, file);
+  const Image before = v.screenshot();
+  EXPECT_GT(linearAt(before, 256, 256).x, 0.1f);  // lit by the studio
+  const struct {
+    std::string name, reason;
+  } bad[] = {{"truncated.hdr", "truncated"}, {"notes.exr", "notes.exr: is neither a Radiance .hdr"}};
+  for (const auto& b : bad) {
+    const std::string path = (dir / b.name).string();
+    ASSERT_EQ(testing::dropFile(XServer::shared().display(), std::stoul(v.window()), path, 10.0), "");
+    ASSERT_TRUE(waitFor([&] { return v.log().find("the environment stays preset 'studio'") != std::string::npos &&
+                                     v.log().rfind(path) != std::string::npos; },
+                        10.0))
+        << v.log();
+    const std::string log = v.log();
+    EXPECT_NE(log.find(b.reason), std::string::npos) << log;
+    const Image after = v.screenshot();
+    EXPECT_GT(redPixels(after), 2000) << b.name;
+    EXPECT_EQ(test::compareImages(crop(after, 0, 0, 512, 300), crop(before, 0, 0, 512, 300), 0.5 / 255.0).fractionWithin, 1.0)
+        << b.name;
+    EXPECT_TRUE(v.alive());
+  }
+}
+
+// The environment's rotation: one bright patch of the map at +X (u = 0.5, v = 0.5), seen in a
+// mirror-like sphere from +Z, is reflected where the normal halves +X and the view, at
+// x = sin 45 = 0.707 right of the centre. The map direction d shows at Ry(rotation) d, so
+// ] twelve times (180 degrees) moves it to x = -0.707, six more (270 = -90) to +Z, the centre.
+// The map file is removed once it is loaded: turning reads no file (nothing is prefiltered
+// again). Ctrl+S keeps the rotation, and the saved scene shows the same picture.
+TEST(Viewer, RotatingTheEnvironmentMovesItsReflection) {
+  test::TempDir dir;
+  Image spot(64, 32, glm::vec4(0.0f, 0.0f, 0.0f, 1.0f));
+  for (int y = 15; y <= 16; ++y)
+    for (int x = 31; x <= 32; ++x) spot.at(x, y) = glm::vec4(64.0f, 64.0f, 64.0f, 1.0f);
+  writeHdr(dir / "spot.hdr", spot);
+  const std::string spotBytes = readBytes(dir / "spot.hdr");
+  scene::Scene s = orthographicSphere(metal(0.05f), 256);
+  scene::Light env;
+  env.type = shading::LIGHT_ENVIRONMENT;
+  env.file = dir / "spot.hdr";
+  env.background = false;
+  s.lights.push_back(env);
+  const fs::path file = writeScene(dir, s);
+  // The bright pixels' centroid on the sphere, in units of its radius (y up).
+  auto reflection = [](const Image& img) {
+    double sx = 0.0, sy = 0.0;
+    int n = 0;
+    for (int y = 0; y < img.height(); ++y)
+      for (int x = 0; x < img.width(); ++x)
+        if (img.rgb(x, y).x > 0.5f) {
+          sx += x + 0.5;
+          sy += y + 0.5;
+          ++n;
+        }
+    if (n == 0) return glm::dvec3(0.0, 0.0, 0.0);
+    return glm::dvec3((sx / n / 256.0 - 0.5) * 2.4, (0.5 - sy / n / 256.0) * 2.4, double(n));
+  };
+  Image turned;
+  {
+    Viewer v({"--width", "256", "--height", "256"}, file);
+    const glm::dvec3 at0 = reflection(v.screenshot());
+    fs::remove(dir / "spot.hdr");
+    const glm::dvec3 at180 = reflection(v.screenshot(repeated("bracketright", 12)));
+    turned = v.screenshot(repeated("bracketright", 6));
+    const glm::dvec3 at270 = reflection(turned);
+    std::printf("reflection of the spot: rotation 0 at (%.3f, %.3f), 180 at (%.3f, %.3f), 270 at (%.3f, %.3f); %.0f %.0f %.0f pixels\n",
+                at0.x, at0.y, at180.x, at180.y, at270.x, at270.y, at0.z, at180.z, at270.z);
+    for (const glm::dvec3& r : {at0, at180, at270}) {
+      EXPECT_GT(r.z, 20.0);
+      EXPECT_NEAR(r.y, 0.0, 0.03);
+    }
+    EXPECT_NEAR(at0.x, std::sqrt(0.5), 0.04);
+    EXPECT_NEAR(at180.x, -std::sqrt(0.5), 0.04);
+    EXPECT_NEAR(at270.x, 0.0, 0.03);
+    EXPECT_EQ(redPixels(turned), 0) << v.log();
+    xdotool("key ctrl+s");
+    ASSERT_TRUE(waitFor([&] { return v.log().find("saved " + file.string()) != std::string::npos; }, 10.0)) << v.log();
+  }
+  const scene::Scene saved = scene::loadSceneFile(file);
+  ASSERT_EQ(saved.lights.size(), 1u);
+  EXPECT_EQ(saved.lights[0].rotation, -90.0f);
+  test::writeTextFile(dir / "spot.hdr", spotBytes);
+  Viewer again({"--width", "256", "--height", "256"}, file);
+  EXPECT_EQ(test::compareImages(again.screenshot(), turned, 0.5 / 255.0).fractionWithin, 1.0);
 }
 
 // More samples than the driver allows: the window says what it allows and names the CPU
