@@ -174,12 +174,16 @@ void environmentBackground(const scene::PreparedScene& scene, const shading::Env
     tbb::parallel_for(tbb::blocked_range<int>(0, h, 8), [&](const tbb::blocked_range<int>& rows) {
       for (int row = rows.begin(); row != rows.end(); ++row) {
         const double ndcY = (double(h - 1 - row) + 0.5) / double(h) * 2.0 - 1.0;  // GL window row
+        // Along a row both points are affine in ndcX: worldFromClip's first column per unit.
+        const glm::dvec4 nearBase = worldFromClip * glm::dvec4(0.0, ndcY, -1.0, 1.0);
+        const glm::dvec4 farBase = worldFromClip * glm::dvec4(0.0, ndcY, 1.0, 1.0);
         for (int x = 0; x < w; ++x) {
-          const double ndcX = (double(x) + 0.5) / double(w) * 2.0 - 1.0;
-          const glm::dvec4 nearPoint = worldFromClip * glm::dvec4(ndcX, ndcY, -1.0, 1.0);
-          const glm::dvec4 farPoint = worldFromClip * glm::dvec4(ndcX, ndcY, 1.0, 1.0);
-          const glm::vec3 d(glm::normalize(glm::dvec3(farPoint) / farPoint.w - glm::dvec3(nearPoint) / nearPoint.w));
           glm::vec4& px = image.at(x, row);
+          if (px.w >= 1.0f) continue;  // covered: none of the background shows
+          const double ndcX = (double(x) + 0.5) / double(w) * 2.0 - 1.0;
+          const glm::dvec4 nearPoint = nearBase + ndcX * worldFromClip[0];
+          const glm::dvec4 farPoint = farBase + ndcX * worldFromClip[0];
+          const glm::vec3 d(glm::normalize(glm::dvec3(farPoint) / farPoint.w - glm::dvec3(nearPoint) / nearPoint.w));
           px += (1.0f - px.w) * glm::vec4(e.sampler.environmentBackground(e.light, d), 1.0f);
         }
       }
