@@ -402,7 +402,11 @@ TEST(Viewer, ThePanelCoversOnlyItsCorner) {
   test::TempDir dir;
   Viewer v({"--width", "768", "--height", "512"}, writeScene(dir, scene::sphereScene()));
   const Image without = v.screenshot();
-  const Image with = v.screenshot("h");
+  // ImGui hides a window on the frame it first appears in (to size it): H and P handled in
+  // one frame, on a loaded machine, would shoot that frame. Wait until the window shows it.
+  xdotool("key h");
+  ASSERT_TRUE(waitFor([&] { return v.xScreenshot().rgb(100, 5) != without.rgb(100, 5); }, 10.0)) << v.log();
+  const Image with = v.screenshot();
   ASSERT_EQ(with.width(), 768);
   int panelPixels = 0, titleBar = 0, rightmostChanged = -1, elsewhere = 0;
   for (int y = 0; y < with.height(); ++y)
@@ -1040,6 +1044,8 @@ TEST(Viewer, ABadDroppedMapIsReportedAndTheEnvironmentStays) {
         << v.log();
     const std::string log = v.log();
     EXPECT_NE(log.find(b.reason), std::string::npos) << log;
+    // The error area is an ImGui window, hidden on the frame it first appears in.
+    EXPECT_TRUE(waitFor([&] { return redPixels(v.xScreenshot()) > 2000; }, 10.0)) << b.name;
     const Image after = v.screenshot();
     EXPECT_GT(redPixels(after), 2000) << b.name;
     EXPECT_EQ(test::compareImages(crop(after, 0, 0, 512, 300), crop(before, 0, 0, 512, 300), 0.5 / 255.0).fractionWithin, 1.0)
