@@ -1117,6 +1117,64 @@ TEST(Viewer, RotatingTheEnvironmentMovesItsReflection) {
   EXPECT_EQ(test::compareImages(again.screenshot(), turned, 0.5 / 255.0).fractionWithin, 1.0);
 }
 
+// The panel's Environment section: its path field takes a typed path (keys go to the field
+// while it is typed in, so the letters of the path are no shortcuts) and Enter loads it.
+TEST(Viewer, TheEnvironmentPathFieldLoadsATypedMap) {
+  test::TempDir dir;
+  const glm::vec3 radiance(0.5f, 0.25f, 0.125f);
+  writeHdr(dir / "typed.hdr", Image(32, 16, glm::vec4(radiance, 1.0f)));
+  scene::Material lambert;
+  lambert.model = shading::MODEL_LAMBERT;
+  lambert.diffuse = glm::vec3(0.8f);
+  scene::Scene s = orthographicSphere(lambert, 512);
+  Viewer v({"--width", "800", "--height", "600"}, writeScene(dir, s));
+  v.screenshot("h");
+  std::this_thread::sleep_for(std::chrono::milliseconds(1000));  // ImGui shows a new window a frame late
+  auto blueRuns = [](const Image& img, int x, int from, int to) {  // headers and fields: blue over the panel
+    std::vector<std::pair<int, int>> runs;
+    for (int y = from; y < to; ++y) {
+      const glm::vec3 c = img.rgb(x, y);
+      if (c.z <= c.x + 20.0f / 255.0f) continue;
+      if (!runs.empty() && runs.back().second == y - 1) runs.back().second = y;
+      else runs.push_back({y, y});
+    }
+    return runs;
+  };
+  const Image panel = v.xScreenshot();
+  // At x = 340 only the section headers reach (fields end at 65 % of the panel's width): View,
+  // shading, Overlays, Materials, Environment, Lights, Keys, below the title bar.
+  std::vector<std::pair<int, int>> headers = blueRuns(panel, 340, 0, panel.height());
+  if (!headers.empty() && headers.front().first == 0) headers.erase(headers.begin());
+  ASSERT_GE(headers.size(), 7u);
+  slowClick(100, (headers[4].first + headers[4].second) / 2);
+  std::this_thread::sleep_for(std::chrono::milliseconds(1500));
+  const Image opened = v.xScreenshot();
+  const std::vector<std::pair<int, int>> below = blueRuns(opened, 100, headers[4].second + 2, opened.height());
+  ASSERT_GE(below.size(), 2u);  // the environment combo, then the path field
+  slowClick(100, (below[1].first + below[1].second) / 2);
+  std::this_thread::sleep_for(std::chrono::milliseconds(300));
+  const std::string path = (dir / "typed.hdr").string();
+  xdotool("type --delay 30 '" + path + "'");
+  // Held for a few frames: Debian's ImGui (1.86) reads keys' state once per frame, so a press
+  // and release between two frames would be no Enter at all.
+  std::this_thread::sleep_for(std::chrono::milliseconds(300));
+  xdotool("keydown Return");
+  std::this_thread::sleep_for(std::chrono::milliseconds(300));
+  xdotool("keyup Return");
+  ASSERT_TRUE(waitFor([&] { return v.log().find("environment " + path + " (32 x 16)") != std::string::npos; }, 10.0))
+      << v.log();
+  const std::string log = v.log();
+  EXPECT_EQ(log.find("wrote", log.find("wrote") + 1), std::string::npos) << "a letter of the path was taken as P: " << log;
+  // A click outside the panel ends the typing (a click without motion does not orbit); then
+  // the panel away: the sphere's centre, the white furnace's 0.8 L.
+  std::this_thread::sleep_for(std::chrono::milliseconds(300));
+  slowClick(700, 550);
+  std::this_thread::sleep_for(std::chrono::milliseconds(300));
+  const Image shot = v.screenshot("h");
+  const glm::vec3 c = glm::vec3(shot.rgb(400, 300));
+  for (int k = 0; k < 3; ++k) EXPECT_NEAR(c[k], srgbEncode(0.8f * radiance[k]), 1.5f / 255.0f);
+}
+
 // More samples than the driver allows: the window says what it allows and names the CPU
 // backend, and shows what it can.
 TEST(Viewer, TooManySamplesSaysWhatTheDriverAllows) {
