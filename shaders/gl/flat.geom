@@ -11,10 +11,13 @@ in vec4 v_tangent[];
 flat out vec3 g_color;
 
 #if defined(TEXTURES)
-// Passed through per vertex: the base colour texture modulates the face colour per pixel.
+// Passed through per vertex: the base colour texture (times the vertex colour) modulates the
+// face colour per pixel.
 // Screen-space interpolation is carried as uv * w with w (scene.vert says why).
 in vec4 v_uvs[];
+in vec4 v_vertexColor[];
 out vec4 g_uvs;
+out vec4 g_vertexColor;
 #if defined(INTERP_SCREEN)
 out float g_clipW;
 #endif
@@ -33,9 +36,11 @@ void main() {
     g_color = color;
 #if defined(TEXTURES) && defined(INTERP_SCREEN)
     g_uvs = v_uvs[i] * gl_in[i].gl_Position.w;
+    g_vertexColor = v_vertexColor[i] * gl_in[i].gl_Position.w;
     g_clipW = gl_in[i].gl_Position.w;
 #elif defined(TEXTURES)
     g_uvs = v_uvs[i];
+    g_vertexColor = v_vertexColor[i];
 #endif
     EmitVertex();
   }

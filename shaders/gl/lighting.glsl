@@ -44,7 +44,7 @@ vec3 shadeAllWith(SurfaceMaterial m, vec3 emissive, float occlusionR, float occl
   m.energyCompensation = 0.0f;
   if (u_energyCompensation)
     m.energyCompensation = ggxEnergyCompensationFactor(ggxSpecularAlbedo(dot(n, v), m.roughness));
-  vec3 c = surfaceEmission(m, emissive);
+  vec3 c = coatedEmission(m, surfaceEmission(m, emissive), f.n, v);
   for (int i = 0; i < u_lightCount; ++i) {
     float visibility = 1.0f;
 #if defined(SHADOWS)

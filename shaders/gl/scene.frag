@@ -13,10 +13,14 @@ in vec4 v_tangent;
 #if defined(TEXTURES)
 #if defined(SHADING_FLAT)
 in vec4 g_uvs;
+in vec4 g_vertexColor;
 #define FRAG_UVS g_uvs
+#define FRAG_VERTEX_COLOR g_vertexColor
 #else
 in vec4 v_uvs;
+in vec4 v_vertexColor;
 #define FRAG_UVS v_uvs
+#define FRAG_VERTEX_COLOR v_vertexColor
 #endif
 #endif
 
@@ -49,7 +53,8 @@ void main() {
 #else
   UvFootprint footprint = uvFootprint(FRAG_UVS, gl_FragCoord.w);  // r = 1 / clip w
 #endif
-  vec4 baseTexel = sampleSlot(u_baseColorMap, u_baseColorSlot, footprint);
+  // glTF 2.0 3.9.2: base colour = factor x texture x COLOR_0 (the factor is in u_material).
+  vec4 baseTexel = sampleSlot(u_baseColorMap, u_baseColorSlot, footprint) * AT_PIXEL(FRAG_VERTEX_COLOR);
   float alpha = surfaceAlpha(u_alphaMode, u_opacity, baseTexel.w, u_alphaCutoff);
 #else
   float alpha = u_opacity;
@@ -74,11 +79,13 @@ void main() {
 #if defined(TEXTURES)
   // Every map per pixel: the material, the normal, occlusion (ambient only), emission.
   vec4 mrTexel = sampleSlot(u_metallicRoughnessMap, u_metallicRoughnessSlot, footprint);
+  SurfaceMaterial material = texturedMaterial(u_material, baseTexel, mrTexel);
+  if (u_normalSlot.uvSet >= 0) material.clearcoatNormal = n;  // the base's normal map is not the coat's
   if (u_normalSlot.uvSet >= 0)
     n = perturbNormal(n, tangent.xyz, tangent.w, sampleSlot(u_normalMap, u_normalSlot, footprint), u_normalScale);
   float occlusionR = sampleSlot(u_occlusionMap, u_occlusionSlot, footprint).x;
   vec3 emissiveTexel = sampleSlot(u_emissiveMap, u_emissiveSlot, footprint).xyz;
-  vec3 color = shadeAllWith(texturedMaterial(u_material, baseTexel, mrTexel), u_emissive * emissiveTexel, occlusionR,
+  vec3 color = shadeAllWith(material, u_emissive * emissiveTexel, occlusionR,
                             u_occlusionSlot.uvSet >= 0 ? u_occlusionStrength : 0.0f, worldPos, n, tangent, ng);
 #else
   vec3 color = shadeAll(worldPos, n, tangent, ng);

@@ -16,6 +16,7 @@ in vec4 a_tangent;
 #if defined(TEXTURES)
 in vec2 a_uv;
 in vec2 a_uv1;
+in vec4 a_color;  // COLOR_0; (1, 1, 1, 1) where the mesh has none
 #endif
 
 uniform mat4 u_clipFromWorld;
@@ -32,6 +33,7 @@ out vec4 v_tangent;
 #endif
 #if defined(TEXTURES)
 out vec4 v_uvs;  // (uv0, uv1), interpolated as every other varying
+out vec4 v_vertexColor;
 #endif
 
 #if defined(INTERP_SCREEN) && !defined(SHADING_FLAT)
@@ -58,5 +60,6 @@ void main() {
 #endif
 #if defined(TEXTURES)
   v_uvs = CARRY(vec4(a_uv, a_uv1));
+  v_vertexColor = CARRY(a_color);
 #endif
 }

@@ -58,6 +58,9 @@ struct SurfaceMaterial {
   float energyCompensation; // cook-torrance: 1 / E_ss(n.v) - 1 scale, 0 when off (see below)
   vec3 specularColor;  // cook-torrance: KHR_materials_specular's f0_color (x the IOR's F0), 1 by default
   float specularWeight; // cook-torrance: KHR_materials_specular's weight, [0, 1], 1 by default
+  float clearcoat;      // cook-torrance: KHR_materials_clearcoat's factor, [0, 1]; 0: no coat
+  float clearcoatRoughness; // its perceptual roughness (alpha = clearcoatRoughness^2)
+  vec3 clearcoatNormal; // the coat's unit normal; vec3(0): the shading normal n (see coatNormal)
 };
 
 // A light with its parameters resolved for shading: `radiance` is color * intensity;
@@ -176,6 +179,41 @@ SL_INLINE float V_SmithGGXCorrelated_Anisotropic(float at, float ab, float ToV, 
 // lighting.glsl's u_ggxAlbedo texture), E_ss floored at 1e-4.
 SL_INLINE float ggxEnergyCompensationFactor(float albedo) { return 1.0f / max(albedo, 1e-4f) - 1.0f; }
 
+// ---- KHR_materials_clearcoat -----------------------------------------------------------
+
+// The extension (ratified; its README's layering): clearcoat_brdf = specular_brdf(alpha =
+// clearcoatRoughness^2) about the coat normal, i.e. D V without a Fresnel term;
+// coated_material = mix(material, clearcoat_brdf, clearcoat Fc) with Fc = 0.04 + 0.96
+// (1 - |v.nc|)^5 (F0 of IOR 1.5, taken at v.nc, not v.h, as the extension does), and the
+// emission under the coat scaled by 1 - clearcoat Fc (coatedEmission). The coat normal is
+// the shading normal unless clearcoatNormal is set: the textured paths set it to the
+// interpolated normal, or the coat's own normal map, since the base normal map does not
+// apply to the coat (the extension: "no normal mapping is applied to the clear coat layer").
+SL_INLINE vec3 coatNormal(SL_IN(SurfaceMaterial) m, vec3 n) {
+  return dot(m.clearcoatNormal, m.clearcoatNormal) > 0.0f ? m.clearcoatNormal : n;
+}
+
+// clearcoat Fc, the coat's share at this view: what mixes the layers.
+SL_INLINE float clearcoatBlend(SL_IN(SurfaceMaterial) m, vec3 nc, vec3 v) {
+  return m.clearcoat * (0.04f + 0.96f * sl_pow5(1.0f - min(abs(dot(nc, v)), 1.0f)));
+}
+
+// The coat's D V (nc.l): GGX about nc with the coat's roughness.
+SL_INLINE float clearcoatLobe(SL_IN(SurfaceMaterial) m, vec3 nc, vec3 l, vec3 v) {
+  float NoL = dot(nc, l);
+  float NoV = dot(nc, v);
+  if (NoL <= 0.0f || NoV <= 0.0f) return 0.0f;
+  vec3 h = normalize(l + v);
+  float alpha = ggxAlpha(m.clearcoatRoughness);
+  return D_GGX(sl_saturate(dot(nc, h)), alpha) * V_SmithGGXCorrelated(NoV, NoL, alpha) * NoL;
+}
+
+// The emission seen through the coat (1 for cook-torrance without one and every other model).
+SL_INLINE vec3 coatedEmission(SL_IN(SurfaceMaterial) m, vec3 emissive, vec3 n, vec3 v) {
+  float blend = m.model == MODEL_COOK_TORRANCE ? clearcoatBlend(m, coatNormal(m, n), v) : 0.0f;
+  return emissive * (1.0f - blend);
+}
+
 // ---- Reflection models ----------------------------------------------------------------
 
 // x^n for x > 0 as GLSL defines pow, exp2(n log2 x) (GLSL 4.50 section 8.2; llvmpipe
@@ -249,7 +287,10 @@ SL_INLINE vec3 evalCookTorrance(SL_IN(SurfaceMaterial) m, vec3 n, vec3 t, vec3 b
   }
   vec3 specular = F * DV * (vec3(1.0f) + f0 * m.energyCompensation);
   vec3 diffuse = m.baseColor * ((1.0f - m.metallic) * (1.0f - m.specularWeight * dielectricFMax) * (1.0f / SL_PI));
-  return (diffuse + specular) * NoL;
+  vec3 material = (diffuse + specular) * NoL;
+  if (m.clearcoat <= 0.0f) return material;
+  vec3 nc = coatNormal(m, n);
+  return mix(material, vec3(clearcoatLobe(m, nc, l, v)), clearcoatBlend(m, nc, v));
 }
 
 // Ward 1992, "Measuring and Modeling Anisotropic Reflection", in its original form:

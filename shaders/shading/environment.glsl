@@ -60,6 +60,11 @@ struct EnvironmentLobes {
   vec3 specular;      // times the radiance prefiltered at `roughness` about `direction`
   vec3 direction;     // world space, unit
   float roughness;    // perceptual GGX roughness of that lookup, in [0, 1]
+  // KHR_materials_clearcoat's coat: weight x the radiance prefiltered at coatRoughness about
+  // coatDirection (0 without a coat).
+  float coat;
+  vec3 coatDirection;
+  float coatRoughness;
 };
 
 // A world direction in the map's frame: Ry(-rotation) d.
@@ -127,6 +132,9 @@ SL_INLINE EnvironmentLobes noLobes(vec3 n) {
   o.specular = vec3(0.0f);
   o.direction = n;
   o.roughness = 1.0f;
+  o.coat = 0.0f;
+  o.coatDirection = n;
+  o.coatRoughness = 1.0f;
   return o;
 }
 
@@ -166,6 +174,22 @@ SL_INLINE EnvironmentLobes cookTorranceLobes(SL_IN(SurfaceMaterial) m, vec3 n, v
   vec3 r = m.anisotropy != 0.0f ? anisotropicReflection(n, t, b, v, m.anisotropy, m.roughness) : reflect(-v, n);
   o.direction = dominantDirection(n, r, roughness);
   o.roughness = roughness;
+  o.coat = 0.0f;
+  o.coatDirection = n;
+  o.coatRoughness = 1.0f;
+  if (m.clearcoat > 0.0f) {
+    // KHR_materials_clearcoat (brdf.glsl): the base's lobes times 1 - clearcoat Fc, and the
+    // coat's D V lobe, which reflects A + B of a uniform environment (the split sum at F0 =
+    // 1), times clearcoat Fc, looked up at the coat's roughness about its own normal.
+    vec3 nc = coatNormal(m, n);
+    float blend = clearcoatBlend(m, nc, v);
+    vec3 dfgCoat = dfgTerms(max(dot(nc, v), 1e-4f), m.clearcoatRoughness);
+    o.diffuse *= 1.0f - blend;
+    o.specular *= 1.0f - blend;
+    o.coat = blend * (dfgCoat.x + dfgCoat.y);
+    o.coatRoughness = sl_saturate(m.clearcoatRoughness);
+    o.coatDirection = dominantDirection(nc, reflect(-v, nc), o.coatRoughness);
+  }
   return o;
 }
 
@@ -245,7 +269,7 @@ SL_INLINE EnvironmentLobes environmentLobes(SL_IN(SurfaceMaterial) m, vec3 n, ve
 // sum, every lookup being 1. brdf.glsl's ambient light for the physically based models.
 SL_INLINE vec3 uniformEnvironmentResponse(SL_IN(SurfaceMaterial) m, vec3 n, vec3 t, vec3 b, vec3 v) {
   EnvironmentLobes o = environmentLobes(m, n, t, b, v);
-  return o.diffuse + o.specular;
+  return o.diffuse + o.specular + vec3(o.coat);
 }
 
 #endif
@@ -320,6 +344,7 @@ SL_INLINE vec3 shadeEnvironment(SL_IN(EnvironmentLight) e, SL_IN(SurfaceMaterial
   EnvironmentLobes o = environmentLobes(m, n, t, b, v);
   vec3 c = o.diffuse * environmentIrradiance(e, n);
   if (o.specular.x + o.specular.y + o.specular.z > 0.0f) c += o.specular * environmentRadiance(e, o.direction, o.roughness);
+  if (o.coat > 0.0f) c += o.coat * environmentRadiance(e, o.coatDirection, o.coatRoughness);
   return c * e.radiance;
 }
 

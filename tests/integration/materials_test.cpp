@@ -223,6 +223,43 @@ TEST(Materials, SpecularIorAndEmissiveStrengthMatchTheExtensionsOnTheExactSphere
   }
 }
 
+TEST(Materials, ClearcoatMatchesTheExtensionsLayeringOnTheExactSphere) {
+  // KHR_materials_clearcoat over a rough tinted dielectric with emission: emission x (1 -
+  // clearcoat Fc) + the sun's mix(base, coat lobe, clearcoat Fc) (shading_reference.h's
+  // clearcoatedTimesCosine over cookTorranceTimesCosine), the coat normal the sphere's.
+  // The coat's sharp highlight and its Fresnel rim must both be there: the same render
+  // without the coat is far from the reference.
+  if (test::glTestsSkipped()) GTEST_SKIP() << "SHADELAB_SKIP_GL=1";
+  scene::Material m = cookTorrance(0.7f, 0.0f);
+  m.clearcoat = 0.9f;
+  m.clearcoatRoughness = 0.2f;
+  m.emissive = {0.05f, 0.1f, 0.0f};
+  scene::Scene s = orthoSphere(m);
+  s.lights.erase(s.lights.begin());  // the ambient light
+  const scene::Light& sun = s.lights[0];
+  const test::Clearcoat coat{m.clearcoat, m.clearcoatRoughness};
+  const auto reference = [&](glm::vec3 p) {
+    const glm::dvec3 n(p), v(0.0, 0.0, 1.0), l = -glm::normalize(glm::dvec3(sun.direction));
+    const test::CookTorranceParameters ct{glm::dvec3(m.baseColor), m.metallic, m.roughness, m.reflectance, 0.0};
+    const glm::dvec3 t = glm::normalize(glm::cross(glm::dvec3(0.0, 1.0, 0.0), n)), b = glm::cross(n, t);
+    const glm::dvec3 base = test::cookTorranceTimesCosine(ct, n, t, b, l, v);
+    const double w = test::clearcoatFresnelWeight(coat, n, v);
+    return glm::vec3(glm::dvec3(m.emissive) * (1.0 - w) +
+                     test::clearcoatedTimesCosine(base, coat, n, l, v) * double(sun.intensity));
+  };
+  scene::Scene uncoated = s;
+  uncoated.materials["m"].clearcoat = 0.0f;
+  for (BackendKind backend : {BackendKind::Gl, BackendKind::Cpu}) {
+    const ExactSphere e = compareWithExactSphere(s, test::renderScene(s, backend).encoded, reference);
+    ASSERT_GT(e.interior, 5000);
+    EXPECT_GE(e.fraction, 0.99) << render::toString(backend);
+    const ExactSphere without = compareWithExactSphere(s, test::renderScene(uncoated, backend).encoded, reference);
+    EXPECT_LT(without.fraction, 0.5) << render::toString(backend);
+    std::printf("[ measured ] clearcoat on %s: %.2f%% within 2/255 (%.2f%% without the coat)\n",
+                std::string(render::toString(backend)).c_str(), 100.0 * e.fraction, 100.0 * without.fraction);
+  }
+}
+
 TEST(Materials, UnlitIsItsBaseColourWhateverTheLightsOnBothBackends) {
   // KHR_materials_unlit: the base colour is the output, lights and emissive ignored, by
   // every shading frequency.

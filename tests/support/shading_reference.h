@@ -176,4 +176,25 @@ inline glm::dvec3 gltfMetallicRoughnessBrdf(glm::dvec3 baseColor, double metalli
   return gltfSpecularBrdf(baseColor, metallic, roughness, dielectricF0, glm::dvec3(1.0), 1.0, n, l, v);
 }
 
+// KHR_materials_clearcoat (ratified), as its README writes the layering: clearcoat_brdf =
+// specular_brdf (GGX D V, no Fresnel) of alpha = clearcoatRoughness^2 about the coat normal nc;
+// Fc = 0.04 + 0.96 (1 - |v.nc|)^5; the BRDF (times the cosines) is
+// mix(base n.l, clearcoat_brdf nc.l, clearcoat Fc), emission scaled by 1 - clearcoat Fc.
+struct Clearcoat {
+  double factor = 0.0, roughness = 0.0;
+};
+inline double clearcoatFresnelWeight(const Clearcoat& c, glm::dvec3 nc, glm::dvec3 v) {
+  return c.factor * (0.04 + 0.96 * std::pow(1.0 - std::abs(glm::dot(nc, v)), 5.0));
+}
+inline glm::dvec3 clearcoatedTimesCosine(glm::dvec3 baseTimesCosine, const Clearcoat& c, glm::dvec3 nc, glm::dvec3 l,
+                                         glm::dvec3 v) {
+  const double NoL = glm::dot(nc, l), NoV = glm::dot(nc, v);
+  const double alpha = std::max(c.roughness * c.roughness, 1e-4);
+  const double coat = NoL > 0.0 && NoV > 0.0
+                          ? ggxD(glm::dot(nc, glm::normalize(l + v)), alpha) * smithV(NoL, NoV, alpha) * NoL
+                          : 0.0;
+  const double w = clearcoatFresnelWeight(c, nc, v);
+  return baseTimesCosine * (1.0 - w) + glm::dvec3(coat * w);
+}
+
 }  // namespace shadelab::test

@@ -7,6 +7,7 @@
 #include <shadelab/import/gltf_materials.h>
 #include <shadelab/scene/framing.h>
 
+#include <glm/common.hpp>
 #include <glm/geometric.hpp>
 #include <glm/gtc/quaternion.hpp>
 #include <glm/gtc/type_ptr.hpp>
@@ -43,7 +44,7 @@ constexpr std::uint64_t kJsonDomFactor = 8;
 
 const std::set<std::string>& supportedExtensions() {
   static const std::set<std::string> s = {"KHR_lights_punctual", "KHR_materials_anisotropy",
-                                          "KHR_materials_emissive_strength", "KHR_materials_ior",
+                                          "KHR_materials_clearcoat", "KHR_materials_emissive_strength", "KHR_materials_ior",
                                           "KHR_materials_specular", "KHR_materials_unlit", "KHR_texture_transform",
                                           "KHR_mesh_quantization"};
   return s;
@@ -106,7 +107,7 @@ class GltfParser {
         if (!supportedExtensions().count(e.get<std::string>()))
           m_doc.fail(element("extensionsRequired", i), "required extension '" + e.get<std::string>() +
                                                      "' is not supported (supported: KHR_lights_punctual, KHR_materials_anisotropy, "
-                                                     "KHR_materials_emissive_strength, KHR_materials_ior, KHR_materials_specular, KHR_materials_unlit, "
+                                                     "KHR_materials_clearcoat, KHR_materials_emissive_strength, KHR_materials_ior, KHR_materials_specular, KHR_materials_unlit, "
                                                      "KHR_mesh_quantization, KHR_texture_transform)");
       }
     }
@@ -223,6 +224,32 @@ class GltfParser {
     return out;
   }
 
+  // COLOR_0 (glTF 2.0 specification 3.7.2.1, "Meshes"): VEC3 or VEC4, float or normalized
+  // unsigned byte or short, linear RGB(A); VEC3 gets alpha 1.
+  std::vector<glm::vec4> colors(const json& attrs, const std::string& path, std::size_t expectedCount) {
+    const int a = m_doc.index(attrs, "COLOR_0", path, "accessors", false);
+    if (a < 0) return {};
+    const std::string cp = member(path, "COLOR_0");
+    const std::string apath = element("accessors", std::size_t(a));
+    const json& accessor = m_doc.objectAt(m_doc.array("accessors"), std::size_t(a), "accessors");
+    const std::int64_t type = m_doc.integer(accessor, "componentType", apath).value_or(0);
+    if (type != 5126 && !m_doc.boolean(accessor, "normalized", apath, false))
+      m_doc.fail(cp, apath + " must be float or normalized unsigned byte or short");
+    const std::string shape = m_doc.string(accessor, "type", apath);
+    std::vector<glm::vec4> out;
+    if (shape == "VEC4") {
+      out = attribute<4>(attrs, "COLOR_0", path, {5121, 5123, 5126}, expectedCount);
+    } else if (shape == "VEC3") {
+      for (const glm::vec3& c : attribute<3>(attrs, "COLOR_0", path, {5121, 5123, 5126}, expectedCount))
+        out.emplace_back(c, 1.0f);
+    } else {
+      m_doc.fail(cp, apath + " is " + shape + "; expected VEC3 or VEC4");
+    }
+    // Floats are clamped to [0, 1], the normalized types' range and the base colour's.
+    for (glm::vec4& c : out) c = glm::clamp(c, glm::vec4(0.0f), glm::vec4(1.0f));
+    return out;
+  }
+
   std::optional<ImportedMesh> primitive(const json& prim, const std::string& path) {
     const int mode = int(m_doc.integer(prim, "mode", path, 0, 6).value_or(4));
     if (mode < 4) {
@@ -236,7 +263,8 @@ class GltfParser {
     if (m_doc.find(prim, "targets")) addWarning(m_model, m_file + ": morph targets are ignored");
     for (auto it = attrs->begin(); it != attrs->end(); ++it) {
       const std::string& k = it.key();
-      if (k.rfind("COLOR_", 0) == 0) addWarning(m_model, m_file + ": vertex colours (COLOR_n) are ignored");
+      if (k.rfind("COLOR_", 0) == 0 && k != "COLOR_0")
+        addWarning(m_model, m_file + ": " + member(ap, k.c_str()) + " is ignored (only COLOR_0 multiplies the base colour)");
       if (k.rfind("JOINTS_", 0) == 0 || k.rfind("WEIGHTS_", 0) == 0) addWarning(m_model, m_file + ": skinning attributes are ignored");
     }
     // Float or KHR_mesh_quantization's integer types; the core spec's normalized types for UVs.
@@ -250,6 +278,7 @@ class GltfParser {
     std::vector<glm::vec4> tangents = attribute<4>(*attrs, "TANGENT", ap, {5120, 5122, 5126}, n);
     mesh.uvs = attribute<2>(*attrs, "TEXCOORD_0", ap, anyType, n);
     out.uvs1 = attribute<2>(*attrs, "TEXCOORD_1", ap, anyType, n);
+    out.colors = colors(*attrs, ap, n);
     for (glm::vec3& v : mesh.normals) {
       const float len = glm::length(v);
       if (!(len > 0.0f) || !std::isfinite(len)) {
@@ -436,7 +465,7 @@ class GltfParser {
     const bool mirrored = glm::determinant(glm::mat3(world)) < 0.0f;
     for (ImportedMesh& prim : prims) {
       m_budget.chargeTriangles(prim.mesh.triangleCount(), member(path, "mesh"));
-      if (!last) m_budget.chargeBytes(prim.mesh.byteSize() + prim.uvs1.size() * sizeof(glm::vec2), member(path, "mesh"));
+      if (!last) m_budget.chargeBytes(prim.mesh.byteSize() + prim.uvs1.size() * sizeof(glm::vec2) + prim.colors.size() * sizeof(glm::vec4), member(path, "mesh"));
       ImportedMesh out = last ? std::move(prim) : prim;
       out.worldFromObject = world;
       if (mirrored) {

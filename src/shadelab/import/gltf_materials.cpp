@@ -167,7 +167,8 @@ ImportedMaterial MaterialReader::material(const json& m, const std::string& path
         const std::string sp = member(ep, "KHR_materials_emissive_strength");
         if (!it->is_object()) m_doc.fail(sp, "expected an object, got " + kindOf(*it));
         emissive *= m_doc.number(*it, "emissiveStrength", sp, 1.0f, 0.0f);
-      } else if (name == "KHR_materials_ior" || name == "KHR_materials_specular" || name == "KHR_materials_unlit") {
+      } else if (name == "KHR_materials_ior" || name == "KHR_materials_specular" || name == "KHR_materials_unlit" ||
+                 name == "KHR_materials_clearcoat") {
         readPending(out, name, *it, member(ep, name.c_str()));
       } else if (isPendingMaterialExtension(name)) {
         readPending(out, name, *it, member(ep, name.c_str()));
@@ -191,6 +192,15 @@ ImportedMaterial MaterialReader::material(const json& m, const std::string& path
   const float iorF0 = ((ior - 1.0f) / (ior + 1.0f)) * ((ior - 1.0f) / (ior + 1.0f));
   mat.specularColor = (pending.specular ? pending.specular->colorFactor : glm::vec3(1.0f)) * (iorF0 / 0.04f);
   mat.specularWeight = pending.specular ? pending.specular->factor : 1.0f;
+  if (pending.clearcoat) {
+    mat.clearcoat = pending.clearcoat->factor;
+    mat.clearcoatRoughness = pending.clearcoat->roughnessFactor;
+    const auto& c = *pending.clearcoat;
+    if (c.texture || c.roughnessTexture || c.normalTexture)
+      addWarning(m_model, file + ": " + member(member(path, "extensions"), "KHR_materials_clearcoat") +
+                              ": clearcoatTexture, clearcoatRoughnessTexture and clearcoatNormalTexture are not "
+                              "sampled yet (the factors apply; the coat takes the interpolated normal)");
+  }
   if (pending.specular && (pending.specular->texture || pending.specular->colorTexture))
     addWarning(m_model, file + ": " + member(member(path, "extensions"), "KHR_materials_specular") +
                             ": specularTexture and specularColorTexture are not sampled yet (their factors apply)");
@@ -207,7 +217,7 @@ ImportedMaterial MaterialReader::material(const json& m, const std::string& path
 }
 
 bool isPendingMaterialExtension(const std::string& name) {
-  return name == "KHR_materials_clearcoat" || name == "KHR_materials_sheen";
+  return name == "KHR_materials_sheen";
 }
 
 std::string pendingWarning(const std::string& file, const std::string& name) {

@@ -437,8 +437,9 @@ TEST(GltfImport, GeneratedTangentsAreMikkTSpaceAsAFileWithThemSuppliesThem) {
 }
 
 TEST(GltfImport, PendingMaterialExtensionsAreReadValidatedAndNamed) {
-  // KHR_materials_clearcoat and _sheen are not rendered yet: their parameters are kept (with
-  // the specifications' defaults) and each is named in a warning. _unlit makes the model
+  // KHR_materials_sheen is not rendered yet: its parameters are kept (with the
+  // specification's defaults) and it is named in a warning. KHR_materials_clearcoat's factors
+  // are rendered (clearcoat, clearcoatRoughness), its textures not yet. _unlit makes the model
   // unlit; KHR_materials_ior and _specular are rendered through specularColor (f0_color x F0(ior) / 0.04) and
   // specularWeight, their textures not yet (a warning says so); doubleSided is rendered.
   TempDir dir;
@@ -449,7 +450,7 @@ TEST(GltfImport, PendingMaterialExtensionsAreReadValidatedAndNamed) {
   json m = {{"name", "coated"}, {"doubleSided", true}};
   m["extensions"]["KHR_materials_ior"] = {{"ior", 1.33}};
   m["extensions"]["KHR_materials_specular"] = {{"specularFactor", 0.5}, {"specularColorTexture", {{"index", 0}}}};
-  m["extensions"]["KHR_materials_clearcoat"] = {{"clearcoatFactor", 1.0},
+  m["extensions"]["KHR_materials_clearcoat"] = {{"clearcoatFactor", 1.0}, {"clearcoatRoughnessFactor", 0.25},
                                                 {"clearcoatNormalTexture", {{"index", 0}, {"scale", 0.5}}}};
   m["extensions"]["KHR_materials_sheen"] = {{"sheenColorFactor", {0.5, 0.25, 1.0}}, {"sheenRoughnessFactor", 0.3}};
   m["extensions"]["KHR_materials_unlit"] = json::object();
@@ -468,7 +469,9 @@ TEST(GltfImport, PendingMaterialExtensionsAreReadValidatedAndNamed) {
   EXPECT_EQ(p.specular->colorTexture->colorSpace, ColorSpace::Srgb);
   ASSERT_TRUE(p.clearcoat);
   EXPECT_EQ(p.clearcoat->factor, 1.0f);
-  EXPECT_EQ(p.clearcoat->roughnessFactor, 0.0f);
+  EXPECT_EQ(p.clearcoat->roughnessFactor, 0.25f);
+  EXPECT_EQ(model.materials[0].material.clearcoat, 1.0f);
+  EXPECT_EQ(model.materials[0].material.clearcoatRoughness, 0.25f);
   ASSERT_TRUE(p.clearcoat->normalTexture);
   EXPECT_EQ(p.clearcoat->normalTexture->scale, 0.5f);
   ASSERT_TRUE(p.sheen);
@@ -483,8 +486,9 @@ TEST(GltfImport, PendingMaterialExtensionsAreReadValidatedAndNamed) {
   EXPECT_EQ(model.materials[0].material.specularWeight, 0.5f);
   const std::string f = file.string();
   const std::vector<std::string> want = {
-      f + ": extension 'KHR_materials_clearcoat' is read but not rendered yet (its materials render without it)",
       f + ": extension 'KHR_materials_sheen' is read but not rendered yet (its materials render without it)",
+      f + ": materials[0].extensions.KHR_materials_clearcoat: clearcoatTexture, clearcoatRoughnessTexture and "
+          "clearcoatNormalTexture are not sampled yet (the factors apply; the coat takes the interpolated normal)",
       f + ": materials[0].extensions.KHR_materials_specular: specularTexture and specularColorTexture are not "
           "sampled yet (their factors apply)"};
   EXPECT_EQ(model.warnings, want);
@@ -627,7 +631,7 @@ INSTANTIATE_TEST_SUITE_P(
         BadGltf{"UnsupportedRequiredExtension",
                 [](Builder& b) { b.doc["extensionsRequired"] = {"KHR_draco_mesh_compression"}; },
                 "extensionsRequired[0]: required extension 'KHR_draco_mesh_compression' is not supported (supported: "
-                "KHR_lights_punctual, KHR_materials_anisotropy, KHR_materials_emissive_strength, KHR_materials_ior, "
+                "KHR_lights_punctual, KHR_materials_anisotropy, KHR_materials_clearcoat, KHR_materials_emissive_strength, KHR_materials_ior, "
                 "KHR_materials_specular, KHR_materials_unlit, KHR_mesh_quantization, KHR_texture_transform)"},
         BadGltf{"Version1", [](Builder& b) { b.doc["asset"]["version"] = "1.0"; },
                 "asset.version: is '1.0'; only glTF 2.x is supported"},
@@ -760,6 +764,94 @@ TEST(GltfImport, ByteLimitRefusesBigAccessorsBeforeAllocating) {
   const fs::path file = b.writeGltf(dir);
   const std::string msg = badInputMessage([&] { loadModel(file, {}); });
   EXPECT_EQ(msg.rfind(file.string() + ": accessors[1]: needs 13.2 TB more", 0), 0u) << msg;
+}
+
+}  // namespace
+}  // namespace shadelab::import
+
+namespace shadelab::import {
+namespace {
+
+// The colour each of triangleModel()'s corners got, found by its position (flat normals
+// give every corner its own vertex).
+glm::vec4 colourAtPosition(const ImportedMesh& m, glm::vec3 p) {
+  for (std::size_t i = 0; i < m.mesh.positions.size(); ++i)
+    if (m.mesh.positions[i] == p) return m.colors.at(i);
+  ADD_FAILURE() << "no vertex at " << p.x << "," << p.y << "," << p.z;
+  return glm::vec4(-1.0f);
+}
+
+TEST(GltfImport, VertexColoursAreReadAsVec3AndVec4FloatOrNormalized) {
+  // glTF 2.0 3.7.2.1: COLOR_0 is VEC3 or VEC4 of float or normalized unsigned byte or short;
+  // RGB gets alpha 1.
+  TempDir dir;
+  {
+    Builder b = triangleModel();
+    b.doc["meshes"][0]["primitives"][0]["attributes"]["COLOR_0"] =
+        b.data(std::vector<unsigned char>{255, 0, 51, 102, 0, 255, 0, 255, 128, 128, 128, 0}, 5121, "VEC4", 4, true);
+    const ImportedModel m = loadModel(b.writeGltf(dir, "bytes"), {});
+    ASSERT_EQ(m.meshes.size(), 1u);
+    ASSERT_EQ(m.meshes[0].colors.size(), m.meshes[0].mesh.positions.size());
+    EXPECT_EQ(colourAtPosition(m.meshes[0], {0, 0, 0}), glm::vec4(1.0f, 0.0f, 0.2f, 0.4f));
+    EXPECT_EQ(colourAtPosition(m.meshes[0], {1, 0, 0}), glm::vec4(0.0f, 1.0f, 0.0f, 1.0f));
+    EXPECT_EQ(colourAtPosition(m.meshes[0], {0, 1, 0}), glm::vec4(128.0f / 255.0f, 128.0f / 255.0f, 128.0f / 255.0f, 0.0f));
+    EXPECT_TRUE(m.warnings.empty()) << m.warnings.front();
+  }
+  {
+    Builder b = triangleModel();
+    b.doc["meshes"][0]["primitives"][0]["attributes"]["COLOR_0"] =
+        b.data(std::vector<float>{0.25f, 0.5f, 0.75f, 1, 1, 1, 0, 0, 0}, 5126, "VEC3", 3);
+    b.doc["meshes"][0]["primitives"][0]["attributes"]["COLOR_1"] = 0;
+    const fs::path file = b.writeGltf(dir, "floats");
+    const ImportedModel m = loadModel(file, {});
+    EXPECT_EQ(colourAtPosition(m.meshes[0], {0, 0, 0}), glm::vec4(0.25f, 0.5f, 0.75f, 1.0f));
+    EXPECT_EQ(colourAtPosition(m.meshes[0], {0, 1, 0}), glm::vec4(0.0f, 0.0f, 0.0f, 1.0f));
+    ASSERT_EQ(m.warnings.size(), 1u);
+    EXPECT_EQ(m.warnings[0], file.string() + ": meshes[0].primitives[0].attributes.COLOR_1 is ignored (only COLOR_0 "
+                                             "multiplies the base colour)");
+  }
+  {
+    // Shared vertices whose normals split at a crease keep their colour in the new vertices.
+    Builder b;
+    const int pos = b.data(std::vector<float>{0, 0, 0, 1, 0, 0, 0, 1, 0, 0, 0, 1}, 5126, "VEC3", 3);
+    const int col = b.data(std::vector<float>{1, 0, 0, 0, 1, 0, 0, 0, 1, 1, 1, 0}, 5126, "VEC3", 3);
+    const int idx = b.data(std::vector<std::uint16_t>{0, 2, 1, 0, 1, 3}, 5123, "SCALAR", 1);
+    b.doc["meshes"] = json::array(
+        {{{"primitives", json::array({{{"attributes", {{"POSITION", pos}, {"COLOR_0", col}}}, {"indices", idx}}})}}});
+    b.doc["nodes"] = json::array({{{"mesh", 0}}});
+    b.doc["scenes"] = json::array({{{"nodes", {0}}}});
+    ImportOptions options;
+    options.normals = scene::NormalMode::Angle;
+    options.creaseAngle = 30.0f;
+    const ImportedModel m = loadModel(b.writeGltf(dir, "crease"), options);
+    const ImportedMesh& mesh = m.meshes[0];
+    ASSERT_GT(mesh.mesh.positions.size(), 4u);  // the 90-degree crease split vertices 0 and 1
+    ASSERT_EQ(mesh.colors.size(), mesh.mesh.positions.size());
+    const std::vector<glm::vec4> want = {{1, 0, 0, 1}, {0, 1, 0, 1}, {0, 0, 1, 1}, {1, 1, 0, 1}};
+    const std::vector<glm::vec3> corners = {{0, 0, 0}, {1, 0, 0}, {0, 1, 0}, {0, 0, 1}};
+    for (std::size_t i = 0; i < mesh.mesh.positions.size(); ++i)
+      for (std::size_t c = 0; c < corners.size(); ++c)
+        if (mesh.mesh.positions[i] == corners[c]) {
+          EXPECT_EQ(mesh.colors[i], want[c]) << "vertex " << i;
+        }
+  }
+}
+
+TEST(GltfImport, VertexColoursOfOtherTypesAreRefused) {
+  TempDir dir;
+  Builder b = triangleModel();
+  b.doc["meshes"][0]["primitives"][0]["attributes"]["COLOR_0"] =
+      b.data(std::vector<unsigned char>{255, 0, 0, 0, 255, 0, 0, 0, 255}, 5121, "VEC3", 3, false);
+  const fs::path file = b.writeGltf(dir, "raw");
+  const std::string msg = badInputMessage([&] { loadModel(file, {}); });
+  EXPECT_EQ(msg, file.string() + ": meshes[0].primitives[0].attributes.COLOR_0: accessors[1] must be float or "
+                                 "normalized unsigned byte or short") << msg;
+  Builder s = triangleModel();
+  s.doc["meshes"][0]["primitives"][0]["attributes"]["COLOR_0"] = s.data(std::vector<float>{1, 1, 1}, 5126, "SCALAR", 1);
+  const fs::path scalar = s.writeGltf(dir, "scalar");
+  const std::string msg2 = badInputMessage([&] { loadModel(scalar, {}); });
+  EXPECT_EQ(msg2, scalar.string() + ": meshes[0].primitives[0].attributes.COLOR_0: accessors[1] is SCALAR; expected "
+                                    "VEC3 or VEC4") << msg2;
 }
 
 }  // namespace

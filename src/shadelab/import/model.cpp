@@ -37,6 +37,15 @@ float shininessFromRoughness(float r) {
   return std::max(2.0f / (alpha * alpha) - 2.0f, 0.0f);
 }
 
+namespace {
+
+// The bytes of a mesh's arrays beside geometry::Mesh's: the second UV set and the colours.
+std::size_t extraBytes(const ImportedMesh& m) {
+  return m.uvs1.size() * sizeof(glm::vec2) + m.colors.size() * sizeof(glm::vec4);
+}
+
+}  // namespace
+
 std::size_t ImportedModel::triangleCount() const {
   std::size_t n = 0;
   for (const ImportedMesh& m : meshes) n += m.mesh.triangleCount();
@@ -45,7 +54,7 @@ std::size_t ImportedModel::triangleCount() const {
 
 std::size_t ImportedModel::byteSize() const {
   std::size_t n = 0;
-  for (const ImportedMesh& m : meshes) n += m.mesh.byteSize() + m.uvs1.size() * sizeof(glm::vec2);
+  for (const ImportedMesh& m : meshes) n += m.mesh.byteSize() + extraBytes(m);
   return n;
 }
 
@@ -61,8 +70,8 @@ void addWarning(ImportedModel& model, std::string message) {
 
 namespace {
 
-// Every corner its own vertex (positions, normals, tangents, uvs and uvs1 copied), as
-// generateFaceNormals() does, so that uvs1 follows the same layout.
+// Every corner its own vertex (positions, normals, tangents, uvs, uvs1 and colours copied),
+// as generateFaceNormals() does, so that uvs1 and colours follow the same layout.
 void deindex(ImportedMesh& m) {
   geometry::Mesh& mesh = m.mesh;
   auto spread = [&](auto& array) {
@@ -77,24 +86,34 @@ void deindex(ImportedMesh& m) {
   spread(mesh.tangents);
   spread(mesh.uvs);
   spread(m.uvs1);
+  spread(m.colors);
   for (std::size_t i = 0; i < mesh.indices.size(); ++i) mesh.indices[i] = std::uint32_t(i);
 }
 
+bool hasExtras(const ImportedMesh& m) { return !m.uvs1.empty() || !m.colors.empty(); }
+
 void faceNormals(ImportedMesh& m) {
-  if (!m.uvs1.empty()) deindex(m);
+  if (hasExtras(m)) deindex(m);
   geometry::generateFaceNormals(m.mesh);
 }
 
 void vertexNormals(ImportedMesh& m, geometry::NormalWeighting w, float crease) {
-  if (!m.uvs1.empty()) {
+  if (hasExtras(m)) {
     // generateVertexNormals() splits and appends vertices from positions and indices alone,
-    // so running it on a copy carrying uvs1 as its uvs yields uvs1 in the same layout.
+    // so running it on a copy whose uvs carry each vertex's index (in two 16-bit halves,
+    // exact in float) gives every new vertex its origin, for uvs1 and the colours.
     geometry::Mesh copy;
     copy.positions = m.mesh.positions;
     copy.indices = m.mesh.indices;
-    copy.uvs = m.uvs1;
+    copy.uvs.resize(copy.positions.size());
+    for (std::size_t v = 0; v < copy.uvs.size(); ++v) copy.uvs[v] = glm::vec2(float(v & 0xffffu), float(v >> 16));
     geometry::generateVertexNormals(copy, w, crease);
-    m.uvs1 = std::move(copy.uvs);
+    const std::size_t vertices = m.mesh.positions.size();
+    for (std::size_t v = vertices; v < copy.uvs.size(); ++v) {
+      const std::size_t origin = std::size_t(copy.uvs[v].x) | (std::size_t(copy.uvs[v].y) << 16);
+      if (m.uvs1.size() >= vertices) m.uvs1.push_back(m.uvs1[origin]);
+      if (m.colors.size() >= vertices) m.colors.push_back(m.colors[origin]);
+    }
   }
   geometry::generateVertexNormals(m.mesh, w, crease);
 }
@@ -103,7 +122,8 @@ void vertexNormals(ImportedMesh& m, geometry::NormalWeighting w, float crease) {
 std::uint64_t deindexedBytes(const ImportedMesh& m) {
   const std::uint64_t corners = m.mesh.indices.size();
   return corners * (sizeof(glm::vec3) * 2 + sizeof(glm::vec4) + sizeof(glm::vec2) +
-                    (m.uvs1.empty() ? 0 : sizeof(glm::vec2)) + sizeof(std::uint32_t));
+                    (m.uvs1.empty() ? 0 : sizeof(glm::vec2)) + (m.colors.empty() ? 0 : sizeof(glm::vec4)) +
+                    sizeof(std::uint32_t));
 }
 
 }  // namespace
@@ -116,7 +136,7 @@ void completeMesh(ImportedMesh& m, const ImportOptions& options, bool flatWhenMi
   const bool haveNormals = m.mesh.normals.size() == m.mesh.positions.size();
   NormalMode mode = options.normals;
   if (mode == NormalMode::Analytic && !haveNormals) mode = flatWhenMissing ? NormalMode::Face : NormalMode::Angle;
-  const std::size_t before = m.mesh.byteSize() + m.uvs1.size() * sizeof(glm::vec2);
+  const std::size_t before = m.mesh.byteSize() + extraBytes(m);
   std::uint64_t charged = 0;  // bytes charged here beyond `before` already
   if (mode == NormalMode::Face) {
     // Charged before allocating: flat normals give every corner its own vertex.
@@ -135,7 +155,7 @@ void completeMesh(ImportedMesh& m, const ImportOptions& options, bool flatWhenMi
     const bool onUvs1 = tangentsFromUvs1 && m.uvs1.size() == m.mesh.positions.size();
     const std::vector<glm::vec4> corners = geometry::mikkTSpaceCornerTangents(m.mesh, onUvs1 ? m.uvs1 : m.mesh.uvs);
     const std::size_t perVertex = sizeof(glm::vec3) * 2 + sizeof(glm::vec4) + (m.mesh.uvs.empty() ? 0 : sizeof(glm::vec2)) +
-                                  (m.uvs1.empty() ? 0 : sizeof(glm::vec2));
+                                  (m.uvs1.empty() ? 0 : sizeof(glm::vec2)) + (m.colors.empty() ? 0 : sizeof(glm::vec4));
     const std::uint64_t split = std::uint64_t(geometry::extraVerticesFor(m.mesh, corners)) * perVertex;
     budget.chargeBytes(split, where + ": tangents");
     charged += split;
@@ -143,8 +163,10 @@ void completeMesh(ImportedMesh& m, const ImportOptions& options, bool flatWhenMi
     const std::vector<std::uint32_t> origin = geometry::applyCornerTangents(m.mesh, corners);
     if (m.uvs1.size() == vertices)
       for (std::size_t v = vertices; v < origin.size(); ++v) m.uvs1.push_back(m.uvs1[origin[v]]);
+    if (m.colors.size() == vertices)
+      for (std::size_t v = vertices; v < origin.size(); ++v) m.colors.push_back(m.colors[origin[v]]);
   }
-  const std::size_t after = m.mesh.byteSize() + m.uvs1.size() * sizeof(glm::vec2);
+  const std::size_t after = m.mesh.byteSize() + extraBytes(m);
   if (mode != NormalMode::Face && after > before + charged)
     budget.chargeBytes(after - before - charged, where + ": normals and tangents");
 }

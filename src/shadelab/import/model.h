@@ -88,9 +88,10 @@ using scene::AlphaMode;  // Opaque, Mask, Blend (scene/mesh_file.h)
 
 // glTF material extensions as the file gives them, with the specifications' defaults.
 // KHR_materials_ior and KHR_materials_specular are rendered through the Material's
-// specularColor and specularWeight (their textures not yet, with a warning), unlit as the
-// model `unlit`; clearcoat and sheen are read and validated but not rendered yet
-// (docs/import.md), each named in a warning.
+// specularColor and specularWeight (their textures not yet, with a warning), clearcoat
+// through clearcoat and clearcoatRoughness (its textures not yet, with a warning), unlit as
+// the model `unlit`; sheen is read and validated but not rendered yet (docs/import.md), named
+// in a warning.
 struct PendingMaterialExtensions {
   struct Specular {  // KHR_materials_specular
     float factor = 1.0f;
@@ -131,6 +132,9 @@ struct ImportedMesh {
   std::string name;
   geometry::Mesh mesh;  // always has normals and tangents after loadModel()
   std::vector<glm::vec2> uvs1;  // a second UV set (glTF TEXCOORD_1); empty or one per position
+  // Linear RGBA vertex colours multiplying the base colour (glTF COLOR_0, PLY red/green/blue/
+  // alpha; alpha 1 where the file gives RGB); empty or one per position.
+  std::vector<glm::vec4> colors;
   int material = -1;            // index into ImportedModel::materials; -1: none (OBJ faces before any usemtl)
   glm::mat4 worldFromObject{1.0f};
   bool hadNormals = false;   // the file gave normals for every vertex

@@ -101,6 +101,7 @@ void measure(LoadedModel& model) {
     model.triangles += p.mesh->triangleCount();
     if (seen.insert(p.mesh.get()).second) model.meshBytes += p.mesh->byteSize();
     if (p.uvs1 && seen.insert(p.uvs1.get()).second) model.meshBytes += p.uvs1->size() * sizeof(glm::vec2);
+    if (p.colors && seen.insert(p.colors.get()).second) model.meshBytes += p.colors->size() * sizeof(glm::vec4);
   }
 }
 
@@ -154,6 +155,8 @@ const LoadedModel& ModelLibrary::load(const fs::path& file, scene::NormalMode no
     part.objectFromPart = m.worldFromObject;
     if (m.uvs1.size() == m.mesh.positions.size())
       part.uvs1 = std::make_shared<const std::vector<glm::vec2>>(std::move(m.uvs1));
+    if (m.colors.size() == m.mesh.positions.size())
+      part.colors = std::make_shared<const std::vector<glm::vec4>>(std::move(m.colors));
     part.mesh = std::make_shared<const geometry::Mesh>(std::move(m.mesh));
     out.parts.push_back(std::move(part));
   }

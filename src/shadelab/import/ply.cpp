@@ -5,6 +5,7 @@
 #include <shadelab/import/polygon_mesh.h>
 #include <shadelab/import/text_tokens.h>
 
+#include <algorithm>
 #include <bit>
 #include <cmath>
 #include <cstring>
@@ -50,6 +51,23 @@ std::pair<std::int64_t, std::int64_t> rangeOf(Type t) {
     case Type::Int32: return {std::numeric_limits<std::int32_t>::min(), std::numeric_limits<std::int32_t>::max()};
     default: return {0, std::numeric_limits<std::uint32_t>::max()};
   }
+}
+
+// A colour property's value in [0, 1]: integers as fractions of their type's largest value
+// (uchar 255 is 1, the common case), floats as they are, clamped.
+float colourComponent(Type type, double x) {
+  double scale = 1.0;
+  switch (type) {
+    case Type::Int8: scale = 127.0; break;
+    case Type::UInt8: scale = 255.0; break;
+    case Type::Int16: scale = 32767.0; break;
+    case Type::UInt16: scale = 65535.0; break;
+    case Type::Int32: scale = 2147483647.0; break;
+    case Type::UInt32: scale = 4294967295.0; break;
+    case Type::Float32:
+    case Type::Float64: break;
+  }
+  return float(std::clamp(x / scale, 0.0, 1.0));
 }
 
 struct Property {
@@ -246,10 +264,12 @@ class PlyParser {
 
   void readVertices(const Element& e, ImportedMesh& mesh) {
     checkCount(e);
-    // Which property feeds which attribute: 0-2 position, 3-5 normal, 6-7 uv, -1 none.
+    // Which property feeds which attribute: 0-2 position, 3-5 normal, 6-7 uv, 8-11 colour
+    // (RGBA), -1 none.
     static const std::pair<const char*, int> kNames[] = {
         {"x", 0}, {"y", 1}, {"z", 2}, {"nx", 3}, {"ny", 4}, {"nz", 5}, {"u", 6}, {"v", 7}, {"s", 6}, {"t", 7},
-        {"texture_u", 6}, {"texture_v", 7}, {"texture_s", 6}, {"texture_t", 7}};
+        {"texture_u", 6}, {"texture_v", 7}, {"texture_s", 6}, {"texture_t", 7}, {"red", 8}, {"green", 9},
+        {"blue", 10}, {"alpha", 11}, {"r", 8}, {"g", 9}, {"b", 10}, {"a", 11}};
     std::vector<int> slot(e.properties.size(), -1);
     int have = 0;
     for (std::size_t i = 0; i < e.properties.size(); ++i) {
@@ -259,24 +279,24 @@ class PlyParser {
           slot[i] = s;
           have |= 1 << s;
         }
-      if (slot[i] < 0) {
-        const bool colour = p.name == "red" || p.name == "green" || p.name == "blue" || p.name == "alpha" ||
-                            p.name == "r" || p.name == "g" || p.name == "b" || p.name == "a";
-        if (colour) addWarning(m_model, m_file + ": vertex colours are ignored");
-        else addWarning(m_model, m_file + ": vertex property '" + p.name + "' is ignored");
-      }
+      if (slot[i] < 0) addWarning(m_model, m_file + ": vertex property '" + p.name + "' is ignored");
     }
     if ((have & 7) != 7)
       throw Error(m_file + ":" + std::to_string(e.line) + ": element vertex needs properties x, y and z");
-    const bool normals = (have & 0x38) == 0x38, uvs = (have & 0xC0) == 0xC0;
+    const bool normals = (have & 0x38) == 0x38, uvs = (have & 0xC0) == 0xC0, colors = (have & 0x700) == 0x700;
     if ((have & 0x38) && !normals) addWarning(m_model, m_file + ": vertex normals need nx, ny and nz; ignored");
+    if ((have & 0xF00) && !colors) addWarning(m_model, m_file + ": vertex colours need red, green and blue; ignored");
     if ((have & 0xC0) && !uvs) addWarning(m_model, m_file + ": texture coordinates need both u and v; ignored");
     if (e.count >= 0xffffffffull) throw Error(m_file + ": more than 2^32 - 2 vertices");
-    m_budget.chargeBytes(e.count * (sizeof(glm::vec3) * (normals ? 2 : 1) + (uvs ? sizeof(glm::vec2) : 0)), "element vertex");
+    m_budget.chargeBytes(e.count * (sizeof(glm::vec3) * (normals ? 2 : 1) + (uvs ? sizeof(glm::vec2) : 0) +
+                                    (colors ? sizeof(glm::vec4) : 0)),
+                         "element vertex");
     mesh.mesh.positions.resize(std::size_t(e.count));
     if (normals) mesh.mesh.normals.resize(std::size_t(e.count));
     if (uvs) mesh.mesh.uvs.resize(std::size_t(e.count));
-    float v[8] = {};
+    if (colors) mesh.colors.resize(std::size_t(e.count));
+    float v[12] = {};
+    v[11] = 1.0f;  // alpha where the file gives none
     for (std::uint64_t i = 0; i < e.count; ++i) {
       for (std::size_t k = 0; k < e.properties.size(); ++k) {
         const Property& p = e.properties[k];
@@ -289,12 +309,13 @@ class PlyParser {
         const double x = value(p.type, where);
         if (slot[k] >= 0) {
           if (std::abs(x) > double(std::numeric_limits<float>::max())) fail(where, "is outside the float range");
-          v[slot[k]] = float(x);
+          v[slot[k]] = slot[k] >= 8 ? colourComponent(p.type, x) : float(x);
         }
       }
       mesh.mesh.positions[std::size_t(i)] = glm::vec3(v[0], v[1], v[2]);
       if (normals) mesh.mesh.normals[std::size_t(i)] = glm::vec3(v[3], v[4], v[5]);
       if (uvs) mesh.mesh.uvs[std::size_t(i)] = glm::vec2(v[6], 1.0f - v[7]);
+      if (colors) mesh.colors[std::size_t(i)] = glm::vec4(v[8], v[9], v[10], v[11]);
     }
   }
 

@@ -98,9 +98,32 @@ TEST(PlyImport, AsciiAndBothBinariesReadTheSameExactModel) {
     EXPECT_EQ(mesh.mesh.uvs[4], glm::vec2(0.0f, 0.75f)) << name;  // (s, 1 - t)
     EXPECT_EQ(mesh.material, -1);
     ASSERT_EQ(m.warnings.size(), 2u) << name;
-    EXPECT_EQ(m.warnings[0], (dir / name).string() + ": vertex colours are ignored");
+    EXPECT_EQ(m.warnings[0], (dir / name).string() + ": vertex colours need red, green and blue; ignored");
     EXPECT_EQ(m.warnings[1], (dir / name).string() + ": face property 'flags' is ignored");
+    EXPECT_TRUE(mesh.colors.empty());
   }
+}
+
+TEST(PlyImport, VertexColoursAreFractionsOfTheirTypesRange) {
+  // uchar 255 is 1 (the usual PLY colour), floats as given; alpha 1 where the file has none.
+  TempDir dir;
+  writeBytes(dir / "c.ply",
+             "ply\nformat ascii 1.0\nelement vertex 3\nproperty float x\nproperty float y\nproperty float z\n"
+             "property uchar red\nproperty uchar green\nproperty uchar blue\nproperty float alpha\n"
+             "element face 1\nproperty list uchar int vertex_indices\nend_header\n"
+             "0 0 0 255 0 51 0.5\n1 0 0 0 255 0 1\n0 1 0 102 102 102 0\n3 0 1 2\n");
+  const ImportedModel m = loadModel(dir / "c.ply", {});
+  ASSERT_EQ(m.meshes.size(), 1u);
+  const ImportedMesh& mesh = m.meshes[0];
+  ASSERT_EQ(mesh.colors.size(), mesh.mesh.positions.size());
+  for (std::size_t i = 0; i < mesh.mesh.positions.size(); ++i) {
+    const glm::vec3 p = mesh.mesh.positions[i];
+    const glm::vec4 want = p == glm::vec3(0, 0, 0)   ? glm::vec4(1.0f, 0.0f, 0.2f, 0.5f)
+                           : p == glm::vec3(1, 0, 0) ? glm::vec4(0.0f, 1.0f, 0.0f, 1.0f)
+                                                     : glm::vec4(0.4f, 0.4f, 0.4f, 0.0f);
+    EXPECT_EQ(mesh.colors[i], want) << i;
+  }
+  EXPECT_TRUE(m.warnings.empty());
 }
 
 TEST(PlyImport, WithoutNormalsTheMeshGetsCreaseAngleNormals) {

@@ -11,6 +11,7 @@
 #include <glm/mat3x3.hpp>
 #include <glm/mat4x4.hpp>
 #include <glm/vec2.hpp>
+#include <glm/vec4.hpp>
 
 #include <filesystem>
 #include <functional>
@@ -64,6 +65,8 @@ struct MeshFilePart {
   std::shared_ptr<const MaterialTextures> textures = nullptr;
   // A second UV set (glTF TEXCOORD_1), one per position; null when the file has none.
   std::shared_ptr<const std::vector<glm::vec2>> uvs1 = nullptr;
+  // Linear RGBA vertex colours (glTF COLOR_0), one per position; null when the file has none.
+  std::shared_ptr<const std::vector<glm::vec4>> colors = nullptr;
 };
 
 class RenderBudget;

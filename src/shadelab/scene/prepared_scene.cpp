@@ -220,6 +220,8 @@ PreparedScene prepareScene(const Scene& scene, const MeshFileLoader& loader, Ren
       item.material = named ? *named : part.material ? *part.material : *fallback;
       if (!named) item.textures = std::move(part.textures);  // the file's material's
       item.uvs1 = std::move(part.uvs1);
+      item.colors = std::move(part.colors);
+      if (item.colors && !item.textures) item.textures = std::make_shared<const MaterialTextures>();
       item.mesh = std::move(part.mesh);
       item.worldFromObject = worldFromObject * part.objectFromPart;
       item.normalFromObject = glm::inverseTranspose(glm::mat3(item.worldFromObject));

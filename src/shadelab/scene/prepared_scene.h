@@ -33,6 +33,11 @@ struct DrawItem {
   std::shared_ptr<const MaterialTextures> textures;
   // A second UV set for textures with texCoord 1, one per position; null: none.
   std::shared_ptr<const std::vector<glm::vec2>> uvs1;
+  // Vertex colours (glTF COLOR_0), one per position, multiplying the base colour texel as
+  // the glTF specification's base colour = factor x texture x COLOR_0 (3.9.2); null: none.
+  // An item with colours has `textures` (empty ones when its material has none), so both
+  // backends draw it on their textured path, which interpolates the colour per pixel.
+  std::shared_ptr<const std::vector<glm::vec4>> colors;
   // The primitive it was built from, for exact ray casting in the lab; empty for files.
   std::optional<PrimitiveSpec> primitive;
   std::size_t object = 0;  // index of the scene object it was made from (Scene::objects)

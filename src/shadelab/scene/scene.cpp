@@ -42,6 +42,9 @@ shading::SurfaceMaterial Material::toSurface() const {
   m.reflectance = reflectance;
   m.specularColor = specularColor;
   m.specularWeight = specularWeight;
+  m.clearcoat = clearcoat;
+  m.clearcoatRoughness = clearcoatRoughness;
+  m.clearcoatNormal = glm::vec3(0.0f);  // the shading normal; the textured paths may set it
   m.anisotropy = anisotropy;
   m.alphaX = alphaX;
   m.alphaY = alphaY;

@@ -84,6 +84,9 @@ struct Material {
   // imported materials) and specularFactor: cook-torrance's dielectric lobe (brdf.glsl).
   glm::vec3 specularColor{1.0f};
   float specularWeight = 1.0f;
+  // KHR_materials_clearcoat's factor and roughness: cook-torrance's coat (brdf.glsl); 0: none.
+  float clearcoat = 0.0f;
+  float clearcoatRoughness = 0.0f;
   float anisotropy = 0.0f;
   float anisotropyRotation = 0.0f;  // degrees, rotates the tangent about the normal
   float alphaX = 0.2f;  // ward: rms slope along the tangent; ashikhmin-shirley: nu

@@ -31,7 +31,8 @@ const Keys kShadowKeys = {"filter", "map_size", "pcf_size", "bias", "slope_bias"
 const Keys kMaterialKeys = {"preset", "model", "ambient", "diffuse", "specular", "shininess",
                             "base_color", "metallic", "roughness", "reflectance", "anisotropy",
                             "anisotropy_rotation", "alpha_x", "alpha_y", "opacity", "emissive",
-                            "energy_compensation", "double_sided", "specular_color", "specular_weight"};
+                            "energy_compensation", "double_sided", "specular_color", "specular_weight",
+                            "clearcoat", "clearcoat_roughness"};
 const Keys kObjectKeys = {"name", "mesh", "normals", "crease_angle", "material", "transform"};
 const Keys kTransformKeys = {"translate", "rotate", "scale"};
 const Keys kRenderKeys = {"width", "height", "shading", "interpolation", "samples", "background",
@@ -486,6 +487,8 @@ class Parser {
     read(j, path, "double_sided", m.doubleSided);
     read(j, path, "specular_color", m.specularColor);
     read(j, path, "specular_weight", m.specularWeight);
+    read(j, path, "clearcoat", m.clearcoat);
+    read(j, path, "clearcoat_roughness", m.clearcoatRoughness);
     return m;
   }
 
@@ -672,6 +675,10 @@ Json toJson(const Material& m) {
   j["double_sided"] = m.doubleSided;
   j["specular_color"] = toJson(m.specularColor);
   j["specular_weight"] = tidy(m.specularWeight);
+  if (m.clearcoat != 0.0f) {  // KHR_materials_clearcoat, written where it is on
+    j["clearcoat"] = tidy(m.clearcoat);
+    j["clearcoat_roughness"] = tidy(m.clearcoatRoughness);
+  }
   return j;
 }
 

@@ -42,7 +42,8 @@ constexpr const char* kExample = R"({
               "opacity": 0.75, "emissive": [0.01, 0.02, 0.03]},
     "metal": {"model": "cook-torrance", "base_color": [0.9, 0.8, 0.7], "metallic": 1,
               "roughness": 0.25, "reflectance": 0.6, "anisotropy": -0.5,
-              "anisotropy_rotation": 30, "energy_compensation": true},
+              "anisotropy_rotation": 30, "energy_compensation": true,
+              "clearcoat": 0.5, "clearcoat_roughness": 0.125},
     "brushed": {"model": "ward", "alpha_x": 0.05, "alpha_y": 0.3},
     "golden": {"preset": "gold", "shininess": 100}
   },
@@ -132,6 +133,8 @@ TEST(SceneJson, ParsesEveryKey) {
   EXPECT_FLOAT_EQ(metal.anisotropy, -0.5f);
   EXPECT_FLOAT_EQ(metal.anisotropyRotation, 30.0f);
   EXPECT_TRUE(metal.energyCompensation);
+  EXPECT_FLOAT_EQ(metal.clearcoat, 0.5f);
+  EXPECT_FLOAT_EQ(metal.clearcoatRoughness, 0.125f);
   const Material& brushed = s.materials.at("brushed");
   EXPECT_EQ(brushed.model, shading::MODEL_WARD);
   EXPECT_FLOAT_EQ(brushed.alphaX, 0.05f);

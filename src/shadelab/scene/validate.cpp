@@ -192,6 +192,8 @@ class Validator {
     inRange(path + ".reflectance", m.reflectance, 0.0f, 1.0f);
     color(path + ".specular_color", m.specularColor);
     inRange(path + ".specular_weight", m.specularWeight, 0.0f, 1.0f);
+    inRange(path + ".clearcoat", m.clearcoat, 0.0f, 1.0f);
+    inRange(path + ".clearcoat_roughness", m.clearcoatRoughness, 0.0f, 1.0f);
     inRange(path + ".anisotropy", m.anisotropy, -1.0f, 1.0f);
     finite(path + ".anisotropy_rotation", m.anisotropyRotation);
     // Whatever the model (--model may switch it later): Ward's slopes and Ashikhmin-Shirley's

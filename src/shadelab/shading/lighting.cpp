@@ -15,7 +15,7 @@ glm::vec3 shadeAll(const MaterialShading& material, const PunctualLight* lights,
   const glm::vec3 v = viewVector(p, view.eye, view.towardCamera, view.orthographic);
   SurfaceMaterial m = material.surface;
   m.energyCompensation = material.energyCompensation ? ggxEnergyCompensation(glm::dot(n, v), m.roughness) : 0.0f;
-  glm::vec3 c = material.emissive;
+  glm::vec3 c = coatedEmission(m, material.emissive, f.n, v);
   for (int i = 0; i < lightCount; ++i)
     c += shadeLight(m, lights[i], p, f.n, f.t, f.b, v, visibility ? visibility[i] : 1.0f) *
          lightOcclusion(lights[i].type, occlusionR, occlusionStrength);

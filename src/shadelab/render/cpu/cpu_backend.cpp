@@ -112,7 +112,8 @@ void prepareSteps(const scene::PreparedScene& scene, const std::vector<DrawStep>
     sh.blend = drawStep.blend;
     sh.opacity = d.material.opacity;
     sh.constants = d.material.shading();
-    if (d.textures && !d.textures->empty()) sh.textures = d.textures.get();
+    // Vertex colours take the textured path even without maps (scene::DrawItem::colors).
+    if (d.textures && (!d.textures->empty() || d.colors)) sh.textures = d.textures.get();
     chooseShadingPath(f, sh);
     f.steps.push_back(sh);
     const std::size_t triangles = d.mesh->triangleCount();

@@ -152,9 +152,10 @@ void attributePlanesInto(const SetupTriangle& t, const std::array<const float*, 
   switch (count) {
     case 3: planesBody<3>(t, v, perspective, p); break;
     case 4: planesBody<4>(t, v, perspective, p); break;
+    case kTexturedPlanes: planesBody<kTexturedPlanes>(t, v, perspective, p); break;
     case kLaneValuesUntangented: planesBody<kLaneValuesUntangented>(t, v, perspective, p); break;
     case kLaneValues: planesBody<kLaneValues>(t, v, perspective, p); break;
-    default: SHADELAB_ASSERT(false, "render::cpu::attributePlanes(): 3, 4, 6 or 10 values");
+    default: SHADELAB_ASSERT(false, "render::cpu::attributePlanes(): 3, 4, 6, 8 or 10 values");
   }
 }
 

@@ -265,14 +265,20 @@ class ShadowDepthSink : public SinkBase {
   bool m_planesReady = false;
 };
 
-// Both UV sets at a pixel and their derivatives along window x and y.
+// Both UV sets at a pixel and their derivatives along window x and y, and the vertex colour
+// there (what multiplies the base colour texel: 1 without vertex colours).
 struct UvFootprint {
   std::array<glm::vec2, 2> uv{};
   std::array<glm::vec2, 2> ddx{};
   std::array<glm::vec2, 2> ddy{};
+  glm::vec4 vertexColor{1.0f};
 };
-// From the UV planes of attributePlanes (q = uv / w_clip and r = 1 / w_clip with
-// `perspective`, else uv itself), per 1/256 pixel, at window offset (dX, dY) from vertex 0.
+// A textured triangle's planes: the two UV sets and the vertex colour (kVaryingUv on).
+inline constexpr int kTexturedPlanes = 8;
+static_assert(kVaryingVertexColor == kVaryingUv + 4);
+// From the planes of attributePlanes(tri, v, kVaryingUv, kTexturedPlanes) (q = value / w_clip
+// and r = 1 / w_clip with `perspective`, else the values themselves), per 1/256 pixel, at
+// window offset (dX, dY) from vertex 0.
 UvFootprint uvFootprint(const AttributePlanes& uvPlanes, std::int32_t dX, std::int32_t dY);
 // textures.glsl's sampleSlot: the slot's texture at the footprint, trilinear at the level of
 // detail of its derivatives; an absent slot reads vec4(1).

@@ -73,13 +73,14 @@ inline constexpr std::size_t kChunkTriangles = 8192;
 
 // The attributes a vertex carries to the rasterizer, as floats: world position, world
 // normal, world tangent (xyz, handedness w), the gouraud colour and, for textured items, both
-// UV sets (uv0 xy, uv1 xy; zero otherwise).
+// UV sets (uv0 xy, uv1 xy; zero otherwise) and the vertex colour (RGBA; 1 without one).
 inline constexpr int kVaryingPosition = 0;
 inline constexpr int kVaryingNormal = 3;
 inline constexpr int kVaryingTangent = 6;
 inline constexpr int kVaryingColor = 10;
 inline constexpr int kVaryingUv = 13;
-inline constexpr int kVaryingCount = 17;
+inline constexpr int kVaryingVertexColor = 17;
+inline constexpr int kVaryingCount = 21;
 using Varyings = std::array<float, kVaryingCount>;
 // A vertex's varyings up to the colour (position, normal, tangent): the rows of ShadeLanes::values.
 using VertexValues = std::array<float, kLaneValues>;

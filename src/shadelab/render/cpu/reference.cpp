@@ -136,8 +136,8 @@ class Reference {
     UvFootprint uv;
     const scene::MaterialTextures* tex = step.textures;
     if (tex) {
-      uv = uvFootprint(attributePlanes(tri, v, kVaryingUv, 4, m_frame.perspective), dX, dY);
-      base = sampleSlot(tex->baseColor, uv);
+      uv = uvFootprint(attributePlanes(tri, v, kVaryingUv, kTexturedPlanes, m_frame.perspective), dX, dY);
+      base = sampleSlot(tex->baseColor, uv) * uv.vertexColor;
       alpha = shading::surfaceAlpha(int(tex->alphaMode), step.opacity, base.w, tex->alphaCutoff);
       if (tex->alphaMode == scene::AlphaMode::Mask && alpha == 0.0f) return std::nullopt;  // discard
     }
@@ -154,6 +154,7 @@ class Reference {
       shadingNormal = glm::normalize(
           shading::perturbNormal(n, glm::vec3(tangent), tangent.w, sampleSlot(tex->normal, uv), tex->normal->scale));
     material.surface = shading::texturedMaterial(step.constants.surface, base, sampleSlot(tex->metallicRoughness, uv));
+    if (tex->normal) material.surface.clearcoatNormal = n;  // the base's normal map is not the coat's
     material.emissive =
         shading::surfaceEmission(material.surface, step.constants.emissive * glm::vec3(sampleSlot(tex->emissive, uv)));
     const float occlusionR = tex->occlusion ? sampleSlot(tex->occlusion, uv).x : 1.0f;

@@ -96,9 +96,10 @@ SHADELAB_KERNEL void frameAndLightLanes(const ShadeFrameConstants& f, const Shad
       v[1][i] = vv.y;
       v[2][i] = vv.z;
     }
-    s.color[0][i] = emissive.x + c.x;
-    s.color[1][i] = emissive.y + c.y;
-    s.color[2][i] = emissive.z + c.z;
+    const glm::vec3 e = shading::coatedEmission(material, emissive, n, vv);
+    s.color[0][i] = e.x + c.x;
+    s.color[1][i] = e.y + c.y;
+    s.color[2][i] = e.z + c.z;
   }
 }
 
@@ -142,6 +143,7 @@ SHADELAB_KERNEL void frameLanes(const ShadeFrameConstants& f, const ShadeConstan
   // Copied out of the structures so that the stores below cannot alias them.
   const float cosRotation = k.cosRotation, sinRotation = k.sinRotation;
   const glm::vec3 eye = f.eye, towardCamera = f.towardCamera, emissive = k.emissive;
+  const SurfaceMaterial material = k.surface;
   for (int i = 0; i < kLanes; ++i) {
     glm::vec3 n(s.values[kLaneN][i], s.values[kLaneN + 1][i], s.values[kLaneN + 2][i]);
     // Re-normalized: interpolation shortens the normal (the thesis listing's slip).
@@ -166,9 +168,10 @@ SHADELAB_KERNEL void frameLanes(const ShadeFrameConstants& f, const ShadeConstan
     v[0][i] = vv.x;
     v[1][i] = vv.y;
     v[2][i] = vv.z;
-    s.color[0][i] = emissive.x;
-    s.color[1][i] = emissive.y;
-    s.color[2][i] = emissive.z;
+    const glm::vec3 e = shading::coatedEmission(material, emissive, n, vv);  // KHR_materials_clearcoat
+    s.color[0][i] = e.x;
+    s.color[1][i] = e.y;
+    s.color[2][i] = e.z;
   }
 }
 

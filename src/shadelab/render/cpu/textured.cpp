@@ -20,11 +20,14 @@ namespace shadelab::render::cpu {
 UvFootprint uvFootprint(const AttributePlanes& planes, std::int32_t dX, std::int32_t dY) {
   const double x = double(dX), y = double(dY);
   const auto plane = [&](int k) { return planes.q0[k] + planes.dqdX[k] * x + planes.dqdY[k] * y; };
-  const double r = planes.perspective ? plane(4) : 1.0;
+  const int last = planes.count;  // 1 / w_clip's plane
+  const double r = planes.perspective ? plane(last) : 1.0;
   const float rf = float(r);
-  const float drx = planes.perspective ? float(planes.dqdX[4] * kSubpixelOne) : 0.0f;
-  const float dry = planes.perspective ? float(planes.dqdY[4] * kSubpixelOne) : 0.0f;
+  const float drx = planes.perspective ? float(planes.dqdX[last] * kSubpixelOne) : 0.0f;
+  const float dry = planes.perspective ? float(planes.dqdY[last] * kSubpixelOne) : 0.0f;
   UvFootprint f;
+  if (planes.count == kTexturedPlanes)
+    for (int k = 0; k < 4; ++k) f.vertexColor[k] = float(plane(4 + k) / r);
   for (int set = 0; set < 2; ++set) {
     const int k = 2 * set;
     const glm::vec2 uv(float(plane(k) / r), float(plane(k + 1) / r));
@@ -90,6 +93,7 @@ glm::vec3 shadeTexturedPhong(const FrameContext& frame, const StepShading& step,
   }
   ShadeConstants constants = step.constants;
   constants.surface = shading::texturedMaterial(step.constants.surface, base, sampleSlot(tex.metallicRoughness, uv));
+  if (tex.normal) constants.surface.clearcoatNormal = nn;  // the base's normal map is not the coat's
   constants.emissive = shading::surfaceEmission(constants.surface, step.constants.emissive * glm::vec3(sampleSlot(tex.emissive, uv)));
   ShadeFrameConstants view = frame.view;
   std::array<shading::PunctualLight, scene::kMaxLights> occludedLights;
@@ -119,7 +123,7 @@ void TexturedSink::fragments(int n) {
   TileBuffer& tile = m_tile;
   const scene::MaterialTextures& tex = *step.textures;
   const std::array<Varyings, 3> v = m_source.varyings(tri);
-  const AttributePlanes uvPlanes = attributePlanes(tri, v, kVaryingUv, 4, frame.perspective);
+  const AttributePlanes uvPlanes = attributePlanes(tri, v, kVaryingUv, kTexturedPlanes, frame.perspective);
   const bool flat = frame.shading == scene::Shading::Flat;
   const bool gouraud = frame.shading == scene::Shading::Gouraud;
   const AttributePlanes planes = flat      ? AttributePlanes{}
@@ -141,7 +145,7 @@ void TexturedSink::fragments(int n) {
     for (int i = 0; i < count; ++i) {
       const std::size_t f = std::size_t(first + i);
       const UvFootprint uv = uvFootprint(uvPlanes, tile.fragDX[f], tile.fragDY[f]);
-      const glm::vec4 base = sampleSlot(tex.baseColor, uv);
+      const glm::vec4 base = sampleSlot(tex.baseColor, uv) * uv.vertexColor;
       const float alpha = shading::surfaceAlpha(int(tex.alphaMode), step.opacity, base.w, tex.alphaCutoff);
       if (mask && alpha == 0.0f) continue;  // discard: no colour, no depth
       if (writeDepth) writeMaskDepths(frame, tri, zPlane, tile, f);

@@ -106,6 +106,8 @@ Varyings vertexVaryings(const FrameContext& frame, const StepShading& step, std:
       v[kVaryingUv + 2] = (*d.uvs1)[i].x;
       v[kVaryingUv + 3] = (*d.uvs1)[i].y;
     }
+    const glm::vec4 color = d.colors ? (*d.colors)[i] : glm::vec4(1.0f);
+    for (int k = 0; k < 4; ++k) v[std::size_t(kVaryingVertexColor + k)] = color[k];
   }
   return v;
 }

@@ -194,7 +194,7 @@ Program& GlRenderer::program(scene::Shading shading, scene::Interpolation interp
 }
 
 GlRenderer::GpuMesh& GlRenderer::upload(const scene::DrawItem& item) {
-  const auto key = std::make_pair(item.mesh.get(), item.uvs1.get());
+  const auto key = std::make_tuple(item.mesh.get(), item.uvs1.get(), item.colors.get());
   auto it = m_meshes.find(key);
   if (it != m_meshes.end()) return it->second;
   const geometry::Mesh& m = *item.mesh;
@@ -202,28 +202,33 @@ GlRenderer::GpuMesh& GlRenderer::upload(const scene::DrawItem& item) {
                   "gl::GlRenderer::upload(): mesh lacks normals or tangents");
   const bool hasUvs = m.uvs.size() == m.positions.size();
   const bool hasUvs1 = item.uvs1 && item.uvs1->size() == m.positions.size();
+  const bool hasColors = item.colors && item.colors->size() == m.positions.size();
   GpuMesh g;
   g.mesh = item.mesh;
   g.uvs1 = item.uvs1;
+  g.colors = item.colors;
   g.indexCount = GLsizei(m.indices.size());
   glGenVertexArrays(1, &g.vao);
   glGenBuffers(2, g.buffers);
   glBindVertexArray(g.vao);
-  // One buffer, tightly packed arrays: positions | normals | tangents | uvs | uvs1 (the UV
-  // sets where present; a missing set reads the constant (0, 0)).
+  // One buffer, tightly packed arrays: positions | normals | tangents | uvs | uvs1 | colours
+  // (the UV sets and colours where present; a missing set reads the constant (0, 0), missing
+  // colours (1, 1, 1, 1)).
   const std::size_t pBytes = m.positions.size() * sizeof(glm::vec3);
   const std::size_t nBytes = m.normals.size() * sizeof(glm::vec3);
   const std::size_t tBytes = m.tangents.size() * sizeof(glm::vec4);
   const std::size_t uBytes = hasUvs ? m.uvs.size() * sizeof(glm::vec2) : 0;
   const std::size_t u1Bytes = hasUvs1 ? item.uvs1->size() * sizeof(glm::vec2) : 0;
-  const std::size_t uOffset = pBytes + nBytes + tBytes, u1Offset = uOffset + uBytes;
+  const std::size_t cBytes = hasColors ? item.colors->size() * sizeof(glm::vec4) : 0;
+  const std::size_t uOffset = pBytes + nBytes + tBytes, u1Offset = uOffset + uBytes, cOffset = u1Offset + u1Bytes;
   glBindBuffer(GL_ARRAY_BUFFER, g.buffers[0]);
-  glBufferData(GL_ARRAY_BUFFER, GLsizeiptr(u1Offset + u1Bytes), nullptr, GL_STATIC_DRAW);
+  glBufferData(GL_ARRAY_BUFFER, GLsizeiptr(cOffset + cBytes), nullptr, GL_STATIC_DRAW);
   glBufferSubData(GL_ARRAY_BUFFER, 0, GLsizeiptr(pBytes), m.positions.data());
   glBufferSubData(GL_ARRAY_BUFFER, GLintptr(pBytes), GLsizeiptr(nBytes), m.normals.data());
   glBufferSubData(GL_ARRAY_BUFFER, GLintptr(pBytes + nBytes), GLsizeiptr(tBytes), m.tangents.data());
   if (hasUvs) glBufferSubData(GL_ARRAY_BUFFER, GLintptr(uOffset), GLsizeiptr(uBytes), m.uvs.data());
   if (hasUvs1) glBufferSubData(GL_ARRAY_BUFFER, GLintptr(u1Offset), GLsizeiptr(u1Bytes), item.uvs1->data());
+  if (hasColors) glBufferSubData(GL_ARRAY_BUFFER, GLintptr(cOffset), GLsizeiptr(cBytes), item.colors->data());
   glEnableVertexAttribArray(0);
   glVertexAttribPointer(0, 3, GL_FLOAT, GL_FALSE, 0, nullptr);
   glEnableVertexAttribArray(1);
@@ -238,13 +243,18 @@ GlRenderer::GpuMesh& GlRenderer::upload(const scene::DrawItem& item) {
     glEnableVertexAttribArray(4);
     glVertexAttribPointer(4, 2, GL_FLOAT, GL_FALSE, 0, reinterpret_cast<const void*>(u1Offset));
   }
+  if (hasColors) {
+    glEnableVertexAttribArray(5);
+    glVertexAttribPointer(5, 4, GL_FLOAT, GL_FALSE, 0, reinterpret_cast<const void*>(cOffset));
+  }
   glBindBuffer(GL_ELEMENT_ARRAY_BUFFER, g.buffers[1]);
   glBufferData(GL_ELEMENT_ARRAY_BUFFER, GLsizeiptr(m.indices.size() * sizeof(std::uint32_t)),
                m.indices.data(), GL_STATIC_DRAW);
   glBindVertexArray(0);
-  // Disabled arrays read the current generic attribute: (0, 0) UVs.
+  // Disabled arrays read the current generic attribute: (0, 0) UVs, white colours.
   glVertexAttrib4f(3, 0.0f, 0.0f, 0.0f, 1.0f);
   glVertexAttrib4f(4, 0.0f, 0.0f, 0.0f, 1.0f);
+  glVertexAttrib4f(5, 1.0f, 1.0f, 1.0f, 1.0f);
   return m_meshes.emplace(key, std::move(g)).first->second;
 }
 
@@ -331,7 +341,8 @@ void GlRenderer::releaseUnusedMeshes() {
     }
   }
   for (auto it = m_meshes.begin(); it != m_meshes.end();) {
-    if (it->second.mesh.use_count() == 1 && (!it->second.uvs1 || it->second.uvs1.use_count() == 1)) {
+    if (it->second.mesh.use_count() == 1 && (!it->second.uvs1 || it->second.uvs1.use_count() == 1) &&
+        (!it->second.colors || it->second.colors.use_count() == 1)) {
       glDeleteVertexArrays(1, &it->second.vao);
       glDeleteBuffers(2, it->second.buffers);
       it = m_meshes.erase(it);
@@ -634,6 +645,9 @@ void GlRenderer::setMaterialUniforms(Program& p, const scene::Material& material
   glUniform1f(p.uniform("u_material.reflectance"), m.reflectance);
   setVec3(p, "u_material.specularColor", m.specularColor);
   glUniform1f(p.uniform("u_material.specularWeight"), m.specularWeight);
+  glUniform1f(p.uniform("u_material.clearcoat"), m.clearcoat);
+  glUniform1f(p.uniform("u_material.clearcoatRoughness"), m.clearcoatRoughness);
+  setVec3(p, "u_material.clearcoatNormal", m.clearcoatNormal);
   glUniform1f(p.uniform("u_material.anisotropy"), m.anisotropy);
   glUniform1f(p.uniform("u_material.alphaX"), m.alphaX);
   glUniform1f(p.uniform("u_material.alphaY"), m.alphaY);

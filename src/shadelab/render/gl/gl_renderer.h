@@ -16,6 +16,7 @@
 #include <epoxy/gl.h>
 
 #include <map>
+#include <tuple>
 #include <memory>
 #include <optional>
 #include <string>
@@ -78,6 +79,7 @@ class GlRenderer {
   struct GpuMesh {
     std::shared_ptr<const geometry::Mesh> mesh;         // keeps the key alive
     std::shared_ptr<const std::vector<glm::vec2>> uvs1;  // likewise (may be null)
+    std::shared_ptr<const std::vector<glm::vec4>> colors;  // likewise (may be null)
     GLuint vao = 0;
     GLuint buffers[2] = {0, 0};
     GLsizei indexCount = 0;
@@ -132,7 +134,8 @@ class GlRenderer {
 
   int m_maxSamples;
   std::map<std::string, std::unique_ptr<Program>> m_programs;
-  std::map<std::pair<const geometry::Mesh*, const std::vector<glm::vec2>*>, GpuMesh> m_meshes;
+  std::map<std::tuple<const geometry::Mesh*, const std::vector<glm::vec2>*, const std::vector<glm::vec4>*>, GpuMesh>
+      m_meshes;
   std::map<const Texture*, GpuTexture> m_textures;
   std::map<std::pair<Wrap, Wrap>, GLuint> m_samplers;  // sampler objects per wrap pair
   Target m_target;

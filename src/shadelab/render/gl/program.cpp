@@ -104,6 +104,7 @@ Program::Program(const std::string& name, const std::vector<StageSource>& stages
   glBindAttribLocation(m_id, 2, "a_tangent");
   glBindAttribLocation(m_id, 3, "a_uv");
   glBindAttribLocation(m_id, 4, "a_uv1");
+  glBindAttribLocation(m_id, 5, "a_color");
   glLinkProgram(m_id);
   for (GLuint s : shaders) {
     glDetachShader(m_id, s);
