@@ -47,7 +47,9 @@ const Keys kMaterialKeys = {"preset",
                             "energy_compensation",
                             "double_sided",
                             "specular_color",
-                            "specular_weight"};
+                            "specular_weight",
+                            "clearcoat",
+                            "clearcoat_roughness"};
 const Keys kObjectKeys = {"name", "mesh", "normals", "crease_angle", "material", "transform"};
 const Keys kTransformKeys = {"translate", "rotate", "scale"};
 const Keys kRenderKeys = {"width",      "height", "shading",  "interpolation", "samples",
@@ -496,6 +498,8 @@ class Parser {
     read(j, path, "double_sided", m.doubleSided);
     read(j, path, "specular_color", m.specularColor);
     read(j, path, "specular_weight", m.specularWeight);
+    read(j, path, "clearcoat", m.clearcoat);
+    read(j, path, "clearcoat_roughness", m.clearcoatRoughness);
     return m;
   }
 
@@ -682,6 +686,10 @@ Json toJson(const Material& m) {
   j["double_sided"] = m.doubleSided;
   j["specular_color"] = toJson(m.specularColor);
   j["specular_weight"] = tidy(m.specularWeight);
+  if (m.clearcoat != 0.0f) {  // KHR_materials_clearcoat, written where it is on
+    j["clearcoat"] = tidy(m.clearcoat);
+    j["clearcoat_roughness"] = tidy(m.clearcoatRoughness);
+  }
   return j;
 }
 
