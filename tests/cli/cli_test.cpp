@@ -324,9 +324,17 @@ namespace {
 TEST(Cli, CompareSweepsSayWhatTheyNeed) {
   test::TempDir dir;
   const std::string out = (dir / "report").string();
-  const auto environment = test::runShadelab("compare --sweep environment -o '" + out + "'");
+  const auto environment = test::runShadelab("compare --sweep environment --environments sky.png -o '" + out + "'");
   EXPECT_EQ(environment.exitCode, 2);
-  EXPECT_THAT(environment.output, HasSubstr("--sweep environment: needs environment (image-based) lighting"));
+  EXPECT_THAT(environment.output, HasSubstr("'sky.png' is neither a preset (uniform, studio) nor an .hdr or .exr file"));
+  const auto missing = test::runShadelab("compare --sweep environment --backends cpu --environments '" + (dir / "none.hdr").string() +
+                                         "' -o '" + out + "'");
+  EXPECT_EQ(missing.exitCode, 3);
+  EXPECT_THAT(missing.output, HasSubstr((dir / "none.hdr").string()));
+  EXPECT_FALSE(std::filesystem::exists(out)) << "no partial output";
+  const auto roughness = test::runShadelab("compare --roughness 0.5 -o '" + out + "'");
+  EXPECT_EQ(roughness.exitCode, 2);
+  EXPECT_THAT(roughness.output, HasSubstr("--roughness: only for --sweep environment"));
   const auto lights = test::runShadelab("compare --lights 4 -o '" + out + "'");
   EXPECT_EQ(lights.exitCode, 2);
   EXPECT_THAT(lights.output, HasSubstr("--lights: only for --sweep lights"));

@@ -6,6 +6,7 @@
 #include <gtest/gtest.h>
 #include <nlohmann/json.hpp>
 
+#include <algorithm>
 #include <fstream>
 #include <set>
 #include <sstream>
@@ -212,6 +213,45 @@ TEST(CompareShards, ANormalsSweepOfAMeshFileMergesWhileTheFileStaysTheSame) {
   EXPECT_EQ(changed.exitCode, 2);
   EXPECT_THAT(changed.output, HasSubstr("the mesh file '" + mesh.string() + "' has changed since this shard ran"));
   EXPECT_FALSE(fs::exists(dir / "again" / "results.json"));
+}
+
+// The environment sweep, small: the sphere (2k triangles) and the chart on the CPU in the
+// uniform furnace, lambert and cook-torrance (metallic 0, 1) from the map and from SH: per
+// source 3 sphere cells and one chart cell, 8 in all.
+const std::string kEnvironment =
+    " --sweep environment sphere chart --backends cpu --models lambert,cook-torrance --roughness 0.5 --metallic 0,1 "
+    "--environments uniform --irradiance map,sh --min-triangles 2000 --max-triangles 2000 --size 32 --exact-samples 16 "
+    "--repeats 0";
+
+TEST(CompareShards, AnEnvironmentSweepShardedAndMergedIsTheUnshardedOne) {
+  test::TempDir dir;
+  run("compare -o " + (dir / "full").string() + kEnvironment);
+  for (int k = 1; k <= 3; ++k)
+    run("compare -o " + (dir / ("s" + std::to_string(k))).string() + kEnvironment + " --shard " + std::to_string(k) + "/3");
+  const auto merge = test::runShadelab("compare --merge " + (dir / "merged").string() + " " + (dir / "s2").string() + " " +
+                                       (dir / "s1").string() + " " + (dir / "s3").string());
+  ASSERT_EQ(merge.exitCode, 0) << merge.output;
+  EXPECT_THAT(merge.output, HasSubstr("8 cells from 3 shards"));
+  EXPECT_THAT(merge.output, HasSubstr("Accuracy chart, uniform, map irradiance (cpu): mean "));
+  const json full = readJson(dir / "full" / "results.json");
+  ASSERT_EQ(full.at("cells").size(), 8u);
+  EXPECT_EQ(full.at("sweep").at("kind"), "environment");
+  EXPECT_EQ(full.at("sweep").at("irradiance"), json::array({"map", "sh"}));
+  expectSameSweep(dir / "merged", dir / "full");
+  // The chart's cells come last, each with its labelled figure.
+  std::string chart = full.at("cells").back().at("key").get<std::string>();
+  EXPECT_EQ(chart.substr(0, 6), "chart/");
+  std::replace(chart.begin(), chart.end(), '/', '_');
+  EXPECT_TRUE(fs::exists(dir / "merged" / "images" / (chart + "-figure.png"))) << chart;
+  const auto resume = test::runShadelab("compare -o " + (dir / "merged").string() + kEnvironment);
+  ASSERT_EQ(resume.exitCode, 0) << resume.output;
+  EXPECT_THAT(resume.output, HasSubstr("8 cells, 0 computed now"));
+  // Other exact settings make another sweep: the folder refuses them.
+  std::string more = kEnvironment;
+  more.replace(more.find("--exact-samples 16"), 18, "--exact-samples 32");
+  const auto other = test::runShadelab("compare -o " + (dir / "full").string() + more);
+  EXPECT_EQ(other.exitCode, 2);
+  EXPECT_THAT(other.output, HasSubstr("exact images have other settings"));
 }
 
 TEST(CompareShards, ShardsOfAnotherKindOrOtherAxesDoNotMerge) {

@@ -3,6 +3,7 @@
 #include <shadelab/app/scene_input.h>
 #include <shadelab/core/error.h>
 #include <shadelab/import/model_library.h>
+#include <shadelab/lab/environment_sweep.h>
 #include <shadelab/lab/normal_sweep.h>
 #include <shadelab/lab/report.h>
 #include <shadelab/lab/sweep.h>
@@ -41,6 +42,10 @@ struct CompareFlags {
   std::vector<std::string> filters, biases;
   std::vector<int> mapSizes, lights;
   std::vector<float> creases;
+  std::vector<float> roughness, metallic;        // environment
+  std::vector<std::string> environments, irradiance;
+  int exactSamples = 0;
+  float noise = 0.5f;
   int lightSamples = 16;
   int size = 256;
   int samples = 1;
@@ -110,6 +115,10 @@ std::string sweepCommand(const std::vector<std::string>& scenes, const lab::Swee
       << joined(c.shadowBiases) << " --light-samples " << c.shadowLightSamples;
   if (c.kind == lab::SweepKind::Lights) s << " --lights " << joinedNumbers(c.lightCounts);
   if (c.kind == lab::SweepKind::Normals) s << " --crease " << joinedNumbers(c.creaseAngles);
+  if (c.kind == lab::SweepKind::Environment)
+    s << " --roughness " << joinedNumbers(c.environmentRoughness) << " --metallic " << joinedNumbers(c.environmentMetallic)
+      << " --environments " << joined(c.environments) << " --irradiance " << joined(c.irradiance) << " --exact-samples "
+      << c.exactSamples << " --noise " << c.exactNoise;
   s << " --size " << c.size << " --samples " << c.samples << " --repeats " << c.timingRepeats;
   return s.str();
 }
@@ -128,8 +137,11 @@ lab::SweepConfig configFrom(const CompareFlags& f) {
   only("--light-samples", lab::SweepKind::Shadows);
   only("--lights", lab::SweepKind::Lights);
   only("--crease", lab::SweepKind::Normals);
+  for (const char* flag : {"--roughness", "--metallic", "--environments", "--irradiance", "--exact-samples", "--noise"})
+    only(flag, lab::SweepKind::Environment);
   if (!f.scenes.empty()) {
-    const std::vector<lab::Subject> builtIn = c.subjects;
+    // The environment sweep's chart is a built-in subject by name only.
+    const std::vector<lab::Subject> builtIn = c.kind == lab::SweepKind::Environment ? lab::environmentSubjects() : c.subjects;
     c.subjects.clear();
     for (const std::string& path : f.scenes) {
       // A built-in subject of the sweep by its name ("sphere", "cube", ...).
@@ -180,6 +192,12 @@ lab::SweepConfig configFrom(const CompareFlags& f) {
   if (f.given("--light-samples")) c.shadowLightSamples = f.lightSamples;
   if (f.given("--lights")) c.lightCounts = f.lights;
   if (f.given("--crease")) c.creaseAngles = f.creases;
+  if (f.given("--roughness")) c.environmentRoughness = f.roughness;
+  if (f.given("--metallic")) c.environmentMetallic = f.metallic;
+  if (f.given("--environments")) c.environments = f.environments;
+  if (f.given("--irradiance")) c.irradiance = f.irradiance;
+  if (f.given("--exact-samples")) c.exactSamples = f.exactSamples;
+  if (f.given("--noise")) c.exactNoise = f.noise;
   c.size = f.size;
   c.samples = f.samples;
   c.timingRepeats = f.repeats;
@@ -289,12 +307,14 @@ void mergeCommand(const std::vector<std::string>& args) {
 void addCompareCommand(CLI::App& app) {
   auto* cmd = app.add_subcommand(
       "compare",
-      "Measure real-time approximations against their exact references (--sweep shading, shadows, lights or "
-      "normals); write a report folder (index.html, report.md, results.csv, results.json)");
+      "Measure real-time approximations against their exact references (--sweep shading, shadows, lights, "
+      "normals or environment); write a report folder (index.html, report.md, results.csv, results.json)");
   auto f = std::make_shared<CompareFlags>();
   cmd->add_option("--sweep", f->sweep, "What to sweep: shading (flat/gouraud/phong x models x tessellation, the default), "
                                        "shadows (filters x map sizes x bias), lights (1 to 64 lights), normals (weighting x "
-                                       "crease angle, also on meshes from files), environment (needs image-based lighting)")
+                                       "crease angle, also on meshes from files), environment (image-based light's real-time approximation x "
+                                       "roughness x metallic x environment against Monte Carlo; subject `chart`: the 12-sphere "
+                                       "accuracy chart)")
       ->check(CLI::IsMember({"shading", "shadows", "lights", "normals", "environment"}))
       ->capture_default_str();
   cmd->add_option("scenes", f->scenes,
@@ -320,6 +340,16 @@ void addCompareCommand(CLI::App& app) {
       ->capture_default_str());
   sweepDefault("--lights", cmd->add_option("--lights", f->lights, "lights: light counts (default 1,2,4,8,16,32,64)")->delimiter(','));
   sweepDefault("--crease", cmd->add_option("--crease", f->creases, "normals: crease angles in degrees (default 180,60,30)")->delimiter(','));
+  sweepDefault("--roughness", cmd->add_option("--roughness", f->roughness, "environment: roughness of the materials (default 0.05,0.3,0.6,1)")->delimiter(','));
+  sweepDefault("--metallic", cmd->add_option("--metallic", f->metallic, "environment: cook-torrance's metallic (default 0,1)")->delimiter(','));
+  sweepDefault("--environments", cmd->add_option("--environments", f->environments, "environment: presets (uniform, studio) or .hdr/.exr files (default studio)")
+      ->delimiter(','));
+  sweepDefault("--irradiance", cmd->add_option("--irradiance", f->irradiance, "environment: diffuse light from the map's irradiance level (map) or spherical harmonics (sh); default map,sh")
+      ->delimiter(','));
+  sweepDefault("--exact-samples", cmd->add_option("--exact-samples", f->exactSamples, "environment: Monte Carlo samples per pixel of the exact image (0: until --noise)")
+      ->capture_default_str());
+  sweepDefault("--noise", cmd->add_option("--noise", f->noise, "environment: the exact image's standard error target, 1/255 after encoding")
+      ->capture_default_str());
   cmd->add_option("--size", f->size, "Longer image side in pixels")->capture_default_str();
   cmd->add_option("--samples", f->samples, "MSAA samples per pixel (1, 2, 4, 8), also of the reference")->capture_default_str();
   cmd->add_option("--repeats", f->repeats, "Timed frames per cell after the first (median reported)")->capture_default_str();

@@ -410,6 +410,7 @@ ReportContent reportContent(const SweepConfig& config, const std::vector<CellRes
     case SweepKind::Shadows: return shadowReport(config, results, info);
     case SweepKind::Lights: return lightReport(config, results, info);
     case SweepKind::Normals: return normalReport(config, results, info);
+    case SweepKind::Environment: return environmentReport(config, results, info);
     default: return shadingReport(config, results, info);
   }
 }

@@ -80,6 +80,7 @@ ReportContent shadingReport(const SweepConfig& config, const std::vector<CellRes
 ReportContent shadowReport(const SweepConfig& config, const std::vector<CellResult>& results, const ReportInfo& info);
 ReportContent lightReport(const SweepConfig& config, const std::vector<CellResult>& results, const ReportInfo& info);
 ReportContent normalReport(const SweepConfig& config, const std::vector<CellResult>& results, const ReportInfo& info);
+ReportContent environmentReport(const SweepConfig& config, const std::vector<CellResult>& results, const ReportInfo& info);
 
 // ---- shared by the kinds' reports ------------------------------------------------------
 

@@ -1,5 +1,6 @@
-// The reports of the shadows, lights and normals sweeps: findings computed from the run,
+// The reports of the shadows, lights, normals and environment sweeps: findings computed from the run,
 // claims of the field checked against it.
+#include <shadelab/lab/environment_sweep.h>
 #include <shadelab/lab/report_content.h>
 #include <shadelab/lab/sweep_plan.h>
 
@@ -7,6 +8,7 @@
 #include <cmath>
 #include <map>
 #include <set>
+#include <tuple>
 
 namespace shadelab::lab {
 
@@ -618,6 +620,271 @@ ReportContent normalReport(const SweepConfig& config, const std::vector<CellResu
                                tallies, "run with --normals mean"));
   out.claims.push_back(verdict("angle", "Angle weighting (Thurmer & Wuthrich 1998) is at least as good as the plain mean (within 0.1 dB)",
                                tallies, "run with --normals mean,angle"));
+  return out;
+}
+
+// ---- environment -----------------------------------------------------------------------
+
+namespace {
+
+// "cook-torrance r 0.3 m 1", "lambert", "own materials": what a cell's material is.
+std::string materialOf(const CellResult& c) {
+  if (!c.cell.model) return "own materials";
+  std::string s = modelText(c.cell.model);
+  if (c.cell.variantValue("roughness") != "-") s += " r " + c.cell.variantValue("roughness");
+  if (c.cell.variantValue("metallic") != "-") s += " m " + c.cell.variantValue("metallic");
+  return s;
+}
+
+// "map gl": a row of the image grids.
+std::string sourceOf(const CellResult& c) { return c.cell.variantValue("irradiance") + " " + backendName(c.cell.backend); }
+
+double meanOf(const std::vector<double>& v) {
+  double s = 0.0;
+  for (double x : v) s += x;
+  return v.empty() ? kNaN : s / double(v.size());
+}
+
+std::string e255(double v) { return fmt("%.2f", v); }
+
+}  // namespace
+
+ReportContent environmentReport(const SweepConfig& config, const std::vector<CellResult>& results, const ReportInfo& info) {
+  (void)info;
+  ReportContent out;
+  out.title = "shadelab compare --sweep environment";
+  out.method = {
+      "Each cell renders its subject lit by the environment alone (no background, compensation off) with the real-time "
+      "approximation: split-sum prefiltered radiance and the DFG LUT for the specular lobes, irradiance from the map's "
+      "irradiance level (map) or from order-2 spherical harmonics (sh). The reference is the exact renderer's Monte Carlo "
+      "integral of the same environment (BRDF and environment sampling, multiple importance), " +
+          (config.exactSamples > 0 ? std::to_string(config.exactSamples) + " samples per pixel"
+                                   : "until its standard error is below " + fmt("%.2g", double(config.exactNoise)) + "/255") +
+          "; the irradiance source does not change it.",
+      "Errors: both images through the output transform (sRGB), the largest channel's |difference| in 1/255 over the "
+      "interior (2 px or more from a silhouette); centre: n.v >= 0.7, grazing rim: n.v < 0.3 (n the exact normal, v "
+      "toward the eye); signed: real time minus exact, the channels' mean. Sun share: the part of the environment's power "
+      "its brightest 1% of directions send.",
+      "The chart subject is issue 18's accuracy chart: twelve spheres (grey, gold and blue at roughness 0.05, 0.3, 0.6, "
+      "1.0), orthographic; its goal is a mean of 1.0/255 and a 99th percentile of 15/255 over the interiors."};
+  std::map<std::string, Tally> tallies;
+  for (const std::string& subject : subjectsOf(results)) {
+    const render::BackendKind eb = errorBackend(config, results, subject);
+    std::vector<const CellResult*> cells;
+    for (const CellResult& r : results)
+      if (r.cell.subject == subject && r.cell.backend == eb) cells.push_back(&r);
+    if (cells.empty()) continue;
+    SubjectReport s;
+    s.subject = subject;
+    const bool chart = subject == kChartSubject;
+
+    Table t;
+    t.name = "summary";
+    t.caption = "real time (" + backendName(eb) + ") against exact, sRGB 1/255 over the interior";
+    t.header = {"material", "environment", "irradiance", "mean", "p99", "max", "centre", "rim", "signed", "exact noise"};
+    for (const CellResult* c : cells) {
+      const CellResult& r = *c;
+      t.rows.push_back({{materialOf(r), r.cell.variantValue("environment"), r.cell.variantValue("irradiance"), e255(r.measure("mean")),
+                         fmt("%.1f", r.measure("p99")), fmt("%.1f", r.measure("max")), e255(r.measure("centre_mean")),
+                         e255(r.measure("grazing_mean")), fmt("%+.2f", r.measure("signed_mean")), e255(r.measure("exact_noise"))},
+                        {{"key", r.cell.key()},
+                         {"material", materialOf(r)},
+                         {"environment", r.cell.variantValue("environment")},
+                         {"irradiance", r.cell.variantValue("irradiance")},
+                         {"mean", fmt("%.6g", r.measure("mean"))},
+                         {"p99", fmt("%.6g", r.measure("p99"))},
+                         {"centre", fmt("%.6g", r.measure("centre_mean"))},
+                         {"rim", fmt("%.6g", r.measure("grazing_mean"))}}});
+    }
+    s.tables.push_back(std::move(t));
+
+    // Per environment and irradiance source: the mean and the worst cell.
+    std::vector<std::string> environments, sources, materials;
+    const auto addOnce = [](std::vector<std::string>& v, const std::string& x) {
+      if (std::find(v.begin(), v.end(), x) == v.end()) v.push_back(x);
+    };
+    for (const CellResult* c : cells) {
+      addOnce(environments, c->cell.variantValue("environment"));
+      addOnce(sources, c->cell.variantValue("irradiance"));
+      addOnce(materials, materialOf(*c));
+    }
+    for (const std::string& env : environments)
+      for (const std::string& src : sources) {
+        std::vector<double> means, p99s;
+        const CellResult* worst = nullptr;
+        for (const CellResult* c : cells) {
+          if (c->cell.variantValue("environment") != env || c->cell.variantValue("irradiance") != src) continue;
+          means.push_back(c->measure("mean"));
+          p99s.push_back(c->measure("p99"));
+          if (!worst || c->measure("mean") > worst->measure("mean")) worst = c;
+        }
+        if (!worst) continue;
+        const std::string where = subject + ", " + env + ", " + src + " irradiance";
+        if (chart) {
+          const double mean = worst->measure("mean"), p99 = worst->measure("p99");
+          out.findings.push_back({"Accuracy chart, " + env + ", " + src + " irradiance (" + backendName(eb) + "): mean " + e255(mean) +
+                                      "/255, p99 " + fmt("%.1f", p99) + "/255 over the twelve spheres' interiors (goal 1.0 and 15; exact noise " +
+                                      e255(worst->measure("exact_noise")) + "/255).",
+                                  {{"finding", "chart"}, {"environment", env}, {"irradiance", src},
+                                   {"mean", fmt("%.6g", mean)}, {"p99", fmt("%.6g", p99)}}});
+          tallies["chart"].add(mean <= 1.0 && p99 <= 15.0,
+                               env + " " + src + ": mean " + e255(mean) + ", p99 " + fmt("%.1f", p99));
+        } else {
+          out.findings.push_back({where + ": mean error " + e255(meanOf(means)) + "/255 over " + std::to_string(means.size()) +
+                                      " cells (p99 up to " + fmt("%.1f", *std::max_element(p99s.begin(), p99s.end())) +
+                                      "); the largest: " + materialOf(*worst) + ", mean " + e255(worst->measure("mean")) +
+                                      ", centre " + e255(worst->measure("centre_mean")) + ", rim " + e255(worst->measure("grazing_mean")) + ".",
+                                  {{"finding", "by-environment"}, {"subject", subject}, {"environment", env}, {"irradiance", src},
+                                   {"mean", fmt("%.6g", meanOf(means))}}});
+        }
+      }
+
+    // Where split sum fails: the grazing rim against the centre.
+    {
+      std::vector<double> centre, rim;
+      const CellResult* widest = nullptr;
+      for (const CellResult* c : cells) {
+        const double a = c->measure("centre_mean"), b = c->measure("grazing_mean");
+        if (!std::isfinite(a) || !std::isfinite(b)) continue;
+        centre.push_back(a);
+        rim.push_back(b);
+        if (!widest || b - a > widest->measure("grazing_mean") - widest->measure("centre_mean")) widest = c;
+        // Differences under 0.5/255 are within the exact image's noise: nothing to say.
+        if (b > 0.5 || a > 0.5)
+          tallies["grazing"].add(b > 2.0 * a, materialOf(*c) + " " + c->cell.variantValue("environment") + " " +
+                                                  c->cell.variantValue("irradiance") + ": rim " + e255(b) + " vs centre " + e255(a));
+      }
+      if (widest)
+        out.findings.push_back({subject + ": the grazing rim (n.v < 0.3) is off by " + e255(meanOf(rim)) + "/255 on average, the centre (n.v >= 0.7) by " +
+                                    e255(meanOf(centre)) + "/255 (" + std::to_string(rim.size()) + " cells); the widest gap: " +
+                                    materialOf(*widest) + ", " + widest->cell.variantValue("environment") + ", rim " +
+                                    e255(widest->measure("grazing_mean")) + " vs centre " + e255(widest->measure("centre_mean")) + ".",
+                                {{"finding", "grazing"}, {"subject", subject}, {"rim", fmt("%.6g", meanOf(rim))},
+                                 {"centre", fmt("%.6g", meanOf(centre))}}});
+    }
+
+    // Rough against smooth, per model that has a roughness.
+    if (!chart) {
+      std::vector<std::string> models;
+      for (const CellResult* c : cells)
+        if (c->cell.variantValue("roughness") != "-") addOnce(models, modelText(c->cell.model));
+      for (const std::string& model : models) {
+        std::vector<double> smooth, rough;
+        for (const CellResult* c : cells) {
+          if (modelText(c->cell.model) != model || c->cell.variantValue("roughness") == "-") continue;
+          const double r = std::stod(c->cell.variantValue("roughness"));
+          if (r <= 0.3) smooth.push_back(c->measure("mean"));
+          if (r >= 0.6) rough.push_back(c->measure("mean"));
+        }
+        if (smooth.empty() || rough.empty()) continue;
+        out.findings.push_back({subject + ", " + model + ": smooth (roughness <= 0.3) " + e255(meanOf(smooth)) + "/255, rough (>= 0.6) " +
+                                    e255(meanOf(rough)) + "/255, mean over " + std::to_string(smooth.size() + rough.size()) + " cells.",
+                                {{"finding", "roughness"}, {"subject", subject}, {"model", model},
+                                 {"smooth", fmt("%.6g", meanOf(smooth))}, {"rough", fmt("%.6g", meanOf(rough))}}});
+      }
+    }
+
+    // Bright suns: the environments by the share of their light from their brightest directions.
+    if (environments.size() > 1 || !chart) {
+      std::vector<std::tuple<double, std::string, double, double>> byEnv;  // sun share, name, mean, p99
+      for (const std::string& env : environments) {
+        std::vector<double> means;
+        double share = kNaN, p99 = 0.0;
+        for (const CellResult* c : cells)
+          if (c->cell.variantValue("environment") == env && c->cell.variantValue("irradiance") == sources.front()) {
+            means.push_back(c->measure("mean"));
+            p99 = std::max(p99, c->measure("p99"));
+            share = c->measure("sun_share");
+          }
+        byEnv.emplace_back(share, env, meanOf(means), p99);
+      }
+      std::sort(byEnv.begin(), byEnv.end());
+      std::string list;
+      for (const auto& [share, env, mean, p99] : byEnv)
+        list += (list.empty() ? "" : "; ") + env + " (" + percentText(share) + " of its light from 1% of the sky): mean " + e255(mean) +
+                ", p99 up to " + fmt("%.1f", p99);
+      out.findings.push_back({subject + ", " + sources.front() + " irradiance, by how much of the light comes from a sun: " + list + ".",
+                              {{"finding", "suns"}, {"subject", subject}}});
+    }
+
+    // What spherical harmonics lose against the map: the same cell with either source.
+    {
+      std::map<std::string, std::pair<const CellResult*, const CellResult*>> pairs;
+      for (const CellResult* c : cells) {
+        std::string key = materialOf(*c) + "|" + c->cell.variantValue("environment");
+        (c->cell.variantValue("irradiance") == "sh" ? pairs[key].second : pairs[key].first) = c;
+      }
+      std::vector<double> map, sh;
+      const CellResult* most = nullptr;
+      double mostLoss = -1e300;
+      for (const auto& [key, p] : pairs) {
+        if (!p.first || !p.second) continue;
+        const double a = p.first->measure("mean"), b = p.second->measure("mean");
+        map.push_back(a);
+        sh.push_back(b);
+        if (b - a > mostLoss) mostLoss = b - a, most = p.second;
+        tallies["sh"].add(b - a <= 0.5, materialOf(*p.second) + " " + p.second->cell.variantValue("environment") + ": sh " + e255(b) +
+                                            " vs map " + e255(a));
+      }
+      if (most)
+        out.findings.push_back({subject + ": spherical-harmonics irradiance against the map: mean error " + e255(meanOf(sh)) + " vs " +
+                                    e255(meanOf(map)) + "/255 over " + std::to_string(sh.size()) + " pairs; it loses the most on " +
+                                    materialOf(*most) + " in " + most->cell.variantValue("environment") + " (" + fmt("%+.2f", mostLoss) +
+                                    "/255, signed " + fmt("%+.2f", most->measure("signed_mean")) + ").",
+                                {{"finding", "sh"}, {"subject", subject}, {"sh", fmt("%.6g", meanOf(sh))},
+                                 {"map", fmt("%.6g", meanOf(map))}}});
+    }
+
+    // Images: per environment, the materials as columns (their own exact images in the first
+    // row); the chart, one material, has the environments as columns.
+    const auto refOf = [&](const CellResult& c) {
+      return "images/" + stemOf("ref/" + subject + "/" + modelText(c.cell.model) + "/" + c.cell.variantValue("roughness") + "/" +
+                                c.cell.variantValue("metallic") + "/" + c.cell.variantValue("environment")) + ".png";
+    };
+    const auto gridOf = [&](const std::vector<std::string>& columns, auto columnOf, auto keep) {
+      ImageGrid g;
+      g.columns = columns;
+      for (const std::string& col : columns)
+        for (const CellResult* c : cells)
+          if (keep(*c) && columnOf(*c) == col) {
+            g.columnReferences.push_back(refOf(*c));
+            break;
+          }
+      for (const CellResult& r : results) {
+        if (r.cell.subject != subject || !keep(r)) continue;
+        const std::string row = sourceOf(r);
+        auto it = std::find(g.rowLabels.begin(), g.rowLabels.end(), row);
+        if (it == g.rowLabels.end()) {
+          g.rowLabels.push_back(row);
+          g.cells.emplace_back(columns.size(), nullptr);
+          it = g.rowLabels.end() - 1;
+        }
+        const auto col = std::find(columns.begin(), columns.end(), columnOf(r));
+        g.cells[std::size_t(it - g.rowLabels.begin())][std::size_t(col - columns.begin())] = &r;
+      }
+      return g;
+    };
+    if (materials.size() == 1) {
+      ImageGrid g = gridOf(environments, [](const CellResult& c) { return c.cell.variantValue("environment"); },
+                           [](const CellResult&) { return true; });
+      g.caption = "renders above their error maps, per environment; the exact images in the first row";
+      s.grids.push_back(std::move(g));
+    } else {
+      for (const std::string& env : environments) {
+        ImageGrid g = gridOf(materials, materialOf, [&](const CellResult& c) { return c.cell.variantValue("environment") == env; });
+        g.caption = env + ": renders above their error maps; the exact images in the first row";
+        s.grids.push_back(std::move(g));
+      }
+    }
+    s.notes.push_back("Labelled figures (exact | real time | difference): images/<cell>-figure.png.");
+    out.subjects.push_back(std::move(s));
+  }
+  out.claims.push_back(verdict("grazing", "Split sum fails at grazing view: the rim (n.v < 0.3) is off by more than twice the centre (n.v >= 0.7)",
+                               tallies, "needs cells with errors above the noise"));
+  out.claims.push_back(verdict("sh", "Order-2 spherical harmonics irradiance loses nothing visible against the irradiance map (within 0.5/255 mean)",
+                               tallies, "run with --irradiance map,sh"));
+  out.claims.push_back(verdict("chart", "The real-time image is within a mean of 1.0/255 and a p99 of 15/255 of the exact one on the accuracy chart",
+                               tallies, "run with the chart subject"));
   return out;
 }
 

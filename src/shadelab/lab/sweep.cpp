@@ -2,6 +2,7 @@
 
 #include <shadelab/core/error.h>
 #include <shadelab/core/image_io.h>
+#include <shadelab/lab/environment_sweep.h>
 #include <shadelab/lab/exact.h>
 #include <shadelab/render/renderer.h>
 #include <shadelab/lab/normal_sweep.h>
@@ -36,11 +37,6 @@ namespace {
 constexpr std::string_view kKindNames[] = {"shading", "shadows", "lights", "normals", "environment"};
 
 [[noreturn]] void usage(const std::string& what) { throw Error("compare: " + what, ErrorKind::Usage); }
-
-[[noreturn]] void noEnvironment() {
-  usage("--sweep environment: needs environment (image-based) lighting, which this version of shadelab does not "
-        "have; the sweeps it has are shading, shadows, lights and normals");
-}
 
 }  // namespace
 
@@ -131,13 +127,20 @@ SweepConfig defaultSweep(SweepKind kind) {
       c.minTriangles = 20;
       c.maxTriangles = 100'000;
       break;
-    case SweepKind::Environment: noEnvironment();
+    case SweepKind::Environment:
+      c.subjects = {environmentSubjects()[0]};
+      c.shadings = {scene::Shading::Phong};
+      c.models = {shading::MODEL_LAMBERT, shading::MODEL_BLINN_PHONG, shading::MODEL_COOK_TORRANCE};
+      c.backends = {render::BackendKind::Gl};
+      c.tessellationLevels = 1;
+      c.minTriangles = c.maxTriangles = 262'144;  // the sphere 256 x 512; the chart's each 74 x 148
+      c.timingRepeats = 1;
+      break;
   }
   return c;
 }
 
 void validateSweep(const SweepConfig& c) {
-  if (c.kind == SweepKind::Environment) noEnvironment();
   if (c.subjects.empty()) usage("no scene to sweep");
   if (c.shadings.empty() || c.interpolations.empty() || c.normals.empty() || c.backends.empty())
     usage("--shading, --interpolation, --normals and --backends each need at least one value");
@@ -183,6 +186,33 @@ void validateSweep(const SweepConfig& c) {
       if (!(a >= 0.0f && a <= 180.0f)) usage("--crease: expected angles from 0 to 180 degrees");
     for (scene::NormalMode n : c.normals)
       if (n == scene::NormalMode::Face) usage("--normals: 'face' is flat shading's; expected analytic, mean, area or angle");
+  }
+  if (c.kind == SweepKind::Environment) {
+    if (!c.materials.empty()) usage("--materials: the environment sweep's materials come from --roughness and --metallic");
+    if (c.environmentRoughness.empty() || c.environmentMetallic.empty() || c.environments.empty() || c.irradiance.empty())
+      usage("--roughness, --metallic, --environments and --irradiance each need at least one value");
+    for (float r : c.environmentRoughness)
+      if (!(r >= 0.0f && r <= 1.0f)) usage("--roughness: expected values from 0 to 1");
+    for (float m : c.environmentMetallic)
+      if (!(m >= 0.0f && m <= 1.0f)) usage("--metallic: expected values from 0 to 1");
+    std::set<std::string> labels;
+    for (const std::string& e : c.environments) {
+      if (isEnvironmentFile(e)) {
+        std::string ext = fs::path(e).extension().string();
+        for (char& ch : ext) ch = char(std::tolower(static_cast<unsigned char>(ch)));
+        if (ext != ".hdr" && ext != ".exr")
+          usage("--environments: '" + e + "' is neither a preset (uniform, studio) nor an .hdr or .exr file");
+      }
+      if (!labels.insert(environmentLabel(e)).second)
+        usage("--environments: two environments are called '" + environmentLabel(e) + "' (keys use the file's stem)");
+    }
+    std::set<std::string> sources;
+    for (const std::string& i : c.irradiance) {
+      if (i != "map" && i != "sh") usage("--irradiance: unknown '" + i + "'; expected map or sh");
+      if (!sources.insert(i).second) usage("--irradiance: '" + i + "' given twice");
+    }
+    if (c.exactSamples < 0) usage("--exact-samples: expected 0 (until --noise) or more");
+    if (!(c.exactNoise > 0.0f)) usage("--noise: expected a standard error above 0 (1/255)");
   }
   if (c.shardCount < 1 || c.shardIndex < 0 || c.shardIndex >= c.shardCount)
     usage("--shard: expected K/N with 1 <= K <= N");
@@ -323,12 +353,14 @@ std::vector<std::string> sweepVariantAxes(SweepKind kind) {
     case SweepKind::Shadows: return {"filter", "map", "bias"};
     case SweepKind::Lights: return {"lights"};
     case SweepKind::Normals: return {"crease"};
+    case SweepKind::Environment: return {"roughness", "metallic", "environment", "irradiance"};
     default: return {};
   }
 }
 
 std::vector<std::string> sweepMeasureNames(SweepKind kind) {
   if (kind == SweepKind::Shadows) return shadowMeasureNames();
+  if (kind == SweepKind::Environment) return environmentMeasureNames();
   return {};
 }
 
@@ -353,10 +385,20 @@ std::string algorithmLabel(const Cell& cell, const SweepConfig& config) {
     if (axis == "map") return config.shadowMapSizes.size() > 1;
     if (axis == "bias") return config.shadowBiases.size() > 1;
     if (axis == "crease") return config.creaseAngles.size() > 1;
+    if (axis == "roughness") return config.environmentRoughness.size() > 1;
+    if (axis == "metallic") return config.environmentMetallic.size() > 1;
+    if (axis == "environment") return config.environments.size() > 1;
+    if (axis == "irradiance") return config.irradiance.size() > 1;
     return false;  // lights: the x axis of its plots
   };
+  const auto named = [](const std::string& axis, const std::string& value) {
+    if (axis == "crease") return "crease " + value;
+    if (axis == "roughness") return "r " + value;
+    if (axis == "metallic") return "m " + value;
+    return value;
+  };
   for (const auto& [axis, value] : cell.variant)
-    if (value != "-" && several(axis)) s += " " + (axis == "crease" ? "crease " + value : value);
+    if (value != "-" && several(axis)) s += " " + named(axis, value);
   // One shading for the whole sweep says nothing: the other axes name the algorithm.
   const std::string shading(scene::toString(cell.shading));
   if (config.shadings.size() == 1 && s.size() > shading.size()) s.erase(0, shading.size() + 1);
@@ -423,6 +465,23 @@ json settingsJson(const SweepConfig& config) {
                    {"samples", config.samples},
                    {"scenes", subjects}};
   if (config.kind == SweepKind::Shadows) settings["light_samples"] = config.shadowLightSamples;
+  if (config.kind == SweepKind::Environment) {
+    // The exact images' settings, and the environments by content: a file that changed makes
+    // the finished cells another sweep's. A file that cannot be read records nothing here
+    // (loadSweepEnvironments refuses it before a run starts).
+    settings["exact"] = {{"samples", config.exactSamples}, {"noise", config.exactNoise}};
+    json environments = json::object();
+    for (const std::string& e : config.environments) {
+      if (!isEnvironmentFile(e)) {
+        environments[environmentLabel(e)] = "preset";
+        continue;
+      }
+      std::ifstream in(e, std::ios::binary);
+      const std::string bytes((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
+      if (in || in.eof()) environments[environmentLabel(e)] = fingerprint(bytes);
+    }
+    settings["environments"] = environments;
+  }
   if (config.shardCount > 1) settings["shard"] = {config.shardIndex + 1, config.shardCount};
   return settings;
 }
@@ -477,8 +536,15 @@ json sweepIdentity(const SweepConfig& c) {
       break;
     case SweepKind::Lights: j["light_counts"] = c.lightCounts; break;
     case SweepKind::Normals: j["crease_angles"] = c.creaseAngles; break;
-    case SweepKind::Shading:
-    case SweepKind::Environment: break;
+    case SweepKind::Environment:
+      j["roughness"] = c.environmentRoughness;
+      j["metallic"] = c.environmentMetallic;
+      j["environments"] = c.environments;
+      j["irradiance"] = c.irradiance;
+      j["exact_samples"] = c.exactSamples;
+      j["exact_noise"] = c.exactNoise;
+      break;
+    case SweepKind::Shading: break;
   }
   return j;
 }
@@ -568,8 +634,15 @@ SweepConfig sweepFromJson(const json& j, const fs::path& file) {
       break;
     case SweepKind::Lights: c.lightCounts = j.at("light_counts").get<std::vector<int>>(); break;
     case SweepKind::Normals: c.creaseAngles = j.at("crease_angles").get<std::vector<float>>(); break;
-    case SweepKind::Shading:
-    case SweepKind::Environment: break;
+    case SweepKind::Environment:
+      c.environmentRoughness = j.at("roughness").get<std::vector<float>>();
+      c.environmentMetallic = j.at("metallic").get<std::vector<float>>();
+      c.environments = j.at("environments").get<std::vector<std::string>>();
+      c.irradiance = j.at("irradiance").get<std::vector<std::string>>();
+      c.exactSamples = j.at("exact_samples").get<int>();
+      c.exactNoise = j.at("exact_noise").get<float>();
+      break;
+    case SweepKind::Shading: break;
   }
   c.shardIndex = j.at("shard").at(0).get<int>() - 1;
   c.shardCount = j.at("shard").at(1).get<int>();
@@ -789,6 +862,20 @@ class ResultsStore {
                       ErrorKind::Usage);
         if (!m_settings["scenes"].contains(name)) m_settings["scenes"][name] = hash;
       }
+      if (old.value("exact", json()) != m_settings.value("exact", json()))
+        throw Error(file.string() + ": holds a sweep whose exact images have other settings (" +
+                        old.value("exact", json()).dump() + ", this one: " + m_settings.value("exact", json()).dump() +
+                        "); use another folder or delete it",
+                    ErrorKind::Usage);
+      const json oldEnvironments = old.value("environments", json::object());
+      for (const auto& [name, hash] : oldEnvironments.items()) {
+        json& mine = m_settings["environments"];
+        if (mine.contains(name) && mine[name] != hash)
+          throw Error(file.string() + ": environment '" + name +
+                          "' has changed since these results were made; use another folder or delete it",
+                      ErrorKind::Usage);
+        if (!mine.contains(name)) mine[name] = hash;
+      }
       for (const json& c : j.at("cells")) {
         CellResult r = cellFromJson(c, file, kind);
         const std::string key = r.cell.key();
@@ -980,6 +1067,7 @@ MergedSweep mergeShards(const fs::path& out, const std::vector<fs::path>& shards
 
 SweepOutcome runSweep(const SweepConfig& config, const fs::path& dir, const SweepCallbacks& callbacks) {
   validateSweep(config);
+  loadSweepEnvironments(config);
   std::unique_ptr<SweepPlan> plan = makePlan(config, dir);
   const std::vector<CellGroup> groups = shardGroups(*plan, config);
   std::error_code ec;

@@ -9,8 +9,10 @@
 //   lights    number of lights x shading frequency x tessellation (lab/light_sweep.h)
 //   normals   vertex-normal weighting x crease angle x tessellation, on analytic shapes and
 //             on meshes from files (lab/normal_sweep.h)
-//   environment  image-based lighting's approximations: not available yet (no environment
-//             lighting in shadelab); asking for it is a usage error that says so
+//   environment  image-based light's real-time approximation (split sum, SH or map
+//             irradiance) x model x roughness x metallic x environment, against the exact
+//             renderer's Monte Carlo image; and the 12-sphere accuracy chart
+//             (lab/environment_sweep.h)
 //
 // Every kind writes the same folder: results.json (the record a rerun resumes from),
 // results.csv, images/, and the report (lab/report.h). Cells are keyed by their parameters,
@@ -90,6 +92,16 @@ struct SweepConfig {
   std::vector<int> lightCounts{1, 2, 4, 8, 16, 32, 64};
   // normals
   std::vector<float> creaseAngles{180.0f, 60.0f, 30.0f};
+  // environment: roughness and metallic of the sweep's materials (environmentMaterial()),
+  // the environments (presets "uniform", "studio" or .hdr/.exr files), the irradiance
+  // sources ("map", "sh"), and the exact image's Monte Carlo samples per pixel (0: until its
+  // standard error is below exactNoise / 255 after encoding)
+  std::vector<float> environmentRoughness{0.05f, 0.3f, 0.6f, 1.0f};
+  std::vector<float> environmentMetallic{0.0f, 1.0f};
+  std::vector<std::string> environments{"studio"};
+  std::vector<std::string> irradiance{"map", "sh"};
+  int exactSamples = 0;
+  float exactNoise = 0.5f;
   // A shard computes the cells whose index in enumerateCells() order is shardIndex modulo
   // shardCount, into a folder of its own; mergeShards() joins the folders (docs/lab.md,
   // "Sweeps across machines"). Interleaving gives every shard a like mix of cheap and costly
@@ -105,14 +117,16 @@ struct SweepConfig {
 };
 
 // The defaults of a kind: its subjects and the axes it sweeps (docs/lab.md lists them).
-// Throws Error(Usage) for Environment (no environment lighting yet).
 SweepConfig defaultSweep(SweepKind kind);
 
 // Throws Error(Usage) for an empty axis, a level count outside [1, 64], min > max
 // triangles, size outside [16, 4096], samples other than 1, 2, 4, 8, repeats < 0, two
 // subjects of one name, an axis value the kind cannot use (unknown shadow filter or bias,
-// map size outside [16, 8192], light count outside [1, 64], crease angle outside [0, 180]),
-// or a shard index outside [0, shardCount).
+// map size outside [16, 8192], light count outside [1, 64], crease angle outside [0, 180];
+// environment: materials given, roughness or metallic outside [0, 1], an environment that
+// is neither a preset nor an .hdr/.exr file, two environments of one label, an irradiance
+// source other than map or sh, exact samples < 0, a noise target <= 0), or a shard index
+// outside [0, shardCount).
 void validateSweep(const SweepConfig& config);
 
 // Tessellation. The targets of levels 0..n-1 are spaced geometrically from min to max
@@ -160,10 +174,12 @@ struct Cell {
 };
 
 // The variant axes of a kind: shadows {"filter", "map", "bias"}, lights {"lights"},
-// normals {"crease"}, shading none.
+// normals {"crease"}, environment {"roughness", "metallic", "environment", "irradiance"},
+// shading none.
 std::vector<std::string> sweepVariantAxes(SweepKind kind);
 // The names of a kind's own measures (CellResult::measures), in order: shadows "iou",
-// "penumbra_px", "penumbra_reference_px", "acne", "peter_panning", "contact_pixels"; others none.
+// "penumbra_px", "penumbra_reference_px", "acne", "peter_panning", "contact_pixels";
+// environment environmentMeasureNames(); others none.
 std::vector<std::string> sweepMeasureNames(SweepKind kind);
 
 struct CellResult {
@@ -224,7 +240,8 @@ struct SweepOutcome {
 // dir/images/*.png (renders, heat maps, references). Throws Error(Usage) when dir holds
 // results of a sweep of another kind or with other settings or other scenes, or of another
 // shard,
-// Error(BadInput) for a scene the exact renderer cannot ray cast, Error(NoOpenGL) without
+// Error(BadInput) for a scene the exact renderer cannot ray cast or an environment file that
+// cannot be used (before anything is written), Error(NoOpenGL) without
 // OpenGL when gl is a backend. Stops between cells when callbacks.stopRequested() says so,
 // with outcome.interrupted.
 SweepOutcome runSweep(const SweepConfig& config, const std::filesystem::path& dir,

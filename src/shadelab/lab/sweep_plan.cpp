@@ -23,9 +23,8 @@ std::unique_ptr<SweepPlan> makePlan(const SweepConfig& config, const fs::path& d
     case SweepKind::Shadows: return makeShadowPlan(config, dir);
     case SweepKind::Lights: return makeLightPlan(config, dir);
     case SweepKind::Normals: return makeNormalPlan(config, dir);
-    case SweepKind::Environment: break;
+    case SweepKind::Environment: return makeEnvironmentPlan(config, dir);
   }
-  validateSweep(config);  // says why there is no environment sweep
   SHADELAB_ASSERT(false, "lab::makePlan(): unknown sweep kind");
   return nullptr;
 }

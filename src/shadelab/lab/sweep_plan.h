@@ -41,13 +41,13 @@ class SweepPlan {
   virtual CellResult runCell(const Cell& cell) = 0;
 };
 
-// The plan of config.kind, writing its images into dir/images. Throws Error(Usage) for
-// the environment kind.
+// The plan of config.kind, writing its images into dir/images.
 std::unique_ptr<SweepPlan> makePlan(const SweepConfig& config, const std::filesystem::path& dir);
 std::unique_ptr<SweepPlan> makeShadingPlan(const SweepConfig& config, const std::filesystem::path& dir);
 std::unique_ptr<SweepPlan> makeShadowPlan(const SweepConfig& config, const std::filesystem::path& dir);
 std::unique_ptr<SweepPlan> makeLightPlan(const SweepConfig& config, const std::filesystem::path& dir);
 std::unique_ptr<SweepPlan> makeNormalPlan(const SweepConfig& config, const std::filesystem::path& dir);
+std::unique_ptr<SweepPlan> makeEnvironmentPlan(const SweepConfig& config, const std::filesystem::path& dir);
 
 // The cells of one level of a subject over backend x shading x interpolation x model x
 // material, in that order, with `normals`; flat cells leave interpolation and normals empty

@@ -303,20 +303,15 @@ TEST(Sweep, MaterialsAndModelsAreApplied) {
   EXPECT_EQ(out.results[0].cell.key(), "cube/phong/lambert/default/perspective/analytic/cpu/4800");
 }
 
-TEST(Sweep, KindsParseAndTheEnvironmentSweepSaysWhatItNeeds) {
+TEST(Sweep, KindsParseAndEveryKindHasDefaults) {
   for (std::string_view name : sweepKindNames()) EXPECT_EQ(toString(*parseSweepKind(name)), name);
   EXPECT_FALSE(parseSweepKind("shadow").has_value());
-  for (SweepKind k : {SweepKind::Shading, SweepKind::Shadows, SweepKind::Lights, SweepKind::Normals})
+  for (SweepKind k : {SweepKind::Shading, SweepKind::Shadows, SweepKind::Lights, SweepKind::Normals, SweepKind::Environment})
     EXPECT_NO_THROW(validateSweep(defaultSweep(k))) << toString(k);
-  try {
-    defaultSweep(SweepKind::Environment);
-    FAIL() << "no error";
-  } catch (const Error& e) {
-    EXPECT_EQ(e.kind(), ErrorKind::Usage);
-    EXPECT_NE(std::string(e.what()).find("needs environment (image-based) lighting"), std::string::npos) << e.what();
-  }
+  // The environment sweep's materials come from its own axes.
   SweepConfig c = tinySweep();
   c.kind = SweepKind::Environment;
+  c.materials = {"metal-gold"};
   EXPECT_THROW(enumerateCells(c), Error);
 }
 
