@@ -428,7 +428,8 @@ class EnvironmentPlan final : public SweepPlan {
         if (x1 < 0) continue;
         const ErrorStats s = errorStats(exactDisplay, testDisplay, mask);
         const std::string text = fixed(s.mean, 2) + " / " + fixed(s.p99, 0);
-        drawText(out, gap + 2 * (w + gap) + zoom * (x0 + x1) / 2 - textWidth(text, 1) / 2, top + zoom * y1 + 3, text, 1, ink);
+        drawText(out, gap + 2 * (w + gap) + zoom * (x0 + x1) / 2 - textWidth(text, 1) / 2, top + zoom * y1 + 3, text, 1,
+                 glm::vec4(0.85f, 0.85f, 0.85f, 1.0f));  // on the heat map's black
       }
       drawText(out, gap + 2 * (w + gap), top + h + gap / 2, "per sphere: mean / p99, 1/255", 1, ink);
     }
