@@ -88,6 +88,8 @@ target_link_libraries(shadelab_render_cpu PUBLIC shadelab_render_contract shadel
 # does not depend on the size of unrelated code before them (GCC's default aligns to 16).
 set_source_files_properties(render/cpu/shade_kernel.cpp PROPERTIES COMPILE_OPTIONS
                             "-fno-math-errno;-falign-functions=64;-falign-loops=32")
+# The prefilter's quadratures vectorize their square roots only without errno (no value changes).
+set_source_files_properties(environment/prefilter.cpp PROPERTIES COMPILE_OPTIONS "-fno-math-errno")
 set_source_files_properties(render/cpu/raster_tiled.cpp render/cpu/fragment_stage.cpp PROPERTIES COMPILE_OPTIONS
                             "-falign-functions=64;-falign-loops=32")
 

@@ -1,3 +1,8 @@
+// The quadratures' conditional divisions may be computed in every lane (no value changes).
+#if defined(__GNUC__) && !defined(__clang__)
+#pragma GCC optimize("no-trapping-math")
+#endif
+
 #include <shadelab/environment/prefilter.h>
 
 #include <shadelab/core/error.h>
@@ -218,43 +223,69 @@ constexpr float kQuadratureAlpha = 0.1f;
 // grazing directions half the weight the lobe does).
 float lobeWeight(float NoL, float alpha) { return 4.0f * shading::V_SmithGGXCorrelated(1.0f, NoL, alpha) * NoL; }
 
-// The split sum's prefiltered radiance at d by quadrature: sum over the texels l of
-// D(h) V (n.l) L(l) dl / sum of D(h) V (n.l) dl, with n = v = d, so that
-// (n.h)^2 = (1 + n.l) / 2: what the sampled levels estimate.
-glm::vec3 lobeQuadrature(const SourceCube::Texels& t, glm::vec3 d, float alpha) {
+// Quadrature outputs computed side by side: each output direction's sums run over the
+// texels in the same order, one output per vector lane (the same arithmetic as one output
+// at a time, so the same result); -fno-math-errno on this file lets sqrt vectorize.
+constexpr int kQuadratureBatch = 32;
+
+// The split sum's prefiltered radiance at d[j], j < count <= kQuadratureBatch, by quadrature:
+// sum over the texels l of D(h) V (n.l) L(l) dl / sum of D(h) V (n.l) dl, with n = v = d,
+// so that (n.h)^2 = (1 + n.l) / 2: what the sampled levels estimate.
+void lobeQuadrature(const SourceCube::Texels& t, const glm::vec3* d, int count, float alpha, glm::vec3* out) {
   const float a2 = alpha * alpha;
-  float wSum = 0.0f, r = 0.0f, g = 0.0f, b = 0.0f;
+  float dx[kQuadratureBatch], dy[kQuadratureBatch], dz[kQuadratureBatch];
+  float wSum[kQuadratureBatch] = {}, r[kQuadratureBatch] = {}, g[kQuadratureBatch] = {}, b[kQuadratureBatch] = {};
+  for (int j = 0; j < count; ++j) {
+    dx[j] = d[j].x;
+    dy[j] = d[j].y;
+    dz[j] = d[j].z;
+  }
   const std::size_t n = t.x.size();
   for (std::size_t i = 0; i < n; ++i) {
-    const float NoL = d.x * t.x[i] + d.y * t.y[i] + d.z * t.z[i];
-    const float c2 = 0.5f * (1.0f + NoL);
-    const float den = (1.0f - c2) + c2 * a2;
-    // D's a2 / pi cancels; V written out: 0.5 / (n.l + sqrt((n.l)^2 (1 - a2) + a2)).
-    const float V = NoL > 0.0f ? 0.5f / (NoL + std::sqrt(NoL * NoL * (1.0f - a2) + a2)) : 0.0f;
-    const float w = NoL > 0.0f ? V * NoL * t.solidAngle[i] / (den * den) : 0.0f;
-    wSum += w;
-    r += w * t.r[i];
-    g += w * t.g[i];
-    b += w * t.b[i];
+    const float tx = t.x[i], ty = t.y[i], tz = t.z[i], solidAngle = t.solidAngle[i];
+    const float tr = t.r[i], tg = t.g[i], tb = t.b[i];
+    for (int j = 0; j < count; ++j) {
+      const float NoL = dx[j] * tx + dy[j] * ty + dz[j] * tz;
+      const float c2 = 0.5f * (1.0f + NoL);
+      const float den = (1.0f - c2) + c2 * a2;
+      // D's a2 / pi cancels; V written out: 0.5 / (n.l + sqrt((n.l)^2 (1 - a2) + a2)).
+      const float V = NoL > 0.0f ? 0.5f / (NoL + std::sqrt(NoL * NoL * (1.0f - a2) + a2)) : 0.0f;
+      const float w = NoL > 0.0f ? V * NoL * solidAngle / (den * den) : 0.0f;
+      wSum[j] += w;
+      r[j] += w * tr;
+      g[j] += w * tg;
+      b[j] += w * tb;
+    }
   }
-  return glm::vec3(r, g, b) / std::max(wSum, 1e-30f);
+  for (int j = 0; j < count; ++j) out[j] = glm::vec3(r[j], g[j], b[j]) / std::max(wSum[j], 1e-30f);
 }
 
-// E(n) / pi: the mean of L weighted by (n.l), by quadrature.
-glm::vec3 cosineQuadrature(const SourceCube::Texels& t, glm::vec3 n) {
-  float wSum = 0.0f, r = 0.0f, g = 0.0f, b = 0.0f;
-  const std::size_t count = t.x.size();
-  for (std::size_t i = 0; i < count; ++i) {
-    const float NoL = n.x * t.x[i] + n.y * t.y[i] + n.z * t.z[i];
-    const float w = std::max(NoL, 0.0f) * t.solidAngle[i];
-    wSum += t.solidAngle[i];
-    r += w * t.r[i];
-    g += w * t.g[i];
-    b += w * t.b[i];
+// E(n) / pi at n[j], j < count <= kQuadratureBatch: the mean of L weighted by (n.l), by quadrature.
+void cosineQuadrature(const SourceCube::Texels& t, const glm::vec3* d, int count, glm::vec3* out) {
+  float dx[kQuadratureBatch], dy[kQuadratureBatch], dz[kQuadratureBatch];
+  float r[kQuadratureBatch] = {}, g[kQuadratureBatch] = {}, b[kQuadratureBatch] = {};
+  for (int j = 0; j < count; ++j) {
+    dx[j] = d[j].x;
+    dy[j] = d[j].y;
+    dz[j] = d[j].z;
+  }
+  float wSum = 0.0f;
+  const std::size_t n = t.x.size();
+  for (std::size_t i = 0; i < n; ++i) {
+    const float tx = t.x[i], ty = t.y[i], tz = t.z[i], solidAngle = t.solidAngle[i];
+    const float tr = t.r[i], tg = t.g[i], tb = t.b[i];
+    wSum += solidAngle;
+    for (int j = 0; j < count; ++j) {
+      const float NoL = dx[j] * tx + dy[j] * ty + dz[j] * tz;
+      const float w = std::max(NoL, 0.0f) * solidAngle;
+      r[j] += w * tr;
+      g[j] += w * tg;
+      b[j] += w * tb;
+    }
   }
   // The solid angles sum to 4 pi (checked below): dividing by their sum keeps the
   // discretization's few 1e-4 out of the result; the cosine's integral is pi = 4 pi / 4.
-  return glm::vec3(r, g, b) * (4.0f / std::max(wSum, 1e-30f));
+  for (int j = 0; j < count; ++j) out[j] = glm::vec3(r[j], g[j], b[j]) * (4.0f / std::max(wSum, 1e-30f));
 }
 
 // The irradiance level's side (a smooth function: 32 resolves it to 0.3%).
@@ -355,6 +386,22 @@ PrefilteredRadiance prefilterRadiance(const EquirectMap& map, const PrefilterSet
       float* dst = &out.atlas[3 * ((std::size_t(out.levelY[std::size_t(row.level)]) + std::size_t(row.k)) *
                                        std::size_t(out.atlasWidth) +
                                    std::size_t(row.face) * std::size_t(n + 2))];
+      const auto& texels = quadrature[std::size_t(row.level)];
+      if (texels) {  // the quadrature levels and the irradiance: kQuadratureBatch texels at a time
+        glm::vec3 d[kQuadratureBatch], c[kQuadratureBatch];
+        for (int j0 = 0; j0 < n + 2; j0 += kQuadratureBatch) {
+          const int count = std::min(kQuadratureBatch, n + 2 - j0);
+          for (int j = 0; j < count; ++j) d[j] = cubeFaceDirection(row.face, (float(j0 + j) - 0.5f) / float(n), t);
+          if (row.level == out.levelCount) cosineQuadrature(*texels, d, count, c);
+          else lobeQuadrature(*texels, d, count, shading::ggxAlpha(out.roughness(row.level)), c);
+          for (int j = 0; j < count; ++j) {
+            dst[3 * (j0 + j)] = c[j].x;
+            dst[3 * (j0 + j) + 1] = c[j].y;
+            dst[3 * (j0 + j) + 2] = c[j].z;
+          }
+        }
+        continue;
+      }
       for (int j = 0; j < n + 2; ++j) {
         const float s = (float(j) - 0.5f) / float(n);
         glm::vec3 c(0.0f);
@@ -363,10 +410,6 @@ PrefilteredRadiance prefilterRadiance(const EquirectMap& map, const PrefilterSet
           for (int q = 0; q < 4; ++q)
             c += lookup(cubeFaceDirection(row.face, s + ((q & 1) ? h : -h), t + ((q & 2) ? h : -h)));
           c *= 0.25f;
-        } else if (row.level == out.levelCount) {
-          c = cosineQuadrature(*quadrature[std::size_t(row.level)], cubeFaceDirection(row.face, s, t));
-        } else if (const auto& texels = quadrature[std::size_t(row.level)]) {
-          c = lobeQuadrature(*texels, cubeFaceDirection(row.face, s, t), shading::ggxAlpha(out.roughness(row.level)));
         } else {
           const glm::vec3 d = cubeFaceDirection(row.face, s, t);
           const glm::vec3 up = std::abs(d.y) < 0.999f ? glm::vec3(0.0f, 1.0f, 0.0f) : glm::vec3(1.0f, 0.0f, 0.0f);
