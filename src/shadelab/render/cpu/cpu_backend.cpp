@@ -165,22 +165,40 @@ void prepareFrame(const scene::PreparedScene& scene, const RenderOptions& option
 // The environment background, as the GL backend draws it before the objects: at each pixel
 // centre the ray from the near to the far plane looked up by environmentBackground, alpha 1,
 // under the frame (cleared to 0 for it): pixel + (1 - alpha) background, which is what
-// blending and coverage over that background give.
+// blending and coverage over that background give. Pixels the frame covers (alpha 1) need
+// no lookup. An affine worldFromClip (an orthographic camera) gives every pixel the same
+// ray direction, so one lookup serves them all; otherwise a row's near and far points are
+// its ndcY terms plus ndcX times the matrix's first column, summed as glm's product sums
+// them (the same doubles as the whole product per pixel).
 void environmentBackground(const scene::PreparedScene& scene, const shading::EnvironmentShading& e, Image& image,
                            tbb::task_arena& arena) {
-  const glm::dmat4 worldFromClip = glm::inverse(glm::dmat4(scene.clipFromWorld));
+  const glm::dmat4 m = glm::inverse(glm::dmat4(scene.clipFromWorld));
+  const glm::mat4& c = scene.clipFromWorld;
+  const bool affine = c[0][3] == 0.0f && c[1][3] == 0.0f && c[2][3] == 0.0f;
+  const auto direction = [](const glm::dvec4& nearPoint, const glm::dvec4& farPoint) {
+    return glm::vec3(glm::normalize(glm::dvec3(farPoint) / farPoint.w - glm::dvec3(nearPoint) / nearPoint.w));
+  };
+  const glm::vec4 fixed =
+      affine ? glm::vec4(e.sampler.environmentBackground(e.light, direction(m * glm::dvec4(0.0, 0.0, -1.0, 1.0),
+                                                                                  m * glm::dvec4(0.0, 0.0, 1.0, 1.0))),
+                         1.0f)
+             : glm::vec4(0.0f);
   const int w = image.width(), h = image.height();
   arena.execute([&] {
     tbb::parallel_for(tbb::blocked_range<int>(0, h, 8), [&](const tbb::blocked_range<int>& rows) {
       for (int row = rows.begin(); row != rows.end(); ++row) {
         const double ndcY = (double(h - 1 - row) + 0.5) / double(h) * 2.0 - 1.0;  // GL window row
+        const glm::dvec4 y = m[1] * ndcY;
+        const glm::dvec4 nearZw = m[2] * -1.0 + m[3], farZw = m[2] * 1.0 + m[3];
+        glm::vec4* px = &image.at(0, row);
         for (int x = 0; x < w; ++x) {
-          const double ndcX = (double(x) + 0.5) / double(w) * 2.0 - 1.0;
-          const glm::dvec4 nearPoint = worldFromClip * glm::dvec4(ndcX, ndcY, -1.0, 1.0);
-          const glm::dvec4 farPoint = worldFromClip * glm::dvec4(ndcX, ndcY, 1.0, 1.0);
-          const glm::vec3 d(glm::normalize(glm::dvec3(farPoint) / farPoint.w - glm::dvec3(nearPoint) / nearPoint.w));
-          glm::vec4& px = image.at(x, row);
-          px += (1.0f - px.w) * glm::vec4(e.sampler.environmentBackground(e.light, d), 1.0f);
+          if (px[x].w == 1.0f) continue;  // covered: + 0 background
+          glm::vec4 background = fixed;
+          if (!affine) {
+            const glm::dvec4 xy = m[0] * ((double(x) + 0.5) / double(w) * 2.0 - 1.0) + y;
+            background = glm::vec4(e.sampler.environmentBackground(e.light, direction(xy + nearZw, xy + farZw)), 1.0f);
+          }
+          px[x] += (1.0f - px[x].w) * background;
         }
       }
     });
