@@ -140,15 +140,20 @@ SL_INLINE EnvironmentLobes noLobes(vec3 n) {
 // Scattering Microfacet Model for Real-Time Image-based Lighting", eqs. 11-14; F_avg with
 // Schlick's F, his eq. 15's 1/21) is added to the diffuse lookup. Anisotropic lobes look up
 // the isotropic level of their width's geometric mean about Filament's bent reflection.
-SL_INLINE EnvironmentLobes cookTorranceLobes(SL_IN(SurfaceMaterial) m, vec3 n, vec3 t, vec3 b, vec3 v, float NoV) {
+// In three parts, so that the CPU backend's lanes can look the DFG terms up between them:
+// the lookup's roughness, the lobes given it and the DFG terms, and both together.
+SL_INLINE float cookTorranceLookupRoughness(SL_IN(SurfaceMaterial) m) {
   float alpha = ggxAlpha(m.roughness);
   float lookupAlpha = alpha;
   if (m.anisotropy != 0.0f) {
     float s = m.anisotropy * m.anisotropy;  // KHR_materials_anisotropy, as evalCookTorrance
     lookupAlpha = sqrt(mix(alpha, 1.0f, s) * alpha);
   }
-  float roughness = roughnessOfAlpha(lookupAlpha);
-  vec3 dfg = dfgTerms(NoV, roughness);
+  return roughnessOfAlpha(lookupAlpha);
+}
+
+// Given cookTorranceLookupRoughness(m) and dfgTerms(n.v, that roughness).
+SL_INLINE EnvironmentLobes cookTorranceLobesWith(SL_IN(SurfaceMaterial) m, vec3 n, vec3 t, vec3 b, vec3 v, float roughness, vec3 dfg) {
   vec3 dielectricF0 = min(vec3(0.16f * m.reflectance * m.reflectance) * m.specularColor, vec3(1.0f));
   float dielectricF0Max = max(max(dielectricF0.x, dielectricF0.y), dielectricF0.z);
   vec3 f0 = mix(dielectricF0 * m.specularWeight, m.baseColor, m.metallic);
@@ -169,12 +174,21 @@ SL_INLINE EnvironmentLobes cookTorranceLobes(SL_IN(SurfaceMaterial) m, vec3 n, v
   return o;
 }
 
+SL_INLINE EnvironmentLobes cookTorranceLobes(SL_IN(SurfaceMaterial) m, vec3 n, vec3 t, vec3 b, vec3 v, float NoV) {
+  float roughness = cookTorranceLookupRoughness(m);
+  return cookTorranceLobesWith(m, n, t, b, v, roughness, dfgTerms(NoV, roughness));
+}
+
 // The other models, each approximated by the narrow-lobe limit of its specular albedo and a
 // GGX lobe of equivalent width (docs/environment.md derives each; the lab measures them).
 // A normal that faces away from the eye (n.v <= 0: interpolated normals at silhouettes) is
 // taken as seen at n.v = 1e-4, as Filament clamps it, rather than going black.
+SL_INLINE float environmentNoV(vec3 n, vec3 v) {
+  return max(dot(n, v), 1e-4f);
+}
+
 SL_INLINE EnvironmentLobes environmentLobes(SL_IN(SurfaceMaterial) m, vec3 n, vec3 t, vec3 b, vec3 v) {
-  float NoV = max(dot(n, v), 1e-4f);
+  float NoV = environmentNoV(n, v);
   if (m.model == MODEL_COOK_TORRANCE) return cookTorranceLobes(m, n, t, b, v, NoV);
   EnvironmentLobes o = noLobes(n);
   vec3 r = reflect(-v, n);
@@ -241,6 +255,66 @@ SL_INLINE EnvironmentLobes environmentLobes(SL_IN(SurfaceMaterial) m, vec3 n, ve
   return o;
 }
 
+// Where a bilinear lookup of one atlas level reads: texel (x, y), the lower corner of its
+// 2 x 2 footprint, and the weights toward x + 1 and y + 1. Pure arithmetic, apart from the
+// reads (part 2), so that the CPU backend can compute it for many lanes at once.
+struct EnvironmentTap {
+  int x;
+  int y;
+  float wx;
+  float wy;
+};
+
+// The tap of level `level` at a direction d of the map's frame.
+SL_INLINE EnvironmentTap environmentLevelTap(SL_IN(EnvironmentLight) e, int level, vec3 d) {
+  int face = cubeFaceOf(d);
+  vec3 a = cubeFaceAxes(face, d);
+  int size = e.levelSize[level];
+  float inv = 1.0f / max(a.z, 1e-30f);
+  // Bordered texel j has its centre at j + 0.5 in units of s N + 1.
+  float x = (a.x * inv * 0.5f + 0.5f) * float(size) + 0.5f;
+  float y = (a.y * inv * 0.5f + 0.5f) * float(size) + 0.5f;
+  float fx0 = floor(x);
+  float fy0 = floor(y);
+  EnvironmentTap p;
+  p.wx = x - fx0;
+  p.wy = y - fy0;
+  p.x = face * (size + 2) + clamp(int(fx0), 0, size);
+  p.y = e.levelY[level] + clamp(int(fy0), 0, size);
+  return p;
+}
+
+// The prefiltered radiance at a roughness about a world direction: the taps of the two
+// levels around the roughness, and the weight of the upper one.
+struct EnvironmentRadianceTaps {
+  EnvironmentTap lower;
+  EnvironmentTap upper;
+  float w;
+};
+
+SL_INLINE EnvironmentRadianceTaps environmentRadianceTaps(SL_IN(EnvironmentLight) e, vec3 dWorld, float roughness) {
+  vec3 d = environmentLocal(e, dWorld);
+  float level = sl_saturate(roughness) * float(e.levelCount - 1);
+  int i0 = min(int(level), e.levelCount - 2);
+  EnvironmentRadianceTaps r;
+  r.lower = environmentLevelTap(e, i0, d);
+  r.upper = environmentLevelTap(e, i0 + 1, d);
+  r.w = level - float(i0);
+  return r;
+}
+
+SL_INLINE bool hasSpecularLobe(SL_IN(EnvironmentLobes) o) {
+  return o.specular.x + o.specular.y + o.specular.z > 0.0f;
+}
+
+// What the lobes reflect given E(n) / pi and the radiance prefiltered about their direction
+// (read only where hasSpecularLobe).
+SL_INLINE vec3 environmentReflected(SL_IN(EnvironmentLight) e, SL_IN(EnvironmentLobes) o, vec3 irradiance, vec3 radiance) {
+  vec3 c = o.diffuse * irradiance;
+  if (hasSpecularLobe(o)) c += o.specular * radiance;
+  return c * e.radiance;
+}
+
 // What a uniform environment of radiance 1 reflects: the diffuse and specular weights'
 // sum, every lookup being 1. brdf.glsl's ambient light for the physically based models.
 SL_INLINE vec3 uniformEnvironmentResponse(SL_IN(SurfaceMaterial) m, vec3 n, vec3 t, vec3 b, vec3 v) {
@@ -252,40 +326,31 @@ SL_INLINE vec3 uniformEnvironmentResponse(SL_IN(SurfaceMaterial) m, vec3 n, vec3
 
 #if !defined(SL_ENVIRONMENT_PART) || SL_ENVIRONMENT_PART == 2
 
-// One level of the atlas at a direction d of the map's frame, bilinearly.
-SL_INLINE vec3 environmentLevel(SL_IN(EnvironmentLight) e, int level, vec3 d) {
-  int face = cubeFaceOf(d);
-  vec3 a = cubeFaceAxes(face, d);
-  int size = e.levelSize[level];
-  float inv = 1.0f / max(a.z, 1e-30f);
-  // Bordered texel j has its centre at j + 0.5 in units of s N + 1.
-  float x = (a.x * inv * 0.5f + 0.5f) * float(size) + 0.5f;
-  float y = (a.y * inv * 0.5f + 0.5f) * float(size) + 0.5f;
-  float fx0 = floor(x);
-  float fy0 = floor(y);
-  float wx = x - fx0;
-  float wy = y - fy0;
-  int x0 = clamp(int(fx0), 0, size);
-  int y0 = clamp(int(fy0), 0, size);
-  int ax = face * (size + 2) + x0;
-  int ay = e.levelY[level] + y0;
-  vec3 c00 = environmentTexel(ax, ay);
-  vec3 c10 = environmentTexel(ax + 1, ay);
-  vec3 c01 = environmentTexel(ax, ay + 1);
-  vec3 c11 = environmentTexel(ax + 1, ay + 1);
-  return mix(mix(c00, c10, wx), mix(c01, c11, wx), wy);
+// One level of the atlas at a tap, bilinearly.
+SL_INLINE vec3 environmentTapValue(EnvironmentTap p) {
+  vec3 c00 = environmentTexel(p.x, p.y);
+  vec3 c10 = environmentTexel(p.x + 1, p.y);
+  vec3 c01 = environmentTexel(p.x, p.y + 1);
+  vec3 c11 = environmentTexel(p.x + 1, p.y + 1);
+  return mix(mix(c00, c10, p.wx), mix(c01, c11, p.wx), p.wy);
 }
 
-// The map's radiance prefiltered at perceptual roughness r about the world direction d:
-// the two levels around r, each bilinearly, mixed linearly (without e.radiance).
+// One level of the atlas at a direction d of the map's frame, bilinearly.
+SL_INLINE vec3 environmentLevel(SL_IN(EnvironmentLight) e, int level, vec3 d) {
+  return environmentTapValue(environmentLevelTap(e, level, d));
+}
+
+// The two levels of environmentRadianceTaps, each bilinearly, mixed linearly.
+SL_INLINE vec3 environmentRadianceValue(SL_IN(EnvironmentRadianceTaps) r) {
+  vec3 c0 = environmentTapValue(r.lower);
+  if (r.w <= 0.0f) return c0;
+  return mix(c0, environmentTapValue(r.upper), r.w);
+}
+
+// The map's radiance prefiltered at perceptual roughness r about the world direction d
+// (without e.radiance).
 SL_INLINE vec3 environmentRadiance(SL_IN(EnvironmentLight) e, vec3 dWorld, float roughness) {
-  vec3 d = environmentLocal(e, dWorld);
-  float level = sl_saturate(roughness) * float(e.levelCount - 1);
-  int i0 = min(int(level), e.levelCount - 2);
-  float w = level - float(i0);
-  vec3 c0 = environmentLevel(e, i0, d);
-  if (w <= 0.0f) return c0;
-  return mix(c0, environmentLevel(e, i0 + 1, d), w);
+  return environmentRadianceValue(environmentRadianceTaps(e, dWorld, roughness));
 }
 
 // The map itself at the world direction d, bilinearly: wrapping around in u, clamped to the
@@ -318,9 +383,8 @@ SL_INLINE vec3 environmentIrradiance(SL_IN(EnvironmentLight) e, vec3 nWorld) {
 // The light the environment reflects toward v at a point with frame (n, t, b).
 SL_INLINE vec3 shadeEnvironment(SL_IN(EnvironmentLight) e, SL_IN(SurfaceMaterial) m, vec3 n, vec3 t, vec3 b, vec3 v) {
   EnvironmentLobes o = environmentLobes(m, n, t, b, v);
-  vec3 c = o.diffuse * environmentIrradiance(e, n);
-  if (o.specular.x + o.specular.y + o.specular.z > 0.0f) c += o.specular * environmentRadiance(e, o.direction, o.roughness);
-  return c * e.radiance;
+  vec3 radiance = hasSpecularLobe(o) ? environmentRadiance(e, o.direction, o.roughness) : vec3(0.0f);
+  return environmentReflected(e, o, environmentIrradiance(e, n), radiance);
 }
 
 // What the background shows in the world direction d: the map, or its radiance

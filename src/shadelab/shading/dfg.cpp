@@ -78,13 +78,6 @@ const std::vector<float>& dfgTable(int* size) {
   return table;
 }
 
-vec3 dfgTerms(float NoV, float roughness) {
-  const std::vector<float>& table = dfgTable(nullptr);
-  const int size = kDfgTableSize;
-  return bilinearTableLookup(size, NoV, roughness, [&](int i, int j) {
-    const std::size_t k = std::size_t(3 * (j * size + i));
-    return vec3(table[k], table[k + 1], table[k + 2]);
-  });
-}
+vec3 dfgTerms(float NoV, float roughness) { return dfgTermsFrom(dfgTable(nullptr).data(), NoV, roughness); }
 
 }  // namespace shadelab::shading

@@ -6,6 +6,7 @@
 #pragma once
 
 #include <shadelab/shading/glsl_compat.h>
+#include <shadelab/shading/table_lookup.h>
 
 #include <vector>
 
@@ -36,5 +37,13 @@ const std::vector<float>& dfgTable(int* size);
 // the dfgTerms that shaders/shading/brdf.glsl declares (shaders/gl/lighting.glsl is the GLSL
 // side, a bilinear texture lookup of the same numbers).
 vec3 dfgTerms(float NoV, float roughness);
+
+// dfgTerms read from `table` = dfgTable(...).data(): inline, for loops over many lookups.
+inline vec3 dfgTermsFrom(const float* table, float NoV, float roughness) {
+  return bilinearTableLookup(kDfgTableSize, NoV, roughness, [&](int i, int j) {
+    const float* p = table + 3 * (j * kDfgTableSize + i);
+    return vec3(p[0], p[1], p[2]);
+  });
+}
 
 }  // namespace shadelab::shading

@@ -44,6 +44,7 @@ __attribute__((simd("notinbranch"))) float log2f(float) noexcept;
 #include <shadelab/core/error.h>
 #include <shadelab/render/cpu/avx512.h>
 #include <shadelab/render/sample_pattern.h>
+#include <shadelab/shading/dfg.h>
 #include <shadelab/shading/energy.h>
 #include <shadelab/shading/frame.h>
 
@@ -71,11 +72,16 @@ alignas(64) const float kZeroLanes[3][kLanes] = {};
 // and the loops' loads written out: GCC 12 leaves the tangent-frame models' loops scalar when
 // the copies are returned or a lane's vectors are loaded through a helper
 // (scripts/check-vectorization.sh lists the loops it leaves scalar).
-template <int Model, bool Anisotropic, int LightType>
-inline void specializeLane(SurfaceMaterial& m, PunctualLight& l, float compensation) {
+template <int Model, bool Anisotropic>
+inline void specializeMaterial(SurfaceMaterial& m, float compensation) {
   if constexpr (Model >= 0) m.model = Model;
   if constexpr (Model == shading::MODEL_COOK_TORRANCE && !Anisotropic) m.anisotropy = 0.0f;
   m.energyCompensation = compensation;
+}
+
+template <int Model, bool Anisotropic, int LightType>
+inline void specializeLane(SurfaceMaterial& m, PunctualLight& l, float compensation) {
+  specializeMaterial<Model, Anisotropic>(m, compensation);
   if constexpr (LightType >= 0) l.type = LightType;
 }
 

@@ -172,19 +172,139 @@ SHADELAB_KERNEL void frameLanes(const ShadeFrameConstants& f, const ShadeConstan
   }
 }
 
-// The environment light over every lane, after the lights as shadeAllWith adds it: its
-// lookups read texels at places that depend on the lane, so this loop stays scalar.
-SHADELAB_TARGET void environmentLanes(const ShadeFrameConstants& f, const SurfaceMaterial& material, ShadeLanes& s,
-                                      const float* compensation, const float (*b)[kLanes], const float (*v)[kLanes]) {
-  const shading::EnvironmentShading& e = *f.environment;
+// The environment light's lanes between environmentLanes' stages: each lane's lobes
+// (environmentLobes), where its lookups read (environment.glsl's taps), and E(n) / pi.
+struct EnvironmentLaneData {
+  float diffuse[3][kLanes];
+  float specular[3][kLanes];
+  float direction[3][kLanes];
+  float roughness[kLanes];
+  // environmentRadianceTaps: [0] the lower level's tap, [1] the upper's, `upper` its weight;
+  // [2] the irradiance level's tap (irradiance from the map rather than the harmonics).
+  std::int32_t x[3][kLanes];
+  std::int32_t y[3][kLanes];
+  float wx[3][kLanes];
+  float wy[3][kLanes];
+  float upper[kLanes];
+  float irradiance[3][kLanes];  // from the harmonics
+};
+
+// Each lane's lobes, the model fixed: environmentLobes, with cook-torrance's DFG terms read
+// inline from the table (dfgTermsFrom) instead of through dfgTerms, a call out of line.
+template <int Model, bool Anisotropic>
+SHADELAB_KERNEL void environmentLobeLanes(const SurfaceMaterial& material, const ShadeLanes& s, const float* compensation,
+                                          const float (*b)[kLanes], const float (*v)[kLanes], const float* dfg,
+                                          EnvironmentLaneData& __restrict o) {
   for (int i = 0; i < kLanes; ++i) {
     SurfaceMaterial m = material;
-    m.energyCompensation = compensation[i];
+    specializeMaterial<Model, Anisotropic>(m, compensation[i]);
     const glm::vec3 n(s.values[kLaneN][i], s.values[kLaneN + 1][i], s.values[kLaneN + 2][i]);
     const glm::vec3 t(s.values[kLaneT][i], s.values[kLaneT + 1][i], s.values[kLaneT + 2][i]);
     const glm::vec3 bb(b[0][i], b[1][i], b[2][i]);
     const glm::vec3 vv(v[0][i], v[1][i], v[2][i]);
-    const glm::vec3 c = e.sampler.shadeEnvironment(e.light, m, n, t, bb, vv) * f.environmentScale;
+    shading::EnvironmentLobes lobes;
+    if constexpr (Model == shading::MODEL_COOK_TORRANCE) {
+      const float roughness = shading::cookTorranceLookupRoughness(m);
+      const glm::vec3 terms = shading::dfgTermsFrom(dfg, shading::environmentNoV(n, vv), roughness);
+      lobes = shading::cookTorranceLobesWith(m, n, t, bb, vv, roughness, terms);
+    } else {
+      lobes = shading::environmentLobes(m, n, t, bb, vv);
+    }
+    o.diffuse[0][i] = lobes.diffuse.x;
+    o.diffuse[1][i] = lobes.diffuse.y;
+    o.diffuse[2][i] = lobes.diffuse.z;
+    o.specular[0][i] = lobes.specular.x;
+    o.specular[1][i] = lobes.specular.y;
+    o.specular[2][i] = lobes.specular.z;
+    o.direction[0][i] = lobes.direction.x;
+    o.direction[1][i] = lobes.direction.y;
+    o.direction[2][i] = lobes.direction.z;
+    o.roughness[i] = lobes.roughness;
+  }
+}
+
+// Each lane's taps of the prefiltered radiance about its lobes' direction, and its E(n) / pi
+// from the harmonics or the irradiance level's tap.
+template <bool Harmonics>
+SHADELAB_KERNEL void environmentTapLanes(const shading::EnvironmentLight& e, const ShadeLanes& s,
+                                         EnvironmentLaneData& __restrict o) {
+  for (int i = 0; i < kLanes; ++i) {
+    const glm::vec3 d(o.direction[0][i], o.direction[1][i], o.direction[2][i]);
+    const shading::EnvironmentRadianceTaps r = shading::environmentRadianceTaps(e, d, o.roughness[i]);
+    o.x[0][i] = r.lower.x;
+    o.y[0][i] = r.lower.y;
+    o.wx[0][i] = r.lower.wx;
+    o.wy[0][i] = r.lower.wy;
+    o.x[1][i] = r.upper.x;
+    o.y[1][i] = r.upper.y;
+    o.wx[1][i] = r.upper.wx;
+    o.wy[1][i] = r.upper.wy;
+    o.upper[i] = r.w;
+    const glm::vec3 n(s.values[kLaneN][i], s.values[kLaneN + 1][i], s.values[kLaneN + 2][i]);
+    if constexpr (Harmonics) {
+      const glm::vec3 c = shading::shIrradiance(e, n);
+      o.irradiance[0][i] = c.x;
+      o.irradiance[1][i] = c.y;
+      o.irradiance[2][i] = c.z;
+    } else {
+      const shading::EnvironmentTap p = shading::environmentLevelTap(e, e.levelCount, shading::environmentLocal(e, n));
+      o.x[2][i] = p.x;
+      o.y[2][i] = p.y;
+      o.wx[2][i] = p.wx;
+      o.wy[2][i] = p.wy;
+    }
+  }
+}
+
+// Lane i's tap k of `o`.
+inline shading::EnvironmentTap laneTap(const EnvironmentLaneData& o, int k, int i) {
+  shading::EnvironmentTap p;
+  p.x = o.x[k][i];
+  p.y = o.y[k][i];
+  p.wx = o.wx[k][i];
+  p.wy = o.wy[k][i];
+  return p;
+}
+
+// The environment light over every lane, after the lights as shadeAllWith adds it
+// (shadeEnvironment in stages): the lobes and the lookups' taps in loops over the lanes,
+// then the texel reads, which depend on the lane, one lane at a time.
+SHADELAB_TARGET void environmentLanes(const ShadeFrameConstants& f, const SurfaceMaterial& m, ShadeLanes& s,
+                                      const float* compensation, const float (*b)[kLanes], const float (*v)[kLanes]) {
+  const shading::EnvironmentShading& e = *f.environment;
+  alignas(64) EnvironmentLaneData o;
+  const float* dfg = shading::dfgTable(nullptr).data();
+  switch (m.model) {
+    case shading::MODEL_LAMBERT: environmentLobeLanes<shading::MODEL_LAMBERT, false>(m, s, compensation, b, v, dfg, o); break;
+    case shading::MODEL_PHONG: environmentLobeLanes<shading::MODEL_PHONG, false>(m, s, compensation, b, v, dfg, o); break;
+    case shading::MODEL_BLINN_PHONG: environmentLobeLanes<shading::MODEL_BLINN_PHONG, false>(m, s, compensation, b, v, dfg, o); break;
+    case shading::MODEL_BLINN_PHONG_NORMALIZED: environmentLobeLanes<shading::MODEL_BLINN_PHONG_NORMALIZED, false>(m, s, compensation, b, v, dfg, o); break;
+    case shading::MODEL_WARD: environmentLobeLanes<shading::MODEL_WARD, false>(m, s, compensation, b, v, dfg, o); break;
+    case shading::MODEL_ASHIKHMIN_SHIRLEY: environmentLobeLanes<shading::MODEL_ASHIKHMIN_SHIRLEY, false>(m, s, compensation, b, v, dfg, o); break;
+    case shading::MODEL_KAJIYA_KAY: environmentLobeLanes<shading::MODEL_KAJIYA_KAY, false>(m, s, compensation, b, v, dfg, o); break;
+    case shading::MODEL_OREN_NAYAR: environmentLobeLanes<shading::MODEL_OREN_NAYAR, false>(m, s, compensation, b, v, dfg, o); break;
+    case shading::MODEL_COOK_TORRANCE:
+      if (m.anisotropy == 0.0f) environmentLobeLanes<shading::MODEL_COOK_TORRANCE, false>(m, s, compensation, b, v, dfg, o);
+      else environmentLobeLanes<shading::MODEL_COOK_TORRANCE, true>(m, s, compensation, b, v, dfg, o);
+      break;
+    default: environmentLobeLanes<-1, true>(m, s, compensation, b, v, dfg, o); break;
+  }
+  const bool harmonics = e.light.irradiance == shading::ENVIRONMENT_IRRADIANCE_SH;
+  if (harmonics) environmentTapLanes<true>(e.light, s, o);
+  else environmentTapLanes<false>(e.light, s, o);
+  const float scale = f.environmentScale;
+  for (int i = 0; i < kLanes; ++i) {
+    shading::EnvironmentLobes lobes;
+    lobes.diffuse = glm::vec3(o.diffuse[0][i], o.diffuse[1][i], o.diffuse[2][i]);
+    lobes.specular = glm::vec3(o.specular[0][i], o.specular[1][i], o.specular[2][i]);
+    shading::EnvironmentRadianceTaps r;
+    r.lower = laneTap(o, 0, i);
+    r.upper = laneTap(o, 1, i);
+    r.w = o.upper[i];
+    const glm::vec3 irradiance = harmonics ? glm::vec3(o.irradiance[0][i], o.irradiance[1][i], o.irradiance[2][i])
+                                           : e.sampler.environmentTapValue(laneTap(o, 2, i));
+    const glm::vec3 radiance = shading::hasSpecularLobe(lobes) ? e.sampler.environmentRadianceValue(r) : glm::vec3(0.0f);
+    const glm::vec3 c = shading::environmentReflected(e.light, lobes, irradiance, radiance) * scale;
     s.color[0][i] += c.x;
     s.color[1][i] += c.y;
     s.color[2][i] += c.z;
