@@ -5,6 +5,7 @@
 #include <shadelab/geometry/primitives.h>
 #include <shadelab/render/cpu/isa.h>
 #include <shadelab/render/draw_order.h>
+#include <shadelab/scene/scene_json.h>
 #include <shadelab/shading/frame.h>
 
 #include <gtest/gtest.h>
@@ -505,6 +506,42 @@ TEST(CpuBackend, SameImageForAnyThreadCount) {
     EXPECT_TRUE(identical(one.image, render(s, RasterStrategy::Tiled, 8).image));
     EXPECT_TRUE(identical(one.image, render(s, RasterStrategy::Scanline, 8).image));
   }
+}
+
+// An orthographic camera's rays all run along its view direction: every pixel the sphere
+// leaves uncovered shows the map there (environmentBackground at target - position, alpha
+// 1), and a pixel it covers is the sphere's colour alone, as without the background.
+TEST(CpuBackend, OrthographicEnvironmentBackgroundIsTheViewDirection) {
+  const auto chart = [](bool background) {
+    return scene::prepareScene(scene::parseSceneText(
+        std::string(R"({"camera": {"projection": "orthographic", "position": [1, 2, 5], "target": [0, 0, 0],
+          "height": 3, "near": 1, "far": 20},
+          "lights": [{"type": "environment", "preset": "studio", "rotation": 30, "background": )") +
+        (background ? "true" : "false") + R"(}],
+          "objects": [{"mesh": {"primitive": "uv-sphere", "radius": 0.5}}],
+          "render": {"width": 40, "height": 30, "samples": 1}})"));
+  };
+  const scene::PreparedScene s = chart(true);
+  const RenderResult shown = render(s), hidden = render(chart(false));
+  const shading::EnvironmentShading e{s.environmentLighting, s.environment->sampler()};
+  const glm::vec3 expected = e.sampler.environmentBackground(e.light, glm::normalize(glm::vec3(-1.0f, -2.0f, -5.0f)));
+  ASSERT_GT(expected.x + expected.y + expected.z, 0.0f);
+  int covered = 0;
+  for (int y = 0; y < 30; ++y)
+    for (int x = 0; x < 40; ++x) {
+      const glm::vec4 p = shown.image.at(x, y), q = hidden.image.at(x, y);
+      if (q.w == 1.0f) {
+        ++covered;
+        EXPECT_EQ(std::memcmp(&p, &q, sizeof p), 0) << x << ", " << y;
+        continue;
+      }
+      ASSERT_EQ(q.w, 0.0f) << x << ", " << y;
+      EXPECT_EQ(p.w, 1.0f);
+      // Relative 1e-3: the direction through the inverse matrix and target - position differ
+      // by float rounding, which moves the bilinear lookup by a small fraction of a texel.
+      for (int c = 0; c < 3; ++c) EXPECT_NEAR(p[c], expected[c], 1e-3f * expected[c]) << x << ", " << y;
+    }
+  EXPECT_NEAR(covered, 3.14159 * 5.0 * 5.0, 12.0);  // a disc of radius 0.5 / 3 * 30 = 5 pixels
 }
 
 // A half-transparent sphere in front of an opaque cube, both emissive (one colour each):
