@@ -10,8 +10,8 @@
 # each instruction set's lightLanes, frameLanes, frameAndLightLanes, interpolateBody,
 # interpolateRowBody, spanDepthsBody, depthTestSpanBody and storeGouraudBody, and
 # windowVertices. lightLanes instantiated for "any model" or "any light type" (-1: the
-# switches' default branches, which no valid scene reaches) may stay scalar; they are listed
-# apart. Exit status 0 when every other kernel is vectorized, 1 otherwise, 2 on a usage error.
+# switches' default branches, which no valid scene reaches, and the general kernel that a
+# clearcoated cook-torrance material takes) may stay scalar; they are listed apart. Exit status 0 when every other kernel is vectorized, 1 otherwise, 2 on a usage error.
 set -euo pipefail
 cd "$(dirname "$0")/.."
 
@@ -78,8 +78,8 @@ for source in ("shade_kernel", "vertex_stage"):
             scalar.append(label)
 print(f"check-vectorization: {checked} kernel functions checked, {checked - len(scalar) - len(generic)} vectorized")
 if generic:
-    print(f"  {len(generic)} scalar and allowed, for any model or light type (-1: default branches no valid scene"
-          f" reaches): {', '.join(sorted(set(g.split('::', 1)[1] for g in generic)))}")
+    print(f"  {len(generic)} scalar and allowed, for any model or light type (-1: default branches and coated materials"
+          f"): {', '.join(sorted(set(g.split('::', 1)[1] for g in generic)))}")
 for label in scalar:
     print(f"  SCALAR: {label}")
 if checked < 200:

@@ -208,6 +208,11 @@ SL_INLINE float clearcoatLobe(SL_IN(SurfaceMaterial) m, vec3 nc, vec3 l, vec3 v)
   return D_GGX(sl_saturate(dot(nc, h)), alpha) * V_SmithGGXCorrelated(NoV, NoL, alpha) * NoL;
 }
 
+// Whether a coat changes anything: cook-torrance with clearcoat > 0.
+SL_INLINE bool hasClearcoat(SL_IN(SurfaceMaterial) m) {
+  return m.model == MODEL_COOK_TORRANCE && m.clearcoat > 0.0f;
+}
+
 // The emission seen through the coat (1 for cook-torrance without one and every other model).
 SL_INLINE vec3 coatedEmission(SL_IN(SurfaceMaterial) m, vec3 emissive, vec3 n, vec3 v) {
   float blend = m.model == MODEL_COOK_TORRANCE ? clearcoatBlend(m, coatNormal(m, n), v) : 0.0f;

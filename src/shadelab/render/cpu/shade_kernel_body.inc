@@ -97,10 +97,9 @@ SHADELAB_KERNEL void frameAndLightLanes(const ShadeFrameConstants& f, const Shad
       v[1][i] = vv.y;
       v[2][i] = vv.z;
     }
-    const glm::vec3 e = shading::coatedEmission(material, emissive, n, vv);
-    s.color[0][i] = e.x + c.x;
-    s.color[1][i] = e.y + c.y;
-    s.color[2][i] = e.z + c.z;
+    s.color[0][i] = emissive.x + c.x;
+    s.color[1][i] = emissive.y + c.y;
+    s.color[2][i] = emissive.z + c.z;
   }
 }
 
@@ -146,7 +145,6 @@ SHADELAB_KERNEL void frameLanes(const ShadeFrameConstants& f, const ShadeConstan
   // Copied out of the structures so that the stores below cannot alias them.
   const float cosRotation = k.cosRotation, sinRotation = k.sinRotation;
   const glm::vec3 eye = f.eye, towardCamera = f.towardCamera, emissive = k.emissive;
-  const SurfaceMaterial material = k.surface;
   for (int i = 0; i < kLanes; ++i) {
     glm::vec3 n(s.values[kLaneN][i], s.values[kLaneN + 1][i], s.values[kLaneN + 2][i]);
     // Re-normalized: interpolation shortens the normal (the thesis listing's slip).
@@ -172,10 +170,21 @@ SHADELAB_KERNEL void frameLanes(const ShadeFrameConstants& f, const ShadeConstan
     v[0][i] = vv.x;
     v[1][i] = vv.y;
     v[2][i] = vv.z;
-    const glm::vec3 e = shading::coatedEmission(material, emissive, n, vv);  // KHR_materials_clearcoat
-    s.color[0][i] = e.x;
-    s.color[1][i] = e.y;
-    s.color[2][i] = e.z;
+    s.color[0][i] = emissive.x;
+    s.color[1][i] = emissive.y;
+    s.color[2][i] = emissive.z;
+  }
+  // KHR_materials_clearcoat: the emission seen through the coat, in a loop of its own (in
+  // the loop above, the per-lane coat test left it scalar for every material).
+  if (shading::hasClearcoat(k.surface)) {
+    const SurfaceMaterial material = k.surface;
+    for (int i = 0; i < kLanes; ++i) {
+      const glm::vec3 n(s.values[kLaneN][i], s.values[kLaneN + 1][i], s.values[kLaneN + 2][i]);
+      const glm::vec3 e = shading::coatedEmission(material, emissive, n, glm::vec3(v[0][i], v[1][i], v[2][i]));
+      s.color[0][i] = e.x;
+      s.color[1][i] = e.y;
+      s.color[2][i] = e.z;
+    }
   }
 }
 
@@ -314,7 +323,9 @@ SHADELAB_TARGET void environmentLanes(const ShadeFrameConstants& f, const Surfac
       environmentLobeLanes<shading::MODEL_OREN_NAYAR, false>(m, s, compensation, b, v, dfg, o);
       break;
     case shading::MODEL_COOK_TORRANCE:
-      if (m.anisotropy == 0.0f)
+      // A coat takes the general kernel: the cook-torrance ones are compiled without it.
+      if (shading::hasClearcoat(m)) environmentLobeLanes<-1, true>(m, s, compensation, b, v, dfg, o);
+      else if (m.anisotropy == 0.0f)
         environmentLobeLanes<shading::MODEL_COOK_TORRANCE, false>(m, s, compensation, b, v, dfg, o);
       else environmentLobeLanes<shading::MODEL_COOK_TORRANCE, true>(m, s, compensation, b, v, dfg, o);
       break;
@@ -358,8 +369,9 @@ SHADELAB_TARGET void shadeLanesBody(const ShadeFrameConstants& f, const ShadeCon
   // The lights summed by frameAndLightLanes: 0 or the first.
   int summed = 0;
   // (Not for an orthographic view: GCC left a loop with the view's test in it scalar.)
+  // (Nor for a coat: frameAndLightLanes writes the emission uncoated.)
   if (normalizeNormal && !f.orthographic && !tangentFrame && !k.energyCompensation && f.lightCount > 0 &&
-      !f.environment) {
+      !f.environment && !shading::hasClearcoat(k.surface)) {
     const float* vis = visibilityRow(f, s, 0);
     if (f.lightCount == 1) {
       if (frameAndLightByModel<false>(f, k, s, v, vis)) return;
@@ -408,7 +420,10 @@ SHADELAB_TARGET void shadeLanesBody(const ShadeFrameConstants& f, const ShadeCon
         lightLanesByType<shading::MODEL_BLINN_PHONG_NORMALIZED>(m, light, s, compensation, b, v, vis);
         break;
       case shading::MODEL_COOK_TORRANCE:
-        if (m.anisotropy == 0.0f) {
+        // A coat takes the general kernel: the cook-torrance ones are compiled without it.
+        if (shading::hasClearcoat(m)) {
+          lightLanesByType<-1, true>(m, light, s, compensation, b, v, vis);
+        } else if (m.anisotropy == 0.0f) {
           lightLanesByType<shading::MODEL_COOK_TORRANCE>(m, light, s, compensation, b, v, vis);
         } else {
           lightLanesByType<shading::MODEL_COOK_TORRANCE, true>(m, light, s, compensation, b, v, vis);
