@@ -17,16 +17,17 @@
 #include <shadelab/environment/environment.h>
 #include <shadelab/environment/environment_file.h>
 #include <shadelab/environment/presets.h>
+#include <shadelab/lab/environment_sweep.h>
 #include <shadelab/lab/exact.h>
 #include <shadelab/render/gl/context_egl.h>
 #include <shadelab/render/renderer.h>
 #include <shadelab/scene/prepared_scene.h>
-#include <shadelab/scene/scene_json.h>
 
 #include "timing.h"
 
 #include <tbb/global_control.h>
 #include <tbb/info.h>
+#include <glm/geometric.hpp>
 
 #include <cstdio>
 #include <cstdlib>
@@ -56,33 +57,25 @@ environment::EquirectMap studioAt1024() {
   return m;
 }
 
-// The chart of docs/environment.md's accuracy table: grey, gold and blue rows at roughness
-// 0.05, 0.3, 0.6 and 1, lit by `light` (a scene-format light object), compensation off.
-std::string chartScene(const std::string& light, int width, int height) {
-  std::string materials, objects;
-  const char* rows[][2] = {{"grey", "\"base_color\": [0.5, 0.5, 0.5], \"metallic\": 0"},
-                           {"gold", "\"base_color\": [1.0, 0.766, 0.336], \"metallic\": 1"},
-                           {"blue", "\"base_color\": [0.05, 0.15, 0.6], \"metallic\": 0"}};
-  const char* roughness[] = {"0.05", "0.3", "0.6", "1"};
-  for (int j = 0; j < 3; ++j)
-    for (int i = 0; i < 4; ++i) {
-      const std::string name = std::string(rows[j][0]) + "-" + roughness[i];
-      materials += (materials.empty() ? "" : ", ") + std::string("\"") + name +
-                   "\": {\"model\": \"cook-torrance\", \"roughness\": " + roughness[i] + ", " + rows[j][1] + "}";
-      objects += (objects.empty() ? "" : ", ") +
-                 std::string("{\"mesh\": {\"primitive\": \"uv-sphere\", \"radius\": 0.45, ") +
-                 "\"stacks\": 64, \"slices\": 128}, \"material\": \"" + name + "\", \"transform\": {\"translate\": [" +
-                 std::to_string(-1.5 + i) + ", " + std::to_string(1.0 - j) + ", 0]}}";
-    }
-  return "{\"camera\": {\"projection\": \"orthographic\", \"position\": [0, 0, 10], \"target\": [0, 0, 0], "
-         "\"height\": 4.2, \"near\": 1, \"far\": 20}, \"lights\": [" +
-         light + "], \"materials\": {" + materials + "}, \"objects\": [" + objects +
-         "], \"render\": {\"width\": " + std::to_string(width) + ", \"height\": " + std::to_string(height) +
-         ", \"shading\": \"phong\", \"samples\": 1}}";
-}
-
-scene::PreparedScene prepared(const std::string& text) {
-  return scene::prepareScene(scene::parseSceneText(text, std::filesystem::current_path() / "bench.json"));
+// The lab's accuracy chart (lab/environment_sweep.h: grey, gold and blue rows at roughness
+// 0.05, 0.3, 0.6 and 1, compensation off) lit by `light` alone, width x height, phong
+// shading.
+scene::PreparedScene chart(const scene::Light& light, int width, int height) {
+  scene::Scene s;
+  for (const lab::Subject& subject : lab::environmentSubjects())
+    if (subject.name == lab::kChartSubject) s = subject.scene;
+  // 16k triangles a sphere (the sweep tessellates its subjects per level; here a fixed count).
+  for (scene::Object& o : s.objects) {
+    scene::PrimitiveSpec& p = std::get<scene::PrimitiveSpec>(o.mesh);
+    p.stacks = 64;
+    p.slices = 128;
+  }
+  s.lights = {light};
+  s.render.width = width;
+  s.render.height = height;
+  s.render.shading = scene::Shading::Phong;
+  s.render.samples = 1;
+  return scene::prepareScene(s);
 }
 
 }  // namespace
@@ -133,21 +126,26 @@ int main(int argc, char** argv) {
   std::fflush(stdout);
 
   // 2. A 1080p frame: environment against one directional light, both backends.
-  const std::string envLight =
-      probe.empty() ? "{\"type\": \"environment\", \"preset\": \"studio\"}"
-                    : "{\"type\": \"environment\", \"file\": \"" + std::filesystem::absolute(probe).string() + "\"}";
-  const std::string sunLight = "{\"type\": \"directional\", \"direction\": [-1, -1, -1], \"intensity\": 3}";
-  const scene::PreparedScene withEnv = prepared(chartScene(envLight, 1920, 1080));
-  std::string hidden = envLight;
-  hidden.insert(hidden.size() - 1, ", \"background\": false");
-  const scene::PreparedScene withEnvOnly = prepared(chartScene(hidden, 1920, 1080));
-  const scene::PreparedScene withSun = prepared(chartScene(sunLight, 1920, 1080));
+  scene::Light envLight;
+  envLight.type = shading::LIGHT_ENVIRONMENT;
+  if (probe.empty()) envLight.preset = "studio";
+  else envLight.file = std::filesystem::absolute(probe);
+  scene::Light hidden = envLight;
+  hidden.background = false;
+  scene::Light sunLight;
+  sunLight.type = shading::LIGHT_DIRECTIONAL;
+  sunLight.direction = glm::normalize(glm::vec3(-1.0f));
+  sunLight.intensity = 3.0f;
+  const scene::PreparedScene withEnv = chart(envLight, 1920, 1080);
+  const scene::PreparedScene withEnvOnly = chart(hidden, 1920, 1080);
+  const scene::PreparedScene withSun = chart(sunLight, 1920, 1080);
   render::Renderer renderer;
   const render::gl::ContextInfo info = renderer.glContext().info();
   std::printf(
-      "GL: %s | %s. 1920x1080, 12 spheres of 16k triangles, phong shading, 1 sample; median of %d frames "
+      "GL: %s | %s. 1920x1080, the lab's chart (12 spheres, %zu triangles), phong shading, 1 sample; median of %d "
+      "frames "
       "after 2 warm-up frames, alternating GL and CPU.\n\n",
-      info.glRenderer.c_str(), info.glVersion.c_str(), frames);
+      info.glRenderer.c_str(), info.glVersion.c_str(), withEnv.triangleCount(), frames);
   std::printf(
       "| backend | directional ms | environment ms | environment / directional | environment, no background, ms | "
       "its ratio |\n|---|---:|---:|---:|---:|---:|\n");
@@ -173,12 +171,12 @@ int main(int argc, char** argv) {
 
   // 3. The exact reference to the noise target.
   if (exact) {
-    const scene::PreparedScene chart = prepared(chartScene(envLight, exactSize, exactSize));
+    const scene::PreparedScene small = chart(envLight, exactSize, exactSize);
     lab::ExactOptions options;
     options.threads = n;
     const double c0 = processCpuMs();
     lab::ExactRender r;
-    const double ms = wallMs([&] { r = lab::renderExactWithCoverage(chart, options); });
+    const double ms = wallMs([&] { r = lab::renderExactWithCoverage(small, options); });
     const double cpuMs = processCpuMs() - c0;
     const lab::MonteCarloStats& mc = r.monteCarlo;
     std::printf(
