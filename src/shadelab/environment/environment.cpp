@@ -6,6 +6,7 @@
 
 #include <glm/trigonometric.hpp>
 
+#include <algorithm>
 #include <chrono>
 #include <cmath>
 #include <deque>
@@ -93,9 +94,11 @@ std::shared_ptr<const Environment> cached(const std::string& key,
 
 std::shared_ptr<const Environment> loadEnvironment(const EnvironmentSource& source, const EnvironmentLimits& limits) {
   if (source.file.empty()) {
-    if (!environmentPreset(source.preset)) {
+    // The name alone decides: the map is built only when the cache misses.
+    const std::vector<std::string> presets = environmentPresetNames();
+    if (std::find(presets.begin(), presets.end(), source.preset) == presets.end()) {
       std::string names;
-      for (const std::string& n : environmentPresetNames()) names += (names.empty() ? "'" : ", '") + n + "'";
+      for (const std::string& n : presets) names += (names.empty() ? "'" : ", '") + n + "'";
       throw Error("unknown environment preset '" + source.preset + "'; expected one of " + names);
     }
     return cached("preset:" + source.preset, [&] {
