@@ -242,8 +242,7 @@ scene::Scene sphereInEnvironment(const scene::Material& material, int size, cons
 void useEnvironmentMap(scene::PreparedScene& p, environment::EquirectMap map) {
   p.environment =
       std::make_shared<const environment::Environment>("test map", std::move(map), std::vector<std::string>{});
-  const scene::Light& l = p.lights.at(std::size_t(p.environmentLight));
-  p.environmentLighting = p.environment->shadingLight(l.color * l.intensity, l.rotation, l.blur, l.shIrradiance);
+  scene::updateEnvironmentLighting(p);
 }
 
 }  // namespace shadelab::test

@@ -131,10 +131,16 @@ void prepareEnvironment(PreparedScene& scene) {
       throw Error(prefix + "lights[" + std::to_string(i) + "]: " + e.what(), e.kind());
     }
     scene.environmentLight = int(i);
-    scene.environmentLighting =
-        scene.environment->shadingLight(l.color * l.intensity, l.rotation, l.blur, l.shIrradiance);
+    updateEnvironmentLighting(scene);
     return;
   }
+}
+
+void updateEnvironmentLighting(PreparedScene& scene) {
+  if (!scene.environment || scene.environmentLight < 0) return;
+  const Light& l = scene.lights.at(std::size_t(scene.environmentLight));
+  scene.environmentLighting =
+      scene.environment->shadingLight(l.color * l.intensity, l.rotation, l.blur, l.shIrradiance);
 }
 
 std::size_t PreparedScene::triangleCount() const {

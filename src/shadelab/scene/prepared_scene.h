@@ -82,6 +82,11 @@ shading::PunctualLight resolveLight(const Light& light);
 // cannot be used.
 void prepareEnvironment(PreparedScene& scene);
 
+// environmentLighting from the loaded environment and its light's parameters (color,
+// intensity, rotation, blur, irradiance): after those changed, nothing is loaded again. A
+// no-op without an environment.
+void updateEnvironmentLighting(PreparedScene& scene);
+
 // Validates the scene (validateScene: so flag overrides and code-built scenes obey the file's
 // rules), then builds every mesh with the requested normals and tangents: primitives here,
 // model files through `loader` (one DrawItem per part, worldFromObject = transform *

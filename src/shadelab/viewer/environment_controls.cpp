@@ -73,15 +73,8 @@ std::vector<std::string> setEnvironment(scene::PreparedScene& prepared, Environm
   light->preset = source.preset;
   refreshResolvedLights(prepared);
   prepared.environment = std::move(env);
-  updateEnvironmentParameters(prepared);
+  scene::updateEnvironmentLighting(prepared);
   return prepared.environment->warnings();
-}
-
-void updateEnvironmentParameters(scene::PreparedScene& prepared) {
-  if (!prepared.environment || prepared.environmentLight < 0) return;
-  const scene::Light& l = prepared.lights.at(std::size_t(prepared.environmentLight));
-  prepared.environmentLighting =
-      prepared.environment->shadingLight(l.color * l.intensity, l.rotation, l.blur, l.shIrradiance);
 }
 
 void refreshResolvedLights(scene::PreparedScene& prepared) {

@@ -42,10 +42,6 @@ EnvironmentChoice environmentChoice(const scene::PreparedScene& prepared);
 std::vector<std::string> setEnvironment(scene::PreparedScene& prepared, EnvironmentChoice choice,
                                         const std::filesystem::path& file = {});
 
-// After the environment light's parameters changed: its shading parameters from the data
-// already loaded (a no-op without an environment).
-void updateEnvironmentParameters(scene::PreparedScene& prepared);
-
 // After `lights` changed by other edits (a light added or removed): the resolved lights and
 // the environment light's index again (its data stay, as the light itself did not change).
 void refreshResolvedLights(scene::PreparedScene& prepared);

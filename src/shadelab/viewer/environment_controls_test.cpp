@@ -109,7 +109,7 @@ TEST(EnvironmentControls, ParameterEditsReuseTheLoadedData) {
   l.color = {1.0f, 0.5f, 0.25f};
   l.blur = 0.5f;
   l.shIrradiance = true;
-  updateEnvironmentParameters(p);
+  scene::updateEnvironmentLighting(p);
   EXPECT_EQ(p.environment, data);
   EXPECT_NEAR(p.environmentLighting.cosRotation, -1.0f, 1e-6f);
   EXPECT_NEAR(p.environmentLighting.sinRotation, 0.0f, 1e-6f);
@@ -134,7 +134,7 @@ TEST(EnvironmentControls, ABadFileLeavesTheEnvironmentAsItWas) {
   scene::PreparedScene p = litSphere();
   setEnvironment(p, EnvironmentChoice::Studio);
   p.lights.back().rotation = 45.0f;
-  updateEnvironmentParameters(p);
+  scene::updateEnvironmentLighting(p);
   const auto data = p.environment;
   const std::vector<scene::Light> lights = p.lights;
   const float cosRotation = p.environmentLighting.cosRotation;
@@ -182,7 +182,7 @@ TEST(EnvironmentControls, SavedEnvironmentReloadsEqual) {
   l.color = {1.0f, 0.9f, 0.8f};
   l.background = false;
   l.blur = 0.25f;
-  updateEnvironmentParameters(p);
+  scene::updateEnvironmentLighting(p);
   ViewState view;
   view.camera = p.camera;
   SceneToSave out = sceneWithEdits(loaded, materials, p, view);

@@ -309,7 +309,7 @@ void ViewerWindow::chooseEnvironment(EnvironmentChoice choice, const fs::path& f
 }
 
 void ViewerWindow::environmentEdited() {
-  updateEnvironmentParameters(m_prepared);
+  scene::updateEnvironmentLighting(m_prepared);
   m_pendingFrames = 2;
 }
 
