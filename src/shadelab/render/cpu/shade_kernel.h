@@ -61,6 +61,11 @@ struct alignas(64) ShadeLanes {
   // shadow-casting light; the face normal, phong's input to shadowLanes (pipeline.h).
   float visibility[kShadowRows][kLanes];
   float geometricNormal[3][kLanes];
+  // The lanes in use, from the first: the loops that light one lane at a time (ambientLanes,
+  // environmentLanes' texel reads, the coat's emission) stop there; the vector loops compute
+  // every lane whatever it holds. A caller that shades fewer fragments sets it (textured
+  // fragments: 1).
+  int count = kLanes;
 };
 
 // One triangle's attributes as planes over window position: value k at window offset (dX,

@@ -34,7 +34,7 @@ inline constexpr bool kScalarAmbient = Model == shading::MODEL_COOK_TORRANCE || 
 // An ambient light over every lane for those models: shadeLight one lane at a time.
 SHADELAB_TARGET void ambientLanes(const SurfaceMaterial& material, const PunctualLight& light, ShadeLanes& s,
                                   const float* compensation, const float (*b)[kLanes], const float (*v)[kLanes]) {
-  for (int i = 0; i < kLanes; ++i) {
+  for (int i = 0; i < s.count; ++i) {
     SurfaceMaterial m = material;
     m.energyCompensation = compensation[i];
     const glm::vec3 n(s.values[kLaneN][i], s.values[kLaneN + 1][i], s.values[kLaneN + 2][i]);
@@ -178,7 +178,7 @@ SHADELAB_KERNEL void frameLanes(const ShadeFrameConstants& f, const ShadeConstan
   // the loop above, the per-lane coat test left it scalar for every material).
   if (shading::hasClearcoat(k.surface)) {
     const SurfaceMaterial material = k.surface;
-    for (int i = 0; i < kLanes; ++i) {
+    for (int i = 0; i < s.count; ++i) {
       const glm::vec3 n(s.values[kLaneN][i], s.values[kLaneN + 1][i], s.values[kLaneN + 2][i]);
       const glm::vec3 e = shading::coatedEmission(material, emissive, n, glm::vec3(v[0][i], v[1][i], v[2][i]));
       s.color[0][i] = e.x;
@@ -335,7 +335,7 @@ SHADELAB_TARGET void environmentLanes(const ShadeFrameConstants& f, const Surfac
   if (harmonics) environmentTapLanes<true>(e.light, s, o);
   else environmentTapLanes<false>(e.light, s, o);
   const float scale = f.environmentScale;
-  for (int i = 0; i < kLanes; ++i) {
+  for (int i = 0; i < s.count; ++i) {
     shading::EnvironmentLobes lobes;
     lobes.diffuse = glm::vec3(o.diffuse[0][i], o.diffuse[1][i], o.diffuse[2][i]);
     lobes.specular = glm::vec3(o.specular[0][i], o.specular[1][i], o.specular[2][i]);

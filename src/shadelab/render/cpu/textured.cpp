@@ -112,6 +112,7 @@ glm::vec3 shadeTexturedPhong(const FrameContext& frame, const StepShading& step,
     view.lights = occludedLights.data();
     view.environmentScale = shading::lightOcclusion(shading::LIGHT_AMBIENT, occlusionR, tex.occlusion->scale);
   }
+  lanes.count = 1;  // the fragment alone: the per-lane loops need not repeat it
   frame.kernels->shade(view, constants, lanes, true);
   return glm::vec3(lanes.color[0][0], lanes.color[1][0], lanes.color[2][0]);
 }
