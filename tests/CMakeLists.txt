@@ -49,7 +49,7 @@ shadelab_test_binary(core_tests cpu GLOBS ${src}/core/*_test.cpp LIBS shadelab_c
 shadelab_test_binary(geometry_tests cpu GLOBS ${src}/geometry/*_test.cpp LIBS shadelab_geometry)
 shadelab_test_binary(shading_tests cpu GLOBS ${src}/shading/*_test.cpp LIBS shadelab_shading)
 shadelab_test_binary(environment_tests cpu GLOBS ${src}/environment/*_test.cpp LIBS shadelab_environment OpenEXR::OpenEXR PkgConfig::STB)
-shadelab_test_binary(scene_tests cpu GLOBS ${src}/scene/*_test.cpp LIBS shadelab_scene PkgConfig::STB)
+shadelab_test_binary(scene_tests cpu GLOBS ${src}/scene/*_test.cpp LIBS shadelab_scene)
 shadelab_test_binary(import_tests cpu GLOBS ${src}/import/*_test.cpp LIBS shadelab_import shadelab_render_cpu)
 shadelab_test_binary(render_cpu_tests cpu GLOBS ${src}/render/cpu/*_test.cpp LIBS shadelab_render_cpu ${render_support} ${scenes})
 shadelab_test_binary(render_gl_tests gl GLOBS ${src}/render/gl/*_test.cpp LIBS shadelab_render_gl ${render_support} ${scenes})

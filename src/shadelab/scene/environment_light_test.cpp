@@ -4,13 +4,12 @@
 #include <shadelab/scene/scene_json.h>
 
 #include <shadelab/core/error.h>
+#include <shadelab/core/image_io.h>
 
 #include "support/test_support.h"
 
 #include <gmock/gmock.h>
 #include <gtest/gtest.h>
-
-#include <stb/stb_image_write.h>
 
 #include <fstream>
 
@@ -105,16 +104,16 @@ TEST(EnvironmentLight, AMapThatCannotBeReadNamesTheLightAndTheFile) {
 
 TEST(EnvironmentLight, FilesAreCachedByContent) {
   const test::TempDir dir;
-  std::vector<float> rgb(16 * 8 * 3, 0.5f);
-  ASSERT_NE(stbi_write_hdr((dir.path() / "a.hdr").c_str(), 16, 8, 3, rgb.data()), 0);
+  Image map(16, 8, glm::vec4(0.5f, 0.5f, 0.5f, 1.0f));
+  writeHdr(dir.path() / "a.hdr", map);
   std::filesystem::copy_file(dir.path() / "a.hdr", dir.path() / "b.hdr");
   Scene s = parseSceneText(R"({"lights": [{"type": "environment", "file": "a.hdr"}]})", dir.path() / "scene.json");
   const PreparedScene a = prepareScene(s);
   s.lights[0].file = dir.path() / "b.hdr";
   const PreparedScene b = prepareScene(s);
   EXPECT_EQ(a.environment, b.environment);  // the same bytes: one environment
-  rgb[0] = 4.0f;
-  ASSERT_NE(stbi_write_hdr((dir.path() / "b.hdr").c_str(), 16, 8, 3, rgb.data()), 0);
+  map.at(0, 0).x = 4.0f;
+  writeHdr(dir.path() / "b.hdr", map);
   EXPECT_NE(prepareScene(s).environment, a.environment);  // changed bytes: read again
 }
 
