@@ -107,13 +107,12 @@ class GltfParser {
       for (std::size_t i = 0; i < req->size(); ++i) {
         const json& e = (*req)[i];
         if (!e.is_string()) m_doc.fail(element("extensionsRequired", i), "expected a string, got " + kindOf(e));
-        if (!supportedExtensions().count(e.get<std::string>()))
-          m_doc.fail(element("extensionsRequired", i),
-                     "required extension '" + e.get<std::string>() +
-                         "' is not supported (supported: KHR_lights_punctual, KHR_materials_anisotropy, "
-                         "KHR_materials_clearcoat, KHR_materials_emissive_strength, KHR_materials_ior, "
-                         "KHR_materials_specular, KHR_materials_unlit, "
-                         "KHR_mesh_quantization, KHR_texture_transform)");
+        if (!supportedExtensions().count(e.get<std::string>())) {
+          std::string supported;  // the set's order: sorted
+          for (const std::string& name : supportedExtensions()) supported += (supported.empty() ? "" : ", ") + name;
+          m_doc.fail(element("extensionsRequired", i), "required extension '" + e.get<std::string>() +
+                                                           "' is not supported (supported: " + supported + ")");
+        }
       }
     }
     if (const json* used = m_doc.findArray(m_doc.root(), "extensionsUsed", "")) {
