@@ -407,7 +407,7 @@ SL_INLINE bool isPhysicallyBased(int model) {
 }
 
 // Declared here, defined per backend: the split-sum DFG terms of shading/dfg.h (C++) and
-// their texture lookup (shaders/gl/lighting.glsl).
+// their texture lookup (shaders/gl/dfg.glsl).
 vec3 dfgTerms(float NoV, float roughness);
 // Defined in shading/environment.glsl, which is included after this file.
 SL_INLINE vec3 uniformEnvironmentResponse(SL_IN(SurfaceMaterial) m, vec3 n, vec3 t, vec3 b, vec3 v);

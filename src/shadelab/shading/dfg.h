@@ -34,7 +34,7 @@ vec3 integrateDfg(float NoV, float roughness, int samples);
 const std::vector<float>& dfgTable(int* size);
 
 // The table bilinearly interpolated (NoV and roughness clamped to [0, 1]): the C++ side of
-// the dfgTerms that shaders/shading/brdf.glsl declares (shaders/gl/lighting.glsl is the GLSL
+// the dfgTerms that shaders/shading/brdf.glsl declares (shaders/gl/dfg.glsl is the GLSL
 // side, a bilinear texture lookup of the same numbers).
 vec3 dfgTerms(float NoV, float roughness);
 

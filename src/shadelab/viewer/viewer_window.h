@@ -164,7 +164,7 @@ class ViewerWindow {
   static constexpr int kMaxSettleFrames = 30;
   int m_pendingFrames = 2;
   int m_settleFrames = 0;
-  // P asks for a screenshot; it is taken from a settled frame (screenshotReady) so that
+  // P asks for a screenshot; it is taken from a settled frame (the capture in frame()) so that
   // what a key pressed just before it changed in the UI is in the picture.
   bool m_screenshotRequested = false;
   int m_screenshotFramesWaited = 0;
