@@ -6,17 +6,45 @@
 #include <shadelab/geometry/subdivision.h>
 #include <shadelab/geometry/tangents.h>
 #include <shadelab/import/model.h>
-#include <shadelab/import/model_scene.h>
 #include <shadelab/lab/sweep_plan.h>
 #include <shadelab/scene/default_scene.h>
 #include <shadelab/scene/framing.h>
 #include <shadelab/scene/presets.h>
+
+#include <glm/geometric.hpp>
 
 #include <cstdio>
 
 namespace shadelab::lab {
 
 namespace fs = std::filesystem;
+
+namespace {
+
+// Key, fill and rim directional lights placed relative to the camera, plus an ambient light:
+// key 1.0 from the camera's upper left, fill 0.4 from its right, rim 0.6 from behind above,
+// ambient 0.08. Punctual light from three sides shows the normals' errors as highlights
+// that move and shading that bends, which an environment's average would smooth away.
+std::vector<scene::Light> threePointRig(const scene::Camera& camera) {
+  const glm::vec3 f = glm::normalize(camera.target - camera.position);
+  const glm::vec3 r = glm::normalize(glm::cross(f, camera.up));
+  const glm::vec3 u = glm::cross(r, f);
+  auto directional = [](glm::vec3 travel, float intensity) {
+    scene::Light l;
+    l.type = shading::LIGHT_DIRECTIONAL;
+    l.direction = glm::normalize(travel);
+    l.intensity = intensity;
+    return l;
+  };
+  scene::Light ambient;
+  ambient.type = shading::LIGHT_AMBIENT;
+  ambient.intensity = 0.08f;
+  // Each light travels from where it stands toward the model.
+  return {ambient, directional(f - 0.8f * u + 0.7f * r, 1.0f), directional(f + 0.2f * u - 0.9f * r, 0.4f),
+          directional(-f - 0.9f * u, 0.6f)};
+}
+
+}  // namespace
 
 Subject meshSubject(const fs::path& file) {
   import::ImportOptions options;
@@ -34,7 +62,7 @@ Subject meshSubject(const fs::path& file) {
   scene::Framing framing;
   framing.aspect = 1.0f;
   s.camera = scene::frameBounds(geometry::computeBounds(*mesh), scene::kDefaultOrbit, framing);
-  s.lights = import::defaultLightRig(s.camera);
+  s.lights = threePointRig(s.camera);
   scene::Object o = s.objects.at(0);
   o.name = "mesh";
   o.mesh = scene::FileMeshSpec{file};

@@ -21,8 +21,9 @@
 namespace shadelab::lab {
 
 // A subject for a mesh file (OBJ, glTF): its meshes merged in world space and welded
-// (geometry::weldPositions), framed by import::frameBounds (45 degrees) and lit by
-// import::defaultLightRig, with the built-in sphere's material; named after the file's stem.
+// (geometry::weldPositions), framed by scene::frameBounds from the default orbit and lit by
+// a three-point rig of directional lights (key, fill, rim) plus ambient 0.08, placed
+// relative to the camera, with the built-in sphere's material; named after the file's stem.
 // Throws Error(BadInput) as import::loadModel does.
 Subject meshSubject(const std::filesystem::path& file);
 
