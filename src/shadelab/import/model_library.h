@@ -47,8 +47,9 @@ class ModelLibrary {
 
   // A scene that shows one model file: seen through its first camera (the image shaped by
   // that camera's aspect ratio), else framed automatically from the front, slightly above
-  // (scene::resolveCameras); lit by the file's own lights alone, or by defaultLightRig()
-  // when it has none; one object that keeps the file's materials.
+  // (scene::resolveCameras); lit by the file's own lights alone, or by defaultModelLights()
+  // (the studio environment and a key light) when it has none; one object that keeps the
+  // file's materials.
   scene::Scene sceneFor(const std::filesystem::path& file, int width = 640, int height = 480);
 
   // prepareScene with this library's loader, under one budget of the library's limits

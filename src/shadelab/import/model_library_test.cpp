@@ -205,13 +205,15 @@ TEST(ModelLibrary, AFileWithLightsIsLitByThemAlone) {
   test::writeTextFile(dir / "dark.gltf", kGltf);  // no lights
   ModelLibrary lib;
   const scene::Scene lit = lib.sceneFor(dir / "c.gltf");
-  ASSERT_EQ(lit.lights.size(), 1u);  // no rig added on top
+  ASSERT_EQ(lit.lights.size(), 1u);  // no default environment or key added on top
   EXPECT_EQ(lit.lights[0].type, shading::LIGHT_POINT);
   EXPECT_EQ(lit.lights[0].intensity, 20.0f);
   EXPECT_EQ(lit.lights[0].position, glm::vec3(0, 3, 0));
   const scene::Scene dark = lib.sceneFor(dir / "dark.gltf");
-  ASSERT_EQ(dark.lights.size(), 4u);  // the default rig: ambient, key, fill, rim
-  EXPECT_EQ(dark.lights[0].type, shading::LIGHT_AMBIENT);
+  ASSERT_EQ(dark.lights.size(), 2u);  // the default studio environment and key light
+  EXPECT_EQ(dark.lights[0].type, shading::LIGHT_ENVIRONMENT);
+  EXPECT_EQ(dark.lights[0].preset, "studio");
+  EXPECT_EQ(dark.lights[1].type, shading::LIGHT_DIRECTIONAL);
 }
 
 // An OBJ quad per material, each material's map_Kd one of `images`.

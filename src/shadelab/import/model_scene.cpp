@@ -11,32 +11,26 @@
 
 namespace shadelab::import {
 
-std::vector<scene::Light> defaultLightRig(const scene::Camera& camera) {
+std::vector<scene::Light> defaultModelLights(const scene::Camera& camera) {
   // The camera's frame: forward (toward the target), right, up.
   const glm::vec3 f = glm::normalize(camera.target - camera.position);
   const glm::vec3 r = glm::normalize(glm::cross(f, camera.up));
   const glm::vec3 u = glm::cross(r, f);
-  auto directional = [](glm::vec3 travel, float intensity) {
-    scene::Light l;
-    l.type = shading::LIGHT_DIRECTIONAL;
-    l.direction = glm::normalize(travel);
-    l.intensity = intensity;
-    return l;
-  };
-  std::vector<scene::Light> rig;
-  scene::Light ambient;
-  ambient.type = shading::LIGHT_AMBIENT;
-  ambient.intensity = 0.08f;
-  rig.push_back(ambient);
-  // Each light travels from where it stands toward the model.
-  rig.push_back(directional(f - 0.8f * u + 0.7f * r, 1.0f));  // key: from upper left, in front
-  rig.push_back(directional(f + 0.2f * u - 0.9f * r, 0.4f));  // fill: from the right, lower
-  rig.push_back(directional(-f - 0.9f * u, 0.6f));            // rim: from behind, above
-  return rig;
+  scene::Light environment;
+  environment.type = shading::LIGHT_ENVIRONMENT;
+  environment.preset = "studio";
+  environment.intensity = kDefaultEnvironmentIntensity;
+  environment.background = false;
+  scene::Light key;
+  key.type = shading::LIGHT_DIRECTIONAL;
+  // It travels from where it stands (upper left, in front of the model) toward the model.
+  key.direction = glm::normalize(f - 0.8f * u + 0.7f * r);
+  key.intensity = kDefaultKeyIntensity;
+  return {environment, key};
 }
 
 std::vector<scene::Light> modelLights(const std::vector<scene::Light>& fileLights, const scene::Camera& camera) {
-  if (fileLights.empty()) return defaultLightRig(camera);
+  if (fileLights.empty()) return defaultModelLights(camera);
   return {fileLights.begin(),
           fileLights.begin() + std::ptrdiff_t(std::min(fileLights.size(), std::size_t(scene::kMaxLights)))};
 }

@@ -1,6 +1,6 @@
 // A ready-made scene for one model file (`shadelab render MODEL.obj`, `shadelab view MODEL`):
-// the model seen through its own camera or framed automatically, lit by its own lights or a
-// three-point rig.
+// the model seen through its own camera or framed automatically, lit by its own lights or by
+// the default environment and key light.
 #pragma once
 
 #include <shadelab/geometry/mesh.h>
@@ -13,13 +13,19 @@
 
 namespace shadelab::import {
 
-// Key, fill and rim directional lights placed relative to the camera (so the rig is
-// independent of the model's size and position), plus an ambient light: key 1.0 from the
-// camera's upper left, fill 0.4 from its right, rim 0.6 from behind above, ambient 0.08.
-std::vector<scene::Light> defaultLightRig(const scene::Camera& camera);
+// How a model without lights of its own is lit (docs/import.md, "Lights"): the built-in
+// `studio` environment (docs/environment.md) at kDefaultEnvironmentIntensity, not shown as
+// the background (the render's flat background stays, as in the Khronos references), plus
+// one directional key light of kDefaultKeyIntensity placed relative to the camera (so it is
+// independent of the model's size and position): from the camera's upper left, in front.
+// The two intensities put the Khronos samples' white dielectrics just below clipping under
+// the default clamp tone map, as in their reference screenshots (docs/import.md).
+inline constexpr float kDefaultEnvironmentIntensity = 0.4f;
+inline constexpr float kDefaultKeyIntensity = 0.6f;
+std::vector<scene::Light> defaultModelLights(const scene::Camera& camera);
 
 // What lights a model: its own lights alone (at most scene::kMaxLights of them), or, for a
-// file without lights, defaultLightRig(camera).
+// file without lights, defaultModelLights(camera).
 std::vector<scene::Light> modelLights(const std::vector<scene::Light>& fileLights, const scene::Camera& camera);
 
 // The scene: one object "model" whose mesh is the file (scene::FileMeshSpec{modelFile}),

@@ -54,16 +54,30 @@ ImportedModel cube(const TempDir& dir) {
   return loadModel(dir / "c.obj", {});
 }
 
-TEST(ModelScene, BuildsAValidSceneWithTheRigAndTheModelMaterials) {
+TEST(ModelScene, BuildsAValidSceneWithTheDefaultLightsAndTheModelMaterials) {
   TempDir dir;
   const ImportedModel m = cube(dir);
   const scene::Scene s = modelScene(m, dir / "c.obj", {});
   scene::validateScene(s);
-  ASSERT_EQ(s.lights.size(), 4u);
-  EXPECT_EQ(s.lights[0].type, shading::LIGHT_AMBIENT);
-  for (int i = 1; i < 4; ++i) EXPECT_EQ(s.lights[std::size_t(i)].type, shading::LIGHT_DIRECTIONAL);
-  // The key light comes from the camera's side of the model.
-  EXPECT_GT(glm::dot(s.lights[1].direction, s.camera.target - s.camera.position), 0.0f);
+  // No lights in the file: the studio environment (no background) and one key light.
+  ASSERT_EQ(s.lights.size(), 2u);
+  const scene::Light& env = s.lights[0];
+  EXPECT_EQ(env.type, shading::LIGHT_ENVIRONMENT);
+  EXPECT_EQ(env.preset, "studio");
+  EXPECT_TRUE(env.file.empty());
+  EXPECT_EQ(env.intensity, kDefaultEnvironmentIntensity);
+  EXPECT_EQ(env.color, glm::vec3(1.0f));
+  EXPECT_FALSE(env.background);
+  const scene::Light& key = s.lights[1];
+  EXPECT_EQ(key.type, shading::LIGHT_DIRECTIONAL);
+  EXPECT_EQ(key.intensity, kDefaultKeyIntensity);
+  // The key comes from the camera's side of the model, above and to the left: it travels
+  // away from the camera, down and to the right.
+  const glm::vec3 f = glm::normalize(s.camera.target - s.camera.position);
+  const glm::vec3 r = glm::normalize(glm::cross(f, s.camera.up)), u = glm::cross(r, f);
+  EXPECT_GT(glm::dot(key.direction, f), 0.0f);
+  EXPECT_LT(glm::dot(key.direction, u), 0.0f);
+  EXPECT_GT(glm::dot(key.direction, r), 0.0f);
   EXPECT_EQ(s.materials.size(), 6u);
   ASSERT_EQ(s.objects.size(), 1u);
   EXPECT_EQ(s.objects[0].material, "c/px");
@@ -72,6 +86,27 @@ TEST(ModelScene, BuildsAValidSceneWithTheRigAndTheModelMaterials) {
   EXPECT_LT(
       glm::length(glm::normalize(s.camera.position - s.camera.target) - scene::orbitDirection(scene::kDefaultOrbit)),
       1e-5f);
+}
+
+TEST(ModelScene, AFileWithLightsIsLitByThemAloneWithoutTheDefaults) {
+  scene::Camera camera;
+  scene::Light point;
+  point.type = shading::LIGHT_POINT;
+  point.position = {0, 3, 0};
+  point.intensity = 20.0f;
+  const std::vector<scene::Light> lit = modelLights({point}, camera);
+  ASSERT_EQ(lit.size(), 1u);  // no environment, no key
+  EXPECT_EQ(lit[0].type, shading::LIGHT_POINT);
+  EXPECT_EQ(lit[0].intensity, 20.0f);
+  // Past the limit, the first kMaxLights of them.
+  const std::vector<scene::Light> many = modelLights(std::vector<scene::Light>(scene::kMaxLights + 3, point), camera);
+  EXPECT_EQ(many.size(), std::size_t(scene::kMaxLights));
+  for (const scene::Light& l : many) EXPECT_EQ(l.type, shading::LIGHT_POINT);
+  // Without file lights: exactly the two defaults.
+  const std::vector<scene::Light> none = modelLights({}, camera);
+  ASSERT_EQ(none.size(), 2u);
+  EXPECT_EQ(none[0].type, shading::LIGHT_ENVIRONMENT);
+  EXPECT_EQ(none[1].type, shading::LIGHT_DIRECTIONAL);
 }
 
 // What prepareScene does for primitives, here for the imported items.
