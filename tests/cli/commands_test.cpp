@@ -195,5 +195,46 @@ TEST(CliScene, PrintsTheSceneOfAModel) {
   EXPECT_GT(lit, 10.0);  // the model is in view
 }
 
+// --environment: a model's default studio replaced or removed, and an environment given to a
+// scene without one.
+TEST(CliEnvironment, ReplacesRemovesOrAddsTheEnvironmentLight) {
+  test::TempDir dir;
+  test::writeTextFile(dir / "tet.obj", kTetrahedron);
+  const std::string model = "render " + (dir / "tet.obj").string() + " --backend cpu --width 80 --height 60 -o ";
+  ASSERT_EQ(test::runShadelab(model + (dir / "studio.png").string()).exitCode, 0);
+  const auto none = test::runShadelab(model + (dir / "none.png").string() + " --environment none");
+  ASSERT_EQ(none.exitCode, 0) << none.output;
+  // Without the environment only the key light is left: light only adds, so no pixel is
+  // brighter, and the faces the key does not reach go black.
+  const Image studio = readImage(dir / "studio.png"), keyOnly = readImage(dir / "none.png");
+  double sumStudio = 0.0, sumKey = 0.0;
+  for (std::size_t i = 0; i < studio.pixels().size(); ++i) {
+    EXPECT_LE(keyOnly.pixels()[i].x, studio.pixels()[i].x + 1.0f / 255.0f) << i;
+    sumStudio += studio.pixels()[i].x;
+    sumKey += keyOnly.pixels()[i].x;
+  }
+  EXPECT_LT(sumKey, 0.8 * sumStudio);
+
+  // A scene with no lights at all, a white lambert sphere: `--environment uniform` adds the
+  // white furnace of radiance 1, in which a white diffuse surface reflects exactly 1
+  // (docs/environment.md), so every pixel of the sphere is white.
+  test::writeTextFile(dir / "s.json", R"({"lights": [], "materials": {"white": {"model": "lambert",
+    "ambient": [0, 0, 0], "diffuse": [1, 1, 1]}}, "objects": [{"mesh": {"primitive": "uv-sphere"},
+    "material": "white"}], "camera": {"position": [0, 0, 5], "target": [0, 0, 0], "up": [0, 1, 0]}})");
+  const std::string sceneRender =
+      "render " + (dir / "s.json").string() + " --backend cpu --width 64 --height 64 --environment uniform -o ";
+  const auto furnace = test::runShadelab(sceneRender + (dir / "furnace.png").string());
+  ASSERT_EQ(furnace.exitCode, 0) << furnace.output;
+  const Image f = readImage(dir / "furnace.png");
+  EXPECT_NEAR(f.at(32, 32).x, 1.0f, 1.0f / 255.0f);
+  EXPECT_NEAR(f.at(20, 40).y, 1.0f, 1.0f / 255.0f);
+  EXPECT_NEAR(f.at(1, 1).z, 1.0f, 1.0f / 255.0f);  // an added light's defaults: it shows as the background
+
+  // A missing map is a usage error that names the flag and writes nothing.
+  const auto missing = test::runShadelab(model + (dir / "x.png").string() + " --environment nosuch.hdr");
+  EXPECT_EQ(missing.exitCode, 2) << missing.output;
+  EXPECT_THAT(missing.output, HasSubstr("--environment: nosuch.hdr: no such file"));
+  EXPECT_FALSE(fs::exists(dir / "x.png"));
+}
 }  // namespace
 }  // namespace shadelab

@@ -133,7 +133,10 @@ std::vector<Shot> chooseShots(const CameraFlags& flags, const SceneOverrides& ov
   for (const scene::Camera& c : cameras) {
     validateCamera(c, prepared.render);
     Shot s{c, std::nullopt};
-    if (model) s.lights = import::modelLights(fileLights, c);  // the rig follows the camera
+    if (model) {
+      s.lights = import::modelLights(fileLights, c);  // the key light follows the camera
+      overrides.applyEnvironment(*s.lights);
+    }
     shots.push_back(std::move(s));
   }
   return shots;
@@ -155,6 +158,7 @@ void applyShot(scene::PreparedScene& prepared, const Shot& shot) {
     prepared.lights = *shot.lights;
     prepared.shadingLights.clear();
     for (const scene::Light& l : prepared.lights) prepared.shadingLights.push_back(scene::resolveLight(l));
+    scene::prepareEnvironment(prepared);  // the loaded environment comes from its cache
   }
 }
 

@@ -37,7 +37,7 @@ struct CameraFlags {
   scene::CameraRequest request(const SceneOverrides& overrides) const;
 };
 
-// One image to write: the camera, and the lights when they follow it (the default rig).
+// One image to write: the camera, and the lights when they follow it (a model's default key).
 struct Shot {
   scene::Camera camera;
   std::optional<std::vector<scene::Light>> lights;  // none: the prepared scene's
@@ -46,8 +46,9 @@ struct Shot {
 // The shots for `prepared`, made from the input `input` ("" the default scene, a scene
 // file, or a model loaded by `models`). A model: its first camera unless the flags say
 // otherwise, else automatic framing, at the image size given (a camera's aspect ratio may
-// change prepared.render's size); lit by its own lights alone, or by the default rig, which
-// follows each shot's camera. A scene file: its own camera and lights unless camera flags
+// change prepared.render's size); lit by its own lights alone, or by the default environment
+// and key light (import::defaultModelLights), which follows each shot's camera; either with
+// --environment applied. A scene file: its own camera and lights unless camera flags
 // are given (then framed around its objects' bounds). Every camera is validated (as
 // validateScene would) before any is rendered.
 std::vector<Shot> chooseShots(const CameraFlags& flags, const SceneOverrides& overrides, const std::string& input,

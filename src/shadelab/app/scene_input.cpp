@@ -2,6 +2,7 @@
 
 #include <shadelab/app/flags.h>
 #include <shadelab/core/error.h>
+#include <shadelab/environment/presets.h>
 #include <shadelab/import/model_library.h>
 #include <shadelab/scene/default_scene.h>
 #include <shadelab/scene/messages.h>
@@ -88,6 +89,9 @@ void SceneOverrides::add(CLI::App& cmd) {
   cmd.add_option("--exposure", exposure, "Linear exposure multiplier, in (0, 1e6]")->check(exposureRange);
   cmd.add_option("--encoding", encoding, "srgb or linear (PNG only)")->check(choice({"srgb", "linear"}));
   cmd.add_option("--cull", cull, "back or none")->check(choice({"back", "none"}));
+  cmd.add_option("--environment", environment,
+                 "Environment light: studio or uniform (built-in presets), none, or a .hdr/.exr map; replaces "
+                 "the input's (a model without lights: the default studio)");
   cmd.add_flag("--energy-compensation", energyCompensation,
                "Multiple-scattering energy compensation on every cook-torrance material");
 }
@@ -103,6 +107,34 @@ void SceneOverrides::apply(scene::Scene& s) const {
   if (height) s.render.height = *height;
   if (samples) s.render.samples = *samples;
   if (exposure) s.render.exposure = *exposure;
+  applyEnvironment(s.lights);
+}
+
+void SceneOverrides::applyEnvironment(std::vector<scene::Light>& lights) const {
+  if (environment.empty()) return;
+  auto isEnvironment = [](const scene::Light& l) { return l.type == shading::LIGHT_ENVIRONMENT; };
+  if (environment == "none") {
+    lights.erase(std::remove_if(lights.begin(), lights.end(), isEnvironment), lights.end());
+    return;
+  }
+  auto it = std::find_if(lights.begin(), lights.end(), isEnvironment);
+  if (it == lights.end()) {
+    if (lights.size() >= std::size_t(scene::kMaxLights))
+      throw Error("--environment: the scene has " + std::to_string(lights.size()) +
+                      " lights already, the most a scene may have",
+                  ErrorKind::Usage);
+    scene::Light l;
+    l.type = shading::LIGHT_ENVIRONMENT;
+    it = lights.insert(lights.end(), l);
+  }
+  const std::vector<std::string> presets = environment::environmentPresetNames();
+  const bool preset = std::find(presets.begin(), presets.end(), environment) != presets.end();
+  if (!preset && !fs::is_regular_file(environment))
+    throw Error(
+        "--environment: " + environment + ": no such file (expected studio, uniform, none, or a .hdr or .exr map)",
+        ErrorKind::Usage);
+  it->preset = preset ? environment : "studio";
+  it->file = preset ? fs::path() : fs::path(environment);
 }
 
 void SceneOverrides::applyToMaterials(scene::PreparedScene& prepared) const {

@@ -24,7 +24,7 @@ namespace shadelab::app {
 scene::Scene loadSceneInput(const std::string& path);
 
 // Empty: the default scene. *.json: a scene file. *.obj, *.gltf, *.glb: the model framed
-// with a default light rig (loaded into `models`, which also loads the files scenes name).
+// with the default lights (loaded into `models`, which also loads the files scenes name).
 // Throws Error(BadInput) naming the file.
 scene::Scene loadSceneInput(const std::string& path, import::ModelLibrary& models);
 
@@ -37,6 +37,7 @@ struct ImportFlags {
 
 struct SceneOverrides {
   std::string shading, model, interpolation, material, projection, toneMap, encoding, cull;
+  std::string environment;  // --environment: a preset, "none", or a map file; empty: the input's own
   std::optional<int> width, height, samples;
   std::optional<float> exposure;
   bool energyCompensation = false;
@@ -44,6 +45,11 @@ struct SceneOverrides {
   void add(CLI::App& cmd);
   // Render, camera and output settings, before prepareScene (which validates them).
   void apply(scene::Scene& scene) const;
+  // --environment on a list of lights: `none` removes the environment light; a preset or a
+  // map file replaces the environment light's source (keeping its other settings) or adds
+  // an environment light with the defaults (docs/environment.md). Throws Error(Usage) when
+  // that would exceed scene::kMaxLights.
+  void applyEnvironment(std::vector<scene::Light>& lights) const;
   // --material, --model, --energy-compensation on every draw item (primitives and the parts
   // of model files alike). Throws Error(Usage) for an unknown preset.
   void applyToMaterials(scene::PreparedScene& prepared) const;
