@@ -122,8 +122,8 @@ TEST(DefaultModelLights, ASmoothMetalSphereReflectsTheStudioOnBothBackends) {
     expected /= 3.0 * pixels;
     // The three-point rig with ambient 0.08 gave such a sphere a mean of 0.074 (a
     // uniform environment of 0.08 through F = 1, plus three pin-points); the studio gives
-    // its own mean within 3% (measured: 0.9%; 97.8% of the pixels within 10%).
-    EXPECT_GT(expected, 0.25);
+    // its own mean within 3% (measured: 0.8%; 97.9% of the pixels within 10%).
+    EXPECT_GT(expected, 0.2);
     EXPECT_NEAR(rendered, expected, 0.03 * expected);
     EXPECT_GT(double(close) / pixels, 0.95);
   }

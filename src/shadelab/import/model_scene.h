@@ -18,10 +18,11 @@ namespace shadelab::import {
 // the background (the render's flat background stays, as in the Khronos references), plus
 // one directional key light of kDefaultKeyIntensity placed relative to the camera (so it is
 // independent of the model's size and position): from the camera's upper left, in front.
-// The two intensities put the Khronos samples' white dielectrics just below clipping under
-// the default clamp tone map, as in their reference screenshots (docs/import.md).
-inline constexpr float kDefaultEnvironmentIntensity = 0.4f;
-inline constexpr float kDefaultKeyIntensity = 0.6f;
+// The two intensities match the Khronos samples' reference screenshots under the default
+// clamp tone map, and keep a white model without materials mostly below clipping
+// (docs/import.md, "Lights").
+inline constexpr float kDefaultEnvironmentIntensity = 0.35f;
+inline constexpr float kDefaultKeyIntensity = 0.35f;
 std::vector<scene::Light> defaultModelLights(const scene::Camera& camera);
 
 // What lights a model: its own lights alone (at most scene::kMaxLights of them), or, for a
