@@ -3,8 +3,10 @@
 // keyword [ST][C][N]OFF (optional; ModelNet's "OFF<count>" run-together form included),
 // the counts "vertices faces edges", then per vertex x y z [nx ny nz if N] [a colour if C]
 // [s t if ST], per face "n i1 ... in [a colour]". '#' starts a comment. Polygons are fan
-// triangulated; colours are ignored with a warning; texture coordinates are stored as
-// (s, 1 - t). Not supported (an error naming it): 4OFF, nOFF and OFF BINARY.
+// triangulated; texture coordinates are stored as (s, 1 - t); vertex colours, or else face
+// colours (vertices copied where faces of different colours meet), become
+// ImportedMesh::colors (docs/import.md). Not supported (an error naming it): 4OFF, nOFF and
+// OFF BINARY.
 #pragma once
 
 #include <shadelab/import/model.h>

@@ -217,20 +217,59 @@ INSTANTIATE_TEST_SUITE_P(
 // ---- OFF ---------------------------------------------------------------------------------
 
 TEST(OffImport, ReadsPolygonsNormalsColoursAndTextureCoordinates) {
+  // Vertex colours as the Geomview manual gives them: integers 0..255, or floats 0..1 where
+  // a component has a decimal point (RGBA, or RGB with alpha 1); the face colour is ignored
+  // where the vertices have colours.
   TempDir dir;
-  writeBytes(
-      dir / "a.off",
-      "# a comment\nSTCNOFF\n7 2 0\n"
-      "0 0 0  0 0 1  1 0 0 1  0 0\n1 0 0  0 0 1  1 0 0 1  1 0\n1 1 0  0 0 1  1 0 0 1  1 1\n0 1 0  0 0 1  1 0 0 1  0 1\n"
-      "0 0 1  0 0 1  0.5 0.5 0.5 1  0 0.25\n1 0 1  0 0 1  0 0 0 1  0.5 0 # colour and uv\n0 1 1  0 0 1  0 0 0 1  0 0\n"
-      "4 0 1 2 3\n3 4 5 6  1 0 0\n");
+  writeBytes(dir / "a.off",
+             "# a comment\nSTCNOFF\n7 2 0\n"
+             "0 0 0  0 0 1  255 0 0 255  0 0\n1 0 0  0 0 1  0 51 102  1 0\n1 1 0  0 0 1  255 0 0 255  1 1\n"
+             "0 1 0  0 0 1  255 0 0 255  0 1\n0 0 1  0 0 1  0.5 0.5 0.5 1  0 0.25\n"
+             "1 0 1  0 0 1  0 0 0 .25  0.5 0 # colour and uv\n0 1 1  0 0 1  1.5 0.2 -1e-3  0 0\n"
+             "4 0 1 2 3\n3 4 5 6  1 0 0\n");
   const ImportedModel m = loadModel(dir / "a.off", {});
   EXPECT_EQ(corners(m), kSquareAndTriangle);
   EXPECT_TRUE(m.meshes[0].hadNormals);
   EXPECT_EQ(m.meshes[0].mesh.uvs[4], glm::vec2(0.0f, 0.75f));
-  ASSERT_EQ(m.warnings.size(), 2u);
-  EXPECT_EQ(m.warnings[0], (dir / "a.off").string() + ": vertex colours are ignored");
-  EXPECT_EQ(m.warnings[1], (dir / "a.off").string() + ": face colours are ignored");
+  const std::vector<glm::vec4> want = {{1, 0, 0, 1},          {0, 0.2f, 0.4f, 1}, {1, 0, 0, 1},   {1, 0, 0, 1},
+                                       {0.5f, 0.5f, 0.5f, 1}, {0, 0, 0, 0.25f},   {1, 0.2f, 0, 1}};
+  EXPECT_EQ(m.meshes[0].colors, want);
+  ASSERT_EQ(m.warnings.size(), 1u);
+  EXPECT_EQ(m.warnings[0], (dir / "a.off").string() + ": face colours are ignored where the vertices have colours");
+}
+
+TEST(OffImport, FaceColoursBecomeVertexColoursSplitWhereFacesDiffer) {
+  // Four triangles in z = 0 (no crease splits the vertices): two coloured ones share the
+  // square's diagonal 0-2; a face without a colour is white, one with a colour-map index
+  // too (warned). Each vertex is copied once per further colour around it.
+  TempDir dir;
+  writeBytes(dir / "f.off",
+             "OFF\n5 4 0\n0 0 0\n1 0 0\n1 1 0\n0 1 0\n2 0.5 0\n"
+             "3 0 1 2  255 0 0\n3 0 2 3  0.0 0.5 1.0 0.25\n3 0 1 4\n3 1 4 2 7\n");
+  const ImportedModel m = loadModel(dir / "f.off", {});
+  const ImportedMesh& mesh = m.meshes[0];
+  EXPECT_EQ(corners(m), (std::vector<glm::vec3>{{0, 0, 0},
+                                                {1, 0, 0},
+                                                {1, 1, 0},
+                                                {0, 0, 0},
+                                                {1, 1, 0},
+                                                {0, 1, 0},
+                                                {0, 0, 0},
+                                                {1, 0, 0},
+                                                {2, 0.5f, 0},
+                                                {1, 0, 0},
+                                                {2, 0.5f, 0},
+                                                {1, 1, 0}}));
+  ASSERT_EQ(mesh.colors.size(), mesh.mesh.positions.size());
+  const glm::vec4 red(1, 0, 0, 1), blue(0, 0.5f, 1, 0.25f), white(1.0f);
+  const std::vector<glm::vec4> perCorner = {red, red, red, blue, blue, blue, white, white, white, white, white, white};
+  for (std::size_t k = 0; k < perCorner.size(); ++k)
+    EXPECT_EQ(mesh.colors[mesh.mesh.indices[k]], perCorner[k]) << "corner " << k;
+  // Vertices 0 and 2 appear in three colours, 1 in two: 5 + 5 copies.
+  EXPECT_EQ(mesh.mesh.positions.size(), 10u);
+  ASSERT_EQ(m.warnings.size(), 1u);
+  EXPECT_EQ(m.warnings[0],
+            (dir / "f.off").string() + ": colour-map indices are ignored (Geomview's colour map is not read)");
 }
 
 TEST(OffImport, ModelNetsRunTogetherHeaderAndAHeaderlessFileRead) {
@@ -246,19 +285,30 @@ TEST(OffImport, ModelNetsRunTogetherHeaderAndAHeaderlessFileRead) {
 
 INSTANTIATE_TEST_SUITE_P(
     Off, BadModelFiles,
-    testing::Values(BadFile{"bad.off", "OFX\n3 1 0\n",
-                            ":1: not an OFF file: expected a header such as OFF, COFF or NOFF, got 'OFX'"},
-                    BadFile{"four.off", "4OFF\n", ":1: '4OFF': 4D and nD OFF files are not supported"},
-                    BadFile{"binary.off", "OFF BINARY\n", ":1: binary OFF files are not supported"},
-                    BadFile{"index.off", "OFF\n3 1 0\n0 0 0\n1 0 0\n0 1 0\n3 0 1 3\n",
-                            ":6: face 0: vertex index 3 is out of range (3 vertices)"},
-                    BadFile{"negative.off", "OFF\n3 1 0\n0 0 0\n1 0 0\n0 1 0\n3 0 -1 2\n",
-                            ":6: a vertex index -1 is out of range (expected 0 to 4294967294)"},
-                    BadFile{"word.off", "OFF\n3 1 0\n0 0 0\n1 zero 0\n",
-                            ":4: expected a vertex coordinate (a number), got 'zero'"},
-                    BadFile{"huge.off", "OFF\n4000000000 1 0\n",
-                            ":2: 4000000000 vertices and 1 faces do not fit in a file of 19 bytes"},
-                    BadFile{"empty.off", "OFF\n0 0 0\n", ": the model has no triangles"}),
+    testing::Values(
+        BadFile{"bad.off", "OFX\n3 1 0\n",
+                ":1: not an OFF file: expected a header such as OFF, COFF or NOFF, got 'OFX'"},
+        BadFile{"four.off", "4OFF\n", ":1: '4OFF': 4D and nD OFF files are not supported"},
+        BadFile{"binary.off", "OFF BINARY\n", ":1: binary OFF files are not supported"},
+        BadFile{"index.off", "OFF\n3 1 0\n0 0 0\n1 0 0\n0 1 0\n3 0 1 3\n",
+                ":6: face 0: vertex index 3 is out of range (3 vertices)"},
+        BadFile{"negative.off", "OFF\n3 1 0\n0 0 0\n1 0 0\n0 1 0\n3 0 -1 2\n",
+                ":6: a vertex index -1 is out of range (expected 0 to 4294967294)"},
+        BadFile{"word.off", "OFF\n3 1 0\n0 0 0\n1 zero 0\n", ":4: expected a vertex coordinate (a number), got 'zero'"},
+        BadFile{"huge.off", "OFF\n4000000000 1 0\n",
+                ":2: 4000000000 vertices and 1 faces do not fit in a file of 19 bytes"},
+        BadFile{"empty.off", "OFF\n0 0 0\n", ": the model has no triangles"},
+        BadFile{"nocolour.off", "COFF\n3 1 0\n0 0 0\n", ":3: expected the vertex's colour (the header says C)"},
+        BadFile{"twocolours.off", "COFF\n3 1 0\n0 0 0 1 0\n",
+                ":3: expected a vertex colour of 3 or 4 components (or a colour-map index), got 2 numbers"},
+        BadFile{"colourword.off", "COFF\n3 1 0\n0 0 0 0.5 red 0\n",
+                ":3: expected a vertex colour component (a number), got 'red'"},
+        BadFile{"colournan.off", "COFF\n3 1 0\n0 0 0 0.5 nan 0\n",
+                ":3: a vertex colour component is 'nan'; expected a finite number"},
+        BadFile{"facecolour.off", "OFF\n3 1 0\n0 0 0\n1 0 0\n0 1 0\n3 0 1 2 300 0 0\n",
+                ":6: a face colour component 300 is out of range (expected 0 to 255)"},
+        BadFile{"fivecolours.off", "OFF\n3 1 0\n0 0 0\n1 0 0\n0 1 0\n3 0 1 2 1 1 1 1 1\n",
+                ":6: expected a face colour of 3 or 4 components (or a colour-map index), got 5 numbers"}),
     [](const testing::TestParamInfo<BadFile>& i) {
       return std::string("off_") + std::string(fs::path(i.param.name).stem());
     });

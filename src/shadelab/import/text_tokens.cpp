@@ -32,8 +32,8 @@ bool equalsIgnoringCase(std::string_view a, std::string_view b) {
   return true;
 }
 
-TextTokens::TextTokens(std::string_view text, std::string file, char comment)
-    : m_text(text), m_file(std::move(file)), m_comment(comment) {
+TextTokens::TextTokens(std::string_view text, std::string file, char comment, int firstLine)
+    : m_text(text), m_file(std::move(file)), m_comment(comment), m_line(firstLine), m_tokenLine(firstLine) {
   if (m_text.substr(0, 3) == "\xEF\xBB\xBF") m_pos = 3;  // a UTF-8 byte order mark
 }
 

@@ -11,8 +11,9 @@ namespace shadelab::import {
 
 class TextTokens {
  public:
-  // `comment`: a character that starts a comment running to the end of the line ('\0': none).
-  TextTokens(std::string_view text, std::string file, char comment = '\0');
+  // `comment`: a character that starts a comment running to the end of the line ('\0': none);
+  // `firstLine`: the line number of the text's first line (a part of a line of a larger file).
+  TextTokens(std::string_view text, std::string file, char comment = '\0', int firstLine = 1);
 
   // The next token (skipping whitespace and comments), consumed; empty at the end of the text.
   std::string_view next();
