@@ -80,7 +80,13 @@ void main() {
   // Every map per pixel: the material, the normal, occlusion (ambient only), emission.
   vec4 mrTexel = sampleSlot(u_metallicRoughnessMap, u_metallicRoughnessSlot, footprint);
   SurfaceMaterial material = texturedMaterial(u_material, baseTexel, mrTexel);
-  if (u_normalSlot.uvSet >= 0) material.clearcoatNormal = n;  // the base's normal map is not the coat's
+  material = texturedLayers(material, sampleSlot(u_clearcoatMap, u_clearcoatSlot, footprint),
+                            sampleSlot(u_clearcoatRoughnessMap, u_clearcoatRoughnessSlot, footprint),
+                            sampleSlot(u_specularMap, u_specularSlot, footprint),
+                            sampleSlot(u_specularColorMap, u_specularColorSlot, footprint));
+  material.clearcoatNormal =
+      texturedCoatNormal(n, tangent.xyz, tangent.w, u_clearcoatNormalSlot.uvSet >= 0,
+                         sampleSlot(u_clearcoatNormalMap, u_clearcoatNormalSlot, footprint), u_clearcoatNormalScale);
   if (u_normalSlot.uvSet >= 0)
     n = perturbNormal(n, tangent.xyz, tangent.w, sampleSlot(u_normalMap, u_normalSlot, footprint), u_normalScale);
   float occlusionR = sampleSlot(u_occlusionMap, u_occlusionSlot, footprint).x;

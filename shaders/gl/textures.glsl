@@ -14,12 +14,23 @@ uniform TextureSlot u_metallicRoughnessSlot;
 uniform TextureSlot u_normalSlot;
 uniform TextureSlot u_occlusionSlot;
 uniform TextureSlot u_emissiveSlot;
+uniform TextureSlot u_clearcoatSlot;
+uniform TextureSlot u_clearcoatRoughnessSlot;
+uniform TextureSlot u_clearcoatNormalSlot;
+uniform TextureSlot u_specularSlot;
+uniform TextureSlot u_specularColorSlot;
 uniform sampler2D u_baseColorMap;  // RGBA32F mip chains, GL_LINEAR_MIPMAP_LINEAR
 uniform sampler2D u_metallicRoughnessMap;
 uniform sampler2D u_normalMap;
 uniform sampler2D u_occlusionMap;
 uniform sampler2D u_emissiveMap;
+uniform sampler2D u_clearcoatMap;
+uniform sampler2D u_clearcoatRoughnessMap;
+uniform sampler2D u_clearcoatNormalMap;
+uniform sampler2D u_specularMap;
+uniform sampler2D u_specularColorMap;
 uniform float u_normalScale;
+uniform float u_clearcoatNormalScale;
 uniform float u_occlusionStrength;
 uniform int u_alphaMode;  // ALPHA_OPAQUE, ALPHA_MASK, ALPHA_BLEND
 uniform float u_alphaCutoff;

@@ -58,6 +58,22 @@ SL_INLINE SurfaceMaterial texturedMaterial(SL_IN(SurfaceMaterial) m, vec4 baseCo
   return r;
 }
 
+// The layers' textures, each multiplying its factor (texel channels as the extensions'
+// READMEs give them; absent textures pass vec4(1.0f)): KHR_materials_clearcoat's clearcoat =
+// clearcoatFactor x clearcoatTexture.r and clearcoatRoughness = clearcoatRoughnessFactor x
+// clearcoatRoughnessTexture.g; KHR_materials_specular's specular = specularFactor x
+// specularTexture.a and specularColor = specularColorFactor x specularColorTexture.rgb (the
+// texel decoded from sRGB; specularColor also carries the IOR's F0 / 0.04, a constant factor).
+SL_INLINE SurfaceMaterial texturedLayers(SL_IN(SurfaceMaterial) m, vec4 clearcoat, vec4 clearcoatRoughness,
+                                         vec4 specular, vec4 specularColor) {
+  SurfaceMaterial r = m;
+  r.clearcoat = m.clearcoat * clearcoat.x;
+  r.clearcoatRoughness = m.clearcoatRoughness * clearcoatRoughness.y;
+  r.specularWeight = m.specularWeight * specular.w;
+  r.specularColor = m.specularColor * vec3(specularColor.x, specularColor.y, specularColor.z);
+  return r;
+}
+
 // A tangent-space normal map (glTF 2.0 specification 3.9.3): the texel t decoded as
 // 2 t - 1, its x and y scaled by `scale`, taken to world space by the frame of the unit
 // normal n and the tangent (Gram-Schmidt against n; bitangent cross(n, t) * sign(handedness))
@@ -72,6 +88,14 @@ SL_INLINE vec3 perturbNormal(vec3 n, vec3 tangent, float handedness, vec4 texel,
            n * (2.0f * texel.z - 1.0f);
   float plen = length(p);
   return plen > 1e-12f ? p * (1.0f / plen) : n;
+}
+
+// The coat's normal (KHR_materials_clearcoat): "if clearcoatNormalTexture is not given, no
+// normal mapping is applied to the clear coat layer, even if normal mapping is applied to the
+// base material"; given, it perturbs the interpolated normal n as perturbNormal does, with
+// its own scale. `mapped`: the coat has a normal map (its texel `texel`).
+SL_INLINE vec3 texturedCoatNormal(vec3 n, vec3 tangent, float handedness, bool mapped, vec4 texel, float scale) {
+  return mapped ? perturbNormal(n, tangent, handedness, texel, scale) : n;
 }
 
 // What multiplies a light's contribution for ambient occlusion: glTF 2.0 specification 3.9.3,

@@ -34,13 +34,15 @@ struct TextureBinding {
   glm::mat3 uvTransform{1.0f};
   Wrap wrapS = Wrap::Repeat;
   Wrap wrapT = Wrap::Repeat;
-  float scale = 1.0f;  // normal: normalTexture.scale; occlusion: occlusionTexture.strength
+  float scale = 1.0f;  // normal maps: their scale; occlusion: occlusionTexture.strength
 };
 
 // A material's textures; each multiplies the factor the Material holds (glTF 2.0
 // specification 3.9): base colour (RGB x baseColor, diffuse and ambient; A x opacity),
 // metallic-roughness (B x metallic, G x roughness), a tangent-space normal map, occlusion
-// (R, applied to ambient light only) and emissive (RGB x emissive). An absent slot (or a
+// (R, applied to ambient light only) and emissive (RGB x emissive); the cook-torrance layers'
+// KHR_materials_clearcoat (R x clearcoat, G x clearcoatRoughness, the coat's own normal map)
+// and KHR_materials_specular (A x specularWeight, RGB x specularColor). An absent slot (or a
 // texture that failed to decode: the loader warns) leaves the flat factor.
 struct MaterialTextures {
   std::optional<TextureBinding> baseColor;
@@ -48,10 +50,26 @@ struct MaterialTextures {
   std::optional<TextureBinding> normal;
   std::optional<TextureBinding> occlusion;
   std::optional<TextureBinding> emissive;
+  std::optional<TextureBinding> clearcoat;           // R
+  std::optional<TextureBinding> clearcoatRoughness;  // G
+  std::optional<TextureBinding> clearcoatNormal;     // tangent space, with its scale
+  std::optional<TextureBinding> specular;            // A
+  std::optional<TextureBinding> specularColor;       // RGB (decoded from sRGB)
   AlphaMode alphaMode = AlphaMode::Opaque;
   float alphaCutoff = 0.5f;  // Mask: alpha below it is discarded
 
-  bool empty() const { return !baseColor && !metallicRoughness && !normal && !occlusion && !emissive; }
+  // Every slot, in declaration order (the GL backend's texture units follow it).
+  static constexpr std::optional<TextureBinding> MaterialTextures::*kSlots[] = {
+      &MaterialTextures::baseColor,          &MaterialTextures::metallicRoughness, &MaterialTextures::normal,
+      &MaterialTextures::occlusion,          &MaterialTextures::emissive,          &MaterialTextures::clearcoat,
+      &MaterialTextures::clearcoatRoughness, &MaterialTextures::clearcoatNormal,   &MaterialTextures::specular,
+      &MaterialTextures::specularColor};
+
+  bool empty() const {
+    for (auto slot : kSlots)
+      if (this->*slot) return false;
+    return true;
+  }
 };
 
 // One mesh of a model file, with normals and tangents complete (the loader applies the

@@ -285,6 +285,11 @@ UvFootprint uvFootprint(const AttributePlanes& uvPlanes, std::int32_t dX, std::i
 // textures.glsl's sampleSlot: the slot's texture at the footprint, trilinear at the level of
 // detail of its derivatives; an absent slot reads vec4(1).
 glm::vec4 sampleSlot(const std::optional<scene::TextureBinding>& slot, const UvFootprint& footprint);
+// scene.frag's textured material at a pixel: metallic-roughness (with the base colour texel
+// `base`), the clearcoat and specular layers' maps, and the coat's normal (its own normal map
+// about the interpolated unit normal n, else n: never the base's normal map).
+shading::SurfaceMaterial texturedSurface(const shading::SurfaceMaterial& m, const scene::MaterialTextures& textures,
+                                         const UvFootprint& footprint, glm::vec4 base, glm::vec3 n, glm::vec4 tangent);
 
 // scene.frag with TEXTURES (textured.cpp): every fragment sampled and shaded where it lies.
 // Mask cut-outs write their depths here (the rasterizer only tests them): discarded

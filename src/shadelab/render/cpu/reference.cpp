@@ -157,8 +157,7 @@ class Reference {
     if (tex->normal)
       shadingNormal = glm::normalize(
           shading::perturbNormal(n, glm::vec3(tangent), tangent.w, sampleSlot(tex->normal, uv), tex->normal->scale));
-    material.surface = shading::texturedMaterial(step.constants.surface, base, sampleSlot(tex->metallicRoughness, uv));
-    if (tex->normal) material.surface.clearcoatNormal = n;  // the base's normal map is not the coat's
+    material.surface = texturedSurface(step.constants.surface, *tex, uv, base, n, tangent);
     material.emissive =
         shading::surfaceEmission(material.surface, step.constants.emissive * glm::vec3(sampleSlot(tex->emissive, uv)));
     const float occlusionR = tex->occlusion ? sampleSlot(tex->occlusion, uv).x : 1.0f;

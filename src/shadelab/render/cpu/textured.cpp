@@ -53,6 +53,17 @@ glm::vec4 sampleSlot(const std::optional<scene::TextureBinding>& slot, const UvF
   return sampleTrilinear(*slot->texture, shading::transformUv(row0, row1, f.uv[set]), lod, slot->wrapS, slot->wrapT);
 }
 
+shading::SurfaceMaterial texturedSurface(const shading::SurfaceMaterial& m, const scene::MaterialTextures& tex,
+                                         const UvFootprint& uv, glm::vec4 base, glm::vec3 n, glm::vec4 tangent) {
+  shading::SurfaceMaterial r = shading::texturedMaterial(m, base, sampleSlot(tex.metallicRoughness, uv));
+  r = shading::texturedLayers(r, sampleSlot(tex.clearcoat, uv), sampleSlot(tex.clearcoatRoughness, uv),
+                              sampleSlot(tex.specular, uv), sampleSlot(tex.specularColor, uv));
+  r.clearcoatNormal = shading::texturedCoatNormal(n, glm::vec3(tangent), tangent.w, tex.clearcoatNormal.has_value(),
+                                                  sampleSlot(tex.clearcoatNormal, uv),
+                                                  tex.clearcoatNormal ? tex.clearcoatNormal->scale : 1.0f);
+  return r;
+}
+
 namespace {
 
 // The samples' depths of a mask cut-out's fragment that the test passed, as the rasterizer
@@ -93,8 +104,9 @@ glm::vec3 shadeTexturedPhong(const FrameContext& frame, const StepShading& step,
       for (int k = 0; k < 3; ++k) lanes.values[kLaneN + k][l] = pn[k];
   }
   ShadeConstants constants = step.constants;
-  constants.surface = shading::texturedMaterial(step.constants.surface, base, sampleSlot(tex.metallicRoughness, uv));
-  if (tex.normal) constants.surface.clearcoatNormal = nn;  // the base's normal map is not the coat's
+  constants.surface = texturedSurface(step.constants.surface, tex, uv, base, nn,
+                                      glm::vec4(interpolated[kLaneT][i], interpolated[kLaneT + 1][i],
+                                                interpolated[kLaneT + 2][i], interpolated[kLaneT + 3][i]));
   constants.emissive =
       shading::surfaceEmission(constants.surface, step.constants.emissive * glm::vec3(sampleSlot(tex.emissive, uv)));
   ShadeFrameConstants view = frame.view;

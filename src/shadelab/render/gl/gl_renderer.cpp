@@ -30,8 +30,19 @@ void setVec3(Program& p, const std::string& name, glm::vec3 v) { glUniform3fv(p.
 
 // The texture unit of the shadow map array (unit 0 holds the GGX albedo table).
 constexpr int kShadowMapUnit = 1;
-// Material textures take units 2..6, in the order of kTextureSlots.
+// Material textures take units 2..6 and, past the environment's 7..9
+// (environment_textures.h), 10 on, in the order of kTextureSlots: at most unit 14 of the 16
+// that OpenGL 3.3 guarantees a fragment shader (GL_MAX_TEXTURE_IMAGE_UNITS).
 constexpr int kFirstMaterialUnit = 2;
+constexpr int kMaterialUnitsBeforeEnvironment = 5;
+constexpr int kFirstMaterialUnitAfterEnvironment = 10;
+static_assert(kFirstMaterialUnit + kMaterialUnitsBeforeEnvironment <= kDfgUnit &&
+              kFirstMaterialUnitAfterEnvironment > kEnvironmentSourceUnit);
+constexpr int materialUnit(int slot) {
+  return slot < kMaterialUnitsBeforeEnvironment
+             ? kFirstMaterialUnit + slot
+             : kFirstMaterialUnitAfterEnvironment + slot - kMaterialUnitsBeforeEnvironment;
+}
 
 // A MaterialTextures member and the names of its uniforms (shaders/gl/textures.glsl).
 struct TextureSlotInfo {
@@ -45,7 +56,14 @@ constexpr TextureSlotInfo kTextureSlots[] = {
     {&scene::MaterialTextures::normal, "u_normalSlot.", "u_normalMap"},
     {&scene::MaterialTextures::occlusion, "u_occlusionSlot.", "u_occlusionMap"},
     {&scene::MaterialTextures::emissive, "u_emissiveSlot.", "u_emissiveMap"},
+    {&scene::MaterialTextures::clearcoat, "u_clearcoatSlot.", "u_clearcoatMap"},
+    {&scene::MaterialTextures::clearcoatRoughness, "u_clearcoatRoughnessSlot.", "u_clearcoatRoughnessMap"},
+    {&scene::MaterialTextures::clearcoatNormal, "u_clearcoatNormalSlot.", "u_clearcoatNormalMap"},
+    {&scene::MaterialTextures::specular, "u_specularSlot.", "u_specularMap"},
+    {&scene::MaterialTextures::specularColor, "u_specularColorSlot.", "u_specularColorMap"},
 };
+static_assert(std::size(kTextureSlots) == std::size(scene::MaterialTextures::kSlots));
+static_assert(materialUnit(int(std::size(kTextureSlots)) - 1) < 16);
 
 GLint glWrap(Wrap w) {
   switch (w) {
@@ -300,8 +318,9 @@ GLuint GlRenderer::sampler(Wrap wrapS, Wrap wrapT) {
 }
 
 void GlRenderer::setTextureUniforms(Program& p, const scene::MaterialTextures& textures) {
-  int unit = kFirstMaterialUnit;
-  for (const TextureSlotInfo& info : kTextureSlots) {
+  for (std::size_t slotIndex = 0; slotIndex < std::size(kTextureSlots); ++slotIndex) {
+    const TextureSlotInfo& info = kTextureSlots[slotIndex];
+    const int unit = materialUnit(int(slotIndex));
     const std::optional<scene::TextureBinding>& b = textures.*info.binding;
     const std::string slot = info.slot;
     glActiveTexture(GLenum(GL_TEXTURE0 + unit));
@@ -320,10 +339,10 @@ void GlRenderer::setTextureUniforms(Program& p, const scene::MaterialTextures& t
       glUniform1i(p.uniform(slot + "uvSet"), -1);
     }
     glUniform1i(p.uniform(info.map), unit);
-    ++unit;
   }
   glActiveTexture(GL_TEXTURE0);
   glUniform1f(p.uniform("u_normalScale"), textures.normal ? textures.normal->scale : 1.0f);
+  glUniform1f(p.uniform("u_clearcoatNormalScale"), textures.clearcoatNormal ? textures.clearcoatNormal->scale : 1.0f);
   glUniform1f(p.uniform("u_occlusionStrength"), textures.occlusion ? textures.occlusion->scale : 0.0f);
   glUniform1i(p.uniform("u_alphaMode"), int(textures.alphaMode));
   glUniform1f(p.uniform("u_alphaCutoff"), textures.alphaCutoff);
@@ -776,8 +795,7 @@ RenderStats GlRenderer::draw(const scene::PreparedScene& input, int x, int y, in
   glDisable(GL_BLEND);
   glDisable(GL_CULL_FACE);
   glDepthMask(GL_TRUE);
-  for (int unit = kFirstMaterialUnit; unit < kFirstMaterialUnit + int(std::size(kTextureSlots)); ++unit)
-    glBindSampler(GLuint(unit), 0);
+  for (int slot = 0; slot < int(std::size(kTextureSlots)); ++slot) glBindSampler(GLuint(materialUnit(slot)), 0);
 
   queries.end();
 
