@@ -197,9 +197,15 @@ class GltfParser {
       std::optional<ImportedMesh> prim = primitive(m_doc.objectAt(*prims, p, member(path, "primitives")), pp);
       if (!prim) continue;
       prim->name = prims->size() > 1 ? name + "#" + std::to_string(p) : name;
-      const bool normalMapOnUvs1 = prim->material >= 0 &&
-                                   m_model.materials[std::size_t(prim->material)].normalTexture &&
-                                   m_model.materials[std::size_t(prim->material)].normalTexture->texCoord == 1;
+      // Generated tangents follow the UVs of the normal map, or of the coat's where the base
+      // has none (KHR_materials_clearcoat: both should share one tangent space).
+      bool normalMapOnUvs1 = false;
+      if (prim->material >= 0) {
+        const ImportedMaterial& mat = m_model.materials[std::size_t(prim->material)];
+        const auto& coat = mat.pending.clearcoat;
+        const std::optional<TextureRef>& map = mat.normalTexture || !coat ? mat.normalTexture : coat->normalTexture;
+        normalMapOnUvs1 = map && map->texCoord == 1;
+      }
       completeMesh(*prim, m_options, true, normalMapOnUvs1, m_budget);
       slot->push_back(std::move(*prim));
     }

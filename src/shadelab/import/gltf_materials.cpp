@@ -193,18 +193,11 @@ ImportedMaterial MaterialReader::material(const json& m, const std::string& path
   const float iorF0 = ((ior - 1.0f) / (ior + 1.0f)) * ((ior - 1.0f) / (ior + 1.0f));
   mat.specularColor = (pending.specular ? pending.specular->colorFactor : glm::vec3(1.0f)) * (iorF0 / 0.04f);
   mat.specularWeight = pending.specular ? pending.specular->factor : 1.0f;
+  // Their textures multiply these factors per pixel (ModelLibrary binds them, texture.glsl).
   if (pending.clearcoat) {
     mat.clearcoat = pending.clearcoat->factor;
     mat.clearcoatRoughness = pending.clearcoat->roughnessFactor;
-    const auto& c = *pending.clearcoat;
-    if (c.texture || c.roughnessTexture || c.normalTexture)
-      addWarning(m_model, file + ": " + member(member(path, "extensions"), "KHR_materials_clearcoat") +
-                              ": clearcoatTexture, clearcoatRoughnessTexture and clearcoatNormalTexture are not "
-                              "sampled yet (the factors apply; the coat takes the interpolated normal)");
   }
-  if (pending.specular && (pending.specular->texture || pending.specular->colorTexture))
-    addWarning(m_model, file + ": " + member(member(path, "extensions"), "KHR_materials_specular") +
-                            ": specularTexture and specularColorTexture are not sampled yet (their factors apply)");
   // For the other reflection models: the same albedo, a Fresnel-at-normal specular colour
   // and the equivalent Blinn-Phong exponent.
   mat.diffuse = mat.baseColor * (1.0f - metallic);

@@ -446,9 +446,10 @@ TEST(GltfImport, GeneratedTangentsAreMikkTSpaceAsAFileWithThemSuppliesThem) {
 TEST(GltfImport, PendingMaterialExtensionsAreReadValidatedAndNamed) {
   // KHR_materials_sheen is not rendered yet: its parameters are kept (with the
   // specification's defaults) and it is named in a warning. KHR_materials_clearcoat's factors
-  // are rendered (clearcoat, clearcoatRoughness), its textures not yet. _unlit makes the model
-  // unlit; KHR_materials_ior and _specular are rendered through specularColor (f0_color x F0(ior) / 0.04) and
-  // specularWeight, their textures not yet (a warning says so); doubleSided is rendered.
+  // are rendered (clearcoat, clearcoatRoughness), its textures kept for ModelLibrary to bind
+  // (tests/integration/layer_textures_test.cpp renders them). _unlit makes the model unlit;
+  // KHR_materials_ior and _specular are rendered through specularColor (f0_color x F0(ior) /
+  // 0.04) and specularWeight, their textures bound like the coat's; doubleSided is rendered.
   TempDir dir;
   writeImage(dir / "t.png");
   Builder b = triangleModel();
@@ -494,17 +495,31 @@ TEST(GltfImport, PendingMaterialExtensionsAreReadValidatedAndNamed) {
   EXPECT_EQ(model.materials[0].material.specularWeight, 0.5f);
   const std::string f = file.string();
   const std::vector<std::string> want = {
-      f + ": extension 'KHR_materials_sheen' is read but not rendered yet (its materials render without it)",
-      f + ": materials[0].extensions.KHR_materials_clearcoat: clearcoatTexture, clearcoatRoughnessTexture and "
-          "clearcoatNormalTexture are not sampled yet (the factors apply; the coat takes the interpolated normal)",
-      f + ": materials[0].extensions.KHR_materials_specular: specularTexture and specularColorTexture are not "
-          "sampled yet (their factors apply)"};
+      f + ": extension 'KHR_materials_sheen' is read but not rendered yet (its materials render without it)"};
   EXPECT_EQ(model.warnings, want);
   // Out of range: the specification's limits, with the JSON path.
   b.doc["materials"][0]["extensions"]["KHR_materials_ior"]["ior"] = 0.5;
   const fs::path bad = b.writeGltf(dir, "bad");
   EXPECT_EQ(badInputMessage([&] { loadModel(bad, {}); }),
             bad.string() + ": materials[0].extensions.KHR_materials_ior.ior: is 0.5; expected 0 or at least 1");
+}
+
+TEST(GltfImport, TangentsFollowTheCoatNormalMapsUvsWhereTheBaseHasNoNormalMap) {
+  // The hierarchy model's quad: its v runs up in TEXCOORD_0 and down in TEXCOORD_1, so the
+  // generated tangents' handedness tells which set they came from. Material 1 gets a coat
+  // normal map on set 1 and no normal map of its own; the default material has neither.
+  TempDir dir;
+  writeImage(dir / "tex" / "base color.png");
+  Builder b = hierarchyModel();
+  b.doc["materials"][1]["extensions"]["KHR_materials_clearcoat"] = {
+      {"clearcoatFactor", 1.0}, {"clearcoatNormalTexture", {{"index", 0}, {"texCoord", 1}}}};
+  b.doc["extensionsUsed"].push_back("KHR_materials_clearcoat");
+  const ImportedModel m = loadModel(b.writeGltf(dir), {});
+  const auto handedness = [&](std::size_t mesh) { return m.meshes[mesh].mesh.tangents.at(0).w; };
+  for (std::size_t mesh : {1u, 2u})
+    for (const glm::vec4& t : m.meshes[mesh].mesh.tangents) EXPECT_EQ(t.w, handedness(mesh)) << mesh;
+  EXPECT_EQ(handedness(1), -handedness(0));  // the coat's set 1
+  EXPECT_EQ(handedness(2), handedness(0));   // set 0
 }
 
 TEST(GltfImport, GlbAndEmbeddedBuffersLoadTheSameModel) {

@@ -80,6 +80,15 @@ class TextureDecoder {
     t->normal = bind(m.normalTexture, m.name, "normal map");
     t->occlusion = bind(m.occlusionTexture, m.name, "occlusion");
     t->emissive = bind(m.emissiveTexture, m.name, "emission");
+    if (const auto& coat = m.pending.clearcoat) {
+      t->clearcoat = bind(coat->texture, m.name, "clearcoat");
+      t->clearcoatRoughness = bind(coat->roughnessTexture, m.name, "clearcoat roughness");
+      t->clearcoatNormal = bind(coat->normalTexture, m.name, "clearcoat normal map");
+    }
+    if (const auto& specular = m.pending.specular) {
+      t->specular = bind(specular->texture, m.name, "specular weight");
+      t->specularColor = bind(specular->colorTexture, m.name, "specular colour");
+    }
     t->alphaMode = m.alphaMode;
     t->alphaCutoff = m.alphaCutoff;
     if (t->empty() && m.alphaMode != AlphaMode::Mask) return nullptr;
@@ -112,9 +121,9 @@ void chargeCached(const LoadedModel& model, scene::RenderBudget& render, const s
   render.chargeBytesOnce(&model, model.meshBytes, file + ": the model's meshes");
   for (const scene::MeshFilePart& p : model.parts) {
     if (!p.textures) continue;
-    for (const auto* slot : {&p.textures->baseColor, &p.textures->metallicRoughness, &p.textures->normal,
-                             &p.textures->occlusion, &p.textures->emissive})
-      if (*slot) render.chargeBytesOnce((*slot)->texture.get(), (*slot)->texture->byteSize(), file + ": a texture");
+    for (const auto slot : scene::MaterialTextures::kSlots)
+      if (const auto& b = (*p.textures).*slot)
+        render.chargeBytesOnce(b->texture.get(), b->texture->byteSize(), file + ": a texture");
   }
 }
 
