@@ -30,14 +30,14 @@ void setVec3(Program& p, const std::string& name, glm::vec3 v) { glUniform3fv(p.
 
 // The texture unit of the shadow map array (unit 0 holds the GGX albedo table).
 constexpr int kShadowMapUnit = 1;
-// Material textures take units 2..6 and, past the environment's 7..9
-// (environment_textures.h), 10 on, in the order of kTextureSlots: at most unit 14 of the 16
-// that OpenGL 3.3 guarantees a fragment shader (GL_MAX_TEXTURE_IMAGE_UNITS).
+// Material textures take units 2..6 and 11..15 (the last of the 16 units OpenGL 3.3
+// guarantees a fragment shader, GL_MAX_TEXTURE_IMAGE_UNITS), in the order of kTextureSlots;
+// the environment's tables take 7..9 (environment_textures.h) and 10 is left for one more.
 constexpr int kFirstMaterialUnit = 2;
 constexpr int kMaterialUnitsBeforeEnvironment = 5;
-constexpr int kFirstMaterialUnitAfterEnvironment = 10;
+constexpr int kFirstMaterialUnitAfterEnvironment = 11;
 static_assert(kFirstMaterialUnit + kMaterialUnitsBeforeEnvironment <= kDfgUnit &&
-              kFirstMaterialUnitAfterEnvironment > kEnvironmentSourceUnit);
+              kFirstMaterialUnitAfterEnvironment > kEnvironmentSourceUnit + 1);
 constexpr int materialUnit(int slot) {
   return slot < kMaterialUnitsBeforeEnvironment
              ? kFirstMaterialUnit + slot
@@ -63,7 +63,7 @@ constexpr TextureSlotInfo kTextureSlots[] = {
     {&scene::MaterialTextures::specularColor, "u_specularColorSlot.", "u_specularColorMap"},
 };
 static_assert(std::size(kTextureSlots) == std::size(scene::MaterialTextures::kSlots));
-static_assert(materialUnit(int(std::size(kTextureSlots)) - 1) < 16);
+static_assert(materialUnit(int(std::size(kTextureSlots)) - 1) <= 15);
 
 GLint glWrap(Wrap w) {
   switch (w) {
