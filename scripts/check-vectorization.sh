@@ -11,7 +11,7 @@
 # interpolateRowBody, spanDepthsBody, depthTestSpanBody and storeGouraudBody, and
 # windowVertices. lightLanes instantiated for "any model" or "any light type" (-1: the
 # switches' default branches, which no valid scene reaches, and the general kernel that a
-# clearcoated cook-torrance material takes) may stay scalar; they are listed apart. Exit status 0 when every other kernel is vectorized, 1 otherwise, 2 on a usage error.
+# clearcoated or sheened cook-torrance material takes) may stay scalar; they are listed apart. Exit status 0 when every other kernel is vectorized, 1 otherwise, 2 on a usage error.
 set -euo pipefail
 cd "$(dirname "$0")/.."
 
@@ -78,7 +78,7 @@ for source in ("shade_kernel", "vertex_stage"):
             scalar.append(label)
 print(f"check-vectorization: {checked} kernel functions checked, {checked - len(scalar) - len(generic)} vectorized")
 if generic:
-    print(f"  {len(generic)} scalar and allowed, for any model or light type (-1: default branches and coated materials"
+    print(f"  {len(generic)} scalar and allowed, for any model or light type (-1: default branches, coated and sheened materials"
           f"): {', '.join(sorted(set(g.split('::', 1)[1] for g in generic)))}")
 for label in scalar:
     print(f"  SCALAR: {label}")

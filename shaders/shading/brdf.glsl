@@ -61,6 +61,8 @@ struct SurfaceMaterial {
   float clearcoat;      // cook-torrance: KHR_materials_clearcoat's factor, [0, 1]; 0: no coat
   float clearcoatRoughness; // its perceptual roughness (alpha = clearcoatRoughness^2)
   vec3 clearcoatNormal; // the coat's unit normal; vec3(0): the shading normal n (see coatNormal)
+  vec3 sheenColor;      // cook-torrance: KHR_materials_sheen's colour (linear); 0: no sheen
+  float sheenRoughness; // its roughness, [0, 1] (alpha = sheenRoughness^2)
 };
 
 // A light with its parameters resolved for shading: `radiance` is color * intensity;
@@ -245,6 +247,94 @@ SL_INLINE float specularBlinnPhong(vec3 n, vec3 l, vec3 v, float shininess) {
   return sl_powPositive(max(dot(n, lv) / len, 0.0f), shininess);  // N.H, one division
 }
 
+// KHR_materials_sheen (ratified; its README's implementation notes): sheen_brdf = D_Charlie
+// V_Charlie of alpha_g = sheenRoughness^2, layered over the material by albedo scaling
+// (Estevez & Kulla 2017, "Production Friendly Microfacet Sheen BRDF"): sheen_material =
+// sheenColor sheen_brdf + material min(1 - max3(sheenColor) E(v.n), 1 - max3(sheenColor)
+// E(l.n)), E the sheen BRDF's directional albedo (sheenAlbedo); a clear coat goes over the
+// result. The sheen takes the shading normal (the base's normal map applies to it).
+
+// alpha_g, floored so that D and the visibility fit stay finite and the albedo table
+// resolves the lobe: sheen roughness 0.07, below which the Charlie lobe is a sliver at the
+// horizon.
+SL_INLINE float sheenAlpha(float sheenRoughness) {
+  float r = max(sheenRoughness, 0.07f);
+  return r * r;
+}
+
+// Estevez & Kulla 2017, the "Charlie" distribution: (2 + 1/alpha) sin(theta_h)^(1/alpha)
+// / (2 pi), the sine's power taken of sin^2 = 1 - (n.h)^2 at half the exponent.
+SL_INLINE float D_Charlie(float NoH, float alpha) {
+  float invAlpha = 1.0f / alpha;
+  float sin2h = max(1.0f - NoH * NoH, 0.0f);
+  return (2.0f + invAlpha) * sl_powPositive(sin2h, 0.5f * invAlpha) * (0.5f / SL_PI);
+}
+
+// Their fit of the sheen shadowing term's exponent, as the extension writes it: l(x) =
+// a / (1 + b x^c) + d x + e, the coefficients mixed between alpha = 0 and 1 by (1 - alpha)^2.
+SL_INLINE float charlieL(float x, float alpha) {
+  float t = (1.0f - alpha) * (1.0f - alpha);
+  float a = mix(21.5473f, 25.3245f, t);
+  float b = mix(3.82987f, 3.32435f, t);
+  float c = mix(0.19823f, 0.16801f, t);
+  float d = mix(-1.97760f, -1.27393f, t);
+  float e = mix(-4.32054f, -4.85967f, t);
+  return a / (1.0f + b * sl_powPositive(x, c)) + d * x + e;
+}
+
+// Lambda(cos theta): exp(l(cos theta)) below 0.5, mirrored about 0.5 above it.
+SL_INLINE float charlieLambda(float cosTheta, float alpha) {
+  float c = abs(cosTheta);
+  return c < 0.5f ? exp(charlieL(c, alpha)) : exp(2.0f * charlieL(0.5f, alpha) - charlieL(1.0f - c, alpha));
+}
+
+// The extension's "Charlie" visibility, G / (4 (n.l)(n.v)) with G = 1 / (1 + Lambda(n.v) +
+// Lambda(n.l)), not the simpler 1 / (4 (n.l + n.v - n.l n.v)) (Ashikhmin & Premoze 2007;
+// Neubelt & Pettineo 2013) that the extension allows but whose lobe albedo scaling does not
+// conserve; the glTF Sample Viewer uses this one too.
+SL_INLINE float V_Charlie(float NoV, float NoL, float alpha) {
+  return 1.0f / ((1.0f + charlieLambda(NoV, alpha) + charlieLambda(NoL, alpha)) * (4.0f * NoV * NoL));
+}
+
+// The sheen lobe D V (n.l) of sheenColor 1, 0 where l or v is below the surface.
+SL_INLINE float sheenLobe(float sheenRoughness, vec3 n, vec3 l, vec3 v) {
+  float NoL = dot(n, l);
+  float NoV = dot(n, v);
+  if (NoL <= 0.0f || NoV <= 0.0f) return 0.0f;
+  float alpha = sheenAlpha(sheenRoughness);
+  vec3 h = normalize(l + v);
+  return D_Charlie(sl_saturate(dot(n, h)), alpha) * V_Charlie(NoV, NoL, alpha) * NoL;
+}
+
+// E(n.v, sheenRoughness) = integral of sheenLobe over l: declared here, defined per backend
+// from one table (shading/sheen.h; shaders/gl/dfg.glsl's texture of the same numbers).
+float sheenAlbedo(float NoV, float sheenRoughness);
+
+SL_INLINE float sl_max3(vec3 c) { return max(max(c.x, c.y), c.z); }
+
+// Whether a sheen changes anything: cook-torrance with a sheen colour other than black.
+SL_INLINE bool hasSheen(SL_IN(SurfaceMaterial) m) {
+  return m.model == MODEL_COOK_TORRANCE && sl_max3(m.sheenColor) > 0.0f;
+}
+
+// The albedo scaling 1 - max3(sheenColor) E, floored at 0: E exceeds 1 at grazing views of
+// low sheen roughness (2.7 at n.v = 1e-4 and roughness <= 0.07, integrated by shading/sheen.h;
+// the lobe gains energy there), where the extension's formula would make the base negative.
+SL_INLINE float sheenScaling(SL_IN(SurfaceMaterial) m, float albedo) {
+  return max(1.0f - sl_max3(m.sheenColor) * albedo, 0.0f);
+}
+
+// The sheen over `material` (the base's BRDF times n.l), the extension's sheen_material.
+SL_INLINE vec3 sheenLayered(SL_IN(SurfaceMaterial) m, vec3 material, vec3 n, vec3 l, vec3 v) {
+  float scaling = min(sheenScaling(m, sheenAlbedo(dot(n, v), m.sheenRoughness)),
+                      sheenScaling(m, sheenAlbedo(dot(n, l), m.sheenRoughness)));
+  return m.sheenColor * sheenLobe(m.sheenRoughness, n, l, v) + material * scaling;
+}
+
+// Whether the material has a layer (a coat or a sheen): the CPU backend's lane kernels for
+// cook-torrance are compiled without them, and such a material takes the general ones.
+SL_INLINE bool hasLayers(SL_IN(SurfaceMaterial) m) { return hasClearcoat(m) || hasSheen(m); }
+
 // glTF 2.0 Appendix B.3.5 metallic-roughness BRDF (times n.l), as revised in 2024
 // (KhronosGroup/glTF PR 2392): mix(dielectric_brdf, metal_brdf, metallic), where
 // dielectric_brdf = fresnel_mix(diffuse, specular, F_Schlick(dielectric F0, v.h)) and
@@ -293,6 +383,7 @@ SL_INLINE vec3 evalCookTorrance(SL_IN(SurfaceMaterial) m, vec3 n, vec3 t, vec3 b
   vec3 specular = F * DV * (vec3(1.0f) + f0 * m.energyCompensation);
   vec3 diffuse = m.baseColor * ((1.0f - m.metallic) * (1.0f - m.specularWeight * dielectricFMax) * (1.0f / SL_PI));
   vec3 material = (diffuse + specular) * NoL;
+  if (sl_max3(m.sheenColor) > 0.0f) material = sheenLayered(m, material, n, l, v);  // under the coat
   if (m.clearcoat <= 0.0f) return material;
   vec3 nc = coatNormal(m, n);
   return mix(material, vec3(clearcoatLobe(m, nc, l, v)), clearcoatBlend(m, nc, v));

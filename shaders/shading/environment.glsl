@@ -182,6 +182,16 @@ SL_INLINE EnvironmentLobes cookTorranceLobesWith(SL_IN(SurfaceMaterial) m, vec3 
   o.coat = 0.0f;
   o.coatDirection = n;
   o.coatRoughness = 1.0f;
+  if (sl_max3(m.sheenColor) > 0.0f) {
+    // KHR_materials_sheen (brdf.glsl), its simplified albedo scaling for indirect light: the
+    // base's lobes times sheenScaling(E(n.v)), and the sheen lobe, which reflects sheenColor
+    // E(n.v) of a uniform environment, taken as that times E(n) / pi (the lobe is wide and
+    // leans to the horizon: the cosine-weighted mean radiance stands for its own).
+    float E = sheenAlbedo(max(dot(n, v), 1e-4f), m.sheenRoughness);
+    float scaling = sheenScaling(m, E);
+    o.diffuse = o.diffuse * scaling + m.sheenColor * E;
+    o.specular *= scaling;
+  }
   if (m.clearcoat > 0.0f) {
     // KHR_materials_clearcoat (brdf.glsl): the base's lobes times 1 - clearcoat Fc, and the
     // coat's D V lobe, which reflects A + B of a uniform environment (the split sum at F0 =

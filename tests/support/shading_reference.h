@@ -195,4 +195,70 @@ inline glm::dvec3 clearcoatedTimesCosine(glm::dvec3 baseTimesCosine, const Clear
   return baseTimesCosine * (1.0 - w) + glm::dvec3(coat * w);
 }
 
+// KHR_materials_sheen (ratified), as its README's implementation notes write it, in double
+// precision: sheen_brdf = D V with alpha_g = sheenRoughness^2,
+//   D = (2 + 1/alpha_g) pow(1 - (n.h)^2, 0.5/alpha_g) / (2 pi)            ("Charlie")
+//   V = 1 / ((1 + lambda(n.v) + lambda(n.l)) 4 (n.v)(n.l)), lambda(c) = exp(l(c)) for c < 0.5,
+//       exp(2 l(0.5) - l(1 - c)) otherwise, l(x) = a / (1 + b x^c) + d x + e, the coefficients
+//       mixed between the README's two columns by (1 - alpha_g)^2;
+// sheen_material = sheenColor sheen_brdf + material min(1 - max3(sheenColor) E(v.n),
+// 1 - max3(sheenColor) E(l.n)), E the directional albedo of sheen_brdf. The sheen roughness
+// is floored at 0.07 and each scaling at 0, as brdf.glsl documents (the README has neither).
+struct Sheen {
+  glm::dvec3 color{0.0};
+  double roughness = 0.0;
+};
+inline double sheenAlphaG(double roughness) {
+  const double r = std::max(roughness, 0.07);
+  return r * r;
+}
+inline double charlieD(double NoH, double alphaG) {
+  const double invR = 1.0 / alphaG;
+  return (2.0 + invR) * std::pow(std::max(1.0 - NoH * NoH, 0.0), invR * 0.5) / (2.0 * kPi);
+}
+inline double charlieLambda(double cosTheta, double alphaG) {
+  const double t = (1.0 - alphaG) * (1.0 - alphaG);
+  const auto mixed = [t](double x0, double x1) { return x0 * (1.0 - t) + x1 * t; };
+  const auto l = [&](double x) {
+    return mixed(21.5473, 25.3245) / (1.0 + mixed(3.82987, 3.32435) * std::pow(x, mixed(0.19823, 0.16801))) +
+           mixed(-1.97760, -1.27393) * x + mixed(-4.32054, -4.85967);
+  };
+  const double c = std::abs(cosTheta);
+  return c < 0.5 ? std::exp(l(c)) : std::exp(2.0 * l(0.5) - l(1.0 - c));
+}
+inline double charlieV(double NoV, double NoL, double alphaG) {
+  return 1.0 / ((1.0 + charlieLambda(NoV, alphaG) + charlieLambda(NoL, alphaG)) * (4.0 * NoV * NoL));
+}
+// sheen_brdf (n.l), sheen colour 1; 0 where n.l or n.v <= 0.
+inline double sheenBrdfTimesCosine(double roughness, glm::dvec3 n, glm::dvec3 l, glm::dvec3 v) {
+  const double NoL = glm::dot(n, l), NoV = glm::dot(n, v);
+  if (NoL <= 0.0 || NoV <= 0.0) return 0.0;
+  const double a = sheenAlphaG(roughness);
+  return charlieD(glm::dot(n, glm::normalize(l + v)), a) * charlieV(NoV, NoL, a) * NoL;
+}
+// E(n.v): the integral of sheenBrdfTimesCosine over the hemisphere of l, by the midpoint rule
+// in (cos theta_l, phi_l), `steps` x 2 steps (phi over [0, pi] twice: the lobe is symmetric
+// about the plane of n and v). Not brdf.glsl's table (shading/sheen.cpp integrates over the
+// half vector instead).
+inline double sheenDirectionalAlbedo(double NoV, double roughness, int steps = 400) {
+  const glm::dvec3 n(0.0, 0.0, 1.0), v(std::sqrt(std::max(1.0 - NoV * NoV, 0.0)), 0.0, NoV);
+  const double du = 1.0 / steps, dphi = kPi / (2 * steps);
+  double sum = 0.0;
+  for (int i = 0; i < steps; ++i) {
+    const double u = (i + 0.5) * du, s = std::sqrt(1.0 - u * u);
+    for (int k = 0; k < 2 * steps; ++k) {
+      const double phi = (k + 0.5) * dphi;
+      sum += sheenBrdfTimesCosine(roughness, n, glm::dvec3(s * std::cos(phi), s * std::sin(phi), u), v);
+    }
+  }
+  return 2.0 * sum * du * dphi;
+}
+// The layering, given E(n.v) and E(n.l) of the sheen's roughness.
+inline glm::dvec3 sheenLayeredTimesCosine(glm::dvec3 baseTimesCosine, const Sheen& s, glm::dvec3 n, glm::dvec3 l,
+                                          glm::dvec3 v, double albedoV, double albedoL) {
+  const double strength = std::max({s.color.x, s.color.y, s.color.z});
+  const double scaling = std::max(std::min(1.0 - strength * albedoV, 1.0 - strength * albedoL), 0.0);
+  return s.color * sheenBrdfTimesCosine(s.roughness, n, l, v) + baseTimesCosine * scaling;
+}
+
 }  // namespace shadelab::test

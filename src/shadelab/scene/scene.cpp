@@ -45,6 +45,8 @@ shading::SurfaceMaterial Material::toSurface() const {
   m.clearcoat = clearcoat;
   m.clearcoatRoughness = clearcoatRoughness;
   m.clearcoatNormal = glm::vec3(0.0f);  // the shading normal; the textured paths may set it
+  m.sheenColor = sheenColor;
+  m.sheenRoughness = sheenRoughness;
   m.anisotropy = anisotropy;
   m.alphaX = alphaX;
   m.alphaY = alphaY;

@@ -87,6 +87,10 @@ struct Material {
   // KHR_materials_clearcoat's factor and roughness: cook-torrance's coat (brdf.glsl); 0: none.
   float clearcoat = 0.0f;
   float clearcoatRoughness = 0.0f;
+  // KHR_materials_sheen's colour (linear) and roughness: cook-torrance's sheen (brdf.glsl);
+  // black: none.
+  glm::vec3 sheenColor{0.0f};
+  float sheenRoughness = 0.0f;
   float anisotropy = 0.0f;
   float anisotropyRotation = 0.0f;  // degrees, rotates the tangent about the normal
   float alphaX = 0.2f;              // ward: rms slope along the tangent; ashikhmin-shirley: nu

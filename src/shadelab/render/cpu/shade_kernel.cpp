@@ -76,9 +76,12 @@ template <int Model, bool Anisotropic>
 inline void specializeMaterial(SurfaceMaterial& m, float compensation) {
   if constexpr (Model >= 0) m.model = Model;
   if constexpr (Model == shading::MODEL_COOK_TORRANCE && !Anisotropic) m.anisotropy = 0.0f;
-  // Coated materials take Model -1 (shadeLanesBody, environmentLanes): a per-lane coat test
-  // leaves cook-torrance's loops scalar.
-  if constexpr (Model == shading::MODEL_COOK_TORRANCE) m.clearcoat = 0.0f;
+  // Coated or sheened materials take Model -1 (shadeLanesBody, environmentLanes): a per-lane
+  // layer test leaves cook-torrance's loops scalar.
+  if constexpr (Model == shading::MODEL_COOK_TORRANCE) {
+    m.clearcoat = 0.0f;
+    m.sheenColor = glm::vec3(0.0f);
+  }
   m.energyCompensation = compensation;
 }
 

@@ -323,8 +323,8 @@ SHADELAB_TARGET void environmentLanes(const ShadeFrameConstants& f, const Surfac
       environmentLobeLanes<shading::MODEL_OREN_NAYAR, false>(m, s, compensation, b, v, dfg, o);
       break;
     case shading::MODEL_COOK_TORRANCE:
-      // A coat takes the general kernel: the cook-torrance ones are compiled without it.
-      if (shading::hasClearcoat(m)) environmentLobeLanes<-1, true>(m, s, compensation, b, v, dfg, o);
+      // A coat or a sheen takes the general kernel: the cook-torrance ones are compiled without.
+      if (shading::hasLayers(m)) environmentLobeLanes<-1, true>(m, s, compensation, b, v, dfg, o);
       else if (m.anisotropy == 0.0f)
         environmentLobeLanes<shading::MODEL_COOK_TORRANCE, false>(m, s, compensation, b, v, dfg, o);
       else environmentLobeLanes<shading::MODEL_COOK_TORRANCE, true>(m, s, compensation, b, v, dfg, o);
@@ -369,9 +369,10 @@ SHADELAB_TARGET void shadeLanesBody(const ShadeFrameConstants& f, const ShadeCon
   // The lights summed by frameAndLightLanes: 0 or the first.
   int summed = 0;
   // (Not for an orthographic view: GCC left a loop with the view's test in it scalar.)
-  // (Nor for a coat: frameAndLightLanes writes the emission uncoated.)
+  // (Nor for a coat, since frameAndLightLanes writes the emission uncoated, or a sheen: its
+  // cook-torrance kernels are compiled without either.)
   if (normalizeNormal && !f.orthographic && !tangentFrame && !k.energyCompensation && f.lightCount > 0 &&
-      !f.environment && !shading::hasClearcoat(k.surface)) {
+      !f.environment && !shading::hasLayers(k.surface)) {
     const float* vis = visibilityRow(f, s, 0);
     if (f.lightCount == 1) {
       if (frameAndLightByModel<false>(f, k, s, v, vis)) return;
@@ -420,8 +421,8 @@ SHADELAB_TARGET void shadeLanesBody(const ShadeFrameConstants& f, const ShadeCon
         lightLanesByType<shading::MODEL_BLINN_PHONG_NORMALIZED>(m, light, s, compensation, b, v, vis);
         break;
       case shading::MODEL_COOK_TORRANCE:
-        // A coat takes the general kernel: the cook-torrance ones are compiled without it.
-        if (shading::hasClearcoat(m)) {
+        // A coat or a sheen takes the general kernel: the cook-torrance ones are compiled without.
+        if (shading::hasLayers(m)) {
           lightLanesByType<-1, true>(m, light, s, compensation, b, v, vis);
         } else if (m.anisotropy == 0.0f) {
           lightLanesByType<shading::MODEL_COOK_TORRANCE>(m, light, s, compensation, b, v, vis);

@@ -3,6 +3,7 @@
 #include <shadelab/core/error.h>
 #include <shadelab/render/gl/program.h>
 #include <shadelab/shading/dfg.h>
+#include <shadelab/shading/sheen.h>
 
 #include <glm/gtc/type_ptr.hpp>
 #include <glm/matrix.hpp>
@@ -11,12 +12,12 @@ namespace shadelab::render::gl {
 
 namespace {
 
-GLuint uploadRgb32f(int width, int height, const float* texels) {
+GLuint uploadFloat(GLint internalFormat, GLenum format, int width, int height, const float* texels) {
   GLuint id = 0;
   glGenTextures(1, &id);
   glBindTexture(GL_TEXTURE_2D, id);
   glPixelStorei(GL_UNPACK_ALIGNMENT, 4);
-  glTexImage2D(GL_TEXTURE_2D, 0, GL_RGB32F, width, height, 0, GL_RGB, GL_FLOAT, texels);
+  glTexImage2D(GL_TEXTURE_2D, 0, internalFormat, width, height, 0, format, GL_FLOAT, texels);
   // Only texelFetch reads them; nearest and one level make them complete.
   glTexParameteri(GL_TEXTURE_2D, GL_TEXTURE_MIN_FILTER, GL_NEAREST);
   glTexParameteri(GL_TEXTURE_2D, GL_TEXTURE_MAG_FILTER, GL_NEAREST);
@@ -25,6 +26,10 @@ GLuint uploadRgb32f(int width, int height, const float* texels) {
   glTexParameteri(GL_TEXTURE_2D, GL_TEXTURE_WRAP_T, GL_CLAMP_TO_EDGE);
   glBindTexture(GL_TEXTURE_2D, 0);
   return id;
+}
+
+GLuint uploadRgb32f(int width, int height, const float* texels) {
+  return uploadFloat(GL_RGB32F, GL_RGB, width, height, texels);
 }
 
 void setEnvironmentLight(Program& p, const std::string& base, const shading::EnvironmentLight& e) {
@@ -53,6 +58,7 @@ EnvironmentTextures::EnvironmentTextures() {
 
 EnvironmentTextures::~EnvironmentTextures() {
   glDeleteTextures(1, &m_dfg);
+  glDeleteTextures(1, &m_sheenAlbedo);
   glDeleteTextures(1, &m_atlas);
   glDeleteTextures(1, &m_source);
   glDeleteVertexArrays(1, &m_vao);
@@ -64,6 +70,19 @@ void EnvironmentTextures::bindDfg(Program& p) {
   glActiveTexture(GL_TEXTURE0);
   glUniform1i(p.uniform("u_dfg"), kDfgUnit);
   glUniform1i(p.uniform("u_dfgSize"), shading::kDfgTableSize);
+  glUniform1i(p.uniform("u_sheenAlbedo"), kSheenAlbedoUnit);
+  glUniform1i(p.uniform("u_sheenAlbedoSize"), shading::kSheenAlbedoTableSize);
+}
+
+void EnvironmentTextures::bindSheenAlbedo() {
+  if (!m_sheenAlbedo) {
+    int size = 0;
+    const std::vector<float>& table = shading::sheenAlbedoTable(&size);
+    m_sheenAlbedo = uploadFloat(GL_R32F, GL_RED, size, size, table.data());
+  }
+  glActiveTexture(GL_TEXTURE0 + kSheenAlbedoUnit);
+  glBindTexture(GL_TEXTURE_2D, m_sheenAlbedo);
+  glActiveTexture(GL_TEXTURE0);
 }
 
 void EnvironmentTextures::ensure(const std::shared_ptr<const environment::Environment>& env) {

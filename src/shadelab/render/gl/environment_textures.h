@@ -24,8 +24,13 @@ class EnvironmentTextures {
   EnvironmentTextures(const EnvironmentTextures&) = delete;
   EnvironmentTextures& operator=(const EnvironmentTextures&) = delete;
 
-  // Binds the DFG table and sets u_dfg, u_dfgSize (every scene program).
+  // Binds the DFG table and sets u_dfg, u_dfgSize, and u_sheenAlbedo, u_sheenAlbedoSize
+  // (every scene program).
   void bindDfg(Program& p);
+  // Binds KHR_materials_sheen's albedo table (shading::sheenAlbedoTable) where bindDfg's
+  // u_sheenAlbedo reads it, built and uploaded at the first sheened material: the table
+  // costs a few tenths of a second to integrate, which only sheen should pay.
+  void bindSheenAlbedo();
   // Uploads the scene's environment if it is not the one uploaded; throws Error(BadInput)
   // when its map exceeds GL_MAX_TEXTURE_SIZE.
   void ensure(const std::shared_ptr<const environment::Environment>& env);
@@ -37,6 +42,7 @@ class EnvironmentTextures {
 
  private:
   GLuint m_dfg = 0;
+  GLuint m_sheenAlbedo = 0;  // R32F, shading::sheenAlbedoTable
   GLuint m_atlas = 0;
   GLuint m_source = 0;
   GLuint m_vao = 0;  // empty: the background triangle comes from gl_VertexID
@@ -48,5 +54,6 @@ class EnvironmentTextures {
 inline constexpr int kDfgUnit = 7;
 inline constexpr int kEnvironmentAtlasUnit = 8;
 inline constexpr int kEnvironmentSourceUnit = 9;
+inline constexpr int kSheenAlbedoUnit = 10;
 
 }  // namespace shadelab::render::gl

@@ -650,6 +650,9 @@ void GlRenderer::setMaterialUniforms(Program& p, const scene::Material& material
   glUniform1f(p.uniform("u_material.clearcoat"), m.clearcoat);
   glUniform1f(p.uniform("u_material.clearcoatRoughness"), m.clearcoatRoughness);
   setVec3(p, "u_material.clearcoatNormal", m.clearcoatNormal);
+  setVec3(p, "u_material.sheenColor", m.sheenColor);
+  glUniform1f(p.uniform("u_material.sheenRoughness"), m.sheenRoughness);
+  if (shading::hasSheen(m)) m_environment->bindSheenAlbedo();
   glUniform1f(p.uniform("u_material.anisotropy"), m.anisotropy);
   glUniform1f(p.uniform("u_material.alphaX"), m.alphaX);
   glUniform1f(p.uniform("u_material.alphaY"), m.alphaY);

@@ -1,0 +1,80 @@
+#include <shadelab/shading/sheen.h>
+
+#include <shadelab/core/error.h>
+#include <shadelab/shading/shading.h>
+#include <shadelab/shading/table_lookup.h>
+
+#include <algorithm>
+#include <cmath>
+#include <cstddef>
+#include <numbers>
+#include <thread>
+
+namespace shadelab::shading {
+
+namespace {
+
+// As in dfg.cpp: the NoV = 0 row is evaluated just above the horizon.
+constexpr float kMinNoV = 1e-4f;
+
+std::vector<float> buildTable() {
+  const int size = kSheenAlbedoTableSize;
+  std::vector<float> table(std::size_t(size * size));
+  // Rows in parallel, as dfg.cpp builds its table.
+  const auto rows = [&](int first, int step) {
+    for (int j = first; j < size; j += step)
+      for (int i = 0; i < size; ++i)
+        table[std::size_t(j * size + i)] = float(integrateSheenAlbedo(
+            std::max(float(i) / float(size - 1), kMinNoV), float(j) / float(size - 1), kSheenAlbedoTableSteps));
+  };
+  const int threads = int(std::clamp(std::thread::hardware_concurrency(), 1u, 8u));
+  std::vector<std::thread> workers;
+  for (int t = 1; t < threads; ++t) workers.emplace_back(rows, t, threads);
+  rows(0, threads);
+  for (std::thread& w : workers) w.join();
+  return table;
+}
+
+}  // namespace
+
+double integrateSheenAlbedo(float NoV, float sheenRoughness, int steps) {
+  SHADELAB_ASSERT(steps > 0, "shading::integrateSheenAlbedo(): steps must be > 0");
+  SHADELAB_ASSERT(NoV > 0.0f && NoV <= 1.0f, "shading::integrateSheenAlbedo(): NoV must be in (0, 1]");
+  const float alpha = sheenAlpha(sheenRoughness);
+  const double sinV = std::sqrt(std::max(1.0 - double(NoV) * double(NoV), 0.0));
+  // D_Charlie is sin(theta_h)^(1/alpha): below sin = 1e-7^alpha it is under 1e-7 of its peak,
+  // and the polar steps start there (for small alpha, a band just under the horizon).
+  const double theta0 = std::asin(std::min(std::pow(1e-7, double(alpha)), 1.0));
+  const double dTheta = (0.5 * std::numbers::pi - theta0) / double(steps), dPhi = std::numbers::pi / double(steps);
+  const float lambdaV = charlieLambda(NoV, alpha);  // brdf.glsl's V_Charlie, its n.v half hoisted
+  double sum = 0.0;
+  for (int a = 0; a < steps; ++a) {
+    const double theta = theta0 + (double(a) + 0.5) * dTheta;
+    const double sinH = std::sin(theta), cosH = std::cos(theta);
+    const double d = D_Charlie(float(cosH), alpha);
+    for (int b = 0; b < steps; ++b) {
+      const double phi = (double(b) + 0.5) * dPhi;  // [0, pi], twice: symmetric about the n-v plane
+      const double VoH = sinV * sinH * std::cos(phi) + double(NoV) * cosH;
+      const double NoL = 2.0 * VoH * cosH - double(NoV);  // l = 2 (v.h) h - v
+      if (VoH <= 0.0 || NoL <= 0.0) continue;
+      const double v = 1.0 / ((1.0 + lambdaV + charlieLambda(float(NoL), alpha)) * (4.0 * double(NoV) * NoL));
+      // sheenLobe's D V (n.l), the Jacobian dl = 4 (v.h) dh, dh = sin(theta) dtheta dphi.
+      sum += d * v * NoL * 4.0 * VoH * sinH;
+    }
+  }
+  return 2.0 * sum * dTheta * dPhi;
+}
+
+const std::vector<float>& sheenAlbedoTable(int* size) {
+  static const std::vector<float> table = buildTable();
+  if (size != nullptr) *size = kSheenAlbedoTableSize;
+  return table;
+}
+
+float sheenAlbedo(float NoV, float sheenRoughness) {
+  const std::vector<float>& table = sheenAlbedoTable(nullptr);
+  const int size = kSheenAlbedoTableSize;
+  return bilinearTableLookup(size, NoV, sheenRoughness, [&](int i, int j) { return table[std::size_t(j * size + i)]; });
+}
+
+}  // namespace shadelab::shading
