@@ -20,6 +20,7 @@
 #include <functional>
 #include <map>
 #include <string>
+#include <tuple>
 #include <vector>
 
 namespace shadelab {
@@ -260,6 +261,62 @@ TEST(Materials, ClearcoatMatchesTheExtensionsLayeringOnTheExactSphere) {
     EXPECT_LT(without.fraction, 0.5) << render::toString(backend);
     std::printf("[ measured ] clearcoat on %s: %.2f%% within 2/255 (%.2f%% without the coat)\n",
                 std::string(render::toString(backend)).c_str(), 100.0 * e.fraction, 100.0 * without.fraction);
+  }
+}
+
+// test::sheenDirectionalAlbedo at n.v, interpolated linearly between 129 evenly spaced n.v
+// (integrated once per sheen roughness; the interpolation's error is far below 2/255).
+double sheenAlbedoReference(double NoV, double roughness) {
+  static std::map<double, std::vector<double>> tables;
+  std::vector<double>& table = tables[roughness];
+  constexpr int kSteps = 128;
+  if (table.empty())
+    for (int i = 0; i <= kSteps; ++i)
+      table.push_back(test::sheenDirectionalAlbedo(std::max(double(i) / kSteps, 1e-4), roughness, 160));
+  const double x = std::clamp(NoV, 0.0, 1.0) * kSteps;
+  const int i = std::min(int(x), kSteps - 1);
+  return table[std::size_t(i)] + (table[std::size_t(i + 1)] - table[std::size_t(i)]) * (x - i);
+}
+
+TEST(Materials, SheenMatchesTheExtensionsAlbedoScalingOnTheExactSphere) {
+  // KHR_materials_sheen over a dark rough dielectric, as a velvet: the sun's sheenColor D V
+  // (n.l) + base min(1 - max3 E(n.v), 1 - max3 E(n.l)) (shading_reference.h's
+  // sheenLayeredTimesCosine, E integrated there), on GL, the CPU backend's vectorized path
+  // and its scalar reference path (render/cpu/reference.cpp). The same render without the
+  // sheen is far from the reference.
+  if (test::glTestsSkipped()) GTEST_SKIP() << "SHADELAB_SKIP_GL=1";
+  scene::Material m = cookTorrance(0.8f, 0.0f);
+  m.baseColor = {0.25f, 0.02f, 0.05f};
+  m.sheenColor = {1.0f, 0.6f, 0.5f};
+  m.sheenRoughness = 0.5f;
+  scene::Scene s = orthoSphere(m);
+  s.lights.erase(s.lights.begin());                                     // the ambient light
+  const scene::Light& sun = s.lights[0];
+  const test::Sheen sheen{glm::dvec3(m.sheenColor), m.sheenRoughness};
+  const auto reference = [&](glm::vec3 p) {
+    const glm::dvec3 n(p), v(0.0, 0.0, 1.0), l = -glm::normalize(glm::dvec3(sun.direction));
+    const test::CookTorranceParameters ct{glm::dvec3(m.baseColor), m.metallic, m.roughness, m.reflectance, 0.0};
+    const glm::dvec3 t = glm::normalize(glm::cross(glm::dvec3(0.0, 1.0, 0.0), n)), b = glm::cross(n, t);
+    const glm::dvec3 base = test::cookTorranceTimesCosine(ct, n, t, b, l, v);
+    const double albedoV = sheenAlbedoReference(glm::dot(n, v), sheen.roughness);
+    const double albedoL = sheenAlbedoReference(glm::dot(n, l), sheen.roughness);
+    return glm::vec3(test::sheenLayeredTimesCosine(base, sheen, n, l, v, albedoV, albedoL) * double(sun.intensity));
+  };
+  scene::Scene plain = s;
+  plain.materials["m"].sheenColor = glm::vec3(0.0f);
+  render::RenderOptions scalar;
+  scalar.isa = render::CpuIsa::Scalar;
+  for (const auto& [name, backend, options] : {std::tuple{"gl", BackendKind::Gl, render::RenderOptions{}},
+                                               std::tuple{"cpu", BackendKind::Cpu, render::RenderOptions{}},
+                                               std::tuple{"cpu scalar", BackendKind::Cpu, scalar}}) {
+    const ExactSphere e = compareWithExactSphere(s, test::renderScene(s, backend, options).encoded, reference);
+    ASSERT_GT(e.interior, 5000);
+    EXPECT_GE(e.fraction, 0.99) << name;
+    const ExactSphere without =
+        compareWithExactSphere(s, test::renderScene(plain, backend, options).encoded, reference);
+    EXPECT_LT(without.fraction, 0.5) << name;
+    std::printf("[ measured ] sheen on %s: %.2f%% within 2/255 (%.2f%% without the sheen)\n", name, 100.0 * e.fraction,
+                100.0 * without.fraction);
   }
 }
 

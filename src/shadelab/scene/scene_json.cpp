@@ -49,7 +49,9 @@ const Keys kMaterialKeys = {"preset",
                             "specular_color",
                             "specular_weight",
                             "clearcoat",
-                            "clearcoat_roughness"};
+                            "clearcoat_roughness",
+                            "sheen_color",
+                            "sheen_roughness"};
 const Keys kObjectKeys = {"name", "mesh", "normals", "crease_angle", "material", "transform"};
 const Keys kTransformKeys = {"translate", "rotate", "scale"};
 const Keys kRenderKeys = {"width",      "height", "shading",  "interpolation", "samples",
@@ -500,6 +502,8 @@ class Parser {
     read(j, path, "specular_weight", m.specularWeight);
     read(j, path, "clearcoat", m.clearcoat);
     read(j, path, "clearcoat_roughness", m.clearcoatRoughness);
+    read(j, path, "sheen_color", m.sheenColor);
+    read(j, path, "sheen_roughness", m.sheenRoughness);
     return m;
   }
 
@@ -689,6 +693,10 @@ Json toJson(const Material& m) {
   if (m.clearcoat != 0.0f) {  // KHR_materials_clearcoat, written where it is on
     j["clearcoat"] = tidy(m.clearcoat);
     j["clearcoat_roughness"] = tidy(m.clearcoatRoughness);
+  }
+  if (m.sheenColor != glm::vec3(0.0f)) {  // KHR_materials_sheen, written where it is on
+    j["sheen_color"] = toJson(m.sheenColor);
+    j["sheen_roughness"] = tidy(m.sheenRoughness);
   }
   return j;
 }

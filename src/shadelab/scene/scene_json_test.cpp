@@ -43,7 +43,8 @@ constexpr const char* kExample = R"({
     "metal": {"model": "cook-torrance", "base_color": [0.9, 0.8, 0.7], "metallic": 1,
               "roughness": 0.25, "reflectance": 0.6, "anisotropy": -0.5,
               "anisotropy_rotation": 30, "energy_compensation": true,
-              "clearcoat": 0.5, "clearcoat_roughness": 0.125},
+              "clearcoat": 0.5, "clearcoat_roughness": 0.125,
+              "sheen_color": [0.5, 0.25, 1], "sheen_roughness": 0.75},
     "brushed": {"model": "ward", "alpha_x": 0.05, "alpha_y": 0.3},
     "golden": {"preset": "gold", "shininess": 100}
   },
@@ -135,6 +136,8 @@ TEST(SceneJson, ParsesEveryKey) {
   EXPECT_TRUE(metal.energyCompensation);
   EXPECT_FLOAT_EQ(metal.clearcoat, 0.5f);
   EXPECT_FLOAT_EQ(metal.clearcoatRoughness, 0.125f);
+  expectVec(metal.sheenColor, {0.5f, 0.25f, 1.0f});
+  EXPECT_FLOAT_EQ(metal.sheenRoughness, 0.75f);
   const Material& brushed = s.materials.at("brushed");
   EXPECT_EQ(brushed.model, shading::MODEL_WARD);
   EXPECT_FLOAT_EQ(brushed.alphaX, 0.05f);
@@ -695,6 +698,10 @@ const Rejected kRejected[] = {
     {R"({"materials": {"m": {"base_color": [1.2, 0.5, 0.5]}}})",
      "materials.m.base_color[0]: expected a number in [0, 1], got 1.2"},
     {R"({"materials": {"m": {"roughness": 1.5}}})", "materials.m.roughness: expected a number in [0, 1], got 1.5"},
+    {R"({"materials": {"m": {"sheen_color": [0.5, 1.5, 0]}}})",
+     "materials.m.sheen_color[1]: expected a number in [0, 1], got 1.5"},
+    {R"({"materials": {"m": {"sheen_roughness": -0.25}}})",
+     "materials.m.sheen_roughness: expected a number in [0, 1], got -0.25"},
     {R"({"materials": {"m": {"model": "oren-nayar", "roughness": 2}}})",
      "materials.m.roughness: expected a number in [0, 1.5707964], got 2"},
     {R"({"materials": {"m": {"metallic": -0.1}}})", "materials.m.metallic: expected a number in [0, 1], got -0.1"},

@@ -184,6 +184,8 @@ class Validator {
     inRange(path + ".specular_weight", m.specularWeight, 0.0f, 1.0f);
     inRange(path + ".clearcoat", m.clearcoat, 0.0f, 1.0f);
     inRange(path + ".clearcoat_roughness", m.clearcoatRoughness, 0.0f, 1.0f);
+    for (int c = 0; c < 3; ++c) inRange(path + ".sheen_color[" + std::to_string(c) + "]", m.sheenColor[c], 0.0f, 1.0f);
+    inRange(path + ".sheen_roughness", m.sheenRoughness, 0.0f, 1.0f);
     inRange(path + ".anisotropy", m.anisotropy, -1.0f, 1.0f);
     finite(path + ".anisotropy_rotation", m.anisotropyRotation);
     // Whatever the model (--model may switch it later): Ward's slopes and Ashikhmin-Shirley's
