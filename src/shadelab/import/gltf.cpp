@@ -44,9 +44,9 @@ constexpr std::uint64_t kJsonDomFactor = 8;
 
 const std::set<std::string>& supportedExtensions() {
   static const std::set<std::string> s = {
-      "KHR_lights_punctual",  "KHR_materials_anisotropy", "KHR_materials_clearcoat", "KHR_materials_emissive_strength",
-      "KHR_materials_ior",    "KHR_materials_specular",   "KHR_materials_unlit",     "KHR_texture_transform",
-      "KHR_mesh_quantization"};
+      "KHR_lights_punctual",   "KHR_materials_anisotropy", "KHR_materials_clearcoat", "KHR_materials_emissive_strength",
+      "KHR_materials_ior",     "KHR_materials_sheen",      "KHR_materials_specular",  "KHR_materials_unlit",
+      "KHR_texture_transform", "KHR_mesh_quantization"};
   return s;
 }
 
@@ -121,8 +121,7 @@ class GltfParser {
         if (!e.is_string()) m_doc.fail(element("extensionsUsed", i), "expected a string, got " + kindOf(e));
         const std::string name = e.get<std::string>();
         if (supportedExtensions().count(name) || !m_ignoredExtensions.insert(name).second) continue;
-        addWarning(m_model, gltf::isPendingMaterialExtension(name) ? gltf::pendingWarning(m_file, name)
-                                                                   : m_file + ": extension '" + name + "' is ignored");
+        addWarning(m_model, m_file + ": extension '" + name + "' is ignored");
       }
     }
     if (const json* skins = m_doc.findArray(m_doc.root(), "skins", ""); skins && !skins->empty())

@@ -169,11 +169,8 @@ ImportedMaterial MaterialReader::material(const json& m, const std::string& path
         if (!it->is_object()) m_doc.fail(sp, "expected an object, got " + kindOf(*it));
         emissive *= m_doc.number(*it, "emissiveStrength", sp, 1.0f, 0.0f);
       } else if (name == "KHR_materials_ior" || name == "KHR_materials_specular" || name == "KHR_materials_unlit" ||
-                 name == "KHR_materials_clearcoat") {
+                 name == "KHR_materials_clearcoat" || name == "KHR_materials_sheen") {
         readPending(out, name, *it, member(ep, name.c_str()));
-      } else if (isPendingMaterialExtension(name)) {
-        readPending(out, name, *it, member(ep, name.c_str()));
-        if (m_ignoredExtensions.insert(name).second) addWarning(m_model, pendingWarning(file, name));
       } else if (m_ignoredExtensions.insert(name).second) {
         // Once per extension: extensionsUsed normally announced it already.
         addWarning(m_model, file + ": " + member(ep, name.c_str()) + " is ignored");
@@ -202,6 +199,14 @@ ImportedMaterial MaterialReader::material(const json& m, const std::string& path
                               ": clearcoatTexture, clearcoatRoughnessTexture and clearcoatNormalTexture are not "
                               "sampled yet (the factors apply; the coat takes the interpolated normal)");
   }
+  if (pending.sheen) {  // KHR_materials_sheen: black (the default) turns the sheen off
+    mat.sheenColor = pending.sheen->colorFactor;
+    mat.sheenRoughness = pending.sheen->roughnessFactor;
+    if (pending.sheen->colorTexture || pending.sheen->roughnessTexture)
+      addWarning(m_model,
+                 file + ": " + member(member(path, "extensions"), "KHR_materials_sheen") +
+                     ": sheenColorTexture and sheenRoughnessTexture are not sampled yet (their factors apply)");
+  }
   if (pending.specular && (pending.specular->texture || pending.specular->colorTexture))
     addWarning(m_model, file + ": " + member(member(path, "extensions"), "KHR_materials_specular") +
                             ": specularTexture and specularColorTexture are not sampled yet (their factors apply)");
@@ -215,12 +220,6 @@ ImportedMaterial MaterialReader::material(const json& m, const std::string& path
   if (pending.unlit) mat.model = shading::MODEL_UNLIT;  // the base colour (and its texture) as is
   m_budget.chargeBytes(sizeof(ImportedMaterial), path);
   return out;
-}
-
-bool isPendingMaterialExtension(const std::string& name) { return name == "KHR_materials_sheen"; }
-
-std::string pendingWarning(const std::string& file, const std::string& name) {
-  return file + ": extension '" + name + "' is read but not rendered yet (its materials render without it)";
 }
 
 // The material extensions of PendingMaterialExtensions, with their specifications' ranges

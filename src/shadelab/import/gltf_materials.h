@@ -16,11 +16,6 @@
 
 namespace shadelab::import::gltf {
 
-// The material extensions read into ImportedMaterial::pending and validated but not
-// rendered yet (clearcoat, sheen), and the warning that names one.
-bool isPendingMaterialExtension(const std::string& name);
-std::string pendingWarning(const std::string& file, const std::string& name);
-
 class MaterialReader {
  public:
   // `ignoredExtensions` collects the extensions already warned about (shared with the rest

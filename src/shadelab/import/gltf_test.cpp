@@ -444,8 +444,8 @@ TEST(GltfImport, GeneratedTangentsAreMikkTSpaceAsAFileWithThemSuppliesThem) {
 }
 
 TEST(GltfImport, PendingMaterialExtensionsAreReadValidatedAndNamed) {
-  // KHR_materials_sheen is not rendered yet: its parameters are kept (with the
-  // specification's defaults) and it is named in a warning. KHR_materials_clearcoat's factors
+  // KHR_materials_sheen's factors are rendered (sheenColor, sheenRoughness), with no warning
+  // since it has no textures here. KHR_materials_clearcoat's factors
   // are rendered (clearcoat, clearcoatRoughness), its textures not yet. _unlit makes the model
   // unlit; KHR_materials_ior and _specular are rendered through specularColor (f0_color x F0(ior) / 0.04) and
   // specularWeight, their textures not yet (a warning says so); doubleSided is rendered.
@@ -485,6 +485,8 @@ TEST(GltfImport, PendingMaterialExtensionsAreReadValidatedAndNamed) {
   ASSERT_TRUE(p.sheen);
   EXPECT_EQ(p.sheen->colorFactor, glm::vec3(0.5f, 0.25f, 1.0f));
   EXPECT_FLOAT_EQ(p.sheen->roughnessFactor, 0.3f);
+  EXPECT_EQ(model.materials[0].material.sheenColor, glm::vec3(0.5f, 0.25f, 1.0f));
+  EXPECT_FLOAT_EQ(model.materials[0].material.sheenRoughness, 0.3f);
   EXPECT_TRUE(p.unlit);
   EXPECT_EQ(model.materials[0].material.model, shading::MODEL_UNLIT);
   EXPECT_TRUE(model.materials[0].material.doubleSided);
@@ -494,7 +496,6 @@ TEST(GltfImport, PendingMaterialExtensionsAreReadValidatedAndNamed) {
   EXPECT_EQ(model.materials[0].material.specularWeight, 0.5f);
   const std::string f = file.string();
   const std::vector<std::string> want = {
-      f + ": extension 'KHR_materials_sheen' is read but not rendered yet (its materials render without it)",
       f + ": materials[0].extensions.KHR_materials_clearcoat: clearcoatTexture, clearcoatRoughnessTexture and "
           "clearcoatNormalTexture are not sampled yet (the factors apply; the coat takes the interpolated normal)",
       f + ": materials[0].extensions.KHR_materials_specular: specularTexture and specularColorTexture are not "
@@ -505,6 +506,52 @@ TEST(GltfImport, PendingMaterialExtensionsAreReadValidatedAndNamed) {
   const fs::path bad = b.writeGltf(dir, "bad");
   EXPECT_EQ(badInputMessage([&] { loadModel(bad, {}); }),
             bad.string() + ": materials[0].extensions.KHR_materials_ior.ior: is 0.5; expected 0 or at least 1");
+}
+
+TEST(GltfImport, SheenFactorsAreRenderedAndItsTexturesNamed) {
+  // SheenChair's "Mystere Mango Velvet": KHR_materials_sheen's factors become the material's
+  // sheen (KHR_materials_sheen may be required); its textures are not sampled yet, which a
+  // warning says. Out of range: the schema's [0, 1], with the JSON path.
+  TempDir dir;
+  writeImage(dir / "t.png");
+  Builder b = triangleModel();
+  b.doc["images"] = json::array({{{"uri", "t.png"}}});
+  b.doc["textures"] = json::array({{{"source", 0}}});
+  json velvet = {{"name", "velvet"},
+                 {"pbrMetallicRoughness",
+                  {{"baseColorFactor", {0.883, 0.035, 0.0, 1.0}}, {"metallicFactor", 0.0}, {"roughnessFactor", 0.8}}}};
+  velvet["extensions"]["KHR_materials_sheen"] = {{"sheenColorFactor", {1.0, 0.329, 0.1}},
+                                                 {"sheenRoughnessFactor", 0.8}};
+  json textured = {{"name", "textured"}};
+  textured["extensions"]["KHR_materials_sheen"] = {{"sheenColorFactor", {0.5, 0.5, 0.5}},
+                                                   {"sheenRoughnessTexture", {{"index", 0}}}};
+  b.doc["materials"] = json::array({velvet, textured, {{"name", "plain"}}});
+  b.doc["meshes"][0]["primitives"][0]["material"] = 0;
+  b.doc["extensionsUsed"] = {"KHR_materials_sheen"};
+  b.doc["extensionsRequired"] = {"KHR_materials_sheen"};
+  const fs::path file = b.writeGltf(dir);
+  const ImportedModel model = loadModel(file, {});
+  ASSERT_EQ(model.materials.size(), 3u);
+  const scene::Material& m = model.materials[0].material;
+  EXPECT_EQ(m.model, shading::MODEL_COOK_TORRANCE);
+  EXPECT_EQ(m.sheenColor, glm::vec3(1.0f, 0.329f, 0.1f));
+  EXPECT_FLOAT_EQ(m.sheenRoughness, 0.8f);
+  EXPECT_TRUE(shading::hasSheen(m.toSurface()));
+  EXPECT_EQ(model.materials[1].material.sheenColor, glm::vec3(0.5f));
+  EXPECT_FLOAT_EQ(model.materials[1].material.sheenRoughness, 0.0f);   // the default
+  EXPECT_EQ(model.materials[2].material.sheenColor, glm::vec3(0.0f));  // no extension: no sheen
+  EXPECT_FALSE(shading::hasSheen(model.materials[2].material.toSurface()));
+  const std::vector<std::string> want = {
+      file.string() +
+      ": materials[1].extensions.KHR_materials_sheen: sheenColorTexture and sheenRoughnessTexture "
+      "are not sampled yet (their factors apply)"};
+  EXPECT_EQ(model.warnings, want);
+  b.doc["materials"][0]["extensions"]["KHR_materials_sheen"]["sheenColorFactor"] = {1.0, 1.5, 0.1};
+  const fs::path bad = b.writeGltf(dir, "bad");
+  EXPECT_EQ(badInputMessage([&] { loadModel(bad, {}); }),
+            bad.string() +
+                ": materials[0].extensions.KHR_materials_sheen.sheenColorFactor[1]: is 1.5; expected a "
+                "number in [0.0, 1.0]");
 }
 
 TEST(GltfImport, GlbAndEmbeddedBuffersLoadTheSameModel) {
@@ -650,7 +697,7 @@ INSTANTIATE_TEST_SUITE_P(
                 [](Builder& b) { b.doc["extensionsRequired"] = {"KHR_draco_mesh_compression"}; },
                 "extensionsRequired[0]: required extension 'KHR_draco_mesh_compression' is not supported (supported: "
                 "KHR_lights_punctual, KHR_materials_anisotropy, KHR_materials_clearcoat, "
-                "KHR_materials_emissive_strength, KHR_materials_ior, "
+                "KHR_materials_emissive_strength, KHR_materials_ior, KHR_materials_sheen, "
                 "KHR_materials_specular, KHR_materials_unlit, KHR_mesh_quantization, KHR_texture_transform)"},
         BadGltf{"Version1", [](Builder& b) { b.doc["asset"]["version"] = "1.0"; },
                 "asset.version: is '1.0'; only glTF 2.x is supported"},

@@ -89,9 +89,9 @@ using scene::AlphaMode;  // Opaque, Mask, Blend (scene/mesh_file.h)
 // glTF material extensions as the file gives them, with the specifications' defaults.
 // KHR_materials_ior and KHR_materials_specular are rendered through the Material's
 // specularColor and specularWeight (their textures not yet, with a warning), clearcoat
-// through clearcoat and clearcoatRoughness (its textures not yet, with a warning), unlit as
-// the model `unlit`; sheen is read and validated but not rendered yet (docs/import.md), named
-// in a warning.
+// through clearcoat and clearcoatRoughness (its textures not yet, with a warning), sheen
+// through sheenColor and sheenRoughness (its textures not yet, with a warning), unlit as the
+// model `unlit`.
 struct PendingMaterialExtensions {
   struct Specular {  // KHR_materials_specular
     float factor = 1.0f;
