@@ -5,16 +5,29 @@
 uniform sampler2D u_dfg;  // RGB32F, width = NoV, height = roughness
 uniform int u_dfgSize;
 
+// Where shading::bilinearTableLookup reads a size x size table: the lower texel and the
+// weights toward the next.
+struct TableTap {
+  ivec2 texel;
+  vec2 w;
+};
+
+TableTap tableTap(float NoV, float roughness, int size) {
+  vec2 xy = clamp(vec2(NoV, roughness), 0.0f, 1.0f) * float(size - 1);
+  TableTap t;
+  t.texel = min(ivec2(xy), ivec2(size - 2));
+  t.w = xy - vec2(t.texel);
+  return t;
+}
+
+vec4 tableValue(sampler2D table, TableTap t) {
+  vec4 bottom = mix(texelFetch(table, t.texel, 0), texelFetch(table, t.texel + ivec2(1, 0), 0), t.w.x);
+  vec4 top = mix(texelFetch(table, t.texel + ivec2(0, 1), 0), texelFetch(table, t.texel + ivec2(1, 1), 0), t.w.x);
+  return mix(bottom, top, t.w.y);
+}
+
 vec3 dfgTerms(float NoV, float roughness) {
-  float x = clamp(NoV, 0.0f, 1.0f) * float(u_dfgSize - 1);
-  float y = clamp(roughness, 0.0f, 1.0f) * float(u_dfgSize - 1);
-  int i0 = min(int(x), u_dfgSize - 2);
-  int j0 = min(int(y), u_dfgSize - 2);
-  float fx = x - float(i0);
-  float fy = y - float(j0);
-  vec3 bottom = mix(texelFetch(u_dfg, ivec2(i0, j0), 0).xyz, texelFetch(u_dfg, ivec2(i0 + 1, j0), 0).xyz, fx);
-  vec3 top = mix(texelFetch(u_dfg, ivec2(i0, j0 + 1), 0).xyz, texelFetch(u_dfg, ivec2(i0 + 1, j0 + 1), 0).xyz, fx);
-  return mix(bottom, top, fy);
+  return tableValue(u_dfg, tableTap(NoV, roughness, u_dfgSize)).xyz;
 }
 
 // KHR_materials_sheen's directional albedo (src/shadelab/shading/sheen.h): the GLSL side of
@@ -23,13 +36,5 @@ uniform sampler2D u_sheenAlbedo;  // R32F, width = NoV, height = sheen roughness
 uniform int u_sheenAlbedoSize;
 
 float sheenAlbedo(float NoV, float sheenRoughness) {
-  float x = clamp(NoV, 0.0f, 1.0f) * float(u_sheenAlbedoSize - 1);
-  float y = clamp(sheenRoughness, 0.0f, 1.0f) * float(u_sheenAlbedoSize - 1);
-  int i0 = min(int(x), u_sheenAlbedoSize - 2);
-  int j0 = min(int(y), u_sheenAlbedoSize - 2);
-  float fx = x - float(i0);
-  float fy = y - float(j0);
-  float bottom = mix(texelFetch(u_sheenAlbedo, ivec2(i0, j0), 0).x, texelFetch(u_sheenAlbedo, ivec2(i0 + 1, j0), 0).x, fx);
-  float top = mix(texelFetch(u_sheenAlbedo, ivec2(i0, j0 + 1), 0).x, texelFetch(u_sheenAlbedo, ivec2(i0 + 1, j0 + 1), 0).x, fx);
-  return mix(bottom, top, fy);
+  return tableValue(u_sheenAlbedo, tableTap(NoV, sheenRoughness, u_sheenAlbedoSize)).x;
 }

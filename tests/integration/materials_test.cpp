@@ -21,6 +21,7 @@
 #include <map>
 #include <string>
 #include <tuple>
+#include <utility>
 #include <vector>
 
 namespace shadelab {
@@ -64,19 +65,23 @@ struct ExactSphere {
   int interior = 0;
 };
 
-// test::ggxDirectionalAlbedo at n.v, interpolated linearly between 257 evenly spaced n.v
-// (integrated once per roughness: E_ss is smooth in n.v, the interpolation's error far below
-// the comparison's 2/255).
-double directionalAlbedo(double NoV, double roughness) {
-  static std::map<double, std::vector<double>> tables;
-  std::vector<double>& table = tables[roughness];
+// An albedo f(n.v, roughness) at n.v, interpolated linearly between 257 evenly spaced n.v
+// (integrated once per function and roughness: the albedos are smooth in n.v, the
+// interpolation's error far below the comparison's 2/255).
+double albedoInNoV(double (*f)(double, double), double NoV, double roughness) {
+  static std::map<std::pair<double (*)(double, double), double>, std::vector<double>> tables;
+  std::vector<double>& table = tables[{f, roughness}];
   constexpr int kSteps = 256;
   if (table.empty())
-    for (int i = 0; i <= kSteps; ++i)
-      table.push_back(test::ggxDirectionalAlbedo(std::max(double(i) / kSteps, 1e-4), roughness));
+    for (int i = 0; i <= kSteps; ++i) table.push_back(f(std::max(double(i) / kSteps, 1e-4), roughness));
   const double x = std::clamp(NoV, 0.0, 1.0) * kSteps;
   const int i = std::min(int(x), kSteps - 1);
   return table[std::size_t(i)] + (table[std::size_t(i + 1)] - table[std::size_t(i)]) * (x - i);
+}
+
+// test::ggxDirectionalAlbedo at n.v (albedoInNoV).
+double directionalAlbedo(double NoV, double roughness) {
+  return albedoInNoV([](double mu, double r) { return test::ggxDirectionalAlbedo(mu, r); }, NoV, roughness);
 }
 
 // The material's f(l, v) (n.l), from shading_reference.h's double-precision formulas.
@@ -264,18 +269,9 @@ TEST(Materials, ClearcoatMatchesTheExtensionsLayeringOnTheExactSphere) {
   }
 }
 
-// test::sheenDirectionalAlbedo at n.v, interpolated linearly between 129 evenly spaced n.v
-// (integrated once per sheen roughness; the interpolation's error is far below 2/255).
+// test::sheenDirectionalAlbedo at n.v (albedoInNoV).
 double sheenAlbedoReference(double NoV, double roughness) {
-  static std::map<double, std::vector<double>> tables;
-  std::vector<double>& table = tables[roughness];
-  constexpr int kSteps = 128;
-  if (table.empty())
-    for (int i = 0; i <= kSteps; ++i)
-      table.push_back(test::sheenDirectionalAlbedo(std::max(double(i) / kSteps, 1e-4), roughness, 160));
-  const double x = std::clamp(NoV, 0.0, 1.0) * kSteps;
-  const int i = std::min(int(x), kSteps - 1);
-  return table[std::size_t(i)] + (table[std::size_t(i + 1)] - table[std::size_t(i)]) * (x - i);
+  return albedoInNoV([](double mu, double r) { return test::sheenDirectionalAlbedo(mu, r, 160); }, NoV, roughness);
 }
 
 TEST(Materials, SheenMatchesTheExtensionsAlbedoScalingOnTheExactSphere) {
@@ -290,7 +286,7 @@ TEST(Materials, SheenMatchesTheExtensionsAlbedoScalingOnTheExactSphere) {
   m.sheenColor = {1.0f, 0.6f, 0.5f};
   m.sheenRoughness = 0.5f;
   scene::Scene s = orthoSphere(m);
-  s.lights.erase(s.lights.begin());                                     // the ambient light
+  s.lights.erase(s.lights.begin());  // the ambient light
   const scene::Light& sun = s.lights[0];
   const test::Sheen sheen{glm::dvec3(m.sheenColor), m.sheenRoughness};
   const auto reference = [&](glm::vec3 p) {

@@ -1,6 +1,7 @@
 #include <shadelab/shading/dfg.h>
 
 #include <shadelab/core/error.h>
+#include <shadelab/shading/parallel_rows.h>
 #include <shadelab/shading/sampling.h>
 #include <shadelab/shading/shading.h>
 #include <shadelab/shading/table_lookup.h>
@@ -8,7 +9,6 @@
 #include <algorithm>
 #include <cmath>
 #include <cstddef>
-#include <thread>
 
 namespace shadelab::shading {
 
@@ -20,24 +20,16 @@ constexpr float kMinNoV = 1e-4f;
 std::vector<float> buildTable() {
   const int size = kDfgTableSize;
   std::vector<float> table(std::size_t(3 * size * size));
-  // Rows in parallel: the table is built on first use by every process that lights a
-  // physically based material with ambient or environment light.
-  const auto rows = [&](int first, int step) {
-    for (int j = first; j < size; j += step)
-      for (int i = 0; i < size; ++i) {
-        const vec3 e =
-            integrateDfg(std::max(float(i) / float(size - 1), kMinNoV), float(j) / float(size - 1), kDfgTableSamples);
-        const std::size_t k = std::size_t(3 * (j * size + i));
-        table[k] = e.x;
-        table[k + 1] = e.y;
-        table[k + 2] = e.z;
-      }
-  };
-  const int threads = int(std::clamp(std::thread::hardware_concurrency(), 1u, 8u));
-  std::vector<std::thread> workers;
-  for (int t = 1; t < threads; ++t) workers.emplace_back(rows, t, threads);
-  rows(0, threads);
-  for (std::thread& w : workers) w.join();
+  forEachRowInParallel(size, [&](int j) {
+    for (int i = 0; i < size; ++i) {
+      const vec3 e =
+          integrateDfg(std::max(float(i) / float(size - 1), kMinNoV), float(j) / float(size - 1), kDfgTableSamples);
+      const std::size_t k = std::size_t(3 * (j * size + i));
+      table[k] = e.x;
+      table[k + 1] = e.y;
+      table[k + 2] = e.z;
+    }
+  });
   return table;
 }
 

@@ -1,6 +1,7 @@
 #include <shadelab/shading/sheen.h>
 
 #include <shadelab/core/error.h>
+#include <shadelab/shading/parallel_rows.h>
 #include <shadelab/shading/shading.h>
 #include <shadelab/shading/table_lookup.h>
 
@@ -8,7 +9,6 @@
 #include <cmath>
 #include <cstddef>
 #include <numbers>
-#include <thread>
 
 namespace shadelab::shading {
 
@@ -20,18 +20,11 @@ constexpr float kMinNoV = 1e-4f;
 std::vector<float> buildTable() {
   const int size = kSheenAlbedoTableSize;
   std::vector<float> table(std::size_t(size * size));
-  // Rows in parallel, as dfg.cpp builds its table.
-  const auto rows = [&](int first, int step) {
-    for (int j = first; j < size; j += step)
-      for (int i = 0; i < size; ++i)
-        table[std::size_t(j * size + i)] = float(integrateSheenAlbedo(
-            std::max(float(i) / float(size - 1), kMinNoV), float(j) / float(size - 1), kSheenAlbedoTableSteps));
-  };
-  const int threads = int(std::clamp(std::thread::hardware_concurrency(), 1u, 8u));
-  std::vector<std::thread> workers;
-  for (int t = 1; t < threads; ++t) workers.emplace_back(rows, t, threads);
-  rows(0, threads);
-  for (std::thread& w : workers) w.join();
+  forEachRowInParallel(size, [&](int j) {
+    for (int i = 0; i < size; ++i)
+      table[std::size_t(j * size + i)] = float(integrateSheenAlbedo(
+          std::max(float(i) / float(size - 1), kMinNoV), float(j) / float(size - 1), kSheenAlbedoTableSteps));
+  });
   return table;
 }
 
