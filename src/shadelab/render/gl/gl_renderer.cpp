@@ -32,12 +32,12 @@ void setVec3(Program& p, const std::string& name, glm::vec3 v) { glUniform3fv(p.
 constexpr int kShadowMapUnit = 1;
 // Material textures take units 2..6 and 11..15 (the last of the 16 units OpenGL 3.3
 // guarantees a fragment shader, GL_MAX_TEXTURE_IMAGE_UNITS), in the order of kTextureSlots;
-// the environment's tables take 7..9 (environment_textures.h) and 10 is left for one more.
+// the environment's tables and the sheen albedo table take 7..10 (environment_textures.h).
 constexpr int kFirstMaterialUnit = 2;
 constexpr int kMaterialUnitsBeforeEnvironment = 5;
 constexpr int kFirstMaterialUnitAfterEnvironment = 11;
 static_assert(kFirstMaterialUnit + kMaterialUnitsBeforeEnvironment <= kDfgUnit &&
-              kFirstMaterialUnitAfterEnvironment > kEnvironmentSourceUnit + 1);
+              kFirstMaterialUnitAfterEnvironment > kSheenAlbedoUnit);
 constexpr int materialUnit(int slot) {
   return slot < kMaterialUnitsBeforeEnvironment
              ? kFirstMaterialUnit + slot
@@ -669,6 +669,9 @@ void GlRenderer::setMaterialUniforms(Program& p, const scene::Material& material
   glUniform1f(p.uniform("u_material.clearcoat"), m.clearcoat);
   glUniform1f(p.uniform("u_material.clearcoatRoughness"), m.clearcoatRoughness);
   setVec3(p, "u_material.clearcoatNormal", m.clearcoatNormal);
+  setVec3(p, "u_material.sheenColor", m.sheenColor);
+  glUniform1f(p.uniform("u_material.sheenRoughness"), m.sheenRoughness);
+  if (shading::hasSheen(m)) m_environment->bindSheenAlbedo();
   glUniform1f(p.uniform("u_material.anisotropy"), m.anisotropy);
   glUniform1f(p.uniform("u_material.alphaX"), m.alphaX);
   glUniform1f(p.uniform("u_material.alphaY"), m.alphaY);
