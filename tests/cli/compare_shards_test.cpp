@@ -255,6 +255,20 @@ TEST(CompareShards, AnEnvironmentSweepShardedAndMergedIsTheUnshardedOne) {
   EXPECT_THAT(other.output, HasSubstr("exact images have other settings"));
 }
 
+TEST(CompareShards, AFolderNamedLikeABuiltInSubjectDoesNotShadowIt) {
+  // `compare ... chart -o chart` run twice from the same folder: the second run finds the
+  // first one's output folder named "chart" and must still mean the built-in chart.
+  test::TempDir dir;
+  fs::create_directories(dir / "chart");
+  const auto r = test::runShell("cd '" + dir.path().string() + "' && '" + SHADELAB_BINARY_PATH +
+                                "' compare -o out --sweep environment chart --backends cpu --environments uniform "
+                                "--irradiance map --size 16 --exact-samples 4 --repeats 0");
+  ASSERT_EQ(r.exitCode, 0) << r.output;
+  const json results = readJson(dir / "out" / "results.json");
+  ASSERT_EQ(results.at("cells").size(), 1u);
+  EXPECT_EQ(results.at("cells").at(0).at("key").get<std::string>().substr(0, 6), "chart/");
+}
+
 TEST(CompareShards, ShardsOfAnotherKindOrOtherAxesDoNotMerge) {
   test::TempDir dir;
   // The sphere at 528 triangles, phong, 16 px: one cell per light count.

@@ -148,10 +148,11 @@ lab::SweepConfig configFrom(const CompareFlags& f) {
         c.kind == lab::SweepKind::Environment ? lab::environmentSubjects() : c.subjects;
     c.subjects.clear();
     for (const std::string& path : f.scenes) {
-      // A built-in subject of the sweep by its name ("sphere", "cube", ...).
+      // A built-in subject of the sweep by its name ("sphere", "cube", ...), unless a file of
+      // that name is there; a folder of that name (say the last run's `-o chart`) is not one.
       const auto named =
           std::find_if(builtIn.begin(), builtIn.end(), [&](const lab::Subject& s) { return s.name == path; });
-      if (named != builtIn.end() && !fs::exists(path)) {
+      if (named != builtIn.end() && !fs::is_regular_file(path)) {
         c.subjects.push_back(*named);
         continue;
       }
