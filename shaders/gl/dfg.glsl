@@ -1,9 +1,18 @@
-// The split-sum DFG table (src/shadelab/shading/dfg.h): the GLSL side of the dfgTerms that
-// shading/brdf.glsl declares. Explicit texel fetches and the same bilinear weights as the
-// C++ side (shading::dfgTerms), so both backends read the same numbers.
+// The tables over (n.v, roughness) that both backends interpolate, the GLSL side of what
+// shading/brdf.glsl declares: the split-sum DFG terms (src/shadelab/shading/dfg.h), the
+// single-scattering GGX albedo (energy.h) and KHR_materials_sheen's albedo (sheen.h).
+// Explicit texel fetches and the same bilinear weights as the C++ side
+// (shading::bilinearTableLookup), so both backends read the same numbers.
+//
+// One RGBA32F 2D array texture holds them all, so that they take a single texture unit
+// (OpenGL 3.3 guarantees 16 and the material maps need 12): layer 0 is (A, B, C) of the DFG
+// table and E_ss of the GGX albedo table, layer 1 the sheen albedo in R (filled at the first
+// sheened material). Width = NoV, height = roughness, the same size for every table.
+uniform sampler2DArray u_tables;
+uniform int u_tableSize;
 
-uniform sampler2D u_dfg;  // RGB32F, width = NoV, height = roughness
-uniform int u_dfgSize;
+const int TABLE_DFG_GGX_ALBEDO = 0;
+const int TABLE_SHEEN_ALBEDO = 1;
 
 // Where shading::bilinearTableLookup reads a size x size table: the lower texel and the
 // weights toward the next.
@@ -20,21 +29,24 @@ TableTap tableTap(float NoV, float roughness, int size) {
   return t;
 }
 
-vec4 tableValue(sampler2D table, TableTap t) {
-  vec4 bottom = mix(texelFetch(table, t.texel, 0), texelFetch(table, t.texel + ivec2(1, 0), 0), t.w.x);
-  vec4 top = mix(texelFetch(table, t.texel + ivec2(0, 1), 0), texelFetch(table, t.texel + ivec2(1, 1), 0), t.w.x);
+vec4 tableValue(int layer, TableTap t) {
+  ivec3 p = ivec3(t.texel, layer);
+  vec4 bottom = mix(texelFetch(u_tables, p, 0), texelFetch(u_tables, p + ivec3(1, 0, 0), 0), t.w.x);
+  vec4 top = mix(texelFetch(u_tables, p + ivec3(0, 1, 0), 0), texelFetch(u_tables, p + ivec3(1, 1, 0), 0), t.w.x);
   return mix(bottom, top, t.w.y);
 }
 
 vec3 dfgTerms(float NoV, float roughness) {
-  return tableValue(u_dfg, tableTap(NoV, roughness, u_dfgSize)).xyz;
+  return tableValue(TABLE_DFG_GGX_ALBEDO, tableTap(NoV, roughness, u_tableSize)).xyz;
+}
+
+// shading::ggxSpecularAlbedo: E_ss, for the energy compensation (gl/lighting.glsl).
+float ggxSpecularAlbedo(float NoV, float roughness) {
+  return tableValue(TABLE_DFG_GGX_ALBEDO, tableTap(NoV, roughness, u_tableSize)).w;
 }
 
 // KHR_materials_sheen's directional albedo (src/shadelab/shading/sheen.h): the GLSL side of
-// the sheenAlbedo that shading/brdf.glsl declares, read like the DFG terms above.
-uniform sampler2D u_sheenAlbedo;  // R32F, width = NoV, height = sheen roughness
-uniform int u_sheenAlbedoSize;
-
+// the sheenAlbedo that shading/brdf.glsl declares, at (NoV, sheen roughness).
 float sheenAlbedo(float NoV, float sheenRoughness) {
-  return tableValue(u_sheenAlbedo, tableTap(NoV, sheenRoughness, u_sheenAlbedoSize)).x;
+  return tableValue(TABLE_SHEEN_ALBEDO, tableTap(NoV, sheenRoughness, u_tableSize)).x;
 }

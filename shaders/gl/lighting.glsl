@@ -8,8 +8,6 @@ uniform SurfaceMaterial u_material;
 uniform vec3 u_emissive;
 uniform vec2 u_anisotropyRotation;  // cos, sin of the material's anisotropy_rotation
 uniform bool u_energyCompensation;
-uniform sampler2D u_ggxAlbedo;      // shading::ggxSpecularAlbedoTable, R32F
-uniform float u_ggxAlbedoSize;
 uniform vec3 u_eye;
 uniform vec3 u_towardCamera;
 uniform bool u_orthographic;
@@ -23,13 +21,6 @@ const int MAX_SHADOW_LIGHTS = 8;  // scene::kMaxShadowLights
 uniform ShadowLight u_shadows[MAX_SHADOW_LIGHTS];
 uniform int u_lightShadow[MAX_LIGHTS];  // per light: index into u_shadows, -1 none
 #endif
-
-// The table holds samples at (i / (size - 1)); map to texel centres for bilinear lookup.
-float ggxSpecularAlbedo(float NoV, float roughness) {
-  vec2 uv = (vec2(clamp(NoV, 0.0f, 1.0f), clamp(roughness, 0.0f, 1.0f)) * (u_ggxAlbedoSize - 1.0f) + 0.5f) /
-            u_ggxAlbedoSize;
-  return texture(u_ggxAlbedo, uv).r;
-}
 
 // ng: the geometric normal, for the shadow lookup's normal offset and slope bias (the face
 // normal for flat and phong shading, the vertex normal for gouraud). `m` and `emissive` are

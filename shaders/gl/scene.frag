@@ -83,7 +83,9 @@ void main() {
   material = texturedLayers(material, sampleSlot(u_clearcoatMap, u_clearcoatSlot, footprint),
                             sampleSlot(u_clearcoatRoughnessMap, u_clearcoatRoughnessSlot, footprint),
                             sampleSlot(u_specularMap, u_specularSlot, footprint),
-                            sampleSlot(u_specularColorMap, u_specularColorSlot, footprint));
+                            sampleSlot(u_specularColorMap, u_specularColorSlot, footprint),
+                            sampleSlot(u_sheenColorMap, u_sheenColorSlot, footprint),
+                            sampleSlot(u_sheenRoughnessMap, u_sheenRoughnessSlot, footprint));
   material.clearcoatNormal =
       texturedCoatNormal(n, tangent.xyz, tangent.w, u_clearcoatNormalSlot.uvSet >= 0,
                          sampleSlot(u_clearcoatNormalMap, u_clearcoatNormalSlot, footprint), u_clearcoatNormalScale);

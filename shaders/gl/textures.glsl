@@ -19,6 +19,8 @@ uniform TextureSlot u_clearcoatRoughnessSlot;
 uniform TextureSlot u_clearcoatNormalSlot;
 uniform TextureSlot u_specularSlot;
 uniform TextureSlot u_specularColorSlot;
+uniform TextureSlot u_sheenColorSlot;
+uniform TextureSlot u_sheenRoughnessSlot;
 uniform sampler2D u_baseColorMap;  // RGBA32F mip chains, GL_LINEAR_MIPMAP_LINEAR
 uniform sampler2D u_metallicRoughnessMap;
 uniform sampler2D u_normalMap;
@@ -29,6 +31,8 @@ uniform sampler2D u_clearcoatRoughnessMap;
 uniform sampler2D u_clearcoatNormalMap;
 uniform sampler2D u_specularMap;
 uniform sampler2D u_specularColorMap;
+uniform sampler2D u_sheenColorMap;
+uniform sampler2D u_sheenRoughnessMap;
 uniform float u_normalScale;
 uniform float u_clearcoatNormalScale;
 uniform float u_occlusionStrength;

@@ -178,7 +178,7 @@ SL_INLINE float V_SmithGGXCorrelated_Anisotropic(float at, float ab, float ToV, 
 
 // The factor by which evalCookTorrance's energy compensation scales F0, 1 / E_ss - 1, from
 // the specular lobe's directional albedo E_ss(n.v, roughness) (shading/energy.h's table;
-// lighting.glsl's u_ggxAlbedo texture), E_ss floored at 1e-4.
+// gl/dfg.glsl's ggxSpecularAlbedo on the GL side), E_ss floored at 1e-4.
 SL_INLINE float ggxEnergyCompensationFactor(float albedo) { return 1.0f / max(albedo, 1e-4f) - 1.0f; }
 
 // ---- KHR_materials_clearcoat -----------------------------------------------------------

@@ -63,14 +63,18 @@ SL_INLINE SurfaceMaterial texturedMaterial(SL_IN(SurfaceMaterial) m, vec4 baseCo
 // clearcoatFactor x clearcoatTexture.r and clearcoatRoughness = clearcoatRoughnessFactor x
 // clearcoatRoughnessTexture.g; KHR_materials_specular's specular = specularFactor x
 // specularTexture.a and specularColor = specularColorFactor x specularColorTexture.rgb (the
-// texel decoded from sRGB; specularColor also carries the IOR's F0 / 0.04, a constant factor).
+// texel decoded from sRGB; specularColor also carries the IOR's F0 / 0.04, a constant factor);
+// KHR_materials_sheen's sheenColor = sheenColorFactor x sheenColorTexture.rgb (decoded from
+// sRGB) and sheenRoughness = sheenRoughnessFactor x sheenRoughnessTexture.a.
 SL_INLINE SurfaceMaterial texturedLayers(SL_IN(SurfaceMaterial) m, vec4 clearcoat, vec4 clearcoatRoughness,
-                                         vec4 specular, vec4 specularColor) {
+                                         vec4 specular, vec4 specularColor, vec4 sheenColor, vec4 sheenRoughness) {
   SurfaceMaterial r = m;
   r.clearcoat = m.clearcoat * clearcoat.x;
   r.clearcoatRoughness = m.clearcoatRoughness * clearcoatRoughness.y;
   r.specularWeight = m.specularWeight * specular.w;
   r.specularColor = m.specularColor * vec3(specularColor.x, specularColor.y, specularColor.z);
+  r.sheenColor = m.sheenColor * vec3(sheenColor.x, sheenColor.y, sheenColor.z);
+  r.sheenRoughness = m.sheenRoughness * sheenRoughness.w;
   return r;
 }
 

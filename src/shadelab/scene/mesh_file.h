@@ -42,7 +42,8 @@ struct TextureBinding {
 // metallic-roughness (B x metallic, G x roughness), a tangent-space normal map, occlusion
 // (R, applied to ambient light only) and emissive (RGB x emissive); the cook-torrance layers'
 // KHR_materials_clearcoat (R x clearcoat, G x clearcoatRoughness, the coat's own normal map)
-// and KHR_materials_specular (A x specularWeight, RGB x specularColor). An absent slot (or a
+// and KHR_materials_specular (A x specularWeight, RGB x specularColor); KHR_materials_sheen's
+// (RGB x sheenColor, A x sheenRoughness). An absent slot (or a
 // texture that failed to decode: the loader warns) leaves the flat factor.
 struct MaterialTextures {
   std::optional<TextureBinding> baseColor;
@@ -55,6 +56,8 @@ struct MaterialTextures {
   std::optional<TextureBinding> clearcoatNormal;     // tangent space, with its scale
   std::optional<TextureBinding> specular;            // A
   std::optional<TextureBinding> specularColor;       // RGB (decoded from sRGB)
+  std::optional<TextureBinding> sheenColor;          // RGB (decoded from sRGB)
+  std::optional<TextureBinding> sheenRoughness;      // A
   AlphaMode alphaMode = AlphaMode::Opaque;
   float alphaCutoff = 0.5f;  // Mask: alpha below it is discarded
 
@@ -63,7 +66,7 @@ struct MaterialTextures {
       &MaterialTextures::baseColor,          &MaterialTextures::metallicRoughness, &MaterialTextures::normal,
       &MaterialTextures::occlusion,          &MaterialTextures::emissive,          &MaterialTextures::clearcoat,
       &MaterialTextures::clearcoatRoughness, &MaterialTextures::clearcoatNormal,   &MaterialTextures::specular,
-      &MaterialTextures::specularColor};
+      &MaterialTextures::specularColor,      &MaterialTextures::sheenColor,        &MaterialTextures::sheenRoughness};
 
   bool empty() const {
     for (auto slot : kSlots)

@@ -57,7 +57,8 @@ shading::SurfaceMaterial texturedSurface(const shading::SurfaceMaterial& m, cons
                                          const UvFootprint& uv, glm::vec4 base, glm::vec3 n, glm::vec4 tangent) {
   shading::SurfaceMaterial r = shading::texturedMaterial(m, base, sampleSlot(tex.metallicRoughness, uv));
   r = shading::texturedLayers(r, sampleSlot(tex.clearcoat, uv), sampleSlot(tex.clearcoatRoughness, uv),
-                              sampleSlot(tex.specular, uv), sampleSlot(tex.specularColor, uv));
+                              sampleSlot(tex.specular, uv), sampleSlot(tex.specularColor, uv),
+                              sampleSlot(tex.sheenColor, uv), sampleSlot(tex.sheenRoughness, uv));
   r.clearcoatNormal = shading::texturedCoatNormal(n, glm::vec3(tangent), tangent.w, tex.clearcoatNormal.has_value(),
                                                   sampleSlot(tex.clearcoatNormal, uv),
                                                   tex.clearcoatNormal ? tex.clearcoatNormal->scale : 1.0f);

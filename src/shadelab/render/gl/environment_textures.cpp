@@ -3,6 +3,7 @@
 #include <shadelab/core/error.h>
 #include <shadelab/render/gl/program.h>
 #include <shadelab/shading/dfg.h>
+#include <shadelab/shading/energy.h>
 #include <shadelab/shading/sheen.h>
 
 #include <glm/gtc/type_ptr.hpp>
@@ -12,24 +13,43 @@ namespace shadelab::render::gl {
 
 namespace {
 
-GLuint uploadFloat(GLint internalFormat, GLenum format, int width, int height, const float* texels) {
+// The side of every table in m_tables (shaders/gl/dfg.glsl's u_tableSize).
+constexpr int kTableSize = shading::kDfgTableSize;
+static_assert(shading::kGgxAlbedoTableSize == kTableSize && shading::kSheenAlbedoTableSize == kTableSize,
+              "the tables share one 2D array texture");
+constexpr int kDfgGgxAlbedoLayer = 0;  // dfg.glsl's TABLE_DFG_GGX_ALBEDO
+constexpr int kSheenAlbedoLayer = 1;   // TABLE_SHEEN_ALBEDO
+
+// Texel fetches only (with nearest filtering and one level, complete).
+void setTexelFetchParameters(GLenum target) {
+  glTexParameteri(target, GL_TEXTURE_MIN_FILTER, GL_NEAREST);
+  glTexParameteri(target, GL_TEXTURE_MAG_FILTER, GL_NEAREST);
+  glTexParameteri(target, GL_TEXTURE_MAX_LEVEL, 0);
+  glTexParameteri(target, GL_TEXTURE_WRAP_S, GL_CLAMP_TO_EDGE);
+  glTexParameteri(target, GL_TEXTURE_WRAP_T, GL_CLAMP_TO_EDGE);
+}
+
+GLuint uploadRgb32f(int width, int height, const float* texels) {
   GLuint id = 0;
   glGenTextures(1, &id);
   glBindTexture(GL_TEXTURE_2D, id);
   glPixelStorei(GL_UNPACK_ALIGNMENT, 4);
-  glTexImage2D(GL_TEXTURE_2D, 0, internalFormat, width, height, 0, format, GL_FLOAT, texels);
-  // Only texelFetch reads them; nearest and one level make them complete.
-  glTexParameteri(GL_TEXTURE_2D, GL_TEXTURE_MIN_FILTER, GL_NEAREST);
-  glTexParameteri(GL_TEXTURE_2D, GL_TEXTURE_MAG_FILTER, GL_NEAREST);
-  glTexParameteri(GL_TEXTURE_2D, GL_TEXTURE_MAX_LEVEL, 0);
-  glTexParameteri(GL_TEXTURE_2D, GL_TEXTURE_WRAP_S, GL_CLAMP_TO_EDGE);
-  glTexParameteri(GL_TEXTURE_2D, GL_TEXTURE_WRAP_T, GL_CLAMP_TO_EDGE);
+  glTexImage2D(GL_TEXTURE_2D, 0, GL_RGB32F, width, height, 0, GL_RGB, GL_FLOAT, texels);
+  setTexelFetchParameters(GL_TEXTURE_2D);
   glBindTexture(GL_TEXTURE_2D, 0);
   return id;
 }
 
-GLuint uploadRgb32f(int width, int height, const float* texels) {
-  return uploadFloat(GL_RGB32F, GL_RGB, width, height, texels);
+// The tables' layer 0: the DFG table's (A, B, C) and the GGX albedo table's E_ss as A.
+std::vector<float> dfgGgxAlbedoLayer() {
+  const std::vector<float>& dfg = shading::dfgTable(nullptr);
+  const std::vector<float>& albedo = shading::ggxSpecularAlbedoTable(nullptr);
+  std::vector<float> texels(std::size_t(4 * kTableSize * kTableSize));
+  for (std::size_t i = 0; i < std::size_t(kTableSize * kTableSize); ++i) {
+    for (std::size_t c = 0; c < 3; ++c) texels[4 * i + c] = dfg[3 * i + c];
+    texels[4 * i + 3] = albedo[i];
+  }
+  return texels;
 }
 
 void setEnvironmentLight(Program& p, const std::string& base, const shading::EnvironmentLight& e) {
@@ -50,39 +70,46 @@ void setEnvironmentLight(Program& p, const std::string& base, const shading::Env
 }  // namespace
 
 EnvironmentTextures::EnvironmentTextures() {
-  int size = 0;
-  const std::vector<float>& table = shading::dfgTable(&size);
-  m_dfg = uploadRgb32f(size, size, table.data());
+  glGenTextures(1, &m_tables);
+  glBindTexture(GL_TEXTURE_2D_ARRAY, m_tables);
+  glPixelStorei(GL_UNPACK_ALIGNMENT, 4);
+  const std::vector<float> zeros(std::size_t(4 * kTableSize * kTableSize * 2), 0.0f);
+  glTexImage3D(GL_TEXTURE_2D_ARRAY, 0, GL_RGBA32F, kTableSize, kTableSize, 2, 0, GL_RGBA, GL_FLOAT, zeros.data());
+  glTexSubImage3D(GL_TEXTURE_2D_ARRAY, 0, 0, 0, kDfgGgxAlbedoLayer, kTableSize, kTableSize, 1, GL_RGBA, GL_FLOAT,
+                  dfgGgxAlbedoLayer().data());
+  setTexelFetchParameters(GL_TEXTURE_2D_ARRAY);
+  glBindTexture(GL_TEXTURE_2D_ARRAY, 0);
   glGenVertexArrays(1, &m_vao);
 }
 
 EnvironmentTextures::~EnvironmentTextures() {
-  glDeleteTextures(1, &m_dfg);
-  glDeleteTextures(1, &m_sheenAlbedo);
+  glDeleteTextures(1, &m_tables);
   glDeleteTextures(1, &m_atlas);
   glDeleteTextures(1, &m_source);
   glDeleteVertexArrays(1, &m_vao);
 }
 
-void EnvironmentTextures::bindDfg(Program& p) {
-  glActiveTexture(GL_TEXTURE0 + kDfgUnit);
-  glBindTexture(GL_TEXTURE_2D, m_dfg);
+void EnvironmentTextures::bindTables(Program& p) {
+  glActiveTexture(GL_TEXTURE0 + kTablesUnit);
+  glBindTexture(GL_TEXTURE_2D_ARRAY, m_tables);
   glActiveTexture(GL_TEXTURE0);
-  glUniform1i(p.uniform("u_dfg"), kDfgUnit);
-  glUniform1i(p.uniform("u_dfgSize"), shading::kDfgTableSize);
-  glUniform1i(p.uniform("u_sheenAlbedo"), kSheenAlbedoUnit);
-  glUniform1i(p.uniform("u_sheenAlbedoSize"), shading::kSheenAlbedoTableSize);
+  glUniform1i(p.uniform("u_tables"), kTablesUnit);
+  glUniform1i(p.uniform("u_tableSize"), kTableSize);
 }
 
-void EnvironmentTextures::bindSheenAlbedo() {
-  if (!m_sheenAlbedo) {
-    int size = 0;
-    const std::vector<float>& table = shading::sheenAlbedoTable(&size);
-    m_sheenAlbedo = uploadFloat(GL_R32F, GL_RED, size, size, table.data());
-  }
-  glActiveTexture(GL_TEXTURE0 + kSheenAlbedoUnit);
-  glBindTexture(GL_TEXTURE_2D, m_sheenAlbedo);
+void EnvironmentTextures::ensureSheenAlbedo() {
+  if (m_sheenAlbedoUploaded) return;
+  const std::vector<float>& table = shading::sheenAlbedoTable(nullptr);
+  std::vector<float> texels(std::size_t(4 * kTableSize * kTableSize), 0.0f);
+  for (std::size_t i = 0; i < table.size(); ++i) texels[4 * i] = table[i];
+  // On the tables' own unit, where bindTables left them (other units hold material maps).
+  glActiveTexture(GL_TEXTURE0 + kTablesUnit);
+  glBindTexture(GL_TEXTURE_2D_ARRAY, m_tables);
+  glPixelStorei(GL_UNPACK_ALIGNMENT, 4);
+  glTexSubImage3D(GL_TEXTURE_2D_ARRAY, 0, 0, 0, kSheenAlbedoLayer, kTableSize, kTableSize, 1, GL_RGBA, GL_FLOAT,
+                  texels.data());
   glActiveTexture(GL_TEXTURE0);
+  m_sheenAlbedoUploaded = true;
 }
 
 void EnvironmentTextures::ensure(const std::shared_ptr<const environment::Environment>& env) {
@@ -128,7 +155,7 @@ void EnvironmentTextures::drawBackground(const scene::PreparedScene& scene, int 
   }
   Program& p = *m_background;
   p.use();
-  bindDfg(p);
+  bindTables(p);
   bindEnvironment(p, scene.environmentLighting);
   const glm::mat4 worldFromClip(glm::inverse(glm::dmat4(scene.clipFromWorld)));
   glUniformMatrix4fv(p.uniform("u_worldFromClip"), 1, GL_FALSE, glm::value_ptr(worldFromClip));

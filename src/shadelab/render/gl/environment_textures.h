@@ -1,5 +1,6 @@
-// The GL side of image-based lighting: the DFG table every program reads (brdf.glsl's
-// dfgTerms, for the ambient light of physically based models too), the environment light's
+// The GL side of image-based lighting: the lookup tables every program reads (brdf.glsl's
+// dfgTerms, for the ambient light of physically based models too, the GGX albedo of the
+// energy compensation and the sheen albedo; shaders/gl/dfg.glsl), the environment light's
 // two maps (the prefiltered atlas and the equirectangular source, RGB32F, read by texel
 // fetches as shaders/gl/environment_maps.glsl does), the EnvironmentLight uniform, and the
 // background pass. One environment is uploaded at a time, again only when it changes.
@@ -19,18 +20,17 @@ class Program;
 
 class EnvironmentTextures {
  public:
-  EnvironmentTextures();  // uploads the DFG table; needs a current context
+  EnvironmentTextures();  // uploads the DFG and GGX albedo tables; needs a current context
   ~EnvironmentTextures();
   EnvironmentTextures(const EnvironmentTextures&) = delete;
   EnvironmentTextures& operator=(const EnvironmentTextures&) = delete;
 
-  // Binds the DFG table and sets u_dfg, u_dfgSize, and u_sheenAlbedo, u_sheenAlbedoSize
-  // (every scene program).
-  void bindDfg(Program& p);
-  // Binds KHR_materials_sheen's albedo table (shading::sheenAlbedoTable) where bindDfg's
-  // u_sheenAlbedo reads it, built and uploaded at the first sheened material: the table
-  // costs a few tenths of a second to integrate, which only sheen should pay.
-  void bindSheenAlbedo();
+  // Binds the tables and sets u_tables, u_tableSize (every scene program).
+  void bindTables(Program& p);
+  // Fills the tables' sheen layer with KHR_materials_sheen's albedo table
+  // (shading::sheenAlbedoTable) at the first sheened material: the table costs a few tenths
+  // of a second to integrate, which only sheen should pay.
+  void ensureSheenAlbedo();
   // Uploads the scene's environment if it is not the one uploaded; throws Error(BadInput)
   // when its map exceeds GL_MAX_TEXTURE_SIZE.
   void ensure(const std::shared_ptr<const environment::Environment>& env);
@@ -41,8 +41,11 @@ class EnvironmentTextures {
   void drawBackground(const scene::PreparedScene& scene, int x, int y, int w, int h);
 
  private:
-  GLuint m_dfg = 0;
-  GLuint m_sheenAlbedo = 0;  // R32F, shading::sheenAlbedoTable
+  // RGBA32F 2D array, kTableSize square: layer 0 (A, B, C) of shading::dfgTable and E_ss of
+  // shading::ggxSpecularAlbedoTable, layer 1 shading::sheenAlbedoTable in R (zero until
+  // ensureSheenAlbedo). One texture, so that the tables take one of OpenGL 3.3's 16 units.
+  GLuint m_tables = 0;
+  bool m_sheenAlbedoUploaded = false;
   GLuint m_atlas = 0;
   GLuint m_source = 0;
   GLuint m_vao = 0;  // empty: the background triangle comes from gl_VertexID
@@ -50,10 +53,9 @@ class EnvironmentTextures {
   std::unique_ptr<Program> m_background;
 };
 
-// Texture units (gl_renderer.cpp uses 0..6).
-inline constexpr int kDfgUnit = 7;
+// Texture units (gl_renderer.cpp uses the others: the shadow maps and the material maps).
+inline constexpr int kTablesUnit = 7;
 inline constexpr int kEnvironmentAtlasUnit = 8;
 inline constexpr int kEnvironmentSourceUnit = 9;
-inline constexpr int kSheenAlbedoUnit = 10;
 
 }  // namespace shadelab::render::gl

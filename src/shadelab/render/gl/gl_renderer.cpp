@@ -6,7 +6,6 @@
 #include <shadelab/render/gl/gl_status.h>
 #include <shadelab/render/gl/program.h>
 #include <shadelab/scene/budget.h>
-#include <shadelab/shading/energy.h>
 
 #include <glm/gtc/type_ptr.hpp>
 #include <glm/trigonometric.hpp>
@@ -28,21 +27,27 @@ std::string programKey(scene::Shading s, scene::Interpolation i, bool shadows, b
 
 void setVec3(Program& p, const std::string& name, glm::vec3 v) { glUniform3fv(p.uniform(name), 1, glm::value_ptr(v)); }
 
-// The texture unit of the shadow map array (unit 0 holds the GGX albedo table).
+// The texture unit of the shadow map array.
 constexpr int kShadowMapUnit = 1;
-// Material textures take units 2..6 and 11..15 (the last of the 16 units OpenGL 3.3
-// guarantees a fragment shader, GL_MAX_TEXTURE_IMAGE_UNITS), in the order of kTextureSlots;
-// the environment's tables and the sheen albedo table take 7..10 (environment_textures.h).
-constexpr int kFirstMaterialUnit = 2;
-constexpr int kMaterialUnitsBeforeEnvironment = 5;
-constexpr int kFirstMaterialUnitAfterEnvironment = 11;
-static_assert(kFirstMaterialUnit + kMaterialUnitsBeforeEnvironment <= kDfgUnit &&
-              kFirstMaterialUnitAfterEnvironment > kSheenAlbedoUnit);
-constexpr int materialUnit(int slot) {
-  return slot < kMaterialUnitsBeforeEnvironment
-             ? kFirstMaterialUnit + slot
-             : kFirstMaterialUnitAfterEnvironment + slot - kMaterialUnitsBeforeEnvironment;
+// The material maps' units, in the order of kTextureSlots: every unit of the 16 that OpenGL
+// 3.3 guarantees a fragment shader (GL_MAX_TEXTURE_IMAGE_UNITS) but the shadow maps' and the
+// environment's (environment_textures.h: the lookup tables share one array texture for this).
+// The sheen maps take 0 and 10: unit 0 is where any sampler2D left unset points, so only
+// 2D samplers may use it (GL forbids two sampler types on one unit).
+constexpr int kMaterialUnits[] = {2, 3, 4, 5, 6, 11, 12, 13, 14, 15, 0, 10};
+constexpr bool materialUnitsAreFree() {
+  for (std::size_t i = 0; i < std::size(kMaterialUnits); ++i) {
+    const int u = kMaterialUnits[i];
+    if (u < 0 || u > 15 || u == kShadowMapUnit || u == kTablesUnit || u == kEnvironmentAtlasUnit ||
+        u == kEnvironmentSourceUnit)
+      return false;
+    for (std::size_t j = 0; j < i; ++j)
+      if (kMaterialUnits[j] == u) return false;
+  }
+  return true;
 }
+static_assert(materialUnitsAreFree());
+constexpr int materialUnit(int slot) { return kMaterialUnits[slot]; }
 
 // A MaterialTextures member and the names of its uniforms (shaders/gl/textures.glsl).
 struct TextureSlotInfo {
@@ -61,9 +66,11 @@ constexpr TextureSlotInfo kTextureSlots[] = {
     {&scene::MaterialTextures::clearcoatNormal, "u_clearcoatNormalSlot.", "u_clearcoatNormalMap"},
     {&scene::MaterialTextures::specular, "u_specularSlot.", "u_specularMap"},
     {&scene::MaterialTextures::specularColor, "u_specularColorSlot.", "u_specularColorMap"},
+    {&scene::MaterialTextures::sheenColor, "u_sheenColorSlot.", "u_sheenColorMap"},
+    {&scene::MaterialTextures::sheenRoughness, "u_sheenRoughnessSlot.", "u_sheenRoughnessMap"},
 };
 static_assert(std::size(kTextureSlots) == std::size(scene::MaterialTextures::kSlots));
-static_assert(materialUnit(int(std::size(kTextureSlots)) - 1) <= 15);
+static_assert(std::size(kTextureSlots) == std::size(kMaterialUnits));
 
 GLint glWrap(Wrap w) {
   switch (w) {
@@ -132,20 +139,6 @@ std::string filePrefix(const scene::PreparedScene& scene) {
 }  // namespace
 
 GlRenderer::GlRenderer(int maxSamples) : m_maxSamples(maxSamples) {
-  // The single-scattering GGX albedo table, uploaded once: the same numbers the CPU backend
-  // interpolates (shading/energy.h), sampled bilinearly at texel centres.
-  int size = 0;
-  const std::vector<float>& table = shading::ggxSpecularAlbedoTable(&size);
-  glGenTextures(1, &m_ggxAlbedoTexture);
-  glBindTexture(GL_TEXTURE_2D, m_ggxAlbedoTexture);
-  glPixelStorei(GL_UNPACK_ALIGNMENT, 4);
-  glTexImage2D(GL_TEXTURE_2D, 0, GL_R32F, size, size, 0, GL_RED, GL_FLOAT, table.data());
-  glTexParameteri(GL_TEXTURE_2D, GL_TEXTURE_MIN_FILTER, GL_LINEAR);
-  glTexParameteri(GL_TEXTURE_2D, GL_TEXTURE_MAG_FILTER, GL_LINEAR);
-  glTexParameteri(GL_TEXTURE_2D, GL_TEXTURE_WRAP_S, GL_CLAMP_TO_EDGE);
-  glTexParameteri(GL_TEXTURE_2D, GL_TEXTURE_WRAP_T, GL_CLAMP_TO_EDGE);
-  glBindTexture(GL_TEXTURE_2D, 0);
-
   m_environment = std::make_unique<EnvironmentTextures>();
 
   glGenQueries(4, m_queries);
@@ -167,7 +160,6 @@ GlRenderer::~GlRenderer() {
   destroyTarget();
   destroyShadowMaps();
   m_environment.reset();
-  glDeleteTextures(1, &m_ggxAlbedoTexture);
   glDeleteQueries(4, m_queries);
 }
 
@@ -642,13 +634,7 @@ void GlRenderer::setFrameUniforms(Program& p, const scene::PreparedScene& scene)
     glUniform1f(p.uniform(base + "cosInner"), l.cosInner);
     glUniform1f(p.uniform(base + "cosOuter"), l.cosOuter);
   }
-  glActiveTexture(GL_TEXTURE0);
-  glBindTexture(GL_TEXTURE_2D, m_ggxAlbedoTexture);
-  glUniform1i(p.uniform("u_ggxAlbedo"), 0);
-  int size = 0;
-  shading::ggxSpecularAlbedoTable(&size);
-  glUniform1f(p.uniform("u_ggxAlbedoSize"), float(size));
-  m_environment->bindDfg(p);
+  m_environment->bindTables(p);
   if (scene.environment) m_environment->bindEnvironment(p, scene.environmentLighting);
 }
 
@@ -671,7 +657,7 @@ void GlRenderer::setMaterialUniforms(Program& p, const scene::Material& material
   setVec3(p, "u_material.clearcoatNormal", m.clearcoatNormal);
   setVec3(p, "u_material.sheenColor", m.sheenColor);
   glUniform1f(p.uniform("u_material.sheenRoughness"), m.sheenRoughness);
-  if (shading::hasSheen(m)) m_environment->bindSheenAlbedo();
+  if (shading::hasSheen(m)) m_environment->ensureSheenAlbedo();
   glUniform1f(p.uniform("u_material.anisotropy"), m.anisotropy);
   glUniform1f(p.uniform("u_material.alphaX"), m.alphaX);
   glUniform1f(p.uniform("u_material.alphaY"), m.alphaY);

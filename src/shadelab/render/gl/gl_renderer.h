@@ -151,7 +151,6 @@ class GlRenderer {
   bool m_reuseShadowMaps = false;
   scene::BackSides m_backSides;  // double-sided items' back sides (scene/back_sides.h)
   std::unique_ptr<Program> m_shadowDepthProgram;
-  GLuint m_ggxAlbedoTexture = 0;
   std::unique_ptr<EnvironmentTextures> m_environment;  // the DFG table, the environment's maps
   GLuint m_queries[4] = {0, 0, 0, 0};
   bool m_hasPipelineStatistics = false;
