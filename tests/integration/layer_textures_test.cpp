@@ -1,6 +1,7 @@
 // The textures of KHR_materials_clearcoat (clearcoatTexture R, clearcoatRoughnessTexture G,
-// clearcoatNormalTexture) and KHR_materials_specular (specularTexture A, specularColorTexture
-// RGB in sRGB), each on a glTF quad of our own whose texture differs between its left and
+// clearcoatNormalTexture), KHR_materials_specular (specularTexture A, specularColorTexture
+// RGB in sRGB) and KHR_materials_sheen (sheenColorTexture RGB in sRGB, sheenRoughnessTexture
+// A), each on a glTF quad of our own whose texture differs between its left and
 // right halves, loaded through the import layer and rendered on the GL backend, the CPU
 // backend and its scalar reference path. Every covered pixel away from the seam matches the
 // extensions' formulas written out in double precision (tests/support/shading_reference.h)
@@ -16,6 +17,7 @@
 #include <gtest/gtest.h>
 #include <glm/geometric.hpp>
 
+#include <algorithm>
 #include <array>
 #include <cmath>
 #include <cstdio>
@@ -72,7 +74,7 @@ void writeQuad(const fs::path& dir, const std::string& material, const std::vect
   test::writeTextFile(
       dir / "quad.gltf",
       R"({"asset": {"version": "2.0"}, "scene": 0, "scenes": [{"nodes": [0]}],
-  "extensionsUsed": ["KHR_materials_clearcoat", "KHR_materials_specular"],
+  "extensionsUsed": ["KHR_materials_clearcoat", "KHR_materials_specular", "KHR_materials_sheen"],
   "nodes": [{"mesh": 0}],
   "meshes": [{"primitives": [{"attributes": {"POSITION": 0, "NORMAL": 1, "TANGENT": 2, "TEXCOORD_0": 3},
                               "indices": 4, "material": 0}]}],
@@ -200,6 +202,8 @@ double srgbToLinear(unsigned char code) {
   const double c = code / 255.0;
   return c <= 0.04045 ? c / 12.92 : std::pow((c + 0.055) / 1.055, 2.4);
 }
+// A colour texel's RGB, sRGB-decoded.
+glm::dvec3 srgbTexelColor(const Rgba8& t) { return {srgbToLinear(t[0]), srgbToLinear(t[1]), srgbToLinear(t[2])}; }
 
 // The quad of the core base material with KHR_materials_clearcoat's members `coat` (JSON).
 void writeCoatedQuad(const fs::path& dir, const std::string& coat, const std::vector<HalfImage>& images) {
@@ -309,8 +313,7 @@ TEST_P(LayerTextures, SpecularColorTextureTintsTheDielectricF0) {
   compare(
       dir.path(),
       [&](const QuadPoint& q) {
-        const Rgba8& t = q.left ? warm : cold;
-        const glm::dvec3 f0Color = factor * glm::dvec3(srgbToLinear(t[0]), srgbToLinear(t[1]), srgbToLinear(t[2]));
+        const glm::dvec3 f0Color = factor * srgbTexelColor(q.left ? warm : cold);
         glm::dvec3 c(0.0);
         for (const glm::dvec3& l : q.l)
           c += test::gltfSpecularBrdf(kBase, 0.0, 0.35, test::iorF0(1.8), f0Color, 0.8, kN, l, kV) *
@@ -319,6 +322,79 @@ TEST_P(LayerTextures, SpecularColorTextureTintsTheDielectricF0) {
       },
       &p);
   ASSERT_TRUE(p.items[0].textures && p.items[0].textures->specularColor);
+}
+
+// E(n.l) of the sheen lobe at `roughness` (shading_reference.h's independent quadrature),
+// linearly interpolated between 65 converged nodes in n.l: exact enough (the lobe's albedo is
+// smooth where the lights are, n.l > 0.5) and cheap enough for every pixel.
+class SheenAlbedoCurve {
+ public:
+  explicit SheenAlbedoCurve(double roughness) {
+    for (int i = 0; i <= kIntervals; ++i)
+      m_nodes[std::size_t(i)] = test::sheenDirectionalAlbedo(std::max(double(i) / kIntervals, 1e-4), roughness, 150);
+  }
+  double operator()(double NoL) const {
+    const double x = std::clamp(NoL, 0.0, 1.0) * kIntervals;
+    const int i = std::min(int(x), kIntervals - 1);
+    return m_nodes[std::size_t(i)] + (m_nodes[std::size_t(i) + 1] - m_nodes[std::size_t(i)]) * (x - i);
+  }
+
+ private:
+  static constexpr int kIntervals = 64;
+  std::array<double, kIntervals + 1> m_nodes{};
+};
+
+// The sheened core base material (kBaseJson) summed over the lights, the sheen's colour and
+// roughness per point; albedo: E of that point's roughness.
+glm::dvec3 sheenedTimesCosine(const QuadPoint& q, const test::Sheen& sheen, const SheenAlbedoCurve& albedo) {
+  glm::dvec3 c(0.0);
+  for (const glm::dvec3& l : q.l) {
+    const glm::dvec3 base =
+        test::gltfMetallicRoughnessBrdf(kBase, 0.0, 0.6, kN, l, kV) * std::max(glm::dot(kN, l), 0.0);
+    c += test::sheenLayeredTimesCosine(base, sheen, kN, l, kV, albedo(glm::dot(kN, kV)), albedo(glm::dot(kN, l)));
+  }
+  return c;
+}
+
+TEST_P(LayerTextures, SheenColorTextureTintsTheSheen) {
+  // sheenColor = sheenColorFactor x the sRGB-decoded texel's RGB, at sheen roughness 0.9: the
+  // sheen itself and the base's albedo scaling 1 - max3(sheenColor) E follow each half (the
+  // texel's A, 0.25, is the roughness map's channel, not this one's).
+  const Rgba8 warm{255, 128, 64, 64}, cold{40, 200, 255, 64};
+  const glm::dvec3 factor(1.0, 0.8, 0.6);
+  test::TempDir dir;
+  writeQuad(dir.path(), std::string("{") + kBaseJson + R"(, "extensions": {"KHR_materials_sheen": {
+              "sheenColorFactor": [1, 0.8, 0.6], "sheenRoughnessFactor": 0.9, "sheenColorTexture": {"index": 0}}}})",
+            {HalfImage{warm, cold}});
+  const SheenAlbedoCurve albedo(0.9);
+  scene::PreparedScene p;
+  compare(
+      dir.path(),
+      [&](const QuadPoint& q) {
+        return sheenedTimesCosine(q, test::Sheen{factor * srgbTexelColor(q.left ? warm : cold), 0.9}, albedo);
+      },
+      &p);
+  ASSERT_TRUE(p.items[0].textures && p.items[0].textures->sheenColor) << "the loader bound sheenColorTexture";
+}
+
+TEST_P(LayerTextures, SheenRoughnessTextureScalesTheSheensRoughness) {
+  // sheenRoughness = sheenRoughnessFactor x A: 1 on the left, 77/255 = 0.3 on the right (the
+  // texel's RGB is 0: read instead of A, both halves would take the 0.07 floor).
+  test::TempDir dir;
+  writeQuad(dir.path(), std::string("{") + kBaseJson + R"(, "extensions": {"KHR_materials_sheen": {
+              "sheenColorFactor": [0.9, 0.9, 0.9], "sheenRoughnessFactor": 1, "sheenRoughnessTexture": {"index": 0}}}})",
+            {HalfImage{{0, 0, 0, 255}, {0, 0, 0, 77}}});
+  const double rightRoughness = 77.0 / 255.0;
+  const SheenAlbedoCurve leftAlbedo(1.0), rightAlbedo(rightRoughness);
+  scene::PreparedScene p;
+  compare(
+      dir.path(),
+      [&](const QuadPoint& q) {
+        return q.left ? sheenedTimesCosine(q, test::Sheen{glm::dvec3(0.9), 1.0}, leftAlbedo)
+                      : sheenedTimesCosine(q, test::Sheen{glm::dvec3(0.9), rightRoughness}, rightAlbedo);
+      },
+      &p);
+  ASSERT_TRUE(p.items[0].textures && p.items[0].textures->sheenRoughness) << "the loader bound sheenRoughnessTexture";
 }
 
 INSTANTIATE_TEST_SUITE_P(EveryPath, LayerTextures,

@@ -190,7 +190,8 @@ ImportedMaterial MaterialReader::material(const json& m, const std::string& path
   const float iorF0 = ((ior - 1.0f) / (ior + 1.0f)) * ((ior - 1.0f) / (ior + 1.0f));
   mat.specularColor = (pending.specular ? pending.specular->colorFactor : glm::vec3(1.0f)) * (iorF0 / 0.04f);
   mat.specularWeight = pending.specular ? pending.specular->factor : 1.0f;
-  // Their textures multiply these factors per pixel (ModelLibrary binds them, texture.glsl).
+  // Their textures, and the sheen's below, multiply these factors per pixel (ModelLibrary
+  // binds them, texture.glsl).
   if (pending.clearcoat) {
     mat.clearcoat = pending.clearcoat->factor;
     mat.clearcoatRoughness = pending.clearcoat->roughnessFactor;
@@ -198,10 +199,6 @@ ImportedMaterial MaterialReader::material(const json& m, const std::string& path
   if (pending.sheen) {  // KHR_materials_sheen: black (the default) turns the sheen off
     mat.sheenColor = pending.sheen->colorFactor;
     mat.sheenRoughness = pending.sheen->roughnessFactor;
-    if (pending.sheen->colorTexture || pending.sheen->roughnessTexture)
-      addWarning(m_model,
-                 file + ": " + member(member(path, "extensions"), "KHR_materials_sheen") +
-                     ": sheenColorTexture and sheenRoughnessTexture are not sampled yet (their factors apply)");
   }
   // For the other reflection models: the same albedo, a Fresnel-at-normal specular colour
   // and the equivalent Blinn-Phong exponent.

@@ -521,10 +521,11 @@ TEST(GltfImport, TangentsFollowTheCoatNormalMapsUvsWhereTheBaseHasNoNormalMap) {
   EXPECT_EQ(handedness(2), handedness(0));   // set 0
 }
 
-TEST(GltfImport, SheenFactorsAreRenderedAndItsTexturesNamed) {
+TEST(GltfImport, SheenFactorsAreRenderedAndItsTexturesRead) {
   // SheenChair's "Mystere Mango Velvet": KHR_materials_sheen's factors become the material's
-  // sheen (KHR_materials_sheen may be required); its textures are not sampled yet, which a
-  // warning says. Out of range: the schema's [0, 1], with the JSON path.
+  // sheen (KHR_materials_sheen may be required); its textures are kept, with their colour
+  // spaces, for ModelLibrary to bind (tests/integration/layer_textures_test.cpp renders them),
+  // and nothing warns. Out of range: the schema's [0, 1], with the JSON path.
   TempDir dir;
   writeImage(dir / "t.png");
   Builder b = triangleModel();
@@ -537,6 +538,7 @@ TEST(GltfImport, SheenFactorsAreRenderedAndItsTexturesNamed) {
                                                  {"sheenRoughnessFactor", 0.8}};
   json textured = {{"name", "textured"}};
   textured["extensions"]["KHR_materials_sheen"] = {{"sheenColorFactor", {0.5, 0.5, 0.5}},
+                                                   {"sheenColorTexture", {{"index", 0}, {"texCoord", 1}}},
                                                    {"sheenRoughnessTexture", {{"index", 0}}}};
   b.doc["materials"] = json::array({velvet, textured, {{"name", "plain"}}});
   b.doc["meshes"][0]["primitives"][0]["material"] = 0;
@@ -554,11 +556,16 @@ TEST(GltfImport, SheenFactorsAreRenderedAndItsTexturesNamed) {
   EXPECT_FLOAT_EQ(model.materials[1].material.sheenRoughness, 0.0f);   // the default
   EXPECT_EQ(model.materials[2].material.sheenColor, glm::vec3(0.0f));  // no extension: no sheen
   EXPECT_FALSE(shading::hasSheen(model.materials[2].material.toSurface()));
-  const std::vector<std::string> want = {
-      file.string() +
-      ": materials[1].extensions.KHR_materials_sheen: sheenColorTexture and sheenRoughnessTexture "
-      "are not sampled yet (their factors apply)"};
-  EXPECT_EQ(model.warnings, want);
+  const auto& sheen = model.materials[1].pending.sheen;
+  ASSERT_TRUE(sheen && sheen->colorTexture && sheen->roughnessTexture);
+  EXPECT_EQ(sheen->colorTexture->image, 0);
+  EXPECT_EQ(sheen->colorTexture->colorSpace, ColorSpace::Srgb);
+  EXPECT_EQ(sheen->colorTexture->texCoord, 1);
+  EXPECT_EQ(sheen->roughnessTexture->image, 0);
+  EXPECT_EQ(sheen->roughnessTexture->colorSpace, ColorSpace::Linear);
+  EXPECT_EQ(sheen->roughnessTexture->texCoord, 0);
+  EXPECT_FALSE(model.materials[0].pending.sheen->colorTexture || model.materials[0].pending.sheen->roughnessTexture);
+  EXPECT_EQ(model.warnings, std::vector<std::string>{});
   b.doc["materials"][0]["extensions"]["KHR_materials_sheen"]["sheenColorFactor"] = {1.0, 1.5, 0.1};
   const fs::path bad = b.writeGltf(dir, "bad");
   EXPECT_EQ(badInputMessage([&] { loadModel(bad, {}); }),

@@ -88,10 +88,9 @@ using scene::AlphaMode;  // Opaque, Mask, Blend (scene/mesh_file.h)
 
 // glTF material extensions as the file gives them, with the specifications' defaults.
 // KHR_materials_ior and KHR_materials_specular are rendered through the Material's
-// specularColor and specularWeight, clearcoat through clearcoat and clearcoatRoughness (the
-// textures of both through scene::MaterialTextures, bound by ModelLibrary), sheen through
-// sheenColor and sheenRoughness (its textures not yet, with a warning), unlit as the model
-// `unlit`.
+// specularColor and specularWeight, clearcoat through clearcoat and clearcoatRoughness, sheen
+// through sheenColor and sheenRoughness (the textures of all three through
+// scene::MaterialTextures, bound by ModelLibrary), unlit as the model `unlit`.
 struct PendingMaterialExtensions {
   struct Specular {  // KHR_materials_specular
     float factor = 1.0f;

@@ -89,6 +89,10 @@ class TextureDecoder {
       t->specular = bind(specular->texture, m.name, "specular weight");
       t->specularColor = bind(specular->colorTexture, m.name, "specular colour");
     }
+    if (const auto& sheen = m.pending.sheen) {
+      t->sheenColor = bind(sheen->colorTexture, m.name, "sheen colour");
+      t->sheenRoughness = bind(sheen->roughnessTexture, m.name, "sheen roughness");
+    }
     t->alphaMode = m.alphaMode;
     t->alphaCutoff = m.alphaCutoff;
     if (t->empty() && m.alphaMode != AlphaMode::Mask) return nullptr;
