@@ -29,8 +29,8 @@ float ggxSpecularAlbedo(float NoV, float roughness);
 float ggxEnergyCompensation(float NoV, float roughness);
 
 // The whole E_ss table, size x size floats, row-major with NoV varying fastest: entry
-// (i, j) at [j * size + i] is E_ss(i / (size - 1), j / (size - 1)). Upload it as an R32F
-// texture (width = NoV, height = roughness) and sample at texel centres.
+// (i, j) at [j * size + i] is E_ss(i / (size - 1), j / (size - 1)). The GL backend uploads it
+// as the A of its tables' layer 0 (width = NoV, height = roughness; shaders/gl/dfg.glsl).
 const std::vector<float>& ggxSpecularAlbedoTable(int* size);
 
 }  // namespace shadelab::shading

@@ -25,8 +25,9 @@ inline constexpr int kSheenAlbedoTableSteps = 64;
 
 // The table, size x size floats, row-major with NoV varying fastest: entry (i, j) at
 // [j size + i] is integrateSheenAlbedo(i / (size - 1), j / (size - 1)); the row NoV = 0
-// holds the value at NoV = 1e-4. Built once, at first use, thread-safely. Upload it as an
-// R32F texture (width = NoV, height = roughness), read at texel centres.
+// holds the value at NoV = 1e-4. Built once, at first use, thread-safely. The GL backend
+// uploads it as the R of its tables' layer 1 (width = NoV, height = roughness;
+// shaders/gl/dfg.glsl).
 const std::vector<float>& sheenAlbedoTable(int* size);
 
 // brdf.glsl's sheenAlbedo, in C++: the table bilinearly interpolated (NoV and roughness
