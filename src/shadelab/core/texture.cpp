@@ -7,6 +7,10 @@
 #include <algorithm>
 #include <cmath>
 
+#if defined(__SSE2__)
+#include <immintrin.h>
+#endif
+
 namespace shadelab {
 
 std::size_t Texture::byteSize() const {
@@ -37,6 +41,7 @@ std::vector<std::vector<Tap>> boxTaps(int in, int out) {
 }
 
 int wrapIndex(int i, int size, Wrap mode) {
+  if (unsigned(i) < unsigned(size)) return i;  // inside: every mode keeps it
   switch (mode) {
     case Wrap::ClampToEdge: return std::clamp(i, 0, size - 1);
     case Wrap::MirroredRepeat: {
@@ -79,35 +84,87 @@ std::vector<MipLevel> buildMipChain(MipLevel base) {
   return chain;
 }
 
-glm::vec4 sampleBilinear(const MipLevel& level, glm::vec2 uv, Wrap wrapS, Wrap wrapT) {
+namespace {
+
+BilinearTaps bilinearTaps(const MipLevel& level, glm::vec2 uv, Wrap wrapS, Wrap wrapT) {
   const float x = uv.x * float(level.width) - 0.5f;
   const float y = uv.y * float(level.height) - 0.5f;
   const float fx0 = std::floor(x), fy0 = std::floor(y);
-  const float ax = x - fx0, ay = y - fy0;
   // Coordinates far outside [0, 1] are reduced first so the int conversion cannot overflow:
   // by a multiple of both wrap periods (size, 2 size), or by clamping just past the edge.
+  // (Below 2^24 the float is a whole number that converts exactly.)
   auto toInt = [](float f, int size, Wrap mode) {
     if (mode == Wrap::ClampToEdge) return int(std::clamp(f, -1.0f, float(size)));
+    if (std::abs(f) < 16777216.0f) return int(f);
     return int(std::fmod(double(f), 4.0 * double(size)));
   };
   const int x0 = toInt(fx0, level.width, wrapS), y0 = toInt(fy0, level.height, wrapT);
-  const int i0 = wrapIndex(x0, level.width, wrapS), i1 = wrapIndex(x0 + 1, level.width, wrapS);
-  const int j0 = wrapIndex(y0, level.height, wrapT), j1 = wrapIndex(y0 + 1, level.height, wrapT);
-  const glm::vec4 top = glm::mix(level.at(i0, j0), level.at(i1, j0), ax);
-  const glm::vec4 bottom = glm::mix(level.at(i0, j1), level.at(i1, j1), ax);
-  return glm::mix(top, bottom, ay);
+  BilinearTaps t;
+  t.i0 = wrapIndex(x0, level.width, wrapS);
+  t.i1 = wrapIndex(x0 + 1, level.width, wrapS);
+  t.j0 = wrapIndex(y0, level.height, wrapT);
+  t.j1 = wrapIndex(y0 + 1, level.height, wrapT);
+  t.ax = x - fx0;
+  t.ay = y - fy0;
+  return t;
+}
+
+#if defined(__SSE2__)
+// glm::mix(x, y, a) = x (1 - a) + y a, four channels at once (the same operations).
+inline __m128 mix4(__m128 x, __m128 y, float a) {
+  return _mm_add_ps(_mm_mul_ps(x, _mm_set1_ps(1.0f - a)), _mm_mul_ps(y, _mm_set1_ps(a)));
+}
+#endif
+
+glm::vec4 sampleBilinearTaps(const MipLevel& level, const BilinearTaps& t) {
+#if defined(__SSE2__)
+  const auto texel = [&](int i, int j) { return _mm_loadu_ps(&level.at(i, j).x); };
+  const __m128 top = mix4(texel(t.i0, t.j0), texel(t.i1, t.j0), t.ax);
+  const __m128 bottom = mix4(texel(t.i0, t.j1), texel(t.i1, t.j1), t.ax);
+  glm::vec4 r;
+  _mm_storeu_ps(&r.x, mix4(top, bottom, t.ay));
+  return r;
+#else
+  const glm::vec4 top = glm::mix(level.at(t.i0, t.j0), level.at(t.i1, t.j0), t.ax);
+  const glm::vec4 bottom = glm::mix(level.at(t.i0, t.j1), level.at(t.i1, t.j1), t.ax);
+  return glm::mix(top, bottom, t.ay);
+#endif
+}
+
+}  // namespace
+
+glm::vec4 sampleBilinear(const MipLevel& level, glm::vec2 uv, Wrap wrapS, Wrap wrapT) {
+  return sampleBilinearTaps(level, bilinearTaps(level, uv, wrapS, wrapT));
+}
+
+TrilinearTaps trilinearTaps(const Texture& texture, glm::vec2 uv, float lod, Wrap wrapS, Wrap wrapT) {
+  SHADELAB_ASSERT(!texture.levels.empty(), "trilinearTaps(): the texture has no levels");
+  const int last = int(texture.levels.size()) - 1;
+  const float l = std::isfinite(lod) ? std::clamp(lod, 0.0f, float(last)) : (lod > 0.0f ? float(last) : 0.0f);
+  TrilinearTaps t;
+  t.level = int(std::floor(l));
+  t.t = l - float(t.level);
+  t.two = t.level < last && t.t != 0.0f;
+  t.taps[0] = bilinearTaps(texture.levels[std::size_t(t.level)], uv, wrapS, wrapT);
+  if (t.two) t.taps[1] = bilinearTaps(texture.levels[std::size_t(t.level + 1)], uv, wrapS, wrapT);
+  return t;
+}
+
+glm::vec4 sampleTaps(const Texture& texture, const TrilinearTaps& t) {
+  const glm::vec4 a = sampleBilinearTaps(texture.levels[std::size_t(t.level)], t.taps[0]);
+  if (!t.two) return a;
+  return glm::mix(a, sampleBilinearTaps(texture.levels[std::size_t(t.level + 1)], t.taps[1]), t.t);
 }
 
 glm::vec4 sampleTrilinear(const Texture& texture, glm::vec2 uv, float lod, Wrap wrapS, Wrap wrapT) {
-  SHADELAB_ASSERT(!texture.levels.empty(), "sampleTrilinear(): the texture has no levels");
-  const int last = int(texture.levels.size()) - 1;
-  const float l = std::isfinite(lod) ? std::clamp(lod, 0.0f, float(last)) : (lod > 0.0f ? float(last) : 0.0f);
-  const int l0 = int(std::floor(l));
-  const int l1 = std::min(l0 + 1, last);
-  const float t = l - float(l0);
-  const glm::vec4 a = sampleBilinear(texture.levels[std::size_t(l0)], uv, wrapS, wrapT);
-  if (l1 == l0 || t == 0.0f) return a;
-  return glm::mix(a, sampleBilinear(texture.levels[std::size_t(l1)], uv, wrapS, wrapT), t);
+  return sampleTaps(texture, trilinearTaps(texture, uv, lod, wrapS, wrapT));
+}
+
+bool sameLevelSizes(const Texture& a, const Texture& b) {
+  if (a.levels.size() != b.levels.size()) return false;
+  for (std::size_t k = 0; k < a.levels.size(); ++k)
+    if (a.levels[k].width != b.levels[k].width || a.levels[k].height != b.levels[k].height) return false;
+  return true;
 }
 
 }  // namespace shadelab

@@ -9,6 +9,8 @@
 // convention. Upload the levels top row first and GL samples them with the same coordinates.
 #pragma once
 
+#include <shadelab/core/memory.h>
+
 #include <glm/vec2.hpp>
 #include <glm/vec4.hpp>
 
@@ -23,7 +25,10 @@ enum class Wrap { Repeat, ClampToEdge, MirroredRepeat };
 struct MipLevel {
   int width = 0;
   int height = 0;
-  std::vector<glm::vec4> texels;  // row 0 is the image's top row
+  // Row 0 is the image's top row. Large levels lie on huge pages (core/memory.h): a textured
+  // model's maps are read all over at every frame, and on 4 KiB pages most texel reads of
+  // a 2048 x 2048 map also missed the TLB.
+  std::vector<glm::vec4, DefaultInitAllocator<glm::vec4>> texels;
   const glm::vec4& at(int x, int y) const { return texels[std::size_t(y) * std::size_t(width) + std::size_t(x)]; }
 };
 
@@ -42,6 +47,23 @@ MipLevel downsample(const MipLevel& level);
 // The whole chain from `base` down to 1x1.
 std::vector<MipLevel> buildMipChain(MipLevel base);
 
+// Where GL_LINEAR reads one level: texel columns i0, i1 and rows j0, j1 (wrapped) and the
+// weights of i1 and j1.
+// (Not initialized: trilinearTaps writes what it uses, for every pixel of every map.)
+struct BilinearTaps {
+  int i0, i1, j0, j1;
+  float ax, ay;
+};
+// Where GL_LINEAR_MIPMAP_LINEAR reads: level `level` and, when `two`, level + 1 blended by t.
+// The same for every texture with the same level sizes and wrap modes, so that textures
+// sampled alike at one pixel (a glTF material's maps) share them.
+struct TrilinearTaps {
+  int level;
+  bool two;
+  float t;
+  BilinearTaps taps[2];
+};
+
 // GL_LINEAR on one level: texel (i, j) has its centre at ((i + 0.5) / w, (j + 0.5) / h);
 // the four nearest centres are blended with weights frac(u w - 0.5), frac(v h - 0.5).
 glm::vec4 sampleBilinear(const MipLevel& level, glm::vec2 uv, Wrap wrapS, Wrap wrapT);
@@ -51,5 +73,10 @@ glm::vec4 sampleBilinear(const MipLevel& level, glm::vec2 uv, Wrap wrapS, Wrap w
 // and blended by frac(lod). The lod of a pixel is textureLodFromDerivatives() in
 // shaders/shading/texture.glsl (GL 3.3 eq. 3.18 with the isotropic choice of eq. 3.19).
 glm::vec4 sampleTrilinear(const Texture& texture, glm::vec2 uv, float lod, Wrap wrapS, Wrap wrapT);
+// sampleTrilinear in two parts: where it reads, then the read.
+TrilinearTaps trilinearTaps(const Texture& texture, glm::vec2 uv, float lod, Wrap wrapS, Wrap wrapT);
+glm::vec4 sampleTaps(const Texture& texture, const TrilinearTaps& taps);
+// Whether trilinearTaps is the same for both at every uv and lod (their levels' sizes agree).
+bool sameLevelSizes(const Texture& a, const Texture& b);
 
 }  // namespace shadelab
