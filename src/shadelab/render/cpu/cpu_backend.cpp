@@ -82,6 +82,11 @@ void chooseShadingPath(const FrameContext& frame, StepShading& step) {
                       : shading == scene::Shading::Gouraud                                 ? VertexOutput::Colors
                       : shading == scene::Shading::Flat || step.path == ShadingPath::Phong ? VertexOutput::Attributes
                                                                                            : VertexOutput::None;
+  const scene::MaterialTextures* t = step.textures;
+  step.texturedLanes = step.path == ShadingPath::Textured && shading == scene::Shading::Phong &&
+                       !shading::hasLayers(step.constants.surface) && !t->clearcoat && !t->clearcoatRoughness &&
+                       !t->clearcoatNormal && !t->specular && !t->specularColor && !t->sheenColor && !t->sheenRoughness;
+  if (step.texturedLanes) step.slots = SlotSampler(*t);
   step.flatColors = !frame.shadowPass && shading == scene::Shading::Flat;
   step.deferDepth =
       !frame.shadowPass && (step.blend || (step.textures && step.textures->alphaMode == scene::AlphaMode::Mask));

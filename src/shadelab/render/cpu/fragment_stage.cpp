@@ -326,11 +326,30 @@ void PhongSink::fragments(int n) {
 void flushPhongLanes(const FrameContext& frame, const StepShading& step, TileBuffer& tile) {
   if (tile.laneCount == 0) return;
   // Unused lanes repeat the last fragment, so that every lane holds finite values.
+  ShadeLanes& s = tile.lanes;
+  const int last = tile.laneCount - 1;
   for (int l = tile.laneCount; l < kLanes; ++l)
-    for (int k = 0; k < kLaneValues; ++k) tile.lanes.values[k][l] = tile.lanes.values[k][tile.laneCount - 1];
-  if (frame.shadows) shadowLanes(frame, tile.lanes, tile.laneCount, true);
-  frame.kernels->shade(frame.view, step.constants, tile.lanes, true);
-  const ShadeLanes& s = tile.lanes;
+    for (int k = 0; k < kLaneValues; ++k) s.values[k][l] = s.values[k][last];
+  s.textured = step.texturedLanes;
+  if (s.textured) {
+    // The textured sink looked up each fragment's shadows as it came (with its normal before
+    // the normal map) and filled its textures' lanes.
+    LaneTextures& t = s.textures;
+    for (int l = tile.laneCount; l < kLanes; ++l) {
+      for (int k = 0; k < 3; ++k) {
+        t.base[k][l] = t.base[k][last];
+        t.emissive[k][l] = t.emissive[k][last];
+      }
+      t.metallicRoughness[0][l] = t.metallicRoughness[0][last];
+      t.metallicRoughness[1][l] = t.metallicRoughness[1][last];
+      t.occlusion[l] = t.occlusion[last];
+      if (frame.shadows)
+        for (int k = 0; k < kShadowRows; ++k) s.visibility[k][l] = s.visibility[k][last];
+    }
+  } else if (frame.shadows) {
+    shadowLanes(frame, s, tile.laneCount, true);
+  }
+  frame.kernels->shade(frame.view, step.constants, s, true);
   if (step.replacesColor) {
     frame.kernels->storeLaneColors(s.color, tile.lanePixel.data(), tile.laneCount, tile.color.data());
     tile.fragments += std::uint64_t(tile.laneCount);
@@ -338,7 +357,8 @@ void flushPhongLanes(const FrameContext& frame, const StepShading& step, TileBuf
   } else {
     for (int l = 0; l < tile.laneCount; ++l)
       writeFragment(frame, step, tile, tile.lanePixel[std::size_t(l)], tile.laneMask[std::size_t(l)],
-                    glm::vec3(s.color[0][l], s.color[1][l], s.color[2][l]));
+                    glm::vec3(s.color[0][l], s.color[1][l], s.color[2][l]),
+                    step.texturedLanes ? tile.laneAlpha[std::size_t(l)] : step.opacity);
   }
   tile.laneCount = 0;
 }

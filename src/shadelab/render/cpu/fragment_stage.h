@@ -13,8 +13,8 @@
 // looked up and lit together by the lane kernel, then written in the order they were
 // produced (flushPhongLanes). Depth is tested and written as fragments are produced, so
 // deferring the colour write keeps GL's result; blended steps (render::drawOrder, opacity < 1)
-// test depth without writing it and blend in order. Textured steps (textured.cpp) sample and
-// shade each fragment where it lies.
+// test depth without writing it and blend in order. Textured steps (textured.cpp) sample each
+// fragment where it lies; their phong fragments join the lanes with their own materials.
 //
 // Interpolation runs in double precision and is rounded to float once: the plane equations
 // (the tiled strategy's spans and both strategies' fragment lists) and the few-fragment sums
@@ -56,6 +56,7 @@ struct TileBuffer {
   int laneCount = 0;
   std::array<std::uint16_t, kLanes> lanePixel{};
   std::array<std::uint8_t, kLanes> laneMask{};
+  std::array<float, kLanes> laneAlpha{};  // textured lanes (StepShading::texturedLanes): the source alpha
   // The shadow pass writes its depths straight into the map layer: the tile's row y at
   // texels + y * texelStride (one sample; `color` is unused).
   float* texels = nullptr;

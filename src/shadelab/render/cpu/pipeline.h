@@ -47,6 +47,7 @@
 #include <climits>
 #include <cmath>
 #include <cstdint>
+#include <iterator>
 #include <memory>
 #include <type_traits>
 #include <vector>
@@ -145,6 +146,33 @@ enum class ShadingPath : std::uint8_t { Flat, Gouraud, Phong, Textured, ShadowDe
 
 // Per draw step: what the step draws, the constants of the lighting sum, and the decisions
 // every stage reads, made once per step (chooseShadingPath).
+struct UvFootprint;
+// The maps of a textured material without layers (StepShading::texturedLanes) sampled at a
+// footprint (fragment_stage.h), as sampleSlot samples each, the level of detail and taps
+// computed once for the maps that read alike (one UV set and transform, level sizes and
+// wrap modes: a glTF model's maps usually do). Indices of MaterialTextures::kSlots:
+inline constexpr std::size_t kBaseColorSlot = 0, kMetallicRoughnessSlot = 1, kNormalSlot = 2, kOcclusionSlot = 3,
+                             kEmissiveSlot = 4, kLaneSlots = 5;
+class SlotSampler {
+ public:
+  SlotSampler() = default;  // no maps
+  explicit SlotSampler(const scene::MaterialTextures& textures);
+  // The texel of each present map among the first kLaneSlots; the others are left as they
+  // are (fill them with vec4(1) once).
+  void sample(const UvFootprint& footprint, std::array<glm::vec4, kLaneSlots>& texels) const;
+
+ private:
+  struct Map {
+    std::size_t slot;
+    int group;
+    const Texture* texture;
+  };
+  std::array<Map, kLaneSlots> m_maps{};
+  int m_mapCount = 0;
+  std::array<const scene::TextureBinding*, kLaneSlots> m_first{};  // each group's first map
+  int m_groups = 0;
+};
+
 struct StepShading {
   std::size_t item = 0;
   std::size_t vertexBase = 0;  // the item's first vertex in FrameContext::window
@@ -155,7 +183,12 @@ struct StepShading {
   // The item's material textures (null: none, or all slots empty); the main pass samples them
   // per pixel (textured.cpp), the shadow pass ignores them.
   const scene::MaterialTextures* textures = nullptr;
+  SlotSampler slots;  // the textures' (textured lanes only)
   ShadingPath path = ShadingPath::Phong;
+  // Textured phong fragments gathered kLanes at a time with their materials per lane
+  // (ShadeLanes::textured), for a material without layers or their maps; else each is
+  // lit alone (textured.cpp).
+  bool texturedLanes = false;
   VertexOutput vertexOutput = VertexOutput::None;
   bool flatColors = false;     // the triangle stage lights each surviving triangle (flat)
   bool deferDepth = false;     // blended, or a mask cut-out: the fragment stage writes depth

@@ -159,36 +159,64 @@ TEST(Reference, TinyTrianglesMatchTheFastPaths) {
   }
 }
 
-// Every texture slot (base colour, metallic-roughness, normal, occlusion, emissive, the last
-// two on the second UV set) on every frequency, and a MASK cut-out blended over the rest.
+// Every texture slot of a material without layers (base colour, metallic-roughness,
+// normal, occlusion, emissive, the last two on the second UV set) on the sphere, the torus
+// and the floor, and a MASK cut-out on the cube and on the translucent sphere (blended).
+void textureMixedScene(scene::PreparedScene& p) {
+  MipLevel mr;
+  mr.width = mr.height = 8;
+  for (int y = 0; y < 8; ++y)
+    for (int x = 0; x < 8; ++x) mr.texels.push_back(glm::vec4(0.0f, 0.2f + 0.1f * float(x), float(y) / 7.0f, 1.0f));
+  auto all = std::make_shared<scene::MaterialTextures>();
+  all->baseColor = test::textureBinding(test::textureOf(test::srgbChecker(16, 4)));
+  all->metallicRoughness = test::textureBinding(test::textureOf(std::move(mr)), Wrap::ClampToEdge);
+  all->normal = test::textureBinding(test::textureOf(test::quadrantNormalMap()), Wrap::MirroredRepeat);
+  // Occlusion and emissive read alike (the same size, wrap and UV set): SlotSampler shares
+  // their taps; the others differ from each other in one of those.
+  all->occlusion = test::textureBinding(test::textureOf(test::srgbChecker(8, 1)));
+  all->occlusion->texCoord = 1;
+  all->occlusion->scale = 0.8f;
+  all->emissive = test::textureBinding(test::textureOf(test::srgbChecker(8, 2)));
+  all->emissive->texCoord = 1;
+  auto mask = std::make_shared<scene::MaterialTextures>();
+  mask->baseColor = test::textureBinding(test::textureOf(test::srgbChecker(16, 2, 0.0f)));
+  mask->alphaMode = scene::AlphaMode::Mask;
+  for (std::size_t i : {0u, 2u, 3u}) {
+    p.items[i].textures = all;
+    auto uvs1 = std::make_shared<std::vector<glm::vec2>>();
+    for (const glm::vec2& uv : p.items[i].mesh->uvs) uvs1->push_back(glm::vec2(uv.y, 1.0f - uv.x) * 2.0f);
+    p.items[i].uvs1 = uvs1;
+  }
+  p.items[1].textures = mask;
+  p.items[4].textures = mask;  // the translucent sphere: a cut-out that blends
+}
+
 TEST(Reference, TexturedFragmentsMatchTheFastPaths) {
   for (Shading shading : {Shading::Flat, Shading::Gouraud, Shading::Phong}) {
     scene::PreparedScene p = scene::prepareScene(mixedScene(shading::MODEL_COOK_TORRANCE, shading));
-    MipLevel mr;
-    mr.width = mr.height = 8;
-    for (int y = 0; y < 8; ++y)
-      for (int x = 0; x < 8; ++x) mr.texels.push_back(glm::vec4(0.0f, 0.2f + 0.1f * float(x), float(y) / 7.0f, 1.0f));
-    auto all = std::make_shared<scene::MaterialTextures>();
-    all->baseColor = test::textureBinding(test::textureOf(test::srgbChecker(16, 4)));
-    all->metallicRoughness = test::textureBinding(test::textureOf(std::move(mr)), Wrap::ClampToEdge);
-    all->normal = test::textureBinding(test::textureOf(test::quadrantNormalMap()), Wrap::MirroredRepeat);
-    all->occlusion = test::textureBinding(test::textureOf(test::srgbChecker(4, 1)));
-    all->occlusion->texCoord = 1;
-    all->occlusion->scale = 0.8f;
-    all->emissive = test::textureBinding(test::textureOf(test::srgbChecker(8, 2)));
-    all->emissive->texCoord = 1;
-    auto mask = std::make_shared<scene::MaterialTextures>();
-    mask->baseColor = test::textureBinding(test::textureOf(test::srgbChecker(16, 2, 0.0f)));
-    mask->alphaMode = scene::AlphaMode::Mask;
-    for (std::size_t i : {0u, 2u, 3u}) {
-      p.items[i].textures = all;
-      auto uvs1 = std::make_shared<std::vector<glm::vec2>>();
-      for (const glm::vec2& uv : p.items[i].mesh->uvs) uvs1->push_back(glm::vec2(uv.y, 1.0f - uv.x) * 2.0f);
-      p.items[i].uvs1 = uvs1;
-    }
-    p.items[1].textures = mask;
-    p.items[4].textures = mask;  // the translucent sphere: a cut-out that blends
+    textureMixedScene(p);
     expectFastPathsMatchTheReference(p, std::string(scene::toString(shading)));
+  }
+}
+
+// Textured phong fragments are lit 64 at a time with their own materials (the lanes'
+// textures): every model, with shadow maps on the point and spot lights and the studio
+// environment over the ambient, point, directional and spot lights (the occlusion map
+// scales the ambient and the environment light lane by lane).
+TEST(Reference, TexturedLanesUnderShadowsAndAnEnvironmentMatchTheFastPaths) {
+  for (int model = 0; model < shading::kModelCount; ++model) {
+    scene::Scene s = mixedScene(model, Shading::Phong);
+    s.lights[1].shadows = test::shadowSettings(scene::ShadowFilter::Pcf, 256);
+    s.lights[3].shadows = test::shadowSettings(scene::ShadowFilter::Pcf, 256);
+    scene::Light env;
+    env.type = shading::LIGHT_ENVIRONMENT;
+    env.preset = "studio";
+    env.intensity = 0.6f;
+    env.background = false;
+    s.lights.push_back(env);
+    scene::PreparedScene p = scene::prepareScene(s);
+    textureMixedScene(p);
+    expectFastPathsMatchTheReference(p, std::string(shading::modelName(model)) + ", textured, shadows, studio");
   }
 }
 

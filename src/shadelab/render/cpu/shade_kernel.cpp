@@ -22,6 +22,7 @@
 #pragma GCC optimize("no-trapping-math")
 #endif
 
+#include <algorithm>
 #include <array>
 #include <cmath>
 #include <cstdint>
@@ -47,6 +48,7 @@ __attribute__((simd("notinbranch"))) float log2f(float) noexcept;
 #include <shadelab/shading/dfg.h>
 #include <shadelab/shading/energy.h>
 #include <shadelab/shading/frame.h>
+#include <shadelab/shading/texture.h>
 
 namespace shadelab::render::cpu {
 
@@ -83,6 +85,17 @@ inline void specializeMaterial(SurfaceMaterial& m, float compensation) {
     m.sheenColor = glm::vec3(0.0f);
   }
   m.energyCompensation = compensation;
+}
+
+// A textured lane's material: the step's constants with the lane's texels applied
+// (LaneTextures, shading/texture.glsl's texturedMaterial); in place, as specializeMaterial.
+template <bool Textured>
+inline void textureLane(SurfaceMaterial& m, const ShadeLanes& s, int i) {
+  if constexpr (Textured) {
+    const LaneTextures& t = s.textures;
+    m = shading::texturedMaterial(m, glm::vec4(t.base[0][i], t.base[1][i], t.base[2][i], 1.0f),
+                                  glm::vec4(0.0f, t.metallicRoughness[0][i], t.metallicRoughness[1][i], 0.0f));
+  }
 }
 
 template <int Model, bool Anisotropic, int LightType>

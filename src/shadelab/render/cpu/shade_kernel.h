@@ -54,6 +54,17 @@ struct ShadeFrameConstants {
 // Per material: the constants of shaders/gl/lighting.glsl's shadeAll.
 using ShadeConstants = shading::MaterialShading;
 
+// A textured step's material, lane by lane (ShadeLanes::textured): what each fragment's
+// textures give, to be applied to the step's constant material by shading/texture.glsl's
+// texturedMaterial in the kernel's loops. Only for materials without layers (a coat or a
+// sheen, textured or not, is lit one fragment at a time: textured.cpp).
+struct LaneTextures {
+  float base[3][kLanes];               // the base colour texel's RGB (times the vertex colour)
+  float metallicRoughness[2][kLanes];  // the metallic-roughness texel's G (roughness) and B (metallic)
+  float emissive[3][kLanes];           // the lane's emission, instead of ShadeConstants::emissive
+  float occlusion[kLanes];             // lightOcclusion(LIGHT_AMBIENT, ...): ambient and environment light
+};
+
 struct alignas(64) ShadeLanes {
   float values[kLaneValues][kLanes];  // in: p, n, tangent (n and t are rewritten)
   float color[3][kLanes];             // out
@@ -66,6 +77,9 @@ struct alignas(64) ShadeLanes {
   // every lane whatever it holds. A caller that shades fewer fragments sets it (textured
   // fragments: 1).
   int count = kLanes;
+  // Whether `textures` holds each lane's material inputs (else the constants alone).
+  bool textured = false;
+  LaneTextures textures;
 };
 
 // One triangle's attributes as planes over window position: value k at window offset (dX,

@@ -4,15 +4,20 @@
 // into which shadeLight and everything it calls is inlined (a flattened function holding
 // every loop grows past GCC's inlining limits). Include only from shade_kernel.cpp.
 
-// One light over every lane, the model and light type fixed (-1: as the data says).
-template <int Model, int LightType, bool Anisotropic>
+// One light over every lane, the model and light type fixed (-1: as the data says); with
+// `Textured`, each lane's material and ambient occlusion from s.textures.
+template <int Model, int LightType, bool Anisotropic, bool Textured>
 SHADELAB_KERNEL void lightLanes(const SurfaceMaterial& material, const PunctualLight& light, ShadeLanes& s,
                                 const float* compensation, const float (*b)[kLanes], const float (*v)[kLanes],
                                 const float* __restrict visibility) {
   for (int i = 0; i < kLanes; ++i) {
     SurfaceMaterial m = material;
     PunctualLight l = light;
+    textureLane<Textured>(m, s, i);
     specializeLane<Model, Anisotropic, LightType>(m, l, compensation[i]);
+    if constexpr (Textured) {
+      if (l.type == shading::LIGHT_AMBIENT) l.radiance *= s.textures.occlusion[i];
+    }
     const glm::vec3 p(s.values[kLaneP][i], s.values[kLaneP + 1][i], s.values[kLaneP + 2][i]);
     const glm::vec3 n(s.values[kLaneN][i], s.values[kLaneN + 1][i], s.values[kLaneN + 2][i]);
     const glm::vec3 t(s.values[kLaneT][i], s.values[kLaneT + 1][i], s.values[kLaneT + 2][i]);
@@ -36,31 +41,38 @@ SHADELAB_TARGET void ambientLanes(const SurfaceMaterial& material, const Punctua
                                   const float* compensation, const float (*b)[kLanes], const float (*v)[kLanes]) {
   for (int i = 0; i < s.count; ++i) {
     SurfaceMaterial m = material;
+    PunctualLight l = light;
+    if (s.textured) {
+      textureLane<true>(m, s, i);
+      l.radiance *= s.textures.occlusion[i];
+    }
     m.energyCompensation = compensation[i];
     const glm::vec3 n(s.values[kLaneN][i], s.values[kLaneN + 1][i], s.values[kLaneN + 2][i]);
     const glm::vec3 t(s.values[kLaneT][i], s.values[kLaneT + 1][i], s.values[kLaneT + 2][i]);
     const glm::vec3 bb(b[0][i], b[1][i], b[2][i]);
     const glm::vec3 vv(v[0][i], v[1][i], v[2][i]);
-    const glm::vec3 c = shading::shadeLight(m, light, glm::vec3(0.0f), n, t, bb, vv, 1.0f);
+    const glm::vec3 c = shading::shadeLight(m, l, glm::vec3(0.0f), n, t, bb, vv, 1.0f);
     s.color[0][i] += c.x;
     s.color[1][i] += c.y;
     s.color[2][i] += c.z;
   }
 }
 
-template <int Model, bool Anisotropic = false>
+template <int Model, bool Textured, bool Anisotropic = false>
 SHADELAB_TARGET void lightLanesByType(const SurfaceMaterial& m, const PunctualLight& light, ShadeLanes& s,
                                       const float* ec, const float (*b)[kLanes], const float (*v)[kLanes],
                                       const float* vis) {
   switch (light.type) {
     case shading::LIGHT_AMBIENT:
       if constexpr (kScalarAmbient<Model>) return ambientLanes(m, light, s, ec, b, v);
-      else return lightLanes<Model, shading::LIGHT_AMBIENT, Anisotropic>(m, light, s, ec, b, v, vis);
+      else return lightLanes<Model, shading::LIGHT_AMBIENT, Anisotropic, Textured>(m, light, s, ec, b, v, vis);
     case shading::LIGHT_DIRECTIONAL:
-      return lightLanes<Model, shading::LIGHT_DIRECTIONAL, Anisotropic>(m, light, s, ec, b, v, vis);
-    case shading::LIGHT_POINT: return lightLanes<Model, shading::LIGHT_POINT, Anisotropic>(m, light, s, ec, b, v, vis);
-    case shading::LIGHT_SPOT: return lightLanes<Model, shading::LIGHT_SPOT, Anisotropic>(m, light, s, ec, b, v, vis);
-    default: return lightLanes<Model, -1, Anisotropic>(m, light, s, ec, b, v, vis);
+      return lightLanes<Model, shading::LIGHT_DIRECTIONAL, Anisotropic, Textured>(m, light, s, ec, b, v, vis);
+    case shading::LIGHT_POINT:
+      return lightLanes<Model, shading::LIGHT_POINT, Anisotropic, Textured>(m, light, s, ec, b, v, vis);
+    case shading::LIGHT_SPOT:
+      return lightLanes<Model, shading::LIGHT_SPOT, Anisotropic, Textured>(m, light, s, ec, b, v, vis);
+    default: return lightLanes<Model, -1, Anisotropic, Textured>(m, light, s, ec, b, v, vis);
   }
 }
 
@@ -211,12 +223,13 @@ struct EnvironmentLaneData {
 
 // Each lane's lobes, the model fixed: environmentLobes, with cook-torrance's DFG terms read
 // inline from the table (dfgTermsFrom) instead of through dfgTerms, a call out of line.
-template <int Model, bool Anisotropic>
+template <int Model, bool Anisotropic, bool Textured>
 SHADELAB_KERNEL void environmentLobeLanes(const SurfaceMaterial& material, const ShadeLanes& s,
                                           const float* compensation, const float (*b)[kLanes], const float (*v)[kLanes],
                                           const float* dfg, EnvironmentLaneData& __restrict o) {
   for (int i = 0; i < kLanes; ++i) {
     SurfaceMaterial m = material;
+    textureLane<Textured>(m, s, i);
     specializeMaterial<Model, Anisotropic>(m, compensation[i]);
     const glm::vec3 n(s.values[kLaneN][i], s.values[kLaneN + 1][i], s.values[kLaneN + 2][i]);
     const glm::vec3 t(s.values[kLaneT][i], s.values[kLaneT + 1][i], s.values[kLaneT + 2][i]);
@@ -291,6 +304,47 @@ inline shading::EnvironmentTap laneTap(const EnvironmentLaneData& o, int k, int 
   return p;
 }
 
+// environmentLobeLanes of m's model (with `Textured`, each lane's material from s.textures).
+template <bool Textured>
+SHADELAB_TARGET void environmentLobesByModel(const SurfaceMaterial& m, const ShadeLanes& s, const float* compensation,
+                                             const float (*b)[kLanes], const float (*v)[kLanes], const float* dfg,
+                                             EnvironmentLaneData& o) {
+  switch (m.model) {
+    case shading::MODEL_LAMBERT:
+      environmentLobeLanes<shading::MODEL_LAMBERT, false, Textured>(m, s, compensation, b, v, dfg, o);
+      break;
+    case shading::MODEL_PHONG:
+      environmentLobeLanes<shading::MODEL_PHONG, false, Textured>(m, s, compensation, b, v, dfg, o);
+      break;
+    case shading::MODEL_BLINN_PHONG:
+      environmentLobeLanes<shading::MODEL_BLINN_PHONG, false, Textured>(m, s, compensation, b, v, dfg, o);
+      break;
+    case shading::MODEL_BLINN_PHONG_NORMALIZED:
+      environmentLobeLanes<shading::MODEL_BLINN_PHONG_NORMALIZED, false, Textured>(m, s, compensation, b, v, dfg, o);
+      break;
+    case shading::MODEL_WARD:
+      environmentLobeLanes<shading::MODEL_WARD, false, Textured>(m, s, compensation, b, v, dfg, o);
+      break;
+    case shading::MODEL_ASHIKHMIN_SHIRLEY:
+      environmentLobeLanes<shading::MODEL_ASHIKHMIN_SHIRLEY, false, Textured>(m, s, compensation, b, v, dfg, o);
+      break;
+    case shading::MODEL_KAJIYA_KAY:
+      environmentLobeLanes<shading::MODEL_KAJIYA_KAY, false, Textured>(m, s, compensation, b, v, dfg, o);
+      break;
+    case shading::MODEL_OREN_NAYAR:
+      environmentLobeLanes<shading::MODEL_OREN_NAYAR, false, Textured>(m, s, compensation, b, v, dfg, o);
+      break;
+    case shading::MODEL_COOK_TORRANCE:
+      // A coat or a sheen takes the general kernel: the cook-torrance ones are compiled without.
+      if (shading::hasLayers(m)) environmentLobeLanes<-1, true, Textured>(m, s, compensation, b, v, dfg, o);
+      else if (m.anisotropy == 0.0f)
+        environmentLobeLanes<shading::MODEL_COOK_TORRANCE, false, Textured>(m, s, compensation, b, v, dfg, o);
+      else environmentLobeLanes<shading::MODEL_COOK_TORRANCE, true, Textured>(m, s, compensation, b, v, dfg, o);
+      break;
+    default: environmentLobeLanes<-1, true, Textured>(m, s, compensation, b, v, dfg, o); break;
+  }
+}
+
 // The environment light over every lane, after the lights as shadeAllWith adds it
 // (shadeEnvironment in stages): the lobes and the lookups' taps in loops over the lanes,
 // then the texel reads, which depend on the lane, one lane at a time.
@@ -299,43 +353,14 @@ SHADELAB_TARGET void environmentLanes(const ShadeFrameConstants& f, const Surfac
   const shading::EnvironmentShading& e = *f.environment;
   alignas(64) EnvironmentLaneData o;
   const float* dfg = shading::dfgTable(nullptr).data();
-  switch (m.model) {
-    case shading::MODEL_LAMBERT:
-      environmentLobeLanes<shading::MODEL_LAMBERT, false>(m, s, compensation, b, v, dfg, o);
-      break;
-    case shading::MODEL_PHONG:
-      environmentLobeLanes<shading::MODEL_PHONG, false>(m, s, compensation, b, v, dfg, o);
-      break;
-    case shading::MODEL_BLINN_PHONG:
-      environmentLobeLanes<shading::MODEL_BLINN_PHONG, false>(m, s, compensation, b, v, dfg, o);
-      break;
-    case shading::MODEL_BLINN_PHONG_NORMALIZED:
-      environmentLobeLanes<shading::MODEL_BLINN_PHONG_NORMALIZED, false>(m, s, compensation, b, v, dfg, o);
-      break;
-    case shading::MODEL_WARD: environmentLobeLanes<shading::MODEL_WARD, false>(m, s, compensation, b, v, dfg, o); break;
-    case shading::MODEL_ASHIKHMIN_SHIRLEY:
-      environmentLobeLanes<shading::MODEL_ASHIKHMIN_SHIRLEY, false>(m, s, compensation, b, v, dfg, o);
-      break;
-    case shading::MODEL_KAJIYA_KAY:
-      environmentLobeLanes<shading::MODEL_KAJIYA_KAY, false>(m, s, compensation, b, v, dfg, o);
-      break;
-    case shading::MODEL_OREN_NAYAR:
-      environmentLobeLanes<shading::MODEL_OREN_NAYAR, false>(m, s, compensation, b, v, dfg, o);
-      break;
-    case shading::MODEL_COOK_TORRANCE:
-      // A coat or a sheen takes the general kernel: the cook-torrance ones are compiled without.
-      if (shading::hasLayers(m)) environmentLobeLanes<-1, true>(m, s, compensation, b, v, dfg, o);
-      else if (m.anisotropy == 0.0f)
-        environmentLobeLanes<shading::MODEL_COOK_TORRANCE, false>(m, s, compensation, b, v, dfg, o);
-      else environmentLobeLanes<shading::MODEL_COOK_TORRANCE, true>(m, s, compensation, b, v, dfg, o);
-      break;
-    default: environmentLobeLanes<-1, true>(m, s, compensation, b, v, dfg, o); break;
-  }
+  if (s.textured) environmentLobesByModel<true>(m, s, compensation, b, v, dfg, o);
+  else environmentLobesByModel<false>(m, s, compensation, b, v, dfg, o);
   const bool harmonics = e.light.irradiance == shading::ENVIRONMENT_IRRADIANCE_SH;
   if (harmonics) environmentTapLanes<true>(e.light, s, o);
   else environmentTapLanes<false>(e.light, s, o);
-  const float scale = f.environmentScale;
   for (int i = 0; i < s.count; ++i) {
+    // A textured lane's occlusion scales the environment as ambient light (lightOcclusion).
+    const float scale = s.textured ? f.environmentScale * s.textures.occlusion[i] : f.environmentScale;
     shading::EnvironmentLobes lobes;
     lobes.diffuse = glm::vec3(o.diffuse[0][i], o.diffuse[1][i], o.diffuse[2][i]);
     lobes.specular = glm::vec3(o.specular[0][i], o.specular[1][i], o.specular[2][i]);
@@ -360,6 +385,55 @@ SHADELAB_TARGET void environmentLanes(const ShadeFrameConstants& f, const Surfac
   }
 }
 
+// Lights [first, f.lightCount) of the frame over every lane, m's model and each light's type
+// fixed per loop (with `Textured`, each lane's material from s.textures).
+template <bool Textured>
+SHADELAB_TARGET void lightsLanes(const ShadeFrameConstants& f, const SurfaceMaterial& m, ShadeLanes& s, int first,
+                                 const float* compensation, const float (*b)[kLanes], const float (*v)[kLanes]) {
+  for (int l = first; l < f.lightCount; ++l) {
+    const PunctualLight& light = f.lights[l];
+    if (light.type == shading::LIGHT_ENVIRONMENT) continue;  // environmentLanes, below
+    const float* vis = visibilityRow(f, s, l);
+    switch (m.model) {
+      case shading::MODEL_LAMBERT:
+        lightLanesByType<shading::MODEL_LAMBERT, Textured>(m, light, s, compensation, b, v, vis);
+        break;
+      case shading::MODEL_PHONG:
+        lightLanesByType<shading::MODEL_PHONG, Textured>(m, light, s, compensation, b, v, vis);
+        break;
+      case shading::MODEL_BLINN_PHONG:
+        lightLanesByType<shading::MODEL_BLINN_PHONG, Textured>(m, light, s, compensation, b, v, vis);
+        break;
+      case shading::MODEL_BLINN_PHONG_NORMALIZED:
+        lightLanesByType<shading::MODEL_BLINN_PHONG_NORMALIZED, Textured>(m, light, s, compensation, b, v, vis);
+        break;
+      case shading::MODEL_COOK_TORRANCE:
+        // A coat or a sheen takes the general kernel: the cook-torrance ones are compiled without.
+        if (shading::hasLayers(m)) {
+          lightLanesByType<-1, Textured, true>(m, light, s, compensation, b, v, vis);
+        } else if (m.anisotropy == 0.0f) {
+          lightLanesByType<shading::MODEL_COOK_TORRANCE, Textured>(m, light, s, compensation, b, v, vis);
+        } else {
+          lightLanesByType<shading::MODEL_COOK_TORRANCE, Textured, true>(m, light, s, compensation, b, v, vis);
+        }
+        break;
+      case shading::MODEL_WARD:
+        lightLanesByType<shading::MODEL_WARD, Textured>(m, light, s, compensation, b, v, vis);
+        break;
+      case shading::MODEL_ASHIKHMIN_SHIRLEY:
+        lightLanesByType<shading::MODEL_ASHIKHMIN_SHIRLEY, Textured>(m, light, s, compensation, b, v, vis);
+        break;
+      case shading::MODEL_KAJIYA_KAY:
+        lightLanesByType<shading::MODEL_KAJIYA_KAY, Textured>(m, light, s, compensation, b, v, vis);
+        break;
+      case shading::MODEL_OREN_NAYAR:
+        lightLanesByType<shading::MODEL_OREN_NAYAR, Textured>(m, light, s, compensation, b, v, vis);
+        break;
+      default: lightLanes<-1, -1, true, Textured>(m, light, s, compensation, b, v, vis); break;
+    }
+  }
+}
+
 SHADELAB_TARGET void shadeLanesBody(const ShadeFrameConstants& f, const ShadeConstants& k, ShadeLanes& s,
                                     bool normalizeNormal) {
   float frameB[3][kLanes];
@@ -370,9 +444,9 @@ SHADELAB_TARGET void shadeLanesBody(const ShadeFrameConstants& f, const ShadeCon
   int summed = 0;
   // (Not for an orthographic view: GCC left a loop with the view's test in it scalar.)
   // (Nor for a coat, since frameAndLightLanes writes the emission uncoated, or a sheen: its
-  // cook-torrance kernels are compiled without either.)
+  // cook-torrance kernels are compiled without either; nor for textured lanes.)
   if (normalizeNormal && !f.orthographic && !tangentFrame && !k.energyCompensation && f.lightCount > 0 &&
-      !f.environment && !shading::hasLayers(k.surface)) {
+      !f.environment && !shading::hasLayers(k.surface) && !s.textured) {
     const float* vis = visibilityRow(f, s, 0);
     if (f.lightCount == 1) {
       if (frameAndLightByModel<false>(f, k, s, v, vis)) return;
@@ -393,56 +467,23 @@ SHADELAB_TARGET void shadeLanesBody(const ShadeFrameConstants& f, const ShadeCon
       case 6: frameLanes<true, true, false>(f, k, s, frameB, v); break;
       default: frameLanes<true, true, true>(f, k, s, frameB, v); break;
     }
+    if (s.textured)  // each lane's own emission (textured lanes have no coat over it)
+      for (int c = 0; c < 3; ++c) std::copy_n(s.textures.emissive[c], kLanes, s.color[c]);
   }
   float energy[kLanes];
   const float* compensation = kZeroLanes[0];
   if (k.energyCompensation) {
     for (int i = 0; i < kLanes; ++i) {
+      SurfaceMaterial m = k.surface;
+      if (s.textured) textureLane<true>(m, s, i);
       const glm::vec3 n(s.values[kLaneN][i], s.values[kLaneN + 1][i], s.values[kLaneN + 2][i]);
-      energy[i] =
-          shading::ggxEnergyCompensation(glm::dot(n, glm::vec3(v[0][i], v[1][i], v[2][i])), k.surface.roughness);
+      energy[i] = shading::ggxEnergyCompensation(glm::dot(n, glm::vec3(v[0][i], v[1][i], v[2][i])), m.roughness);
     }
     compensation = energy;
   }
   const SurfaceMaterial& m = k.surface;
-  for (int l = summed; l < f.lightCount; ++l) {
-    const PunctualLight& light = f.lights[l];
-    if (light.type == shading::LIGHT_ENVIRONMENT) continue;  // environmentLanes, below
-    const float* vis = visibilityRow(f, s, l);
-    switch (m.model) {
-      case shading::MODEL_LAMBERT:
-        lightLanesByType<shading::MODEL_LAMBERT>(m, light, s, compensation, b, v, vis);
-        break;
-      case shading::MODEL_PHONG: lightLanesByType<shading::MODEL_PHONG>(m, light, s, compensation, b, v, vis); break;
-      case shading::MODEL_BLINN_PHONG:
-        lightLanesByType<shading::MODEL_BLINN_PHONG>(m, light, s, compensation, b, v, vis);
-        break;
-      case shading::MODEL_BLINN_PHONG_NORMALIZED:
-        lightLanesByType<shading::MODEL_BLINN_PHONG_NORMALIZED>(m, light, s, compensation, b, v, vis);
-        break;
-      case shading::MODEL_COOK_TORRANCE:
-        // A coat or a sheen takes the general kernel: the cook-torrance ones are compiled without.
-        if (shading::hasLayers(m)) {
-          lightLanesByType<-1, true>(m, light, s, compensation, b, v, vis);
-        } else if (m.anisotropy == 0.0f) {
-          lightLanesByType<shading::MODEL_COOK_TORRANCE>(m, light, s, compensation, b, v, vis);
-        } else {
-          lightLanesByType<shading::MODEL_COOK_TORRANCE, true>(m, light, s, compensation, b, v, vis);
-        }
-        break;
-      case shading::MODEL_WARD: lightLanesByType<shading::MODEL_WARD>(m, light, s, compensation, b, v, vis); break;
-      case shading::MODEL_ASHIKHMIN_SHIRLEY:
-        lightLanesByType<shading::MODEL_ASHIKHMIN_SHIRLEY>(m, light, s, compensation, b, v, vis);
-        break;
-      case shading::MODEL_KAJIYA_KAY:
-        lightLanesByType<shading::MODEL_KAJIYA_KAY>(m, light, s, compensation, b, v, vis);
-        break;
-      case shading::MODEL_OREN_NAYAR:
-        lightLanesByType<shading::MODEL_OREN_NAYAR>(m, light, s, compensation, b, v, vis);
-        break;
-      default: lightLanes<-1, -1, true>(m, light, s, compensation, b, v, vis); break;
-    }
-  }
+  if (s.textured) lightsLanes<true>(f, m, s, summed, compensation, b, v);
+  else lightsLanes<false>(f, m, s, summed, compensation, b, v);
   if (f.environment) environmentLanes(f, m, s, compensation, b, v);
 }
 

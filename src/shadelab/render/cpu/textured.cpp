@@ -2,9 +2,10 @@
 // their analytic screen derivatives from the triangle's plane gradients (shaders/gl/
 // textures.glsl's uvFootprint takes the same from screen differences of affine quantities),
 // the level of detail and material formulas of shading/texture.glsl, and core/texture.h's
-// sampleTrilinear, the filter the GL backend's textureLod applies. One fragment at a time:
-// the material varies per pixel, so each phong fragment is lit alone by the lane kernel
-// (correctness first; untextured steps never come here).
+// sampleTrilinear, the filter the GL backend's textureLod applies. Phong fragments of a
+// material without layers (StepShading::texturedLanes) are sampled here and gathered into the
+// tile's lanes with their materials (ShadeLanes::textures), lit 64 at a time like untextured
+// ones; a coat's or sheen's fragment is lit alone in all lanes (shadeTexturedPhong).
 #include <shadelab/render/cpu/fragment_stage.h>
 
 #include <shadelab/core/error.h>
@@ -40,17 +41,63 @@ UvFootprint uvFootprint(const AttributePlanes& planes, std::int32_t dX, std::int
   return f;
 }
 
-glm::vec4 sampleSlot(const std::optional<scene::TextureBinding>& slot, const UvFootprint& f) {
-  if (!slot) return glm::vec4(1.0f);
-  const std::size_t set = slot->texCoord == 1 ? 1 : 0;
-  const glm::mat3& m = slot->uvTransform;
+using Slots = scene::MaterialTextures;
+static_assert(Slots::kSlots[kBaseColorSlot] == &Slots::baseColor &&
+              Slots::kSlots[kMetallicRoughnessSlot] == &Slots::metallicRoughness &&
+              Slots::kSlots[kNormalSlot] == &Slots::normal && Slots::kSlots[kOcclusionSlot] == &Slots::occlusion &&
+              Slots::kSlots[kEmissiveSlot] == &Slots::emissive);
+
+namespace {
+
+// Where the slot's texture is read at the footprint: its transformed UV, trilinear at the
+// level of detail of its derivatives.
+TrilinearTaps slotTaps(const scene::TextureBinding& slot, const UvFootprint& f) {
+  const std::size_t set = slot.texCoord == 1 ? 1 : 0;
+  const glm::mat3& m = slot.uvTransform;
   const glm::vec3 row0(m[0][0], m[1][0], m[2][0]);
   const glm::vec3 row1(m[0][1], m[1][1], m[2][1]);
-  const MipLevel& level0 = slot->texture->levels.front();
+  const MipLevel& level0 = slot.texture->levels.front();
   const float lod = shading::textureLodFromDerivatives(shading::transformUvDerivative(row0, row1, f.ddx[set]),
                                                        shading::transformUvDerivative(row0, row1, f.ddy[set]),
                                                        glm::vec2(float(level0.width), float(level0.height)));
-  return sampleTrilinear(*slot->texture, shading::transformUv(row0, row1, f.uv[set]), lod, slot->wrapS, slot->wrapT);
+  return trilinearTaps(*slot.texture, shading::transformUv(row0, row1, f.uv[set]), lod, slot.wrapS, slot.wrapT);
+}
+
+// Whether two slots are read at the same texels at every footprint.
+bool readAlike(const scene::TextureBinding& a, const scene::TextureBinding& b) {
+  return (a.texCoord == 1) == (b.texCoord == 1) && a.uvTransform == b.uvTransform && a.wrapS == b.wrapS &&
+         a.wrapT == b.wrapT && sameLevelSizes(*a.texture, *b.texture);
+}
+
+}  // namespace
+
+glm::vec4 sampleSlot(const std::optional<scene::TextureBinding>& slot, const UvFootprint& f) {
+  if (!slot) return glm::vec4(1.0f);
+  return sampleTaps(*slot->texture, slotTaps(*slot, f));
+}
+
+SlotSampler::SlotSampler(const scene::MaterialTextures& textures) {
+  for (std::size_t k = 0; k < kLaneSlots; ++k) {
+    const std::optional<scene::TextureBinding>& slot = textures.*scene::MaterialTextures::kSlots[k];
+    if (!slot) continue;
+    int group = -1;
+    for (int g = 0; g < m_groups && group < 0; ++g)
+      if (readAlike(*slot, *m_first[std::size_t(g)])) group = g;
+    if (group < 0) {
+      m_first[std::size_t(m_groups)] = &*slot;
+      group = m_groups++;
+    }
+    m_maps[std::size_t(m_mapCount++)] = {k, group, slot->texture.get()};
+  }
+}
+
+void SlotSampler::sample(const UvFootprint& f, std::array<glm::vec4, kLaneSlots>& texels) const {
+  TrilinearTaps taps[kLaneSlots];
+  for (int g = 0; g < m_groups; ++g) taps[g] = slotTaps(*m_first[std::size_t(g)], f);
+  for (int k = 0; k < m_mapCount; ++k) {
+    const Map& m = m_maps[std::size_t(k)];
+    texels[m.slot] = sampleTaps(*m.texture, taps[m.group]);
+  }
 }
 
 shading::SurfaceMaterial texturedSurface(const shading::SurfaceMaterial& m, const scene::MaterialTextures& tex,
@@ -130,6 +177,52 @@ glm::vec3 shadeTexturedPhong(const FrameContext& frame, const StepShading& step,
   return glm::vec3(lanes.color[0][0], lanes.color[1][0], lanes.color[2][0]);
 }
 
+// Phong with textures in the tile's lanes (StepShading::texturedLanes): fragment f (column
+// i of `interpolated`) with its maps sampled and its shadows looked up (about the normal
+// before the normal map, as shadeTexturedPhong), appended to the lanes with its material.
+void appendTexturedLane(const FrameContext& frame, const StepShading& step, const float (*interpolated)[kLanes], int i,
+                        glm::vec3 ng, const std::array<glm::vec4, kLaneSlots>& texels, glm::vec4 base, float alpha,
+                        shading::ShadowSampler& sampler, TileBuffer& tile, std::size_t f) {
+  const scene::MaterialTextures& tex = *step.textures;
+  ShadeLanes& s = tile.lanes;
+  LaneTextures& t = s.textures;
+  const int l = tile.laneCount;
+  for (int k = 0; k < kLaneValues; ++k) s.values[k][l] = interpolated[k][i];
+  const glm::vec3 nn =
+      glm::normalize(glm::vec3(interpolated[kLaneN][i], interpolated[kLaneN + 1][i], interpolated[kLaneN + 2][i]));
+  if (frame.shadows) {
+    float visibility[kShadowRows];
+    const glm::vec3 p(interpolated[kLaneP][i], interpolated[kLaneP + 1][i], interpolated[kLaneP + 2][i]);
+    shadowVisibility(frame, sampler, p, phongShadowNormal(nn, ng), visibility);
+    for (std::size_t k = 0; k < frame.shadows->setup.lights.size(); ++k) s.visibility[k][l] = visibility[k];
+  }
+  const glm::vec3 tangent(interpolated[kLaneT][i], interpolated[kLaneT + 1][i], interpolated[kLaneT + 2][i]);
+  const glm::vec3 n = tex.normal ? shading::perturbNormal(nn, tangent, interpolated[kLaneT + 3][i], texels[kNormalSlot],
+                                                          tex.normal->scale)
+                                 : nn;
+  for (int k = 0; k < 3; ++k) s.values[kLaneN + k][l] = n[k];
+  const glm::vec4 mr = texels[kMetallicRoughnessSlot];
+  // surfaceEmission reads the textured material's base colour for unlit ones only.
+  const glm::vec3 textureEmission = step.constants.emissive * glm::vec3(texels[kEmissiveSlot]);
+  const glm::vec3 emissive =
+      step.constants.surface.model == shading::MODEL_UNLIT
+          ? shading::surfaceEmission(shading::texturedMaterial(step.constants.surface, base, mr), textureEmission)
+          : textureEmission;
+  for (int k = 0; k < 3; ++k) {
+    t.base[k][l] = base[k];
+    t.emissive[k][l] = emissive[k];
+  }
+  t.metallicRoughness[0][l] = mr.y;
+  t.metallicRoughness[1][l] = mr.z;
+  t.occlusion[l] = tex.occlusion
+                       ? shading::lightOcclusion(shading::LIGHT_AMBIENT, texels[kOcclusionSlot].x, tex.occlusion->scale)
+                       : 1.0f;
+  tile.lanePixel[std::size_t(l)] = tile.fragPixel[f];
+  tile.laneMask[std::size_t(l)] = tile.fragMask[f];
+  tile.laneAlpha[std::size_t(l)] = alpha;
+  if (++tile.laneCount == kLanes) flushPhongLanes(frame, step, tile);
+}
+
 }  // namespace
 
 void TexturedSink::fragments(int n) {
@@ -152,6 +245,14 @@ void TexturedSink::fragments(int n) {
   const DepthPlane zPlane(tri);
   SHADELAB_ASSERT(frame.view.lightCount <= scene::kMaxLights,
                   "render::cpu::TexturedSink::fragments(): too many lights");
+  const bool inLanes = step.texturedLanes;
+  shading::ShadowSampler sampler;
+  if (frame.shadows) {
+    sampler.texels = frame.shadows->texels.get();
+    sampler.layerSize = frame.shadows->setup.layerSize;
+  }
+  std::array<glm::vec4, kLaneSlots> texels;
+  texels.fill(glm::vec4(1.0f));  // absent maps (SlotSampler::sample writes the present ones)
   alignas(64) ShadeLanes lanes;
   float interpolated[kLaneValues][kLanes];
   for (int first = 0; first < n; first += kLanes) {
@@ -162,10 +263,15 @@ void TexturedSink::fragments(int n) {
     for (int i = 0; i < count; ++i) {
       const std::size_t f = std::size_t(first + i);
       const UvFootprint uv = uvFootprint(uvPlanes, tile.fragDX[f], tile.fragDY[f]);
-      const glm::vec4 base = sampleSlot(tex.baseColor, uv) * uv.vertexColor;
+      if (inLanes) step.slots.sample(uv, texels);
+      const glm::vec4 base = (inLanes ? texels[kBaseColorSlot] : sampleSlot(tex.baseColor, uv)) * uv.vertexColor;
       const float alpha = shading::surfaceAlpha(int(tex.alphaMode), step.opacity, base.w, tex.alphaCutoff);
       if (mask && alpha == 0.0f) continue;  // discard: no colour, no depth
       if (writeDepth) writeMaskDepths(frame, tri, zPlane, tile, f);
+      if (inLanes) {
+        appendTexturedLane(frame, step, interpolated, i, ng, texels, base, alpha, sampler, tile, f);
+        continue;
+      }
       // Flat and gouraud: GL_MODULATE, the base colour texel times the colour lit at the
       // centroid or the vertices; phong: every map, lit here.
       const glm::vec3 color =
