@@ -156,6 +156,22 @@ glm::vec4 sampleTaps(const Texture& texture, const TrilinearTaps& t) {
   return glm::mix(a, sampleBilinearTaps(texture.levels[std::size_t(t.level + 1)], t.taps[1]), t.t);
 }
 
+void prefetchTaps(const Texture& texture, const TrilinearTaps& t) {
+#if defined(__SSE2__)
+  for (int k = 0; k < (t.two ? 2 : 1); ++k) {
+    const MipLevel& level = texture.levels[std::size_t(t.level + k)];
+    const BilinearTaps& b = t.taps[k];
+    for (int j : {b.j0, b.j1}) {
+      _mm_prefetch(reinterpret_cast<const char*>(&level.at(b.i0, j)), _MM_HINT_T1);
+      _mm_prefetch(reinterpret_cast<const char*>(&level.at(b.i1, j)), _MM_HINT_T1);
+    }
+  }
+#else
+  (void)texture;
+  (void)t;
+#endif
+}
+
 glm::vec4 sampleTrilinear(const Texture& texture, glm::vec2 uv, float lod, Wrap wrapS, Wrap wrapT) {
   return sampleTaps(texture, trilinearTaps(texture, uv, lod, wrapS, wrapT));
 }

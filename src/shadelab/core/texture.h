@@ -76,6 +76,8 @@ glm::vec4 sampleTrilinear(const Texture& texture, glm::vec2 uv, float lod, Wrap 
 // sampleTrilinear in two parts: where it reads, then the read.
 TrilinearTaps trilinearTaps(const Texture& texture, glm::vec2 uv, float lod, Wrap wrapS, Wrap wrapT);
 glm::vec4 sampleTaps(const Texture& texture, const TrilinearTaps& taps);
+// Asks the CPU to bring the texels sampleTaps reads into its L2 cache.
+void prefetchTaps(const Texture& texture, const TrilinearTaps& taps);
 // Whether trilinearTaps is the same for both at every uv and lod (their levels' sizes agree).
 bool sameLevelSizes(const Texture& a, const Texture& b);
 

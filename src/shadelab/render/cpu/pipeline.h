@@ -30,6 +30,7 @@
 #pragma once
 
 #include <shadelab/core/memory.h>
+#include <shadelab/core/texture.h>
 #include <shadelab/render/backend.h>
 #include <shadelab/render/cpu/shade_kernel.h>
 #include <shadelab/render/draw_order.h>
@@ -157,9 +158,17 @@ class SlotSampler {
  public:
   SlotSampler() = default;  // no maps
   explicit SlotSampler(const scene::MaterialTextures& textures);
+  // Where each group of maps reads at a footprint.
+  struct Taps {
+    TrilinearTaps group[kLaneSlots];
+  };
+  // The taps at the footprint; the texels they read are prefetched (into L2), so that a
+  // fragment list's taps are taken first and read after, the reads no longer waiting on
+  // memory one fragment at a time.
+  void taps(const UvFootprint& footprint, Taps& out) const;
   // The texel of each present map among the first kLaneSlots; the others are left as they
   // are (fill them with vec4(1) once).
-  void sample(const UvFootprint& footprint, std::array<glm::vec4, kLaneSlots>& texels) const;
+  void read(const Taps& taps, std::array<glm::vec4, kLaneSlots>& texels) const;
 
  private:
   struct Map {

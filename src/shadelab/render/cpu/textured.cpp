@@ -91,12 +91,16 @@ SlotSampler::SlotSampler(const scene::MaterialTextures& textures) {
   }
 }
 
-void SlotSampler::sample(const UvFootprint& f, std::array<glm::vec4, kLaneSlots>& texels) const {
-  TrilinearTaps taps[kLaneSlots];
-  for (int g = 0; g < m_groups; ++g) taps[g] = slotTaps(*m_first[std::size_t(g)], f);
+void SlotSampler::taps(const UvFootprint& f, Taps& out) const {
+  for (int g = 0; g < m_groups; ++g) out.group[g] = slotTaps(*m_first[std::size_t(g)], f);
+  for (int k = 0; k < m_mapCount; ++k)
+    prefetchTaps(*m_maps[std::size_t(k)].texture, out.group[m_maps[std::size_t(k)].group]);
+}
+
+void SlotSampler::read(const Taps& taps, std::array<glm::vec4, kLaneSlots>& texels) const {
   for (int k = 0; k < m_mapCount; ++k) {
     const Map& m = m_maps[std::size_t(k)];
-    texels[m.slot] = sampleTaps(*m.texture, taps[m.group]);
+    texels[m.slot] = sampleTaps(*m.texture, taps.group[m.group]);
   }
 }
 
@@ -252,7 +256,9 @@ void TexturedSink::fragments(int n) {
     sampler.layerSize = frame.shadows->setup.layerSize;
   }
   std::array<glm::vec4, kLaneSlots> texels;
-  texels.fill(glm::vec4(1.0f));  // absent maps (SlotSampler::sample writes the present ones)
+  texels.fill(glm::vec4(1.0f));  // absent maps (SlotSampler::read writes the present ones)
+  SlotSampler::Taps taps[kLanes];
+  glm::vec4 vertexColor[kLanes];
   alignas(64) ShadeLanes lanes;
   float interpolated[kLaneValues][kLanes];
   for (int first = 0; first < n; first += kLanes) {
@@ -260,18 +266,30 @@ void TexturedSink::fragments(int n) {
     if (!flat)
       frame.kernels->interpolate(planes, &tile.fragDX[std::size_t(first)], &tile.fragDY[std::size_t(first)], count,
                                  &interpolated[0][0]);
+    if (inLanes) {
+      for (int i = 0; i < count; ++i) {
+        const std::size_t f = std::size_t(first + i);
+        const UvFootprint uv = uvFootprint(uvPlanes, tile.fragDX[f], tile.fragDY[f]);
+        step.slots.taps(uv, taps[i]);
+        vertexColor[i] = uv.vertexColor;
+      }
+    }
     for (int i = 0; i < count; ++i) {
       const std::size_t f = std::size_t(first + i);
-      const UvFootprint uv = uvFootprint(uvPlanes, tile.fragDX[f], tile.fragDY[f]);
-      if (inLanes) step.slots.sample(uv, texels);
-      const glm::vec4 base = (inLanes ? texels[kBaseColorSlot] : sampleSlot(tex.baseColor, uv)) * uv.vertexColor;
-      const float alpha = shading::surfaceAlpha(int(tex.alphaMode), step.opacity, base.w, tex.alphaCutoff);
-      if (mask && alpha == 0.0f) continue;  // discard: no colour, no depth
-      if (writeDepth) writeMaskDepths(frame, tri, zPlane, tile, f);
       if (inLanes) {
+        step.slots.read(taps[i], texels);
+        const glm::vec4 base = texels[kBaseColorSlot] * vertexColor[i];
+        const float alpha = shading::surfaceAlpha(int(tex.alphaMode), step.opacity, base.w, tex.alphaCutoff);
+        if (mask && alpha == 0.0f) continue;  // discard: no colour, no depth
+        if (writeDepth) writeMaskDepths(frame, tri, zPlane, tile, f);
         appendTexturedLane(frame, step, interpolated, i, ng, texels, base, alpha, sampler, tile, f);
         continue;
       }
+      const UvFootprint uv = uvFootprint(uvPlanes, tile.fragDX[f], tile.fragDY[f]);
+      const glm::vec4 base = sampleSlot(tex.baseColor, uv) * uv.vertexColor;
+      const float alpha = shading::surfaceAlpha(int(tex.alphaMode), step.opacity, base.w, tex.alphaCutoff);
+      if (mask && alpha == 0.0f) continue;  // discard: no colour, no depth
+      if (writeDepth) writeMaskDepths(frame, tri, zPlane, tile, f);
       // Flat and gouraud: GL_MODULATE, the base colour texel times the colour lit at the
       // centroid or the vertices; phong: every map, lit here.
       const glm::vec3 color =
