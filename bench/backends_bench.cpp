@@ -1,7 +1,8 @@
 // The CPU backend against the GL backend (Mesa llvmpipe on a machine without a GPU), side by
 // side in one run: the same PreparedScene, resolution and output for flat, gouraud and phong
 // shading on UV spheres of ~2k, 20k, 200k and 2M triangles and on a full-screen quad, at
-// 1920x1080 with one sample, Blinn-Phong under one point light. Frames alternate GL, CPU,
+// 1920x1080 with one sample, Blinn-Phong under one point light; and a textured sphere, cook-torrance
+// with a glTF model's five maps (phong shading only: flat and gouraud sample the base colour alone). Frames alternate GL, CPU,
 // GL, CPU, ... after a warm-up; each time is the median of --frames frames.
 //
 // GL is timed two ways: wall time around Renderer::render (draw, glReadPixels into a new
@@ -11,13 +12,14 @@
 // of the previous frame reused.
 //
 // Usage: shadelab_backends_bench [--threads N] [--frames N] [--width W --height H] [--only TEXT]
-//        [--cpu-only] [--model NAME]
+//        [--cpu-only] [--model NAME] [--map-size N]
 // --threads sets the CPU backend's threads and llvmpipe's (LP_NUM_THREADS, read when the GL
 // context is created); 0 (default) is every hardware thread. --only runs the rows whose
 // "scene/shading" contains TEXT; --cpu-only skips GL and the CPU frames with a new image (for
 // profiling). --model shades with another reflection model (a scene-format name such as
-// "cook-torrance"; default "blinn-phong") with the material's default parameters. Prints
-// Markdown.
+// "cook-torrance"; default "blinn-phong") with the material's default parameters.
+// --map-size sets the textured sphere's maps' side (default 1024). Prints Markdown.
+#include <shadelab/core/texture.h>
 #include <shadelab/geometry/primitives.h>
 #include <shadelab/render/cpu/cpu_backend.h>
 #include <shadelab/render/cpu/isa.h>
@@ -31,6 +33,7 @@
 #include <tbb/info.h>
 
 #include <algorithm>
+#include <cmath>
 #include <cstdio>
 #include <cstdlib>
 #include <cstring>
@@ -47,12 +50,48 @@ using bench::wallMs;
 
 struct MeshCase {
   const char* name;
-  int segments;  // uvSphere stacks = slices; 0: the quad
+  int segments;           // uvSphere stacks = slices; 0: the quad
+  bool textured = false;  // cook-torrance with five 1024 x 1024 maps, as a glTF model's
 };
 
 // uvSphere(r, n, n) has 2 n (n - 1) triangles.
-const MeshCase kMeshes[] = {
-    {"sphere 2k", 32}, {"sphere 20k", 100}, {"sphere 200k", 316}, {"sphere 2M", 1000}, {"full-screen quad", 0}};
+const MeshCase kMeshes[] = {{"sphere 2k", 32},   {"sphere 20k", 100},     {"sphere 200k", 316},
+                            {"sphere 2M", 1000}, {"full-screen quad", 0}, {"textured sphere 20k", 100, true}};
+
+// A 1024 x 1024 map with its mip chain: texel (x, y) = f(x, y) (linear RGBA).
+int gMapSize = 1024;  // --map-size
+
+template <class F>
+std::shared_ptr<const Texture> makeMap(F f) {
+  MipLevel level;
+  level.width = level.height = gMapSize;
+  level.texels.resize(std::size_t(level.width) * std::size_t(level.height));
+  for (int y = 0; y < level.height; ++y)
+    for (int x = 0; x < level.width; ++x) level.texels[std::size_t(y) * std::size_t(gMapSize) + std::size_t(x)] = f(x, y);
+  auto t = std::make_shared<Texture>();
+  t->levels = buildMipChain(std::move(level));
+  return t;
+}
+
+// The five maps of a glTF metallic-roughness material (DamagedHelmet's set): base colour,
+// metallic-roughness, normal, occlusion and emissive, each a pattern that varies per texel.
+std::shared_ptr<const scene::MaterialTextures> fiveMaps() {
+  const auto bind = [](std::shared_ptr<const Texture> t) {
+    scene::TextureBinding b;
+    b.texture = std::move(t);
+    return b;
+  };
+  const auto wave = [](int x, int y, int k) {
+    return 0.5f + 0.5f * std::sin(0.05f * 1024.0f / float(gMapSize) * float(x * k + y * (k + 1)));
+  };
+  auto m = std::make_shared<scene::MaterialTextures>();
+  m->baseColor = bind(makeMap([&](int x, int y) { return glm::vec4(wave(x, y, 1), wave(x, y, 2), wave(x, y, 3), 1); }));
+  m->metallicRoughness = bind(makeMap([&](int x, int y) { return glm::vec4(0, wave(x, y, 4), wave(x, y, 5), 1); }));
+  m->normal = bind(makeMap([&](int x, int y) { return glm::vec4(0.4f + 0.2f * wave(x, y, 6), 0.5f, 0.9f, 1.0f); }));
+  m->occlusion = bind(makeMap([&](int x, int y) { return glm::vec4(wave(x, y, 7), 0, 0, 1); }));
+  m->emissive = bind(makeMap([&](int x, int y) { return glm::vec4(0.1f * wave(x, y, 8), 0, 0, 1); }));
+  return m;
+}
 const scene::Shading kShadings[] = {scene::Shading::Flat, scene::Shading::Gouraud, scene::Shading::Phong};
 
 scene::PreparedScene makeScene(const MeshCase& mc, scene::Shading shading, int model, int width, int height) {
@@ -80,6 +119,11 @@ scene::PreparedScene makeScene(const MeshCase& mc, scene::Shading shading, int m
   item.mesh = std::make_shared<const geometry::Mesh>(std::move(m));
   item.normalFromObject = glm::inverseTranspose(glm::mat3(item.worldFromObject));
   item.material.model = model;
+  if (mc.textured) {
+    item.material.model = shading::MODEL_COOK_TORRANCE;
+    item.material.emissive = glm::vec3(1.0f);
+    item.textures = fiveMaps();
+  }
   s.items.push_back(std::move(item));
   scene::Light light;
   light.type = shading::LIGHT_POINT;
@@ -120,10 +164,11 @@ int main(int argc, char** argv) {
     else if (a == "--frames" && hasValue) frames = std::max(1, v);
     else if (a == "--width" && hasValue) width = v;
     else if (a == "--height" && hasValue) height = v;
+    else if (a == "--map-size" && hasValue) gMapSize = std::max(1, v);
     else {
       std::fprintf(
           stderr,
-          "usage: %s [--threads N] [--frames N] [--width W --height H] [--only TEXT] [--cpu-only] [--model NAME]\n",
+          "usage: %s [--threads N] [--frames N] [--width W --height H] [--only TEXT] [--cpu-only] [--model NAME] [--map-size N]\n",
           argv[0]);
       return 2;
     }
@@ -154,6 +199,7 @@ int main(int argc, char** argv) {
     for (scene::Shading shading : kShadings) {
       const std::string label = std::string(mc.name) + "/" + std::string(scene::toString(shading));
       if (label.find(only) == std::string::npos) continue;
+      if (mc.textured && shading != scene::Shading::Phong) continue;
       const scene::PreparedScene s = makeScene(mc, shading, model, width, height);
       std::vector<double> glWall, glQuery, glCpu, cpuWall, cpuReuse, cpuCpu;
       render::RenderResult glResult, cpuResult, reused;
