@@ -2,10 +2,10 @@
 # Lists the CPU backend's lane kernels that GCC left scalar, and fails if one that runs is.
 #   scripts/check-vectorization.sh [BUILD_DIR]   (default build/release, configured with GCC)
 #
-# The kernels' speed rests on GCC vectorizing their loops across lanes (shade_kernel.cpp's
+# The kernels' speed rests on GCC vectorizing their loops across lanes (shade_kernel_isa.h's
 # header says how), and a small change (a branch in a shared formula, a copy returned
 # instead of updated in place) can leave a loop scalar without changing a result. This
-# compiles shade_kernel.cpp and vertex_stage.cpp with the build's own command plus
+# compiles shade_kernel_<isa>.cpp and vertex_stage.cpp with the build's own command plus
 # -fdump-tree-vect-optimized and checks every function that must hold a vectorized loop:
 # each instruction set's lightLanes, frameLanes, frameAndLightLanes, interpolateBody,
 # interpolateRowBody, spanDepthsBody, depthTestSpanBody and storeGouraudBody, and
@@ -23,7 +23,9 @@ fi
 work="$(mktemp -d)"
 trap 'rm -rf "$work"' EXIT
 
-for source in shade_kernel vertex_stage; do
+sources=(shade_kernel_x86_64 shade_kernel_avx2 shade_kernel_avx512 vertex_stage)
+compile() {
+  local source="$1" command directory
   command="$(/usr/bin/python3 - "$build/compile_commands.json" "$source" <<'EOF'
 import json, sys
 for entry in json.load(open(sys.argv[1])):
@@ -41,7 +43,15 @@ EOF
   # The object goes to the scratch folder; the dump names each function and its loops.
   command="$(sed -E "s# -o [^ ]+# -o $work/$source.o#" <<<"$command")"
   (cd "$directory" && eval "$command -fdump-tree-vect-optimized=$work/$source.vect")
+}
+# Two at a time (the machines this runs on have two cores or more).
+pids=()
+for source in "${sources[@]}"; do
+  compile "$source" &
+  pids+=($!)
+  if (( ${#pids[@]} == 2 )); then wait "${pids[0]}"; pids=("${pids[@]:1}"); fi
 done
+for pid in "${pids[@]}"; do wait "$pid"; done
 
 /usr/bin/python3 - "$work" <<'EOF'
 import re, sys
@@ -49,7 +59,7 @@ work = sys.argv[1]
 kernels = re.compile(r"::(kernels\w+)::(lightLanes|frameLanes|frameAndLightLanes|interpolateBody|interpolateRowBody|"
                      r"spanDepthsBody|depthTestSpanBody|storeGouraudBody)\b")
 checked, scalar, generic = 0, [], []
-for source in ("shade_kernel", "vertex_stage"):
+for source in ("shade_kernel_x86_64", "shade_kernel_avx2", "shade_kernel_avx512", "vertex_stage"):
     text = open(f"{work}/{source}.vect").read()
     for section in re.split(r"^;; Function ", text, flags=re.M)[1:]:
         head = section.split("\n", 1)[0]

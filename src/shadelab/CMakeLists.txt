@@ -83,10 +83,12 @@ target_link_libraries(shadelab_render_contract INTERFACE shadelab_scene)
 shadelab_layer(shadelab_render_cpu render/cpu)
 target_link_libraries(shadelab_render_cpu PUBLIC shadelab_render_contract shadelab_scene PRIVATE TBB::tbb)
 # The lighting kernel vectorizes only if sqrt/pow/exp may be assumed not to set errno (no
-# pragma can say that); it is compiled per ISA and dispatched at run time (shade_kernel.cpp).
-# Its functions start on a cache line and its loops on 32 bytes, so that the kernels' speed
-# does not depend on the size of unrelated code before them (GCC's default aligns to 16).
-set_source_files_properties(render/cpu/shade_kernel.cpp PROPERTIES COMPILE_OPTIONS
+# pragma can say that); it is compiled per ISA, one file each, and dispatched at run time
+# (shade_kernel.cpp). Its functions start on a cache line and its loops on 32 bytes, so that
+# the kernels' speed does not depend on the size of unrelated code before them (GCC's
+# default aligns to 16).
+set_source_files_properties(render/cpu/shade_kernel_x86_64.cpp render/cpu/shade_kernel_avx2.cpp
+                            render/cpu/shade_kernel_avx512.cpp PROPERTIES COMPILE_OPTIONS
                             "-fno-math-errno;-falign-functions=64;-falign-loops=32")
 # The prefilter's quadratures vectorize their square roots only without errno (no value changes).
 set_source_files_properties(environment/prefilter.cpp PROPERTIES COMPILE_OPTIONS "-fno-math-errno")

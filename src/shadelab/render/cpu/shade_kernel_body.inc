@@ -1,8 +1,8 @@
-// The body of the kernels of shade_kernel.cpp, included once per instruction set inside a
+// The body of the kernels of shade_kernel.h, included by each shade_kernel_<isa>.cpp inside a
 // namespace of its own with SHADELAB_TARGET defined as that set's target attribute and
 // SHADELAB_KERNEL as that plus `flatten, noinline`: each lane loop is a function of its own
 // into which shadeLight and everything it calls is inlined (a flattened function holding
-// every loop grows past GCC's inlining limits). Include only from shade_kernel.cpp.
+// every loop grows past GCC's inlining limits). Include only from those files.
 
 // One light over every lane, the model and light type fixed (-1: as the data says); with
 // `Textured`, each lane's material and ambient occlusion from s.textures.
