@@ -6,6 +6,8 @@
 
 #include <glm/trigonometric.hpp>
 
+#include <tbb/parallel_invoke.h>
+
 #include <algorithm>
 #include <chrono>
 #include <cmath>
@@ -19,8 +21,9 @@ Environment::Environment(std::string name, EquirectMap map, std::vector<std::str
                          const PrefilterSettings& settings)
     : m_name(std::move(name)), m_map(std::move(map)), m_warnings(std::move(warnings)) {
   const auto start = std::chrono::steady_clock::now();
-  m_irradiance = irradianceCoefficients(projectRadiance(m_map));
-  m_radiance = prefilterRadiance(m_map, settings);
+  // The harmonics' projection (serial) beside the radiance levels (parallel).
+  tbb::parallel_invoke([&] { m_irradiance = irradianceCoefficients(projectRadiance(m_map)); },
+                       [&] { m_radiance = prefilterRadiance(m_map, settings); });
   m_prefilterMilliseconds = std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - start).count();
 }
 

@@ -39,6 +39,20 @@ glm::vec3 equirectDirection(float u, float v);
 // The direction through the centre of texel (x, y).
 glm::vec3 texelDirection(const EquirectMap& map, int x, int y);
 
+// texelDirection for every texel of a map, from one sine and cosine per column and per row
+// (the same values, without four calls to the trigonometric functions per texel).
+class EquirectAngles {
+ public:
+  explicit EquirectAngles(const EquirectMap& map);
+  glm::vec3 direction(int x, int y) const {
+    const std::size_t i = std::size_t(x), j = std::size_t(y);
+    return glm::vec3(float(m_cosPhi[i] * m_cosBeta[j]), float(m_sinBeta[j]), float(m_sinPhi[i] * m_cosBeta[j]));
+  }
+
+ private:
+  std::vector<double> m_cosPhi, m_sinPhi, m_cosBeta, m_sinBeta;
+};
+
 // The solid angle of one texel of row y (every texel of a row has the same):
 // (2 pi / width) (sin(beta_top) - sin(beta_bottom)); the rows' sum over the map is 4 pi.
 double texelSolidAngle(const EquirectMap& map, int y);

@@ -3,6 +3,8 @@
 #include <glm/common.hpp>
 #include <glm/geometric.hpp>
 
+#include <tbb/parallel_for.h>
+
 #include <algorithm>
 #include <cmath>
 
@@ -67,17 +69,35 @@ EquirectMap uniformEnvironment() {
 EquirectMap studioEnvironment() {
   constexpr int kSamples = 4;
   EquirectMap map(512, 256);
+  // equirectDirection(u, v) at every sample's u and v, from one sine and cosine per sample
+  // column and per sample row (the same doubles).
+  std::vector<double> cosPhi, sinPhi, cosBeta, sinBeta;
+  for (int x = 0; x < map.width; ++x)
+    for (int i = 0; i < kSamples; ++i) {
+      const float u = (float(x) + (float(i) + 0.5f) / kSamples) / float(map.width);
+      const double phi = 2.0 * M_PI * (double(u) - 0.5);
+      cosPhi.push_back(std::cos(phi));
+      sinPhi.push_back(std::sin(phi));
+    }
   for (int y = 0; y < map.height; ++y)
+    for (int j = 0; j < kSamples; ++j) {
+      const float v = 1.0f - (float(y) + (float(j) + 0.5f) / kSamples) / float(map.height);
+      const double beta = M_PI * (double(v) - 0.5);
+      cosBeta.push_back(std::cos(beta));
+      sinBeta.push_back(std::sin(beta));
+    }
+  tbb::parallel_for(0, map.height, [&](int y) {
     for (int x = 0; x < map.width; ++x) {
       glm::vec3 sum(0.0f);
       for (int j = 0; j < kSamples; ++j)
         for (int i = 0; i < kSamples; ++i) {
-          const float u = (float(x) + (float(i) + 0.5f) / kSamples) / float(map.width);
-          const float v = 1.0f - (float(y) + (float(j) + 0.5f) / kSamples) / float(map.height);
-          sum += studioRadiance(equirectDirection(u, v));
+          const std::size_t c = std::size_t(x * kSamples + i), r = std::size_t(y * kSamples + j);
+          sum += studioRadiance(
+              glm::vec3(float(cosPhi[c] * cosBeta[r]), float(sinBeta[r]), float(sinPhi[c] * cosBeta[r])));
         }
       map.set(x, y, sum / float(kSamples * kSamples));
     }
+  });
   return map;
 }
 

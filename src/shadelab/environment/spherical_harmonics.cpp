@@ -21,13 +21,14 @@ std::array<double, 9> shBasis(glm::dvec3 d) {
 }
 
 std::array<glm::dvec3, 9> projectRadiance(const EquirectMap& map) {
+  const EquirectAngles angles(map);
   std::array<glm::dvec3, 9> sum{};
   for (int y = 0; y < map.height; ++y) {
     const double omega = texelSolidAngle(map, y);
     std::array<glm::dvec3, 9> row{};
     for (int x = 0; x < map.width; ++x) {
       const glm::dvec3 c(map.at(x, y));
-      const std::array<double, 9> basis = shBasis(glm::dvec3(texelDirection(map, x, y)));
+      const std::array<double, 9> basis = shBasis(glm::dvec3(angles.direction(x, y)));
       for (int i = 0; i < 9; ++i) row[std::size_t(i)] += c * basis[std::size_t(i)];
     }
     for (int i = 0; i < 9; ++i) sum[std::size_t(i)] += row[std::size_t(i)] * omega;
