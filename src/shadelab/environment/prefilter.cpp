@@ -16,11 +16,21 @@
 
 #include <algorithm>
 #include <cmath>
+#include <cstring>
 #include <optional>
 
 namespace shadelab::environment {
 
 namespace {
+
+// The loops that run over many texels, also compiled for AVX2 and chosen at load time where
+// the CPU has it: twice the lanes, the same IEEE operations (no FMA: no contraction), so the
+// same results.
+#if defined(__x86_64__) && (defined(__GNUC__) || defined(__clang__))
+#define SHADELAB_PREFILTER_CLONES __attribute__((target_clones("avx2", "default")))
+#else
+#define SHADELAB_PREFILTER_CLONES
+#endif
 
 int nextPowerOfTwo(double x) {
   int n = 1;
@@ -44,6 +54,18 @@ struct SourceLookup {
   glm::vec3 operator()(glm::vec3 d) const { return sampler.environmentSource(light, d); }
 };
 
+// Four floats in one vector register: an RGB texel and a padding lane, so that the sampled
+// levels' bilinear lookups take one load and one vector operation where three would do.
+typedef float Rgba __attribute__((vector_size(16)));
+
+Rgba load(const float* p) {
+  Rgba v;
+  std::memcpy(&v, p, sizeof v);
+  return v;
+}
+// glm::mix's arithmetic, x (1 - a) + y a, in every lane.
+Rgba mix(Rgba x, Rgba y, float a) { return x * (1.0f - a) + y * a; }
+
 // The map as a cube with box-filtered mips, for the levels >= 1. Its base conserves the
 // map's energy: every map texel adds its radiance times its solid angle to the cube texel
 // its centre falls in, and each cube texel is that sum over the solid angle received (a
@@ -55,7 +77,7 @@ class SourceCube {
  public:
   SourceCube(const EquirectMap& map, int size) {
     const SourceLookup lookup(map);
-    m_mips.push_back({size, std::vector<float>(std::size_t(6 * (size + 2) * (size + 2) * 3))});
+    m_mips.push_back({size, std::vector<float>(std::size_t(6 * (size + 2) * (size + 2) * 4))});
     Mip& base = m_mips.back();
     std::vector<double> sums(std::size_t(6 * size * size) * 4, 0.0);  // radiance x solid angle, solid angle
     std::vector<float> cosPhi(std::size_t(map.width)), sinPhi(std::size_t(map.width));
@@ -95,7 +117,7 @@ class SourceCube {
         }
     fillBorder(base);
     for (int s = size / 2; s >= 1; s /= 2) {
-      Mip coarse{s, std::vector<float>(std::size_t(6 * (s + 2) * (s + 2) * 3))};
+      Mip coarse{s, std::vector<float>(std::size_t(6 * (s + 2) * (s + 2) * 4))};
       const Mip& fine = m_mips.back();
       // Each coarse texel: its four texels' mean weighted by their solid angles.
       for (int face = 0; face < 6; ++face)
@@ -120,8 +142,14 @@ class SourceCube {
 
   // The texels of the mip whose side is `side` (a power of two <= size()), as directions
   // with their solid angles (the cube's area element at the texel centre) and radiance.
+  // Consecutive runs of kChunk texels carry a cone that holds their directions (axis c,
+  // sine of its half angle), so that a quadrature skips the runs where every texel has
+  // n.l <= 0 for every output direction: their terms are exactly 0.
+  static constexpr std::size_t kChunk = 8;
   struct Texels {
     std::vector<float> x, y, z, solidAngle, r, g, b;
+    std::vector<float> cx, cy, cz, sinHalfAngle;  // per run of kChunk texels
+    float solidAngleSum = 0.0f;                   // summed in the texels' order
   };
   Texels texels(int side) const {
     const Mip& m = m_mips[std::size_t(std::log2(double(size() / side)) + 0.5)];
@@ -139,21 +167,69 @@ class SourceCube {
           out.r.push_back(c.x);
           out.g.push_back(c.y);
           out.b.push_back(c.z);
+          out.solidAngleSum += out.solidAngle.back();
         }
+    for (std::size_t i0 = 0; i0 < out.x.size(); i0 += kChunk) {
+      const std::size_t i1 = std::min(out.x.size(), i0 + kChunk);
+      glm::dvec3 sum(0.0);
+      for (std::size_t i = i0; i < i1; ++i) sum += glm::dvec3(out.x[i], out.y[i], out.z[i]);
+      const glm::dvec3 c = glm::normalize(sum);
+      double minCos = 1.0;
+      for (std::size_t i = i0; i < i1; ++i)
+        minCos = std::min(minCos, glm::dot(c, glm::dvec3(out.x[i], out.y[i], out.z[i])));
+      out.cx.push_back(float(c.x));
+      out.cy.push_back(float(c.y));
+      out.cz.push_back(float(c.z));
+      // A wide margin for the floats' rounding; a cone past a hemisphere is never skipped.
+      out.sinHalfAngle.push_back(minCos > 0.0 ? float(std::sqrt(1.0 - minCos * minCos)) + 1e-3f : 2.0f);
+    }
     return out;
   }
   float maxMip() const { return float(m_mips.size() - 1); }
+  int mipCount() const { return int(m_mips.size()); }
 
-  // Trilinear: bilinear in the two mips around `mip`.
-  glm::vec3 sample(glm::vec3 d, float mip) const {
-    const int face = shading::cubeFaceOf(d);
-    const glm::vec3 a = shading::cubeFaceAxes(face, d);
-    const float s = a.x / a.z * 0.5f + 0.5f, t = a.y / a.z * 0.5f + 0.5f;
-    const int m0 = std::min(int(mip), int(m_mips.size()) - 1);
-    const float w = mip - float(m0);
-    const glm::vec3 c0 = bilinear(m_mips[std::size_t(m0)], face, s, t);
-    if (w <= 0.0f || m0 + 1 >= int(m_mips.size())) return c0;
-    return glm::mix(c0, bilinear(m_mips[std::size_t(m0) + 1], face, s, t), w);
+  // Trilinear lookups, one direction per vector lane: the face and face coordinates of each
+  // direction (x[j], y[j], z[j]), j < count, then each mip's bilinearTaps and tapValue.
+  static void faceCoordinates(const float* x, const float* y, const float* z, int count, int* face, float* s,
+                              float* t) {
+    for (int j = 0; j < count; ++j) {
+      // shading::cubeFaceOf and cubeFaceAxes written out without branches.
+      const float ax = std::abs(x[j]), ay = std::abs(y[j]), az = std::abs(z[j]);
+      const int isX = (ax >= ay) & (ax >= az), isY = (1 - isX) & (ay >= az), isZ = 1 - isX - isY;
+      const int nx = x[j] < 0.0f, ny = y[j] < 0.0f, nz = z[j] < 0.0f;
+      face[j] = isX * nx + isY * (2 + ny) + isZ * (4 + nz);
+      const float sx = nx ? z[j] : -z[j], sz = nz ? -x[j] : x[j], ty = ny ? -z[j] : z[j];
+      const float sa = isX ? sx : (isY ? x[j] : sz);
+      const float ta = isY ? ty : -y[j];
+      const float ma = isX ? ax : (isY ? ay : az);
+      s[j] = sa / ma * 0.5f + 0.5f;
+      t[j] = ta / ma * 0.5f + 0.5f;
+    }
+  }
+
+  // The bilinear taps in mip `mip` at each face[j], s[j], t[j]: the offset of the first of
+  // the 2 x 2 texels, and the weights wx, wy. Bordered texel j has its centre at j + 0.5 in
+  // units of s N + 1 (environment.glsl).
+  void bilinearTaps(int mip, const int* face, const float* s, const float* t, int count, int* offset, float* wx,
+                    float* wy) const {
+    const int n = m_mips[std::size_t(mip)].size;
+    for (int j = 0; j < count; ++j) {
+      // s, t are in [0, 1], so x, y >= 0.5 and truncation is floor.
+      const float x = s[j] * float(n) + 0.5f, y = t[j] * float(n) + 0.5f;
+      const int ix = int(x), iy = int(y);
+      wx[j] = x - float(ix);
+      wy[j] = y - float(iy);
+      const int x0 = std::min(ix, n), y0 = std::min(iy, n);
+      offset[j] = 4 * ((face[j] * (n + 2) + y0) * (n + 2) + x0);
+    }
+  }
+  // The bilinear lookup at one of bilinearTaps's taps, in the first three lanes (each lane
+  // the arithmetic of glm::mix on one component).
+  Rgba tapValue(int mip, int offset, float wx, float wy) const {
+    const Mip& m = m_mips[std::size_t(mip)];
+    const float* p = &m.texels[std::size_t(offset)];
+    const float* q = p + 4 * (m.size + 2);
+    return mix(mix(load(p), load(p + 4), wx), mix(load(q), load(q + 4), wx), wy);
   }
 
  private:
@@ -166,9 +242,9 @@ class SourceCube {
 
   struct Mip {
     int size;
-    std::vector<float> texels;  // 6 faces of (size + 2)^2 bordered RGB texels
+    std::vector<float> texels;  // 6 faces of (size + 2)^2 bordered RGB texels, each padded to 4 floats
     std::size_t index(int face, int j, int k) const {
-      return 3 *
+      return 4 *
              ((std::size_t(face) * std::size_t(size + 2) + std::size_t(k)) * std::size_t(size + 2) + std::size_t(j));
     }
     glm::vec3 at(int face, int j, int k) const {
@@ -182,16 +258,6 @@ class SourceCube {
       p[2] = c.z;
     }
   };
-
-  // Bordered texel j has its centre at j + 0.5 in units of s N + 1 (environment.glsl).
-  static glm::vec3 bilinear(const Mip& m, int face, float s, float t) {
-    const float x = s * float(m.size) + 0.5f, y = t * float(m.size) + 0.5f;
-    const float fx = std::floor(x), fy = std::floor(y);
-    const float wx = x - fx, wy = y - fy;
-    const int x0 = std::clamp(int(fx), 0, m.size), y0 = std::clamp(int(fy), 0, m.size);
-    return glm::mix(glm::mix(m.at(face, x0, y0), m.at(face, x0 + 1, y0), wx),
-                    glm::mix(m.at(face, x0, y0 + 1), m.at(face, x0 + 1, y0 + 1), wx), wy);
-  }
 
   // Each border texel: the interior of the face its direction falls on, bilinearly (clamped
   // to that face's interior).
@@ -231,66 +297,80 @@ float lobeWeight(float NoL, float alpha) { return 4.0f * shading::V_SmithGGXCorr
 // Quadrature outputs computed side by side: each output direction's sums run over the
 // texels in the same order, one output per vector lane (the same arithmetic as one output
 // at a time, so the same result); -fno-math-errno on this file lets sqrt vectorize.
-constexpr int kQuadratureBatch = 32;
+constexpr int kQuadratureBatch = 8;
+
+// Whether run `chunk` of t faces away from all of d[0 .. count - 1]: each direction is at
+// least 90 degrees plus the run's half angle from its axis, so n.l <= 0 for its texels.
+bool facesAway(const SourceCube::Texels& t, std::size_t chunk, const float* dx, const float* dy, const float* dz,
+               int count) {
+  bool away = true;
+  for (int j = 0; j < count; ++j)
+    away &= dx[j] * t.cx[chunk] + dy[j] * t.cy[chunk] + dz[j] * t.cz[chunk] <= -t.sinHalfAngle[chunk];
+  return away;
+}
+
+// The sums over the texels l of w = weight(n.l, dl) and of w L(l) for each d[j], j < count
+// <= kQuadratureBatch, with weight 0 where n.l <= 0 (the runs facing away from every d[j]
+// are skipped). Inlined into each instruction set's quadrature.
+struct QuadratureSums {
+  float w[kQuadratureBatch] = {}, r[kQuadratureBatch] = {}, g[kQuadratureBatch] = {}, b[kQuadratureBatch] = {};
+};
+template <class Weight>
+inline __attribute__((always_inline)) void quadratureSums(const SourceCube::Texels& t, const glm::vec3* d, int count,
+                                                          Weight weight, QuadratureSums& sums) {
+  float dx[kQuadratureBatch], dy[kQuadratureBatch], dz[kQuadratureBatch];
+  for (int j = 0; j < count; ++j) {
+    dx[j] = d[j].x;
+    dy[j] = d[j].y;
+    dz[j] = d[j].z;
+  }
+  const std::size_t n = t.x.size();
+  for (std::size_t i0 = 0; i0 < n; i0 += SourceCube::kChunk) {
+    if (facesAway(t, i0 / SourceCube::kChunk, dx, dy, dz, count)) continue;
+    for (std::size_t i = i0; i < std::min(n, i0 + SourceCube::kChunk); ++i) {
+      const float tx = t.x[i], ty = t.y[i], tz = t.z[i], solidAngle = t.solidAngle[i];
+      const float tr = t.r[i], tg = t.g[i], tb = t.b[i];
+      for (int j = 0; j < count; ++j) {
+        const float w = weight(dx[j] * tx + dy[j] * ty + dz[j] * tz, solidAngle);
+        sums.w[j] += w;
+        sums.r[j] += w * tr;
+        sums.g[j] += w * tg;
+        sums.b[j] += w * tb;
+      }
+    }
+  }
+}
 
 // The split sum's prefiltered radiance at d[j], j < count <= kQuadratureBatch, by quadrature:
 // sum over the texels l of D(h) V (n.l) L(l) dl / sum of D(h) V (n.l) dl, with n = v = d,
 // so that (n.h)^2 = (1 + n.l) / 2: what the sampled levels estimate.
-void lobeQuadrature(const SourceCube::Texels& t, const glm::vec3* d, int count, float alpha, glm::vec3* out) {
+SHADELAB_PREFILTER_CLONES void lobeQuadrature(const SourceCube::Texels& t, const glm::vec3* d, int count, float alpha,
+                                              glm::vec3* out) {
   const float a2 = alpha * alpha;
-  float dx[kQuadratureBatch], dy[kQuadratureBatch], dz[kQuadratureBatch];
-  float wSum[kQuadratureBatch] = {}, r[kQuadratureBatch] = {}, g[kQuadratureBatch] = {}, b[kQuadratureBatch] = {};
-  for (int j = 0; j < count; ++j) {
-    dx[j] = d[j].x;
-    dy[j] = d[j].y;
-    dz[j] = d[j].z;
-  }
-  const std::size_t n = t.x.size();
-  for (std::size_t i = 0; i < n; ++i) {
-    const float tx = t.x[i], ty = t.y[i], tz = t.z[i], solidAngle = t.solidAngle[i];
-    const float tr = t.r[i], tg = t.g[i], tb = t.b[i];
-    for (int j = 0; j < count; ++j) {
-      const float NoL = dx[j] * tx + dy[j] * ty + dz[j] * tz;
-      const float c2 = 0.5f * (1.0f + NoL);
-      const float den = (1.0f - c2) + c2 * a2;
-      // D's a2 / pi cancels; V written out: 0.5 / (n.l + sqrt((n.l)^2 (1 - a2) + a2)).
-      const float V = NoL > 0.0f ? 0.5f / (NoL + std::sqrt(NoL * NoL * (1.0f - a2) + a2)) : 0.0f;
-      const float w = NoL > 0.0f ? V * NoL * solidAngle / (den * den) : 0.0f;
-      wSum[j] += w;
-      r[j] += w * tr;
-      g[j] += w * tg;
-      b[j] += w * tb;
-    }
-  }
-  for (int j = 0; j < count; ++j) out[j] = glm::vec3(r[j], g[j], b[j]) / std::max(wSum[j], 1e-30f);
+  QuadratureSums sums;
+  quadratureSums(
+      t, d, count,
+      [a2](float NoL, float solidAngle) {
+        const float c2 = 0.5f * (1.0f + NoL);
+        const float den = (1.0f - c2) + c2 * a2;
+        // D's a2 / pi cancels; V written out: 0.5 / (n.l + sqrt((n.l)^2 (1 - a2) + a2)).
+        const float V = NoL > 0.0f ? 0.5f / (NoL + std::sqrt(NoL * NoL * (1.0f - a2) + a2)) : 0.0f;
+        return NoL > 0.0f ? V * NoL * solidAngle / (den * den) : 0.0f;
+      },
+      sums);
+  for (int j = 0; j < count; ++j) out[j] = glm::vec3(sums.r[j], sums.g[j], sums.b[j]) / std::max(sums.w[j], 1e-30f);
 }
 
 // E(n) / pi at n[j], j < count <= kQuadratureBatch: the mean of L weighted by (n.l), by quadrature.
-void cosineQuadrature(const SourceCube::Texels& t, const glm::vec3* d, int count, glm::vec3* out) {
-  float dx[kQuadratureBatch], dy[kQuadratureBatch], dz[kQuadratureBatch];
-  float r[kQuadratureBatch] = {}, g[kQuadratureBatch] = {}, b[kQuadratureBatch] = {};
-  for (int j = 0; j < count; ++j) {
-    dx[j] = d[j].x;
-    dy[j] = d[j].y;
-    dz[j] = d[j].z;
-  }
-  float wSum = 0.0f;
-  const std::size_t n = t.x.size();
-  for (std::size_t i = 0; i < n; ++i) {
-    const float tx = t.x[i], ty = t.y[i], tz = t.z[i], solidAngle = t.solidAngle[i];
-    const float tr = t.r[i], tg = t.g[i], tb = t.b[i];
-    wSum += solidAngle;
-    for (int j = 0; j < count; ++j) {
-      const float NoL = dx[j] * tx + dy[j] * ty + dz[j] * tz;
-      const float w = std::max(NoL, 0.0f) * solidAngle;
-      r[j] += w * tr;
-      g[j] += w * tg;
-      b[j] += w * tb;
-    }
-  }
+SHADELAB_PREFILTER_CLONES void cosineQuadrature(const SourceCube::Texels& t, const glm::vec3* d, int count,
+                                                glm::vec3* out) {
+  QuadratureSums sums;
+  quadratureSums(
+      t, d, count, [](float NoL, float solidAngle) { return std::max(NoL, 0.0f) * solidAngle; }, sums);
   // The solid angles sum to 4 pi (checked below): dividing by their sum keeps the
   // discretization's few 1e-4 out of the result; the cosine's integral is pi = 4 pi / 4.
-  for (int j = 0; j < count; ++j) out[j] = glm::vec3(r[j], g[j], b[j]) * (4.0f / std::max(wSum, 1e-30f));
+  const float wSum = t.solidAngleSum;
+  for (int j = 0; j < count; ++j) out[j] = glm::vec3(sums.r[j], sums.g[j], sums.b[j]) * (4.0f / std::max(wSum, 1e-30f));
 }
 
 // The irradiance level's side (a smooth function: 32 resolves it to 0.3%).
@@ -320,6 +400,63 @@ std::vector<LobeSample> lobeSamples(float roughness, int count, const SourceCube
     out.push_back({glm::normalize(l), lobeWeight(l.z, alpha), mip});
   }
   return out;
+}
+
+// Sampled-level texels computed side by side: each sample's lookup direction, face and taps
+// for kSampledBatch texels at once (vector lanes), then the texel reads; each texel's sum
+// runs over the samples in the same order, with the same arithmetic, as one at a time.
+constexpr int kSampledBatch = 64;
+
+struct SampledLevel {
+  std::vector<LobeSample> samples;
+  float weightSum = 0.0f;  // of the samples' weights, in their order
+};
+
+// Texels j0 .. j0 + count - 1 of bordered row k of `face` of a sampled level of side n:
+// the lobe's samples rotated into each texel's frame (tangent along +Y x d), read from
+// the cube at each sample's mip, weighted.
+SHADELAB_PREFILTER_CLONES void sampledTexels(const SourceCube& cube, const SampledLevel& level, int face, int n, int k,
+                                             int j0, int count, glm::vec3* out) {
+  float dx[kSampledBatch], dy[kSampledBatch], dz[kSampledBatch];
+  float txx[kSampledBatch], txy[kSampledBatch], txz[kSampledBatch];
+  Rgba sum[kSampledBatch];
+  float tyx[kSampledBatch], tyy[kSampledBatch], tyz[kSampledBatch];
+  const float t = (float(k) - 0.5f) / float(n);
+  for (int j = 0; j < count; ++j) {
+    const glm::vec3 d = cubeFaceDirection(face, (float(j0 + j) - 0.5f) / float(n), t);
+    const glm::vec3 up = std::abs(d.y) < 0.999f ? glm::vec3(0.0f, 1.0f, 0.0f) : glm::vec3(1.0f, 0.0f, 0.0f);
+    const glm::vec3 tx = glm::normalize(glm::cross(up, d));
+    const glm::vec3 ty = glm::cross(d, tx);
+    dx[j] = d.x, dy[j] = d.y, dz[j] = d.z;
+    txx[j] = tx.x, txy[j] = tx.y, txz[j] = tx.z;
+    tyx[j] = ty.x, tyy[j] = ty.y, tyz[j] = ty.z;
+    sum[j] = Rgba{};
+  }
+  float lx[kSampledBatch], ly[kSampledBatch], lz[kSampledBatch], s[kSampledBatch], tc[kSampledBatch];
+  int faces[kSampledBatch], offset0[kSampledBatch], offset1[kSampledBatch];
+  float wx0[kSampledBatch], wy0[kSampledBatch], wx1[kSampledBatch], wy1[kSampledBatch];
+  for (const LobeSample& ls : level.samples) {
+    for (int j = 0; j < count; ++j) {  // tx * l.x + ty * l.y + d * l.z
+      lx[j] = txx[j] * ls.l.x + tyx[j] * ls.l.y + dx[j] * ls.l.z;
+      ly[j] = txy[j] * ls.l.x + tyy[j] * ls.l.y + dy[j] * ls.l.z;
+      lz[j] = txz[j] * ls.l.x + tyz[j] * ls.l.y + dz[j] * ls.l.z;
+    }
+    SourceCube::faceCoordinates(lx, ly, lz, count, faces, s, tc);
+    // Trilinear: bilinear in the two mips around ls.mip.
+    const int m0 = std::min(int(ls.mip), cube.mipCount() - 1);
+    const float w = ls.mip - float(m0);
+    cube.bilinearTaps(m0, faces, s, tc, count, offset0, wx0, wy0);
+    if (w <= 0.0f || m0 + 1 >= cube.mipCount()) {
+      for (int j = 0; j < count; ++j) sum[j] += ls.weight * cube.tapValue(m0, offset0[j], wx0[j], wy0[j]);
+      continue;
+    }
+    cube.bilinearTaps(m0 + 1, faces, s, tc, count, offset1, wx1, wy1);
+    for (int j = 0; j < count; ++j)
+      sum[j] += ls.weight * mix(cube.tapValue(m0, offset0[j], wx0[j], wy0[j]),
+                                cube.tapValue(m0 + 1, offset1[j], wx1[j], wy1[j]), w);
+  }
+  for (int j = 0; j < count; ++j)
+    out[j] = glm::vec3(sum[j][0], sum[j][1], sum[j][2]) / std::max(level.weightSum, 1e-30f);
 }
 
 }  // namespace
@@ -364,7 +501,7 @@ PrefilteredRadiance prefilterRadiance(const EquirectMap& map, const PrefilterSet
   // Half the map's resolution (four faces span its width): coarse enough that nearly every
   // texel receives a map texel, fine enough for the sharpest sampled level.
   const SourceCube cube(map, std::clamp(nextPowerOfTwo(map.width / 8.0), 8, base));
-  std::vector<std::vector<LobeSample>> samples(std::size_t(out.levelCount + 1));
+  std::vector<SampledLevel> sampled(std::size_t(out.levelCount + 1));
   // Quadrature levels: the source mip whose texels are at most about alpha / 2 wide (a cube
   // texel spans about (pi / 2) / side), at least 16 a side.
   std::vector<std::optional<SourceCube::Texels>> quadrature(std::size_t(out.levelCount + 1));
@@ -376,9 +513,13 @@ PrefilteredRadiance prefilterRadiance(const EquirectMap& map, const PrefilterSet
           cube.texels(std::clamp(nextPowerOfTwo(double(settings.sourceTexelsPerAlpha) / double(alpha)),
                                  std::min(16, cube.size()), cube.size()));
     else  // wider lobes meet more of the map's bright spots: up to 4x the samples
-      samples[std::size_t(i)] =
+    {
+      SampledLevel& level = sampled[std::size_t(i)];
+      level.samples =
           lobeSamples(out.roughness(i), int(float(settings.samples) * std::clamp(alpha / (1.0f / 64.0f), 1.0f, 4.0f)),
                       cube, settings);
+      for (const LobeSample& ls : level.samples) level.weightSum += ls.weight;
+    }
   }
 
   // One task per (level, face, bordered row).
@@ -413,25 +554,27 @@ PrefilteredRadiance prefilterRadiance(const EquirectMap& map, const PrefilterSet
         }
         continue;
       }
+      if (row.level > 0) {
+        glm::vec3 c[kSampledBatch];
+        for (int j0 = 0; j0 < n + 2; j0 += kSampledBatch) {
+          const int count = std::min(kSampledBatch, n + 2 - j0);
+          sampledTexels(cube, sampled[std::size_t(row.level)], row.face, n, row.k, j0, count, c);
+          for (int j = 0; j < count; ++j) {
+            dst[3 * (j0 + j)] = c[j].x;
+            dst[3 * (j0 + j) + 1] = c[j].y;
+            dst[3 * (j0 + j) + 2] = c[j].z;
+          }
+        }
+        continue;
+      }
       for (int j = 0; j < n + 2; ++j) {
         const float s = (float(j) - 0.5f) / float(n);
         glm::vec3 c(0.0f);
-        if (row.level == 0) {
+        {
           const float h = 0.25f / float(n);
           for (int q = 0; q < 4; ++q)
             c += lookup(cubeFaceDirection(row.face, s + ((q & 1) ? h : -h), t + ((q & 2) ? h : -h)));
           c *= 0.25f;
-        } else {
-          const glm::vec3 d = cubeFaceDirection(row.face, s, t);
-          const glm::vec3 up = std::abs(d.y) < 0.999f ? glm::vec3(0.0f, 1.0f, 0.0f) : glm::vec3(1.0f, 0.0f, 0.0f);
-          const glm::vec3 tx = glm::normalize(glm::cross(up, d));
-          const glm::vec3 ty = glm::cross(d, tx);
-          float weight = 0.0f;
-          for (const LobeSample& ls : samples[std::size_t(row.level)]) {
-            c += ls.weight * cube.sample(tx * ls.l.x + ty * ls.l.y + d * ls.l.z, ls.mip);
-            weight += ls.weight;
-          }
-          c /= std::max(weight, 1e-30f);
         }
         dst[3 * j] = c.x;
         dst[3 * j + 1] = c.y;
