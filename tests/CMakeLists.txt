@@ -24,6 +24,11 @@ add_library(shadelab_test_scenes STATIC support/scenes.cpp)
 target_link_libraries(shadelab_test_scenes PUBLIC shadelab_test_support shadelab_scene
   PRIVATE shadelab_warnings)
 
+# The suite never reads or writes the user's prefilter cache (~/.cache/shadelab): an empty
+# SHADELAB_CACHE_DIR turns it off in every test and the processes they start; the cache's
+# own tests (prefilter_cache_test.cpp, tests/cli) point it at a temporary folder.
+set(shadelab_test_environment "SHADELAB_CACHE_DIR=")
+
 function(shadelab_test_binary name label)
   cmake_parse_arguments(ARG "" "" "GLOBS;LIBS" ${ARGN})
   set(srcs)
@@ -37,8 +42,9 @@ function(shadelab_test_binary name label)
   add_executable(${name} ${srcs})
   target_link_libraries(${name} PRIVATE ${ARG_LIBS} shadelab_test_support GTest::gtest_main
     shadelab_warnings)
-  gtest_discover_tests(${name} DISCOVERY_MODE PRE_TEST PROPERTIES LABELS "${label}"
-    DISCOVERY_TIMEOUT 60)
+  # ENVIRONMENT before LABELS: a list of labels ("cli;gl") expands into several words there.
+  gtest_discover_tests(${name} DISCOVERY_MODE PRE_TEST PROPERTIES
+    ENVIRONMENT "${shadelab_test_environment}" LABELS "${label}" DISCOVERY_TIMEOUT 60)
 endfunction()
 
 set(src ${PROJECT_SOURCE_DIR}/src/shadelab)
@@ -92,7 +98,7 @@ if(SHADELAB_BUILD_PYTHON)
     add_test(NAME python.${suite} COMMAND ${Python_EXECUTABLE} -m unittest -v ${suite}
              WORKING_DIRECTORY ${CMAKE_CURRENT_SOURCE_DIR}/python)
     set_tests_properties(python.${suite} PROPERTIES LABELS python
-      ENVIRONMENT "PYTHONPATH=${PROJECT_BINARY_DIR}/python;SHADELAB_BINARY=$<TARGET_FILE:shadelab>;MPLBACKEND=Agg")
+      ENVIRONMENT "PYTHONPATH=${PROJECT_BINARY_DIR}/python;SHADELAB_BINARY=$<TARGET_FILE:shadelab>;MPLBACKEND=Agg;${shadelab_test_environment}")
   endforeach()
 endif()
 
@@ -103,5 +109,5 @@ if(NOT SHADELAB_SANITIZE)
            -DSOURCE_DIR=${PROJECT_SOURCE_DIR} -DWORK_DIR=${PROJECT_BINARY_DIR}/package-test
            -DGENERATOR=${CMAKE_GENERATOR} -DCXX=${CMAKE_CXX_COMPILER} -DPYTHON=${Python_EXECUTABLE}
            -P ${CMAKE_CURRENT_SOURCE_DIR}/package/consumer_test.cmake)
-  set_tests_properties(package.consumer PROPERTIES LABELS package)
+  set_tests_properties(package.consumer PROPERTIES LABELS package ENVIRONMENT "${shadelab_test_environment}")
 endif()

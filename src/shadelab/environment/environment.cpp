@@ -2,11 +2,8 @@
 
 #include <shadelab/core/error.h>
 #include <shadelab/environment/presets.h>
-#include <shadelab/environment/spherical_harmonics.h>
 
 #include <glm/trigonometric.hpp>
-
-#include <tbb/parallel_invoke.h>
 
 #include <algorithm>
 #include <chrono>
@@ -21,11 +18,21 @@ Environment::Environment(std::string name, EquirectMap map, std::vector<std::str
                          const PrefilterSettings& settings)
     : m_name(std::move(name)), m_map(std::move(map)), m_warnings(std::move(warnings)) {
   const auto start = std::chrono::steady_clock::now();
-  // The harmonics' projection (serial) beside the radiance levels (parallel).
-  tbb::parallel_invoke([&] { m_irradiance = irradianceCoefficients(projectRadiance(m_map)); },
-                       [&] { m_radiance = prefilterRadiance(m_map, settings); });
+  PrefilteredEnvironment p = prefilterEnvironment(m_map, settings);
+  m_irradiance = p.irradiance;
+  m_radiance = std::move(p.radiance);
   m_prefilterMilliseconds = std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - start).count();
 }
+
+Environment::Environment(std::string name, EquirectMap map, std::vector<std::string> warnings,
+                         PrefilteredEnvironment prefiltered, double prefilterMilliseconds, bool prefilterCached)
+    : m_name(std::move(name)),
+      m_map(std::move(map)),
+      m_warnings(std::move(warnings)),
+      m_irradiance(prefiltered.irradiance),
+      m_radiance(std::move(prefiltered.radiance)),
+      m_prefilterMilliseconds(prefilterMilliseconds),
+      m_prefilterCached(prefilterCached) {}
 
 const EnvironmentDistribution& Environment::distribution() const {
   std::call_once(m_distributionOnce, [this] { m_distribution = std::make_unique<EnvironmentDistribution>(m_map); });
@@ -93,6 +100,17 @@ std::shared_ptr<const Environment> cached(const std::string& key,
   return made;
 }
 
+// An Environment of `map`, its prefiltered data from the disk cache where it has them.
+std::shared_ptr<const Environment> makeEnvironment(std::string name, EquirectMap map,
+                                                   std::vector<std::string> warnings) {
+  const auto start = std::chrono::steady_clock::now();
+  bool hit = false;
+  PrefilteredEnvironment p = cachedPrefilterEnvironment(map, {}, prefilterCacheDirectory(), &hit);
+  const double ms = std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - start).count();
+  return std::make_shared<const Environment>(std::move(name), std::move(map), std::move(warnings), std::move(p), ms,
+                                             hit);
+}
+
 }  // namespace
 
 std::shared_ptr<const Environment> loadEnvironment(const EnvironmentSource& source, const EnvironmentLimits& limits) {
@@ -105,8 +123,7 @@ std::shared_ptr<const Environment> loadEnvironment(const EnvironmentSource& sour
       throw Error("unknown environment preset '" + source.preset + "'; expected one of " + names);
     }
     return cached("preset:" + source.preset, [&] {
-      return std::make_shared<const Environment>("preset '" + source.preset + "'", *environmentPreset(source.preset),
-                                                 std::vector<std::string>{});
+      return makeEnvironment("preset '" + source.preset + "'", *environmentPreset(source.preset), {});
     });
   }
   const std::string name = source.file.string();
@@ -117,7 +134,7 @@ std::shared_ptr<const Environment> loadEnvironment(const EnvironmentSource& sour
   return cached(key, [&] {
     DecodedEnvironment decoded = decodeEnvironment(bytes.data(), bytes.size(), name, limits);
     bytes = {};
-    return std::make_shared<const Environment>(name, std::move(decoded.map), std::move(decoded.warnings));
+    return makeEnvironment(name, std::move(decoded.map), std::move(decoded.warnings));
   });
 }
 

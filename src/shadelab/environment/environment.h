@@ -9,6 +9,7 @@
 #include <shadelab/environment/environment_file.h>
 #include <shadelab/environment/equirect.h>
 #include <shadelab/environment/prefilter.h>
+#include <shadelab/environment/prefilter_cache.h>
 #include <shadelab/shading/environment.h>
 
 #include <glm/vec3.hpp>
@@ -31,8 +32,12 @@ struct EnvironmentSource {
 
 class Environment {
  public:
+  // Prefilters `map` (prefilterEnvironment; never the disk cache).
   Environment(std::string name, EquirectMap map, std::vector<std::string> warnings,
               const PrefilterSettings& settings = {});
+  // With its prefiltered data given (loadEnvironment: from the disk cache, or computed).
+  Environment(std::string name, EquirectMap map, std::vector<std::string> warnings, PrefilteredEnvironment prefiltered,
+              double prefilterMilliseconds, bool prefilterCached);
 
   const std::string& name() const { return m_name; }  // the file or "preset 'studio'"
   const EquirectMap& map() const { return m_map; }
@@ -40,6 +45,7 @@ class Environment {
   const PrefilteredRadiance& radiance() const { return m_radiance; }
   const std::vector<std::string>& warnings() const { return m_warnings; }   // from reading the file
   double prefilterMilliseconds() const { return m_prefilterMilliseconds; }  // SH and levels, wall clock
+  bool prefilterCached() const { return m_prefilterCached; }  // read from the disk cache (prefilter_cache.h)
   // Built on first use (thread-safe); only the exact renderer samples the map.
   const EnvironmentDistribution& distribution() const;
 
@@ -58,6 +64,7 @@ class Environment {
   std::array<glm::vec3, 9> m_irradiance{};
   PrefilteredRadiance m_radiance;
   double m_prefilterMilliseconds = 0.0;
+  bool m_prefilterCached = false;
   mutable std::once_flag m_distributionOnce;
   mutable std::unique_ptr<EnvironmentDistribution> m_distribution;
 };
@@ -65,7 +72,8 @@ class Environment {
 // The environment of `source` (a relative file is taken as it is: resolve it first). Files
 // are read every time and looked up by their content (size and a 64-bit hash of the bytes):
 // the last few environments stay cached, so a file is decoded and prefiltered once while
-// it does not change. Throws Error(BadInput) for an unknown preset or a file that cannot be
+// it does not change. The prefiltered data also come from, and go to, the disk cache
+// (prefilter_cache.h), so that later processes reuse them. Throws Error(BadInput) for an unknown preset or a file that cannot be
 // used (environment_file.h).
 std::shared_ptr<const Environment> loadEnvironment(const EnvironmentSource& source,
                                                    const EnvironmentLimits& limits = {});

@@ -475,10 +475,10 @@ glm::vec3 cubeFaceDirection(int face, float s, float t) {
   return glm::normalize(d);
 }
 
-PrefilteredRadiance prefilterRadiance(const EquirectMap& map, const PrefilterSettings& settings) {
+PrefilteredRadiance prefilterLayout(const EquirectMap& map, const PrefilterSettings& settings) {
   SHADELAB_ASSERT(settings.levelCount >= 2 && settings.levelCount < kMaxRadianceLevels,
-                  "environment::prefilterRadiance(): levelCount must be in [2, 15]");
-  SHADELAB_ASSERT(map.width > 0 && map.height > 0, "environment::prefilterRadiance(): empty map");
+                  "environment::prefilterLayout(): levelCount must be in [2, 15]");
+  SHADELAB_ASSERT(map.width > 0 && map.height > 0, "environment::prefilterLayout(): empty map");
   const int base = settings.baseSize > 0 ? settings.baseSize : std::clamp(nextPowerOfTwo(map.width / 4.0), 8, 512);
   PrefilteredRadiance out;
   out.levelCount = settings.levelCount;
@@ -495,6 +495,12 @@ PrefilteredRadiance prefilterRadiance(const EquirectMap& map, const PrefilterSet
     out.atlasHeight += out.levelSize[std::size_t(i)] + 2;
     out.atlasWidth = std::max(out.atlasWidth, 6 * (out.levelSize[std::size_t(i)] + 2));
   }
+  return out;
+}
+
+PrefilteredRadiance prefilterRadiance(const EquirectMap& map, const PrefilterSettings& settings) {
+  PrefilteredRadiance out = prefilterLayout(map, settings);
+  const int base = out.levelSize[0];
   out.atlas.assign(std::size_t(out.atlasWidth) * std::size_t(out.atlasHeight) * 3, 0.0f);
 
   const SourceLookup lookup(map);

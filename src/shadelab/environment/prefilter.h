@@ -58,6 +58,9 @@ struct PrefilteredRadiance {
 // at half the map's resolution, its mips averaged by solid angle, every face bordered.
 PrefilteredRadiance prefilterRadiance(const EquirectMap& map, const PrefilterSettings& settings = {});
 
+// The level sizes and atlas layout prefilterRadiance(map, settings) has, without the atlas.
+PrefilteredRadiance prefilterLayout(const EquirectMap& map, const PrefilterSettings& settings = {});
+
 // The unit direction of face coordinates (s, t) in [0, 1] of cube face `face`: the inverse
 // of shading::cubeFaceAxes (s = (sc / ma + 1) / 2, t = (tc / ma + 1) / 2).
 glm::vec3 cubeFaceDirection(int face, float s, float t);
