@@ -9,7 +9,7 @@
 # changes with --merge (which minimizes them, and the seeds, into it).
 #
 #   scripts/fuzz.sh [--seconds N] [--build-dir DIR] [--merge] [target...]
-#   targets: obj mtl gltf glb ply stl off scene texture environment (default: all)
+#   targets: obj mtl gltf glb ply stl off scene texture environment prefilter_cache (default: all)
 #
 # The build uses the "fuzz" CMake preset's settings (clang-14, SHADELAB_FUZZ=ON).
 set -euo pipefail
@@ -28,7 +28,7 @@ while [[ $# -gt 0 ]]; do
     *) targets+=("$1"); shift ;;
   esac
 done
-[[ ${#targets[@]} -eq 0 ]] && targets=(obj mtl gltf glb ply stl off scene texture environment)
+[[ ${#targets[@]} -eq 0 ]] && targets=(obj mtl gltf glb ply stl off scene texture environment prefilter_cache)
 
 if [[ ! -f "$build/CMakeCache.txt" ]]; then
   cmake -S "$root" -B "$build" -G Ninja -DCMAKE_BUILD_TYPE=RelWithDebInfo \
