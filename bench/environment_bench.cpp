@@ -1,7 +1,9 @@
 // Image-based light (docs/environment.md), the three costs issue 18 sets targets for, in one
 // run:
 //  1. Prefiltering a 1024x512 probe: the spherical harmonics and every radiance level, the
-//     median of --repeats fresh Environment constructions (decoding the file not counted).
+//     median of --repeats fresh Environment constructions (decoding the file not counted),
+//     and the same data read back from the prefilter's disk cache (a fresh temporary
+//     folder: a miss writes it, then --repeats hits).
 //  2. A 1920x1080 frame of the accuracy chart (12 cook-torrance spheres, orthographic) lit by
 //     the environment alone (with its background, as a user sees it, and without) against
 //     the same frame lit by one directional light, on both backends, after a warm-up; each
@@ -10,12 +12,13 @@
 //     time until every pixel's standard error is below 0.5/255 after encoding.
 //
 // Usage: shadelab_environment_bench [--probe FILE.hdr|exr] [--threads N] [--frames N]
-//        [--repeats N] [--exact-size N] [--no-exact]
+//        [--repeats N] [--exact-size N] [--no-exact] [--no-frames]
 // Without --probe the studio preset, resampled to 1024x512, stands in for a probe (the
 // prefilter's cost depends on the map's size, not its content; the exact renderer's does
 // depend on the content: try a probe with a sun). Prints Markdown.
 #include <shadelab/environment/environment.h>
 #include <shadelab/environment/environment_file.h>
+#include <shadelab/environment/prefilter_cache.h>
 #include <shadelab/environment/presets.h>
 #include <shadelab/lab/environment_sweep.h>
 #include <shadelab/lab/exact.h>
@@ -33,7 +36,10 @@
 #include <cstdlib>
 #include <filesystem>
 #include <string>
+#include <system_error>
 #include <vector>
+
+#include <unistd.h>
 
 namespace {
 
@@ -83,11 +89,12 @@ scene::PreparedScene chart(const scene::Light& light, int width, int height) {
 int main(int argc, char** argv) {
   std::string probe;
   int threads = 0, frames = 7, repeats = 5, exactSize = 512;
-  bool exact = true;
+  bool exact = true, frameRows = true;
   for (int i = 1; i < argc; ++i) {
     const std::string a = argv[i];
     const bool hasValue = i + 1 < argc;
     if (a == "--no-exact") exact = false;
+    else if (a == "--no-frames") frameRows = false;
     else if (a == "--probe" && hasValue) probe = argv[++i];
     else if (a == "--threads" && hasValue) threads = std::atoi(argv[++i]);
     else if (a == "--frames" && hasValue) frames = std::max(1, std::atoi(argv[++i]));
@@ -95,7 +102,8 @@ int main(int argc, char** argv) {
     else if (a == "--exact-size" && hasValue) exactSize = std::max(16, std::atoi(argv[++i]));
     else {
       std::fprintf(stderr,
-                   "usage: %s [--probe FILE] [--threads N] [--frames N] [--repeats N] [--exact-size N] [--no-exact]\n",
+                   "usage: %s [--probe FILE] [--threads N] [--frames N] [--repeats N] [--exact-size N] [--no-exact] "
+                   "[--no-frames]\n",
                    argv[0]);
       return 2;
     }
@@ -121,9 +129,26 @@ int main(int argc, char** argv) {
   const std::string source = probe.empty() ? "the studio preset at 1024x512" : probe;
   std::printf("%d thread(s) (TBB and LP_NUM_THREADS).\n\n", n);
   std::printf("| prefilter (SH + radiance levels) | map | wall ms | CPU-time ms |\n|---|---|---:|---:|\n");
-  std::printf("| median of %d | %s, %dx%d | %.1f | %.1f |\n\n", repeats, source.c_str(), map.width, map.height,
+  std::printf("| median of %d | %s, %dx%d | %.1f | %.1f |\n", repeats, source.c_str(), map.width, map.height,
               median(wall), median(cpu));
+  const std::filesystem::path cacheDir =
+      std::filesystem::temp_directory_path() / ("shadelab-bench-cache-" + std::to_string(getpid()));
+  environment::cachedPrefilterEnvironment(map, {}, cacheDir);  // the miss that writes the file
+  std::vector<double> hitWall, hitCpu;
+  bool hit = true;
+  for (int r = 0; r < repeats; ++r) {
+    bool h = false;
+    const double c0 = processCpuMs();
+    hitWall.push_back(wallMs([&] { environment::cachedPrefilterEnvironment(map, {}, cacheDir, &h); }));
+    hitCpu.push_back(processCpuMs() - c0);
+    hit &= h;
+  }
+  std::error_code ec;
+  std::filesystem::remove_all(cacheDir, ec);
+  std::printf("| from the disk cache%s, median of %d | %s, %dx%d | %.1f | %.1f |\n\n", hit ? "" : " (MISSED)", repeats,
+              source.c_str(), map.width, map.height, median(hitWall), median(hitCpu));
   std::fflush(stdout);
+  if (!frameRows) return 0;
 
   // 2. A 1080p frame: environment against one directional light, both backends.
   scene::Light envLight;
