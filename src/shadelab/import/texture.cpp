@@ -32,16 +32,28 @@ struct StbFree {
 bool radianceDecoderTerminates(std::span<const unsigned char> data) {
   std::size_t pos = 0;
   const auto next = [&]() -> int { return pos < data.size() ? data[pos++] : 0; };
-  const auto line = [&] {
-    std::string l;
-    while (pos < data.size() && data[pos] != '\n') l += char(data[pos++]);
-    if (pos < data.size()) ++pos;
-    return l;
+  const auto atEnd = [&] { return pos >= data.size(); };
+  // stbi__hdr_gettoken, byte for byte: a line's first 1023 bytes read as a C string (a line
+  // of NUL bytes is empty: the header's end; texture_fuzz's third finding), the rest of a
+  // longer line skipped, and the file's last byte never part of a token.
+  const auto token = [&] {
+    std::string t;
+    char c = char(next());
+    while (!atEnd() && c != '\n') {
+      t += c;
+      if (t.size() == 1023) {
+        while (!atEnd() && next() != '\n') {
+        }
+        break;
+      }
+      c = char(next());
+    }
+    return std::string(t.c_str());
   };
-  line();  // #?RADIANCE
-  while (!line().empty() && pos < data.size()) {
+  token();  // #?RADIANCE
+  while (!token().empty()) {
   }
-  const std::string resolution = line();
+  const std::string resolution = token();
   if (resolution.rfind("-Y ", 0) != 0) return true;  // stb refuses it
   char* at = nullptr;
   const long height = std::strtol(resolution.c_str() + 3, &at, 10);

@@ -95,8 +95,9 @@ TEST(Texture, DecodesSixteenBitGreyPnmsWithinTheirBuffer) {
 }
 
 // stb 2.27's Radiance decoder loops forever on a run-length count of 0, which it also reads
-// past the end of the data (texture_fuzz's second finding, a timeout): refused first. A
-// well-formed run-length image still decodes.
+// past the end of the data (texture_fuzz's second finding, a timeout): refused first, also
+// where the header ends in a line of NUL bytes, which stb reads as the blank line (its
+// third). A well-formed run-length image still decodes.
 TEST(Texture, RefusesRadianceImagesThatWouldHangTheDecoder) {
   const std::string header = "#?RADIANCE\nFORMAT=32-bit_rle_rgbe\n\n-Y 1 +X 16\n";
   std::string good = header + std::string("\x02\x02\x00\x10", 4);
@@ -105,8 +106,10 @@ TEST(Texture, RefusesRadianceImagesThatWouldHangTheDecoder) {
   const Texture t = decodeTexture(ok, ColorSpace::Linear, {}, "ok.hdr", false);
   ASSERT_EQ(t.levels[0].width, 16);
   EXPECT_FLOAT_EQ(t.levels[0].at(15, 0).x, std::ldexp(64.0f, 129 - 136));  // RGBE as stb reads it: m 2^(e - 136)
+  const std::string nulHeader = std::string("#?RADIANCE\nFORMAT=32-bit_rle_rgbe\n\0\0\0\n-Y 1 +X 16\n", 49);
   for (const std::string& bad : {header + std::string("\x02\x02\x00\x10\x00", 5),  // a count of 0
-                                 good.substr(0, good.size() - 3)}) {               // cut short
+                                 good.substr(0, good.size() - 3),                  // cut short
+                                 nulHeader + good.substr(header.size(), good.size() - header.size() - 3)}) {
     const std::vector<unsigned char> bytes(bad.begin(), bad.end());
     try {
       decodeTexture(bytes, ColorSpace::Linear, {}, "bad.hdr", false);
