@@ -82,11 +82,15 @@ void chooseShadingPath(const FrameContext& frame, StepShading& step) {
                       : shading == scene::Shading::Gouraud                                 ? VertexOutput::Colors
                       : shading == scene::Shading::Flat || step.path == ShadingPath::Phong ? VertexOutput::Attributes
                                                                                            : VertexOutput::None;
-  const scene::MaterialTextures* t = step.textures;
+  // The layers' maps come after the first kLaneSlots (SlotSampler's) in kSlots.
+  const auto noLayerMaps = [](const scene::MaterialTextures& t) {
+    for (std::size_t k = kLaneSlots; k < std::size(scene::MaterialTextures::kSlots); ++k)
+      if (t.*scene::MaterialTextures::kSlots[k]) return false;
+    return true;
+  };
   step.texturedLanes = step.path == ShadingPath::Textured && shading == scene::Shading::Phong &&
-                       !shading::hasLayers(step.constants.surface) && !t->clearcoat && !t->clearcoatRoughness &&
-                       !t->clearcoatNormal && !t->specular && !t->specularColor && !t->sheenColor && !t->sheenRoughness;
-  if (step.texturedLanes) step.slots = SlotSampler(*t);
+                       !shading::hasLayers(step.constants.surface) && noLayerMaps(*step.textures);
+  if (step.texturedLanes) step.slots = SlotSampler(*step.textures);
   step.flatColors = !frame.shadowPass && shading == scene::Shading::Flat;
   step.deferDepth =
       !frame.shadowPass && (step.blend || (step.textures && step.textures->alphaMode == scene::AlphaMode::Mask));

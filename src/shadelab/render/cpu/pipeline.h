@@ -313,6 +313,9 @@ glm::vec4 vertexClip(const FrameContext& frame, const StepShading& step, std::ui
 // outside a spot's cone get 1 (their light is 0 there anyway).
 void shadowVisibility(const FrameContext& frame, shading::ShadowSampler& sampler, glm::vec3 p, glm::vec3 ng,
                       float* visibility);
+// The lookup's sampler over frame.shadows' maps (its filters are non-const members: one per
+// caller and thread).
+shading::ShadowSampler shadowSampler(const FrameContext& frame);
 // Phong's geometric normal for the lookup: the triangle's face normal (faceNormal,
 // fragment_stage.h) turned to the side of the interpolated normal n.
 glm::vec3 phongShadowNormal(glm::vec3 n, glm::vec3 faceNormal);

@@ -31,11 +31,16 @@ void shadowVisibility(const FrameContext& frame, shading::ShadowSampler& sampler
   }
 }
 
+shading::ShadowSampler shadowSampler(const FrameContext& frame) {
+  shading::ShadowSampler sampler;
+  sampler.texels = frame.shadows->texels.get();
+  sampler.layerSize = frame.shadows->setup.layerSize;
+  return sampler;
+}
+
 void shadowLanes(const FrameContext& frame, ShadeLanes& s, int count, bool phong) {
   const FrameShadows& sh = *frame.shadows;
-  shading::ShadowSampler sampler;  // its filters are non-const members: one per call
-  sampler.texels = sh.texels.get();
-  sampler.layerSize = sh.setup.layerSize;
+  shading::ShadowSampler sampler = shadowSampler(frame);  // its filters are non-const members: one per call
   const std::size_t lights = sh.setup.lights.size();
   for (int i = 0; i < count; ++i) {
     const glm::vec3 p(s.values[kLaneP][i], s.values[kLaneP + 1][i], s.values[kLaneP + 2][i]);

@@ -250,11 +250,7 @@ void TexturedSink::fragments(int n) {
   SHADELAB_ASSERT(frame.view.lightCount <= scene::kMaxLights,
                   "render::cpu::TexturedSink::fragments(): too many lights");
   const bool inLanes = step.texturedLanes;
-  shading::ShadowSampler sampler;
-  if (frame.shadows) {
-    sampler.texels = frame.shadows->texels.get();
-    sampler.layerSize = frame.shadows->setup.layerSize;
-  }
+  shading::ShadowSampler sampler = frame.shadows ? shadowSampler(frame) : shading::ShadowSampler{};
   std::array<glm::vec4, kLaneSlots> texels;
   texels.fill(glm::vec4(1.0f));  // absent maps (SlotSampler::read writes the present ones)
   SlotSampler::Taps taps[kLanes];
