@@ -8,7 +8,8 @@
 # users start from. New inputs go to a scratch folder, so the corpus in the repository only
 # changes with --merge (which minimizes them, and the seeds, into it).
 #
-#   scripts/fuzz.sh [--seconds N] [--build-dir DIR] [--merge] [target...]
+#   scripts/fuzz.sh [--seconds N] [--build-dir DIR] [--jobs N] [--merge] [target...]
+#   --jobs: targets run side by side, one core each (default: the number of cores)
 #   targets: obj mtl gltf glb ply stl off scene texture environment prefilter_cache (default: all)
 #
 # The build uses the "fuzz" CMake preset's settings (clang-14, SHADELAB_FUZZ=ON).
@@ -18,12 +19,14 @@ root="$(cd "$(dirname "${BASH_SOURCE[0]}")/.." && pwd)"
 seconds=60
 build="$root/build/fuzz"
 merge=0
+jobs="$(nproc)"
 targets=()
 while [[ $# -gt 0 ]]; do
   case "$1" in
     --seconds) seconds="$2"; shift 2 ;;
     --build-dir) build="$2"; shift 2 ;;
     --merge) merge=1; shift ;;
+    --jobs) jobs="$2"; shift 2 ;;
     -h|--help) sed -n '2,15p' "$0"; exit 0 ;;
     *) targets+=("$1"); shift ;;
   esac
@@ -56,16 +59,34 @@ seeds() {
   done
 }
 
-for t in "${targets[@]}"; do
-  corpus="$root/tests/fuzz_corpus/$t"
+# One target's run, its outcome in $scratch/$t/status (0: no finding).
+fuzz_one() {
+  local t="$1" corpus="$root/tests/fuzz_corpus/$1"
   mkdir -p "$scratch/$t/new" "$scratch/$t/artifacts" "$corpus"
   seeds "$scratch/$t/seeds" "$t"
-  echo "== ${t}_fuzz: ${seconds} s over $corpus"
   # -error_exitcode/-timeout_exitcode: any finding is a failure; inputs up to 64 kB.
-  if ! "$build/fuzz/${t}_fuzz" -max_total_time="$seconds" -timeout=10 -rss_limit_mb=2048 \
-      -max_len=65536 -error_exitcode=77 -timeout_exitcode=78 -print_final_stats=1 \
-      -artifact_prefix="$scratch/$t/artifacts/" "$scratch/$t/new" "$corpus" "$scratch/$t/seeds" \
-      >"$scratch/$t/log" 2>&1; then
+  local status=0
+  "$build/fuzz/${t}_fuzz" -max_total_time="$seconds" -timeout=10 -rss_limit_mb=2048 \
+    -max_len=65536 -error_exitcode=77 -timeout_exitcode=78 -print_final_stats=1 \
+    -artifact_prefix="$scratch/$t/artifacts/" "$scratch/$t/new" "$corpus" "$scratch/$t/seeds" \
+    >"$scratch/$t/log" 2>&1 || status=$?
+  echo "$status" >"$scratch/$t/status"
+}
+
+# Each target runs on one core: as many at a time as there are cores (at most --jobs).
+running=()
+for t in "${targets[@]}"; do
+  fuzz_one "$t" &
+  running+=($!)
+  if (( ${#running[@]} >= jobs )); then wait "${running[0]}"; running=("${running[@]:1}"); fi
+done
+for pid in "${running[@]}"; do wait "$pid"; done
+
+# The outcomes in the targets' order.
+for t in "${targets[@]}"; do
+  corpus="$root/tests/fuzz_corpus/$t"
+  echo "== ${t}_fuzz: ${seconds} s over $corpus"
+  if [[ "$(cat "$scratch/$t/status")" != 0 ]]; then
     failed+=("$t")
     tail -n 60 "$scratch/$t/log"
     mkdir -p "$root/build/fuzz-artifacts/$t"
