@@ -24,10 +24,17 @@ add_library(shadelab_test_scenes STATIC support/scenes.cpp)
 target_link_libraries(shadelab_test_scenes PUBLIC shadelab_test_support shadelab_scene
   PRIVATE shadelab_warnings)
 
-# The suite never reads or writes the user's prefilter cache (~/.cache/shadelab): an empty
-# SHADELAB_CACHE_DIR turns it off in every test and the processes they start; the cache's
-# own tests (prefilter_cache_test.cpp, tests/cli) point it at a temporary folder.
-set(shadelab_test_environment "SHADELAB_CACHE_DIR=")
+# The suite never reads or writes the user's prefilter cache (~/.cache/shadelab): every test
+# and the processes it starts share one cache in the build tree instead, which the fixture
+# below empties at the start of every ctest run, so that what a test reads was computed in
+# that run by that build's code, and each environment is prefiltered once per run rather
+# than once per process (most of a sanitized CLI test's time otherwise). The cache's own
+# tests (prefilter_cache_test.cpp, tests/cli) point it at a temporary folder; a test whose
+# point is the computation calls prefilterEnvironment, which never reads it.
+set(shadelab_test_cache "${PROJECT_BINARY_DIR}/test-prefilter-cache")
+set(shadelab_test_environment "SHADELAB_CACHE_DIR=${shadelab_test_cache}")
+add_test(NAME prefilter_cache.empty COMMAND ${CMAKE_COMMAND} -E rm -rf "${shadelab_test_cache}")
+set_tests_properties(prefilter_cache.empty PROPERTIES FIXTURES_SETUP shared_prefilter_cache)
 
 function(shadelab_test_binary name label)
   cmake_parse_arguments(ARG "" "" "GLOBS;LIBS" ${ARGN})
@@ -44,7 +51,8 @@ function(shadelab_test_binary name label)
     shadelab_warnings)
   # ENVIRONMENT before LABELS: a list of labels ("cli;gl") expands into several words there.
   gtest_discover_tests(${name} DISCOVERY_MODE PRE_TEST PROPERTIES
-    ENVIRONMENT "${shadelab_test_environment}" LABELS "${label}" DISCOVERY_TIMEOUT 60)
+    ENVIRONMENT "${shadelab_test_environment}" FIXTURES_REQUIRED shared_prefilter_cache LABELS "${label}"
+    DISCOVERY_TIMEOUT 60)
 endfunction()
 
 set(src ${PROJECT_SOURCE_DIR}/src/shadelab)
@@ -97,7 +105,7 @@ if(SHADELAB_BUILD_PYTHON)
   foreach(suite IN ITEMS test_module.Render test_module.Errors test_module.Compare test_example.Example)
     add_test(NAME python.${suite} COMMAND ${Python_EXECUTABLE} -m unittest -v ${suite}
              WORKING_DIRECTORY ${CMAKE_CURRENT_SOURCE_DIR}/python)
-    set_tests_properties(python.${suite} PROPERTIES LABELS python
+    set_tests_properties(python.${suite} PROPERTIES LABELS python FIXTURES_REQUIRED shared_prefilter_cache
       ENVIRONMENT "PYTHONPATH=${PROJECT_BINARY_DIR}/python;SHADELAB_BINARY=$<TARGET_FILE:shadelab>;MPLBACKEND=Agg;${shadelab_test_environment}")
   endforeach()
 endif()
@@ -109,5 +117,6 @@ if(NOT SHADELAB_SANITIZE)
            -DSOURCE_DIR=${PROJECT_SOURCE_DIR} -DWORK_DIR=${PROJECT_BINARY_DIR}/package-test
            -DGENERATOR=${CMAKE_GENERATOR} -DCXX=${CMAKE_CXX_COMPILER} -DPYTHON=${Python_EXECUTABLE}
            -P ${CMAKE_CURRENT_SOURCE_DIR}/package/consumer_test.cmake)
-  set_tests_properties(package.consumer PROPERTIES LABELS package ENVIRONMENT "${shadelab_test_environment}")
+  set_tests_properties(package.consumer PROPERTIES LABELS package FIXTURES_REQUIRED shared_prefilter_cache
+    ENVIRONMENT "${shadelab_test_environment}")
 endif()
