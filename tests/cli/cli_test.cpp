@@ -12,6 +12,7 @@ namespace shadelab {
 namespace {
 
 using testing::HasSubstr;
+using testing::Not;
 namespace fs = std::filesystem;
 
 TEST(Cli, VersionAndHelpExitZero) {
@@ -254,6 +255,17 @@ TEST(Cli, BadCameraFlagsAreUsageErrorsAndWriteNothing) {
     EXPECT_THAT(r.output, HasSubstr(message)) << flags;
     EXPECT_FALSE(fs::exists(dir / "o.png")) << flags;
   }
+}
+
+// A malformed camera flag is reported before the input is read: a missing model does not
+// hide it, and nothing is loaded or prefiltered first.
+TEST(Cli, AMalformedCameraFlagFailsBeforeTheInputLoads) {
+  test::TempDir dir;
+  const auto r =
+      test::runShadelab("render " + (dir / "missing.obj").string() + " --orbit 10 -o " + (dir / "o.png").string());
+  EXPECT_EQ(r.exitCode, 2) << r.output;
+  EXPECT_THAT(r.output, HasSubstr("--orbit: expected AZIMUTH,ELEVATION"));
+  EXPECT_THAT(r.output, Not(HasSubstr("missing.obj")));
 }
 
 TEST(Cli, CameraFlagsFrameSceneFilesToo) {

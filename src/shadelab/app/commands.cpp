@@ -107,6 +107,7 @@ void addRender(CLI::App& app) {
   cmd->callback([=] {
     const fs::path outPath = *out;
     render::checkOutputPath(outPath);
+    (void)cameraFlags->request(*ov);  // a malformed camera flag fails before anything loads
     import::ModelLibrary models = importFlags->library();
     scene::Scene s = loadSceneInput(*input, models);
     ov->apply(s);
