@@ -254,8 +254,10 @@ void ViewerWindow::drawEnvironmentEditor() {
     return;
   }
   const environment::EquirectMap& map = m_prepared.environment->map();
-  ImGui::TextWrapped("%s, %d x %d, prefiltered in %.0f ms (once per content)", m_prepared.environment->name().c_str(),
-                     map.width, map.height, m_prepared.environment->prefilterMilliseconds());
+  ImGui::TextWrapped(
+      "%s, %d x %d, %s in %.0f ms (once per content)", m_prepared.environment->name().c_str(), map.width, map.height,
+      m_prepared.environment->prefilterCached() ? "prefiltered data read from the disk cache" : "prefiltered",
+      m_prepared.environment->prefilterMilliseconds());
   bool changed = ImGui::SliderFloat("rotation ([ ])", &env->rotation, -180.0f, 180.0f, "%.1f deg about +Y");
   changed |=
       ImGui::SliderFloat("intensity##environment", &env->intensity, 0.0f, 100.0f, "%.3f", ImGuiSliderFlags_Logarithmic);
