@@ -1,11 +1,11 @@
 # One static library per layer; each links only the layers above it, so the layering in
 # docs/ARCHITECTURE.md is enforced by the build (nothing below render/ sees OpenGL).
 # Sources are globbed per folder; *_test.cpp files are tests (see tests/CMakeLists.txt),
-# *_fuzz.cpp files are fuzz targets.
+# *_fuzz.cpp files are fuzz targets, *_tool.cpp files programs that the build runs.
 
 function(shadelab_layer name dir)
   file(GLOB srcs CONFIGURE_DEPENDS "${CMAKE_CURRENT_SOURCE_DIR}/${dir}/*.cpp")
-  list(FILTER srcs EXCLUDE REGEX "_(test|fuzz)\\.cpp$")
+  list(FILTER srcs EXCLUDE REGEX "_(test|fuzz|tool)\\.cpp$")
   add_library(${name} STATIC ${srcs} ${ARGN})
   target_include_directories(${name} PUBLIC ${PROJECT_SOURCE_DIR}/src)
   target_link_libraries(${name} PRIVATE shadelab_warnings)
@@ -37,8 +37,23 @@ target_compile_definitions(shadelab_core PUBLIC GLM_FORCE_XYZW_ONLY
 shadelab_layer(shadelab_geometry geometry)
 target_link_libraries(shadelab_geometry PUBLIC shadelab_core)
 
-shadelab_layer(shadelab_shading shading)
+# The tables over (n.v, roughness) are integrated by the build, not at every process's start
+# (shading/table_build.h): a tool built from the integrators' sources writes them for
+# shading/tables.cpp.
+set(shading_dir ${CMAKE_CURRENT_SOURCE_DIR}/shading)
+add_executable(shadelab_make_tables ${shading_dir}/make_tables_tool.cpp ${shading_dir}/dfg.cpp
+  ${shading_dir}/energy.cpp ${shading_dir}/sheen.cpp ${shading_dir}/sampling.cpp ${shading_dir}/shading.cpp)
+target_include_directories(shadelab_make_tables PRIVATE ${PROJECT_SOURCE_DIR}/src ${PROJECT_SOURCE_DIR}/shaders)
+target_link_libraries(shadelab_make_tables PRIVATE shadelab_core shadelab_warnings Threads::Threads)
+set(shading_tables_inc "${CMAKE_CURRENT_BINARY_DIR}/shading_tables.inc")
+add_custom_command(OUTPUT "${shading_tables_inc}"
+  COMMAND shadelab_make_tables "${shading_tables_inc}"
+  DEPENDS shadelab_make_tables
+  COMMENT "Integrating the shading tables (DFG, GGX albedo, sheen albedo)" VERBATIM)
+
+shadelab_layer(shadelab_shading shading "${shading_tables_inc}")
 target_link_libraries(shadelab_shading PUBLIC shadelab_core)
+target_include_directories(shadelab_shading PRIVATE ${CMAKE_CURRENT_BINARY_DIR})
 # The shared BRDF file is included from C++ as well as spliced into GLSL.
 target_include_directories(shadelab_shading PUBLIC ${PROJECT_SOURCE_DIR}/shaders)
 

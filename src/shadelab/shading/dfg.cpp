@@ -1,10 +1,9 @@
 #include <shadelab/shading/dfg.h>
 
 #include <shadelab/core/error.h>
-#include <shadelab/shading/parallel_rows.h>
 #include <shadelab/shading/sampling.h>
 #include <shadelab/shading/shading.h>
-#include <shadelab/shading/table_lookup.h>
+#include <shadelab/shading/table_build.h>
 
 #include <algorithm>
 #include <cmath>
@@ -12,28 +11,14 @@
 
 namespace shadelab::shading {
 
-namespace {
-
-// As in energy.cpp: l = reflect(-v, h) is degenerate with v on the horizon.
-constexpr float kMinNoV = 1e-4f;
-
-std::vector<float> buildTable() {
-  const int size = kDfgTableSize;
-  std::vector<float> table(std::size_t(3 * size * size));
-  forEachRowInParallel(size, [&](int j) {
-    for (int i = 0; i < size; ++i) {
-      const vec3 e =
-          integrateDfg(std::max(float(i) / float(size - 1), kMinNoV), float(j) / float(size - 1), kDfgTableSamples);
-      const std::size_t k = std::size_t(3 * (j * size + i));
-      table[k] = e.x;
-      table[k + 1] = e.y;
-      table[k + 2] = e.z;
-    }
+std::vector<float> computeDfgTable() {
+  return computeTable(kDfgTableSize, 3, [](float NoV, float roughness, float* out) {
+    const vec3 e = integrateDfg(NoV, roughness, kDfgTableSamples);
+    out[0] = e.x;
+    out[1] = e.y;
+    out[2] = e.z;
   });
-  return table;
 }
-
-}  // namespace
 
 vec3 integrateDfg(float NoV, float roughness, int samples) {
   SHADELAB_ASSERT(samples > 0, "shading::integrateDfg(): samples must be > 0");
@@ -63,13 +48,5 @@ vec3 integrateDfg(float NoV, float roughness, int samples) {
   }
   return vec3(float(a / double(samples)), float(b / double(samples)), float(c / double(samples)));
 }
-
-const std::vector<float>& dfgTable(int* size) {
-  static const std::vector<float> table = buildTable();
-  if (size != nullptr) *size = kDfgTableSize;
-  return table;
-}
-
-vec3 dfgTerms(float NoV, float roughness) { return dfgTermsFrom(dfgTable(nullptr).data(), NoV, roughness); }
 
 }  // namespace shadelab::shading

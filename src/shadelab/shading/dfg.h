@@ -29,10 +29,12 @@ vec3 integrateDfg(float NoV, float roughness, int samples);
 
 // The table, size x size RGB triples (A, B, C), row-major with NoV varying fastest: entry
 // (i, j) at [3 (j size + i)] is integrateDfg(i / (size - 1), j / (size - 1)); the row
-// NoV = 0 holds the value at NoV = 1e-4. Built once, at first use, thread-safely. The GL
-// backend uploads it as the RGB of its tables' layer 0 (width = NoV, height = roughness;
-// shaders/gl/dfg.glsl).
+// NoV = 0 holds the value at NoV = 1e-4. Integrated by the build (computeDfgTable; see
+// table_build.h), so reading it costs nothing. The GL backend uploads it as the RGB of its
+// tables' layer 0 (width = NoV, height = roughness; shaders/gl/dfg.glsl).
 const std::vector<float>& dfgTable(int* size);
+// The table integrated now: what the build stores as dfgTable.
+std::vector<float> computeDfgTable();
 
 // The table bilinearly interpolated (NoV and roughness clamped to [0, 1]): the C++ side of
 // the dfgTerms that shaders/shading/brdf.glsl declares (shaders/gl/dfg.glsl is the GLSL

@@ -3,7 +3,7 @@
 #include <shadelab/core/error.h>
 #include <shadelab/shading/sampling.h>
 #include <shadelab/shading/shading.h>
-#include <shadelab/shading/table_lookup.h>
+#include <shadelab/shading/table_build.h>
 
 #include <algorithm>
 #include <cmath>
@@ -11,23 +11,11 @@
 
 namespace shadelab::shading {
 
-namespace {
-
-// The table's NoV = 0 row: E_ss has a finite limit there, but l = reflect(-v, h) with v on
-// the horizon is degenerate, so the row is evaluated just above it.
-constexpr float kMinNoV = 1e-4f;
-
-std::vector<float> buildTable() {
-  const int size = kGgxAlbedoTableSize;
-  std::vector<float> table(std::size_t(size * size));
-  for (int j = 0; j < size; ++j)
-    for (int i = 0; i < size; ++i)
-      table[std::size_t(j * size + i)] = integrateGgxSpecularAlbedo(std::max(float(i) / float(size - 1), kMinNoV),
-                                                                    float(j) / float(size - 1), kGgxAlbedoTableSamples);
-  return table;
+std::vector<float> computeGgxSpecularAlbedoTable() {
+  return computeTable(kGgxAlbedoTableSize, 1, [](float NoV, float roughness, float* out) {
+    *out = integrateGgxSpecularAlbedo(NoV, roughness, kGgxAlbedoTableSamples);
+  });
 }
-
-}  // namespace
 
 float integrateGgxSpecularAlbedo(float NoV, float roughness, int samples) {
   SHADELAB_ASSERT(samples > 0, "shading::integrateGgxSpecularAlbedo(): samples must be > 0");
@@ -49,22 +37,6 @@ float integrateGgxSpecularAlbedo(float NoV, float roughness, int samples) {
     sum += 4.0 * double(V_SmithGGXCorrelated(NoV, l.z, alpha)) * double(l.z) * double(NoV) * invG1;
   }
   return float(sum / double(samples));
-}
-
-const std::vector<float>& ggxSpecularAlbedoTable(int* size) {
-  static const std::vector<float> table = buildTable();
-  if (size != nullptr) *size = kGgxAlbedoTableSize;
-  return table;
-}
-
-float ggxSpecularAlbedo(float NoV, float roughness) {
-  const std::vector<float>& table = ggxSpecularAlbedoTable(nullptr);
-  const int size = kGgxAlbedoTableSize;
-  return bilinearTableLookup(size, NoV, roughness, [&](int i, int j) { return table[std::size_t(j * size + i)]; });
-}
-
-float ggxEnergyCompensation(float NoV, float roughness) {
-  return ggxEnergyCompensationFactor(ggxSpecularAlbedo(NoV, roughness));
 }
 
 }  // namespace shadelab::shading

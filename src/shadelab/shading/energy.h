@@ -19,8 +19,7 @@ inline constexpr int kGgxAlbedoTableSamples = 8192;
 // (integrateGgxSpecularAlbedo); the table entries below are exactly this.
 float integrateGgxSpecularAlbedo(float NoV, float roughness, int samples);
 
-// E_ss bilinearly interpolated from the table (built once, at first use, thread-safely);
-// NoV and roughness are clamped to [0, 1]. The row NoV = 0 holds the value at NoV = 1e-4.
+// E_ss bilinearly interpolated from the table; NoV and roughness are clamped to [0, 1]. The row NoV = 0 holds the value at NoV = 1e-4.
 float ggxSpecularAlbedo(float NoV, float roughness);
 
 // brdf.glsl's ggxEnergyCompensationFactor of ggxSpecularAlbedo: the value the backends store
@@ -31,6 +30,9 @@ float ggxEnergyCompensation(float NoV, float roughness);
 // The whole E_ss table, size x size floats, row-major with NoV varying fastest: entry
 // (i, j) at [j * size + i] is E_ss(i / (size - 1), j / (size - 1)). The GL backend uploads it
 // as the A of its tables' layer 0 (width = NoV, height = roughness; shaders/gl/dfg.glsl).
+// Integrated by the build (see table_build.h), so reading it costs nothing.
 const std::vector<float>& ggxSpecularAlbedoTable(int* size);
+// The table integrated now: what the build stores as ggxSpecularAlbedoTable.
+std::vector<float> computeGgxSpecularAlbedoTable();
 
 }  // namespace shadelab::shading

@@ -1,9 +1,8 @@
 #include <shadelab/shading/sheen.h>
 
 #include <shadelab/core/error.h>
-#include <shadelab/shading/parallel_rows.h>
 #include <shadelab/shading/shading.h>
-#include <shadelab/shading/table_lookup.h>
+#include <shadelab/shading/table_build.h>
 
 #include <algorithm>
 #include <cmath>
@@ -12,23 +11,11 @@
 
 namespace shadelab::shading {
 
-namespace {
-
-// As in dfg.cpp: the NoV = 0 row is evaluated just above the horizon.
-constexpr float kMinNoV = 1e-4f;
-
-std::vector<float> buildTable() {
-  const int size = kSheenAlbedoTableSize;
-  std::vector<float> table(std::size_t(size * size));
-  forEachRowInParallel(size, [&](int j) {
-    for (int i = 0; i < size; ++i)
-      table[std::size_t(j * size + i)] = float(integrateSheenAlbedo(
-          std::max(float(i) / float(size - 1), kMinNoV), float(j) / float(size - 1), kSheenAlbedoTableSteps));
+std::vector<float> computeSheenAlbedoTable() {
+  return computeTable(kSheenAlbedoTableSize, 1, [](float NoV, float roughness, float* out) {
+    *out = float(integrateSheenAlbedo(NoV, roughness, kSheenAlbedoTableSteps));
   });
-  return table;
 }
-
-}  // namespace
 
 double integrateSheenAlbedo(float NoV, float sheenRoughness, int steps) {
   SHADELAB_ASSERT(steps > 0, "shading::integrateSheenAlbedo(): steps must be > 0");
@@ -56,18 +43,6 @@ double integrateSheenAlbedo(float NoV, float sheenRoughness, int steps) {
     }
   }
   return 2.0 * sum * dTheta * dPhi;
-}
-
-const std::vector<float>& sheenAlbedoTable(int* size) {
-  static const std::vector<float> table = buildTable();
-  if (size != nullptr) *size = kSheenAlbedoTableSize;
-  return table;
-}
-
-float sheenAlbedo(float NoV, float sheenRoughness) {
-  const std::vector<float>& table = sheenAlbedoTable(nullptr);
-  const int size = kSheenAlbedoTableSize;
-  return bilinearTableLookup(size, NoV, sheenRoughness, [&](int i, int j) { return table[std::size_t(j * size + i)]; });
 }
 
 }  // namespace shadelab::shading

@@ -25,10 +25,12 @@ inline constexpr int kSheenAlbedoTableSteps = 64;
 
 // The table, size x size floats, row-major with NoV varying fastest: entry (i, j) at
 // [j size + i] is integrateSheenAlbedo(i / (size - 1), j / (size - 1)); the row NoV = 0
-// holds the value at NoV = 1e-4. Built once, at first use, thread-safely. The GL backend
-// uploads it as the R of its tables' layer 1 (width = NoV, height = roughness;
-// shaders/gl/dfg.glsl).
+// holds the value at NoV = 1e-4. Integrated by the build (see table_build.h), so reading it
+// costs nothing. The GL backend uploads it as the R of its tables' layer 1 (width = NoV,
+// height = roughness; shaders/gl/dfg.glsl).
 const std::vector<float>& sheenAlbedoTable(int* size);
+// The table integrated now: what the build stores as sheenAlbedoTable.
+std::vector<float> computeSheenAlbedoTable();
 
 // brdf.glsl's sheenAlbedo, in C++: the table bilinearly interpolated (NoV and roughness
 // clamped to [0, 1]).
