@@ -40,14 +40,18 @@ GLuint uploadRgb32f(int width, int height, const float* texels) {
   return id;
 }
 
-// The tables' layer 0: the DFG table's (A, B, C) and the GGX albedo table's E_ss as A.
-std::vector<float> dfgGgxAlbedoLayer() {
+// The tables' two layers: the DFG table's (A, B, C) and the GGX albedo table's E_ss as A;
+// the sheen albedo table in R.
+std::vector<float> tableLayers() {
   const std::vector<float>& dfg = shading::dfgTable(nullptr);
   const std::vector<float>& albedo = shading::ggxSpecularAlbedoTable(nullptr);
-  std::vector<float> texels(std::size_t(4 * kTableSize * kTableSize));
+  const std::vector<float>& sheen = shading::sheenAlbedoTable(nullptr);
+  const std::size_t layer = std::size_t(4 * kTableSize * kTableSize);
+  std::vector<float> texels(2 * layer, 0.0f);
   for (std::size_t i = 0; i < std::size_t(kTableSize * kTableSize); ++i) {
-    for (std::size_t c = 0; c < 3; ++c) texels[4 * i + c] = dfg[3 * i + c];
-    texels[4 * i + 3] = albedo[i];
+    for (std::size_t c = 0; c < 3; ++c) texels[kDfgGgxAlbedoLayer * layer + 4 * i + c] = dfg[3 * i + c];
+    texels[kDfgGgxAlbedoLayer * layer + 4 * i + 3] = albedo[i];
+    texels[kSheenAlbedoLayer * layer + 4 * i] = sheen[i];
   }
   return texels;
 }
@@ -73,10 +77,8 @@ EnvironmentTextures::EnvironmentTextures() {
   glGenTextures(1, &m_tables);
   glBindTexture(GL_TEXTURE_2D_ARRAY, m_tables);
   glPixelStorei(GL_UNPACK_ALIGNMENT, 4);
-  const std::vector<float> zeros(std::size_t(4 * kTableSize * kTableSize * 2), 0.0f);
-  glTexImage3D(GL_TEXTURE_2D_ARRAY, 0, GL_RGBA32F, kTableSize, kTableSize, 2, 0, GL_RGBA, GL_FLOAT, zeros.data());
-  glTexSubImage3D(GL_TEXTURE_2D_ARRAY, 0, 0, 0, kDfgGgxAlbedoLayer, kTableSize, kTableSize, 1, GL_RGBA, GL_FLOAT,
-                  dfgGgxAlbedoLayer().data());
+  glTexImage3D(GL_TEXTURE_2D_ARRAY, 0, GL_RGBA32F, kTableSize, kTableSize, 2, 0, GL_RGBA, GL_FLOAT,
+               tableLayers().data());
   setTexelFetchParameters(GL_TEXTURE_2D_ARRAY);
   glBindTexture(GL_TEXTURE_2D_ARRAY, 0);
   glGenVertexArrays(1, &m_vao);
@@ -95,21 +97,6 @@ void EnvironmentTextures::bindTables(Program& p) {
   glActiveTexture(GL_TEXTURE0);
   glUniform1i(p.uniform("u_tables"), kTablesUnit);
   glUniform1i(p.uniform("u_tableSize"), kTableSize);
-}
-
-void EnvironmentTextures::ensureSheenAlbedo() {
-  if (m_sheenAlbedoUploaded) return;
-  const std::vector<float>& table = shading::sheenAlbedoTable(nullptr);
-  std::vector<float> texels(std::size_t(4 * kTableSize * kTableSize), 0.0f);
-  for (std::size_t i = 0; i < table.size(); ++i) texels[4 * i] = table[i];
-  // On the tables' own unit, where bindTables left them (other units hold material maps).
-  glActiveTexture(GL_TEXTURE0 + kTablesUnit);
-  glBindTexture(GL_TEXTURE_2D_ARRAY, m_tables);
-  glPixelStorei(GL_UNPACK_ALIGNMENT, 4);
-  glTexSubImage3D(GL_TEXTURE_2D_ARRAY, 0, 0, 0, kSheenAlbedoLayer, kTableSize, kTableSize, 1, GL_RGBA, GL_FLOAT,
-                  texels.data());
-  glActiveTexture(GL_TEXTURE0);
-  m_sheenAlbedoUploaded = true;
 }
 
 void EnvironmentTextures::ensure(const std::shared_ptr<const environment::Environment>& env) {

@@ -27,10 +27,6 @@ class EnvironmentTextures {
 
   // Binds the tables and sets u_tables, u_tableSize (every scene program).
   void bindTables(Program& p);
-  // Fills the tables' sheen layer with KHR_materials_sheen's albedo table
-  // (shading::sheenAlbedoTable) at the first sheened material: the table costs a few tenths
-  // of a second to integrate, which only sheen should pay.
-  void ensureSheenAlbedo();
   // Uploads the scene's environment if it is not the one uploaded; throws Error(BadInput)
   // when its map exceeds GL_MAX_TEXTURE_SIZE.
   void ensure(const std::shared_ptr<const environment::Environment>& env);
@@ -42,10 +38,9 @@ class EnvironmentTextures {
 
  private:
   // RGBA32F 2D array, kTableSize square: layer 0 (A, B, C) of shading::dfgTable and E_ss of
-  // shading::ggxSpecularAlbedoTable, layer 1 shading::sheenAlbedoTable in R (zero until
-  // ensureSheenAlbedo). One texture, so that the tables take one of OpenGL 3.3's 16 units.
+  // shading::ggxSpecularAlbedoTable, layer 1 shading::sheenAlbedoTable in R. One texture, so
+  // that the tables take one of OpenGL 3.3's 16 units.
   GLuint m_tables = 0;
-  bool m_sheenAlbedoUploaded = false;
   GLuint m_atlas = 0;
   GLuint m_source = 0;
   GLuint m_vao = 0;  // empty: the background triangle comes from gl_VertexID

@@ -657,7 +657,6 @@ void GlRenderer::setMaterialUniforms(Program& p, const scene::Material& material
   setVec3(p, "u_material.clearcoatNormal", m.clearcoatNormal);
   setVec3(p, "u_material.sheenColor", m.sheenColor);
   glUniform1f(p.uniform("u_material.sheenRoughness"), m.sheenRoughness);
-  if (shading::hasSheen(m)) m_environment->ensureSheenAlbedo();
   glUniform1f(p.uniform("u_material.anisotropy"), m.anisotropy);
   glUniform1f(p.uniform("u_material.alphaX"), m.alphaX);
   glUniform1f(p.uniform("u_material.alphaY"), m.alphaY);
