@@ -224,10 +224,11 @@ TEST(CliHardening, SigtermAndSigintRemoveTheTemporaryOutput) {
             o.c_str(), static_cast<char*>(nullptr));
       _exit(127);
     }
-    const fs::path tmp = fs::path(out.string() + ".tmp." + std::to_string(pid));
+    const std::string tmp = "big.png.tmp." + std::to_string(pid) + ".";
     bool seen = false;
     for (int i = 0; i < 1200 && !seen; ++i) {
-      seen = fs::exists(tmp);
+      for (const auto& e : fs::directory_iterator(dir.path()))
+        seen = seen || e.path().filename().string().rfind(tmp, 0) == 0;
       if (!seen) std::this_thread::sleep_for(std::chrono::milliseconds(50));
     }
     EXPECT_TRUE(seen) << "the temporary file never appeared";

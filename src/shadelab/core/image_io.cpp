@@ -198,8 +198,10 @@ void OutputFile::close() {
 }
 
 void writeFileAtomically(const fs::path& path, const std::function<void(const fs::path&)>& write) {
+  // Unique to the process and the call: two threads may write the same file (a cache entry).
+  static std::atomic<unsigned> calls{0};
   fs::path tmp = path;
-  tmp += ".tmp." + std::to_string(::getpid());
+  tmp += ".tmp." + std::to_string(::getpid()) + "." + std::to_string(calls++);
   const PendingFileGuard pending(tmp);  // listed until it is renamed or removed below
   try {
     write(tmp);

@@ -61,7 +61,8 @@ void writeHdr(const std::filesystem::path& path, const Image& image);
 // Reads PNG (values/255, no decoding) or PFM; throws Error(BadInput) naming the file.
 Image readImage(const std::filesystem::path& path);
 
-// Runs `write(tmp)` then renames tmp onto `path`; removes tmp on any exception, and when
+// Runs `write(tmp)` then renames tmp (`path`.tmp.<pid>.<n>, unique to the call) onto
+// `path`; removes tmp on any exception, and when
 // SIGINT or SIGTERM ends the process meanwhile (a handler of the program's own for the
 // signal runs first; the file is removed only when the signal goes on to end the process).
 void writeFileAtomically(const std::filesystem::path& path,

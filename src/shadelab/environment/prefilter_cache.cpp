@@ -1,20 +1,20 @@
 #include <shadelab/environment/prefilter_cache.h>
 
+#include <shadelab/core/error.h>
+#include <shadelab/core/image_io.h>
 #include <shadelab/environment/spherical_harmonics.h>
 
 #include <tbb/parallel_invoke.h>
 
 #include <algorithm>
-#include <atomic>
 #include <bit>
 #include <cmath>
 #include <cstdio>
 #include <cstdlib>
 #include <cstring>
 #include <fstream>
+#include <string_view>
 #include <system_error>
-
-#include <unistd.h>
 
 namespace shadelab::environment {
 
@@ -85,24 +85,13 @@ std::optional<std::vector<unsigned char>> readExactly(const std::filesystem::pat
 // Writes `bytes` to a temporary file beside `path` and renames it over `path`; any failure
 // leaves no file behind and is otherwise ignored (the cache is an optimization).
 void writeAtomically(const std::filesystem::path& path, const std::vector<unsigned char>& bytes) {
-  static std::atomic<unsigned> counter{0};
   std::error_code ec;
   std::filesystem::create_directories(path.parent_path(), ec);
   if (ec) return;
-  std::filesystem::path temporary = path;
-  temporary += ".tmp-" + std::to_string(::getpid()) + "-" + std::to_string(counter++);
-  {
-    std::ofstream out(temporary, std::ios::binary | std::ios::trunc);
-    if (!out) return;
-    out.write(reinterpret_cast<const char*>(bytes.data()), std::streamsize(bytes.size()));
-    out.close();
-    if (!out) {
-      std::filesystem::remove(temporary, ec);
-      return;
-    }
+  try {
+    writeFile(path, std::string_view(reinterpret_cast<const char*>(bytes.data()), bytes.size()));
+  } catch (const Error&) {
   }
-  std::filesystem::rename(temporary, path, ec);
-  if (ec) std::filesystem::remove(temporary, ec);
 }
 
 }  // namespace

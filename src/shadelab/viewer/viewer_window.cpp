@@ -20,7 +20,6 @@
 #include <cstdint>
 #include <cstdio>
 #include <cstdlib>
-#include <fstream>
 #include <numeric>
 
 namespace shadelab::viewer {
@@ -417,23 +416,11 @@ void ViewerWindow::saveScene() {
                                            : m_file.parent_path() / (m_file.stem().string() + ".scene.json");
   out.scene.sourceFile = target;  // "file" paths are written relative to its folder
   const std::string text = scene::sceneToJsonText(out.scene) + "\n";
-  const fs::path temporary = target.string() + ".tmp";
-  {
-    std::ofstream f(temporary, std::ios::binary | std::ios::trunc);
-    f << text;
-    f.close();
-    std::error_code ec;
-    if (!f) {
-      fs::remove(temporary, ec);
-      reportError("could not save " + target.string() + ": writing " + temporary.string() + " failed");
-      return;
-    }
-    fs::rename(temporary, target, ec);
-    if (ec) {
-      fs::remove(temporary, ec);
-      reportError("could not save " + target.string() + ": " + ec.message());
-      return;
-    }
+  try {
+    writeFile(target, text);  // atomically: a failed save leaves the old file as it was
+  } catch (const Error& e) {
+    reportError(std::string("could not save the scene: ") + e.what());  // "cannot write 'x': reason"
+    return;
   }
   std::fprintf(stderr, "shadelab: view: saved %s\n", target.c_str());
   // The saved file is what is shown now: later saves and the watch go to it, and the edits
