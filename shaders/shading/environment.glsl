@@ -22,7 +22,8 @@
 // 2013).
 //
 // The atlas: level i of levelCount holds the radiance prefiltered at perceptual roughness
-// i / (levelCount - 1), and one more level after them E(n) / pi, each as a cube of N = levelSize[i] texels a side stored with a one-texel
+// r_i = 1 - sqrt(1 - i / (levelCount - 1)) (environmentLevelOfRoughness's inverse), and one
+// more level after them E(n) / pi, each as a cube of N = levelSize[i] texels a side stored with a one-texel
 // border: face f (0..5 = +x -x +y -y +z -z, cubeFaceAxes) occupies atlas texels x in
 // [f (N + 2), (f + 1)(N + 2)), y in [levelY[i], levelY[i] + N + 2), and bordered texel
 // (j, k), j and k in [0, N + 1], holds the direction of face coordinates s = (j - 0.5) / N,
@@ -326,9 +327,19 @@ struct EnvironmentRadianceTaps {
   float w;
 };
 
+// The (fractional) level that holds perceptual roughness r: Filament's
+// perceptualRoughnessToLod, (levelCount - 1) r (2 - r), a quadratic fit of log2(r). Levels
+// crowd toward the smooth end, where adjacent lobes differ most in width (alpha = r^2), so
+// that mixing two of them stands for the lobe between better than levels evenly spaced
+// in r (on the studio preset, 0.8% against 1.7% of the radiance on average over r).
+SL_INLINE float environmentLevelOfRoughness(int levelCount, float roughness) {
+  float r = sl_saturate(roughness);
+  return float(levelCount - 1) * r * (2.0f - r);
+}
+
 SL_INLINE EnvironmentRadianceTaps environmentRadianceTaps(SL_IN(EnvironmentLight) e, vec3 dWorld, float roughness) {
   vec3 d = environmentLocal(e, dWorld);
-  float level = sl_saturate(roughness) * float(e.levelCount - 1);
+  float level = environmentLevelOfRoughness(e.levelCount, roughness);
   int i0 = min(int(level), e.levelCount - 2);
   EnvironmentRadianceTaps r;
   r.lower = environmentLevelTap(e, i0, d);

@@ -14,6 +14,7 @@
 
 #include <cmath>
 #include <functional>
+#include <vector>
 
 namespace shadelab::environment {
 namespace {
@@ -160,6 +161,60 @@ TEST(Prefilter, LevelsMatchTheirLobeOnASmoothSky) {
       const glm::vec3 got = s.environmentRadiance(e, d, r);
       EXPECT_NEAR(got.x, expected.x, 0.02f * expected.x + 2e-3f) << "roughness " << r;
       EXPECT_NEAR(got.y, expected.y, 0.02f * expected.y + 2e-3f) << "roughness " << r;
+    }
+  }
+}
+
+// Directions spread over the sphere (a Fibonacci lattice), none on a texel centre.
+std::vector<glm::vec3> spreadDirections(int count) {
+  std::vector<glm::vec3> out;
+  for (int k = 0; k < count; ++k) {
+    const float z = 1.0f - 2.0f * (float(k) + 0.5f) / float(count), phi = float(k) * 2.39996323f;
+    const float s = std::sqrt(1.0f - z * z);
+    out.push_back({s * std::cos(phi), z, s * std::sin(phi)});
+  }
+  return out;
+}
+
+TEST(Prefilter, EveryRoughnessMatchesItsLobeInTheStudio) {
+  // Between the levels as on them, on a map of bright panels with sharp edges: the
+  // radiance at each roughness within 1.5% of its lobe's direct sum on average over the
+  // sphere (with levels evenly spaced in roughness, the source mip's + 1 and a quarter of
+  // the samples of the narrow lobes: 3.7% at 0.05, 3.7% at 0.2 and 2.2% at 0.3).
+  const EquirectMap m = studioEnvironment();
+  const Environment env("studio", m, {});
+  const shading::EnvironmentLight e = unrotated(env);
+  shading::EnvironmentSampler s = env.sampler();
+  const std::vector<glm::vec3> dirs = spreadDirections(40);
+  for (float r : {0.05f, 0.2f, 0.3f, 0.45f, 0.8f}) {
+    double error = 0.0;
+    for (glm::vec3 d : dirs) {
+      const float expected = lobeReference(m, d, r).y;
+      error += std::abs(double(s.environmentRadiance(e, d, r).y) - expected) / expected;
+    }
+    EXPECT_LT(error / double(dirs.size()), 0.015) << "roughness " << r;
+  }
+}
+
+TEST(Prefilter, IrradianceKeepsABrightLightsPower) {
+  // A small bright disc (2 degrees across, 2000 times the sky) at several places: E(n) / pi
+  // within 1.25% of the cosine-weighted sum over the map's texels, the disc's power intact
+  // in the mip the irradiance reads (1.1% at most here; from means of the cube's finest
+  // texels, each worth the few map texels it held, as much as 2.4%).
+  for (glm::vec3 sun : {glm::vec3(0.3f, 0.05f, 1.0f), glm::vec3(-0.7f, 0.4f, 0.2f), glm::vec3(0.1f, 0.9f, -0.35f)}) {
+    sun = glm::normalize(sun);
+    const EquirectMap m =
+        mapOf(1024, 512, [&](glm::vec3 d) { return glm::vec3(glm::dot(d, sun) > std::cos(0.0175f) ? 200.0f : 0.1f); });
+    const Environment env("sun", m, {});
+    shading::EnvironmentSampler s = env.sampler();
+    const shading::EnvironmentLight e = unrotated(env);
+    for (glm::vec3 n : {sun, glm::normalize(sun + glm::vec3(0.0f, 0.0f, 0.8f)), glm::vec3(0.0f, 1.0f, 0.0f)}) {
+      double truth = 0.0;
+      for (int y = 0; y < m.height; ++y)
+        for (int x = 0; x < m.width; ++x)
+          truth += double(m.at(x, y).x) * std::max(double(glm::dot(n, texelDirection(m, x, y))), 0.0) *
+                   texelSolidAngle(m, y) / M_PI;
+      EXPECT_NEAR(s.environmentIrradiance(e, n).x, truth, 0.0125 * truth) << sun.x << " " << n.x;
     }
   }
 }

@@ -66,18 +66,20 @@ Rgba load(const float* p) {
 // glm::mix's arithmetic, x (1 - a) + y a, in every lane.
 Rgba mix(Rgba x, Rgba y, float a) { return x * (1.0f - a) + y * a; }
 
-// The map as a cube with box-filtered mips, for the levels >= 1. Its base conserves the
-// map's energy: every map texel adds its radiance times its solid angle to the cube texel
-// its centre falls in, and each cube texel is that sum over the solid angle received (a
-// texel that received none, at cube corners finer than the map, takes the bilinear lookup
-// at its centre), so that a small bright light keeps its power whatever its position.
+// The map as a cube with mips, for the levels >= 1. Every map texel adds its radiance
+// times its solid angle to the base texel its centre falls in, and each texel of every mip
+// is the sum its map texels made over the solid angle they cover (a texel that received
+// none, at cube corners finer than the map, takes the bilinear lookup at its centre, or
+// in a coarser mip its texels' mean), so that a small bright light keeps its power, to the
+// few map texels a base texel holds, whatever its position.
 // Every mip's faces carry a one-texel border from their neighbours (as the atlas does), so
 // that bilinear lookups are continuous across faces even in the coarsest mips.
 class SourceCube {
  public:
   SourceCube(const EquirectMap& map, int size) {
     const SourceLookup lookup(map);
-    m_mips.push_back({size, std::vector<float>(std::size_t(6 * (size + 2) * (size + 2) * 4))});
+    m_mips.push_back({size, std::vector<float>(std::size_t(6 * (size + 2) * (size + 2) * 4)),
+                      std::vector<float>(std::size_t(6 * size * size))});
     Mip& base = m_mips.back();
     std::vector<double> sums(std::size_t(6 * size * size) * 4, 0.0);  // radiance x solid angle, solid angle
     std::vector<float> cosPhi(std::size_t(map.width)), sinPhi(std::size_t(map.width));
@@ -110,38 +112,59 @@ class SourceCube {
         for (int x = 0; x < size; ++x) {
           const double* s = &sums[4 * ((std::size_t(face) * std::size_t(size) + std::size_t(y)) * std::size_t(size) +
                                        std::size_t(x))];
+          base.received[(std::size_t(face) * std::size_t(size) + std::size_t(y)) * std::size_t(size) + std::size_t(x)] =
+              float(s[3]);
           base.set(face, x + 1, y + 1,
                    s[3] > 0.0 ? glm::vec3(float(s[0] / s[3]), float(s[1] / s[3]), float(s[2] / s[3]))
                               : lookup(cubeFaceDirection(face, (float(x) + 0.5f) / float(size),
                                                          (float(y) + 0.5f) / float(size))));
         }
     fillBorder(base);
+    // Each coarse texel: the mean radiance of the map texels whose centres fall in it (the
+    // sums of its four texels' sums), or where it received none, its four texels' mean
+    // weighted by their solid angles. Not the mean of the four texels' means: a base texel
+    // is worth the few map texels it received, whose solid angle differs from its own by up
+    // to a half, and the errors of a bright light's texels do not cancel (on venice_sunset
+    // that made the irradiance 1.3% too red; summed, 0.25% at 16 a side).
     for (int s = size / 2; s >= 1; s /= 2) {
-      Mip coarse{s, std::vector<float>(std::size_t(6 * (s + 2) * (s + 2) * 4))};
+      Mip coarse{s, std::vector<float>(std::size_t(6 * (s + 2) * (s + 2) * 4)),
+                 std::vector<float>(std::size_t(6 * s * s))};
       const Mip& fine = m_mips.back();
-      // Each coarse texel: its four texels' mean weighted by their solid angles.
+      std::vector<double> coarseSums(std::size_t(6 * s * s) * 4, 0.0);
+      const auto sumsAt = [](std::vector<double>& v, int side, int face, int x, int y) {
+        return &v[4 * ((std::size_t(face) * std::size_t(side) + std::size_t(y)) * std::size_t(side) + std::size_t(x))];
+      };
       for (int face = 0; face < 6; ++face)
         for (int y = 0; y < s; ++y)
           for (int x = 0; x < s; ++x) {
+            double* cs = sumsAt(coarseSums, s, face, x, y);
             glm::vec3 c(0.0f);
             float w = 0.0f;
             for (int q = 0; q < 4; ++q) {
               const int fx = 2 * x + (q & 1), fy = 2 * y + (q >> 1);
+              const double* fs = sumsAt(sums, 2 * s, face, fx, fy);
+              for (int k = 0; k < 4; ++k) cs[k] += fs[k];
               const float omega = cubeTexelSolidAngle(2 * s, fx, fy);
               c += omega * fine.at(face, fx + 1, fy + 1);
               w += omega;
             }
-            coarse.set(face, x + 1, y + 1, c / w);
+            coarse.received[(std::size_t(face) * std::size_t(s) + std::size_t(y)) * std::size_t(s) + std::size_t(x)] =
+                float(cs[3]);
+            coarse.set(
+                face, x + 1, y + 1,
+                cs[3] > 0.0 ? glm::vec3(float(cs[0] / cs[3]), float(cs[1] / cs[3]), float(cs[2] / cs[3])) : c / w);
           }
       fillBorder(coarse);
       m_mips.push_back(std::move(coarse));
+      sums = std::move(coarseSums);
     }
   }
 
   int size() const { return m_mips.front().size; }
 
   // The texels of the mip whose side is `side` (a power of two <= size()), as directions
-  // with their solid angles (the cube's area element at the texel centre) and radiance.
+  // with their radiance and the solid angle of the map texels they hold (0 where none), so
+  // that a quadrature's sum of radiance x solid angle is the map's own, texel for texel.
   // Consecutive runs of kChunk texels carry a cone that holds their directions (axis c,
   // sine of its half angle), so that a quadrature skips the runs where every texel has
   // n.l <= 0 for every output direction: their terms are exactly 0.
@@ -163,7 +186,9 @@ class SourceCube {
           out.x.push_back(d.x);
           out.y.push_back(d.y);
           out.z.push_back(d.z);
-          out.solidAngle.push_back(cubeTexelSolidAngle(m.size, j - 1, k - 1));
+          out.solidAngle.push_back(
+              m.received[(std::size_t(face) * std::size_t(m.size) + std::size_t(k - 1)) * std::size_t(m.size) +
+                         std::size_t(j - 1)]);
           out.r.push_back(c.x);
           out.g.push_back(c.y);
           out.b.push_back(c.z);
@@ -242,7 +267,8 @@ class SourceCube {
 
   struct Mip {
     int size;
-    std::vector<float> texels;  // 6 faces of (size + 2)^2 bordered RGB texels, each padded to 4 floats
+    std::vector<float> texels;    // 6 faces of (size + 2)^2 bordered RGB texels, each padded to 4 floats
+    std::vector<float> received;  // 6 faces of size^2: the solid angle of the map texels each holds
     std::size_t index(int face, int j, int k) const {
       return 4 *
              ((std::size_t(face) * std::size_t(size + 2) + std::size_t(k)) * std::size_t(size + 2) + std::size_t(j));
@@ -382,6 +408,18 @@ struct LobeSample {
   float mip;
 };
 
+// GGX samples per texel of a sampled level of width alpha: settings.samples times
+// max(1, 64 alpha)^1.5. Each sample reads the source mip its solid angle selects, so a
+// sample's footprint is about 1 / samples of the lobe whatever its width; but a lobe of
+// about a source texel (alpha <= 1/64) is integrated by its samples' bilinear lookups
+// alone, and wider lobes meet more of a probe's bright spots at random. Measured against
+// the lobe's direct sum over the map (64 samples at alpha 1/64): 300 samples at alpha 0.044
+// and 825 at 0.086 keep the mean within 1.6% on royal_esplanade, where 179 and 256 erred
+// by 7% and 5.5%.
+int sampledLevelSamples(const PrefilterSettings& settings, float alpha) {
+  return int(std::lround(double(settings.samples) * std::pow(std::max(1.0, 64.0 * double(alpha)), 1.5)));
+}
+
 std::vector<LobeSample> lobeSamples(float roughness, int count, const SourceCube& cube,
                                     const PrefilterSettings& settings) {
   const float alpha = shading::ggxAlpha(roughness);
@@ -504,9 +542,11 @@ PrefilteredRadiance prefilterRadiance(const EquirectMap& map, const PrefilterSet
   out.atlas.assign(std::size_t(out.atlasWidth) * std::size_t(out.atlasHeight) * 3, 0.0f);
 
   const SourceLookup lookup(map);
-  // Half the map's resolution (four faces span its width): coarse enough that nearly every
-  // texel receives a map texel, fine enough for the sharpest sampled level.
-  const SourceCube cube(map, std::clamp(nextPowerOfTwo(map.width / 8.0), 8, base));
+  // The map's resolution (four faces span its width), as level 0's: the sharpest sampled
+  // level's lobe is about a map texel wide (at half the resolution, the radiance at
+  // roughness 0.05 erred by 1.7% on the studio preset, 1.2% at this one); texels that
+  // receive no map texel take its bilinear lookup.
+  const SourceCube cube(map, std::clamp(nextPowerOfTwo(map.width / 4.0), 8, base));
   std::vector<SampledLevel> sampled(std::size_t(out.levelCount + 1));
   // Quadrature levels: the source mip whose texels are at most about alpha / 2 wide (a cube
   // texel spans about (pi / 2) / side), at least 16 a side.
@@ -518,12 +558,9 @@ PrefilteredRadiance prefilterRadiance(const EquirectMap& map, const PrefilterSet
       quadrature[std::size_t(i)] =
           cube.texels(std::clamp(nextPowerOfTwo(double(settings.sourceTexelsPerAlpha) / double(alpha)),
                                  std::min(16, cube.size()), cube.size()));
-    else  // wider lobes meet more of the map's bright spots: up to 4x the samples
-    {
+    else {
       SampledLevel& level = sampled[std::size_t(i)];
-      level.samples =
-          lobeSamples(out.roughness(i), int(float(settings.samples) * std::clamp(alpha / (1.0f / 64.0f), 1.0f, 4.0f)),
-                      cube, settings);
+      level.samples = lobeSamples(out.roughness(i), sampledLevelSamples(settings, alpha), cube, settings);
       for (const LobeSample& ls : level.samples) level.weightSum += ls.weight;
     }
   }

@@ -21,7 +21,7 @@ namespace shadelab::environment {
 namespace {
 
 // Bump when what the file holds, or what the prefilter computes, changes.
-constexpr std::uint32_t kFormatVersion = 1;
+constexpr std::uint32_t kFormatVersion = 2;
 constexpr char kMagic[8] = {'S', 'L', 'P', 'R', 'E', 'F', 'L', 'T'};
 // Every field of PrefilterSettings goes into the key (prefilterCacheKey): a new field must too.
 static_assert(sizeof(PrefilterSettings) == 9 * 4, "PrefilterSettings changed: add its new field to the cache key");
