@@ -96,11 +96,18 @@ SL_INLINE vec3 shIrradiance(SL_IN(EnvironmentLight) e, vec3 nWorld) {
   return max(c, vec3(0.0f));  // the truncated series can dip below 0 opposite a bright light
 }
 
-// Filament's specular dominant direction ("Physically Based Rendering in Filament", section
-// "Specular occlusion and the dominant direction"): rough lobes lean from the mirror
-// direction r toward n, by alpha = roughness^2.
+// The specular dominant direction: rough lobes lean from the mirror direction r toward n
+// (Filament's "Physically Based Rendering in Filament", section "Specular occlusion and the
+// dominant direction", which leans by alpha^2, whatever the view). Here the lean is the one
+// that points at the centroid of the GGX lobe D V (n.l) (the mean of l weighted by it),
+// which leans more as the view grazes: a fit, t = alpha^(0.801 + 1.038 n.v - 1.009 alpha),
+// of the centroid integrated for roughness 0.1 to 0.95 and n.v 0.1 to 0.98, within 0.04
+// alpha of its angle on average for n.v >= 0.3 (0.31 alpha at most), where alpha^2 errs by
+// 0.31 alpha and alpha by 0.22 alpha. n.r = n.v for r = reflect(-v, n).
 SL_INLINE vec3 dominantDirection(vec3 n, vec3 r, float roughness) {
-  return normalize(mix(r, n, roughness * roughness));
+  float alpha = roughness * roughness;
+  float NoR = sl_saturate(dot(n, r));
+  return normalize(mix(r, n, sl_powPositive(alpha, 0.801f + 1.038f * NoR - 1.009f * alpha)));
 }
 
 // Filament's bent reflection vector for anisotropic lobes (same document, section

@@ -11,6 +11,8 @@
 
 #include <gtest/gtest.h>
 
+#include <glm/geometric.hpp>
+
 #include <cmath>
 
 namespace shadelab::shading {
@@ -93,6 +95,39 @@ SurfaceMaterial cookTorrance(vec3 base, float metallic, float roughness) {
 // The frame of directionalAlbedo: n = +Z, t = +X, b = +Y.
 vec3 uniformResponse(const SurfaceMaterial& m, vec3 v) {
   return uniformEnvironmentResponse(m, vec3(0, 0, 1), vec3(1, 0, 0), vec3(0, 1, 0), v);
+}
+
+// The centroid of the GGX lobe D V (n.l) seen from v (n = +z): the mean of l weighted by
+// it, a midpoint rule over the hemisphere in double.
+glm::dvec3 ggxLobeCentroid(glm::dvec3 v, double alpha) {
+  const int n = 500;
+  glm::dvec3 sum(0.0);
+  for (int i = 0; i < n; ++i) {
+    const double theta = (i + 0.5) / n * kPi / 2.0;
+    for (int j = 0; j < 2 * n; ++j) {
+      const double phi = (j + 0.5) / (2 * n) * 2.0 * kPi;
+      const glm::dvec3 l(std::sin(theta) * std::cos(phi), std::sin(theta) * std::sin(phi), std::cos(theta));
+      const glm::dvec3 h = glm::normalize(l + v);
+      sum += l * (test::ggxD(h.z, alpha) * test::smithV(l.z, v.z, alpha) * l.z * std::sin(theta));
+    }
+  }
+  return glm::normalize(sum);
+}
+
+TEST(EnvironmentLobes, DominantDirectionPointsAtTheLobesCentroid) {
+  // The lookup direction leans from the mirror direction toward n as far as the lobe's
+  // centroid does: within 0.12 alpha of it (0.09 at most here; a lean of alpha misses it by
+  // 0.48 alpha at roughness 0.3 and 45 degrees, Filament's alpha^2 by 0.74 alpha at 0.5
+  // and 60 degrees).
+  const vec3 n(0, 0, 1);
+  for (float roughness : {0.3f, 0.5f, 0.7f})
+    for (double deg : {25.0, 45.0, 60.0}) {
+      const vec3 v = test::inXz(deg);
+      const double alpha = double(roughness) * double(roughness);
+      const glm::dvec3 expected = ggxLobeCentroid(glm::dvec3(v), alpha);
+      const glm::dvec3 got(dominantDirection(n, reflect(-v, n), roughness));
+      EXPECT_LT(std::acos(std::min(glm::dot(expected, got), 1.0)), 0.12 * alpha) << roughness << " " << deg;
+    }
 }
 
 TEST(UniformEnvironment, CookTorranceMatchesItsDirectionalAlbedo) {
