@@ -22,7 +22,8 @@
 // 2013).
 //
 // The atlas: level i of levelCount holds the radiance prefiltered at perceptual roughness
-// i / (levelCount - 1), and one more level after them E(n) / pi, each as a cube of N = levelSize[i] texels a side stored with a one-texel
+// r_i = 1 - sqrt(1 - i / (levelCount - 1)) (environmentLevelOfRoughness's inverse), and one
+// more level after them E(n) / pi, each as a cube of N = levelSize[i] texels a side stored with a one-texel
 // border: face f (0..5 = +x -x +y -y +z -z, cubeFaceAxes) occupies atlas texels x in
 // [f (N + 2), (f + 1)(N + 2)), y in [levelY[i], levelY[i] + N + 2), and bordered texel
 // (j, k), j and k in [0, N + 1], holds the direction of face coordinates s = (j - 0.5) / N,
@@ -95,11 +96,18 @@ SL_INLINE vec3 shIrradiance(SL_IN(EnvironmentLight) e, vec3 nWorld) {
   return max(c, vec3(0.0f));  // the truncated series can dip below 0 opposite a bright light
 }
 
-// Filament's specular dominant direction ("Physically Based Rendering in Filament", section
-// "Specular occlusion and the dominant direction"): rough lobes lean from the mirror
-// direction r toward n, by alpha = roughness^2.
+// The specular dominant direction: rough lobes lean from the mirror direction r toward n
+// (Filament's "Physically Based Rendering in Filament", section "Specular occlusion and the
+// dominant direction", which leans by alpha^2, whatever the view). Here the lean is the one
+// that points at the centroid of the GGX lobe D V (n.l) (the mean of l weighted by it),
+// which leans more as the view grazes: a fit, t = alpha^(0.801 + 1.038 n.v - 1.009 alpha),
+// of the centroid integrated for roughness 0.1 to 0.95 and n.v 0.1 to 0.98, within 0.04
+// alpha of its angle on average for n.v >= 0.3 (0.31 alpha at most), where alpha^2 errs by
+// 0.31 alpha and alpha by 0.22 alpha. n.r = n.v for r = reflect(-v, n).
 SL_INLINE vec3 dominantDirection(vec3 n, vec3 r, float roughness) {
-  return normalize(mix(r, n, roughness * roughness));
+  float alpha = roughness * roughness;
+  float NoR = sl_saturate(dot(n, r));
+  return normalize(mix(r, n, sl_powPositive(alpha, 0.801f + 1.038f * NoR - 1.009f * alpha)));
 }
 
 // Filament's bent reflection vector for anisotropic lobes (same document, section
@@ -326,9 +334,19 @@ struct EnvironmentRadianceTaps {
   float w;
 };
 
+// The (fractional) level that holds perceptual roughness r: Filament's
+// perceptualRoughnessToLod, (levelCount - 1) r (2 - r), a quadratic fit of log2(r). Levels
+// crowd toward the smooth end, where adjacent lobes differ most in width (alpha = r^2), so
+// that mixing two of them stands for the lobe between better than levels evenly spaced
+// in r (on the studio preset, 0.8% against 1.7% of the radiance on average over r).
+SL_INLINE float environmentLevelOfRoughness(int levelCount, float roughness) {
+  float r = sl_saturate(roughness);
+  return float(levelCount - 1) * r * (2.0f - r);
+}
+
 SL_INLINE EnvironmentRadianceTaps environmentRadianceTaps(SL_IN(EnvironmentLight) e, vec3 dWorld, float roughness) {
   vec3 d = environmentLocal(e, dWorld);
-  float level = sl_saturate(roughness) * float(e.levelCount - 1);
+  float level = environmentLevelOfRoughness(e.levelCount, roughness);
   int i0 = min(int(level), e.levelCount - 2);
   EnvironmentRadianceTaps r;
   r.lower = environmentLevelTap(e, i0, d);
