@@ -8,10 +8,12 @@
 # compiles shade_kernel_<isa>.cpp and vertex_stage.cpp with the build's own command plus
 # -fdump-tree-vect-optimized and checks every function that must hold a vectorized loop:
 # each instruction set's lightLanes, frameLanes, frameAndLightLanes, interpolateBody,
-# interpolateRowBody, spanDepthsBody, depthTestSpanBody and storeGouraudBody, and
-# windowVertices. lightLanes instantiated for "any model" or "any light type" (-1: the
-# switches' default branches, which no valid scene reaches, and the general kernel that a
-# clearcoated or sheened cook-torrance material takes) may stay scalar; they are listed apart. Exit status 0 when every other kernel is vectorized, 1 otherwise, 2 on a usage error.
+# interpolateRowBody, spanDepthsBody, depthTestSpanBody and storeGouraudBody, the textured
+# lanes' uvLanesBody, footprintLanes and tapLanes (texture_lanes.cpp), and windowVertices.
+# lightLanes instantiated for "any model" or "any light type" (-1: the switches' default
+# branches, which no valid scene reaches, and the general kernel that a clearcoated or
+# sheened cook-torrance material takes) may stay scalar; they are listed apart. Exit status
+# 0 when every other kernel is vectorized, 1 otherwise, 2 on a usage error.
 set -euo pipefail
 cd "$(dirname "$0")/.."
 
@@ -23,7 +25,7 @@ fi
 work="$(mktemp -d)"
 trap 'rm -rf "$work"' EXIT
 
-sources=(shade_kernel_x86_64 shade_kernel_avx2 shade_kernel_avx512 vertex_stage)
+sources=(shade_kernel_x86_64 shade_kernel_avx2 shade_kernel_avx512 texture_lanes vertex_stage)
 compile() {
   local source="$1" command directory
   command="$(/usr/bin/python3 - "$build/compile_commands.json" "$source" <<'EOF'
@@ -57,9 +59,9 @@ for pid in "${pids[@]}"; do wait "$pid"; done
 import re, sys
 work = sys.argv[1]
 kernels = re.compile(r"::(kernels\w+)::(lightLanes|frameLanes|frameAndLightLanes|interpolateBody|interpolateRowBody|"
-                     r"spanDepthsBody|depthTestSpanBody|storeGouraudBody)\b")
+                     r"spanDepthsBody|depthTestSpanBody|storeGouraudBody|uvLanesBody|footprintLanes|tapLanes)\b")
 checked, scalar, generic = 0, [], []
-for source in ("shade_kernel_x86_64", "shade_kernel_avx2", "shade_kernel_avx512", "vertex_stage"):
+for source in ("shade_kernel_x86_64", "shade_kernel_avx2", "shade_kernel_avx512", "texture_lanes", "vertex_stage"):
     text = open(f"{work}/{source}.vect").read()
     for section in re.split(r"^;; Function ", text, flags=re.M)[1:]:
         head = section.split("\n", 1)[0]

@@ -36,11 +36,19 @@ SL_INLINE vec2 perspectiveUvDerivative(vec2 uv, float r, vec2 dq, float dr) {
 // |d(uv size)/dy|), lambda = log2(rho)), from the UV derivatives along window x and y and
 // level 0's size in texels. A zero footprint gives a very negative lod (magnification:
 // level 0); never NaN for finite input.
-SL_INLINE float textureLodFromDerivatives(vec2 dUVdx, vec2 dUVdy, vec2 size) {
+// In two parts, so that the CPU backend's lanes compute the first side by side: rho^2
+// (bounded below), then its logarithm.
+SL_INLINE float textureFootprintSquared(vec2 dUVdx, vec2 dUVdy, vec2 size) {
   vec2 dx = dUVdx * size;
   vec2 dy = dUVdy * size;
   float rho2 = max(dot(dx, dx), dot(dy, dy));
-  return 0.5f * log2(max(rho2, 1e-30f));
+  return max(rho2, 1e-30f);
+}
+SL_INLINE float textureLodFromFootprintSquared(float rho2) {
+  return 0.5f * log2(rho2);
+}
+SL_INLINE float textureLodFromDerivatives(vec2 dUVdx, vec2 dUVdy, vec2 size) {
+  return textureLodFromFootprintSquared(textureFootprintSquared(dUVdx, dUVdy, size));
 }
 
 // The material a pixel shades with: the factors times the base colour texel (RGB multiplies

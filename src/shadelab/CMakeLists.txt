@@ -90,6 +90,9 @@ target_link_libraries(shadelab_render_cpu PUBLIC shadelab_render_contract shadel
 set_source_files_properties(render/cpu/shade_kernel_x86_64.cpp render/cpu/shade_kernel_avx2.cpp
                             render/cpu/shade_kernel_avx512.cpp PROPERTIES COMPILE_OPTIONS
                             "-fno-math-errno;-falign-functions=64;-falign-loops=32")
+# The textured lanes' kernels must round as the one-fragment code (no FMA contraction).
+set_source_files_properties(render/cpu/texture_lanes.cpp PROPERTIES COMPILE_OPTIONS
+                            "-fno-math-errno;-fno-trapping-math;-ffp-contract=off;-falign-functions=64;-falign-loops=32")
 # The prefilter's quadratures vectorize their square roots only without errno (no value changes).
 set_source_files_properties(environment/prefilter.cpp PROPERTIES COMPILE_OPTIONS "-fno-math-errno")
 set_source_files_properties(render/cpu/raster_tiled.cpp render/cpu/fragment_stage.cpp PROPERTIES COMPILE_OPTIONS

@@ -89,7 +89,8 @@ void chooseShadingPath(const FrameContext& frame, StepShading& step) {
     return true;
   };
   step.texturedLanes = step.path == ShadingPath::Textured && shading == scene::Shading::Phong &&
-                       !shading::hasLayers(step.constants.surface) && noLayerMaps(*step.textures);
+                       !shading::hasLayers(step.constants.surface) && noLayerMaps(*step.textures) &&
+                       SlotSampler::takes(*step.textures);
   if (step.texturedLanes) step.slots = SlotSampler(*step.textures);
   step.flatColors = !frame.shadowPass && shading == scene::Shading::Flat;
   step.deferDepth =

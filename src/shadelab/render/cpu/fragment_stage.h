@@ -276,8 +276,7 @@ struct UvFootprint {
   std::array<glm::vec2, 2> ddy{};
   glm::vec4 vertexColor{1.0f};
 };
-// A textured triangle's planes: the two UV sets and the vertex colour (kVaryingUv on).
-inline constexpr int kTexturedPlanes = 8;
+// A textured triangle's planes (kTexturedPlanes, shade_kernel.h) start at kVaryingUv.
 static_assert(kVaryingVertexColor == kVaryingUv + 4);
 // From the planes of attributePlanes(tri, v, kVaryingUv, kTexturedPlanes) (q = value / w_clip
 // and r = 1 / w_clip with `perspective`, else the values themselves), per 1/256 pixel, at

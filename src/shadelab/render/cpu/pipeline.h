@@ -158,17 +158,20 @@ class SlotSampler {
  public:
   SlotSampler() = default;  // no maps
   explicit SlotSampler(const scene::MaterialTextures& textures);
-  // Where each group of maps reads at a footprint.
+  // Whether the lanes' kernels take the maps (ShadeKernels::tapLanes): every level of GL's
+  // size, as buildMipChain makes them.
+  static bool takes(const scene::MaterialTextures& textures);
+  // Where each group of maps reads, lane by lane.
   struct Taps {
-    TrilinearTaps group[kLaneSlots];
+    TapLanes group[kLaneSlots];
   };
-  // The taps at the footprint; the texels they read are prefetched (into L2), so that a
-  // fragment list's taps are taken first and read after, the reads no longer waiting on
-  // memory one fragment at a time.
-  void taps(const UvFootprint& footprint, Taps& out) const;
-  // The texel of each present map among the first kLaneSlots; the others are left as they
-  // are (fill them with vec4(1) once).
-  void read(const Taps& taps, std::array<glm::vec4, kLaneSlots>& texels) const;
+  // The taps of fragments [0, n) of `uv` (the kernels', then trilinearTaps for the lanes they
+  // leave); the texels they read are prefetched (into L2), so that a fragment list's taps are
+  // taken first and read after, the reads no longer waiting on memory one fragment at a time.
+  void taps(const ShadeKernels& kernels, const UvLanes& uv, int n, Taps& out) const;
+  // Lane i's texel of each present map among the first kLaneSlots; the others are left as
+  // they are (fill them with vec4(1) once).
+  void read(const Taps& taps, int i, std::array<glm::vec4, kLaneSlots>& texels) const;
 
  private:
   struct Map {
@@ -179,6 +182,7 @@ class SlotSampler {
   std::array<Map, kLaneSlots> m_maps{};
   int m_mapCount = 0;
   std::array<const scene::TextureBinding*, kLaneSlots> m_first{};  // each group's first map
+  std::array<TapGroup, kLaneSlots> m_tapGroups{};
   int m_groups = 0;
 };
 

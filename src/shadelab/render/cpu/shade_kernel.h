@@ -7,6 +7,7 @@
 // so the binary runs on any x86-64 CPU. Internal.
 #pragma once
 
+#include <shadelab/core/texture.h>
 #include <shadelab/render/backend.h>
 #include <shadelab/scene/shadow_setup.h>
 #include <shadelab/shading/lighting.h>
@@ -97,6 +98,46 @@ struct AttributePlanes {
   double dqdY[kMaxPlanes];
 };
 
+// Textured lanes' lookups (textured.cpp, SlotSampler), kLanes fragments side by side: the
+// footprints, levels of detail and taps that uvFootprint, textureLodFromDerivatives and
+// trilinearTaps give one fragment at a time, the same values in the same operations (without
+// contraction into FMAs), so that the texels read are those.
+//
+// A textured triangle's planes (attributePlanes from kVaryingUv): the two UV sets and the
+// vertex colour.
+inline constexpr int kTexturedPlanes = 8;
+// Both UV sets of each lane, their derivatives along window x and y and the vertex colour:
+// uvFootprint's UvFootprint (fragment_stage.h), lane by lane.
+struct UvLanes {
+  float uv[2][2][kLanes];  // [set][u, v]
+  float ddx[2][2][kLanes];
+  float ddy[2][2][kLanes];
+  float vertexColor[4][kLanes];
+};
+// Maps read alike (SlotSampler's group): the UV set, the rows of KHR_texture_transform's
+// matrix, level 0's size and the wrap modes. The levels must have GL's sizes (max(1, floor(size /
+// 2)) per axis and level, as buildMipChain makes them).
+struct TapGroup {
+  int set = 0;
+  glm::vec3 row0{1.0f, 0.0f, 0.0f}, row1{0.0f, 1.0f, 0.0f};
+  glm::vec2 size{1.0f};
+  int last = 0;  // the last level
+  Wrap wrapS = Wrap::Repeat, wrapT = Wrap::Repeat;
+};
+// trilinearTaps of each lane (TrilinearTaps's members as rows: [k] the level + k's taps).
+// `outside` marks the lanes whose taps the kernel leaves to trilinearTaps: a tap that wraps
+// (outside its level) or a coordinate of 2^24 or more.
+struct TapLanes {
+  float lod[kLanes];    // in: the level of detail
+  float uv[2][kLanes];  // the transformed UV
+  std::int32_t level[kLanes];
+  std::int32_t two[kLanes];
+  float t[kLanes];
+  std::int32_t i0[2][kLanes], i1[2][kLanes], j0[2][kLanes], j1[2][kLanes];
+  float ax[2][kLanes], ay[2][kLanes];
+  std::int32_t outside[kLanes];
+};
+
 // The kernels of one instruction set (shadeKernels): what every stage of a frame calls for
 // its batched work. A frame takes one table (FrameContext::kernels) for all of its stages.
 struct ShadeKernels {
@@ -137,6 +178,13 @@ struct ShadeKernels {
   // whole vectors; only the first n are stored.
   void (*storeGouraudColors)(const AttributePlanes& planes, const std::int32_t* dX, const std::int32_t* dY,
                              int computed, int n, const std::uint16_t* pixels, glm::vec4* out);
+  // uvFootprint of fragments [0, n) (offsets dX[i], dY[i]) from a textured triangle's planes
+  // (kTexturedPlanes of them).
+  void (*uvLanes)(const AttributePlanes& planes, const std::int32_t* dX, const std::int32_t* dY, int n, UvLanes& out);
+  // textureFootprintSquared of the group's transformed derivatives, lanes [0, n).
+  void (*footprintLanes)(const TapGroup& group, const UvLanes& uv, int n, float* rho2);
+  // trilinearTaps at taps.lod for lanes [0, n), but for the lanes it marks `outside`.
+  void (*tapLanes)(const TapGroup& group, const UvLanes& uv, int n, TapLanes& taps);
 };
 
 // The kernels compiled for `isa` (not Auto; the CPU must have it: cpuHas, isa.h).

@@ -17,10 +17,11 @@ namespace kernelsAvx2 {
 }  // namespace
 
 const ShadeKernels& avx2ShadeKernels() {
-  static const ShadeKernels kernels = {kernelsAvx2::shadeLanesBody,         kernelsAvx2::interpolateDispatch,
-                                       kernelsAvx2::interpolateRowDispatch, kernelsAvx2::spanDepthsBody,
-                                       kernelsAvx2::depthTestSpanBody,      kernelsAvx2::resolveRowBody,
-                                       kernelsAvx2::storeLaneColorsBody,    kernelsAvx2::storeGouraudBody};
+  static const ShadeKernels kernels = {
+      kernelsAvx2::shadeLanesBody,        kernelsAvx2::interpolateDispatch, kernelsAvx2::interpolateRowDispatch,
+      kernelsAvx2::spanDepthsBody,        kernelsAvx2::depthTestSpanBody,   kernelsAvx2::resolveRowBody,
+      kernelsAvx2::storeLaneColorsBody,   kernelsAvx2::storeGouraudBody,    kernelsTextureAvx2::uvLanes,
+      kernelsTextureAvx2::footprintLanes, kernelsTextureAvx2::tapLanes};
   return kernels;
 }
 

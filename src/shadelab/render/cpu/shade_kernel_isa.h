@@ -1,6 +1,6 @@
 // What each instruction set's kernels of shade_kernel.h (shade_kernel_<isa>.cpp, one
-// translation unit each, so that a build compiles them side by side) share, included first
-// there and nowhere else. How they vectorize (GCC 12, checked with
+// translation unit each, so that a build compiles them side by side, and texture_lanes.cpp)
+// share, included first there and nowhere else. How they vectorize (GCC 12, checked with
 // -fopt-info-vec-optimized):
 // - every loop runs over a fixed kLanes lanes of structure-of-arrays data, so there is no
 //   remainder loop and a lane's result does not depend on its position;
@@ -28,6 +28,8 @@
 
 #include <algorithm>
 #include <array>
+#include <bit>
+#include <cfloat>
 #include <cmath>
 #include <cstdint>
 
@@ -135,6 +137,22 @@ alignas(64) const std::array<std::uint8_t, kLanes> kByteLaneOnes = [] {
 #endif
 
 }  // namespace
+
+// texture_lanes.cpp's kernels for each instruction set, in its tables.
+#define SHADELAB_TEXTURE_LANE_KERNELS                                                                          \
+  void uvLanes(const AttributePlanes& a, const std::int32_t* dX, const std::int32_t* dY, int n, UvLanes& out); \
+  void footprintLanes(const TapGroup& g, const UvLanes& in, int n, float* rho2);                               \
+  void tapLanes(const TapGroup& g, const UvLanes& in, int n, TapLanes& t);
+namespace kernelsTextureBaseline {
+SHADELAB_TEXTURE_LANE_KERNELS
+}
+namespace kernelsTextureAvx2 {
+SHADELAB_TEXTURE_LANE_KERNELS
+}
+namespace kernelsTextureAvx512 {
+SHADELAB_TEXTURE_LANE_KERNELS
+}
+#undef SHADELAB_TEXTURE_LANE_KERNELS
 
 // Each instruction set's table (shadeKernels dispatches to them).
 const ShadeKernels& baselineShadeKernels();

@@ -18,7 +18,9 @@ const ShadeKernels& baselineShadeKernels() {
   static const ShadeKernels kernels = {kernelsBaseline::shadeLanesBody,         kernelsBaseline::interpolateDispatch,
                                        kernelsBaseline::interpolateRowDispatch, kernelsBaseline::spanDepthsBody,
                                        kernelsBaseline::depthTestSpanBody,      kernelsBaseline::resolveRowBody,
-                                       kernelsBaseline::storeLaneColorsBody,    kernelsBaseline::storeGouraudBody};
+                                       kernelsBaseline::storeLaneColorsBody,    kernelsBaseline::storeGouraudBody,
+                                       kernelsTextureBaseline::uvLanes,         kernelsTextureBaseline::footprintLanes,
+                                       kernelsTextureBaseline::tapLanes};
   return kernels;
 }
 

@@ -85,22 +85,91 @@ SlotSampler::SlotSampler(const scene::MaterialTextures& textures) {
       if (readAlike(*slot, *m_first[std::size_t(g)])) group = g;
     if (group < 0) {
       m_first[std::size_t(m_groups)] = &*slot;
+      const glm::mat3& m = slot->uvTransform;
+      const MipLevel& level0 = slot->texture->levels.front();
+      TapGroup& t = m_tapGroups[std::size_t(m_groups)];
+      t.set = slot->texCoord == 1 ? 1 : 0;
+      t.row0 = glm::vec3(m[0][0], m[1][0], m[2][0]);
+      t.row1 = glm::vec3(m[0][1], m[1][1], m[2][1]);
+      t.size = glm::vec2(float(level0.width), float(level0.height));
+      t.last = int(slot->texture->levels.size()) - 1;
+      t.wrapS = slot->wrapS;
+      t.wrapT = slot->wrapT;
       group = m_groups++;
     }
     m_maps[std::size_t(m_mapCount++)] = {k, group, slot->texture.get()};
   }
 }
 
-void SlotSampler::taps(const UvFootprint& f, Taps& out) const {
-  for (int g = 0; g < m_groups; ++g) out.group[g] = slotTaps(*m_first[std::size_t(g)], f);
-  for (int k = 0; k < m_mapCount; ++k)
-    prefetchTaps(*m_maps[std::size_t(k)].texture, out.group[m_maps[std::size_t(k)].group]);
+bool SlotSampler::takes(const scene::MaterialTextures& textures) {
+  for (std::size_t k = 0; k < kLaneSlots; ++k) {
+    const std::optional<scene::TextureBinding>& slot = textures.*scene::MaterialTextures::kSlots[k];
+    if (!slot) continue;
+    const std::vector<MipLevel>& levels = slot->texture->levels;
+    if (levels.empty() || levels.size() > 32) return false;
+    for (std::size_t l = 0; l < levels.size(); ++l)
+      if (levels[l].width != std::max(1, levels[0].width >> l) ||
+          levels[l].height != std::max(1, levels[0].height >> l))
+        return false;
+  }
+  return true;
 }
 
-void SlotSampler::read(const Taps& taps, std::array<glm::vec4, kLaneSlots>& texels) const {
+namespace {
+
+// Lane i of `lanes` as trilinearTaps returns it.
+TrilinearTaps laneTaps(const TapLanes& lanes, int i) {
+  TrilinearTaps t;
+  t.level = lanes.level[i];
+  t.two = lanes.two[i] != 0;
+  t.t = lanes.t[i];
+  for (int k = 0; k < 2; ++k)
+    t.taps[k] = {lanes.i0[k][i], lanes.i1[k][i], lanes.j0[k][i], lanes.j1[k][i], lanes.ax[k][i], lanes.ay[k][i]};
+  return t;
+}
+
+void setLaneTaps(TapLanes& lanes, int i, const TrilinearTaps& t) {
+  lanes.level[i] = t.level;
+  lanes.two[i] = t.two ? 1 : 0;
+  lanes.t[i] = t.t;
+  for (int k = 0; k < (t.two ? 2 : 1); ++k) {
+    const BilinearTaps& b = t.taps[k];
+    lanes.i0[k][i] = b.i0;
+    lanes.i1[k][i] = b.i1;
+    lanes.j0[k][i] = b.j0;
+    lanes.j1[k][i] = b.j1;
+    lanes.ax[k][i] = b.ax;
+    lanes.ay[k][i] = b.ay;
+  }
+}
+
+}  // namespace
+
+void SlotSampler::taps(const ShadeKernels& kernels, const UvLanes& uv, int n, Taps& out) const {
+  for (int g = 0; g < m_groups; ++g) {
+    const TapGroup& group = m_tapGroups[std::size_t(g)];
+    TapLanes& lanes = out.group[g];
+    // The footprints side by side; the logarithm (libm's log2f, as textureLodFromDerivatives
+    // calls it) one lane at a time.
+    kernels.footprintLanes(group, uv, n, lanes.lod);
+    for (int i = 0; i < n; ++i) lanes.lod[i] = shading::textureLodFromFootprintSquared(lanes.lod[i]);
+    kernels.tapLanes(group, uv, n, lanes);
+    const scene::TextureBinding& first = *m_first[std::size_t(g)];
+    for (int i = 0; i < n; ++i)
+      if (lanes.outside[i])
+        setLaneTaps(lanes, i,
+                    trilinearTaps(*first.texture, glm::vec2(lanes.uv[0][i], lanes.uv[1][i]), lanes.lod[i], first.wrapS,
+                                  first.wrapT));
+  }
+  for (int i = 0; i < n; ++i)
+    for (int k = 0; k < m_mapCount; ++k)
+      prefetchTaps(*m_maps[std::size_t(k)].texture, laneTaps(out.group[m_maps[std::size_t(k)].group], i));
+}
+
+void SlotSampler::read(const Taps& taps, int i, std::array<glm::vec4, kLaneSlots>& texels) const {
   for (int k = 0; k < m_mapCount; ++k) {
     const Map& m = m_maps[std::size_t(k)];
-    texels[m.slot] = sampleTaps(*m.texture, taps.group[m.group]);
+    texels[m.slot] = sampleTaps(*m.texture, laneTaps(taps.group[m.group], i));
   }
 }
 
@@ -253,8 +322,8 @@ void TexturedSink::fragments(int n) {
   shading::ShadowSampler sampler = frame.shadows ? shadowSampler(frame) : shading::ShadowSampler{};
   std::array<glm::vec4, kLaneSlots> texels;
   texels.fill(glm::vec4(1.0f));  // absent maps (SlotSampler::read writes the present ones)
-  SlotSampler::Taps taps[kLanes];
-  glm::vec4 vertexColor[kLanes];
+  SlotSampler::Taps taps;
+  UvLanes uvLanes;
   alignas(64) ShadeLanes lanes;
   float interpolated[kLaneValues][kLanes];
   for (int first = 0; first < n; first += kLanes) {
@@ -263,18 +332,17 @@ void TexturedSink::fragments(int n) {
       frame.kernels->interpolate(planes, &tile.fragDX[std::size_t(first)], &tile.fragDY[std::size_t(first)], count,
                                  &interpolated[0][0]);
     if (inLanes) {
-      for (int i = 0; i < count; ++i) {
-        const std::size_t f = std::size_t(first + i);
-        const UvFootprint uv = uvFootprint(uvPlanes, tile.fragDX[f], tile.fragDY[f]);
-        step.slots.taps(uv, taps[i]);
-        vertexColor[i] = uv.vertexColor;
-      }
+      frame.kernels->uvLanes(uvPlanes, &tile.fragDX[std::size_t(first)], &tile.fragDY[std::size_t(first)], count,
+                             uvLanes);
+      step.slots.taps(*frame.kernels, uvLanes, count, taps);
     }
     for (int i = 0; i < count; ++i) {
       const std::size_t f = std::size_t(first + i);
       if (inLanes) {
-        step.slots.read(taps[i], texels);
-        const glm::vec4 base = texels[kBaseColorSlot] * vertexColor[i];
+        step.slots.read(taps, i, texels);
+        const glm::vec4 vertexColor(uvLanes.vertexColor[0][i], uvLanes.vertexColor[1][i], uvLanes.vertexColor[2][i],
+                                    uvLanes.vertexColor[3][i]);
+        const glm::vec4 base = texels[kBaseColorSlot] * vertexColor;
         const float alpha = shading::surfaceAlpha(int(tex.alphaMode), step.opacity, base.w, tex.alphaCutoff);
         if (mask && alpha == 0.0f) continue;  // discard: no colour, no depth
         if (writeDepth) writeMaskDepths(frame, tri, zPlane, tile, f);

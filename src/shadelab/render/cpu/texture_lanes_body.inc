@@ -1,0 +1,134 @@
+// The body of ShadeKernels' textured-lane kernels (uvLanes, footprintLanes, tapLanes),
+// included by texture_lanes.cpp once per instruction set inside a namespace of its own, with
+// SHADELAB_KERNEL as shade_kernel_body.inc's. Include only from there.
+// uvFootprint (textured.cpp), lane by lane: the planes in double, each value divided by the
+// 1 / w_clip plane (with `Perspective`) and rounded to float once, the derivatives from the
+// planes' gradients.
+template <bool Perspective>
+SHADELAB_KERNEL void uvLanesBody(const AttributePlanes& a, const std::int32_t* dX, const std::int32_t* dY, int n,
+                                 UvLanes& __restrict out) {
+  constexpr int kLast = kTexturedPlanes;  // 1 / w_clip's plane
+  const float drx = Perspective ? float(a.dqdX[kLast] * kSubpixelOne) : 0.0f;
+  const float dry = Perspective ? float(a.dqdY[kLast] * kSubpixelOne) : 0.0f;
+  glm::vec2 dqx[2], dqy[2];
+  for (int set = 0; set < 2; ++set) {
+    dqx[set] = glm::vec2(float(a.dqdX[2 * set] * kSubpixelOne), float(a.dqdX[2 * set + 1] * kSubpixelOne));
+    dqy[set] = glm::vec2(float(a.dqdY[2 * set] * kSubpixelOne), float(a.dqdY[2 * set + 1] * kSubpixelOne));
+  }
+  double q0[kLast + 1], qx[kLast + 1], qy[kLast + 1];
+  for (int k = 0; k <= kLast; ++k) {
+    q0[k] = a.q0[k];
+    qx[k] = a.dqdX[k];
+    qy[k] = a.dqdY[k];
+  }
+  for (int i = 0; i < n; ++i) {
+    const double x = double(dX[i]), y = double(dY[i]);
+    double r = 1.0;
+    if constexpr (Perspective) r = q0[kLast] + qx[kLast] * x + qy[kLast] * y;
+    const float rf = float(r);
+    for (int k = 0; k < 4; ++k) out.vertexColor[k][i] = float((q0[4 + k] + qx[4 + k] * x + qy[4 + k] * y) / r);
+    for (int set = 0; set < 2; ++set) {
+      const int k = 2 * set;
+      const glm::vec2 uv(float((q0[k] + qx[k] * x + qy[k] * y) / r),
+                         float((q0[k + 1] + qx[k + 1] * x + qy[k + 1] * y) / r));
+      const glm::vec2 ddx = shading::perspectiveUvDerivative(uv, rf, dqx[set], drx);
+      const glm::vec2 ddy = shading::perspectiveUvDerivative(uv, rf, dqy[set], dry);
+      out.uv[set][0][i] = uv.x;
+      out.uv[set][1][i] = uv.y;
+      out.ddx[set][0][i] = ddx.x;
+      out.ddx[set][1][i] = ddx.y;
+      out.ddy[set][0][i] = ddy.x;
+      out.ddy[set][1][i] = ddy.y;
+    }
+  }
+}
+
+void uvLanes(const AttributePlanes& a, const std::int32_t* dX, const std::int32_t* dY, int n, UvLanes& out) {
+  if (a.perspective) uvLanesBody<true>(a, dX, dY, n, out);
+  else uvLanesBody<false>(a, dX, dY, n, out);
+}
+
+// The level of detail's first part (textureFootprintSquared) of the group's maps.
+SHADELAB_KERNEL void footprintLanes(const TapGroup& g, const UvLanes& in, int n, float* __restrict rho2) {
+  const glm::vec3 row0 = g.row0, row1 = g.row1;
+  const glm::vec2 size = g.size;
+  const float(*ddx)[kLanes] = in.ddx[g.set];
+  const float(*ddy)[kLanes] = in.ddy[g.set];
+  for (int i = 0; i < n; ++i) {
+    rho2[i] = shading::textureFootprintSquared(
+        shading::transformUvDerivative(row0, row1, glm::vec2(ddx[0][i], ddx[1][i])),
+        shading::transformUvDerivative(row0, row1, glm::vec2(ddy[0][i], ddy[1][i])), size);
+  }
+}
+
+// floor(x) for |x| < 2^23: x rounded to an integer by adding and taking away 2^23 (with x's
+// sign), then 1 less where that rounded up. (floorf, which SSE2 lacks, and float(int(x)),
+// which GCC turns into truncf, left the loops scalar.)
+inline float floorSmall(float x) {
+  const float magic = x < 0.0f ? -8388608.0f : 8388608.0f;
+  const float r = (x + magic) - magic;
+  return r > x ? r - 1.0f : r;
+}
+
+// bilinearTaps (core/texture.cpp) on a level of size (w, h) where no tap wraps (every wrap mode
+// then reads the same texels); false, and the taps left to trilinearTaps, where one would or a
+// coordinate is too large for an int. Without branches (selects and bitwise ands), so that the
+// lanes' loop vectorizes.
+inline bool unwrappedTaps(glm::vec2 uv, float w, float h, std::int32_t& i0, std::int32_t& j0, float& ax, float& ay) {
+  const float x = uv.x * w - 0.5f;
+  const float y = uv.y * h - 0.5f;
+  const bool small = (std::abs(x) < 8388608.0f) & (std::abs(y) < 8388608.0f);  // false for NaN
+  const float fx0 = floorSmall(small ? x : 0.0f), fy0 = floorSmall(small ? y : 0.0f);
+  i0 = std::int32_t(fx0);
+  j0 = std::int32_t(fy0);
+  ax = x - fx0;
+  ay = y - fy0;
+  // Both taps of each axis inside the level: 0 <= i0 and i0 + 1 < w.
+  return small & (fx0 >= 0.0f) & (fx0 + 1.0f < w) & (fy0 >= 0.0f) & (fy0 + 1.0f < h);
+}
+
+// trilinearTaps lane by lane: the levels, then the taps (in one loop, GCC left it scalar).
+SHADELAB_KERNEL void tapLanes(const TapGroup& g, const UvLanes& in, int n, TapLanes& __restrict t) {
+  const std::int32_t lastLevel = g.last;
+  const float last = float(lastLevel);
+  for (int i = 0; i < n; ++i) {
+    const float lod = t.lod[i];
+    // trilinearTaps's clamp: std::clamp as selects, std::isfinite as a comparison.
+    const float nonFinite = lod > 0.0f ? last : 0.0f;
+    const float low = lod < 0.0f ? 0.0f : lod;
+    const float clamped = last < low ? last : low;
+    const float l = std::abs(lod) <= FLT_MAX ? clamped : nonFinite;
+    const std::int32_t level = std::int32_t(l);  // l >= 0: its floor
+    const float frac = l - float(level);
+    t.level[i] = level;
+    t.t[i] = frac;
+    t.two[i] = (level < lastLevel) & (frac != 0.0f);
+  }
+  const glm::vec3 row0 = g.row0, row1 = g.row1;
+  const float w0 = g.size.x, h0 = g.size.y;
+  const float(*uvs)[kLanes] = in.uv[g.set];
+  for (int i = 0; i < n; ++i) {
+    const glm::vec2 uv = shading::transformUv(row0, row1, glm::vec2(uvs[0][i], uvs[1][i]));
+    const std::int32_t level = t.level[i], two = t.two[i];
+    std::int32_t inside = 1;
+    for (int k = 0; k < 2; ++k) {
+      // GL's level sizes: max(1, floor(size / 2^level)), the power of two made from its exponent.
+      const float scale = std::bit_cast<float>((127 - (level + k)) << 23);
+      const float sw = floorSmall(w0 * scale), sh = floorSmall(h0 * scale);
+      const float w = sw < 1.0f ? 1.0f : sw, h = sh < 1.0f ? 1.0f : sh;
+      std::int32_t i0, j0;
+      float ax, ay;
+      const std::int32_t unwrapped = unwrappedTaps(uv, w, h, i0, j0, ax, ay);
+      inside &= k == 0 ? unwrapped : unwrapped | (1 - two);
+      t.i0[k][i] = i0;
+      t.i1[k][i] = i0 + 1;
+      t.j0[k][i] = j0;
+      t.j1[k][i] = j0 + 1;
+      t.ax[k][i] = ax;
+      t.ay[k][i] = ay;
+    }
+    t.uv[0][i] = uv.x;
+    t.uv[1][i] = uv.y;
+    t.outside[i] = 1 - inside;
+  }
+}
