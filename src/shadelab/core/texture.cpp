@@ -84,8 +84,6 @@ std::vector<MipLevel> buildMipChain(MipLevel base) {
   return chain;
 }
 
-namespace {
-
 BilinearTaps bilinearTaps(const MipLevel& level, glm::vec2 uv, Wrap wrapS, Wrap wrapT) {
   const float x = uv.x * float(level.width) - 0.5f;
   const float y = uv.y * float(level.height) - 0.5f;
@@ -109,30 +107,6 @@ BilinearTaps bilinearTaps(const MipLevel& level, glm::vec2 uv, Wrap wrapS, Wrap 
   return t;
 }
 
-#if defined(__SSE2__)
-// glm::mix(x, y, a) = x (1 - a) + y a, four channels at once (the same operations).
-inline __m128 mix4(__m128 x, __m128 y, float a) {
-  return _mm_add_ps(_mm_mul_ps(x, _mm_set1_ps(1.0f - a)), _mm_mul_ps(y, _mm_set1_ps(a)));
-}
-#endif
-
-glm::vec4 sampleBilinearTaps(const MipLevel& level, const BilinearTaps& t) {
-#if defined(__SSE2__)
-  const auto texel = [&](int i, int j) { return _mm_loadu_ps(&level.at(i, j).x); };
-  const __m128 top = mix4(texel(t.i0, t.j0), texel(t.i1, t.j0), t.ax);
-  const __m128 bottom = mix4(texel(t.i0, t.j1), texel(t.i1, t.j1), t.ax);
-  glm::vec4 r;
-  _mm_storeu_ps(&r.x, mix4(top, bottom, t.ay));
-  return r;
-#else
-  const glm::vec4 top = glm::mix(level.at(t.i0, t.j0), level.at(t.i1, t.j0), t.ax);
-  const glm::vec4 bottom = glm::mix(level.at(t.i0, t.j1), level.at(t.i1, t.j1), t.ax);
-  return glm::mix(top, bottom, t.ay);
-#endif
-}
-
-}  // namespace
-
 glm::vec4 sampleBilinear(const MipLevel& level, glm::vec2 uv, Wrap wrapS, Wrap wrapT) {
   return sampleBilinearTaps(level, bilinearTaps(level, uv, wrapS, wrapT));
 }
@@ -151,9 +125,7 @@ TrilinearTaps trilinearTaps(const Texture& texture, glm::vec2 uv, float lod, Wra
 }
 
 glm::vec4 sampleTaps(const Texture& texture, const TrilinearTaps& t) {
-  const glm::vec4 a = sampleBilinearTaps(texture.levels[std::size_t(t.level)], t.taps[0]);
-  if (!t.two) return a;
-  return glm::mix(a, sampleBilinearTaps(texture.levels[std::size_t(t.level + 1)], t.taps[1]), t.t);
+  return sampleTaps(texture, t.level, t.two, t.t, t.taps[0], t.taps[1]);
 }
 
 void prefetchTaps(const Texture& texture, const TrilinearTaps& t) {

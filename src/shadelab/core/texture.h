@@ -11,11 +11,16 @@
 
 #include <shadelab/core/memory.h>
 
+#include <glm/common.hpp>
 #include <glm/vec2.hpp>
 #include <glm/vec4.hpp>
 
 #include <cstddef>
 #include <vector>
+
+#if defined(__SSE2__)
+#include <immintrin.h>
+#endif
 
 namespace shadelab {
 
@@ -64,6 +69,30 @@ struct TrilinearTaps {
   BilinearTaps taps[2];
 };
 
+// GL_LINEAR's taps on one level (sampleBilinear's first part).
+BilinearTaps bilinearTaps(const MipLevel& level, glm::vec2 uv, Wrap wrapS, Wrap wrapT);
+
+// GL_LINEAR's blend of the four texels at `t` (sampleBilinear's second part): glm::mix along
+// x, then y. Inline, for the textured lanes' reads.
+inline glm::vec4 sampleBilinearTaps(const MipLevel& level, const BilinearTaps& t) {
+#if defined(__SSE2__)
+  // glm::mix(x, y, a) = x (1 - a) + y a, four channels at once (the same operations).
+  const auto mix4 = [](__m128 x, __m128 y, float a) {
+    return _mm_add_ps(_mm_mul_ps(x, _mm_set1_ps(1.0f - a)), _mm_mul_ps(y, _mm_set1_ps(a)));
+  };
+  const auto texel = [&](int i, int j) { return _mm_loadu_ps(&level.at(i, j).x); };
+  const __m128 top = mix4(texel(t.i0, t.j0), texel(t.i1, t.j0), t.ax);
+  const __m128 bottom = mix4(texel(t.i0, t.j1), texel(t.i1, t.j1), t.ax);
+  glm::vec4 r;
+  _mm_storeu_ps(&r.x, mix4(top, bottom, t.ay));
+  return r;
+#else
+  const glm::vec4 top = glm::mix(level.at(t.i0, t.j0), level.at(t.i1, t.j0), t.ax);
+  const glm::vec4 bottom = glm::mix(level.at(t.i0, t.j1), level.at(t.i1, t.j1), t.ax);
+  return glm::mix(top, bottom, t.ay);
+#endif
+}
+
 // GL_LINEAR on one level: texel (i, j) has its centre at ((i + 0.5) / w, (j + 0.5) / h);
 // the four nearest centres are blended with weights frac(u w - 0.5), frac(v h - 0.5).
 glm::vec4 sampleBilinear(const MipLevel& level, glm::vec2 uv, Wrap wrapS, Wrap wrapT);
@@ -76,6 +105,13 @@ glm::vec4 sampleTrilinear(const Texture& texture, glm::vec2 uv, float lod, Wrap 
 // sampleTrilinear in two parts: where it reads, then the read.
 TrilinearTaps trilinearTaps(const Texture& texture, glm::vec2 uv, float lod, Wrap wrapS, Wrap wrapT);
 glm::vec4 sampleTaps(const Texture& texture, const TrilinearTaps& taps);
+// sampleTaps from its parts (inline).
+inline glm::vec4 sampleTaps(const Texture& texture, int level, bool two, float t, const BilinearTaps& lower,
+                            const BilinearTaps& upper) {
+  const glm::vec4 a = sampleBilinearTaps(texture.levels[std::size_t(level)], lower);
+  if (!two) return a;
+  return glm::mix(a, sampleBilinearTaps(texture.levels[std::size_t(level + 1)], upper), t);
+}
 // Asks the CPU to bring the texels sampleTaps reads into its L2 cache.
 void prefetchTaps(const Texture& texture, const TrilinearTaps& taps);
 // Whether trilinearTaps is the same for both at every uv and lod (their levels' sizes agree).

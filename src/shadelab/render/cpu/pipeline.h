@@ -151,9 +151,7 @@ struct UvFootprint;
 // The maps of a textured material without layers (StepShading::texturedLanes) sampled at a
 // footprint (fragment_stage.h), as sampleSlot samples each, the level of detail and taps
 // computed once for the maps that read alike (one UV set and transform, level sizes and
-// wrap modes: a glTF model's maps usually do). Indices of MaterialTextures::kSlots:
-inline constexpr std::size_t kBaseColorSlot = 0, kMetallicRoughnessSlot = 1, kNormalSlot = 2, kOcclusionSlot = 3,
-                             kEmissiveSlot = 4, kLaneSlots = 5;
+// wrap modes: a glTF model's maps usually do); the slots are shade_kernel.h's kBaseColorSlot...
 class SlotSampler {
  public:
   SlotSampler() = default;  // no maps
@@ -169,9 +167,11 @@ class SlotSampler {
   // leave); the texels they read are prefetched (into L2), so that a fragment list's taps are
   // taken first and read after, the reads no longer waiting on memory one fragment at a time.
   void taps(const ShadeKernels& kernels, const UvLanes& uv, int n, Taps& out) const;
-  // Lane i's texel of each present map among the first kLaneSlots; the others are left as
-  // they are (fill them with vec4(1) once).
-  void read(const Taps& taps, int i, std::array<glm::vec4, kLaneSlots>& texels) const;
+  // The texels of lanes [0, n) of each present map, as rows of its slot in `texels`; and
+  // where the textured lanes' kernel reads them (TexturedLaneInputs::texels: an absent map's
+  // texel is vec4(1), rows of ones).
+  void read(const Taps& taps, int n, float (*texels)[4][kLanes]) const;
+  void point(const float (*texels)[4][kLanes], TexturedLaneInputs& inputs) const;
 
  private:
   struct Map {

@@ -138,6 +138,21 @@ struct TapLanes {
   std::int32_t outside[kLanes];
 };
 
+// The maps a textured lane samples, indices of MaterialTextures::kSlots.
+inline constexpr std::size_t kBaseColorSlot = 0, kMetallicRoughnessSlot = 1, kNormalSlot = 2, kOcclusionSlot = 3,
+                             kEmissiveSlot = 4, kLaneSlots = 5;
+// What a textured step's lanes take from their texels (appendTexturedLanes, textured.cpp):
+// the normal map's normal and the lane's LaneTextures.
+struct TexturedLaneInputs {
+  const float (*texels[kLaneSlots])[kLanes];  // per slot, RGBA rows of its texels (ones: no map)
+  glm::vec3 emissive{0.0f};                   // the material's emissive factor
+  glm::vec3 baseColor{1.0f};                  // the unlit model's emission: its base colour factor
+  bool unlit = false;                         // MODEL_UNLIT
+  bool normalMap = false;
+  float normalScale = 1.0f;
+  float occlusionStrength = 0.0f;  // 0 without an occlusion map (its rows are ones)
+};
+
 // The kernels of one instruction set (shadeKernels): what every stage of a frame calls for
 // its batched work. A frame takes one table (FrameContext::kernels) for all of its stages.
 struct ShadeKernels {
@@ -185,6 +200,11 @@ struct ShadeKernels {
   void (*footprintLanes)(const TapGroup& group, const UvLanes& uv, int n, float* rho2);
   // trilinearTaps at taps.lod for lanes [0, n), but for the lanes it marks `outside`.
   void (*tapLanes)(const TapGroup& group, const UvLanes& uv, int n, TapLanes& taps);
+  // Lanes [first, first + n) of `lanes` (their interpolated values there; texels and UVs from
+  // 0): n normalized and, with a normal map, perturbed (shading::perturbNormal), and the
+  // lanes' textures (base colour times the vertex colour, metallic-roughness, emission,
+  // occlusion).
+  void (*texturedLaneInputs)(const TexturedLaneInputs& inputs, const UvLanes& uv, int n, ShadeLanes& lanes, int first);
 };
 
 // The kernels compiled for `isa` (not Auto; the CPU must have it: cpuHas, isa.h).

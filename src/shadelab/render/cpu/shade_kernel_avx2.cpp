@@ -21,7 +21,7 @@ const ShadeKernels& avx2ShadeKernels() {
       kernelsAvx2::shadeLanesBody,        kernelsAvx2::interpolateDispatch, kernelsAvx2::interpolateRowDispatch,
       kernelsAvx2::spanDepthsBody,        kernelsAvx2::depthTestSpanBody,   kernelsAvx2::resolveRowBody,
       kernelsAvx2::storeLaneColorsBody,   kernelsAvx2::storeGouraudBody,    kernelsTextureAvx2::uvLanes,
-      kernelsTextureAvx2::footprintLanes, kernelsTextureAvx2::tapLanes};
+      kernelsTextureAvx2::footprintLanes, kernelsTextureAvx2::tapLanes,     kernelsTextureAvx2::texturedLaneInputs};
   return kernels;
 }
 

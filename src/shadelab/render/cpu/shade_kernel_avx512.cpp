@@ -24,11 +24,12 @@ namespace kernelsAvx512 {
 }  // namespace
 
 const ShadeKernels& avx512ShadeKernels() {
-  static const ShadeKernels kernels = {
-      kernelsAvx512::shadeLanesBody,        kernelsAvx512::interpolateDispatch, kernelsAvx512::interpolateRowDispatch,
-      kernelsAvx512::spanDepthsBody,        kernelsAvx512::depthTestSpanBody,   avx512::resolveRow,
-      kernelsAvx512::storeLaneColorsBody,   avx512::storeGouraudColors,         kernelsTextureAvx512::uvLanes,
-      kernelsTextureAvx512::footprintLanes, kernelsTextureAvx512::tapLanes};
+  static const ShadeKernels kernels = {kernelsAvx512::shadeLanesBody,         kernelsAvx512::interpolateDispatch,
+                                       kernelsAvx512::interpolateRowDispatch, kernelsAvx512::spanDepthsBody,
+                                       kernelsAvx512::depthTestSpanBody,      avx512::resolveRow,
+                                       kernelsAvx512::storeLaneColorsBody,    avx512::storeGouraudColors,
+                                       kernelsTextureAvx512::uvLanes,         kernelsTextureAvx512::footprintLanes,
+                                       kernelsTextureAvx512::tapLanes,        kernelsTextureAvx512::texturedLaneInputs};
   return kernels;
 }
 

@@ -142,7 +142,8 @@ alignas(64) const std::array<std::uint8_t, kLanes> kByteLaneOnes = [] {
 #define SHADELAB_TEXTURE_LANE_KERNELS                                                                          \
   void uvLanes(const AttributePlanes& a, const std::int32_t* dX, const std::int32_t* dY, int n, UvLanes& out); \
   void footprintLanes(const TapGroup& g, const UvLanes& in, int n, float* rho2);                               \
-  void tapLanes(const TapGroup& g, const UvLanes& in, int n, TapLanes& t);
+  void tapLanes(const TapGroup& g, const UvLanes& in, int n, TapLanes& t);                                     \
+  void texturedLaneInputs(const TexturedLaneInputs& c, const UvLanes& uv, int n, ShadeLanes& s, int first);
 namespace kernelsTextureBaseline {
 SHADELAB_TEXTURE_LANE_KERNELS
 }

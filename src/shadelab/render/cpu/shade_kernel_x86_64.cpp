@@ -15,12 +15,13 @@ namespace kernelsBaseline {
 }  // namespace
 
 const ShadeKernels& baselineShadeKernels() {
-  static const ShadeKernels kernels = {kernelsBaseline::shadeLanesBody,         kernelsBaseline::interpolateDispatch,
-                                       kernelsBaseline::interpolateRowDispatch, kernelsBaseline::spanDepthsBody,
-                                       kernelsBaseline::depthTestSpanBody,      kernelsBaseline::resolveRowBody,
-                                       kernelsBaseline::storeLaneColorsBody,    kernelsBaseline::storeGouraudBody,
-                                       kernelsTextureBaseline::uvLanes,         kernelsTextureBaseline::footprintLanes,
-                                       kernelsTextureBaseline::tapLanes};
+  static const ShadeKernels kernels = {
+      kernelsBaseline::shadeLanesBody,         kernelsBaseline::interpolateDispatch,
+      kernelsBaseline::interpolateRowDispatch, kernelsBaseline::spanDepthsBody,
+      kernelsBaseline::depthTestSpanBody,      kernelsBaseline::resolveRowBody,
+      kernelsBaseline::storeLaneColorsBody,    kernelsBaseline::storeGouraudBody,
+      kernelsTextureBaseline::uvLanes,         kernelsTextureBaseline::footprintLanes,
+      kernelsTextureBaseline::tapLanes,        kernelsTextureBaseline::texturedLaneInputs};
   return kernels;
 }
 

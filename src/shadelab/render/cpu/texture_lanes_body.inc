@@ -132,3 +132,55 @@ SHADELAB_KERNEL void tapLanes(const TapGroup& g, const UvLanes& in, int n, TapLa
     t.outside[i] = 1 - inside;
   }
 }
+
+// appendTexturedLanes' material inputs, lane by lane: with `NormalMap`, glTF's tangent-space
+// normal (perturbNormal) about the normalized interpolated normal; `Unlit`: the emission is
+// the textured base colour (surfaceEmission).
+template <bool NormalMap, bool Unlit>
+SHADELAB_KERNEL void texturedLaneInputsBody(const TexturedLaneInputs& c, const UvLanes& uv, int n,
+                                            ShadeLanes& __restrict s, int first) {
+  const float(*baseTexel)[kLanes] = c.texels[kBaseColorSlot];
+  const float(*mr)[kLanes] = c.texels[kMetallicRoughnessSlot];
+  const float(*normal)[kLanes] = c.texels[kNormalSlot];
+  const float(*occlusion)[kLanes] = c.texels[kOcclusionSlot];
+  const float(*emission)[kLanes] = c.texels[kEmissiveSlot];
+  const glm::vec3 emissive = c.emissive, baseColor = c.baseColor;
+  const float scale = c.normalScale, strength = c.occlusionStrength;
+  LaneTextures& t = s.textures;
+  float(*values)[kLanes] = s.values;
+  for (int i = 0; i < n; ++i) {
+    const int j = first + i;
+    const glm::vec3 nn = glm::normalize(glm::vec3(values[kLaneN][j], values[kLaneN + 1][j], values[kLaneN + 2][j]));
+    glm::vec3 pn = nn;
+    if constexpr (NormalMap) {
+      const glm::vec3 tangent(values[kLaneT][j], values[kLaneT + 1][j], values[kLaneT + 2][j]);
+      const glm::vec4 texel(normal[0][i], normal[1][i], normal[2][i], normal[3][i]);
+      pn = shading::perturbNormal(nn, tangent, values[kLaneT + 3][j], texel, scale);
+    }
+    values[kLaneN][j] = pn.x;
+    values[kLaneN + 1][j] = pn.y;
+    values[kLaneN + 2][j] = pn.z;
+    const glm::vec4 base =
+        glm::vec4(baseTexel[0][i], baseTexel[1][i], baseTexel[2][i], baseTexel[3][i]) *
+        glm::vec4(uv.vertexColor[0][i], uv.vertexColor[1][i], uv.vertexColor[2][i], uv.vertexColor[3][i]);
+    const glm::vec3 e =
+        Unlit ? baseColor * glm::vec3(base) : emissive * glm::vec3(emission[0][i], emission[1][i], emission[2][i]);
+    for (int k = 0; k < 3; ++k) {
+      t.base[k][j] = base[k];
+      t.emissive[k][j] = e[k];
+    }
+    t.metallicRoughness[0][j] = mr[1][i];
+    t.metallicRoughness[1][j] = mr[2][i];
+    t.occlusion[j] = shading::lightOcclusion(shading::LIGHT_AMBIENT, occlusion[0][i], strength);
+  }
+}
+
+void texturedLaneInputs(const TexturedLaneInputs& c, const UvLanes& uv, int n, ShadeLanes& s, int first) {
+  if (c.normalMap) {
+    if (c.unlit) texturedLaneInputsBody<true, true>(c, uv, n, s, first);
+    else texturedLaneInputsBody<true, false>(c, uv, n, s, first);
+  } else {
+    if (c.unlit) texturedLaneInputsBody<false, true>(c, uv, n, s, first);
+    else texturedLaneInputsBody<false, false>(c, uv, n, s, first);
+  }
+}

@@ -166,11 +166,37 @@ void SlotSampler::taps(const ShadeKernels& kernels, const UvLanes& uv, int n, Ta
       prefetchTaps(*m_maps[std::size_t(k)].texture, laneTaps(out.group[m_maps[std::size_t(k)].group], i));
 }
 
-void SlotSampler::read(const Taps& taps, int i, std::array<glm::vec4, kLaneSlots>& texels) const {
+void SlotSampler::read(const Taps& taps, int n, float (*texels)[4][kLanes]) const {
   for (int k = 0; k < m_mapCount; ++k) {
     const Map& m = m_maps[std::size_t(k)];
-    texels[m.slot] = sampleTaps(*m.texture, laneTaps(taps.group[m.group], i));
+    const TapLanes& t = taps.group[m.group];
+    float(*rows)[kLanes] = texels[m.slot];
+    for (int i = 0; i < n; ++i) {
+      const glm::vec4 texel = sampleTaps(*m.texture, t.level[i], t.two[i] != 0, t.t[i],
+                                         {t.i0[0][i], t.i1[0][i], t.j0[0][i], t.j1[0][i], t.ax[0][i], t.ay[0][i]},
+                                         {t.i0[1][i], t.i1[1][i], t.j0[1][i], t.j1[1][i], t.ax[1][i], t.ay[1][i]});
+      for (int c = 0; c < 4; ++c) rows[c][i] = texel[c];
+    }
   }
+}
+
+namespace {
+
+// An absent map's texels: vec4(1) in every lane.
+struct OneTexels {
+  alignas(64) float rows[4][kLanes];
+};
+const OneTexels kOneTexels = [] {
+  OneTexels t;
+  for (float(&row)[kLanes] : t.rows) std::fill_n(row, kLanes, 1.0f);
+  return t;
+}();
+
+}  // namespace
+
+void SlotSampler::point(const float (*texels)[4][kLanes], TexturedLaneInputs& inputs) const {
+  for (std::size_t k = 0; k < kLaneSlots; ++k) inputs.texels[k] = kOneTexels.rows;
+  for (int k = 0; k < m_mapCount; ++k) inputs.texels[m_maps[std::size_t(k)].slot] = texels[m_maps[std::size_t(k)].slot];
 }
 
 shading::SurfaceMaterial texturedSurface(const shading::SurfaceMaterial& m, const scene::MaterialTextures& tex,
@@ -250,50 +276,94 @@ glm::vec3 shadeTexturedPhong(const FrameContext& frame, const StepShading& step,
   return glm::vec3(lanes.color[0][0], lanes.color[1][0], lanes.color[2][0]);
 }
 
-// Phong with textures in the tile's lanes (StepShading::texturedLanes): fragment f (column
-// i of `interpolated`) with its maps sampled and its shadows looked up (about the normal
-// before the normal map, as shadeTexturedPhong), appended to the lanes with its material.
-void appendTexturedLane(const FrameContext& frame, const StepShading& step, const float (*interpolated)[kLanes], int i,
-                        glm::vec3 ng, const std::array<glm::vec4, kLaneSlots>& texels, glm::vec4 base, float alpha,
-                        shading::ShadowSampler& sampler, TileBuffer& tile, std::size_t f) {
-  const scene::MaterialTextures& tex = *step.textures;
+// A mask cut-out's lanes [l0, l0 + count) (fragments from `first`): the discarded ones (alpha
+// 0: no colour, no depth) taken out, the others moved down in order, their depths written
+// (unless the step blends); returns how many are kept.
+int keepUndiscarded(const FrameContext& frame, const StepShading& step, const SetupTriangle& tri,
+                    const DepthPlane& zPlane, TileBuffer& tile, int first, int l0, int count) {
   ShadeLanes& s = tile.lanes;
   LaneTextures& t = s.textures;
-  const int l = tile.laneCount;
-  for (int k = 0; k < kLaneValues; ++k) s.values[k][l] = interpolated[k][i];
-  const glm::vec3 nn =
-      glm::normalize(glm::vec3(interpolated[kLaneN][i], interpolated[kLaneN + 1][i], interpolated[kLaneN + 2][i]));
-  if (frame.shadows) {
-    float visibility[kShadowRows];
-    const glm::vec3 p(interpolated[kLaneP][i], interpolated[kLaneP + 1][i], interpolated[kLaneP + 2][i]);
-    shadowVisibility(frame, sampler, p, phongShadowNormal(nn, ng), visibility);
-    for (std::size_t k = 0; k < frame.shadows->setup.lights.size(); ++k) s.visibility[k][l] = visibility[k];
+  int kept = 0;
+  for (int i = 0; i < count; ++i) {
+    const int from = l0 + i, to = l0 + kept;
+    if (tile.laneAlpha[std::size_t(from)] == 0.0f) continue;
+    if (!step.blend) writeMaskDepths(frame, tri, zPlane, tile, std::size_t(first + i));
+    ++kept;
+    if (to == from) continue;
+    for (float(&row)[kLanes] : s.values) row[to] = row[from];
+    for (float(&row)[kLanes] : s.visibility) row[to] = row[from];
+    for (int k = 0; k < 3; ++k) {
+      t.base[k][to] = t.base[k][from];
+      t.emissive[k][to] = t.emissive[k][from];
+    }
+    for (float(&row)[kLanes] : t.metallicRoughness) row[to] = row[from];
+    t.occlusion[to] = t.occlusion[from];
+    tile.lanePixel[std::size_t(to)] = tile.lanePixel[std::size_t(from)];
+    tile.laneMask[std::size_t(to)] = tile.laneMask[std::size_t(from)];
+    tile.laneAlpha[std::size_t(to)] = tile.laneAlpha[std::size_t(from)];
   }
-  const glm::vec3 tangent(interpolated[kLaneT][i], interpolated[kLaneT + 1][i], interpolated[kLaneT + 2][i]);
-  const glm::vec3 n = tex.normal ? shading::perturbNormal(nn, tangent, interpolated[kLaneT + 3][i], texels[kNormalSlot],
-                                                          tex.normal->scale)
-                                 : nn;
-  for (int k = 0; k < 3; ++k) s.values[kLaneN + k][l] = n[k];
-  const glm::vec4 mr = texels[kMetallicRoughnessSlot];
-  // surfaceEmission reads the textured material's base colour for unlit ones only.
-  const glm::vec3 textureEmission = step.constants.emissive * glm::vec3(texels[kEmissiveSlot]);
-  const glm::vec3 emissive =
-      step.constants.surface.model == shading::MODEL_UNLIT
-          ? shading::surfaceEmission(shading::texturedMaterial(step.constants.surface, base, mr), textureEmission)
-          : textureEmission;
-  for (int k = 0; k < 3; ++k) {
-    t.base[k][l] = base[k];
-    t.emissive[k][l] = emissive[k];
+  return kept;
+}
+
+// Phong with textures in the tile's lanes (StepShading::texturedLanes): the fragment list
+// straight into the lanes, as many at a time as they have room for: interpolated, its maps'
+// taps and texels and its material inputs computed side by side (the kernels'
+// texturedLaneInputs), its shadows looked up one fragment at a time (about the normal before
+// the normal map, as shadeTexturedPhong); a mask's discarded fragments taken out again.
+void appendTexturedLanes(const FrameContext& frame, const StepShading& step, const SetupTriangle& tri,
+                         const std::array<Varyings, 3>& v, TileBuffer& tile, int n) {
+  const scene::MaterialTextures& tex = *step.textures;
+  const AttributePlanes uvPlanes = attributePlanes(tri, v, kVaryingUv, kTexturedPlanes, frame.perspective);
+  const AttributePlanes planes = attributePlanes(tri, v, kVaryingPosition, kLaneValues, frame.perspective);
+  const glm::vec3 ng = frame.shadows ? faceNormal(v) : glm::vec3(0.0f);
+  const bool mask = tex.alphaMode == scene::AlphaMode::Mask;
+  const DepthPlane zPlane(tri);
+  shading::ShadowSampler sampler = frame.shadows ? shadowSampler(frame) : shading::ShadowSampler{};
+  SlotSampler::Taps taps;
+  UvLanes uv;
+  alignas(64) float texels[kLaneSlots][4][kLanes];
+  TexturedLaneInputs inputs;
+  step.slots.point(texels, inputs);
+  inputs.emissive = step.constants.emissive;
+  inputs.baseColor = step.constants.surface.baseColor;
+  inputs.unlit = step.constants.surface.model == shading::MODEL_UNLIT;
+  inputs.normalMap = tex.normal.has_value();
+  inputs.normalScale = tex.normal ? tex.normal->scale : 1.0f;
+  inputs.occlusionStrength = tex.occlusion ? tex.occlusion->scale : 0.0f;
+  ShadeLanes& s = tile.lanes;
+  for (int first = 0; first < n;) {
+    const int l0 = tile.laneCount;
+    const int count = std::min(kLanes - l0, n - first);
+    const std::int32_t* dX = &tile.fragDX[std::size_t(first)];
+    const std::int32_t* dY = &tile.fragDY[std::size_t(first)];
+    frame.kernels->interpolate(planes, dX, dY, count, &s.values[0][l0]);
+    frame.kernels->uvLanes(uvPlanes, dX, dY, count, uv);
+    step.slots.taps(*frame.kernels, uv, count, taps);
+    step.slots.read(taps, count, texels);
+    for (int i = 0; i < count; ++i) {
+      const int l = l0 + i;
+      if (frame.shadows) {
+        const glm::vec3 nn =
+            glm::normalize(glm::vec3(s.values[kLaneN][l], s.values[kLaneN + 1][l], s.values[kLaneN + 2][l]));
+        const glm::vec3 p(s.values[kLaneP][l], s.values[kLaneP + 1][l], s.values[kLaneP + 2][l]);
+        float visibility[kShadowRows];
+        shadowVisibility(frame, sampler, p, phongShadowNormal(nn, ng), visibility);
+        for (std::size_t k = 0; k < frame.shadows->setup.lights.size(); ++k) s.visibility[k][l] = visibility[k];
+      }
+      const std::size_t f = std::size_t(first + i);
+      tile.lanePixel[std::size_t(l)] = tile.fragPixel[f];
+      tile.laneMask[std::size_t(l)] = tile.fragMask[f];
+      tile.laneAlpha[std::size_t(l)] =
+          shading::surfaceAlpha(int(tex.alphaMode), step.opacity,
+                                inputs.texels[kBaseColorSlot][3][i] * uv.vertexColor[3][i], tex.alphaCutoff);
+    }
+    frame.kernels->texturedLaneInputs(inputs, uv, count, s, l0);
+    int kept = count;
+    if (mask) kept = keepUndiscarded(frame, step, tri, zPlane, tile, first, l0, count);
+    tile.laneCount = l0 + kept;
+    first += count;
+    if (tile.laneCount == kLanes) flushPhongLanes(frame, step, tile);
   }
-  t.metallicRoughness[0][l] = mr.y;
-  t.metallicRoughness[1][l] = mr.z;
-  t.occlusion[l] = tex.occlusion
-                       ? shading::lightOcclusion(shading::LIGHT_AMBIENT, texels[kOcclusionSlot].x, tex.occlusion->scale)
-                       : 1.0f;
-  tile.lanePixel[std::size_t(l)] = tile.fragPixel[f];
-  tile.laneMask[std::size_t(l)] = tile.fragMask[f];
-  tile.laneAlpha[std::size_t(l)] = alpha;
-  if (++tile.laneCount == kLanes) flushPhongLanes(frame, step, tile);
 }
 
 }  // namespace
@@ -305,6 +375,9 @@ void TexturedSink::fragments(int n) {
   TileBuffer& tile = m_tile;
   const scene::MaterialTextures& tex = *step.textures;
   const std::array<Varyings, 3> v = m_source.varyings(tri);
+  SHADELAB_ASSERT(frame.view.lightCount <= scene::kMaxLights,
+                  "render::cpu::TexturedSink::fragments(): too many lights");
+  if (step.texturedLanes) return appendTexturedLanes(frame, step, tri, v, tile, n);
   const AttributePlanes uvPlanes = attributePlanes(tri, v, kVaryingUv, kTexturedPlanes, frame.perspective);
   const bool flat = frame.shading == scene::Shading::Flat;
   const bool gouraud = frame.shading == scene::Shading::Gouraud;
@@ -316,14 +389,6 @@ void TexturedSink::fragments(int n) {
   const bool mask = tex.alphaMode == scene::AlphaMode::Mask;
   const bool writeDepth = mask && !step.blend;
   const DepthPlane zPlane(tri);
-  SHADELAB_ASSERT(frame.view.lightCount <= scene::kMaxLights,
-                  "render::cpu::TexturedSink::fragments(): too many lights");
-  const bool inLanes = step.texturedLanes;
-  shading::ShadowSampler sampler = frame.shadows ? shadowSampler(frame) : shading::ShadowSampler{};
-  std::array<glm::vec4, kLaneSlots> texels;
-  texels.fill(glm::vec4(1.0f));  // absent maps (SlotSampler::read writes the present ones)
-  SlotSampler::Taps taps;
-  UvLanes uvLanes;
   alignas(64) ShadeLanes lanes;
   float interpolated[kLaneValues][kLanes];
   for (int first = 0; first < n; first += kLanes) {
@@ -331,24 +396,8 @@ void TexturedSink::fragments(int n) {
     if (!flat)
       frame.kernels->interpolate(planes, &tile.fragDX[std::size_t(first)], &tile.fragDY[std::size_t(first)], count,
                                  &interpolated[0][0]);
-    if (inLanes) {
-      frame.kernels->uvLanes(uvPlanes, &tile.fragDX[std::size_t(first)], &tile.fragDY[std::size_t(first)], count,
-                             uvLanes);
-      step.slots.taps(*frame.kernels, uvLanes, count, taps);
-    }
     for (int i = 0; i < count; ++i) {
       const std::size_t f = std::size_t(first + i);
-      if (inLanes) {
-        step.slots.read(taps, i, texels);
-        const glm::vec4 vertexColor(uvLanes.vertexColor[0][i], uvLanes.vertexColor[1][i], uvLanes.vertexColor[2][i],
-                                    uvLanes.vertexColor[3][i]);
-        const glm::vec4 base = texels[kBaseColorSlot] * vertexColor;
-        const float alpha = shading::surfaceAlpha(int(tex.alphaMode), step.opacity, base.w, tex.alphaCutoff);
-        if (mask && alpha == 0.0f) continue;  // discard: no colour, no depth
-        if (writeDepth) writeMaskDepths(frame, tri, zPlane, tile, f);
-        appendTexturedLane(frame, step, interpolated, i, ng, texels, base, alpha, sampler, tile, f);
-        continue;
-      }
       const UvFootprint uv = uvFootprint(uvPlanes, tile.fragDX[f], tile.fragDY[f]);
       const glm::vec4 base = sampleSlot(tex.baseColor, uv) * uv.vertexColor;
       const float alpha = shading::surfaceAlpha(int(tex.alphaMode), step.opacity, base.w, tex.alphaCutoff);
