@@ -7,10 +7,6 @@
 #include <algorithm>
 #include <cmath>
 
-#if defined(__SSE2__)
-#include <immintrin.h>
-#endif
-
 namespace shadelab {
 
 std::size_t Texture::byteSize() const {
@@ -126,22 +122,6 @@ TrilinearTaps trilinearTaps(const Texture& texture, glm::vec2 uv, float lod, Wra
 
 glm::vec4 sampleTaps(const Texture& texture, const TrilinearTaps& t) {
   return sampleTaps(texture, t.level, t.two, t.t, t.taps[0], t.taps[1]);
-}
-
-void prefetchTaps(const Texture& texture, const TrilinearTaps& t) {
-#if defined(__SSE2__)
-  for (int k = 0; k < (t.two ? 2 : 1); ++k) {
-    const MipLevel& level = texture.levels[std::size_t(t.level + k)];
-    const BilinearTaps& b = t.taps[k];
-    for (int j : {b.j0, b.j1}) {
-      _mm_prefetch(reinterpret_cast<const char*>(&level.at(b.i0, j)), _MM_HINT_T1);
-      _mm_prefetch(reinterpret_cast<const char*>(&level.at(b.i1, j)), _MM_HINT_T1);
-    }
-  }
-#else
-  (void)texture;
-  (void)t;
-#endif
 }
 
 glm::vec4 sampleTrilinear(const Texture& texture, glm::vec2 uv, float lod, Wrap wrapS, Wrap wrapT) {

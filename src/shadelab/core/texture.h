@@ -112,8 +112,14 @@ inline glm::vec4 sampleTaps(const Texture& texture, int level, bool two, float t
   if (!two) return a;
   return glm::mix(a, sampleBilinearTaps(texture.levels[std::size_t(level + 1)], upper), t);
 }
-// Asks the CPU to bring the texels sampleTaps reads into its L2 cache.
-void prefetchTaps(const Texture& texture, const TrilinearTaps& taps);
+// Asks the CPU to bring a texel sampleTaps will read into its L2 cache.
+inline void prefetchTexel(const glm::vec4* texel) {
+#if defined(__SSE2__)
+  _mm_prefetch(reinterpret_cast<const char*>(texel), _MM_HINT_T1);
+#else
+  (void)texel;
+#endif
+}
 // Whether trilinearTaps is the same for both at every uv and lod (their levels' sizes agree).
 bool sameLevelSizes(const Texture& a, const Texture& b);
 

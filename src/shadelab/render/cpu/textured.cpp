@@ -117,17 +117,6 @@ bool SlotSampler::takes(const scene::MaterialTextures& textures) {
 
 namespace {
 
-// Lane i of `lanes` as trilinearTaps returns it.
-TrilinearTaps laneTaps(const TapLanes& lanes, int i) {
-  TrilinearTaps t;
-  t.level = lanes.level[i];
-  t.two = lanes.two[i] != 0;
-  t.t = lanes.t[i];
-  for (int k = 0; k < 2; ++k)
-    t.taps[k] = {lanes.i0[k][i], lanes.i1[k][i], lanes.j0[k][i], lanes.j1[k][i], lanes.ax[k][i], lanes.ay[k][i]};
-  return t;
-}
-
 void setLaneTaps(TapLanes& lanes, int i, const TrilinearTaps& t) {
   lanes.level[i] = t.level;
   lanes.two[i] = t.two ? 1 : 0;
@@ -161,9 +150,20 @@ void SlotSampler::taps(const ShadeKernels& kernels, const UvLanes& uv, int n, Ta
                     trilinearTaps(*first.texture, glm::vec2(lanes.uv[0][i], lanes.uv[1][i]), lanes.lod[i], first.wrapS,
                                   first.wrapT));
   }
-  for (int i = 0; i < n; ++i)
-    for (int k = 0; k < m_mapCount; ++k)
-      prefetchTaps(*m_maps[std::size_t(k)].texture, laneTaps(out.group[m_maps[std::size_t(k)].group], i));
+  // Map by map, as read() reads them; the four texels of each level a lane reads.
+  for (int k = 0; k < m_mapCount; ++k) {
+    const Texture& texture = *m_maps[std::size_t(k)].texture;
+    const TapLanes& t = out.group[m_maps[std::size_t(k)].group];
+    for (int i = 0; i < n; ++i)
+      for (int l = 0; l <= t.two[i]; ++l) {
+        const MipLevel& level = texture.levels[std::size_t(t.level[i] + l)];
+        const std::size_t w = std::size_t(level.width);
+        const glm::vec4* row0 = level.texels.data() + std::size_t(t.j0[l][i]) * w;
+        const glm::vec4* row1 = level.texels.data() + std::size_t(t.j1[l][i]) * w;
+        for (const glm::vec4* texel : {row0 + t.i0[l][i], row0 + t.i1[l][i], row1 + t.i0[l][i], row1 + t.i1[l][i]})
+          prefetchTexel(texel);
+      }
+  }
 }
 
 void SlotSampler::read(const Taps& taps, int n, float (*texels)[4][kLanes]) const {
