@@ -9,7 +9,8 @@
 # -fdump-tree-vect-optimized and checks every function that must hold a vectorized loop:
 # each instruction set's lightLanes, frameLanes, frameAndLightLanes, interpolateBody,
 # interpolateRowBody, spanDepthsBody, depthTestSpanBody and storeGouraudBody, the textured
-# lanes' uvLanesBody, footprintLanes and tapLanes (texture_lanes.cpp), and windowVertices.
+# lanes' uvLanesBody, footprintLanes, tapLanes and texturedLaneInputsBody (texture_lanes.cpp),
+# and windowVertices.
 # lightLanes instantiated for "any model" or "any light type" (-1: the switches' default
 # branches, which no valid scene reaches, and the general kernel that a clearcoated or
 # sheened cook-torrance material takes) may stay scalar; they are listed apart. Exit status
@@ -59,7 +60,7 @@ for pid in "${pids[@]}"; do wait "$pid"; done
 import re, sys
 work = sys.argv[1]
 kernels = re.compile(r"::(kernels\w+)::(lightLanes|frameLanes|frameAndLightLanes|interpolateBody|interpolateRowBody|"
-                     r"spanDepthsBody|depthTestSpanBody|storeGouraudBody|uvLanesBody|footprintLanes|tapLanes)\b")
+                     r"spanDepthsBody|depthTestSpanBody|storeGouraudBody|uvLanesBody|footprintLanes|tapLanes|texturedLaneInputsBody)\b")
 checked, scalar, generic = 0, [], []
 for source in ("shade_kernel_x86_64", "shade_kernel_avx2", "shade_kernel_avx512", "texture_lanes", "vertex_stage"):
     text = open(f"{work}/{source}.vect").read()

@@ -3,9 +3,11 @@
 // textures.glsl's uvFootprint takes the same from screen differences of affine quantities),
 // the level of detail and material formulas of shading/texture.glsl, and core/texture.h's
 // sampleTrilinear, the filter the GL backend's textureLod applies. Phong fragments of a
-// material without layers (StepShading::texturedLanes) are sampled here and gathered into the
-// tile's lanes with their materials (ShadeLanes::textures), lit 64 at a time like untextured
-// ones; a coat's or sheen's fragment is lit alone in all lanes (shadeTexturedPhong).
+// material without layers (StepShading::texturedLanes) go into the tile's lanes as fragment
+// lists: their footprints, taps and material inputs computed side by side by the kernels
+// (texture_lanes.cpp, the same values as the one-fragment functions here), their texels read
+// here, lit 64 at a time like untextured ones (ShadeLanes::textures); a coat's or sheen's
+// fragment is lit alone in all lanes (shadeTexturedPhong).
 #include <shadelab/render/cpu/fragment_stage.h>
 
 #include <shadelab/core/error.h>
