@@ -77,7 +77,8 @@ inline float floorSmall(float x) {
 inline bool unwrappedTaps(glm::vec2 uv, float w, float h, std::int32_t& i0, std::int32_t& j0, float& ax, float& ay) {
   const float x = uv.x * w - 0.5f;
   const float y = uv.y * h - 0.5f;
-  const bool small = (std::abs(x) < 8388608.0f) & (std::abs(y) < 8388608.0f);  // false for NaN
+  const bool smallX = std::abs(x) < 8388608.0f, smallY = std::abs(y) < 8388608.0f;  // false for NaN
+  const bool small = smallX & smallY;
   const float fx0 = floorSmall(small ? x : 0.0f), fy0 = floorSmall(small ? y : 0.0f);
   i0 = std::int32_t(fx0);
   j0 = std::int32_t(fy0);
