@@ -4,7 +4,9 @@
 
 #include <algorithm>
 #include <cmath>
+#include <cstdint>
 #include <cstdio>
+#include <cstring>
 
 namespace shadelab {
 
@@ -46,15 +48,27 @@ void Image::flipVertically() {
 }
 
 void requireFinite(const Image& image, const std::string& what) {
-  std::size_t bad = 0, first = 0;
   const Image::Pixels& px = image.pixels();
-  for (std::size_t i = 0; i < px.size(); ++i) {
-    const glm::vec4& p = px[i];
-    // One test per pixel: a sum is finite only when every term is (inf - inf is NaN).
-    if (std::isfinite(p.x + p.y + p.z + p.w) ||
-        (std::isfinite(p.x) && std::isfinite(p.y) && std::isfinite(p.z) && std::isfinite(p.w)))
-      continue;
-    if (bad++ == 0) first = i;
+  // A float is NaN or infinite when its exponent bits are all ones; adding one to the
+  // exponent field then carries into the sign bit. Integer operations without branches, so the
+  // scan of a frame vectorizes; pixels are only looked at one by one when a block has one.
+  constexpr std::size_t kBlock = 256;
+  std::size_t bad = 0, first = 0;
+  for (std::size_t begin = 0; begin < px.size(); begin += kBlock) {
+    const std::size_t end = std::min(px.size(), begin + kBlock);
+    std::uint32_t carry = 0;
+    for (std::size_t i = begin; i < end; ++i)
+      for (int c = 0; c < 4; ++c) {
+        std::uint32_t bits;
+        std::memcpy(&bits, &px[i][c], sizeof bits);
+        carry |= (bits & 0x7f800000u) + 0x00800000u;
+      }
+    if ((carry & 0x80000000u) == 0) continue;
+    for (std::size_t i = begin; i < end; ++i) {
+      const glm::vec4& p = px[i];
+      if (std::isfinite(p.x) && std::isfinite(p.y) && std::isfinite(p.z) && std::isfinite(p.w)) continue;
+      if (bad++ == 0) first = i;
+    }
   }
   if (bad == 0) return;
   const glm::vec4 p = px[first];

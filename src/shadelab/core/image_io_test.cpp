@@ -120,6 +120,24 @@ TEST(ImageWriters, RefuseNaNAndInfinityAsAnInternalError) {
   EXPECT_TRUE(empty(dir.path()));
 }
 
+// Over several of requireFinite's blocks of pixels: every non-finite value counted, the first
+// one named, the largest finite values and denormals let through.
+TEST(ImageWriters, RequireFiniteCountsEveryBadPixelOfALargeImage) {
+  Image img(40, 30, glm::vec4(0.25f));
+  img.at(3, 0).x = std::numeric_limits<float>::max();
+  img.at(4, 0) = glm::vec4(-std::numeric_limits<float>::max());
+  img.at(5, 0).z = std::numeric_limits<float>::denorm_min();
+  EXPECT_NO_THROW(requireFinite(img, "the image"));
+  img.at(17, 9).z = std::numeric_limits<float>::quiet_NaN();
+  img.at(39, 29).w = -std::numeric_limits<float>::infinity();
+  img.at(0, 20) = glm::vec4(std::numeric_limits<float>::infinity());
+  const Error e = errorOf([&] { requireFinite(img, "the image"); });
+  EXPECT_EQ(e.exitCode(), ExitCode::Internal);
+  EXPECT_THAT(
+      e.what(),
+      HasSubstr("the image: 3 pixels hold NaN or infinite values (the first at (17, 9): (0.25, 0.25, nan, 0.25))"));
+}
+
 TEST(ImageWriters, RoundTripAndLeaveOnlyTheTarget) {
   test::TempDir dir;
   Image img(5, 3);
