@@ -31,6 +31,8 @@ shadelab_embed_files("${embedded_scenes_cpp}" BASE "${PROJECT_SOURCE_DIR}/scenes
 
 shadelab_layer(shadelab_core core "${embedded_cpp}" "${embedded_scenes_cpp}")
 target_link_libraries(shadelab_core PUBLIC glm::glm PRIVATE PkgConfig::STB OpenEXR::OpenEXR)
+# The display encoder's scalar and vector forms give the same bytes only without FMA contraction.
+set_source_files_properties(core/srgb8.cpp PROPERTIES COMPILE_OPTIONS "-ffp-contract=off")
 target_compile_definitions(shadelab_core PUBLIC GLM_FORCE_XYZW_ONLY
   SHADELAB_VERSION="${PROJECT_VERSION}" SHADELAB_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 

@@ -1,15 +1,13 @@
 #include <shadelab/viewer/frame_targets.h>
 
-#include <shadelab/core/color.h>
 #include <shadelab/core/error.h>
+#include <shadelab/core/srgb8.h>
 #include <shadelab/render/gl/gl_status.h>
 #include <shadelab/render/gl/program.h>
 
 #include <tbb/parallel_for.h>
 
 #include <algorithm>
-#include <array>
-#include <cmath>
 #include <cstdint>
 #include <string>
 #include <vector>
@@ -38,20 +36,6 @@ GLuint makeTexture(GLenum internalFormat, GLenum format, GLenum type, int width,
   glTexParameteri(GL_TEXTURE_2D, GL_TEXTURE_WRAP_T, GL_CLAMP_TO_EDGE);
   glBindTexture(GL_TEXTURE_2D, 0);
   return t;
-}
-
-// Display bytes without a pow per value: entry i is round(255 * srgbEncode(i / 65535)), core's
-// curve (the one `shadelab render` writes) at 2^16 points. A value within half an entry's
-// width (7.6e-6) of a byte's boundary may land one byte off; GL's own encoding (present())
-// rounds its way too, and the viewer tests hold both to `shadelab render` within 1.5/255.
-const std::array<std::uint8_t, 65536>& srgbBytes() {
-  static const std::array<std::uint8_t, 65536> table = [] {
-    std::array<std::uint8_t, 65536> t{};
-    for (std::size_t i = 0; i < t.size(); ++i)
-      t[i] = std::uint8_t(std::lround(255.0f * srgbEncode(float(i) / 65535.0f)));
-    return t;
-  }();
-  return table;
 }
 
 GLuint makeRenderbuffer(GLenum format, int samples, int width, int height) {
@@ -130,32 +114,27 @@ void FrameTargets::writeEncodedViewport(const Image& image, const ViewRect& view
   SHADELAB_ASSERT(m_samples == 1 && image.width() == viewport.width && image.height() == viewport.height,
                   "viewer::FrameTargets::writeEncodedViewport(): the image must be the viewport's size, the target "
                   "single-sampled");
-  const std::array<std::uint8_t, 65536>& bytes = srgbBytes();
   const int w = image.width(), h = image.height();
   m_encoded.resize(std::size_t(w) * std::size_t(h) * 4);
-  const float scale = exposure * 65535.0f;
   tbb::parallel_for(0, h, [&](int y) {  // GL's rows go up
-    const glm::vec4* in = &image.at(0, h - 1 - y);
-    std::uint8_t* out = &m_encoded[std::size_t(y) * std::size_t(w) * 4];
-    for (int x = 0; x < w; ++x)
-      for (int c = 0; c < 4; ++c) {
-        const float v = in[x][c] * scale;  // NaN, were there one, shows black
-        out[4 * x + c] = c == 3 ? 255 : bytes[std::size_t((v > 0.0f ? std::min(v, 65535.0f) : 0.0f) + 0.5f)];
-      }
+    encodeSrgb8(&image.at(0, h - 1 - y), w, exposure, &m_encoded[std::size_t(y) * std::size_t(w) * 4]);
   });
   glBindTexture(GL_TEXTURE_2D, m_outputColor);
   glPixelStorei(GL_UNPACK_ALIGNMENT, 4);
   glTexSubImage2D(GL_TEXTURE_2D, 0, viewport.x, viewport.y, w, h, GL_RGBA, GL_UNSIGNED_BYTE, m_encoded.data());
   glBindTexture(GL_TEXTURE_2D, 0);
   glBindFramebuffer(GL_FRAMEBUFFER, m_outputFbo);
+  glViewport(viewport.x, viewport.y, w, h);
+  glEnable(GL_FRAMEBUFFER_SRGB);
+}
+
+void FrameTargets::clearEncodedViewportDepth(const ViewRect& viewport) {
   glEnable(GL_SCISSOR_TEST);
-  glScissor(viewport.x, viewport.y, w, h);
+  glScissor(viewport.x, viewport.y, viewport.width, viewport.height);
   glDepthMask(GL_TRUE);
   glClearDepth(1.0);
   glClear(GL_DEPTH_BUFFER_BIT);
   glDisable(GL_SCISSOR_TEST);
-  glViewport(viewport.x, viewport.y, w, h);
-  glEnable(GL_FRAMEBUFFER_SRGB);
 }
 
 void FrameTargets::presentEncoded() {

@@ -34,12 +34,14 @@ class FrameTargets {
   // Binds the linear target that viewports draw into.
   void bindScene();
   // The CPU backend's way: writes its frame (linear RGBA, row 0 at the top, the viewport's
-  // size) at `viewport` as present() would encode it (exposure, clamp, sRGB bytes), encoded
-  // on the CPU straight into the output target, which skips the upload of floats and the
-  // present pass; clears the depth there and leaves the output target bound with
-  // GL_FRAMEBUFFER_SRGB on, for the overlays (OverlayRenderer::drawDepth, then draw with
-  // their colours times the exposure). Needs a single-sampled target.
+  // size) at `viewport` as present() would encode it (exposure, clamp, sRGB bytes:
+  // encodeSrgb8), encoded on the CPU straight into the output target, which skips the upload
+  // of floats and the present pass; leaves the output target bound with GL_FRAMEBUFFER_SRGB
+  // on, for the overlays (their colours times the exposure). Needs a single-sampled target.
   void writeEncodedViewport(const Image& image, const ViewRect& viewport, float exposure);
+  // Clears the output target's depth at `viewport`, for the overlays that test against the
+  // scene's depth (OverlayRenderer::drawDepth, then draw); the others need none.
+  void clearEncodedViewportDepth(const ViewRect& viewport);
   // Copies the output target into the window's back buffer (bound afterwards as the draw
   // framebuffer): after writeEncodedViewport, instead of present().
   void presentEncoded();

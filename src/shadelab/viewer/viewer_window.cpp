@@ -368,7 +368,10 @@ void ViewerWindow::drawViewports(FrameTiming& timing) {
         const render::RenderResult frame = m_cpu->render(view, options);
         timing.cpuRender += millisecondsSince(renderStart);
         m_targets->writeEncodedViewport(frame.image, r, m_exposure);
-        if (overlaysNeedDepth) m_overlayRenderer->drawDepth(view);
+        if (overlaysNeedDepth) {
+          m_targets->clearEncodedViewportDepth(r);
+          m_overlayRenderer->drawDepth(view);
+        }
         m_overlayRenderer->draw(view, m_overlays, m_center, m_radius, m_exposure);
       } else {
         const render::RenderStats stats = m_renderer->draw(view, r.x, r.y, r.width, r.height);
