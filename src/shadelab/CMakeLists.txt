@@ -3,10 +3,19 @@
 # Sources are globbed per folder; *_test.cpp files are tests (see tests/CMakeLists.txt),
 # *_fuzz.cpp files are fuzz targets, *_tool.cpp files programs that the build runs.
 
+# shadelab_layer(name dir [extra sources...] [EXCLUDE files of dir compiled elsewhere...])
 function(shadelab_layer name dir)
+  cmake_parse_arguments(PARSE_ARGV 2 layer "" "" "EXCLUDE")
   file(GLOB srcs CONFIGURE_DEPENDS "${CMAKE_CURRENT_SOURCE_DIR}/${dir}/*.cpp")
   list(FILTER srcs EXCLUDE REGEX "_(test|fuzz|tool)\\.cpp$")
-  add_library(${name} STATIC ${srcs} ${ARGN})
+  foreach(file IN LISTS layer_EXCLUDE)
+    list(REMOVE_ITEM srcs "${CMAKE_CURRENT_SOURCE_DIR}/${dir}/${file}")
+  endforeach()
+  add_library(${name} STATIC ${srcs} ${layer_UNPARSED_ARGUMENTS})
+  shadelab_layer_properties(${name})
+endfunction()
+
+function(shadelab_layer_properties name)
   target_include_directories(${name} PUBLIC ${PROJECT_SOURCE_DIR}/src)
   target_link_libraries(${name} PRIVATE shadelab_warnings)
   target_link_libraries(${name} PUBLIC shadelab_options)
@@ -42,18 +51,24 @@ target_link_libraries(shadelab_geometry PUBLIC shadelab_core)
 # The tables over (n.v, roughness) are integrated by the build, not at every process's start
 # (shading/table_build.h): a tool built from the integrators' sources writes them for
 # shading/tables.cpp.
-set(shading_dir ${CMAKE_CURRENT_SOURCE_DIR}/shading)
-add_executable(shadelab_make_tables ${shading_dir}/make_tables_tool.cpp ${shading_dir}/dfg.cpp
-  ${shading_dir}/energy.cpp ${shading_dir}/sheen.cpp ${shading_dir}/sampling.cpp ${shading_dir}/shading.cpp)
-target_include_directories(shadelab_make_tables PRIVATE ${PROJECT_SOURCE_DIR}/src ${PROJECT_SOURCE_DIR}/shaders)
-target_link_libraries(shadelab_make_tables PRIVATE shadelab_core shadelab_warnings Threads::Threads)
+# The integrators are compiled once, for the tool and the shading layer.
+set(shading_integrators dfg.cpp energy.cpp sheen.cpp sampling.cpp shading.cpp)
+list(TRANSFORM shading_integrators PREPEND ${CMAKE_CURRENT_SOURCE_DIR}/shading/ OUTPUT_VARIABLE shading_integrator_srcs)
+add_library(shadelab_shading_integrators OBJECT ${shading_integrator_srcs})
+shadelab_layer_properties(shadelab_shading_integrators)
+target_include_directories(shadelab_shading_integrators PUBLIC ${PROJECT_SOURCE_DIR}/shaders)
+target_link_libraries(shadelab_shading_integrators PUBLIC shadelab_core)
+add_executable(shadelab_make_tables ${CMAKE_CURRENT_SOURCE_DIR}/shading/make_tables_tool.cpp)
+target_link_libraries(shadelab_make_tables PRIVATE shadelab_shading_integrators shadelab_core shadelab_warnings
+  Threads::Threads)
 set(shading_tables_inc "${CMAKE_CURRENT_BINARY_DIR}/shading_tables.inc")
 add_custom_command(OUTPUT "${shading_tables_inc}"
   COMMAND shadelab_make_tables "${shading_tables_inc}"
   DEPENDS shadelab_make_tables
   COMMENT "Integrating the shading tables (DFG, GGX albedo, sheen albedo)" VERBATIM)
 
-shadelab_layer(shadelab_shading shading "${shading_tables_inc}")
+shadelab_layer(shadelab_shading shading "${shading_tables_inc}" $<TARGET_OBJECTS:shadelab_shading_integrators>
+  EXCLUDE ${shading_integrators})
 target_link_libraries(shadelab_shading PUBLIC shadelab_core)
 target_include_directories(shadelab_shading PRIVATE ${CMAKE_CURRENT_BINARY_DIR})
 # The shared BRDF file is included from C++ as well as spliced into GLSL.
