@@ -73,14 +73,18 @@ fuzz_one() {
   echo "$status" >"$scratch/$t/status"
 }
 
-# Each target runs on one core: as many at a time as there are cores (at most --jobs).
-running=()
+# Each target runs on one core: as many at a time as there are cores (at most --jobs), the
+# next started as soon as any one ends.
+running=0
 for t in "${targets[@]}"; do
+  if (( running >= jobs )); then
+    wait -n
+    running=$((running - 1))
+  fi
   fuzz_one "$t" &
-  running+=($!)
-  if (( ${#running[@]} >= jobs )); then wait "${running[0]}"; running=("${running[@]:1}"); fi
+  running=$((running + 1))
 done
-for pid in "${running[@]}"; do wait "$pid"; done
+wait
 
 # The outcomes in the targets' order.
 for t in "${targets[@]}"; do
