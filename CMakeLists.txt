@@ -26,6 +26,9 @@ option(SHADELAB_BUILD_PYTHON "Build the Python module (pybind11, Debian's python
 
 # Warnings live on an INTERFACE target every shadelab target links.
 option(SHADELAB_WERROR "Treat compiler warnings as errors (CI builds with it on)" OFF)
+option(SHADELAB_VECTORIZATION_DUMPS
+  "GCC: write the CPU backend kernels' vectorization dumps into <build>/vectorization, for
+  scripts/check-vectorization.sh (ccache does not cache those compiles; CI builds with it on)" OFF)
 add_library(shadelab_warnings INTERFACE)
 target_compile_options(shadelab_warnings INTERFACE -Wall -Wextra -Wpedantic)
 if(SHADELAB_WERROR)

@@ -5,8 +5,10 @@
 # The kernels' speed rests on GCC vectorizing their loops across lanes (shade_kernel_isa.h's
 # header says how), and a small change (a branch in a shared formula, a copy returned
 # instead of updated in place) can leave a loop scalar without changing a result. This
-# compiles shade_kernel_<isa>.cpp and vertex_stage.cpp with the build's own command plus
-# -fdump-tree-vect-optimized and checks every function that must hold a vectorized loop:
+# reads GCC's -fdump-tree-vect-optimized dumps of shade_kernel_<isa>.cpp, texture_lanes.cpp
+# and vertex_stage.cpp (the build's own, with SHADELAB_VECTORIZATION_DUMPS=ON, else it
+# compiles them with the build's command) and checks every function that must hold a
+# vectorized loop:
 # each instruction set's lightLanes, frameLanes, frameAndLightLanes, interpolateBody,
 # interpolateRowBody, spanDepthsBody, depthTestSpanBody and storeGouraudBody, the textured
 # lanes' uvLanesBody, footprintLanes, tapLanes and texturedLaneInputsBody (texture_lanes.cpp),
@@ -47,14 +49,26 @@ EOF
   command="$(sed -E "s# -o [^ ]+# -o $work/$source.o#" <<<"$command")"
   (cd "$directory" && eval "$command -fdump-tree-vect-optimized=$work/$source.vect")
 }
-# Two at a time (the machines this runs on have two cores or more).
-pids=()
-for source in "${sources[@]}"; do
-  compile "$source" &
-  pids+=($!)
-  if (( ${#pids[@]} == 2 )); then wait "${pids[0]}"; pids=("${pids[@]:1}"); fi
-done
-for pid in "${pids[@]}"; do wait "$pid"; done
+# A build configured with SHADELAB_VECTORIZATION_DUMPS wrote the dumps as it compiled;
+# otherwise each file is compiled once more, two at a time (the machines this runs on have two
+# cores or more).
+if grep -q '^SHADELAB_VECTORIZATION_DUMPS:BOOL=ON$' "$build/CMakeCache.txt" 2>/dev/null; then
+  for source in "${sources[@]}"; do
+    if [[ ! -f "$build/vectorization/$source.vect" ]]; then
+      echo "check-vectorization: no $build/vectorization/$source.vect (build $build first)" >&2
+      exit 2
+    fi
+    cp "$build/vectorization/$source.vect" "$work/"
+  done
+else
+  pids=()
+  for source in "${sources[@]}"; do
+    compile "$source" &
+    pids+=($!)
+    if (( ${#pids[@]} == 2 )); then wait "${pids[0]}"; pids=("${pids[@]:1}"); fi
+  done
+  for pid in "${pids[@]}"; do wait "$pid"; done
+fi
 
 /usr/bin/python3 - "$work" <<'EOF'
 import re, sys

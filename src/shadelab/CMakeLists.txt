@@ -129,6 +129,15 @@ set_source_files_properties(render/cpu/texture_lanes.cpp PROPERTIES COMPILE_OPTI
 set_source_files_properties(environment/prefilter.cpp PROPERTIES COMPILE_OPTIONS "-fno-math-errno")
 set_source_files_properties(render/cpu/raster_tiled.cpp render/cpu/fragment_stage.cpp PROPERTIES COMPILE_OPTIONS
                             "-falign-functions=64;-falign-loops=32")
+# What scripts/check-vectorization.sh reads, written by the build itself when asked (else the
+# script compiles these files once more to get them).
+if(SHADELAB_VECTORIZATION_DUMPS AND CMAKE_CXX_COMPILER_ID STREQUAL "GNU")
+  file(MAKE_DIRECTORY ${PROJECT_BINARY_DIR}/vectorization)
+  foreach(kernel shade_kernel_x86_64 shade_kernel_avx2 shade_kernel_avx512 texture_lanes vertex_stage)
+    set_property(SOURCE render/cpu/${kernel}.cpp APPEND PROPERTY COMPILE_OPTIONS
+                 "-fdump-tree-vect-optimized=${PROJECT_BINARY_DIR}/vectorization/${kernel}.vect")
+  endforeach()
+endif()
 
 shadelab_layer(shadelab_render_gl render/gl)
 target_link_libraries(shadelab_render_gl PUBLIC shadelab_render_contract shadelab_scene PkgConfig::EPOXY PkgConfig::EGL)
