@@ -352,7 +352,8 @@ std::shared_ptr<Texture> chainOf(int w, int h) {
 // Random UVs (mostly inside [0, 1], some outside, some far outside) and levels of detail
 // (magnified, minified past the last level, infinite, NaN) on textures of odd and even
 // sizes, every wrap mode, a texture transform: where tapLanes leaves no lane to
-// trilinearTaps, its taps are trilinearTaps's; and it leaves none whose taps do not wrap.
+// trilinearTaps, its taps are trilinearTaps's, wrapped or not; and it leaves only lanes whose
+// taps wrap in a way it does not take (mirrored repeat, repeat on a size not a power of two).
 TEST_P(ShadeKernel, TapLanesAreTrilinearTapsBitForBit) {
   std::mt19937 rng(11);
   std::uniform_real_distribution<float> inside(0.0f, 1.0f), outside(-3.0f, 4.0f), lod(-2.0f, 13.0f);
@@ -363,7 +364,7 @@ TEST_P(ShadeKernel, TapLanesAreTrilinearTapsBitForBit) {
                                0.0f,
                                1.0f,
                                3.5f};
-  int unwrapped = 0, left = 0;
+  int unwrapped = 0, wrapped = 0, left = 0;
   for (const auto& size : {glm::ivec2(64, 64), glm::ivec2(37, 20), glm::ivec2(1, 9), glm::ivec2(1024, 512)}) {
     const std::shared_ptr<Texture> texture = chainOf(size.x, size.y);
     for (const Wrap wrap : {Wrap::Repeat, Wrap::ClampToEdge, Wrap::MirroredRepeat}) {
@@ -402,25 +403,34 @@ TEST_P(ShadeKernel, TapLanesAreTrilinearTapsBitForBit) {
         ASSERT_EQ(t.uv[0][i], transformed.x);
         ASSERT_EQ(t.uv[1][i], transformed.y);
         const TrilinearTaps e = trilinearTaps(*texture, transformed, t.lod[i], g.wrapS, g.wrapT);
-        // Whether any tap trilinearTaps takes is not the texel at floor(uv size - 0.5) (+ 1).
-        bool wraps = false;
+        // Per axis, whether a tap trilinearTaps takes is not the texel at floor(uv size - 0.5)
+        // (+ 1).
+        bool wrapsX = false, wrapsY = false;
         for (int k = 0; k < (e.two ? 2 : 1); ++k) {
           const BilinearTaps& b = e.taps[k];
           const MipLevel& level = texture->levels[std::size_t(e.level + k)];
           const float x0 = std::floor(transformed.x * float(level.width) - 0.5f);
           const float y0 = std::floor(transformed.y * float(level.height) - 0.5f);
-          wraps = wraps || float(b.i0) != x0 || float(b.j0) != y0 || b.i1 != b.i0 + 1 || b.j1 != b.j0 + 1;
+          wrapsX = wrapsX || float(b.i0) != x0 || b.i1 != b.i0 + 1;
+          wrapsY = wrapsY || float(b.j0) != y0 || b.j1 != b.j0 + 1;
         }
+        const bool wraps = wrapsX || wrapsY;
+        // The wrapping the lanes take: clamp-to-edge, and repeat on a power-of-two size.
+        const auto taken = [](Wrap mode, int n) {
+          return mode == Wrap::ClampToEdge || (mode == Wrap::Repeat && (n & (n - 1)) == 0);
+        };
+        const bool lanesWrapIt = (!wrapsX || taken(g.wrapS, size.x)) && (!wrapsY || taken(g.wrapT, size.y));
         ASSERT_EQ(t.level[i], e.level) << "lane " << i;
         ASSERT_EQ(t.two[i] != 0, e.two) << "lane " << i;
         ASSERT_EQ(t.t[i], e.t) << "lane " << i;
         if (t.outside[i]) {
-          ASSERT_TRUE(wraps || i == 63) << "lane " << i << ": left to trilinearTaps, which does not wrap it";
+          ASSERT_TRUE((wraps && !lanesWrapIt) || i == 63)
+              << "lane " << i << ": left to trilinearTaps, though the lanes take its taps";
           ++left;
           continue;
         }
-        ++unwrapped;
-        ASSERT_FALSE(wraps) << "lane " << i;
+        ++(wraps ? wrapped : unwrapped);
+        ASSERT_TRUE(!wraps || lanesWrapIt) << "lane " << i;
         for (int k = 0; k < (e.two ? 2 : 1); ++k) {
           const BilinearTaps& b = e.taps[k];
           ASSERT_EQ(t.i0[k][i], b.i0) << "lane " << i << " level + " << k;
@@ -433,8 +443,11 @@ TEST_P(ShadeKernel, TapLanesAreTrilinearTapsBitForBit) {
       }
     }
   }
-  // The kernel's own taps were checked (the rest are the lanes whose taps wrap).
+  // The kernel's own taps were checked, wrapped ones too (the rest are the lanes whose taps
+  // wrap in a mode the lanes leave to trilinearTaps).
   EXPECT_GT(unwrapped, 150) << unwrapped << " taken, " << left << " left to trilinearTaps";
+  EXPECT_GT(wrapped, 50) << wrapped << " taken wrapped, " << left << " left to trilinearTaps";
+  EXPECT_GT(left, 10);
 }
 
 INSTANTIATE_TEST_SUITE_P(EveryIsa, ShadeKernel, testing::Values(CpuIsa::X86_64, CpuIsa::Avx2, CpuIsa::Avx512),

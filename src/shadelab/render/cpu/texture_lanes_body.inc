@@ -70,22 +70,46 @@ inline float floorSmall(float x) {
   return r > x ? r - 1.0f : r;
 }
 
-// bilinearTaps (core/texture.cpp) on a level of size (w, h) where no tap wraps (every wrap mode
-// then reads the same texels); false, and the taps left to trilinearTaps, where one would or a
-// coordinate is too large for an int. Without branches (selects and bitwise ands), so that the
-// lanes' loop vectorizes.
-inline bool unwrappedTaps(glm::vec2 uv, float w, float h, std::int32_t& i0, std::int32_t& j0, float& ax, float& ay) {
+// How an axis's taps wrap in the lanes (wrapIndex, core/texture.cpp): repeat on a power-of-two
+// size (then every level's) as a mask, clamp-to-edge as a clamp; any other mode only where
+// neither tap leaves the level.
+struct LaneWrap {
+  std::int32_t repeat, clamp;  // 0 or 1
+};
+inline LaneWrap laneWrap(Wrap mode, float size) {
+  const std::uint32_t s = std::uint32_t(size);
+  return {mode == Wrap::Repeat && (s & (s - 1)) == 0, mode == Wrap::ClampToEdge};
+}
+// Tap i of a level `size` wide (i and i + 1 of bilinearTaps) as wrapIndex wraps it, and
+// whether the lane's kernel may take it (else trilinearTaps does).
+inline std::int32_t wrappedTap(std::int32_t i, std::int32_t size, LaneWrap wrap) {
+  const std::int32_t repeated = i & (size - 1);
+  const std::int32_t clamped = i < 0 ? 0 : (i > size - 1 ? size - 1 : i);
+  return wrap.repeat ? repeated : (wrap.clamp ? clamped : i);
+}
+
+// bilinearTaps (core/texture.cpp) on a level of size (w, h), the taps wrapped as `wrapS` and
+// `wrapT` say; false, and the taps left to trilinearTaps, where a tap wraps in a mode the lanes
+// do not take or a coordinate is too large for an int. Without branches (selects and bitwise
+// ands), so that the lanes' loop vectorizes.
+inline bool unwrappedTaps(glm::vec2 uv, float w, float h, LaneWrap wrapS, LaneWrap wrapT, std::int32_t (&i)[2],
+                          std::int32_t (&j)[2], float& ax, float& ay) {
   const float x = uv.x * w - 0.5f;
   const float y = uv.y * h - 0.5f;
   const bool smallX = std::abs(x) < 8388608.0f, smallY = std::abs(y) < 8388608.0f;  // false for NaN
   const bool small = smallX & smallY;
   const float fx0 = floorSmall(small ? x : 0.0f), fy0 = floorSmall(small ? y : 0.0f);
-  i0 = std::int32_t(fx0);
-  j0 = std::int32_t(fy0);
+  const std::int32_t i0 = std::int32_t(fx0), j0 = std::int32_t(fy0), wi = std::int32_t(w), hi = std::int32_t(h);
+  i[0] = wrappedTap(i0, wi, wrapS);
+  i[1] = wrappedTap(i0 + 1, wi, wrapS);
+  j[0] = wrappedTap(j0, hi, wrapT);
+  j[1] = wrappedTap(j0 + 1, hi, wrapT);
   ax = x - fx0;
   ay = y - fy0;
-  // Both taps of each axis inside the level: 0 <= i0 and i0 + 1 < w.
-  return small & (fx0 >= 0.0f) & (fx0 + 1.0f < w) & (fy0 >= 0.0f) & (fy0 + 1.0f < h);
+  // Both taps of each axis inside the level (0 <= i0 and i0 + 1 < w), or wrapped here.
+  const bool insideX = (wrapS.repeat | wrapS.clamp) | ((fx0 >= 0.0f) & (fx0 + 1.0f < w));
+  const bool insideY = (wrapT.repeat | wrapT.clamp) | ((fy0 >= 0.0f) & (fy0 + 1.0f < h));
+  return small & insideX & insideY;
 }
 
 // trilinearTaps lane by lane: the levels, then the taps (in one loop, GCC left it scalar).
@@ -107,6 +131,7 @@ SHADELAB_KERNEL void tapLanes(const TapGroup& g, const UvLanes& in, int n, TapLa
   }
   const glm::vec3 row0 = g.row0, row1 = g.row1;
   const float w0 = g.size.x, h0 = g.size.y;
+  const LaneWrap wrapS = laneWrap(g.wrapS, w0), wrapT = laneWrap(g.wrapT, h0);
   const float(*uvs)[kLanes] = in.uv[g.set];
   for (int i = 0; i < n; ++i) {
     const glm::vec2 uv = shading::transformUv(row0, row1, glm::vec2(uvs[0][i], uvs[1][i]));
@@ -117,14 +142,14 @@ SHADELAB_KERNEL void tapLanes(const TapGroup& g, const UvLanes& in, int n, TapLa
       const float scale = std::bit_cast<float>((127 - (level + k)) << 23);
       const float sw = floorSmall(w0 * scale), sh = floorSmall(h0 * scale);
       const float w = sw < 1.0f ? 1.0f : sw, h = sh < 1.0f ? 1.0f : sh;
-      std::int32_t i0, j0;
+      std::int32_t ii[2], jj[2];
       float ax, ay;
-      const std::int32_t unwrapped = unwrappedTaps(uv, w, h, i0, j0, ax, ay);
+      const std::int32_t unwrapped = unwrappedTaps(uv, w, h, wrapS, wrapT, ii, jj, ax, ay);
       inside &= k == 0 ? unwrapped : unwrapped | (1 - two);
-      t.i0[k][i] = i0;
-      t.i1[k][i] = i0 + 1;
-      t.j0[k][i] = j0;
-      t.j1[k][i] = j0 + 1;
+      t.i0[k][i] = ii[0];
+      t.i1[k][i] = ii[1];
+      t.j0[k][i] = jj[0];
+      t.j1[k][i] = jj[1];
       t.ax[k][i] = ax;
       t.ay[k][i] = ay;
     }
