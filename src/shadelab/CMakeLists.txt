@@ -108,8 +108,9 @@ set_source_files_properties(render/cpu/shade_kernel_x86_64.cpp render/cpu/shade_
 # The textured lanes' kernels must round as the one-fragment code (no FMA contraction).
 set_source_files_properties(render/cpu/texture_lanes.cpp PROPERTIES COMPILE_OPTIONS
                             "-fno-math-errno;-fno-trapping-math;-ffp-contract=off;-falign-functions=64;-falign-loops=32")
-# The prefilter's quadratures vectorize their square roots only without errno (no value changes).
-set_source_files_properties(environment/prefilter.cpp PROPERTIES COMPILE_OPTIONS "-fno-math-errno")
+# The prefilter's quadratures vectorize their square roots only without errno (no value changes);
+# its AVX-512 clones must round as the others (no FMA contraction).
+set_source_files_properties(environment/prefilter.cpp PROPERTIES COMPILE_OPTIONS "-fno-math-errno;-ffp-contract=off")
 set_source_files_properties(render/cpu/raster_tiled.cpp render/cpu/fragment_stage.cpp PROPERTIES COMPILE_OPTIONS
                             "-falign-functions=64;-falign-loops=32")
 

@@ -13,6 +13,7 @@
 
 #include <tbb/blocked_range.h>
 #include <tbb/parallel_for.h>
+#include <tbb/parallel_invoke.h>
 
 #include <algorithm>
 #include <cmath>
@@ -23,11 +24,11 @@ namespace shadelab::environment {
 
 namespace {
 
-// The loops that run over many texels, also compiled for AVX2 and chosen at load time where
-// the CPU has it: twice the lanes, the same IEEE operations (no FMA: no contraction), so the
-// same results.
+// The loops that run over many texels, also compiled for AVX2 and AVX-512 and chosen at load
+// time where the CPU has them: two and four times the lanes, the same IEEE operations (no
+// FMA: this file is compiled with -ffp-contract=off), so the same results.
 #if defined(__x86_64__) && (defined(__GNUC__) || defined(__clang__))
-#define SHADELAB_PREFILTER_CLONES __attribute__((target_clones("avx2", "default")))
+#define SHADELAB_PREFILTER_CLONES __attribute__((target_clones("avx512f", "avx2", "default")))
 #else
 #define SHADELAB_PREFILTER_CLONES
 #endif
@@ -497,6 +498,100 @@ SHADELAB_PREFILTER_CLONES void sampledTexels(const SourceCube& cube, const Sampl
     out[j] = glm::vec3(sum[j][0], sum[j][1], sum[j][2]) / std::max(level.weightSum, 1e-30f);
 }
 
+// Bordered row k of `face` of level 0 (side n): each texel the mean of the map's bilinear
+// lookups at the quarter points of its face square, to dst.
+SHADELAB_PREFILTER_CLONES void mapRow(const SourceLookup& lookup, int face, int n, int k, float* dst) {
+  const float t = (float(k) - 0.5f) / float(n);
+  const float h = 0.25f / float(n);
+  for (int j = 0; j < n + 2; ++j) {
+    const float s = (float(j) - 0.5f) / float(n);
+    glm::vec3 c(0.0f);
+    for (int q = 0; q < 4; ++q) c += lookup(cubeFaceDirection(face, s + ((q & 1) ? h : -h), t + ((q & 2) ? h : -h)));
+    c *= 0.25f;
+    dst[3 * j] = c.x;
+    dst[3 * j + 1] = c.y;
+    dst[3 * j + 2] = c.z;
+  }
+}
+
+// Bordered row k of `face` of `level`, in the atlas.
+float* atlasRow(PrefilteredRadiance& out, int level, int face, int k) {
+  const int n = out.levelSize[std::size_t(level)];
+  return &out.atlas[3 * ((std::size_t(out.levelY[std::size_t(level)]) + std::size_t(k)) * std::size_t(out.atlasWidth) +
+                         std::size_t(face) * std::size_t(n + 2))];
+}
+
+// Levels 1 and up of `out` (laid out, its atlas allocated): the levels that read the
+// source cube, built first.
+void prefilterCubeLevels(const EquirectMap& map, const PrefilterSettings& settings, PrefilteredRadiance& out) {
+  const int base = out.levelSize[0];
+  // The map's resolution (four faces span its width), as level 0's: the sharpest sampled
+  // level's lobe is about a map texel wide (at half the resolution, the radiance at
+  // roughness 0.05 erred by 1.7% on the studio preset, 1.2% at this one); texels that
+  // receive no map texel take its bilinear lookup.
+  const SourceCube cube(map, std::clamp(nextPowerOfTwo(map.width / 4.0), 8, base));
+  std::vector<SampledLevel> sampled(std::size_t(out.levelCount + 1));
+  // Quadrature levels: the source mip whose texels are at most about alpha / 2 wide (a cube
+  // texel spans about (pi / 2) / side), at least 16 a side.
+  std::vector<std::optional<SourceCube::Texels>> quadrature(std::size_t(out.levelCount + 1));
+  quadrature[std::size_t(out.levelCount)] = cube.texels(std::min(16, cube.size()));
+  for (int i = 1; i < out.levelCount; ++i) {
+    const float alpha = shading::ggxAlpha(out.roughness(i));
+    if (alpha >= kQuadratureAlpha)
+      quadrature[std::size_t(i)] =
+          cube.texels(std::clamp(nextPowerOfTwo(double(settings.sourceTexelsPerAlpha) / double(alpha)),
+                                 std::min(16, cube.size()), cube.size()));
+    else {
+      SampledLevel& level = sampled[std::size_t(i)];
+      level.samples = lobeSamples(out.roughness(i), sampledLevelSamples(settings, alpha), cube, settings);
+      for (const LobeSample& ls : level.samples) level.weightSum += ls.weight;
+    }
+  }
+
+  // One task per (level, face, bordered row).
+  struct Row {
+    int level, face, k;
+  };
+  std::vector<Row> rows;
+  for (int i = 1; i <= out.levelCount; ++i)
+    for (int face = 0; face < 6; ++face)
+      for (int k = 0; k < out.levelSize[std::size_t(i)] + 2; ++k) rows.push_back({i, face, k});
+  tbb::parallel_for(tbb::blocked_range<std::size_t>(0, rows.size(), 4), [&](const tbb::blocked_range<std::size_t>& r) {
+    for (std::size_t ri = r.begin(); ri != r.end(); ++ri) {
+      const Row row = rows[ri];
+      const int n = out.levelSize[std::size_t(row.level)];
+      const float t = (float(row.k) - 0.5f) / float(n);
+      float* dst = atlasRow(out, row.level, row.face, row.k);
+      const auto& texels = quadrature[std::size_t(row.level)];
+      if (texels) {  // the quadrature levels and the irradiance: kQuadratureBatch texels at a time
+        glm::vec3 d[kQuadratureBatch], c[kQuadratureBatch];
+        for (int j0 = 0; j0 < n + 2; j0 += kQuadratureBatch) {
+          const int count = std::min(kQuadratureBatch, n + 2 - j0);
+          for (int j = 0; j < count; ++j) d[j] = cubeFaceDirection(row.face, (float(j0 + j) - 0.5f) / float(n), t);
+          if (row.level == out.levelCount) cosineQuadrature(*texels, d, count, c);
+          else lobeQuadrature(*texels, d, count, shading::ggxAlpha(out.roughness(row.level)), c);
+          for (int j = 0; j < count; ++j) {
+            dst[3 * (j0 + j)] = c[j].x;
+            dst[3 * (j0 + j) + 1] = c[j].y;
+            dst[3 * (j0 + j) + 2] = c[j].z;
+          }
+        }
+        continue;
+      }
+      glm::vec3 c[kSampledBatch];
+      for (int j0 = 0; j0 < n + 2; j0 += kSampledBatch) {
+        const int count = std::min(kSampledBatch, n + 2 - j0);
+        sampledTexels(cube, sampled[std::size_t(row.level)], row.face, n, row.k, j0, count, c);
+        for (int j = 0; j < count; ++j) {
+          dst[3 * (j0 + j)] = c[j].x;
+          dst[3 * (j0 + j) + 1] = c[j].y;
+          dst[3 * (j0 + j) + 2] = c[j].z;
+        }
+      }
+    }
+  });
+}
+
 }  // namespace
 
 glm::vec3 cubeFaceDirection(int face, float s, float t) {
@@ -540,91 +635,18 @@ PrefilteredRadiance prefilterRadiance(const EquirectMap& map, const PrefilterSet
   PrefilteredRadiance out = prefilterLayout(map, settings);
   const int base = out.levelSize[0];
   out.atlas.assign(std::size_t(out.atlasWidth) * std::size_t(out.atlasHeight) * 3, 0.0f);
-
-  const SourceLookup lookup(map);
-  // The map's resolution (four faces span its width), as level 0's: the sharpest sampled
-  // level's lobe is about a map texel wide (at half the resolution, the radiance at
-  // roughness 0.05 erred by 1.7% on the studio preset, 1.2% at this one); texels that
-  // receive no map texel take its bilinear lookup.
-  const SourceCube cube(map, std::clamp(nextPowerOfTwo(map.width / 4.0), 8, base));
-  std::vector<SampledLevel> sampled(std::size_t(out.levelCount + 1));
-  // Quadrature levels: the source mip whose texels are at most about alpha / 2 wide (a cube
-  // texel spans about (pi / 2) / side), at least 16 a side.
-  std::vector<std::optional<SourceCube::Texels>> quadrature(std::size_t(out.levelCount + 1));
-  quadrature[std::size_t(out.levelCount)] = cube.texels(std::min(16, cube.size()));
-  for (int i = 1; i < out.levelCount; ++i) {
-    const float alpha = shading::ggxAlpha(out.roughness(i));
-    if (alpha >= kQuadratureAlpha)
-      quadrature[std::size_t(i)] =
-          cube.texels(std::clamp(nextPowerOfTwo(double(settings.sourceTexelsPerAlpha) / double(alpha)),
-                                 std::min(16, cube.size()), cube.size()));
-    else {
-      SampledLevel& level = sampled[std::size_t(i)];
-      level.samples = lobeSamples(out.roughness(i), sampledLevelSamples(settings, alpha), cube, settings);
-      for (const LobeSample& ls : level.samples) level.weightSum += ls.weight;
-    }
-  }
-
-  // One task per (level, face, bordered row).
-  struct Row {
-    int level, face, k;
-  };
-  std::vector<Row> rows;
-  for (int i = 0; i <= out.levelCount; ++i)
-    for (int face = 0; face < 6; ++face)
-      for (int k = 0; k < out.levelSize[std::size_t(i)] + 2; ++k) rows.push_back({i, face, k});
-  tbb::parallel_for(tbb::blocked_range<std::size_t>(0, rows.size(), 4), [&](const tbb::blocked_range<std::size_t>& r) {
-    for (std::size_t ri = r.begin(); ri != r.end(); ++ri) {
-      const Row row = rows[ri];
-      const int n = out.levelSize[std::size_t(row.level)];
-      const float t = (float(row.k) - 0.5f) / float(n);
-      float* dst = &out.atlas[3 * ((std::size_t(out.levelY[std::size_t(row.level)]) + std::size_t(row.k)) *
-                                       std::size_t(out.atlasWidth) +
-                                   std::size_t(row.face) * std::size_t(n + 2))];
-      const auto& texels = quadrature[std::size_t(row.level)];
-      if (texels) {  // the quadrature levels and the irradiance: kQuadratureBatch texels at a time
-        glm::vec3 d[kQuadratureBatch], c[kQuadratureBatch];
-        for (int j0 = 0; j0 < n + 2; j0 += kQuadratureBatch) {
-          const int count = std::min(kQuadratureBatch, n + 2 - j0);
-          for (int j = 0; j < count; ++j) d[j] = cubeFaceDirection(row.face, (float(j0 + j) - 0.5f) / float(n), t);
-          if (row.level == out.levelCount) cosineQuadrature(*texels, d, count, c);
-          else lobeQuadrature(*texels, d, count, shading::ggxAlpha(out.roughness(row.level)), c);
-          for (int j = 0; j < count; ++j) {
-            dst[3 * (j0 + j)] = c[j].x;
-            dst[3 * (j0 + j) + 1] = c[j].y;
-            dst[3 * (j0 + j) + 2] = c[j].z;
-          }
-        }
-        continue;
-      }
-      if (row.level > 0) {
-        glm::vec3 c[kSampledBatch];
-        for (int j0 = 0; j0 < n + 2; j0 += kSampledBatch) {
-          const int count = std::min(kSampledBatch, n + 2 - j0);
-          sampledTexels(cube, sampled[std::size_t(row.level)], row.face, n, row.k, j0, count, c);
-          for (int j = 0; j < count; ++j) {
-            dst[3 * (j0 + j)] = c[j].x;
-            dst[3 * (j0 + j) + 1] = c[j].y;
-            dst[3 * (j0 + j) + 2] = c[j].z;
-          }
-        }
-        continue;
-      }
-      for (int j = 0; j < n + 2; ++j) {
-        const float s = (float(j) - 0.5f) / float(n);
-        glm::vec3 c(0.0f);
-        {
-          const float h = 0.25f / float(n);
-          for (int q = 0; q < 4; ++q)
-            c += lookup(cubeFaceDirection(row.face, s + ((q & 1) ? h : -h), t + ((q & 2) ? h : -h)));
-          c *= 0.25f;
-        }
-        dst[3 * j] = c.x;
-        dst[3 * j + 1] = c.y;
-        dst[3 * j + 2] = c.z;
-      }
-    }
-  });
+  // Level 0 reads the map alone, so its rows run beside the source cube's construction
+  // (serial) and the levels that read the cube.
+  tbb::parallel_invoke(
+      [&] {
+        const SourceLookup lookup(map);
+        const int n = base;
+        tbb::parallel_for(tbb::blocked_range<int>(0, 6 * (n + 2), 4), [&](const tbb::blocked_range<int>& r) {
+          for (int ri = r.begin(); ri != r.end(); ++ri)
+            mapRow(lookup, ri / (n + 2), n, ri % (n + 2), atlasRow(out, 0, ri / (n + 2), ri % (n + 2)));
+        });
+      },
+      [&] { prefilterCubeLevels(map, settings, out); });
   return out;
 }
 
