@@ -4,6 +4,7 @@
 #include <shadelab/core/error.h>
 #include <shadelab/environment/distribution.h>
 #include <shadelab/environment/environment.h>
+#include <shadelab/environment/prefilter.h>
 #include <shadelab/environment/presets.h>
 #include <shadelab/environment/spherical_harmonics.h>
 #include <shadelab/shading/environment.h>
@@ -13,6 +14,7 @@
 #include <glm/geometric.hpp>
 
 #include <cmath>
+#include <cstring>
 #include <functional>
 #include <vector>
 
@@ -252,6 +254,27 @@ TEST(Prefilter, OneBrightTexelLandsAtItsDirection) {
       }
     }
   EXPECT_LT(std::acos(std::min(glm::dot(best, expected), 1.0f)), 2.0f * float(M_PI) / 256.0f);
+}
+
+TEST(Prefilter, FourLookupsAtATimeEqualOneAtATimeBitForBit) {
+  // A map with detail at every scale and a bright sun, small enough that every level's
+  // rows end in a partial group of four (34 texels with borders); its wide sampled lobes
+  // read between two source mips, its narrow ones a single mip.
+  const EquirectMap m = mapOf(128, 64, [](glm::vec3 d) {
+    const float sun = glm::dot(d, glm::normalize(glm::vec3(0.4f, 0.5f, -0.7f))) > 0.995f ? 5000.0f : 0.0f;
+    const float ripple = 0.5f + 0.5f * std::sin(37.0f * d.x + 11.0f * d.y) * std::cos(23.0f * d.z);
+    return glm::vec3(ripple + sun, 0.2f + 0.7f * std::max(d.y, 0.0f) + sun, 1.0f - 0.5f * ripple + 0.3f * sun);
+  });
+  const PrefilteredRadiance four = prefilterRadiance(m, {}, SampledLookups::FourAtATime);
+  const PrefilteredRadiance one = prefilterRadiance(m, {}, SampledLookups::OneAtATime);
+  ASSERT_EQ(four.levelSize[1] + 2, 34);
+  ASSERT_EQ(four.atlas.size(), one.atlas.size());
+  std::size_t differ = 0;
+  for (std::size_t i = 0; i < four.atlas.size(); ++i)
+    differ += std::memcmp(&four.atlas[i], &one.atlas[i], sizeof(float)) != 0;
+  EXPECT_EQ(differ, 0u) << "of " << four.atlas.size() << " floats";
+  // And the default is the four-lookup path.
+  EXPECT_EQ(std::memcmp(prefilterRadiance(m).atlas.data(), four.atlas.data(), four.atlas.size() * sizeof(float)), 0);
 }
 
 TEST(Distribution, DensityIntegratesToOneAndMatchesItsSamples) {

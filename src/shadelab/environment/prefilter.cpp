@@ -67,6 +67,28 @@ Rgba load(const float* p) {
 // glm::mix's arithmetic, x (1 - a) + y a, in every lane.
 Rgba mix(Rgba x, Rgba y, float a) { return x * (1.0f - a) + y * a; }
 
+// Four Rgba side by side (one AVX-512 register), for four lookups at once; and two. The
+// helpers below are always inlined into the clones, so that their argument passing (which
+// differs between instruction sets) never happens.
+#if defined(__GNUC__) && !defined(__clang__)
+#pragma GCC diagnostic ignored "-Wpsabi"
+#endif
+typedef float Rgba4 __attribute__((vector_size(64)));
+typedef float Rgba2 __attribute__((vector_size(32)));
+template <class V>
+inline __attribute__((always_inline)) V loadVector(const float* p) {
+  V v;
+  std::memcpy(&v, p, sizeof v);
+  return v;
+}
+inline __attribute__((always_inline)) void store(float* p, Rgba4 v) { std::memcpy(p, &v, sizeof v); }
+// a[0] in the first four lanes, a[1] in the next four, and so on; reads a[0 .. 15] (a
+// whole register: widening a smaller one goes through memory).
+inline __attribute__((always_inline)) Rgba4 spread(const float* a) {
+  const Rgba4 v = loadVector<Rgba4>(a);
+  return __builtin_shufflevector(v, v, 0, 0, 0, 0, 1, 1, 1, 1, 2, 2, 2, 2, 3, 3, 3, 3);
+}
+
 // The map as a cube with mips, for the levels >= 1. Every map texel adds its radiance
 // times its solid angle to the base texel its centre falls in, and each texel of every mip
 // is the sum its map texels made over the solid angle they cover (a texel that received
@@ -257,6 +279,29 @@ class SourceCube {
     const float* q = p + 4 * (m.size + 2);
     return mix(mix(load(p), load(p + 4), wx), mix(load(q), load(q + 4), wx), wy);
   }
+  // tapValue at taps j .. j + 3 (offset[j], wx[j], wy[j]), side by side: the same
+  // operations on the same values, four lookups to a register. Reads wx and wy up to j + 15.
+  __attribute__((always_inline)) Rgba4 tapValues(int mip, const int* offset, const float* wx, const float* wy) const {
+    const Mip& m = m_mips[std::size_t(mip)];
+    const float* texels = m.texels.data();
+    const std::size_t rowStep = std::size_t(4 * (m.size + 2));
+    const Rgba4 ax = spread(wx), ay = spread(wy);
+    const Rgba4 bx = 1.0f - ax, by = 1.0f - ay;
+    Rgba4 rows[2];
+    for (std::size_t r = 0; r < 2; ++r) {
+      // Each lookup's two neighbouring texels, [x0 | x0 + 1], then the four x0 and the four x0 + 1.
+      const Rgba4 a = __builtin_shufflevector(loadVector<Rgba2>(texels + std::size_t(offset[0]) + r * rowStep),
+                                              loadVector<Rgba2>(texels + std::size_t(offset[1]) + r * rowStep), 0, 1, 2,
+                                              3, 4, 5, 6, 7, 8, 9, 10, 11, 12, 13, 14, 15);
+      const Rgba4 b = __builtin_shufflevector(loadVector<Rgba2>(texels + std::size_t(offset[2]) + r * rowStep),
+                                              loadVector<Rgba2>(texels + std::size_t(offset[3]) + r * rowStep), 0, 1, 2,
+                                              3, 4, 5, 6, 7, 8, 9, 10, 11, 12, 13, 14, 15);
+      const Rgba4 left = __builtin_shufflevector(a, b, 0, 1, 2, 3, 8, 9, 10, 11, 16, 17, 18, 19, 24, 25, 26, 27);
+      const Rgba4 right = __builtin_shufflevector(a, b, 4, 5, 6, 7, 12, 13, 14, 15, 20, 21, 22, 23, 28, 29, 30, 31);
+      rows[r] = left * bx + right * ax;
+    }
+    return rows[0] * by + rows[1] * ay;
+  }
 
  private:
   // The solid angle of texel (x, y) of a face of side n: the cube's area element
@@ -324,7 +369,7 @@ float lobeWeight(float NoL, float alpha) { return 4.0f * shading::V_SmithGGXCorr
 // Quadrature outputs computed side by side: each output direction's sums run over the
 // texels in the same order, one output per vector lane (the same arithmetic as one output
 // at a time, so the same result); -fno-math-errno on this file lets sqrt vectorize.
-constexpr int kQuadratureBatch = 8;
+constexpr int kQuadratureBatch = 16;
 
 // Whether run `chunk` of t faces away from all of d[0 .. count - 1]: each direction is at
 // least 90 degrees plus the run's half angle from its axis, so n.l <= 0 for its texels.
@@ -455,7 +500,7 @@ struct SampledLevel {
 // the lobe's samples rotated into each texel's frame (tangent along +Y x d), read from
 // the cube at each sample's mip, weighted.
 SHADELAB_PREFILTER_CLONES void sampledTexels(const SourceCube& cube, const SampledLevel& level, int face, int n, int k,
-                                             int j0, int count, glm::vec3* out) {
+                                             int j0, int count, SampledLookups lookups, glm::vec3* out) {
   float dx[kSampledBatch], dy[kSampledBatch], dz[kSampledBatch];
   float txx[kSampledBatch], txy[kSampledBatch], txz[kSampledBatch];
   Rgba sum[kSampledBatch];
@@ -473,7 +518,9 @@ SHADELAB_PREFILTER_CLONES void sampledTexels(const SourceCube& cube, const Sampl
   }
   float lx[kSampledBatch], ly[kSampledBatch], lz[kSampledBatch], s[kSampledBatch], tc[kSampledBatch];
   int faces[kSampledBatch], offset0[kSampledBatch], offset1[kSampledBatch];
-  float wx0[kSampledBatch], wy0[kSampledBatch], wx1[kSampledBatch], wy1[kSampledBatch];
+  // tapValues reads 12 past the last four (zeros, unused).
+  float wx0[kSampledBatch + 12] = {}, wy0[kSampledBatch + 12] = {}, wx1[kSampledBatch + 12] = {},
+                            wy1[kSampledBatch + 12] = {};
   for (const LobeSample& ls : level.samples) {
     for (int j = 0; j < count; ++j) {  // tx * l.x + ty * l.y + d * l.z
       lx[j] = txx[j] * ls.l.x + tyx[j] * ls.l.y + dx[j] * ls.l.z;
@@ -485,12 +532,23 @@ SHADELAB_PREFILTER_CLONES void sampledTexels(const SourceCube& cube, const Sampl
     const int m0 = std::min(int(ls.mip), cube.mipCount() - 1);
     const float w = ls.mip - float(m0);
     cube.bilinearTaps(m0, faces, s, tc, count, offset0, wx0, wy0);
+    // Four texels at a time (tapValues), then one at a time.
+    const int count4 = lookups == SampledLookups::FourAtATime ? count & ~3 : 0;
+    float* sum4 = &sum[0][0];
     if (w <= 0.0f || m0 + 1 >= cube.mipCount()) {
-      for (int j = 0; j < count; ++j) sum[j] += ls.weight * cube.tapValue(m0, offset0[j], wx0[j], wy0[j]);
+      for (int j = 0; j < count4; j += 4)
+        store(sum4 + 4 * j,
+              loadVector<Rgba4>(sum4 + 4 * j) + ls.weight * cube.tapValues(m0, offset0 + j, wx0 + j, wy0 + j));
+      for (int j = count4; j < count; ++j) sum[j] += ls.weight * cube.tapValue(m0, offset0[j], wx0[j], wy0[j]);
       continue;
     }
     cube.bilinearTaps(m0 + 1, faces, s, tc, count, offset1, wx1, wy1);
-    for (int j = 0; j < count; ++j)
+    const float v = 1.0f - w;
+    for (int j = 0; j < count4; j += 4)
+      store(sum4 + 4 * j,
+            loadVector<Rgba4>(sum4 + 4 * j) + ls.weight * (cube.tapValues(m0, offset0 + j, wx0 + j, wy0 + j) * v +
+                                                           cube.tapValues(m0 + 1, offset1 + j, wx1 + j, wy1 + j) * w));
+    for (int j = count4; j < count; ++j)
       sum[j] += ls.weight * mix(cube.tapValue(m0, offset0[j], wx0[j], wy0[j]),
                                 cube.tapValue(m0 + 1, offset1[j], wx1[j], wy1[j]), w);
   }
@@ -523,7 +581,8 @@ float* atlasRow(PrefilteredRadiance& out, int level, int face, int k) {
 
 // Levels 1 and up of `out` (laid out, its atlas allocated): the levels that read the
 // source cube, built first.
-void prefilterCubeLevels(const EquirectMap& map, const PrefilterSettings& settings, PrefilteredRadiance& out) {
+void prefilterCubeLevels(const EquirectMap& map, const PrefilterSettings& settings, SampledLookups lookups,
+                         PrefilteredRadiance& out) {
   const int base = out.levelSize[0];
   // The map's resolution (four faces span its width), as level 0's: the sharpest sampled
   // level's lobe is about a map texel wide (at half the resolution, the radiance at
@@ -581,7 +640,7 @@ void prefilterCubeLevels(const EquirectMap& map, const PrefilterSettings& settin
       glm::vec3 c[kSampledBatch];
       for (int j0 = 0; j0 < n + 2; j0 += kSampledBatch) {
         const int count = std::min(kSampledBatch, n + 2 - j0);
-        sampledTexels(cube, sampled[std::size_t(row.level)], row.face, n, row.k, j0, count, c);
+        sampledTexels(cube, sampled[std::size_t(row.level)], row.face, n, row.k, j0, count, lookups, c);
         for (int j = 0; j < count; ++j) {
           dst[3 * (j0 + j)] = c[j].x;
           dst[3 * (j0 + j) + 1] = c[j].y;
@@ -631,7 +690,8 @@ PrefilteredRadiance prefilterLayout(const EquirectMap& map, const PrefilterSetti
   return out;
 }
 
-PrefilteredRadiance prefilterRadiance(const EquirectMap& map, const PrefilterSettings& settings) {
+PrefilteredRadiance prefilterRadiance(const EquirectMap& map, const PrefilterSettings& settings,
+                                      SampledLookups lookups) {
   PrefilteredRadiance out = prefilterLayout(map, settings);
   const int base = out.levelSize[0];
   out.atlas.assign(std::size_t(out.atlasWidth) * std::size_t(out.atlasHeight) * 3, 0.0f);
@@ -646,8 +706,12 @@ PrefilteredRadiance prefilterRadiance(const EquirectMap& map, const PrefilterSet
             mapRow(lookup, ri / (n + 2), n, ri % (n + 2), atlasRow(out, 0, ri / (n + 2), ri % (n + 2)));
         });
       },
-      [&] { prefilterCubeLevels(map, settings, out); });
+      [&] { prefilterCubeLevels(map, settings, lookups, out); });
   return out;
+}
+
+PrefilteredRadiance prefilterRadiance(const EquirectMap& map, const PrefilterSettings& settings) {
+  return prefilterRadiance(map, settings, SampledLookups::FourAtATime);
 }
 
 }  // namespace shadelab::environment

@@ -69,6 +69,12 @@ struct PrefilteredRadiance {
 // bright light keeps its power in the mips the quadratures read; every face bordered.
 PrefilteredRadiance prefilterRadiance(const EquirectMap& map, const PrefilterSettings& settings = {});
 
+// How the sampled levels read the source cube: four bilinear lookups to a vector register
+// (what prefilterRadiance does), or one at a time, the reference those equal bit for bit.
+enum class SampledLookups { FourAtATime, OneAtATime };
+PrefilteredRadiance prefilterRadiance(const EquirectMap& map, const PrefilterSettings& settings,
+                                      SampledLookups lookups);
+
 // The level sizes and atlas layout prefilterRadiance(map, settings) has, without the atlas.
 PrefilteredRadiance prefilterLayout(const EquirectMap& map, const PrefilterSettings& settings = {});
 
