@@ -67,27 +67,11 @@ Rgba load(const float* p) {
 // glm::mix's arithmetic, x (1 - a) + y a, in every lane.
 Rgba mix(Rgba x, Rgba y, float a) { return x * (1.0f - a) + y * a; }
 
-// Four Rgba side by side (one AVX-512 register), for four lookups at once; and two. The
-// helpers below are always inlined into the clones, so that their argument passing (which
-// differs between instruction sets) never happens.
-#if defined(__GNUC__) && !defined(__clang__)
-#pragma GCC diagnostic ignored "-Wpsabi"
-#endif
+// Four Rgba side by side (one AVX-512 register), for four lookups at once; and two. No
+// function takes or returns them (the clones' argument passing would differ, which clang
+// refuses): they are loaded and stored with memcpy where they are used.
 typedef float Rgba4 __attribute__((vector_size(64)));
 typedef float Rgba2 __attribute__((vector_size(32)));
-template <class V>
-inline __attribute__((always_inline)) V loadVector(const float* p) {
-  V v;
-  std::memcpy(&v, p, sizeof v);
-  return v;
-}
-inline __attribute__((always_inline)) void store(float* p, Rgba4 v) { std::memcpy(p, &v, sizeof v); }
-// a[0] in the first four lanes, a[1] in the next four, and so on; reads a[0 .. 15] (a
-// whole register: widening a smaller one goes through memory).
-inline __attribute__((always_inline)) Rgba4 spread(const float* a) {
-  const Rgba4 v = loadVector<Rgba4>(a);
-  return __builtin_shufflevector(v, v, 0, 0, 0, 0, 1, 1, 1, 1, 2, 2, 2, 2, 3, 3, 3, 3);
-}
 
 // The map as a cube with mips, for the levels >= 1. Every map texel adds its radiance
 // times its solid angle to the base texel its centre falls in, and each texel of every mip
@@ -279,28 +263,34 @@ class SourceCube {
     const float* q = p + 4 * (m.size + 2);
     return mix(mix(load(p), load(p + 4), wx), mix(load(q), load(q + 4), wx), wy);
   }
-  // tapValue at taps j .. j + 3 (offset[j], wx[j], wy[j]), side by side: the same
-  // operations on the same values, four lookups to a register. Reads wx and wy up to j + 15.
-  __attribute__((always_inline)) Rgba4 tapValues(int mip, const int* offset, const float* wx, const float* wy) const {
+  // tapValue at taps j .. j + 3 (offset[j], wx[j], wy[j]), side by side, to out[0 .. 15]:
+  // the same operations on the same values, four lookups to a register. Reads wx and wy up
+  // to j + 15 (a whole register: widening a smaller one goes through memory).
+  __attribute__((always_inline)) void tapValues(int mip, const int* offset, const float* wx, const float* wy,
+                                                float* out) const {
     const Mip& m = m_mips[std::size_t(mip)];
     const float* texels = m.texels.data();
     const std::size_t rowStep = std::size_t(4 * (m.size + 2));
-    const Rgba4 ax = spread(wx), ay = spread(wy);
+    Rgba4 ax, ay;  // wx[0] in the first four lanes, wx[1] in the next four, and so on
+    std::memcpy(&ax, wx, sizeof ax);
+    std::memcpy(&ay, wy, sizeof ay);
+    ax = __builtin_shufflevector(ax, ax, 0, 0, 0, 0, 1, 1, 1, 1, 2, 2, 2, 2, 3, 3, 3, 3);
+    ay = __builtin_shufflevector(ay, ay, 0, 0, 0, 0, 1, 1, 1, 1, 2, 2, 2, 2, 3, 3, 3, 3);
     const Rgba4 bx = 1.0f - ax, by = 1.0f - ay;
     Rgba4 rows[2];
     for (std::size_t r = 0; r < 2; ++r) {
       // Each lookup's two neighbouring texels, [x0 | x0 + 1], then the four x0 and the four x0 + 1.
-      const Rgba4 a = __builtin_shufflevector(loadVector<Rgba2>(texels + std::size_t(offset[0]) + r * rowStep),
-                                              loadVector<Rgba2>(texels + std::size_t(offset[1]) + r * rowStep), 0, 1, 2,
-                                              3, 4, 5, 6, 7, 8, 9, 10, 11, 12, 13, 14, 15);
-      const Rgba4 b = __builtin_shufflevector(loadVector<Rgba2>(texels + std::size_t(offset[2]) + r * rowStep),
-                                              loadVector<Rgba2>(texels + std::size_t(offset[3]) + r * rowStep), 0, 1, 2,
-                                              3, 4, 5, 6, 7, 8, 9, 10, 11, 12, 13, 14, 15);
+      Rgba2 p[4];
+      for (std::size_t q = 0; q < 4; ++q)
+        std::memcpy(&p[q], texels + std::size_t(offset[q]) + r * rowStep, sizeof p[q]);
+      const Rgba4 a = __builtin_shufflevector(p[0], p[1], 0, 1, 2, 3, 4, 5, 6, 7, 8, 9, 10, 11, 12, 13, 14, 15);
+      const Rgba4 b = __builtin_shufflevector(p[2], p[3], 0, 1, 2, 3, 4, 5, 6, 7, 8, 9, 10, 11, 12, 13, 14, 15);
       const Rgba4 left = __builtin_shufflevector(a, b, 0, 1, 2, 3, 8, 9, 10, 11, 16, 17, 18, 19, 24, 25, 26, 27);
       const Rgba4 right = __builtin_shufflevector(a, b, 4, 5, 6, 7, 12, 13, 14, 15, 20, 21, 22, 23, 28, 29, 30, 31);
       rows[r] = left * bx + right * ax;
     }
-    return rows[0] * by + rows[1] * ay;
+    const Rgba4 v = rows[0] * by + rows[1] * ay;
+    std::memcpy(out, &v, sizeof v);
   }
 
  private:
@@ -534,20 +524,31 @@ SHADELAB_PREFILTER_CLONES void sampledTexels(const SourceCube& cube, const Sampl
     cube.bilinearTaps(m0, faces, s, tc, count, offset0, wx0, wy0);
     // Four texels at a time (tapValues), then one at a time.
     const int count4 = lookups == SampledLookups::FourAtATime ? count & ~3 : 0;
-    float* sum4 = &sum[0][0];
+    float* sum4 = reinterpret_cast<float*>(sum);  // read and written by memcpy
+    float tap0[16], tap1[16];
+    Rgba4 acc, v0, v1;
     if (w <= 0.0f || m0 + 1 >= cube.mipCount()) {
-      for (int j = 0; j < count4; j += 4)
-        store(sum4 + 4 * j,
-              loadVector<Rgba4>(sum4 + 4 * j) + ls.weight * cube.tapValues(m0, offset0 + j, wx0 + j, wy0 + j));
+      for (int j = 0; j < count4; j += 4) {
+        cube.tapValues(m0, offset0 + j, wx0 + j, wy0 + j, tap0);
+        std::memcpy(&acc, sum4 + 4 * j, sizeof acc);
+        std::memcpy(&v0, tap0, sizeof v0);
+        acc += ls.weight * v0;
+        std::memcpy(sum4 + 4 * j, &acc, sizeof acc);
+      }
       for (int j = count4; j < count; ++j) sum[j] += ls.weight * cube.tapValue(m0, offset0[j], wx0[j], wy0[j]);
       continue;
     }
     cube.bilinearTaps(m0 + 1, faces, s, tc, count, offset1, wx1, wy1);
     const float v = 1.0f - w;
-    for (int j = 0; j < count4; j += 4)
-      store(sum4 + 4 * j,
-            loadVector<Rgba4>(sum4 + 4 * j) + ls.weight * (cube.tapValues(m0, offset0 + j, wx0 + j, wy0 + j) * v +
-                                                           cube.tapValues(m0 + 1, offset1 + j, wx1 + j, wy1 + j) * w));
+    for (int j = 0; j < count4; j += 4) {
+      cube.tapValues(m0, offset0 + j, wx0 + j, wy0 + j, tap0);
+      cube.tapValues(m0 + 1, offset1 + j, wx1 + j, wy1 + j, tap1);
+      std::memcpy(&acc, sum4 + 4 * j, sizeof acc);
+      std::memcpy(&v0, tap0, sizeof v0);
+      std::memcpy(&v1, tap1, sizeof v1);
+      acc += ls.weight * (v0 * v + v1 * w);
+      std::memcpy(sum4 + 4 * j, &acc, sizeof acc);
+    }
     for (int j = count4; j < count; ++j)
       sum[j] += ls.weight * mix(cube.tapValue(m0, offset0[j], wx0[j], wy0[j]),
                                 cube.tapValue(m0 + 1, offset1[j], wx1[j], wy1[j]), w);
