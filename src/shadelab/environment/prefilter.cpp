@@ -39,6 +39,21 @@ int nextPowerOfTwo(double x) {
   return n;
 }
 
+// cubeFaceDirection, inlined into the loops that call it for every texel.
+inline __attribute__((always_inline)) glm::vec3 faceDirection(int face, float s, float t) {
+  const float sc = 2.0f * s - 1.0f, tc = 2.0f * t - 1.0f;
+  glm::vec3 d;
+  switch (face) {
+    case 0: d = {1.0f, -tc, -sc}; break;
+    case 1: d = {-1.0f, -tc, sc}; break;
+    case 2: d = {sc, 1.0f, tc}; break;
+    case 3: d = {sc, -1.0f, -tc}; break;
+    case 4: d = {sc, -tc, 1.0f}; break;
+    default: d = {-sc, -tc, -1.0f}; break;
+  }
+  return glm::normalize(d);
+}
+
 // A sampler over the map alone (no rotation), for its bilinear lookup.
 struct SourceLookup {
   shading::EnvironmentLight light{};
@@ -497,7 +512,7 @@ SHADELAB_PREFILTER_CLONES void sampledTexels(const SourceCube& cube, const Sampl
   float tyx[kSampledBatch], tyy[kSampledBatch], tyz[kSampledBatch];
   const float t = (float(k) - 0.5f) / float(n);
   for (int j = 0; j < count; ++j) {
-    const glm::vec3 d = cubeFaceDirection(face, (float(j0 + j) - 0.5f) / float(n), t);
+    const glm::vec3 d = faceDirection(face, (float(j0 + j) - 0.5f) / float(n), t);
     const glm::vec3 up = std::abs(d.y) < 0.999f ? glm::vec3(0.0f, 1.0f, 0.0f) : glm::vec3(1.0f, 0.0f, 0.0f);
     const glm::vec3 tx = glm::normalize(glm::cross(up, d));
     const glm::vec3 ty = glm::cross(d, tx);
@@ -565,7 +580,7 @@ SHADELAB_PREFILTER_CLONES void mapRow(const SourceLookup& lookup, int face, int 
   for (int j = 0; j < n + 2; ++j) {
     const float s = (float(j) - 0.5f) / float(n);
     glm::vec3 c(0.0f);
-    for (int q = 0; q < 4; ++q) c += lookup(cubeFaceDirection(face, s + ((q & 1) ? h : -h), t + ((q & 2) ? h : -h)));
+    for (int q = 0; q < 4; ++q) c += lookup(faceDirection(face, s + ((q & 1) ? h : -h), t + ((q & 2) ? h : -h)));
     c *= 0.25f;
     dst[3 * j] = c.x;
     dst[3 * j + 1] = c.y;
@@ -654,19 +669,7 @@ void prefilterCubeLevels(const EquirectMap& map, const PrefilterSettings& settin
 
 }  // namespace
 
-glm::vec3 cubeFaceDirection(int face, float s, float t) {
-  const float sc = 2.0f * s - 1.0f, tc = 2.0f * t - 1.0f;
-  glm::vec3 d;
-  switch (face) {
-    case 0: d = {1.0f, -tc, -sc}; break;
-    case 1: d = {-1.0f, -tc, sc}; break;
-    case 2: d = {sc, 1.0f, tc}; break;
-    case 3: d = {sc, -1.0f, -tc}; break;
-    case 4: d = {sc, -tc, 1.0f}; break;
-    default: d = {-sc, -tc, -1.0f}; break;
-  }
-  return glm::normalize(d);
-}
+glm::vec3 cubeFaceDirection(int face, float s, float t) { return faceDirection(face, s, t); }
 
 PrefilteredRadiance prefilterLayout(const EquirectMap& map, const PrefilterSettings& settings) {
   SHADELAB_ASSERT(settings.levelCount >= 2 && settings.levelCount < kMaxRadianceLevels,
