@@ -13,6 +13,7 @@
 
 #include <tbb/blocked_range.h>
 #include <tbb/parallel_for.h>
+#include <tbb/parallel_invoke.h>
 
 #include <algorithm>
 #include <cmath>
@@ -23,11 +24,11 @@ namespace shadelab::environment {
 
 namespace {
 
-// The loops that run over many texels, also compiled for AVX2 and chosen at load time where
-// the CPU has it: twice the lanes, the same IEEE operations (no FMA: no contraction), so the
-// same results.
+// The loops that run over many texels, also compiled for AVX2 and AVX-512 and chosen at load
+// time where the CPU has them: two and four times the lanes, the same IEEE operations (no
+// FMA: this file is compiled with -ffp-contract=off), so the same results.
 #if defined(__x86_64__) && (defined(__GNUC__) || defined(__clang__))
-#define SHADELAB_PREFILTER_CLONES __attribute__((target_clones("avx2", "default")))
+#define SHADELAB_PREFILTER_CLONES __attribute__((target_clones("avx512f", "avx2", "default")))
 #else
 #define SHADELAB_PREFILTER_CLONES
 #endif
@@ -36,6 +37,21 @@ int nextPowerOfTwo(double x) {
   int n = 1;
   while (double(n) < x && n < (1 << 20)) n *= 2;
   return n;
+}
+
+// cubeFaceDirection, inlined into the loops that call it for every texel.
+inline __attribute__((always_inline)) glm::vec3 faceDirection(int face, float s, float t) {
+  const float sc = 2.0f * s - 1.0f, tc = 2.0f * t - 1.0f;
+  glm::vec3 d;
+  switch (face) {
+    case 0: d = {1.0f, -tc, -sc}; break;
+    case 1: d = {-1.0f, -tc, sc}; break;
+    case 2: d = {sc, 1.0f, tc}; break;
+    case 3: d = {sc, -1.0f, -tc}; break;
+    case 4: d = {sc, -tc, 1.0f}; break;
+    default: d = {-sc, -tc, -1.0f}; break;
+  }
+  return glm::normalize(d);
 }
 
 // A sampler over the map alone (no rotation), for its bilinear lookup.
@@ -65,6 +81,12 @@ Rgba load(const float* p) {
 }
 // glm::mix's arithmetic, x (1 - a) + y a, in every lane.
 Rgba mix(Rgba x, Rgba y, float a) { return x * (1.0f - a) + y * a; }
+
+// Four Rgba side by side (one AVX-512 register), for four lookups at once; and two. No
+// function takes or returns them (the clones' argument passing would differ, which clang
+// refuses): they are loaded and stored with memcpy where they are used.
+typedef float Rgba4 __attribute__((vector_size(64)));
+typedef float Rgba2 __attribute__((vector_size(32)));
 
 // The map as a cube with mips, for the levels >= 1. Every map texel adds its radiance
 // times its solid angle to the base texel its centre falls in, and each texel of every mip
@@ -256,6 +278,35 @@ class SourceCube {
     const float* q = p + 4 * (m.size + 2);
     return mix(mix(load(p), load(p + 4), wx), mix(load(q), load(q + 4), wx), wy);
   }
+  // tapValue at taps j .. j + 3 (offset[j], wx[j], wy[j]), side by side, to out[0 .. 15]:
+  // the same operations on the same values, four lookups to a register. Reads wx and wy up
+  // to j + 15 (a whole register: widening a smaller one goes through memory).
+  __attribute__((always_inline)) void tapValues(int mip, const int* offset, const float* wx, const float* wy,
+                                                float* out) const {
+    const Mip& m = m_mips[std::size_t(mip)];
+    const float* texels = m.texels.data();
+    const std::size_t rowStep = std::size_t(4 * (m.size + 2));
+    Rgba4 ax, ay;  // wx[0] in the first four lanes, wx[1] in the next four, and so on
+    std::memcpy(&ax, wx, sizeof ax);
+    std::memcpy(&ay, wy, sizeof ay);
+    ax = __builtin_shufflevector(ax, ax, 0, 0, 0, 0, 1, 1, 1, 1, 2, 2, 2, 2, 3, 3, 3, 3);
+    ay = __builtin_shufflevector(ay, ay, 0, 0, 0, 0, 1, 1, 1, 1, 2, 2, 2, 2, 3, 3, 3, 3);
+    const Rgba4 bx = 1.0f - ax, by = 1.0f - ay;
+    Rgba4 rows[2];
+    for (std::size_t r = 0; r < 2; ++r) {
+      // Each lookup's two neighbouring texels, [x0 | x0 + 1], then the four x0 and the four x0 + 1.
+      Rgba2 p[4];
+      for (std::size_t q = 0; q < 4; ++q)
+        std::memcpy(&p[q], texels + std::size_t(offset[q]) + r * rowStep, sizeof p[q]);
+      const Rgba4 a = __builtin_shufflevector(p[0], p[1], 0, 1, 2, 3, 4, 5, 6, 7, 8, 9, 10, 11, 12, 13, 14, 15);
+      const Rgba4 b = __builtin_shufflevector(p[2], p[3], 0, 1, 2, 3, 4, 5, 6, 7, 8, 9, 10, 11, 12, 13, 14, 15);
+      const Rgba4 left = __builtin_shufflevector(a, b, 0, 1, 2, 3, 8, 9, 10, 11, 16, 17, 18, 19, 24, 25, 26, 27);
+      const Rgba4 right = __builtin_shufflevector(a, b, 4, 5, 6, 7, 12, 13, 14, 15, 20, 21, 22, 23, 28, 29, 30, 31);
+      rows[r] = left * bx + right * ax;
+    }
+    const Rgba4 v = rows[0] * by + rows[1] * ay;
+    std::memcpy(out, &v, sizeof v);
+  }
 
  private:
   // The solid angle of texel (x, y) of a face of side n: the cube's area element
@@ -323,7 +374,7 @@ float lobeWeight(float NoL, float alpha) { return 4.0f * shading::V_SmithGGXCorr
 // Quadrature outputs computed side by side: each output direction's sums run over the
 // texels in the same order, one output per vector lane (the same arithmetic as one output
 // at a time, so the same result); -fno-math-errno on this file lets sqrt vectorize.
-constexpr int kQuadratureBatch = 8;
+constexpr int kQuadratureBatch = 16;
 
 // Whether run `chunk` of t faces away from all of d[0 .. count - 1]: each direction is at
 // least 90 degrees plus the run's half angle from its axis, so n.l <= 0 for its texels.
@@ -454,14 +505,14 @@ struct SampledLevel {
 // the lobe's samples rotated into each texel's frame (tangent along +Y x d), read from
 // the cube at each sample's mip, weighted.
 SHADELAB_PREFILTER_CLONES void sampledTexels(const SourceCube& cube, const SampledLevel& level, int face, int n, int k,
-                                             int j0, int count, glm::vec3* out) {
+                                             int j0, int count, SampledLookups lookups, glm::vec3* out) {
   float dx[kSampledBatch], dy[kSampledBatch], dz[kSampledBatch];
   float txx[kSampledBatch], txy[kSampledBatch], txz[kSampledBatch];
   Rgba sum[kSampledBatch];
   float tyx[kSampledBatch], tyy[kSampledBatch], tyz[kSampledBatch];
   const float t = (float(k) - 0.5f) / float(n);
   for (int j = 0; j < count; ++j) {
-    const glm::vec3 d = cubeFaceDirection(face, (float(j0 + j) - 0.5f) / float(n), t);
+    const glm::vec3 d = faceDirection(face, (float(j0 + j) - 0.5f) / float(n), t);
     const glm::vec3 up = std::abs(d.y) < 0.999f ? glm::vec3(0.0f, 1.0f, 0.0f) : glm::vec3(1.0f, 0.0f, 0.0f);
     const glm::vec3 tx = glm::normalize(glm::cross(up, d));
     const glm::vec3 ty = glm::cross(d, tx);
@@ -472,7 +523,9 @@ SHADELAB_PREFILTER_CLONES void sampledTexels(const SourceCube& cube, const Sampl
   }
   float lx[kSampledBatch], ly[kSampledBatch], lz[kSampledBatch], s[kSampledBatch], tc[kSampledBatch];
   int faces[kSampledBatch], offset0[kSampledBatch], offset1[kSampledBatch];
-  float wx0[kSampledBatch], wy0[kSampledBatch], wx1[kSampledBatch], wy1[kSampledBatch];
+  // tapValues reads 12 past the last four (zeros, unused).
+  float wx0[kSampledBatch + 12] = {}, wy0[kSampledBatch + 12] = {}, wx1[kSampledBatch + 12] = {},
+                            wy1[kSampledBatch + 12] = {};
   for (const LobeSample& ls : level.samples) {
     for (int j = 0; j < count; ++j) {  // tx * l.x + ty * l.y + d * l.z
       lx[j] = txx[j] * ls.l.x + tyx[j] * ls.l.y + dx[j] * ls.l.z;
@@ -484,12 +537,34 @@ SHADELAB_PREFILTER_CLONES void sampledTexels(const SourceCube& cube, const Sampl
     const int m0 = std::min(int(ls.mip), cube.mipCount() - 1);
     const float w = ls.mip - float(m0);
     cube.bilinearTaps(m0, faces, s, tc, count, offset0, wx0, wy0);
+    // Four texels at a time (tapValues), then one at a time.
+    const int count4 = lookups == SampledLookups::FourAtATime ? count & ~3 : 0;
+    float* sum4 = reinterpret_cast<float*>(sum);  // read and written by memcpy
+    float tap0[16], tap1[16];
+    Rgba4 acc, v0, v1;
     if (w <= 0.0f || m0 + 1 >= cube.mipCount()) {
-      for (int j = 0; j < count; ++j) sum[j] += ls.weight * cube.tapValue(m0, offset0[j], wx0[j], wy0[j]);
+      for (int j = 0; j < count4; j += 4) {
+        cube.tapValues(m0, offset0 + j, wx0 + j, wy0 + j, tap0);
+        std::memcpy(&acc, sum4 + 4 * j, sizeof acc);
+        std::memcpy(&v0, tap0, sizeof v0);
+        acc += ls.weight * v0;
+        std::memcpy(sum4 + 4 * j, &acc, sizeof acc);
+      }
+      for (int j = count4; j < count; ++j) sum[j] += ls.weight * cube.tapValue(m0, offset0[j], wx0[j], wy0[j]);
       continue;
     }
     cube.bilinearTaps(m0 + 1, faces, s, tc, count, offset1, wx1, wy1);
-    for (int j = 0; j < count; ++j)
+    const float v = 1.0f - w;
+    for (int j = 0; j < count4; j += 4) {
+      cube.tapValues(m0, offset0 + j, wx0 + j, wy0 + j, tap0);
+      cube.tapValues(m0 + 1, offset1 + j, wx1 + j, wy1 + j, tap1);
+      std::memcpy(&acc, sum4 + 4 * j, sizeof acc);
+      std::memcpy(&v0, tap0, sizeof v0);
+      std::memcpy(&v1, tap1, sizeof v1);
+      acc += ls.weight * (v0 * v + v1 * w);
+      std::memcpy(sum4 + 4 * j, &acc, sizeof acc);
+    }
+    for (int j = count4; j < count; ++j)
       sum[j] += ls.weight * mix(cube.tapValue(m0, offset0[j], wx0[j], wy0[j]),
                                 cube.tapValue(m0 + 1, offset1[j], wx1[j], wy1[j]), w);
   }
@@ -497,51 +572,34 @@ SHADELAB_PREFILTER_CLONES void sampledTexels(const SourceCube& cube, const Sampl
     out[j] = glm::vec3(sum[j][0], sum[j][1], sum[j][2]) / std::max(level.weightSum, 1e-30f);
 }
 
-}  // namespace
-
-glm::vec3 cubeFaceDirection(int face, float s, float t) {
-  const float sc = 2.0f * s - 1.0f, tc = 2.0f * t - 1.0f;
-  glm::vec3 d;
-  switch (face) {
-    case 0: d = {1.0f, -tc, -sc}; break;
-    case 1: d = {-1.0f, -tc, sc}; break;
-    case 2: d = {sc, 1.0f, tc}; break;
-    case 3: d = {sc, -1.0f, -tc}; break;
-    case 4: d = {sc, -tc, 1.0f}; break;
-    default: d = {-sc, -tc, -1.0f}; break;
+// Bordered row k of `face` of level 0 (side n): each texel the mean of the map's bilinear
+// lookups at the quarter points of its face square, to dst.
+SHADELAB_PREFILTER_CLONES void mapRow(const SourceLookup& lookup, int face, int n, int k, float* dst) {
+  const float t = (float(k) - 0.5f) / float(n);
+  const float h = 0.25f / float(n);
+  for (int j = 0; j < n + 2; ++j) {
+    const float s = (float(j) - 0.5f) / float(n);
+    glm::vec3 c(0.0f);
+    for (int q = 0; q < 4; ++q) c += lookup(faceDirection(face, s + ((q & 1) ? h : -h), t + ((q & 2) ? h : -h)));
+    c *= 0.25f;
+    dst[3 * j] = c.x;
+    dst[3 * j + 1] = c.y;
+    dst[3 * j + 2] = c.z;
   }
-  return glm::normalize(d);
 }
 
-PrefilteredRadiance prefilterLayout(const EquirectMap& map, const PrefilterSettings& settings) {
-  SHADELAB_ASSERT(settings.levelCount >= 2 && settings.levelCount < kMaxRadianceLevels,
-                  "environment::prefilterLayout(): levelCount must be in [2, 15]");
-  SHADELAB_ASSERT(map.width > 0 && map.height > 0, "environment::prefilterLayout(): empty map");
-  const int base = settings.baseSize > 0 ? settings.baseSize : std::clamp(nextPowerOfTwo(map.width / 4.0), 8, 512);
-  PrefilteredRadiance out;
-  out.levelCount = settings.levelCount;
-  for (int i = 0; i < out.levelCount; ++i) {
-    const float alpha = shading::ggxAlpha(out.roughness(i));
-    const float k = alpha >= kQuadratureAlpha ? settings.texelsPerAlpha : settings.sampledTexelsPerAlpha;
-    out.levelSize[std::size_t(i)] =
-        i == 0 ? base
-               : std::clamp(nextPowerOfTwo(double(k) / double(alpha)), std::min(settings.smallestLevel, base), base);
-  }
-  out.levelSize[std::size_t(out.levelCount)] = std::min(kIrradianceSize, base);  // the irradiance level
-  for (int i = 0; i <= out.levelCount; ++i) {
-    out.levelY[std::size_t(i)] = out.atlasHeight;
-    out.atlasHeight += out.levelSize[std::size_t(i)] + 2;
-    out.atlasWidth = std::max(out.atlasWidth, 6 * (out.levelSize[std::size_t(i)] + 2));
-  }
-  return out;
+// Bordered row k of `face` of `level`, in the atlas.
+float* atlasRow(PrefilteredRadiance& out, int level, int face, int k) {
+  const int n = out.levelSize[std::size_t(level)];
+  return &out.atlas[3 * ((std::size_t(out.levelY[std::size_t(level)]) + std::size_t(k)) * std::size_t(out.atlasWidth) +
+                         std::size_t(face) * std::size_t(n + 2))];
 }
 
-PrefilteredRadiance prefilterRadiance(const EquirectMap& map, const PrefilterSettings& settings) {
-  PrefilteredRadiance out = prefilterLayout(map, settings);
+// Levels 1 and up of `out` (laid out, its atlas allocated): the levels that read the
+// source cube, built first.
+void prefilterCubeLevels(const EquirectMap& map, const PrefilterSettings& settings, SampledLookups lookups,
+                         PrefilteredRadiance& out) {
   const int base = out.levelSize[0];
-  out.atlas.assign(std::size_t(out.atlasWidth) * std::size_t(out.atlasHeight) * 3, 0.0f);
-
-  const SourceLookup lookup(map);
   // The map's resolution (four faces span its width), as level 0's: the sharpest sampled
   // level's lobe is about a map texel wide (at half the resolution, the radiance at
   // roughness 0.05 erred by 1.7% on the studio preset, 1.2% at this one); texels that
@@ -570,7 +628,7 @@ PrefilteredRadiance prefilterRadiance(const EquirectMap& map, const PrefilterSet
     int level, face, k;
   };
   std::vector<Row> rows;
-  for (int i = 0; i <= out.levelCount; ++i)
+  for (int i = 1; i <= out.levelCount; ++i)
     for (int face = 0; face < 6; ++face)
       for (int k = 0; k < out.levelSize[std::size_t(i)] + 2; ++k) rows.push_back({i, face, k});
   tbb::parallel_for(tbb::blocked_range<std::size_t>(0, rows.size(), 4), [&](const tbb::blocked_range<std::size_t>& r) {
@@ -578,9 +636,7 @@ PrefilteredRadiance prefilterRadiance(const EquirectMap& map, const PrefilterSet
       const Row row = rows[ri];
       const int n = out.levelSize[std::size_t(row.level)];
       const float t = (float(row.k) - 0.5f) / float(n);
-      float* dst = &out.atlas[3 * ((std::size_t(out.levelY[std::size_t(row.level)]) + std::size_t(row.k)) *
-                                       std::size_t(out.atlasWidth) +
-                                   std::size_t(row.face) * std::size_t(n + 2))];
+      float* dst = atlasRow(out, row.level, row.face, row.k);
       const auto& texels = quadrature[std::size_t(row.level)];
       if (texels) {  // the quadrature levels and the irradiance: kQuadratureBatch texels at a time
         glm::vec3 d[kQuadratureBatch], c[kQuadratureBatch];
@@ -597,35 +653,69 @@ PrefilteredRadiance prefilterRadiance(const EquirectMap& map, const PrefilterSet
         }
         continue;
       }
-      if (row.level > 0) {
-        glm::vec3 c[kSampledBatch];
-        for (int j0 = 0; j0 < n + 2; j0 += kSampledBatch) {
-          const int count = std::min(kSampledBatch, n + 2 - j0);
-          sampledTexels(cube, sampled[std::size_t(row.level)], row.face, n, row.k, j0, count, c);
-          for (int j = 0; j < count; ++j) {
-            dst[3 * (j0 + j)] = c[j].x;
-            dst[3 * (j0 + j) + 1] = c[j].y;
-            dst[3 * (j0 + j) + 2] = c[j].z;
-          }
+      glm::vec3 c[kSampledBatch];
+      for (int j0 = 0; j0 < n + 2; j0 += kSampledBatch) {
+        const int count = std::min(kSampledBatch, n + 2 - j0);
+        sampledTexels(cube, sampled[std::size_t(row.level)], row.face, n, row.k, j0, count, lookups, c);
+        for (int j = 0; j < count; ++j) {
+          dst[3 * (j0 + j)] = c[j].x;
+          dst[3 * (j0 + j) + 1] = c[j].y;
+          dst[3 * (j0 + j) + 2] = c[j].z;
         }
-        continue;
-      }
-      for (int j = 0; j < n + 2; ++j) {
-        const float s = (float(j) - 0.5f) / float(n);
-        glm::vec3 c(0.0f);
-        {
-          const float h = 0.25f / float(n);
-          for (int q = 0; q < 4; ++q)
-            c += lookup(cubeFaceDirection(row.face, s + ((q & 1) ? h : -h), t + ((q & 2) ? h : -h)));
-          c *= 0.25f;
-        }
-        dst[3 * j] = c.x;
-        dst[3 * j + 1] = c.y;
-        dst[3 * j + 2] = c.z;
       }
     }
   });
+}
+
+}  // namespace
+
+glm::vec3 cubeFaceDirection(int face, float s, float t) { return faceDirection(face, s, t); }
+
+PrefilteredRadiance prefilterLayout(const EquirectMap& map, const PrefilterSettings& settings) {
+  SHADELAB_ASSERT(settings.levelCount >= 2 && settings.levelCount < kMaxRadianceLevels,
+                  "environment::prefilterLayout(): levelCount must be in [2, 15]");
+  SHADELAB_ASSERT(map.width > 0 && map.height > 0, "environment::prefilterLayout(): empty map");
+  const int base = settings.baseSize > 0 ? settings.baseSize : std::clamp(nextPowerOfTwo(map.width / 4.0), 8, 512);
+  PrefilteredRadiance out;
+  out.levelCount = settings.levelCount;
+  for (int i = 0; i < out.levelCount; ++i) {
+    const float alpha = shading::ggxAlpha(out.roughness(i));
+    const float k = alpha >= kQuadratureAlpha ? settings.texelsPerAlpha : settings.sampledTexelsPerAlpha;
+    out.levelSize[std::size_t(i)] =
+        i == 0 ? base
+               : std::clamp(nextPowerOfTwo(double(k) / double(alpha)), std::min(settings.smallestLevel, base), base);
+  }
+  out.levelSize[std::size_t(out.levelCount)] = std::min(kIrradianceSize, base);  // the irradiance level
+  for (int i = 0; i <= out.levelCount; ++i) {
+    out.levelY[std::size_t(i)] = out.atlasHeight;
+    out.atlasHeight += out.levelSize[std::size_t(i)] + 2;
+    out.atlasWidth = std::max(out.atlasWidth, 6 * (out.levelSize[std::size_t(i)] + 2));
+  }
   return out;
+}
+
+PrefilteredRadiance prefilterRadiance(const EquirectMap& map, const PrefilterSettings& settings,
+                                      SampledLookups lookups) {
+  PrefilteredRadiance out = prefilterLayout(map, settings);
+  const int base = out.levelSize[0];
+  out.atlas.assign(std::size_t(out.atlasWidth) * std::size_t(out.atlasHeight) * 3, 0.0f);
+  // Level 0 reads the map alone, so its rows run beside the source cube's construction
+  // (serial) and the levels that read the cube.
+  tbb::parallel_invoke(
+      [&] {
+        const SourceLookup lookup(map);
+        const int n = base;
+        tbb::parallel_for(tbb::blocked_range<int>(0, 6 * (n + 2), 4), [&](const tbb::blocked_range<int>& r) {
+          for (int ri = r.begin(); ri != r.end(); ++ri)
+            mapRow(lookup, ri / (n + 2), n, ri % (n + 2), atlasRow(out, 0, ri / (n + 2), ri % (n + 2)));
+        });
+      },
+      [&] { prefilterCubeLevels(map, settings, lookups, out); });
+  return out;
+}
+
+PrefilteredRadiance prefilterRadiance(const EquirectMap& map, const PrefilterSettings& settings) {
+  return prefilterRadiance(map, settings, SampledLookups::FourAtATime);
 }
 
 }  // namespace shadelab::environment
