@@ -12,10 +12,11 @@
 //     time until every pixel's standard error is below 0.5/255 after encoding.
 //
 // Usage: shadelab_environment_bench [--probe FILE.hdr|exr] [--threads N] [--frames N]
-//        [--repeats N] [--exact-size N] [--no-exact] [--no-frames]
+//        [--repeats N] [--exact-size N] [--no-exact] [--no-frames] [--cpu-only]
 // Without --probe the studio preset, resampled to 1024x512, stands in for a probe (the
 // prefilter's cost depends on the map's size, not its content; the exact renderer's does
-// depend on the content: try a probe with a sun). Prints Markdown.
+// depend on the content: try a probe with a sun). --cpu-only leaves out the GL backend's
+// frames. Prints Markdown.
 #include <shadelab/environment/environment.h>
 #include <shadelab/environment/environment_file.h>
 #include <shadelab/environment/prefilter_cache.h>
@@ -89,12 +90,13 @@ scene::PreparedScene chart(const scene::Light& light, int width, int height) {
 int main(int argc, char** argv) {
   std::string probe;
   int threads = 0, frames = 7, repeats = 5, exactSize = 512;
-  bool exact = true, frameRows = true;
+  bool exact = true, frameRows = true, gl = true;
   for (int i = 1; i < argc; ++i) {
     const std::string a = argv[i];
     const bool hasValue = i + 1 < argc;
     if (a == "--no-exact") exact = false;
     else if (a == "--no-frames") frameRows = false;
+    else if (a == "--cpu-only") gl = false;
     else if (a == "--probe" && hasValue) probe = argv[++i];
     else if (a == "--threads" && hasValue) threads = std::atoi(argv[++i]);
     else if (a == "--frames" && hasValue) frames = std::max(1, std::atoi(argv[++i]));
@@ -103,7 +105,7 @@ int main(int argc, char** argv) {
     else {
       std::fprintf(stderr,
                    "usage: %s [--probe FILE] [--threads N] [--frames N] [--repeats N] [--exact-size N] [--no-exact] "
-                   "[--no-frames]\n",
+                   "[--no-frames] [--cpu-only]\n",
                    argv[0]);
       return 2;
     }
@@ -165,16 +167,18 @@ int main(int argc, char** argv) {
   const scene::PreparedScene withEnvOnly = chart(hidden, 1920, 1080);
   const scene::PreparedScene withSun = chart(sunLight, 1920, 1080);
   render::Renderer renderer;
-  const render::gl::ContextInfo info = renderer.glContext().info();
+  const render::gl::ContextInfo info = gl ? renderer.glContext().info() : render::gl::ContextInfo{};
+  if (gl) std::printf("GL: %s | %s. ", info.glRenderer.c_str(), info.glVersion.c_str());
   std::printf(
-      "GL: %s | %s. 1920x1080, the lab's chart (12 spheres, %zu triangles), phong shading, 1 sample; median of %d "
+      "1920x1080, the lab's chart (12 spheres, %zu triangles), phong shading, 1 sample; median of %d "
       "frames "
-      "after 2 warm-up frames, alternating GL and CPU.\n\n",
-      info.glRenderer.c_str(), info.glVersion.c_str(), withEnv.triangleCount(), frames);
+      "after 2 warm-up frames%s.\n\n",
+      withEnv.triangleCount(), frames, gl ? ", alternating GL and CPU" : "");
   std::printf(
       "| backend | directional ms | environment ms | environment / directional | environment, no background, ms | "
       "its ratio |\n|---|---:|---:|---:|---:|---:|\n");
   for (render::BackendKind backend : {render::BackendKind::Gl, render::BackendKind::Cpu}) {
+    if (backend == render::BackendKind::Gl && !gl) continue;
     render::RenderOptions options;
     options.backend = backend;
     options.threads = n;
