@@ -8,12 +8,16 @@
 # compiles shade_kernel_<isa>.cpp and vertex_stage.cpp with the build's own command plus
 # -fdump-tree-vect-optimized and checks every function that must hold a vectorized loop:
 # each instruction set's lightLanes, frameLanes, frameAndLightLanes, interpolateBody,
-# interpolateRowBody, spanDepthsBody, depthTestSpanBody and storeGouraudBody, the textured
+# interpolateRowBody, spanDepthsBody, depthTestSpanBody and storeGouraudBody, the environment
+# light's environmentLobeLanes, environmentTapLanes and environmentValueLanes, the textured
 # lanes' uvLanesBody, footprintLanes, tapLanes and texturedLaneInputsBody (texture_lanes.cpp),
 # and windowVertices.
 # lightLanes instantiated for "any model" or "any light type" (-1: the switches' default
 # branches, which no valid scene reaches, and the general kernel that a clearcoated or
-# sheened cook-torrance material takes) may stay scalar; they are listed apart. Exit status
+# sheened cook-torrance material takes) may stay scalar; they are listed apart, and so are
+# the environment lobes that GCC 12 leaves scalar (phong, the blinn-phongs, ward,
+# ashikhmin-shirley, untextured anisotropic cook-torrance and "any model") and the baseline
+# (SSE2) irradiance level's taps. Exit status
 # 0 when every other kernel is vectorized, 1 otherwise, 2 on a usage error.
 set -euo pipefail
 cd "$(dirname "$0")/.."
@@ -60,15 +64,19 @@ for pid in "${pids[@]}"; do wait "$pid"; done
 import re, sys
 work = sys.argv[1]
 kernels = re.compile(r"::(kernels\w+)::(lightLanes|frameLanes|frameAndLightLanes|interpolateBody|interpolateRowBody|"
-                     r"spanDepthsBody|depthTestSpanBody|storeGouraudBody|uvLanesBody|footprintLanes|tapLanes|texturedLaneInputsBody)\b")
-checked, scalar, generic = 0, [], []
+                     r"spanDepthsBody|depthTestSpanBody|storeGouraudBody|uvLanesBody|footprintLanes|tapLanes|texturedLaneInputsBody|"
+                     r"environmentLobeLanes|environmentTapLanes|environmentValueLanes)\b")
+# environmentLobeLanes<Model, Anisotropic, Textured> that may stay scalar (see the header).
+scalarLobes = {"-1", "1", "2", "3", "5", "6"}
+checked, scalar, generic, lobes = 0, [], [], []
 for source in ("shade_kernel_x86_64", "shade_kernel_avx2", "shade_kernel_avx512", "texture_lanes", "vertex_stage"):
     text = open(f"{work}/{source}.vect").read()
     for section in re.split(r"^;; Function ", text, flags=re.M)[1:]:
         head = section.split("\n", 1)[0]
         name = head.split(" (", 1)[0]
         mangled = head.split(" (", 1)[1].split(",", 1)[0] if " (" in head else ""
-        match = kernels.search(name)
+        # GCC names a copy specialized by constant propagation "environmentLobeLanes.constprop".
+        match = kernels.search(name.replace(".constprop", ""))
         if source == "vertex_stage":
             if not name.endswith("::windowVertices"):
                 continue
@@ -87,12 +95,21 @@ for source in ("shade_kernel_x86_64", "shade_kernel_avx2", "shade_kernel_avx512"
             continue
         if match and match.group(2) == "lightLanes" and arguments and "Lin1E" in arguments.group(1):
             generic.append(label)
+        elif match and match.group(2) == "environmentLobeLanes" and written and (
+                written[0] in scalarLobes or written[:3] == ["4", "true", "false"]):
+            lobes.append(label)
+        elif label == "kernelsBaseline::environmentTapLanes<false>":
+            lobes.append(label)
         else:
             scalar.append(label)
-print(f"check-vectorization: {checked} kernel functions checked, {checked - len(scalar) - len(generic)} vectorized")
+print(f"check-vectorization: {checked} kernel functions checked, "
+      f"{checked - len(scalar) - len(generic) - len(lobes)} vectorized")
 if generic:
     print(f"  {len(generic)} scalar and allowed, for any model or light type (-1: default branches, coated and sheened materials"
           f"): {', '.join(sorted(set(g.split('::', 1)[1] for g in generic)))}")
+if lobes:
+    print(f"  {len(lobes)} scalar and allowed, environment lobes and baseline taps GCC leaves scalar: "
+          f"{', '.join(sorted(set(g.split('::', 1)[1] for g in lobes)))}")
 for label in scalar:
     print(f"  SCALAR: {label}")
 if checked < 200:

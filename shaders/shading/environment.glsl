@@ -394,11 +394,13 @@ SL_INLINE vec3 environmentLevel(SL_IN(EnvironmentLight) e, int level, vec3 d) {
   return environmentTapValue(environmentLevelTap(e, level, d));
 }
 
-// The two levels of environmentRadianceTaps, each bilinearly, mixed linearly.
+// The two levels of environmentRadianceTaps, each bilinearly, mixed linearly. Both are read
+// whatever the weight (the upper tap is always in the atlas), so that the CPU backend's
+// loops over many lookups have no read under a condition and vectorize.
 SL_INLINE vec3 environmentRadianceValue(SL_IN(EnvironmentRadianceTaps) r) {
   vec3 c0 = environmentTapValue(r.lower);
-  if (r.w <= 0.0f) return c0;
-  return mix(c0, environmentTapValue(r.upper), r.w);
+  vec3 c1 = environmentTapValue(r.upper);
+  return r.w <= 0.0f ? c0 : mix(c0, c1, r.w);
 }
 
 // The map's radiance prefiltered at perceptual roughness r about the world direction d

@@ -41,11 +41,12 @@ std::vector<float> computeDfgTable();
 // side, a bilinear texture lookup of the same numbers).
 vec3 dfgTerms(float NoV, float roughness);
 
-// dfgTerms read from `table` = dfgTable(...).data(): inline, for loops over many lookups.
+// dfgTerms read from `table` = dfgTable(...).data(): inline, for loops over many lookups
+// (indexed from `table` by an int, the form GCC vectorizes into gathers).
 inline vec3 dfgTermsFrom(const float* table, float NoV, float roughness) {
   return bilinearTableLookup(kDfgTableSize, NoV, roughness, [&](int i, int j) {
-    const float* p = table + 3 * (j * kDfgTableSize + i);
-    return vec3(p[0], p[1], p[2]);
+    const int k = 3 * (j * kDfgTableSize + i);
+    return vec3(table[k], table[k + 1], table[k + 2]);
   });
 }
 

@@ -223,10 +223,18 @@ struct EnvironmentLaneData {
 
 // Each lane's lobes, the model fixed: environmentLobes, with cook-torrance's DFG terms read
 // inline from the table (dfgTermsFrom) instead of through dfgTerms, a call out of line.
+// Without `Textured`, cook-torrance's lookup roughness (the same for every lane) is computed
+// before the loop: GCC leaves a loop with that lane-invariant select in it scalar.
 template <int Model, bool Anisotropic, bool Textured>
 SHADELAB_KERNEL void environmentLobeLanes(const SurfaceMaterial& material, const ShadeLanes& s,
                                           const float* compensation, const float (*b)[kLanes], const float (*v)[kLanes],
                                           const float* dfg, EnvironmentLaneData& __restrict o) {
+  float invariantRoughness = 0.0f;
+  if constexpr (Model == shading::MODEL_COOK_TORRANCE && !Textured) {
+    SurfaceMaterial m = material;
+    specializeMaterial<Model, Anisotropic>(m, 0.0f);
+    invariantRoughness = shading::cookTorranceLookupRoughness(m);
+  }
   for (int i = 0; i < kLanes; ++i) {
     SurfaceMaterial m = material;
     textureLane<Textured>(m, s, i);
@@ -237,7 +245,7 @@ SHADELAB_KERNEL void environmentLobeLanes(const SurfaceMaterial& material, const
     const glm::vec3 vv(v[0][i], v[1][i], v[2][i]);
     shading::EnvironmentLobes lobes;
     if constexpr (Model == shading::MODEL_COOK_TORRANCE) {
-      const float roughness = shading::cookTorranceLookupRoughness(m);
+      const float roughness = Textured ? shading::cookTorranceLookupRoughness(m) : invariantRoughness;
       const glm::vec3 terms = shading::dfgTermsFrom(dfg, shading::environmentNoV(n, vv), roughness);
       lobes = shading::cookTorranceLobesWith(m, n, t, bb, vv, roughness, terms);
     } else {
@@ -345,9 +353,42 @@ SHADELAB_TARGET void environmentLobesByModel(const SurfaceMaterial& m, const Sha
   }
 }
 
+// environmentLanes' texel reads and sum for lanes without a coat (its lobe weight 0 in every
+// lane): one loop over the lanes in use, the reads through int offsets (gathers), the
+// specular lookup read whatever its weight (environmentReflected leaves it out where the
+// weight is 0, as the one-lane form does).
+template <bool Harmonics, bool Textured>
+SHADELAB_KERNEL void environmentValueLanes(const ShadeFrameConstants& f, const shading::EnvironmentShading& e,
+                                           ShadeLanes& __restrict s, const EnvironmentLaneData& __restrict o) {
+  // Copied out of the structures so that the stores below cannot alias them.
+  shading::EnvironmentSamplerOf<int> sampler = shading::withIntOffsets(e.sampler);
+  const shading::EnvironmentLight light = e.light;
+  const float environmentScale = f.environmentScale;
+  for (int i = 0; i < s.count; ++i) {
+    // A textured lane's occlusion scales the environment as ambient light (lightOcclusion).
+    const float scale = Textured ? environmentScale * s.textures.occlusion[i] : environmentScale;
+    shading::EnvironmentLobes lobes;
+    lobes.diffuse = glm::vec3(o.diffuse[0][i], o.diffuse[1][i], o.diffuse[2][i]);
+    lobes.specular = glm::vec3(o.specular[0][i], o.specular[1][i], o.specular[2][i]);
+    lobes.coat = 0.0f;
+    shading::EnvironmentRadianceTaps r;
+    r.lower = laneTap(o, 0, i);
+    r.upper = laneTap(o, 1, i);
+    r.w = o.upper[i];
+    const glm::vec3 irradiance = Harmonics ? glm::vec3(o.irradiance[0][i], o.irradiance[1][i], o.irradiance[2][i])
+                                           : sampler.environmentTapValue(laneTap(o, 2, i));
+    const glm::vec3 radiance = sampler.environmentRadianceValue(r);
+    const glm::vec3 c = shading::environmentReflected(light, lobes, irradiance, radiance, glm::vec3(0.0f)) * scale;
+    s.color[0][i] += c.x;
+    s.color[1][i] += c.y;
+    s.color[2][i] += c.z;
+  }
+}
+
 // The environment light over every lane, after the lights as shadeAllWith adds it
 // (shadeEnvironment in stages): the lobes and the lookups' taps in loops over the lanes,
-// then the texel reads, which depend on the lane, one lane at a time.
+// then the texel reads and the sum, in a loop over the lanes without a coat
+// (environmentValueLanes) and one lane at a time with one.
 SHADELAB_TARGET void environmentLanes(const ShadeFrameConstants& f, const SurfaceMaterial& m, ShadeLanes& s,
                                       const float* compensation, const float (*b)[kLanes], const float (*v)[kLanes]) {
   const shading::EnvironmentShading& e = *f.environment;
@@ -358,6 +399,16 @@ SHADELAB_TARGET void environmentLanes(const ShadeFrameConstants& f, const Surfac
   const bool harmonics = e.light.irradiance == shading::ENVIRONMENT_IRRADIANCE_SH;
   if (harmonics) environmentTapLanes<true>(e.light, s, o);
   else environmentTapLanes<false>(e.light, s, o);
+  if (!shading::hasClearcoat(m) && shading::fitsIntOffsets(e.sampler, e.light)) {
+    const int variant = (harmonics ? 2 : 0) | (s.textured ? 1 : 0);
+    switch (variant) {
+      case 0: environmentValueLanes<false, false>(f, e, s, o); break;
+      case 1: environmentValueLanes<false, true>(f, e, s, o); break;
+      case 2: environmentValueLanes<true, false>(f, e, s, o); break;
+      default: environmentValueLanes<true, true>(f, e, s, o); break;
+    }
+    return;
+  }
   for (int i = 0; i < s.count; ++i) {
     // A textured lane's occlusion scales the environment as ambient light (lightOcclusion).
     const float scale = s.textured ? f.environmentScale * s.textures.occlusion[i] : f.environmentScale;

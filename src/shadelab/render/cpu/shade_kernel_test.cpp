@@ -3,6 +3,8 @@
 #include <shadelab/render/cpu/fragment_stage.h>
 #include <shadelab/render/cpu/isa.h>
 
+#include <shadelab/environment/environment.h>
+#include <shadelab/environment/presets.h>
 #include <shadelab/shading/energy.h>
 #include <shadelab/shading/frame.h>
 #include <shadelab/shading/texture.h>
@@ -435,6 +437,106 @@ TEST_P(ShadeKernel, TapLanesAreTrilinearTapsBitForBit) {
   }
   // The kernel's own taps were checked (the rest are the lanes whose taps wrap).
   EXPECT_GT(unwrapped, 150) << unwrapped << " taken, " << left << " left to trilinearTaps";
+}
+
+// The environment light through the kernels (environmentLanes: the lobes, taps and reads in
+// loops over the lanes) against shadeEnvironment, its one-lane definition, lane by lane: on
+// the studio preset, rotated, with the irradiance level and with the harmonics, for each
+// model family, cook-torrance isotropic, anisotropic, compensated and coated (which reads
+// one lane at a time), textured lanes, and fewer lanes in use than kLanes (the lanes past
+// them hold NaN: nothing may read through them).
+TEST_P(ShadeKernel, EnvironmentLanesAreShadeEnvironment) {
+  static const environment::Environment env("studio", environment::studioEnvironment(), {});
+  const std::vector<LaneInput> in = laneInputs();
+  const glm::vec3 eye(0.0f, 0.5f, 5.0f), towardCamera = glm::normalize(glm::vec3(0.0f, 0.1f, 1.0f));
+  struct ModelCase {
+    int model;
+    float anisotropy;
+    bool compensation;
+    float clearcoat;
+    bool textured;
+  };
+  const ModelCase models[] = {{shading::MODEL_LAMBERT, 0.0f, false, 0.0f, false},
+                              {shading::MODEL_PHONG, 0.0f, false, 0.0f, false},
+                              {shading::MODEL_BLINN_PHONG, 0.0f, false, 0.0f, false},
+                              {shading::MODEL_WARD, 0.0f, false, 0.0f, false},
+                              {shading::MODEL_OREN_NAYAR, 0.0f, false, 0.0f, false},
+                              {shading::MODEL_COOK_TORRANCE, 0.0f, false, 0.0f, false},
+                              {shading::MODEL_COOK_TORRANCE, 0.0f, true, 0.0f, false},
+                              {shading::MODEL_COOK_TORRANCE, 0.6f, false, 0.0f, false},
+                              {shading::MODEL_COOK_TORRANCE, 0.0f, false, 0.7f, false},
+                              {shading::MODEL_COOK_TORRANCE, 0.0f, false, 0.0f, true},
+                              {shading::MODEL_COOK_TORRANCE, 0.0f, true, 0.0f, true}};
+  const float nan = std::numeric_limits<float>::quiet_NaN();
+  int checked = 0;
+  for (const ModelCase& mc : models) {
+    ShadeConstants k = testMaterial(mc.model, mc.anisotropy, mc.compensation);
+    k.emissive = glm::vec3(0.0f);
+    k.surface.clearcoat = mc.clearcoat;
+    k.surface.clearcoatRoughness = 0.2f;
+    for (const bool harmonics : {false, true}) {
+      shading::EnvironmentShading e;
+      e.light = env.shadingLight(glm::vec3(0.9f, 1.0f, 1.1f), 30.0f, 0.0f, harmonics);
+      e.sampler = env.sampler();
+      for (const int count : {kLanes, 37}) {
+        ShadeFrameConstants f;
+        f.eye = eye;
+        f.towardCamera = towardCamera;
+        f.environment = &e;
+        f.environmentScale = 0.8f;
+        ShadeLanes s;
+        s.count = count;
+        s.textured = mc.textured;
+        for (int i = 0; i < kLanes; ++i) {
+          const LaneInput& l = in[std::size_t(i)];
+          for (int c = 0; c < 3; ++c) {
+            s.values[kLaneP + c][i] = i < count ? l.p[c] : nan;
+            s.values[kLaneN + c][i] = i < count ? l.n[c] : nan;
+            s.values[kLaneT + c][i] = i < count ? l.t[c] : nan;
+            s.textures.base[c][i] = 0.5f + 0.4f * float((i + c) % 3) / 2.0f;
+            s.textures.emissive[c][i] = 0.01f * float(c);
+          }
+          s.values[kLaneT + 3][i] = l.handedness;
+          s.textures.metallicRoughness[0][i] = float(i % 7 + 1) / 7.0f;
+          s.textures.metallicRoughness[1][i] = float(i % 4) / 3.0f;
+          s.textures.occlusion[i] = 0.5f + 0.5f * float(i % 2);
+        }
+        kernels().shade(f, k, s, true);
+        for (int i = 0; i < count; ++i) {
+          const LaneInput& l = in[std::size_t(i)];
+          const glm::vec3 n = glm::normalize(l.n);
+          const glm::vec3 v = shading::viewVector(l.p, eye, towardCamera, false);
+          glm::vec3 t(0.0f), b(0.0f);
+          if (shading::usesTangentFrame(k.surface)) {
+            const shading::ShadingFrame fr =
+                shading::makeShadingFrame(n, l.t, l.handedness, k.cosRotation, k.sinRotation);
+            t = fr.t;
+            b = fr.b;
+          }
+          shading::SurfaceMaterial m = k.surface;
+          float scale = f.environmentScale;
+          glm::vec3 expected = shading::coatedEmission(m, k.emissive, n, v);
+          if (mc.textured) {
+            m = shading::texturedMaterial(
+                m, glm::vec4(s.textures.base[0][i], s.textures.base[1][i], s.textures.base[2][i], 1.0f),
+                glm::vec4(0.0f, s.textures.metallicRoughness[0][i], s.textures.metallicRoughness[1][i], 0.0f));
+            scale *= s.textures.occlusion[i];
+            expected = glm::vec3(s.textures.emissive[0][i], s.textures.emissive[1][i], s.textures.emissive[2][i]);
+          }
+          if (k.energyCompensation) m.energyCompensation = shading::ggxEnergyCompensation(glm::dot(n, v), m.roughness);
+          expected += e.sampler.shadeEnvironment(e.light, m, n, t, b, v) * scale;
+          for (int c = 0; c < 3; ++c) {
+            ASSERT_NEAR(s.color[c][i], expected[c], 1e-4f * std::max(1.0f, std::abs(expected[c])))
+                << "model " << mc.model << " anisotropy " << mc.anisotropy << " compensation " << mc.compensation
+                << " clearcoat " << mc.clearcoat << " textured " << mc.textured << " harmonics " << harmonics
+                << " count " << count << " lane " << i << " channel " << c;
+          }
+          ++checked;
+        }
+      }
+    }
+  }
+  EXPECT_EQ(checked, 11 * 2 * (kLanes + 37));
 }
 
 INSTANTIATE_TEST_SUITE_P(EveryIsa, ShadeKernel, testing::Values(CpuIsa::X86_64, CpuIsa::Avx2, CpuIsa::Avx512),
