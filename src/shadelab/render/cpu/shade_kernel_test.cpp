@@ -167,9 +167,29 @@ ShadeConstants testMaterial(int model, float anisotropy, bool compensation) {
   return k;
 }
 
+// The view of the lighting tests: a perspective eye, and the orthographic view's direction.
+const glm::vec3 kTestEye(0.0f, 0.5f, 5.0f);
+glm::vec3 testTowardCamera() { return glm::normalize(glm::vec3(0.0f, 0.1f, 1.0f)); }
+
+// What the kernels' frame stage should give a lane: n, v, and t and b where the model reads them.
+struct ExpectedFrame {
+  glm::vec3 n, v, t, b;
+};
+ExpectedFrame expectedFrame(const LaneInput& l, const ShadeConstants& k, glm::vec3 eye, glm::vec3 towardCamera,
+                            bool orthographic) {
+  ExpectedFrame e{glm::normalize(l.n), glm::vec3(0.0f), glm::vec3(0.0f), glm::vec3(0.0f)};
+  e.v = shading::viewVector(l.p, eye, towardCamera, orthographic);
+  if (shading::usesTangentFrame(k.surface)) {
+    const shading::ShadingFrame fr = shading::makeShadingFrame(e.n, l.t, l.handedness, k.cosRotation, k.sinRotation);
+    e.t = fr.t;
+    e.b = fr.b;
+  }
+  return e;
+}
+
 TEST_P(ShadeKernel, ShadeLanesIsEmissivePlusEachLightsShadeLight) {
   const std::vector<LaneInput> in = laneInputs();
-  const glm::vec3 eye(0.0f, 0.5f, 5.0f), towardCamera = glm::normalize(glm::vec3(0.0f, 0.1f, 1.0f));
+  const glm::vec3 eye = kTestEye, towardCamera = testTowardCamera();
   struct ModelCase {
     int model;
     float anisotropy;
@@ -219,15 +239,7 @@ TEST_P(ShadeKernel, ShadeLanesIsEmissivePlusEachLightsShadeLight) {
               kernels().shade(f, k, s, normalize);
               for (int i = 0; i < kLanes; ++i) {
                 const LaneInput& l = in[std::size_t(i)];
-                const glm::vec3 n = glm::normalize(l.n);
-                const glm::vec3 v = shading::viewVector(l.p, eye, towardCamera, orthographic);
-                glm::vec3 t(0.0f), b(0.0f);
-                if (shading::usesTangentFrame(k.surface)) {
-                  const shading::ShadingFrame fr =
-                      shading::makeShadingFrame(n, l.t, l.handedness, k.cosRotation, k.sinRotation);
-                  t = fr.t;
-                  b = fr.b;
-                }
+                const auto [n, v, t, b] = expectedFrame(l, k, eye, towardCamera, orthographic);
                 shading::SurfaceMaterial m = k.surface;
                 if (k.energyCompensation)
                   m.energyCompensation = shading::ggxEnergyCompensation(glm::dot(n, v), m.roughness);
@@ -448,7 +460,7 @@ TEST_P(ShadeKernel, TapLanesAreTrilinearTapsBitForBit) {
 TEST_P(ShadeKernel, EnvironmentLanesAreShadeEnvironment) {
   static const environment::Environment env("studio", environment::studioEnvironment(), {});
   const std::vector<LaneInput> in = laneInputs();
-  const glm::vec3 eye(0.0f, 0.5f, 5.0f), towardCamera = glm::normalize(glm::vec3(0.0f, 0.1f, 1.0f));
+  const glm::vec3 eye = kTestEye, towardCamera = testTowardCamera();
   struct ModelCase {
     int model;
     float anisotropy;
@@ -503,16 +515,7 @@ TEST_P(ShadeKernel, EnvironmentLanesAreShadeEnvironment) {
         }
         kernels().shade(f, k, s, true);
         for (int i = 0; i < count; ++i) {
-          const LaneInput& l = in[std::size_t(i)];
-          const glm::vec3 n = glm::normalize(l.n);
-          const glm::vec3 v = shading::viewVector(l.p, eye, towardCamera, false);
-          glm::vec3 t(0.0f), b(0.0f);
-          if (shading::usesTangentFrame(k.surface)) {
-            const shading::ShadingFrame fr =
-                shading::makeShadingFrame(n, l.t, l.handedness, k.cosRotation, k.sinRotation);
-            t = fr.t;
-            b = fr.b;
-          }
+          const auto [n, v, t, b] = expectedFrame(in[std::size_t(i)], k, eye, towardCamera, false);
           shading::SurfaceMaterial m = k.surface;
           float scale = f.environmentScale;
           glm::vec3 expected = shading::coatedEmission(m, k.emissive, n, v);
