@@ -3,6 +3,8 @@
 #include <shadelab/render/cpu/fragment_stage.h>
 #include <shadelab/render/cpu/isa.h>
 
+#include <shadelab/environment/environment.h>
+#include <shadelab/environment/presets.h>
 #include <shadelab/shading/energy.h>
 #include <shadelab/shading/frame.h>
 #include <shadelab/shading/texture.h>
@@ -165,9 +167,29 @@ ShadeConstants testMaterial(int model, float anisotropy, bool compensation) {
   return k;
 }
 
+// The view of the lighting tests: a perspective eye, and the orthographic view's direction.
+const glm::vec3 kTestEye(0.0f, 0.5f, 5.0f);
+glm::vec3 testTowardCamera() { return glm::normalize(glm::vec3(0.0f, 0.1f, 1.0f)); }
+
+// What the kernels' frame stage should give a lane: n, v, and t and b where the model reads them.
+struct ExpectedFrame {
+  glm::vec3 n, v, t, b;
+};
+ExpectedFrame expectedFrame(const LaneInput& l, const ShadeConstants& k, glm::vec3 eye, glm::vec3 towardCamera,
+                            bool orthographic) {
+  ExpectedFrame e{glm::normalize(l.n), glm::vec3(0.0f), glm::vec3(0.0f), glm::vec3(0.0f)};
+  e.v = shading::viewVector(l.p, eye, towardCamera, orthographic);
+  if (shading::usesTangentFrame(k.surface)) {
+    const shading::ShadingFrame fr = shading::makeShadingFrame(e.n, l.t, l.handedness, k.cosRotation, k.sinRotation);
+    e.t = fr.t;
+    e.b = fr.b;
+  }
+  return e;
+}
+
 TEST_P(ShadeKernel, ShadeLanesIsEmissivePlusEachLightsShadeLight) {
   const std::vector<LaneInput> in = laneInputs();
-  const glm::vec3 eye(0.0f, 0.5f, 5.0f), towardCamera = glm::normalize(glm::vec3(0.0f, 0.1f, 1.0f));
+  const glm::vec3 eye = kTestEye, towardCamera = testTowardCamera();
   struct ModelCase {
     int model;
     float anisotropy;
@@ -217,15 +239,7 @@ TEST_P(ShadeKernel, ShadeLanesIsEmissivePlusEachLightsShadeLight) {
               kernels().shade(f, k, s, normalize);
               for (int i = 0; i < kLanes; ++i) {
                 const LaneInput& l = in[std::size_t(i)];
-                const glm::vec3 n = glm::normalize(l.n);
-                const glm::vec3 v = shading::viewVector(l.p, eye, towardCamera, orthographic);
-                glm::vec3 t(0.0f), b(0.0f);
-                if (shading::usesTangentFrame(k.surface)) {
-                  const shading::ShadingFrame fr =
-                      shading::makeShadingFrame(n, l.t, l.handedness, k.cosRotation, k.sinRotation);
-                  t = fr.t;
-                  b = fr.b;
-                }
+                const auto [n, v, t, b] = expectedFrame(l, k, eye, towardCamera, orthographic);
                 shading::SurfaceMaterial m = k.surface;
                 if (k.energyCompensation)
                   m.energyCompensation = shading::ggxEnergyCompensation(glm::dot(n, v), m.roughness);
@@ -448,6 +462,97 @@ TEST_P(ShadeKernel, TapLanesAreTrilinearTapsBitForBit) {
   EXPECT_GT(unwrapped, 150) << unwrapped << " taken, " << left << " left to trilinearTaps";
   EXPECT_GT(wrapped, 50) << wrapped << " taken wrapped, " << left << " left to trilinearTaps";
   EXPECT_GT(left, 10);
+}
+
+// The environment light through the kernels (environmentLanes: the lobes, taps and reads in
+// loops over the lanes) against shadeEnvironment, its one-lane definition, lane by lane: on
+// the studio preset, rotated, with the irradiance level and with the harmonics, for each
+// model family, cook-torrance isotropic, anisotropic, compensated and coated (which reads
+// one lane at a time), textured lanes, and fewer lanes in use than kLanes (the lanes past
+// them hold NaN: nothing may read through them).
+TEST_P(ShadeKernel, EnvironmentLanesAreShadeEnvironment) {
+  static const environment::Environment env("studio", environment::studioEnvironment(), {});
+  const std::vector<LaneInput> in = laneInputs();
+  const glm::vec3 eye = kTestEye, towardCamera = testTowardCamera();
+  struct ModelCase {
+    int model;
+    float anisotropy;
+    bool compensation;
+    float clearcoat;
+    bool textured;
+  };
+  const ModelCase models[] = {{shading::MODEL_LAMBERT, 0.0f, false, 0.0f, false},
+                              {shading::MODEL_PHONG, 0.0f, false, 0.0f, false},
+                              {shading::MODEL_BLINN_PHONG, 0.0f, false, 0.0f, false},
+                              {shading::MODEL_WARD, 0.0f, false, 0.0f, false},
+                              {shading::MODEL_OREN_NAYAR, 0.0f, false, 0.0f, false},
+                              {shading::MODEL_COOK_TORRANCE, 0.0f, false, 0.0f, false},
+                              {shading::MODEL_COOK_TORRANCE, 0.0f, true, 0.0f, false},
+                              {shading::MODEL_COOK_TORRANCE, 0.6f, false, 0.0f, false},
+                              {shading::MODEL_COOK_TORRANCE, 0.0f, false, 0.7f, false},
+                              {shading::MODEL_COOK_TORRANCE, 0.0f, false, 0.0f, true},
+                              {shading::MODEL_COOK_TORRANCE, 0.0f, true, 0.0f, true}};
+  const float nan = std::numeric_limits<float>::quiet_NaN();
+  int checked = 0;
+  for (const ModelCase& mc : models) {
+    ShadeConstants k = testMaterial(mc.model, mc.anisotropy, mc.compensation);
+    k.emissive = glm::vec3(0.0f);
+    k.surface.clearcoat = mc.clearcoat;
+    k.surface.clearcoatRoughness = 0.2f;
+    for (const bool harmonics : {false, true}) {
+      shading::EnvironmentShading e;
+      e.light = env.shadingLight(glm::vec3(0.9f, 1.0f, 1.1f), 30.0f, 0.0f, harmonics);
+      e.sampler = env.sampler();
+      for (const int count : {kLanes, 37}) {
+        ShadeFrameConstants f;
+        f.eye = eye;
+        f.towardCamera = towardCamera;
+        f.environment = &e;
+        f.environmentScale = 0.8f;
+        ShadeLanes s;
+        s.count = count;
+        s.textured = mc.textured;
+        for (int i = 0; i < kLanes; ++i) {
+          const LaneInput& l = in[std::size_t(i)];
+          for (int c = 0; c < 3; ++c) {
+            s.values[kLaneP + c][i] = i < count ? l.p[c] : nan;
+            s.values[kLaneN + c][i] = i < count ? l.n[c] : nan;
+            s.values[kLaneT + c][i] = i < count ? l.t[c] : nan;
+            s.textures.base[c][i] = 0.5f + 0.4f * float((i + c) % 3) / 2.0f;
+            s.textures.emissive[c][i] = 0.01f * float(c);
+          }
+          s.values[kLaneT + 3][i] = l.handedness;
+          s.textures.metallicRoughness[0][i] = float(i % 7 + 1) / 7.0f;
+          s.textures.metallicRoughness[1][i] = float(i % 4) / 3.0f;
+          s.textures.occlusion[i] = 0.5f + 0.5f * float(i % 2);
+        }
+        kernels().shade(f, k, s, true);
+        for (int i = 0; i < count; ++i) {
+          const auto [n, v, t, b] = expectedFrame(in[std::size_t(i)], k, eye, towardCamera, false);
+          shading::SurfaceMaterial m = k.surface;
+          float scale = f.environmentScale;
+          glm::vec3 expected = shading::coatedEmission(m, k.emissive, n, v);
+          if (mc.textured) {
+            m = shading::texturedMaterial(
+                m, glm::vec4(s.textures.base[0][i], s.textures.base[1][i], s.textures.base[2][i], 1.0f),
+                glm::vec4(0.0f, s.textures.metallicRoughness[0][i], s.textures.metallicRoughness[1][i], 0.0f));
+            scale *= s.textures.occlusion[i];
+            expected = glm::vec3(s.textures.emissive[0][i], s.textures.emissive[1][i], s.textures.emissive[2][i]);
+          }
+          if (k.energyCompensation) m.energyCompensation = shading::ggxEnergyCompensation(glm::dot(n, v), m.roughness);
+          expected += e.sampler.shadeEnvironment(e.light, m, n, t, b, v) * scale;
+          for (int c = 0; c < 3; ++c) {
+            ASSERT_NEAR(s.color[c][i], expected[c], 1e-4f * std::max(1.0f, std::abs(expected[c])))
+                << "model " << mc.model << " anisotropy " << mc.anisotropy << " compensation " << mc.compensation
+                << " clearcoat " << mc.clearcoat << " textured " << mc.textured << " harmonics " << harmonics
+                << " count " << count << " lane " << i << " channel " << c;
+          }
+          ++checked;
+        }
+      }
+    }
+  }
+  EXPECT_EQ(checked, 11 * 2 * (kLanes + 37));
 }
 
 INSTANTIATE_TEST_SUITE_P(EveryIsa, ShadeKernel, testing::Values(CpuIsa::X86_64, CpuIsa::Avx2, CpuIsa::Avx512),
