@@ -469,7 +469,7 @@ TEST_P(ShadeKernel, TapLanesAreTrilinearTapsBitForBit) {
 // the studio preset, rotated, with the irradiance level and with the harmonics, for each
 // model family, cook-torrance isotropic, anisotropic, compensated and coated (which reads
 // one lane at a time), textured lanes, and fewer lanes in use than kLanes (the lanes past
-// them hold NaN: nothing may read through them).
+// them copies of lane 0, as ShadeKernels::shade asks of its callers).
 TEST_P(ShadeKernel, EnvironmentLanesAreShadeEnvironment) {
   static const environment::Environment env("studio", environment::studioEnvironment(), {});
   const std::vector<LaneInput> in = laneInputs();
@@ -492,7 +492,6 @@ TEST_P(ShadeKernel, EnvironmentLanesAreShadeEnvironment) {
                               {shading::MODEL_COOK_TORRANCE, 0.0f, false, 0.7f, false},
                               {shading::MODEL_COOK_TORRANCE, 0.0f, false, 0.0f, true},
                               {shading::MODEL_COOK_TORRANCE, 0.0f, true, 0.0f, true}};
-  const float nan = std::numeric_limits<float>::quiet_NaN();
   int checked = 0;
   for (const ModelCase& mc : models) {
     ShadeConstants k = testMaterial(mc.model, mc.anisotropy, mc.compensation);
@@ -513,11 +512,11 @@ TEST_P(ShadeKernel, EnvironmentLanesAreShadeEnvironment) {
         s.count = count;
         s.textured = mc.textured;
         for (int i = 0; i < kLanes; ++i) {
-          const LaneInput& l = in[std::size_t(i)];
+          const LaneInput& l = in[std::size_t(i < count ? i : 0)];
           for (int c = 0; c < 3; ++c) {
-            s.values[kLaneP + c][i] = i < count ? l.p[c] : nan;
-            s.values[kLaneN + c][i] = i < count ? l.n[c] : nan;
-            s.values[kLaneT + c][i] = i < count ? l.t[c] : nan;
+            s.values[kLaneP + c][i] = l.p[c];
+            s.values[kLaneN + c][i] = l.n[c];
+            s.values[kLaneT + c][i] = l.t[c];
             s.textures.base[c][i] = 0.5f + 0.4f * float((i + c) % 3) / 2.0f;
             s.textures.emissive[c][i] = 0.01f * float(c);
           }
